@@ -1,0 +1,84 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+cmake_minimum_required(VERSION 3.16)
+project(MeshMark VERSION 0.1.0 LANGUAGES C CXX)
+include(GNUInstallDirs)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Release builds must not change floating-point results between runs:
+# no -ffast-math, and FMA contraction off so results do not depend on it.
+add_compile_options(-ffp-contract=off)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(MESHMARK_BUILD_TESTS "Build the tests" ON)
+option(MESHMARK_BUILD_BENCHMARKS "Build the speed benchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_package(ZLIB REQUIRED)
+find_path(FEC_INCLUDE_DIR fec.h REQUIRED)
+find_library(FEC_LIBRARY fec REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 QUIET CONFIG)
+if(NOT CLI11_FOUND)
+  find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
+endif()
+
+# Every VTK module the project uses, listed here: a missing one is a
+# configure error rather than a silently dropped stage.
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore
+  CommonDataModel
+  CommonExecutionModel
+  CommonSystem
+  FiltersCore
+  IOGeometry
+  IOLegacy
+  IOPLY
+  IOXML
+)
+
+add_subdirectory(filters/kernels)
+
+set(MESHMARK_MODULE_FILES
+  ${CMAKE_CURRENT_SOURCE_DIR}/filters/io/vtk.module
+  ${CMAKE_CURRENT_SOURCE_DIR}/filters/core/vtk.module
+  ${CMAKE_CURRENT_SOURCE_DIR}/filters/attacks/vtk.module
+)
+vtk_module_scan(
+  MODULE_FILES ${MESHMARK_MODULE_FILES}
+  REQUEST_MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
+  PROVIDES_MODULES meshmark_modules
+  ENABLE_TESTS OFF)
+vtk_module_build(
+  MODULES ${meshmark_modules}
+  ARCHIVE_DESTINATION lib
+  HEADERS_DESTINATION include/meshmark
+  LIBRARY_DESTINATION lib
+  RUNTIME_DESTINATION bin
+  CMAKE_DESTINATION lib/cmake/meshmark
+  LICENSE_DESTINATION share/licenses/meshmark)
+
+add_subdirectory(pipelines)
+add_subdirectory(apps)
+
+if(MESHMARK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MESHMARK_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "cli_support.h"
+
+#include "mesh_cleaning.h"
+#include "mesh_formats.h"
+#include "mesh_geometry.h"
+#include "vtkMeshMarkWriter.h"
+
+#include "vtkPolyData.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace meshmark
+{
+std::string ResolveKey(const std::string& keyFile, const std::string& keyOption)
+{
+  std::string key;
+  if (!keyFile.empty())
+  {
+    try
+    {
+      key = ReadFileBytes(keyFile);
+    }
+    catch (const InputError& e)
+    {
+      throw CliError(kExitInput, std::string("key file ") + e.what());
+    }
+    if (!key.empty() && key.back() == '\n')
+    {
+      key.pop_back();
+      if (!key.empty() && key.back() == '\r')
+        key.pop_back();
+    }
+    if (key.empty())
+      throw CliError(kExitInput, "key file " + keyFile + " is empty");
+    return key;
+  }
+  if (!keyOption.empty())
+  {
+    std::cerr << "meshmark: warning: a key given with --key is visible to other users of this "
+                 "machine (process list, shell history); prefer --key-file or MESHMARK_KEY\n";
+    return keyOption;
+  }
+  if (const char* env = std::getenv("MESHMARK_KEY"))
+  {
+    if (*env)
+      return env;
+  }
+  throw CliError(kExitUsage, "no key: give --key-file FILE or set MESHMARK_KEY");
+}
+
+void CheckOutputIsNotInput(const std::string& input, const std::string& output)
+{
+  struct stat a, b;
+  if (input == output || (stat(input.c_str(), &a) == 0 && stat(output.c_str(), &b) == 0 &&
+                           a.st_dev == b.st_dev && a.st_ino == b.st_ino))
+    throw CliError(
+      kExitUsage, "the output " + output + " is the input file: refusing to overwrite it");
+}
+
+void CheckOutputExtension(const std::string& output)
+{
+  if (vtkMeshMarkWriter::FormatOf(output).empty())
+    throw CliError(kExitUsage,
+      output + ": unknown output extension (accepted: " + vtkMeshMarkWriter::SupportedExtensions() +
+        ")");
+}
+
+nlohmann::json ReportToJson(const MeshReport& r)
+{
+  return { { "vertices", r.vertices },
+    { "faces", r.faces },
+    { "closed", r.closed },
+    { "boundary_edges", r.boundary_edges },
+    { "nonmanifold_edges", r.nonmanifold_edges },
+    { "components", r.components },
+    { "duplicate_faces", r.duplicate_faces },
+    { "degenerate_faces", r.degenerate_faces },
+    { "non_triangles", r.non_triangles },
+    { "unreferenced_vertices", r.unreferenced_vertices } };
+}
+
+VertexDistortion MeasureVertexDistortion(vtkPolyData* before, vtkPolyData* after)
+{
+  VertexDistortion d;
+  const vtkIdType n = before->GetNumberOfPoints();
+  if (n == 0 || after->GetNumberOfPoints() != n)
+    return d;
+  std::vector<double> xyz(3 * static_cast<std::size_t>(n));
+  double sum = 0, mx = 0;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    double p[3], q[3];
+    before->GetPoint(i, p);
+    after->GetPoint(i, q);
+    std::copy(p, p + 3, &xyz[3 * static_cast<std::size_t>(i)]);
+    const double e =
+      (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
+    sum += e;
+    mx = std::max(mx, e);
+  }
+  const double diag = BoundingBoxDiagonal(xyz.data(), static_cast<std::size_t>(n));
+  if (diag > 0)
+  {
+    d.rms_percent = 100.0 * std::sqrt(sum / static_cast<double>(n)) / diag;
+    d.max_percent = 100.0 * std::sqrt(mx) / diag;
+  }
+  return d;
+}
+
+void PrintJson(const nlohmann::json& j)
+{
+  std::cout << j.dump(isatty(fileno(stdout)) ? 2 : -1) << std::endl;
+}
+} // namespace meshmark

@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Pieces of the command line shared by the subcommands: exit codes, key
+// reading, file checks, reports.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+class vtkPolyData;
+
+namespace meshmark
+{
+struct MeshReport;
+
+/// Exit codes (listed in the README).
+enum ExitCode
+{
+  kExitOk = 0,
+  kExitFailure = 1, // a stage failed on valid input, or an internal error
+  kExitUsage = 2,   // bad command line or pipeline description
+  kExitInput = 3,   // unreadable or unusable input mesh / key file
+  kExitOutput = 4   // an output file could not be written
+};
+
+/// An error that ends the command with a given exit code.
+class CliError : public std::runtime_error
+{
+public:
+  CliError(int code, const std::string& what)
+    : std::runtime_error(what)
+    , code(code)
+  {
+  }
+  int code;
+};
+
+/// The key from --key-file (file bytes, one trailing "\n" or "\r\n"
+/// stripped), else --key (warns: visible to other users), else the
+/// MESHMARK_KEY environment variable. Throws CliError when there is none.
+std::string ResolveKey(const std::string& keyFile, const std::string& keyOption);
+
+/// Refuses an output that is the input (same path or same file).
+void CheckOutputIsNotInput(const std::string& input, const std::string& output);
+/// Refuses an output whose extension no writer handles.
+void CheckOutputExtension(const std::string& output);
+
+nlohmann::json ReportToJson(const MeshReport& r);
+
+/// Per-vertex displacement between two meshes with the same vertices, in
+/// percent of the bounding-box diagonal of `before`.
+struct VertexDistortion
+{
+  double rms_percent = 0;
+  double max_percent = 0;
+};
+VertexDistortion MeasureVertexDistortion(vtkPolyData* before, vtkPolyData* after);
+
+/// Prints a JSON document to stdout (pretty when not piped).
+void PrintJson(const nlohmann::json& j);
+} // namespace meshmark

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkNoiseAttack
+ * @brief Benchmark noise: each coordinate += U[-A d, A d] (Uniform) or
+ * N(0, (A d)^2) (Gaussian); d = mean vertex distance to the vertex centroid,
+ * A = Amplitude in percent.
+ */
+#pragma once
+
+#include "MeshMarkAttacksModule.h"
+#include "vtkPolyDataAlgorithm.h"
+
+class MESHMARKATTACKS_EXPORT vtkNoiseAttack : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkNoiseAttack* New();
+  vtkTypeMacro(vtkNoiseAttack, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Amplitude A in percent of d. Default: 0.1.
+  vtkSetClampMacro(Amplitude, double, 0.0, 100.0);
+  vtkGetMacro(Amplitude, double);
+
+  /// 0 = uniform (default), 1 = Gaussian.
+  vtkSetClampMacro(Distribution, int, 0, 1);
+  vtkGetMacro(Distribution, int);
+
+  /// Seed of the noise. Default: 0.
+  vtkSetMacro(Seed, vtkTypeUInt64);
+  vtkGetMacro(Seed, vtkTypeUInt64);
+
+protected:
+  vtkNoiseAttack() = default;
+  ~vtkNoiseAttack() override = default;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+private:
+  vtkNoiseAttack(const vtkNoiseAttack&) = delete;
+  void operator=(const vtkNoiseAttack&) = delete;
+  double Amplitude = 0.1;
+  int Distribution = 0;
+  vtkTypeUInt64 Seed = 0;
+};

@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkSimilarityAttack.h"
+
+#include "attack_similarity.h"
+#include "mesh_geometry.h"
+
+#include "vtkInformationVector.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+
+vtkStandardNewMacro(vtkSimilarityAttack);
+
+void vtkSimilarityAttack::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Seed: " << this->Seed << "\n";
+}
+
+int vtkSimilarityAttack::RequestData(vtkInformation*,
+  vtkInformationVector** inVec,
+  vtkInformationVector* outVec)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outVec);
+  output->ShallowCopy(input);
+  if (!input->GetPoints())
+    return 1;
+  const vtkIdType n = input->GetNumberOfPoints();
+  std::vector<double> xyz(3 * static_cast<std::size_t>(n));
+  for (vtkIdType i = 0; i < n; ++i)
+    input->GetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
+  const auto sim = meshmark::DrawSimilarity(
+    this->Seed, meshmark::MeanDistanceToCentroid(xyz.data(), static_cast<std::size_t>(n)));
+  meshmark::ApplySimilarity(xyz.data(), static_cast<std::size_t>(n), sim);
+  vtkNew<vtkPoints> pts;
+  pts->SetDataType(input->GetPoints()->GetDataType());
+  pts->SetNumberOfPoints(n);
+  for (vtkIdType i = 0; i < n; ++i)
+    pts->SetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
+  output->SetPoints(pts);
+  return 1;
+}

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkSimilarityAttack
+ * @brief Benchmark similarity transform: random rotation (uniform axis,
+ * angle 0..360 degrees), translation up to +-5 d per axis, uniform scale
+ * 0.1..10 (log-uniform), all drawn from Seed.
+ */
+#pragma once
+
+#include "MeshMarkAttacksModule.h"
+#include "vtkPolyDataAlgorithm.h"
+
+class MESHMARKATTACKS_EXPORT vtkSimilarityAttack : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkSimilarityAttack* New();
+  vtkTypeMacro(vtkSimilarityAttack, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Seed of the transform. Default: 0.
+  vtkSetMacro(Seed, vtkTypeUInt64);
+  vtkGetMacro(Seed, vtkTypeUInt64);
+
+protected:
+  vtkSimilarityAttack() = default;
+  ~vtkSimilarityAttack() override = default;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+private:
+  vtkSimilarityAttack(const vtkSimilarityAttack&) = delete;
+  void operator=(const vtkSimilarityAttack&) = delete;
+  vtkTypeUInt64 Seed = 0;
+};

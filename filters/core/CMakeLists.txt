@@ -1,0 +1,13 @@
+set(classes
+  vtkChoEmbed
+  vtkChoExtract
+  vtkMeshMarkEmbedFilter
+  vtkMeshMarkExtractFilter
+  vtkMeshSanitize
+)
+vtk_module_add_module(MeshMark::Core
+  CLASSES ${classes}
+  HEADERS MeshMarkArrayNames.h
+  PRIVATE_HEADERS MeshMarkPolyDataAccess.h
+  SOURCES MeshMarkPolyDataAccess.cxx)
+vtk_module_link(MeshMark::Core PRIVATE meshmark_kernels)

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "MeshMarkPolyDataAccess.h"
+
+#include "vtkCellArray.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+
+namespace meshmark
+{
+std::string TrianglesFromPolyData(vtkPolyData* pd, TriMesh& mesh)
+{
+  if (!pd || pd->GetNumberOfPoints() == 0)
+    return "the mesh has no points";
+  if (pd->GetNumberOfStrips() > 0 || pd->GetNumberOfLines() > 0 || pd->GetNumberOfVerts() > 0)
+    return "the mesh has cells other than triangles: run the sanitize stage first";
+  vtkCellArray* polys = pd->GetPolys();
+  const vtkIdType nf = polys->GetNumberOfCells();
+  if (nf == 0)
+    return "the mesh has no faces";
+  if (polys->GetNumberOfConnectivityIds() != 3 * nf || !polys->IsHomogeneous())
+    return "the mesh has faces that are not triangles: run the sanitize stage first";
+  const vtkIdType np = pd->GetNumberOfPoints();
+  mesh.xyz.resize(3 * static_cast<std::size_t>(np));
+  vtkDataArray* p = pd->GetPoints()->GetData();
+  if (p->GetDataType() == VTK_DOUBLE && p->GetNumberOfComponents() == 3)
+  {
+    const double* src = static_cast<const double*>(p->GetVoidPointer(0));
+    std::copy(src, src + 3 * np, mesh.xyz.begin());
+  }
+  else
+    for (vtkIdType i = 0; i < np; ++i)
+      p->GetTuple(i, &mesh.xyz[3 * static_cast<std::size_t>(i)]);
+  mesh.tri.resize(3 * static_cast<std::size_t>(nf));
+  vtkDataArray* conn = polys->GetConnectivityArray();
+  for (vtkIdType k = 0; k < 3 * nf; ++k)
+    mesh.tri[static_cast<std::size_t>(k)] = static_cast<Index>(conn->GetTuple1(k));
+  return "";
+}
+
+void CopyWithPoints(vtkPolyData* in, const std::vector<double>& xyz, vtkPolyData* out)
+{
+  out->ShallowCopy(in);
+  vtkNew<vtkPoints> pts;
+  pts->SetDataType(in->GetPoints()->GetDataType());
+  const vtkIdType np = in->GetNumberOfPoints();
+  pts->SetNumberOfPoints(np);
+  for (vtkIdType i = 0; i < np; ++i)
+    pts->SetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
+  out->SetPoints(pts);
+}
+} // namespace meshmark

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkChoEmbed.h"
+
+#include "cho_vertex_norm.h"
+
+#include "vtkObjectFactory.h"
+#include "vtkSMPTools.h"
+
+vtkStandardNewMacro(vtkChoEmbed);
+
+vtkChoEmbed::vtkChoEmbed() = default;
+vtkChoEmbed::~vtkChoEmbed() = default;
+
+const char* vtkChoEmbed::GetMethodName()
+{
+  return this->Variant == MEAN ? "cho-mean" : "cho-var";
+}
+
+void vtkChoEmbed::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Variant: " << (this->Variant == MEAN ? "Mean" : "Variance") << "\n";
+  os << indent << "AreaWeighted: " << this->AreaWeighted << "\n";
+  os << indent << "MaxPasses: " << this->MaxPasses << "\n";
+}
+
+vtkMeshMarkEmbedFilter::EmbedOutput vtkChoEmbed::EmbedBits(const std::vector<double>& xyz,
+  const std::vector<std::int64_t>& tri,
+  const std::vector<unsigned char>& bits)
+{
+  meshmark::ChoOptions o;
+  o.variant = this->Variant == MEAN ? meshmark::ChoVariant::Mean : meshmark::ChoVariant::Variance;
+  o.strength = this->Strength > 0 ? this->Strength : 0.02;
+  o.area_weighted = this->AreaWeighted;
+  o.max_passes = this->MaxPasses;
+  const meshmark::TriMeshView view{ xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3 };
+  const auto assignment = meshmark::ChoBinAssignment(this->Key, bits.size());
+  // Bins are independent, so they may run on any number of threads; each
+  // bin's arithmetic is sequential, so the result does not depend on it.
+  auto parallel =
+    [](std::size_t b, std::size_t e, const std::function<void(std::size_t, std::size_t)>& body)
+  {
+    vtkSMPTools::For(static_cast<vtkIdType>(b),
+      static_cast<vtkIdType>(e),
+      1,
+      [&](vtkIdType s, vtkIdType t)
+      { body(static_cast<std::size_t>(s), static_cast<std::size_t>(t)); });
+  };
+  meshmark::ChoEmbedResult r = meshmark::ChoEmbed(view, bits, assignment, o, parallel);
+  if (r.bins_unreached > 0)
+    vtkWarningMacro(<< r.bins_unreached << " of " << bits.size()
+                    << " bins could not reach the target statistic (too few vertices)");
+  EmbedOutput out;
+  out.xyz = std::move(r.xyz);
+  out.vertex_bin = std::move(r.vertex_bin);
+  return out;
+}

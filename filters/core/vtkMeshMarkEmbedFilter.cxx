@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkMeshMarkEmbedFilter.h"
+
+#include "MeshMarkArrayNames.h"
+#include "MeshMarkPolyDataAccess.h"
+#include "payload_codec.h"
+
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkStringArray.h"
+
+#include <cmath>
+
+vtkMeshMarkEmbedFilter::vtkMeshMarkEmbedFilter()
+{
+  this->SetNumberOfOutputPorts(2);
+}
+
+vtkMeshMarkEmbedFilter::~vtkMeshMarkEmbedFilter() = default;
+
+void vtkMeshMarkEmbedFilter::SetKeyText(const char* key)
+{
+  this->SetKeyBytes(key ? key : "");
+}
+
+void vtkMeshMarkEmbedFilter::SetKeyBytes(const std::string& key)
+{
+  if (key != this->Key)
+  {
+    this->Key = key;
+    this->Modified();
+  }
+}
+
+void vtkMeshMarkEmbedFilter::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Key: (" << this->Key.size() << " bytes, not shown)\n";
+  os << indent << "PayloadHex: " << this->PayloadHex << "\n";
+  os << indent << "NumberOfBits: " << this->NumberOfBits << "\n";
+  os << indent << "ErrorCorrection: " << this->ErrorCorrection << "\n";
+  os << indent << "Strength: " << this->Strength << "\n";
+  os << indent << "Diagnostics: " << this->Diagnostics << "\n";
+}
+
+int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
+  vtkInformationVector** inVec,
+  vtkInformationVector* outVec)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outVec, 0);
+  vtkPolyData* diag = vtkPolyData::GetData(outVec, 1);
+  meshmark::TriMesh mesh;
+  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
+  if (!why.empty())
+  {
+    vtkErrorMacro(<< why);
+    return 1;
+  }
+  EmbedOutput res;
+  try
+  {
+    const meshmark::Bits bits = meshmark::PrepareEmbeddedBits(this->Key,
+      this->PayloadHex,
+      static_cast<std::size_t>(this->NumberOfBits),
+      this->ErrorCorrection);
+    this->UpdateProgress(0.1);
+    res = this->EmbedBits(mesh.xyz, mesh.tri, bits);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< this->GetMethodName() << ": " << e.what());
+    return 1;
+  }
+  this->UpdateProgress(0.9);
+  meshmark::CopyWithPoints(input, res.xyz, output);
+
+  if (this->Diagnostics && diag)
+  {
+    meshmark::CopyWithPoints(input, res.xyz, diag);
+    const vtkIdType n = input->GetNumberOfPoints();
+    vtkNew<vtkIntArray> bin;
+    bin->SetName(meshmark::names::BinId);
+    bin->SetNumberOfValues(n);
+    vtkNew<vtkDoubleArray> disp, mag;
+    disp->SetName(meshmark::names::Displacement);
+    disp->SetNumberOfComponents(3);
+    disp->SetNumberOfTuples(n);
+    mag->SetName(meshmark::names::DisplacementMagnitude);
+    mag->SetNumberOfValues(n);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      const std::size_t k = static_cast<std::size_t>(i);
+      bin->SetValue(i, k < res.vertex_bin.size() ? res.vertex_bin[k] : -1);
+      double d[3], s = 0;
+      for (int c = 0; c < 3; ++c)
+      {
+        d[c] = res.xyz[3 * k + c] - mesh.xyz[3 * k + c];
+        s += d[c] * d[c];
+      }
+      disp->SetTuple(i, d);
+      mag->SetValue(i, std::sqrt(s));
+    }
+    diag->GetPointData()->AddArray(bin);
+    diag->GetPointData()->AddArray(disp);
+    diag->GetPointData()->AddArray(mag);
+    diag->GetPointData()->SetActiveScalars(meshmark::names::DisplacementMagnitude);
+    vtkNew<vtkStringArray> method;
+    method->SetName(meshmark::names::Method);
+    method->InsertNextValue(this->GetMethodName());
+    vtkNew<vtkIntArray> nbits;
+    nbits->SetName(meshmark::names::NumberOfBits);
+    nbits->InsertNextValue(this->NumberOfBits);
+    vtkNew<vtkDoubleArray> strength;
+    strength->SetName(meshmark::names::Strength);
+    strength->InsertNextValue(this->Strength);
+    diag->GetFieldData()->AddArray(method);
+    diag->GetFieldData()->AddArray(nbits);
+    diag->GetFieldData()->AddArray(strength);
+  }
+  this->UpdateProgress(1.0);
+  return 1;
+}

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkMeshMarkEmbedFilter
+ * @brief Base of every watermark embedding stage.
+ *
+ * It turns the payload into the N bits a method embeds (optional error
+ * correction, then XOR with the key's whitening stream, see
+ * payload_codec.h), calls the method, and builds the outputs:
+ * - port 0: the watermarked mesh: the input's structure and arrays with
+ *   moved points, nothing added (no trace of the mark);
+ * - port 1 (only when Diagnostics is on): the same mesh with the arrays a
+ *   person inspects (BinId, Displacement, DisplacementMagnitude) and field
+ *   data naming method, N and strength. Never the key.
+ */
+#pragma once
+
+#include "MeshMarkCoreModule.h"
+#include "vtkPolyDataAlgorithm.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+class MESHMARKCORE_EXPORT vtkMeshMarkEmbedFilter : public vtkPolyDataAlgorithm
+{
+public:
+  vtkTypeMacro(vtkMeshMarkEmbedFilter, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The secret key as text (ParaView). Default: empty.
+  void SetKeyText(const char* key);
+#ifndef __VTK_WRAP__
+  /// The secret key as raw bytes (may hold any byte).
+  void SetKeyBytes(const std::string& key);
+  const std::string& GetKeyBytes() const
+  {
+    return this->Key;
+  }
+#endif
+
+  /// Payload in hex, most significant bit of the first digit first.
+  /// Default: empty (an error at run time).
+  vtkSetStdStringFromCharMacro(PayloadHex);
+  vtkGetCharFromStdStringMacro(PayloadHex);
+
+  /// Number of raw embedded bits N. Default: 64.
+  vtkSetClampMacro(NumberOfBits, int, 1, 4096);
+  vtkGetMacro(NumberOfBits, int);
+
+  /// Error correction (CRC-16 + rate-1/2 convolutional code): the payload
+  /// then has N/2 - 22 bits. Default: off.
+  vtkSetMacro(ErrorCorrection, bool);
+  vtkGetMacro(ErrorCorrection, bool);
+  vtkBooleanMacro(ErrorCorrection, bool);
+
+  /// Method strength (its meaning is the method's). Default: method's own.
+  vtkSetMacro(Strength, double);
+  vtkGetMacro(Strength, double);
+
+  /// Fill output port 1 with diagnostic arrays. Default: off.
+  vtkSetMacro(Diagnostics, bool);
+  vtkGetMacro(Diagnostics, bool);
+  vtkBooleanMacro(Diagnostics, bool);
+
+  /// Method name as the command line spells it ("cho-mean", ...).
+  virtual const char* GetMethodName() = 0;
+
+protected:
+  vtkMeshMarkEmbedFilter();
+  ~vtkMeshMarkEmbedFilter() override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  struct EmbedOutput
+  {
+    std::vector<double> xyz;     // new coordinates
+    std::vector<int> vertex_bin; // bin/strip/region of each vertex, -1 none
+  };
+  /// The method: embed `bits` into the triangle mesh (xyz, tri).
+  /// Throw std::exception with a message on failure.
+  virtual EmbedOutput EmbedBits(const std::vector<double>& xyz,
+    const std::vector<std::int64_t>& tri,
+    const std::vector<unsigned char>& bits) = 0;
+
+  std::string Key;
+  std::string PayloadHex;
+  int NumberOfBits = 64;
+  bool ErrorCorrection = false;
+  double Strength = 0.0;
+  bool Diagnostics = false;
+
+private:
+  vtkMeshMarkEmbedFilter(const vtkMeshMarkEmbedFilter&) = delete;
+  void operator=(const vtkMeshMarkEmbedFilter&) = delete;
+};

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkMeshMarkExtractFilter.h"
+
+#include "MeshMarkArrayNames.h"
+#include "MeshMarkPolyDataAccess.h"
+#include "payload_codec.h"
+
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkStringArray.h"
+
+vtkMeshMarkExtractFilter::vtkMeshMarkExtractFilter() = default;
+vtkMeshMarkExtractFilter::~vtkMeshMarkExtractFilter() = default;
+
+void vtkMeshMarkExtractFilter::SetKeyText(const char* key)
+{
+  this->SetKeyBytes(key ? key : "");
+}
+
+void vtkMeshMarkExtractFilter::SetKeyBytes(const std::string& key)
+{
+  if (key != this->Key)
+  {
+    this->Key = key;
+    this->Modified();
+  }
+}
+
+void vtkMeshMarkExtractFilter::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Key: (" << this->Key.size() << " bytes, not shown)\n";
+  os << indent << "NumberOfBits: " << this->NumberOfBits << "\n";
+  os << indent << "ErrorCorrection: " << this->ErrorCorrection << "\n";
+  os << indent << "Strength: " << this->Strength << "\n";
+}
+
+int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
+  vtkInformationVector** inVec,
+  vtkInformationVector* outVec)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outVec);
+  this->Bits.clear();
+  this->Payload.clear();
+  this->Soft.clear();
+  this->DecodedOk = false;
+  meshmark::TriMesh mesh;
+  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
+  if (!why.empty())
+  {
+    vtkErrorMacro(<< why);
+    return 1;
+  }
+  ExtractOutput res;
+  meshmark::ExtractedPayload p;
+  try
+  {
+    res = this->ExtractBits(mesh.xyz, mesh.tri, static_cast<std::size_t>(this->NumberOfBits));
+    p = meshmark::InterpretSoftBits(this->Key, res.soft, this->ErrorCorrection);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< this->GetMethodName() << ": " << e.what());
+    return 1;
+  }
+  this->Bits = meshmark::BitsToString(p.bits);
+  this->Soft = p.soft;
+  this->Payload = meshmark::BitsToHex(p.payload);
+  this->DecodedOk = p.decoded_ok;
+
+  output->ShallowCopy(input);
+  vtkNew<vtkIntArray> bin;
+  bin->SetName(meshmark::names::BinId);
+  bin->SetNumberOfValues(input->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+  {
+    const std::size_t k = static_cast<std::size_t>(i);
+    bin->SetValue(i, k < res.vertex_bin.size() ? res.vertex_bin[k] : -1);
+  }
+  output->GetPointData()->AddArray(bin);
+  vtkNew<vtkStringArray> bits, payload;
+  bits->SetName(meshmark::names::ExtractedBits);
+  bits->InsertNextValue(this->Bits);
+  payload->SetName(meshmark::names::ExtractedPayload);
+  payload->InsertNextValue(this->Payload);
+  vtkNew<vtkDoubleArray> soft;
+  soft->SetName(meshmark::names::ExtractedSoft);
+  for (double s : this->Soft)
+    soft->InsertNextValue(s);
+  output->GetFieldData()->AddArray(bits);
+  output->GetFieldData()->AddArray(soft);
+  output->GetFieldData()->AddArray(payload);
+  return 1;
+}

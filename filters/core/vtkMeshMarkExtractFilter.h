@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkMeshMarkExtractFilter
+ * @brief Base of every blind watermark extraction stage.
+ *
+ * Calls the method for one soft value per embedded bit, removes the key's
+ * whitening stream, optionally decodes the error-correcting layer, and
+ * publishes the result both through getters and as field data of its output
+ * (ExtractedBits, ExtractedSoft, ExtractedPayload), with the per-vertex BinId
+ * the method used. The output is for inspection, not the watermarked mesh.
+ */
+#pragma once
+
+#include "MeshMarkCoreModule.h"
+#include "vtkPolyDataAlgorithm.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+class MESHMARKCORE_EXPORT vtkMeshMarkExtractFilter : public vtkPolyDataAlgorithm
+{
+public:
+  vtkTypeMacro(vtkMeshMarkExtractFilter, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  void SetKeyText(const char* key);
+#ifndef __VTK_WRAP__
+  void SetKeyBytes(const std::string& key);
+#endif
+
+  /// Number of raw embedded bits N. Default: 64.
+  vtkSetClampMacro(NumberOfBits, int, 1, 4096);
+  vtkGetMacro(NumberOfBits, int);
+
+  /// Decode the error-correcting layer. Default: off.
+  vtkSetMacro(ErrorCorrection, bool);
+  vtkGetMacro(ErrorCorrection, bool);
+  vtkBooleanMacro(ErrorCorrection, bool);
+
+  /// The strength used at embedding; it only scales the soft values (a soft
+  /// value of +-1 means the embedded strength). Default: method's own.
+  vtkSetMacro(Strength, double);
+  vtkGetMacro(Strength, double);
+
+  virtual const char* GetMethodName() = 0;
+
+  /// Results, valid after Update.
+  std::string GetBitsString() const
+  {
+    return this->Bits;
+  }
+  std::string GetPayloadHex() const
+  {
+    return this->Payload;
+  }
+  bool GetDecodedOk() const
+  {
+    return this->DecodedOk;
+  }
+#ifndef __VTK_WRAP__
+  const std::vector<double>& GetSoft() const
+  {
+    return this->Soft;
+  }
+#endif
+
+protected:
+  vtkMeshMarkExtractFilter();
+  ~vtkMeshMarkExtractFilter() override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  struct ExtractOutput
+  {
+    std::vector<double> soft; // one per bit, > 0 means the embedded bit was 1
+    std::vector<int> vertex_bin;
+  };
+  virtual ExtractOutput ExtractBits(const std::vector<double>& xyz,
+    const std::vector<std::int64_t>& tri,
+    std::size_t nbits) = 0;
+
+  std::string Key;
+  int NumberOfBits = 64;
+  bool ErrorCorrection = false;
+  double Strength = 0.0;
+
+private:
+  vtkMeshMarkExtractFilter(const vtkMeshMarkExtractFilter&) = delete;
+  void operator=(const vtkMeshMarkExtractFilter&) = delete;
+  std::string Bits, Payload;
+  std::vector<double> Soft;
+  bool DecodedOk = false;
+};

@@ -1,0 +1,19 @@
+# Pure C++/Eigen kernels: no VTK, testable on their own.
+add_library(meshmark_kernels STATIC
+  attack_noise.cpp
+  attack_reorder.cpp
+  attack_similarity.cpp
+  cho_vertex_norm.cpp
+  histogram_mapping.cpp
+  keyed_prf.cpp
+  mesh_cleaning.cpp
+  mesh_formats.cpp
+  mesh_geometry.cpp
+  payload_codec.cpp
+)
+target_include_directories(meshmark_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshmark_kernels
+  PUBLIC Eigen3::Eigen
+  PRIVATE PkgConfig::SODIUM ZLIB::ZLIB ${FEC_LIBRARY})
+target_include_directories(meshmark_kernels PRIVATE ${FEC_INCLUDE_DIR})
+set_target_properties(meshmark_kernels PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Vertex-norm histogram watermark of Cho, Prost & Jung (IEEE TSP 2007),
+// method I (bin means) and method II (bin variances).
+#pragma once
+
+#include "mesh_types.h"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace meshmark
+{
+enum class ChoVariant
+{
+  Mean,    // method I: normalised norms in [0,1], mean vs 1/2
+  Variance // method II: normalised norms in [-1,1], second moment vs 1/3
+};
+
+struct ChoOptions
+{
+  ChoVariant variant = ChoVariant::Mean;
+  double strength = 0.02;     // alpha of the paper
+  bool area_weighted = false; // surface centre and area-weighted statistics
+  int max_passes = 4;         // re-embedding passes while the centre drifts
+};
+
+/// Runs body(begin, end) over [0, n); the caller may run it in parallel.
+using ParallelFor = std::function<
+  void(std::size_t, std::size_t, const std::function<void(std::size_t, std::size_t)>&)>;
+
+/// Sequential ParallelFor.
+void SequentialFor(std::size_t begin,
+  std::size_t end,
+  const std::function<void(std::size_t, std::size_t)>& body);
+
+struct ChoEmbedResult
+{
+  std::vector<double> xyz;      // watermarked coordinates
+  std::vector<int> vertex_bin;  // bin of each vertex in the final pass
+  std::vector<double> bin_soft; // statistic per bin after embedding, soft units
+  int passes = 0;
+  std::size_t bins_unreached = 0; // bins whose target could not be met
+};
+
+struct ChoExtractResult
+{
+  std::vector<double> soft; // one per bit: > 0 means 1, +-1 = embedded strength
+  std::vector<int> vertex_bin;
+};
+
+/// Bin of bit i = assignment[i]: a key-driven permutation of 0..N-1.
+std::vector<std::size_t> ChoBinAssignment(const std::string& key, std::size_t num_bits);
+
+/// bits: the (already whitened) bits to embed; assignment as above.
+ChoEmbedResult ChoEmbed(const TriMeshView& mesh,
+  const std::vector<std::uint8_t>& bits,
+  const std::vector<std::size_t>& assignment,
+  const ChoOptions& options,
+  const ParallelFor& parallel = SequentialFor);
+
+ChoExtractResult ChoExtract(const TriMeshView& mesh,
+  const std::vector<std::size_t>& assignment,
+  const ChoOptions& options);
+} // namespace meshmark

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Topology report and clean-up of polygon soups, on plain index arrays.
+#pragma once
+
+#include "mesh_types.h"
+
+namespace meshmark
+{
+/// View of polygons: face f uses conn[offsets[f] .. offsets[f+1]).
+struct PolygonView
+{
+  const double* xyz = nullptr;
+  std::size_t num_vertices = 0;
+  const Index* offsets = nullptr; // num_faces + 1 entries
+  const Index* conn = nullptr;
+  std::size_t num_faces = 0;
+};
+
+struct MeshReport
+{
+  std::size_t vertices = 0;
+  std::size_t faces = 0;
+  std::size_t non_triangles = 0;    // faces with other than 3 corners
+  std::size_t degenerate_faces = 0; // a vertex index repeated within a face
+  std::size_t duplicate_faces = 0;  // same vertex set as an earlier face
+  std::size_t unreferenced_vertices = 0;
+  std::size_t boundary_edges = 0;    // edges used by exactly one face
+  std::size_t nonmanifold_edges = 0; // edges used by three or more faces
+  std::size_t components = 0;        // vertex-connected components of the faces
+  bool closed = false;               // faces, no boundary and no non-manifold edge
+};
+
+MeshReport ComputeMeshReport(const PolygonView& mesh);
+
+struct SanitizeOptions
+{
+  bool merge_points = false;   // merge coincident vertices
+  double merge_tolerance = 0;  // absolute; 0 = exactly equal coordinates
+  bool drop_duplicates = true; // drop faces with the vertex set of an earlier face
+};
+
+struct SanitizeResult
+{
+  std::vector<Index> tri;           // 3 per output face, in output vertex numbering
+  std::vector<Index> vertex_source; // output vertex -> input vertex
+  std::vector<Index> face_source;   // output face -> input face (polygon)
+  std::size_t degenerate_removed = 0;
+  std::size_t duplicates_removed = 0;
+  std::size_t unreferenced_removed = 0;
+  std::size_t vertices_merged = 0;
+  std::size_t polygons_triangulated = 0;
+};
+
+/// Triangulates polygons (fan from the first corner), optionally merges
+/// coincident vertices, drops degenerate and duplicate faces and unreferenced
+/// vertices. Throws InputError for NaN/Inf coordinates or indices out of range.
+SanitizeResult SanitizeMesh(const PolygonView& mesh, const SanitizeOptions& options);
+} // namespace meshmark

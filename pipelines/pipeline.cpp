@@ -1,0 +1,623 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "pipeline.h"
+
+#include "vtkAlgorithm.h"
+#include "vtkAlgorithmOutput.h"
+#include "vtkCallbackCommand.h"
+#include "vtkChoEmbed.h"
+#include "vtkChoExtract.h"
+#include "vtkMeshMarkErrorObserver.h"
+#include "vtkMeshMarkReader.h"
+#include "vtkMeshMarkWriter.h"
+#include "vtkMeshSanitize.h"
+#include "vtkNew.h"
+#include "vtkNoiseAttack.h"
+#include "vtkReorderAttack.h"
+#include "vtkSimilarityAttack.h"
+#include "vtkSmartPointer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <set>
+#include <unistd.h>
+
+namespace meshmark
+{
+namespace
+{
+using Setter = std::function<void(vtkAlgorithm*, const std::string&)>;
+
+struct Param
+{
+  ParamInfo info;
+  Setter set;
+};
+
+struct StageDef
+{
+  StageInfo info;
+  std::function<vtkSmartPointer<vtkAlgorithm>()> make;
+  std::map<std::string, Param> params;
+  RunError::Kind failure = RunError::Processing;
+};
+
+[[noreturn]] void BadValue(const std::string& value, const char* what)
+{
+  throw std::invalid_argument("'" + value + "' is not " + what);
+}
+
+double ToNumber(const std::string& v)
+{
+  std::size_t used = 0;
+  double d;
+  try
+  {
+    d = std::stod(v, &used);
+  }
+  catch (...)
+  {
+    BadValue(v, "a number");
+  }
+  if (used != v.size() || !std::isfinite(d))
+    BadValue(v, "a finite number");
+  return d;
+}
+
+long long ToInteger(const std::string& v)
+{
+  std::size_t used = 0;
+  long long i;
+  try
+  {
+    i = std::stoll(v, &used);
+  }
+  catch (...)
+  {
+    BadValue(v, "an integer");
+  }
+  if (used != v.size())
+    BadValue(v, "an integer");
+  return i;
+}
+
+bool ToBool(const std::string& v)
+{
+  if (v == "true" || v == "1" || v == "yes" || v == "on")
+    return true;
+  if (v == "false" || v == "0" || v == "no" || v == "off" || v.empty())
+    return false;
+  BadValue(v, "a boolean (true/false)");
+}
+
+template<typename T>
+T* As(vtkAlgorithm* a)
+{
+  return static_cast<T*>(a);
+}
+
+// Registry helpers: typed parameters bound to a filter's setter.
+template<typename T>
+Param NumberParam(const char* name, const char* help, void (T::*set)(double))
+{
+  return { { name, "number", help },
+    [set](vtkAlgorithm* a, const std::string& v) { (As<T>(a)->*set)(ToNumber(v)); } };
+}
+template<typename T>
+Param IntParam(const char* name, const char* help, void (T::*set)(int))
+{
+  return { { name, "integer", help }, [set](vtkAlgorithm* a, const std::string& v) {
+            (As<T>(a)->*set)(static_cast<int>(ToInteger(v)));
+          } };
+}
+template<typename T>
+Param SeedParam(void (T::*set)(vtkTypeUInt64))
+{
+  return { { "seed", "integer", "seed of the attack's randomness" },
+    [set](vtkAlgorithm* a, const std::string& v)
+    {
+      const long long s = ToInteger(v);
+      if (s < 0)
+        BadValue(v, "a seed (a non-negative integer)");
+      (As<T>(a)->*set)(static_cast<vtkTypeUInt64>(s));
+    } };
+}
+template<typename T>
+Param BoolParam(const char* name, const char* help, void (T::*set)(bool))
+{
+  return { { name, "boolean", help },
+    [set](vtkAlgorithm* a, const std::string& v) { (As<T>(a)->*set)(ToBool(v)); } };
+}
+
+template<typename T>
+void AddEmbedParams(StageDef& s)
+{
+  s.params["key"] = { { "key", "secret", "the secret key (bytes)" },
+    [](vtkAlgorithm* a, const std::string& v) { As<T>(a)->SetKeyBytes(v); } };
+  s.params["payload"] = { { "payload", "string", "payload in hex" },
+    [](vtkAlgorithm* a, const std::string& v) { As<T>(a)->SetPayloadHex(v.c_str()); } };
+  s.params["bits"] =
+    IntParam<T>("bits", "number of raw embedded bits N (default 64)", &T::SetNumberOfBits);
+  s.params["ecc"] =
+    BoolParam<T>("ecc", "error correction: CRC-16 + convolutional code", &T::SetErrorCorrection);
+  s.params["strength"] = NumberParam<T>("strength", "method strength", &T::SetStrength);
+  s.params["diagnostics"] =
+    BoolParam<T>("diagnostics", "fill output port 1 with diagnostic arrays", &T::SetDiagnostics);
+}
+
+template<typename T>
+void AddExtractParams(StageDef& s)
+{
+  s.params["key"] = { { "key", "secret", "the secret key (bytes)" },
+    [](vtkAlgorithm* a, const std::string& v) { As<T>(a)->SetKeyBytes(v); } };
+  s.params["bits"] =
+    IntParam<T>("bits", "number of raw embedded bits N (default 64)", &T::SetNumberOfBits);
+  s.params["ecc"] =
+    BoolParam<T>("ecc", "decode the error-correcting layer", &T::SetErrorCorrection);
+  s.params["strength"] =
+    NumberParam<T>("strength", "strength used at embedding (scales soft values)", &T::SetStrength);
+}
+
+std::map<std::string, StageDef> MakeRegistry()
+{
+  std::map<std::string, StageDef> r;
+  {
+    StageDef s;
+    s.info = { "read",
+      std::string("read a mesh file (") + vtkMeshMarkReader::SupportedExtensions() + ")",
+      true,
+      {} };
+    s.make = [] { return vtkSmartPointer<vtkMeshMarkReader>::New(); };
+    s.params["file"] = { { "file", "string", "file to read" },
+      [](vtkAlgorithm* a, const std::string& v)
+      { As<vtkMeshMarkReader>(a)->SetFileName(v.c_str()); } };
+    s.failure = RunError::Input;
+    r["read"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "write",
+      std::string("write a mesh file atomically (") + vtkMeshMarkWriter::SupportedExtensions() +
+        ")",
+      false,
+      {} };
+    s.make = [] { return vtkSmartPointer<vtkMeshMarkWriter>::New(); };
+    s.params["file"] = { { "file", "string", "file to write" },
+      [](vtkAlgorithm* a, const std::string& v)
+      { As<vtkMeshMarkWriter>(a)->SetFileName(v.c_str()); } };
+    s.failure = RunError::Output;
+    r["write"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "sanitize",
+      "triangulate; drop degenerate and duplicate faces and unreferenced vertices",
+      false,
+      {} };
+    s.make = [] { return vtkSmartPointer<vtkMeshSanitize>::New(); };
+    s.params["merge_points"] = BoolParam<vtkMeshSanitize>("merge_points",
+      "merge coincident vertices (default false)",
+      &vtkMeshSanitize::SetMergePoints);
+    s.params["merge_tolerance"] = NumberParam<vtkMeshSanitize>("merge_tolerance",
+      "merge distance as a fraction of the bounding-box diagonal (default 0)",
+      &vtkMeshSanitize::SetMergeTolerance);
+    s.params["drop_duplicates"] = BoolParam<vtkMeshSanitize>("drop_duplicates",
+      "drop duplicate faces (default true)",
+      &vtkMeshSanitize::SetDropDuplicateFaces);
+    s.failure = RunError::Input;
+    r["sanitize"] = s;
+  }
+  for (int variant : { 0, 1 })
+  {
+    const std::string name = variant == 0 ? "cho-mean" : "cho-var";
+    const std::string what = variant == 0 ? "method I, bin means" : "method II, bin variances";
+    StageDef e;
+    e.info = {
+      name + "-embed", "Cho et al. 2007 vertex-norm histogram watermark (" + what + ")", false, {}
+    };
+    e.make = [variant]
+    {
+      auto f = vtkSmartPointer<vtkChoEmbed>::New();
+      f->SetVariant(variant);
+      return f;
+    };
+    AddEmbedParams<vtkChoEmbed>(e);
+    e.params["area_weighted"] = BoolParam<vtkChoEmbed>("area_weighted",
+      "surface centre and area-weighted statistics (default false)",
+      &vtkChoEmbed::SetAreaWeighted);
+    e.params["max_passes"] = IntParam<vtkChoEmbed>("max_passes",
+      "re-embedding passes while the centre drifts (default 4)",
+      &vtkChoEmbed::SetMaxPasses);
+    r[e.info.type] = e;
+    StageDef x;
+    x.info = { name + "-extract", "blind extraction of the " + name + " watermark", false, {} };
+    x.make = [variant]
+    {
+      auto f = vtkSmartPointer<vtkChoExtract>::New();
+      f->SetVariant(variant);
+      return f;
+    };
+    AddExtractParams<vtkChoExtract>(x);
+    x.params["area_weighted"] = BoolParam<vtkChoExtract>(
+      "area_weighted", "as at embedding (default false)", &vtkChoExtract::SetAreaWeighted);
+    r[x.info.type] = x;
+  }
+  {
+    StageDef s;
+    s.info = {
+      "noise", "benchmark noise: coordinates += A % of the mean vertex-centroid distance", false, {}
+    };
+    s.make = [] { return vtkSmartPointer<vtkNoiseAttack>::New(); };
+    s.params["amplitude"] = NumberParam<vtkNoiseAttack>(
+      "amplitude", "A in percent (default 0.1)", &vtkNoiseAttack::SetAmplitude);
+    s.params["distribution"] = { { "distribution", "string", "uniform (default) or gaussian" },
+      [](vtkAlgorithm* a, const std::string& v)
+      {
+        if (v != "uniform" && v != "gaussian")
+          BadValue(v, "'uniform' or 'gaussian'");
+        As<vtkNoiseAttack>(a)->SetDistribution(v == "uniform" ? 0 : 1);
+      } };
+    s.params["seed"] = SeedParam<vtkNoiseAttack>(&vtkNoiseAttack::SetSeed);
+    r["noise"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "similarity", "random rotation, translation and uniform scale", false, {} };
+    s.make = [] { return vtkSmartPointer<vtkSimilarityAttack>::New(); };
+    s.params["seed"] = SeedParam<vtkSimilarityAttack>(&vtkSimilarityAttack::SetSeed);
+    r["similarity"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "reorder", "random permutation of vertex and face order", false, {} };
+    s.make = [] { return vtkSmartPointer<vtkReorderAttack>::New(); };
+    s.params["seed"] = SeedParam<vtkReorderAttack>(&vtkReorderAttack::SetSeed);
+    r["reorder"] = s;
+  }
+  for (auto& kv : r)
+    for (auto& p : kv.second.params)
+      kv.second.info.params.push_back(p.second.info);
+  return r;
+}
+
+const std::map<std::string, StageDef>& Registry()
+{
+  static const auto r = MakeRegistry();
+  return r;
+}
+
+// ${var} and ${var:-default} substitution; `whole_unset` tells whether the
+// value was exactly one reference to an unset variable without default.
+std::string Substitute(const std::string& s,
+  const Variables& vars,
+  bool& whole_unset,
+  const std::string& where)
+{
+  whole_unset = false;
+  std::string out;
+  std::size_t i = 0;
+  while (i < s.size())
+  {
+    if (s.compare(i, 2, "${") != 0)
+    {
+      out.push_back(s[i++]);
+      continue;
+    }
+    const std::size_t close = s.find('}', i);
+    if (close == std::string::npos)
+      throw PipelineError(where + ": unterminated '${' in '" + s + "'");
+    std::string ref = s.substr(i + 2, close - i - 2);
+    std::string def;
+    bool hasDefault = false;
+    const std::size_t dash = ref.find(":-");
+    if (dash != std::string::npos)
+    {
+      def = ref.substr(dash + 2);
+      ref = ref.substr(0, dash);
+      hasDefault = true;
+    }
+    auto it = vars.find(ref);
+    if (it != vars.end())
+      out += it->second;
+    else if (hasDefault)
+      out += def;
+    else if (i == 0 && close + 1 == s.size())
+    {
+      whole_unset = true;
+      return "";
+    }
+    else
+      throw PipelineError(where + ": variable '" + ref + "' is not set");
+    i = close + 1;
+  }
+  return out;
+}
+
+class ProgressPrinter : public vtkCommand
+{
+public:
+  static ProgressPrinter* New() { return new ProgressPrinter; }
+  std::string Label;
+  bool Tty = false;
+  std::chrono::steady_clock::time_point Start;
+  int LastPercent = -1;
+  void Execute(vtkObject*, unsigned long event, void* data) override
+  {
+    if (event == vtkCommand::StartEvent)
+    {
+      Start = std::chrono::steady_clock::now();
+      LastPercent = -1;
+    }
+    else if (event == vtkCommand::ProgressEvent && Tty)
+    {
+      const int pc = static_cast<int>(100.0 * *static_cast<double*>(data));
+      if (pc != LastPercent)
+      {
+        std::fprintf(stderr, "\r%-24s %3d%%", Label.c_str(), pc);
+        LastPercent = pc;
+      }
+    }
+    else if (event == vtkCommand::EndEvent)
+    {
+      const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - Start).count();
+      if (Tty)
+        std::fprintf(stderr, "\r%-24s done %.2f s\n", Label.c_str(), s);
+      else if (s > 1.0)
+        std::fprintf(stderr, "%s: done in %.1f s\n", Label.c_str(), s);
+    }
+  }
+};
+} // namespace
+
+std::vector<StageInfo> ListStageTypes()
+{
+  std::vector<StageInfo> out;
+  for (const auto& kv : Registry())
+    out.push_back(kv.second.info);
+  return out;
+}
+
+struct Pipeline::Impl
+{
+  struct Node
+  {
+    std::string id, type;
+    vtkSmartPointer<vtkAlgorithm> algo;
+    vtkSmartPointer<vtkMeshMarkErrorObserver> errors;
+    RunError::Kind failure;
+    bool consumed = false;
+  };
+  std::string name;
+  std::vector<Node> nodes;
+  std::vector<std::string> warnings;
+  Node* Find(const std::string& id)
+  {
+    for (auto& n : nodes)
+      if (n.id == id)
+        return &n;
+    return nullptr;
+  }
+};
+
+Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
+  : P(new Impl)
+{
+  if (!d.is_object() || !d.contains("stages") || !d["stages"].is_array())
+    throw PipelineError("a pipeline is a JSON object with a \"stages\" array");
+  for (auto it = d.begin(); it != d.end(); ++it)
+    if (it.key() != "name" && it.key() != "stages" && it.key() != "description")
+      throw PipelineError("unknown pipeline key '" + it.key() + "'");
+  P->name = d.value("name", std::string("pipeline"));
+  std::string previous;
+  std::size_t index = 0;
+  for (const auto& s : d["stages"])
+  {
+    ++index;
+    if (!s.is_object())
+      throw PipelineError("stage " + std::to_string(index) + " is not a JSON object");
+    for (auto it = s.begin(); it != s.end(); ++it)
+      if (it.key() != "id" && it.key() != "type" && it.key() != "input" && it.key() != "params" &&
+          it.key() != "when")
+        throw PipelineError("stage " + std::to_string(index) + ": unknown key '" + it.key() + "'");
+    if (!s.contains("type") || !s["type"].is_string())
+      throw PipelineError("stage " + std::to_string(index) + " has no \"type\"");
+    bool unset;
+    const std::string where = "stage " + std::to_string(index);
+    const std::string type = Substitute(s["type"].get<std::string>(), vars, unset, where);
+    const std::string id = s.value("id", type + std::to_string(index));
+    const std::string at = "stage '" + id + "' (" + type + ")";
+    if (s.contains("when"))
+    {
+      if (!s["when"].is_string())
+        throw PipelineError(at + ": \"when\" must name a variable");
+      if (!vars.count(s["when"].get<std::string>()))
+        continue;
+    }
+    auto reg = Registry().find(type);
+    if (reg == Registry().end())
+    {
+      std::string known;
+      for (const auto& kv : Registry())
+        known += (known.empty() ? "" : ", ") + kv.first;
+      throw PipelineError(at + ": unknown stage type '" + type + "' (known: " + known + ")");
+    }
+    if (P->Find(id))
+      throw PipelineError(at + ": duplicate stage id '" + id + "'");
+    const StageDef& st = reg->second;
+    Impl::Node node;
+    node.id = id;
+    node.type = type;
+    node.algo = st.make();
+    node.failure = st.failure;
+    node.errors = vtkSmartPointer<vtkMeshMarkErrorObserver>::New();
+    node.errors->Watch(node.algo);
+
+    if (s.contains("params"))
+    {
+      if (!s["params"].is_object())
+        throw PipelineError(at + ": \"params\" must be an object");
+      for (auto it = s["params"].begin(); it != s["params"].end(); ++it)
+      {
+        std::string value;
+        if (it->is_string())
+        {
+          value =
+            Substitute(it->get<std::string>(), vars, unset, at + " parameter '" + it.key() + "'");
+          if (unset)
+            continue; // left at the stage's default (shipped pipelines rely on it)
+        }
+        else if (it->is_boolean())
+          value = it->get<bool>() ? "true" : "false";
+        else if (it->is_number())
+          value = it->dump();
+        else
+          throw PipelineError(
+            at + ": parameter '" + it.key() + "' must be a string, number or boolean");
+        auto p = st.params.find(it.key());
+        if (p == st.params.end())
+        {
+          std::string known;
+          for (const auto& kv : st.params)
+            known += (known.empty() ? "" : ", ") + kv.first;
+          throw PipelineError(at + ": unknown parameter '" + it.key() +
+                              "' (known: " + (known.empty() ? "none" : known) + ")");
+        }
+        try
+        {
+          p->second.set(node.algo, value);
+        }
+        catch (const std::invalid_argument& e)
+        {
+          throw PipelineError(at + ": parameter '" + it.key() + "': " + e.what());
+        }
+      }
+    }
+
+    // Connection: "input": "id" or "id:port"; default the previous stage.
+    std::string input = previous;
+    if (s.contains("input"))
+    {
+      if (s["input"].is_null())
+        input.clear();
+      else if (s["input"].is_string())
+        input = Substitute(s["input"].get<std::string>(), vars, unset, at);
+      else
+        throw PipelineError(at + ": \"input\" must be a stage id");
+    }
+    if (st.info.source)
+    {
+      if (s.contains("input") && !s["input"].is_null())
+        throw PipelineError(at + ": a " + type + " stage takes no input");
+    }
+    else
+    {
+      if (input.empty())
+        throw PipelineError(at + ": needs an input stage");
+      int port = 0;
+      std::string srcId = input;
+      const auto colon = input.rfind(':');
+      if (colon != std::string::npos)
+      {
+        srcId = input.substr(0, colon);
+        try
+        {
+          port = std::stoi(input.substr(colon + 1));
+        }
+        catch (...)
+        {
+          throw PipelineError(at + ": bad input port in '" + input + "'");
+        }
+      }
+      Impl::Node* src = P->Find(srcId);
+      if (!src)
+        throw PipelineError(at + ": input '" + srcId + "' is not an earlier stage");
+      if (port < 0 || port >= src->algo->GetNumberOfOutputPorts())
+        throw PipelineError(
+          at + ": stage '" + srcId + "' has no output port " + std::to_string(port));
+      node.algo->SetInputConnection(src->algo->GetOutputPort(port));
+      src->consumed = true;
+    }
+    previous = id;
+    P->nodes.push_back(std::move(node));
+  }
+  if (P->nodes.empty())
+    throw PipelineError("the pipeline has no stages");
+}
+
+Pipeline::~Pipeline() = default;
+Pipeline::Pipeline(Pipeline&&) noexcept = default;
+
+const std::string& Pipeline::Name() const
+{
+  return P->name;
+}
+
+vtkAlgorithm* Pipeline::Stage(const std::string& id) const
+{
+  auto* n = P->Find(id);
+  return n ? n->algo.Get() : nullptr;
+}
+
+std::string Pipeline::StageType(const std::string& id) const
+{
+  auto* n = P->Find(id);
+  return n ? n->type : "";
+}
+
+std::vector<std::string> Pipeline::StageIds() const
+{
+  std::vector<std::string> ids;
+  for (const auto& n : P->nodes)
+    ids.push_back(n.id);
+  return ids;
+}
+
+const std::vector<std::string>& Pipeline::Warnings() const
+{
+  return P->warnings;
+}
+
+void Pipeline::Run(bool progress)
+{
+  std::vector<vtkSmartPointer<ProgressPrinter>> printers;
+  if (progress)
+  {
+    const bool tty = isatty(fileno(stderr));
+    for (auto& n : P->nodes)
+    {
+      auto pr = vtkSmartPointer<ProgressPrinter>::New();
+      pr->Label = n.id;
+      pr->Tty = tty;
+      n.algo->AddObserver(vtkCommand::StartEvent, pr);
+      n.algo->AddObserver(vtkCommand::ProgressEvent, pr);
+      n.algo->AddObserver(vtkCommand::EndEvent, pr);
+      printers.push_back(pr);
+    }
+  }
+  auto firstError = [&]() -> const Impl::Node*
+  {
+    for (const auto& n : P->nodes)
+      if (n.errors->HasError())
+        return &n;
+    return nullptr;
+  };
+  for (auto& n : P->nodes)
+  {
+    if (n.consumed)
+      continue;
+    n.algo->Update();
+    if (const Impl::Node* bad = firstError())
+      throw RunError(bad->failure, bad->errors->GetErrors().front());
+  }
+  P->warnings.clear();
+  for (const auto& n : P->nodes)
+    for (const auto& w : n.errors->GetWarnings())
+      P->warnings.push_back(w);
+  for (auto& n : P->nodes)
+    for (auto& pr : printers)
+      n.algo->RemoveObserver(pr);
+}
+} // namespace meshmark
