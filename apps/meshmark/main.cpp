@@ -8,6 +8,7 @@
 
 #include "vtkAlgorithm.h"
 #include "vtkMeshMarkExtractFilter.h"
+#include "vtkMeshMarkOutputWindow.h"
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshSanitize.h"
 #include "vtkPolyData.h"
@@ -488,6 +489,7 @@ int CmdAttack(const Common& o, const std::vector<std::string>& specs, std::uint6
 
 int main(int argc, char** argv)
 {
+  vtkMeshMarkOutputWindow::Install();
   CLI::App app{ "meshmark " MESHMARK_VERSION
                 ": robust invisible watermarks in the geometry of 3D triangle meshes" };
   app.require_subcommand(1);

@@ -1,5 +1,6 @@
 set(classes
   vtkMeshMarkErrorObserver
+  vtkMeshMarkOutputWindow
   vtkMeshMarkReader
   vtkMeshMarkWriter
 )

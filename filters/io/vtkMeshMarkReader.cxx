@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkReader.h"
 
+#include "mesh_file_checks.h"
 #include "mesh_formats.h"
 #include "vtkMeshMarkErrorObserver.h"
 
@@ -184,7 +185,7 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
   std::string error;
   try
   {
-    if (fmt == "off" || fmt == "js" || gz)
+    if (fmt == "off" || fmt == "js" || fmt == "ply" || gz)
     {
       std::string bytes = meshmark::ReadFileBytes(name);
       if (gz)
@@ -195,6 +196,8 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
         pd = ToPolyData(meshmark::ParseJsMesh(bytes, name));
       else
       {
+        // VTK 9.1's PLY reader crashes on truncated files: check first.
+        meshmark::CheckPlyComplete(bytes, name);
         vtkNew<vtkPLYReader> r;
         r->ReadFromInputStringOn();
         r->SetInputString(bytes);
@@ -216,17 +219,10 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
       else
         pd = RunVtkReader(r.Get(), error);
     }
-    else if (fmt == "ply")
-    {
-      vtkNew<vtkPLYReader> r;
-      r->SetFileName(name.c_str());
-      if (!vtkPLYReader::CanReadFile(name.c_str()))
-        error = "not a PLY file";
-      else
-        pd = RunVtkReader(r.Get(), error);
-    }
     else if (fmt == "obj")
     {
+      // VTK's OBJ reader takes unparseable coordinates ("inf") as numbers.
+      meshmark::CheckObjVertices(meshmark::ReadFileBytes(name), name);
       vtkNew<vtkOBJReader> r;
       r->SetFileName(name.c_str());
       pd = RunVtkReader(r.Get(), error);

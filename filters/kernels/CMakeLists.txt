@@ -7,6 +7,7 @@ add_library(meshmark_kernels STATIC
   histogram_mapping.cpp
   keyed_prf.cpp
   mesh_cleaning.cpp
+  mesh_file_checks.cpp
   mesh_formats.cpp
   mesh_geometry.cpp
   payload_codec.cpp
