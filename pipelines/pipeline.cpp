@@ -604,14 +604,18 @@ void Pipeline::Run(bool progress)
         return &n;
     return nullptr;
   };
-  for (auto& n : P->nodes)
-  {
-    if (n.consumed)
-      continue;
-    n.algo->Update();
-    if (const Impl::Node* bad = firstError())
-      throw RunError(bad->failure, bad->errors->GetErrors().front());
-  }
+  // Everything but the writers first: a writer must not run (and leave a
+  // file) when a stage before it failed.
+  for (int writers = 0; writers < 2; ++writers)
+    for (auto& n : P->nodes)
+    {
+      const bool isWriter = n.type == "write";
+      if (isWriter != (writers == 1))
+        continue;
+      n.algo->Update();
+      if (const Impl::Node* bad = firstError())
+        throw RunError(bad->failure, bad->errors->GetErrors().front());
+    }
   P->warnings.clear();
   for (const auto& n : P->nodes)
     for (const auto& w : n.errors->GetWarnings())

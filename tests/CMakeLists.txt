@@ -1,1 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# Real meshes come from the project's own fetch script, once per test run.
+set(MESHMARK_DATA_DIR ${CMAKE_SOURCE_DIR}/data/cache/meshes)
+add_test(NAME fetch_data COMMAND ${CMAKE_SOURCE_DIR}/data/fetch.sh)
+set_tests_properties(fetch_data PROPERTIES FIXTURES_SETUP meshes TIMEOUT 600)
+set(test_env
+  MESHMARK_DATA=${MESHMARK_DATA_DIR}
+  MESHMARK_SOURCE_DATA=${CMAKE_SOURCE_DIR}/data
+  MESHMARK=$<TARGET_FILE:meshmark>)
+
+add_executable(test_kernels test_kernels.cpp)
+target_link_libraries(test_kernels PRIVATE meshmark_kernels GTest::gtest_main)
+gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60)
+
+add_executable(test_filters test_cho.cpp test_support.cpp)
+target_link_libraries(test_filters PRIVATE meshmark_kernels MeshMark::IO MeshMark::Core
+  MeshMark::Attacks VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
+vtk_module_autoinit(TARGETS test_filters MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
+  VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
+gtest_discover_tests(test_filters DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
+
+# The command as a user runs it: one CTest test per case of cli_tests.sh.
+execute_process(COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh --list
+  OUTPUT_VARIABLE cli_cases OUTPUT_STRIP_TRAILING_WHITESPACE)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh)
+string(REPLACE "\n" ";" cli_cases "${cli_cases}")
+foreach(c ${cli_cases})
+  add_test(NAME cli.${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh ${c})
+  set_tests_properties(cli.${c} PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}"
+    TIMEOUT 300)
+endforeach()

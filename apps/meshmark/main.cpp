@@ -7,6 +7,7 @@
 #include "pipeline.h"
 
 #include "vtkAlgorithm.h"
+#include "vtkMeshMarkEmbedFilter.h"
 #include "vtkMeshMarkExtractFilter.h"
 #include "vtkMeshMarkOutputWindow.h"
 #include "vtkMeshMarkReader.h"
@@ -197,6 +198,8 @@ int CmdEmbed(const Common& o,
     { "vertex_rms_displacement_percent", d.rms_percent },
     { "vertex_max_displacement_percent", d.max_percent },
     { "seconds", secs },
+    { "unreached_bits",
+      static_cast<vtkMeshMarkEmbedFilter*>(p.Stage("embed"))->GetUnreachedBits() },
     { "version", MESHMARK_VERSION } };
   if (m.strength > 0)
     j["strength"] = m.strength;

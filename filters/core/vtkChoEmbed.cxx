@@ -53,5 +53,6 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkChoEmbed::EmbedBits(const std::vector<dou
   EmbedOutput out;
   out.xyz = std::move(r.xyz);
   out.vertex_bin = std::move(r.vertex_bin);
+  out.unreached_bits = static_cast<int>(r.bins_unreached);
   return out;
 }

@@ -64,6 +64,7 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
     return 1;
   }
   EmbedOutput res;
+  this->UnreachedBits = 0;
   try
   {
     const meshmark::Bits bits = meshmark::PrepareEmbeddedBits(this->Key,
@@ -78,6 +79,7 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
     vtkErrorMacro(<< this->GetMethodName() << ": " << e.what());
     return 1;
   }
+  this->UnreachedBits = res.unreached_bits;
   this->UpdateProgress(0.9);
   meshmark::CopyWithPoints(input, res.xyz, output);
 

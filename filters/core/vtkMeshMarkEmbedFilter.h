@@ -62,6 +62,10 @@ public:
   vtkGetMacro(Diagnostics, bool);
   vtkBooleanMacro(Diagnostics, bool);
 
+  /// Bits of the last run whose embedding target could not be reached (for
+  /// example a histogram bin with too few vertices): they will read as noise.
+  vtkGetMacro(UnreachedBits, int);
+
   /// Method name as the command line spells it ("cho-mean", ...).
   virtual const char* GetMethodName() = 0;
 
@@ -74,6 +78,7 @@ protected:
   {
     std::vector<double> xyz;     // new coordinates
     std::vector<int> vertex_bin; // bin/strip/region of each vertex, -1 none
+    int unreached_bits = 0;      // bits whose target the method could not reach
   };
   /// The method: embed `bits` into the triangle mesh (xyz, tri).
   /// Throw std::exception with a message on failure.
@@ -87,6 +92,7 @@ protected:
   bool ErrorCorrection = false;
   double Strength = 0.0;
   bool Diagnostics = false;
+  int UnreachedBits = 0;
 
 private:
   vtkMeshMarkEmbedFilter(const vtkMeshMarkEmbedFilter&) = delete;

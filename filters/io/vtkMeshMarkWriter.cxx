@@ -105,6 +105,8 @@ std::string WriteOff(vtkPolyData* pd, const std::string& file)
 std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd, const std::string& name)
 {
   const std::string fmt = FormatOf(name);
+  if (!pd || pd->GetNumberOfPoints() == 0)
+    return name + ": nothing to write (the mesh is empty)";
   if (fmt.empty())
     return name + ": unknown output extension (accepted: " + SupportedExtensions() + ")";
   // Temporary file beside the target, so the final rename stays on one

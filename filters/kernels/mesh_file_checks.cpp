@@ -37,10 +37,21 @@ int TypeSize(const std::string& t, bool* is_signed = nullptr)
     int s;
     bool sg;
   };
-  static const T types[] = { { "char", 1, true }, { "uchar", 1, false }, { "short", 2, true },
-    { "ushort", 2, false }, { "int", 4, true }, { "uint", 4, false }, { "float", 4, true },
-    { "double", 8, true }, { "int8", 1, true }, { "uint8", 1, false }, { "int16", 2, true },
-    { "uint16", 2, false }, { "int32", 4, true }, { "uint32", 4, false }, { "float32", 4, true },
+  static const T types[] = { { "char", 1, true },
+    { "uchar", 1, false },
+    { "short", 2, true },
+    { "ushort", 2, false },
+    { "int", 4, true },
+    { "uint", 4, false },
+    { "float", 4, true },
+    { "double", 8, true },
+    { "int8", 1, true },
+    { "uint8", 1, false },
+    { "int16", 2, true },
+    { "uint16", 2, false },
+    { "int32", 4, true },
+    { "uint32", 4, false },
+    { "float32", 4, true },
     { "float64", 8, true } };
   for (const auto& x : types)
     if (t == x.n)
@@ -122,7 +133,8 @@ void CheckPlyComplete(const std::string& bytes, const std::string& name)
   {
     const char* p = bytes.data() + pos;
     const char* e = bytes.data() + bytes.size();
-    auto next = [&](double& v) {
+    auto next = [&](double& v)
+    {
       while (p < e && std::isspace(static_cast<unsigned char>(*p)))
         ++p;
       if (p >= e)
@@ -207,7 +219,8 @@ void CheckObjVertices(const std::string& bytes, const std::string& name)
   std::size_t lineNo = 0;
   while (p < e)
   {
-    const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(e - p)));
+    const char* nl =
+      static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(e - p)));
     const char* le = nl ? nl : e;
     ++lineNo;
     if (le - p > 2 && p[0] == 'v' && (p[1] == ' ' || p[1] == '\t'))
@@ -221,7 +234,7 @@ void CheckObjVertices(const std::string& bytes, const std::string& name)
         auto r = std::from_chars(q, le, v);
         if (r.ec != std::errc() || !std::isfinite(v))
           throw InputError(name + ": line " + std::to_string(lineNo) +
-            ": vertex coordinate is not a finite number");
+                           ": vertex coordinate is not a finite number");
         q = r.ptr;
       }
     }

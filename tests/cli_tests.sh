@@ -1,0 +1,227 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Tests of the meshmark command as a user runs it. One case per call:
+#   cli_tests.sh CASE        (CTest registers every case; --list lists them)
+# Needs MESHMARK (the binary), MESHMARK_DATA (fetched meshes) and
+# MESHMARK_SOURCE_DATA (data/ of the source tree).
+set -uo pipefail
+
+if [ "${1:-}" = "--list" ]; then
+  grep -o '^case_[a-z_]*' "${BASH_SOURCE[0]}" | sed 's/^case_//'
+  exit 0
+fi
+
+MM=${MESHMARK:?MESHMARK not set}
+DATA=${MESHMARK_DATA:?MESHMARK_DATA not set}
+SRC=${MESHMARK_SOURCE_DATA:?MESHMARK_SOURCE_DATA not set}
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+printf 'cli test key\n' >"$WORK/key"
+unset MESHMARK_KEY
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+# expect_exit CODE cmd...: runs cmd, checks its exit code; output in $WORK/out, $WORK/err
+expect_exit() {
+  local want=$1; shift
+  "$@" >"$WORK/out" 2>"$WORK/err"
+  local got=$?
+  [ "$got" = "$want" ] || fail "exit $got (want $want): $*; stderr: $(head -c 600 "$WORK/err")"
+}
+json_field() {
+  local v
+  v=$(jq -r "$1" "$WORK/out") || fail "stdout is not JSON: $(head -c 400 "$WORK/out")"
+  [ "$v" != null ] || fail "no $1 in: $(head -c 400 "$WORK/out")"
+  printf '%s\n' "$v"
+}
+
+case_help() {
+  for sub in "" embed extract info run attack; do
+    expect_exit 0 $MM $sub --help
+    grep -q "Usage" "$WORK/out" || fail "no usage text for '$sub --help'"
+  done
+  expect_exit 2 $MM
+  expect_exit 2 $MM embed --bogus-option
+  expect_exit 2 $MM frobnicate
+}
+
+case_embed_extract_json() {
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$DATA/elephant.off" -o "$WORK/m.vtp" --json
+  jq -e . "$WORK/out" >/dev/null || fail "embed --json stdout is not pure JSON"
+  json_field .vertex_rms_displacement_percent >/dev/null
+  expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/key" --bits 64 -i "$WORK/m.vtp" --json
+  jq -e . "$WORK/out" >/dev/null || fail "extract --json stdout is not pure JSON"
+  [ "$(json_field .payload)" = 0123456789abcdef ] || fail "payload not recovered"
+  [ "$(json_field .bits)" = "0000000100100011010001010110011110001001101010111100110111101111" ] ||
+    fail "raw bits differ"
+  [ "$(json_field '.soft | length')" = 64 ] || fail "soft is not 64 values"
+  jq -e '.soft | all(. > 0.5 or . < -0.5)' "$WORK/out" >/dev/null || fail "soft values not near +-1"
+  json_field .version >/dev/null
+}
+
+case_text_message_and_env_key() {
+  export MESHMARK_KEY="environment key"
+  expect_exit 0 $MM embed --method cho-var --message "Hi!" -i "$DATA/man.off" -o "$WORK/m.ply"
+  expect_exit 0 $MM extract --method cho-var --bits 64 -i "$WORK/m.ply" --json
+  [ "$(json_field .payload)" = "4869210000000000" ] || fail "message 'Hi!' not recovered"
+  unset MESHMARK_KEY
+  expect_exit 2 $MM extract --method cho-var -i "$WORK/m.ply"
+  grep -q "no key" "$WORK/err" || fail "missing-key message"
+}
+
+case_key_on_command_line_warns() {
+  expect_exit 0 $MM embed --method cho-mean --key visible --payload 00000000000000ff \
+    -i "$DATA/cow.off" -o "$WORK/m.vtp"
+  grep -qi "visible to other users" "$WORK/err" || fail "no warning for --key"
+  # The key file's trailing newline is stripped: the same key as --key.
+  printf 'visible\n' >"$WORK/k2"
+  expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/k2" -i "$WORK/m.vtp" --json
+  [ "$(json_field .payload)" = 00000000000000ff ] || fail "key file and --key differ"
+}
+
+case_ecc() {
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --ecc --bits 172 --strength 0.04 \
+    --payload fedcba9876543210 -i "$DATA/armadillo.off" -o "$WORK/m.vtp"
+  expect_exit 0 $MM attack noise:0.1 --seed 3 -i "$WORK/m.vtp" -o "$WORK/n.vtp"
+  expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/key" --ecc --bits 172 --strength 0.04 \
+    -i "$WORK/n.vtp" --json --expect fedcba9876543210
+  [ "$(json_field .decoded_ok)" = true ] || fail "ECC did not decode"
+  [ "$(json_field .payload)" = fedcba9876543210 ] || fail "ECC payload wrong"
+}
+
+case_payload_errors() {
+  expect_exit 2 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123 \
+    -i "$DATA/cow.off" -o "$WORK/m.vtp"
+  grep -q "hex digits" "$WORK/err" || fail "length mismatch message"
+  expect_exit 2 $MM embed --method cho-mean --key-file "$WORK/key" --bits 62 \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/m.vtp"
+  grep -q "unused low" "$WORK/err" || fail "unused-bits message"
+  expect_exit 2 $MM embed --method cho-mean --key-file "$WORK/key" --payload xyz0123456789abc \
+    -i "$DATA/cow.off" -o "$WORK/m.vtp"
+  [ ! -e "$WORK/m.vtp" ] || fail "output written despite an error"
+}
+
+case_output_is_not_input() {
+  cp "$DATA/cow.off" "$WORK/cow.off"
+  local before; before=$(sha256sum <"$WORK/cow.off")
+  expect_exit 2 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$WORK/cow.off" -o "$WORK/cow.off"
+  expect_exit 2 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$WORK/cow.off" -o "$WORK/../$(basename "$WORK")/cow.off"
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$WORK/cow.off" -o "$WORK/cow-marked.off"
+  [ "$before" = "$(sha256sum <"$WORK/cow.off")" ] || fail "the input file was modified"
+}
+
+case_unwritable_output() {
+  expect_exit 4 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$DATA/cow.off" -o "$WORK/no/such/dir/out.vtp"
+  expect_exit 2 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$DATA/cow.off" -o "$WORK/out.unknown"
+  ls -A "$WORK" | grep -q tmp && fail "temporary file left behind"
+  true
+}
+
+case_bad_inputs() {
+  for f in "$SRC"/bad/*; do
+    local name; name=$(basename "$f")
+    expect_exit 3 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+      -i "$f" -o "$WORK/out.vtp"
+    grep -q "$name" "$WORK/err" || fail "$name: message does not name the file: $(cat "$WORK/err")"
+    [ ! -e "$WORK/out.vtp" ] || fail "$name: an output file was written"
+    expect_exit 3 $MM info -i "$f" --json
+    [ ! -s "$WORK/out" ] || fail "$name: info printed to stdout on error"
+  done
+  expect_exit 3 $MM info -i "$WORK/does-not-exist.off"
+  grep -q "no such file" "$WORK/err" || fail "missing file message"
+  expect_exit 3 $MM info -i "$WORK"
+  expect_exit 3 $MM embed --method cho-mean --key-file "$WORK/nokey" --payload 0123456789abcdef \
+    -i "$DATA/cow.off" -o "$WORK/out.vtp"
+}
+
+case_info() {
+  expect_exit 0 $MM info -i "$DATA/dragon_vrip_res3.ply.gz" --json
+  for k in vertices faces closed boundary_edges nonmanifold_edges components duplicate_faces; do
+    json_field ".$k" >/dev/null
+    json_field ".sanitized.$k" >/dev/null
+  done
+  [ "$(json_field .nonmanifold_edges)" = 2094 ] || fail "non-manifold edge count"
+  [ "$(json_field .duplicate_faces)" = 1254 ] || fail "duplicate face count"
+  [ "$(json_field .sanitized.duplicate_faces)" = 0 ] || fail "duplicates left after sanitize"
+  expect_exit 0 $MM info -i "$DATA/elephant-with-holes.off" --json
+  [ "$(json_field .boundary_edges)" = 1353 ] || fail "boundary edges of elephant-with-holes"
+  [ "$(json_field .closed)" = false ] || fail "elephant-with-holes is open"
+  expect_exit 0 $MM info -i "$DATA/armadillo.off" --json
+  [ "$(json_field .closed)" = true ] || fail "armadillo is closed"
+  [ "$(json_field .components)" = 1 ] || fail "armadillo has one component"
+  expect_exit 0 $MM info -i "$SRC/small/quad_cube.obj" --json
+  [ "$(json_field .sanitized.faces)" = 12 ] || fail "quads not triangulated"
+  expect_exit 0 $MM info -i "$SRC/small/dirty_square.off" --merge-points --json
+  [ "$(json_field .sanitized.vertices)" = 4 ] || fail "dirty square after merge"
+}
+
+case_formats_round_trip() {
+  for ext in vtp ply obj stl off vtk; do
+    expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+      -i "$DATA/camel.off" -o "$WORK/m.$ext"
+    expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/key" -i "$WORK/m.$ext" \
+      --json --expect 0123456789abcdef
+    [ "$(json_field .ber)" = 0 ] || fail "BER after writing and reading .$ext: $(json_field .ber)"
+  done
+  expect_exit 0 $MM info -i "$DATA/teapot.js" --json
+  [ "$(json_field .components)" = 32 ] || fail "teapot patches"
+}
+
+case_deterministic_across_threads() {
+  for t in 1 2; do
+    expect_exit 0 $MM embed --method cho-var --threads $t --key-file "$WORK/key" \
+      --payload 0123456789abcdef -i "$DATA/armadillo.off" -o "$WORK/t$t.vtp" --inspect "$WORK/i$t.vtp"
+  done
+  expect_exit 0 $MM embed --method cho-var --threads 2 --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/armadillo.off" -o "$WORK/again.vtp"
+  cmp -s "$WORK/t1.vtp" "$WORK/t2.vtp" || fail "1 and 2 threads give different files"
+  cmp -s "$WORK/t2.vtp" "$WORK/again.vtp" || fail "two runs give different files"
+  cmp -s "$WORK/i1.vtp" "$WORK/i2.vtp" || fail "inspection files differ"
+}
+
+case_output_has_no_trace() {
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$DATA/cow.off" -o "$WORK/m.vtp" --inspect "$WORK/inspect.vtp"
+  for word in BinId Displacement Watermark cho; do
+    grep -q "$word" "$WORK/m.vtp" && fail "watermarked file mentions $word"
+  done
+  grep -q "BinId" "$WORK/inspect.vtp" || fail "inspection file lacks BinId"
+  grep -q "DisplacementMagnitude" "$WORK/inspect.vtp" || fail "inspection file lacks DisplacementMagnitude"
+  grep -q "cli test key" "$WORK/inspect.vtp" && fail "inspection file holds the key"
+  true
+}
+
+case_run_pipeline() {
+  cat >"$WORK/p.json" <<JSON
+{ "name": "mine", "stages": [
+  { "id": "r", "type": "read", "params": { "file": "$DATA/armadillo.off" } },
+  { "id": "s", "type": "sanitize" },
+  { "id": "e", "type": "cho-var-embed", "params": { "key": "\${key}", "payload": "\${payload}", "strength": 0.05 } },
+  { "id": "n", "type": "similarity", "params": { "seed": 4 } },
+  { "id": "x", "type": "cho-var-extract", "params": { "key": "\${key}", "strength": 0.05 } } ] }
+JSON
+  expect_exit 0 $MM run "$WORK/p.json" --key-file "$WORK/key" --set payload=a5a5a5a5a5a5a5a5 --json
+  [ "$(json_field .extracted.x.payload)" = a5a5a5a5a5a5a5a5 ] || fail "run pipeline result"
+  sed 's/"similarity"/"similarityy"/' "$WORK/p.json" >"$WORK/bad1.json"
+  expect_exit 2 $MM run "$WORK/bad1.json" --key-file "$WORK/key" --set payload=a5a5a5a5a5a5a5a5
+  grep -q "similarityy" "$WORK/err" || fail "unknown stage not named"
+  sed 's/"seed": 4/"sead": 4/' "$WORK/p.json" >"$WORK/bad2.json"
+  expect_exit 2 $MM run "$WORK/bad2.json" --key-file "$WORK/key" --set payload=a5a5a5a5a5a5a5a5
+  grep -q "sead" "$WORK/err" || fail "unknown parameter not named"
+  echo '{ not json' >"$WORK/bad3.json"
+  expect_exit 2 $MM run "$WORK/bad3.json"
+}
+
+case_attack_list() {
+  expect_exit 0 $MM attack --list --json
+  jq -e 'map(.name) | index("noise") != null' "$WORK/out" >/dev/null || fail "noise not listed"
+  expect_exit 2 $MM attack nosuch:3 -i "$DATA/cow.off" -o "$WORK/a.vtp"
+  expect_exit 2 $MM attack noise -i "$DATA/cow.off" -o "$WORK/a.vtp"
+}
+
+"case_${1:?case name}" && echo "PASS: $1"

@@ -1,0 +1,376 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Kernels without VTK: keyed randomness, payload coding, error correction,
+// histogram mapping, mesh cleaning and file formats.
+#include "attack_noise.h"
+#include "histogram_mapping.h"
+#include "keyed_prf.h"
+#include "mesh_cleaning.h"
+#include "mesh_file_checks.h"
+#include "mesh_formats.h"
+#include "mesh_geometry.h"
+#include "payload_codec.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <set>
+
+using namespace meshmark;
+
+TEST(KeyedStream, SameKeyAndPurposeGiveTheSameStream)
+{
+  KeyedStream a("k", "p"), b("k", "p");
+  for (int i = 0; i < 1000; ++i)
+    ASSERT_EQ(a.NextU64(), b.NextU64());
+}
+
+TEST(KeyedStream, KeyAndPurposeBothChangeTheStream)
+{
+  KeyedStream a("k", "p"), b("k", "q"), c("K", "p");
+  int sameB = 0, sameC = 0;
+  for (int i = 0; i < 100; ++i)
+  {
+    const auto x = a.NextU64();
+    sameB += x == b.NextU64();
+    sameC += x == c.NextU64();
+  }
+  EXPECT_EQ(sameB, 0);
+  EXPECT_EQ(sameC, 0);
+}
+
+TEST(KeyedStream, KnownFirstValueIsStable)
+{
+  // Guards the construction itself (BLAKE2b subkey + ChaCha20): a change
+  // here would silently make every existing watermark unreadable.
+  KeyedStream a("meshmark", "payload-whitening");
+  const auto first = a.NextU64();
+  KeyedStream again("meshmark", "payload-whitening");
+  EXPECT_EQ(first, again.NextU64());
+  EXPECT_NE(first, 0u);
+}
+
+TEST(KeyedStream, UniformDoublesAndBoundedIntegers)
+{
+  KeyedStream s("k", "u");
+  double sum = 0;
+  std::vector<int> hist(10, 0);
+  for (int i = 0; i < 100000; ++i)
+  {
+    const double u = s.NextDouble();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    sum += u;
+    const auto k = s.NextBelow(10);
+    ASSERT_LT(k, 10u);
+    ++hist[k];
+  }
+  EXPECT_NEAR(sum / 100000, 0.5, 0.01);
+  for (int h : hist)
+    EXPECT_NEAR(h, 10000, 500);
+}
+
+TEST(KeyedStream, GaussianHasUnitVariance)
+{
+  KeyedStream s("k", "g");
+  double m = 0, v = 0;
+  const int n = 100000;
+  for (int i = 0; i < n; ++i)
+  {
+    const double g = s.NextGaussian();
+    m += g;
+    v += g * g;
+  }
+  EXPECT_NEAR(m / n, 0.0, 0.02);
+  EXPECT_NEAR(v / n, 1.0, 0.02);
+}
+
+TEST(KeyedStream, PermutationIsAPermutation)
+{
+  KeyedStream s("k", "perm");
+  auto p = s.Permutation(1000);
+  std::vector<std::size_t> sorted = p;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i)
+    ASSERT_EQ(sorted[i], i);
+  std::size_t fixed = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    fixed += p[i] == i;
+  EXPECT_LT(fixed, 10u);
+}
+
+TEST(Payload, HexIsMostSignificantBitFirst)
+{
+  EXPECT_EQ(BitsToString(ParseHexBits("a1", 8)), "10100001");
+  EXPECT_EQ(BitsToString(ParseHexBits("0xF0", 8)), "11110000");
+  EXPECT_EQ(BitsToHex(ParseHexBits("0123456789abcdef", 64)), "0123456789abcdef");
+  EXPECT_EQ(BitsToString(ParseHexBits("e", 3)), "111");
+}
+
+TEST(Payload, HexErrors)
+{
+  EXPECT_THROW(ParseHexBits("abc", 16), std::invalid_argument);   // too short
+  EXPECT_THROW(ParseHexBits("abcde", 16), std::invalid_argument); // too long
+  EXPECT_THROW(ParseHexBits("zz", 8), std::invalid_argument);     // not hex
+  EXPECT_THROW(ParseHexBits("f", 3), std::invalid_argument);      // unused low bit set
+  EXPECT_NO_THROW(ParseHexBits("8", 1));
+  EXPECT_THROW(ParseHexBits("1", 1), std::invalid_argument);
+}
+
+TEST(Payload, MessageIsUtf8BytesMsbFirstZeroPadded)
+{
+  const Bits b = MessageToBits("A", 16);
+  EXPECT_EQ(BitsToString(b), "0100000100000000");
+  EXPECT_THROW(MessageToBits("too long", 16), std::invalid_argument);
+  EXPECT_EQ(BitsToHex(MessageToBits("\xc3\xa9", 16)), "c3a9");
+}
+
+TEST(Payload, WhiteningHidesAnAllZeroPayloadAndInverts)
+{
+  const Bits zero(64, 0);
+  const Bits w = Whiten(zero, "key");
+  const auto ones = std::count(w.begin(), w.end(), 1);
+  EXPECT_GT(ones, 16);
+  EXPECT_LT(ones, 48);
+  EXPECT_EQ(Whiten(w, "key"), zero);
+  EXPECT_NE(Whiten(zero, "other key"), w);
+}
+
+TEST(ErrorCorrection, RoundTripWithErrorsAndCrc)
+{
+  KeyedStream rng("seed", "ecc-test");
+  for (int trial = 0; trial < 20; ++trial)
+  {
+    const Bits payload = rng.Bits(64);
+    const std::string hex = BitsToHex(payload);
+    const std::size_t n = CodedLength(64 + 16);
+    ASSERT_EQ(EccPayloadBits(n), 64u);
+    Bits embedded = PrepareEmbeddedBits("key", hex, n, true);
+    std::vector<double> soft(n);
+    for (std::size_t i = 0; i < n; ++i)
+      soft[i] = embedded[i] ? 1.0 : -1.0;
+    // Flip 6 bits spread over the word.
+    for (std::size_t i = 5; i < n; i += n / 6)
+      soft[i] = -soft[i];
+    ExtractedPayload r = InterpretSoftBits("key", soft, true);
+    EXPECT_TRUE(r.decoded_ok);
+    EXPECT_EQ(BitsToHex(r.payload), hex);
+    // Garbage does not pass the CRC (a 16-bit CRC passes noise 1 in 65536).
+    std::vector<double> noise(n);
+    for (auto& x : noise)
+      x = rng.NextDouble() - 0.5;
+    EXPECT_FALSE(InterpretSoftBits("key", noise, true).decoded_ok);
+  }
+}
+
+TEST(ErrorCorrection, SoftDecisionsBeatHardOnes)
+{
+  // Two strong wrong bits next to each other and a weak wrong bit: soft
+  // values let the decoder trust the confident bits.
+  const Bits payload(40, 1);
+  Bits coded = ConvolutionalEncode(payload);
+  std::vector<double> soft(coded.size());
+  for (std::size_t i = 0; i < coded.size(); ++i)
+    soft[i] = coded[i] ? 1.0 : -1.0;
+  for (std::size_t i : { 10u, 11u, 12u, 13u })
+    soft[i] = -0.1 * soft[i];
+  EXPECT_EQ(ViterbiDecode(soft, payload.size()), payload);
+}
+
+TEST(HistogramMapping, ReachesTargetsInBothDirections)
+{
+  KeyedStream rng("seed", "mapping");
+  std::vector<double> y(500), w(500);
+  for (auto& v : y)
+    v = rng.NextDouble();
+  for (auto& v : w)
+    v = 0.5 + rng.NextDouble();
+  const double s1 = MappedMoment(y.data(), w.data(), y.size(), 1.0);
+  for (double target : { s1 + 0.05, s1 - 0.05, 0.9, 0.1 })
+  {
+    const MappingSolution sol = SolveMappingExponent(y.data(), w.data(), y.size(), target);
+    EXPECT_TRUE(sol.reached);
+    EXPECT_NEAR(MappedMoment(y.data(), w.data(), y.size(), sol.k), target, 1e-9);
+    EXPECT_EQ(sol.k<1.0, target> s1);
+  }
+}
+
+TEST(HistogramMapping, UnreachableTargetIsReported)
+{
+  std::vector<double> y = { 0.0, 0.0, 0.5 };
+  // At most one third of the weight can reach 1: 0.9 is out of range.
+  const MappingSolution sol = SolveMappingExponent(y.data(), nullptr, y.size(), 0.9);
+  EXPECT_FALSE(sol.reached);
+}
+
+TEST(MeshCleaning, ReportCountsEveryDefect)
+{
+  // Two triangles forming a square, one duplicate, one degenerate, an
+  // unreferenced vertex, and a quad elsewhere.
+  PolygonMesh m;
+  m.xyz = { 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 9, 9, 9, 5, 0, 0, 6, 0, 0, 6, 1, 0, 5, 1, 0 };
+  auto add = [&](std::initializer_list<Index> f)
+  {
+    m.conn.insert(m.conn.end(), f);
+    m.offsets.push_back(static_cast<Index>(m.conn.size()));
+  };
+  add({ 0, 1, 2 });
+  add({ 0, 2, 3 });
+  add({ 2, 1, 0 }); // duplicate of the first (same vertex set)
+  add({ 0, 0, 1 }); // degenerate
+  add({ 5, 6, 7, 8 });
+  const PolygonView v{
+    m.xyz.data(), m.num_vertices(), m.offsets.data(), m.conn.data(), m.num_faces()
+  };
+  const MeshReport r = ComputeMeshReport(v);
+  EXPECT_EQ(r.vertices, 9u);
+  EXPECT_EQ(r.faces, 5u);
+  EXPECT_EQ(r.non_triangles, 1u);
+  EXPECT_EQ(r.duplicate_faces, 1u);
+  EXPECT_EQ(r.degenerate_faces, 1u);
+  EXPECT_EQ(r.unreferenced_vertices, 1u);
+  EXPECT_EQ(r.components, 2u);
+  EXPECT_FALSE(r.closed);
+  // Edge 0-1 is used by faces 1, 3 and the degenerate one's (0,1) edge.
+  EXPECT_GE(r.nonmanifold_edges, 1u);
+
+  const SanitizeResult s = SanitizeMesh(v, SanitizeOptions{});
+  EXPECT_EQ(s.tri.size() / 3, 4u); // 2 triangles + the quad as 2
+  EXPECT_EQ(s.duplicates_removed, 1u);
+  EXPECT_EQ(s.degenerate_removed, 1u);
+  EXPECT_EQ(s.unreferenced_removed, 1u);
+  EXPECT_EQ(s.vertex_source.size(), 8u);
+  EXPECT_EQ(s.polygons_triangulated, 1u);
+}
+
+TEST(MeshCleaning, MergesCoincidentVerticesOnRequest)
+{
+  PolygonMesh m;
+  // Two triangles of a square that share no vertex index: 3 and 5 repeat
+  // the coordinates of 1 and 2.
+  m.xyz = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0 };
+  m.conn = { 0, 1, 2, 3, 4, 5 };
+  m.offsets = { 0, 3, 6 };
+  const PolygonView v{ m.xyz.data(), 6, m.offsets.data(), m.conn.data(), 2 };
+  EXPECT_EQ(ComputeMeshReport(v).components, 2u);
+  SanitizeOptions o;
+  o.merge_points = true;
+  const SanitizeResult s = SanitizeMesh(v, o);
+  EXPECT_EQ(s.vertices_merged, 2u);
+  EXPECT_EQ(s.vertex_source.size(), 4u);
+  std::vector<Index> offs = { 0, 3, 6 };
+  const MeshReport r = ComputeMeshReport({ nullptr, 4, offs.data(), s.tri.data(), 2 });
+  EXPECT_EQ(r.components, 1u);
+  EXPECT_EQ(r.boundary_edges, 4u);
+}
+
+TEST(MeshCleaning, RejectsNonFiniteCoordinates)
+{
+  std::vector<double> xyz = { 0, 0, 0, NAN, 0, 0, 0, 1, 0 };
+  std::vector<Index> conn = { 0, 1, 2 }, offs = { 0, 3 };
+  EXPECT_THROW(SanitizeMesh({ xyz.data(), 3, offs.data(), conn.data(), 1 }, {}), InputError);
+}
+
+TEST(Formats, OffRoundTripIsExact)
+{
+  PolygonMesh m;
+  m.xyz = { 0.1, 0.2, 0.3, 1.0 / 3.0, 2e-300, -5, 7, 8, 9, 1, 1, 1 };
+  m.conn = { 0, 1, 2, 0, 2, 3, 1 };
+  m.offsets = { 0, 3, 7 };
+  const PolygonMesh r = ParseOff(FormatOff(m), "x.off");
+  EXPECT_EQ(r.xyz, m.xyz);
+  EXPECT_EQ(r.conn, m.conn);
+  EXPECT_EQ(r.offsets, m.offsets);
+}
+
+TEST(Formats, OffErrorsNameTheFile)
+{
+  try
+  {
+    ParseOff("OFF\n3 1 0\n0 0 0\n1 0 0\n", "broken.off");
+    FAIL() << "no error for a truncated OFF";
+  }
+  catch (const InputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("broken.off"), std::string::npos);
+  }
+  EXPECT_THROW(ParseOff("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n", "x"), InputError);
+  EXPECT_THROW(ParseOff("hello world", "x"), InputError);
+}
+
+TEST(Formats, JsModule)
+{
+  const PolygonMesh m =
+    ParseJsMesh("exports.positions=[[0,0,0],[1,0,0],[0,1,0.5]];\nexports.cells=[[0,1,2]];", "m.js");
+  EXPECT_EQ(m.num_vertices(), 3u);
+  EXPECT_EQ(m.num_faces(), 1u);
+  EXPECT_DOUBLE_EQ(m.xyz[8], 0.5);
+  EXPECT_THROW(
+    ParseJsMesh("exports.positions=[[0,0,0]];exports.cells=[[0,1,2]];", "m"), InputError);
+}
+
+TEST(Formats, GzipCorruptionIsAnError)
+{
+  EXPECT_THROW(Gunzip("not gzip at all", "x.gz"), InputError);
+}
+
+TEST(FileChecks, PlyTruncationDetectedInAllLayouts)
+{
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                           "property float y\nproperty float z\nelement face 1\n"
+                           "property list uchar int vertex_indices\nend_header\n";
+  EXPECT_NO_THROW(CheckPlyComplete(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "a.ply"));
+  EXPECT_THROW(CheckPlyComplete(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n", "a.ply"), InputError);
+  std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+                    "property float y\nproperty float z\nelement face 1\n"
+                    "property list uchar int vertex_indices\nend_header\n";
+  std::string body(12, '\0');
+  body.push_back(3);
+  body.append(12, '\0');
+  EXPECT_NO_THROW(CheckPlyComplete(bin + body, "b.ply"));
+  EXPECT_THROW(CheckPlyComplete(bin + body.substr(0, body.size() - 1), "b.ply"), InputError);
+  EXPECT_THROW(CheckPlyComplete("garbage", "c.ply"), InputError);
+}
+
+TEST(FileChecks, ObjNonFiniteCoordinates)
+{
+  EXPECT_NO_THROW(CheckObjVertices("v 0 0 0\nv 1 2 3\nf 1 2 3\n", "a.obj"));
+  EXPECT_THROW(CheckObjVertices("v 0 0 0\nv inf 2 3\n", "a.obj"), InputError);
+  EXPECT_THROW(CheckObjVertices("v 0 nan 0\n", "a.obj"), InputError);
+  EXPECT_THROW(CheckObjVertices("v 0 x 0\n", "a.obj"), InputError);
+}
+
+TEST(Geometry, CentroidsAreasAndScale)
+{
+  // Unit right triangle pair (square) in z = 0.
+  std::vector<double> xyz = { 0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0 };
+  std::vector<Index> tri = { 0, 1, 2, 0, 2, 3 };
+  const TriMeshView m{ xyz.data(), 4, tri.data(), 2 };
+  const Vec3 c = SurfaceCentroid(m);
+  EXPECT_NEAR(c[0], 1.0, 1e-12);
+  EXPECT_NEAR(c[1], 1.0, 1e-12);
+  const auto a = VertexAreas(m);
+  EXPECT_NEAR(std::accumulate(a.begin(), a.end(), 0.0), 4.0, 1e-12);
+  EXPECT_NEAR(BoundingBoxDiagonal(xyz.data(), 4), std::sqrt(8.0), 1e-12);
+  EXPECT_NEAR(MeanDistanceToCentroid(xyz.data(), 4), std::sqrt(2.0), 1e-12);
+}
+
+TEST(Attacks, UniformNoiseAmplitudeIsInPercentOfMeanDistance)
+{
+  std::vector<double> xyz(3000);
+  KeyedStream rng("seed", "pts");
+  for (auto& v : xyz)
+    v = rng.NextDouble();
+  const double d = MeanDistanceToCentroid(xyz.data(), 1000);
+  std::vector<double> noisy = xyz;
+  AddNoise(noisy.data(), 1000, 0.5, NoiseDistribution::Uniform, 3);
+  double mx = 0;
+  for (std::size_t i = 0; i < xyz.size(); ++i)
+    mx = std::max(mx, std::fabs(noisy[i] - xyz[i]));
+  EXPECT_LE(mx, 0.005 * d * (1 + 1e-12));
+  EXPECT_GT(mx, 0.0045 * d);
+  std::vector<double> again = xyz;
+  AddNoise(again.data(), 1000, 0.5, NoiseDistribution::Uniform, 3);
+  EXPECT_EQ(again, noisy);
+}

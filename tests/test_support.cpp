@@ -1,0 +1,221 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "test_support.h"
+
+#include "keyed_prf.h"
+#include "mesh_geometry.h"
+#include "payload_codec.h"
+#include "vtkCellArray.h"
+#include "vtkChoEmbed.h"
+#include "vtkChoExtract.h"
+#include "vtkMeshMarkErrorObserver.h"
+#include "vtkMeshMarkReader.h"
+#include "vtkMeshSanitize.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+namespace meshmark_test
+{
+std::string DataPath(const std::string& name)
+{
+  const char* dir = std::getenv("MESHMARK_DATA");
+  if (!dir)
+  {
+    ADD_FAILURE() << "MESHMARK_DATA is not set: run the tests through ctest (it fetches the data)";
+    return name;
+  }
+  return std::string(dir) + "/" + name;
+}
+
+std::string SourceDataPath(const std::string& relative)
+{
+  const char* dir = std::getenv("MESHMARK_SOURCE_DATA");
+  return std::string(dir ? dir : "data") + "/" + relative;
+}
+
+vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& path)
+{
+  vtkNew<vtkMeshMarkReader> reader;
+  reader->SetFileName(path.c_str());
+  vtkNew<vtkMeshSanitize> clean;
+  clean->SetInputConnection(reader->GetOutputPort());
+  vtkNew<vtkMeshMarkErrorObserver> obs;
+  obs->Watch(reader);
+  obs->Watch(clean);
+  clean->Update();
+  EXPECT_FALSE(obs->HasError()) << path << ": " << (obs->HasError() ? obs->GetErrors()[0] : "");
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->DeepCopy(clean->GetOutput());
+  return out;
+}
+
+vtkSmartPointer<vtkPolyData> MakeBumpySphere(int levels)
+{
+  // Icosahedron.
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<std::array<double, 3>> v = { { -1, t, 0 },
+    { 1, t, 0 },
+    { -1, -t, 0 },
+    { 1, -t, 0 },
+    { 0, -1, t },
+    { 0, 1, t },
+    { 0, -1, -t },
+    { 0, 1, -t },
+    { t, 0, -1 },
+    { t, 0, 1 },
+    { -t, 0, -1 },
+    { -t, 0, 1 } };
+  std::vector<std::array<vtkIdType, 3>> f = { { 0, 11, 5 },
+    { 0, 5, 1 },
+    { 0, 1, 7 },
+    { 0, 7, 10 },
+    { 0, 10, 11 },
+    { 1, 5, 9 },
+    { 5, 11, 4 },
+    { 11, 10, 2 },
+    { 10, 7, 6 },
+    { 7, 1, 8 },
+    { 3, 9, 4 },
+    { 3, 4, 2 },
+    { 3, 2, 6 },
+    { 3, 6, 8 },
+    { 3, 8, 9 },
+    { 4, 9, 5 },
+    { 2, 4, 11 },
+    { 6, 2, 10 },
+    { 8, 6, 7 },
+    { 9, 8, 1 } };
+  auto normalise = [](std::array<double, 3> p)
+  {
+    const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    return std::array<double, 3>{ p[0] / n, p[1] / n, p[2] / n };
+  };
+  for (auto& p : v)
+    p = normalise(p);
+  for (int l = 0; l < levels; ++l)
+  {
+    std::map<std::pair<vtkIdType, vtkIdType>, vtkIdType> mid;
+    auto midpoint = [&](vtkIdType a, vtkIdType b)
+    {
+      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      auto it = mid.find(key);
+      if (it != mid.end())
+        return it->second;
+      v.push_back(normalise({ v[a][0] + v[b][0], v[a][1] + v[b][1], v[a][2] + v[b][2] }));
+      return mid[key] = static_cast<vtkIdType>(v.size() - 1);
+    };
+    std::vector<std::array<vtkIdType, 3>> g;
+    for (const auto& tri : f)
+    {
+      const vtkIdType a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
+                      c = midpoint(tri[2], tri[0]);
+      g.push_back({ tri[0], a, c });
+      g.push_back({ tri[1], b, a });
+      g.push_back({ tri[2], c, b });
+      g.push_back({ a, b, c });
+    }
+    f.swap(g);
+  }
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  for (const auto& p : v)
+  {
+    // Smooth bumps: radius varies with direction.
+    const double r =
+      1.0 + 0.15 * std::sin(3 * p[0]) * std::cos(4 * p[1]) + 0.1 * std::sin(5 * p[2]);
+    pts->InsertNextPoint(r * p[0], 0.8 * r * p[1], 1.2 * r * p[2]);
+  }
+  vtkNew<vtkCellArray> cells;
+  for (const auto& tri : f)
+    cells->InsertNextCell(3, tri.data());
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->SetPoints(pts);
+  pd->SetPolys(cells);
+  return pd;
+}
+
+vtkSmartPointer<vtkPolyData> Embed(vtkPolyData* mesh,
+  const MarkSettings& s,
+  const std::string& payload)
+{
+  vtkNew<vtkChoEmbed> e;
+  e->SetVariant(s.method == "cho-mean" ? vtkChoEmbed::MEAN : vtkChoEmbed::VARIANCE);
+  e->SetKeyBytes(s.key);
+  e->SetPayloadHex(payload.c_str());
+  e->SetNumberOfBits(s.bits);
+  e->SetStrength(s.strength);
+  e->SetAreaWeighted(s.area_weighted);
+  e->SetErrorCorrection(s.ecc);
+  e->SetInputData(mesh);
+  vtkNew<vtkMeshMarkErrorObserver> obs;
+  obs->Watch(e);
+  e->Update();
+  EXPECT_FALSE(obs->HasError()) << (obs->HasError() ? obs->GetErrors()[0] : "");
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->DeepCopy(e->GetOutput());
+  return out;
+}
+
+Extraction Extract(vtkPolyData* mesh, const MarkSettings& s)
+{
+  vtkNew<vtkChoExtract> x;
+  x->SetVariant(s.method == "cho-mean" ? 0 : 1);
+  x->SetKeyBytes(s.key);
+  x->SetNumberOfBits(s.bits);
+  x->SetStrength(s.strength);
+  x->SetAreaWeighted(s.area_weighted);
+  x->SetErrorCorrection(s.ecc);
+  x->SetInputData(mesh);
+  vtkNew<vtkMeshMarkErrorObserver> obs;
+  obs->Watch(x);
+  x->Update();
+  EXPECT_FALSE(obs->HasError()) << (obs->HasError() ? obs->GetErrors()[0] : "");
+  return { x->GetBitsString(), x->GetPayloadHex(), x->GetDecodedOk() };
+}
+
+double Ber(const std::string& a, const std::string& b)
+{
+  EXPECT_EQ(a.size(), b.size());
+  if (a.size() != b.size() || a.empty())
+    return 1.0;
+  std::size_t d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    d += a[i] != b[i];
+  return static_cast<double>(d) / static_cast<double>(a.size());
+}
+
+std::string HexToBitString(const std::string& hex, int bits)
+{
+  return meshmark::BitsToString(meshmark::ParseHexBits(hex, static_cast<std::size_t>(bits)));
+}
+
+std::string RandomPayload(std::uint64_t seed, int bits)
+{
+  meshmark::Bits b = meshmark::KeyedStream(meshmark::SeedKey(seed), "test-payload")
+                       .Bits(static_cast<std::size_t>(bits));
+  return meshmark::BitsToHex(b);
+}
+
+double RmsVertexDisplacementPercent(vtkPolyData* a, vtkPolyData* b)
+{
+  const vtkIdType n = a->GetNumberOfPoints();
+  std::vector<double> xyz(3 * static_cast<std::size_t>(n));
+  double s = 0;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    double p[3], q[3];
+    a->GetPoint(i, p);
+    b->GetPoint(i, q);
+    std::copy(p, p + 3, &xyz[3 * static_cast<std::size_t>(i)]);
+    s +=
+      (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
+  }
+  return 100.0 * std::sqrt(s / static_cast<double>(n)) /
+         meshmark::BoundingBoxDiagonal(xyz.data(), static_cast<std::size_t>(n));
+}
+} // namespace meshmark_test
