@@ -1,1 +1,7 @@
-
+find_package(benchmark REQUIRED)
+add_executable(speed_bench speed_bench.cpp)
+target_link_libraries(speed_bench PRIVATE MeshMark::IO MeshMark::Core VTK::CommonCore
+  VTK::CommonDataModel benchmark::benchmark)
+vtk_module_autoinit(TARGETS speed_bench MODULES MeshMark::IO MeshMark::Core VTK::IOXML
+  VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
+set_target_properties(speed_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

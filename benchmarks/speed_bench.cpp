@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Read, embed and extract times on small, medium and large real meshes.
+// The reference is reading the mesh back from the .vtp that meshmark writes
+// by default (VTK XML, appended raw binary, zlib-compressed).
+//   speed_bench [--benchmark_filter=...]   (MESHMARK_DATA: fetched meshes)
+#include "vtkChoEmbed.h"
+#include "vtkChoExtract.h"
+#include "vtkMeshMarkOutputWindow.h"
+#include "vtkMeshMarkReader.h"
+#include "vtkMeshMarkWriter.h"
+#include "vtkMeshSanitize.h"
+#include "vtkNew.h"
+#include "vtkPolyData.h"
+#include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
+
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <unistd.h>
+
+namespace
+{
+// Meshes of about 2k, 40k and 400k vertices.
+const char* kMeshes[] = { "bunny.js", "bunny00.off", "dragon_vrip.ply.gz" };
+
+struct Loaded
+{
+  vtkSmartPointer<vtkPolyData> mesh;   // sanitized
+  vtkSmartPointer<vtkPolyData> marked; // cho-mean watermarked
+  std::string vtp;                     // the mesh as meshmark writes it
+};
+
+Loaded& Get(int i)
+{
+  static std::map<int, Loaded> cache;
+  auto it = cache.find(i);
+  if (it != cache.end())
+    return it->second;
+  const char* dir = std::getenv("MESHMARK_DATA");
+  const std::string path = std::string(dir ? dir : "data/cache/meshes") + "/" + kMeshes[i];
+  vtkNew<vtkMeshMarkReader> r;
+  r->SetFileName(path.c_str());
+  vtkNew<vtkMeshSanitize> s;
+  s->SetInputConnection(r->GetOutputPort());
+  s->Update();
+  Loaded l;
+  l.mesh = vtkSmartPointer<vtkPolyData>::New();
+  l.mesh->DeepCopy(s->GetOutput());
+  if (l.mesh->GetNumberOfPoints() == 0)
+  {
+    std::fprintf(stderr, "cannot read %s (run data/fetch.sh)\n", path.c_str());
+    std::exit(1);
+  }
+  l.vtp = "/tmp/meshmark-bench-" + std::to_string(getpid()) + "-" + std::to_string(i) + ".vtp";
+  vtkMeshMarkWriter::WritePolyData(l.mesh, l.vtp);
+  vtkNew<vtkChoEmbed> e;
+  e->SetKeyBytes("bench");
+  e->SetPayloadHex("0123456789abcdef");
+  e->SetInputData(l.mesh);
+  e->Update();
+  l.marked = vtkSmartPointer<vtkPolyData>::New();
+  l.marked->DeepCopy(e->GetOutput());
+  return cache[i] = l;
+}
+
+void Label(benchmark::State& state, int i)
+{
+  state.SetLabel(std::string(kMeshes[i]) + " " + std::to_string(Get(i).mesh->GetNumberOfPoints()) +
+    " vertices");
+  state.counters["vertices"] = static_cast<double>(Get(i).mesh->GetNumberOfPoints());
+}
+
+void BM_ReadVtp(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  const std::string file = Get(i).vtp;
+  for (auto _ : state)
+  {
+    vtkNew<vtkMeshMarkReader> r;
+    r->SetFileName(file.c_str());
+    r->Update();
+    benchmark::DoNotOptimize(r->GetOutput()->GetNumberOfPoints());
+  }
+  Label(state, i);
+}
+
+void BM_Embed(benchmark::State& state, int variant, bool area)
+{
+  const int i = static_cast<int>(state.range(0));
+  vtkPolyData* mesh = Get(i).mesh;
+  for (auto _ : state)
+  {
+    vtkNew<vtkChoEmbed> e;
+    e->SetVariant(variant);
+    e->SetAreaWeighted(area);
+    e->SetKeyBytes("bench");
+    e->SetPayloadHex("0123456789abcdef");
+    e->SetInputData(mesh);
+    e->Update();
+    benchmark::DoNotOptimize(e->GetOutput()->GetNumberOfPoints());
+  }
+  Label(state, i);
+}
+
+void BM_Extract(benchmark::State& state, int variant, bool area)
+{
+  const int i = static_cast<int>(state.range(0));
+  vtkPolyData* mesh = Get(i).marked;
+  for (auto _ : state)
+  {
+    vtkNew<vtkChoExtract> x;
+    x->SetVariant(variant);
+    x->SetAreaWeighted(area);
+    x->SetKeyBytes("bench");
+    x->SetInputData(mesh);
+    x->Update();
+    benchmark::DoNotOptimize(x->GetBitsString());
+  }
+  Label(state, i);
+}
+} // namespace
+
+BENCHMARK(BM_ReadVtp)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Embed, cho_mean, 0, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Embed, cho_var, 1, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Embed, cho_mean_area, 0, true)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Extract, cho_mean, 0, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Extract, cho_var, 1, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Extract, cho_mean_area, 0, true)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+int main(int argc, char** argv)
+{
+  vtkMeshMarkOutputWindow::Install();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  for (int i = 0; i < 3; ++i)
+    std::remove(Get(i).vtp.c_str());
+  return 0;
+}
