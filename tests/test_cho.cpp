@@ -49,6 +49,12 @@ struct Case
   bool area_weighted;
 };
 
+// Short printed values keep CTest's test names readable.
+void PrintTo(const Case& c, std::ostream* os)
+{
+  *os << c.mesh << " " << c.method << (c.area_weighted ? " area-weighted" : "");
+}
+
 std::string CaseName(const testing::TestParamInfo<Case>& info)
 {
   std::string n =
@@ -148,6 +154,11 @@ struct NoiseCase
   std::string mesh, method;
   double strength;
 };
+
+void PrintTo(const NoiseCase& c, std::ostream* os)
+{
+  *os << c.mesh << " " << c.method << " alpha " << c.strength;
+}
 
 class ChoNoise : public testing::TestWithParam<NoiseCase>
 {
