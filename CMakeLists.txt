@@ -45,6 +45,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonExecutionModel
   CommonSystem
   FiltersCore
+  FiltersModeling
   IOGeometry
   IOLegacy
   IOPLY

@@ -6,15 +6,23 @@
 #include "vtkCallbackCommand.h"
 #include "vtkChoEmbed.h"
 #include "vtkChoExtract.h"
+#include "vtkClusterAttack.h"
+#include "vtkCropAttack.h"
 #include "vtkMeshMarkErrorObserver.h"
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshMarkWriter.h"
 #include "vtkMeshSanitize.h"
 #include "vtkNew.h"
 #include "vtkNoiseAttack.h"
+#include "vtkQuantizeAttack.h"
+#include "vtkRemeshAttack.h"
 #include "vtkReorderAttack.h"
 #include "vtkSimilarityAttack.h"
+#include "vtkSimplifyAttack.h"
+#include "vtkSincSmoothAttack.h"
 #include "vtkSmartPointer.h"
+#include "vtkSmoothAttack.h"
+#include "vtkSubdivideAttack.h"
 
 #include <chrono>
 #include <cmath>
@@ -275,6 +283,95 @@ std::map<std::string, StageDef> MakeRegistry()
     s.make = [] { return vtkSmartPointer<vtkReorderAttack>::New(); };
     s.params["seed"] = SeedParam<vtkReorderAttack>(&vtkReorderAttack::SetSeed);
     r["reorder"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "smooth", "benchmark Laplacian smoothing (uniform weights)", false, {} };
+    s.make = [] { return vtkSmartPointer<vtkSmoothAttack>::New(); };
+    s.params["iterations"] = IntParam<vtkSmoothAttack>(
+      "iterations", "number of iterations N (default 10)", &vtkSmoothAttack::SetIterations);
+    s.params["lambda"] =
+      NumberParam<vtkSmoothAttack>("lambda", "step (default 0.1)", &vtkSmoothAttack::SetLambda);
+    r["smooth"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "sinc-smooth", "VTK windowed-sinc smoothing", false, {} };
+    s.make = [] { return vtkSmartPointer<vtkSincSmoothAttack>::New(); };
+    s.params["iterations"] = IntParam<vtkSincSmoothAttack>(
+      "iterations", "iterations (default 20)", &vtkSincSmoothAttack::SetIterations);
+    s.params["pass_band"] = NumberParam<vtkSincSmoothAttack>(
+      "pass_band", "pass band (default 0.1)", &vtkSincSmoothAttack::SetPassBand);
+    r["sinc-smooth"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "quantize", "round coordinates to a 2^R grid over the bounding box", false, {} };
+    s.make = [] { return vtkSmartPointer<vtkQuantizeAttack>::New(); };
+    s.params["bits"] = IntParam<vtkQuantizeAttack>(
+      "bits", "bits R per axis (default 9)", &vtkQuantizeAttack::SetBits);
+    r["quantize"] = s;
+  }
+  {
+    StageDef s;
+    s.info = {
+      "simplify", "edge-collapse simplification removing a percentage of the faces", false, {}
+    };
+    s.make = [] { return vtkSmartPointer<vtkSimplifyAttack>::New(); };
+    s.params["percent"] = NumberParam<vtkSimplifyAttack>(
+      "percent", "percentage of faces removed (default 50)", &vtkSimplifyAttack::SetPercent);
+    s.params["method"] = { { "method", "string", "qem (default, VTK) or lindstrom-turk (CGAL)" },
+      [](vtkAlgorithm* a, const std::string& v)
+      {
+        if (v != "qem" && v != "lindstrom-turk")
+          BadValue(v, "'qem' or 'lindstrom-turk'");
+        As<vtkSimplifyAttack>(a)->SetMethod(v == "qem" ? 0 : 1);
+      } };
+    r["simplify"] = s;
+  }
+  {
+    StageDef s;
+    s.info = {
+      "cluster", "grid vertex clustering removing about a percentage of the faces", false, {}
+    };
+    s.make = [] { return vtkSmartPointer<vtkClusterAttack>::New(); };
+    s.params["percent"] = NumberParam<vtkClusterAttack>(
+      "percent", "target percentage of faces removed (default 30)", &vtkClusterAttack::SetPercent);
+    r["cluster"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "subdivide", "one subdivision iteration: midpoint, loop or sqrt3", false, {} };
+    s.make = [] { return vtkSmartPointer<vtkSubdivideAttack>::New(); };
+    s.params["scheme"] = { { "scheme", "string", "midpoint (default), loop or sqrt3" },
+      [](vtkAlgorithm* a, const std::string& v)
+      {
+        const int k = v == "midpoint" ? 0 : v == "loop" ? 1 : v == "sqrt3" ? 2 : -1;
+        if (k < 0)
+          BadValue(v, "'midpoint', 'loop' or 'sqrt3'");
+        As<vtkSubdivideAttack>(a)->SetScheme(k);
+      } };
+    r["subdivide"] = s;
+  }
+  {
+    StageDef s;
+    s.info = {
+      "remesh", "CGAL isotropic remeshing to a multiple of the mean edge length", false, {}
+    };
+    s.make = [] { return vtkSmartPointer<vtkRemeshAttack>::New(); };
+    s.params["edge_factor"] = NumberParam<vtkRemeshAttack>("edge_factor",
+      "target edge length / mean edge length (default 1)",
+      &vtkRemeshAttack::SetEdgeFactor);
+    r["remesh"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "crop", "cut by a random plane removing a percentage of the vertices", false, {} };
+    s.make = [] { return vtkSmartPointer<vtkCropAttack>::New(); };
+    s.params["percent"] = NumberParam<vtkCropAttack>(
+      "percent", "percentage of vertices removed (default 10)", &vtkCropAttack::SetPercent);
+    s.params["seed"] = SeedParam<vtkCropAttack>(&vtkCropAttack::SetSeed);
+    r["crop"] = s;
   }
   for (auto& kv : r)
     for (auto& p : kv.second.params)

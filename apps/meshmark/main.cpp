@@ -406,6 +406,50 @@ const AttackSpec kAttacks[] = {
     "% of the mean vertex-centroid distance (Gaussian sigma)",
     "0.05 0.10 0.30 0.50",
     "distribution=gaussian" },
+  { "smooth",
+    "smooth",
+    "iterations",
+    "iterations of Laplacian smoothing, lambda 0.1",
+    "5 10 30 50",
+    nullptr },
+  { "sinc",
+    "sinc-smooth",
+    "iterations",
+    "iterations of windowed-sinc smoothing (extra)",
+    "10 20 50",
+    nullptr },
+  { "quantize", "quantize", "bits", "bits per axis", "11 10 9 8 7", nullptr },
+  { "simplify",
+    "simplify",
+    "percent",
+    "% of the faces removed (QEM, VTK)",
+    "10 30 50 70 90",
+    "method=qem" },
+  { "simplify-lt",
+    "simplify",
+    "percent",
+    "% of the faces removed (Lindstrom-Turk, CGAL)",
+    "10 30 50 70 90",
+    "method=lindstrom-turk" },
+  { "cluster",
+    "cluster",
+    "percent",
+    "target % of the faces removed (grid vertex clustering)",
+    "15 30 50",
+    nullptr },
+  { "subdivide",
+    "subdivide",
+    "scheme",
+    "scheme: midpoint, loop or sqrt3",
+    "midpoint sqrt3 loop",
+    nullptr },
+  { "remesh",
+    "remesh",
+    "edge_factor",
+    "target edge length in mean edge lengths (CGAL isotropic)",
+    "1 2",
+    nullptr },
+  { "crop", "crop", "percent", "% of the vertices removed by a random plane", "10 30 50", nullptr },
   { "similarity", "similarity", nullptr, "none (one random draw per seed)", "-", nullptr },
   { "reorder", "reorder", nullptr, "none (one random draw per seed)", "-", nullptr },
 };
@@ -445,7 +489,10 @@ int CmdAttack(const Common& o, const std::vector<std::string>& specs, std::uint6
         a = &k;
     if (!a)
       throw CliError(kExitUsage, "unknown attack '" + name + "' (see meshmark attack --list)");
-    nlohmann::json params = { { "seed", std::to_string(seed + static_cast<std::uint64_t>(n)) } };
+    nlohmann::json params = nlohmann::json::object();
+    const std::string stage = a->stage;
+    if (stage == "noise" || stage == "similarity" || stage == "reorder" || stage == "crop")
+      params["seed"] = std::to_string(seed + static_cast<std::uint64_t>(n));
     if (a->levelParam)
     {
       if (level.empty())

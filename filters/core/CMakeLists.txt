@@ -7,7 +7,5 @@ set(classes
 )
 vtk_module_add_module(MeshMark::Core
   CLASSES ${classes}
-  HEADERS MeshMarkArrayNames.h
-  PRIVATE_HEADERS MeshMarkPolyDataAccess.h
-  SOURCES MeshMarkPolyDataAccess.cxx)
+  HEADERS MeshMarkArrayNames.h)
 vtk_module_link(MeshMark::Core PRIVATE meshmark_kernels)

@@ -4,5 +4,9 @@ set(classes
   vtkMeshMarkReader
   vtkMeshMarkWriter
 )
-vtk_module_add_module(MeshMark::IO CLASSES ${classes})
-vtk_module_link(MeshMark::IO PRIVATE meshmark_kernels)
+vtk_module_add_module(MeshMark::IO
+  CLASSES ${classes}
+  HEADERS MeshMarkPolyDataAccess.h
+  SOURCES MeshMarkPolyDataAccess.cxx)
+# Public: MeshMarkPolyDataAccess.h speaks the kernels' mesh types.
+vtk_module_link(MeshMark::IO PUBLIC meshmark_kernels)

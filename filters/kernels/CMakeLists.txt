@@ -1,5 +1,6 @@
 # Pure C++/Eigen kernels: no VTK, testable on their own.
 add_library(meshmark_kernels STATIC
+  attack_geometry.cpp
   attack_noise.cpp
   attack_reorder.cpp
   attack_similarity.cpp
@@ -18,3 +19,9 @@ target_link_libraries(meshmark_kernels
   PRIVATE PkgConfig::SODIUM ZLIB::ZLIB ${FEC_LIBRARY})
 target_include_directories(meshmark_kernels PRIVATE ${FEC_INCLUDE_DIR})
 set_target_properties(meshmark_kernels PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# CGAL is a heavy header library: one translation unit, its own library.
+find_package(CGAL REQUIRED)
+add_library(meshmark_cgal STATIC cgal_mesh_ops.cpp)
+target_link_libraries(meshmark_cgal PUBLIC meshmark_kernels PRIVATE CGAL::CGAL)
+set_target_properties(meshmark_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -2,6 +2,7 @@
 #include "MeshMarkPolyDataAccess.h"
 
 #include "vtkCellArray.h"
+#include "vtkIdTypeArray.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -48,5 +49,26 @@ void CopyWithPoints(vtkPolyData* in, const std::vector<double>& xyz, vtkPolyData
   for (vtkIdType i = 0; i < np; ++i)
     pts->SetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
   out->SetPoints(pts);
+}
+
+vtkSmartPointer<vtkPolyData> PolyDataFromTriangles(const TriMesh& mesh)
+{
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(static_cast<vtkIdType>(mesh.num_vertices()));
+  std::copy(mesh.xyz.begin(), mesh.xyz.end(), static_cast<double*>(pts->GetVoidPointer(0)));
+  const vtkIdType nf = static_cast<vtkIdType>(mesh.num_faces());
+  vtkNew<vtkIdTypeArray> offsets, conn;
+  offsets->SetNumberOfValues(nf + 1);
+  for (vtkIdType f = 0; f <= nf; ++f)
+    offsets->SetValue(f, 3 * f);
+  conn->SetNumberOfValues(3 * nf);
+  std::copy(mesh.tri.begin(), mesh.tri.end(), conn->GetPointer(0));
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, conn);
+  pd->SetPoints(pts);
+  pd->SetPolys(polys);
+  return pd;
 }
 } // namespace meshmark

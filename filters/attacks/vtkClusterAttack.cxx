@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkClusterAttack.h"
+
+#include "MeshMarkPolyDataAccess.h"
+#include "vtkNew.h"
+#include "vtkQuadricClustering.h"
+#include <cmath>
+
+#include "vtkObjectFactory.h"
+#include "vtkPolyData.h"
+
+vtkStandardNewMacro(vtkClusterAttack);
+
+void vtkClusterAttack::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Percent: " << this->Percent << "\n";
+}
+
+void vtkClusterAttack::Attack(vtkPolyData* input,
+  const meshmark::TriMesh& mesh,
+  vtkPolyData* output)
+{
+  (void)input;
+  vtkNew<vtkPolyData> tris;
+  tris->ShallowCopy(meshmark::PolyDataFromTriangles(mesh));
+  double b[6];
+  tris->GetBounds(b);
+  const double target = (1.0 - this->Percent / 100.0) * static_cast<double>(mesh.num_faces());
+  // Bisection on the cell size (log scale): bigger cells, fewer faces.
+  double lo = std::log(1e-5), hi = std::log(1.0);
+  const double diag = std::sqrt(
+    (b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+  vtkSmartPointer<vtkPolyData> best;
+  double bestGap = 1e300;
+  for (int it = 0; it < 16 && bestGap > 0.01 * static_cast<double>(mesh.num_faces()); ++it)
+  {
+    const double h = std::exp(0.5 * (lo + hi)) * diag;
+    vtkNew<vtkQuadricClustering> q;
+    q->SetInputData(tris);
+    q->AutoAdjustNumberOfDivisionsOff();
+    int div[3];
+    for (int k = 0; k < 3; ++k)
+      div[k] = std::max(1, static_cast<int>(std::ceil((b[2 * k + 1] - b[2 * k]) / h)));
+    q->SetNumberOfDivisions(div);
+    q->Update();
+    const double faces = static_cast<double>(q->GetOutput()->GetNumberOfPolys());
+    if (std::fabs(faces - target) < bestGap)
+    {
+      bestGap = std::fabs(faces - target);
+      best = q->GetOutput();
+    }
+    if (faces > target)
+      lo = 0.5 * (lo + hi);
+    else
+      hi = 0.5 * (lo + hi);
+  }
+  output->ShallowCopy(best);
+}

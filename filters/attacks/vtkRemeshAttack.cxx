@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkRemeshAttack.h"
+
+#include "MeshMarkPolyDataAccess.h"
+#include "cgal_mesh_ops.h"
+
+#include "vtkObjectFactory.h"
+#include "vtkPolyData.h"
+
+vtkStandardNewMacro(vtkRemeshAttack);
+
+void vtkRemeshAttack::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "EdgeFactor: " << this->EdgeFactor << "\n";
+}
+
+void vtkRemeshAttack::Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output)
+{
+  (void)input;
+  output->ShallowCopy(
+    meshmark::PolyDataFromTriangles(meshmark::IsotropicRemesh(mesh.view(), this->EdgeFactor)));
+}

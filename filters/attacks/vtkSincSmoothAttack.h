@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkSincSmoothAttack
+ * @brief Windowed-sinc smoothing (VTK's vtkWindowedSincPolyDataFilter, a Taubin-like low-pass
+ * filter), an extra smoothing attack beside the benchmark's Laplacian.
+ */
+#pragma once
+
+#include "MeshMarkAttacksModule.h"
+#include "vtkMeshMarkAttack.h"
+
+class MESHMARKATTACKS_EXPORT vtkSincSmoothAttack : public vtkMeshMarkAttack
+{
+public:
+  static vtkSincSmoothAttack* New();
+  vtkTypeMacro(vtkSincSmoothAttack, vtkMeshMarkAttack);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Iterations. Default: 20.
+  vtkSetClampMacro(Iterations, int, 1, 1000);
+  vtkGetMacro(Iterations, int);
+
+  /// Pass band. Default: 0.1.
+  vtkSetClampMacro(PassBand, double, 0.001, 2.0);
+  vtkGetMacro(PassBand, double);
+
+protected:
+  vtkSincSmoothAttack() = default;
+  ~vtkSincSmoothAttack() override = default;
+  void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
+
+private:
+  vtkSincSmoothAttack(const vtkSincSmoothAttack&) = delete;
+  void operator=(const vtkSincSmoothAttack&) = delete;
+  int Iterations = 20;
+  double PassBand = 0.1;
+};

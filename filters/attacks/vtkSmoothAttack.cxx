@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkSmoothAttack.h"
+
+#include "MeshMarkPolyDataAccess.h"
+#include "attack_geometry.h"
+
+#include "vtkObjectFactory.h"
+#include "vtkPolyData.h"
+
+vtkStandardNewMacro(vtkSmoothAttack);
+
+void vtkSmoothAttack::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Iterations: " << this->Iterations << "\n";
+  os << indent << "Lambda: " << this->Lambda << "\n";
+}
+
+void vtkSmoothAttack::Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output)
+{
+  (void)input;
+  std::vector<double> xyz = mesh.xyz;
+  meshmark::LaplacianSmooth(xyz.data(), mesh.view(), this->Lambda, this->Iterations);
+  meshmark::CopyWithPoints(input, xyz, output);
+}

@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Maps vtkPolyData onto the kernels' plain mesh types and back. For the
+// filters' implementation files (it exposes kernel types, so keep it out of
+// wrapped public headers).
+#pragma once
+
+#include "MeshMarkIOModule.h"
+#include "mesh_types.h"
+#include "vtkSmartPointer.h"
+
+#include <string>
+
+class vtkPolyData;
+
+namespace meshmark
+{
+/// Copies points and triangles out of pd. Returns "" or why it cannot
+/// (no points, or cells that are not triangles: run the sanitize stage).
+MESHMARKIO_EXPORT std::string TrianglesFromPolyData(vtkPolyData* pd, TriMesh& mesh);
+
+/// out = structure, point/cell/field data of in, with points set to xyz
+/// (kept in the input's point precision).
+MESHMARKIO_EXPORT void CopyWithPoints(vtkPolyData* in,
+  const std::vector<double>& xyz,
+  vtkPolyData* out);
+
+/// A new polydata of the mesh's triangles (double points, no arrays).
+MESHMARKIO_EXPORT vtkSmartPointer<vtkPolyData> PolyDataFromTriangles(const TriMesh& mesh);
+} // namespace meshmark
