@@ -22,6 +22,15 @@ vtk_module_autoinit(TARGETS test_filters MODULES MeshMark::IO MeshMark::Core Mes
 gtest_discover_tests(test_filters DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
+add_executable(test_attacks_metrics test_attacks_metrics.cpp test_support.cpp)
+target_link_libraries(test_attacks_metrics PRIVATE meshmark_kernels meshmark_cgal MeshMark::IO
+  MeshMark::Core MeshMark::Attacks MeshMark::Metrics VTK::CommonCore VTK::CommonDataModel
+  GTest::gtest_main)
+vtk_module_autoinit(TARGETS test_attacks_metrics MODULES MeshMark::IO MeshMark::Core
+  MeshMark::Attacks MeshMark::Metrics VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
+gtest_discover_tests(test_attacks_metrics DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
+
 # The command as a user runs it: one CTest test per case of cli_tests.sh.
 execute_process(COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh --list
   OUTPUT_VARIABLE cli_cases OUTPUT_STRIP_TRAILING_WHITESPACE)

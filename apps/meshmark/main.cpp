@@ -12,8 +12,11 @@
 #include "vtkMeshMarkOutputWindow.h"
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshSanitize.h"
+#include "vtkNew.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
+#include "vtkSurfaceDistance.h"
 
 #include <CLI/CLI.hpp>
 
@@ -383,6 +386,47 @@ int CmdRun(const Common& o, const std::string& file, const std::vector<std::stri
   return kExitOk;
 }
 
+int CmdCompare(const Common& o,
+  const std::string& reference,
+  const std::string& distorted,
+  int samples)
+{
+  Setup(o);
+  auto load = [&](const std::string& file)
+  {
+    Pipeline p = Build("info", { { "input", file } });
+    RunPipeline(p, o);
+    auto pd = vtkSmartPointer<vtkPolyData>::New();
+    pd->ShallowCopy(p.Stage("sanitize")->GetOutputDataObject(0));
+    return pd;
+  };
+  auto ref = load(reference);
+  auto dis = load(distorted);
+  vtkNew<vtkSurfaceDistance> d;
+  d->SetReferenceData(ref);
+  d->SetDistortedData(dis);
+  d->SetNumberOfSamples(samples);
+  d->Update();
+  nlohmann::json j = { { "reference", reference },
+    { "distorted", distorted },
+    { "mrms_percent", d->GetMRMS() },
+    { "hausdorff_percent", d->GetHausdorff() },
+    { "rms_reference_to_distorted_percent", d->GetRmsReferenceToDistorted() },
+    { "rms_distorted_to_reference_percent", d->GetRmsDistortedToReference() },
+    { "max_reference_to_distorted_percent", d->GetMaxReferenceToDistorted() },
+    { "max_distorted_to_reference_percent", d->GetMaxDistortedToReference() },
+    { "reference_diagonal", d->GetDiagonal() },
+    { "samples", samples },
+    { "version", MESHMARK_VERSION } };
+  if (o.json)
+    PrintJson(j);
+  else
+    std::cout << "MRMS " << d->GetMRMS() << " %, Hausdorff " << d->GetHausdorff()
+              << " % of the reference's bounding-box diagonal (" << samples
+              << " samples per surface)\n";
+  return kExitOk;
+}
+
 // Attacks by the benchmark's names, with their level units.
 struct AttackSpec
 {
@@ -598,6 +642,18 @@ int main(int argc, char** argv)
   attack->add_flag("--json", o.json, "print JSON on stdout");
   attack->add_flag("-q,--quiet", o.quiet, "no progress output");
 
+  std::string compareRef, compareDis;
+  int samples = 200000;
+  auto* compare = app.add_subcommand(
+    "compare", "distortion of a mesh against a reference: MRMS and Hausdorff (Metro-style)");
+  compare->add_option("reference", compareRef, "the reference (original) mesh")->required();
+  compare->add_option("distorted", compareDis, "the distorted (e.g. watermarked) mesh")->required();
+  compare->add_option("--samples", samples, "area-uniform samples per surface (default 200000)")
+    ->check(CLI::Range(100, 100000000));
+  compare->add_flag("--json", o.json, "print one JSON object on stdout");
+  compare->add_flag("-q,--quiet", o.quiet, "no progress output");
+  compare->add_option("--threads", o.threads, "worker threads (0 = all cores)");
+
   try
   {
     app.parse(argc, argv);
@@ -620,6 +676,8 @@ int main(int argc, char** argv)
       return CmdRun(o, pipelineFile, sets);
     if (*attack)
       return CmdAttack(o, attackSpecs, seed, list);
+    if (*compare)
+      return CmdCompare(o, compareRef, compareDis, samples);
   }
   catch (const CliError& e)
   {

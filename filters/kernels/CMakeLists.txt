@@ -12,6 +12,7 @@ add_library(meshmark_kernels STATIC
   mesh_formats.cpp
   mesh_geometry.cpp
   payload_codec.cpp
+  surface_sampling.cpp
 )
 target_include_directories(meshmark_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_kernels

@@ -1,0 +1,5 @@
+set(classes
+  vtkSurfaceDistance
+)
+vtk_module_add_module(MeshMark::Metrics CLASSES ${classes})
+vtk_module_link(MeshMark::Metrics PRIVATE meshmark_kernels)

@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkSurfaceDistance.h"
+
+#include "MeshMarkPolyDataAccess.h"
+#include "mesh_geometry.h"
+#include "surface_sampling.h"
+
+#include "vtkDoubleArray.h"
+#include "vtkGenericCell.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkSMPThreadLocalObject.h"
+#include "vtkSMPTools.h"
+#include "vtkStaticCellLocator.h"
+
+#include <algorithm>
+#include <cmath>
+
+vtkStandardNewMacro(vtkSurfaceDistance);
+
+vtkSurfaceDistance::vtkSurfaceDistance()
+{
+  this->SetNumberOfInputPorts(2);
+}
+
+void vtkSurfaceDistance::SetReferenceData(vtkPolyData* p)
+{
+  this->SetInputData(0, p);
+}
+
+void vtkSurfaceDistance::SetDistortedData(vtkPolyData* p)
+{
+  this->SetInputData(1, p);
+}
+
+void vtkSurfaceDistance::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "NumberOfSamples: " << this->NumberOfSamples << "\n";
+  os << indent << "Seed: " << this->Seed << "\n";
+  os << indent << "MRMS: " << this->MRMS << " %\n";
+  os << indent << "Hausdorff: " << this->Hausdorff << " %\n";
+}
+
+int vtkSurfaceDistance::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  return 1;
+}
+
+namespace
+{
+// Distances of `points` to the closest point on the triangles of `target`.
+// Each point is independent, so threads cannot change the result.
+std::vector<double> DistancesTo(vtkPolyData* target, const std::vector<double>& points)
+{
+  vtkNew<vtkStaticCellLocator> locator;
+  locator->SetDataSet(target);
+  locator->BuildLocator();
+  const vtkIdType n = static_cast<vtkIdType>(points.size() / 3);
+  std::vector<double> d(static_cast<std::size_t>(n));
+  vtkSMPThreadLocalObject<vtkGenericCell> cells;
+  vtkSMPTools::For(0,
+    n,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      vtkGenericCell* cell = cells.Local();
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        double closest[3], dist2;
+        vtkIdType cellId;
+        int subId;
+        double x[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] };
+        locator->FindClosestPoint(x, closest, cell, cellId, subId, dist2);
+        d[static_cast<std::size_t>(i)] = std::sqrt(dist2);
+      }
+    });
+  return d;
+}
+
+void RmsAndMax(const std::vector<double>& d, double& rms, double& mx)
+{
+  double s = 0;
+  mx = 0;
+  for (double v : d) // sequential: the same sum whatever the thread count
+  {
+    s += v * v;
+    mx = std::max(mx, v);
+  }
+  rms = d.empty() ? 0 : std::sqrt(s / static_cast<double>(d.size()));
+}
+} // namespace
+
+int vtkSurfaceDistance::RequestData(vtkInformation*,
+  vtkInformationVector** inVec,
+  vtkInformationVector* outVec)
+{
+  vtkPolyData* ref = vtkPolyData::GetData(inVec[0]);
+  vtkPolyData* dis = vtkPolyData::GetData(inVec[1]);
+  vtkPolyData* output = vtkPolyData::GetData(outVec);
+  meshmark::TriMesh a, b;
+  std::string why = meshmark::TrianglesFromPolyData(ref, a);
+  if (why.empty())
+    why = meshmark::TrianglesFromPolyData(dis, b);
+  if (!why.empty())
+  {
+    vtkErrorMacro(<< why);
+    return 1;
+  }
+  this->Diagonal = meshmark::BoundingBoxDiagonal(a.xyz.data(), a.num_vertices());
+  const auto samplesA =
+    meshmark::SampleSurface(a.view(), static_cast<std::size_t>(this->NumberOfSamples), this->Seed);
+  const auto samplesB = meshmark::SampleSurface(
+    b.view(), static_cast<std::size_t>(this->NumberOfSamples), this->Seed + 1);
+  this->UpdateProgress(0.1);
+  // RMS over the area-uniform samples; the maxima also over the vertices
+  // (as Metro samples vertices too): a maximum usually sits at a vertex.
+  double rab, mab, rba, mba, vmax, unused;
+  RmsAndMax(DistancesTo(dis, samplesA), rab, mab);
+  RmsAndMax(DistancesTo(dis, a.xyz), unused, vmax);
+  mab = std::max(mab, vmax);
+  this->UpdateProgress(0.5);
+  RmsAndMax(DistancesTo(ref, samplesB), rba, mba);
+  const auto vd = DistancesTo(ref, b.xyz);
+  RmsAndMax(vd, unused, vmax);
+  mba = std::max(mba, vmax);
+  this->UpdateProgress(0.9);
+  const double scale = this->Diagonal > 0 ? 100.0 / this->Diagonal : 0.0;
+  this->RmsReferenceToDistorted = rab * scale;
+  this->RmsDistortedToReference = rba * scale;
+  this->MaxReferenceToDistorted = mab * scale;
+  this->MaxDistortedToReference = mba * scale;
+  this->MRMS = std::max(rab, rba) * scale;
+  this->Hausdorff = std::max(mab, mba) * scale;
+
+  output->ShallowCopy(dis);
+  vtkNew<vtkDoubleArray> arr;
+  arr->SetName("SurfaceDistance");
+  arr->SetNumberOfValues(static_cast<vtkIdType>(vd.size()));
+  std::copy(vd.begin(), vd.end(), arr->GetPointer(0));
+  output->GetPointData()->AddArray(arr);
+  return 1;
+}
