@@ -21,16 +21,18 @@ name=${name%%.*}
 echo "== embed $payload ($method) into $mesh"
 $MM embed --method "$method" --key-file "$key" --payload "$payload" \
   -i "$mesh" -o "$out/$name-marked.vtp" --inspect "$out/$name-inspect.vtp" --json >"$out/embed.json"
+echo "== embedding distortion (Metro-style, against the original)"
+$MM compare "$mesh" "$out/$name-marked.vtp" --json >"$out/compare.json"
 echo "== attack: uniform noise, 0.1 % of the mean vertex distance to the centre"
 $MM attack noise:0.1 --seed 1 -i "$out/$name-marked.vtp" -o "$out/$name-noisy.vtp"
 echo "== extract from the attacked copy"
 $MM extract --method "$method" --key-file "$key" -i "$out/$name-noisy.vtp" \
   --expect "$payload" --json >"$out/extract.json"
 
-jq -r --slurpfile e "$out/embed.json" '
+jq -r --slurpfile e "$out/embed.json" --slurpfile c "$out/compare.json" '
   "payload embedded:     \(.expected_payload)",
   "payload found:        \(.payload)",
   "BER after noise:      \(.ber)",
-  "embedding distortion: vertex RMS \($e[0].vertex_rms_displacement_percent * 10000 | round / 10000) %, max \($e[0].vertex_max_displacement_percent * 10000 | round / 10000) % of the bounding-box diagonal",
+  "embedding distortion: MRMS \($c[0].mrms_percent * 10000 | round / 10000) %, Hausdorff \($c[0].hausdorff_percent * 10000 | round / 10000) % of the bounding-box diagonal",
   "vertices:             \($e[0].vertices)"' "$out/extract.json"
 echo "files in $out/ ($name-inspect.vtp shows BinId and Displacement in ParaView)"

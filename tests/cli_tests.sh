@@ -35,7 +35,7 @@ json_field() {
 }
 
 case_help() {
-  for sub in "" embed extract info run attack; do
+  for sub in "" embed extract info run attack compare; do
     expect_exit 0 $MM $sub --help
     grep -q "Usage" "$WORK/out" || fail "no usage text for '$sub --help'"
   done
@@ -222,6 +222,31 @@ case_attack_list() {
   jq -e 'map(.name) | index("noise") != null' "$WORK/out" >/dev/null || fail "noise not listed"
   expect_exit 2 $MM attack nosuch:3 -i "$DATA/cow.off" -o "$WORK/a.vtp"
   expect_exit 2 $MM attack noise -i "$DATA/cow.off" -o "$WORK/a.vtp"
+}
+
+case_compare() {
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$DATA/armadillo.off" -o "$WORK/m.vtp"
+  expect_exit 0 $MM compare "$DATA/armadillo.off" "$WORK/m.vtp" --json
+  jq -e '.mrms_percent > 0.001 and .mrms_percent < 0.05' "$WORK/out" >/dev/null ||
+    fail "MRMS of a cho-mean watermark out of range: $(cat "$WORK/out")"
+  jq -e '.hausdorff_percent >= .mrms_percent' "$WORK/out" >/dev/null || fail "Hausdorff < MRMS"
+  expect_exit 0 $MM compare "$DATA/armadillo.off" "$DATA/armadillo.off" --json
+  jq -e '.mrms_percent < 1e-9' "$WORK/out" >/dev/null || fail "identical meshes not at distance 0"
+  expect_exit 3 $MM compare "$DATA/armadillo.off" "$SRC/bad/empty.off"
+}
+
+case_attacks_all() {
+  for a in noise:0.3 gnoise:0.1 smooth:5 sinc:10 quantize:8 simplify:50 simplify-lt:30 cluster:15 \
+    subdivide:midpoint subdivide:loop subdivide:sqrt3 remesh:2 crop:30 similarity reorder; do
+    expect_exit 0 $MM attack "$a" --seed 2 -i "$DATA/cow.off" -o "$WORK/a.ply"
+    expect_exit 0 $MM info -i "$WORK/a.ply" --json
+    [ "$(json_field .faces)" -gt 0 ] || fail "$a left no faces"
+  done
+  # Attacks apply in order; the same seed gives the same file.
+  expect_exit 0 $MM attack noise:0.1 similarity --seed 5 -i "$DATA/cow.off" -o "$WORK/x1.vtp"
+  expect_exit 0 $MM attack noise:0.1 similarity --seed 5 -i "$DATA/cow.off" -o "$WORK/x2.vtp"
+  cmp -s "$WORK/x1.vtp" "$WORK/x2.vtp" || fail "attack not reproducible"
 }
 
 "case_${1:?case name}" && echo "PASS: $1"
