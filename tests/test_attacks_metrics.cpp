@@ -10,10 +10,12 @@
 #include "surface_sampling.h"
 #include "vtkClusterAttack.h"
 #include "vtkCropAttack.h"
+#include "vtkMSDM2.h"
 #include "vtkNew.h"
 #include "vtkNoiseAttack.h"
 #include "vtkQuantizeAttack.h"
 #include "vtkRemeshAttack.h"
+#include "vtkSimilarityAttack.h"
 #include "vtkSimplifyAttack.h"
 #include "vtkSmoothAttack.h"
 #include "vtkSubdivideAttack.h"
@@ -253,4 +255,59 @@ TEST(Metrics, SameSimilarityOnBothMeshesKeepsThePercentages)
   d->SetDistortedData(scaled(noisy));
   d->Update();
   EXPECT_NEAR(d->GetMRMS(), before, 1e-6 * before);
+}
+
+TEST(Msdm2, ZeroForIdenticalGrowsWithNoiseInvariantToSimilarity)
+{
+  // elephant.off has no coincident vertices: a seam would make the
+  // closest-point matching ambiguous for moved copies.
+  auto mesh = LoadMesh(DataPath("elephant.off"));
+  vtkNew<vtkMSDM2> m;
+  m->SetReferenceData(mesh);
+  m->SetDistortedData(mesh);
+  m->Update();
+  EXPECT_LT(m->GetMSDM2(), 1e-9);
+  double last = 0;
+  std::vector<vtkSmartPointer<vtkPolyData>> noisy;
+  for (double a : { 0.05, 0.2, 0.5 })
+  {
+    noisy.push_back(
+      ApplyAttack<vtkNoiseAttack>(mesh, [&](vtkNoiseAttack* n) { n->SetAmplitude(a); }));
+    m->SetDistortedData(noisy.back());
+    m->Update();
+    std::cout << "elephant, noise " << a << " %: MSDM2 " << m->GetMSDM2() << "\n";
+    EXPECT_GT(m->GetMSDM2(), last);
+    EXPECT_LT(m->GetMSDM2(), 1.0);
+    last = m->GetMSDM2();
+  }
+  // The same similarity (rotation, scale, shift) applied to both meshes.
+  const double before = [&]
+  {
+    m->SetDistortedData(noisy[1]);
+    m->Update();
+    return m->GetMSDM2();
+  }();
+  auto transformed = [](vtkPolyData* in)
+  {
+    vtkNew<vtkSimilarityAttack> s;
+    s->SetSeed(9);
+    s->SetInputData(in);
+    s->Update();
+    auto out = vtkSmartPointer<vtkPolyData>::New();
+    out->DeepCopy(s->GetOutput());
+    return out;
+  };
+  // The attack draws its translation from each mesh's own scale: use the
+  // transform of the reference for both by applying it to the pair at once.
+  meshmark::TriMesh r = Tri(mesh), d = Tri(noisy[1]);
+  meshmark::TriMesh both = r;
+  both.xyz.insert(both.xyz.end(), d.xyz.begin(), d.xyz.end());
+  auto moved = Tri(transformed(meshmark::PolyDataFromTriangles(both)));
+  meshmark::TriMesh r2 = r, d2 = d;
+  std::copy(moved.xyz.begin(), moved.xyz.begin() + static_cast<long>(r.xyz.size()), r2.xyz.begin());
+  std::copy(moved.xyz.begin() + static_cast<long>(r.xyz.size()), moved.xyz.end(), d2.xyz.begin());
+  m->SetReferenceData(meshmark::PolyDataFromTriangles(r2));
+  m->SetDistortedData(meshmark::PolyDataFromTriangles(d2));
+  m->Update();
+  EXPECT_NEAR(m->GetMSDM2(), before, 1e-3 * before);
 }

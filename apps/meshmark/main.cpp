@@ -7,6 +7,7 @@
 #include "pipeline.h"
 
 #include "vtkAlgorithm.h"
+#include "vtkMSDM2.h"
 #include "vtkMeshMarkEmbedFilter.h"
 #include "vtkMeshMarkExtractFilter.h"
 #include "vtkMeshMarkOutputWindow.h"
@@ -407,8 +408,14 @@ int CmdCompare(const Common& o,
   d->SetDistortedData(dis);
   d->SetNumberOfSamples(samples);
   d->Update();
+  vtkNew<vtkMSDM2> msdm;
+  msdm->SetReferenceData(ref);
+  msdm->SetDistortedData(dis);
+  msdm->Update();
   nlohmann::json j = { { "reference", reference },
     { "distorted", distorted },
+    { "msdm2", msdm->GetMSDM2() },
+    { "msdm2_stabilising_constant", msdm->GetStabilisingConstant() },
     { "mrms_percent", d->GetMRMS() },
     { "hausdorff_percent", d->GetHausdorff() },
     { "rms_reference_to_distorted_percent", d->GetRmsReferenceToDistorted() },
@@ -423,7 +430,7 @@ int CmdCompare(const Common& o,
   else
     std::cout << "MRMS " << d->GetMRMS() << " %, Hausdorff " << d->GetHausdorff()
               << " % of the reference's bounding-box diagonal (" << samples
-              << " samples per surface)\n";
+              << " samples per surface); MSDM2 " << msdm->GetMSDM2() << "\n";
   return kExitOk;
 }
 

@@ -11,6 +11,7 @@ add_library(meshmark_kernels STATIC
   mesh_file_checks.cpp
   mesh_formats.cpp
   mesh_geometry.cpp
+  msdm2.cpp
   payload_codec.cpp
   surface_sampling.cpp
 )

@@ -1,4 +1,5 @@
 set(classes
+  vtkMSDM2
   vtkSurfaceDistance
 )
 vtk_module_add_module(MeshMark::Metrics CLASSES ${classes})

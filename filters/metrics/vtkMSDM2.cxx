@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkMSDM2.h"
+
+#include "MeshMarkPolyDataAccess.h"
+#include "msdm2.h"
+
+#include "vtkDoubleArray.h"
+#include "vtkGenericCell.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkSMPThreadLocalObject.h"
+#include "vtkSMPTools.h"
+#include "vtkStaticCellLocator.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+
+vtkStandardNewMacro(vtkMSDM2);
+
+vtkMSDM2::vtkMSDM2()
+{
+  this->SetNumberOfInputPorts(2);
+}
+
+void vtkMSDM2::SetReferenceData(vtkPolyData* p)
+{
+  this->SetInputData(0, p);
+}
+
+void vtkMSDM2::SetDistortedData(vtkPolyData* p)
+{
+  this->SetInputData(1, p);
+}
+
+void vtkMSDM2::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "StabilisingConstant: " << this->StabilisingConstant << "\n";
+  os << indent << "MSDM2: " << this->MSDM2 << "\n";
+}
+
+int vtkMSDM2::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  return 1;
+}
+
+namespace
+{
+// Closest point on `target` for every vertex of `points`, as a face of
+// target and barycentric weights.
+meshmark::SurfaceMatch Match(vtkPolyData* target,
+  const meshmark::TriMesh& t,
+  const meshmark::TriMesh& points)
+{
+  vtkNew<vtkStaticCellLocator> locator;
+  locator->SetDataSet(target);
+  locator->BuildLocator();
+  const vtkIdType n = static_cast<vtkIdType>(points.num_vertices());
+  meshmark::SurfaceMatch m;
+  m.face.resize(static_cast<std::size_t>(n));
+  m.weights.resize(3 * static_cast<std::size_t>(n));
+  std::vector<meshmark::Index> faceOf(t.num_vertices(), -1);
+  for (std::size_t f = 0; f < t.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (faceOf[static_cast<std::size_t>(t.tri[3 * f + k])] < 0)
+        faceOf[static_cast<std::size_t>(t.tri[3 * f + k])] = static_cast<meshmark::Index>(f);
+  vtkSMPThreadLocalObject<vtkGenericCell> cells;
+  vtkSMPTools::For(0,
+    n,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      vtkGenericCell* cell = cells.Local();
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        double x[3] = { points.xyz[3 * i], points.xyz[3 * i + 1], points.xyz[3 * i + 2] };
+        double q[3], d2;
+        vtkIdType cellId;
+        int sub;
+        locator->FindClosestPoint(x, q, cell, cellId, sub, d2);
+        if (d2 == 0 && static_cast<std::size_t>(i) < t.num_vertices() && faceOf[i] >= 0 &&
+            t.xyz[3 * i] == x[0] && t.xyz[3 * i + 1] == x[1] && t.xyz[3 * i + 2] == x[2])
+        {
+          // An unmoved vertex is matched to itself: coincident vertices (seams)
+          // would otherwise make the match ambiguous.
+          const meshmark::Index f = faceOf[i];
+          m.face[static_cast<std::size_t>(i)] = f;
+          for (int k = 0; k < 3; ++k)
+            m.weights[3 * i + k] = t.tri[3 * f + k] == i ? 1.0 : 0.0;
+          continue;
+        }
+        m.face[static_cast<std::size_t>(i)] = cellId;
+        // Barycentric weights of q in the triangle (least squares, clamped).
+        const meshmark::Index* tri = t.tri.data() + 3 * cellId;
+        Eigen::Vector3d A(&t.xyz[3 * tri[0]]), B(&t.xyz[3 * tri[1]]), C(&t.xyz[3 * tri[2]]);
+        Eigen::Matrix<double, 3, 2> M;
+        M.col(0) = B - A;
+        M.col(1) = C - A;
+        Eigen::Vector2d uv = M.colPivHouseholderQr().solve(Eigen::Vector3d(q[0], q[1], q[2]) - A);
+        double u = std::clamp(uv[0], 0.0, 1.0), v = std::clamp(uv[1], 0.0, 1.0);
+        if (u + v > 1)
+        {
+          const double s = u + v;
+          u /= s;
+          v /= s;
+        }
+        m.weights[3 * i] = 1 - u - v;
+        m.weights[3 * i + 1] = u;
+        m.weights[3 * i + 2] = v;
+      }
+    });
+  return m;
+}
+double LargestPrincipalExtent(const meshmark::TriMesh& m)
+{
+  const std::size_t n = m.num_vertices();
+  Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> X(
+    m.xyz.data(), static_cast<Eigen::Index>(n), 3);
+  const Eigen::RowVector3d mean = X.colwise().mean();
+  const Eigen::MatrixXd C = (X.rowwise() - mean).transpose() * (X.rowwise() - mean);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  const Eigen::MatrixXd Y = (X.rowwise() - mean) * es.eigenvectors();
+  const Eigen::RowVector3d extent = Y.colwise().maxCoeff() - Y.colwise().minCoeff();
+  return extent.maxCoeff();
+}
+} // namespace
+
+int vtkMSDM2::RequestData(vtkInformation*,
+  vtkInformationVector** inVec,
+  vtkInformationVector* outVec)
+{
+  vtkPolyData* ref = vtkPolyData::GetData(inVec[0]);
+  vtkPolyData* dis = vtkPolyData::GetData(inVec[1]);
+  vtkPolyData* output = vtkPolyData::GetData(outVec);
+  meshmark::TriMesh a, b;
+  std::string why = meshmark::TrianglesFromPolyData(ref, a);
+  if (why.empty())
+    why = meshmark::TrianglesFromPolyData(dis, b);
+  if (!why.empty())
+  {
+    vtkErrorMacro(<< why);
+    return 1;
+  }
+  // Work on double-precision triangle copies (the locator needs a data set).
+  auto refTri = meshmark::PolyDataFromTriangles(a);
+  auto disTri = meshmark::PolyDataFromTriangles(b);
+  // The "largest bounding-box dimension" is taken along the reference's
+  // principal axes rather than the coordinate axes, so that rotating both
+  // meshes leaves MSDM2 unchanged (for scans aligned with the axes the two
+  // agree closely).
+  const double dim = LargestPrincipalExtent(a);
+  meshmark::Msdm2Options o;
+  o.c = this->StabilisingConstant;
+  std::vector<double> local;
+  this->DistortedToReference =
+    meshmark::Msdm2OneWay(a.view(), b.view(), Match(refTri, a, b), dim, o, &local);
+  this->UpdateProgress(0.5);
+  this->ReferenceToDistorted =
+    meshmark::Msdm2OneWay(b.view(), a.view(), Match(disTri, b, a), dim, o, nullptr);
+  this->MSDM2 = 0.5 * (this->DistortedToReference + this->ReferenceToDistorted);
+  output->ShallowCopy(dis);
+  vtkNew<vtkDoubleArray> arr;
+  arr->SetName("MSDM2Local");
+  arr->SetNumberOfValues(static_cast<vtkIdType>(local.size()));
+  std::copy(local.begin(), local.end(), arr->GetPointer(0));
+  output->GetPointData()->AddArray(arr);
+  return 1;
+}
