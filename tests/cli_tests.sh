@@ -236,6 +236,18 @@ case_compare() {
   expect_exit 3 $MM compare "$DATA/armadillo.off" "$SRC/bad/empty.off"
 }
 
+case_target_mrms() {
+  expect_exit 0 $MM embed --method cho-var --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$DATA/bunny00.off" -o "$WORK/m.vtp" --target-mrms 0.02 --json
+  local s; s=$(json_field .strength)
+  expect_exit 0 $MM compare "$DATA/bunny00.off" "$WORK/m.vtp" --json
+  jq -e '.mrms_percent <= 0.02 and .mrms_percent >= 0.018' "$WORK/out" >/dev/null ||
+    fail "calibrated MRMS not just under 0.02 %: $(jq .mrms_percent "$WORK/out")"
+  expect_exit 0 $MM extract --method cho-var --key-file "$WORK/key" --strength "$s" -i "$WORK/m.vtp" \
+    --expect 0123456789abcdef --json
+  [ "$(json_field .ber)" = 0 ] || fail "calibrated mark not extracted"
+}
+
 case_attacks_all() {
   for a in noise:0.3 gnoise:0.1 smooth:5 sinc:10 quantize:8 simplify:50 simplify-lt:30 cluster:15 \
     subdivide:midpoint subdivide:loop subdivide:sqrt3 remesh:2 crop:30 similarity reorder; do

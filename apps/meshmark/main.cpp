@@ -48,6 +48,7 @@ struct MarkOptions
   double strength = 0;
   bool areaWeighted = false;
   bool mergePoints = false;
+  double targetMrms = 0; // embed: calibrate the strength to this MRMS (%)
 };
 
 void AddCommon(CLI::App* c, Common& o, bool output)
@@ -145,6 +146,67 @@ double Seconds(std::chrono::steady_clock::time_point t0)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Strength that puts the mark at (just under) an MRMS budget, by a search
+// on log(strength) (MRMS grows about linearly with the strength). Every
+// candidate is measured with the same Metro-style distance as `compare`.
+struct Calibration
+{
+  double strength = 0;
+  double mrms = 0;
+  int evaluations = 0;
+};
+
+Calibration CalibrateStrength(Pipeline& p, const Common& o, double target)
+{
+  auto* embed = vtkMeshMarkEmbedFilter::SafeDownCast(p.Stage("embed"));
+  vtkAlgorithm* clean = p.Stage("sanitize");
+  auto measure = [&](double a)
+  {
+    embed->SetStrength(a);
+    embed->Update();
+    auto* marked = vtkPolyData::SafeDownCast(embed->GetOutputDataObject(0));
+    if (!marked || marked->GetNumberOfPoints() == 0)
+      RunPipeline(p, o); // reports the stage's error
+    vtkNew<vtkSurfaceDistance> d;
+    d->SetReferenceData(vtkPolyData::SafeDownCast(clean->GetOutputDataObject(0)));
+    d->SetDistortedData(marked);
+    d->Update();
+    return d->GetMRMS();
+  };
+  Calibration best;
+  double lo = 0, hi = 0; // strengths known under / over the target
+  double a = 0.02;
+  for (int it = 0; it < 12; ++it)
+  {
+    const double mrms = measure(a);
+    ++best.evaluations;
+    if (!o.quiet)
+      std::cerr << "calibrate: strength " << a << " -> MRMS " << mrms << " %\n";
+    if (mrms <= target)
+    {
+      if (a > best.strength)
+        best = { a, mrms, best.evaluations };
+      lo = a;
+      if (mrms >= 0.97 * target)
+        break;
+    }
+    else
+      hi = a;
+    // Proportional step, kept inside the bracket found so far.
+    double next = a * target / std::max(mrms, 1e-12) * 0.995;
+    if (hi > 0 && next >= hi)
+      next = lo > 0 ? std::sqrt(lo * hi) : 0.5 * hi;
+    if (lo > 0 && next <= lo)
+      next = hi > 0 ? std::sqrt(lo * hi) : 2 * lo;
+    a = std::clamp(next, 1e-5, 0.45);
+  }
+  if (best.strength == 0)
+    throw CliError(kExitFailure,
+      "cannot reach an MRMS of " + std::to_string(target) + " %: even the weakest mark exceeds it");
+  embed->SetStrength(best.strength);
+  return best;
+}
+
 int CmdEmbed(const Common& o,
   const MarkOptions& m,
   std::string payloadHex,
@@ -186,6 +248,9 @@ int CmdEmbed(const Common& o,
   }
   Pipeline p = Build("embed", v);
   const auto t0 = std::chrono::steady_clock::now();
+  Calibration cal;
+  if (m.targetMrms > 0)
+    cal = CalibrateStrength(p, o, m.targetMrms);
   RunPipeline(p, o);
   const double secs = Seconds(t0);
   auto* clean = vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0));
@@ -207,6 +272,13 @@ int CmdEmbed(const Common& o,
     { "version", MESHMARK_VERSION } };
   if (m.strength > 0)
     j["strength"] = m.strength;
+  if (m.targetMrms > 0)
+  {
+    j["strength"] = cal.strength;
+    j["target_mrms_percent"] = m.targetMrms;
+    j["mrms_percent"] = cal.mrms;
+    j["calibration_evaluations"] = cal.evaluations;
+  }
   if (!o.inspect.empty())
     j["inspect"] = o.inspect;
   if (o.json)
@@ -617,6 +689,12 @@ int main(int argc, char** argv)
       message,
       "payload as text: its UTF-8 bytes, 8 bits each, MSB first, zero-padded to the payload size")
     ->excludes(pay);
+  embed
+    ->add_option("--target-mrms",
+      m.targetMrms,
+      "calibrate the strength so that the MRMS (Metro-style, % of the bbox diagonal) is just "
+      "under this budget, e.g. 0.02 (the benchmark's geometric operating point)")
+    ->check(CLI::Range(1e-6, 10.0));
   embed->add_option("--inspect",
     o.inspect,
     "also write a diagnostics mesh (BinId, Displacement, DisplacementMagnitude; never the key)");
