@@ -3,6 +3,7 @@
 
 #include "attack_noise.h"
 
+#include "MeshMarkPolyDataAccess.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -29,20 +30,13 @@ int vtkNoiseAttack::RequestData(vtkInformation*,
   if (!input->GetPoints())
     return 1;
   const vtkIdType n = input->GetNumberOfPoints();
-  std::vector<double> xyz(3 * static_cast<std::size_t>(n));
-  for (vtkIdType i = 0; i < n; ++i)
-    input->GetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
+  std::vector<double> xyz = meshmark::PointsOf(input);
   meshmark::AddNoise(xyz.data(),
     static_cast<std::size_t>(n),
     this->Amplitude,
     this->Distribution == 0 ? meshmark::NoiseDistribution::Uniform
                             : meshmark::NoiseDistribution::Gaussian,
     this->Seed);
-  vtkNew<vtkPoints> pts;
-  pts->SetDataType(input->GetPoints()->GetDataType());
-  pts->SetNumberOfPoints(n);
-  for (vtkIdType i = 0; i < n; ++i)
-    pts->SetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
-  output->SetPoints(pts);
+  meshmark::CopyWithPoints(input, xyz, output);
   return 1;
 }

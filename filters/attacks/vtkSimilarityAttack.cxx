@@ -4,6 +4,7 @@
 #include "attack_similarity.h"
 #include "mesh_geometry.h"
 
+#include "MeshMarkPolyDataAccess.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -28,17 +29,10 @@ int vtkSimilarityAttack::RequestData(vtkInformation*,
   if (!input->GetPoints())
     return 1;
   const vtkIdType n = input->GetNumberOfPoints();
-  std::vector<double> xyz(3 * static_cast<std::size_t>(n));
-  for (vtkIdType i = 0; i < n; ++i)
-    input->GetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
+  std::vector<double> xyz = meshmark::PointsOf(input);
   const auto sim = meshmark::DrawSimilarity(
     this->Seed, meshmark::MeanDistanceToCentroid(xyz.data(), static_cast<std::size_t>(n)));
   meshmark::ApplySimilarity(xyz.data(), static_cast<std::size_t>(n), sim);
-  vtkNew<vtkPoints> pts;
-  pts->SetDataType(input->GetPoints()->GetDataType());
-  pts->SetNumberOfPoints(n);
-  for (vtkIdType i = 0; i < n; ++i)
-    pts->SetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
-  output->SetPoints(pts);
+  meshmark::CopyWithPoints(input, xyz, output);
   return 1;
 }

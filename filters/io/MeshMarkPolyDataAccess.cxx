@@ -51,6 +51,15 @@ void CopyWithPoints(vtkPolyData* in, const std::vector<double>& xyz, vtkPolyData
   out->SetPoints(pts);
 }
 
+std::vector<double> PointsOf(vtkPolyData* pd)
+{
+  const vtkIdType n = pd->GetNumberOfPoints();
+  std::vector<double> xyz(3 * static_cast<std::size_t>(n));
+  for (vtkIdType i = 0; i < n; ++i)
+    pd->GetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
+  return xyz;
+}
+
 vtkSmartPointer<vtkPolyData> PolyDataFromTriangles(const TriMesh& mesh)
 {
   auto pd = vtkSmartPointer<vtkPolyData>::New();

@@ -24,6 +24,9 @@ MESHMARKIO_EXPORT void CopyWithPoints(vtkPolyData* in,
   const std::vector<double>& xyz,
   vtkPolyData* out);
 
+/// The points of pd as interleaved doubles.
+MESHMARKIO_EXPORT std::vector<double> PointsOf(vtkPolyData* pd);
+
 /// A new polydata of the mesh's triangles (double points, no arrays).
 MESHMARKIO_EXPORT vtkSmartPointer<vtkPolyData> PolyDataFromTriangles(const TriMesh& mesh);
 } // namespace meshmark

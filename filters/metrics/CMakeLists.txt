@@ -1,5 +1,6 @@
 set(classes
   vtkMSDM2
+  vtkMeshComparisonFilter
   vtkSurfaceDistance
 )
 vtk_module_add_module(MeshMark::Metrics CLASSES ${classes})

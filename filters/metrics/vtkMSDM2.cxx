@@ -22,32 +22,11 @@
 
 vtkStandardNewMacro(vtkMSDM2);
 
-vtkMSDM2::vtkMSDM2()
-{
-  this->SetNumberOfInputPorts(2);
-}
-
-void vtkMSDM2::SetReferenceData(vtkPolyData* p)
-{
-  this->SetInputData(0, p);
-}
-
-void vtkMSDM2::SetDistortedData(vtkPolyData* p)
-{
-  this->SetInputData(1, p);
-}
-
 void vtkMSDM2::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "StabilisingConstant: " << this->StabilisingConstant << "\n";
   os << indent << "MSDM2: " << this->MSDM2 << "\n";
-}
-
-int vtkMSDM2::FillInputPortInformation(int, vtkInformation* info)
-{
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
-  return 1;
 }
 
 namespace
@@ -138,14 +117,8 @@ int vtkMSDM2::RequestData(vtkInformation*,
   vtkPolyData* dis = vtkPolyData::GetData(inVec[1]);
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh a, b;
-  std::string why = meshmark::TrianglesFromPolyData(ref, a);
-  if (why.empty())
-    why = meshmark::TrianglesFromPolyData(dis, b);
-  if (!why.empty())
-  {
-    vtkErrorMacro(<< why);
+  if (!this->GetTriangles(inVec, a, b))
     return 1;
-  }
   // Work on double-precision triangle copies (the locator needs a data set).
   auto refTri = meshmark::PolyDataFromTriangles(a);
   auto disTri = meshmark::PolyDataFromTriangles(b);

@@ -13,21 +13,18 @@
 #pragma once
 
 #include "MeshMarkMetricsModule.h"
-#include "vtkPolyDataAlgorithm.h"
+#include "vtkMeshComparisonFilter.h"
 
-class MESHMARKMETRICS_EXPORT vtkMSDM2 : public vtkPolyDataAlgorithm
+class MESHMARKMETRICS_EXPORT vtkMSDM2 : public vtkMeshComparisonFilter
 {
 public:
   static vtkMSDM2* New();
-  vtkTypeMacro(vtkMSDM2, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkMSDM2, vtkMeshComparisonFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Stabilising constant c. Default: 1.
   vtkSetClampMacro(StabilisingConstant, double, 1e-9, 1e9);
   vtkGetMacro(StabilisingConstant, double);
-
-  void SetReferenceData(vtkPolyData* reference);
-  void SetDistortedData(vtkPolyData* distorted);
 
   /// Results, after Update.
   vtkGetMacro(MSDM2, double);
@@ -35,9 +32,8 @@ public:
   vtkGetMacro(ReferenceToDistorted, double);
 
 protected:
-  vtkMSDM2();
+  vtkMSDM2() = default;
   ~vtkMSDM2() override = default;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

@@ -22,21 +22,6 @@
 
 vtkStandardNewMacro(vtkSurfaceDistance);
 
-vtkSurfaceDistance::vtkSurfaceDistance()
-{
-  this->SetNumberOfInputPorts(2);
-}
-
-void vtkSurfaceDistance::SetReferenceData(vtkPolyData* p)
-{
-  this->SetInputData(0, p);
-}
-
-void vtkSurfaceDistance::SetDistortedData(vtkPolyData* p)
-{
-  this->SetInputData(1, p);
-}
-
 void vtkSurfaceDistance::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -44,12 +29,6 @@ void vtkSurfaceDistance::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Seed: " << this->Seed << "\n";
   os << indent << "MRMS: " << this->MRMS << " %\n";
   os << indent << "Hausdorff: " << this->Hausdorff << " %\n";
-}
-
-int vtkSurfaceDistance::FillInputPortInformation(int, vtkInformation* info)
-{
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
-  return 1;
 }
 
 namespace
@@ -103,14 +82,8 @@ int vtkSurfaceDistance::RequestData(vtkInformation*,
   vtkPolyData* dis = vtkPolyData::GetData(inVec[1]);
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh a, b;
-  std::string why = meshmark::TrianglesFromPolyData(ref, a);
-  if (why.empty())
-    why = meshmark::TrianglesFromPolyData(dis, b);
-  if (!why.empty())
-  {
-    vtkErrorMacro(<< why);
+  if (!this->GetTriangles(inVec, a, b))
     return 1;
-  }
   this->Diagonal = meshmark::BoundingBoxDiagonal(a.xyz.data(), a.num_vertices());
   const auto samplesA =
     meshmark::SampleSurface(a.view(), static_cast<std::size_t>(this->NumberOfSamples), this->Seed);

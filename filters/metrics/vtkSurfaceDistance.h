@@ -16,13 +16,13 @@
 #pragma once
 
 #include "MeshMarkMetricsModule.h"
-#include "vtkPolyDataAlgorithm.h"
+#include "vtkMeshComparisonFilter.h"
 
-class MESHMARKMETRICS_EXPORT vtkSurfaceDistance : public vtkPolyDataAlgorithm
+class MESHMARKMETRICS_EXPORT vtkSurfaceDistance : public vtkMeshComparisonFilter
 {
 public:
   static vtkSurfaceDistance* New();
-  vtkTypeMacro(vtkSurfaceDistance, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkSurfaceDistance, vtkMeshComparisonFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Samples per surface. Default: 200000.
@@ -32,10 +32,6 @@ public:
   /// Seed of the sampling. Default: 0.
   vtkSetMacro(Seed, vtkTypeUInt64);
   vtkGetMacro(Seed, vtkTypeUInt64);
-
-  /// Convenience: connects the reference (port 0) and the distorted mesh.
-  void SetReferenceData(vtkPolyData* reference);
-  void SetDistortedData(vtkPolyData* distorted);
 
   /// Results in percent of the reference's bounding-box diagonal.
   vtkGetMacro(MRMS, double);
@@ -48,9 +44,8 @@ public:
   vtkGetMacro(Diagonal, double);
 
 protected:
-  vtkSurfaceDistance();
+  vtkSurfaceDistance() = default;
   ~vtkSurfaceDistance() override = default;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:
