@@ -109,8 +109,11 @@ MeshReport ComputeMeshReport(const PolygonView& m)
   r.vertices = m.num_vertices;
   r.faces = m.num_faces;
   std::vector<bool> degenerate(m.num_faces, false);
-  std::vector<std::pair<Index, Index>> edges;
+  // Undirected edges as one integer each (smaller * nv + larger): sorting
+  // integers is several times faster than sorting pairs.
+  std::vector<std::uint64_t> edges;
   edges.reserve(m.num_faces ? static_cast<std::size_t>(m.offsets[m.num_faces]) : 0);
+  const auto nv64 = static_cast<std::uint64_t>(m.num_vertices);
   std::vector<bool> used(m.num_vertices, false);
   UnionFind uf(m.num_vertices);
   for (std::size_t f = 0; f < m.num_faces; ++f)
@@ -130,7 +133,8 @@ MeshReport ComputeMeshReport(const PolygonView& m)
       const Index u = b[i], v = b[(i + 1) % n];
       uf.Unite(u, v);
       if (u != v)
-        edges.emplace_back(std::min(u, v), std::max(u, v));
+        edges.push_back(static_cast<std::uint64_t>(std::min(u, v)) * nv64 +
+                        static_cast<std::uint64_t>(std::max(u, v)));
     }
   }
   std::sort(edges.begin(), edges.end());
