@@ -39,11 +39,45 @@ struct UnionFind
 };
 
 // Counts faces whose sorted vertex list equals an earlier face's, marking them.
+// Triangle-only fast path of MarkDuplicateFaces: sort (sorted corners, face).
+std::vector<bool> MarkDuplicateTriangles(const Index* conn,
+  std::size_t nf,
+  const std::vector<bool>& skip)
+{
+  std::vector<std::array<Index, 4>> keys;
+  keys.reserve(nf);
+  for (std::size_t f = 0; f < nf; ++f)
+  {
+    if (skip[f])
+      continue;
+    std::array<Index, 4> k{ conn[3 * f], conn[3 * f + 1], conn[3 * f + 2], static_cast<Index>(f) };
+    if (k[0] > k[1])
+      std::swap(k[0], k[1]);
+    if (k[1] > k[2])
+      std::swap(k[1], k[2]);
+    if (k[0] > k[1])
+      std::swap(k[0], k[1]);
+    keys.push_back(k);
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<bool> dup(nf, false);
+  for (std::size_t i = 1; i < keys.size(); ++i)
+    if (keys[i][0] == keys[i - 1][0] && keys[i][1] == keys[i - 1][1] &&
+        keys[i][2] == keys[i - 1][2])
+      dup[static_cast<std::size_t>(keys[i][3])] = true;
+  return dup;
+}
+
 std::vector<bool> MarkDuplicateFaces(const Index* offsets,
   const Index* conn,
   std::size_t nf,
   const std::vector<bool>& skip)
 {
+  bool allTriangles = true;
+  for (std::size_t f = 0; f < nf && allTriangles; ++f)
+    allTriangles = offsets[f + 1] - offsets[f] == 3 && offsets[f] == static_cast<Index>(3 * f);
+  if (allTriangles)
+    return MarkDuplicateTriangles(conn, nf, skip);
   std::vector<Index> sorted(conn, conn + (nf ? offsets[nf] : 0));
   for (std::size_t f = 0; f < nf; ++f)
     std::sort(sorted.begin() + offsets[f], sorted.begin() + offsets[f + 1]);
