@@ -6,6 +6,7 @@ add_library(meshmark_kernels STATIC
   attack_similarity.cpp
   cho_vertex_norm.cpp
   histogram_mapping.cpp
+  mesh_adjacency.cpp
   keyed_prf.cpp
   mesh_cleaning.cpp
   mesh_file_checks.cpp

@@ -2,6 +2,7 @@
 #include "attack_geometry.h"
 
 #include "keyed_prf.h"
+#include "mesh_adjacency.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,33 +12,18 @@ namespace meshmark
 {
 void LaplacianSmooth(double* xyz, const TriMeshView& m, double lambda, int iterations)
 {
-  // Unique undirected edges as a CSR adjacency.
-  std::vector<std::pair<Index, Index>> edges;
-  edges.reserve(6 * m.num_faces);
-  for (std::size_t f = 0; f < m.num_faces; ++f)
-    for (int k = 0; k < 3; ++k)
-    {
-      const Index a = m.tri[3 * f + k], b = m.tri[3 * f + (k + 1) % 3];
-      edges.emplace_back(a, b);
-      edges.emplace_back(b, a);
-    }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  std::vector<std::size_t> start(m.num_vertices + 1, 0);
-  for (const auto& e : edges)
-    ++start[static_cast<std::size_t>(e.first) + 1];
-  std::partial_sum(start.begin(), start.end(), start.begin());
+  const VertexAdjacency adj = BuildVertexAdjacency(m);
   std::vector<double> next(3 * m.num_vertices);
   for (int it = 0; it < iterations; ++it)
   {
     for (std::size_t v = 0; v < m.num_vertices; ++v)
     {
-      const std::size_t deg = start[v + 1] - start[v];
+      const std::size_t deg = adj.start[v + 1] - adj.start[v];
       for (int c = 0; c < 3; ++c)
       {
         double mean = 0;
-        for (std::size_t e = start[v]; e < start[v + 1]; ++e)
-          mean += xyz[3 * static_cast<std::size_t>(edges[e].second) + c];
+        for (std::size_t e = adj.start[v]; e < adj.start[v + 1]; ++e)
+          mean += xyz[3 * static_cast<std::size_t>(adj.neighbours[e]) + c];
         next[3 * v + c] =
           deg ? xyz[3 * v + c] + lambda * (mean / static_cast<double>(deg) - xyz[3 * v + c])
               : xyz[3 * v + c];

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "msdm2.h"
 
+#include "mesh_adjacency.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -19,36 +21,7 @@ V3 P(const TriMeshView& m, Index v)
   return V3(m.xyz[3 * v], m.xyz[3 * v + 1], m.xyz[3 * v + 2]);
 }
 
-// Vertex adjacency (CSR) of the unique undirected edges.
-struct Adjacency
-{
-  std::vector<std::size_t> start;
-  std::vector<Index> nbr;
-};
-
-Adjacency BuildAdjacency(const TriMeshView& m)
-{
-  std::vector<std::pair<Index, Index>> e;
-  e.reserve(6 * m.num_faces);
-  for (std::size_t f = 0; f < m.num_faces; ++f)
-    for (int k = 0; k < 3; ++k)
-    {
-      const Index a = m.tri[3 * f + k], b = m.tri[3 * f + (k + 1) % 3];
-      e.emplace_back(a, b);
-      e.emplace_back(b, a);
-    }
-  std::sort(e.begin(), e.end());
-  e.erase(std::unique(e.begin(), e.end()), e.end());
-  Adjacency adj;
-  adj.start.assign(m.num_vertices + 1, 0);
-  for (const auto& x : e)
-    ++adj.start[static_cast<std::size_t>(x.first) + 1];
-  std::partial_sum(adj.start.begin(), adj.start.end(), adj.start.begin());
-  adj.nbr.resize(e.size());
-  for (std::size_t i = 0; i < e.size(); ++i)
-    adj.nbr[i] = e[i].second;
-  return adj;
-}
+using Adjacency = VertexAdjacency;
 
 // Vertices reachable from `centre` through vertices within `radius` of it.
 void Ball(const TriMeshView& m,
@@ -68,7 +41,7 @@ void Ball(const TriMeshView& m,
     const Index v = out[i];
     for (std::size_t k = adj.start[v]; k < adj.start[v + 1]; ++k)
     {
-      const Index w = adj.nbr[k];
+      const Index w = adj.neighbours[k];
       if (mark[w] == stamp)
         continue;
       mark[w] = stamp;
@@ -146,7 +119,7 @@ std::vector<double> CurvatureAtScale(const TriMeshView& m, double radius)
   }
   std::vector<int> edgeMark(edgeId, -1);
 
-  const Adjacency adj = BuildAdjacency(m);
+  const Adjacency adj = BuildVertexAdjacency(m);
   std::vector<double> curv(m.num_vertices, 0.0);
   std::vector<int> mark(m.num_vertices, -1);
   std::vector<Index> ball;
@@ -186,7 +159,7 @@ std::vector<double> LocalDistortion(const TriMeshView& m,
   double h,
   double c)
 {
-  const Adjacency adj = BuildAdjacency(m);
+  const Adjacency adj = BuildVertexAdjacency(m);
   std::vector<double> out(m.num_vertices, 0.0);
   std::vector<int> mark(m.num_vertices, -1);
   std::vector<Index> ball;
