@@ -14,4 +14,5 @@ add_library(meshmark_pipelines STATIC
 target_include_directories(meshmark_pipelines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_pipelines
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE MeshMark::IO MeshMark::Core MeshMark::Attacks VTK::CommonCore VTK::CommonExecutionModel)
+  PUBLIC VTK::CommonCore
+  PRIVATE MeshMark::IO MeshMark::Core MeshMark::Attacks VTK::CommonExecutionModel)

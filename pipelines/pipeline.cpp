@@ -385,6 +385,44 @@ const std::map<std::string, StageDef>& Registry()
   return r;
 }
 
+const StageDef& FindStageDef(const std::string& type, const std::string& at)
+{
+  auto reg = Registry().find(type);
+  if (reg == Registry().end())
+  {
+    std::string known;
+    for (const auto& kv : Registry())
+      known += (known.empty() ? "" : ", ") + kv.first;
+    throw PipelineError(at + ": unknown stage type '" + type + "' (known: " + known + ")");
+  }
+  return reg->second;
+}
+
+void SetStageParam(const StageDef& st,
+  vtkAlgorithm* algo,
+  const std::string& name,
+  const std::string& value,
+  const std::string& at)
+{
+  auto p = st.params.find(name);
+  if (p == st.params.end())
+  {
+    std::string known;
+    for (const auto& kv : st.params)
+      known += (known.empty() ? "" : ", ") + kv.first;
+    throw PipelineError(
+      at + ": unknown parameter '" + name + "' (known: " + (known.empty() ? "none" : known) + ")");
+  }
+  try
+  {
+    p->second.set(algo, value);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw PipelineError(at + ": parameter '" + name + "': " + e.what());
+  }
+}
+
 // ${var} and ${var:-default} substitution; `whole_unset` tells whether the
 // value was exactly one reference to an unset variable without default.
 std::string Substitute(const std::string& s,
@@ -469,6 +507,17 @@ public:
 };
 } // namespace
 
+vtkSmartPointer<vtkAlgorithm> MakeStage(const std::string& type,
+  const std::map<std::string, std::string>& params)
+{
+  const std::string at = "stage " + type;
+  const StageDef& st = FindStageDef(type, at);
+  vtkSmartPointer<vtkAlgorithm> algo = st.make();
+  for (const auto& kv : params)
+    SetStageParam(st, algo, kv.first, kv.second, at);
+  return algo;
+}
+
 std::vector<StageInfo> ListStageTypes()
 {
   std::vector<StageInfo> out;
@@ -533,17 +582,9 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
       if (!vars.count(s["when"].get<std::string>()))
         continue;
     }
-    auto reg = Registry().find(type);
-    if (reg == Registry().end())
-    {
-      std::string known;
-      for (const auto& kv : Registry())
-        known += (known.empty() ? "" : ", ") + kv.first;
-      throw PipelineError(at + ": unknown stage type '" + type + "' (known: " + known + ")");
-    }
+    const StageDef& st = FindStageDef(type, at);
     if (P->Find(id))
       throw PipelineError(at + ": duplicate stage id '" + id + "'");
-    const StageDef& st = reg->second;
     Impl::Node node;
     node.id = id;
     node.type = type;
@@ -573,23 +614,7 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
         else
           throw PipelineError(
             at + ": parameter '" + it.key() + "' must be a string, number or boolean");
-        auto p = st.params.find(it.key());
-        if (p == st.params.end())
-        {
-          std::string known;
-          for (const auto& kv : st.params)
-            known += (known.empty() ? "" : ", ") + kv.first;
-          throw PipelineError(at + ": unknown parameter '" + it.key() +
-                              "' (known: " + (known.empty() ? "none" : known) + ")");
-        }
-        try
-        {
-          p->second.set(node.algo, value);
-        }
-        catch (const std::invalid_argument& e)
-        {
-          throw PipelineError(at + ": parameter '" + it.key() + "': " + e.what());
-        }
+        SetStageParam(st, node.algo, it.key(), value, at);
       }
     }
 

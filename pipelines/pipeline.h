@@ -24,6 +24,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vtkSmartPointer.h"
+
 class vtkAlgorithm;
 
 namespace meshmark
@@ -73,6 +75,11 @@ struct StageInfo
 
 /// Every stage type a pipeline may use.
 std::vector<StageInfo> ListStageTypes();
+
+/// One stage, unconnected, with its parameters set (values as in a
+/// pipeline's "params"). Throws PipelineError for an unknown type/parameter.
+vtkSmartPointer<vtkAlgorithm> MakeStage(const std::string& type,
+  const std::map<std::string, std::string>& params);
 
 class Pipeline
 {

@@ -248,6 +248,34 @@ case_target_mrms() {
   [ "$(json_field .ber)" = 0 ] || fail "calibrated mark not extracted"
 }
 
+case_bench_quick() {
+  local cfg="$SRC/../bench/quick.json"
+  expect_exit 0 $MM bench "$cfg" --out "$WORK/b" --json
+  [ "$(json_field .computed)" = 12 ] || fail "quick bench did not compute its 12 cells"
+  for f in report.md results.json results.csv; do [ -s "$WORK/b/$f" ] || fail "no $f"; done
+  ls "$WORK"/b/plots/*.png >/dev/null 2>&1 || fail "no plot written"
+  local r="$WORK/b/results.json"
+  [ "$(jq '.summary | length' "$r")" = 12 ] || fail "summary rows"
+  # Every trial reached its operating point (MRMS or MSDM2 at most the budget).
+  jq -e '[.cells[] | select(.error == null) | select((.operating_point == "geometric" and .mrms_percent > 0.02) or (.operating_point == "perceptual" and .msdm2 > 0.2))] | length == 0' "$r" >/dev/null ||
+    fail "a cell exceeds its distortion budget"
+  jq -e '[.cells[] | select(.error != null)] | length == 0' "$r" >/dev/null || fail "failed cells in the quick bench"
+  # Similarity and reordering do not change what is read.
+  jq -e '[.cells[] | (.attacks | map({(.attack): .ber}) | add) | select(.similarity != .none or .reorder != .none)] | length == 0' "$r" >/dev/null ||
+    fail "similarity or reordering changed the extracted bits"
+  jq -e '[.cells[] | .attacks[] | select(.attack == "none") | .ber] | add / length < 0.05' "$r" >/dev/null ||
+    fail "clean BER too high"
+  grep -q "| noise 0.1 / 0.3 |" "$WORK/b/report.md" || fail "report lacks the noise row"
+  # Resumable: a second run computes nothing and writes the same tables.
+  cp "$WORK/b/results.csv" "$WORK/first.csv"
+  expect_exit 0 $MM bench "$cfg" --out "$WORK/b" --json
+  [ "$(json_field .computed)" = 0 ] || fail "resume recomputed cells"
+  cmp -s "$WORK/first.csv" "$WORK/b/results.csv" || fail "resumed run changed the results"
+  # Reproducible whatever the job count.
+  expect_exit 0 $MM bench "$cfg" --out "$WORK/b1" --jobs 1 -q
+  cmp -s "$WORK/first.csv" "$WORK/b1/results.csv" || fail "1 job and the default give different numbers"
+}
+
 case_attacks_all() {
   for a in noise:0.3 gnoise:0.1 smooth:5 sinc:10 quantize:8 simplify:50 simplify-lt:30 cluster:15 \
     subdivide:midpoint subdivide:loop subdivide:sqrt3 remesh:2 crop:30 similarity reorder; do

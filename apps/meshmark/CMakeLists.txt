@@ -1,4 +1,4 @@
-add_library(meshmark_cli STATIC cli_support.cpp)
+add_library(meshmark_cli STATIC cli_support.cpp calibration.cpp bench.cpp)
 target_include_directories(meshmark_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_cli PUBLIC meshmark_kernels meshmark_pipelines
   MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics VTK::CommonCore VTK::CommonDataModel

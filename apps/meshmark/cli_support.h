@@ -3,9 +3,12 @@
 // reading, file checks, reports.
 #pragma once
 
+#include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 class vtkPolyData;
 
@@ -55,6 +58,26 @@ struct VertexDistortion
   double max_percent = 0;
 };
 VertexDistortion MeasureVertexDistortion(vtkPolyData* before, vtkPolyData* after);
+
+/// The attacks by their command-line names, with the protocol's units and
+/// levels, and the pipeline stage each maps to.
+struct AttackSpec
+{
+  const char* name;
+  const char* stage;
+  const char* levelParam; // nullptr: takes no level
+  const char* unit;
+  const char* levels; // the protocol's levels, space-separated ("-": none)
+  const char* extra;  // a fixed parameter "k=v", or nullptr
+};
+const std::vector<AttackSpec>& AttackTable();
+const AttackSpec* FindAttack(const std::string& name);
+/// Whether the attack's stage takes a seed.
+bool AttackTakesSeed(const AttackSpec& a);
+/// Stage parameters for one level of an attack (level "" for none).
+std::map<std::string, std::string> AttackParams(const AttackSpec& a,
+  const std::string& level,
+  std::uint64_t seed);
 
 /// Prints a JSON document to stdout (pretty when not piped).
 void PrintJson(const nlohmann::json& j);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // meshmark: embed, extract and inspect 3D mesh watermarks from the shell.
 // Thin by design: parse, build a (shipped) pipeline, run, report.
+#include "bench.h"
+#include "calibration.h"
 #include "cli_support.h"
 #include "mesh_cleaning.h"
 #include "payload_codec.h"
@@ -146,17 +148,9 @@ double Seconds(std::chrono::steady_clock::time_point t0)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Strength that puts the mark at (just under) an MRMS budget, by a search
-// on log(strength) (MRMS grows about linearly with the strength). Every
-// candidate is measured with the same Metro-style distance as `compare`.
-struct Calibration
-{
-  double strength = 0;
-  double mrms = 0;
-  int evaluations = 0;
-};
-
-Calibration CalibrateStrength(Pipeline& p, const Common& o, double target)
+// Strength that puts the mark at (just under) an MRMS budget, each
+// candidate measured with the same Metro-style distance as `compare`.
+Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target)
 {
   auto* embed = vtkMeshMarkEmbedFilter::SafeDownCast(p.Stage("embed"));
   vtkAlgorithm* clean = p.Stage("sanitize");
@@ -173,38 +167,26 @@ Calibration CalibrateStrength(Pipeline& p, const Common& o, double target)
     d->Update();
     return d->GetMRMS();
   };
-  Calibration best;
-  double lo = 0, hi = 0; // strengths known under / over the target
-  double a = 0.02;
-  for (int it = 0; it < 12; ++it)
+  try
   {
-    const double mrms = measure(a);
-    ++best.evaluations;
-    if (!o.quiet)
-      std::cerr << "calibrate: strength " << a << " -> MRMS " << mrms << " %\n";
-    if (mrms <= target)
-    {
-      if (a > best.strength)
-        best = { a, mrms, best.evaluations };
-      lo = a;
-      if (mrms >= 0.97 * target)
-        break;
-    }
-    else
-      hi = a;
-    // Proportional step, kept inside the bracket found so far.
-    double next = a * target / std::max(mrms, 1e-12) * 0.995;
-    if (hi > 0 && next >= hi)
-      next = lo > 0 ? std::sqrt(lo * hi) : 0.5 * hi;
-    if (lo > 0 && next <= lo)
-      next = hi > 0 ? std::sqrt(lo * hi) : 2 * lo;
-    a = std::clamp(next, 1e-5, 0.45);
+    Calibration c = CalibrateStrength(measure,
+      target,
+      0.02,
+      1e-5,
+      0.45,
+      12,
+      [&](double a, double d)
+      {
+        if (!o.quiet)
+          std::cerr << "calibrate: strength " << a << " -> MRMS " << d << " %\n";
+      });
+    embed->SetStrength(c.strength);
+    return c;
   }
-  if (best.strength == 0)
-    throw CliError(kExitFailure,
-      "cannot reach an MRMS of " + std::to_string(target) + " %: even the weakest mark exceeds it");
-  embed->SetStrength(best.strength);
-  return best;
+  catch (const std::runtime_error& e)
+  {
+    throw CliError(kExitFailure, e.what());
+  }
 }
 
 int CmdEmbed(const Common& o,
@@ -250,7 +232,7 @@ int CmdEmbed(const Common& o,
   const auto t0 = std::chrono::steady_clock::now();
   Calibration cal;
   if (m.targetMrms > 0)
-    cal = CalibrateStrength(p, o, m.targetMrms);
+    cal = CalibrateToMrms(p, o, m.targetMrms);
   RunPipeline(p, o);
   const double secs = Seconds(t0);
   auto* clean = vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0));
@@ -276,8 +258,8 @@ int CmdEmbed(const Common& o,
   {
     j["strength"] = cal.strength;
     j["target_mrms_percent"] = m.targetMrms;
-    j["mrms_percent"] = cal.mrms;
-    j["calibration_evaluations"] = cal.evaluations;
+    j["mrms_percent"] = cal.distortion;
+    j["calibration_evaluations"] = cal.evaluations.size();
   }
   if (!o.inspect.empty())
     j["inspect"] = o.inspect;
@@ -506,88 +488,17 @@ int CmdCompare(const Common& o,
   return kExitOk;
 }
 
-// Attacks by the benchmark's names, with their level units.
-struct AttackSpec
-{
-  const char* name;
-  const char* stage;
-  const char* levelParam; // nullptr: takes no level
-  const char* unit;
-  const char* levels;
-  const char* extra; // fixed parameter "k=v" or nullptr
-};
-const AttackSpec kAttacks[] = {
-  { "noise",
-    "noise",
-    "amplitude",
-    "% of the mean vertex-centroid distance (uniform)",
-    "0.05 0.10 0.30 0.50",
-    "distribution=uniform" },
-  { "gnoise",
-    "noise",
-    "amplitude",
-    "% of the mean vertex-centroid distance (Gaussian sigma)",
-    "0.05 0.10 0.30 0.50",
-    "distribution=gaussian" },
-  { "smooth",
-    "smooth",
-    "iterations",
-    "iterations of Laplacian smoothing, lambda 0.1",
-    "5 10 30 50",
-    nullptr },
-  { "sinc",
-    "sinc-smooth",
-    "iterations",
-    "iterations of windowed-sinc smoothing (extra)",
-    "10 20 50",
-    nullptr },
-  { "quantize", "quantize", "bits", "bits per axis", "11 10 9 8 7", nullptr },
-  { "simplify",
-    "simplify",
-    "percent",
-    "% of the faces removed (QEM, VTK)",
-    "10 30 50 70 90",
-    "method=qem" },
-  { "simplify-lt",
-    "simplify",
-    "percent",
-    "% of the faces removed (Lindstrom-Turk, CGAL)",
-    "10 30 50 70 90",
-    "method=lindstrom-turk" },
-  { "cluster",
-    "cluster",
-    "percent",
-    "target % of the faces removed (grid vertex clustering)",
-    "15 30 50",
-    nullptr },
-  { "subdivide",
-    "subdivide",
-    "scheme",
-    "scheme: midpoint, loop or sqrt3",
-    "midpoint sqrt3 loop",
-    nullptr },
-  { "remesh",
-    "remesh",
-    "edge_factor",
-    "target edge length in mean edge lengths (CGAL isotropic)",
-    "1 2",
-    nullptr },
-  { "crop", "crop", "percent", "% of the vertices removed by a random plane", "10 30 50", nullptr },
-  { "similarity", "similarity", nullptr, "none (one random draw per seed)", "-", nullptr },
-  { "reorder", "reorder", nullptr, "none (one random draw per seed)", "-", nullptr },
-};
-
 int CmdAttack(const Common& o, const std::vector<std::string>& specs, std::uint64_t seed, bool list)
 {
   if (list)
   {
     nlohmann::json j = nlohmann::json::array();
-    for (const auto& a : kAttacks)
+    for (const auto& a : AttackTable())
       j.push_back({ { "name", a.name }, { "unit", a.unit }, { "levels", a.levels } });
     if (o.json)
       PrintJson(j);
     else
-      for (const auto& a : kAttacks)
+      for (const auto& a : AttackTable())
         std::cout << a.name << "  unit: " << a.unit << "  levels: " << a.levels << "\n";
     return kExitOk;
   }
@@ -606,30 +517,12 @@ int CmdAttack(const Common& o, const std::vector<std::string>& specs, std::uint6
     const auto colon = spec.find(':');
     const std::string name = spec.substr(0, colon);
     const std::string level = colon == std::string::npos ? "" : spec.substr(colon + 1);
-    const AttackSpec* a = nullptr;
-    for (const auto& k : kAttacks)
-      if (name == k.name)
-        a = &k;
+    const AttackSpec* a = FindAttack(name);
     if (!a)
       throw CliError(kExitUsage, "unknown attack '" + name + "' (see meshmark attack --list)");
     nlohmann::json params = nlohmann::json::object();
-    const std::string stage = a->stage;
-    if (stage == "noise" || stage == "similarity" || stage == "reorder" || stage == "crop")
-      params["seed"] = std::to_string(seed + static_cast<std::uint64_t>(n));
-    if (a->levelParam)
-    {
-      if (level.empty())
-        throw CliError(
-          kExitUsage, "attack '" + name + "' needs a level: " + name + ":LEVEL (" + a->unit + ")");
-      params[a->levelParam] = level;
-    }
-    else if (!level.empty())
-      throw CliError(kExitUsage, "attack '" + name + "' takes no level");
-    if (a->extra)
-    {
-      const std::string e = a->extra;
-      params[e.substr(0, e.find('='))] = e.substr(e.find('=') + 1);
-    }
+    for (const auto& kv : AttackParams(*a, level, seed + static_cast<std::uint64_t>(n)))
+      params[kv.first] = kv.second;
     stages.push_back({ { "id", "attack" + std::to_string(++n) + "-" + name },
       { "type", a->stage },
       { "params", params } });
@@ -739,6 +632,17 @@ int main(int argc, char** argv)
   compare->add_flag("-q,--quiet", o.quiet, "no progress output");
   compare->add_option("--threads", o.threads, "worker threads (0 = all cores)");
 
+  BenchOptions bench;
+  auto* benchCmd = app.add_subcommand("bench",
+    "run the benchmark: methods x meshes x operating points x trials x attacks (resumable)");
+  benchCmd->add_option("config", bench.config, "benchmark configuration (JSON)")->required();
+  benchCmd->add_option("--out", bench.out, "output folder (cells/, results.*, report.md, plots/)")
+    ->required();
+  benchCmd->add_option("--jobs", bench.jobs, "parallel jobs (default: one per core)")
+    ->check(CLI::Range(0, 256));
+  benchCmd->add_flag("--json", bench.json, "print a JSON summary on stdout");
+  benchCmd->add_flag("-q,--quiet", bench.quiet, "no progress output");
+
   try
   {
     app.parse(argc, argv);
@@ -763,6 +667,8 @@ int main(int argc, char** argv)
       return CmdAttack(o, attackSpecs, seed, list);
     if (*compare)
       return CmdCompare(o, compareRef, compareDis, samples);
+    if (*benchCmd)
+      return RunBench(bench);
   }
   catch (const CliError& e)
   {

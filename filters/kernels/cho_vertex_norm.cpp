@@ -181,6 +181,11 @@ ChoEmbedResult ChoEmbed(const TriMeshView& m,
           const double target = neutral + wanted[b] * scale;
           const MappingSolution sol = SolveMappingExponent(y.data(), w.data(), y.size(), target);
           unreached[b] = !sol.reached;
+          // A target out of reach (a bin pinned by the extreme vertices or
+          // nearly empty) is left alone: the extreme exponent would move its
+          // vertices far and still not carry the bit.
+          if (!sol.reached)
+            continue;
           binChanged[b] = 1;
           const double lo = h.Lower(b), hi = h.Upper(b);
           for (std::size_t j = 0; j < y.size(); ++j)

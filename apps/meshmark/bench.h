@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `meshmark bench CONFIG.json --out DIR`: methods x meshes x operating
+// points x trials, each calibrated to its distortion budget, then every
+// attack level; resumable, parallel, reproducible from the config's seed.
+#pragma once
+
+#include <string>
+
+namespace meshmark
+{
+struct BenchOptions
+{
+  std::string config;
+  std::string out;
+  int jobs = 0; // 0 = one per core
+  bool quiet = false;
+  bool json = false;
+};
+
+/// Returns an exit code; throws CliError for bad configurations.
+int RunBench(const BenchOptions& options);
+} // namespace meshmark

@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace meshmark
+{
+Calibration CalibrateStrength(const std::function<double(double)>& distortion_at,
+  double target,
+  double start,
+  double min_strength,
+  double max_strength,
+  int max_evaluations,
+  const std::function<void(double, double)>& report)
+{
+  Calibration best;
+  double lo = 0, hi = 0; // strengths known to be under / over the target
+  double a = std::clamp(start, min_strength, max_strength);
+  for (int it = 0; it < max_evaluations; ++it)
+  {
+    const double d = distortion_at(a);
+    best.evaluations.emplace_back(a, d);
+    if (report)
+      report(a, d);
+    if (d <= target)
+    {
+      if (a > best.strength)
+      {
+        best.strength = a;
+        best.distortion = d;
+      }
+      lo = std::max(lo, a);
+      if (d >= 0.97 * target || a >= max_strength)
+        break;
+    }
+    else
+    {
+      hi = hi > 0 ? std::min(hi, a) : a;
+      if (a <= min_strength)
+        break;
+    }
+    double next = a * target / std::max(d, 1e-300) * 0.995;
+    if (hi > 0 && next >= hi)
+      next = lo > 0 ? std::sqrt(lo * hi) : 0.5 * hi;
+    if (lo > 0 && next <= lo)
+      next = hi > 0 ? std::sqrt(lo * hi) : 2 * lo;
+    a = std::clamp(next, min_strength, max_strength);
+  }
+  if (best.strength == 0)
+  {
+    std::string tried;
+    for (const auto& e : best.evaluations)
+      tried +=
+        (tried.empty() ? "" : ", ") + std::to_string(e.first) + " -> " + std::to_string(e.second);
+    throw std::runtime_error("cannot reach a distortion of " + std::to_string(target) +
+                             " (strength -> distortion: " + tried + ")");
+  }
+  return best;
+}
+} // namespace meshmark

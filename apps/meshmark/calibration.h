@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Calibration of a method's strength to a distortion budget (the
+// benchmark's operating points), shared by `embed --target-*` and `bench`.
+#pragma once
+
+#include <functional>
+#include <utility>
+#include <vector>
+
+namespace meshmark
+{
+struct Calibration
+{
+  double strength = 0; // the largest strength found whose distortion <= target
+  double distortion = 0;
+  std::vector<std::pair<double, double>> evaluations; // (strength, distortion)
+};
+
+/// Search on log(strength): proportional steps (distortion grows roughly in
+/// proportion to the strength) kept inside the bracket found so far; stops
+/// when a strength lands in [0.97 target, target] or after max_evaluations.
+/// Throws std::runtime_error when even the weakest strength exceeds target.
+Calibration CalibrateStrength(const std::function<double(double)>& distortion_at,
+  double target,
+  double start,
+  double min_strength,
+  double max_strength,
+  int max_evaluations = 12,
+  const std::function<void(double, double)>& report = nullptr);
+} // namespace meshmark
