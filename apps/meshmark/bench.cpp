@@ -451,14 +451,63 @@ double Mean(const std::vector<double>& v)
   return s / static_cast<double>(v.size());
 }
 
+// Distortion against strength, from every calibration step of every trial:
+// one plot per mesh and operating point, one series per method.
+void WriteDistortionPlots(const Config& c,
+  const std::vector<nlohmann::json>& cells,
+  const std::string& dir,
+  nlohmann::json& plots)
+{
+  for (const auto& mesh : c.meshes)
+    for (const auto& p : c.points)
+    {
+      const std::string stem = mesh.name + "_" + p.name + "_distortion";
+      const std::string base = dir + "/plots/" + stem;
+      std::ofstream dat(base + ".dat");
+      std::string plotCmd;
+      int index = 0;
+      for (const auto& m : c.methods)
+      {
+        dat << "# " << m.label << "\n";
+        std::vector<std::pair<double, double>> pts;
+        for (const auto& r : cells)
+          if (r.is_object() && r.contains("calibration") && r["mesh"] == mesh.name &&
+              r["operating_point"] == p.name && r["method"] == m.label)
+            for (const auto& e : r["calibration"])
+              pts.emplace_back(e[0].get<double>(), e[1].get<double>());
+        std::sort(pts.begin(), pts.end());
+        for (const auto& q : pts)
+          dat << q.first << " " << q.second << "\n";
+        dat << "\n\n";
+        if (!pts.empty())
+          plotCmd += std::string(plotCmd.empty() ? "" : ", ") + "'" + base + ".dat' index " +
+                     std::to_string(index) + " with points pt 7 title '" + m.label + "'";
+        ++index;
+      }
+      dat.close();
+      if (plotCmd.empty())
+        continue;
+      const std::string metric = p.metric == "mrms" ? "MRMS (% of bbox diagonal)" : "MSDM2";
+      std::ofstream gp(base + ".gp");
+      gp << "set terminal png size 800,500 font ',11'\nset output '" << base << ".png'\n"
+         << "set title '" << metric << " against strength: " << mesh.name << " (" << p.name
+         << " calibration)'\nset xlabel 'strength (alpha)'\nset ylabel '" << metric
+         << "'\nset logscale x\nset grid\nset key outside right\n"
+         << "plot " << plotCmd << ", " << p.target
+         << " with lines dt 2 lc rgb 'gray' title 'budget'\n";
+      gp.close();
+      if (std::system(("gnuplot '" + base + ".gp' 2>/dev/null").c_str()) == 0)
+        plots.push_back("plots/" + stem + ".png");
+    }
+}
+
 void WritePlots(const Config& c,
   const std::map<std::string, Summary>& sum,
-  const std::map<std::string, nlohmann::json>& meshInfo,
+  const std::vector<nlohmann::json>& cells,
   const std::string& dir,
   bool quiet,
   nlohmann::json& plots)
 {
-  (void)meshInfo;
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
   {
     if (!quiet)
@@ -518,6 +567,7 @@ void WritePlots(const Config& c,
       if (std::system(("gnuplot '" + base + ".gp' 2>/dev/null").c_str()) == 0)
         plots.push_back("plots/" + mesh.name + "_" + a.name + ".png");
     }
+  WriteDistortionPlots(c, cells, dir, plots);
 }
 
 void WriteReports(const Config& c,
@@ -580,7 +630,7 @@ void WriteReports(const Config& c,
   WriteFileAtomically(dir + "/results.csv", csv.str());
 
   nlohmann::json plots = nlohmann::json::array();
-  WritePlots(c, sum, meshInfo, dir, quiet, plots);
+  WritePlots(c, sum, cells, dir, quiet, plots);
 
   // Markdown: per mesh, the distortion reached, then BER per attack level
   // with one column per method and operating point (the protocol's layout).
