@@ -11,7 +11,7 @@ SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
 
 packages=(
-  build-essential cmake ccache pkg-config git ca-certificates jq
+  build-essential cmake ccache pkg-config git ca-certificates jq gnuplot-nox
   libvtk9-dev libeigen3-dev libnlopt-cxx-dev libcgal-dev
   libcli11-dev nlohmann-json3-dev libsodium-dev libfec-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
