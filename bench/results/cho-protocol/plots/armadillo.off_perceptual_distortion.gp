@@ -1,0 +1,9 @@
+set terminal png size 800,500 font ',11'
+set output 'bench/results/cho-protocol/plots/armadillo.off_perceptual_distortion.png'
+set title 'MSDM2 against strength: armadillo.off (perceptual calibration)'
+set xlabel 'strength (alpha)'
+set ylabel 'MSDM2'
+set logscale x
+set grid
+set key outside right
+plot 'bench/results/cho-protocol/plots/armadillo.off_perceptual_distortion.dat' index 0 with points pt 7 title 'cho-mean', 'bench/results/cho-protocol/plots/armadillo.off_perceptual_distortion.dat' index 1 with points pt 7 title 'cho-var', 'bench/results/cho-protocol/plots/armadillo.off_perceptual_distortion.dat' index 2 with points pt 7 title 'cho-mean-area', 'bench/results/cho-protocol/plots/armadillo.off_perceptual_distortion.dat' index 3 with points pt 7 title 'cho-var-area', 0.2 with lines dt 2 lc rgb 'gray' title 'budget'
