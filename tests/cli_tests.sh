@@ -167,6 +167,7 @@ case_formats_round_trip() {
     expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/key" -i "$WORK/m.$ext" \
       --json --expect 0123456789abcdef
     [ "$(json_field .ber)" = 0 ] || fail "BER after writing and reading .$ext: $(json_field .ber)"
+    [ "$(json_field .correlation)" = 1 ] || fail "correlation of identical bits is not 1"
   done
   expect_exit 0 $MM info -i "$DATA/teapot.js" --json
   [ "$(json_field .components)" = 32 ] || fail "teapot patches"

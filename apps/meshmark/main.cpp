@@ -306,6 +306,7 @@ nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x, bool ecc, const st
     else
       want = ParseHexBits(expect, bits.size());
     j["ber"] = BitErrorRate(want, got);
+    j["correlation"] = BitCorrelation(want, got);
     j["expected_payload"] = expect;
   }
   return j;
