@@ -1,20 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMSDM2.h"
 
+#include "MeshMarkClosestPoints.h"
 #include "MeshMarkPolyDataAccess.h"
 #include "msdm2.h"
 
 #include "vtkDoubleArray.h"
-#include "vtkGenericCell.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
-#include "vtkSMPThreadLocalObject.h"
-#include "vtkSMPTools.h"
-#include "vtkStaticCellLocator.h"
 
 #include <Eigen/Dense>
 
@@ -37,64 +34,54 @@ meshmark::SurfaceMatch Match(vtkPolyData* target,
   const meshmark::TriMesh& t,
   const meshmark::TriMesh& points)
 {
-  vtkNew<vtkStaticCellLocator> locator;
-  locator->SetDataSet(target);
-  locator->BuildLocator();
-  const vtkIdType n = static_cast<vtkIdType>(points.num_vertices());
+  const std::size_t n = points.num_vertices();
   meshmark::SurfaceMatch m;
-  m.face.resize(static_cast<std::size_t>(n));
-  m.weights.resize(3 * static_cast<std::size_t>(n));
+  m.face.resize(n);
+  m.weights.resize(3 * n);
   std::vector<meshmark::Index> faceOf(t.num_vertices(), -1);
   for (std::size_t f = 0; f < t.num_faces(); ++f)
     for (int k = 0; k < 3; ++k)
       if (faceOf[static_cast<std::size_t>(t.tri[3 * f + k])] < 0)
         faceOf[static_cast<std::size_t>(t.tri[3 * f + k])] = static_cast<meshmark::Index>(f);
-  vtkSMPThreadLocalObject<vtkGenericCell> cells;
-  vtkSMPTools::For(0,
-    n,
-    [&](vtkIdType b, vtkIdType e)
+  const auto hits = meshmark::ClosestPoints(target).Query(points.xyz);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double* x = &points.xyz[3 * i];
+    if (hits[i].distance == 0 && i < t.num_vertices() && faceOf[i] >= 0 && t.xyz[3 * i] == x[0] &&
+        t.xyz[3 * i + 1] == x[1] && t.xyz[3 * i + 2] == x[2])
     {
-      vtkGenericCell* cell = cells.Local();
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        double x[3] = { points.xyz[3 * i], points.xyz[3 * i + 1], points.xyz[3 * i + 2] };
-        double q[3], d2;
-        vtkIdType cellId;
-        int sub;
-        locator->FindClosestPoint(x, q, cell, cellId, sub, d2);
-        if (d2 == 0 && static_cast<std::size_t>(i) < t.num_vertices() && faceOf[i] >= 0 &&
-            t.xyz[3 * i] == x[0] && t.xyz[3 * i + 1] == x[1] && t.xyz[3 * i + 2] == x[2])
-        {
-          // An unmoved vertex is matched to itself: coincident vertices (seams)
-          // would otherwise make the match ambiguous.
-          const meshmark::Index f = faceOf[i];
-          m.face[static_cast<std::size_t>(i)] = f;
-          for (int k = 0; k < 3; ++k)
-            m.weights[3 * i + k] = t.tri[3 * f + k] == i ? 1.0 : 0.0;
-          continue;
-        }
-        m.face[static_cast<std::size_t>(i)] = cellId;
-        // Barycentric weights of q in the triangle (least squares, clamped).
-        const meshmark::Index* tri = t.tri.data() + 3 * cellId;
-        Eigen::Vector3d A(&t.xyz[3 * tri[0]]), B(&t.xyz[3 * tri[1]]), C(&t.xyz[3 * tri[2]]);
-        Eigen::Matrix<double, 3, 2> M;
-        M.col(0) = B - A;
-        M.col(1) = C - A;
-        Eigen::Vector2d uv = M.colPivHouseholderQr().solve(Eigen::Vector3d(q[0], q[1], q[2]) - A);
-        double u = std::clamp(uv[0], 0.0, 1.0), v = std::clamp(uv[1], 0.0, 1.0);
-        if (u + v > 1)
-        {
-          const double s = u + v;
-          u /= s;
-          v /= s;
-        }
-        m.weights[3 * i] = 1 - u - v;
-        m.weights[3 * i + 1] = u;
-        m.weights[3 * i + 2] = v;
-      }
-    });
+      // An unmoved vertex is matched to itself: coincident vertices (seams)
+      // would otherwise make the match ambiguous.
+      const meshmark::Index f = faceOf[i];
+      m.face[i] = f;
+      for (int k = 0; k < 3; ++k)
+        m.weights[3 * i + k] = t.tri[3 * f + k] == static_cast<meshmark::Index>(i) ? 1.0 : 0.0;
+      continue;
+    }
+    const meshmark::Index cellId = hits[i].cell;
+    m.face[i] = cellId;
+    // Barycentric weights of the closest point (least squares, clamped).
+    const meshmark::Index* tri = t.tri.data() + 3 * cellId;
+    const Eigen::Vector3d A(&t.xyz[3 * tri[0]]), B(&t.xyz[3 * tri[1]]), C(&t.xyz[3 * tri[2]]);
+    Eigen::Matrix<double, 3, 2> M;
+    M.col(0) = B - A;
+    M.col(1) = C - A;
+    const Eigen::Vector3d q(hits[i].point[0], hits[i].point[1], hits[i].point[2]);
+    const Eigen::Vector2d uv = M.colPivHouseholderQr().solve(q - A);
+    double u = std::clamp(uv[0], 0.0, 1.0), v = std::clamp(uv[1], 0.0, 1.0);
+    if (u + v > 1)
+    {
+      const double s = u + v;
+      u /= s;
+      v /= s;
+    }
+    m.weights[3 * i] = 1 - u - v;
+    m.weights[3 * i + 1] = u;
+    m.weights[3 * i + 2] = v;
+  }
   return m;
 }
+
 double LargestPrincipalExtent(const meshmark::TriMesh& m)
 {
   const std::size_t n = m.num_vertices();

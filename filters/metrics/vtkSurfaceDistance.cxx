@@ -1,21 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSurfaceDistance.h"
 
+#include "MeshMarkClosestPoints.h"
 #include "MeshMarkPolyDataAccess.h"
 #include "mesh_geometry.h"
 #include "surface_sampling.h"
 
 #include "vtkDoubleArray.h"
-#include "vtkGenericCell.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
-#include "vtkSMPThreadLocalObject.h"
-#include "vtkSMPTools.h"
-#include "vtkStaticCellLocator.h"
 
 #include <algorithm>
 #include <cmath>
@@ -33,34 +30,6 @@ void vtkSurfaceDistance::PrintSelf(ostream& os, vtkIndent indent)
 
 namespace
 {
-// Distances of `points` to the closest point on the triangles of `target`.
-// Each point is independent, so threads cannot change the result.
-std::vector<double> DistancesTo(vtkPolyData* target, const std::vector<double>& points)
-{
-  vtkNew<vtkStaticCellLocator> locator;
-  locator->SetDataSet(target);
-  locator->BuildLocator();
-  const vtkIdType n = static_cast<vtkIdType>(points.size() / 3);
-  std::vector<double> d(static_cast<std::size_t>(n));
-  vtkSMPThreadLocalObject<vtkGenericCell> cells;
-  vtkSMPTools::For(0,
-    n,
-    [&](vtkIdType b, vtkIdType e)
-    {
-      vtkGenericCell* cell = cells.Local();
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        double closest[3], dist2;
-        vtkIdType cellId;
-        int subId;
-        double x[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] };
-        locator->FindClosestPoint(x, closest, cell, cellId, subId, dist2);
-        d[static_cast<std::size_t>(i)] = std::sqrt(dist2);
-      }
-    });
-  return d;
-}
-
 void RmsAndMax(const std::vector<double>& d, double& rms, double& mx)
 {
   double s = 0;
@@ -93,12 +62,13 @@ int vtkSurfaceDistance::RequestData(vtkInformation*,
   // RMS over the area-uniform samples; the maxima also over the vertices
   // (as Metro samples vertices too): a maximum usually sits at a vertex.
   double rab, mab, rba, mba, vmax, unused;
-  RmsAndMax(DistancesTo(dis, samplesA), rab, mab);
-  RmsAndMax(DistancesTo(dis, a.xyz), unused, vmax);
+  const meshmark::ClosestPoints onDistorted(dis), onReference(ref);
+  RmsAndMax(onDistorted.Distances(samplesA), rab, mab);
+  RmsAndMax(onDistorted.Distances(a.xyz), unused, vmax);
   mab = std::max(mab, vmax);
   this->UpdateProgress(0.5);
-  RmsAndMax(DistancesTo(ref, samplesB), rba, mba);
-  const auto vd = DistancesTo(ref, b.xyz);
+  RmsAndMax(onReference.Distances(samplesB), rba, mba);
+  const auto vd = onReference.Distances(b.xyz);
   RmsAndMax(vd, unused, vmax);
   mba = std::max(mba, vmax);
   this->UpdateProgress(0.9);
