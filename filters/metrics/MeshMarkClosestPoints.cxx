@@ -15,7 +15,13 @@ ClosestPoints::ClosestPoints(vtkPolyData* target)
   : Locator(vtkSmartPointer<vtkStaticCellLocator>::New())
 {
   this->Locator->SetDataSet(target);
-  this->Locator->BuildLocator();
+  // Built on one thread: the parallel build orders the cells of a bucket
+  // differently from run to run, and the order decides which of two
+  // equally close triangles a query returns (a last-bit difference in
+  // MSDM2's matching). Queries stay parallel; each is independent.
+  vtkSMPTools::Config sequential;
+  sequential.MaxNumberOfThreads = 1;
+  vtkSMPTools::LocalScope(sequential, [&] { this->Locator->BuildLocator(); });
 }
 
 ClosestPoints::~ClosestPoints() = default;
