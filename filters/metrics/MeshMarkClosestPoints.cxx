@@ -8,6 +8,7 @@
 #include "vtkStaticCellLocator.h"
 
 #include <cmath>
+#include <mutex>
 
 namespace meshmark
 {
@@ -19,6 +20,10 @@ ClosestPoints::ClosestPoints(vtkPolyData* target)
   // differently from run to run, and the order decides which of two
   // equally close triangles a query returns (a last-bit difference in
   // MSDM2's matching). Queries stay parallel; each is independent.
+  // LocalScope changes a process-wide setting, so concurrent builds (the
+  // bench's parallel jobs) are serialised to keep every build sequential.
+  static std::mutex buildMutex;
+  std::lock_guard<std::mutex> lock(buildMutex);
   vtkSMPTools::Config sequential;
   sequential.MaxNumberOfThreads = 1;
   vtkSMPTools::LocalScope(sequential, [&] { this->Locator->BuildLocator(); });
