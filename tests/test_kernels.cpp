@@ -9,6 +9,7 @@
 #include "mesh_formats.h"
 #include "mesh_geometry.h"
 #include "payload_codec.h"
+#include "triangle_bvh.h"
 
 #include <gtest/gtest.h>
 
@@ -373,4 +374,78 @@ TEST(Attacks, UniformNoiseAmplitudeIsInPercentOfMeanDistance)
   std::vector<double> again = xyz;
   AddNoise(again.data(), 1000, 0.5, NoiseDistribution::Uniform, 3);
   EXPECT_EQ(again, noisy);
+}
+
+TEST(TriangleBvh, ClosestPointOnTriangleRegions)
+{
+  const double a[3] = { 0, 0, 0 }, b[3] = { 1, 0, 0 }, c[3] = { 0, 1, 0 };
+  double q[3], w[3];
+  const double above[3] = { 0.25, 0.25, 2 };
+  ClosestPointOnTriangle(above, a, b, c, q, w);
+  EXPECT_DOUBLE_EQ(q[0], 0.25);
+  EXPECT_DOUBLE_EQ(q[1], 0.25);
+  EXPECT_DOUBLE_EQ(q[2], 0);
+  EXPECT_NEAR(w[0], 0.5, 1e-15);
+  const double beyondB[3] = { 3, -1, 1 };
+  ClosestPointOnTriangle(beyondB, a, b, c, q, w);
+  EXPECT_EQ(w[1], 1);
+  const double nearHypotenuse[3] = { 1, 1, 0 };
+  ClosestPointOnTriangle(nearHypotenuse, a, b, c, q, w);
+  EXPECT_DOUBLE_EQ(q[0], 0.5);
+  EXPECT_DOUBLE_EQ(q[1], 0.5);
+  EXPECT_DOUBLE_EQ(w[1] + w[2], 1);
+}
+
+TEST(TriangleBvh, MatchesBruteForceAndBreaksTiesByLowestFace)
+{
+  // A random triangle soup with duplicated triangles (exact ties).
+  KeyedStream rng("bvh test", "soup");
+  TriMesh m;
+  const int nt = 3000;
+  for (int t = 0; t < nt; ++t)
+  {
+    const double cx = rng.NextDouble() * 10, cy = rng.NextDouble() * 10, cz = rng.NextDouble();
+    for (int k = 0; k < 3; ++k)
+    {
+      m.xyz.push_back(cx + rng.NextDouble() - 0.5);
+      m.xyz.push_back(cy + rng.NextDouble() - 0.5);
+      m.xyz.push_back(cz + rng.NextDouble() - 0.5);
+      m.tri.push_back(static_cast<Index>(m.tri.size()));
+    }
+  }
+  for (int t = 0; t < 200; ++t) // copies of the first 200 faces, appended
+    for (int k = 0; k < 3; ++k)
+      m.tri.push_back(m.tri[static_cast<std::size_t>(3 * t + k)]);
+  const TriangleBvh bvh(m.view());
+  int ties = 0;
+  for (int i = 0; i < 2000; ++i)
+  {
+    const double p[3] = {
+      rng.NextDouble() * 12 - 1, rng.NextDouble() * 12 - 1, rng.NextDouble() * 4 - 2
+    };
+    double best = 1e300;
+    Index bestFace = -1;
+    int count = 0;
+    for (std::size_t f = 0; f < m.num_faces(); ++f)
+    {
+      double q[3], w[3];
+      const Index* t = &m.tri[3 * f];
+      ClosestPointOnTriangle(p, &m.xyz[3 * t[0]], &m.xyz[3 * t[1]], &m.xyz[3 * t[2]], q, w);
+      const double d = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                                 (p[2] - q[2]) * (p[2] - q[2]));
+      if (d < best)
+      {
+        best = d;
+        bestFace = static_cast<Index>(f);
+        count = 1;
+      }
+      else if (d == best)
+        ++count;
+    }
+    const ClosestHit h = bvh.Closest(p);
+    ASSERT_EQ(h.distance, best);
+    ASSERT_EQ(h.face, bestFace);
+    ties += count > 1;
+  }
+  EXPECT_GT(ties, 0); // some queries landed on a duplicated face
 }

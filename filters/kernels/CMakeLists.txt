@@ -15,6 +15,7 @@ add_library(meshmark_kernels STATIC
   msdm2.cpp
   payload_codec.cpp
   surface_sampling.cpp
+  triangle_bvh.cpp
 )
 target_include_directories(meshmark_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_kernels

@@ -1,38 +1,30 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Closest points on a triangle mesh's surface (VTK's static cell locator),
-// for many query points at once, in parallel. Each query is independent, so
-// the results do not depend on the thread count. Private to the module.
+// Closest points on a triangle mesh's surface for many query points at once,
+// in parallel (vtkSMPTools). The hierarchy is the kernels' TriangleBvh: built
+// on one thread, exact point-triangle distances, ties to the lowest face
+// index, so the results are the same bits whatever the thread count or run.
+// Private to the module.
 #pragma once
 
-#include "vtkSmartPointer.h"
+#include "mesh_types.h"
+#include "triangle_bvh.h"
 
-#include <array>
 #include <vector>
-
-class vtkPolyData;
-class vtkStaticCellLocator;
 
 namespace meshmark
 {
 class ClosestPoints
 {
 public:
-  /// Builds the locator over `target` once.
-  explicit ClosestPoints(vtkPolyData* target);
-  ~ClosestPoints();
+  /// Builds the hierarchy over `target` once; target must outlive this.
+  explicit ClosestPoints(const TriMesh& target);
 
-  struct Hit
-  {
-    double distance;
-    long long cell;
-    std::array<double, 3> point;
-  };
   /// One hit per query point (xyz interleaved).
-  std::vector<Hit> Query(const std::vector<double>& points) const;
+  std::vector<ClosestHit> Query(const std::vector<double>& points) const;
   /// Distances only.
   std::vector<double> Distances(const std::vector<double>& points) const;
 
 private:
-  vtkSmartPointer<vtkStaticCellLocator> Locator;
+  TriangleBvh Bvh;
 };
 } // namespace meshmark

@@ -28,11 +28,9 @@ void vtkMSDM2::PrintSelf(ostream& os, vtkIndent indent)
 
 namespace
 {
-// Closest point on `target` for every vertex of `points`, as a face of
-// target and barycentric weights.
-meshmark::SurfaceMatch Match(vtkPolyData* target,
-  const meshmark::TriMesh& t,
-  const meshmark::TriMesh& points)
+// Closest point on the reference `t` for every vertex of `points`, as a face
+// of t and barycentric weights.
+meshmark::SurfaceMatch Match(const meshmark::TriMesh& t, const meshmark::TriMesh& points)
 {
   const std::size_t n = points.num_vertices();
   meshmark::SurfaceMatch m;
@@ -43,7 +41,7 @@ meshmark::SurfaceMatch Match(vtkPolyData* target,
     for (int k = 0; k < 3; ++k)
       if (faceOf[static_cast<std::size_t>(t.tri[3 * f + k])] < 0)
         faceOf[static_cast<std::size_t>(t.tri[3 * f + k])] = static_cast<meshmark::Index>(f);
-  const auto hits = meshmark::ClosestPoints(target).Query(points.xyz);
+  const auto hits = meshmark::ClosestPoints(t).Query(points.xyz);
   for (std::size_t i = 0; i < n; ++i)
   {
     const double* x = &points.xyz[3 * i];
@@ -58,26 +56,9 @@ meshmark::SurfaceMatch Match(vtkPolyData* target,
         m.weights[3 * i + k] = t.tri[3 * f + k] == static_cast<meshmark::Index>(i) ? 1.0 : 0.0;
       continue;
     }
-    const meshmark::Index cellId = hits[i].cell;
-    m.face[i] = cellId;
-    // Barycentric weights of the closest point (least squares, clamped).
-    const meshmark::Index* tri = t.tri.data() + 3 * cellId;
-    const Eigen::Vector3d A(&t.xyz[3 * tri[0]]), B(&t.xyz[3 * tri[1]]), C(&t.xyz[3 * tri[2]]);
-    Eigen::Matrix<double, 3, 2> M;
-    M.col(0) = B - A;
-    M.col(1) = C - A;
-    const Eigen::Vector3d q(hits[i].point[0], hits[i].point[1], hits[i].point[2]);
-    const Eigen::Vector2d uv = M.colPivHouseholderQr().solve(q - A);
-    double u = std::clamp(uv[0], 0.0, 1.0), v = std::clamp(uv[1], 0.0, 1.0);
-    if (u + v > 1)
-    {
-      const double s = u + v;
-      u /= s;
-      v /= s;
-    }
-    m.weights[3 * i] = 1 - u - v;
-    m.weights[3 * i + 1] = u;
-    m.weights[3 * i + 2] = v;
+    m.face[i] = hits[i].face;
+    for (int k = 0; k < 3; ++k)
+      m.weights[3 * i + k] = hits[i].weights[static_cast<std::size_t>(k)];
   }
   return m;
 }
@@ -100,15 +81,11 @@ int vtkMSDM2::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* ref = vtkPolyData::GetData(inVec[0]);
   vtkPolyData* dis = vtkPolyData::GetData(inVec[1]);
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh a, b;
   if (!this->GetTriangles(inVec, a, b))
     return 1;
-  // Work on double-precision triangle copies (the locator needs a data set).
-  auto refTri = meshmark::PolyDataFromTriangles(a);
-  auto disTri = meshmark::PolyDataFromTriangles(b);
   // The "largest bounding-box dimension" is taken along the reference's
   // principal axes rather than the coordinate axes, so that rotating both
   // meshes leaves MSDM2 unchanged (for scans aligned with the axes the two
@@ -118,10 +95,10 @@ int vtkMSDM2::RequestData(vtkInformation*,
   o.c = this->StabilisingConstant;
   std::vector<double> local;
   this->DistortedToReference =
-    meshmark::Msdm2OneWay(a.view(), b.view(), Match(refTri, a, b), dim, o, &local);
+    meshmark::Msdm2OneWay(a.view(), b.view(), Match(a, b), dim, o, &local);
   this->UpdateProgress(0.5);
   this->ReferenceToDistorted =
-    meshmark::Msdm2OneWay(b.view(), a.view(), Match(disTri, b, a), dim, o, nullptr);
+    meshmark::Msdm2OneWay(b.view(), a.view(), Match(b, a), dim, o, nullptr);
   this->MSDM2 = 0.5 * (this->DistortedToReference + this->ReferenceToDistorted);
   output->ShallowCopy(dis);
   vtkNew<vtkDoubleArray> arr;

@@ -47,7 +47,6 @@ int vtkSurfaceDistance::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* ref = vtkPolyData::GetData(inVec[0]);
   vtkPolyData* dis = vtkPolyData::GetData(inVec[1]);
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh a, b;
@@ -62,7 +61,7 @@ int vtkSurfaceDistance::RequestData(vtkInformation*,
   // RMS over the area-uniform samples; the maxima also over the vertices
   // (as Metro samples vertices too): a maximum usually sits at a vertex.
   double rab, mab, rba, mba, vmax, unused;
-  const meshmark::ClosestPoints onDistorted(dis), onReference(ref);
+  const meshmark::ClosestPoints onDistorted(b), onReference(a);
   RmsAndMax(onDistorted.Distances(samplesA), rab, mab);
   RmsAndMax(onDistorted.Distances(a.xyz), unused, vmax);
   mab = std::max(mab, vmax);

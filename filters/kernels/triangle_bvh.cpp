@@ -1,0 +1,238 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "triangle_bvh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace meshmark
+{
+namespace
+{
+inline double Dot(const double* u, const double* v)
+{
+  return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+}
+inline double Dist2(const double* u, const double* v)
+{
+  const double d[3] = { u[0] - v[0], u[1] - v[1], u[2] - v[2] };
+  return Dot(d, d);
+}
+// Squared distance from p to an axis-aligned box (0 inside).
+inline double BoxDist2(const double* p, const double* lo, const double* hi)
+{
+  double s = 0;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double d = p[k] < lo[k] ? lo[k] - p[k] : (p[k] > hi[k] ? p[k] - hi[k] : 0.0);
+    s += d * d;
+  }
+  return s;
+}
+constexpr Index kLeafSize = 4;
+} // namespace
+
+void ClosestPointOnTriangle(const double* p,
+  const double* a,
+  const double* b,
+  const double* c,
+  double* closest,
+  double* weights)
+{
+  // Voronoi regions of the triangle's corners, edges and interior, decided
+  // by the signs of dot products with the edge vectors.
+  const double ab[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  const double ac[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+  const double ap[3] = { p[0] - a[0], p[1] - a[1], p[2] - a[2] };
+  auto set = [&](double wa, double wb, double wc)
+  {
+    weights[0] = wa;
+    weights[1] = wb;
+    weights[2] = wc;
+    for (int k = 0; k < 3; ++k)
+      closest[k] = wa * a[k] + wb * b[k] + wc * c[k];
+  };
+  const double d1 = Dot(ab, ap), d2 = Dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0)
+    return set(1, 0, 0);
+  const double bp[3] = { p[0] - b[0], p[1] - b[1], p[2] - b[2] };
+  const double d3 = Dot(ab, bp), d4 = Dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3)
+    return set(0, 1, 0);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+  {
+    const double den = d1 - d3;
+    const double v = den > 0 ? d1 / den : 0.0;
+    return set(1 - v, v, 0);
+  }
+  const double cp[3] = { p[0] - c[0], p[1] - c[1], p[2] - c[2] };
+  const double d5 = Dot(ab, cp), d6 = Dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6)
+    return set(0, 0, 1);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+  {
+    const double den = d2 - d6;
+    const double w = den > 0 ? d2 / den : 0.0;
+    return set(1 - w, 0, w);
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+  {
+    const double den = (d4 - d3) + (d5 - d6);
+    const double w = den > 0 ? (d4 - d3) / den : 0.0;
+    return set(0, 1 - w, w);
+  }
+  const double sum = va + vb + vc;
+  if (!(sum > 0))
+  {
+    // Degenerate (zero-area) triangle: the nearest corner.
+    const double da = Dist2(p, a), db = Dist2(p, b), dc = Dist2(p, c);
+    if (da <= db && da <= dc)
+      return set(1, 0, 0);
+    return db <= dc ? set(0, 1, 0) : set(0, 0, 1);
+  }
+  const double v = vb / sum, w = vc / sum;
+  set(1 - v - w, v, w);
+}
+
+TriangleBvh::TriangleBvh(const TriMeshView& mesh)
+  : mesh_(mesh)
+{
+  const Index n = static_cast<Index>(mesh.num_faces);
+  order_.resize(static_cast<std::size_t>(n));
+  std::vector<std::array<double, 3>> centroid(static_cast<std::size_t>(n));
+  for (Index f = 0; f < n; ++f)
+  {
+    order_[static_cast<std::size_t>(f)] = f;
+    for (int k = 0; k < 3; ++k)
+      centroid[static_cast<std::size_t>(f)][k] =
+        (mesh.xyz[3 * mesh.tri[3 * f] + k] + mesh.xyz[3 * mesh.tri[3 * f + 1] + k] +
+          mesh.xyz[3 * mesh.tri[3 * f + 2] + k]) /
+        3.0;
+  }
+  nodes_.reserve(static_cast<std::size_t>(2 * (n / kLeafSize + 1)));
+  if (n > 0)
+    Build(0, n, centroid);
+}
+
+Index TriangleBvh::Build(Index begin, Index end, std::vector<std::array<double, 3>>& centroid)
+{
+  const Index id = static_cast<Index>(nodes_.size());
+  nodes_.push_back({});
+  Node node;
+  for (int k = 0; k < 3; ++k)
+  {
+    node.lo[k] = std::numeric_limits<double>::infinity();
+    node.hi[k] = -std::numeric_limits<double>::infinity();
+  }
+  double clo[3] = { node.lo[0], node.lo[1], node.lo[2] };
+  double chi[3] = { node.hi[0], node.hi[1], node.hi[2] };
+  for (Index i = begin; i < end; ++i)
+  {
+    const Index f = order_[static_cast<std::size_t>(i)];
+    for (int c = 0; c < 3; ++c)
+    {
+      const double* x = mesh_.xyz + 3 * mesh_.tri[3 * f + c];
+      for (int k = 0; k < 3; ++k)
+      {
+        node.lo[k] = std::min(node.lo[k], x[k]);
+        node.hi[k] = std::max(node.hi[k], x[k]);
+      }
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      clo[k] = std::min(clo[k], centroid[static_cast<std::size_t>(f)][k]);
+      chi[k] = std::max(chi[k], centroid[static_cast<std::size_t>(f)][k]);
+    }
+  }
+  if (end - begin <= kLeafSize)
+  {
+    node.first = begin;
+    node.count = end - begin;
+    nodes_[static_cast<std::size_t>(id)] = node;
+    return id;
+  }
+  int axis = 0;
+  for (int k = 1; k < 3; ++k)
+    if (chi[k] - clo[k] > chi[axis] - clo[axis])
+      axis = k;
+  const Index mid = begin + (end - begin) / 2;
+  // Median split; ties between equal centroids broken by face index, so the
+  // tree is the same on every run.
+  std::nth_element(order_.begin() + begin,
+    order_.begin() + mid,
+    order_.begin() + end,
+    [&](Index x, Index y)
+    {
+      const double cx = centroid[static_cast<std::size_t>(x)][axis];
+      const double cy = centroid[static_cast<std::size_t>(y)][axis];
+      return cx < cy || (cx == cy && x < y);
+    });
+  Build(begin, mid, centroid);
+  node.first = Build(mid, end, centroid);
+  node.count = 0;
+  nodes_[static_cast<std::size_t>(id)] = node;
+  return id;
+}
+
+ClosestHit TriangleBvh::Closest(const double* p) const
+{
+  ClosestHit best;
+  double best2 = std::numeric_limits<double>::infinity();
+  if (nodes_.empty())
+  {
+    best.distance = best2;
+    return best;
+  }
+  Index stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  double q[3], w[3];
+  while (top > 0)
+  {
+    const Index id = stack[--top];
+    const Node& node = nodes_[static_cast<std::size_t>(id)];
+    if (BoxDist2(p, node.lo, node.hi) > best2)
+      continue;
+    if (node.count > 0)
+    {
+      for (Index i = node.first; i < node.first + node.count; ++i)
+      {
+        const Index f = order_[static_cast<std::size_t>(i)];
+        const Index* t = mesh_.tri + 3 * f;
+        ClosestPointOnTriangle(
+          p, mesh_.xyz + 3 * t[0], mesh_.xyz + 3 * t[1], mesh_.xyz + 3 * t[2], q, w);
+        const double d2 = Dist2(p, q);
+        if (d2 < best2 || (d2 == best2 && f < best.face))
+        {
+          best2 = d2;
+          best.face = f;
+          std::copy(q, q + 3, best.point.begin());
+          std::copy(w, w + 3, best.weights.begin());
+        }
+      }
+      continue;
+    }
+    // Visit the nearer child first (pushed last).
+    const Index left = id + 1, right = node.first;
+    const Node& l = nodes_[static_cast<std::size_t>(left)];
+    const Node& r = nodes_[static_cast<std::size_t>(right)];
+    const double dl = BoxDist2(p, l.lo, l.hi), dr = BoxDist2(p, r.lo, r.hi);
+    if (dl <= dr)
+    {
+      stack[top++] = right;
+      stack[top++] = left;
+    }
+    else
+    {
+      stack[top++] = left;
+      stack[top++] = right;
+    }
+  }
+  best.distance = std::sqrt(best2);
+  return best;
+}
+
+} // namespace meshmark

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Closest point on a triangle mesh: a bounding-volume hierarchy of the
+// triangles (median splits, built on one thread) and an exact point-triangle
+// query. Between equally close triangles the lowest index wins, so results
+// never depend on traversal or thread order.
+#pragma once
+
+#include "mesh_types.h"
+
+#include <array>
+#include <vector>
+
+namespace meshmark
+{
+struct ClosestHit
+{
+  double distance = 0;
+  Index face = -1;
+  std::array<double, 3> point{};
+  std::array<double, 3> weights{}; // barycentric weights of the face's corners
+};
+
+/// Exact closest point of triangle (a, b, c) to p, with barycentric weights.
+void ClosestPointOnTriangle(const double* p,
+  const double* a,
+  const double* b,
+  const double* c,
+  double* closest,
+  double* weights);
+
+class TriangleBvh
+{
+public:
+  /// The mesh must outlive the hierarchy.
+  explicit TriangleBvh(const TriMeshView& mesh);
+
+  ClosestHit Closest(const double* p) const;
+
+private:
+  struct Node
+  {
+    double lo[3], hi[3];
+    Index first, count; // leaf: range in order_; inner: count = 0, first = right child
+  };
+  Index Build(Index begin, Index end, std::vector<std::array<double, 3>>& centroid);
+  TriMeshView mesh_;
+  std::vector<Node> nodes_;
+  std::vector<Index> order_;
+};
+} // namespace meshmark
