@@ -41,3 +41,11 @@ foreach(c ${cli_cases})
   set_tests_properties(cli.${c} PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}"
     TIMEOUT 300)
 endforeach()
+
+add_executable(test_geodesic test_geodesic.cpp test_support.cpp)
+target_link_libraries(test_geodesic PRIVATE meshmark_kernels meshmark_cgal_geodesics MeshMark::IO
+  MeshMark::Core VTK::CommonCore VTK::CommonDataModel VTK::FiltersModeling GTest::gtest_main)
+vtk_module_autoinit(TARGETS test_geodesic MODULES MeshMark::IO MeshMark::Core
+  VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
+gtest_discover_tests(test_geodesic DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")

@@ -5,6 +5,8 @@ add_library(meshmark_kernels STATIC
   attack_reorder.cpp
   attack_similarity.cpp
   cho_vertex_norm.cpp
+  fast_marching.cpp
+  geodesic_watermark.cpp
   histogram_mapping.cpp
   mesh_adjacency.cpp
   keyed_prf.cpp
@@ -16,6 +18,7 @@ add_library(meshmark_kernels STATIC
   payload_codec.cpp
   surface_sampling.cpp
   triangle_bvh.cpp
+  volume_moments.cpp
 )
 target_include_directories(meshmark_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_kernels
@@ -29,3 +32,8 @@ find_package(CGAL REQUIRED)
 add_library(meshmark_cgal STATIC cgal_mesh_ops.cpp)
 target_link_libraries(meshmark_cgal PUBLIC meshmark_kernels PRIVATE CGAL::CGAL)
 set_target_properties(meshmark_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Reference geodesics (exact and heat method) for tests and benchmarks only.
+add_library(meshmark_cgal_geodesics STATIC cgal_geodesics.cpp)
+target_link_libraries(meshmark_cgal_geodesics PUBLIC meshmark_kernels PRIVATE CGAL::CGAL Eigen3::Eigen)
+target_compile_definitions(meshmark_cgal_geodesics PRIVATE CGAL_EIGEN3_ENABLED)

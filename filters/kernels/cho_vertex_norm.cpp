@@ -82,30 +82,6 @@ NormBins BuildBins(const TriMeshView& m, const double* xyz, std::size_t nbins, b
   return h;
 }
 
-// Normalised value of a norm inside its bin: y in [0, 1] for the mean
-// variant, x in [-1, 1] for the variance variant.
-double Normalise(ChoVariant v, double rho, double lo, double hi)
-{
-  const double t = hi > lo ? std::clamp((rho - lo) / (hi - lo), 0.0, 1.0) : 0.5;
-  return v == ChoVariant::Mean ? t : 2.0 * t - 1.0;
-}
-
-double Denormalise(ChoVariant v, double x, double lo, double hi)
-{
-  const double t = v == ChoVariant::Mean ? x : 0.5 * (x + 1.0);
-  return lo + t * (hi - lo);
-}
-
-// The statistic's value for "no mark" and the strength scale of one soft unit.
-double Neutral(ChoVariant v)
-{
-  return v == ChoVariant::Mean ? 0.5 : 1.0 / 3.0;
-}
-double Scale(ChoVariant v, double alpha)
-{
-  return v == ChoVariant::Mean ? alpha : alpha / 3.0;
-}
-
 // Statistic of bin b in soft units, and its mapping values y.
 double BinSoft(const NormBins& h,
   std::size_t b,
@@ -120,14 +96,11 @@ double BinSoft(const NormBins& h,
   for (std::size_t j = 0; j < n; ++j)
   {
     const std::size_t i = h.members[h.start[b] + j];
-    const double x = Normalise(o.variant, h.rho[i], lo, hi);
-    y[j] = o.variant == ChoVariant::Mean ? x : x * x;
+    const double x = NormaliseInBin(o.variant, h.rho[i], lo, hi);
+    y[j] = MappingValue(o.variant, x);
     w[j] = h.weight.empty() ? 1.0 : h.weight[i];
   }
-  if (n == 0)
-    return 0.0;
-  const double s = MappedMoment(y.data(), w.data(), n, 1.0);
-  return (s - Neutral(o.variant)) / Scale(o.variant, o.strength);
+  return SoftStatistic(o.variant, y.data(), w.data(), n, o.strength);
 }
 } // namespace
 
@@ -155,7 +128,7 @@ ChoEmbedResult ChoEmbed(const TriMeshView& m,
   // A pass fixes the centre and bins from the current coordinates and maps
   // each bin that misses its target. Moving vertices shifts the centre a
   // little, so passes repeat until every bin holds (usually after 2).
-  const double neutral = Neutral(o.variant), scale = Scale(o.variant, o.strength);
+  const double neutral = NeutralStatistic(o.variant), scale = StatisticScale(o.variant, o.strength);
   for (int pass = 0; pass < o.max_passes; ++pass)
   {
     const NormBins h = BuildBins(m, res.xyz.data(), nbins, o.area_weighted);
@@ -191,9 +164,9 @@ ChoEmbedResult ChoEmbed(const TriMeshView& m,
           for (std::size_t j = 0; j < y.size(); ++j)
           {
             const std::size_t i = h.members[h.start[b] + j];
-            const double x = Normalise(o.variant, h.rho[i], lo, hi);
-            const double xm = (x < 0 ? -1.0 : 1.0) * std::pow(std::fabs(x), sol.k);
-            const double rho2 = Denormalise(o.variant, xm, lo, hi);
+            const double x = NormaliseInBin(o.variant, h.rho[i], lo, hi);
+            const double xm = MapNormalised(x, sol.k);
+            const double rho2 = DenormaliseInBin(o.variant, xm, lo, hi);
             if (h.rho[i] > 0)
             {
               // Radial move about the centre; each vertex is in one bin only,

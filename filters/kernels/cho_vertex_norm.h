@@ -3,6 +3,7 @@
 // method I (bin means) and method II (bin variances).
 #pragma once
 
+#include "histogram_mapping.h"
 #include "mesh_types.h"
 
 #include <cstdint>
@@ -11,11 +12,9 @@
 
 namespace meshmark
 {
-enum class ChoVariant
-{
-  Mean,    // method I: normalised norms in [0,1], mean vs 1/2
-  Variance // method II: normalised norms in [-1,1], second moment vs 1/3
-};
+// Method I (bin means, norms normalised to [0,1]) or method II (bin second
+// moments, norms normalised to [-1,1]).
+using ChoVariant = HistogramStatistic;
 
 struct ChoOptions
 {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "histogram_mapping.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -113,5 +114,42 @@ MappingSolution SolveMappingExponent(const double* y, const double* w, std::size
   sol.k = k;
   sol.achieved = s;
   return sol;
+}
+double NormaliseInBin(HistogramStatistic s, double value, double lo, double hi)
+{
+  const double t = hi > lo ? std::clamp((value - lo) / (hi - lo), 0.0, 1.0) : 0.5;
+  return s == HistogramStatistic::Mean ? t : 2.0 * t - 1.0;
+}
+
+double DenormaliseInBin(HistogramStatistic s, double x, double lo, double hi)
+{
+  const double t = s == HistogramStatistic::Mean ? x : 0.5 * (x + 1.0);
+  return lo + t * (hi - lo);
+}
+
+double NeutralStatistic(HistogramStatistic s)
+{
+  return s == HistogramStatistic::Mean ? 0.5 : 1.0 / 3.0;
+}
+
+double StatisticScale(HistogramStatistic s, double alpha)
+{
+  return s == HistogramStatistic::Mean ? alpha : alpha / 3.0;
+}
+
+double SoftStatistic(HistogramStatistic s,
+  const double* y,
+  const double* w,
+  std::size_t n,
+  double alpha)
+{
+  if (n == 0)
+    return 0.0;
+  return (MappedMoment(y, w, n, 1.0) - NeutralStatistic(s)) / StatisticScale(s, alpha);
+}
+
+double MapNormalised(double x, double k)
+{
+  return (x < 0 ? -1.0 : 1.0) * std::pow(std::fabs(x), k);
 }
 } // namespace meshmark

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Fast marching on triangle meshes (Kimmel & Sethian, PNAS 1998): geodesic
+// distances from a source point inside a triangle.
+//
+// A Dijkstra-like front with a binary heap accepts vertices in order of
+// distance, O(N log N). A vertex C of a triangle (A, B, C) with A and B
+// accepted gets the planar wavefront solution: the virtual point source S in
+// the triangle's plane with |SA| = dA and |SB| = dB, on the far side of AB,
+// gives dC = |SC| when the ray S -> C crosses the edge AB; otherwise (and
+// always as a candidate) dC = dA + |AC| or dB + |BC|.
+//
+// Obtuse angles at C break the monotone update. Following Kimmel & Sethian,
+// such an angle is split at set-up: the triangles across AB are unfolded
+// into the plane of (A, B, C), one after another, until a vertex D falls
+// inside the section where the angles ACD and DCB are both acute; C is then
+// updated from the virtual triangles (A, D, C) and (D, B, C), D kept at its
+// unfolded position relative to the edge AB.
+#pragma once
+
+#include "mesh_types.h"
+
+#include <array>
+#include <functional>
+#include <vector>
+
+namespace meshmark
+{
+/// A point on the surface: inside (or on) triangle `face`.
+struct SurfacePoint
+{
+  Index face = -1;
+  std::array<double, 3> point{};
+};
+
+class FastMarching
+{
+public:
+  /// Topology and the obtuse-angle splits come from `mesh` (its geometry at
+  /// this moment); the mesh's index arrays must outlive the object.
+  explicit FastMarching(const TriMeshView& mesh);
+
+  /// Geodesic distance of every vertex from the source (inf where the
+  /// front cannot reach: another connected component).
+  std::vector<double> Distances(const SurfacePoint& source);
+
+  /// What the front knows when it accepts a vertex.
+  struct Front
+  {
+    Index vertex;
+    double distance;                 // tentative distance from accepted vertices
+    std::array<double, 3> direction; // unit propagation direction at the vertex
+  };
+  /// Called as each vertex is accepted; may move that vertex (in the memory
+  /// behind `xyz` given to March) and returns the distance it keeps.
+  using Visitor = std::function<double(const Front&)>;
+
+  /// Marching over the coordinates `xyz` (read as the front advances, so a
+  /// visitor may change the accepted vertex). `order` receives the
+  /// acceptance order when non-null.
+  std::vector<double> March(const SurfacePoint& source,
+    const double* xyz,
+    const Visitor& visit,
+    std::vector<Index>* order = nullptr);
+
+  /// During March (from a visitor): the distance vertex v would have at
+  /// position p, from its already accepted neighbours; direction receives
+  /// the propagation direction there (may be null).
+  double Evaluate(Index v, const double* p, double* direction) const;
+
+  /// Number of obtuse angles split by unfolding, and those left unsplit
+  /// (boundary reached or no vertex in the section within the search).
+  std::size_t NumSplits() const { return split_vertex_.size(); }
+  std::size_t NumUnsplit() const { return unsplit_; }
+
+private:
+  void BuildSplits();
+  TriMeshView mesh_;
+  const double* xyz_ = nullptr; // coordinates of the current march
+  std::vector<Index> vf_start_, vf_;
+  std::vector<int> split_of_corner_; // per face corner: split index or -1
+  std::vector<Index> split_vertex_;  // D
+  std::vector<double> split_s_, split_t_;
+  std::vector<Index> dep_start_, dep_corner_; // per D: corners it supports
+  std::size_t unsplit_ = 0;
+  std::vector<double> dist_;
+  std::vector<char> accepted_;
+};
+} // namespace meshmark

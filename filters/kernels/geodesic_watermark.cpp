@@ -1,0 +1,362 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "geodesic_watermark.h"
+
+#include "keyed_prf.h"
+#include "triangle_bvh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace meshmark
+{
+GeodesicStrips BuildGeodesicStrips(const std::vector<double>& d,
+  std::size_t num_strips,
+  double trim)
+{
+  GeodesicStrips s;
+  s.num_strips = num_strips;
+  s.strip_of.assign(d.size(), -1);
+  std::vector<Index> finite;
+  finite.reserve(d.size());
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (std::isfinite(d[i]))
+      finite.push_back(static_cast<Index>(i));
+  if (finite.size() < 2 || num_strips == 0)
+    return s;
+  // Order by (distance, index): ranks are unambiguous.
+  auto less = [&](Index a, Index b)
+  {
+    const double da = d[static_cast<std::size_t>(a)], db = d[static_cast<std::size_t>(b)];
+    return da < db || (da == db && a < b);
+  };
+  const std::size_t n = finite.size();
+  const std::size_t cut =
+    static_cast<std::size_t>(std::floor(std::clamp(trim, 0.0, 0.49) * static_cast<double>(n)));
+  const std::size_t lo = cut, hi = n - 1 - cut;
+  std::nth_element(
+    finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(lo), finite.end(), less);
+  s.vmin = finite[lo];
+  std::nth_element(
+    finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(hi), finite.end(), less);
+  s.vmax = finite[hi];
+  s.dmin = d[static_cast<std::size_t>(s.vmin)];
+  s.dmax = d[static_cast<std::size_t>(s.vmax)];
+  if (!(s.dmax > s.dmin))
+    return s;
+  const double width = (s.dmax - s.dmin) / static_cast<double>(num_strips);
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d[i] > s.dmin && d[i] < s.dmax)
+    {
+      const auto b = static_cast<long>((d[i] - s.dmin) / width);
+      s.strip_of[i] = static_cast<int>(std::clamp(b, 0L, static_cast<long>(num_strips) - 1));
+    }
+  return s;
+}
+
+std::vector<std::size_t> GeodesicStripAssignment(const std::string& key, std::size_t num_bits)
+{
+  return KeyedStream(key, "geodesic-strip-assignment").Permutation(num_bits);
+}
+
+namespace
+{
+// Vertices of each strip, in index order.
+std::vector<std::vector<Index>> StripMembers(const GeodesicStrips& s)
+{
+  std::vector<std::vector<Index>> m(s.num_strips);
+  for (std::size_t i = 0; i < s.strip_of.size(); ++i)
+    if (s.strip_of[i] >= 0)
+      m[static_cast<std::size_t>(s.strip_of[i])].push_back(static_cast<Index>(i));
+  return m;
+}
+
+void MappingValues(const std::vector<double>& d,
+  const GeodesicStrips& s,
+  std::size_t b,
+  const std::vector<Index>& members,
+  HistogramStatistic stat,
+  std::vector<double>& y)
+{
+  y.resize(members.size());
+  for (std::size_t j = 0; j < members.size(); ++j)
+    y[j] = MappingValue(
+      stat, NormaliseInBin(stat, d[static_cast<std::size_t>(members[j])], s.Lower(b), s.Upper(b)));
+}
+
+double Dist(const double* a, const double* b)
+{
+  return std::sqrt(
+    (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+void FaceNormal(const double* a, const double* b, const double* c, double* n)
+{
+  const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+  n[0] = u[1] * w[2] - u[2] * w[1];
+  n[1] = u[2] * w[0] - u[0] * w[2];
+  n[2] = u[0] * w[1] - u[1] * w[0];
+}
+
+// The vertex placement of one pass, from the original coordinates.
+struct Placement
+{
+  const TriMeshView& mesh;
+  const GeodesicOptions& o;
+  std::vector<Index> vf_start, vf; // vertex -> faces
+  std::vector<double> min_edge;    // shortest original edge at each vertex
+
+  Placement(const TriMeshView& m, const GeodesicOptions& opt)
+    : mesh(m)
+    , o(opt)
+  {
+    const std::size_t n = m.num_vertices;
+    vf_start.assign(n + 1, 0);
+    min_edge.assign(n, std::numeric_limits<double>::infinity());
+    for (std::size_t f = 0; f < m.num_faces; ++f)
+      for (int k = 0; k < 3; ++k)
+      {
+        const Index a = m.tri[3 * f + k], b = m.tri[3 * f + (k + 1) % 3];
+        ++vf_start[static_cast<std::size_t>(a) + 1];
+        const double l = Dist(m.xyz + 3 * a, m.xyz + 3 * b);
+        min_edge[static_cast<std::size_t>(a)] = std::min(min_edge[static_cast<std::size_t>(a)], l);
+        min_edge[static_cast<std::size_t>(b)] = std::min(min_edge[static_cast<std::size_t>(b)], l);
+      }
+    for (std::size_t i = 0; i < n; ++i)
+      vf_start[i + 1] += vf_start[i];
+    vf.resize(3 * m.num_faces);
+    std::vector<Index> fill(vf_start.begin(), vf_start.end() - 1);
+    for (std::size_t f = 0; f < m.num_faces; ++f)
+      for (int k = 0; k < 3; ++k)
+        vf[static_cast<std::size_t>(fill[static_cast<std::size_t>(m.tri[3 * f + k])]++)] =
+          static_cast<Index>(f);
+  }
+
+  // Closest point to q on the original triangles around v.
+  void Project(Index v, const double* q, double* out) const
+  {
+    double best = std::numeric_limits<double>::infinity();
+    for (Index j = vf_start[static_cast<std::size_t>(v)];
+         j < vf_start[static_cast<std::size_t>(v) + 1];
+         ++j)
+    {
+      const Index* t = mesh.tri + 3 * vf[static_cast<std::size_t>(j)];
+      double c[3], w[3];
+      ClosestPointOnTriangle(
+        q, mesh.xyz + 3 * t[0], mesh.xyz + 3 * t[1], mesh.xyz + 3 * t[2], c, w);
+      const double d = Dist(q, c);
+      if (d < best)
+      {
+        best = d;
+        std::copy(c, c + 3, out);
+      }
+    }
+  }
+
+  // True when no triangle around v flips (against its original normal)
+  // with v at p and the neighbours where they are now.
+  bool NoFlip(Index v, const double* p, const std::vector<double>& cur) const
+  {
+    for (Index j = vf_start[static_cast<std::size_t>(v)];
+         j < vf_start[static_cast<std::size_t>(v) + 1];
+         ++j)
+    {
+      const Index* t = mesh.tri + 3 * vf[static_cast<std::size_t>(j)];
+      const double* now[3];
+      for (int k = 0; k < 3; ++k)
+        now[k] = t[k] == v ? p : cur.data() + 3 * t[k];
+      double n0[3], n1[3];
+      FaceNormal(mesh.xyz + 3 * t[0], mesh.xyz + 3 * t[1], mesh.xyz + 3 * t[2], n0);
+      FaceNormal(now[0], now[1], now[2], n1);
+      const double dot = n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2];
+      const double l0 = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
+      const double l1 = std::sqrt(n1[0] * n1[0] + n1[1] * n1[1] + n1[2] * n1[2]);
+      // A flip, or a triangle squeezed to a sliver, is refused.
+      if (!(dot > 0.2 * l0 * l1))
+        return false;
+    }
+    return true;
+  }
+};
+} // namespace
+
+std::vector<double> StripSoftValues(const std::vector<double>& d,
+  const GeodesicStrips& s,
+  const GeodesicOptions& o)
+{
+  std::vector<double> soft(s.num_strips, 0.0);
+  if (!(s.dmax > s.dmin))
+    return soft;
+  const auto members = StripMembers(s);
+  std::vector<double> y;
+  for (std::size_t b = 0; b < s.num_strips; ++b)
+  {
+    MappingValues(d, s, b, members[b], o.statistic, y);
+    soft[b] = SoftStatistic(o.statistic, y.data(), nullptr, y.size(), o.strength);
+  }
+  return soft;
+}
+
+GeodesicExtractResult GeodesicExtract(const TriMeshView& mesh,
+  const SurfacePoint& source,
+  const std::vector<std::size_t>& assignment,
+  const GeodesicOptions& o)
+{
+  const std::size_t nstrips = assignment.size();
+  if (nstrips == 0)
+    throw std::invalid_argument("geodesic extraction: no bits");
+  FastMarching fm(mesh);
+  GeodesicExtractResult r;
+  r.distance = fm.Distances(source);
+  const GeodesicStrips s = BuildGeodesicStrips(r.distance, nstrips, o.trim);
+  const auto soft = StripSoftValues(r.distance, s, o);
+  r.soft.resize(nstrips);
+  for (std::size_t i = 0; i < nstrips; ++i)
+    r.soft[i] = soft[assignment[i]];
+  r.strip_of = s.strip_of;
+  return r;
+}
+
+GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
+  const std::vector<std::uint8_t>& bits,
+  const std::vector<std::size_t>& assignment,
+  const GeodesicOptions& o,
+  const SourceFinder& find_source)
+{
+  const std::size_t nstrips = bits.size();
+  if (nstrips == 0 || assignment.size() != nstrips)
+    throw std::invalid_argument("geodesic embedding: bits and strip assignment differ in size");
+  if (mesh.num_vertices < 4 * nstrips)
+    throw InputError("mesh has " + std::to_string(mesh.num_vertices) + " vertices: too few for " +
+                     std::to_string(nstrips) + " strips");
+  if (!(o.strength > 0 && o.strength < 0.5))
+    throw std::invalid_argument("geodesic strength must lie in (0, 0.5)");
+  std::vector<int> wanted(nstrips);
+  for (std::size_t i = 0; i < nstrips; ++i)
+    wanted[assignment[i]] = bits[i] ? 1 : -1;
+
+  const std::vector<double> original(mesh.xyz, mesh.xyz + 3 * mesh.num_vertices);
+  FastMarching fm(mesh);
+  const Placement place(mesh, o);
+  const double neutral = NeutralStatistic(o.statistic);
+  std::vector<double> boost(nstrips, 1.0);
+  GeodesicEmbedResult res;
+  SurfacePoint source = find_source(original);
+
+  for (int pass = 0; pass < std::max(1, o.max_passes); ++pass)
+  {
+    // Targets from the original distances.
+    const std::vector<double> d0 = fm.Distances(source);
+    const GeodesicStrips s = BuildGeodesicStrips(d0, nstrips, o.trim);
+    if (!(s.dmax > s.dmin))
+      throw InputError("geodesic embedding: the distances from the source span no range");
+    const auto members = StripMembers(s);
+    std::vector<double> target(mesh.num_vertices, std::numeric_limits<double>::quiet_NaN());
+    std::vector<double> y;
+    for (std::size_t b = 0; b < nstrips; ++b)
+    {
+      MappingValues(d0, s, b, members[b], o.statistic, y);
+      if (y.size() < 2)
+        continue;
+      const double goal = neutral + wanted[b] * boost[b] * StatisticScale(o.statistic, o.strength);
+      const MappingSolution sol = SolveMappingExponent(y.data(), nullptr, y.size(), goal);
+      for (const Index v : members[b])
+      {
+        const double x =
+          NormaliseInBin(o.statistic, d0[static_cast<std::size_t>(v)], s.Lower(b), s.Upper(b));
+        target[static_cast<std::size_t>(v)] =
+          DenormaliseInBin(o.statistic, MapNormalised(x, sol.k), s.Lower(b), s.Upper(b));
+      }
+    }
+    std::vector<char> pinned(mesh.num_vertices, 0);
+    if (s.vmin >= 0)
+      pinned[static_cast<std::size_t>(s.vmin)] = 1;
+    if (s.vmax >= 0)
+      pinned[static_cast<std::size_t>(s.vmax)] = 1;
+    for (int k = 0; k < 3; ++k)
+      pinned[static_cast<std::size_t>(mesh.tri[3 * source.face + k])] = 1;
+
+    // Placement, in front order.
+    std::vector<double> cur = original;
+    const double tol = 1e-4 * (s.dmax - s.dmin) / static_cast<double>(nstrips);
+    std::size_t short_of = 0;
+    auto visit = [&](const FastMarching::Front& f) -> double
+    {
+      const auto vi = static_cast<std::size_t>(f.vertex);
+      const double goal = target[vi];
+      if (pinned[vi] || std::isnan(goal) || std::fabs(goal - f.distance) <= tol)
+        return f.distance;
+      const double* x0 = original.data() + 3 * vi;
+      const double bound = o.max_step * place.min_edge[vi];
+      double step = goal - f.distance, p[3], q[3], best[3] = { x0[0], x0[1], x0[2] };
+      double bestErr = std::fabs(goal - f.distance), dBest = f.distance;
+      for (int it = 0; it < o.max_iterations; ++it)
+      {
+        step = std::clamp(step, -bound, bound);
+        for (int k = 0; k < 3; ++k)
+          q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
+        place.Project(f.vertex, q, p);
+        int halvings = 0;
+        while ((Dist(p, x0) > bound || !place.NoFlip(f.vertex, p, cur)) && halvings < 8)
+        {
+          step *= 0.5;
+          for (int k = 0; k < 3; ++k)
+            q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
+          place.Project(f.vertex, q, p);
+          ++halvings;
+        }
+        if (halvings == 8)
+          break;
+        const double d = fm.Evaluate(f.vertex, p, nullptr);
+        const double err = goal - d;
+        if (std::fabs(err) < bestErr)
+        {
+          bestErr = std::fabs(err);
+          dBest = d;
+          std::copy(p, p + 3, best);
+        }
+        if (std::fabs(err) <= tol)
+          break;
+        step += err; // the distance grows about one for one along the front
+      }
+      std::copy(best, best + 3, cur.begin() + static_cast<std::ptrdiff_t>(3 * vi));
+      short_of += bestErr > 0.01 * (s.dmax - s.dmin) / static_cast<double>(nstrips);
+      return dBest;
+    };
+    fm.March(source, cur.data(), visit);
+
+    // Blind verification on the result: its own source, marching, strips.
+    const SurfacePoint found = find_source(cur);
+    FastMarching checker(TriMeshView{ cur.data(), mesh.num_vertices, mesh.tri, mesh.num_faces });
+    std::vector<double> dW = checker.Distances(found);
+    const GeodesicStrips sW = BuildGeodesicStrips(dW, nstrips, o.trim);
+    const auto soft = StripSoftValues(dW, sW, o);
+    std::size_t failing = 0;
+    for (std::size_t b = 0; b < nstrips; ++b)
+      failing += wanted[b] * soft[b] < 0.5;
+    const bool better = pass == 0 || failing < res.strips_unreached;
+    if (better)
+    {
+      res.xyz = cur;
+      res.strip_of = sW.strip_of;
+      res.distance = std::move(dW);
+      res.strip_soft = soft;
+      res.strips_unreached = failing;
+      res.vertices_unreached = short_of;
+      res.source = found;
+    }
+    res.passes = pass + 1;
+    if (failing == 0)
+      break;
+    // Next pass: read from the source the result will be read from, and
+    // push the strips that fell short harder.
+    for (std::size_t b = 0; b < nstrips; ++b)
+      if (wanted[b] * soft[b] < 0.5)
+        boost[b] = std::min(boost[b] * 1.5, 0.45 / o.strength);
+    source = found;
+  }
+  return res;
+}
+} // namespace meshmark

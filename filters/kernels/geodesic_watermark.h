@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Geodesic front propagation watermark of Luo & Bors (IEEE TIP 2011):
+// histograms of geodesic distances from a key-driven source, one bit per
+// iso-geodesic strip (ProMean: strip mean vs 1/2; ProVar: second moment vs
+// 1/3), embedded by the vertex placement scheme (VPS): in front order, each
+// strip vertex slides over the surface along the front's direction until
+// fast marching gives it its target distance.
+//
+// Our VPS: the vertex starts at its original place and moves by s along the
+// propagation direction; the point is projected back onto the original
+// triangles around the vertex (so it stays on the input surface), and s is
+// corrected from the distance that fast marching computes there from the
+// already accepted vertices (at most max_iterations steps). The move is
+// bounded by max_step times the shortest edge at the vertex, and halved
+// while any triangle around it would flip.
+//
+// Strips: dmin and dmax are the distances of the vertices at ranks
+// trim * N and (1 - trim) * N (the few vertices nearest the source and at
+// the far extremity are ignored); N strips of equal width between them.
+// Those two vertices, the vertices outside (dmin, dmax) and the source
+// triangle's corners are never moved, so the strips found at extraction are
+// the ones used at embedding.
+#pragma once
+
+#include "fast_marching.h"
+#include "histogram_mapping.h"
+#include "mesh_types.h"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace meshmark
+{
+struct GeodesicOptions
+{
+  HistogramStatistic statistic = HistogramStatistic::Mean;
+  double strength = 0.1;   // alpha
+  double trim = 0.005;     // fraction of vertices ignored at each end
+  int max_passes = 4;      // embed, verify blind, strengthen failing strips
+  int max_iterations = 50; // VPS steps per vertex (the paper's limit)
+  double max_step = 0.45;  // bound of a move, in shortest incident edges
+};
+
+struct GeodesicStrips
+{
+  double dmin = 0, dmax = 0;
+  Index vmin = -1, vmax = -1; // the vertices that define dmin and dmax
+  std::vector<int> strip_of;  // -1 outside the strips
+  std::size_t num_strips = 0;
+  double Lower(std::size_t b) const
+  {
+    return dmin + (dmax - dmin) * static_cast<double>(b) / static_cast<double>(num_strips);
+  }
+  double Upper(std::size_t b) const { return Lower(b + 1); }
+};
+
+GeodesicStrips BuildGeodesicStrips(const std::vector<double>& distance,
+  std::size_t num_strips,
+  double trim);
+
+/// Strip of bit i = assignment[i]: a key-driven permutation.
+std::vector<std::size_t> GeodesicStripAssignment(const std::string& key, std::size_t num_bits);
+
+/// Per-strip statistic in soft units (+-1 at the strength).
+std::vector<double> StripSoftValues(const std::vector<double>& distance,
+  const GeodesicStrips& strips,
+  const GeodesicOptions& options);
+
+/// Finds the source on a mesh with the given coordinates (the caller's
+/// alignment and line intersection); the topology is the embedded mesh's.
+using SourceFinder = std::function<SurfacePoint(const std::vector<double>& xyz)>;
+
+struct GeodesicEmbedResult
+{
+  std::vector<double> xyz;
+  std::vector<int> strip_of;
+  std::vector<double> distance;   // geodesic distance on the result
+  std::vector<double> strip_soft; // blind statistic per strip on the result
+  int passes = 0;
+  std::size_t strips_unreached = 0;   // strips not carrying their bit at the end
+  std::size_t vertices_unreached = 0; // strip vertices short of their target
+  SurfacePoint source;                // the source the result is read from
+};
+
+GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
+  const std::vector<std::uint8_t>& bits,
+  const std::vector<std::size_t>& assignment,
+  const GeodesicOptions& options,
+  const SourceFinder& find_source);
+
+struct GeodesicExtractResult
+{
+  std::vector<double> soft; // one per bit
+  std::vector<int> strip_of;
+  std::vector<double> distance;
+};
+
+GeodesicExtractResult GeodesicExtract(const TriMeshView& mesh,
+  const SurfacePoint& source,
+  const std::vector<std::size_t>& assignment,
+  const GeodesicOptions& options);
+} // namespace meshmark

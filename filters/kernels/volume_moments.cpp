@@ -1,0 +1,226 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "volume_moments.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace meshmark
+{
+namespace
+{
+double H3(double a, double b, double c)
+{
+  return a * a * a + b * b * b + c * c * c + a * a * (b + c) + b * b * (a + c) + c * c * (a + b) +
+         a * b * c;
+}
+
+// Per-element measure (signed tetra volume, or triangle area) and the
+// closed-form factors for degrees 1, 2, 3.
+struct Element
+{
+  double measure;
+  double f1, f2, f3; // integral (w.x)^d = measure * f_d * h_d
+  double tensor;     // integral x x^T = measure * tensor * (sum v v^T + s s^T)
+};
+
+Element MakeElement(bool surface,
+  const Eigen::Vector3d& a,
+  const Eigen::Vector3d& b,
+  const Eigen::Vector3d& c)
+{
+  if (surface)
+    return { 0.5 * (b - a).cross(c - a).norm(), 1.0 / 3.0, 1.0 / 6.0, 1.0 / 10.0, 1.0 / 12.0 };
+  return { a.dot(b.cross(c)) / 6.0, 1.0 / 4.0, 1.0 / 10.0, 1.0 / 20.0, 1.0 / 20.0 };
+}
+
+Eigen::Vector3d Vertex(const TriMeshView& m, Index i)
+{
+  return Eigen::Vector3d(m.xyz[3 * i], m.xyz[3 * i + 1], m.xyz[3 * i + 2]);
+}
+} // namespace
+
+std::array<double, 16> MomentFrame::Matrix() const
+{
+  std::array<double, 16> m{};
+  for (int r = 0; r < 3; ++r)
+  {
+    double t = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      m[4 * r + k] = axes[r][k];
+      t -= axes[r][k] * centre[k];
+    }
+    m[4 * r + 3] = t;
+  }
+  m[15] = 1;
+  return m;
+}
+
+MomentFrame MomentFrame::WithSigns(bool flip1, bool flip2) const
+{
+  MomentFrame f = *this;
+  for (int k = 0; k < 3; ++k)
+  {
+    if (flip1)
+      f.axes[0][k] = -f.axes[0][k];
+    if (flip2)
+      f.axes[1][k] = -f.axes[1][k];
+  }
+  if (flip1)
+  {
+    f.third[0] = -f.third[0];
+    f.skewness[0] = -f.skewness[0];
+  }
+  if (flip2)
+  {
+    f.third[1] = -f.third[1];
+    f.skewness[1] = -f.skewness[1];
+  }
+  if (flip1 != flip2)
+  {
+    for (int k = 0; k < 3; ++k)
+      f.axes[2][k] = -f.axes[2][k];
+    f.third[2] = -f.third[2];
+    f.skewness[2] = -f.skewness[2];
+  }
+  return f;
+}
+
+bool IsClosedOriented(const TriMeshView& m)
+{
+  const std::uint64_t n = m.num_vertices;
+  std::vector<std::uint64_t> directed;
+  directed.reserve(3 * m.num_faces);
+  for (std::size_t f = 0; f < m.num_faces; ++f)
+    for (int k = 0; k < 3; ++k)
+    {
+      const auto a = static_cast<std::uint64_t>(m.tri[3 * f + k]);
+      const auto b = static_cast<std::uint64_t>(m.tri[3 * f + (k + 1) % 3]);
+      directed.push_back(a * n + b);
+    }
+  std::sort(directed.begin(), directed.end());
+  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end())
+    return false; // a directed edge used twice: non-manifold or inconsistent
+  for (const std::uint64_t e : directed)
+  {
+    const std::uint64_t rev = (e % n) * n + e / n;
+    if (!std::binary_search(directed.begin(), directed.end(), rev))
+      return false;
+  }
+  return !directed.empty();
+}
+
+double SignedVolume(const TriMeshView& m)
+{
+  double v = 0;
+  for (std::size_t f = 0; f < m.num_faces; ++f)
+  {
+    const Eigen::Vector3d a = Vertex(m, m.tri[3 * f]), b = Vertex(m, m.tri[3 * f + 1]),
+                          c = Vertex(m, m.tri[3 * f + 2]);
+    v += a.dot(b.cross(c)) / 6.0;
+  }
+  return v;
+}
+
+MomentFrame ComputeMomentFrame(const TriMeshView& m, MomentDomain domain)
+{
+  MomentFrame fr;
+  if (m.num_faces == 0)
+    throw InputError("moment alignment: the mesh has no triangles");
+  fr.closed = IsClosedOriented(m);
+  const bool surface =
+    domain == MomentDomain::Surface || (domain == MomentDomain::Auto && !fr.closed);
+  fr.surface_moments = surface;
+
+  // Reference point: the vertex mean, for well-conditioned sums.
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < m.num_vertices; ++i)
+    o += Vertex(m, static_cast<Index>(i));
+  o /= static_cast<double>(std::max<std::size_t>(1, m.num_vertices));
+
+  // Pass 1: mass and first moments.
+  double mass = 0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  for (std::size_t f = 0; f < m.num_faces; ++f)
+  {
+    const Eigen::Vector3d a = Vertex(m, m.tri[3 * f]) - o, b = Vertex(m, m.tri[3 * f + 1]) - o,
+                          c = Vertex(m, m.tri[3 * f + 2]) - o;
+    const Element e = MakeElement(surface, a, b, c);
+    mass += e.measure;
+    first += e.measure * e.f1 * (a + b + c);
+  }
+  if (!surface && mass < 0)
+  {
+    // Inward-facing triangles: every signed integral changes sign together.
+    fr.inward = true;
+    mass = -mass;
+    first = -first;
+  }
+  if (!(mass > 0))
+    throw InputError("moment alignment: the mesh encloses no volume (flat or degenerate)");
+  const Eigen::Vector3d centre = o + first / mass;
+  const double sign = fr.inward ? -1.0 : 1.0;
+
+  // Pass 2: central second-order tensor.
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (std::size_t f = 0; f < m.num_faces; ++f)
+  {
+    const Eigen::Vector3d a = Vertex(m, m.tri[3 * f]) - centre,
+                          b = Vertex(m, m.tri[3 * f + 1]) - centre,
+                          c = Vertex(m, m.tri[3 * f + 2]) - centre;
+    const Element e = MakeElement(surface, a, b, c);
+    const Eigen::Vector3d s = a + b + c;
+    C += sign * e.measure * e.tensor *
+         (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  // Eigen sorts ascending; the axes go by decreasing eigenvalue.
+  Eigen::Matrix3d R;
+  for (int r = 0; r < 3; ++r)
+  {
+    R.row(r) = es.eigenvectors().col(2 - r).transpose();
+    fr.eigenvalues[static_cast<std::size_t>(r)] = es.eigenvalues()[2 - r];
+  }
+  // Pass 3: third-order central moments along e1, e2 (and e3, reported).
+  Eigen::Vector3d third = Eigen::Vector3d::Zero();
+  for (std::size_t f = 0; f < m.num_faces; ++f)
+  {
+    const Eigen::Vector3d a = R * (Vertex(m, m.tri[3 * f]) - centre),
+                          b = R * (Vertex(m, m.tri[3 * f + 1]) - centre),
+                          c = R * (Vertex(m, m.tri[3 * f + 2]) - centre);
+    const Element e = MakeElement(surface,
+      Vertex(m, m.tri[3 * f]) - centre,
+      Vertex(m, m.tri[3 * f + 1]) - centre,
+      Vertex(m, m.tri[3 * f + 2]) - centre);
+    for (int k = 0; k < 3; ++k)
+      third[k] += sign * e.measure * e.f3 * H3(a[k], b[k], c[k]);
+  }
+  for (int k = 0; k < 2; ++k)
+    if (third[k] < 0)
+    {
+      R.row(k) = -R.row(k);
+      third[k] = -third[k];
+    }
+  const Eigen::Vector3d e3 = R.row(0).transpose().cross(R.row(1).transpose());
+  if (e3.dot(R.row(2).transpose()) < 0)
+    third[2] = -third[2];
+  R.row(2) = e3.transpose();
+
+  fr.mass = mass;
+  for (int k = 0; k < 3; ++k)
+  {
+    fr.centre[static_cast<std::size_t>(k)] = centre[k];
+    for (int j = 0; j < 3; ++j)
+      fr.axes[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)] = R(k, j);
+    fr.third[static_cast<std::size_t>(k)] = third[k];
+    const double var = std::max(0.0, fr.eigenvalues[static_cast<std::size_t>(k)] / mass);
+    fr.skewness[static_cast<std::size_t>(k)] =
+      var > 0 ? third[k] / (mass * var * std::sqrt(var)) : 0.0;
+  }
+  return fr;
+}
+} // namespace meshmark

@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Volume-moment alignment (Luo & Bors 2011, section III-A): exact moments of
+// the solid up to order 3, from signed tetrahedra of each triangle with a
+// reference point, integrated in closed form:
+//   over a tetrahedron with corners 0, a, b, c and volume V,
+//   integral of (w.x)^d = V d! 3! / (d + 3)! h_d(w.a, w.b, w.c),
+// with h_d the complete homogeneous symmetric polynomial of degree d
+// (d = 1: V/4 sum; d = 2: V/10 h_2; d = 3: V/20 h_3), and the second-order
+// tensor as V/20 (a a^T + b b^T + c c^T + s s^T), s = a + b + c.
+//
+// The frame: centre = first moments / volume; principal axes = eigenvectors
+// of the central second-order tensor by decreasing eigenvalue; e3 = e1 x e2;
+// e1 and e2 flipped so that the third-order central moments along them
+// (M300, M030 of the aligned solid) are positive (our reading of the paper's
+// OCR-damaged rule). The normalised third moments (skewness) say how stable
+// each sign is: near zero, a small attack may flip it.
+//
+// Open meshes have no enclosed volume: the moments are then those of the
+// surface (uniform area density, the same closed forms with d! 2! / (d + 2)!),
+// reported as a fallback.
+#pragma once
+
+#include "mesh_types.h"
+
+#include <array>
+
+namespace meshmark
+{
+enum class MomentDomain
+{
+  Auto,   // volume when the mesh is closed, surface otherwise
+  Volume, // always the solid (a wrong answer on open meshes)
+  Surface // always the surface
+};
+
+struct MomentFrame
+{
+  double mass = 0; // volume (volume moments) or area (surface moments)
+  std::array<double, 3> centre{};
+  std::array<std::array<double, 3>, 3> axes{}; // rows e1, e2, e3: right-handed
+  std::array<double, 3> eigenvalues{};         // central second moments along the axes
+  std::array<double, 3> third{};               // central third moments along the axes
+  std::array<double, 3> skewness{};            // third / (mass sigma^3), sigma^2 = eigenvalue/mass
+  bool closed = true;                          // every edge has its opposite half-edge
+  bool surface_moments = false;                // the surface fallback was used
+  bool inward = false;                         // faces were oriented inward (negative volume)
+
+  /// World -> aligned: y = R (x - c), as a row-major 4x4 matrix.
+  std::array<double, 16> Matrix() const;
+  /// The frame with e1 and/or e2 negated (e3 follows): a sign hypothesis.
+  MomentFrame WithSigns(bool flip1, bool flip2) const;
+};
+
+/// True when every directed edge has exactly one opposite directed edge.
+bool IsClosedOriented(const TriMeshView& mesh);
+
+/// Zeroth moment (signed volume) of a closed mesh: the divergence theorem.
+double SignedVolume(const TriMeshView& mesh);
+
+MomentFrame ComputeMomentFrame(const TriMeshView& mesh, MomentDomain domain = MomentDomain::Auto);
+} // namespace meshmark
