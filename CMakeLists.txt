@@ -59,10 +59,11 @@ set(MESHMARK_MODULE_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/filters/core/vtk.module
   ${CMAKE_CURRENT_SOURCE_DIR}/filters/attacks/vtk.module
   ${CMAKE_CURRENT_SOURCE_DIR}/filters/metrics/vtk.module
+  ${CMAKE_CURRENT_SOURCE_DIR}/filters/geodesic/vtk.module
 )
 vtk_module_scan(
   MODULE_FILES ${MESHMARK_MODULE_FILES}
-  REQUEST_MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics
+  REQUEST_MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic
   PROVIDES_MODULES meshmark_modules
   ENABLE_TESTS OFF)
 vtk_module_build(

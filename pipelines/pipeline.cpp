@@ -8,10 +8,13 @@
 #include "vtkChoExtract.h"
 #include "vtkClusterAttack.h"
 #include "vtkCropAttack.h"
+#include "vtkGeodesicEmbed.h"
+#include "vtkGeodesicExtract.h"
 #include "vtkMeshMarkErrorObserver.h"
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshMarkWriter.h"
 #include "vtkMeshSanitize.h"
+#include "vtkMomentAlignment.h"
 #include "vtkNew.h"
 #include "vtkNoiseAttack.h"
 #include "vtkQuantizeAttack.h"
@@ -251,6 +254,56 @@ std::map<std::string, StageDef> MakeRegistry()
     x.params["area_weighted"] = BoolParam<vtkChoExtract>(
       "area_weighted", "as at embedding (default false)", &vtkChoExtract::SetAreaWeighted);
     r[x.info.type] = x;
+  }
+  for (int variant : { 0, 1 })
+  {
+    const std::string name = variant == 0 ? "geodesic-mean" : "geodesic-var";
+    const std::string what = variant == 0 ? "ProMean, strip means" : "ProVar, strip variances";
+    StageDef e;
+    e.info = { name + "-embed",
+      "Luo & Bors 2011 geodesic-distance histogram watermark (" + what + ")",
+      false,
+      {} };
+    e.make = [variant]
+    {
+      auto f = vtkSmartPointer<vtkGeodesicEmbed>::New();
+      f->SetVariant(variant);
+      return f;
+    };
+    AddEmbedParams<vtkGeodesicEmbed>(e);
+    e.params["trim"] = NumberParam<vtkGeodesicEmbed>("trim",
+      "fraction of vertices ignored at each end of the distance range (default 0.005)",
+      &vtkGeodesicEmbed::SetTrim);
+    e.params["max_passes"] = IntParam<vtkGeodesicEmbed>(
+      "max_passes", "embed-and-verify passes (default 4)", &vtkGeodesicEmbed::SetMaxPasses);
+    r[e.info.type] = e;
+    StageDef x;
+    x.info = { name + "-extract", "blind extraction of the " + name + " watermark", false, {} };
+    x.make = [variant]
+    {
+      auto f = vtkSmartPointer<vtkGeodesicExtract>::New();
+      f->SetVariant(variant);
+      return f;
+    };
+    AddExtractParams<vtkGeodesicExtract>(x);
+    x.params["trim"] = NumberParam<vtkGeodesicExtract>(
+      "trim", "as at embedding (default 0.005)", &vtkGeodesicExtract::SetTrim);
+    x.params["sign_margin"] = NumberParam<vtkGeodesicExtract>("sign_margin",
+      "|skewness| below which both axis signs are tried (default 0.05)",
+      &vtkGeodesicExtract::SetSignMargin);
+    r[x.info.type] = x;
+  }
+  {
+    StageDef s;
+    s.info = { "moment-align",
+      "volume-moment alignment: centre and principal axes to the origin and coordinate axes",
+      false,
+      {} };
+    s.make = [] { return vtkSmartPointer<vtkMomentAlignment>::New(); };
+    s.params["inverse"] = BoolParam<vtkMomentAlignment>("inverse",
+      "undo the alignment recorded in the input's AlignmentMatrix (default false)",
+      &vtkMomentAlignment::SetInverse);
+    r["moment-align"] = s;
   }
   {
     StageDef s;

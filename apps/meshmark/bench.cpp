@@ -168,8 +168,13 @@ Config LoadConfig(const std::string& file)
       s.area_weighted = m.value("area_weighted", false);
       s.label = m.value("label", s.method + (s.area_weighted ? "-area" : ""));
     }
-    if (s.method != "cho-mean" && s.method != "cho-var")
-      Bad(file, "unknown method '" + s.method + "' (known: cho-mean, cho-var)");
+    if (s.method != "cho-mean" && s.method != "cho-var" && s.method != "geodesic-mean" &&
+        s.method != "geodesic-var")
+      Bad(file,
+        "unknown method '" + s.method +
+          "' (known: cho-mean, cho-var, geodesic-mean, geodesic-var)");
+    if (s.area_weighted && s.method.rfind("cho-", 0) != 0)
+      Bad(file, "area_weighted is a Cho option; " + s.method + " has none");
     c.methods.push_back(s);
   }
   if (!j.contains("operating_points"))
@@ -270,10 +275,11 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
   const Bits payloadBits = ks.Bits(static_cast<std::size_t>(c.bits));
   const std::string payload = BitsToHex(payloadBits);
 
-  std::map<std::string, std::string> ep = { { "key", key },
-    { "payload", payload },
-    { "bits", std::to_string(c.bits) },
-    { "area_weighted", m.area_weighted ? "true" : "false" } };
+  std::map<std::string, std::string> ep = {
+    { "key", key }, { "payload", payload }, { "bits", std::to_string(c.bits) }
+  };
+  if (m.method.rfind("cho-", 0) == 0)
+    ep["area_weighted"] = m.area_weighted ? "true" : "false";
   vtkSmartPointer<vtkAlgorithm> embed = MakeStage(m.method + "-embed", ep);
   vtkNew<vtkMeshMarkErrorObserver> errors;
   errors->Watch(embed);
@@ -300,7 +306,7 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
   try
   {
     // Method II moves vertices less at equal alpha: it starts higher.
-    cal = CalibrateStrength(distortion, op.target, m.method == "cho-var" ? 0.1 : 0.02, 1e-4, 0.45);
+    cal = CalibrateStrength(distortion, op.target, m.method == "cho-mean" ? 0.02 : 0.1, 1e-4, 0.45);
   }
   catch (const std::exception& ex)
   {
@@ -326,8 +332,9 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
   {
     std::map<std::string, std::string> xp = { { "key", key },
       { "bits", std::to_string(c.bits) },
-      { "area_weighted", m.area_weighted ? "true" : "false" },
       { "strength", std::to_string(cal.strength) } };
+    if (m.method.rfind("cho-", 0) == 0)
+      xp["area_weighted"] = m.area_weighted ? "true" : "false";
     vtkSmartPointer<vtkAlgorithm> x = MakeStage(m.method + "-extract", xp);
     vtkNew<vtkMeshMarkErrorObserver> xe;
     xe->Watch(x);

@@ -31,7 +31,7 @@ using namespace meshmark;
 
 namespace
 {
-const char* kMethods = "cho-mean, cho-var";
+const char* kMethods = "cho-mean, cho-var, geodesic-mean, geodesic-var";
 
 struct Common
 {
@@ -77,13 +77,13 @@ void AddMark(CLI::App* c, MarkOptions& m)
 {
   c->add_option("--method", m.method, std::string("watermarking method: ") + kMethods)
     ->required()
-    ->check(CLI::IsMember({ "cho-mean", "cho-var" }));
+    ->check(CLI::IsMember({ "cho-mean", "cho-var", "geodesic-mean", "geodesic-var" }));
   c->add_option("--bits", m.bits, "number of raw embedded bits N (default 64)")
     ->check(CLI::Range(1, 4096));
   c->add_flag("--ecc",
     m.ecc,
     "error correction: CRC-16 + rate-1/2 convolutional code; the payload has N/2-22 bits");
-  c->add_option("--strength", m.strength, "method strength (Cho: alpha, default 0.02)")
+  c->add_option("--strength", m.strength, "method strength alpha (default: Cho 0.02, geodesic 0.1)")
     ->check(CLI::Range(0.0, 0.49));
   c->add_flag("--area-weighted",
     m.areaWeighted,
@@ -91,6 +91,11 @@ void AddMark(CLI::App* c, MarkOptions& m)
   c->add_flag("--merge-points",
     m.mergePoints,
     "merge coincident vertices when sanitizing (must match at extraction)");
+}
+
+double DefaultStrength(const std::string& method)
+{
+  return method.rfind("geodesic-", 0) == 0 ? 0.1 : method == "cho-var" ? 0.1 : 0.02;
 }
 
 Variables MarkVariables(const Common& o, const MarkOptions& m, const std::string& key)
@@ -150,7 +155,7 @@ double Seconds(std::chrono::steady_clock::time_point t0)
 
 // Strength that puts the mark at (just under) an MRMS budget, each
 // candidate measured with the same Metro-style distance as `compare`.
-Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target)
+Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target, double start)
 {
   auto* embed = vtkMeshMarkEmbedFilter::SafeDownCast(p.Stage("embed"));
   vtkAlgorithm* clean = p.Stage("sanitize");
@@ -171,7 +176,7 @@ Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target)
   {
     Calibration c = CalibrateStrength(measure,
       target,
-      0.02,
+      start,
       1e-5,
       0.45,
       12,
@@ -232,7 +237,7 @@ int CmdEmbed(const Common& o,
   const auto t0 = std::chrono::steady_clock::now();
   Calibration cal;
   if (m.targetMrms > 0)
-    cal = CalibrateToMrms(p, o, m.targetMrms);
+    cal = CalibrateToMrms(p, o, m.targetMrms, DefaultStrength(m.method));
   RunPipeline(p, o);
   const double secs = Seconds(t0);
   auto* clean = vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0));

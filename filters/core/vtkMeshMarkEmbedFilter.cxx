@@ -88,7 +88,7 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
     meshmark::CopyWithPoints(input, res.xyz, diag);
     const vtkIdType n = input->GetNumberOfPoints();
     vtkNew<vtkIntArray> bin;
-    bin->SetName(meshmark::names::BinId);
+    bin->SetName(res.region_array.empty() ? meshmark::names::BinId : res.region_array.c_str());
     bin->SetNumberOfValues(n);
     vtkNew<vtkDoubleArray> disp, mag;
     disp->SetName(meshmark::names::Displacement);
@@ -112,6 +112,7 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
     diag->GetPointData()->AddArray(bin);
     diag->GetPointData()->AddArray(disp);
     diag->GetPointData()->AddArray(mag);
+    meshmark::AddPointArrays(diag, res.extra_arrays);
     diag->GetPointData()->SetActiveScalars(meshmark::names::DisplacementMagnitude);
     vtkNew<vtkStringArray> method;
     method->SetName(meshmark::names::Method);

@@ -77,7 +77,7 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
 
   output->ShallowCopy(input);
   vtkNew<vtkIntArray> bin;
-  bin->SetName(meshmark::names::BinId);
+  bin->SetName(res.region_array.empty() ? meshmark::names::BinId : res.region_array.c_str());
   bin->SetNumberOfValues(input->GetNumberOfPoints());
   for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
   {
@@ -85,6 +85,7 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
     bin->SetValue(i, k < res.vertex_bin.size() ? res.vertex_bin[k] : -1);
   }
   output->GetPointData()->AddArray(bin);
+  meshmark::AddPointArrays(output, res.extra_arrays);
   vtkNew<vtkStringArray> bits, payload;
   bits->SetName(meshmark::names::ExtractedBits);
   bits->InsertNextValue(this->Bits);

@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 class MESHMARKCORE_EXPORT vtkMeshMarkExtractFilter : public vtkPolyDataAlgorithm
@@ -74,6 +75,10 @@ protected:
   {
     std::vector<double> soft; // one per bit, > 0 means the embedded bit was 1
     std::vector<int> vertex_bin;
+    // Name of the vertex_bin array ("BinId" unless the method says), and
+    // further per-vertex diagnostic arrays (name, one value per vertex).
+    std::string region_array;
+    std::vector<std::pair<std::string, std::vector<double>>> extra_arrays;
   };
   virtual ExtractOutput ExtractBits(const std::vector<double>& xyz,
     const std::vector<std::int64_t>& tri,

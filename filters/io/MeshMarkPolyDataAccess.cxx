@@ -2,8 +2,10 @@
 #include "MeshMarkPolyDataAccess.h"
 
 #include "vtkCellArray.h"
+#include "vtkDoubleArray.h"
 #include "vtkIdTypeArray.h"
 #include "vtkNew.h"
+#include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 
@@ -79,5 +81,19 @@ vtkSmartPointer<vtkPolyData> PolyDataFromTriangles(const TriMesh& mesh)
   pd->SetPoints(pts);
   pd->SetPolys(polys);
   return pd;
+}
+void AddPointArrays(vtkPolyData* pd,
+  const std::vector<std::pair<std::string, std::vector<double>>>& arrays)
+{
+  for (const auto& [name, values] : arrays)
+  {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name.c_str());
+    a->SetNumberOfValues(pd->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i)
+      a->SetValue(
+        i, static_cast<std::size_t>(i) < values.size() ? values[static_cast<std::size_t>(i)] : 0.0);
+    pd->GetPointData()->AddArray(a);
+  }
 }
 } // namespace meshmark

@@ -9,6 +9,8 @@
 #include "vtkSmartPointer.h"
 
 #include <string>
+#include <utility>
+#include <vector>
 
 class vtkPolyData;
 
@@ -26,6 +28,10 @@ MESHMARKIO_EXPORT void CopyWithPoints(vtkPolyData* in,
 
 /// The points of pd as interleaved doubles.
 MESHMARKIO_EXPORT std::vector<double> PointsOf(vtkPolyData* pd);
+
+/// Adds double point arrays (name, one value per point) to pd.
+MESHMARKIO_EXPORT void AddPointArrays(vtkPolyData* pd,
+  const std::vector<std::pair<std::string, std::vector<double>>>& arrays);
 
 /// A new polydata of the mesh's triangles (double points, no arrays).
 MESHMARKIO_EXPORT vtkSmartPointer<vtkPolyData> PolyDataFromTriangles(const TriMesh& mesh);

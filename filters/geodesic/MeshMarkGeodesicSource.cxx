@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "MeshMarkGeodesicSource.h"
+
+#include "MeshMarkPolyDataAccess.h"
+#include "keyed_prf.h"
+
+#include "vtkIdList.h"
+#include "vtkNew.h"
+#include "vtkPolyData.h"
+#include "vtkStaticCellLocator.h"
+
+#include <cmath>
+
+namespace meshmark
+{
+namespace
+{
+// Line o + t w against triangle (a, b, c): true and t when it crosses.
+bool LineTriangle(const double* o,
+  const double* w,
+  const double* a,
+  const double* b,
+  const double* c,
+  double& t)
+{
+  const double e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  const double e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+  const double p[3] = {
+    w[1] * e2[2] - w[2] * e2[1], w[2] * e2[0] - w[0] * e2[2], w[0] * e2[1] - w[1] * e2[0]
+  };
+  const double det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
+  if (det == 0)
+    return false;
+  const double inv = 1.0 / det;
+  const double s[3] = { o[0] - a[0], o[1] - a[1], o[2] - a[2] };
+  const double u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) * inv;
+  if (u < 0 || u > 1)
+    return false;
+  const double q[3] = {
+    s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2], s[0] * e1[1] - s[1] * e1[0]
+  };
+  const double v = (w[0] * q[0] + w[1] * q[1] + w[2] * q[2]) * inv;
+  if (v < 0 || u + v > 1)
+    return false;
+  t = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) * inv;
+  return true;
+}
+} // namespace
+
+SourceSearch FindGeodesicSource(const TriMeshView& m,
+  const MomentFrame& frame,
+  const std::string& key,
+  int max_attempts)
+{
+  TriMesh copy;
+  copy.xyz.assign(m.xyz, m.xyz + 3 * m.num_vertices);
+  copy.tri.assign(m.tri, m.tri + 3 * m.num_faces);
+  vtkSmartPointer<vtkPolyData> pd = PolyDataFromTriangles(copy);
+  vtkNew<vtkStaticCellLocator> locator;
+  locator->SetDataSet(pd);
+  locator->BuildLocator();
+  double bounds[6];
+  pd->GetBounds(bounds);
+  const double diag = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+                                (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
+                                (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  const double reach = 2 * diag + 1;
+  KeyedStream stream(key, "geodesic-source-direction");
+  vtkNew<vtkIdList> cells;
+  SourceSearch r;
+  const double* c = frame.centre.data();
+  for (int attempt = 1; attempt <= max_attempts; ++attempt)
+  {
+    const auto u = stream.NextUnitVector(); // in the aligned frame
+    double w[3];
+    for (int k = 0; k < 3; ++k)
+      w[k] = frame.axes[0][static_cast<std::size_t>(k)] * u[0] +
+             frame.axes[1][static_cast<std::size_t>(k)] * u[1] +
+             frame.axes[2][static_cast<std::size_t>(k)] * u[2];
+    double p1[3], p2[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      p1[k] = c[k] - reach * w[k];
+      p2[k] = c[k] + reach * w[k];
+    }
+    cells->Reset();
+    locator->FindCellsAlongLine(p1, p2, 1e-9 * diag, cells);
+    double bestT = 0;
+    Index bestFace = -1;
+    for (vtkIdType j = 0; j < cells->GetNumberOfIds(); ++j)
+    {
+      const Index f = cells->GetId(j);
+      const Index* t = m.tri + 3 * f;
+      double tt;
+      if (!LineTriangle(c, w, m.xyz + 3 * t[0], m.xyz + 3 * t[1], m.xyz + 3 * t[2], tt))
+        continue;
+      if (bestFace < 0 || std::fabs(tt) > std::fabs(bestT) ||
+          (std::fabs(tt) == std::fabs(bestT) && f < bestFace))
+      {
+        bestT = tt;
+        bestFace = f;
+      }
+    }
+    if (bestFace < 0)
+      continue;
+    r.attempts = attempt;
+    r.t = bestT;
+    r.source.face = bestFace;
+    for (int k = 0; k < 3; ++k)
+    {
+      r.direction[static_cast<std::size_t>(k)] = w[k];
+      r.source.point[static_cast<std::size_t>(k)] = c[k] + bestT * w[k];
+    }
+    return r;
+  }
+  throw InputError("geodesic source: no line through the centre met the surface in " +
+                   std::to_string(max_attempts) + " key-driven directions");
+}
+} // namespace meshmark

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The key-driven source of the geodesic method (Luo & Bors 2011, III-A):
+// a direction drawn from the key in the moment frame; the whole line
+// through the centre along it (s = c + t r, t in R) meets the surface; the
+// intersection farthest from the centre is the source. When the line
+// misses, the next direction is drawn. Candidate triangles come from a VTK
+// cell locator (vtkStaticCellLocator::FindCellsAlongLine); each is then
+// intersected exactly, and ties go to the lowest triangle index.
+// Private to the module.
+#pragma once
+
+#include "fast_marching.h"
+#include "mesh_types.h"
+#include "volume_moments.h"
+
+#include <array>
+#include <string>
+
+namespace meshmark
+{
+struct SourceSearch
+{
+  SurfacePoint source;
+  std::array<double, 3> direction{}; // world direction of the line used
+  double t = 0;                      // source = centre + t direction
+  int attempts = 0;                  // directions drawn
+};
+
+/// Throws InputError when no direction of max_attempts meets the surface.
+SourceSearch FindGeodesicSource(const TriMeshView& mesh,
+  const MomentFrame& frame,
+  const std::string& key,
+  int max_attempts = 64);
+} // namespace meshmark

@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkFastMarchingGeodesic.h"
+
+#include "MeshMarkPolyDataAccess.h"
+#include "fast_marching.h"
+
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkObjectFactory.h"
+#include "vtkPolyData.h"
+
+vtkStandardNewMacro(vtkFastMarchingGeodesic);
+
+vtkFastMarchingGeodesic::vtkFastMarchingGeodesic()
+{
+  this->SetNumberOfInputPorts(2);
+}
+vtkFastMarchingGeodesic::~vtkFastMarchingGeodesic() = default;
+
+void vtkFastMarchingGeodesic::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "SourceFace: " << this->SourceFace << "\n";
+}
+
+int vtkFastMarchingGeodesic::FillInputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  if (port == 1)
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+int vtkFastMarchingGeodesic::RequestData(vtkInformation*,
+  vtkInformationVector** inVec,
+  vtkInformationVector* outVec)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outVec);
+  meshmark::TriMesh mesh;
+  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
+  if (!why.empty())
+  {
+    vtkErrorMacro(<< why);
+    return 1;
+  }
+  meshmark::SurfacePoint src;
+  src.face = this->SourceFace;
+  for (int k = 0; k < 3; ++k)
+    src.point[static_cast<std::size_t>(k)] = this->SourcePoint[k];
+  vtkPolyData* sourceInfo =
+    inVec[1]->GetNumberOfInformationObjects() > 0 ? vtkPolyData::GetData(inVec[1]) : nullptr;
+  if (sourceInfo)
+  {
+    vtkDataArray* f = sourceInfo->GetFieldData()->GetArray("GeodesicSourceFace");
+    vtkDataArray* p = sourceInfo->GetFieldData()->GetArray("GeodesicSourcePoint");
+    if (!f || !p)
+    {
+      vtkErrorMacro(<< "input port 1 is not the output of vtkGeodesicSource");
+      return 1;
+    }
+    src.face = static_cast<meshmark::Index>(f->GetComponent(0, 0));
+    for (int k = 0; k < 3; ++k)
+      src.point[static_cast<std::size_t>(k)] = p->GetComponent(0, k);
+  }
+  if (src.face < 0 || static_cast<std::size_t>(src.face) >= mesh.num_faces())
+  {
+    vtkErrorMacro(<< "no source: set SourceFace and SourcePoint or connect vtkGeodesicSource");
+    return 1;
+  }
+  meshmark::FastMarching fm(mesh.view());
+  const auto d = fm.Distances(src);
+  this->NumberOfSplitAngles = static_cast<vtkIdType>(fm.NumSplits());
+  output->ShallowCopy(input);
+  meshmark::AddPointArrays(output, { { "GeodesicDistance", d } });
+  return 1;
+}

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkGeodesicEmbed.h"
+
+#include "MeshMarkGeodesicSource.h"
+#include "geodesic_watermark.h"
+#include "volume_moments.h"
+
+#include "vtkObjectFactory.h"
+
+vtkStandardNewMacro(vtkGeodesicEmbed);
+
+vtkGeodesicEmbed::vtkGeodesicEmbed() = default;
+vtkGeodesicEmbed::~vtkGeodesicEmbed() = default;
+
+const char* vtkGeodesicEmbed::GetMethodName()
+{
+  return this->Variant == MEAN ? "geodesic-mean" : "geodesic-var";
+}
+
+void vtkGeodesicEmbed::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Variant: " << (this->Variant == MEAN ? "Mean" : "Variance") << "\n";
+  os << indent << "Trim: " << this->Trim << "\n";
+  os << indent << "MaxPasses: " << this->MaxPasses << "\n";
+  os << indent << "Domain: " << this->Domain << "\n";
+}
+
+vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vector<double>& xyz,
+  const std::vector<std::int64_t>& tri,
+  const std::vector<unsigned char>& bits)
+{
+  meshmark::GeodesicOptions o;
+  o.statistic = this->Variant == MEAN ? meshmark::HistogramStatistic::Mean
+                                      : meshmark::HistogramStatistic::Variance;
+  o.strength = this->Strength > 0 ? this->Strength : 0.1;
+  o.trim = this->Trim;
+  o.max_passes = this->MaxPasses;
+  const std::size_t n = xyz.size() / 3, nf = tri.size() / 3;
+  const meshmark::TriMeshView view{ xyz.data(), n, tri.data(), nf };
+  const auto domain = static_cast<meshmark::MomentDomain>(this->Domain);
+  const meshmark::MomentFrame frame = meshmark::ComputeMomentFrame(view, domain);
+  if (!frame.closed)
+    vtkWarningMacro(<< "the mesh is not closed: the source comes from surface moments, which "
+                       "cropping and hole filling move more than volume moments");
+  const std::string key = this->Key;
+  auto finder = [&](const std::vector<double>& p)
+  {
+    const meshmark::TriMeshView v{ p.data(), n, tri.data(), nf };
+    return meshmark::FindGeodesicSource(v, meshmark::ComputeMomentFrame(v, domain), key).source;
+  };
+  meshmark::GeodesicEmbedResult r = meshmark::GeodesicEmbed(
+    view, bits, meshmark::GeodesicStripAssignment(key, bits.size()), o, finder);
+  if (r.strips_unreached > 0)
+    vtkWarningMacro(<< r.strips_unreached << " of " << bits.size()
+                    << " strips do not carry their bit after " << r.passes
+                    << " passes (too few vertices, or moves bounded by the mesh)");
+  EmbedOutput out;
+  out.xyz = std::move(r.xyz);
+  out.vertex_bin = std::move(r.strip_of);
+  out.unreached_bits = static_cast<int>(r.strips_unreached);
+  out.region_array = "StripId";
+  out.extra_arrays.push_back({ "GeodesicDistance", std::move(r.distance) });
+  return out;
+}

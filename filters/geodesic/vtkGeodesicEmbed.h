@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkGeodesicEmbed
+ * @brief Embeds a watermark in the histograms of geodesic distances (Luo &
+ * Bors 2011): ProMean (Variant = MEAN, strip mean vs 1/2) or ProVar
+ * (VARIANCE, strip second moment vs 1/3).
+ *
+ * Moment frame and key-driven source as vtkGeodesicSource, fast marching,
+ * strips as vtkGeodesicStrips, then the vertex placement scheme (see
+ * geodesic_watermark.h): vertices slide over the surface along the front,
+ * in front order. Then a blind check on the result (its own frame and
+ * source); strips short of their bit are pushed harder in another pass.
+ * Strength is alpha (default 0.1). The output keeps the input's pose and
+ * arrays; the --inspect port adds StripId, GeodesicDistance, Displacement.
+ */
+#pragma once
+
+#include "MeshMarkGeodesicModule.h"
+#include "vtkMeshMarkEmbedFilter.h"
+
+class MESHMARKGEODESIC_EXPORT vtkGeodesicEmbed : public vtkMeshMarkEmbedFilter
+{
+public:
+  static vtkGeodesicEmbed* New();
+  vtkTypeMacro(vtkGeodesicEmbed, vtkMeshMarkEmbedFilter);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum
+  {
+    MEAN = 0,
+    VARIANCE = 1
+  };
+  vtkSetClampMacro(Variant, int, MEAN, VARIANCE);
+  vtkGetMacro(Variant, int);
+  /// Fraction of vertices ignored at each end of the distance range. Default: 0.005.
+  vtkSetClampMacro(Trim, double, 0.0, 0.4);
+  vtkGetMacro(Trim, double);
+  /// Embed-and-verify passes. Default: 4.
+  vtkSetClampMacro(MaxPasses, int, 1, 20);
+  vtkGetMacro(MaxPasses, int);
+  /// Moment domain (as vtkMomentAlignment). Default: AUTO.
+  vtkSetClampMacro(Domain, int, 0, 2);
+  vtkGetMacro(Domain, int);
+
+  const char* GetMethodName() override;
+
+protected:
+  vtkGeodesicEmbed();
+  ~vtkGeodesicEmbed() override;
+  EmbedOutput EmbedBits(const std::vector<double>& xyz,
+    const std::vector<std::int64_t>& tri,
+    const std::vector<unsigned char>& bits) override;
+
+private:
+  vtkGeodesicEmbed(const vtkGeodesicEmbed&) = delete;
+  void operator=(const vtkGeodesicEmbed&) = delete;
+  int Variant = MEAN;
+  double Trim = 0.005;
+  int MaxPasses = 4;
+  int Domain = 0;
+};

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkGeodesicExtract
+ * @brief Blind extraction of the geodesic watermark: moment frame, source,
+ * fast marching, strips, strip statistics, then bits and soft values. Needs
+ * only the key and N.
+ *
+ * Sign hypotheses: where the third-order moment along e1 or e2 is close to
+ * zero (|skewness| < SignMargin), a small attack may have flipped that
+ * axis; every such sign is then tried (up to four frames, each with its own
+ * source) and the frame whose soft values are the most confident (largest
+ * mean of min(|soft|, 1)) is kept. The output has StripId and
+ * GeodesicDistance for the frame kept, and field data
+ * GeodesicSignHypotheses (how many were tried).
+ */
+#pragma once
+
+#include "MeshMarkGeodesicModule.h"
+#include "vtkMeshMarkExtractFilter.h"
+
+class MESHMARKGEODESIC_EXPORT vtkGeodesicExtract : public vtkMeshMarkExtractFilter
+{
+public:
+  static vtkGeodesicExtract* New();
+  vtkTypeMacro(vtkGeodesicExtract, vtkMeshMarkExtractFilter);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  vtkSetClampMacro(Variant, int, 0, 1);
+  vtkGetMacro(Variant, int);
+  vtkSetClampMacro(Trim, double, 0.0, 0.4);
+  vtkGetMacro(Trim, double);
+  vtkSetClampMacro(Domain, int, 0, 2);
+  vtkGetMacro(Domain, int);
+  /// |skewness| below which both signs of an axis are tried. Default 0.05;
+  /// 0 trusts the sign rule always.
+  vtkSetClampMacro(SignMargin, double, 0.0, 10.0);
+  vtkGetMacro(SignMargin, double);
+  /// Hypotheses tried in the last run.
+  vtkGetMacro(SignHypotheses, int);
+
+  const char* GetMethodName() override;
+
+protected:
+  vtkGeodesicExtract();
+  ~vtkGeodesicExtract() override;
+  ExtractOutput ExtractBits(const std::vector<double>& xyz,
+    const std::vector<std::int64_t>& tri,
+    std::size_t nbits) override;
+
+private:
+  vtkGeodesicExtract(const vtkGeodesicExtract&) = delete;
+  void operator=(const vtkGeodesicExtract&) = delete;
+  int Variant = 0;
+  double Trim = 0.005;
+  int Domain = 0;
+  double SignMargin = 0.05;
+  int SignHypotheses = 0;
+};

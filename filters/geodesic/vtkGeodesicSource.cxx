@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkGeodesicSource.h"
+
+#include "MeshMarkGeodesicSource.h"
+#include "MeshMarkPolyDataAccess.h"
+
+#include "vtkCellArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+
+vtkStandardNewMacro(vtkGeodesicSource);
+
+vtkGeodesicSource::vtkGeodesicSource() = default;
+vtkGeodesicSource::~vtkGeodesicSource() = default;
+
+void vtkGeodesicSource::SetKeyText(const char* key)
+{
+  this->SetKeyBytes(key ? std::string(key) : std::string());
+}
+
+void vtkGeodesicSource::SetKeyBytes(const std::string& key)
+{
+  if (key != this->Key)
+  {
+    this->Key = key;
+    this->Modified();
+  }
+}
+
+void vtkGeodesicSource::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Domain: " << this->Domain << "\n";
+}
+
+int vtkGeodesicSource::RequestData(vtkInformation*,
+  vtkInformationVector** inVec,
+  vtkInformationVector* outVec)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outVec);
+  meshmark::TriMesh mesh;
+  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
+  if (!why.empty())
+  {
+    vtkErrorMacro(<< why);
+    return 1;
+  }
+  meshmark::SourceSearch s;
+  try
+  {
+    const auto frame =
+      meshmark::ComputeMomentFrame(mesh.view(), static_cast<meshmark::MomentDomain>(this->Domain));
+    s = meshmark::FindGeodesicSource(mesh.view(), frame, this->Key);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< e.what());
+    return 1;
+  }
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->InsertNextPoint(s.source.point.data());
+  vtkNew<vtkCellArray> verts;
+  verts->InsertNextCell(1);
+  verts->InsertCellPoint(0);
+  output->SetPoints(pts);
+  output->SetVerts(verts);
+  vtkNew<vtkIdTypeArray> face;
+  face->SetName("GeodesicSourceFace");
+  face->InsertNextValue(s.source.face);
+  vtkNew<vtkDoubleArray> point;
+  point->SetName("GeodesicSourcePoint");
+  point->SetNumberOfComponents(3);
+  point->InsertNextTuple(s.source.point.data());
+  vtkNew<vtkIntArray> attempts;
+  attempts->SetName("GeodesicSourceAttempts");
+  attempts->InsertNextValue(s.attempts);
+  output->GetFieldData()->AddArray(face);
+  output->GetFieldData()->AddArray(point);
+  output->GetFieldData()->AddArray(attempts);
+  return 1;
+}

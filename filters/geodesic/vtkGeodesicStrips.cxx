@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkGeodesicStrips.h"
+
+#include "geodesic_watermark.h"
+
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+
+vtkStandardNewMacro(vtkGeodesicStrips);
+
+vtkGeodesicStrips::vtkGeodesicStrips() = default;
+vtkGeodesicStrips::~vtkGeodesicStrips() = default;
+
+void vtkGeodesicStrips::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "NumberOfStrips: " << this->NumberOfStrips << "\n";
+  os << indent << "Trim: " << this->Trim << "\n";
+}
+
+int vtkGeodesicStrips::RequestData(vtkInformation*,
+  vtkInformationVector** inVec,
+  vtkInformationVector* outVec)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outVec);
+  vtkDataArray* dist = input->GetPointData()->GetArray("GeodesicDistance");
+  if (!dist)
+  {
+    vtkErrorMacro(<< "the input has no GeodesicDistance point array (run vtkFastMarchingGeodesic)");
+    return 1;
+  }
+  std::vector<double> d(static_cast<std::size_t>(dist->GetNumberOfTuples()));
+  for (vtkIdType i = 0; i < dist->GetNumberOfTuples(); ++i)
+    d[static_cast<std::size_t>(i)] = dist->GetComponent(i, 0);
+  const auto s =
+    meshmark::BuildGeodesicStrips(d, static_cast<std::size_t>(this->NumberOfStrips), this->Trim);
+  output->ShallowCopy(input);
+  vtkNew<vtkIntArray> id;
+  id->SetName("StripId");
+  id->SetNumberOfValues(static_cast<vtkIdType>(d.size()));
+  for (std::size_t i = 0; i < d.size(); ++i)
+    id->SetValue(static_cast<vtkIdType>(i), s.strip_of[i]);
+  output->GetPointData()->AddArray(id);
+  vtkNew<vtkDoubleArray> range;
+  range->SetName("GeodesicStripRange");
+  range->InsertNextValue(s.dmin);
+  range->InsertNextValue(s.dmax);
+  output->GetFieldData()->AddArray(range);
+  return 1;
+}

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkGeodesicStrips
+ * @brief Iso-geodesic strips: N strips of equal geodesic width between a
+ * robust dmin and dmax. Adds the point array StripId (-1 outside).
+ *
+ * Reads the point array GeodesicDistance (vtkFastMarchingGeodesic). dmin
+ * and dmax are the distances of the vertices at ranks Trim * n and
+ * (1 - Trim) * n: the few vertices nearest the source and at the far
+ * extremity are ignored. Field data GeodesicStripRange holds dmin, dmax.
+ */
+#pragma once
+
+#include "MeshMarkGeodesicModule.h"
+#include "vtkPolyDataAlgorithm.h"
+
+class MESHMARKGEODESIC_EXPORT vtkGeodesicStrips : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkGeodesicStrips* New();
+  vtkTypeMacro(vtkGeodesicStrips, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Number of strips (one per bit). Default: 64.
+  vtkSetClampMacro(NumberOfStrips, int, 1, 4096);
+  vtkGetMacro(NumberOfStrips, int);
+  /// Fraction of the vertices ignored at each end. Default: 0.005.
+  vtkSetClampMacro(Trim, double, 0.0, 0.4);
+  vtkGetMacro(Trim, double);
+
+protected:
+  vtkGeodesicStrips();
+  ~vtkGeodesicStrips() override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+private:
+  vtkGeodesicStrips(const vtkGeodesicStrips&) = delete;
+  void operator=(const vtkGeodesicStrips&) = delete;
+  int NumberOfStrips = 64;
+  double Trim = 0.005;
+};

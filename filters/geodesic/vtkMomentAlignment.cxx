@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkMomentAlignment.h"
+
+#include "MeshMarkPolyDataAccess.h"
+#include "volume_moments.h"
+
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPolyData.h"
+
+vtkStandardNewMacro(vtkMomentAlignment);
+
+vtkMomentAlignment::vtkMomentAlignment() = default;
+vtkMomentAlignment::~vtkMomentAlignment() = default;
+
+void vtkMomentAlignment::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Domain: " << this->Domain << "\n";
+  os << indent << "Inverse: " << this->Inverse << "\n";
+}
+
+int vtkMomentAlignment::RequestData(vtkInformation*,
+  vtkInformationVector** inVec,
+  vtkInformationVector* outVec)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outVec);
+  std::vector<double> xyz = meshmark::PointsOf(input);
+  const std::size_t n = xyz.size() / 3;
+  if (this->Inverse)
+  {
+    vtkDataArray* m = input->GetFieldData()->GetArray("AlignmentMatrix");
+    if (!m || m->GetNumberOfTuples() * m->GetNumberOfComponents() != 16)
+    {
+      vtkErrorMacro(<< "inverse alignment: the input has no AlignmentMatrix field data");
+      return 1;
+    }
+    double M[16];
+    const int nc = m->GetNumberOfComponents();
+    for (int i = 0; i < 16; ++i)
+      M[i] = m->GetComponent(i / nc, i % nc);
+    // y = R x + t  ->  x = R^T (y - t), R orthonormal.
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      double y[3];
+      for (int r = 0; r < 3; ++r)
+        y[r] = xyz[3 * i + r] - M[4 * r + 3];
+      for (int k = 0; k < 3; ++k)
+        xyz[3 * i + k] = M[k] * y[0] + M[4 + k] * y[1] + M[8 + k] * y[2];
+    }
+    meshmark::CopyWithPoints(input, xyz, output);
+    output->GetFieldData()->RemoveArray("AlignmentMatrix");
+    return 1;
+  }
+  meshmark::TriMesh mesh;
+  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
+  if (!why.empty())
+  {
+    vtkErrorMacro(<< why);
+    return 1;
+  }
+  meshmark::MomentFrame f;
+  try
+  {
+    f =
+      meshmark::ComputeMomentFrame(mesh.view(), static_cast<meshmark::MomentDomain>(this->Domain));
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< e.what());
+    return 1;
+  }
+  if (!f.closed)
+    vtkWarningMacro(<< "the mesh is not closed and consistently oriented: "
+                    << (f.surface_moments ? "surface moments used instead of volume moments"
+                                          : "volume moments of an open mesh are not meaningful"));
+  const auto M = f.Matrix();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    double y[3];
+    for (int r = 0; r < 3; ++r)
+      y[r] = M[4 * r] * xyz[3 * i] + M[4 * r + 1] * xyz[3 * i + 1] + M[4 * r + 2] * xyz[3 * i + 2] +
+             M[4 * r + 3];
+    for (int k = 0; k < 3; ++k)
+      xyz[3 * i + k] = y[k];
+  }
+  meshmark::CopyWithPoints(input, xyz, output);
+  vtkNew<vtkDoubleArray> matrix, skew, mass;
+  matrix->SetName("AlignmentMatrix");
+  for (double v : M)
+    matrix->InsertNextValue(v);
+  skew->SetName("AlignmentSkewness");
+  for (double v : f.skewness)
+    skew->InsertNextValue(v);
+  mass->SetName("AlignmentMass");
+  mass->InsertNextValue(f.mass);
+  vtkNew<vtkIntArray> surface;
+  surface->SetName("AlignmentSurfaceMoments");
+  surface->InsertNextValue(f.surface_moments ? 1 : 0);
+  output->GetFieldData()->AddArray(matrix);
+  output->GetFieldData()->AddArray(skew);
+  output->GetFieldData()->AddArray(mass);
+  output->GetFieldData()->AddArray(surface);
+  return 1;
+}
