@@ -272,7 +272,7 @@ std::map<std::string, StageDef> MakeRegistry()
     };
     AddEmbedParams<vtkGeodesicEmbed>(e);
     e.params["trim"] = NumberParam<vtkGeodesicEmbed>("trim",
-      "fraction of vertices ignored at each end of the distance range (default 0.005)",
+      "fraction of the surface area ignored at each end of the distance range (default 0.01)",
       &vtkGeodesicEmbed::SetTrim);
     e.params["max_passes"] = IntParam<vtkGeodesicEmbed>(
       "max_passes", "embed-and-verify passes (default 4)", &vtkGeodesicEmbed::SetMaxPasses);
@@ -287,7 +287,7 @@ std::map<std::string, StageDef> MakeRegistry()
     };
     AddExtractParams<vtkGeodesicExtract>(x);
     x.params["trim"] = NumberParam<vtkGeodesicExtract>(
-      "trim", "as at embedding (default 0.005)", &vtkGeodesicExtract::SetTrim);
+      "trim", "as at embedding (default 0.01)", &vtkGeodesicExtract::SetTrim);
     x.params["sign_margin"] = NumberParam<vtkGeodesicExtract>("sign_margin",
       "|skewness| below which both axis signs are tried (default 0.05)",
       &vtkGeodesicExtract::SetSignMargin);

@@ -1,14 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Luo & Bors geodesic watermark: volume moments, fast marching against
 // CGAL's exact geodesics and heat method, strips, embedding and extraction.
+#include "attack_similarity.h"
 #include "cgal_geodesics.h"
+#include "cli_support.h"
 #include "fast_marching.h"
 #include "geodesic_watermark.h"
+#include "pipeline.h"
 #include "volume_moments.h"
 
 #include "MeshMarkPolyDataAccess.h"
 #include "test_support.h"
 
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkGeodesicSource.h"
 #include "vtkLoopSubdivisionFilter.h"
 #include "vtkNew.h"
 
@@ -200,6 +206,150 @@ TEST_P(FastMarchingAccuracy, BeatsTheHeatMethodAgainstExactGeodesics)
 
 INSTANTIATE_TEST_SUITE_P(RealMeshes,
   FastMarchingAccuracy,
+  ::testing::Values("armadillo.off", "bunny00.off"),
+  [](const auto& info)
+  {
+    std::string n = info.param;
+    return n.substr(0, n.find('.'));
+  });
+
+namespace
+{
+// Angle (degrees) of the rotation taking frame a's axes to frame b's, after
+// undoing the known rotation Q applied to the mesh of b.
+double FrameAngleDegrees(const MomentFrame& a, const MomentFrame& b, const std::array<double, 9>& Q)
+{
+  // Expected: b.axes = a.axes Q^T, so E = b.axes Q a.axes^T = I.
+  double M[3][3] = {};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+    {
+      double s = 0;
+      for (int k = 0; k < 3; ++k)
+      {
+        double bq = 0;
+        for (int l = 0; l < 3; ++l)
+          bq += b.axes[static_cast<std::size_t>(i)][static_cast<std::size_t>(l)] *
+                Q[static_cast<std::size_t>(3 * l + k)];
+        s += bq * a.axes[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)];
+      }
+      M[i][j] = s;
+    }
+  const double c = std::clamp((M[0][0] + M[1][1] + M[2][2] - 1) / 2, -1.0, 1.0);
+  return std::acos(c) * 180 / M_PI;
+}
+
+// "name:level" as the command line spells it.
+vtkSmartPointer<vtkPolyData> Attack(vtkPolyData* in,
+  const std::string& what,
+  std::uint64_t seed = 7)
+{
+  const auto colon = what.find(':');
+  const AttackSpec* spec = FindAttack(what.substr(0, colon));
+  EXPECT_NE(spec, nullptr) << what;
+  auto a = MakeStage(spec->stage,
+    AttackParams(*spec, colon == std::string::npos ? "" : what.substr(colon + 1), seed));
+  a->SetInputDataObject(in);
+  a->Update();
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->DeepCopy(vtkPolyData::SafeDownCast(a->GetOutputDataObject(0)));
+  return out;
+}
+} // namespace
+
+class MomentAlignment : public ::testing::TestWithParam<const char*>
+{
+};
+
+TEST_P(MomentAlignment, RecoversThePoseOfTransformedAndAttackedCopies)
+{
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath(GetParam()));
+  TriMesh m;
+  ASSERT_EQ(TrianglesFromPolyData(pd, m), "");
+  const MomentFrame ref = ComputeMomentFrame(m.view());
+  ASSERT_TRUE(ref.closed) << GetParam();
+  std::printf("%s: skewness %.3f %.3f %.3f, eigenvalue ratios %.3f %.3f\n",
+    GetParam(),
+    ref.skewness[0],
+    ref.skewness[1],
+    ref.skewness[2],
+    ref.eigenvalues[1] / ref.eigenvalues[0],
+    ref.eigenvalues[2] / ref.eigenvalues[1]);
+  for (const char* attack : { "none", "noise:0.1", "simplify:50" })
+  {
+    auto attacked = std::string(attack) == "none" ? pd : Attack(pd, attack);
+    TriMesh a;
+    ASSERT_EQ(TrianglesFromPolyData(attacked, a), "");
+    for (std::uint64_t seed : { 1, 2, 3 })
+    {
+      const Similarity sim = DrawSimilarity(seed, 1.0);
+      TriMesh t = a;
+      ApplySimilarity(t.xyz.data(), t.num_vertices(), sim);
+      const MomentFrame f = ComputeMomentFrame(t.view());
+      const double angle = FrameAngleDegrees(ref, f, sim.rotation);
+      std::printf("  %s, similarity %llu: axes within %.4f degrees\n",
+        attack,
+        static_cast<unsigned long long>(seed),
+        angle);
+      EXPECT_LT(angle, 0.5) << GetParam() << " " << attack << " seed " << seed;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ClosedRealMeshes,
+  MomentAlignment,
+  ::testing::Values("armadillo.off", "bunny00.off", "camel.off", "cow.off"),
+  [](const auto& info)
+  {
+    std::string n = info.param;
+    return n.substr(0, n.find('.'));
+  });
+
+namespace
+{
+std::array<double, 3> SourceOf(vtkPolyData* pd, const std::string& key, vtkIdType* face = nullptr)
+{
+  vtkNew<vtkGeodesicSource> s;
+  s->SetKeyText(key.c_str());
+  s->SetInputData(pd);
+  s->Update();
+  std::array<double, 3> p{};
+  vtkPolyData* out = s->GetOutput();
+  EXPECT_EQ(out->GetNumberOfPoints(), 1);
+  if (out->GetNumberOfPoints() == 1)
+    out->GetPoint(0, p.data());
+  if (face)
+    *face = static_cast<vtkIdType>(
+      out->GetFieldData()->GetArray("GeodesicSourceFace")->GetComponent(0, 0));
+  return p;
+}
+} // namespace
+
+class GeodesicSourceStability : public ::testing::TestWithParam<const char*>
+{
+};
+
+TEST_P(GeodesicSourceStability, SourceMovesLittleUnderAttacks)
+{
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath(GetParam()));
+  const double diag = std::sqrt(pd->GetLength() * pd->GetLength());
+  for (const char* key : { "key one", "key two", "key three" })
+  {
+    const auto p0 = SourceOf(pd, key);
+    for (const char* attack :
+      { "noise:0.1", "simplify:50", "simplify:70", "subdivide:loop", "smooth:10" })
+    {
+      const auto p1 = SourceOf(Attack(pd, attack), key);
+      const double d = std::hypot(p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]) / diag * 100;
+      std::printf(
+        "%s key '%s' %s: source moved %.4f %% of the diagonal\n", GetParam(), key, attack, d);
+      EXPECT_LT(d, 1.0) << GetParam() << " " << key << " " << attack;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(RealMeshes,
+  GeodesicSourceStability,
   ::testing::Values("armadillo.off", "bunny00.off"),
   [](const auto& info)
   {

@@ -41,8 +41,9 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vecto
   const auto domain = static_cast<meshmark::MomentDomain>(this->Domain);
   const meshmark::MomentFrame frame = meshmark::ComputeMomentFrame(view, domain);
   if (!frame.closed)
-    vtkWarningMacro(<< "the mesh is not closed: the source comes from surface moments, which "
-                       "cropping and hole filling move more than volume moments");
+    vtkWarningMacro(<< "the mesh is not closed: " << frame.closing_faces
+                    << " cone triangles close its holes for the moments; cropping or filling "
+                       "those holes would move the source");
   const std::string key = this->Key;
   auto finder = [&](const std::vector<double>& p)
   {

@@ -32,14 +32,15 @@ public:
   };
   vtkSetClampMacro(Variant, int, MEAN, VARIANCE);
   vtkGetMacro(Variant, int);
-  /// Fraction of vertices ignored at each end of the distance range. Default: 0.005.
+  /// Fraction of the surface area ignored at each end of the distance range (area-weighted
+  /// quantiles). Default: 0.01.
   vtkSetClampMacro(Trim, double, 0.0, 0.4);
   vtkGetMacro(Trim, double);
   /// Embed-and-verify passes. Default: 4.
   vtkSetClampMacro(MaxPasses, int, 1, 20);
   vtkGetMacro(MaxPasses, int);
-  /// Moment domain (as vtkMomentAlignment). Default: AUTO.
-  vtkSetClampMacro(Domain, int, 0, 2);
+  /// Moment domain (as vtkMomentAlignment): 0 volume (default), 1 surface.
+  vtkSetClampMacro(Domain, int, 0, 1);
   vtkGetMacro(Domain, int);
 
   const char* GetMethodName() override;
@@ -55,7 +56,7 @@ private:
   vtkGeodesicEmbed(const vtkGeodesicEmbed&) = delete;
   void operator=(const vtkGeodesicEmbed&) = delete;
   int Variant = MEAN;
-  double Trim = 0.005;
+  double Trim = 0.01;
   int MaxPasses = 4;
   int Domain = 0;
 };

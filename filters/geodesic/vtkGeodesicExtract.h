@@ -29,7 +29,8 @@ public:
   vtkGetMacro(Variant, int);
   vtkSetClampMacro(Trim, double, 0.0, 0.4);
   vtkGetMacro(Trim, double);
-  vtkSetClampMacro(Domain, int, 0, 2);
+  /// Moment domain: 0 volume (default), 1 surface; as at embedding.
+  vtkSetClampMacro(Domain, int, 0, 1);
   vtkGetMacro(Domain, int);
   /// |skewness| below which both signs of an axis are tried. Default 0.05;
   /// 0 trusts the sign rule always.
@@ -51,7 +52,7 @@ private:
   vtkGeodesicExtract(const vtkGeodesicExtract&) = delete;
   void operator=(const vtkGeodesicExtract&) = delete;
   int Variant = 0;
-  double Trim = 0.005;
+  double Trim = 0.01;
   int Domain = 0;
   double SignMargin = 0.05;
   int SignHypotheses = 0;

@@ -30,8 +30,8 @@ public:
   void SetKeyBytes(const std::string& key);
 #endif
 
-  /// As vtkMomentAlignment's Domain. Default: AUTO.
-  vtkSetClampMacro(Domain, int, 0, 2);
+  /// As vtkMomentAlignment's Domain: 0 volume (default), 1 surface.
+  vtkSetClampMacro(Domain, int, 0, 1);
   vtkGetMacro(Domain, int);
 
 protected:

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicStrips.h"
 
+#include "MeshMarkPolyDataAccess.h"
 #include "geodesic_watermark.h"
+#include "mesh_geometry.h"
 
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
@@ -41,8 +43,16 @@ int vtkGeodesicStrips::RequestData(vtkInformation*,
   std::vector<double> d(static_cast<std::size_t>(dist->GetNumberOfTuples()));
   for (vtkIdType i = 0; i < dist->GetNumberOfTuples(); ++i)
     d[static_cast<std::size_t>(i)] = dist->GetComponent(i, 0);
-  const auto s =
-    meshmark::BuildGeodesicStrips(d, static_cast<std::size_t>(this->NumberOfStrips), this->Trim);
+  meshmark::TriMesh mesh;
+  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
+  if (!why.empty())
+  {
+    vtkErrorMacro(<< why);
+    return 1;
+  }
+  const std::vector<double> area = meshmark::VertexAreas(mesh.view());
+  const auto s = meshmark::BuildGeodesicStrips(
+    d, static_cast<std::size_t>(this->NumberOfStrips), this->Trim, &area);
   output->ShallowCopy(input);
   vtkNew<vtkIntArray> id;
   id->SetName("StripId");

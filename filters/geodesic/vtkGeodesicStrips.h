@@ -5,9 +5,10 @@
  * robust dmin and dmax. Adds the point array StripId (-1 outside).
  *
  * Reads the point array GeodesicDistance (vtkFastMarchingGeodesic). dmin
- * and dmax are the distances of the vertices at ranks Trim * n and
- * (1 - Trim) * n: the few vertices nearest the source and at the far
- * extremity are ignored. Field data GeodesicStripRange holds dmin, dmax.
+ * and dmax are the distances below which the fractions Trim and 1 - Trim of
+ * the surface area lie (area-weighted quantiles: the few vertices nearest
+ * the source and at the far extremity are ignored, and resampling the
+ * surface hardly moves them). Field data GeodesicStripRange holds dmin, dmax.
  */
 #pragma once
 
@@ -24,7 +25,7 @@ public:
   /// Number of strips (one per bit). Default: 64.
   vtkSetClampMacro(NumberOfStrips, int, 1, 4096);
   vtkGetMacro(NumberOfStrips, int);
-  /// Fraction of the vertices ignored at each end. Default: 0.005.
+  /// Fraction of the surface area ignored at each end. Default: 0.01.
   vtkSetClampMacro(Trim, double, 0.0, 0.4);
   vtkGetMacro(Trim, double);
 
@@ -37,5 +38,5 @@ private:
   vtkGeodesicStrips(const vtkGeodesicStrips&) = delete;
   void operator=(const vtkGeodesicStrips&) = delete;
   int NumberOfStrips = 64;
-  double Trim = 0.005;
+  double Trim = 0.01;
 };

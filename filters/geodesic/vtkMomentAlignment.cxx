@@ -77,10 +77,9 @@ int vtkMomentAlignment::RequestData(vtkInformation*,
     vtkErrorMacro(<< e.what());
     return 1;
   }
-  if (!f.closed)
-    vtkWarningMacro(<< "the mesh is not closed and consistently oriented: "
-                    << (f.surface_moments ? "surface moments used instead of volume moments"
-                                          : "volume moments of an open mesh are not meaningful"));
+  if (!f.closed && !f.surface_moments)
+    vtkWarningMacro(<< "the mesh is not closed: " << f.closing_faces
+                    << " cone triangles close its holes for the moments");
   const auto M = f.Matrix();
   for (std::size_t i = 0; i < n; ++i)
   {

@@ -11,10 +11,13 @@
  * AlignmentMatrix (the 4x4 world -> aligned matrix, row-major),
  * AlignmentSkewness (normalised third moments along e1, e2, e3: near zero
  * the sign is unstable), AlignmentMass (volume, or area for the surface
- * fallback) and AlignmentSurfaceMoments (1 when the surface fallback ran).
+ * option) and AlignmentSurfaceMoments (1 with Domain = SURFACE).
  *
- * Open or inconsistently oriented meshes enclose no volume: with Domain =
- * AUTO the moments of the surface are used instead, with a warning.
+ * Open meshes enclose no volume: their holes are closed for the moments
+ * only, by a cone from each unmatched edge to the mean of those edges'
+ * vertices (see volume_moments.h), with a warning naming the number of
+ * closing triangles; small holes (a simplification's few boundary edges)
+ * then change the frame negligibly.
  *
  * Inverse: applies the inverse of the AlignmentMatrix found in the input's
  * field data (an error when it has none), bringing an aligned mesh back.
@@ -33,13 +36,12 @@ public:
 
   enum
   {
-    AUTO = 0,
-    VOLUME = 1,
-    SURFACE = 2
+    VOLUME = 0,
+    SURFACE = 1
   };
-  /// Moments of the solid (VOLUME), of the surface (SURFACE), or the solid
-  /// when the mesh is closed and the surface otherwise (AUTO, default).
-  vtkSetClampMacro(Domain, int, AUTO, SURFACE);
+  /// Moments of the solid (VOLUME, default; holes closed by cones) or of the
+  /// surface with uniform area density (SURFACE).
+  vtkSetClampMacro(Domain, int, VOLUME, SURFACE);
   vtkGetMacro(Domain, int);
 
   /// Undo an alignment instead (reads AlignmentMatrix). Default: off.
@@ -55,6 +57,6 @@ protected:
 private:
   vtkMomentAlignment(const vtkMomentAlignment&) = delete;
   void operator=(const vtkMomentAlignment&) = delete;
-  int Domain = AUTO;
+  int Domain = VOLUME;
   bool Inverse = false;
 };

@@ -101,37 +101,51 @@ FastMarching::FastMarching(const TriMeshView& mesh)
     for (int k = 0; k < 3; ++k)
       vf_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.tri[3 * f + k])]++)] =
         static_cast<Index>(f);
-  xyz_ = mesh.xyz;
-  BuildSplits();
-}
-
-void FastMarching::BuildSplits()
-{
-  const std::size_t nf = mesh_.num_faces;
-  const double* X = mesh_.xyz;
-  split_of_corner_.assign(3 * nf, -1);
-  // Undirected edge -> faces, for crossing edges while unfolding.
+  // Face across each face edge (e: corners e, e+1); -1 on a boundary or
+  // a non-manifold edge.
   std::vector<std::pair<std::uint64_t, Index>> edges;
   edges.reserve(3 * nf);
   for (std::size_t f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k)
-      edges.push_back(
-        { EdgeKey(mesh_.tri[3 * f + k], mesh_.tri[3 * f + (k + 1) % 3]), static_cast<Index>(f) });
+      edges.push_back({ EdgeKey(mesh.tri[3 * f + k], mesh.tri[3 * f + (k + 1) % 3]),
+        static_cast<Index>(3 * f + k) });
   std::sort(edges.begin(), edges.end());
+  face_adj_.assign(3 * nf, -1);
+  for (std::size_t i = 0; i < edges.size();)
+  {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j].first == edges[i].first)
+      ++j;
+    if (j - i == 2)
+    {
+      face_adj_[static_cast<std::size_t>(edges[i].second)] = edges[i + 1].second / 3;
+      face_adj_[static_cast<std::size_t>(edges[i + 1].second)] = edges[i].second / 3;
+    }
+    i = j;
+  }
+  SetGeometry(mesh.xyz);
+}
+
+void FastMarching::SetGeometry(const double* xyz)
+{
+  const std::size_t nf = mesh_.num_faces;
+  const double* X = xyz;
+  xyz_ = xyz;
+  xyz_geometry_ = xyz;
+  split_vertex_.clear();
+  split_s_.clear();
+  split_t_.clear();
+  unsplit_ = 0;
+  split_of_corner_.assign(3 * nf, -1);
   auto across = [&](Index a, Index b, Index face) -> Index
   {
-    const std::uint64_t key = EdgeKey(a, b);
-    auto it = std::lower_bound(
-      edges.begin(), edges.end(), std::make_pair(key, std::numeric_limits<Index>::min()));
-    Index other = -1;
-    int count = 0;
-    for (; it != edges.end() && it->first == key; ++it)
+    for (int e = 0; e < 3; ++e)
     {
-      ++count;
-      if (it->second != face)
-        other = it->second;
+      const Index u = mesh_.tri[3 * face + e], v = mesh_.tri[3 * face + (e + 1) % 3];
+      if ((u == a && v == b) || (u == b && v == a))
+        return face_adj_[static_cast<std::size_t>(3 * face + e)];
     }
-    return count == 2 ? other : -1; // boundary or non-manifold: stop
+    return -1;
   };
   auto third = [&](Index f, Index a, Index b) -> Index
   {
@@ -318,7 +332,7 @@ double FastMarching::Evaluate(Index v, const double* pos, double* direction) con
 
 std::vector<double> FastMarching::Distances(const SurfacePoint& source)
 {
-  return March(source, mesh_.xyz, Visitor());
+  return March(source, xyz_geometry_, Visitor());
 }
 
 std::vector<double> FastMarching::March(const SurfacePoint& source,
@@ -332,9 +346,12 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
   xyz_ = xyz;
   dist_.assign(n, kInf);
   accepted_.assign(n, 0);
-  std::vector<std::array<double, 3>> dir(n, { 0, 0, 0 });
+  std::vector<std::array<double, 3>>& dir = dir_;
+  dir.assign(n, { 0, 0, 0 });
   using Item = std::pair<double, Index>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  heap_storage_.clear();
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap(
+    std::greater<Item>(), std::move(heap_storage_));
   const V3 s{ source.point[0], source.point[1], source.point[2] };
   for (int k = 0; k < 3; ++k)
   {
@@ -354,7 +371,8 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
     order->clear();
     order->reserve(n);
   }
-  std::vector<Index> stamp(n, -1);
+  std::vector<Index>& stamp = stamp_;
+  stamp.assign(n, -1);
   auto relax = [&](Index w, Index by)
   {
     const auto wi = static_cast<std::size_t>(w);

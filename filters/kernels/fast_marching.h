@@ -21,6 +21,7 @@
 
 #include <array>
 #include <functional>
+#include <utility>
 #include <vector>
 
 namespace meshmark
@@ -39,8 +40,13 @@ public:
   /// this moment); the mesh's index arrays must outlive the object.
   explicit FastMarching(const TriMeshView& mesh);
 
+  /// New coordinates, same triangles: the obtuse splits are recomputed
+  /// (the topology is kept). The array must outlive its use.
+  void SetGeometry(const double* xyz);
+
   /// Geodesic distance of every vertex from the source (inf where the
-  /// front cannot reach: another connected component).
+  /// front cannot reach: another connected component), over the
+  /// coordinates of the last SetGeometry (initially the mesh's).
   std::vector<double> Distances(const SurfacePoint& source);
 
   /// What the front knows when it accepts a vertex.
@@ -73,9 +79,10 @@ public:
   std::size_t NumUnsplit() const { return unsplit_; }
 
 private:
-  void BuildSplits();
   TriMeshView mesh_;
-  const double* xyz_ = nullptr; // coordinates of the current march
+  const double* xyz_ = nullptr;          // coordinates of the current march
+  const double* xyz_geometry_ = nullptr; // coordinates the splits were made for
+  std::vector<Index> face_adj_;          // face across each face edge
   std::vector<Index> vf_start_, vf_;
   std::vector<int> split_of_corner_; // per face corner: split index or -1
   std::vector<Index> split_vertex_;  // D
@@ -84,5 +91,9 @@ private:
   std::size_t unsplit_ = 0;
   std::vector<double> dist_;
   std::vector<char> accepted_;
+  // Work arrays of March, kept between runs.
+  std::vector<std::array<double, 3>> dir_;
+  std::vector<Index> stamp_;
+  std::vector<std::pair<double, Index>> heap_storage_;
 };
 } // namespace meshmark

@@ -2,6 +2,7 @@
 #include "geodesic_watermark.h"
 
 #include "keyed_prf.h"
+#include "mesh_geometry.h"
 #include "triangle_bvh.h"
 
 #include <algorithm>
@@ -14,7 +15,8 @@ namespace meshmark
 {
 GeodesicStrips BuildGeodesicStrips(const std::vector<double>& d,
   std::size_t num_strips,
-  double trim)
+  double trim,
+  const std::vector<double>* weights)
 {
   GeodesicStrips s;
   s.num_strips = num_strips;
@@ -33,15 +35,43 @@ GeodesicStrips BuildGeodesicStrips(const std::vector<double>& d,
     return da < db || (da == db && a < b);
   };
   const std::size_t n = finite.size();
-  const std::size_t cut =
-    static_cast<std::size_t>(std::floor(std::clamp(trim, 0.0, 0.49) * static_cast<double>(n)));
-  const std::size_t lo = cut, hi = n - 1 - cut;
-  std::nth_element(
-    finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(lo), finite.end(), less);
-  s.vmin = finite[lo];
-  std::nth_element(
-    finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(hi), finite.end(), less);
-  s.vmax = finite[hi];
+  const double t = std::clamp(trim, 0.0, 0.49);
+  if (weights)
+  {
+    std::sort(finite.begin(), finite.end(), less);
+    double total = 0;
+    for (Index v : finite)
+      total += (*weights)[static_cast<std::size_t>(v)];
+    double acc = 0;
+    s.vmin = finite.front();
+    s.vmax = finite.back();
+    bool haveMin = false;
+    for (Index v : finite)
+    {
+      acc += (*weights)[static_cast<std::size_t>(v)];
+      if (!haveMin && acc >= t * total)
+      {
+        s.vmin = v;
+        haveMin = true;
+      }
+      if (acc >= (1 - t) * total)
+      {
+        s.vmax = v;
+        break;
+      }
+    }
+  }
+  else
+  {
+    const std::size_t cut = static_cast<std::size_t>(std::floor(t * static_cast<double>(n)));
+    const std::size_t lo = cut, hi = n - 1 - cut;
+    std::nth_element(
+      finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(lo), finite.end(), less);
+    s.vmin = finite[lo];
+    std::nth_element(
+      finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(hi), finite.end(), less);
+    s.vmax = finite[hi];
+  }
   s.dmin = d[static_cast<std::size_t>(s.vmin)];
   s.dmax = d[static_cast<std::size_t>(s.vmax)];
   if (!(s.dmax > s.dmin))
@@ -107,10 +137,12 @@ struct Placement
   const GeodesicOptions& o;
   std::vector<Index> vf_start, vf; // vertex -> faces
   std::vector<double> min_edge;    // shortest original edge at each vertex
+  TriangleBvh bvh;                 // the original surface
 
   Placement(const TriMeshView& m, const GeodesicOptions& opt)
     : mesh(m)
     , o(opt)
+    , bvh(m)
   {
     const std::size_t n = m.num_vertices;
     vf_start.assign(n + 1, 0);
@@ -134,25 +166,11 @@ struct Placement
           static_cast<Index>(f);
   }
 
-  // Closest point to q on the original triangles around v.
-  void Project(Index v, const double* q, double* out) const
+  // Closest point to q on the original surface.
+  void Project(const double* q, double* out) const
   {
-    double best = std::numeric_limits<double>::infinity();
-    for (Index j = vf_start[static_cast<std::size_t>(v)];
-         j < vf_start[static_cast<std::size_t>(v) + 1];
-         ++j)
-    {
-      const Index* t = mesh.tri + 3 * vf[static_cast<std::size_t>(j)];
-      double c[3], w[3];
-      ClosestPointOnTriangle(
-        q, mesh.xyz + 3 * t[0], mesh.xyz + 3 * t[1], mesh.xyz + 3 * t[2], c, w);
-      const double d = Dist(q, c);
-      if (d < best)
-      {
-        best = d;
-        std::copy(c, c + 3, out);
-      }
-    }
+    const ClosestHit h = bvh.Closest(q);
+    std::copy(h.point.begin(), h.point.end(), out);
   }
 
   // True when no triangle around v flips (against its original normal)
@@ -173,8 +191,9 @@ struct Placement
       const double dot = n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2];
       const double l0 = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
       const double l1 = std::sqrt(n1[0] * n1[0] + n1[1] * n1[1] + n1[2] * n1[2]);
-      // A flip, or a triangle squeezed to a sliver, is refused.
-      if (!(dot > 0.2 * l0 * l1))
+      // A flip, a triangle turned far from its normal, or one squeezed to a
+      // sliver (under a quarter of its area) is refused.
+      if (!(dot > 0.5 * l0 * l1) || !(l1 > 0.25 * l0))
         return false;
     }
     return true;
@@ -208,9 +227,10 @@ GeodesicExtractResult GeodesicExtract(const TriMeshView& mesh,
   if (nstrips == 0)
     throw std::invalid_argument("geodesic extraction: no bits");
   FastMarching fm(mesh);
+  const std::vector<double> areaX = VertexAreas(mesh);
   GeodesicExtractResult r;
   r.distance = fm.Distances(source);
-  const GeodesicStrips s = BuildGeodesicStrips(r.distance, nstrips, o.trim);
+  const GeodesicStrips s = BuildGeodesicStrips(r.distance, nstrips, o.trim, &areaX);
   const auto soft = StripSoftValues(r.distance, s, o);
   r.soft.resize(nstrips);
   for (std::size_t i = 0; i < nstrips; ++i)
@@ -238,18 +258,26 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     wanted[assignment[i]] = bits[i] ? 1 : -1;
 
   const std::vector<double> original(mesh.xyz, mesh.xyz + 3 * mesh.num_vertices);
-  FastMarching fm(mesh);
+  FastMarching fm0(mesh), fm(mesh); // original distances; marching over the result
+  const std::vector<double> area0 = VertexAreas(mesh);
   const Placement place(mesh, o);
   const double neutral = NeutralStatistic(o.statistic);
   std::vector<double> boost(nstrips, 1.0);
+  // Per-vertex correction of the target: fast marching on the result (new
+  // triangle shapes, new obtuse splits, a slightly different source) does
+  // not give back exactly the distances the placement reached; each pass
+  // adds the difference it measured, a fixed-point iteration.
+  std::vector<double> correction(mesh.num_vertices, 0.0);
   GeodesicEmbedResult res;
   SurfacePoint source = find_source(original);
+  std::vector<double> cur = original; // moves accumulate over the passes
+  std::size_t lastFailing = nstrips + 1;
 
   for (int pass = 0; pass < std::max(1, o.max_passes); ++pass)
   {
     // Targets from the original distances.
-    const std::vector<double> d0 = fm.Distances(source);
-    const GeodesicStrips s = BuildGeodesicStrips(d0, nstrips, o.trim);
+    const std::vector<double> d0 = fm0.Distances(source);
+    const GeodesicStrips s = BuildGeodesicStrips(d0, nstrips, o.trim, &area0);
     if (!(s.dmax > s.dmin))
       throw InputError("geodesic embedding: the distances from the source span no range");
     const auto members = StripMembers(s);
@@ -279,32 +307,37 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
       pinned[static_cast<std::size_t>(mesh.tri[3 * source.face + k])] = 1;
 
     // Placement, in front order.
-    std::vector<double> cur = original;
-    const double tol = 1e-4 * (s.dmax - s.dmin) / static_cast<double>(nstrips);
+    const double tol = 1e-3 * (s.dmax - s.dmin) / static_cast<double>(nstrips);
     std::size_t short_of = 0;
     auto visit = [&](const FastMarching::Front& f) -> double
     {
       const auto vi = static_cast<std::size_t>(f.vertex);
-      const double goal = target[vi];
+      const double goal = target[vi] + correction[vi];
       if (pinned[vi] || std::isnan(goal) || std::fabs(goal - f.distance) <= tol)
         return f.distance;
-      const double* x0 = original.data() + 3 * vi;
+      // From where the vertex is now (earlier passes moved it), at most
+      // max_step edges per pass and twice that from its original place.
+      const double x0[3] = { cur[3 * vi], cur[3 * vi + 1], cur[3 * vi + 2] };
+      const double* xorig = original.data() + 3 * vi;
       const double bound = o.max_step * place.min_edge[vi];
       double step = goal - f.distance, p[3], q[3], best[3] = { x0[0], x0[1], x0[2] };
       double bestErr = std::fabs(goal - f.distance), dBest = f.distance;
+      double prevStep = 0, prevD = f.distance;
       for (int it = 0; it < o.max_iterations; ++it)
       {
         step = std::clamp(step, -bound, bound);
         for (int k = 0; k < 3; ++k)
           q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
-        place.Project(f.vertex, q, p);
+        place.Project(q, p);
         int halvings = 0;
-        while ((Dist(p, x0) > bound || !place.NoFlip(f.vertex, p, cur)) && halvings < 8)
+        while (
+          (Dist(p, x0) > bound || Dist(p, xorig) > 2 * bound || !place.NoFlip(f.vertex, p, cur)) &&
+          halvings < 8)
         {
           step *= 0.5;
           for (int k = 0; k < 3; ++k)
             q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
-          place.Project(f.vertex, q, p);
+          place.Project(q, p);
           ++halvings;
         }
         if (halvings == 8)
@@ -319,42 +352,58 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
         }
         if (std::fabs(err) <= tol)
           break;
-        step += err; // the distance grows about one for one along the front
+        // Secant step on the distance along the front (about one for one;
+        // the projection onto the surface and the neighbours bend it).
+        double slope = 1.0;
+        if (it > 0 && step != prevStep)
+          slope = std::clamp((d - prevD) / (step - prevStep), 0.2, 5.0);
+        prevStep = step;
+        prevD = d;
+        step += err / slope;
       }
       std::copy(best, best + 3, cur.begin() + static_cast<std::ptrdiff_t>(3 * vi));
       short_of += bestErr > 0.01 * (s.dmax - s.dmin) / static_cast<double>(nstrips);
       return dBest;
     };
+    fm.SetGeometry(cur.data());
     fm.March(source, cur.data(), visit);
-
     // Blind verification on the result: its own source, marching, strips.
     const SurfacePoint found = find_source(cur);
-    FastMarching checker(TriMeshView{ cur.data(), mesh.num_vertices, mesh.tri, mesh.num_faces });
-    std::vector<double> dW = checker.Distances(found);
-    const GeodesicStrips sW = BuildGeodesicStrips(dW, nstrips, o.trim);
+    fm.SetGeometry(cur.data());
+    const std::vector<double> areaW =
+      VertexAreas(TriMeshView{ cur.data(), mesh.num_vertices, mesh.tri, mesh.num_faces });
+    std::vector<double> dW = fm.Distances(found);
+    const GeodesicStrips sW = BuildGeodesicStrips(dW, nstrips, o.trim, &areaW);
     const auto soft = StripSoftValues(dW, sW, o);
     std::size_t failing = 0;
     for (std::size_t b = 0; b < nstrips; ++b)
       failing += wanted[b] * soft[b] < 0.5;
-    const bool better = pass == 0 || failing < res.strips_unreached;
+    const bool better = pass == 0 || failing <= res.strips_unreached;
     if (better)
     {
       res.xyz = cur;
       res.strip_of = sW.strip_of;
-      res.distance = std::move(dW);
+      res.distance = dW;
       res.strip_soft = soft;
       res.strips_unreached = failing;
       res.vertices_unreached = short_of;
       res.source = found;
     }
     res.passes = pass + 1;
-    if (failing == 0)
+    // Done when every strip carries its bit, or when a pass no longer
+    // helps (a strip whose vertices cannot move further).
+    if (failing == 0 || (pass > 0 && failing >= lastFailing))
       break;
+    lastFailing = failing;
     // Next pass: read from the source the result will be read from, and
     // push the strips that fell short harder.
     for (std::size_t b = 0; b < nstrips; ++b)
       if (wanted[b] * soft[b] < 0.5)
         boost[b] = std::min(boost[b] * 1.5, 0.45 / o.strength);
+    const double width = (s.dmax - s.dmin) / static_cast<double>(nstrips);
+    for (std::size_t i = 0; i < mesh.num_vertices; ++i)
+      if (!std::isnan(target[i]) && std::isfinite(dW[i]))
+        correction[i] = std::clamp(correction[i] + target[i] - dW[i], -0.5 * width, 0.5 * width);
     source = found;
   }
   return res;

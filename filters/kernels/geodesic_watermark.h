@@ -14,12 +14,16 @@
 // bounded by max_step times the shortest edge at the vertex, and halved
 // while any triangle around it would flip.
 //
-// Strips: dmin and dmax are the distances of the vertices at ranks
-// trim * N and (1 - trim) * N (the few vertices nearest the source and at
-// the far extremity are ignored); N strips of equal width between them.
-// Those two vertices, the vertices outside (dmin, dmax) and the source
-// triangle's corners are never moved, so the strips found at extraction are
-// the ones used at embedding.
+// Strips: dmin and dmax are the distances below which the fractions trim
+// and 1 - trim of the surface's area lie (area-weighted quantiles, vertex
+// areas = a third of the incident triangles): the few vertices nearest the
+// source and at the far extremity are ignored, and resampling the surface
+// (simplification, subdivision, remeshing) hardly moves the quantiles,
+// where a vertex-count quantile or the farthest vertex would move with the
+// vertex density. N strips of equal width between them. The two vertices
+// that define dmin and dmax, the vertices outside (dmin, dmax) and the
+// source triangle's corners are never moved, so the strips found at
+// extraction are the ones used at embedding.
 #pragma once
 
 #include "fast_marching.h"
@@ -40,7 +44,7 @@ struct GeodesicOptions
   double trim = 0.005;     // fraction of vertices ignored at each end
   int max_passes = 4;      // embed, verify blind, strengthen failing strips
   int max_iterations = 50; // VPS steps per vertex (the paper's limit)
-  double max_step = 0.45;  // bound of a move, in shortest incident edges
+  double max_step = 1.0;   // bound of a move, in shortest incident edges
 };
 
 struct GeodesicStrips
@@ -56,9 +60,12 @@ struct GeodesicStrips
   double Upper(std::size_t b) const { return Lower(b + 1); }
 };
 
+/// weights: vertex areas for area-weighted quantiles (the method's
+/// choice); nullptr: vertex-count quantiles.
 GeodesicStrips BuildGeodesicStrips(const std::vector<double>& distance,
   std::size_t num_strips,
-  double trim);
+  double trim,
+  const std::vector<double>* weights);
 
 /// Strip of bit i = assignment[i]: a key-driven permutation.
 std::vector<std::size_t> GeodesicStripAssignment(const std::string& key, std::size_t num_bits);

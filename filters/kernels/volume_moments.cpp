@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace meshmark
@@ -90,7 +91,12 @@ MomentFrame MomentFrame::WithSigns(bool flip1, bool flip2) const
   return f;
 }
 
-bool IsClosedOriented(const TriMeshView& m)
+namespace
+{
+// Directed edges (a, b) without their opposite (b, a); `duplicated` is set
+// when a directed edge occurs twice (inconsistent orientation or a
+// non-manifold edge).
+std::vector<std::pair<Index, Index>> UnmatchedEdges(const TriMeshView& m, bool& duplicated)
 {
   const std::uint64_t n = m.num_vertices;
   std::vector<std::uint64_t> directed;
@@ -103,15 +109,22 @@ bool IsClosedOriented(const TriMeshView& m)
       directed.push_back(a * n + b);
     }
   std::sort(directed.begin(), directed.end());
-  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end())
-    return false; // a directed edge used twice: non-manifold or inconsistent
+  duplicated = std::adjacent_find(directed.begin(), directed.end()) != directed.end();
+  std::vector<std::pair<Index, Index>> out;
   for (const std::uint64_t e : directed)
   {
     const std::uint64_t rev = (e % n) * n + e / n;
     if (!std::binary_search(directed.begin(), directed.end(), rev))
-      return false;
+      out.push_back({ static_cast<Index>(e / n), static_cast<Index>(e % n) });
   }
-  return !directed.empty();
+  return out;
+}
+} // namespace
+
+bool IsClosedOriented(const TriMeshView& m)
+{
+  bool duplicated = false;
+  return m.num_faces > 0 && UnmatchedEdges(m, duplicated).empty() && !duplicated;
 }
 
 double SignedVolume(const TriMeshView& m)
@@ -131,28 +144,48 @@ MomentFrame ComputeMomentFrame(const TriMeshView& m, MomentDomain domain)
   MomentFrame fr;
   if (m.num_faces == 0)
     throw InputError("moment alignment: the mesh has no triangles");
-  fr.closed = IsClosedOriented(m);
-  const bool surface =
-    domain == MomentDomain::Surface || (domain == MomentDomain::Auto && !fr.closed);
+  const bool surface = domain == MomentDomain::Surface;
   fr.surface_moments = surface;
+  bool duplicated = false;
+  const auto open = UnmatchedEdges(m, duplicated);
+  fr.closed = open.empty() && !duplicated;
 
   // Reference point: the vertex mean, for well-conditioned sums.
   Eigen::Vector3d o = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < m.num_vertices; ++i)
     o += Vertex(m, static_cast<Index>(i));
   o /= static_cast<double>(std::max<std::size_t>(1, m.num_vertices));
+  // Apex of the cones that close the holes (volume moments only).
+  Eigen::Vector3d apex = Eigen::Vector3d::Zero();
+  if (!surface && !open.empty())
+  {
+    for (const auto& [a, b] : open)
+      apex += Vertex(m, a) + Vertex(m, b);
+    apex /= static_cast<double>(2 * open.size());
+    fr.closing_faces = open.size();
+  }
+  // Every triangle of the (closed) surface, shifted by `shift`.
+  auto forEach = [&](const Eigen::Vector3d& shift, const auto& fn)
+  {
+    for (std::size_t f = 0; f < m.num_faces; ++f)
+      fn(Vertex(m, m.tri[3 * f]) - shift,
+        Vertex(m, m.tri[3 * f + 1]) - shift,
+        Vertex(m, m.tri[3 * f + 2]) - shift);
+    if (!surface)
+      for (const auto& [a, b] : open)
+        fn(Vertex(m, b) - shift, Vertex(m, a) - shift, apex - shift);
+  };
 
   // Pass 1: mass and first moments.
   double mass = 0;
   Eigen::Vector3d first = Eigen::Vector3d::Zero();
-  for (std::size_t f = 0; f < m.num_faces; ++f)
-  {
-    const Eigen::Vector3d a = Vertex(m, m.tri[3 * f]) - o, b = Vertex(m, m.tri[3 * f + 1]) - o,
-                          c = Vertex(m, m.tri[3 * f + 2]) - o;
-    const Element e = MakeElement(surface, a, b, c);
-    mass += e.measure;
-    first += e.measure * e.f1 * (a + b + c);
-  }
+  forEach(o,
+    [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c)
+    {
+      const Element e = MakeElement(surface, a, b, c);
+      mass += e.measure;
+      first += e.measure * e.f1 * (a + b + c);
+    });
   if (!surface && mass < 0)
   {
     // Inward-facing triangles: every signed integral changes sign together.
@@ -167,16 +200,14 @@ MomentFrame ComputeMomentFrame(const TriMeshView& m, MomentDomain domain)
 
   // Pass 2: central second-order tensor.
   Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (std::size_t f = 0; f < m.num_faces; ++f)
-  {
-    const Eigen::Vector3d a = Vertex(m, m.tri[3 * f]) - centre,
-                          b = Vertex(m, m.tri[3 * f + 1]) - centre,
-                          c = Vertex(m, m.tri[3 * f + 2]) - centre;
-    const Element e = MakeElement(surface, a, b, c);
-    const Eigen::Vector3d s = a + b + c;
-    C += sign * e.measure * e.tensor *
-         (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
-  }
+  forEach(centre,
+    [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c)
+    {
+      const Element e = MakeElement(surface, a, b, c);
+      const Eigen::Vector3d s = a + b + c;
+      C += sign * e.measure * e.tensor *
+           (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+    });
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
   // Eigen sorts ascending; the axes go by decreasing eigenvalue.
   Eigen::Matrix3d R;
@@ -185,20 +216,16 @@ MomentFrame ComputeMomentFrame(const TriMeshView& m, MomentDomain domain)
     R.row(r) = es.eigenvectors().col(2 - r).transpose();
     fr.eigenvalues[static_cast<std::size_t>(r)] = es.eigenvalues()[2 - r];
   }
-  // Pass 3: third-order central moments along e1, e2 (and e3, reported).
+  // Pass 3: third-order central moments along the axes.
   Eigen::Vector3d third = Eigen::Vector3d::Zero();
-  for (std::size_t f = 0; f < m.num_faces; ++f)
-  {
-    const Eigen::Vector3d a = R * (Vertex(m, m.tri[3 * f]) - centre),
-                          b = R * (Vertex(m, m.tri[3 * f + 1]) - centre),
-                          c = R * (Vertex(m, m.tri[3 * f + 2]) - centre);
-    const Element e = MakeElement(surface,
-      Vertex(m, m.tri[3 * f]) - centre,
-      Vertex(m, m.tri[3 * f + 1]) - centre,
-      Vertex(m, m.tri[3 * f + 2]) - centre);
-    for (int k = 0; k < 3; ++k)
-      third[k] += sign * e.measure * e.f3 * H3(a[k], b[k], c[k]);
-  }
+  forEach(centre,
+    [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c)
+    {
+      const Element e = MakeElement(surface, a, b, c);
+      const Eigen::Vector3d ra = R * a, rb = R * b, rc = R * c;
+      for (int k = 0; k < 3; ++k)
+        third[k] += sign * e.measure * e.f3 * H3(ra[k], rb[k], rc[k]);
+    });
   for (int k = 0; k < 2; ++k)
     if (third[k] < 0)
     {

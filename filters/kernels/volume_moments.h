@@ -15,9 +15,13 @@
 // OCR-damaged rule). The normalised third moments (skewness) say how stable
 // each sign is: near zero, a small attack may flip it.
 //
-// Open meshes have no enclosed volume: the moments are then those of the
-// surface (uniform area density, the same closed forms with d! 2! / (d + 2)!),
-// reported as a fallback.
+// Open meshes enclose no volume. By default their holes are closed for the
+// moment computation only: every directed edge without an opposite one gets
+// a triangle to the mean of those edges' vertices (a cone over each hole).
+// A few boundary edges, such as a simplification leaves, then change the
+// frame by a negligible amount, where switching to other moments would give
+// another frame. Surface moments (uniform area density, the same closed
+// forms with d! 2! / (d + 2)!) are an option.
 #pragma once
 
 #include "mesh_types.h"
@@ -28,9 +32,8 @@ namespace meshmark
 {
 enum class MomentDomain
 {
-  Auto,   // volume when the mesh is closed, surface otherwise
-  Volume, // always the solid (a wrong answer on open meshes)
-  Surface // always the surface
+  Volume, // the solid; holes closed by cones for the moments only (default)
+  Surface // the surface, uniform area density
 };
 
 struct MomentFrame
@@ -41,8 +44,9 @@ struct MomentFrame
   std::array<double, 3> eigenvalues{};         // central second moments along the axes
   std::array<double, 3> third{};               // central third moments along the axes
   std::array<double, 3> skewness{};            // third / (mass sigma^3), sigma^2 = eigenvalue/mass
-  bool closed = true;                          // every edge has its opposite half-edge
-  bool surface_moments = false;                // the surface fallback was used
+  bool closed = true;                          // every directed edge has its opposite
+  bool surface_moments = false;                // surface moments were asked for
+  std::size_t closing_faces = 0;               // cone triangles added over holes
   bool inward = false;                         // faces were oriented inward (negative volume)
 
   /// World -> aligned: y = R (x - c), as a row-major 4x4 matrix.
@@ -57,5 +61,5 @@ bool IsClosedOriented(const TriMeshView& mesh);
 /// Zeroth moment (signed volume) of a closed mesh: the divergence theorem.
 double SignedVolume(const TriMeshView& mesh);
 
-MomentFrame ComputeMomentFrame(const TriMeshView& mesh, MomentDomain domain = MomentDomain::Auto);
+MomentFrame ComputeMomentFrame(const TriMeshView& mesh, MomentDomain domain = MomentDomain::Volume);
 } // namespace meshmark
