@@ -274,6 +274,9 @@ std::map<std::string, StageDef> MakeRegistry()
     e.params["trim"] = NumberParam<vtkGeodesicEmbed>("trim",
       "fraction of the surface area ignored at each end of the distance range (default 0.01)",
       &vtkGeodesicEmbed::SetTrim);
+    e.params["equal_area"] = BoolParam<vtkGeodesicEmbed>("equal_area",
+      "strips of equal area instead of equal geodesic width (default false)",
+      &vtkGeodesicEmbed::SetEqualAreaStrips);
     e.params["max_passes"] = IntParam<vtkGeodesicEmbed>(
       "max_passes", "embed-and-verify passes (default 4)", &vtkGeodesicEmbed::SetMaxPasses);
     r[e.info.type] = e;
@@ -288,6 +291,8 @@ std::map<std::string, StageDef> MakeRegistry()
     AddExtractParams<vtkGeodesicExtract>(x);
     x.params["trim"] = NumberParam<vtkGeodesicExtract>(
       "trim", "as at embedding (default 0.01)", &vtkGeodesicExtract::SetTrim);
+    x.params["equal_area"] = BoolParam<vtkGeodesicExtract>(
+      "equal_area", "as at embedding (default false)", &vtkGeodesicExtract::SetEqualAreaStrips);
     x.params["sign_margin"] = NumberParam<vtkGeodesicExtract>("sign_margin",
       "|skewness| below which both axis signs are tried (default 0.05)",
       &vtkGeodesicExtract::SetSignMargin);

@@ -43,6 +43,7 @@ struct MethodSpec
   std::string label;  // as reported, e.g. "cho-mean-area"
   std::string method; // cho-mean | cho-var
   bool area_weighted = false;
+  bool equal_area = false; // geodesic: equal-area strips
 };
 
 struct OperatingPoint
@@ -166,7 +167,9 @@ Config LoadConfig(const std::string& file)
     {
       s.method = m.value("method", std::string());
       s.area_weighted = m.value("area_weighted", false);
-      s.label = m.value("label", s.method + (s.area_weighted ? "-area" : ""));
+      s.equal_area = m.value("equal_area", false);
+      s.label =
+        m.value("label", s.method + (s.area_weighted ? "-area" : "") + (s.equal_area ? "-ea" : ""));
     }
     if (s.method != "cho-mean" && s.method != "cho-var" && s.method != "geodesic-mean" &&
         s.method != "geodesic-var")
@@ -175,6 +178,8 @@ Config LoadConfig(const std::string& file)
           "' (known: cho-mean, cho-var, geodesic-mean, geodesic-var)");
     if (s.area_weighted && s.method.rfind("cho-", 0) != 0)
       Bad(file, "area_weighted is a Cho option; " + s.method + " has none");
+    if (s.equal_area && s.method.rfind("geodesic-", 0) != 0)
+      Bad(file, "equal_area is a geodesic option; " + s.method + " has none");
     c.methods.push_back(s);
   }
   if (!j.contains("operating_points"))
@@ -280,6 +285,8 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
   };
   if (m.method.rfind("cho-", 0) == 0)
     ep["area_weighted"] = m.area_weighted ? "true" : "false";
+  else
+    ep["equal_area"] = m.equal_area ? "true" : "false";
   vtkSmartPointer<vtkAlgorithm> embed = MakeStage(m.method + "-embed", ep);
   vtkNew<vtkMeshMarkErrorObserver> errors;
   errors->Watch(embed);
@@ -335,6 +342,8 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
       { "strength", std::to_string(cal.strength) } };
     if (m.method.rfind("cho-", 0) == 0)
       xp["area_weighted"] = m.area_weighted ? "true" : "false";
+    else
+      xp["equal_area"] = m.equal_area ? "true" : "false";
     vtkSmartPointer<vtkAlgorithm> x = MakeStage(m.method + "-extract", xp);
     vtkNew<vtkMeshMarkErrorObserver> xe;
     xe->Watch(x);

@@ -49,6 +49,7 @@ struct MarkOptions
   bool ecc = false;
   double strength = 0;
   bool areaWeighted = false;
+  bool equalArea = false;
   bool mergePoints = false;
   double targetMrms = 0; // embed: calibrate the strength to this MRMS (%)
 };
@@ -88,6 +89,9 @@ void AddMark(CLI::App* c, MarkOptions& m)
   c->add_flag("--area-weighted",
     m.areaWeighted,
     "Cho: surface centre and area-weighted statistics (must match at extraction)");
+  c->add_flag("--equal-area",
+    m.equalArea,
+    "geodesic: strips of equal area instead of equal width (must match at extraction)");
   c->add_flag("--merge-points",
     m.mergePoints,
     "merge coincident vertices when sanitizing (must match at extraction)");
@@ -110,6 +114,8 @@ Variables MarkVariables(const Common& o, const MarkOptions& m, const std::string
     v["strength"] = std::to_string(m.strength);
   if (m.method.rfind("cho-", 0) == 0)
     v["area_weighted"] = m.areaWeighted ? "true" : "false";
+  if (m.method.rfind("geodesic-", 0) == 0)
+    v["equal_area"] = m.equalArea ? "true" : "false";
   return v;
 }
 

@@ -24,6 +24,7 @@ void vtkGeodesicEmbed::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Trim: " << this->Trim << "\n";
   os << indent << "MaxPasses: " << this->MaxPasses << "\n";
   os << indent << "Domain: " << this->Domain << "\n";
+  os << indent << "EqualAreaStrips: " << this->EqualAreaStrips << "\n";
 }
 
 vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vector<double>& xyz,
@@ -35,11 +36,14 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vecto
                                       : meshmark::HistogramStatistic::Variance;
   o.strength = this->Strength > 0 ? this->Strength : 0.1;
   o.trim = this->Trim;
+  o.equal_area = this->EqualAreaStrips;
   o.max_passes = this->MaxPasses;
   const std::size_t n = xyz.size() / 3, nf = tri.size() / 3;
   const meshmark::TriMeshView view{ xyz.data(), n, tri.data(), nf };
   const auto domain = static_cast<meshmark::MomentDomain>(this->Domain);
-  const meshmark::MomentFrame frame = meshmark::ComputeMomentFrame(view, domain);
+  // The triangles never change: their topology is analysed once.
+  const meshmark::MomentTopology topology = meshmark::AnalyseMomentTopology(view);
+  const meshmark::MomentFrame frame = meshmark::ComputeMomentFrame(view, domain, &topology);
   if (!frame.closed)
     vtkWarningMacro(<< "the mesh is not closed: " << frame.closing_faces
                     << " cone triangles close its holes for the moments; cropping or filling "
@@ -48,7 +52,8 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vecto
   auto finder = [&](const std::vector<double>& p)
   {
     const meshmark::TriMeshView v{ p.data(), n, tri.data(), nf };
-    return meshmark::FindGeodesicSource(v, meshmark::ComputeMomentFrame(v, domain), key).source;
+    return meshmark::FindGeodesicSource(v, meshmark::ComputeMomentFrame(v, domain, &topology), key)
+      .source;
   };
   meshmark::GeodesicEmbedResult r = meshmark::GeodesicEmbed(
     view, bits, meshmark::GeodesicStripAssignment(key, bits.size()), o, finder);

@@ -43,6 +43,13 @@ public:
   vtkSetClampMacro(Domain, int, 0, 1);
   vtkGetMacro(Domain, int);
 
+  /// Strips of equal area (boundaries at area quantiles of the distance)
+  /// instead of the paper's equal geodesic width; must match at
+  /// extraction. Default: off.
+  vtkSetMacro(EqualAreaStrips, bool);
+  vtkGetMacro(EqualAreaStrips, bool);
+  vtkBooleanMacro(EqualAreaStrips, bool);
+
   const char* GetMethodName() override;
 
 protected:
@@ -59,4 +66,5 @@ private:
   double Trim = 0.01;
   int MaxPasses = 4;
   int Domain = 0;
+  bool EqualAreaStrips = false;
 };

@@ -27,6 +27,7 @@ void vtkGeodesicExtract::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Variant: " << (this->Variant == 0 ? "Mean" : "Variance") << "\n";
   os << indent << "Trim: " << this->Trim << "\n";
   os << indent << "Domain: " << this->Domain << "\n";
+  os << indent << "EqualAreaStrips: " << this->EqualAreaStrips << "\n";
   os << indent << "SignMargin: " << this->SignMargin << "\n";
 }
 
@@ -40,6 +41,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
                                    : meshmark::HistogramStatistic::Variance;
   o.strength = this->Strength > 0 ? this->Strength : 0.1;
   o.trim = this->Trim;
+  o.equal_area = this->EqualAreaStrips;
   const meshmark::TriMeshView view{ xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3 };
   const meshmark::MomentFrame frame =
     meshmark::ComputeMomentFrame(view, static_cast<meshmark::MomentDomain>(this->Domain));

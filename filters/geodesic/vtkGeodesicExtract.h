@@ -39,6 +39,13 @@ public:
   /// Hypotheses tried in the last run.
   vtkGetMacro(SignHypotheses, int);
 
+  /// Strips of equal area (boundaries at area quantiles of the distance)
+  /// instead of the paper's equal geodesic width; must match at
+  /// extraction. Default: off.
+  vtkSetMacro(EqualAreaStrips, bool);
+  vtkGetMacro(EqualAreaStrips, bool);
+  vtkBooleanMacro(EqualAreaStrips, bool);
+
   const char* GetMethodName() override;
 
 protected:
@@ -54,6 +61,7 @@ private:
   int Variant = 0;
   double Trim = 0.01;
   int Domain = 0;
+  bool EqualAreaStrips = false;
   double SignMargin = 0.05;
   int SignHypotheses = 0;
 };

@@ -16,7 +16,8 @@ namespace meshmark
 GeodesicStrips BuildGeodesicStrips(const std::vector<double>& d,
   std::size_t num_strips,
   double trim,
-  const std::vector<double>* weights)
+  const std::vector<double>* weights,
+  bool equal_area)
 {
   GeodesicStrips s;
   s.num_strips = num_strips;
@@ -42,24 +43,28 @@ GeodesicStrips BuildGeodesicStrips(const std::vector<double>& d,
     double total = 0;
     for (Index v : finite)
       total += (*weights)[static_cast<std::size_t>(v)];
+    // Boundary k at the area fraction t + (1 - 2t) k / N (equal area), or
+    // only the two ends (equal width).
+    const std::size_t nb = equal_area ? num_strips + 1 : 2;
+    std::vector<double> level(nb);
+    for (std::size_t k = 0; k < nb; ++k)
+      level[k] = (t + (1 - 2 * t) * static_cast<double>(k) / static_cast<double>(nb - 1)) * total;
+    std::vector<Index> at(nb, finite.back());
     double acc = 0;
-    s.vmin = finite.front();
-    s.vmax = finite.back();
-    bool haveMin = false;
+    std::size_t k = 0;
     for (Index v : finite)
     {
       acc += (*weights)[static_cast<std::size_t>(v)];
-      if (!haveMin && acc >= t * total)
-      {
-        s.vmin = v;
-        haveMin = true;
-      }
-      if (acc >= (1 - t) * total)
-      {
-        s.vmax = v;
+      while (k < nb && acc >= level[k])
+        at[k++] = v;
+      if (k == nb)
         break;
-      }
     }
+    s.vmin = at.front();
+    s.vmax = at.back();
+    if (equal_area)
+      for (std::size_t j = 0; j < nb; ++j)
+        s.bounds.push_back(d[static_cast<std::size_t>(at[j])]);
   }
   else
   {
@@ -76,11 +81,18 @@ GeodesicStrips BuildGeodesicStrips(const std::vector<double>& d,
   s.dmax = d[static_cast<std::size_t>(s.vmax)];
   if (!(s.dmax > s.dmin))
     return s;
-  const double width = (s.dmax - s.dmin) / static_cast<double>(num_strips);
+  if (s.bounds.size() != num_strips + 1)
+  {
+    s.bounds.resize(num_strips + 1);
+    for (std::size_t k = 0; k <= num_strips; ++k)
+      s.bounds[k] =
+        s.dmin + (s.dmax - s.dmin) * static_cast<double>(k) / static_cast<double>(num_strips);
+  }
   for (std::size_t i = 0; i < d.size(); ++i)
     if (d[i] > s.dmin && d[i] < s.dmax)
     {
-      const auto b = static_cast<long>((d[i] - s.dmin) / width);
+      const auto it = std::upper_bound(s.bounds.begin(), s.bounds.end(), d[i]);
+      const long b = static_cast<long>(it - s.bounds.begin()) - 1;
       s.strip_of[i] = static_cast<int>(std::clamp(b, 0L, static_cast<long>(num_strips) - 1));
     }
   return s;
@@ -230,7 +242,7 @@ GeodesicExtractResult GeodesicExtract(const TriMeshView& mesh,
   const std::vector<double> areaX = VertexAreas(mesh);
   GeodesicExtractResult r;
   r.distance = fm.Distances(source);
-  const GeodesicStrips s = BuildGeodesicStrips(r.distance, nstrips, o.trim, &areaX);
+  const GeodesicStrips s = BuildGeodesicStrips(r.distance, nstrips, o.trim, &areaX, o.equal_area);
   const auto soft = StripSoftValues(r.distance, s, o);
   r.soft.resize(nstrips);
   for (std::size_t i = 0; i < nstrips; ++i)
@@ -277,7 +289,7 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   {
     // Targets from the original distances.
     const std::vector<double> d0 = fm0.Distances(source);
-    const GeodesicStrips s = BuildGeodesicStrips(d0, nstrips, o.trim, &area0);
+    const GeodesicStrips s = BuildGeodesicStrips(d0, nstrips, o.trim, &area0, o.equal_area);
     if (!(s.dmax > s.dmin))
       throw InputError("geodesic embedding: the distances from the source span no range");
     const auto members = StripMembers(s);
@@ -350,7 +362,9 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
           dBest = d;
           std::copy(p, p + 3, best);
         }
-        if (std::fabs(err) <= tol)
+        // Done when on target, or when the bound or a flip cut the step:
+        // the vertex is as far as it may go this pass.
+        if (std::fabs(err) <= tol || halvings > 0)
           break;
         // Secant step on the distance along the front (about one for one;
         // the projection onto the surface and the neighbours bend it).
@@ -373,7 +387,7 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     const std::vector<double> areaW =
       VertexAreas(TriMeshView{ cur.data(), mesh.num_vertices, mesh.tri, mesh.num_faces });
     std::vector<double> dW = fm.Distances(found);
-    const GeodesicStrips sW = BuildGeodesicStrips(dW, nstrips, o.trim, &areaW);
+    const GeodesicStrips sW = BuildGeodesicStrips(dW, nstrips, o.trim, &areaW, o.equal_area);
     const auto soft = StripSoftValues(dW, sW, o);
     std::size_t failing = 0;
     for (std::size_t b = 0; b < nstrips; ++b)

@@ -41,10 +41,11 @@ struct GeodesicOptions
 {
   HistogramStatistic statistic = HistogramStatistic::Mean;
   double strength = 0.1;   // alpha
-  double trim = 0.005;     // fraction of vertices ignored at each end
+  double trim = 0.01;      // fraction of the area ignored at each end
   int max_passes = 4;      // embed, verify blind, strengthen failing strips
   int max_iterations = 50; // VPS steps per vertex (the paper's limit)
   double max_step = 1.0;   // bound of a move, in shortest incident edges
+  bool equal_area = false; // strips of equal area instead of equal width
 };
 
 struct GeodesicStrips
@@ -53,11 +54,9 @@ struct GeodesicStrips
   Index vmin = -1, vmax = -1; // the vertices that define dmin and dmax
   std::vector<int> strip_of;  // -1 outside the strips
   std::size_t num_strips = 0;
-  double Lower(std::size_t b) const
-  {
-    return dmin + (dmax - dmin) * static_cast<double>(b) / static_cast<double>(num_strips);
-  }
-  double Upper(std::size_t b) const { return Lower(b + 1); }
+  std::vector<double> bounds; // num_strips + 1 strip boundaries, dmin to dmax
+  double Lower(std::size_t b) const { return bounds[b]; }
+  double Upper(std::size_t b) const { return bounds[b + 1]; }
 };
 
 /// weights: vertex areas for area-weighted quantiles (the method's
@@ -65,7 +64,8 @@ struct GeodesicStrips
 GeodesicStrips BuildGeodesicStrips(const std::vector<double>& distance,
   std::size_t num_strips,
   double trim,
-  const std::vector<double>* weights);
+  const std::vector<double>* weights,
+  bool equal_area = false);
 
 /// Strip of bit i = assignment[i]: a key-driven permutation.
 std::vector<std::size_t> GeodesicStripAssignment(const std::string& key, std::size_t num_bits);

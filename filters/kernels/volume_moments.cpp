@@ -121,6 +121,13 @@ std::vector<std::pair<Index, Index>> UnmatchedEdges(const TriMeshView& m, bool& 
 }
 } // namespace
 
+MomentTopology AnalyseMomentTopology(const TriMeshView& m)
+{
+  MomentTopology t;
+  t.open_edges = UnmatchedEdges(m, t.duplicated);
+  return t;
+}
+
 bool IsClosedOriented(const TriMeshView& m)
 {
   bool duplicated = false;
@@ -139,16 +146,19 @@ double SignedVolume(const TriMeshView& m)
   return v;
 }
 
-MomentFrame ComputeMomentFrame(const TriMeshView& m, MomentDomain domain)
+MomentFrame ComputeMomentFrame(const TriMeshView& m,
+  MomentDomain domain,
+  const MomentTopology* topology)
 {
   MomentFrame fr;
   if (m.num_faces == 0)
     throw InputError("moment alignment: the mesh has no triangles");
   const bool surface = domain == MomentDomain::Surface;
   fr.surface_moments = surface;
-  bool duplicated = false;
-  const auto open = UnmatchedEdges(m, duplicated);
-  fr.closed = open.empty() && !duplicated;
+  const MomentTopology own = topology ? MomentTopology() : AnalyseMomentTopology(m);
+  const MomentTopology& topo = topology ? *topology : own;
+  const auto& open = topo.open_edges;
+  fr.closed = open.empty() && !topo.duplicated;
 
   // Reference point: the vertex mean, for well-conditioned sums.
   Eigen::Vector3d o = Eigen::Vector3d::Zero();

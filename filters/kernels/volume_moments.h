@@ -27,6 +27,8 @@
 #include "mesh_types.h"
 
 #include <array>
+#include <utility>
+#include <vector>
 
 namespace meshmark
 {
@@ -55,11 +57,24 @@ struct MomentFrame
   MomentFrame WithSigns(bool flip1, bool flip2) const;
 };
 
+/// What the moments need from the topology: the directed edges without an
+/// opposite (closed by cones), and whether a directed edge repeats.
+struct MomentTopology
+{
+  std::vector<std::pair<Index, Index>> open_edges;
+  bool duplicated = false;
+};
+MomentTopology AnalyseMomentTopology(const TriMeshView& mesh);
+
 /// True when every directed edge has exactly one opposite directed edge.
 bool IsClosedOriented(const TriMeshView& mesh);
 
 /// Zeroth moment (signed volume) of a closed mesh: the divergence theorem.
 double SignedVolume(const TriMeshView& mesh);
 
-MomentFrame ComputeMomentFrame(const TriMeshView& mesh, MomentDomain domain = MomentDomain::Volume);
+/// topology: AnalyseMomentTopology(mesh), when the caller has it (the
+/// coordinates may differ, the triangles not); computed otherwise.
+MomentFrame ComputeMomentFrame(const TriMeshView& mesh,
+  MomentDomain domain = MomentDomain::Volume,
+  const MomentTopology* topology = nullptr);
 } // namespace meshmark
