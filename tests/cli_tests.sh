@@ -291,3 +291,55 @@ case_attacks_all() {
 }
 
 "case_${1:?case name}" && echo "PASS: $1"
+
+case_geodesic_round_trip() {
+  # Both geodesic methods through the command: clean copy, then a copy in
+  # another pose and vertex order; the output carries no trace, the
+  # inspection file has the strip diagnostics.
+  for m in geodesic-mean geodesic-var; do
+    expect_exit 0 $MM embed --method $m --key-file "$WORK/key" --payload 0123456789abcdef \
+      -i "$DATA/bunny00.off" -o "$WORK/g.vtp" --inspect "$WORK/gi.vtp" --json
+    json_field .unreached_bits >/dev/null
+    expect_exit 0 $MM extract --method $m --key-file "$WORK/key" -i "$WORK/g.vtp" \
+      --expect 0123456789abcdef --json
+    [ "$(json_field .ber)" = 0 ] || fail "$m: BER $(json_field .ber) on the clean copy"
+    expect_exit 0 $MM attack similarity reorder --seed 5 -i "$WORK/g.vtp" -o "$WORK/gs.vtp"
+    expect_exit 0 $MM extract --method $m --key-file "$WORK/key" -i "$WORK/gs.vtp" \
+      --expect 0123456789abcdef --json
+    [ "$(json_field .ber)" = 0 ] || fail "$m: BER $(json_field .ber) after similarity + reorder"
+    for word in StripId GeodesicDistance Displacement Watermark geodesic; do
+      grep -q "$word" "$WORK/g.vtp" && fail "$m: watermarked file mentions $word"
+    done
+    for word in StripId GeodesicDistance DisplacementMagnitude; do
+      grep -q "$word" "$WORK/gi.vtp" || fail "$m: inspection file lacks $word"
+    done
+  done
+  true
+}
+
+case_geodesic_deterministic() {
+  for t in 1 2; do
+    expect_exit 0 $MM embed --method geodesic-var --threads $t --key-file "$WORK/key" \
+      --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/t$t.vtp"
+  done
+  cmp -s "$WORK/t1.vtp" "$WORK/t2.vtp" || fail "1 and 2 threads give different files"
+}
+
+case_moment_align_pipeline() {
+  # The alignment stage on its own: forward, then inverse, gives back the
+  # input's coordinates.
+  cat >"$WORK/align.json" <<'JSON'
+{ "name": "align-and-back", "stages": [
+  { "id": "r", "type": "read", "params": { "file": "${input}" } },
+  { "id": "a", "type": "moment-align" },
+  { "id": "w1", "type": "write", "params": { "file": "${aligned}" } },
+  { "id": "b", "type": "moment-align", "input": "a", "params": { "inverse": true } },
+  { "id": "w2", "type": "write", "params": { "file": "${back}" } } ] }
+JSON
+  expect_exit 0 $MM run "$WORK/align.json" --set input="$DATA/cow.off" \
+    --set aligned="$WORK/aligned.vtp" --set back="$WORK/back.vtp"
+  grep -q AlignmentMatrix "$WORK/aligned.vtp" || fail "aligned mesh lacks AlignmentMatrix"
+  expect_exit 0 $MM compare "$DATA/cow.off" "$WORK/back.vtp" --json
+  awk -v h="$(json_field .hausdorff_percent)" 'BEGIN { exit !(h < 1e-6) }' ||
+    fail "inverse alignment is not the input (Hausdorff $(json_field .hausdorff_percent) %)"
+}

@@ -14,6 +14,8 @@
 
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
+#include "vtkGeodesicEmbed.h"
+#include "vtkGeodesicExtract.h"
 #include "vtkGeodesicSource.h"
 #include "vtkLoopSubdivisionFilter.h"
 #include "vtkNew.h"
@@ -23,8 +25,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numeric>
 #include <queue>
+#include <tuple>
 
 using namespace meshmark;
 
@@ -356,3 +360,108 @@ INSTANTIATE_TEST_SUITE_P(RealMeshes,
     std::string n = info.param;
     return n.substr(0, n.find('.'));
   });
+
+namespace
+{
+struct Marked
+{
+  vtkSmartPointer<vtkPolyData> mesh;
+  int unreached = 0;
+};
+
+Marked GeodesicEmbedMesh(vtkPolyData* in,
+  int variant,
+  const std::string& key,
+  const std::string& hex,
+  double strength = 0)
+{
+  vtkNew<vtkGeodesicEmbed> e;
+  e->SetVariant(variant);
+  e->SetKeyText(key.c_str());
+  e->SetPayloadHex(hex.c_str());
+  e->SetNumberOfBits(64);
+  if (strength > 0)
+    e->SetStrength(strength);
+  e->SetInputData(in);
+  e->Update();
+  Marked m;
+  m.mesh = vtkSmartPointer<vtkPolyData>::New();
+  m.mesh->DeepCopy(e->GetOutput());
+  m.unreached = e->GetUnreachedBits();
+  return m;
+}
+
+std::string GeodesicExtractBits(vtkPolyData* in, int variant, const std::string& key)
+{
+  vtkNew<vtkGeodesicExtract> x;
+  x->SetVariant(variant);
+  x->SetKeyText(key.c_str());
+  x->SetNumberOfBits(64);
+  x->SetInputData(in);
+  x->Update();
+  return x->GetBitsString();
+}
+} // namespace
+
+class GeodesicRoundTrip : public ::testing::TestWithParam<std::tuple<const char*, int>>
+{
+};
+
+TEST_P(GeodesicRoundTrip, CleanTransformedAndReorderedCopiesReadBack)
+{
+  const auto [name, variant] = GetParam();
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath(name));
+  const std::string hex =
+    meshmark_test::RandomPayload(std::hash<std::string>()(name) + variant, 64);
+  const std::string bits = meshmark_test::HexToBitString(hex, 64);
+  const Marked m = GeodesicEmbedMesh(pd, variant, "round trip key", hex);
+  EXPECT_EQ(m.mesh->GetNumberOfPoints(), pd->GetNumberOfPoints());
+  const double clean =
+    meshmark_test::Ber(GeodesicExtractBits(m.mesh, variant, "round trip key"), bits);
+  const double moved = meshmark_test::Ber(
+    GeodesicExtractBits(Attack(m.mesh, "similarity", 11), variant, "round trip key"), bits);
+  const double reordered = meshmark_test::Ber(
+    GeodesicExtractBits(Attack(m.mesh, "reorder", 12), variant, "round trip key"), bits);
+  std::printf("%s %s: BER clean %.4f, after a similarity %.4f, after reordering %.4f; vertex RMS "
+              "displacement %.4f %% of the diagonal\n",
+    name,
+    variant ? "geodesic-var" : "geodesic-mean",
+    clean,
+    moved,
+    reordered,
+    meshmark_test::RmsVertexDisplacementPercent(pd, m.mesh));
+  EXPECT_EQ(clean, 0.0);
+  EXPECT_EQ(moved, 0.0);
+  EXPECT_EQ(reordered, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(ClosedRealMeshes,
+  GeodesicRoundTrip,
+  ::testing::Combine(::testing::Values("bunny00.off", "camel.off", "cow.off", "elephant.off"),
+    ::testing::Values(0, 1)),
+  [](const auto& info)
+  {
+    std::string n = std::get<0>(info.param);
+    return n.substr(0, n.find('.')) + (std::get<1>(info.param) ? "_var" : "_mean");
+  });
+
+TEST(GeodesicWatermark, WrongKeysReadNoise)
+{
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("bunny00.off"));
+  const std::string hex = meshmark_test::RandomPayload(99, 64);
+  const std::string bits = meshmark_test::HexToBitString(hex, 64);
+  for (int variant : { 0, 1 })
+  {
+    const Marked m = GeodesicEmbedMesh(pd, variant, "the owner's key", hex);
+    double sum = 0;
+    for (int k = 0; k < 20; ++k)
+      sum += meshmark_test::Ber(
+        GeodesicExtractBits(m.mesh, variant, "wrong key " + std::to_string(k)), bits);
+    const double mean = sum / 20;
+    std::printf("bunny00 %s: mean BER over 20 wrong keys %.4f\n",
+      variant ? "geodesic-var" : "geodesic-mean",
+      mean);
+    EXPECT_GE(mean, 0.4);
+    EXPECT_LE(mean, 0.6);
+  }
+}

@@ -313,7 +313,13 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
   try
   {
     // Method II moves vertices less at equal alpha: it starts higher.
-    cal = CalibrateStrength(distortion, op.target, m.method == "cho-mean" ? 0.02 : 0.1, 1e-4, 0.45);
+    cal = CalibrateStrength(distortion,
+      op.target,
+      m.method == "cho-mean"       ? 0.02
+      : m.method == "geodesic-var" ? 0.2
+                                   : 0.1,
+      1e-4,
+      0.45);
   }
   catch (const std::exception& ex)
   {

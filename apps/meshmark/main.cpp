@@ -84,7 +84,10 @@ void AddMark(CLI::App* c, MarkOptions& m)
   c->add_flag("--ecc",
     m.ecc,
     "error correction: CRC-16 + rate-1/2 convolutional code; the payload has N/2-22 bits");
-  c->add_option("--strength", m.strength, "method strength alpha (default: Cho 0.02, geodesic 0.1)")
+  c->add_option("--strength",
+     m.strength,
+     "method strength alpha (default: cho-mean 0.02, cho-var 0.1, geodesic-mean 0.1, geodesic-var "
+     "0.2)")
     ->check(CLI::Range(0.0, 0.49));
   c->add_flag("--area-weighted",
     m.areaWeighted,
@@ -99,6 +102,8 @@ void AddMark(CLI::App* c, MarkOptions& m)
 
 double DefaultStrength(const std::string& method)
 {
+  if (method == "geodesic-var")
+    return 0.2;
   return method.rfind("geodesic-", 0) == 0 ? 0.1 : method == "cho-var" ? 0.1 : 0.02;
 }
 

@@ -34,7 +34,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vecto
   meshmark::GeodesicOptions o;
   o.statistic = this->Variant == MEAN ? meshmark::HistogramStatistic::Mean
                                       : meshmark::HistogramStatistic::Variance;
-  o.strength = this->Strength > 0 ? this->Strength : 0.1;
+  o.strength = this->Strength > 0 ? this->Strength : (this->Variant == 0 ? 0.1 : 0.2);
   o.trim = this->Trim;
   o.equal_area = this->EqualAreaStrips;
   o.max_passes = this->MaxPasses;

@@ -10,8 +10,8 @@
  * geodesic_watermark.h): vertices slide over the surface along the front,
  * in front order. Then a blind check on the result (its own frame and
  * source); strips short of their bit are pushed harder in another pass.
- * Strength is alpha (default 0.1). The output keeps the input's pose and
- * arrays; the --inspect port adds StripId, GeodesicDistance, Displacement.
+ * Strength is alpha (default 0.1 for ProMean, 0.2 for ProVar). The output keeps the input's pose
+ * and arrays; the --inspect port adds StripId, GeodesicDistance, Displacement.
  */
 #pragma once
 

@@ -39,7 +39,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
   meshmark::GeodesicOptions o;
   o.statistic = this->Variant == 0 ? meshmark::HistogramStatistic::Mean
                                    : meshmark::HistogramStatistic::Variance;
-  o.strength = this->Strength > 0 ? this->Strength : 0.1;
+  o.strength = this->Strength > 0 ? this->Strength : (this->Variant == 0 ? 0.1 : 0.2);
   o.trim = this->Trim;
   o.equal_area = this->EqualAreaStrips;
   const meshmark::TriMeshView view{ xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3 };

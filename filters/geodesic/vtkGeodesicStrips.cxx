@@ -50,9 +50,9 @@ int vtkGeodesicStrips::RequestData(vtkInformation*,
     vtkErrorMacro(<< why);
     return 1;
   }
-  const std::vector<double> area = meshmark::VertexAreas(mesh.view());
+  const meshmark::TriMeshView view = mesh.view();
   const auto s = meshmark::BuildGeodesicStrips(
-    d, static_cast<std::size_t>(this->NumberOfStrips), this->Trim, &area);
+    d, static_cast<std::size_t>(this->NumberOfStrips), this->Trim, &view);
   output->ShallowCopy(input);
   vtkNew<vtkIntArray> id;
   id->SetName("StripId");

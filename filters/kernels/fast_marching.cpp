@@ -15,6 +15,8 @@ namespace
 {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxUnfold = 16;
+constexpr unsigned char kMaxReopen = 4;
+constexpr double kSplitFromCos = 0.17; // about 80 degrees
 
 struct V3
 {
@@ -76,6 +78,30 @@ double SolveTriangle(V3 c, V3 p, double dP, V3 q, double dQ, V3* direction)
   return d;
 }
 
+struct P2
+{
+  double x, y;
+};
+
+// Unfolds vertex x across the edge (p, q) into the plane, on the far side
+// from r: lpx and lqx are its distances to p and q.
+P2 UnfoldAcross(P2 p2, P2 q2, P2 r2, double lpx, double lqx, bool& ok)
+{
+  const double ex = q2.x - p2.x, ey = q2.y - p2.y, L = std::hypot(ex, ey);
+  ok = L > 0;
+  if (!ok)
+    return { 0, 0 };
+  const double xs = (lpx * lpx - lqx * lqx + L * L) / (2 * L);
+  const double h = std::sqrt(std::max(0.0, lpx * lpx - xs * xs));
+  double nx = -ey / L, ny = ex / L;
+  if ((r2.x - p2.x) * nx + (r2.y - p2.y) * ny > 0)
+  {
+    nx = -nx;
+    ny = -ny;
+  }
+  return { p2.x + xs * ex / L + h * nx, p2.y + xs * ey / L + h * ny };
+}
+
 inline std::uint64_t EdgeKey(Index a, Index b)
 {
   const auto lo = static_cast<std::uint64_t>(std::min(a, b));
@@ -84,8 +110,9 @@ inline std::uint64_t EdgeKey(Index a, Index b)
 }
 } // namespace
 
-FastMarching::FastMarching(const TriMeshView& mesh)
+FastMarching::FastMarching(const TriMeshView& mesh, bool split_obtuse)
   : mesh_(mesh)
+  , split_obtuse_(split_obtuse)
 {
   const std::size_t n = mesh.num_vertices, nf = mesh.num_faces;
   if (n >= (std::size_t(1) << 32))
@@ -133,8 +160,9 @@ void FastMarching::SetGeometry(const double* xyz)
   xyz_ = xyz;
   xyz_geometry_ = xyz;
   split_vertex_.clear();
-  split_s_.clear();
-  split_t_.clear();
+  chain_start_.assign(1, 0);
+  chain_vertex_.clear();
+  chain_side_.clear();
   unsplit_ = 0;
   split_of_corner_.assign(3 * nf, -1);
   auto across = [&](Index a, Index b, Index face) -> Index
@@ -157,23 +185,22 @@ void FastMarching::SetGeometry(const double* xyz)
     }
     return -1;
   };
-  struct P2
-  {
-    double x, y;
-  };
   auto len = [&](Index a, Index b) { return Norm(Sub(At(X, a), At(X, b))); };
 
-  for (std::size_t f = 0; f < nf; ++f)
+  for (std::size_t f = 0; f < (split_obtuse_ ? nf : 0); ++f)
     for (int k = 0; k < 3; ++k)
     {
       const Index C = mesh_.tri[3 * f + k], A = mesh_.tri[3 * f + (k + 1) % 3],
                   B = mesh_.tri[3 * f + (k + 2) % 3];
       const V3 ca = Sub(At(X, A), At(X, C)), cb = Sub(At(X, B), At(X, C));
-      if (Dot(ca, cb) >= 0)
-        continue; // acute or right: no split needed
       // 2D frame: C at the origin, A on the x axis, B above.
       const double la = Norm(ca), lb = Norm(cb);
       if (!(la > 0 && lb > 0))
+        continue;
+      // Obtuse angles are split; so are angles above kSplitFrom, which a
+      // visitor's moves may turn obtuse (Evaluate decides from the current
+      // geometry which update applies).
+      if (Dot(ca, cb) >= kSplitFromCos * la * lb)
         continue;
       const double cosC = Dot(ca, cb) / (la * lb);
       const P2 a2{ la, 0 }, b2{ lb * cosC, lb * std::sqrt(std::max(0.0, 1 - cosC * cosC)) };
@@ -189,36 +216,24 @@ void FastMarching::SetGeometry(const double* xyz)
         if (x < 0 || x == C)
           break;
         // Unfold x into the plane, on the far side of pq from r.
-        const double ex = q2.x - p2.x, ey = q2.y - p2.y, L = std::hypot(ex, ey);
-        if (!(L > 0))
+        bool ok = false;
+        const P2 x2 = UnfoldAcross(p2, q2, r2, len(p, x), len(q, x), ok);
+        if (!ok)
           break;
-        const double lpx = len(p, x), lqx = len(q, x);
-        const double xs = (lpx * lpx - lqx * lqx + L * L) / (2 * L);
-        const double h = std::sqrt(std::max(0.0, lpx * lpx - xs * xs));
-        double nx = -ey / L, ny = ex / L;
-        if ((r2.x - p2.x) * nx + (r2.y - p2.y) * ny > 0)
-        {
-          nx = -nx;
-          ny = -ny;
-        }
-        const P2 x2{ p2.x + xs * ex / L + h * nx, p2.y + xs * ey / L + h * ny };
         const double onA = x2.x * a2.x + x2.y * a2.y, onB = x2.x * b2.x + x2.y * b2.y;
+        chain_vertex_.push_back(x);
         if (onA > 0 && onB > 0)
         {
-          // D = A + s (B - A) + t |AB| n, n the unit normal of AB away from C.
-          const double abx = b2.x - a2.x, aby = b2.y - a2.y, lab2 = abx * abx + aby * aby;
-          const double s = ((x2.x - a2.x) * abx + (x2.y - a2.y) * aby) / lab2;
-          const double px = x2.x - a2.x - s * abx, py = x2.y - a2.y - s * aby;
-          const double t = std::sqrt(px * px + py * py) / std::sqrt(lab2);
+          chain_side_.push_back(2); // D: the last of the chain
           split_of_corner_[3 * f + static_cast<std::size_t>(k)] =
             static_cast<int>(split_vertex_.size());
           split_vertex_.push_back(x);
-          split_s_.push_back(s);
-          split_t_.push_back(t);
+          chain_start_.push_back(static_cast<Index>(chain_vertex_.size()));
           found = true;
         }
         else if (onB <= 0)
         {
+          chain_side_.push_back(0);
           r2 = p2; // x lies towards A: the section crosses edge (x, q)
           p = x;
           p2 = x2;
@@ -226,33 +241,42 @@ void FastMarching::SetGeometry(const double* xyz)
         }
         else
         {
+          chain_side_.push_back(1);
           r2 = q2; // towards B: the section crosses edge (p, x)
           q = x;
           q2 = x2;
           face = g;
         }
       }
+      if (!found)
+      {
+        // Drop the partial chain.
+        chain_vertex_.resize(static_cast<std::size_t>(chain_start_.back()));
+        chain_side_.resize(static_cast<std::size_t>(chain_start_.back()));
+      }
       unsplit_ += !found;
     }
-  // Dependents: when D is accepted, the split corners it supports update.
+  // Dependents: when a vertex of a split's chain is accepted, the corner
+  // the split serves is updated again.
   const std::size_t n = mesh_.num_vertices;
-  dep_start_.assign(n + 1, 0);
-  for (std::size_t c = 0; c < split_of_corner_.size(); ++c)
-    if (split_of_corner_[c] >= 0)
-      ++dep_start_[static_cast<std::size_t>(
-                     split_vertex_[static_cast<std::size_t>(split_of_corner_[c])]) +
-                   1];
-  for (std::size_t i = 0; i < n; ++i)
-    dep_start_[i + 1] += dep_start_[i];
-  dep_corner_.resize(static_cast<std::size_t>(dep_start_[n]));
-  std::vector<Index> fill(dep_start_.begin(), dep_start_.end() - 1);
+  std::vector<std::pair<Index, Index>> deps; // (chain vertex, corner)
   for (std::size_t c = 0; c < split_of_corner_.size(); ++c)
     if (split_of_corner_[c] >= 0)
     {
-      const auto d =
-        static_cast<std::size_t>(split_vertex_[static_cast<std::size_t>(split_of_corner_[c])]);
-      dep_corner_[static_cast<std::size_t>(fill[d]++)] = static_cast<Index>(c);
+      const auto sp = static_cast<std::size_t>(split_of_corner_[c]);
+      for (Index j = chain_start_[sp]; j < chain_start_[sp + 1]; ++j)
+        deps.push_back({ chain_vertex_[static_cast<std::size_t>(j)], static_cast<Index>(c) });
     }
+  std::sort(deps.begin(), deps.end());
+  dep_start_.assign(n + 1, 0);
+  dep_corner_.resize(deps.size());
+  for (std::size_t i = 0; i < deps.size(); ++i)
+  {
+    ++dep_start_[static_cast<std::size_t>(deps[i].first) + 1];
+    dep_corner_[i] = deps[i].second;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    dep_start_[i + 1] += dep_start_[i];
 }
 
 double FastMarching::Evaluate(Index v, const double* pos, double* direction) const
@@ -292,7 +316,8 @@ double FastMarching::Evaluate(Index v, const double* pos, double* direction) con
     const V3 a = At(xyz_, A), b = At(xyz_, B);
     const int sp = split_of_corner_[static_cast<std::size_t>(3 * f + k)];
     V3 dir{ 0, 0, 0 };
-    if (sp < 0)
+    // The angle at v as it is now: acute angles take the direct update.
+    if (sp < 0 || Dot(Sub(a, p), Sub(b, p)) >= 0)
     {
       if (okA && okB)
       {
@@ -302,19 +327,60 @@ double FastMarching::Evaluate(Index v, const double* pos, double* direction) con
       }
       continue;
     }
+    // The split: the chain of triangles across AB unfolded with the
+    // current coordinates (a visitor may have moved its vertices), used
+    // only when every vertex of the chain is accepted, so that marching
+    // over the final mesh repeats the same computation.
     const Index D = split_vertex_[static_cast<std::size_t>(sp)];
-    if (!accepted_[static_cast<std::size_t>(D)] || !(okA || okB))
+    if (!(okA || okB))
       continue;
-    // D at its unfolded place in the plane of (A, B, v).
-    const V3 e = Sub(b, a);
-    const double L = Norm(e);
-    const V3 ca = Sub(p, a);
-    const V3 perp = Sub(ca, Mul(e, Dot(ca, e) / (L * L)));
-    const double pl = Norm(perp);
-    if (!(L > 0 && pl > 0))
+    const Index c0 = chain_start_[static_cast<std::size_t>(sp)];
+    const Index c1 = chain_start_[static_cast<std::size_t>(sp) + 1];
+    bool ready = true;
+    for (Index j2 = c0; j2 < c1 && ready; ++j2)
+      ready = accepted_[static_cast<std::size_t>(chain_vertex_[static_cast<std::size_t>(j2)])] != 0;
+    if (!ready)
       continue;
-    const V3 d3 = Sub(Add(a, Mul(e, split_s_[static_cast<std::size_t>(sp)])),
-      Mul(perp, split_t_[static_cast<std::size_t>(sp)] * L / pl));
+    const V3 ca = Sub(a, p), cb = Sub(b, p);
+    const double la = Norm(ca);
+    if (!(la > 0))
+      continue;
+    const V3 ex = Mul(ca, 1.0 / la);
+    const double bx = Dot(cb, ex);
+    const V3 bperp = Sub(cb, Mul(ex, bx));
+    const double by = Norm(bperp);
+    if (!(by > 0))
+      continue;
+    const V3 ey = Mul(bperp, 1.0 / by);
+    const P2 a2{ la, 0 }, b2{ bx, by };
+    Index P = A, Q = B;
+    P2 p2 = a2, q2 = b2, r2{ 0, 0 }, d2{ 0, 0 };
+    bool ok = true;
+    for (Index j2 = c0; j2 < c1 && ok; ++j2)
+    {
+      const Index x = chain_vertex_[static_cast<std::size_t>(j2)];
+      const V3 X3 = At(xyz_, x);
+      const P2 x2 =
+        UnfoldAcross(p2, q2, r2, Norm(Sub(X3, At(xyz_, P))), Norm(Sub(X3, At(xyz_, Q))), ok);
+      const char side = chain_side_[static_cast<std::size_t>(j2)];
+      if (side == 0)
+      {
+        r2 = p2;
+        P = x;
+        p2 = x2;
+      }
+      else if (side == 1)
+      {
+        r2 = q2;
+        Q = x;
+        q2 = x2;
+      }
+      else
+        d2 = x2;
+    }
+    if (!ok || !(d2.x * a2.x + d2.y * a2.y > 0 && d2.x * b2.x + d2.y * b2.y > 0))
+      continue; // D left the section: the direct and edge updates remain
+    const V3 d3 = Add(p, Add(Mul(ex, d2.x), Mul(ey, d2.y)));
     const double dD = dist_[static_cast<std::size_t>(D)];
     if (okA)
       offer(SolveTriangle(p, a, dist_[static_cast<std::size_t>(A)], d3, dD, &dir), dir);
@@ -366,6 +432,7 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
       heap.push({ d, v });
     }
   }
+  reopens_ = 0;
   if (order)
   {
     order->clear();
@@ -373,16 +440,33 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
   }
   std::vector<Index>& stamp = stamp_;
   stamp.assign(n, -1);
+  // An accepted vertex farther than the one just accepted may be offered a
+  // shorter path through it (a visitor moved a vertex past its neighbours,
+  // or an obtuse split's update was not causal): it is reopened, at most
+  // kMaxReopen times, so that every value is the minimum over the
+  // neighbours nearer than itself, as marching over the final mesh gives.
+  std::vector<unsigned char>& reopened = reopened_;
+  reopened.assign(n, 0);
   auto relax = [&](Index w, Index by)
   {
     const auto wi = static_cast<std::size_t>(w);
-    if (accepted_[wi] || stamp[wi] == by)
+    if (stamp[wi] == by)
       return;
     stamp[wi] = by;
+    const bool wasAccepted = accepted_[wi] != 0;
+    if (wasAccepted &&
+        (dist_[wi] <= dist_[static_cast<std::size_t>(by)] || reopened[wi] >= kMaxReopen))
+      return;
     double d3[3];
     const double d = Evaluate(w, xyz + 3 * w, d3);
-    if (d < dist_[wi])
+    if (d < dist_[wi] - (wasAccepted ? 1e-12 * dist_[wi] : 0.0))
     {
+      if (wasAccepted)
+      {
+        accepted_[wi] = 0;
+        ++reopened[wi];
+        ++reopens_;
+      }
       dist_[wi] = d;
       dir[wi] = { d3[0], d3[1], d3[2] };
       heap.push({ d, w });
@@ -397,7 +481,7 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
       continue;
     accepted_[vi] = 1;
     if (visit)
-      dist_[vi] = visit(Front{ v, d, dir[vi] });
+      dist_[vi] = visit(Front{ v, d, dir[vi], reopened[vi] > 0 });
     if (order)
       order->push_back(v);
     for (Index j = vf_start_[vi]; j < vf_start_[vi + 1]; ++j)

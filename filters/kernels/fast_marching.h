@@ -13,8 +13,11 @@
 // such an angle is split at set-up: the triangles across AB are unfolded
 // into the plane of (A, B, C), one after another, until a vertex D falls
 // inside the section where the angles ACD and DCB are both acute; C is then
-// updated from the virtual triangles (A, D, C) and (D, B, C), D kept at its
-// unfolded position relative to the edge AB.
+// updated from the virtual triangles (A, D, C) and (D, B, C). The chain of
+// unfolded triangles is found at set-up; D's place is unfolded again from
+// the current coordinates at each update, so that a vertex moved while the
+// front advances (the watermark's placement) gets the value that marching
+// over the final mesh gives.
 #pragma once
 
 #include "mesh_types.h"
@@ -38,7 +41,9 @@ class FastMarching
 public:
   /// Topology and the obtuse-angle splits come from `mesh` (its geometry at
   /// this moment); the mesh's index arrays must outlive the object.
-  explicit FastMarching(const TriMeshView& mesh);
+  /// split_obtuse = false: every angle takes the direct update (with the
+  /// crossing check and the edge updates), no unfolding.
+  explicit FastMarching(const TriMeshView& mesh, bool split_obtuse = true);
 
   /// New coordinates, same triangles: the obtuse splits are recomputed
   /// (the topology is kept). The array must outlive its use.
@@ -55,6 +60,7 @@ public:
     Index vertex;
     double distance;                 // tentative distance from accepted vertices
     std::array<double, 3> direction; // unit propagation direction at the vertex
+    bool revisit;                    // accepted before, reopened by a shorter path
   };
   /// Called as each vertex is accepted; may move that vertex (in the memory
   /// behind `xyz` given to March) and returns the distance it keeps.
@@ -77,16 +83,23 @@ public:
   /// (boundary reached or no vertex in the section within the search).
   std::size_t NumSplits() const { return split_vertex_.size(); }
   std::size_t NumUnsplit() const { return unsplit_; }
+  /// Accepted vertices reopened in the last march (a shorter path appeared).
+  std::size_t NumReopened() const { return reopens_; }
 
 private:
   TriMeshView mesh_;
   const double* xyz_ = nullptr;          // coordinates of the current march
   const double* xyz_geometry_ = nullptr; // coordinates the splits were made for
   std::vector<Index> face_adj_;          // face across each face edge
+  bool split_obtuse_ = true;
   std::vector<Index> vf_start_, vf_;
   std::vector<int> split_of_corner_; // per face corner: split index or -1
   std::vector<Index> split_vertex_;  // D
-  std::vector<double> split_s_, split_t_;
+  // Per split: the vertices unfolded across AB one after another (CSR),
+  // and for each whether it replaced the A-side (0) or B-side (1) end of
+  // the edge crossed next, or is D (2).
+  std::vector<Index> chain_start_, chain_vertex_;
+  std::vector<char> chain_side_;
   std::vector<Index> dep_start_, dep_corner_; // per D: corners it supports
   std::size_t unsplit_ = 0;
   std::vector<double> dist_;
@@ -95,5 +108,7 @@ private:
   std::vector<std::array<double, 3>> dir_;
   std::vector<Index> stamp_;
   std::vector<std::pair<double, Index>> heap_storage_;
+  std::vector<unsigned char> reopened_;
+  std::size_t reopens_ = 0;
 };
 } // namespace meshmark

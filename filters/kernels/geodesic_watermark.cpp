@@ -6,6 +6,7 @@
 #include "triangle_bvh.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -13,10 +14,85 @@
 
 namespace meshmark
 {
+namespace
+{
+// The distance field over the surface, d linear over each triangle: per
+// triangle its sorted corner values and its area.
+struct SublevelAreas
+{
+  std::vector<std::array<double, 3>> value;
+  std::vector<double> area;
+  double total = 0;
+
+  SublevelAreas(const TriMeshView& m, const std::vector<double>& d)
+  {
+    value.reserve(m.num_faces);
+    area.reserve(m.num_faces);
+    for (std::size_t f = 0; f < m.num_faces; ++f)
+    {
+      const Index* tri = m.tri + 3 * f;
+      std::array<double, 3> v = { d[static_cast<std::size_t>(tri[0])],
+        d[static_cast<std::size_t>(tri[1])],
+        d[static_cast<std::size_t>(tri[2])] };
+      if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2])))
+        continue;
+      std::sort(v.begin(), v.end());
+      const double* a = m.xyz + 3 * tri[0];
+      const double* b = m.xyz + 3 * tri[1];
+      const double* c = m.xyz + 3 * tri[2];
+      const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+      const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+      const double n[3] = {
+        u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]
+      };
+      value.push_back(v);
+      area.push_back(0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
+      total += area.back();
+    }
+  }
+
+  // Area of {x : d(x) < t}.
+  double Below(double t) const
+  {
+    double sum = 0;
+    for (std::size_t f = 0; f < value.size(); ++f)
+    {
+      const auto& v = value[f];
+      if (t <= v[0])
+        continue;
+      double frac;
+      if (t >= v[2])
+        frac = 1;
+      else if (t <= v[1])
+        frac = (t - v[0]) * (t - v[0]) / ((v[1] - v[0]) * (v[2] - v[0]));
+      else
+        frac = 1 - (v[2] - t) * (v[2] - t) / ((v[2] - v[0]) * (v[2] - v[1]));
+      sum += area[f] * frac;
+    }
+    return sum;
+  }
+
+  // Distance below which the fraction `level` of the area lies (bisection
+  // on the continuous, increasing sublevel area).
+  double Quantile(double lo, double hi, double level) const
+  {
+    for (int it = 0; it < 48; ++it)
+    {
+      const double mid = 0.5 * (lo + hi);
+      if (Below(mid) < level * total)
+        lo = mid;
+      else
+        hi = mid;
+    }
+    return 0.5 * (lo + hi);
+  }
+};
+} // namespace
+
 GeodesicStrips BuildGeodesicStrips(const std::vector<double>& d,
   std::size_t num_strips,
   double trim,
-  const std::vector<double>* weights,
+  const TriMeshView* surface,
   bool equal_area)
 {
   GeodesicStrips s;
@@ -37,34 +113,30 @@ GeodesicStrips BuildGeodesicStrips(const std::vector<double>& d,
   };
   const std::size_t n = finite.size();
   const double t = std::clamp(trim, 0.0, 0.49);
-  if (weights)
+  if (surface)
   {
-    std::sort(finite.begin(), finite.end(), less);
-    double total = 0;
-    for (Index v : finite)
-      total += (*weights)[static_cast<std::size_t>(v)];
-    // Boundary k at the area fraction t + (1 - 2t) k / N (equal area), or
-    // only the two ends (equal width).
+    const auto mm = std::minmax_element(finite.begin(), finite.end(), less);
+    const double lo = d[static_cast<std::size_t>(*mm.first)];
+    const double hi = d[static_cast<std::size_t>(*mm.second)];
+    const SublevelAreas areas(*surface, d);
     const std::size_t nb = equal_area ? num_strips + 1 : 2;
-    std::vector<double> level(nb);
     for (std::size_t k = 0; k < nb; ++k)
-      level[k] = (t + (1 - 2 * t) * static_cast<double>(k) / static_cast<double>(nb - 1)) * total;
-    std::vector<Index> at(nb, finite.back());
-    double acc = 0;
-    std::size_t k = 0;
+      s.bounds.push_back(areas.Quantile(
+        lo, hi, t + (1 - 2 * t) * static_cast<double>(k) / static_cast<double>(nb - 1)));
+    s.dmin = s.bounds.front();
+    s.dmax = s.bounds.back();
+    if (!equal_area)
+      s.bounds.clear();
+    // The vertices nearest the two ends are the ones kept in place.
+    s.vmin = s.vmax = finite.front();
     for (Index v : finite)
     {
-      acc += (*weights)[static_cast<std::size_t>(v)];
-      while (k < nb && acc >= level[k])
-        at[k++] = v;
-      if (k == nb)
-        break;
+      const double dv = d[static_cast<std::size_t>(v)];
+      if (std::fabs(dv - s.dmin) < std::fabs(d[static_cast<std::size_t>(s.vmin)] - s.dmin))
+        s.vmin = v;
+      if (std::fabs(dv - s.dmax) < std::fabs(d[static_cast<std::size_t>(s.vmax)] - s.dmax))
+        s.vmax = v;
     }
-    s.vmin = at.front();
-    s.vmax = at.back();
-    if (equal_area)
-      for (std::size_t j = 0; j < nb; ++j)
-        s.bounds.push_back(d[static_cast<std::size_t>(at[j])]);
   }
   else
   {
@@ -76,9 +148,9 @@ GeodesicStrips BuildGeodesicStrips(const std::vector<double>& d,
     std::nth_element(
       finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(hi), finite.end(), less);
     s.vmax = finite[hi];
+    s.dmin = d[static_cast<std::size_t>(s.vmin)];
+    s.dmax = d[static_cast<std::size_t>(s.vmax)];
   }
-  s.dmin = d[static_cast<std::size_t>(s.vmin)];
-  s.dmax = d[static_cast<std::size_t>(s.vmax)];
   if (!(s.dmax > s.dmin))
     return s;
   if (s.bounds.size() != num_strips + 1)
@@ -238,11 +310,10 @@ GeodesicExtractResult GeodesicExtract(const TriMeshView& mesh,
   const std::size_t nstrips = assignment.size();
   if (nstrips == 0)
     throw std::invalid_argument("geodesic extraction: no bits");
-  FastMarching fm(mesh);
-  const std::vector<double> areaX = VertexAreas(mesh);
+  FastMarching fm(mesh, o.unfold_obtuse);
   GeodesicExtractResult r;
   r.distance = fm.Distances(source);
-  const GeodesicStrips s = BuildGeodesicStrips(r.distance, nstrips, o.trim, &areaX, o.equal_area);
+  const GeodesicStrips s = BuildGeodesicStrips(r.distance, nstrips, o.trim, &mesh, o.equal_area);
   const auto soft = StripSoftValues(r.distance, s, o);
   r.soft.resize(nstrips);
   for (std::size_t i = 0; i < nstrips; ++i)
@@ -270,8 +341,8 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     wanted[assignment[i]] = bits[i] ? 1 : -1;
 
   const std::vector<double> original(mesh.xyz, mesh.xyz + 3 * mesh.num_vertices);
-  FastMarching fm0(mesh), fm(mesh); // original distances; marching over the result
-  const std::vector<double> area0 = VertexAreas(mesh);
+  FastMarching fm0(mesh, o.unfold_obtuse),
+    fm(mesh, o.unfold_obtuse); // original distances; marching over the result
   const Placement place(mesh, o);
   const double neutral = NeutralStatistic(o.statistic);
   std::vector<double> boost(nstrips, 1.0);
@@ -289,7 +360,7 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   {
     // Targets from the original distances.
     const std::vector<double> d0 = fm0.Distances(source);
-    const GeodesicStrips s = BuildGeodesicStrips(d0, nstrips, o.trim, &area0, o.equal_area);
+    const GeodesicStrips s = BuildGeodesicStrips(d0, nstrips, o.trim, &mesh, o.equal_area);
     if (!(s.dmax > s.dmin))
       throw InputError("geodesic embedding: the distances from the source span no range");
     const auto members = StripMembers(s);
@@ -325,7 +396,9 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     {
       const auto vi = static_cast<std::size_t>(f.vertex);
       const double goal = target[vi] + correction[vi];
-      if (pinned[vi] || std::isnan(goal) || std::fabs(goal - f.distance) <= tol)
+      // A reopened vertex stays where it is: the vertices accepted since
+      // its move used that position.
+      if (pinned[vi] || f.revisit || std::isnan(goal) || std::fabs(goal - f.distance) <= tol)
         return f.distance;
       // From where the vertex is now (earlier passes moved it), at most
       // max_step edges per pass and twice that from its original place.
@@ -384,10 +457,9 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     // Blind verification on the result: its own source, marching, strips.
     const SurfacePoint found = find_source(cur);
     fm.SetGeometry(cur.data());
-    const std::vector<double> areaW =
-      VertexAreas(TriMeshView{ cur.data(), mesh.num_vertices, mesh.tri, mesh.num_faces });
+    const TriMeshView result{ cur.data(), mesh.num_vertices, mesh.tri, mesh.num_faces };
     std::vector<double> dW = fm.Distances(found);
-    const GeodesicStrips sW = BuildGeodesicStrips(dW, nstrips, o.trim, &areaW, o.equal_area);
+    const GeodesicStrips sW = BuildGeodesicStrips(dW, nstrips, o.trim, &result, o.equal_area);
     const auto soft = StripSoftValues(dW, sW, o);
     std::size_t failing = 0;
     for (std::size_t b = 0; b < nstrips; ++b)

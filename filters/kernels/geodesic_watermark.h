@@ -46,6 +46,13 @@ struct GeodesicOptions
   int max_iterations = 50; // VPS steps per vertex (the paper's limit)
   double max_step = 1.0;   // bound of a move, in shortest incident edges
   bool equal_area = false; // strips of equal area instead of equal width
+  // Obtuse angles split by unfolding in the method's fast marching. Off by
+  // default: a split makes a vertex's distance depend on vertices across
+  // the opposite edge, which the placement moves afterwards, so extraction
+  // would not measure the distances the placement reached (measured on
+  // cow.off: 0.10 strip widths apart on average with splits, 0.0006
+  // without), while the accuracy hardly differs (see the tests).
+  bool unfold_obtuse = false;
 };
 
 struct GeodesicStrips
@@ -59,12 +66,13 @@ struct GeodesicStrips
   double Upper(std::size_t b) const { return bounds[b + 1]; }
 };
 
-/// weights: vertex areas for area-weighted quantiles (the method's
-/// choice); nullptr: vertex-count quantiles.
+/// surface: the mesh the distances live on, for area quantiles of the
+/// piecewise-linear distance field (the method's choice: vertex moves
+/// within the surface hardly change them); nullptr: vertex-count ranks.
 GeodesicStrips BuildGeodesicStrips(const std::vector<double>& distance,
   std::size_t num_strips,
   double trim,
-  const std::vector<double>* weights,
+  const TriMeshView* surface,
   bool equal_area = false);
 
 /// Strip of bit i = assignment[i]: a key-driven permutation.
