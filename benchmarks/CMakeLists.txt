@@ -5,3 +5,10 @@ target_link_libraries(speed_bench PRIVATE MeshMark::IO MeshMark::Core VTK::Commo
 vtk_module_autoinit(TARGETS speed_bench MODULES MeshMark::IO MeshMark::Core VTK::IOXML
   VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 set_target_properties(speed_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(geodesic_bench geodesic_bench.cpp)
+target_link_libraries(geodesic_bench PRIVATE meshmark_kernels meshmark_cgal_geodesics MeshMark::IO
+  MeshMark::Core MeshMark::Geodesic VTK::CommonCore VTK::CommonDataModel benchmark::benchmark)
+vtk_module_autoinit(TARGETS geodesic_bench MODULES MeshMark::IO MeshMark::Core MeshMark::Geodesic
+  VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
+set_target_properties(geodesic_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -44,10 +44,10 @@ endforeach()
 
 add_executable(test_geodesic test_geodesic.cpp test_support.cpp)
 target_link_libraries(test_geodesic PRIVATE meshmark_kernels meshmark_cgal_geodesics meshmark_cli
-  MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Geodesic VTK::CommonCore
-  VTK::CommonDataModel VTK::FiltersModeling GTest::gtest_main)
+  MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Geodesic MeshMark::Metrics
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersModeling GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_geodesic MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
-  MeshMark::Geodesic
+  MeshMark::Geodesic MeshMark::Metrics
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 gtest_discover_tests(test_geodesic DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")

@@ -485,11 +485,15 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     // push the strips that fell short harder.
     for (std::size_t b = 0; b < nstrips; ++b)
       if (wanted[b] * soft[b] < 0.5)
-        boost[b] = std::min(boost[b] * 1.5, 0.45 / o.strength);
+        boost[b] = std::min({ boost[b] * 1.5, 3.0, 0.45 / o.strength });
     const double width = (s.dmax - s.dmin) / static_cast<double>(nstrips);
+    // The correction may not exceed the mark itself (a strip width times
+    // the strength): at small strengths it would otherwise chase the
+    // marching's own noise and move vertices more than the mark needs.
+    const double budget = std::min(0.5, 2 * o.strength) * width;
     for (std::size_t i = 0; i < mesh.num_vertices; ++i)
       if (!std::isnan(target[i]) && std::isfinite(dW[i]))
-        correction[i] = std::clamp(correction[i] + target[i] - dW[i], -0.5 * width, 0.5 * width);
+        correction[i] = std::clamp(correction[i] + target[i] - dW[i], -budget, budget);
     source = found;
   }
   return res;
