@@ -8,8 +8,10 @@
 #include "vtkChoExtract.h"
 #include "vtkClusterAttack.h"
 #include "vtkCropAttack.h"
+#include "vtkFastMarchingGeodesic.h"
 #include "vtkGeodesicEmbed.h"
 #include "vtkGeodesicExtract.h"
+#include "vtkGeodesicStrips.h"
 #include "vtkMeshMarkErrorObserver.h"
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshMarkWriter.h"
@@ -309,6 +311,35 @@ std::map<std::string, StageDef> MakeRegistry()
       "undo the alignment recorded in the input's AlignmentMatrix (default false)",
       &vtkMomentAlignment::SetInverse);
     r["moment-align"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "geodesic-distance",
+      "fast-marching geodesic distance from the key-driven source (point array GeodesicDistance)",
+      false,
+      {} };
+    s.make = [] { return vtkSmartPointer<vtkFastMarchingGeodesic>::New(); };
+    s.params["key"] = { { "key", "secret", "the key that drives the source" },
+      [](vtkAlgorithm* a, const std::string& v)
+      { As<vtkFastMarchingGeodesic>(a)->SetKeyBytes(v); } };
+    s.params["unfold"] = BoolParam<vtkFastMarchingGeodesic>("unfold",
+      "split obtuse angles by unfolding (default true)",
+      &vtkFastMarchingGeodesic::SetUnfoldObtuse);
+    r["geodesic-distance"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "geodesic-strips",
+      "iso-geodesic strips of equal width from GeodesicDistance (point array StripId)",
+      false,
+      {} };
+    s.make = [] { return vtkSmartPointer<vtkGeodesicStrips>::New(); };
+    s.params["strips"] = IntParam<vtkGeodesicStrips>(
+      "strips", "number of strips (default 64)", &vtkGeodesicStrips::SetNumberOfStrips);
+    s.params["trim"] = NumberParam<vtkGeodesicStrips>("trim",
+      "fraction of the surface area ignored at each end (default 0.01)",
+      &vtkGeodesicStrips::SetTrim);
+    r["geodesic-strips"] = s;
   }
   {
     StageDef s;

@@ -45,7 +45,7 @@ endforeach()
 add_executable(test_geodesic test_geodesic.cpp test_support.cpp)
 target_link_libraries(test_geodesic PRIVATE meshmark_kernels meshmark_cgal_geodesics meshmark_cli
   MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Geodesic MeshMark::Metrics
-  VTK::CommonCore VTK::CommonDataModel VTK::FiltersModeling GTest::gtest_main)
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersModeling GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_geodesic MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
   MeshMark::Geodesic MeshMark::Metrics
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)

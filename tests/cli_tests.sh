@@ -343,3 +343,20 @@ JSON
   awk -v h="$(json_field .hausdorff_percent)" 'BEGIN { exit !(h < 1e-6) }' ||
     fail "inverse alignment is not the input (Hausdorff $(json_field .hausdorff_percent) %)"
 }
+
+case_geodesic_stages_pipeline() {
+  # The method's steps as separate stages: distance from the key-driven
+  # source, then strips; both arrays end up in the file.
+  cat >"$WORK/strips.json" <<'JSON'
+{ "name": "strips", "stages": [
+  { "id": "r", "type": "read", "params": { "file": "${input}" } },
+  { "id": "s", "type": "sanitize" },
+  { "id": "d", "type": "geodesic-distance", "params": { "key": "${key}" } },
+  { "id": "t", "type": "geodesic-strips", "params": { "strips": "16" } },
+  { "id": "w", "type": "write", "params": { "file": "${output}" } } ] }
+JSON
+  expect_exit 0 $MM run "$WORK/strips.json" --key-file "$WORK/key" --set input="$DATA/cow.off" \
+    --set output="$WORK/strips.vtp"
+  grep -q GeodesicDistance "$WORK/strips.vtp" || fail "no GeodesicDistance array"
+  grep -q StripId "$WORK/strips.vtp" || fail "no StripId array"
+}

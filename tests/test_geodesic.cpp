@@ -21,6 +21,7 @@
 #include "vtkGeodesicExtract.h"
 #include "vtkGeodesicSource.h"
 #include "vtkLoopSubdivisionFilter.h"
+#include "vtkMassProperties.h"
 #include "vtkNew.h"
 #include "vtkSurfaceDistance.h"
 
@@ -686,4 +687,46 @@ TEST(GeodesicWatermark, PreservesTheSurfaceBetterThanChoAtEqualRobustness)
     EXPECT_LT(r["geodesic-mean"].normal_degrees, r["cho-mean"].normal_degrees) << name;
     EXPECT_LT(r["geodesic-var"].normal_degrees, r["cho-var"].normal_degrees) << name;
   }
+}
+
+TEST(MomentAlignment, ZerothMomentIsTheVolumeVtkMassPropertiesReports)
+{
+  for (const char* name : { "armadillo.off", "bunny00.off", "camel.off", "cow.off" })
+  {
+    auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath(name));
+    TriMesh m;
+    ASSERT_EQ(TrianglesFromPolyData(pd, m), "");
+    vtkNew<vtkMassProperties> mp;
+    mp->SetInputData(pd);
+    mp->Update();
+    const MomentFrame f = ComputeMomentFrame(m.view());
+    std::printf(
+      "%s: volume %.9g (moments) vs %.9g (vtkMassProperties)\n", name, f.mass, mp->GetVolume());
+    EXPECT_NEAR(f.mass, mp->GetVolume(), 1e-6 * mp->GetVolume()) << name;
+    EXPECT_EQ(f.closing_faces, 0u) << name;
+  }
+}
+
+TEST(MomentAlignment, OpenMeshHolesAreClosedForTheMoments)
+{
+  // Removing a few triangles from a closed mesh leaves the frame almost
+  // unchanged: the cones over the holes stand in for the missing faces.
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("bunny00.off"));
+  TriMesh m;
+  ASSERT_EQ(TrianglesFromPolyData(pd, m), "");
+  const MomentFrame full = ComputeMomentFrame(m.view());
+  TriMesh holed = m;
+  holed.tri.erase(holed.tri.begin() + 3 * 1000, holed.tri.begin() + 3 * 1003);
+  const MomentFrame f = ComputeMomentFrame(holed.view());
+  EXPECT_FALSE(f.closed);
+  EXPECT_GT(f.closing_faces, 0u);
+  const double angle = FrameAngleDegrees(full, f, { 1, 0, 0, 0, 1, 0, 0, 0, 1 });
+  std::printf("bunny00 with 3 faces removed: %zu closing triangles, axes within %.5f degrees, "
+              "volume %.6g vs %.6g\n",
+    f.closing_faces,
+    angle,
+    f.mass,
+    full.mass);
+  EXPECT_LT(angle, 0.05);
+  EXPECT_NEAR(f.mass, full.mass, 1e-3 * full.mass);
 }

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkFastMarchingGeodesic.h"
 
+#include "MeshMarkGeodesicSource.h"
 #include "MeshMarkPolyDataAccess.h"
 #include "fast_marching.h"
+#include "volume_moments.h"
 
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
@@ -18,6 +20,20 @@ vtkFastMarchingGeodesic::vtkFastMarchingGeodesic()
   this->SetNumberOfInputPorts(2);
 }
 vtkFastMarchingGeodesic::~vtkFastMarchingGeodesic() = default;
+
+void vtkFastMarchingGeodesic::SetKeyText(const char* key)
+{
+  this->SetKeyBytes(key ? std::string(key) : std::string());
+}
+
+void vtkFastMarchingGeodesic::SetKeyBytes(const std::string& key)
+{
+  if (key != this->Key)
+  {
+    this->Key = key;
+    this->Modified();
+  }
+}
 
 void vtkFastMarchingGeodesic::PrintSelf(ostream& os, vtkIndent indent)
 {
@@ -65,12 +81,27 @@ int vtkFastMarchingGeodesic::RequestData(vtkInformation*,
     for (int k = 0; k < 3; ++k)
       src.point[static_cast<std::size_t>(k)] = p->GetComponent(0, k);
   }
+  else if (src.face < 0 && !this->Key.empty())
+  {
+    try
+    {
+      src = meshmark::FindGeodesicSource(
+        mesh.view(), meshmark::ComputeMomentFrame(mesh.view()), this->Key)
+              .source;
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro(<< e.what());
+      return 1;
+    }
+  }
   if (src.face < 0 || static_cast<std::size_t>(src.face) >= mesh.num_faces())
   {
-    vtkErrorMacro(<< "no source: set SourceFace and SourcePoint or connect vtkGeodesicSource");
+    vtkErrorMacro(<< "no source: connect vtkGeodesicSource, set SourceFace and SourcePoint, or "
+                     "set a key");
     return 1;
   }
-  meshmark::FastMarching fm(mesh.view());
+  meshmark::FastMarching fm(mesh.view(), this->UnfoldObtuse);
   const auto d = fm.Distances(src);
   this->NumberOfSplitAngles = static_cast<vtkIdType>(fm.NumSplits());
   output->ShallowCopy(input);

@@ -5,14 +5,17 @@
  * (Kimmel & Sethian 1998, obtuse angles split by unfolding; see
  * fast_marching.h). Adds the point array GeodesicDistance.
  *
- * The source is a point inside a triangle: either SourceFace and
- * SourcePoint, or (when connected) the output of vtkGeodesicSource on input
- * port 1, whose field data names both.
+ * The source is a point inside a triangle: the output of vtkGeodesicSource
+ * on input port 1 when connected (its field data names both), else
+ * SourceFace and SourcePoint when SourceFace is set, else the key-driven
+ * source that vtkGeodesicSource would find with the key (SetKeyText).
  */
 #pragma once
 
 #include "MeshMarkGeodesicModule.h"
 #include "vtkPolyDataAlgorithm.h"
+
+#include <string>
 
 class MESHMARKGEODESIC_EXPORT vtkFastMarchingGeodesic : public vtkPolyDataAlgorithm
 {
@@ -26,6 +29,18 @@ public:
   vtkGetMacro(SourceFace, vtkIdType);
   vtkSetVector3Macro(SourcePoint, double);
   vtkGetVector3Macro(SourcePoint, double);
+
+  /// Key for the key-driven source (used when neither port 1 nor SourceFace
+  /// gives one).
+  void SetKeyText(const char* key);
+#ifndef __VTK_WRAP__
+  void SetKeyBytes(const std::string& key);
+#endif
+
+  /// Split obtuse angles by unfolding (Kimmel & Sethian). Default: on.
+  vtkSetMacro(UnfoldObtuse, bool);
+  vtkGetMacro(UnfoldObtuse, bool);
+  vtkBooleanMacro(UnfoldObtuse, bool);
 
   /// Obtuse angles split by unfolding in the last run.
   vtkGetMacro(NumberOfSplitAngles, vtkIdType);
@@ -42,4 +57,6 @@ private:
   vtkIdType SourceFace = -1;
   double SourcePoint[3] = { 0, 0, 0 };
   vtkIdType NumberOfSplitAngles = 0;
+  std::string Key;
+  bool UnfoldObtuse = true;
 };
