@@ -4,6 +4,7 @@
 // extract filters, on about 2k, 40k and 400k vertices, one thread.
 //   geodesic_bench [--benchmark_filter=...]   (MESHMARK_DATA: fetched meshes)
 #include "MeshMarkPolyDataAccess.h"
+#include "bench_meshes.h"
 #include "cgal_geodesics.h"
 #include "fast_marching.h"
 #include "vtkGeodesicEmbed.h"
@@ -25,7 +26,7 @@
 
 namespace
 {
-const char* kMeshes[] = { "bunny.js", "bunny00.off", "dragon_vrip.ply.gz" };
+using meshmark_bench::kMeshes;
 
 struct Loaded
 {
@@ -40,19 +41,11 @@ Loaded& Get(int i)
   auto it = cache.find(i);
   if (it != cache.end())
     return it->second;
-  const char* dir = std::getenv("MESHMARK_DATA");
-  const std::string path = std::string(dir ? dir : "data/cache/meshes") + "/" + kMeshes[i];
-  vtkNew<vtkMeshMarkReader> r;
-  r->SetFileName(path.c_str());
-  vtkNew<vtkMeshSanitize> s;
-  s->SetInputConnection(r->GetOutputPort());
-  s->Update();
   Loaded l;
-  l.mesh = vtkSmartPointer<vtkPolyData>::New();
-  l.mesh->DeepCopy(s->GetOutput());
-  if (l.mesh->GetNumberOfPoints() == 0 || !meshmark::TrianglesFromPolyData(l.mesh, l.tri).empty())
+  l.mesh = meshmark_bench::LoadMesh(i);
+  if (!meshmark::TrianglesFromPolyData(l.mesh, l.tri).empty())
   {
-    std::fprintf(stderr, "cannot read %s (run data/fetch.sh)\n", path.c_str());
+    std::fprintf(stderr, "%s: not a triangle mesh\n", kMeshes[i]);
     std::exit(1);
   }
   for (int v = 0; v < 2; ++v)

@@ -3,6 +3,7 @@
 // The reference is reading the mesh back from the .vtp that meshmark writes
 // by default (VTK XML, appended raw binary, zlib-compressed).
 //   speed_bench [--benchmark_filter=...]   (MESHMARK_DATA: fetched meshes)
+#include "bench_meshes.h"
 #include "vtkChoEmbed.h"
 #include "vtkChoExtract.h"
 #include "vtkMeshMarkOutputWindow.h"
@@ -24,8 +25,7 @@
 
 namespace
 {
-// Meshes of about 2k, 40k and 400k vertices.
-const char* kMeshes[] = { "bunny.js", "bunny00.off", "dragon_vrip.ply.gz" };
+using meshmark_bench::kMeshes;
 
 struct Loaded
 {
@@ -40,21 +40,8 @@ Loaded& Get(int i)
   auto it = cache.find(i);
   if (it != cache.end())
     return it->second;
-  const char* dir = std::getenv("MESHMARK_DATA");
-  const std::string path = std::string(dir ? dir : "data/cache/meshes") + "/" + kMeshes[i];
-  vtkNew<vtkMeshMarkReader> r;
-  r->SetFileName(path.c_str());
-  vtkNew<vtkMeshSanitize> s;
-  s->SetInputConnection(r->GetOutputPort());
-  s->Update();
   Loaded l;
-  l.mesh = vtkSmartPointer<vtkPolyData>::New();
-  l.mesh->DeepCopy(s->GetOutput());
-  if (l.mesh->GetNumberOfPoints() == 0)
-  {
-    std::fprintf(stderr, "cannot read %s (run data/fetch.sh)\n", path.c_str());
-    std::exit(1);
-  }
+  l.mesh = meshmark_bench::LoadMesh(i);
   l.vtp = "/tmp/meshmark-bench-" + std::to_string(getpid()) + "-" + std::to_string(i) + ".vtp";
   vtkMeshMarkWriter::WritePolyData(l.mesh, l.vtp);
   vtkNew<vtkChoEmbed> e;
@@ -69,8 +56,8 @@ Loaded& Get(int i)
 
 void Label(benchmark::State& state, int i)
 {
-  state.SetLabel(std::string(kMeshes[i]) + " " + std::to_string(Get(i).mesh->GetNumberOfPoints()) +
-    " vertices");
+  state.SetLabel(
+    std::string(kMeshes[i]) + " " + std::to_string(Get(i).mesh->GetNumberOfPoints()) + " vertices");
   state.counters["vertices"] = static_cast<double>(Get(i).mesh->GetNumberOfPoints());
 }
 
@@ -127,10 +114,14 @@ void BM_Extract(benchmark::State& state, int variant, bool area)
 BENCHMARK(BM_ReadVtp)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Embed, cho_mean, 0, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Embed, cho_var, 1, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Embed, cho_mean_area, 0, true)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Embed, cho_mean_area, 0, true)
+  ->DenseRange(0, 2)
+  ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Extract, cho_mean, 0, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Extract, cho_var, 1, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Extract, cho_mean_area, 0, true)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Extract, cho_mean_area, 0, true)
+  ->DenseRange(0, 2)
+  ->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv)
 {

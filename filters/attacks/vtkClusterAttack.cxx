@@ -4,10 +4,13 @@
 #include "MeshMarkPolyDataAccess.h"
 #include "vtkNew.h"
 #include "vtkQuadricClustering.h"
-#include <cmath>
 
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
 
 vtkStandardNewMacro(vtkClusterAttack);
 
@@ -15,6 +18,11 @@ void vtkClusterAttack::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Percent: " << this->Percent << "\n";
+}
+
+namespace
+{
+constexpr double kMaxCells = 1 << 28; // 88 bytes each: 23 GB, this machine's memory
 }
 
 void vtkClusterAttack::Attack(vtkPolyData* input,
@@ -40,8 +48,21 @@ void vtkClusterAttack::Attack(vtkPolyData* input,
     q->SetInputData(tris);
     q->AutoAdjustNumberOfDivisionsOff();
     int div[3];
+    double cells = 1;
     for (int k = 0; k < 3; ++k)
-      div[k] = std::max(1, static_cast<int>(std::ceil((b[2 * k + 1] - b[2 * k]) / h)));
+    {
+      div[k] =
+        static_cast<int>(std::min(1e6, std::max(1.0, std::ceil((b[2 * k + 1] - b[2 * k]) / h))));
+      cells *= div[k];
+    }
+    // vtkQuadricClustering keeps a dense array over the grid: a grid finer
+    // than kMaxCells would not fit (and overflows its int count); finer
+    // cells than that are not tried.
+    if (cells > kMaxCells)
+    {
+      lo = 0.5 * (lo + hi);
+      continue;
+    }
     q->SetNumberOfDivisions(div);
     q->Update();
     const double faces = static_cast<double>(q->GetOutput()->GetNumberOfPolys());
@@ -55,5 +76,8 @@ void vtkClusterAttack::Attack(vtkPolyData* input,
     else
       hi = 0.5 * (lo + hi);
   }
+  if (!best)
+    throw std::runtime_error("vertex clustering: no grid fine enough for " +
+                             std::to_string(this->Percent) + " % fits in memory");
   output->ShallowCopy(best);
 }
