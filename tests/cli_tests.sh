@@ -290,7 +290,6 @@ case_attacks_all() {
   cmp -s "$WORK/x1.vtp" "$WORK/x2.vtp" || fail "attack not reproducible"
 }
 
-"case_${1:?case name}" && echo "PASS: $1"
 
 case_geodesic_round_trip() {
   # Both geodesic methods through the command: clean copy, then a copy in
@@ -360,3 +359,7 @@ JSON
   grep -q GeodesicDistance "$WORK/strips.vtp" || fail "no GeodesicDistance array"
   grep -q StripId "$WORK/strips.vtp" || fail "no StripId array"
 }
+
+# Dispatch last, once every case is defined; an unknown case is a failure.
+declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
+"case_$1" && echo "PASS: $1"
