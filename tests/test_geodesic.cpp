@@ -2,6 +2,7 @@
 // Luo & Bors geodesic watermark: volume moments, fast marching against
 // CGAL's exact geodesics and heat method, strips, embedding and extraction.
 #include "attack_similarity.h"
+#include "calibration.h"
 #include "cgal_geodesics.h"
 #include "cli_support.h"
 #include "fast_marching.h"
@@ -729,4 +730,18 @@ TEST(MomentAlignment, OpenMeshHolesAreClosedForTheMoments)
     full.mass);
   EXPECT_LT(angle, 0.05);
   EXPECT_NEAR(f.mass, full.mass, 1e-3 * full.mass);
+}
+
+TEST(Calibration, StrengthStepsDownWhileThatLeavesFewerBitsUnreached)
+{
+  // Unreached bits fall with the strength down to 0.15, then rise again.
+  auto unreached = [](double a)
+  { return static_cast<int>(std::lround(std::fabs(a - 0.15) * 100)); };
+  const auto r = ReduceWhileUnreached(unreached, 0.45);
+  EXPECT_NEAR(r.first, 0.45 * 0.75 * 0.75 * 0.75 * 0.75, 1e-12); // 0.142, then 0.107 is worse
+  EXPECT_EQ(r.second, unreached(r.first));
+  // Nothing unreached: the calibrated strength stays.
+  const auto same = ReduceWhileUnreached([](double) { return 0; }, 0.3);
+  EXPECT_EQ(same.first, 0.3);
+  EXPECT_EQ(same.second, 0);
 }

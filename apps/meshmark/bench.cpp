@@ -326,6 +326,21 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
     r["error"] = ex.what();
     return r;
   }
+  // Unreached bits at the calibrated strength: the method is past what it
+  // can carry; step down while that helps (still within the budget).
+  const auto reduced = ReduceWhileUnreached(
+    [&](double a)
+    {
+      e->SetStrength(a);
+      e->Update();
+      return e->GetUnreachedBits();
+    },
+    cal.strength);
+  if (reduced.first != cal.strength)
+  {
+    r["calibrated_strength"] = cal.strength;
+    cal.strength = reduced.first;
+  }
   e->SetStrength(cal.strength);
   e->Update();
   auto marked = Copy(e->GetOutputDataObject(0));
@@ -335,7 +350,8 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
   r["calibration"] = cal.evaluations;
   r["mrms_percent"] = mrms;
   r["hausdorff_percent"] = hausdorff;
-  r["msdm2"] = op.metric == "msdm2" ? cal.distortion : Msdm2(mesh, marked);
+  r["msdm2"] = op.metric == "msdm2" && !r.contains("calibrated_strength") ? cal.distortion
+                                                                          : Msdm2(mesh, marked);
   r["unreached_bits"] = e->GetUnreachedBits();
   r["embed_and_calibrate_seconds"] =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

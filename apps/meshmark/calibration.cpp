@@ -60,4 +60,22 @@ Calibration CalibrateStrength(const std::function<double(double)>& distortion_at
   }
   return best;
 }
+
+std::pair<double, int> ReduceWhileUnreached(const std::function<int(double)>& unreached_at,
+  double strength,
+  double factor,
+  int max_steps)
+{
+  int unreached = unreached_at(strength);
+  for (int step = 0; step < max_steps && unreached > 0; ++step)
+  {
+    const double lower = strength * factor;
+    const int u = unreached_at(lower);
+    if (u >= unreached)
+      break;
+    strength = lower;
+    unreached = u;
+  }
+  return { strength, unreached };
+}
 } // namespace meshmark

@@ -196,6 +196,24 @@ Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target, double 
         if (!o.quiet)
           std::cerr << "calibrate: strength " << a << " -> MRMS " << d << " %\n";
       });
+    // As the benchmark does: past what the method can carry (bits left
+    // unreached by its own check), step down while that helps.
+    const auto reduced = ReduceWhileUnreached(
+      [&](double a)
+      {
+        embed->SetStrength(a);
+        embed->Update();
+        const int u = embed->GetUnreachedBits();
+        if (!o.quiet && a != c.strength)
+          std::cerr << "calibrate: strength " << a << " leaves " << u << " bits unreached\n";
+        return u;
+      },
+      c.strength);
+    if (reduced.first != c.strength)
+    {
+      c.strength = reduced.first;
+      c.distortion = measure(c.strength);
+    }
     embed->SetStrength(c.strength);
     return c;
   }
