@@ -60,10 +60,12 @@ set(MESHMARK_MODULE_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/filters/attacks/vtk.module
   ${CMAKE_CURRENT_SOURCE_DIR}/filters/metrics/vtk.module
   ${CMAKE_CURRENT_SOURCE_DIR}/filters/geodesic/vtk.module
+  ${CMAKE_CURRENT_SOURCE_DIR}/filters/normalbins/vtk.module
 )
 vtk_module_scan(
   MODULE_FILES ${MESHMARK_MODULE_FILES}
   REQUEST_MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic
+    MeshMark::NormalBins
   PROVIDES_MODULES meshmark_modules
   ENABLE_TESTS OFF)
 vtk_module_build(

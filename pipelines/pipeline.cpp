@@ -19,6 +19,7 @@
 #include "vtkMomentAlignment.h"
 #include "vtkNew.h"
 #include "vtkNoiseAttack.h"
+#include "vtkNormalConsistency.h"
 #include "vtkQuantizeAttack.h"
 #include "vtkRemeshAttack.h"
 #include "vtkReorderAttack.h"
@@ -311,6 +312,22 @@ std::map<std::string, StageDef> MakeRegistry()
       "undo the alignment recorded in the input's AlignmentMatrix (default false)",
       &vtkMomentAlignment::SetInverse);
     r["moment-align"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "normal-consistency",
+      "consistent outward face orientation (Benedens E1); cell array Normals",
+      false,
+      {} };
+    s.make = [] { return vtkSmartPointer<vtkNormalConsistency>::New(); };
+    s.params["rule"] = { { "rule", "string", "connectivity (default) or centre (the paper's)" },
+      [](vtkAlgorithm* a, const std::string& v)
+      {
+        if (v != "connectivity" && v != "centre")
+          BadValue(v, "'connectivity' or 'centre'");
+        As<vtkNormalConsistency>(a)->SetRule(v == "connectivity" ? 0 : 1);
+      } };
+    r["normal-consistency"] = s;
   }
   {
     StageDef s;

@@ -51,3 +51,11 @@ vtk_module_autoinit(TARGETS test_geodesic MODULES MeshMark::IO MeshMark::Core Me
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 gtest_discover_tests(test_geodesic DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
+
+add_executable(test_normal_bins test_normal_bins.cpp test_support.cpp)
+target_link_libraries(test_normal_bins PRIVATE meshmark_kernels MeshMark::IO MeshMark::Core
+  MeshMark::NormalBins VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
+vtk_module_autoinit(TARGETS test_normal_bins MODULES MeshMark::IO MeshMark::Core MeshMark::NormalBins
+  VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
+gtest_discover_tests(test_normal_bins DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")

@@ -360,6 +360,23 @@ JSON
   grep -q StripId "$WORK/strips.vtp" || fail "no StripId array"
 }
 
+case_normal_consistency_pipeline() {
+  # Benedens E1 as a stage: both rules run, the normals land in the file.
+  for rule in connectivity centre; do
+    cat >"$WORK/nc.json" <<JSON
+{ "name": "nc", "stages": [
+  { "id": "r", "type": "read", "params": { "file": "\${input}" } },
+  { "id": "n", "type": "normal-consistency", "params": { "rule": "$rule" } },
+  { "id": "w", "type": "write", "params": { "file": "\${output}" } } ] }
+JSON
+    expect_exit 0 $MM run "$WORK/nc.json" --set input="$DATA/cow.off" --set output="$WORK/nc.vtp"
+    grep -q 'Name="Normals"' "$WORK/nc.vtp" || fail "$rule: no Normals cell array"
+    grep -q OrientationFlipped "$WORK/nc.vtp" || fail "$rule: no OrientationFlipped"
+  done
+  sed -i 's/"rule": "centre"/"rule": "sideways"/' "$WORK/nc.json"
+  expect_exit 2 $MM run "$WORK/nc.json" --set input="$DATA/cow.off" --set output="$WORK/nc.vtp"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkNormalConsistency.h"
+
+#include "MeshMarkPolyDataAccess.h"
+#include "normal_orientation.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPolyData.h"
+
+#include <cmath>
+
+vtkStandardNewMacro(vtkNormalConsistency);
+
+vtkNormalConsistency::vtkNormalConsistency() = default;
+vtkNormalConsistency::~vtkNormalConsistency() = default;
+
+void vtkNormalConsistency::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Rule: " << (this->Rule == CONNECTIVITY ? "connectivity" : "centre") << "\n";
+}
+
+int vtkNormalConsistency::RequestData(vtkInformation*,
+  vtkInformationVector** inVec,
+  vtkInformationVector* outVec)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outVec);
+  meshmark::TriMesh mesh;
+  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
+  if (!why.empty())
+  {
+    vtkErrorMacro(<< why);
+    return 1;
+  }
+  const meshmark::OrientationResult r = this->Rule == CONNECTIVITY
+                                          ? meshmark::OrientByConnectivity(mesh.view())
+                                          : meshmark::OrientFromCentre(mesh.view());
+  this->NumberOfFlippedFaces = static_cast<vtkIdType>(r.flipped);
+  this->NumberOfNearTangentFaces = static_cast<vtkIdType>(r.near_tangent);
+
+  output->ShallowCopy(input);
+  vtkNew<vtkCellArray> polys;
+  vtkNew<vtkDoubleArray> normals;
+  normals->SetName("Normals");
+  normals->SetNumberOfComponents(3);
+  normals->SetNumberOfTuples(static_cast<vtkIdType>(mesh.num_faces()));
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+  {
+    const vtkIdType ids[3] = { static_cast<vtkIdType>(r.tri[3 * f]),
+      static_cast<vtkIdType>(r.tri[3 * f + 1]),
+      static_cast<vtkIdType>(r.tri[3 * f + 2]) };
+    polys->InsertNextCell(3, ids);
+    const double* a = &mesh.xyz[3 * ids[0]];
+    const double* b = &mesh.xyz[3 * ids[1]];
+    const double* c = &mesh.xyz[3 * ids[2]];
+    const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+    const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+    double n[3] = {
+      u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]
+    };
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (double& v : n)
+      v = l > 0 ? v / l : 0.0;
+    normals->SetTuple(static_cast<vtkIdType>(f), n);
+  }
+  output->SetPolys(polys);
+  output->GetCellData()->AddArray(normals);
+  auto count = [&](const char* name, std::size_t v)
+  {
+    vtkNew<vtkIdTypeArray> a;
+    a->SetName(name);
+    a->InsertNextValue(static_cast<vtkIdType>(v));
+    output->GetFieldData()->AddArray(a);
+  };
+  count("OrientationFlipped", r.flipped);
+  count("OrientationComponents", r.components);
+  count("OrientationNearTangent", r.near_tangent);
+  return 1;
+}

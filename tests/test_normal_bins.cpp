@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Benedens normal-bin method: consistent face orientation (E1).
+#include "normal_orientation.h"
+
+#include "MeshMarkPolyDataAccess.h"
+#include "attack_noise.h"
+#include "keyed_prf.h"
+#include "test_support.h"
+#include "vtkNormalConsistency.h"
+
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkNew.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+using namespace meshmark;
+
+namespace
+{
+TriMesh Load(const std::string& name)
+{
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath(name));
+  TriMesh m;
+  EXPECT_EQ(TrianglesFromPolyData(pd, m), "");
+  return m;
+}
+
+// A copy with a key-driven fraction of its faces reversed.
+TriMesh FlipAtRandom(const TriMesh& m, double fraction, const std::string& seed)
+{
+  TriMesh out = m;
+  KeyedStream rng(seed, "flip faces");
+  for (std::size_t f = 0; f < out.num_faces(); ++f)
+    if (rng.NextDouble() < fraction)
+      std::swap(out.tri[3 * f + 1], out.tri[3 * f + 2]);
+  return out;
+}
+
+std::size_t Disagreements(const std::vector<Index>& a, const std::vector<Index>& b)
+{
+  std::size_t n = 0;
+  for (std::size_t f = 0; f < a.size() / 3; ++f)
+    n += !SameOrientation(&a[3 * f], &b[3 * f]);
+  return n;
+}
+} // namespace
+
+class NormalConsistency : public ::testing::TestWithParam<const char*>
+{
+};
+
+TEST_P(NormalConsistency, RandomlyFlippedFacesGetTheOriginalOrientationBack)
+{
+  const TriMesh m = Load(GetParam()); // closed and outward-oriented
+  const TriMesh scrambled = FlipAtRandom(m, 0.3, GetParam());
+  ASSERT_GT(Disagreements(scrambled.tri, m.tri), m.num_faces() / 5);
+  const OrientationResult r = OrientByConnectivity(scrambled.view());
+  EXPECT_EQ(Disagreements(r.tri, m.tri), 0u) << GetParam();
+  EXPECT_EQ(r.components, 1u);
+  // The centre-of-mass rule: how often it disagrees with the outward
+  // orientation, and how many faces sit nearly tangent to its ray.
+  const OrientationResult c = OrientFromCentre(scrambled.view());
+  const std::size_t wrong = Disagreements(c.tri, m.tri);
+  TriMesh noisy = m;
+  AddNoise(noisy.xyz.data(), noisy.num_vertices(), 0.1, NoiseDistribution::Uniform, 5);
+  const OrientationResult cn = OrientFromCentre(noisy.view());
+  const std::size_t changed = Disagreements(cn.tri, OrientFromCentre(m.view()).tri);
+  std::printf("%s (%zu faces): centre rule disagrees with the outward normal on %zu faces "
+              "(%.1f %%); %zu faces within 5 degrees of tangent; noise 0.1 %% changes its "
+              "choice on %zu faces\n",
+    GetParam(),
+    m.num_faces(),
+    wrong,
+    100.0 * static_cast<double>(wrong) / static_cast<double>(m.num_faces()),
+    c.near_tangent,
+    changed);
+}
+
+INSTANTIATE_TEST_SUITE_P(ClosedRealMeshes,
+  NormalConsistency,
+  ::testing::Values("armadillo.off", "bunny00.off", "cow.off"),
+  [](const auto& info)
+  {
+    std::string n = info.param;
+    return n.substr(0, n.find('.'));
+  });
+
+TEST(NormalConsistency, ConvexMeshGetsEveryNormalOutwardByBothRules)
+{
+  const TriMesh m = Load("ellipsoid.off");
+  const TriMesh scrambled = FlipAtRandom(m, 0.5, "ellipsoid");
+  double c[3] = { 0, 0, 0 };
+  for (std::size_t i = 0; i < m.num_vertices(); ++i)
+    for (int d = 0; d < 3; ++d)
+      c[d] += m.xyz[3 * i + d] / static_cast<double>(m.num_vertices());
+  for (const OrientationResult& r :
+    { OrientByConnectivity(scrambled.view()), OrientFromCentre(scrambled.view()) })
+  {
+    std::size_t inward = 0;
+    for (std::size_t f = 0; f < m.num_faces(); ++f)
+    {
+      const double* a = &m.xyz[3 * r.tri[3 * f]];
+      const double* b = &m.xyz[3 * r.tri[3 * f + 1]];
+      const double* p = &m.xyz[3 * r.tri[3 * f + 2]];
+      const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+      const double w[3] = { p[0] - a[0], p[1] - a[1], p[2] - a[2] };
+      const double n[3] = {
+        u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]
+      };
+      const double ray[3] = { a[0] - c[0], a[1] - c[1], a[2] - c[2] };
+      inward += n[0] * ray[0] + n[1] * ray[1] + n[2] * ray[2] <= 0;
+    }
+    EXPECT_EQ(inward, 0u);
+  }
+}
+
+TEST(NormalConsistency, FilterWritesUnitNormalsAndCounts)
+{
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("cow.off"));
+  TriMesh m;
+  ASSERT_EQ(TrianglesFromPolyData(pd, m), "");
+  const TriMesh scrambled = FlipAtRandom(m, 0.2, "filter");
+  vtkNew<vtkNormalConsistency> f;
+  f->SetInputData(PolyDataFromTriangles(scrambled));
+  f->Update();
+  vtkDataArray* n = f->GetOutput()->GetCellData()->GetArray("Normals");
+  ASSERT_NE(n, nullptr);
+  ASSERT_EQ(n->GetNumberOfTuples(), static_cast<vtkIdType>(m.num_faces()));
+  EXPECT_EQ(
+    f->GetNumberOfFlippedFaces(), static_cast<vtkIdType>(Disagreements(scrambled.tri, m.tri)));
+  TriMesh out;
+  ASSERT_EQ(TrianglesFromPolyData(f->GetOutput(), out), "");
+  EXPECT_EQ(Disagreements(out.tri, m.tri), 0u);
+  for (vtkIdType i = 0; i < n->GetNumberOfTuples(); ++i)
+  {
+    double v[3];
+    n->GetTuple(i, v);
+    ASSERT_NEAR(v[0] * v[0] + v[1] * v[1] + v[2] * v[2], 1.0, 1e-12);
+  }
+}
