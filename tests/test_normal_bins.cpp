@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Benedens normal-bin method: consistent face orientation (E1).
+#include "normal_bins.h"
 #include "normal_orientation.h"
 
 #include "MeshMarkPolyDataAccess.h"
@@ -14,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -142,4 +144,98 @@ TEST(NormalConsistency, FilterWritesUnitNormalsAndCounts)
     n->GetTuple(i, v);
     ASSERT_NEAR(v[0] * v[0] + v[1] * v[1] + v[2] * v[2], 1.0, 1e-12);
   }
+}
+
+TEST(NormalBins, IcosahedronCountsAndSpacing)
+{
+  const std::size_t expected[] = { 12, 42, 162, 642 };
+  for (int level = 0; level < 4; ++level)
+  {
+    const auto c = IcosahedronCentres(level);
+    ASSERT_EQ(c.size(), expected[level]);
+    for (const auto& d : c)
+      ASSERT_NEAR(d[0] * d[0] + d[1] * d[1] + d[2] * d[2], 1.0, 1e-12);
+    const auto r = BinRadii(c, 1.0);
+    const double smallest = *std::min_element(r.begin(), r.end());
+    const double largest = *std::max_element(r.begin(), r.end());
+    std::printf("icosahedron level %d: %zu centres, half-spacing %.2f to %.2f degrees\n",
+      level,
+      c.size(),
+      smallest * 180 / M_PI,
+      largest * 180 / M_PI);
+    EXPECT_GT(smallest, 0.7 * largest); // nearly uniform
+  }
+}
+
+TEST(NormalBins, RadiiNeverLetBinsOverlap)
+{
+  for (const auto& c : { SpreadCentres(16),
+         SpreadCentres(32),
+         SpreadCentres(100),
+         KeyCentres("bins", 50),
+         IcosahedronCentres(1) })
+  {
+    const auto r = BinRadii(c, 22 * M_PI / 180);
+    for (std::size_t i = 0; i < c.size(); ++i)
+      for (std::size_t j = i + 1; j < c.size(); ++j)
+      {
+        const double angle = std::acos(
+          std::clamp(c[i][0] * c[j][0] + c[i][1] * c[j][1] + c[i][2] * c[j][2], -1.0, 1.0));
+        ASSERT_LE(r[i] + r[j], angle + 1e-12);
+      }
+  }
+  // 16 spread centres are far enough apart for the paper's 22 degrees.
+  const auto r16 = BinRadii(SpreadCentres(16), 22 * M_PI / 180);
+  EXPECT_NEAR(*std::min_element(r16.begin(), r16.end()), 22 * M_PI / 180, 1e-12);
+}
+
+TEST(NormalBins, AssignmentAndTheUnitCircleBorder)
+{
+  const auto c = SpreadCentres(32);
+  const auto r = BinRadii(c, 10 * M_PI / 180);
+  KeyedStream rng("directions", "test");
+  std::vector<double> d;
+  std::vector<Direction> dirs;
+  for (int i = 0; i < 5000; ++i)
+  {
+    const auto u = rng.NextUnitVector();
+    dirs.push_back(u);
+    d.insert(d.end(), u.begin(), u.end());
+  }
+  const auto bin = AssignToBins(d, c, r);
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < dirs.size(); ++i)
+  {
+    // Brute force: within radius of exactly the assigned centre.
+    int hits = 0, which = -1;
+    for (std::size_t b = 0; b < c.size(); ++b)
+    {
+      const double a = std::acos(
+        std::clamp(dirs[i][0] * c[b][0] + dirs[i][1] * c[b][1] + dirs[i][2] * c[b][2], -1.0, 1.0));
+      if (a <= r[b])
+      {
+        ++hits;
+        which = static_cast<int>(b);
+      }
+    }
+    ASSERT_LE(hits, 1);
+    ASSERT_EQ(bin[i], which);
+    if (which < 0)
+      continue;
+    ++inside;
+    const auto& cb = c[static_cast<std::size_t>(which)];
+    const auto p = BinMap2D(dirs[i], cb, MakeBinFrame(cb), r[static_cast<std::size_t>(which)]);
+    ASSERT_LE(std::hypot(p[0], p[1]), 1.0 + 1e-9); // inside the unit circle
+  }
+  EXPECT_GT(inside, 0u);
+  // A direction on the bin border maps onto the unit circle.
+  const Direction centre = c[3];
+  const BinFrame f = MakeBinFrame(centre);
+  const double rr = r[3];
+  const Direction onBorder = { std::cos(rr) * centre[0] + std::sin(rr) * f.u[0],
+    std::cos(rr) * centre[1] + std::sin(rr) * f.u[1],
+    std::cos(rr) * centre[2] + std::sin(rr) * f.u[2] };
+  const auto q = BinMap2D(onBorder, centre, f, rr);
+  EXPECT_NEAR(q[0], 1.0, 1e-9);
+  EXPECT_NEAR(q[1], 0.0, 1e-9);
 }

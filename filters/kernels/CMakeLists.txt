@@ -15,6 +15,7 @@ add_library(meshmark_kernels STATIC
   mesh_formats.cpp
   mesh_geometry.cpp
   msdm2.cpp
+  normal_bins.cpp
   normal_orientation.cpp
   payload_codec.cpp
   surface_sampling.cpp

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Bins of face normals (Benedens 1999, step E2): bin centres on the unit
+// sphere, a radius per bin with non-overlap enforced, the bin of every face
+// normal, and the 2D bin map in the paper's units (angle from the centre
+// divided by the bin radius, so that the border is the unit circle).
+#pragma once
+
+#include "mesh_types.h"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace meshmark
+{
+using Direction = std::array<double, 3>;
+
+/// Vertices of an icosahedron subdivided `level` times, on the unit sphere:
+/// 12, 42, 162, 642 ... centres (10 * 4^level + 2).
+std::vector<Direction> IcosahedronCentres(int level);
+/// n points spread evenly over the sphere (golden-angle spiral), any n >= 1.
+std::vector<Direction> SpreadCentres(std::size_t n);
+/// n directions drawn from the key (uniform on the sphere).
+std::vector<Direction> KeyCentres(const std::string& key, std::size_t n);
+
+/// Per bin: the requested radius (radians), capped at half the angle to
+/// the nearest other centre, so that no two bins overlap.
+std::vector<double> BinRadii(const std::vector<Direction>& centres, double requested);
+
+/// Bin of each direction (unit vectors, xyz interleaved): the centre whose
+/// cone of its radius holds it, -1 for none.
+std::vector<int> AssignToBins(const std::vector<double>& directions,
+  const std::vector<Direction>& centres,
+  const std::vector<double>& radii);
+
+/// An orthonormal frame (u, v) of the plane orthogonal to the centre: the
+/// 2D map of a bin is expressed in it.
+struct BinFrame
+{
+  Direction u, v;
+};
+BinFrame MakeBinFrame(const Direction& centre);
+
+/// 2D map of direction n in the bin of `centre` and `radius`: angle to the
+/// centre over the radius, along the tangent direction of n.
+std::array<double, 2> BinMap2D(const Direction& n,
+  const Direction& centre,
+  const BinFrame& frame,
+  double radius);
+} // namespace meshmark
