@@ -7,11 +7,13 @@
 #include "attack_noise.h"
 #include "keyed_prf.h"
 #include "test_support.h"
+#include "vtkNormalBinning.h"
 #include "vtkNormalConsistency.h"
 
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkNew.h"
+#include "vtkPointData.h"
 
 #include <gtest/gtest.h>
 
@@ -238,4 +240,66 @@ TEST(NormalBins, AssignmentAndTheUnitCircleBorder)
   const auto q = BinMap2D(onBorder, centre, f, rr);
   EXPECT_NEAR(q[0], 1.0, 1e-9);
   EXPECT_NEAR(q[1], 0.0, 1e-9);
+}
+
+TEST(NormalBins, FilterBinsFacesAndDrawsTheOrientationHistogram)
+{
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("bunny00.off"));
+  vtkNew<vtkNormalConsistency> orient;
+  orient->SetInputData(pd);
+  vtkNew<vtkNormalBinning> bins;
+  bins->SetInputConnection(orient->GetOutputPort());
+  bins->SetCentres(vtkNormalBinning::SPREAD);
+  bins->SetNumberOfBins(16);
+  bins->SetRadiusDegrees(22);
+  bins->SetSelectedBins(8);
+  bins->SetKeyText("owner");
+  bins->Update();
+  vtkPolyData* out = bins->GetOutput(0);
+  vtkDataArray* id = out->GetCellData()->GetArray("BinId");
+  ASSERT_NE(id, nullptr);
+  TriMesh m;
+  ASSERT_EQ(TrianglesFromPolyData(out, m), "");
+  std::vector<double> area(16, 0.0);
+  std::size_t binned = 0;
+  for (vtkIdType f = 0; f < id->GetNumberOfTuples(); ++f)
+  {
+    const int b = static_cast<int>(id->GetComponent(f, 0));
+    ASSERT_GE(b, -1);
+    ASSERT_LT(b, 16);
+    if (b < 0)
+      continue;
+    ++binned;
+    const double* p = &m.xyz[3 * m.tri[3 * f]];
+    const double* q = &m.xyz[3 * m.tri[3 * f + 1]];
+    const double* r = &m.xyz[3 * m.tri[3 * f + 2]];
+    const double u[3] = { q[0] - p[0], q[1] - p[1], q[2] - p[2] };
+    const double w[3] = { r[0] - p[0], r[1] - p[1], r[2] - p[2] };
+    area[static_cast<std::size_t>(b)] += 0.5 * std::sqrt(std::pow(u[1] * w[2] - u[2] * w[1], 2) +
+                                                         std::pow(u[2] * w[0] - u[0] * w[2], 2) +
+                                                         std::pow(u[0] * w[1] - u[1] * w[0], 2));
+  }
+  EXPECT_GT(binned, m.num_faces() / 10);
+  vtkPolyData* h = bins->GetOutput(1);
+  ASSERT_EQ(h->GetNumberOfPoints(), 16);
+  vtkDataArray* vec = h->GetPointData()->GetArray("BinArea");
+  vtkDataArray* order = h->GetPointData()->GetArray("BinSelectedOrder");
+  ASSERT_NE(vec, nullptr);
+  ASSERT_NE(order, nullptr);
+  std::vector<int> seen(8, 0);
+  for (vtkIdType b = 0; b < 16; ++b)
+  {
+    double v[3];
+    vec->GetTuple(b, v);
+    EXPECT_NEAR(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]),
+      area[static_cast<std::size_t>(b)],
+      1e-9 * (1 + area[static_cast<std::size_t>(b)]));
+    const int o = static_cast<int>(order->GetComponent(b, 0));
+    if (o >= 0)
+      ++seen[static_cast<std::size_t>(o)];
+  }
+  for (int s : seen)
+    EXPECT_EQ(s, 1); // every bit has exactly one bin
+  std::printf(
+    "bunny00, 16 spread bins of 22 degrees: %zu of %zu faces binned\n", binned, m.num_faces());
 }

@@ -1,4 +1,5 @@
 set(classes
+  vtkNormalBinning
   vtkNormalConsistency
 )
 vtk_module_add_module(MeshMark::NormalBins

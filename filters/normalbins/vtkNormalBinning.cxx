@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkNormalBinning.h"
+
+#include "MeshMarkPolyDataAccess.h"
+#include "normal_bins.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+
+#include <cmath>
+
+vtkStandardNewMacro(vtkNormalBinning);
+
+vtkNormalBinning::vtkNormalBinning()
+{
+  this->SetNumberOfOutputPorts(2);
+}
+vtkNormalBinning::~vtkNormalBinning() = default;
+
+void vtkNormalBinning::SetKeyText(const char* key)
+{
+  this->SetKeyBytes(key ? std::string(key) : std::string());
+}
+
+void vtkNormalBinning::SetKeyBytes(const std::string& key)
+{
+  if (key != this->Key)
+  {
+    this->Key = key;
+    this->Modified();
+  }
+}
+
+void vtkNormalBinning::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Centres: " << this->Centres << "\n";
+  os << indent << "Level: " << this->Level << "\n";
+  os << indent << "NumberOfBins: " << this->NumberOfBins << "\n";
+  os << indent << "RadiusDegrees: " << this->RadiusDegrees << "\n";
+  os << indent << "SelectedBins: " << this->SelectedBins << "\n";
+}
+
+int vtkNormalBinning::RequestData(vtkInformation*,
+  vtkInformationVector** inVec,
+  vtkInformationVector* outVec)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outVec, 0);
+  vtkPolyData* histogram = vtkPolyData::GetData(outVec, 1);
+  meshmark::TriMesh mesh;
+  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
+  if (!why.empty())
+  {
+    vtkErrorMacro(<< why);
+    return 1;
+  }
+  std::vector<meshmark::Direction> centres;
+  std::vector<std::size_t> selected;
+  try
+  {
+    const auto n = static_cast<std::size_t>(this->NumberOfBins);
+    if (this->Centres == KEY && this->Key.empty())
+      throw std::invalid_argument("centres drawn from the key need a key");
+    centres = this->Centres == ICOSAHEDRON ? meshmark::IcosahedronCentres(this->Level)
+              : this->Centres == SPREAD    ? meshmark::SpreadCentres(n)
+                                           : meshmark::KeyCentres(this->Key, n);
+    if (this->SelectedBins > 0 && !this->Key.empty())
+      selected = meshmark::SelectBins(
+        this->Key, centres.size(), static_cast<std::size_t>(this->SelectedBins));
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< e.what());
+    return 1;
+  }
+  const auto radii = meshmark::BinRadii(centres, this->RadiusDegrees * M_PI / 180.0);
+  // Unit face normals and areas.
+  std::vector<double> normals(3 * mesh.num_faces()), area(mesh.num_faces());
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+  {
+    const double* a = &mesh.xyz[3 * mesh.tri[3 * f]];
+    const double* b = &mesh.xyz[3 * mesh.tri[3 * f + 1]];
+    const double* c = &mesh.xyz[3 * mesh.tri[3 * f + 2]];
+    const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+    const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+    const double nrm[3] = {
+      u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]
+    };
+    const double l = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    area[f] = 0.5 * l;
+    for (int k = 0; k < 3; ++k)
+      normals[3 * f + static_cast<std::size_t>(k)] = l > 0 ? nrm[k] / l : 0.0;
+  }
+  const auto bin = meshmark::AssignToBins(normals, centres, radii);
+
+  output->ShallowCopy(input);
+  vtkNew<vtkIntArray> binId;
+  binId->SetName("BinId");
+  binId->SetNumberOfValues(static_cast<vtkIdType>(bin.size()));
+  for (std::size_t f = 0; f < bin.size(); ++f)
+    binId->SetValue(static_cast<vtkIdType>(f), bin[f]);
+  output->GetCellData()->AddArray(binId);
+  vtkNew<vtkDoubleArray> fc, fr;
+  fc->SetName("BinCentres");
+  fc->SetNumberOfComponents(3);
+  fr->SetName("BinRadii");
+  for (std::size_t b = 0; b < centres.size(); ++b)
+  {
+    fc->InsertNextTuple(centres[b].data());
+    fr->InsertNextValue(radii[b]);
+  }
+  output->GetFieldData()->AddArray(fc);
+  output->GetFieldData()->AddArray(fr);
+
+  // The orientation histogram: an arrow per centre, its length the area.
+  std::vector<double> binArea(centres.size(), 0.0);
+  for (std::size_t f = 0; f < bin.size(); ++f)
+    if (bin[f] >= 0)
+      binArea[static_cast<std::size_t>(bin[f])] += area[f];
+  std::vector<int> order(centres.size(), -1);
+  for (std::size_t i = 0; i < selected.size(); ++i)
+    order[selected[i]] = static_cast<int>(i);
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> verts;
+  vtkNew<vtkDoubleArray> vec;
+  vec->SetName("BinArea");
+  vec->SetNumberOfComponents(3);
+  vtkNew<vtkIntArray> sel;
+  sel->SetName("BinSelectedOrder");
+  for (std::size_t b = 0; b < centres.size(); ++b)
+  {
+    const vtkIdType id = pts->InsertNextPoint(centres[b].data());
+    verts->InsertNextCell(1, &id);
+    const double v[3] = {
+      centres[b][0] * binArea[b], centres[b][1] * binArea[b], centres[b][2] * binArea[b]
+    };
+    vec->InsertNextTuple(v);
+    sel->InsertNextValue(order[b]);
+  }
+  histogram->SetPoints(pts);
+  histogram->SetVerts(verts);
+  histogram->GetPointData()->SetVectors(vec);
+  histogram->GetPointData()->AddArray(sel);
+  return 1;
+}
