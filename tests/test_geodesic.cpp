@@ -343,7 +343,7 @@ class GeodesicSourceStability : public ::testing::TestWithParam<const char*>
 TEST_P(GeodesicSourceStability, SourceMovesLittleUnderAttacks)
 {
   auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath(GetParam()));
-  const double diag = std::sqrt(pd->GetLength() * pd->GetLength());
+  const double diag = pd->GetLength();
   for (const char* key : { "key one", "key two", "key three" })
   {
     const auto p0 = SourceOf(pd, key);

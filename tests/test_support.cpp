@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "test_support.h"
 
+#include "normal_bins.h"
+
 #include "keyed_prf.h"
 #include "mesh_geometry.h"
 #include "payload_codec.h"
@@ -56,83 +58,23 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& path)
 
 vtkSmartPointer<vtkPolyData> MakeBumpySphere(int levels)
 {
-  // Icosahedron.
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<std::array<double, 3>> v = { { -1, t, 0 },
-    { 1, t, 0 },
-    { -1, -t, 0 },
-    { 1, -t, 0 },
-    { 0, -1, t },
-    { 0, 1, t },
-    { 0, -1, -t },
-    { 0, 1, -t },
-    { t, 0, -1 },
-    { t, 0, 1 },
-    { -t, 0, -1 },
-    { -t, 0, 1 } };
-  std::vector<std::array<vtkIdType, 3>> f = { { 0, 11, 5 },
-    { 0, 5, 1 },
-    { 0, 1, 7 },
-    { 0, 7, 10 },
-    { 0, 10, 11 },
-    { 1, 5, 9 },
-    { 5, 11, 4 },
-    { 11, 10, 2 },
-    { 10, 7, 6 },
-    { 7, 1, 8 },
-    { 3, 9, 4 },
-    { 3, 4, 2 },
-    { 3, 2, 6 },
-    { 3, 6, 8 },
-    { 3, 8, 9 },
-    { 4, 9, 5 },
-    { 2, 4, 11 },
-    { 6, 2, 10 },
-    { 8, 6, 7 },
-    { 9, 8, 1 } };
-  auto normalise = [](std::array<double, 3> p)
-  {
-    const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-    return std::array<double, 3>{ p[0] / n, p[1] / n, p[2] / n };
-  };
-  for (auto& p : v)
-    p = normalise(p);
-  for (int l = 0; l < levels; ++l)
-  {
-    std::map<std::pair<vtkIdType, vtkIdType>, vtkIdType> mid;
-    auto midpoint = [&](vtkIdType a, vtkIdType b)
-    {
-      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
-      auto it = mid.find(key);
-      if (it != mid.end())
-        return it->second;
-      v.push_back(normalise({ v[a][0] + v[b][0], v[a][1] + v[b][1], v[a][2] + v[b][2] }));
-      return mid[key] = static_cast<vtkIdType>(v.size() - 1);
-    };
-    std::vector<std::array<vtkIdType, 3>> g;
-    for (const auto& tri : f)
-    {
-      const vtkIdType a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
-                      c = midpoint(tri[2], tri[0]);
-      g.push_back({ tri[0], a, c });
-      g.push_back({ tri[1], b, a });
-      g.push_back({ tri[2], c, b });
-      g.push_back({ a, b, c });
-    }
-    f.swap(g);
-  }
+  const meshmark::TriMesh sphere = meshmark::UnitIcosphere(levels);
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToDouble();
-  for (const auto& p : v)
+  for (std::size_t i = 0; i < sphere.num_vertices(); ++i)
   {
+    const double* p = &sphere.xyz[3 * i];
     // Smooth bumps: radius varies with direction.
     const double r =
       1.0 + 0.15 * std::sin(3 * p[0]) * std::cos(4 * p[1]) + 0.1 * std::sin(5 * p[2]);
     pts->InsertNextPoint(r * p[0], 0.8 * r * p[1], 1.2 * r * p[2]);
   }
   vtkNew<vtkCellArray> cells;
-  for (const auto& tri : f)
-    cells->InsertNextCell(3, tri.data());
+  for (std::size_t f = 0; f < sphere.num_faces(); ++f)
+  {
+    const vtkIdType tri[3] = { sphere.tri[3 * f], sphere.tri[3 * f + 1], sphere.tri[3 * f + 2] };
+    cells->InsertNextCell(3, tri);
+  }
   auto pd = vtkSmartPointer<vtkPolyData>::New();
   pd->SetPoints(pts);
   pd->SetPolys(cells);

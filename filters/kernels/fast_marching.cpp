@@ -403,8 +403,7 @@ std::vector<double> FastMarching::Distances(const SurfacePoint& source)
 
 std::vector<double> FastMarching::March(const SurfacePoint& source,
   const double* xyz,
-  const Visitor& visit,
-  std::vector<Index>* order)
+  const Visitor& visit)
 {
   const std::size_t n = mesh_.num_vertices;
   if (source.face < 0 || static_cast<std::size_t>(source.face) >= mesh_.num_faces)
@@ -431,12 +430,6 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
         dir[static_cast<std::size_t>(v)] = { e.x / d, e.y / d, e.z / d };
       heap.push({ d, v });
     }
-  }
-  reopens_ = 0;
-  if (order)
-  {
-    order->clear();
-    order->reserve(n);
   }
   std::vector<Index>& stamp = stamp_;
   stamp.assign(n, -1);
@@ -465,7 +458,6 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
       {
         accepted_[wi] = 0;
         ++reopened[wi];
-        ++reopens_;
       }
       dist_[wi] = d;
       dir[wi] = { d3[0], d3[1], d3[2] };
@@ -482,8 +474,6 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
     accepted_[vi] = 1;
     if (visit)
       dist_[vi] = visit(Front{ v, d, dir[vi], reopened[vi] > 0 });
-    if (order)
-      order->push_back(v);
     for (Index j = vf_start_[vi]; j < vf_start_[vi + 1]; ++j)
     {
       const Index f = vf_[static_cast<std::size_t>(j)];

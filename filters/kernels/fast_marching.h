@@ -67,12 +67,8 @@ public:
   using Visitor = std::function<double(const Front&)>;
 
   /// Marching over the coordinates `xyz` (read as the front advances, so a
-  /// visitor may change the accepted vertex). `order` receives the
-  /// acceptance order when non-null.
-  std::vector<double> March(const SurfacePoint& source,
-    const double* xyz,
-    const Visitor& visit,
-    std::vector<Index>* order = nullptr);
+  /// visitor may change the accepted vertex).
+  std::vector<double> March(const SurfacePoint& source, const double* xyz, const Visitor& visit);
 
   /// During March (from a visitor): the distance vertex v would have at
   /// position p, from its already accepted neighbours; direction receives
@@ -83,8 +79,6 @@ public:
   /// (boundary reached or no vertex in the section within the search).
   std::size_t NumSplits() const { return split_vertex_.size(); }
   std::size_t NumUnsplit() const { return unsplit_; }
-  /// Accepted vertices reopened in the last march (a shorter path appeared).
-  std::size_t NumReopened() const { return reopens_; }
 
 private:
   TriMeshView mesh_;
@@ -109,6 +103,5 @@ private:
   std::vector<Index> stamp_;
   std::vector<std::pair<double, Index>> heap_storage_;
   std::vector<unsigned char> reopened_;
-  std::size_t reopens_ = 0;
 };
 } // namespace meshmark

@@ -37,14 +37,7 @@ struct SublevelAreas
       if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2])))
         continue;
       std::sort(v.begin(), v.end());
-      const double* a = m.xyz + 3 * tri[0];
-      const double* b = m.xyz + 3 * tri[1];
-      const double* c = m.xyz + 3 * tri[2];
-      const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-      const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-      const double n[3] = {
-        u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]
-      };
+      const Vec3 n = TriangleNormal(m.xyz + 3 * tri[0], m.xyz + 3 * tri[1], m.xyz + 3 * tri[2]);
       value.push_back(v);
       area.push_back(0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
       total += area.back();
@@ -205,14 +198,6 @@ double Dist(const double* a, const double* b)
   return std::sqrt(
     (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
-void FaceNormal(const double* a, const double* b, const double* c, double* n)
-{
-  const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-  const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-  n[0] = u[1] * w[2] - u[2] * w[1];
-  n[1] = u[2] * w[0] - u[0] * w[2];
-  n[2] = u[0] * w[1] - u[1] * w[0];
-}
 
 // The vertex placement of one pass, from the original coordinates.
 struct Placement
@@ -269,9 +254,8 @@ struct Placement
       const double* now[3];
       for (int k = 0; k < 3; ++k)
         now[k] = t[k] == v ? p : cur.data() + 3 * t[k];
-      double n0[3], n1[3];
-      FaceNormal(mesh.xyz + 3 * t[0], mesh.xyz + 3 * t[1], mesh.xyz + 3 * t[2], n0);
-      FaceNormal(now[0], now[1], now[2], n1);
+      const Vec3 n0 = TriangleNormal(mesh.xyz + 3 * t[0], mesh.xyz + 3 * t[1], mesh.xyz + 3 * t[2]);
+      const Vec3 n1 = TriangleNormal(now[0], now[1], now[2]);
       const double dot = n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2];
       const double l0 = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
       const double l1 = std::sqrt(n1[0] * n1[0] + n1[1] * n1[1] + n1[2] * n1[2]);

@@ -93,4 +93,28 @@ double MeanDistanceToCentroid(const double* xyz, std::size_t n)
                    (xyz[3 * i + 2] - c[2]) * (xyz[3 * i + 2] - c[2]));
   return n ? s / static_cast<double>(n) : 0;
 }
+Vec3 TriangleNormal(const double* a, const double* b, const double* c)
+{
+  const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+  return { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0] };
+}
+
+std::vector<double> UnitFaceNormals(const TriMeshView& m, std::vector<double>* areas)
+{
+  std::vector<double> n(3 * m.num_faces);
+  if (areas)
+    areas->resize(m.num_faces);
+  for (std::size_t f = 0; f < m.num_faces; ++f)
+  {
+    const Index* t = m.tri + 3 * f;
+    const Vec3 v = TriangleNormal(m.xyz + 3 * t[0], m.xyz + 3 * t[1], m.xyz + 3 * t[2]);
+    const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int k = 0; k < 3; ++k)
+      n[3 * f + static_cast<std::size_t>(k)] = l > 0 ? v[static_cast<std::size_t>(k)] / l : 0.0;
+    if (areas)
+      (*areas)[f] = 0.5 * l;
+  }
+  return n;
+}
 } // namespace meshmark

@@ -15,6 +15,12 @@ Vec3 VertexCentroid(const double* xyz, std::size_t n);
 /// Centre of mass of the surface (triangle centroids weighted by area).
 /// Falls back to the vertex centroid when the total area is zero.
 Vec3 SurfaceCentroid(const TriMeshView& mesh);
+/// Cross product (b - a) x (c - a): the triangle's normal, its length
+/// twice the area.
+Vec3 TriangleNormal(const double* a, const double* b, const double* c);
+/// Unit normal of every face (zero for a degenerate face), xyz interleaved;
+/// areas (optional) receives each face's area.
+std::vector<double> UnitFaceNormals(const TriMeshView& mesh, std::vector<double>* areas = nullptr);
 /// One third of the area of every triangle incident to each vertex.
 std::vector<double> VertexAreas(const TriMeshView& mesh);
 /// Length of the diagonal of the axis-aligned bounding box.

@@ -29,7 +29,7 @@ double Angle(const Direction& a, const Direction& b)
 }
 } // namespace
 
-std::vector<Direction> IcosahedronCentres(int level)
+TriMesh UnitIcosphere(int level)
 {
   if (level < 0 || level > 6)
     throw std::invalid_argument("icosahedron level must lie in 0..6");
@@ -96,6 +96,20 @@ std::vector<Direction> IcosahedronCentres(int level)
     }
     f = std::move(g);
   }
+  TriMesh m;
+  for (const auto& p : v)
+    m.xyz.insert(m.xyz.end(), p.begin(), p.end());
+  for (const auto& tri : f)
+    m.tri.insert(m.tri.end(), tri.begin(), tri.end());
+  return m;
+}
+
+std::vector<Direction> IcosahedronCentres(int level)
+{
+  const TriMesh m = UnitIcosphere(level);
+  std::vector<Direction> v(m.num_vertices());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = { m.xyz[3 * i], m.xyz[3 * i + 1], m.xyz[3 * i + 2] };
   return v;
 }
 

@@ -15,8 +15,10 @@ namespace meshmark
 {
 using Direction = std::array<double, 3>;
 
-/// Vertices of an icosahedron subdivided `level` times, on the unit sphere:
-/// 12, 42, 162, 642 ... centres (10 * 4^level + 2).
+/// An icosahedron subdivided `level` times (each triangle into four),
+/// vertices projected onto the unit sphere: 10 * 4^level + 2 vertices.
+TriMesh UnitIcosphere(int level);
+/// Its vertices as bin centres: 12, 42, 162, 642 ...
 std::vector<Direction> IcosahedronCentres(int level);
 /// n points spread evenly over the sphere (golden-angle spiral), any n >= 1.
 std::vector<Direction> SpreadCentres(std::size_t n);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "normal_orientation.h"
 
+#include "mesh_geometry.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -14,18 +16,6 @@ namespace
 void Flip(Index* t)
 {
   std::swap(t[1], t[2]);
-}
-
-void Normal(const TriMeshView& m, const Index* t, double* n)
-{
-  const double* a = m.xyz + 3 * t[0];
-  const double* b = m.xyz + 3 * t[1];
-  const double* c = m.xyz + 3 * t[2];
-  const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-  const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-  n[0] = u[1] * w[2] - u[2] * w[1];
-  n[1] = u[2] * w[0] - u[0] * w[2];
-  n[2] = u[0] * w[1] - u[1] * w[0];
 }
 
 // Whether face t traverses the edge a -> b (as opposed to b -> a).
@@ -162,8 +152,8 @@ OrientationResult OrientFromCentre(const TriMeshView& m)
   for (std::size_t f = 0; f < m.num_faces; ++f)
   {
     Index* t = &r.tri[3 * f];
-    double nrm[3], ray[3];
-    Normal(m, t, nrm);
+    double ray[3];
+    const Vec3 nrm = TriangleNormal(m.xyz + 3 * t[0], m.xyz + 3 * t[1], m.xyz + 3 * t[2]);
     for (int d = 0; d < 3; ++d)
       ray[d] = (m.xyz[3 * t[0] + d] + m.xyz[3 * t[1] + d] + m.xyz[3 * t[2] + d]) / 3 - c[d];
     const double dot = nrm[0] * ray[0] + nrm[1] * ray[1] + nrm[2] * ray[2];

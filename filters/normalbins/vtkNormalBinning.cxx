@@ -2,6 +2,7 @@
 #include "vtkNormalBinning.h"
 
 #include "MeshMarkPolyDataAccess.h"
+#include "mesh_geometry.h"
 #include "normal_bins.h"
 
 #include "vtkCellArray.h"
@@ -85,23 +86,8 @@ int vtkNormalBinning::RequestData(vtkInformation*,
     return 1;
   }
   const auto radii = meshmark::BinRadii(centres, this->RadiusDegrees * M_PI / 180.0);
-  // Unit face normals and areas.
-  std::vector<double> normals(3 * mesh.num_faces()), area(mesh.num_faces());
-  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
-  {
-    const double* a = &mesh.xyz[3 * mesh.tri[3 * f]];
-    const double* b = &mesh.xyz[3 * mesh.tri[3 * f + 1]];
-    const double* c = &mesh.xyz[3 * mesh.tri[3 * f + 2]];
-    const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-    const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-    const double nrm[3] = {
-      u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]
-    };
-    const double l = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-    area[f] = 0.5 * l;
-    for (int k = 0; k < 3; ++k)
-      normals[3 * f + static_cast<std::size_t>(k)] = l > 0 ? nrm[k] / l : 0.0;
-  }
+  std::vector<double> area;
+  const std::vector<double> normals = meshmark::UnitFaceNormals(mesh.view(), &area);
   const auto bin = meshmark::AssignToBins(normals, centres, radii);
 
   output->ShallowCopy(input);

@@ -2,6 +2,7 @@
 #include "vtkNormalConsistency.h"
 
 #include "MeshMarkPolyDataAccess.h"
+#include "mesh_geometry.h"
 #include "normal_orientation.h"
 
 #include "vtkCellArray.h"
@@ -14,8 +15,6 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
-
-#include <cmath>
 
 vtkStandardNewMacro(vtkNormalConsistency);
 
@@ -48,6 +47,8 @@ int vtkNormalConsistency::RequestData(vtkInformation*,
   this->NumberOfNearTangentFaces = static_cast<vtkIdType>(r.near_tangent);
 
   output->ShallowCopy(input);
+  const meshmark::TriMesh oriented{ mesh.xyz, r.tri };
+  const std::vector<double> unit = meshmark::UnitFaceNormals(oriented.view());
   vtkNew<vtkCellArray> polys;
   vtkNew<vtkDoubleArray> normals;
   normals->SetName("Normals");
@@ -59,18 +60,7 @@ int vtkNormalConsistency::RequestData(vtkInformation*,
       static_cast<vtkIdType>(r.tri[3 * f + 1]),
       static_cast<vtkIdType>(r.tri[3 * f + 2]) };
     polys->InsertNextCell(3, ids);
-    const double* a = &mesh.xyz[3 * ids[0]];
-    const double* b = &mesh.xyz[3 * ids[1]];
-    const double* c = &mesh.xyz[3 * ids[2]];
-    const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-    const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-    double n[3] = {
-      u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]
-    };
-    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    for (double& v : n)
-      v = l > 0 ? v / l : 0.0;
-    normals->SetTuple(static_cast<vtkIdType>(f), n);
+    normals->SetTuple(static_cast<vtkIdType>(f), &unit[3 * f]);
   }
   output->SetPolys(polys);
   output->GetCellData()->AddArray(normals);
