@@ -12,3 +12,10 @@ target_link_libraries(geodesic_bench PRIVATE meshmark_kernels meshmark_cgal_geod
 vtk_module_autoinit(TARGETS geodesic_bench MODULES MeshMark::IO MeshMark::Core MeshMark::Geodesic
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 set_target_properties(geodesic_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(normal_bins_bench normal_bins_bench.cpp)
+target_link_libraries(normal_bins_bench PRIVATE meshmark_kernels MeshMark::IO MeshMark::Core
+  MeshMark::NormalBins VTK::CommonCore VTK::CommonDataModel benchmark::benchmark)
+vtk_module_autoinit(TARGETS normal_bins_bench MODULES MeshMark::IO MeshMark::Core
+  MeshMark::NormalBins VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
+set_target_properties(normal_bins_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

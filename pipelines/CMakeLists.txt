@@ -15,5 +15,5 @@ target_include_directories(meshmark_pipelines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(meshmark_pipelines
   PUBLIC nlohmann_json::nlohmann_json
   PUBLIC VTK::CommonCore
-  PRIVATE MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Geodesic MeshMark::NormalBins
+  PRIVATE MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Geodesic MeshMark::NormalBins meshmark_kernels
   VTK::CommonExecutionModel)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "pipeline.h"
 
+#include "normal_bin_watermark.h"
 #include "vtkAlgorithm.h"
 #include "vtkAlgorithmOutput.h"
 #include "vtkCallbackCommand.h"
@@ -19,6 +20,8 @@
 #include "vtkMomentAlignment.h"
 #include "vtkNew.h"
 #include "vtkNoiseAttack.h"
+#include "vtkNormalBinEmbed.h"
+#include "vtkNormalBinExtract.h"
 #include "vtkNormalConsistency.h"
 #include "vtkQuantizeAttack.h"
 #include "vtkRemeshAttack.h"
@@ -299,6 +302,112 @@ std::map<std::string, StageDef> MakeRegistry()
     x.params["sign_margin"] = NumberParam<vtkGeodesicExtract>("sign_margin",
       "|skewness| below which both axis signs are tried (default 0.05)",
       &vtkGeodesicExtract::SetSignMargin);
+    r[x.info.type] = x;
+  }
+  {
+    StageDef e;
+    e.info = { "normal-bins-embed",
+      "Benedens 1999 normal-bin (EGI) private watermark; writes the owner's record",
+      false,
+      {} };
+    e.make = [] { return vtkSmartPointer<vtkNormalBinEmbed>::New(); };
+    AddEmbedParams<vtkNormalBinEmbed>(e);
+    e.params["record"] = { { "record", "string", "write the owner's record to this file" },
+      [](vtkAlgorithm* a, const std::string& v)
+      { As<vtkNormalBinEmbed>(a)->SetRecordFile(v.c_str()); } };
+    e.params["avoid_record"] = {
+      { "avoid_record", "string", "another mark's record: do not use bins overlapping its bins" },
+      [](vtkAlgorithm* a, const std::string& v)
+      { As<vtkNormalBinEmbed>(a)->SetAvoidRecordFile(v.c_str()); }
+    };
+    e.params["centres"] = { { "centres", "string", "spread (default), icosahedron or key" },
+      [](vtkAlgorithm* a, const std::string& v)
+      {
+        if (v != "spread" && v != "icosahedron" && v != "key")
+          BadValue(v, "'spread', 'icosahedron' or 'key'");
+        As<vtkNormalBinEmbed>(a)->SetCentres(v == "icosahedron" ? 0 : v == "spread" ? 1 : 2);
+      } };
+    e.params["bins"] = IntParam<vtkNormalBinEmbed>(
+      "bins", "candidate bins n (spread, key; default 100)", &vtkNormalBinEmbed::SetNumberOfBins);
+    e.params["level"] = IntParam<vtkNormalBinEmbed>(
+      "level", "icosahedron subdivisions (default 2: 162 bins)", &vtkNormalBinEmbed::SetLevel);
+    e.params["radius"] = NumberParam<vtkNormalBinEmbed>("radius",
+      "bin radius in degrees, capped for non-overlap (default 10)",
+      &vtkNormalBinEmbed::SetRadiusDegrees);
+    e.params["alpha"] = NumberParam<vtkNormalBinEmbed>("alpha",
+      "largest turn of a normal outside the marked bins, degrees (default 5)",
+      &vtkNormalBinEmbed::SetAlphaDegrees);
+    e.params["beta"] = NumberParam<vtkNormalBinEmbed>("beta",
+      "largest turn of a normal in a marked bin, degrees (default 10)",
+      &vtkNormalBinEmbed::SetBetaDegrees);
+    e.params["w1"] = NumberParam<vtkNormalBinEmbed>(
+      "w1", "weight of the radius term; w2 = 1 - w1 (default 0.4)", &vtkNormalBinEmbed::SetW1);
+    e.params["iterations"] = IntParam<vtkNormalBinEmbed>(
+      "iterations", "passes over the vertices (default 3)", &vtkNormalBinEmbed::SetIterations);
+    e.params["refinements"] = IntParam<vtkNormalBinEmbed>("refinements",
+      "searches per vertex and pass (default 2)",
+      &vtkNormalBinEmbed::SetRefinements);
+    e.params["search_range"] = NumberParam<vtkNormalBinEmbed>("search_range",
+      "search range delta in mean edge lengths (default 0.1)",
+      &vtkNormalBinEmbed::SetSearchRange);
+    e.params["reduce_range"] = BoolParam<vtkNormalBinEmbed>("reduce_range",
+      "halve delta after each pass (default false)",
+      &vtkNormalBinEmbed::SetReduceRange);
+    e.params["optimiser"] = {
+      { "optimiser",
+        "string",
+        "nlopt algorithm: neldermead (default), sbplx, cobyla, bobyqa, praxis" },
+      [](vtkAlgorithm* a, const std::string& v)
+      {
+        try
+        {
+          meshmark::ParseSimplexAlgorithm(v);
+        }
+        catch (const std::invalid_argument&)
+        {
+          BadValue(v, "neldermead, sbplx, cobyla, bobyqa or praxis");
+        }
+        As<vtkNormalBinEmbed>(a)->SetOptimiser(v.c_str());
+      }
+    };
+    e.params["max_evaluations"] = IntParam<vtkNormalBinEmbed>("max_evaluations",
+      "cost evaluations per search (default 40)",
+      &vtkNormalBinEmbed::SetMaxEvaluations);
+    e.params["mean_cost"] = BoolParam<vtkNormalBinEmbed>("mean_cost",
+      "mean of the face costs instead of their maximum (default false)",
+      &vtkNormalBinEmbed::SetMeanCost);
+    e.params["area_weighted"] = BoolParam<vtkNormalBinEmbed>("area_weighted",
+      "area-weighted centres of mass (default false)",
+      &vtkNormalBinEmbed::SetAreaWeighted);
+    e.params["equal_regions"] = BoolParam<vtkNormalBinEmbed>("equal_regions",
+      "turn each bin so its centre of mass lies on the y axis (default false)",
+      &vtkNormalBinEmbed::SetEqualRegions);
+    e.params["stable_bins"] = BoolParam<vtkNormalBinEmbed>("stable_bins",
+      "only bins likely to survive carry bits (default false)",
+      &vtkNormalBinEmbed::SetPreferStableBins);
+    r[e.info.type] = e;
+    StageDef x;
+    x.info = { "normal-bins-extract",
+      "extraction of the normal-bins watermark with the owner's record (registration first)",
+      false,
+      {} };
+    x.make = [] { return vtkSmartPointer<vtkNormalBinExtract>::New(); };
+    AddExtractParams<vtkNormalBinExtract>(x);
+    x.params["record"] = { { "record", "string", "the owner's record written at embedding" },
+      [](vtkAlgorithm* a, const std::string& v)
+      { As<vtkNormalBinExtract>(a)->SetRecordFile(v.c_str()); } };
+    x.params["max_residual"] = NumberParam<vtkNormalBinExtract>("max_residual",
+      "largest registration residual of a matching mesh, fraction of the diagonal (default 0.01)",
+      &vtkNormalBinExtract::SetMaxResidual);
+    x.params["min_inliers"] = NumberParam<vtkNormalBinExtract>("min_inliers",
+      "smallest fraction of reference points on the suspect's surface (default 0.5)",
+      &vtkNormalBinExtract::SetMinInliers);
+    x.params["skip_registration"] = BoolParam<vtkNormalBinExtract>("skip_registration",
+      "the suspect is in the original's pose (default false)",
+      &vtkNormalBinExtract::SetSkipRegistration);
+    // Its failures are about its inputs: the record (missing, damaged,
+    // another key) or a mesh that does not match it.
+    x.failure = RunError::Input;
     r[x.info.type] = x;
   }
   {

@@ -42,7 +42,7 @@ foreach(c ${cli_cases})
     TIMEOUT 300)
 endforeach()
 
-add_executable(test_geodesic test_geodesic.cpp test_support.cpp)
+add_executable(test_geodesic test_geodesic.cpp test_support.cpp test_attack_helper.cpp)
 target_link_libraries(test_geodesic PRIVATE meshmark_kernels meshmark_cgal_geodesics meshmark_cli
   MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Geodesic MeshMark::Metrics
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersModeling GTest::gtest_main)
@@ -58,4 +58,13 @@ target_link_libraries(test_normal_bins PRIVATE meshmark_kernels MeshMark::IO Mes
 vtk_module_autoinit(TARGETS test_normal_bins MODULES MeshMark::IO MeshMark::Core MeshMark::NormalBins
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 gtest_discover_tests(test_normal_bins DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
+
+add_executable(test_benedens test_benedens.cpp test_support.cpp test_attack_helper.cpp)
+target_link_libraries(test_benedens PRIVATE meshmark_kernels meshmark_cli
+  MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::NormalBins MeshMark::Metrics
+  VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
+vtk_module_autoinit(TARGETS test_benedens MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
+  MeshMark::NormalBins MeshMark::Metrics VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
+gtest_discover_tests(test_benedens DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")

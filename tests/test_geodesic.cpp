@@ -12,6 +12,7 @@
 #include "volume_moments.h"
 
 #include "MeshMarkPolyDataAccess.h"
+#include "test_attack_helper.h"
 #include "test_support.h"
 
 #include "vtkChoEmbed.h"
@@ -251,21 +252,7 @@ double FrameAngleDegrees(const MomentFrame& a, const MomentFrame& b, const std::
 }
 
 // "name:level" as the command line spells it.
-vtkSmartPointer<vtkPolyData> Attack(vtkPolyData* in,
-  const std::string& what,
-  std::uint64_t seed = 7)
-{
-  const auto colon = what.find(':');
-  const AttackSpec* spec = FindAttack(what.substr(0, colon));
-  EXPECT_NE(spec, nullptr) << what;
-  auto a = MakeStage(spec->stage,
-    AttackParams(*spec, colon == std::string::npos ? "" : what.substr(colon + 1), seed));
-  a->SetInputDataObject(in);
-  a->Update();
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->DeepCopy(vtkPolyData::SafeDownCast(a->GetOutputDataObject(0)));
-  return out;
-}
+using meshmark_test::Attack;
 } // namespace
 
 class MomentAlignment : public ::testing::TestWithParam<const char*>

@@ -44,6 +44,9 @@ struct MethodSpec
   std::string method; // cho-mean | cho-var
   bool area_weighted = false;
   bool equal_area = false; // geodesic: equal-area strips
+  // Further embedding-stage parameters (e.g. normal-bins: bins, radius,
+  // mean_cost, stable_bins), as the stage's registry names them.
+  std::map<std::string, std::string> params;
 };
 
 struct OperatingPoint
@@ -170,14 +173,21 @@ Config LoadConfig(const std::string& file)
       s.equal_area = m.value("equal_area", false);
       s.label =
         m.value("label", s.method + (s.area_weighted ? "-area" : "") + (s.equal_area ? "-ea" : ""));
+      if (m.contains("params"))
+      {
+        if (!m["params"].is_object())
+          Bad(file, "a method's \"params\" must be an object");
+        for (auto it = m["params"].begin(); it != m["params"].end(); ++it)
+          s.params[it.key()] = it->is_string() ? it->get<std::string>() : it->dump();
+      }
     }
     if (s.method != "cho-mean" && s.method != "cho-var" && s.method != "geodesic-mean" &&
-        s.method != "geodesic-var")
+        s.method != "geodesic-var" && s.method != "normal-bins")
       Bad(file,
         "unknown method '" + s.method +
-          "' (known: cho-mean, cho-var, geodesic-mean, geodesic-var)");
-    if (s.area_weighted && s.method.rfind("cho-", 0) != 0)
-      Bad(file, "area_weighted is a Cho option; " + s.method + " has none");
+          "' (known: cho-mean, cho-var, geodesic-mean, geodesic-var, normal-bins)");
+    if (s.area_weighted && s.method.rfind("geodesic-", 0) == 0)
+      Bad(file, "area_weighted is a Cho and normal-bins option; " + s.method + " has none");
     if (s.equal_area && s.method.rfind("geodesic-", 0) != 0)
       Bad(file, "equal_area is a geodesic option; " + s.method + " has none");
     c.methods.push_back(s);
@@ -283,10 +293,33 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
   std::map<std::string, std::string> ep = {
     { "key", key }, { "payload", payload }, { "bits", std::to_string(c.bits) }
   };
-  if (m.method.rfind("cho-", 0) == 0)
-    ep["area_weighted"] = m.area_weighted ? "true" : "false";
-  else
+  // The owner's record of a private method: a temporary file of the cell.
+  struct TempFile
+  {
+    std::string path;
+    ~TempFile()
+    {
+      if (!path.empty())
+        std::remove(path.c_str());
+    }
+  } record;
+  const bool privateMethod = m.method == "normal-bins";
+  if (privateMethod)
+  {
+    char tmpl[] = "/tmp/meshmark-bench-record-XXXXXX";
+    const int fd = mkstemp(tmpl);
+    if (fd < 0)
+      throw std::runtime_error("cannot create a temporary record file");
+    close(fd);
+    record.path = tmpl;
+    ep["record"] = record.path;
+  }
+  if (m.method.rfind("geodesic-", 0) == 0)
     ep["equal_area"] = m.equal_area ? "true" : "false";
+  else
+    ep["area_weighted"] = m.area_weighted ? "true" : "false";
+  for (const auto& kv : m.params)
+    ep[kv.first] = kv.second;
   vtkSmartPointer<vtkAlgorithm> embed = MakeStage(m.method + "-embed", ep);
   vtkNew<vtkMeshMarkErrorObserver> errors;
   errors->Watch(embed);
@@ -317,9 +350,10 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
       op.target,
       m.method == "cho-mean"       ? 0.02
       : m.method == "geodesic-var" ? 0.2
+      : privateMethod              ? 0.3
                                    : 0.1,
       1e-4,
-      0.45);
+      privateMethod ? 3.0 : 0.45);
   }
   catch (const std::exception& ex)
   {
@@ -364,6 +398,13 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
       { "strength", std::to_string(cal.strength) } };
     if (m.method.rfind("cho-", 0) == 0)
       xp["area_weighted"] = m.area_weighted ? "true" : "false";
+    else if (privateMethod)
+    {
+      // The benchmark measures bits: extraction never refuses a mesh.
+      xp["record"] = record.path;
+      xp["max_residual"] = "1";
+      xp["min_inliers"] = "0";
+    }
     else
       xp["equal_area"] = m.equal_area ? "true" : "false";
     vtkSmartPointer<vtkAlgorithm> x = MakeStage(m.method + "-extract", xp);

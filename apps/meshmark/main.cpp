@@ -16,6 +16,7 @@
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshSanitize.h"
 #include "vtkNew.h"
+#include "vtkNormalBinExtract.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
@@ -31,7 +32,7 @@ using namespace meshmark;
 
 namespace
 {
-const char* kMethods = "cho-mean, cho-var, geodesic-mean, geodesic-var";
+const char* kMethods = "cho-mean, cho-var, geodesic-mean, geodesic-var, normal-bins";
 
 struct Common
 {
@@ -52,6 +53,11 @@ struct MarkOptions
   bool equalArea = false;
   bool mergePoints = false;
   double targetMrms = 0; // embed: calibrate the strength to this MRMS (%)
+  // normal-bins
+  std::string record, avoidRecord, centres, optimiser;
+  int bins = 0;
+  double radius = 0, maxResidual = 0;
+  bool stableBins = false, equalRegions = false;
 };
 
 void AddCommon(CLI::App* c, Common& o, bool output)
@@ -78,7 +84,8 @@ void AddMark(CLI::App* c, MarkOptions& m)
 {
   c->add_option("--method", m.method, std::string("watermarking method: ") + kMethods)
     ->required()
-    ->check(CLI::IsMember({ "cho-mean", "cho-var", "geodesic-mean", "geodesic-var" }));
+    ->check(
+      CLI::IsMember({ "cho-mean", "cho-var", "geodesic-mean", "geodesic-var", "normal-bins" }));
   c->add_option("--bits", m.bits, "number of raw embedded bits N (default 64)")
     ->check(CLI::Range(1, 4096));
   c->add_flag("--ecc",
@@ -86,22 +93,53 @@ void AddMark(CLI::App* c, MarkOptions& m)
     "error correction: CRC-16 + rate-1/2 convolutional code; the payload has N/2-22 bits");
   c->add_option("--strength",
      m.strength,
-     "method strength alpha (default: cho-mean 0.02, cho-var 0.1, geodesic-mean 0.1, geodesic-var "
-     "0.2)")
-    ->check(CLI::Range(0.0, 0.49));
+     "method strength (default: cho-mean 0.02, cho-var 0.1, geodesic-mean 0.1, geodesic-var "
+     "0.2; normal-bins: Delta_max 0.3)")
+    ->check(CLI::Range(0.0, 5.0));
   c->add_flag("--area-weighted",
     m.areaWeighted,
-    "Cho: surface centre and area-weighted statistics (must match at extraction)");
+    "Cho: surface centre and area-weighted statistics (must match at extraction); normal-bins: "
+    "area-weighted centres of mass (kept in the record)");
   c->add_flag("--equal-area",
     m.equalArea,
     "geodesic: strips of equal area instead of equal width (must match at extraction)");
+  c->add_option("--record",
+    m.record,
+    "normal-bins: the owner's record (written by embed, required by extract; it holds the bins "
+    "and what registration needs, never the key, and is authenticated with the key)");
   c->add_flag("--merge-points",
     m.mergePoints,
     "merge coincident vertices when sanitizing (must match at extraction)");
 }
 
+void AddNormalBinsEmbed(CLI::App* c, MarkOptions& m)
+{
+  c->add_option("--bins", m.bins, "normal-bins: candidate bins n (default 100)")
+    ->check(CLI::Range(1, 10000));
+  c->add_option("--radius", m.radius, "normal-bins: bin radius in degrees (default 10)")
+    ->check(CLI::Range(0.01, 90.0));
+  c->add_option("--centres", m.centres, "normal-bins: spread (default), icosahedron or key")
+    ->check(CLI::IsMember({ "spread", "icosahedron", "key" }));
+  c->add_flag("--stable-bins",
+    m.stableBins,
+    "normal-bins: only bins likely to survive carry bits (enough faces, away from the border, "
+    "smooth)");
+  c->add_flag("--equal-regions",
+    m.equalRegions,
+    "normal-bins: turn each bin so its centre of mass lies on the y axis (equal 0 and 1 regions)");
+  c->add_option("--avoid-record",
+    m.avoidRecord,
+    "normal-bins: another mark's record; bins overlapping its bins are not used");
+  c->add_option("--optimiser",
+     m.optimiser,
+     "normal-bins: nlopt algorithm (neldermead default, sbplx, cobyla, bobyqa, praxis)")
+    ->check(CLI::IsMember({ "neldermead", "sbplx", "cobyla", "bobyqa", "praxis" }));
+}
+
 double DefaultStrength(const std::string& method)
 {
+  if (method == "normal-bins")
+    return 0.3;
   if (method == "geodesic-var")
     return 0.2;
   return method.rfind("geodesic-", 0) == 0 ? 0.1 : method == "cho-var" ? 0.1 : 0.02;
@@ -121,6 +159,15 @@ Variables MarkVariables(const Common& o, const MarkOptions& m, const std::string
     v["area_weighted"] = m.areaWeighted ? "true" : "false";
   if (m.method.rfind("geodesic-", 0) == 0)
     v["equal_area"] = m.equalArea ? "true" : "false";
+  if (m.method == "normal-bins")
+  {
+    if (m.record.empty())
+      throw CliError(
+        kExitUsage, "normal-bins needs --record FILE (written by embed, read by extract)");
+    v["record"] = m.record;
+  }
+  else if (!m.record.empty())
+    throw CliError(kExitUsage, "--record is for the normal-bins method");
   return v;
 }
 
@@ -166,7 +213,7 @@ double Seconds(std::chrono::steady_clock::time_point t0)
 
 // Strength that puts the mark at (just under) an MRMS budget, each
 // candidate measured with the same Metro-style distance as `compare`.
-Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target, double start)
+Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target, double start, double upper)
 {
   auto* embed = vtkMeshMarkEmbedFilter::SafeDownCast(p.Stage("embed"));
   vtkAlgorithm* clean = p.Stage("sanitize");
@@ -189,7 +236,7 @@ Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target, double 
       target,
       start,
       1e-5,
-      0.45,
+      upper,
       12,
       [&](double a, double d)
       {
@@ -254,7 +301,28 @@ int CmdEmbed(const Common& o,
   {
     throw CliError(kExitUsage, e.what());
   }
+  if (m.method != "normal-bins" && m.strength > 0.49)
+    throw CliError(kExitUsage, "--strength: " + m.method + " takes a strength below 0.49");
   Variables v = MarkVariables(o, m, key);
+  if (m.method == "normal-bins")
+  {
+    CheckOutputIsNotInput(o.input, m.record);
+    if (m.record == o.output || m.record == o.inspect)
+      throw CliError(kExitUsage, "--record must name a file of its own");
+    v["area_weighted"] = m.areaWeighted ? "true" : "false";
+    v["equal_regions"] = m.equalRegions ? "true" : "false";
+    v["stable_bins"] = m.stableBins ? "true" : "false";
+    if (m.bins > 0)
+      v["nb_bins"] = std::to_string(m.bins);
+    if (m.radius > 0)
+      v["radius"] = std::to_string(m.radius);
+    if (!m.centres.empty())
+      v["centres"] = m.centres;
+    if (!m.optimiser.empty())
+      v["optimiser"] = m.optimiser;
+    if (!m.avoidRecord.empty())
+      v["avoid_record"] = m.avoidRecord;
+  }
   v["payload"] = payloadHex;
   v["output"] = o.output;
   if (!o.inspect.empty())
@@ -266,7 +334,8 @@ int CmdEmbed(const Common& o,
   const auto t0 = std::chrono::steady_clock::now();
   Calibration cal;
   if (m.targetMrms > 0)
-    cal = CalibrateToMrms(p, o, m.targetMrms, DefaultStrength(m.method));
+    cal = CalibrateToMrms(
+      p, o, m.targetMrms, DefaultStrength(m.method), m.method == "normal-bins" ? 3.0 : 0.45);
   RunPipeline(p, o);
   const double secs = Seconds(t0);
   auto* clean = vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0));
@@ -371,6 +440,11 @@ int CmdExtract(const Common& o, const MarkOptions& m, const std::string& expect)
   auto* x = vtkMeshMarkExtractFilter::SafeDownCast(p.Stage("extract"));
   nlohmann::json j = ExtractResultJson(x, m.ecc, expect);
   j["input"] = o.input;
+  if (auto* nb = vtkNormalBinExtract::SafeDownCast(x))
+    j["registration"] = { { "residual_percent", 100 * nb->GetRegistrationResidual() },
+      { "inlier_fraction", nb->GetRegistrationInliers() },
+      { "scale", nb->GetRegistrationScale() },
+      { "matrix", nb->GetRegistrationMatrix() } };
   if (o.json)
     PrintJson(j);
   else
@@ -609,6 +683,7 @@ int main(int argc, char** argv)
   AddCommon(embed, o, true);
   AddKey(embed, o);
   AddMark(embed, m);
+  AddNormalBinsEmbed(embed, m);
   auto* pay = embed->add_option("--payload",
     payload,
     "payload in hex, most significant bit of the first digit first (N bits, or N/2-22 with --ecc)");

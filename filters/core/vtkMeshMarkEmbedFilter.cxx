@@ -113,6 +113,7 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
     diag->GetPointData()->AddArray(disp);
     diag->GetPointData()->AddArray(mag);
     meshmark::AddPointArrays(diag, res.extra_arrays);
+    meshmark::AddCellArrays(diag, res.cell_arrays);
     diag->GetPointData()->SetActiveScalars(meshmark::names::DisplacementMagnitude);
     vtkNew<vtkStringArray> method;
     method->SetName(meshmark::names::Method);

@@ -84,6 +84,8 @@ protected:
     // further per-vertex diagnostic arrays (name, one value per vertex).
     std::string region_array;
     std::vector<std::pair<std::string, std::vector<double>>> extra_arrays;
+    // Per-face diagnostic arrays (name, one value per face).
+    std::vector<std::pair<std::string, std::vector<double>>> cell_arrays;
   };
   /// The method: embed `bits` into the triangle mesh (xyz, tri).
   /// Throw std::exception with a message on failure.

@@ -86,6 +86,7 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   }
   output->GetPointData()->AddArray(bin);
   meshmark::AddPointArrays(output, res.extra_arrays);
+  meshmark::AddCellArrays(output, res.cell_arrays);
   vtkNew<vtkStringArray> bits, payload;
   bits->SetName(meshmark::names::ExtractedBits);
   bits->InsertNextValue(this->Bits);

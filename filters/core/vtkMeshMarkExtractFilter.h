@@ -79,6 +79,8 @@ protected:
     // further per-vertex diagnostic arrays (name, one value per vertex).
     std::string region_array;
     std::vector<std::pair<std::string, std::vector<double>>> extra_arrays;
+    // Per-face diagnostic arrays (name, one value per face).
+    std::vector<std::pair<std::string, std::vector<double>>> cell_arrays;
   };
   virtual ExtractOutput ExtractBits(const std::vector<double>& xyz,
     const std::vector<std::int64_t>& tri,

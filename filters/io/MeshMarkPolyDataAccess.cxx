@@ -2,6 +2,7 @@
 #include "MeshMarkPolyDataAccess.h"
 
 #include "vtkCellArray.h"
+#include "vtkCellData.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdTypeArray.h"
 #include "vtkNew.h"
@@ -94,6 +95,20 @@ void AddPointArrays(vtkPolyData* pd,
       a->SetValue(
         i, static_cast<std::size_t>(i) < values.size() ? values[static_cast<std::size_t>(i)] : 0.0);
     pd->GetPointData()->AddArray(a);
+  }
+}
+void AddCellArrays(vtkPolyData* pd,
+  const std::vector<std::pair<std::string, std::vector<double>>>& arrays)
+{
+  for (const auto& [name, values] : arrays)
+  {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name.c_str());
+    a->SetNumberOfValues(pd->GetNumberOfCells());
+    for (vtkIdType i = 0; i < pd->GetNumberOfCells(); ++i)
+      a->SetValue(
+        i, static_cast<std::size_t>(i) < values.size() ? values[static_cast<std::size_t>(i)] : 0.0);
+    pd->GetCellData()->AddArray(a);
   }
 }
 } // namespace meshmark

@@ -15,7 +15,10 @@ add_library(meshmark_kernels STATIC
   mesh_formats.cpp
   mesh_geometry.cpp
   msdm2.cpp
+  normal_bin_record.cpp
+  normal_bin_watermark.cpp
   normal_bins.cpp
+  registration.cpp
   normal_orientation.cpp
   payload_codec.cpp
   surface_sampling.cpp
@@ -25,7 +28,7 @@ add_library(meshmark_kernels STATIC
 target_include_directories(meshmark_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_kernels
   PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::SODIUM ZLIB::ZLIB ${FEC_LIBRARY})
+  PRIVATE PkgConfig::SODIUM ZLIB::ZLIB ${FEC_LIBRARY} ${MESHMARK_NLOPT_TARGET} nlohmann_json::nlohmann_json)
 target_include_directories(meshmark_kernels PRIVATE ${FEC_INCLUDE_DIR})
 set_target_properties(meshmark_kernels PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -13,6 +13,10 @@ namespace meshmark
 /// Whole file as bytes. Throws InputError naming the file if it is missing.
 std::string ReadFileBytes(const std::string& path);
 
+/// Writes bytes to path through a temporary file beside it and a rename, so
+/// a failure never leaves a partial file. Throws std::runtime_error.
+void WriteFileAtomically(const std::string& path, const std::string& bytes);
+
 /// Decompresses a gzip stream held in memory (throws InputError if corrupt).
 std::string Gunzip(const std::string& compressed, const std::string& name_for_errors);
 

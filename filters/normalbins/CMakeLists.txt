@@ -1,4 +1,6 @@
 set(classes
+  vtkNormalBinEmbed
+  vtkNormalBinExtract
   vtkNormalBinning
   vtkNormalConsistency
 )

@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The Benedens normal-bin method's speed: the embed filter (E1-E3 and the
+// owner's record) and the extract filter (record, registration, bins), on
+// about 2k, 40k and 400k vertices, one thread. The extraction reads a copy
+// in another pose, so registration does its full work.
+//   normal_bins_bench [--benchmark_filter=...]   (MESHMARK_DATA: fetched meshes)
+#include "attack_similarity.h"
+#include "bench_meshes.h"
+#include "vtkNew.h"
+#include "vtkNormalBinEmbed.h"
+#include "vtkNormalBinExtract.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
+
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <string>
+#include <unistd.h>
+
+namespace
+{
+using meshmark_bench::kMeshes;
+
+std::string RecordPath(int i)
+{
+  return "/tmp/meshmark-nb-bench-" + std::to_string(getpid()) + "-" + std::to_string(i) + ".json";
+}
+
+struct Loaded
+{
+  vtkSmartPointer<vtkPolyData> mesh, moved;
+};
+
+Loaded& Get(int i)
+{
+  static std::map<int, Loaded> cache;
+  auto it = cache.find(i);
+  if (it != cache.end())
+    return it->second;
+  Loaded l;
+  l.mesh = meshmark_bench::LoadMesh(i);
+  vtkNew<vtkNormalBinEmbed> e;
+  e->SetKeyBytes("bench");
+  e->SetPayloadHex("0123456789abcdef");
+  e->SetRecordFile(RecordPath(i).c_str());
+  e->SetInputData(l.mesh);
+  e->Update();
+  l.moved = vtkSmartPointer<vtkPolyData>::New();
+  l.moved->DeepCopy(e->GetOutput());
+  const meshmark::Similarity s = meshmark::DrawSimilarity(7, 1.0);
+  for (vtkIdType p = 0; p < l.moved->GetNumberOfPoints(); ++p)
+  {
+    double x[3];
+    l.moved->GetPoints()->GetPoint(p, x);
+    meshmark::ApplySimilarity(x, 1, s);
+    l.moved->GetPoints()->SetPoint(p, x);
+  }
+  return cache[i] = l;
+}
+
+void Label(benchmark::State& state, int i)
+{
+  state.SetLabel(std::string(kMeshes[i]) + ", " + std::to_string(Get(i).mesh->GetNumberOfPoints()) +
+                 " vertices");
+}
+
+void BM_NormalBinEmbed(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  vtkPolyData* mesh = Get(i).mesh;
+  const std::string record = RecordPath(i) + ".embed";
+  for (auto _ : state)
+  {
+    vtkNew<vtkNormalBinEmbed> e;
+    e->SetKeyBytes("bench");
+    e->SetPayloadHex("0123456789abcdef");
+    e->SetRecordFile(record.c_str());
+    e->SetInputData(mesh);
+    e->Update();
+    benchmark::DoNotOptimize(e->GetOutput()->GetNumberOfPoints());
+  }
+  std::remove(record.c_str());
+  Label(state, i);
+}
+
+void BM_NormalBinExtract(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  vtkPolyData* mesh = Get(i).moved;
+  const std::string record = RecordPath(i);
+  for (auto _ : state)
+  {
+    vtkNew<vtkNormalBinExtract> x;
+    x->SetKeyBytes("bench");
+    x->SetRecordFile(record.c_str());
+    x->SetInputData(mesh);
+    x->Update();
+    if (x->GetBitsString().size() != 64)
+    {
+      state.SkipWithError("extraction failed");
+      break;
+    }
+  }
+  Label(state, i);
+}
+} // namespace
+
+BENCHMARK(BM_NormalBinEmbed)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NormalBinExtract)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+int main(int argc, char** argv)
+{
+  vtkSMPTools::Initialize(1); // one core, as the targets are stated
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  for (int i = 0; i < 3; ++i)
+    std::remove(RecordPath(i).c_str());
+  return 0;
+}

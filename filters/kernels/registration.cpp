@@ -1,0 +1,229 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "registration.h"
+
+#include "mesh_geometry.h"
+#include "surface_sampling.h"
+#include "triangle_bvh.h"
+#include "volume_moments.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace meshmark
+{
+namespace
+{
+using Mat3 = Eigen::Matrix3d;
+using Vec = Eigen::Vector3d;
+
+struct Sim3
+{
+  double s = 1;
+  Mat3 R = Mat3::Identity();
+  Vec t = Vec::Zero();
+  Vec Apply(const Vec& x) const { return s * (R * x) + t; }
+  Vec Inverse(const Vec& y) const { return R.transpose() * (y - t) / s; }
+};
+
+Mat3 Rows(const std::array<std::array<double, 3>, 3>& a)
+{
+  Mat3 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      m(r, c) = a[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
+  return m;
+}
+
+// The 24 rotations that permute and negate the coordinate axes, or only
+// the 4 that negate pairs of axes.
+std::vector<Mat3> AxisHypotheses(bool permutations)
+{
+  std::vector<Mat3> out;
+  const int perms[6][3] = {
+    { 0, 1, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 1, 0, 2 }, { 0, 2, 1 }, { 2, 1, 0 }
+  };
+  for (int p = 0; p < (permutations ? 6 : 1); ++p)
+    for (int sg = 0; sg < 8; ++sg)
+    {
+      Mat3 q = Mat3::Zero();
+      for (int r = 0; r < 3; ++r)
+        q(r, perms[p][r]) = (sg >> r) & 1 ? -1.0 : 1.0;
+      if (q.determinant() > 0)
+        out.push_back(q);
+    }
+  return out;
+}
+
+struct IcpState
+{
+  Sim3 T;
+  double residual = std::numeric_limits<double>::infinity(); // RMS of inliers (absolute)
+  double inliers = 0;
+  int iterations = 0;
+};
+
+// ICP iterations from T; returns the state after `iterations` (or convergence).
+IcpState Icp(const TriangleBvh& bvh,
+  const RegistrationReference& ref,
+  Sim3 T,
+  int iterations,
+  double trim)
+{
+  const std::size_t n = ref.points.size() / 3;
+  std::vector<Vec> q(n), r(n);
+  std::vector<double> d(n), sorted(n);
+  IcpState st;
+  for (int it = 0; it <= iterations; ++it)
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      r[i] = Vec(ref.points[3 * i], ref.points[3 * i + 1], ref.points[3 * i + 2]);
+      const Vec x = T.Inverse(r[i]);
+      const ClosestHit h = bvh.Closest(x.data());
+      q[i] = T.Apply(Vec(h.point[0], h.point[1], h.point[2]));
+      d[i] = (q[i] - r[i]).norm();
+    }
+    sorted = d;
+    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+    const double median = sorted[n / 2];
+    // Trimming relative to the median, but never below 0.2 % of the diagonal:
+    // on a close match the median is tiny and most pairs are still good.
+    const double cut = std::max(trim * median, 2e-3 * ref.diagonal);
+    std::vector<std::size_t> keep;
+    double ss = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (d[i] <= cut)
+      {
+        keep.push_back(i);
+        ss += d[i] * d[i];
+      }
+    st.T = T;
+    st.residual = keep.empty() ? std::numeric_limits<double>::infinity()
+                               : std::sqrt(ss / static_cast<double>(keep.size()));
+    st.inliers = static_cast<double>(keep.size()) / static_cast<double>(n);
+    st.iterations = it;
+    if (it == iterations || keep.size() < 4)
+      break;
+    Eigen::Matrix3Xd src(3, keep.size()), dst(3, keep.size());
+    for (std::size_t k = 0; k < keep.size(); ++k)
+    {
+      src.col(static_cast<Eigen::Index>(k)) = q[keep[k]];
+      dst.col(static_cast<Eigen::Index>(k)) = r[keep[k]];
+    }
+    const Eigen::Matrix4d D = Eigen::umeyama(src, dst, true);
+    const Mat3 sR = D.block<3, 3>(0, 0);
+    const double ds = std::cbrt(sR.determinant());
+    Sim3 U;
+    U.s = ds;
+    U.R = sR / ds;
+    U.t = D.block<3, 1>(0, 3);
+    // T <- U o T
+    Sim3 N;
+    N.s = U.s * T.s;
+    N.R = U.R * T.R;
+    N.t = U.s * (U.R * T.t) + U.t;
+    const double angle = Eigen::AngleAxisd(U.R).angle();
+    const double move = U.t.norm() + std::fabs(U.s - 1) * ref.diagonal;
+    T = N;
+    if (angle < 1e-9 && move < 1e-9 * ref.diagonal)
+    {
+      st.T = T;
+      iterations = it + 1; // one more pass to measure the final residual
+    }
+  }
+  return st;
+}
+} // namespace
+
+RegistrationReference MakeRegistrationReference(const TriMeshView& m, std::size_t points)
+{
+  if (m.num_faces == 0)
+    throw std::invalid_argument("registration needs a mesh with faces");
+  RegistrationReference ref;
+  const MomentFrame f = ComputeMomentFrame(m);
+  if (!(std::fabs(f.mass) > 0))
+    throw std::invalid_argument("the mesh encloses no volume: no moment frame for registration");
+  ref.centre = f.centre;
+  ref.axes = f.axes;
+  ref.eigenvalues = f.eigenvalues;
+  ref.scale = std::cbrt(std::fabs(f.mass));
+  ref.diagonal = BoundingBoxDiagonal(m.xyz, m.num_vertices);
+  ref.points = SampleSurface(m, points, 0x5eed);
+  return ref;
+}
+
+RegistrationResult RegisterToReference(const TriMeshView& m,
+  const RegistrationReference& ref,
+  const RegistrationOptions& o)
+{
+  if (m.num_faces == 0)
+    throw std::invalid_argument("the suspect mesh has no faces");
+  if (ref.points.size() < 12)
+    throw std::invalid_argument("the registration reference has too few points");
+  const MomentFrame f = ComputeMomentFrame(m);
+  if (!(std::fabs(f.mass) > 0))
+    throw std::invalid_argument("the suspect mesh encloses no volume: no moment frame");
+  const TriangleBvh bvh(m);
+  const Mat3 As = Rows(f.axes), Ao = Rows(ref.axes);
+  const Vec cs(f.centre[0], f.centre[1], f.centre[2]);
+  const Vec co(ref.centre[0], ref.centre[1], ref.centre[2]);
+  const double s = ref.scale / std::cbrt(std::fabs(f.mass));
+  // Close principal moments (relative gap under 15 %) make the axis order
+  // unstable: then every axis order is tried.
+  bool close = false;
+  for (int k = 0; k < 2; ++k)
+  {
+    const double a = ref.eigenvalues[static_cast<std::size_t>(k)];
+    const double b = ref.eigenvalues[static_cast<std::size_t>(k + 1)];
+    if (std::fabs(a - b) < 0.15 * std::max(std::fabs(a), std::fabs(b)))
+      close = true;
+  }
+  const auto hyps = AxisHypotheses(close);
+  IcpState best;
+  for (const Mat3& Q : hyps)
+  {
+    Sim3 T;
+    T.s = s;
+    T.R = Ao.transpose() * Q * As;
+    T.t = co - s * (T.R * cs);
+    IcpState st = Icp(bvh, ref, T, o.coarse_iterations, o.trim);
+    // Prefer many inliers, then a small residual.
+    const double score = st.residual / std::max(st.inliers, 1e-3);
+    const double bestScore = best.residual / std::max(best.inliers, 1e-3);
+    if (score < bestScore)
+      best = st;
+  }
+  const IcpState fine = Icp(bvh, ref, best.T, o.max_iterations, o.trim);
+  RegistrationResult r;
+  r.hypotheses = static_cast<int>(hyps.size());
+  r.iterations = fine.iterations;
+  r.scale = fine.T.s;
+  r.residual = fine.residual / ref.diagonal;
+  r.inlier_fraction = fine.inliers;
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+      r.matrix[static_cast<std::size_t>(4 * i + j)] = fine.T.s * fine.T.R(i, j);
+    r.matrix[static_cast<std::size_t>(4 * i + 3)] = fine.T.t(i);
+  }
+  r.matrix[15] = 1;
+  return r;
+}
+
+void ApplySimilarity(const std::array<double, 16>& M, std::vector<double>& xyz)
+{
+  for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
+  {
+    const double x = xyz[i], y = xyz[i + 1], z = xyz[i + 2];
+    for (int r = 0; r < 3; ++r)
+      xyz[i + static_cast<std::size_t>(r)] =
+        M[static_cast<std::size_t>(4 * r)] * x + M[static_cast<std::size_t>(4 * r + 1)] * y +
+        M[static_cast<std::size_t>(4 * r + 2)] * z + M[static_cast<std::size_t>(4 * r + 3)];
+  }
+}
+} // namespace meshmark

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Registration of a suspect copy to the original's pose (Benedens R2): a
+// coarse step from the volume-moment frames (centre, principal axes, scale
+// from the volume), trying the axis sign hypotheses (and the axis orders
+// when two principal moments are close), then a fine step: ICP of the
+// original's reference points onto the suspect's surface (exact closest
+// points through a BVH, a similarity solved in closed form, pairs farther
+// than 3 median distances trimmed).
+#pragma once
+
+#include "mesh_types.h"
+
+#include <array>
+#include <vector>
+
+namespace meshmark
+{
+/// What the owner keeps of the original for registration.
+struct RegistrationReference
+{
+  std::array<double, 3> centre{};
+  std::array<std::array<double, 3>, 3> axes{}; // rows: principal axes, right-handed
+  std::array<double, 3> eigenvalues{};
+  double scale = 1;           // cube root of the volume
+  double diagonal = 1;        // bounding-box diagonal
+  std::vector<double> points; // surface samples, xyz interleaved
+};
+
+RegistrationReference MakeRegistrationReference(const TriMeshView& original,
+  std::size_t points = 1024);
+
+struct RegistrationResult
+{
+  std::array<double, 16> matrix{}; // suspect -> original pose, row-major similarity
+  double scale = 1;                // its uniform scale
+  double residual = 0;             // RMS reference-to-surface distance / diagonal (inliers)
+  double inlier_fraction = 0;      // reference points within the trimming distance
+  int hypotheses = 0;              // coarse poses tried
+  int iterations = 0;              // ICP iterations of the chosen pose
+};
+
+struct RegistrationOptions
+{
+  int coarse_iterations = 4; // ICP iterations per coarse hypothesis
+  int max_iterations = 60;
+  double trim = 3.0; // pairs beyond trim * median distance are dropped
+};
+
+RegistrationResult RegisterToReference(const TriMeshView& suspect,
+  const RegistrationReference& reference,
+  const RegistrationOptions& options = {});
+
+/// Apply a row-major similarity to xyz (interleaved) in place.
+void ApplySimilarity(const std::array<double, 16>& m, std::vector<double>& xyz);
+} // namespace meshmark

@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkNormalBinExtract
+ * @brief Reads a Benedens normal-bin mark (R1-R4) with the owner's record
+ * and the key.
+ *
+ * The record is read and authenticated (a missing, truncated or edited
+ * record, or another key, is an error). The suspect is registered to the
+ * original's pose (registration.h: moment frames with sign and axis-order
+ * hypotheses, then trimmed ICP onto its surface); when the registration
+ * residual exceeds MaxResidual (a fraction of the original's diagonal) or
+ * fewer than half the reference points find the surface, the mesh does not
+ * match the record: an error. Then E1 orientation, the record's bins and
+ * frames, the key's bins, and soft value (cx - cx_original) / Delta_max.
+ * Output: the input (its pose) with cell arrays BinId and BitIndex.
+ */
+#pragma once
+
+#include "MeshMarkNormalBinsModule.h"
+#include "vtkMeshMarkExtractFilter.h"
+
+#include <array>
+#include <string>
+
+class MESHMARKNORMALBINS_EXPORT vtkNormalBinExtract : public vtkMeshMarkExtractFilter
+{
+public:
+  static vtkNormalBinExtract* New();
+  vtkTypeMacro(vtkNormalBinExtract, vtkMeshMarkExtractFilter);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The owner's record written at embedding. Required.
+  vtkSetStdStringFromCharMacro(RecordFile);
+  vtkGetCharFromStdStringMacro(RecordFile);
+  /// Largest registration residual (RMS distance over the diagonal) of a
+  /// matching mesh. Default: 0.01 (1 %).
+  vtkSetClampMacro(MaxResidual, double, 0.0, 1.0);
+  vtkGetMacro(MaxResidual, double);
+  /// Smallest fraction of the reference points that must find the
+  /// suspect's surface (within the trimming distance). Default: 0.5.
+  vtkSetClampMacro(MinInliers, double, 0.0, 1.0);
+  vtkGetMacro(MinInliers, double);
+  /// Skip registration (the suspect is known to be in the original's pose).
+  /// Default: off.
+  vtkSetMacro(SkipRegistration, bool);
+  vtkGetMacro(SkipRegistration, bool);
+  vtkBooleanMacro(SkipRegistration, bool);
+
+  /// Registration of the last run.
+  vtkGetMacro(RegistrationResidual, double);
+  vtkGetMacro(RegistrationInliers, double);
+  vtkGetMacro(RegistrationScale, double);
+#ifndef __VTK_WRAP__
+  const std::array<double, 16>& GetRegistrationMatrix() const
+  {
+    return this->RegistrationMatrix;
+  }
+#endif
+
+  const char* GetMethodName() override;
+
+protected:
+  vtkNormalBinExtract();
+  ~vtkNormalBinExtract() override;
+  ExtractOutput ExtractBits(const std::vector<double>& xyz,
+    const std::vector<std::int64_t>& tri,
+    std::size_t nbits) override;
+
+private:
+  vtkNormalBinExtract(const vtkNormalBinExtract&) = delete;
+  void operator=(const vtkNormalBinExtract&) = delete;
+  std::string RecordFile;
+  double MaxResidual = 0.01;
+  double MinInliers = 0.5;
+  bool SkipRegistration = false;
+  double RegistrationResidual = 0;
+  double RegistrationInliers = 0;
+  double RegistrationScale = 1;
+  std::array<double, 16> RegistrationMatrix{};
+};
