@@ -61,9 +61,11 @@ Marked EmbedNb(vtkPolyData* in,
   const std::string& record,
   int bits = 64,
   double strength = 0,
-  const std::string& avoid = "")
+  const std::string& avoid = "",
+  int bins = 100)
 {
   vtkNew<vtkNormalBinEmbed> e;
+  e->SetNumberOfBins(bins);
   e->SetKeyBytes(key);
   e->SetPayloadHex(payload.c_str());
   e->SetNumberOfBits(bits);
@@ -362,4 +364,78 @@ TEST(NormalBinEmbed, KeepsTheConstraintsAndIsDeterministic)
     if (a.vertex_bin[i] < 0)
       for (int k = 0; k < 3; ++k)
         ASSERT_EQ(a.xyz[3 * i + k], m.xyz[3 * i + k]);
+}
+
+TEST(NormalBinLayout, StableBinsAndAvoidedBinsAreNotEligible)
+{
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("cow.off"));
+  const TriMesh m = ToTriMesh(pd);
+  const OrientationResult o = OrientByConnectivity(m.view());
+  const TriMeshView v{ m.xyz.data(), m.num_vertices(), o.tri.data(), m.num_faces() };
+  const auto centres = SpreadCentres(100);
+  const auto radii = BinRadii(centres, 10 * M_PI / 180);
+  const NormalBinLayout all = MakeNormalBinLayout(v, centres, radii, false, false, {});
+  BinEligibility stable;
+  stable.prefer_stable = true;
+  const NormalBinLayout st = MakeNormalBinLayout(v, centres, radii, false, false, stable);
+  BinEligibility avoid;
+  avoid.avoid_centres = SpreadCentres(16);
+  avoid.avoid_radii = BinRadii(avoid.avoid_centres, 10 * M_PI / 180);
+  const NormalBinLayout av = MakeNormalBinLayout(v, centres, radii, false, false, avoid);
+  std::size_t nAll = 0, nStable = 0, nAvoid = 0;
+  for (std::size_t b = 0; b < centres.size(); ++b)
+  {
+    nAll += all.eligible[b];
+    nStable += st.eligible[b];
+    nAvoid += av.eligible[b];
+    EXPECT_EQ(all.eligible[b] != 0, all.faces[b] > 0);
+    if (st.eligible[b])
+      EXPECT_GE(st.faces[b], stable.min_faces);
+    if (av.eligible[b])
+      for (std::size_t k = 0; k < avoid.avoid_centres.size(); ++k)
+      {
+        const auto& a = centres[b];
+        const auto& c = avoid.avoid_centres[k];
+        const double angle =
+          std::acos(std::clamp(a[0] * c[0] + a[1] * c[1] + a[2] * c[2], -1.0, 1.0));
+        EXPECT_GE(angle, radii[b] + avoid.avoid_radii[k]);
+      }
+  }
+  std::printf("cow, 100 bins of 10 deg: %zu non-empty, %zu stable, %zu clear of 16 other bins\n",
+    nAll,
+    nStable,
+    nAvoid);
+  EXPECT_LT(nStable, nAll);
+  EXPECT_GT(nStable, 20u);
+  EXPECT_LT(nAvoid, nAll);
+  EXPECT_GT(nAvoid, 30u);
+}
+
+TEST(NormalBinMarks, ASecondMarkReadsBackAndTheFirstSurvivesIt)
+{
+  // The paper's producer and reseller: mark A, then mark B with another key
+  // into A's output, its bins kept off A's (and, for comparison, not).
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("camel.off"));
+  const std::string ra = TempPath("mark-a"), rb = TempPath("mark-b");
+  const std::string pa = "c0fe", pb = "5eed";
+  const Marked a = EmbedNb(pd, "producer", pa, ra, 16, 0, "", 16);
+  for (bool avoid : { false, true })
+  {
+    const Marked b = EmbedNb(a.mesh, "reseller", pb, rb, 16, 0, avoid ? ra : "", 100);
+    const Read readA = ExtractNb(b.mesh, "producer", ra, 16);
+    const Read readB = ExtractNb(b.mesh, "reseller", rb, 16);
+    ASSERT_EQ(readA.error, "");
+    ASSERT_EQ(readB.error, "");
+    const double berA = meshmark_test::Ber(readA.bits, meshmark_test::HexToBitString(pa, 16));
+    const double berB = meshmark_test::Ber(readB.bits, meshmark_test::HexToBitString(pb, 16));
+    std::printf("camel, B %s A's bins: BER of A %.4f, of B %.4f\n",
+      avoid ? "avoiding" : "overlapping",
+      berA,
+      berB);
+    EXPECT_EQ(berB, 0.0);
+    if (avoid)
+      EXPECT_LE(berA, 0.05);
+  }
+  std::remove(ra.c_str());
+  std::remove(rb.c_str());
 }

@@ -57,7 +57,7 @@ struct MarkOptions
   std::string record, avoidRecord, centres, optimiser;
   int bins = 0;
   double radius = 0, maxResidual = 0;
-  bool stableBins = false, equalRegions = false;
+  bool stableBins = false, equalRegions = false, meanCost = false;
 };
 
 void AddCommon(CLI::App* c, Common& o, bool output)
@@ -127,6 +127,10 @@ void AddNormalBinsEmbed(CLI::App* c, MarkOptions& m)
   c->add_flag("--equal-regions",
     m.equalRegions,
     "normal-bins: turn each bin so its centre of mass lies on the y axis (equal 0 and 1 regions)");
+  c->add_flag("--mean-cost",
+    m.meanCost,
+    "normal-bins: a position's cost is the mean over the vertex's faces, not the paper's maximum "
+    "(a larger shift of the centres of mass for the same distortion)");
   c->add_option("--avoid-record",
     m.avoidRecord,
     "normal-bins: another mark's record; bins overlapping its bins are not used");
@@ -312,6 +316,7 @@ int CmdEmbed(const Common& o,
     v["area_weighted"] = m.areaWeighted ? "true" : "false";
     v["equal_regions"] = m.equalRegions ? "true" : "false";
     v["stable_bins"] = m.stableBins ? "true" : "false";
+    v["mean_cost"] = m.meanCost ? "true" : "false";
     if (m.bins > 0)
       v["nb_bins"] = std::to_string(m.bins);
     if (m.radius > 0)

@@ -127,7 +127,7 @@ double Cost(const double* p, SearchContext& s)
       return 2;
     const auto q = Map(n, *s.layout, b);
     const double diff = f.sign * (q[0] - f.x0);
-    const double c1 = std::fabs(std::hypot(q[0], q[1]) - f.r0);
+    const double c1 = std::fabs(std::sqrt(q[0] * q[0] + q[1] * q[1]) - f.r0);
     double c2;
     if (std::fabs(diff) > o.delta_max)
       c2 = 2;

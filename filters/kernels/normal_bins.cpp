@@ -203,7 +203,8 @@ std::array<double, 2> BinMap2D(const Direction& n,
   double radius)
 {
   const double x = Dot(n, f.u), y = Dot(n, f.v);
-  const double t = std::hypot(x, y);
+  const double t =
+    std::sqrt(x * x + y * y); // not hypot: the embedding calls this millions of times
   const double angle = std::atan2(t, Dot(n, c));
   if (!(t > 0))
     return { 0, 0 };

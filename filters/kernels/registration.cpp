@@ -130,7 +130,7 @@ IcpState Icp(const TriangleBvh& bvh,
     const double angle = Eigen::AngleAxisd(U.R).angle();
     const double move = U.t.norm() + std::fabs(U.s - 1) * ref.diagonal;
     T = N;
-    if (angle < 1e-9 && move < 1e-9 * ref.diagonal)
+    if (angle < 1e-7 && move < 1e-7 * ref.diagonal)
     {
       st.T = T;
       iterations = it + 1; // one more pass to measure the final residual
