@@ -133,6 +133,22 @@ TriMesh ToTriMesh(vtkPolyData* pd)
   return m;
 }
 
+// A real mesh with the E1 orientation the method works on.
+struct Oriented
+{
+  explicit Oriented(vtkPolyData* pd)
+    : mesh(ToTriMesh(pd))
+    , tri(OrientByConnectivity(mesh.view()).tri)
+  {
+  }
+  TriMeshView view() const
+  {
+    return { mesh.xyz.data(), mesh.num_vertices(), tri.data(), mesh.num_faces() };
+  }
+  TriMesh mesh;
+  std::vector<Index> tri;
+};
+
 // Angle (degrees) of the rotation left after registering a copy turned by R.
 double ResidualRotationDegrees(const std::array<double, 16>& M, const std::array<double, 9>& R)
 {
@@ -286,9 +302,9 @@ TEST(NormalBinRecord, HoldsAllBinsNeverTheKeyAndRejectsBadRecords)
 TEST(NormalBinLayout, EqualRegionsPutEveryCentreOfMassOnTheYAxis)
 {
   auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("bunny00.off"));
-  const TriMesh m = ToTriMesh(pd);
-  const OrientationResult o = OrientByConnectivity(m.view());
-  const TriMeshView v{ m.xyz.data(), m.num_vertices(), o.tri.data(), m.num_faces() };
+  const Oriented om(pd);
+  const TriMesh& m = om.mesh;
+  const TriMeshView v = om.view();
   const auto centres = SpreadCentres(32);
   const auto radii = BinRadii(centres, 20 * M_PI / 180);
   const NormalBinLayout plain = MakeNormalBinLayout(v, centres, radii, false, false, {});
@@ -309,9 +325,9 @@ TEST(NormalBinLayout, EqualRegionsPutEveryCentreOfMassOnTheYAxis)
 TEST(NormalBinEmbed, KeepsTheConstraintsAndIsDeterministic)
 {
   auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("cow.off"));
-  const TriMesh m = ToTriMesh(pd);
-  const OrientationResult o = OrientByConnectivity(m.view());
-  const TriMeshView v{ m.xyz.data(), m.num_vertices(), o.tri.data(), m.num_faces() };
+  const Oriented om(pd);
+  const TriMesh& m = om.mesh;
+  const TriMeshView v = om.view();
   const auto centres = SpreadCentres(100);
   const auto radii = BinRadii(centres, 10 * M_PI / 180);
   const NormalBinLayout L = MakeNormalBinLayout(v, centres, radii, false, false, {});
@@ -330,7 +346,7 @@ TEST(NormalBinEmbed, KeepsTheConstraintsAndIsDeterministic)
   // Normals: outside the marked bins within alpha, inside within beta and
   // still in their bin; vertices without a marked face do not move.
   const FaceNormals n0 = ComputeFaceNormals(v);
-  const TriMeshView w{ a.xyz.data(), m.num_vertices(), o.tri.data(), m.num_faces() };
+  const TriMeshView w{ a.xyz.data(), m.num_vertices(), om.tri.data(), m.num_faces() };
   const FaceNormals n1 = ComputeFaceNormals(w);
   const auto bin0 = AssignToBins(n0.normal, centres, radii);
   std::vector<char> marked(centres.size(), 0);
@@ -369,9 +385,9 @@ TEST(NormalBinEmbed, KeepsTheConstraintsAndIsDeterministic)
 TEST(NormalBinLayout, StableBinsAndAvoidedBinsAreNotEligible)
 {
   auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("cow.off"));
-  const TriMesh m = ToTriMesh(pd);
-  const OrientationResult o = OrientByConnectivity(m.view());
-  const TriMeshView v{ m.xyz.data(), m.num_vertices(), o.tri.data(), m.num_faces() };
+  const Oriented om(pd);
+  const TriMesh& m = om.mesh;
+  const TriMeshView v = om.view();
   const auto centres = SpreadCentres(100);
   const auto radii = BinRadii(centres, 10 * M_PI / 180);
   const NormalBinLayout all = MakeNormalBinLayout(v, centres, radii, false, false, {});
