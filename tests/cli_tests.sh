@@ -437,6 +437,17 @@ case_normal_bins_bad_records() {
   true
 }
 
+case_normal_bins_deterministic() {
+  # Vertices are optimised in parallel groups that share no face: the
+  # thread count changes neither the mesh nor the record.
+  for t in 1 2; do
+    expect_exit 0 $MM embed --method normal-bins --threads $t --record "$WORK/r$t.json" \
+      --key-file "$WORK/key" --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/t$t.vtp"
+  done
+  cmp -s "$WORK/t1.vtp" "$WORK/t2.vtp" || fail "1 and 2 threads give different meshes"
+  cmp -s "$WORK/r1.json" "$WORK/r2.json" || fail "1 and 2 threads give different records"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"

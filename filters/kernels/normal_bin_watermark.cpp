@@ -2,11 +2,13 @@
 #include "normal_bin_watermark.h"
 
 #include "keyed_prf.h"
+#include "mesh_adjacency.h"
 #include "mesh_geometry.h"
 
 #include <nlopt.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -389,7 +391,8 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
   const NormalBinLayout& L,
   const std::vector<std::size_t>& selected,
   const std::vector<unsigned char>& bits,
-  const NormalBinOptions& o)
+  const NormalBinOptions& o,
+  const ParallelFor& parallel)
 {
   if (selected.size() != bits.size())
     throw std::invalid_argument("one selected bin per bit");
@@ -457,68 +460,109 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
       }
   r.optimised_vertices = work.size();
 
-  double delta = o.search_range * scale * MeanEdgeLength(m);
-  nlopt_opt opt = nlopt_create(ToNlopt(o.algorithm), 3);
-  if (!opt)
-    throw std::runtime_error("nlopt could not create the optimiser");
-  nlopt_set_min_objective(opt, NloptCost, &s);
-  nlopt_set_maxeval(opt, o.max_evaluations);
-  for (int it = 0; it < o.iterations; ++it)
+  // Vertices that share no face are independent: a colouring of the work
+  // list over the vertex adjacency (greedy, in index order) gives groups
+  // optimised in parallel with results that do not depend on the threads.
+  const VertexAdjacency adj = BuildVertexAdjacency(m);
+  std::vector<int> colour(nv, -1);
+  std::vector<std::vector<std::size_t>> groups;
   {
+    std::vector<char> used;
     for (std::size_t v : work)
     {
-      double* P = &r.xyz[3 * v];
-      // The faces around P, with the other corners in cyclic order after P.
-      s.faces.clear();
-      for (std::size_t k = start[v]; k < start[v + 1]; ++k)
+      used.assign(groups.size() + 1, 0);
+      for (std::size_t k = adj.start[v]; k < adj.start[v + 1]; ++k)
       {
-        const std::size_t f = inc[k];
-        int at = 0;
-        while (static_cast<std::size_t>(m.tri[3 * f + at]) != v)
-          ++at;
-        FaceTerm t;
-        t.q1 = &r.xyz[3 * m.tri[3 * f + (at + 1) % 3]];
-        t.q2 = &r.xyz[3 * m.tri[3 * f + (at + 2) % 3]];
-        std::copy(&n0.normal[3 * f], &n0.normal[3 * f] + 3, t.original);
-        if (face_bit[f] >= 0)
-        {
-          t.bin = bin0[f];
-          t.sign = bits[static_cast<std::size_t>(face_bit[f])] ? 1.0 : -1.0;
-          t.x0 = p0[f][0];
-          t.r0 = std::hypot(p0[f][0], p0[f][1]);
-        }
-        t.near_marked = near[f] != 0;
-        s.faces.push_back(t);
+        const int c = colour[static_cast<std::size_t>(adj.neighbours[k])];
+        if (c >= 0)
+          used[static_cast<std::size_t>(c)] = 1;
       }
-      for (int ref = 0; ref < o.refinements; ++ref)
-      {
-        const double start_cost = Cost(P, s);
-        double x[3] = { P[0], P[1], P[2] };
-        double lo[3], hi[3], step[3];
-        for (int c = 0; c < 3; ++c)
-        {
-          lo[c] = P[c] - delta;
-          hi[c] = P[c] + delta;
-          step[c] = 0.5 * delta;
-        }
-        nlopt_set_lower_bounds(opt, lo);
-        nlopt_set_upper_bounds(opt, hi);
-        nlopt_set_initial_step(opt, step);
-        nlopt_set_xtol_abs1(opt, 1e-3 * delta);
-        double best = start_cost;
-        const nlopt_result res = nlopt_optimize(opt, x, &best);
-        if (res < 0 || !(best < start_cost))
-          break; // no improvement: keep P
-        P[0] = x[0];
-        P[1] = x[1];
-        P[2] = x[2];
-      }
+      std::size_t c = 0;
+      while (used[c])
+        ++c;
+      if (c == groups.size())
+        groups.emplace_back();
+      groups[c].push_back(v);
+      colour[v] = static_cast<int>(c);
     }
+  }
+
+  double delta = o.search_range * scale * MeanEdgeLength(m);
+  std::atomic<std::size_t> evaluations{ 0 };
+  // One vertex: `refinements` searches from where it is.
+  auto optimise = [&](std::size_t v, SearchContext& c, nlopt_opt opt)
+  {
+    double* P = &r.xyz[3 * v];
+    // The faces around P, with the other corners in cyclic order after P.
+    c.faces.clear();
+    for (std::size_t k = start[v]; k < start[v + 1]; ++k)
+    {
+      const std::size_t f = inc[k];
+      int at = 0;
+      while (static_cast<std::size_t>(m.tri[3 * f + at]) != v)
+        ++at;
+      FaceTerm t;
+      t.q1 = &r.xyz[3 * m.tri[3 * f + (at + 1) % 3]];
+      t.q2 = &r.xyz[3 * m.tri[3 * f + (at + 2) % 3]];
+      std::copy(&n0.normal[3 * f], &n0.normal[3 * f] + 3, t.original);
+      if (face_bit[f] >= 0)
+      {
+        t.bin = bin0[f];
+        t.sign = bits[static_cast<std::size_t>(face_bit[f])] ? 1.0 : -1.0;
+        t.x0 = p0[f][0];
+        t.r0 = std::hypot(p0[f][0], p0[f][1]);
+      }
+      t.near_marked = near[f] != 0;
+      c.faces.push_back(t);
+    }
+    for (int ref = 0; ref < o.refinements; ++ref)
+    {
+      const double start_cost = Cost(P, c);
+      double x[3] = { P[0], P[1], P[2] };
+      double lo[3], hi[3], step[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = P[k] - delta;
+        hi[k] = P[k] + delta;
+        step[k] = 0.5 * delta;
+      }
+      nlopt_set_lower_bounds(opt, lo);
+      nlopt_set_upper_bounds(opt, hi);
+      nlopt_set_initial_step(opt, step);
+      nlopt_set_xtol_abs1(opt, 1e-3 * delta);
+      double best = start_cost;
+      const nlopt_result res = nlopt_optimize(opt, x, &best);
+      if (res < 0 || !(best < start_cost))
+        break; // no improvement: keep P
+      P[0] = x[0];
+      P[1] = x[1];
+      P[2] = x[2];
+    }
+  };
+  for (int it = 0; it < o.iterations; ++it)
+  {
+    for (const auto& group : groups)
+      parallel(0,
+        group.size(),
+        [&](std::size_t b, std::size_t e)
+        {
+          SearchContext c = s; // own face list and counter per worker
+          c.evaluations = 0;
+          nlopt_opt opt = nlopt_create(ToNlopt(o.algorithm), 3);
+          if (!opt)
+            return;
+          nlopt_set_min_objective(opt, NloptCost, &c);
+          nlopt_set_maxeval(opt, o.max_evaluations);
+          for (std::size_t i = b; i < e; ++i)
+            optimise(group[i], c, opt);
+          nlopt_destroy(opt);
+          evaluations += c.evaluations;
+        });
     if (o.reduce_range)
       delta *= 0.5;
   }
-  nlopt_destroy(opt);
-  r.evaluations = s.evaluations;
+  r.evaluations = evaluations.load();
+  r.colours = groups.size();
 
   const TriMeshView out{ r.xyz.data(), nv, m.tri, nf };
   const FaceNormals n1 = ComputeFaceNormals(out);

@@ -25,6 +25,7 @@
 // soft value = (cx - cx_original) / Delta_max, positive for a 1.
 #pragma once
 
+#include "cho_vertex_norm.h" // ParallelFor
 #include "mesh_types.h"
 #include "normal_bins.h"
 
@@ -131,15 +132,20 @@ struct NormalBinEmbedResult
   std::size_t unreached = 0;   // bits whose shift is not positive
   std::size_t optimised_vertices = 0;
   std::size_t evaluations = 0;
+  std::size_t colours = 0; // groups of independent vertices
 };
 
 /// Embed bits[i] into bin selected[i]. `oriented` has the E1 orientation;
-/// only its coordinates change.
+/// only its coordinates change. The vertices of a pass are visited in
+/// groups that share no face (a greedy colouring in index order); within a
+/// group they are independent, so `parallel` may run them on any number of
+/// threads with the same result.
 NormalBinEmbedResult NormalBinEmbed(const TriMeshView& oriented,
   const NormalBinLayout& layout,
   const std::vector<std::size_t>& selected,
   const std::vector<unsigned char>& bits,
-  const NormalBinOptions& options);
+  const NormalBinOptions& options,
+  const ParallelFor& parallel = SequentialFor);
 
 struct NormalBinReading
 {

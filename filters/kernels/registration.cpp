@@ -72,9 +72,11 @@ IcpState Icp(const TriangleBvh& bvh,
   const RegistrationReference& ref,
   Sim3 T,
   int iterations,
-  double trim)
+  double trim,
+  std::size_t stride)
 {
-  const std::size_t n = ref.points.size() / 3;
+  // Every stride-th reference point (the coarse hypotheses need few).
+  const std::size_t n = (ref.points.size() / 3 + stride - 1) / stride;
   std::vector<Vec> q(n), r(n);
   std::vector<double> d(n), sorted(n);
   IcpState st;
@@ -82,7 +84,8 @@ IcpState Icp(const TriangleBvh& bvh,
   {
     for (std::size_t i = 0; i < n; ++i)
     {
-      r[i] = Vec(ref.points[3 * i], ref.points[3 * i + 1], ref.points[3 * i + 2]);
+      const std::size_t k = 3 * i * stride;
+      r[i] = Vec(ref.points[k], ref.points[k + 1], ref.points[k + 2]);
       const Vec x = T.Inverse(r[i]);
       const ClosestHit h = bvh.Closest(x.data());
       q[i] = T.Apply(Vec(h.point[0], h.point[1], h.point[2]));
@@ -191,14 +194,14 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
     T.s = s;
     T.R = Ao.transpose() * Q * As;
     T.t = co - s * (T.R * cs);
-    IcpState st = Icp(bvh, ref, T, o.coarse_iterations, o.trim);
+    IcpState st = Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride);
     // Prefer many inliers, then a small residual.
     const double score = st.residual / std::max(st.inliers, 1e-3);
     const double bestScore = best.residual / std::max(best.inliers, 1e-3);
     if (score < bestScore)
       best = st;
   }
-  const IcpState fine = Icp(bvh, ref, best.T, o.max_iterations, o.trim);
+  const IcpState fine = Icp(bvh, ref, best.T, o.max_iterations, o.trim, 1);
   RegistrationResult r;
   r.hypotheses = static_cast<int>(hyps.size());
   r.iterations = fine.iterations;

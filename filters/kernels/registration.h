@@ -41,9 +41,10 @@ struct RegistrationResult
 
 struct RegistrationOptions
 {
-  int coarse_iterations = 4; // ICP iterations per coarse hypothesis
-  int max_iterations = 40;   // stops earlier once a step turns < 1e-7 rad and moves < 1e-7 d
-  double trim = 3.0;         // pairs beyond trim * median distance are dropped
+  int coarse_iterations = 4;     // ICP iterations per coarse hypothesis
+  std::size_t coarse_stride = 8; // the hypotheses use every 8th reference point
+  int max_iterations = 40;       // stops earlier once a step turns < 1e-7 rad and moves < 1e-7 d
+  double trim = 3.0;             // pairs beyond trim * median distance are dropped
 };
 
 RegistrationResult RegisterToReference(const TriMeshView& suspect,

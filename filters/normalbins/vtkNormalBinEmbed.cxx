@@ -6,8 +6,10 @@
 #include "normal_orientation.h"
 
 #include "vtkObjectFactory.h"
+#include "vtkSMPTools.h"
 
 #include <cmath>
+#include <functional>
 
 vtkStandardNewMacro(vtkNormalBinEmbed);
 
@@ -89,7 +91,18 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   o.algorithm = ParseSimplexAlgorithm(this->Optimiser);
   o.max_evaluations = this->MaxEvaluations;
   o.mean_cost = this->MeanCost;
-  NormalBinEmbedResult r = NormalBinEmbed(oriented, rec.layout, selected, bits, o);
+  // Vertices of one colour group share no face: any number of threads
+  // gives the same result.
+  auto parallel =
+    [](std::size_t b, std::size_t e, const std::function<void(std::size_t, std::size_t)>& body)
+  {
+    vtkSMPTools::For(static_cast<vtkIdType>(b),
+      static_cast<vtkIdType>(e),
+      64,
+      [&](vtkIdType s, vtkIdType t)
+      { body(static_cast<std::size_t>(s), static_cast<std::size_t>(t)); });
+  };
+  NormalBinEmbedResult r = NormalBinEmbed(oriented, rec.layout, selected, bits, o, parallel);
   if (r.unreached > 0)
     vtkWarningMacro(<< r.unreached << " of " << bits.size()
                     << " bins did not move their centre of mass toward their bit (constraints "
