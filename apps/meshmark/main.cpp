@@ -95,7 +95,7 @@ void AddMark(CLI::App* c, MarkOptions& m)
      m.strength,
      "method strength (default: cho-mean 0.02, cho-var 0.1, geodesic-mean 0.1, geodesic-var "
      "0.2; normal-bins: Delta_max 0.3)")
-    ->check(CLI::Range(0.0, 5.0));
+    ->check(CLI::Range(0.0, 1.0));
   c->add_flag("--area-weighted",
     m.areaWeighted,
     "Cho: surface centre and area-weighted statistics (must match at extraction); normal-bins: "
@@ -307,6 +307,8 @@ int CmdEmbed(const Common& o,
   }
   if (m.method != "normal-bins" && m.strength > 0.49)
     throw CliError(kExitUsage, "--strength: " + m.method + " takes a strength below 0.49");
+  if (m.method == "normal-bins" && m.strength > 1)
+    throw CliError(kExitUsage, "--strength: normal-bins takes Delta_max in (0, 1]");
   Variables v = MarkVariables(o, m, key);
   if (m.method == "normal-bins")
   {
@@ -340,7 +342,7 @@ int CmdEmbed(const Common& o,
   Calibration cal;
   if (m.targetMrms > 0)
     cal = CalibrateToMrms(
-      p, o, m.targetMrms, DefaultStrength(m.method), m.method == "normal-bins" ? 3.0 : 0.45);
+      p, o, m.targetMrms, DefaultStrength(m.method), m.method == "normal-bins" ? 1.0 : 0.45);
   RunPipeline(p, o);
   const double secs = Seconds(t0);
   auto* clean = vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0));

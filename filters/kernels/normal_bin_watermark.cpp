@@ -396,8 +396,10 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
 {
   if (selected.size() != bits.size())
     throw std::invalid_argument("one selected bin per bit");
-  if (!(o.delta_max > 0))
-    throw std::invalid_argument("Delta_max (the strength) must be positive");
+  // c2 is Delta_max at diff = 0 and 1 for a push the wrong way: past 1 the
+  // cost would prefer the wrong direction.
+  if (!(o.delta_max > 0 && o.delta_max <= 1))
+    throw std::invalid_argument("Delta_max (the strength) must lie in (0, 1]");
   const std::size_t nb = L.centres.size(), nv = m.num_vertices, nf = m.num_faces;
   NormalBinEmbedResult r;
   r.xyz.assign(m.xyz, m.xyz + 3 * nv);
