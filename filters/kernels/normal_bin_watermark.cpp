@@ -291,7 +291,7 @@ NormalBinLayout MakeNormalBinLayout(const TriMeshView& m,
   const std::size_t nb = centres.size();
   L.eligible.assign(nb, 0);
   for (std::size_t b = 0; b < nb; ++b)
-    L.eligible[b] = L.faces[b] > 0;
+    L.eligible[b] = L.faces[b] >= std::max<std::size_t>(1, e.min_faces_plain);
   for (std::size_t b = 0; b < nb; ++b)
     for (std::size_t k = 0; k < e.avoid_centres.size(); ++k)
       if (AngleBetween(centres[b], e.avoid_centres[k]) < radii[b] + e.avoid_radii[k])

@@ -81,8 +81,9 @@ struct NormalBinOptions
 /// Options for the bin choice with a preference for bins that survive.
 struct BinEligibility
 {
-  bool prefer_stable = false; // off: every non-empty bin is eligible
-  std::size_t min_faces = 10;
+  bool prefer_stable = false;       // off: every bin with min_faces_plain faces is eligible
+  std::size_t min_faces_plain = 4;  // fewer faces can rarely move their centre of mass
+  std::size_t min_faces = 10;       // prefer_stable
   double max_border_fraction = 0.5; // faces beyond 0.85 of the radius
   double max_roughness_ratio = 1.5; // mean normal turn to neighbours / median
   /// Bins to avoid (another mark's candidate bins): a bin whose cone

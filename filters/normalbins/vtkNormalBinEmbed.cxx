@@ -73,6 +73,19 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   NormalBinRecord rec;
   rec.layout =
     MakeNormalBinLayout(oriented, centres, radii, this->AreaWeighted, this->EqualRegions, elig);
+  std::size_t eligible = 0;
+  for (unsigned char e : rec.layout.eligible)
+    eligible += e;
+  if (eligible < bits.size() && !this->PreferStableBins && elig.min_faces_plain > 1)
+  {
+    // A small or faceted mesh: bins of 1 to 3 faces too, which may leave
+    // bits unreached (reported), rather than no mark at all.
+    vtkWarningMacro(<< "only " << eligible << " bins hold " << elig.min_faces_plain
+                    << " faces or more; bins with fewer are used too");
+    elig.min_faces_plain = 1;
+    rec.layout =
+      MakeNormalBinLayout(oriented, centres, radii, this->AreaWeighted, this->EqualRegions, elig);
+  }
   const std::vector<std::size_t> selected =
     SelectEligibleBins(this->Key, rec.layout.eligible, bits.size());
   this->UpdateProgress(0.2);
@@ -104,9 +117,17 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   };
   NormalBinEmbedResult r = NormalBinEmbed(oriented, rec.layout, selected, bits, o, parallel);
   if (r.unreached > 0)
+  {
+    std::string which;
+    for (std::size_t i = 0; i < bits.size(); ++i)
+      if (!(r.shift[i] > 0))
+        which += " bit " + std::to_string(i) + " (" +
+                 std::to_string(rec.layout.faces[selected[i]]) + " faces)";
     vtkWarningMacro(<< r.unreached << " of " << bits.size()
                     << " bins did not move their centre of mass toward their bit (constraints "
-                       "alpha/beta or too few faces)");
+                       "alpha/beta or too few faces):"
+                    << which);
+  }
 
   // The owner's record: bins, and the registration reference taken from
   // the watermarked mesh (the copy that is handed out, in the original's
