@@ -5,6 +5,7 @@
 #include "cli_support.h"
 #include "keyed_prf.h"
 #include "mesh_cleaning.h"
+#include "mesh_formats.h"
 #include "payload_codec.h"
 #include "pipeline.h"
 
@@ -473,19 +474,16 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
   return r;
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& text)
+// A report or cell file, written atomically; a failure is an output error.
+void WriteReportFile(const std::string& path, const std::string& text)
 {
-  const std::string tmp = path + ".tmp" + std::to_string(getpid());
+  try
   {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out)
-      throw CliError(kExitOutput, path + ": cannot write");
+    WriteFileAtomically(path, text);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+  catch (const std::runtime_error& e)
   {
-    std::remove(tmp.c_str());
-    throw CliError(kExitOutput, path + ": cannot rename into place");
+    throw CliError(kExitOutput, e.what());
   }
 }
 
@@ -706,7 +704,7 @@ void WriteReports(const Config& c,
       { "failed_trials", kv.second.errors },
       { "ber", bers } });
   }
-  WriteFileAtomically(dir + "/results.csv", csv.str());
+  WriteReportFile(dir + "/results.csv", csv.str());
 
   nlohmann::json plots = nlohmann::json::array();
   WritePlots(c, sum, cells, dir, quiet, plots);
@@ -802,7 +800,7 @@ void WriteReports(const Config& c,
         md << "![" << p.get<std::string>() << "](" << p.get<std::string>() << ")\n";
     md << "\n";
   }
-  WriteFileAtomically(dir + "/report.md", md.str());
+  WriteReportFile(dir + "/report.md", md.str());
 
   nlohmann::json results = { { "config", c.name },
     { "config_hash", c.hash },
@@ -814,7 +812,7 @@ void WriteReports(const Config& c,
     { "plots", plots },
     { "cells", cells },
     { "version", MESHMARK_VERSION } };
-  WriteFileAtomically(dir + "/results.json", results.dump(1));
+  WriteReportFile(dir + "/results.json", results.dump(1));
 }
 } // namespace
 
@@ -903,7 +901,7 @@ int RunBench(const BenchOptions& opt)
       try
       {
         r = RunCell(c, cells[i], meshes[c.meshes[cells[i].mesh].name]);
-        WriteFileAtomically(opt.out + "/cells/" + cells[i].id + ".json", r.dump(1));
+        WriteReportFile(opt.out + "/cells/" + cells[i].id + ".json", r.dump(1));
       }
       catch (const std::exception& e)
       {
