@@ -395,6 +395,13 @@ case_normal_bins_round_trip() {
     -i "$WORK/ns.vtp" --expect 0123456789abcdef --json
   [ "$(json_field .ber)" = 0 ] || fail "BER $(json_field .ber) after similarity + reorder"
   json_field .registration.residual_percent >/dev/null
+  # N comes from the record when --bits is not given.
+  expect_exit 0 $MM embed --method normal-bins --record "$WORK/r16.json" --key-file "$WORK/key" \
+    --bits 16 --payload 1234 -i "$DATA/camel.off" -o "$WORK/n16.vtp"
+  expect_exit 0 $MM extract --method normal-bins --record "$WORK/r16.json" --key-file "$WORK/key" \
+    -i "$WORK/n16.vtp" --expect 1234 --json
+  [ "$(json_field .num_bits)" = 16 ] || fail "N not taken from the record"
+  [ "$(json_field .ber)" = 0 ] || fail "16 bits: BER $(json_field .ber)"
   for word in BinId BitIndex Displacement normal-bins; do
     grep -q "$word" "$WORK/n.vtp" && fail "watermarked file mentions $word"
   done

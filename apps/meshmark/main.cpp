@@ -86,7 +86,9 @@ void AddMark(CLI::App* c, MarkOptions& m)
     ->required()
     ->check(
       CLI::IsMember({ "cho-mean", "cho-var", "geodesic-mean", "geodesic-var", "normal-bins" }));
-  c->add_option("--bits", m.bits, "number of raw embedded bits N (default 64)")
+  c->add_option("--bits",
+     m.bits,
+     "number of raw embedded bits N (default 64; normal-bins extract: the record's)")
     ->check(CLI::Range(1, 4096));
   c->add_flag("--ecc",
     m.ecc,
@@ -420,6 +422,30 @@ nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x, bool ecc, const st
     j["expected_payload"] = expect;
   }
   return j;
+}
+
+// The number of bits a normal-bins record was written for (its "bits"), or
+// `fallback` when the file cannot be read as one: the extraction stage then
+// reports why.
+int RecordBits(const std::string& record, int fallback)
+{
+  std::ifstream in(record);
+  if (!in)
+    return fallback;
+  try
+  {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (j.contains("bits") && j["bits"].is_number_unsigned())
+    {
+      const auto b = j["bits"].get<std::uint64_t>();
+      if (b >= 1 && b <= 4096)
+        return static_cast<int>(b);
+    }
+  }
+  catch (const nlohmann::json::exception&)
+  {
+  }
+  return fallback;
 }
 
 int CmdExtract(const Common& o, const MarkOptions& m, const std::string& expect)
@@ -775,7 +801,12 @@ int main(int argc, char** argv)
     if (*embed)
       return CmdEmbed(o, m, payload, message);
     if (*extract)
+    {
+      // normal-bins: N defaults to the record's.
+      if (m.method == "normal-bins" && extract->count("--bits") == 0 && !m.record.empty())
+        m.bits = RecordBits(m.record, m.bits);
       return CmdExtract(o, m, expect);
+    }
     if (*info)
       return CmdInfo(o, mergePoints);
     if (*run)
