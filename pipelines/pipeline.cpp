@@ -22,6 +22,7 @@
 #include "vtkNoiseAttack.h"
 #include "vtkNormalBinEmbed.h"
 #include "vtkNormalBinExtract.h"
+#include "vtkNormalBinning.h"
 #include "vtkNormalConsistency.h"
 #include "vtkQuantizeAttack.h"
 #include "vtkRemeshAttack.h"
@@ -437,6 +438,37 @@ std::map<std::string, StageDef> MakeRegistry()
         As<vtkNormalConsistency>(a)->SetRule(v == "connectivity" ? 0 : 1);
       } };
     r["normal-consistency"] = s;
+  }
+  {
+    StageDef s;
+    s.info = { "normal-binning",
+      "bins of face normals (Benedens E2; input oriented by normal-consistency): cell array "
+      "BinId; port 1 the orientation histogram (BinArea, BinSelectedOrder, BinEligible)",
+      false,
+      {} };
+    s.make = [] { return vtkSmartPointer<vtkNormalBinning>::New(); };
+    s.params["centres"] = { { "centres", "string", "spread, icosahedron (default) or key" },
+      [](vtkAlgorithm* a, const std::string& v)
+      {
+        if (v != "spread" && v != "icosahedron" && v != "key")
+          BadValue(v, "'spread', 'icosahedron' or 'key'");
+        As<vtkNormalBinning>(a)->SetCentres(v == "icosahedron" ? 0 : v == "spread" ? 1 : 2);
+      } };
+    s.params["bins"] = IntParam<vtkNormalBinning>(
+      "bins", "candidate bins (spread, key; default 32)", &vtkNormalBinning::SetNumberOfBins);
+    s.params["level"] = IntParam<vtkNormalBinning>(
+      "level", "icosahedron subdivisions (default 1: 42 bins)", &vtkNormalBinning::SetLevel);
+    s.params["radius"] = NumberParam<vtkNormalBinning>(
+      "radius", "bin radius in degrees (default 10)", &vtkNormalBinning::SetRadiusDegrees);
+    s.params["selected"] = IntParam<vtkNormalBinning>("selected",
+      "bits whose bins to show in BinSelectedOrder (needs key; default 0)",
+      &vtkNormalBinning::SetSelectedBins);
+    s.params["stable_bins"] = BoolParam<vtkNormalBinning>("stable_bins",
+      "only bins likely to survive are eligible (default false)",
+      &vtkNormalBinning::SetPreferStableBins);
+    s.params["key"] = { { "key", "secret", "the key that orders the bins" },
+      [](vtkAlgorithm* a, const std::string& v) { As<vtkNormalBinning>(a)->SetKeyBytes(v); } };
+    r["normal-binning"] = s;
   }
   {
     StageDef s;

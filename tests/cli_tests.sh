@@ -455,6 +455,27 @@ case_normal_bins_deterministic() {
   cmp -s "$WORK/r1.json" "$WORK/r2.json" || fail "1 and 2 threads give different records"
 }
 
+case_normal_binning_pipeline() {
+  # Benedens E2 as a stage after E1: BinId on the faces, the orientation
+  # histogram (one arrow per bin) on port 1 with the key's bins marked.
+  cat >"$WORK/nb.json" <<'JSON'
+{ "name": "nb", "stages": [
+  { "id": "r", "type": "read", "params": { "file": "${input}" } },
+  { "id": "o", "type": "normal-consistency" },
+  { "id": "b", "type": "normal-binning",
+    "params": { "centres": "spread", "bins": "16", "radius": "22", "selected": "8", "key": "${key}" } },
+  { "id": "w", "type": "write", "input": "b:0", "params": { "file": "${output}" } },
+  { "id": "h", "type": "write", "input": "b:1", "params": { "file": "${hist}" } } ] }
+JSON
+  expect_exit 0 $MM run "$WORK/nb.json" --key-file "$WORK/key" --set input="$DATA/cow.off" \
+    --set output="$WORK/nb.vtp" --set hist="$WORK/h.vtp"
+  grep -q 'Name="BinId"' "$WORK/nb.vtp" || fail "no BinId cell array"
+  for a in BinArea BinSelectedOrder BinEligible; do
+    grep -q "Name=\"$a\"" "$WORK/h.vtp" || fail "histogram lacks $a"
+  done
+  grep -q 'NumberOfPoints="16"' "$WORK/h.vtp" || fail "histogram is not one point per bin"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"

@@ -13,8 +13,12 @@
 #include "vtkMeshMarkErrorObserver.h"
 #include "vtkNormalBinEmbed.h"
 #include "vtkNormalBinExtract.h"
+#include "vtkNormalBinning.h"
+#include "vtkNormalConsistency.h"
 
+#include "vtkDataArray.h"
 #include "vtkNew.h"
+#include "vtkPointData.h"
 #include "vtkPoints.h"
 
 #include <gtest/gtest.h>
@@ -454,4 +458,44 @@ TEST(NormalBinMarks, ASecondMarkReadsBackAndTheFirstSurvivesIt)
   }
   std::remove(ra.c_str());
   std::remove(rb.c_str());
+}
+
+TEST(NormalBinLayout, TheBinningStageShowsTheBinsTheEmbeddingMarks)
+{
+  // vtkNormalBinning's BinSelectedOrder (for ParaView) and the record's
+  // eligibility with the key: the same bins in the same order, also when
+  // small bins are left out (teapot.js has bins of 1 to 3 faces).
+  for (const char* name : { "bunny00.off", "teapot.js" })
+  {
+    auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath(name));
+    const std::string record = TempPath("binning");
+    EmbedNb(pd, "shown", meshmark_test::RandomPayload(3, 64), record);
+    const NormalBinRecord rec = ReadNormalBinRecord(Slurp(record), "shown");
+    const auto selected = SelectEligibleBins("shown", rec.layout.eligible, 64);
+    vtkNew<vtkNormalConsistency> orient;
+    orient->SetInputData(pd);
+    vtkNew<vtkNormalBinning> bins;
+    bins->SetInputConnection(orient->GetOutputPort());
+    bins->SetCentres(vtkNormalBinning::SPREAD);
+    bins->SetNumberOfBins(100);
+    bins->SetRadiusDegrees(10);
+    bins->SetSelectedBins(64);
+    bins->SetKeyText("shown");
+    bins->Update();
+    vtkDataArray* order = bins->GetOutput(1)->GetPointData()->GetArray("BinSelectedOrder");
+    vtkDataArray* eligible = bins->GetOutput(1)->GetPointData()->GetArray("BinEligible");
+    ASSERT_NE(order, nullptr);
+    ASSERT_NE(eligible, nullptr);
+    std::size_t ineligible = 0;
+    for (vtkIdType b = 0; b < 100; ++b)
+    {
+      EXPECT_EQ(eligible->GetComponent(b, 0) != 0, rec.layout.eligible[b] != 0) << name << " " << b;
+      ineligible += rec.layout.eligible[b] == 0;
+    }
+    for (std::size_t i = 0; i < selected.size(); ++i)
+      EXPECT_EQ(order->GetComponent(static_cast<vtkIdType>(selected[i]), 0), static_cast<double>(i))
+        << name << " bit " << i;
+    std::printf("%s: %zu of 100 bins not eligible\n", name, ineligible);
+    std::remove(record.c_str());
+  }
 }

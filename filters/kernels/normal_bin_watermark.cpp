@@ -370,6 +370,29 @@ NormalBinLayout MakeNormalBinLayout(const TriMeshView& m,
   return L;
 }
 
+NormalBinLayout MakeNormalBinLayoutFor(std::size_t m,
+  const TriMeshView& oriented,
+  const std::vector<Direction>& centres,
+  const std::vector<double>& radii,
+  bool area_weighted,
+  bool equal_regions,
+  BinEligibility e,
+  bool* relaxed)
+{
+  if (relaxed)
+    *relaxed = false;
+  NormalBinLayout L =
+    MakeNormalBinLayout(oriented, centres, radii, area_weighted, equal_regions, e);
+  const auto eligible = static_cast<std::size_t>(
+    std::count(L.eligible.begin(), L.eligible.end(), static_cast<unsigned char>(1)));
+  if (eligible >= m || e.prefer_stable || e.min_faces_plain <= 1)
+    return L;
+  e.min_faces_plain = 1;
+  if (relaxed)
+    *relaxed = true;
+  return MakeNormalBinLayout(oriented, centres, radii, area_weighted, equal_regions, e);
+}
+
 std::vector<std::size_t> SelectEligibleBins(const std::string& key,
   const std::vector<unsigned char>& eligible,
   std::size_t m)

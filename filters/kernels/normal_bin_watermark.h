@@ -111,6 +111,19 @@ NormalBinLayout MakeNormalBinLayout(const TriMeshView& oriented,
   bool equal_regions,
   const BinEligibility& eligibility);
 
+/// MakeNormalBinLayout for m bits: when fewer than m bins hold
+/// min_faces_plain faces (and prefer_stable is off), smaller non-empty
+/// bins are made eligible too and *relaxed is set. The embed filter and
+/// the binning filter choose bins through this, so they agree.
+NormalBinLayout MakeNormalBinLayoutFor(std::size_t m,
+  const TriMeshView& oriented,
+  const std::vector<Direction>& centres,
+  const std::vector<double>& radii,
+  bool area_weighted,
+  bool equal_regions,
+  BinEligibility eligibility,
+  bool* relaxed = nullptr);
+
 /// The m bins that carry bits, in bit order: the first m eligible bins of
 /// the key's permutation of all n. Throws when fewer than m are eligible.
 std::vector<std::size_t> SelectEligibleBins(const std::string& key,

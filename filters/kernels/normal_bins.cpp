@@ -170,16 +170,6 @@ std::vector<int> AssignToBins(const std::vector<double>& d,
   return bin;
 }
 
-std::vector<std::size_t> SelectBins(const std::string& key, std::size_t n, std::size_t m)
-{
-  if (m > n)
-    throw std::invalid_argument(
-      "cannot select " + std::to_string(m) + " of " + std::to_string(n) + " bins");
-  auto p = KeyedStream(key, "normal-bin-selection").Permutation(n);
-  p.resize(m);
-  return p;
-}
-
 BinFrame MakeBinFrame(const Direction& c)
 {
   // u: the coordinate axis least aligned with c, made orthogonal to it.

@@ -35,10 +35,6 @@ std::vector<int> AssignToBins(const std::vector<double>& directions,
   const std::vector<Direction>& centres,
   const std::vector<double>& radii);
 
-/// The m of n candidate bins that carry bits, in bit order: a key-driven
-/// choice (the first m of a keyed permutation).
-std::vector<std::size_t> SelectBins(const std::string& key, std::size_t n, std::size_t m);
-
 /// An orthonormal frame (u, v) of the plane orthogonal to the centre: the
 /// 2D map of a bin is expressed in it.
 struct BinFrame

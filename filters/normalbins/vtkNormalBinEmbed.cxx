@@ -71,21 +71,14 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   if (!this->AvoidRecordFile.empty())
     ReadRecordBins(ReadFileBytes(this->AvoidRecordFile), elig.avoid_centres, elig.avoid_radii);
   NormalBinRecord rec;
-  rec.layout =
-    MakeNormalBinLayout(oriented, centres, radii, this->AreaWeighted, this->EqualRegions, elig);
-  std::size_t eligible = 0;
-  for (unsigned char e : rec.layout.eligible)
-    eligible += e;
-  if (eligible < bits.size() && !this->PreferStableBins && elig.min_faces_plain > 1)
-  {
-    // A small or faceted mesh: bins of 1 to 3 faces too, which may leave
-    // bits unreached (reported), rather than no mark at all.
-    vtkWarningMacro(<< "only " << eligible << " bins hold " << elig.min_faces_plain
+  bool relaxed = false;
+  rec.layout = MakeNormalBinLayoutFor(
+    bits.size(), oriented, centres, radii, this->AreaWeighted, this->EqualRegions, elig, &relaxed);
+  // A small or faceted mesh: bins of 1 to 3 faces too, which may leave bits
+  // unreached (reported), rather than no mark at all.
+  if (relaxed)
+    vtkWarningMacro(<< "fewer than " << bits.size() << " bins hold " << elig.min_faces_plain
                     << " faces or more; bins with fewer are used too");
-    elig.min_faces_plain = 1;
-    rec.layout =
-      MakeNormalBinLayout(oriented, centres, radii, this->AreaWeighted, this->EqualRegions, elig);
-  }
   const std::vector<std::size_t> selected =
     SelectEligibleBins(this->Key, rec.layout.eligible, bits.size());
   this->UpdateProgress(0.2);

@@ -3,6 +3,7 @@
 
 #include "MeshMarkPolyDataAccess.h"
 #include "mesh_geometry.h"
+#include "normal_bin_watermark.h"
 #include "normal_bins.h"
 
 #include "vtkCellArray.h"
@@ -50,6 +51,7 @@ void vtkNormalBinning::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfBins: " << this->NumberOfBins << "\n";
   os << indent << "RadiusDegrees: " << this->RadiusDegrees << "\n";
   os << indent << "SelectedBins: " << this->SelectedBins << "\n";
+  os << indent << "PreferStableBins: " << this->PreferStableBins << "\n";
 }
 
 int vtkNormalBinning::RequestData(vtkInformation*,
@@ -76,9 +78,6 @@ int vtkNormalBinning::RequestData(vtkInformation*,
     centres = this->Centres == ICOSAHEDRON ? meshmark::IcosahedronCentres(this->Level)
               : this->Centres == SPREAD    ? meshmark::SpreadCentres(n)
                                            : meshmark::KeyCentres(this->Key, n);
-    if (this->SelectedBins > 0 && !this->Key.empty())
-      selected = meshmark::SelectBins(
-        this->Key, centres.size(), static_cast<std::size_t>(this->SelectedBins));
   }
   catch (const std::exception& e)
   {
@@ -86,6 +85,22 @@ int vtkNormalBinning::RequestData(vtkInformation*,
     return 1;
   }
   const auto radii = meshmark::BinRadii(centres, this->RadiusDegrees * M_PI / 180.0);
+  // The bins the embedding would mark: the same eligibility and key order.
+  meshmark::BinEligibility elig;
+  elig.prefer_stable = this->PreferStableBins;
+  const auto m = static_cast<std::size_t>(this->SelectedBins);
+  const meshmark::NormalBinLayout layout =
+    meshmark::MakeNormalBinLayoutFor(m, mesh.view(), centres, radii, false, false, elig);
+  try
+  {
+    if (m > 0 && !this->Key.empty())
+      selected = meshmark::SelectEligibleBins(this->Key, layout.eligible, m);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< e.what());
+    return 1;
+  }
   std::vector<double> area;
   const std::vector<double> normals = meshmark::UnitFaceNormals(mesh.view(), &area);
   const auto bin = meshmark::AssignToBins(normals, centres, radii);
@@ -123,8 +138,9 @@ int vtkNormalBinning::RequestData(vtkInformation*,
   vtkNew<vtkDoubleArray> vec;
   vec->SetName("BinArea");
   vec->SetNumberOfComponents(3);
-  vtkNew<vtkIntArray> sel;
+  vtkNew<vtkIntArray> sel, eligible;
   sel->SetName("BinSelectedOrder");
+  eligible->SetName("BinEligible");
   for (std::size_t b = 0; b < centres.size(); ++b)
   {
     const vtkIdType id = pts->InsertNextPoint(centres[b].data());
@@ -134,10 +150,12 @@ int vtkNormalBinning::RequestData(vtkInformation*,
     };
     vec->InsertNextTuple(v);
     sel->InsertNextValue(order[b]);
+    eligible->InsertNextValue(layout.eligible[b]);
   }
   histogram->SetPoints(pts);
   histogram->SetVerts(verts);
   histogram->GetPointData()->SetVectors(vec);
   histogram->GetPointData()->AddArray(sel);
+  histogram->GetPointData()->AddArray(eligible);
   return 1;
 }

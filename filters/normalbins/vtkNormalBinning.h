@@ -15,7 +15,9 @@
  * -1 when its normal falls in none) and field data BinCentres, BinRadii.
  * Port 1: one vertex per bin centre with point vectors BinArea (the centre
  * times the area of the bin's faces) and scalars BinSelectedOrder (the
- * bit the bin carries when SelectedBins > 0 and a key is set, else -1).
+ * bit the bin carries when SelectedBins > 0 and a key is set, else -1:
+ * the bins vtkNormalBinEmbed marks, by the same eligibility, see
+ * normal_bin_watermark.h) and BinEligible.
  */
 #pragma once
 
@@ -51,6 +53,11 @@ public:
   /// Bins chosen by the key to carry bits (0: none marked). Default: 0.
   vtkSetClampMacro(SelectedBins, int, 0, 10000);
   vtkGetMacro(SelectedBins, int);
+  /// Only bins likely to survive are eligible (as vtkNormalBinEmbed's
+  /// PreferStableBins). Default: off.
+  vtkSetMacro(PreferStableBins, bool);
+  vtkGetMacro(PreferStableBins, bool);
+  vtkBooleanMacro(PreferStableBins, bool);
 
   void SetKeyText(const char* key);
 #ifndef __VTK_WRAP__
@@ -70,5 +77,6 @@ private:
   int NumberOfBins = 32;
   double RadiusDegrees = 10;
   int SelectedBins = 0;
+  bool PreferStableBins = false;
   std::string Key;
 };
