@@ -435,6 +435,10 @@ case_normal_bins_bad_records() {
   expect_exit 3 $MM extract --method normal-bins --record "$WORK/r.json" --key-file "$WORK/key" \
     -i "$DATA/elephant.off"
   grep -q "does not match the record" "$WORK/err" || fail "foreign mesh: $(cat "$WORK/err")"
+  # ... unless asked to read any copy: then bits, not an error.
+  expect_exit 0 $MM extract --method normal-bins --record "$WORK/r.json" --key-file "$WORK/key" \
+    -i "$DATA/elephant.off" --max-residual 100 --json
+  [ "$(json_field '.bits | length')" = 64 ] || fail "--max-residual 100 gave no bits"
   # The record must not overwrite the input or the output.
   expect_exit 2 $MM embed --method normal-bins --record "$WORK/n2.vtp" --key-file "$WORK/key" \
     --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/n2.vtp"

@@ -171,6 +171,12 @@ Variables MarkVariables(const Common& o, const MarkOptions& m, const std::string
       throw CliError(
         kExitUsage, "normal-bins needs --record FILE (written by embed, read by extract)");
     v["record"] = m.record;
+    if (m.maxResidual > 0)
+    {
+      v["max_residual"] = std::to_string(m.maxResidual / 100);
+      if (m.maxResidual >= 100)
+        v["min_inliers"] = "0";
+    }
   }
   else if (!m.record.empty())
     throw CliError(kExitUsage, "--record is for the normal-bins method");
@@ -740,6 +746,12 @@ int main(int argc, char** argv)
   AddKey(extract, o);
   AddMark(extract, m);
   extract->add_option("--expect", expect, "the payload (hex) that was embedded: reports the BER");
+  extract
+    ->add_option("--max-residual",
+      m.maxResidual,
+      "normal-bins: largest registration residual (RMS, % of the diagonal) of a copy still read "
+      "(default 1; 100 reads any copy, also with few reference points on its surface)")
+    ->check(CLI::Range(1e-6, 100.0));
   extract->add_option("--inspect", o.inspect, "also write the mesh with the BinId array used");
 
   auto* info = app.add_subcommand("info", "report a mesh's topology as read and after sanitizing");
