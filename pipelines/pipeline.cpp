@@ -447,7 +447,7 @@ std::map<std::string, StageDef> MakeRegistry()
       false,
       {} };
     s.make = [] { return vtkSmartPointer<vtkNormalBinning>::New(); };
-    s.params["centres"] = { { "centres", "string", "spread, icosahedron (default) or key" },
+    s.params["centres"] = { { "centres", "string", "spread (default), icosahedron or key" },
       [](vtkAlgorithm* a, const std::string& v)
       {
         if (v != "spread" && v != "icosahedron" && v != "key")
@@ -455,9 +455,9 @@ std::map<std::string, StageDef> MakeRegistry()
         As<vtkNormalBinning>(a)->SetCentres(v == "icosahedron" ? 0 : v == "spread" ? 1 : 2);
       } };
     s.params["bins"] = IntParam<vtkNormalBinning>(
-      "bins", "candidate bins (spread, key; default 32)", &vtkNormalBinning::SetNumberOfBins);
+      "bins", "candidate bins (spread, key; default 100)", &vtkNormalBinning::SetNumberOfBins);
     s.params["level"] = IntParam<vtkNormalBinning>(
-      "level", "icosahedron subdivisions (default 1: 42 bins)", &vtkNormalBinning::SetLevel);
+      "level", "icosahedron subdivisions (default 2: 162 bins)", &vtkNormalBinning::SetLevel);
     s.params["radius"] = NumberParam<vtkNormalBinning>(
       "radius", "bin radius in degrees (default 10)", &vtkNormalBinning::SetRadiusDegrees);
     s.params["selected"] = IntParam<vtkNormalBinning>("selected",

@@ -39,12 +39,14 @@ public:
     SPREAD = 1,
     KEY = 2
   };
+  /// Bin centres. Default: SPREAD.
   vtkSetClampMacro(Centres, int, ICOSAHEDRON, KEY);
   vtkGetMacro(Centres, int);
-  /// Icosahedron subdivisions (ICOSAHEDRON). Default: 1 (42 bins).
+  /// Icosahedron subdivisions (ICOSAHEDRON). Default: 2 (162 bins).
+  /// The defaults are vtkNormalBinEmbed's, so the two show the same bins.
   vtkSetClampMacro(Level, int, 0, 5);
   vtkGetMacro(Level, int);
-  /// Number of candidate bins (SPREAD, KEY). Default: 32.
+  /// Number of candidate bins (SPREAD, KEY). Default: 100.
   vtkSetClampMacro(NumberOfBins, int, 1, 10000);
   vtkGetMacro(NumberOfBins, int);
   /// Requested bin radius in degrees. Default: 10.
@@ -72,9 +74,9 @@ protected:
 private:
   vtkNormalBinning(const vtkNormalBinning&) = delete;
   void operator=(const vtkNormalBinning&) = delete;
-  int Centres = ICOSAHEDRON;
-  int Level = 1;
-  int NumberOfBins = 32;
+  int Centres = SPREAD;
+  int Level = 2;
+  int NumberOfBins = 100;
   double RadiusDegrees = 10;
   int SelectedBins = 0;
   bool PreferStableBins = false;
