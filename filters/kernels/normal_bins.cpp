@@ -138,6 +138,23 @@ std::vector<Direction> KeyCentres(const std::string& key, std::size_t n)
   return v;
 }
 
+std::vector<Direction> BinCentresFor(int layout, int level, std::size_t n, const std::string& key)
+{
+  switch (layout)
+  {
+    case 0:
+      return IcosahedronCentres(level);
+    case 1:
+      return SpreadCentres(n);
+    case 2:
+      if (key.empty())
+        throw std::invalid_argument("centres drawn from the key need a key");
+      return KeyCentres(key, n);
+    default:
+      throw std::invalid_argument("unknown bin-centre layout " + std::to_string(layout));
+  }
+}
+
 std::vector<double> BinRadii(const std::vector<Direction>& c, double requested)
 {
   std::vector<double> r(c.size(), requested);

@@ -25,6 +25,11 @@ std::vector<Direction> SpreadCentres(std::size_t n);
 /// n directions drawn from the key (uniform on the sphere).
 std::vector<Direction> KeyCentres(const std::string& key, std::size_t n);
 
+/// The candidate centres of a layout (0 icosahedron of `level`
+/// subdivisions, 1 n spread points, 2 n points drawn from the key, which
+/// must not be empty) — the filters' Centres property.
+std::vector<Direction> BinCentresFor(int layout, int level, std::size_t n, const std::string& key);
+
 /// Per bin: the requested radius (radians), capped at half the angle to
 /// the nearest other centre, so that no two bins overlap.
 std::vector<double> BinRadii(const std::vector<Direction>& centres, double requested);

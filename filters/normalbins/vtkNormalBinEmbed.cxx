@@ -58,13 +58,8 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   const TriMeshView oriented{ xyz.data(), nv, orient.tri.data(), nf };
 
   // E2: candidate bins, eligibility, the key's choice.
-  std::vector<Direction> centres;
-  if (this->Centres == ICOSAHEDRON)
-    centres = IcosahedronCentres(this->Level);
-  else if (this->Centres == SPREAD)
-    centres = SpreadCentres(static_cast<std::size_t>(this->NumberOfBins));
-  else
-    centres = KeyCentres(this->Key, static_cast<std::size_t>(this->NumberOfBins));
+  const std::vector<Direction> centres = BinCentresFor(
+    this->Centres, this->Level, static_cast<std::size_t>(this->NumberOfBins), this->Key);
   const std::vector<double> radii = BinRadii(centres, this->RadiusDegrees * M_PI / 180.0);
   BinEligibility elig;
   elig.prefer_stable = this->PreferStableBins;

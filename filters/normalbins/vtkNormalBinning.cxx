@@ -72,12 +72,8 @@ int vtkNormalBinning::RequestData(vtkInformation*,
   std::vector<std::size_t> selected;
   try
   {
-    const auto n = static_cast<std::size_t>(this->NumberOfBins);
-    if (this->Centres == KEY && this->Key.empty())
-      throw std::invalid_argument("centres drawn from the key need a key");
-    centres = this->Centres == ICOSAHEDRON ? meshmark::IcosahedronCentres(this->Level)
-              : this->Centres == SPREAD    ? meshmark::SpreadCentres(n)
-                                           : meshmark::KeyCentres(this->Key, n);
+    centres = meshmark::BinCentresFor(
+      this->Centres, this->Level, static_cast<std::size_t>(this->NumberOfBins), this->Key);
   }
   catch (const std::exception& e)
   {
