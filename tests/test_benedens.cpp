@@ -138,11 +138,15 @@ TriMesh ToTriMesh(vtkPolyData* pd)
 }
 
 // A real mesh with the E1 orientation the method works on.
+// A real mesh with the E1 orientation the method works on, and `bins`
+// evenly spread bin centres with their radii.
 struct Oriented
 {
-  explicit Oriented(vtkPolyData* pd)
-    : mesh(ToTriMesh(pd))
+  Oriented(const char* name, std::size_t bins, double degrees)
+    : mesh(ToTriMesh(meshmark_test::LoadMesh(meshmark_test::DataPath(name))))
     , tri(OrientByConnectivity(mesh.view()).tri)
+    , centres(SpreadCentres(bins))
+    , radii(BinRadii(centres, degrees * M_PI / 180))
   {
   }
   TriMeshView view() const
@@ -151,6 +155,8 @@ struct Oriented
   }
   TriMesh mesh;
   std::vector<Index> tri;
+  std::vector<Direction> centres;
+  std::vector<double> radii;
 };
 
 // Angle (degrees) of the rotation left after registering a copy turned by R.
@@ -305,12 +311,11 @@ TEST(NormalBinRecord, HoldsAllBinsNeverTheKeyAndRejectsBadRecords)
 
 TEST(NormalBinLayout, EqualRegionsPutEveryCentreOfMassOnTheYAxis)
 {
-  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("bunny00.off"));
-  const Oriented om(pd);
+  const Oriented om("bunny00.off", 32, 20);
   const TriMesh& m = om.mesh;
   const TriMeshView v = om.view();
-  const auto centres = SpreadCentres(32);
-  const auto radii = BinRadii(centres, 20 * M_PI / 180);
+  const auto& centres = om.centres;
+  const auto& radii = om.radii;
   const NormalBinLayout plain = MakeNormalBinLayout(v, centres, radii, false, false, {});
   const NormalBinLayout equal = MakeNormalBinLayout(v, centres, radii, false, true, {});
   for (std::size_t b = 0; b < centres.size(); ++b)
@@ -328,12 +333,11 @@ TEST(NormalBinLayout, EqualRegionsPutEveryCentreOfMassOnTheYAxis)
 
 TEST(NormalBinEmbed, KeepsTheConstraintsAndIsDeterministic)
 {
-  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("cow.off"));
-  const Oriented om(pd);
+  const Oriented om("cow.off", 100, 10);
   const TriMesh& m = om.mesh;
   const TriMeshView v = om.view();
-  const auto centres = SpreadCentres(100);
-  const auto radii = BinRadii(centres, 10 * M_PI / 180);
+  const auto& centres = om.centres;
+  const auto& radii = om.radii;
   const NormalBinLayout L = MakeNormalBinLayout(v, centres, radii, false, false, {});
   const auto selected = SelectEligibleBins("k", L.eligible, 48);
   std::vector<unsigned char> bits(48);
@@ -388,12 +392,11 @@ TEST(NormalBinEmbed, KeepsTheConstraintsAndIsDeterministic)
 
 TEST(NormalBinLayout, StableBinsAndAvoidedBinsAreNotEligible)
 {
-  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("cow.off"));
-  const Oriented om(pd);
+  const Oriented om("cow.off", 100, 10);
   const TriMesh& m = om.mesh;
   const TriMeshView v = om.view();
-  const auto centres = SpreadCentres(100);
-  const auto radii = BinRadii(centres, 10 * M_PI / 180);
+  const auto& centres = om.centres;
+  const auto& radii = om.radii;
   const NormalBinLayout all = MakeNormalBinLayout(v, centres, radii, false, false, {});
   BinEligibility stable;
   stable.prefer_stable = true;

@@ -2,6 +2,7 @@
 #include "vtkMomentAlignment.h"
 
 #include "MeshMarkPolyDataAccess.h"
+#include "mesh_geometry.h"
 #include "volume_moments.h"
 
 #include "vtkDataArray.h"
@@ -81,15 +82,7 @@ int vtkMomentAlignment::RequestData(vtkInformation*,
     vtkWarningMacro(<< "the mesh is not closed: " << f.closing_faces
                     << " cone triangles close its holes for the moments");
   const auto M = f.Matrix();
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    double y[3];
-    for (int r = 0; r < 3; ++r)
-      y[r] = M[4 * r] * xyz[3 * i] + M[4 * r + 1] * xyz[3 * i + 1] + M[4 * r + 2] * xyz[3 * i + 2] +
-             M[4 * r + 3];
-    for (int k = 0; k < 3; ++k)
-      xyz[3 * i + k] = y[k];
-  }
+  meshmark::ApplyAffine(M, xyz);
   meshmark::CopyWithPoints(input, xyz, output);
   vtkNew<vtkDoubleArray> matrix, skew, mass;
   matrix->SetName("AlignmentMatrix");

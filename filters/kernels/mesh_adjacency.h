@@ -4,6 +4,8 @@
 
 #include "mesh_types.h"
 
+#include <vector>
+
 namespace meshmark
 {
 /// Neighbours of vertex v: neighbours[start[v] .. start[v+1]), ascending.
@@ -14,4 +16,8 @@ struct VertexAdjacency
 };
 
 VertexAdjacency BuildVertexAdjacency(const TriMeshView& mesh);
+
+/// Per face, the faces across its edges that exactly two faces share
+/// (manifold edges), in ascending edge order.
+std::vector<std::vector<Index>> BuildFaceNeighbours(const TriMeshView& mesh);
 } // namespace meshmark

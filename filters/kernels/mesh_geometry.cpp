@@ -66,6 +66,16 @@ std::vector<double> VertexAreas(const TriMeshView& m)
   return area;
 }
 
+void ApplyAffine(const std::array<double, 16>& M, std::vector<double>& xyz)
+{
+  for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
+  {
+    const double x = xyz[i], y = xyz[i + 1], z = xyz[i + 2];
+    for (std::size_t r = 0; r < 3; ++r)
+      xyz[i + r] = M[4 * r] * x + M[4 * r + 1] * y + M[4 * r + 2] * z + M[4 * r + 3];
+  }
+}
+
 double BoundingBoxDiagonal(const double* xyz, std::size_t n)
 {
   if (n == 0)

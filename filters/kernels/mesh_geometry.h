@@ -23,6 +23,9 @@ Vec3 TriangleNormal(const double* a, const double* b, const double* c);
 std::vector<double> UnitFaceNormals(const TriMeshView& mesh, std::vector<double>* areas = nullptr);
 /// One third of the area of every triangle incident to each vertex.
 std::vector<double> VertexAreas(const TriMeshView& mesh);
+/// y = A x + t for every point of xyz (interleaved), in place; m is a
+/// row-major 4x4 affine matrix (its last row is ignored).
+void ApplyAffine(const std::array<double, 16>& m, std::vector<double>& xyz);
 /// Length of the diagonal of the axis-aligned bounding box.
 double BoundingBoxDiagonal(const double* xyz, std::size_t n);
 /// Mean distance from the vertices to their centroid (the benchmark's d-bar).

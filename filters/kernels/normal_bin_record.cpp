@@ -7,7 +7,6 @@
 #include <sodium.h>
 
 #include <array>
-#include <cstdio>
 
 namespace meshmark
 {
@@ -32,13 +31,8 @@ std::string Mac(const std::string& message, const std::string& key)
   crypto_auth_hmacsha256(
     tag.data(), reinterpret_cast<const unsigned char*>(message.data()), message.size(), k.data());
   sodium_memzero(k.data(), k.size());
-  std::string hex;
-  char buf[3];
-  for (unsigned char c : tag)
-  {
-    std::snprintf(buf, sizeof buf, "%02x", c);
-    hex += buf;
-  }
+  char hex[2 * crypto_auth_hmacsha256_BYTES + 1];
+  sodium_bin2hex(hex, sizeof hex, tag.data(), tag.size());
   return hex;
 }
 

@@ -25,21 +25,14 @@ double Dot3(const double* a, const double* b)
 }
 
 // Unit normal of (a, b, c); false for a degenerate triangle.
-bool UnitNormal(const double* a, const double* b, const double* c, double* n, double* area)
+bool UnitNormal(const double* a, const double* b, const double* c, double* n)
 {
-  const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-  const double v[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-  n[0] = u[1] * v[2] - u[2] * v[1];
-  n[1] = u[2] * v[0] - u[0] * v[2];
-  n[2] = u[0] * v[1] - u[1] * v[0];
-  const double l = std::sqrt(Dot3(n, n));
-  if (area)
-    *area = 0.5 * l;
+  const Vec3 v = TriangleNormal(a, b, c);
+  const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   if (!(l > 0))
     return false;
-  n[0] /= l;
-  n[1] /= l;
-  n[2] /= l;
+  for (std::size_t k = 0; k < 3; ++k)
+    n[k] = v[k] / l;
   return true;
 }
 
@@ -64,11 +57,6 @@ BinFrame Rotated(const BinFrame& f, double cx, double cy)
       -s * f.u[static_cast<std::size_t>(k)] + c * f.v[static_cast<std::size_t>(k)];
   }
   return g;
-}
-
-double AngleBetween(const Direction& a, const Direction& b)
-{
-  return std::acos(std::clamp(a[0] * b[0] + a[1] * b[1] + a[2] * b[2], -1.0, 1.0));
 }
 
 // One incident face of the vertex being optimised, with what its cost needs.
@@ -113,7 +101,7 @@ double Cost(const double* p, SearchContext& s)
   for (const FaceTerm& f : s.faces)
   {
     double n[3];
-    if (!UnitNormal(p, f.q1, f.q2, n, nullptr))
+    if (!UnitNormal(p, f.q1, f.q2, n))
       return 2;
     const double turn = Dot3(n, f.original);
     if (f.bin < 0)
@@ -183,6 +171,23 @@ double MeanEdgeLength(const TriMeshView& m)
 }
 } // namespace
 
+namespace
+{
+// Eligible without the survival preference: enough faces, clear of the
+// bins to avoid.
+void PlainEligibility(NormalBinLayout& L, const BinEligibility& e)
+{
+  const std::size_t nb = L.centres.size();
+  L.eligible.assign(nb, 0);
+  for (std::size_t b = 0; b < nb; ++b)
+    L.eligible[b] = L.faces[b] >= std::max<std::size_t>(1, e.min_faces_plain);
+  for (std::size_t b = 0; b < nb; ++b)
+    for (std::size_t k = 0; k < e.avoid_centres.size(); ++k)
+      if (AngleBetween(L.centres[b], e.avoid_centres[k]) < L.radii[b] + e.avoid_radii[k])
+        L.eligible[b] = 0;
+}
+} // namespace
+
 SimplexAlgorithm ParseSimplexAlgorithm(const std::string& name)
 {
   if (name == "neldermead")
@@ -220,14 +225,7 @@ const char* SimplexAlgorithmName(SimplexAlgorithm a)
 FaceNormals ComputeFaceNormals(const TriMeshView& m)
 {
   FaceNormals r;
-  r.normal.assign(3 * m.num_faces, 0.0);
-  r.area.assign(m.num_faces, 0.0);
-  for (std::size_t f = 0; f < m.num_faces; ++f)
-    UnitNormal(m.xyz + 3 * m.tri[3 * f],
-      m.xyz + 3 * m.tri[3 * f + 1],
-      m.xyz + 3 * m.tri[3 * f + 2],
-      &r.normal[3 * f],
-      &r.area[f]);
+  r.normal = UnitFaceNormals(m, &r.area);
   return r;
 }
 
@@ -289,55 +287,21 @@ NormalBinLayout MakeNormalBinLayout(const TriMeshView& m,
     L.com = BinCentresOfMass(n, bin, L, &L.faces);
   }
   const std::size_t nb = centres.size();
-  L.eligible.assign(nb, 0);
-  for (std::size_t b = 0; b < nb; ++b)
-    L.eligible[b] = L.faces[b] >= std::max<std::size_t>(1, e.min_faces_plain);
-  for (std::size_t b = 0; b < nb; ++b)
-    for (std::size_t k = 0; k < e.avoid_centres.size(); ++k)
-      if (AngleBetween(centres[b], e.avoid_centres[k]) < radii[b] + e.avoid_radii[k])
-        L.eligible[b] = 0;
+  PlainEligibility(L, e);
   if (!e.prefer_stable)
     return L;
   // Border share and roughness (mean turn of the face's normal to its edge
   // neighbours' normals) per bin.
   std::vector<double> border(nb, 0.0), rough(nb, 0.0);
   std::vector<double> face_rough(m.num_faces, 0.0);
+  const std::vector<std::vector<Index>> neighbours = BuildFaceNeighbours(m);
+  for (std::size_t f = 0; f < m.num_faces; ++f)
   {
-    // Edge neighbours through a sorted list of undirected edges.
-    struct E
-    {
-      Index a, b;
-      std::size_t f;
-    };
-    std::vector<E> edges;
-    edges.reserve(3 * m.num_faces);
-    for (std::size_t f = 0; f < m.num_faces; ++f)
-      for (int k = 0; k < 3; ++k)
-      {
-        Index a = m.tri[3 * f + k], b = m.tri[3 * f + (k + 1) % 3];
-        if (a > b)
-          std::swap(a, b);
-        edges.push_back({ a, b, f });
-      }
-    std::sort(edges.begin(),
-      edges.end(),
-      [](const E& x, const E& y) {
-        return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.f < y.f;
-      });
-    std::vector<int> deg(m.num_faces, 0);
-    for (std::size_t i = 0; i + 1 < edges.size(); ++i)
-      if (edges[i].a == edges[i + 1].a && edges[i].b == edges[i + 1].b)
-      {
-        const std::size_t f = edges[i].f, g = edges[i + 1].f;
-        const double t = std::acos(std::clamp(Dot3(&n.normal[3 * f], &n.normal[3 * g]), -1.0, 1.0));
-        face_rough[f] += t;
-        face_rough[g] += t;
-        ++deg[f];
-        ++deg[g];
-      }
-    for (std::size_t f = 0; f < m.num_faces; ++f)
-      if (deg[f])
-        face_rough[f] /= deg[f];
+    for (const Index g : neighbours[f])
+      face_rough[f] += std::acos(
+        std::clamp(Dot3(&n.normal[3 * f], &n.normal[3 * static_cast<std::size_t>(g)]), -1.0, 1.0));
+    if (!neighbours[f].empty())
+      face_rough[f] /= static_cast<double>(neighbours[f].size());
   }
   for (std::size_t f = 0; f < m.num_faces; ++f)
   {
@@ -387,10 +351,12 @@ NormalBinLayout MakeNormalBinLayoutFor(std::size_t m,
     std::count(L.eligible.begin(), L.eligible.end(), static_cast<unsigned char>(1)));
   if (eligible >= m || e.prefer_stable || e.min_faces_plain <= 1)
     return L;
+  // Only the face count changes: the layout stays, its eligibility is redone.
   e.min_faces_plain = 1;
+  PlainEligibility(L, e);
   if (relaxed)
     *relaxed = true;
-  return MakeNormalBinLayout(oriented, centres, radii, area_weighted, equal_regions, e);
+  return L;
 }
 
 std::vector<std::size_t> SelectEligibleBins(const std::string& key,
@@ -602,6 +568,24 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
       ++r.unreached;
   }
   return r;
+}
+
+std::vector<std::pair<std::string, std::vector<double>>> FaceBinArrays(
+  const std::vector<int>& face_bin,
+  const std::vector<std::size_t>& selected,
+  std::size_t num_bins)
+{
+  std::vector<int> bitOf(num_bins, -1);
+  for (std::size_t i = 0; i < selected.size(); ++i)
+    bitOf[selected[i]] = static_cast<int>(i);
+  std::vector<double> bin(face_bin.size()), bit(face_bin.size(), -1);
+  for (std::size_t f = 0; f < face_bin.size(); ++f)
+  {
+    bin[f] = face_bin[f];
+    if (face_bin[f] >= 0)
+      bit[f] = bitOf[static_cast<std::size_t>(face_bin[f])];
+  }
+  return { { "BinId", std::move(bin) }, { "BitIndex", std::move(bit) } };
 }
 
 NormalBinReading NormalBinRead(const TriMeshView& m,

@@ -32,6 +32,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace meshmark
@@ -160,6 +161,13 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& oriented,
   const std::vector<unsigned char>& bits,
   const NormalBinOptions& options,
   const ParallelFor& parallel = SequentialFor);
+
+/// The per-face diagnostic arrays: "BinId" (the face's bin, -1 none) and
+/// "BitIndex" (the bit its bin carries, -1 none).
+std::vector<std::pair<std::string, std::vector<double>>> FaceBinArrays(
+  const std::vector<int>& face_bin,
+  const std::vector<std::size_t>& selected,
+  std::size_t num_bins);
 
 struct NormalBinReading
 {

@@ -23,11 +23,12 @@ double Dot(const Direction& a, const Direction& b)
 {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
-double Angle(const Direction& a, const Direction& b)
+} // namespace
+
+double AngleBetween(const Direction& a, const Direction& b)
 {
   return std::acos(std::clamp(Dot(a, b), -1.0, 1.0));
 }
-} // namespace
 
 TriMesh UnitIcosphere(int level)
 {
@@ -161,7 +162,7 @@ std::vector<double> BinRadii(const std::vector<Direction>& c, double requested)
   for (std::size_t i = 0; i < c.size(); ++i)
     for (std::size_t j = 0; j < c.size(); ++j)
       if (i != j)
-        r[i] = std::min(r[i], 0.5 * Angle(c[i], c[j]));
+        r[i] = std::min(r[i], 0.5 * AngleBetween(c[i], c[j]));
   return r;
 }
 

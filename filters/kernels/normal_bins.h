@@ -15,6 +15,9 @@ namespace meshmark
 {
 using Direction = std::array<double, 3>;
 
+/// Angle between two unit directions (radians).
+double AngleBetween(const Direction& a, const Direction& b);
+
 /// An icosahedron subdivided `level` times (each triangle into four),
 /// vertices projected onto the unit sphere: 10 * 4^level + 2 vertices.
 TriMesh UnitIcosphere(int level);

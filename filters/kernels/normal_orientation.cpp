@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "normal_orientation.h"
 
+#include "mesh_adjacency.h"
 #include "mesh_geometry.h"
 
 #include <algorithm>
@@ -41,31 +42,8 @@ OrientationResult OrientByConnectivity(const TriMeshView& m)
   OrientationResult r;
   r.tri.assign(m.tri, m.tri + 3 * m.num_faces);
   const std::size_t nf = m.num_faces;
-  // Undirected edges -> faces; edges shared by exactly two faces connect.
-  std::vector<std::pair<std::uint64_t, Index>> edges;
-  edges.reserve(3 * nf);
-  const auto n = static_cast<std::uint64_t>(m.num_vertices);
-  for (std::size_t f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k)
-    {
-      const auto a = static_cast<std::uint64_t>(m.tri[3 * f + k]);
-      const auto b = static_cast<std::uint64_t>(m.tri[3 * f + (k + 1) % 3]);
-      edges.push_back({ std::min(a, b) * n + std::max(a, b), static_cast<Index>(f) });
-    }
-  std::sort(edges.begin(), edges.end());
-  std::vector<std::vector<Index>> adj(nf);
-  for (std::size_t i = 0; i < edges.size();)
-  {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j].first == edges[i].first)
-      ++j;
-    if (j - i == 2 && edges[i].second != edges[i + 1].second)
-    {
-      adj[static_cast<std::size_t>(edges[i].second)].push_back(edges[i + 1].second);
-      adj[static_cast<std::size_t>(edges[i + 1].second)].push_back(edges[i].second);
-    }
-    i = j;
-  }
+  // Faces connect across edges that exactly two faces share.
+  const std::vector<std::vector<Index>> adj = BuildFaceNeighbours(m);
   std::vector<int> piece(nf, -1);
   std::vector<char> flipped(nf, 0);
   for (std::size_t seed = 0; seed < nf; ++seed)

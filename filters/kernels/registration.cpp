@@ -218,15 +218,4 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
   return r;
 }
 
-void ApplySimilarity(const std::array<double, 16>& M, std::vector<double>& xyz)
-{
-  for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
-  {
-    const double x = xyz[i], y = xyz[i + 1], z = xyz[i + 2];
-    for (int r = 0; r < 3; ++r)
-      xyz[i + static_cast<std::size_t>(r)] =
-        M[static_cast<std::size_t>(4 * r)] * x + M[static_cast<std::size_t>(4 * r + 1)] * y +
-        M[static_cast<std::size_t>(4 * r + 2)] * z + M[static_cast<std::size_t>(4 * r + 3)];
-  }
-}
 } // namespace meshmark

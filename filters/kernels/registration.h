@@ -50,7 +50,4 @@ struct RegistrationOptions
 RegistrationResult RegisterToReference(const TriMeshView& suspect,
   const RegistrationReference& reference,
   const RegistrationOptions& options = {});
-
-/// Apply a row-major similarity to xyz (interleaved) in place.
-void ApplySimilarity(const std::array<double, 16>& m, std::vector<double>& xyz);
 } // namespace meshmark

@@ -134,17 +134,6 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   out.unreached_bits = static_cast<int>(r.unreached);
   out.vertex_bin = std::move(r.vertex_bin);
   out.region_array = "OptimisedBin";
-  std::vector<double> faceBin(nf), faceBit(nf, -1);
-  std::vector<int> bitOf(centres.size(), -1);
-  for (std::size_t i = 0; i < selected.size(); ++i)
-    bitOf[selected[i]] = static_cast<int>(i);
-  for (std::size_t f = 0; f < nf; ++f)
-  {
-    faceBin[f] = r.face_bin[f];
-    if (r.face_bin[f] >= 0)
-      faceBit[f] = bitOf[static_cast<std::size_t>(r.face_bin[f])];
-  }
-  out.cell_arrays.push_back({ "BinId", std::move(faceBin) });
-  out.cell_arrays.push_back({ "BitIndex", std::move(faceBit) });
+  out.cell_arrays = FaceBinArrays(r.face_bin, selected, centres.size());
   return out;
 }

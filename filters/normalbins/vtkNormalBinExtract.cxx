@@ -2,6 +2,7 @@
 #include "vtkNormalBinExtract.h"
 
 #include "mesh_formats.h"
+#include "mesh_geometry.h"
 #include "normal_bin_record.h"
 #include "normal_orientation.h"
 
@@ -80,7 +81,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
         << 100 * reg.inlier_fraction << " % of the reference points on its surface";
       throw InputError(m.str());
     }
-    ApplySimilarity(reg.matrix, p);
+    ApplyAffine(reg.matrix, p);
   }
   const TriMeshView view{ p.data(), nv, tri.data(), nf };
   const OrientationResult orient = OrientByConnectivity(view);
@@ -91,17 +92,6 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
   NormalBinReading r = NormalBinRead(oriented, rec.layout, selected, deltaMax);
   ExtractOutput out;
   out.soft = std::move(r.soft);
-  std::vector<double> faceBin(nf), faceBit(nf, -1);
-  std::vector<int> bitOf(rec.layout.centres.size(), -1);
-  for (std::size_t i = 0; i < selected.size(); ++i)
-    bitOf[selected[i]] = static_cast<int>(i);
-  for (std::size_t f = 0; f < nf; ++f)
-  {
-    faceBin[f] = r.face_bin[f];
-    if (r.face_bin[f] >= 0)
-      faceBit[f] = bitOf[static_cast<std::size_t>(r.face_bin[f])];
-  }
-  out.cell_arrays.push_back({ "BinId", std::move(faceBin) });
-  out.cell_arrays.push_back({ "BitIndex", std::move(faceBit) });
+  out.cell_arrays = FaceBinArrays(r.face_bin, selected, rec.layout.centres.size());
   return out;
 }
