@@ -354,7 +354,9 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
       : privateMethod              ? 0.3
                                    : 0.1,
       1e-4,
-      privateMethod ? 1.0 : 0.45);
+      privateMethod                ? 1.0
+      : m.method == "geodesic-var" ? 0.9
+                                   : 0.45);
   }
   catch (const std::exception& ex)
   {

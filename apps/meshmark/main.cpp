@@ -313,8 +313,10 @@ int CmdEmbed(const Common& o,
   {
     throw CliError(kExitUsage, e.what());
   }
-  if (m.method != "normal-bins" && m.strength > 0.49)
+  if (m.method != "normal-bins" && m.method != "geodesic-var" && m.strength > 0.49)
     throw CliError(kExitUsage, "--strength: " + m.method + " takes a strength below 0.49");
+  if (m.method == "geodesic-var" && m.strength > 0.98)
+    throw CliError(kExitUsage, "--strength: geodesic-var takes a strength below 0.98");
   if (m.method == "normal-bins" && m.strength > 1)
     throw CliError(kExitUsage, "--strength: normal-bins takes Delta_max in (0, 1]");
   Variables v = MarkVariables(o, m, key);
@@ -349,8 +351,13 @@ int CmdEmbed(const Common& o,
   const auto t0 = std::chrono::steady_clock::now();
   Calibration cal;
   if (m.targetMrms > 0)
-    cal = CalibrateToMrms(
-      p, o, m.targetMrms, DefaultStrength(m.method), m.method == "normal-bins" ? 1.0 : 0.45);
+    cal = CalibrateToMrms(p,
+      o,
+      m.targetMrms,
+      DefaultStrength(m.method),
+      m.method == "normal-bins"    ? 1.0
+      : m.method == "geodesic-var" ? 0.9
+                                   : 0.45);
   RunPipeline(p, o);
   const double secs = Seconds(t0);
   auto* clean = vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0));

@@ -82,6 +82,11 @@ struct SublevelAreas
 };
 } // namespace
 
+double MaxGeodesicStrength(HistogramStatistic statistic)
+{
+  return statistic == HistogramStatistic::Mean ? 0.5 : 1.0;
+}
+
 GeodesicStrips BuildGeodesicStrips(const std::vector<double>& d,
   std::size_t num_strips,
   double trim,
@@ -318,8 +323,12 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   if (mesh.num_vertices < 4 * nstrips)
     throw InputError("mesh has " + std::to_string(mesh.num_vertices) + " vertices: too few for " +
                      std::to_string(nstrips) + " strips");
-  if (!(o.strength > 0 && o.strength < 0.5))
-    throw std::invalid_argument("geodesic strength must lie in (0, 0.5)");
+  // ProMean's strip mean lies in [0, 1]: 1/2 +- alpha needs alpha < 1/2.
+  // ProVar's second moment lies in [0, 1]: 1/3 +- alpha/3 allows alpha < 1.
+  const double max_strength = MaxGeodesicStrength(o.statistic);
+  if (!(o.strength > 0 && o.strength < max_strength))
+    throw std::invalid_argument(
+      "geodesic strength must lie in (0, " + std::to_string(max_strength) + ")");
   std::vector<int> wanted(nstrips);
   for (std::size_t i = 0; i < nstrips; ++i)
     wanted[assignment[i]] = bits[i] ? 1 : -1;
@@ -330,14 +339,14 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   const Placement place(mesh, o);
   const double neutral = NeutralStatistic(o.statistic);
   std::vector<double> boost(nstrips, 1.0);
-  // Per-vertex correction of the target: fast marching on the result (new
-  // triangle shapes, new obtuse splits, a slightly different source) does
-  // not give back exactly the distances the placement reached; each pass
-  // adds the difference it measured, a fixed-point iteration.
+  // Per-vertex correction of the goal: fast marching on the result (new
+  // triangle shapes, a slightly different source) does not give back
+  // exactly the distances the placement reached; each pass adds what it
+  // measured, in the result's own strips, a fixed-point iteration.
   std::vector<double> correction(mesh.num_vertices, 0.0);
   GeodesicEmbedResult res;
   SurfacePoint source = find_source(original);
-  std::vector<double> cur = original; // moves accumulate over the passes
+  std::vector<double> cur;
   std::size_t lastFailing = nstrips + 1;
 
   for (int pass = 0; pass < std::max(1, o.max_passes); ++pass)
@@ -365,6 +374,8 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
           DenormaliseInBin(o.statistic, MapNormalised(x, sol.k), s.Lower(b), s.Upper(b));
       }
     }
+    // Every pass places the vertices anew from the original surface.
+    cur = original;
     std::vector<char> pinned(mesh.num_vertices, 0);
     if (s.vmin >= 0)
       pinned[static_cast<std::size_t>(s.vmin)] = 1;
@@ -379,15 +390,21 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     auto visit = [&](const FastMarching::Front& f) -> double
     {
       const auto vi = static_cast<std::size_t>(f.vertex);
-      const double goal = target[vi] + correction[vi];
+      // The mark is an offset from the distance the front brings (the
+      // vertex still at its original place): the moves upstream shorten the
+      // marching's distances a little, more and more with the distance (on
+      // armadillo up to 0.24 strip widths at the far end). Chasing the
+      // original distances instead would spend the moves on that drift,
+      // which the blind reading does not see (its strips come from the
+      // result's own distances): twice the displacement, and strips left
+      // unreached where the moves hit their bound.
+      const double goal = f.distance + (target[vi] - d0[vi]) + correction[vi];
       // A reopened vertex stays where it is: the vertices accepted since
       // its move used that position.
       if (pinned[vi] || f.revisit || std::isnan(goal) || std::fabs(goal - f.distance) <= tol)
         return f.distance;
-      // From where the vertex is now (earlier passes moved it), at most
-      // max_step edges per pass and twice that from its original place.
+      // At most max_step shortest edges from its original place.
       const double x0[3] = { cur[3 * vi], cur[3 * vi + 1], cur[3 * vi + 2] };
-      const double* xorig = original.data() + 3 * vi;
       const double bound = o.max_step * place.min_edge[vi];
       double step = goal - f.distance, p[3], q[3], best[3] = { x0[0], x0[1], x0[2] };
       double bestErr = std::fabs(goal - f.distance), dBest = f.distance;
@@ -399,9 +416,7 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
           q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
         place.Project(q, p);
         int halvings = 0;
-        while (
-          (Dist(p, x0) > bound || Dist(p, xorig) > 2 * bound || !place.NoFlip(f.vertex, p, cur)) &&
-          halvings < 8)
+        while ((Dist(p, x0) > bound || !place.NoFlip(f.vertex, p, cur)) && halvings < 8)
         {
           step *= 0.5;
           for (int k = 0; k < 3; ++k)
@@ -469,15 +484,22 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     // push the strips that fell short harder.
     for (std::size_t b = 0; b < nstrips; ++b)
       if (wanted[b] * soft[b] < 0.5)
-        boost[b] = std::min({ boost[b] * 1.5, 3.0, 0.45 / o.strength });
+        boost[b] = std::min({ boost[b] * 1.5, 3.0, 0.9 * max_strength / o.strength });
     const double width = (s.dmax - s.dmin) / static_cast<double>(nstrips);
     // The correction may not exceed the mark itself (a strip width times
     // the strength): at small strengths it would otherwise chase the
     // marching's own noise and move vertices more than the mark needs.
     const double budget = std::min(0.5, 2 * o.strength) * width;
+    // What each vertex missed, as a fraction of its strip in the result's
+    // strips (the ones the blind reading uses) against the fraction wanted.
     for (std::size_t i = 0; i < mesh.num_vertices; ++i)
       if (!std::isnan(target[i]) && std::isfinite(dW[i]))
-        correction[i] = std::clamp(correction[i] + target[i] - dW[i], -budget, budget);
+      {
+        const auto b = static_cast<std::size_t>(s.strip_of[i]);
+        const double wR = sW.Upper(b) - sW.Lower(b), w0 = s.Upper(b) - s.Lower(b);
+        const double miss = ((target[i] - s.Lower(b)) / w0 - (dW[i] - sW.Lower(b)) / wR) * wR;
+        correction[i] = std::clamp(correction[i] + miss, -budget, budget);
+      }
     source = found;
   }
   return res;

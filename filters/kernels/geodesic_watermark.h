@@ -10,9 +10,14 @@
 // propagation direction; the point is projected back onto the original
 // triangles around the vertex (so it stays on the input surface), and s is
 // corrected from the distance that fast marching computes there from the
-// already accepted vertices (at most max_iterations steps). The move is
-// bounded by max_step times the shortest edge at the vertex, and halved
-// while any triangle around it would flip.
+// already accepted vertices (at most max_iterations steps). The goal is the
+// distance the front brings plus the mark's offset (mapped minus original
+// distance), not the original distance itself: the field the moved
+// vertices leave drifts a little, and the blind reading takes its strips
+// from the result's own distances. The move is bounded by max_step times
+// the shortest edge at the vertex, and halved while any triangle around it
+// would flip. Each pass places the vertices anew from the original
+// surface, with per-vertex corrections measured on the previous result.
 //
 // Strips: dmin and dmax are the distances below which the fractions trim
 // and 1 - trim of the surface's area lie (area-weighted quantiles, vertex
@@ -65,6 +70,9 @@ struct GeodesicStrips
   double Lower(std::size_t b) const { return bounds[b]; }
   double Upper(std::size_t b) const { return bounds[b + 1]; }
 };
+
+/// Strengths lie below this: 0.5 for ProMean, 1 for ProVar.
+double MaxGeodesicStrength(HistogramStatistic statistic);
 
 /// surface: the mesh the distances live on, for area quantiles of the
 /// piecewise-linear distance field (the method's choice: vertex moves
