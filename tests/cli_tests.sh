@@ -480,6 +480,26 @@ JSON
   grep -q 'NumberOfPoints="16"' "$WORK/h.vtp" || fail "histogram is not one point per bin"
 }
 
+case_geodesic_strength_limits() {
+  # ProMean's strip mean is 1/2 +- alpha (alpha < 0.5); ProVar's second
+  # moment is 1/3 +- alpha/3, so it takes strengths up to 0.98.
+  expect_exit 2 $MM embed --method geodesic-mean --strength 0.6 --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/g.vtp"
+  grep -q "below 0.49" "$WORK/err" || fail "no reason given for geodesic-mean 0.6"
+  expect_exit 2 $MM embed --method geodesic-var --strength 0.99 --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/g.vtp"
+  grep -q "below 0.98" "$WORK/err" || fail "no reason given for geodesic-var 0.99"
+  [ ! -e "$WORK/g.vtp" ] || fail "a refused embedding left an output"
+  expect_exit 0 $MM embed --method geodesic-var --strength 0.7 --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/camel.off" -o "$WORK/g.vtp" --json
+  [ "$(json_field .unreached_bits)" = 0 ] || fail "geodesic-var at 0.7 left strips unreached"
+  expect_exit 0 $MM extract --method geodesic-var --strength 0.7 --key-file "$WORK/key" \
+    -i "$WORK/g.vtp" --expect 0123456789abcdef --json
+  [ "$(json_field .ber)" = 0 ] || fail "geodesic-var at 0.7: BER $(json_field .ber)"
+  jq -e '[.soft[] | fabs] | add / length > 0.5' "$WORK/out" >/dev/null ||
+    fail "geodesic-var at 0.7: soft values far below the strength"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"

@@ -662,14 +662,10 @@ TEST(GeodesicWatermark, PreservesTheSurfaceBetterThanChoAtEqualRobustness)
         r[m].mrms,
         r[m].normal_degrees);
     }
-    // The claim holds on bunny00; on armadillo (coarser, with sharp
-    // creases) it does not in our implementation: sliding a vertex over a
-    // piecewise-flat, strongly curved surface turns its triangles more than
-    // Cho's radial scaling does, and the smallest strengths drown in the
-    // fast-marching noise between embedding and extraction. Measured and
-    // printed for both, asserted where it holds.
-    if (std::string(name) != "bunny00.off")
-      continue;
+    // The claim holds on both. (Before the placement took the mark as an
+    // offset from the front's distance it failed on armadillo: the moves
+    // went to the marching's drift and turned the triangles more than
+    // Cho's radial scaling.)
     EXPECT_LT(r["geodesic-mean"].mrms, r["cho-mean"].mrms) << name;
     EXPECT_LT(r["geodesic-var"].mrms, r["cho-var"].mrms) << name;
     EXPECT_LT(r["geodesic-mean"].normal_degrees, r["cho-mean"].normal_degrees) << name;
