@@ -429,6 +429,52 @@ TEST_P(GeodesicRoundTrip, CleanTransformedAndReorderedCopiesReadBack)
   EXPECT_EQ(reordered, 0.0);
 }
 
+TEST(GeodesicSource, SurfaceOfRevolutionPutsTheSourceOnItsAxis)
+{
+  // mushroom.off is a surface of revolution: e1 and e2 have the same
+  // moment, its frame may turn freely about e3, and a key direction in it
+  // moved with the embedding's own moves (59 of 64 strips unreached at
+  // strength 0.29 before this rule). The source now lies on e3, whatever
+  // the key; other meshes keep their key directions.
+  auto mush = meshmark_test::LoadMesh(meshmark_test::DataPath("mushroom.off"));
+  auto cow = meshmark_test::LoadMesh(meshmark_test::DataPath("cow.off"));
+  TriMesh m, c;
+  ASSERT_EQ(TrianglesFromPolyData(mush, m), "");
+  ASSERT_EQ(TrianglesFromPolyData(cow, c), "");
+  EXPECT_EQ(SymmetryAxis(ComputeMomentFrame(m.view())), 2);
+  EXPECT_EQ(SymmetryAxis(ComputeMomentFrame(c.view())), -1);
+  const double diag = mush->GetLength();
+  const auto p0 = SourceOf(mush, "key one");
+  const auto q0 = SourceOf(cow, "key one"), q1 = SourceOf(cow, "key two");
+  EXPECT_GT(std::hypot(q1[0] - q0[0], q1[1] - q0[1], q1[2] - q0[2]), 0.01 * cow->GetLength());
+  for (const char* key : { "key two", "key three" })
+  {
+    const auto p = SourceOf(mush, key);
+    EXPECT_LT(std::hypot(p[0] - p0[0], p[1] - p0[1], p[2] - p0[2]), 1e-9 * diag) << key;
+  }
+  for (const char* attack : { "noise:0.1", "simplify:50" })
+  {
+    const auto p = SourceOf(Attack(mush, attack), "key one");
+    EXPECT_LT(std::hypot(p[0] - p0[0], p[1] - p0[1], p[2] - p0[2]), 0.01 * diag) << attack;
+  }
+  // And the mark reads back from a copy in another pose and order.
+  for (int variant : { 0, 1 })
+  {
+    const std::string hex = meshmark_test::RandomPayload(77 + variant, 64);
+    const Marked mk = GeodesicEmbedMesh(mush, variant, "revolution key", hex);
+    const double ber = meshmark_test::Ber(
+      GeodesicExtractBits(
+        Attack(Attack(mk.mesh, "similarity", 5), "reorder", 6), variant, "revolution key"),
+      meshmark_test::HexToBitString(hex, 64));
+    std::printf("mushroom.off %s: %d strips unreached, BER after similarity + reorder %.4f\n",
+      variant ? "geodesic-var" : "geodesic-mean",
+      mk.unreached,
+      ber);
+    EXPECT_LE(ber * 64, mk.unreached + 1e-9);
+    EXPECT_LE(mk.unreached, 4);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(ClosedRealMeshes,
   GeodesicRoundTrip,
   ::testing::Combine(::testing::Values("bunny00.off", "camel.off", "cow.off", "elephant.off"),

@@ -47,6 +47,20 @@ bool LineTriangle(const double* o,
 }
 } // namespace
 
+std::string SymmetryWarning(int axis)
+{
+  if (axis == 0 || axis == 2)
+    return std::string("two principal moments of the mesh are alike (a surface of revolution?): "
+                       "its frame may turn freely about e") +
+           (axis == 0 ? "1" : "3") +
+           ", so the source lies on that axis instead of a key direction (the key still "
+           "drives the strips' bits)";
+  if (axis == 3)
+    return "the three principal moments of the mesh are alike: no direction is defined, the "
+           "source may move under small changes of the mesh";
+  return {};
+}
+
 SourceSearch FindGeodesicSource(const TriMeshView& m,
   const MomentFrame& frame,
   const std::string& key,
@@ -69,9 +83,19 @@ SourceSearch FindGeodesicSource(const TriMeshView& m,
   vtkNew<vtkIdList> cells;
   SourceSearch r;
   const double* c = frame.centre.data();
+  r.symmetry_axis = SymmetryAxis(frame);
+  const bool useAxis = r.symmetry_axis == 0 || r.symmetry_axis == 2;
   for (int attempt = 1; attempt <= max_attempts; ++attempt)
   {
-    const auto u = stream.NextUnitVector(); // in the aligned frame
+    auto u = stream.NextUnitVector(); // in the aligned frame
+    // On a surface of revolution: the symmetry axis first, key directions
+    // only if that line misses (an open mesh with a hole on the axis).
+    r.on_axis = useAxis && attempt == 1;
+    if (r.on_axis)
+    {
+      u = { 0, 0, 0 };
+      u[static_cast<std::size_t>(r.symmetry_axis)] = 1;
+    }
     double w[3];
     for (int k = 0; k < 3; ++k)
       w[k] = frame.axes[0][static_cast<std::size_t>(k)] * u[0] +

@@ -48,6 +48,8 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vecto
     vtkWarningMacro(<< "the mesh is not closed: " << frame.closing_faces
                     << " cone triangles close its holes for the moments; cropping or filling "
                        "those holes would move the source");
+  if (const std::string w = meshmark::SymmetryWarning(meshmark::SymmetryAxis(frame)); !w.empty())
+    vtkWarningMacro(<< w);
   const std::string key = this->Key;
   auto finder = [&](const std::vector<double>& p)
   {

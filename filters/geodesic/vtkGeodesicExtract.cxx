@@ -45,6 +45,8 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
   const meshmark::TriMeshView view{ xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3 };
   const meshmark::MomentFrame frame =
     meshmark::ComputeMomentFrame(view, static_cast<meshmark::MomentDomain>(this->Domain));
+  if (const std::string w = meshmark::SymmetryWarning(meshmark::SymmetryAxis(frame)); !w.empty())
+    vtkWarningMacro(<< w);
   std::vector<std::pair<bool, bool>> signs{ { false, false } };
   const bool weak1 = std::fabs(frame.skewness[0]) < this->SignMargin;
   const bool weak2 = std::fabs(frame.skewness[1]) < this->SignMargin;

@@ -61,6 +61,24 @@ std::array<double, 16> MomentFrame::Matrix() const
   return m;
 }
 
+int SymmetryAxis(const MomentFrame& f, double relative_gap)
+{
+  auto alike = [&](double a, double b)
+  {
+    const double hi = std::max(std::fabs(a), std::fabs(b));
+    return !(hi > 0) || std::fabs(a - b) < relative_gap * hi;
+  };
+  const bool a12 = alike(f.eigenvalues[0], f.eigenvalues[1]);
+  const bool a23 = alike(f.eigenvalues[1], f.eigenvalues[2]);
+  if (a12 && a23)
+    return 3;
+  if (a12)
+    return 2;
+  if (a23)
+    return 0;
+  return -1;
+}
+
 MomentFrame MomentFrame::WithSigns(bool flip1, bool flip2) const
 {
   MomentFrame f = *this;

@@ -57,6 +57,14 @@ struct MomentFrame
   MomentFrame WithSigns(bool flip1, bool flip2) const;
 };
 
+/// The axis the moments alone define when two principal moments (nearly)
+/// coincide, so that the frame may turn freely about it (a surface of
+/// revolution): 2 (e3) when e1 and e2 are alike, 0 (e1) when e2 and e3
+/// are; -1 when all three differ by at least relative_gap, 3 when all three
+/// are alike (no direction is defined). Alike: (larger - smaller) / larger
+/// below relative_gap.
+int SymmetryAxis(const MomentFrame& frame, double relative_gap = 0.05);
+
 /// What the moments need from the topology: the directed edges without an
 /// opposite (closed by cones), and whether a directed edge repeats.
 struct MomentTopology
