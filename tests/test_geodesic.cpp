@@ -475,6 +475,38 @@ TEST(GeodesicSource, SurfaceOfRevolutionPutsTheSourceOnItsAxis)
   }
 }
 
+TEST(GeodesicWatermark, RefusesWhenTheFrontReachesTooFewVertices)
+{
+  // teapot.js: 32 unwelded patches of 792 vertices in all; the front from
+  // a source reaches only its own patch. Embedding 64 strips there left 55
+  // unreached before this check; now it is an input error that says why.
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("teapot.js"));
+  TriMesh m;
+  ASSERT_EQ(TrianglesFromPolyData(pd, m), "");
+  ASSERT_GE(m.num_vertices(), 4u * 64u); // the plain vertex count would pass
+  auto onFirstFace = [&](const std::vector<double>& xyz)
+  {
+    SurfacePoint s;
+    s.face = 0;
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c)
+        s.point[static_cast<std::size_t>(c)] += xyz[3 * static_cast<std::size_t>(m.tri[k]) + c] / 3;
+    return s;
+  };
+  GeodesicOptions o;
+  const std::vector<std::uint8_t> bits(64, 1);
+  try
+  {
+    GeodesicEmbed(m.view(), bits, GeodesicStripAssignment("k", 64), o, onFirstFace);
+    ADD_FAILURE() << "no error for a mesh whose reached part is too small";
+  }
+  catch (const InputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("other connected components"), std::string::npos)
+      << e.what();
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(ClosedRealMeshes,
   GeodesicRoundTrip,
   ::testing::Combine(::testing::Values("bunny00.off", "camel.off", "cow.off", "elephant.off"),

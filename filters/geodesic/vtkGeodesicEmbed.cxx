@@ -59,6 +59,10 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vecto
   };
   meshmark::GeodesicEmbedResult r = meshmark::GeodesicEmbed(
     view, bits, meshmark::GeodesicStripAssignment(key, bits.size()), o, finder);
+  if (r.vertices_unreachable > 0)
+    vtkWarningMacro(<< r.vertices_unreachable << " of " << n
+                    << " vertices lie on connected components the front from the source never "
+                       "reaches: they carry no mark");
   if (r.strips_unreached > 0)
     vtkWarningMacro(<< r.strips_unreached << " of " << bits.size()
                     << " strips do not carry their bit after " << r.passes

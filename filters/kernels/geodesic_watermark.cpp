@@ -357,6 +357,25 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     if (!(s.dmax > s.dmin))
       throw InputError("geodesic embedding: the distances from the source span no range");
     const auto members = StripMembers(s);
+    if (pass == 0)
+    {
+      std::size_t inStrips = 0;
+      res.vertices_unreachable = 0;
+      for (std::size_t i = 0; i < mesh.num_vertices; ++i)
+      {
+        inStrips += s.strip_of[i] >= 0;
+        res.vertices_unreachable += !std::isfinite(d0[i]);
+      }
+      // Only the source's connected component is reached by the front.
+      if (inStrips < 4 * nstrips)
+        throw InputError(
+          "only " + std::to_string(inStrips) + " of " + std::to_string(mesh.num_vertices) +
+          " vertices lie in the strips the front from the source reaches" +
+          (res.vertices_unreachable ? " (" + std::to_string(res.vertices_unreachable) +
+                                        " lie on other connected components)"
+                                    : std::string()) +
+          ": too few for " + std::to_string(nstrips) + " strips");
+    }
     std::vector<double> target(mesh.num_vertices, std::numeric_limits<double>::quiet_NaN());
     std::vector<double> y;
     for (std::size_t b = 0; b < nstrips; ++b)

@@ -102,9 +102,10 @@ struct GeodesicEmbedResult
   std::vector<double> distance;   // geodesic distance on the result
   std::vector<double> strip_soft; // blind statistic per strip on the result
   int passes = 0;
-  std::size_t strips_unreached = 0;   // strips not carrying their bit at the end
-  std::size_t vertices_unreached = 0; // strip vertices short of their target
-  SurfacePoint source;                // the source the result is read from
+  std::size_t strips_unreached = 0;     // strips not carrying their bit at the end
+  std::size_t vertices_unreached = 0;   // strip vertices short of their target
+  std::size_t vertices_unreachable = 0; // on components the front never reaches
+  SurfacePoint source;                  // the source the result is read from
 };
 
 GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
