@@ -949,6 +949,13 @@ const std::vector<std::string>& Pipeline::Warnings() const
   return P->warnings;
 }
 
+void Pipeline::ClearMessages()
+{
+  for (auto& n : P->nodes)
+    n.errors->Clear();
+  P->warnings.clear();
+}
+
 void Pipeline::Run(bool progress)
 {
   std::vector<vtkSmartPointer<ProgressPrinter>> printers;

@@ -102,6 +102,9 @@ public:
   std::string StageType(const std::string& id) const;
   /// Warnings the stages emitted while running.
   const std::vector<std::string>& Warnings() const;
+  /// Forgets the errors and warnings of earlier updates (a calibration's
+  /// trial runs), so that the next Run reports only its own.
+  void ClearMessages();
 
 private:
   struct Impl;

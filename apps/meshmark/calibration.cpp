@@ -66,15 +66,20 @@ std::pair<double, int> ReduceWhileUnreached(const std::function<int(double)>& un
   double factor,
   int max_steps)
 {
+  // The count is noisy in the strength (a lower one may leave as many, the
+  // next none): every step is tried until one leaves none, and the
+  // strongest of those leaving the fewest is kept.
   int unreached = unreached_at(strength);
+  double tried = strength;
   for (int step = 0; step < max_steps && unreached > 0; ++step)
   {
-    const double lower = strength * factor;
-    const int u = unreached_at(lower);
-    if (u >= unreached)
-      break;
-    strength = lower;
-    unreached = u;
+    tried *= factor;
+    const int u = unreached_at(tried);
+    if (u < unreached)
+    {
+      strength = tried;
+      unreached = u;
+    }
   }
   return { strength, unreached };
 }

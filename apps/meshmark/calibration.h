@@ -30,9 +30,10 @@ Calibration CalibrateStrength(const std::function<double(double)>& distortion_at
 
 /// Past what a method can carry, more strength leaves more bits unreached
 /// (its own blind check after embedding says so) and reads worse. From the
-/// calibrated strength, step down by `factor` while that lowers the number
-/// of unreached bits (at most max_steps); returns the strength kept and its
-/// unreached bits. A lower strength stays within the distortion budget.
+/// calibrated strength, step down by `factor` until a strength leaves none
+/// (at most max_steps); returns the strongest of those tried that leaves the
+/// fewest, and its unreached bits. A lower strength stays within the
+/// distortion budget.
 std::pair<double, int> ReduceWhileUnreached(const std::function<int(double)>& unreached_at,
   double strength,
   double factor = 0.75,

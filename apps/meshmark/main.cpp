@@ -274,6 +274,10 @@ Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target, double 
       c.distortion = measure(c.strength);
     }
     embed->SetStrength(c.strength);
+    // The trial runs' warnings (strips unreached at strengths not kept)
+    // would mislead: the final run reports its own.
+    p.ClearMessages();
+    embed->Modified();
     return c;
   }
   catch (const std::runtime_error& e)
