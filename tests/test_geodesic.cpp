@@ -475,6 +475,38 @@ TEST(GeodesicSource, SurfaceOfRevolutionPutsTheSourceOnItsAxis)
   }
 }
 
+TEST(GeodesicWatermark, SignHypothesisDoesNotDependOnTheStrengthGiven)
+{
+  // man.off: e2's skewness is 0.009, so extraction tries both signs. With
+  // this key, ProMean embedded at 0.036 and read at the default strength
+  // (0.1) picked the wrong sign by the clipped mean of |soft| (BER 0.44).
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("man.off"));
+  const std::string hex = "0123456789abcdef";
+  const Marked mk = GeodesicEmbedMesh(pd, 0, "hyp key 4", hex, 0.036);
+  std::string first;
+  for (double a : { 0.036, 0.1, 0.4 })
+  {
+    vtkNew<vtkGeodesicExtract> x;
+    x->SetVariant(0);
+    x->SetKeyText("hyp key 4");
+    x->SetNumberOfBits(64);
+    x->SetStrength(a);
+    x->SetInputData(mk.mesh);
+    x->Update();
+    EXPECT_EQ(x->GetSignHypotheses(), 2);
+    const double ber =
+      meshmark_test::Ber(x->GetBitsString(), meshmark_test::HexToBitString(hex, 64));
+    std::printf("man.off geodesic-mean at 0.036, read at %.3f: BER %.4f (%d strips unreached)\n",
+      a,
+      ber,
+      mk.unreached);
+    EXPECT_LE(ber * 64, mk.unreached + 1e-9) << a;
+    if (first.empty())
+      first = x->GetBitsString();
+    EXPECT_EQ(x->GetBitsString(), first) << a;
+  }
+}
+
 TEST(GeodesicWatermark, RefusesWhenTheFrontReachesTooFewVertices)
 {
   // teapot.js: 32 unwelded patches of 792 vertices in all; the front from

@@ -57,25 +57,44 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
   if (weak1 && weak2)
     signs.push_back({ true, true });
   const auto assignment = meshmark::GeodesicStripAssignment(this->Key, nbits);
-  ExtractOutput best;
-  double bestConfidence = -1;
+  // Every hypothesis is read, then scored by the mean of min(|soft| / c, 1)
+  // with c the median |soft| over all hypotheses together: the right frame
+  // has most strips near the mark's strength, a wrong one scattered natural
+  // values, mostly below it. Dividing by c makes the choice independent of
+  // the Strength given here (a clip at |soft| = 1 was not: man.off, ProMean
+  // embedded at 0.036 and read at the default 0.1, picked the wrong sign of
+  // e2, BER 0.44-0.52), and unlike a pure concentration score (mean / rms
+  // of |soft|) it keeps choosing right when an attack scatters the mark
+  // (bunny00 ProVar after noise 0.5 %: 0.02 against 0.11).
+  std::vector<meshmark::GeodesicExtractResult> reads;
+  std::vector<double> pooled;
   for (const auto& [f1, f2] : signs)
   {
     const auto src = meshmark::FindGeodesicSource(view, frame.WithSigns(f1, f2), this->Key).source;
-    meshmark::GeodesicExtractResult r = meshmark::GeodesicExtract(view, src, assignment, o);
+    reads.push_back(meshmark::GeodesicExtract(view, src, assignment, o));
+    for (double v : reads.back().soft)
+      pooled.push_back(std::fabs(v));
+  }
+  std::nth_element(
+    pooled.begin(), pooled.begin() + static_cast<std::ptrdiff_t>(pooled.size() / 2), pooled.end());
+  const double scale = pooled.empty() ? 0 : pooled[pooled.size() / 2];
+  std::size_t chosen = 0;
+  double bestConfidence = -1;
+  for (std::size_t h = 0; h < reads.size(); ++h)
+  {
     double confidence = 0;
-    for (double s : r.soft)
-      confidence += std::min(std::fabs(s), 1.0);
-    confidence /= static_cast<double>(std::max<std::size_t>(1, r.soft.size()));
+    for (double v : reads[h].soft)
+      confidence += scale > 0 ? std::min(std::fabs(v) / scale, 1.0) : 0.0;
     if (confidence > bestConfidence)
     {
       bestConfidence = confidence;
-      best.soft = std::move(r.soft);
-      best.vertex_bin = std::move(r.strip_of);
-      best.extra_arrays.clear();
-      best.extra_arrays.push_back({ "GeodesicDistance", std::move(r.distance) });
+      chosen = h;
     }
   }
+  ExtractOutput best;
+  best.soft = std::move(reads[chosen].soft);
+  best.vertex_bin = std::move(reads[chosen].strip_of);
+  best.extra_arrays.push_back({ "GeodesicDistance", std::move(reads[chosen].distance) });
   this->SignHypotheses = static_cast<int>(signs.size());
   best.region_array = "StripId";
   return best;

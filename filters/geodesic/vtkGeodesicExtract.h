@@ -8,8 +8,9 @@
  * Sign hypotheses: where the third-order moment along e1 or e2 is close to
  * zero (|skewness| < SignMargin), a small attack may have flipped that
  * axis; every such sign is then tried (up to four frames, each with its own
- * source) and the frame whose soft values are the most confident (largest
- * mean of min(|soft|, 1)) is kept. The output has StripId and
+ * source) and the frame with the largest mean of min(|soft| / c, 1) is
+ * kept, c the median |soft| over all frames tried (so the choice does not
+ * depend on the Strength given). The output has StripId and
  * GeodesicDistance for the frame kept, and field data
  * GeodesicSignHypotheses (how many were tried).
  */
