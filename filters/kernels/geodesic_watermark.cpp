@@ -430,7 +430,12 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
       double prevStep = 0, prevD = f.distance;
       for (int it = 0; it < o.max_iterations; ++it)
       {
-        step = std::clamp(step, -bound, bound);
+        // Held at the bound twice in a row: the same point again, so the
+        // remaining iterations would only repeat it.
+        const double clamped = std::clamp(step, -bound, bound);
+        if (clamped != step && it > 0 && clamped == prevStep)
+          break;
+        step = clamped;
         for (int k = 0; k < 3; ++k)
           q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
         place.Project(q, p);
