@@ -9,8 +9,11 @@
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 
+#include <benchmark/benchmark.h>
+
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <string>
 
 namespace meshmark_bench
@@ -35,5 +38,26 @@ inline vtkSmartPointer<vtkPolyData> LoadMesh(int i)
     std::exit(1);
   }
   return mesh;
+}
+
+/// A benchmark's fixture for mesh i: made by make(i) on first use, then
+/// kept for the run (one cache per fixture type).
+template<class Fixture>
+Fixture& Cached(int i, Fixture (*make)(int))
+{
+  static std::map<int, Fixture> cache;
+  auto it = cache.find(i);
+  if (it == cache.end())
+    it = cache.emplace(i, make(i)).first;
+  return it->second;
+}
+
+/// Labels a benchmark with mesh i's name and vertex count, also as the
+/// "vertices" counter.
+inline void Label(benchmark::State& state, int i, vtkPolyData* mesh)
+{
+  state.SetLabel(
+    std::string(kMeshes[i]) + " " + std::to_string(mesh->GetNumberOfPoints()) + " vertices");
+  state.counters["vertices"] = static_cast<double>(mesh->GetNumberOfPoints());
 }
 } // namespace meshmark_bench

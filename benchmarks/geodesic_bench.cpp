@@ -21,7 +21,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 #include <string>
 
 namespace
@@ -35,12 +34,8 @@ struct Loaded
   vtkSmartPointer<vtkPolyData> marked[2]; // geodesic-mean, geodesic-var
 };
 
-Loaded& Get(int i)
+Loaded Make(int i)
 {
-  static std::map<int, Loaded> cache;
-  auto it = cache.find(i);
-  if (it != cache.end())
-    return it->second;
   Loaded l;
   l.mesh = meshmark_bench::LoadMesh(i);
   if (!meshmark::TrianglesFromPolyData(l.mesh, l.tri).empty())
@@ -59,14 +54,17 @@ Loaded& Get(int i)
     l.marked[v] = vtkSmartPointer<vtkPolyData>::New();
     l.marked[v]->DeepCopy(e->GetOutput());
   }
-  return cache[i] = l;
+  return l;
+}
+
+Loaded& Get(int i)
+{
+  return meshmark_bench::Cached(i, Make);
 }
 
 void Label(benchmark::State& state, int i)
 {
-  state.SetLabel(
-    std::string(kMeshes[i]) + " " + std::to_string(Get(i).mesh->GetNumberOfPoints()) + " vertices");
-  state.counters["vertices"] = static_cast<double>(Get(i).mesh->GetNumberOfPoints());
+  meshmark_bench::Label(state, i, Get(i).mesh);
 }
 
 meshmark::SurfacePoint VertexSource(const meshmark::TriMesh& m)

@@ -17,7 +17,6 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
-#include <map>
 #include <string>
 #include <unistd.h>
 
@@ -35,12 +34,8 @@ struct Loaded
   vtkSmartPointer<vtkPolyData> mesh, moved;
 };
 
-Loaded& Get(int i)
+Loaded Make(int i)
 {
-  static std::map<int, Loaded> cache;
-  auto it = cache.find(i);
-  if (it != cache.end())
-    return it->second;
   Loaded l;
   l.mesh = meshmark_bench::LoadMesh(i);
   vtkNew<vtkNormalBinEmbed> e;
@@ -59,13 +54,17 @@ Loaded& Get(int i)
     meshmark::ApplySimilarity(x, 1, s);
     l.moved->GetPoints()->SetPoint(p, x);
   }
-  return cache[i] = l;
+  return l;
+}
+
+Loaded& Get(int i)
+{
+  return meshmark_bench::Cached(i, Make);
 }
 
 void Label(benchmark::State& state, int i)
 {
-  state.SetLabel(std::string(kMeshes[i]) + ", " + std::to_string(Get(i).mesh->GetNumberOfPoints()) +
-                 " vertices");
+  meshmark_bench::Label(state, i, Get(i).mesh);
 }
 
 void BM_NormalBinEmbed(benchmark::State& state)

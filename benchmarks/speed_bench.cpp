@@ -19,7 +19,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 #include <string>
 #include <unistd.h>
 
@@ -34,12 +33,8 @@ struct Loaded
   std::string vtp;                     // the mesh as meshmark writes it
 };
 
-Loaded& Get(int i)
+Loaded Make(int i)
 {
-  static std::map<int, Loaded> cache;
-  auto it = cache.find(i);
-  if (it != cache.end())
-    return it->second;
   Loaded l;
   l.mesh = meshmark_bench::LoadMesh(i);
   l.vtp = "/tmp/meshmark-bench-" + std::to_string(getpid()) + "-" + std::to_string(i) + ".vtp";
@@ -51,14 +46,17 @@ Loaded& Get(int i)
   e->Update();
   l.marked = vtkSmartPointer<vtkPolyData>::New();
   l.marked->DeepCopy(e->GetOutput());
-  return cache[i] = l;
+  return l;
+}
+
+Loaded& Get(int i)
+{
+  return meshmark_bench::Cached(i, Make);
 }
 
 void Label(benchmark::State& state, int i)
 {
-  state.SetLabel(
-    std::string(kMeshes[i]) + " " + std::to_string(Get(i).mesh->GetNumberOfPoints()) + " vertices");
-  state.counters["vertices"] = static_cast<double>(Get(i).mesh->GetNumberOfPoints());
+  meshmark_bench::Label(state, i, Get(i).mesh);
 }
 
 void BM_ReadVtp(benchmark::State& state)

@@ -312,7 +312,6 @@ TEST(NormalBinRecord, HoldsAllBinsNeverTheKeyAndRejectsBadRecords)
 TEST(NormalBinLayout, EqualRegionsPutEveryCentreOfMassOnTheYAxis)
 {
   const Oriented om("bunny00.off", 32, 20);
-  const TriMesh& m = om.mesh;
   const TriMeshView v = om.view();
   const auto& centres = om.centres;
   const auto& radii = om.radii;
@@ -393,7 +392,6 @@ TEST(NormalBinEmbed, KeepsTheConstraintsAndIsDeterministic)
 TEST(NormalBinLayout, StableBinsAndAvoidedBinsAreNotEligible)
 {
   const Oriented om("cow.off", 100, 10);
-  const TriMesh& m = om.mesh;
   const TriMeshView v = om.view();
   const auto& centres = om.centres;
   const auto& radii = om.radii;

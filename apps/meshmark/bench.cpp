@@ -346,17 +346,8 @@ nlohmann::json RunCell(const Config& c, const Cell& x, vtkPolyData* original)
   Calibration cal;
   try
   {
-    // Method II moves vertices less at equal alpha: it starts higher.
-    cal = CalibrateStrength(distortion,
-      op.target,
-      m.method == "cho-mean"       ? 0.02
-      : m.method == "geodesic-var" ? 0.2
-      : privateMethod              ? 0.3
-                                   : 0.1,
-      1e-4,
-      privateMethod                ? 1.0
-      : m.method == "geodesic-var" ? 0.9
-                                   : 0.45);
+    cal = CalibrateStrength(
+      distortion, op.target, DefaultStrength(m.method), 1e-4, CalibrationCeiling(m.method));
   }
   catch (const std::exception& ex)
   {

@@ -61,6 +61,29 @@ Calibration CalibrateStrength(const std::function<double(double)>& distortion_at
   return best;
 }
 
+double DefaultStrength(const std::string& method)
+{
+  if (method == "normal-bins")
+    return 0.3;
+  if (method == "geodesic-var")
+    return 0.2;
+  return method == "cho-mean" ? 0.02 : 0.1;
+}
+
+double MaxStrength(const std::string& method)
+{
+  if (method == "normal-bins")
+    return 1.0;
+  return method == "geodesic-var" ? 0.98 : 0.49;
+}
+
+double CalibrationCeiling(const std::string& method)
+{
+  if (method == "normal-bins")
+    return 1.0;
+  return method == "geodesic-var" ? 0.9 : 0.45;
+}
+
 std::pair<double, int> ReduceWhileUnreached(const std::function<int(double)>& unreached_at,
   double strength,
   double factor,

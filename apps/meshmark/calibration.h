@@ -4,11 +4,23 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace meshmark
 {
+/// A method's default strength (where calibration starts): cho-mean 0.02,
+/// cho-var and geodesic-mean 0.1, geodesic-var 0.2, normal-bins 0.3.
+double DefaultStrength(const std::string& method);
+/// The largest strength a method takes: 0.49 for the Cho methods and
+/// ProMean (a statistic of 1/2 +- alpha), 0.98 for ProVar (1/3 +- alpha/3),
+/// 1 for normal-bins (Delta_max).
+double MaxStrength(const std::string& method);
+/// The top of the calibration search: 0.45, 0.9 for ProVar, 1 for
+/// normal-bins.
+double CalibrationCeiling(const std::string& method);
+
 struct Calibration
 {
   double strength = 0; // the largest strength found whose distortion <= target

@@ -25,6 +25,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 
@@ -140,15 +141,6 @@ void AddNormalBinsEmbed(CLI::App* c, MarkOptions& m)
      m.optimiser,
      "normal-bins: nlopt algorithm (neldermead default, sbplx, cobyla, bobyqa, praxis)")
     ->check(CLI::IsMember({ "neldermead", "sbplx", "cobyla", "bobyqa", "praxis" }));
-}
-
-double DefaultStrength(const std::string& method)
-{
-  if (method == "normal-bins")
-    return 0.3;
-  if (method == "geodesic-var")
-    return 0.2;
-  return method.rfind("geodesic-", 0) == 0 ? 0.1 : method == "cho-var" ? 0.1 : 0.02;
 }
 
 Variables MarkVariables(const Common& o, const MarkOptions& m, const std::string& key)
@@ -317,12 +309,14 @@ int CmdEmbed(const Common& o,
   {
     throw CliError(kExitUsage, e.what());
   }
-  if (m.method != "normal-bins" && m.method != "geodesic-var" && m.strength > 0.49)
-    throw CliError(kExitUsage, "--strength: " + m.method + " takes a strength below 0.49");
-  if (m.method == "geodesic-var" && m.strength > 0.98)
-    throw CliError(kExitUsage, "--strength: geodesic-var takes a strength below 0.98");
-  if (m.method == "normal-bins" && m.strength > 1)
-    throw CliError(kExitUsage, "--strength: normal-bins takes Delta_max in (0, 1]");
+  if (m.strength > MaxStrength(m.method))
+  {
+    char most[32];
+    std::snprintf(most, sizeof most, "%g", MaxStrength(m.method));
+    throw CliError(kExitUsage,
+      m.method == "normal-bins" ? std::string("--strength: normal-bins takes Delta_max in (0, 1]")
+                                : "--strength: " + m.method + " takes a strength below " + most);
+  }
   Variables v = MarkVariables(o, m, key);
   if (m.method == "normal-bins")
   {
@@ -355,13 +349,8 @@ int CmdEmbed(const Common& o,
   const auto t0 = std::chrono::steady_clock::now();
   Calibration cal;
   if (m.targetMrms > 0)
-    cal = CalibrateToMrms(p,
-      o,
-      m.targetMrms,
-      DefaultStrength(m.method),
-      m.method == "normal-bins"    ? 1.0
-      : m.method == "geodesic-var" ? 0.9
-                                   : 0.45);
+    cal =
+      CalibrateToMrms(p, o, m.targetMrms, DefaultStrength(m.method), CalibrationCeiling(m.method));
   RunPipeline(p, o);
   const double secs = Seconds(t0);
   auto* clean = vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0));

@@ -47,8 +47,9 @@ bool LineTriangle(const double* o,
 }
 } // namespace
 
-std::string SymmetryWarning(int axis)
+std::string SymmetryWarning(const MomentFrame& frame)
 {
+  const int axis = SymmetryAxis(frame);
   if (axis == 0 || axis == 2)
     return std::string("two principal moments of the mesh are alike (a surface of revolution?): "
                        "its frame may turn freely about e") +
@@ -83,18 +84,17 @@ SourceSearch FindGeodesicSource(const TriMeshView& m,
   vtkNew<vtkIdList> cells;
   SourceSearch r;
   const double* c = frame.centre.data();
-  r.symmetry_axis = SymmetryAxis(frame);
-  const bool useAxis = r.symmetry_axis == 0 || r.symmetry_axis == 2;
+  const int axis = SymmetryAxis(frame);
+  const bool useAxis = axis == 0 || axis == 2;
   for (int attempt = 1; attempt <= max_attempts; ++attempt)
   {
     auto u = stream.NextUnitVector(); // in the aligned frame
     // On a surface of revolution: the symmetry axis first, key directions
     // only if that line misses (an open mesh with a hole on the axis).
-    r.on_axis = useAxis && attempt == 1;
-    if (r.on_axis)
+    if (useAxis && attempt == 1)
     {
       u = { 0, 0, 0 };
-      u[static_cast<std::size_t>(r.symmetry_axis)] = 1;
+      u[static_cast<std::size_t>(axis)] = 1;
     }
     double w[3];
     for (int k = 0; k < 3; ++k)

@@ -24,9 +24,11 @@ struct SourceSearch
   std::array<double, 3> direction{}; // world direction of the line used
   double t = 0;                      // source = centre + t direction
   int attempts = 0;                  // directions drawn
-  int symmetry_axis = -1;            // SymmetryAxis of the frame
-  bool on_axis = false;              // the line is that axis, not a key direction
 };
+
+/// What a filter warns when the frame has a symmetry axis (SymmetryAxis;
+/// empty if it has none).
+std::string SymmetryWarning(const MomentFrame& frame);
 
 /// When two principal moments coincide (SymmetryAxis 0 or 2: a surface of
 /// revolution), the frame's turn about the remaining axis is undefined and
@@ -34,9 +36,6 @@ struct SourceSearch
 /// line is then that axis itself (sign-free, as the farthest intersection
 /// is), and the key drives only the strips' bits.
 /// Throws InputError when no direction of max_attempts meets the surface.
-/// What a filter warns when the frame has a symmetry axis (empty if not).
-std::string SymmetryWarning(int symmetry_axis);
-
 SourceSearch FindGeodesicSource(const TriMeshView& mesh,
   const MomentFrame& frame,
   const std::string& key,

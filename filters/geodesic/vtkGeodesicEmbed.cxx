@@ -48,7 +48,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vecto
     vtkWarningMacro(<< "the mesh is not closed: " << frame.closing_faces
                     << " cone triangles close its holes for the moments; cropping or filling "
                        "those holes would move the source");
-  if (const std::string w = meshmark::SymmetryWarning(meshmark::SymmetryAxis(frame)); !w.empty())
+  if (const std::string w = meshmark::SymmetryWarning(frame); !w.empty())
     vtkWarningMacro(<< w);
   const std::string key = this->Key;
   auto finder = [&](const std::vector<double>& p)

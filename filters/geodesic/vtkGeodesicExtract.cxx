@@ -45,7 +45,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
   const meshmark::TriMeshView view{ xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3 };
   const meshmark::MomentFrame frame =
     meshmark::ComputeMomentFrame(view, static_cast<meshmark::MomentDomain>(this->Domain));
-  if (const std::string w = meshmark::SymmetryWarning(meshmark::SymmetryAxis(frame)); !w.empty())
+  if (const std::string w = meshmark::SymmetryWarning(frame); !w.empty())
     vtkWarningMacro(<< w);
   std::vector<std::pair<bool, bool>> signs{ { false, false } };
   const bool weak1 = std::fabs(frame.skewness[0]) < this->SignMargin;

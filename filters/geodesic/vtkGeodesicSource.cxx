@@ -60,7 +60,7 @@ int vtkGeodesicSource::RequestData(vtkInformation*,
     const auto frame =
       meshmark::ComputeMomentFrame(mesh.view(), static_cast<meshmark::MomentDomain>(this->Domain));
     s = meshmark::FindGeodesicSource(mesh.view(), frame, this->Key);
-    if (const std::string w = meshmark::SymmetryWarning(s.symmetry_axis); !w.empty())
+    if (const std::string w = meshmark::SymmetryWarning(frame); !w.empty())
       vtkWarningMacro(<< w);
   }
   catch (const std::exception& e)

@@ -320,9 +320,6 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   const std::size_t nstrips = bits.size();
   if (nstrips == 0 || assignment.size() != nstrips)
     throw std::invalid_argument("geodesic embedding: bits and strip assignment differ in size");
-  if (mesh.num_vertices < 4 * nstrips)
-    throw InputError("mesh has " + std::to_string(mesh.num_vertices) + " vertices: too few for " +
-                     std::to_string(nstrips) + " strips");
   // ProMean's strip mean lies in [0, 1]: 1/2 +- alpha needs alpha < 1/2.
   // ProVar's second moment lies in [0, 1]: 1/3 +- alpha/3 allows alpha < 1.
   const double max_strength = MaxGeodesicStrength(o.statistic);
@@ -366,7 +363,8 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
         inStrips += s.strip_of[i] >= 0;
         res.vertices_unreachable += !std::isfinite(d0[i]);
       }
-      // Only the source's connected component is reached by the front.
+      // At least 4 vertices per strip, on the source's connected component
+      // (the only one the front reaches).
       if (inStrips < 4 * nstrips)
         throw InputError(
           "only " + std::to_string(inStrips) + " of " + std::to_string(mesh.num_vertices) +
