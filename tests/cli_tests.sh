@@ -500,6 +500,31 @@ case_geodesic_strength_limits() {
     fail "geodesic-var at 0.7: soft values far below the strength"
 }
 
+case_pinned_outputs() {
+  # One marked mesh per method and variant, on a fetched mesh with a fixed
+  # key: their SHA-256 must stay what tests/pinned_outputs.txt records
+  # (MESHMARK_PIN_UPDATE=1 rewrites the file instead, to review in a diff).
+  local pins="$SRC/../tests/pinned_outputs.txt" new="$WORK/pins" bad=0
+  printf 'pinned key' >"$WORK/pkey"
+  grep '^#' "$pins" >"$new"
+  while read -r label want opts; do
+    case "$label" in '#'* | '') continue ;; esac
+    local extra=()
+    case "$opts" in *normal-bins*) extra=(--record "$WORK/$label.json") ;; esac
+    # shellcheck disable=SC2086
+    expect_exit 0 $MM embed $opts "${extra[@]}" --key-file "$WORK/pkey" --message pin \
+      -i "$DATA/cow.off" -o "$WORK/$label.vtp"
+    local got; got=$(sha256sum "$WORK/$label.vtp" | cut -d' ' -f1)
+    printf '%-23s %s  %s\n' "$label" "$got" "$opts" >>"$new"
+    if [ "$got" != "$want" ]; then
+      echo "pinned output changed: $label ($opts): $got, pinned $want" >&2
+      bad=1
+    fi
+  done < <(grep -v '^#' "$pins")
+  if [ "${MESHMARK_PIN_UPDATE:-}" = 1 ]; then cp "$new" "$pins"; return 0; fi
+  [ "$bad" = 0 ] || fail "pinned outputs changed (see above)"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"
