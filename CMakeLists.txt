@@ -84,6 +84,7 @@ vtk_module_build(
   LICENSE_DESTINATION share/licenses/meshmark)
 
 add_subdirectory(pipelines)
+add_subdirectory(evaluation)
 add_subdirectory(apps)
 
 if(MESHMARK_BUILD_TESTS)

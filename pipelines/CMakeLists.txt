@@ -10,10 +10,12 @@ configure_file(shipped_pipelines.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shipped_pipe
 
 add_library(meshmark_pipelines STATIC
   pipeline.cpp
+  stages.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shipped_pipelines.cpp)
 target_include_directories(meshmark_pipelines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_pipelines
   PUBLIC nlohmann_json::nlohmann_json
   PUBLIC VTK::CommonCore
-  PRIVATE MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Geodesic MeshMark::NormalBins meshmark_kernels
+  PUBLIC meshmark_kernels
+  PRIVATE MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins
   VTK::CommonExecutionModel)

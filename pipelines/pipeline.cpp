@@ -1,38 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "pipeline.h"
 
-#include "normal_bin_watermark.h"
+#include "stage_registry.h"
 #include "vtkAlgorithm.h"
 #include "vtkAlgorithmOutput.h"
 #include "vtkCallbackCommand.h"
-#include "vtkChoEmbed.h"
-#include "vtkChoExtract.h"
-#include "vtkClusterAttack.h"
-#include "vtkCropAttack.h"
-#include "vtkFastMarchingGeodesic.h"
-#include "vtkGeodesicEmbed.h"
-#include "vtkGeodesicExtract.h"
-#include "vtkGeodesicStrips.h"
 #include "vtkMeshMarkErrorObserver.h"
-#include "vtkMeshMarkReader.h"
-#include "vtkMeshMarkWriter.h"
-#include "vtkMeshSanitize.h"
-#include "vtkMomentAlignment.h"
-#include "vtkNew.h"
-#include "vtkNoiseAttack.h"
-#include "vtkNormalBinEmbed.h"
-#include "vtkNormalBinExtract.h"
-#include "vtkNormalBinning.h"
-#include "vtkNormalConsistency.h"
-#include "vtkQuantizeAttack.h"
-#include "vtkRemeshAttack.h"
-#include "vtkReorderAttack.h"
-#include "vtkSimilarityAttack.h"
-#include "vtkSimplifyAttack.h"
-#include "vtkSincSmoothAttack.h"
 #include "vtkSmartPointer.h"
-#include "vtkSmoothAttack.h"
-#include "vtkSubdivideAttack.h"
 
 #include <chrono>
 #include <cmath>
@@ -46,627 +20,30 @@ namespace meshmark
 {
 namespace
 {
-using Setter = std::function<void(vtkAlgorithm*, const std::string&)>;
+using detail::StageEntry;
 
-struct Param
-{
-  ParamInfo info;
-  Setter set;
-};
-
-struct StageDef
-{
-  StageInfo info;
-  std::function<vtkSmartPointer<vtkAlgorithm>()> make;
-  std::map<std::string, Param> params;
-  RunError::Kind failure = RunError::Processing;
-};
-
-[[noreturn]] void BadValue(const std::string& value, const char* what)
-{
-  throw std::invalid_argument("'" + value + "' is not " + what);
-}
-
-double ToNumber(const std::string& v)
-{
-  std::size_t used = 0;
-  double d;
-  try
-  {
-    d = std::stod(v, &used);
-  }
-  catch (...)
-  {
-    BadValue(v, "a number");
-  }
-  if (used != v.size() || !std::isfinite(d))
-    BadValue(v, "a finite number");
-  return d;
-}
-
-long long ToInteger(const std::string& v)
-{
-  std::size_t used = 0;
-  long long i;
-  try
-  {
-    i = std::stoll(v, &used);
-  }
-  catch (...)
-  {
-    BadValue(v, "an integer");
-  }
-  if (used != v.size())
-    BadValue(v, "an integer");
-  return i;
-}
-
-bool ToBool(const std::string& v)
-{
-  if (v == "true" || v == "1" || v == "yes" || v == "on")
-    return true;
-  if (v == "false" || v == "0" || v == "no" || v == "off" || v.empty())
-    return false;
-  BadValue(v, "a boolean (true/false)");
-}
-
-template<typename T>
-T* As(vtkAlgorithm* a)
-{
-  return static_cast<T*>(a);
-}
-
-// Registry helpers: typed parameters bound to a filter's setter.
-template<typename T>
-Param NumberParam(const char* name, const char* help, void (T::*set)(double))
-{
-  return { { name, "number", help },
-    [set](vtkAlgorithm* a, const std::string& v) { (As<T>(a)->*set)(ToNumber(v)); } };
-}
-template<typename T>
-Param IntParam(const char* name, const char* help, void (T::*set)(int))
-{
-  return { { name, "integer", help }, [set](vtkAlgorithm* a, const std::string& v) {
-            (As<T>(a)->*set)(static_cast<int>(ToInteger(v)));
-          } };
-}
-template<typename T>
-Param SeedParam(void (T::*set)(vtkTypeUInt64))
-{
-  return { { "seed", "integer", "seed of the attack's randomness" },
-    [set](vtkAlgorithm* a, const std::string& v)
-    {
-      const long long s = ToInteger(v);
-      if (s < 0)
-        BadValue(v, "a seed (a non-negative integer)");
-      (As<T>(a)->*set)(static_cast<vtkTypeUInt64>(s));
-    } };
-}
-template<typename T>
-Param BoolParam(const char* name, const char* help, void (T::*set)(bool))
-{
-  return { { name, "boolean", help },
-    [set](vtkAlgorithm* a, const std::string& v) { (As<T>(a)->*set)(ToBool(v)); } };
-}
-
-template<typename T>
-void AddEmbedParams(StageDef& s)
-{
-  s.params["key"] = { { "key", "secret", "the secret key (bytes)" },
-    [](vtkAlgorithm* a, const std::string& v) { As<T>(a)->SetKeyBytes(v); } };
-  s.params["payload"] = { { "payload", "string", "payload in hex" },
-    [](vtkAlgorithm* a, const std::string& v) { As<T>(a)->SetPayloadHex(v.c_str()); } };
-  s.params["bits"] =
-    IntParam<T>("bits", "number of raw embedded bits N (default 64)", &T::SetNumberOfBits);
-  s.params["ecc"] =
-    BoolParam<T>("ecc", "error correction: CRC-16 + convolutional code", &T::SetErrorCorrection);
-  s.params["strength"] = NumberParam<T>("strength", "method strength", &T::SetStrength);
-  s.params["diagnostics"] =
-    BoolParam<T>("diagnostics", "fill output port 1 with diagnostic arrays", &T::SetDiagnostics);
-}
-
-template<typename T>
-void AddExtractParams(StageDef& s)
-{
-  s.params["key"] = { { "key", "secret", "the secret key (bytes)" },
-    [](vtkAlgorithm* a, const std::string& v) { As<T>(a)->SetKeyBytes(v); } };
-  s.params["bits"] =
-    IntParam<T>("bits", "number of raw embedded bits N (default 64)", &T::SetNumberOfBits);
-  s.params["ecc"] =
-    BoolParam<T>("ecc", "decode the error-correcting layer", &T::SetErrorCorrection);
-  s.params["strength"] =
-    NumberParam<T>("strength", "strength used at embedding (scales soft values)", &T::SetStrength);
-}
-
-std::map<std::string, StageDef> MakeRegistry()
-{
-  std::map<std::string, StageDef> r;
-  {
-    StageDef s;
-    s.info = { "read",
-      std::string("read a mesh file (") + vtkMeshMarkReader::SupportedExtensions() + ")",
-      true,
-      {} };
-    s.make = [] { return vtkSmartPointer<vtkMeshMarkReader>::New(); };
-    s.params["file"] = { { "file", "string", "file to read" },
-      [](vtkAlgorithm* a, const std::string& v)
-      { As<vtkMeshMarkReader>(a)->SetFileName(v.c_str()); } };
-    s.failure = RunError::Input;
-    r["read"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "write",
-      std::string("write a mesh file atomically (") + vtkMeshMarkWriter::SupportedExtensions() +
-        ")",
-      false,
-      {} };
-    s.make = [] { return vtkSmartPointer<vtkMeshMarkWriter>::New(); };
-    s.params["file"] = { { "file", "string", "file to write" },
-      [](vtkAlgorithm* a, const std::string& v)
-      { As<vtkMeshMarkWriter>(a)->SetFileName(v.c_str()); } };
-    s.failure = RunError::Output;
-    r["write"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "sanitize",
-      "triangulate; drop degenerate and duplicate faces and unreferenced vertices",
-      false,
-      {} };
-    s.make = [] { return vtkSmartPointer<vtkMeshSanitize>::New(); };
-    s.params["merge_points"] = BoolParam<vtkMeshSanitize>("merge_points",
-      "merge coincident vertices (default false)",
-      &vtkMeshSanitize::SetMergePoints);
-    s.params["merge_tolerance"] = NumberParam<vtkMeshSanitize>("merge_tolerance",
-      "merge distance as a fraction of the bounding-box diagonal (default 0)",
-      &vtkMeshSanitize::SetMergeTolerance);
-    s.params["drop_duplicates"] = BoolParam<vtkMeshSanitize>("drop_duplicates",
-      "drop duplicate faces (default true)",
-      &vtkMeshSanitize::SetDropDuplicateFaces);
-    s.failure = RunError::Input;
-    r["sanitize"] = s;
-  }
-  for (int variant : { 0, 1 })
-  {
-    const std::string name = variant == 0 ? "cho-mean" : "cho-var";
-    const std::string what = variant == 0 ? "method I, bin means" : "method II, bin variances";
-    StageDef e;
-    e.info = {
-      name + "-embed", "Cho et al. 2007 vertex-norm histogram watermark (" + what + ")", false, {}
-    };
-    e.make = [variant]
-    {
-      auto f = vtkSmartPointer<vtkChoEmbed>::New();
-      f->SetVariant(variant);
-      return f;
-    };
-    AddEmbedParams<vtkChoEmbed>(e);
-    e.params["area_weighted"] = BoolParam<vtkChoEmbed>("area_weighted",
-      "surface centre and area-weighted statistics (default false)",
-      &vtkChoEmbed::SetAreaWeighted);
-    e.params["max_passes"] = IntParam<vtkChoEmbed>("max_passes",
-      "re-embedding passes while the centre drifts (default 4)",
-      &vtkChoEmbed::SetMaxPasses);
-    r[e.info.type] = e;
-    StageDef x;
-    x.info = { name + "-extract", "blind extraction of the " + name + " watermark", false, {} };
-    x.make = [variant]
-    {
-      auto f = vtkSmartPointer<vtkChoExtract>::New();
-      f->SetVariant(variant);
-      return f;
-    };
-    AddExtractParams<vtkChoExtract>(x);
-    x.params["area_weighted"] = BoolParam<vtkChoExtract>(
-      "area_weighted", "as at embedding (default false)", &vtkChoExtract::SetAreaWeighted);
-    r[x.info.type] = x;
-  }
-  for (int variant : { 0, 1 })
-  {
-    const std::string name = variant == 0 ? "geodesic-mean" : "geodesic-var";
-    const std::string what = variant == 0 ? "ProMean, strip means" : "ProVar, strip variances";
-    StageDef e;
-    e.info = { name + "-embed",
-      "Luo & Bors 2011 geodesic-distance histogram watermark (" + what + ")",
-      false,
-      {} };
-    e.make = [variant]
-    {
-      auto f = vtkSmartPointer<vtkGeodesicEmbed>::New();
-      f->SetVariant(variant);
-      return f;
-    };
-    AddEmbedParams<vtkGeodesicEmbed>(e);
-    e.params["trim"] = NumberParam<vtkGeodesicEmbed>("trim",
-      "fraction of the surface area ignored at each end of the distance range (default 0.01)",
-      &vtkGeodesicEmbed::SetTrim);
-    e.params["equal_area"] = BoolParam<vtkGeodesicEmbed>("equal_area",
-      "strips of equal area instead of equal geodesic width (default false)",
-      &vtkGeodesicEmbed::SetEqualAreaStrips);
-    e.params["max_passes"] = IntParam<vtkGeodesicEmbed>(
-      "max_passes", "embed-and-verify passes (default 4)", &vtkGeodesicEmbed::SetMaxPasses);
-    r[e.info.type] = e;
-    StageDef x;
-    x.info = { name + "-extract", "blind extraction of the " + name + " watermark", false, {} };
-    x.make = [variant]
-    {
-      auto f = vtkSmartPointer<vtkGeodesicExtract>::New();
-      f->SetVariant(variant);
-      return f;
-    };
-    AddExtractParams<vtkGeodesicExtract>(x);
-    x.params["trim"] = NumberParam<vtkGeodesicExtract>(
-      "trim", "as at embedding (default 0.01)", &vtkGeodesicExtract::SetTrim);
-    x.params["equal_area"] = BoolParam<vtkGeodesicExtract>(
-      "equal_area", "as at embedding (default false)", &vtkGeodesicExtract::SetEqualAreaStrips);
-    x.params["sign_margin"] = NumberParam<vtkGeodesicExtract>("sign_margin",
-      "|skewness| below which both axis signs are tried (default 0.05)",
-      &vtkGeodesicExtract::SetSignMargin);
-    r[x.info.type] = x;
-  }
-  {
-    StageDef e;
-    e.info = { "normal-bins-embed",
-      "Benedens 1999 normal-bin (EGI) private watermark; writes the owner's record",
-      false,
-      {} };
-    e.make = [] { return vtkSmartPointer<vtkNormalBinEmbed>::New(); };
-    AddEmbedParams<vtkNormalBinEmbed>(e);
-    e.params["record"] = { { "record", "string", "write the owner's record to this file" },
-      [](vtkAlgorithm* a, const std::string& v)
-      { As<vtkNormalBinEmbed>(a)->SetRecordFile(v.c_str()); } };
-    e.params["avoid_record"] = {
-      { "avoid_record", "string", "another mark's record: do not use bins overlapping its bins" },
-      [](vtkAlgorithm* a, const std::string& v)
-      { As<vtkNormalBinEmbed>(a)->SetAvoidRecordFile(v.c_str()); }
-    };
-    e.params["centres"] = { { "centres", "string", "spread (default), icosahedron or key" },
-      [](vtkAlgorithm* a, const std::string& v)
-      {
-        if (v != "spread" && v != "icosahedron" && v != "key")
-          BadValue(v, "'spread', 'icosahedron' or 'key'");
-        As<vtkNormalBinEmbed>(a)->SetCentres(v == "icosahedron" ? 0 : v == "spread" ? 1 : 2);
-      } };
-    e.params["bins"] = IntParam<vtkNormalBinEmbed>(
-      "bins", "candidate bins n (spread, key; default 100)", &vtkNormalBinEmbed::SetNumberOfBins);
-    e.params["level"] = IntParam<vtkNormalBinEmbed>(
-      "level", "icosahedron subdivisions (default 2: 162 bins)", &vtkNormalBinEmbed::SetLevel);
-    e.params["radius"] = NumberParam<vtkNormalBinEmbed>("radius",
-      "bin radius in degrees, capped for non-overlap (default 10)",
-      &vtkNormalBinEmbed::SetRadiusDegrees);
-    e.params["alpha"] = NumberParam<vtkNormalBinEmbed>("alpha",
-      "largest turn of a normal outside the marked bins, degrees (default 5)",
-      &vtkNormalBinEmbed::SetAlphaDegrees);
-    e.params["beta"] = NumberParam<vtkNormalBinEmbed>("beta",
-      "largest turn of a normal in a marked bin, degrees (default 10)",
-      &vtkNormalBinEmbed::SetBetaDegrees);
-    e.params["w1"] = NumberParam<vtkNormalBinEmbed>(
-      "w1", "weight of the radius term; w2 = 1 - w1 (default 0.4)", &vtkNormalBinEmbed::SetW1);
-    e.params["iterations"] = IntParam<vtkNormalBinEmbed>(
-      "iterations", "passes over the vertices (default 3)", &vtkNormalBinEmbed::SetIterations);
-    e.params["refinements"] = IntParam<vtkNormalBinEmbed>("refinements",
-      "searches per vertex and pass (default 2)",
-      &vtkNormalBinEmbed::SetRefinements);
-    e.params["search_range"] = NumberParam<vtkNormalBinEmbed>("search_range",
-      "search range delta in mean edge lengths (default 0.1)",
-      &vtkNormalBinEmbed::SetSearchRange);
-    e.params["reduce_range"] = BoolParam<vtkNormalBinEmbed>("reduce_range",
-      "halve delta after each pass (default false)",
-      &vtkNormalBinEmbed::SetReduceRange);
-    e.params["optimiser"] = {
-      { "optimiser",
-        "string",
-        "nlopt algorithm: neldermead (default), sbplx, cobyla, bobyqa, praxis" },
-      [](vtkAlgorithm* a, const std::string& v)
-      {
-        try
-        {
-          meshmark::ParseSimplexAlgorithm(v);
-        }
-        catch (const std::invalid_argument&)
-        {
-          BadValue(v, "neldermead, sbplx, cobyla, bobyqa or praxis");
-        }
-        As<vtkNormalBinEmbed>(a)->SetOptimiser(v.c_str());
-      }
-    };
-    e.params["max_evaluations"] = IntParam<vtkNormalBinEmbed>("max_evaluations",
-      "cost evaluations per search (default 40)",
-      &vtkNormalBinEmbed::SetMaxEvaluations);
-    e.params["mean_cost"] = BoolParam<vtkNormalBinEmbed>("mean_cost",
-      "mean of the face costs instead of their maximum (default false)",
-      &vtkNormalBinEmbed::SetMeanCost);
-    e.params["area_weighted"] = BoolParam<vtkNormalBinEmbed>("area_weighted",
-      "area-weighted centres of mass (default false)",
-      &vtkNormalBinEmbed::SetAreaWeighted);
-    e.params["equal_regions"] = BoolParam<vtkNormalBinEmbed>("equal_regions",
-      "turn each bin so its centre of mass lies on the y axis (default false)",
-      &vtkNormalBinEmbed::SetEqualRegions);
-    e.params["stable_bins"] = BoolParam<vtkNormalBinEmbed>("stable_bins",
-      "only bins likely to survive carry bits (default false)",
-      &vtkNormalBinEmbed::SetPreferStableBins);
-    r[e.info.type] = e;
-    StageDef x;
-    x.info = { "normal-bins-extract",
-      "extraction of the normal-bins watermark with the owner's record (registration first)",
-      false,
-      {} };
-    x.make = [] { return vtkSmartPointer<vtkNormalBinExtract>::New(); };
-    AddExtractParams<vtkNormalBinExtract>(x);
-    x.params["record"] = { { "record", "string", "the owner's record written at embedding" },
-      [](vtkAlgorithm* a, const std::string& v)
-      { As<vtkNormalBinExtract>(a)->SetRecordFile(v.c_str()); } };
-    x.params["max_residual"] = NumberParam<vtkNormalBinExtract>("max_residual",
-      "largest registration residual of a matching mesh, fraction of the diagonal (default 0.01)",
-      &vtkNormalBinExtract::SetMaxResidual);
-    x.params["min_inliers"] = NumberParam<vtkNormalBinExtract>("min_inliers",
-      "smallest fraction of reference points on the suspect's surface (default 0.5)",
-      &vtkNormalBinExtract::SetMinInliers);
-    x.params["skip_registration"] = BoolParam<vtkNormalBinExtract>("skip_registration",
-      "the suspect is in the original's pose (default false)",
-      &vtkNormalBinExtract::SetSkipRegistration);
-    // Its failures are about its inputs: the record (missing, damaged,
-    // another key) or a mesh that does not match it.
-    x.failure = RunError::Input;
-    r[x.info.type] = x;
-  }
-  {
-    StageDef s;
-    s.info = { "moment-align",
-      "volume-moment alignment: centre and principal axes to the origin and coordinate axes",
-      false,
-      {} };
-    s.make = [] { return vtkSmartPointer<vtkMomentAlignment>::New(); };
-    s.params["inverse"] = BoolParam<vtkMomentAlignment>("inverse",
-      "undo the alignment recorded in the input's AlignmentMatrix (default false)",
-      &vtkMomentAlignment::SetInverse);
-    r["moment-align"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "normal-consistency",
-      "consistent outward face orientation (Benedens E1); cell array Normals",
-      false,
-      {} };
-    s.make = [] { return vtkSmartPointer<vtkNormalConsistency>::New(); };
-    s.params["rule"] = { { "rule", "string", "connectivity (default) or centre (the paper's)" },
-      [](vtkAlgorithm* a, const std::string& v)
-      {
-        if (v != "connectivity" && v != "centre")
-          BadValue(v, "'connectivity' or 'centre'");
-        As<vtkNormalConsistency>(a)->SetRule(v == "connectivity" ? 0 : 1);
-      } };
-    r["normal-consistency"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "normal-binning",
-      "bins of face normals (Benedens E2; input oriented by normal-consistency): cell array "
-      "BinId; port 1 the orientation histogram (BinArea, BinSelectedOrder, BinEligible)",
-      false,
-      {} };
-    s.make = [] { return vtkSmartPointer<vtkNormalBinning>::New(); };
-    s.params["centres"] = { { "centres", "string", "spread (default), icosahedron or key" },
-      [](vtkAlgorithm* a, const std::string& v)
-      {
-        if (v != "spread" && v != "icosahedron" && v != "key")
-          BadValue(v, "'spread', 'icosahedron' or 'key'");
-        As<vtkNormalBinning>(a)->SetCentres(v == "icosahedron" ? 0 : v == "spread" ? 1 : 2);
-      } };
-    s.params["bins"] = IntParam<vtkNormalBinning>(
-      "bins", "candidate bins (spread, key; default 100)", &vtkNormalBinning::SetNumberOfBins);
-    s.params["level"] = IntParam<vtkNormalBinning>(
-      "level", "icosahedron subdivisions (default 2: 162 bins)", &vtkNormalBinning::SetLevel);
-    s.params["radius"] = NumberParam<vtkNormalBinning>(
-      "radius", "bin radius in degrees (default 10)", &vtkNormalBinning::SetRadiusDegrees);
-    s.params["selected"] = IntParam<vtkNormalBinning>("selected",
-      "bits whose bins to show in BinSelectedOrder (needs key; default 0)",
-      &vtkNormalBinning::SetSelectedBins);
-    s.params["stable_bins"] = BoolParam<vtkNormalBinning>("stable_bins",
-      "only bins likely to survive are eligible (default false)",
-      &vtkNormalBinning::SetPreferStableBins);
-    s.params["key"] = { { "key", "secret", "the key that orders the bins" },
-      [](vtkAlgorithm* a, const std::string& v) { As<vtkNormalBinning>(a)->SetKeyBytes(v); } };
-    r["normal-binning"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "geodesic-distance",
-      "fast-marching geodesic distance from the key-driven source (point array GeodesicDistance)",
-      false,
-      {} };
-    s.make = [] { return vtkSmartPointer<vtkFastMarchingGeodesic>::New(); };
-    s.params["key"] = { { "key", "secret", "the key that drives the source" },
-      [](vtkAlgorithm* a, const std::string& v)
-      { As<vtkFastMarchingGeodesic>(a)->SetKeyBytes(v); } };
-    s.params["unfold"] = BoolParam<vtkFastMarchingGeodesic>("unfold",
-      "split obtuse angles by unfolding (default true)",
-      &vtkFastMarchingGeodesic::SetUnfoldObtuse);
-    r["geodesic-distance"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "geodesic-strips",
-      "iso-geodesic strips of equal width from GeodesicDistance (point array StripId)",
-      false,
-      {} };
-    s.make = [] { return vtkSmartPointer<vtkGeodesicStrips>::New(); };
-    s.params["strips"] = IntParam<vtkGeodesicStrips>(
-      "strips", "number of strips (default 64)", &vtkGeodesicStrips::SetNumberOfStrips);
-    s.params["trim"] = NumberParam<vtkGeodesicStrips>("trim",
-      "fraction of the surface area ignored at each end (default 0.01)",
-      &vtkGeodesicStrips::SetTrim);
-    r["geodesic-strips"] = s;
-  }
-  {
-    StageDef s;
-    s.info = {
-      "noise", "benchmark noise: coordinates += A % of the mean vertex-centroid distance", false, {}
-    };
-    s.make = [] { return vtkSmartPointer<vtkNoiseAttack>::New(); };
-    s.params["amplitude"] = NumberParam<vtkNoiseAttack>(
-      "amplitude", "A in percent (default 0.1)", &vtkNoiseAttack::SetAmplitude);
-    s.params["distribution"] = { { "distribution", "string", "uniform (default) or gaussian" },
-      [](vtkAlgorithm* a, const std::string& v)
-      {
-        if (v != "uniform" && v != "gaussian")
-          BadValue(v, "'uniform' or 'gaussian'");
-        As<vtkNoiseAttack>(a)->SetDistribution(v == "uniform" ? 0 : 1);
-      } };
-    s.params["seed"] = SeedParam<vtkNoiseAttack>(&vtkNoiseAttack::SetSeed);
-    r["noise"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "similarity", "random rotation, translation and uniform scale", false, {} };
-    s.make = [] { return vtkSmartPointer<vtkSimilarityAttack>::New(); };
-    s.params["seed"] = SeedParam<vtkSimilarityAttack>(&vtkSimilarityAttack::SetSeed);
-    r["similarity"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "reorder", "random permutation of vertex and face order", false, {} };
-    s.make = [] { return vtkSmartPointer<vtkReorderAttack>::New(); };
-    s.params["seed"] = SeedParam<vtkReorderAttack>(&vtkReorderAttack::SetSeed);
-    r["reorder"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "smooth", "benchmark Laplacian smoothing (uniform weights)", false, {} };
-    s.make = [] { return vtkSmartPointer<vtkSmoothAttack>::New(); };
-    s.params["iterations"] = IntParam<vtkSmoothAttack>(
-      "iterations", "number of iterations N (default 10)", &vtkSmoothAttack::SetIterations);
-    s.params["lambda"] =
-      NumberParam<vtkSmoothAttack>("lambda", "step (default 0.1)", &vtkSmoothAttack::SetLambda);
-    r["smooth"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "sinc-smooth", "VTK windowed-sinc smoothing", false, {} };
-    s.make = [] { return vtkSmartPointer<vtkSincSmoothAttack>::New(); };
-    s.params["iterations"] = IntParam<vtkSincSmoothAttack>(
-      "iterations", "iterations (default 20)", &vtkSincSmoothAttack::SetIterations);
-    s.params["pass_band"] = NumberParam<vtkSincSmoothAttack>(
-      "pass_band", "pass band (default 0.1)", &vtkSincSmoothAttack::SetPassBand);
-    r["sinc-smooth"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "quantize", "round coordinates to a 2^R grid over the bounding box", false, {} };
-    s.make = [] { return vtkSmartPointer<vtkQuantizeAttack>::New(); };
-    s.params["bits"] = IntParam<vtkQuantizeAttack>(
-      "bits", "bits R per axis (default 9)", &vtkQuantizeAttack::SetBits);
-    r["quantize"] = s;
-  }
-  {
-    StageDef s;
-    s.info = {
-      "simplify", "edge-collapse simplification removing a percentage of the faces", false, {}
-    };
-    s.make = [] { return vtkSmartPointer<vtkSimplifyAttack>::New(); };
-    s.params["percent"] = NumberParam<vtkSimplifyAttack>(
-      "percent", "percentage of faces removed (default 50)", &vtkSimplifyAttack::SetPercent);
-    s.params["method"] = { { "method", "string", "qem (default, VTK) or lindstrom-turk (CGAL)" },
-      [](vtkAlgorithm* a, const std::string& v)
-      {
-        if (v != "qem" && v != "lindstrom-turk")
-          BadValue(v, "'qem' or 'lindstrom-turk'");
-        As<vtkSimplifyAttack>(a)->SetMethod(v == "qem" ? 0 : 1);
-      } };
-    r["simplify"] = s;
-  }
-  {
-    StageDef s;
-    s.info = {
-      "cluster", "grid vertex clustering removing about a percentage of the faces", false, {}
-    };
-    s.make = [] { return vtkSmartPointer<vtkClusterAttack>::New(); };
-    s.params["percent"] = NumberParam<vtkClusterAttack>(
-      "percent", "target percentage of faces removed (default 30)", &vtkClusterAttack::SetPercent);
-    r["cluster"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "subdivide", "one subdivision iteration: midpoint, loop or sqrt3", false, {} };
-    s.make = [] { return vtkSmartPointer<vtkSubdivideAttack>::New(); };
-    s.params["scheme"] = { { "scheme", "string", "midpoint (default), loop or sqrt3" },
-      [](vtkAlgorithm* a, const std::string& v)
-      {
-        const int k = v == "midpoint" ? 0 : v == "loop" ? 1 : v == "sqrt3" ? 2 : -1;
-        if (k < 0)
-          BadValue(v, "'midpoint', 'loop' or 'sqrt3'");
-        As<vtkSubdivideAttack>(a)->SetScheme(k);
-      } };
-    r["subdivide"] = s;
-  }
-  {
-    StageDef s;
-    s.info = {
-      "remesh", "CGAL isotropic remeshing to a multiple of the mean edge length", false, {}
-    };
-    s.make = [] { return vtkSmartPointer<vtkRemeshAttack>::New(); };
-    s.params["edge_factor"] = NumberParam<vtkRemeshAttack>("edge_factor",
-      "target edge length / mean edge length (default 1)",
-      &vtkRemeshAttack::SetEdgeFactor);
-    r["remesh"] = s;
-  }
-  {
-    StageDef s;
-    s.info = { "crop", "cut by a random plane removing a percentage of the vertices", false, {} };
-    s.make = [] { return vtkSmartPointer<vtkCropAttack>::New(); };
-    s.params["percent"] = NumberParam<vtkCropAttack>(
-      "percent", "percentage of vertices removed (default 10)", &vtkCropAttack::SetPercent);
-    s.params["seed"] = SeedParam<vtkCropAttack>(&vtkCropAttack::SetSeed);
-    r["crop"] = s;
-  }
-  for (auto& kv : r)
-    for (auto& p : kv.second.params)
-      kv.second.info.params.push_back(p.second.info);
-  return r;
-}
-
-const std::map<std::string, StageDef>& Registry()
-{
-  static const auto r = MakeRegistry();
-  return r;
-}
-
-const StageDef& FindStageDef(const std::string& type, const std::string& at)
-{
-  auto reg = Registry().find(type);
-  if (reg == Registry().end())
-  {
-    std::string known;
-    for (const auto& kv : Registry())
-      known += (known.empty() ? "" : ", ") + kv.first;
-    throw PipelineError(at + ": unknown stage type '" + type + "' (known: " + known + ")");
-  }
-  return reg->second;
-}
-
-void SetStageParam(const StageDef& st,
+void SetStageParam(const StageEntry& st,
   vtkAlgorithm* algo,
   const std::string& name,
   const std::string& value,
   const std::string& at)
 {
-  auto p = st.params.find(name);
-  if (p == st.params.end())
+  const ParamDescription* d = st.description.FindParam(name);
+  if (!d)
   {
     std::string known;
-    for (const auto& kv : st.params)
-      known += (known.empty() ? "" : ", ") + kv.first;
+    for (const auto& p : st.description.params)
+      known += (known.empty() ? "" : ", ") + p.name;
     throw PipelineError(
       at + ": unknown parameter '" + name + "' (known: " + (known.empty() ? "none" : known) + ")");
   }
   try
   {
-    p->second.set(algo, value);
+    st.bindings.at(name).set(algo, *d, d->Check(value));
   }
   catch (const std::invalid_argument& e)
   {
-    throw PipelineError(at + ": parameter '" + name + "': " + e.what());
+    throw PipelineError(at + ": parameter " + e.what());
   }
 }
 
@@ -758,19 +135,11 @@ vtkSmartPointer<vtkAlgorithm> MakeStage(const std::string& type,
   const std::map<std::string, std::string>& params)
 {
   const std::string at = "stage " + type;
-  const StageDef& st = FindStageDef(type, at);
+  const StageEntry& st = detail::FindStageEntry(type, at);
   vtkSmartPointer<vtkAlgorithm> algo = st.make();
   for (const auto& kv : params)
     SetStageParam(st, algo, kv.first, kv.second, at);
   return algo;
-}
-
-std::vector<StageInfo> ListStageTypes()
-{
-  std::vector<StageInfo> out;
-  for (const auto& kv : Registry())
-    out.push_back(kv.second.info);
-  return out;
 }
 
 struct Pipeline::Impl
@@ -813,7 +182,7 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
       throw PipelineError("stage " + std::to_string(index) + " is not a JSON object");
     for (auto it = s.begin(); it != s.end(); ++it)
       if (it.key() != "id" && it.key() != "type" && it.key() != "input" && it.key() != "params" &&
-          it.key() != "when")
+          it.key() != "when" && it.key() != "options")
         throw PipelineError("stage " + std::to_string(index) + ": unknown key '" + it.key() + "'");
     if (!s.contains("type") || !s["type"].is_string())
       throw PipelineError("stage " + std::to_string(index) + " has no \"type\"");
@@ -829,22 +198,23 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
       if (!vars.count(s["when"].get<std::string>()))
         continue;
     }
-    const StageDef& st = FindStageDef(type, at);
+    const StageEntry& st = detail::FindStageEntry(type, at);
     if (P->Find(id))
       throw PipelineError(at + ": duplicate stage id '" + id + "'");
     Impl::Node node;
     node.id = id;
     node.type = type;
     node.algo = st.make();
-    node.failure = st.failure;
+    node.failure = st.description.failure;
     node.errors = vtkSmartPointer<vtkMeshMarkErrorObserver>::New();
     node.errors->Watch(node.algo);
 
-    if (s.contains("params"))
+    // Parameters: "params", then "options" (an object, or a variable that
+    // holds one as JSON text); a parameter given in both is an error.
+    std::map<std::string, std::string> given;
+    auto take = [&](const nlohmann::json& obj, const std::string& from)
     {
-      if (!s["params"].is_object())
-        throw PipelineError(at + ": \"params\" must be an object");
-      for (auto it = s["params"].begin(); it != s["params"].end(); ++it)
+      for (auto it = obj.begin(); it != obj.end(); ++it)
       {
         std::string value;
         if (it->is_string())
@@ -856,35 +226,98 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
         }
         else if (it->is_boolean())
           value = it->get<bool>() ? "true" : "false";
-        else if (it->is_number())
+        else if (it->is_number_integer())
           value = it->dump();
+        else if (it->is_number())
+          value = NumberText(it->get<double>());
         else
           throw PipelineError(
             at + ": parameter '" + it.key() + "' must be a string, number or boolean");
-        SetStageParam(st, node.algo, it.key(), value, at);
+        if (!given.emplace(it.key(), value).second)
+          throw PipelineError(
+            at + ": parameter '" + it.key() + "' is given twice (in " + from + " and before)");
       }
+    };
+    if (s.contains("params"))
+    {
+      if (!s["params"].is_object())
+        throw PipelineError(at + ": \"params\" must be an object");
+      take(s["params"], "\"params\"");
     }
+    if (s.contains("options"))
+    {
+      nlohmann::json opts = s["options"];
+      if (opts.is_string())
+      {
+        const std::string text = Substitute(opts.get<std::string>(), vars, unset, at + " options");
+        if (unset || text.empty())
+          opts = nlohmann::json::object();
+        else
+        {
+          try
+          {
+            opts = nlohmann::json::parse(text);
+          }
+          catch (const nlohmann::json::exception&)
+          {
+            throw PipelineError(at + ": \"options\" must hold a JSON object, got '" + text + "'");
+          }
+        }
+      }
+      if (!opts.is_object())
+        throw PipelineError(at + ": \"options\" must be a JSON object");
+      take(opts, "\"options\"");
+    }
+    for (const auto& kv : given)
+      SetStageParam(st, node.algo, kv.first, kv.second, at);
+    // Required parameters (a key, a payload, a record) must be given.
+    for (const auto& d : st.description.params)
+      if (d.required && !given.count(d.name))
+        throw PipelineError(at + ": parameter '" + d.name + "' is required (" + d.help + ")");
 
-    // Connection: "input": "id" or "id:port"; default the previous stage.
-    std::string input = previous;
+    // Connections: "input": "id" or "id:port" (default: the previous
+    // stage), or a list for a stage with several inputs.
+    const auto& ports = st.description.inputs;
+    std::vector<std::string> inputs;
     if (s.contains("input"))
     {
-      if (s["input"].is_null())
-        input.clear();
-      else if (s["input"].is_string())
-        input = Substitute(s["input"].get<std::string>(), vars, unset, at);
+      const auto& in = s["input"];
+      if (in.is_null())
+        ;
+      else if (in.is_string())
+        inputs.push_back(Substitute(in.get<std::string>(), vars, unset, at));
+      else if (in.is_array())
+      {
+        for (const auto& e : in)
+        {
+          if (!e.is_string())
+            throw PipelineError(at + ": \"input\" must list stage ids");
+          inputs.push_back(Substitute(e.get<std::string>(), vars, unset, at));
+        }
+      }
       else
-        throw PipelineError(at + ": \"input\" must be a stage id");
+        throw PipelineError(at + ": \"input\" must be a stage id or a list of them");
     }
-    if (st.info.source)
+    else if (!ports.empty() && !previous.empty())
+      inputs.push_back(previous);
+    if (ports.empty() && !inputs.empty())
+      throw PipelineError(at + ": a " + type + " stage takes no input");
+    std::size_t needed = 0;
+    for (const auto& port : ports)
+      needed += port.optional ? 0 : 1;
+    if (inputs.size() < needed || inputs.size() > ports.size())
     {
-      if (s.contains("input") && !s["input"].is_null())
-        throw PipelineError(at + ": a " + type + " stage takes no input");
+      std::string names;
+      for (const auto& port : ports)
+        names += (names.empty() ? "" : ", ") + port.name + (port.optional ? " (optional)" : "");
+      throw PipelineError(at + (inputs.empty() ? ": needs an input stage" : ": takes ") +
+                          (inputs.empty() ? "" : std::to_string(ports.size()) + " input(s)") +
+                          " (" + names + ")" +
+                          (needed > 1 ? ": give \"input\": [\"stage\", ...]" : ""));
     }
-    else
+    for (std::size_t k = 0; k < inputs.size(); ++k)
     {
-      if (input.empty())
-        throw PipelineError(at + ": needs an input stage");
+      const std::string& input = inputs[k];
       int port = 0;
       std::string srcId = input;
       const auto colon = input.rfind(':');
@@ -906,7 +339,7 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
       if (port < 0 || port >= src->algo->GetNumberOfOutputPorts())
         throw PipelineError(
           at + ": stage '" + srcId + "' has no output port " + std::to_string(port));
-      node.algo->SetInputConnection(src->algo->GetOutputPort(port));
+      node.algo->SetInputConnection(static_cast<int>(k), src->algo->GetOutputPort(port));
       src->consumed = true;
     }
     previous = id;

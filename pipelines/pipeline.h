@@ -14,6 +14,11 @@
 // String values may use ${var} and ${var:-default}. A parameter whose whole
 // value is ${var} with var unset (and no default) is left at the stage's
 // default; a stage with "when": "var" exists only when var is set.
+// "options": a JSON object of further parameters, or "${var}" naming a
+// variable that holds one as JSON text (the shipped pipelines pass a
+// method's options so: one object, not one variable per option).
+// "input": a stage id, "id:port", or a list of them for a stage with
+// several inputs (compare: [reference, distorted]).
 #pragma once
 
 #include <map>
@@ -24,6 +29,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "param_description.h"
 #include "vtkSmartPointer.h"
 
 class vtkAlgorithm;
@@ -58,26 +64,46 @@ public:
   Kind kind;
 };
 
-struct ParamInfo
+struct PortDescription
 {
-  std::string name;
-  std::string type; // "string", "number", "integer", "boolean", "secret"
+  std::string name; // "Input", "Reference", "Diagnostics", ...
   std::string help;
+  bool optional = false;
 };
 
-struct StageInfo
+/// One pipeline stage, described once: what `meshmark run` builds, what
+/// `meshmark stages` prints and what the ParaView plugin's XML is made of.
+struct StageDescription
 {
-  std::string type;
+  std::string type;      // as pipelines name it: "geodesic-var-embed"
+  std::string vtk_class; // "vtkGeodesicEmbed"
+  std::string label;     // "MeshMark geodesic-var embed"
   std::string help;
-  bool source = false; // no input
-  std::vector<ParamInfo> params;
+  std::vector<PortDescription> inputs, outputs; // no inputs: a source
+  std::vector<ParamDescription> params;
+  /// Properties the stage sets itself (the method's Variant), property -> value.
+  std::vector<std::pair<std::string, std::string>> fixed;
+  /// The method of an embed or extract stage ("" otherwise).
+  std::string method;
+  /// What its failures are about (its input, an output, or processing).
+  RunError::Kind failure = RunError::Processing;
+
+  const ParamDescription* FindParam(const std::string& name) const;
 };
 
-/// Every stage type a pipeline may use.
-std::vector<StageInfo> ListStageTypes();
+/// Every stage type a pipeline may use, in a stable order.
+const std::vector<StageDescription>& StageDescriptions();
+/// The stage type named so; throws PipelineError naming the known ones.
+const StageDescription& GetStageDescription(const std::string& type);
+/// A stage object's parameter read back as text (as ParamDescription::Check
+/// writes it). Throws PipelineError for an unknown or secret parameter.
+std::string StageParameterValue(vtkAlgorithm* stage,
+  const std::string& type,
+  const std::string& name);
 
 /// One stage, unconnected, with its parameters set (values as in a
-/// pipeline's "params"). Throws PipelineError for an unknown type/parameter.
+/// pipeline's "params", checked against the stage's description). Throws
+/// PipelineError for an unknown type, parameter or a value out of domain.
 vtkSmartPointer<vtkAlgorithm> MakeStage(const std::string& type,
   const std::map<std::string, std::string>& params);
 

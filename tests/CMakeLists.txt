@@ -68,3 +68,13 @@ vtk_module_autoinit(TARGETS test_benedens MODULES MeshMark::IO MeshMark::Core Me
   MeshMark::NormalBins MeshMark::Metrics VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 gtest_discover_tests(test_benedens DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
+
+add_executable(test_descriptions test_descriptions.cpp test_support.cpp)
+target_link_libraries(test_descriptions PRIVATE meshmark_kernels meshmark_pipelines MeshMark::IO
+  MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest_main)
+vtk_module_autoinit(TARGETS test_descriptions MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
+  MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins
+  VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
+gtest_discover_tests(test_descriptions DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")

@@ -485,10 +485,10 @@ case_geodesic_strength_limits() {
   # moment is 1/3 +- alpha/3, so it takes strengths up to 0.98.
   expect_exit 2 $MM embed --method geodesic-mean --strength 0.6 --key-file "$WORK/key" \
     --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/g.vtp"
-  grep -q "below 0.49" "$WORK/err" || fail "no reason given for geodesic-mean 0.6"
+  grep -qF "(0, 0.49]" "$WORK/err" || fail "no reason given for geodesic-mean 0.6"
   expect_exit 2 $MM embed --method geodesic-var --strength 0.99 --key-file "$WORK/key" \
     --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/g.vtp"
-  grep -q "below 0.98" "$WORK/err" || fail "no reason given for geodesic-var 0.99"
+  grep -qF "(0, 0.98]" "$WORK/err" || fail "no reason given for geodesic-var 0.99"
   [ ! -e "$WORK/g.vtp" ] || fail "a refused embedding left an output"
   expect_exit 0 $MM embed --method geodesic-var --strength 0.7 --key-file "$WORK/key" \
     --payload 0123456789abcdef -i "$DATA/camel.off" -o "$WORK/g.vtp" --json
@@ -523,6 +523,65 @@ case_pinned_outputs() {
   done < <(grep -v '^#' "$pins")
   if [ "${MESHMARK_PIN_UPDATE:-}" = 1 ]; then cp "$new" "$pins"; return 0; fi
   [ "$bad" = 0 ] || fail "pinned outputs changed (see above)"
+}
+
+case_method_descriptions() {
+  # `meshmark methods --json` against what the filters do: without
+  # --strength each method embeds at its described default (cho-var used
+  # 0.02, cho-mean's), reports it, and writes the bytes that the default
+  # given explicitly writes.
+  expect_exit 0 $MM methods --json
+  cp "$WORK/out" "$WORK/methods.json"
+  [ "$(jq '.methods | length' "$WORK/methods.json")" = 5 ] || fail "not 5 methods"
+  [ "$(jq -r '.schema_version' "$WORK/methods.json")" = 1 ] || fail "no schema_version"
+  for m in cho-mean cho-var geodesic-mean geodesic-var; do
+    local def; def=$(jq -r ".methods[] | select(.name == \"$m\") | .strength.default" "$WORK/methods.json")
+    expect_exit 0 $MM embed --method "$m" --key-file "$WORK/key" --payload 0123456789abcdef \
+      -i "$DATA/cow.off" -o "$WORK/d.vtp" --json
+    [ "$(json_field .strength)" = "$def" ] || fail "$m: embed reports $(json_field .strength), described $def"
+    expect_exit 0 $MM embed --method "$m" --strength "$def" --key-file "$WORK/key" \
+      --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/s.vtp"
+    cmp -s "$WORK/d.vtp" "$WORK/s.vtp" || fail "$m: the default differs from --strength $def"
+  done
+  expect_exit 0 $MM embed --method cho-var --strength 0.02 --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/s2.vtp"
+  expect_exit 0 $MM embed --method cho-var --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/d.vtp"
+  cmp -s "$WORK/d.vtp" "$WORK/s2.vtp" && fail "cho-var without --strength still embeds at 0.02"
+  # A strength that std::to_string rounded to 0.000000 reaches the filter.
+  expect_exit 0 $MM embed --method cho-mean --strength 4e-7 --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/tiny.vtp" --json
+  [ "$(json_field .strength)" = 4e-07 ] || fail "embed --json reports $(json_field .strength)"
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/d.vtp"
+  cmp -s "$WORK/d.vtp" "$WORK/tiny.vtp" && fail "--strength 4e-7 fell back to the default"
+  # The range check is the description's: the command and a pipeline refuse alike.
+  expect_exit 2 $MM embed --method cho-mean --strength 0 --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/z.vtp"
+  grep -qF "(0, 0.49]" "$WORK/err" || fail "no domain given for --strength 0"
+  cat >"$WORK/p.json" <<JSON
+{ "stages": [
+  { "id": "r", "type": "read", "params": { "file": "$DATA/cow.off" } },
+  { "id": "e", "type": "geodesic-mean-embed",
+    "params": { "key": "\${key}", "payload": "0123456789abcdef", "strength": 0.6 } },
+  { "id": "w", "type": "write", "params": { "file": "$WORK/pp.vtp" } } ] }
+JSON
+  expect_exit 2 $MM run "$WORK/p.json" --key-file "$WORK/key"
+  grep -qF "(0, 0.49]" "$WORK/err" || fail "pipeline strength 0.6 not refused with its domain"
+  sed 's/"strength": 0.6/"bins": 20000/; s/geodesic-mean-embed/normal-bins-embed/' "$WORK/p.json" >"$WORK/p2.json"
+  expect_exit 2 $MM run "$WORK/p2.json" --key-file "$WORK/key"
+  grep -q "bins" "$WORK/err" || fail "pipeline bins 20000 not refused"
+  [ ! -e "$WORK/pp.vtp" ] || fail "a refused pipeline wrote its output"
+  # An option the chosen method does not take is refused, naming its options.
+  expect_exit 2 $MM embed --method cho-mean --equal-area --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/z.vtp"
+  grep -q -- "--area-weighted" "$WORK/err" || fail "the method's own options are not named"
+  # Every stage described, with its ports and parameters.
+  expect_exit 0 $MM stages --json
+  jq -e '.stages[] | select(.type == "surface-distance") | .inputs | length == 2' "$WORK/out" >/dev/null ||
+    fail "surface-distance is not a two-input stage"
+  jq -e '[.stages[] | .params[] | select(.type == "secret") | has("default")] | any | not' "$WORK/out" >/dev/null ||
+    fail "a secret parameter has a default"
 }
 
 # Dispatch last, once every case is defined; an unknown case is a failure.

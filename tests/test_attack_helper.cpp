@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "test_attack_helper.h"
 
-#include "cli_support.h"
+#include "attack_protocol.h"
 #include "pipeline.h"
 
 #include "vtkAlgorithm.h"

@@ -1,6 +1,6 @@
-add_library(meshmark_cli STATIC cli_support.cpp calibration.cpp bench.cpp)
+add_library(meshmark_cli STATIC cli_support.cpp bench.cpp)
 target_include_directories(meshmark_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshmark_cli PUBLIC meshmark_kernels meshmark_pipelines
+target_link_libraries(meshmark_cli PUBLIC meshmark_evaluation meshmark_kernels meshmark_pipelines
   MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins VTK::CommonCore VTK::CommonDataModel
   VTK::CommonExecutionModel CLI11::CLI11)
 target_compile_definitions(meshmark_cli PUBLIC MESHMARK_VERSION="${PROJECT_VERSION}")

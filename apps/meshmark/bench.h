@@ -17,6 +17,6 @@ struct BenchOptions
   bool json = false;
 };
 
-/// Returns an exit code; throws CliError for bad configurations.
+/// Returns an exit code; throws CliError or EvaluationError.
 int RunBench(const BenchOptions& options);
 } // namespace meshmark

@@ -59,26 +59,11 @@ struct VertexDistortion
 };
 VertexDistortion MeasureVertexDistortion(vtkPolyData* before, vtkPolyData* after);
 
-/// The attacks by their command-line names, with the protocol's units and
-/// levels, and the pipeline stage each maps to.
-struct AttackSpec
-{
-  const char* name;
-  const char* stage;
-  const char* levelParam; // nullptr: takes no level
-  const char* unit;
-  const char* levels; // the protocol's levels, space-separated ("-": none)
-  const char* extra;  // a fixed parameter "k=v", or nullptr
-};
-const std::vector<AttackSpec>& AttackTable();
-const AttackSpec* FindAttack(const std::string& name);
-/// Whether the attack's stage takes a seed.
-bool AttackTakesSeed(const AttackSpec& a);
-/// Stage parameters for one level of an attack (level "" for none).
-std::map<std::string, std::string> AttackParams(const AttackSpec& a,
-  const std::string& level,
-  std::uint64_t seed);
+/// The version of the JSON the command prints (every object carries it as
+/// "schema_version"; README, "JSON output").
+constexpr int kJsonSchemaVersion = 1;
 
-/// Prints a JSON document to stdout (pretty when not piped).
+/// Prints a JSON document to stdout (pretty when not piped), with
+/// "schema_version" added to an object.
 void PrintJson(const nlohmann::json& j);
 } // namespace meshmark

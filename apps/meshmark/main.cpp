@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // meshmark: embed, extract and inspect 3D mesh watermarks from the shell.
 // Thin by design: parse, build a (shipped) pipeline, run, report.
+#include "attack_protocol.h"
 #include "bench.h"
 #include "calibration.h"
 #include "cli_support.h"
+#include "evaluation_error.h"
 #include "mesh_cleaning.h"
+#include "method_description.h"
 #include "payload_codec.h"
 #include "pipeline.h"
 
@@ -33,8 +36,6 @@ using namespace meshmark;
 
 namespace
 {
-const char* kMethods = "cho-mean, cho-var, geodesic-mean, geodesic-var, normal-bins";
-
 struct Common
 {
   std::string input, output, inspect;
@@ -44,21 +45,37 @@ struct Common
   std::string keyFile, key;
 };
 
+// The options of every method, generated from their descriptions: each
+// parameter once (its flag, type, default, domain and help), checked
+// against the chosen method after parsing.
 struct MarkOptions
 {
+  ParamUse use = ParamUse::Embed;
   std::string method;
   int bits = 64;
   bool ecc = false;
-  double strength = 0;
-  bool areaWeighted = false;
-  bool equalArea = false;
+  std::string strength;
   bool mergePoints = false;
-  double targetMrms = 0; // embed: calibrate the strength to this MRMS (%)
-  // normal-bins
-  std::string record, avoidRecord, centres, optimiser;
-  int bins = 0;
-  double radius = 0, maxResidual = 0;
-  bool stableBins = false, equalRegions = false, meanCost = false;
+  double targetMrms = 0;                      // embed: calibrate the strength to this MRMS (%)
+  std::map<std::string, CLI::Option*> option; // by parameter name
+  std::map<std::string, std::string> text;
+  std::map<std::string, bool> flag;
+  CLI::Option* bitsOption = nullptr;
+  CLI::Option* strengthOption = nullptr;
+
+  const MethodDescription& Method() const { return GetMethod(method); }
+  bool Given(const std::string& name) const
+  {
+    auto it = option.find(name);
+    return it != option.end() && it->second->count() > 0;
+  }
+  std::string Value(const std::string& name) const
+  {
+    auto f = flag.find(name);
+    if (f != flag.end())
+      return f->second ? "true" : "false";
+    return text.at(name);
+  }
 };
 
 void AddCommon(CLI::App* c, Common& o, bool output)
@@ -81,98 +98,164 @@ void AddKey(CLI::App* c, Common& o)
   c->add_option("--key", o.key, "the key itself (visible to other users: prefer --key-file)");
 }
 
-void AddMark(CLI::App* c, MarkOptions& m)
+bool Applies(const MethodParam& p, ParamUse use)
 {
-  c->add_option("--method", m.method, std::string("watermarking method: ") + kMethods)
+  return p.use == ParamUse::Both || p.use == use;
+}
+
+std::string DefaultText(const ParamDescription& p)
+{
+  std::string s;
+  if (!p.default_value.empty() && p.type != ParamType::Boolean)
+    s += "default " + p.default_value;
+  if (!p.DomainText().empty() && p.type != ParamType::Boolean)
+    s += (s.empty() ? "" : "; ") + p.DomainText();
+  return s.empty() ? "" : " (" + s + ")";
+}
+
+void AddMark(CLI::App* c, MarkOptions& m, ParamUse use)
+{
+  m.use = use;
+  c->add_option("--method", m.method, "watermarking method: " + MethodNames())
     ->required()
-    ->check(
-      CLI::IsMember({ "cho-mean", "cho-var", "geodesic-mean", "geodesic-var", "normal-bins" }));
-  c->add_option("--bits",
-     m.bits,
-     "number of raw embedded bits N (default 64; normal-bins extract: the record's)")
-    ->check(CLI::Range(1, 4096));
+    ->check(CLI::IsMember(
+      []
+      {
+        std::vector<std::string> v;
+        for (const auto& d : Methods())
+          v.push_back(d.name);
+        return v;
+      }()));
+  m.bitsOption = c->add_option("--bits",
+                    m.bits,
+                    use == ParamUse::Embed
+                      ? "number of raw embedded bits N (default 64)"
+                      : "number of raw embedded bits N (default 64; normal-bins: the record's)")
+                   ->check(CLI::Range(1, 4096));
   c->add_flag("--ecc",
     m.ecc,
     "error correction: CRC-16 + rate-1/2 convolutional code; the payload has N/2-22 bits");
-  c->add_option("--strength",
-     m.strength,
-     "method strength (default: cho-mean 0.02, cho-var 0.1, geodesic-mean 0.1, geodesic-var "
-     "0.2; normal-bins: Delta_max 0.3)")
-    ->check(CLI::Range(0.0, 1.0));
-  c->add_flag("--area-weighted",
-    m.areaWeighted,
-    "Cho: surface centre and area-weighted statistics (must match at extraction); normal-bins: "
-    "area-weighted centres of mass (kept in the record)");
-  c->add_flag("--equal-area",
-    m.equalArea,
-    "geodesic: strips of equal area instead of equal width (must match at extraction)");
-  c->add_option("--record",
-    m.record,
-    "normal-bins: the owner's record (written by embed, required by extract; it holds the bins "
-    "and what registration needs, never the key, and is authenticated with the key)");
+  std::string strengthHelp = use == ParamUse::Embed
+                               ? "the method's strength; default and largest:"
+                               : "the strength used at embedding (scales the soft values only); "
+                                 "default:";
+  for (const auto& d : Methods())
+    strengthHelp += " " + d.name + " " + NumberText(d.default_strength) +
+                    (use == ParamUse::Embed ? " (<= " + NumberText(d.max_strength) + ")" : "") +
+                    (d.blind || use == ParamUse::Embed ? "" : " (the record's)") + ",";
+  strengthHelp.pop_back();
+  m.strengthOption = c->add_option("--strength", m.strength, strengthHelp)->type_name("NUMBER");
   c->add_flag("--merge-points",
     m.mergePoints,
     "merge coincident vertices when sanitizing (must match at extraction)");
+  // Each method parameter once, with the methods that take it.
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<std::pair<const MethodDescription*, const ParamDescription*>>>
+    byName;
+  for (const auto& d : Methods())
+    for (const auto& p : d.params)
+      if (Applies(p, use))
+      {
+        if (!byName.count(p.param.name))
+          order.push_back(p.param.name);
+        byName[p.param.name].push_back({ &d, &p.param });
+      }
+  for (const auto& name : order)
+  {
+    const auto& users = byName[name];
+    std::string help;
+    for (std::size_t i = 0; i < users.size(); ++i)
+    {
+      const bool sameAsNext = i + 1 < users.size() &&
+                              users[i + 1].second->help == users[i].second->help &&
+                              DefaultText(*users[i + 1].second) == DefaultText(*users[i].second);
+      help += (help.empty() || help.back() == ' ' ? "" : "; ") + users[i].first->name +
+              (sameAsNext ? ", " : ": " + users[i].second->help + DefaultText(*users[i].second));
+      if (sameAsNext)
+        help += "";
+    }
+    const ParamDescription& p = *users.front().second;
+    if (p.type == ParamType::Boolean)
+      m.option[name] = c->add_flag(p.Flag(), m.flag[name], help);
+    else
+      m.option[name] = c->add_option(p.Flag(), m.text[name], help)
+                         ->type_name(p.type == ParamType::Integer  ? "INT"
+                                     : p.type == ParamType::Number ? "NUMBER"
+                                     : p.type == ParamType::Choice ? "CHOICE"
+                                     : p.type == ParamType::File   ? "FILE"
+                                                                   : "TEXT");
+  }
 }
 
-void AddNormalBinsEmbed(CLI::App* c, MarkOptions& m)
+// The chosen method's options as one JSON object (the pipelines' "options"),
+// every value checked by its description. Throws CliError (usage).
+nlohmann::json MethodOptionsJson(const MarkOptions& m)
 {
-  c->add_option("--bins", m.bins, "normal-bins: candidate bins n (default 100)")
-    ->check(CLI::Range(1, 10000));
-  c->add_option("--radius", m.radius, "normal-bins: bin radius in degrees (default 10)")
-    ->check(CLI::Range(0.01, 90.0));
-  c->add_option("--centres", m.centres, "normal-bins: spread (default), icosahedron or key")
-    ->check(CLI::IsMember({ "spread", "icosahedron", "key" }));
-  c->add_flag("--stable-bins",
-    m.stableBins,
-    "normal-bins: only bins likely to survive carry bits (enough faces, away from the border, "
-    "smooth)");
-  c->add_flag("--equal-regions",
-    m.equalRegions,
-    "normal-bins: turn each bin so its centre of mass lies on the y axis (equal 0 and 1 regions)");
-  c->add_flag("--mean-cost",
-    m.meanCost,
-    "normal-bins: a position's cost is the mean over the vertex's faces, not the paper's maximum "
-    "(a larger shift of the centres of mass for the same distortion)");
-  c->add_option("--avoid-record",
-    m.avoidRecord,
-    "normal-bins: another mark's record; bins overlapping its bins are not used");
-  c->add_option("--optimiser",
-     m.optimiser,
-     "normal-bins: nlopt algorithm (neldermead default, sbplx, cobyla, bobyqa, praxis)")
-    ->check(CLI::IsMember({ "neldermead", "sbplx", "cobyla", "bobyqa", "praxis" }));
+  const MethodDescription& d = m.Method();
+  nlohmann::json j = nlohmann::json::object();
+  auto put = [&](const ParamDescription& p, const std::string& value)
+  {
+    std::string v;
+    try
+    {
+      v = p.Check(value);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      std::string why = e.what(); // "name: ..." names the parameter: say the flag instead
+      if (why.compare(0, p.name.size() + 2, p.name + ": ") == 0)
+        why = why.substr(p.name.size() + 2);
+      throw CliError(kExitUsage, p.Flag() + ": " + why);
+    }
+    switch (p.type)
+    {
+      case ParamType::Boolean:
+        j[p.name] = v == "true";
+        break;
+      case ParamType::Integer:
+        j[p.name] = ParseInteger(v);
+        break;
+      case ParamType::Number:
+        j[p.name] = ParseNumber(v);
+        break;
+      default:
+        j[p.name] = v;
+    }
+  };
+  if (m.bitsOption->count() > 0 || d.blind || m.use == ParamUse::Embed)
+    j["bits"] = m.bits;
+  j["ecc"] = m.ecc;
+  if (m.strengthOption->count() > 0)
+    put(d.StrengthParam(m.use), m.strength);
+  std::string accepted;
+  for (const auto& p : d.params)
+    if (Applies(p, m.use))
+      accepted += (accepted.empty() ? "" : ", ") + p.param.Flag();
+  for (const auto& kv : m.option)
+  {
+    if (kv.second->count() == 0)
+      continue;
+    const MethodParam* p = d.FindParam(kv.first);
+    if (!p || !Applies(*p, m.use))
+      throw CliError(kExitUsage,
+        kv.second->get_name() + " is not an option of " + d.name +
+          (m.use == ParamUse::Embed ? " embedding" : " extraction") +
+          " (its options: " + (accepted.empty() ? "none" : accepted) + ")");
+    put(p->param, m.Value(kv.first));
+  }
+  for (const auto& p : d.params)
+    if (Applies(p, m.use) && p.param.required && !j.contains(p.param.name))
+      throw CliError(kExitUsage, d.name + " needs " + p.param.Flag() + " FILE: " + p.param.help);
+  return j;
 }
 
 Variables MarkVariables(const Common& o, const MarkOptions& m, const std::string& key)
 {
-  Variables v{ { "input", o.input },
+  return { { "input", o.input },
     { "method", m.method },
     { "key", key },
-    { "bits", std::to_string(m.bits) },
-    { "ecc", m.ecc ? "true" : "false" },
-    { "merge_points", m.mergePoints ? "true" : "false" } };
-  if (m.strength > 0)
-    v["strength"] = std::to_string(m.strength);
-  if (m.method.rfind("cho-", 0) == 0)
-    v["area_weighted"] = m.areaWeighted ? "true" : "false";
-  if (m.method.rfind("geodesic-", 0) == 0)
-    v["equal_area"] = m.equalArea ? "true" : "false";
-  if (m.method == "normal-bins")
-  {
-    if (m.record.empty())
-      throw CliError(
-        kExitUsage, "normal-bins needs --record FILE (written by embed, read by extract)");
-    v["record"] = m.record;
-    if (m.maxResidual > 0)
-    {
-      v["max_residual"] = std::to_string(m.maxResidual / 100);
-      if (m.maxResidual >= 100)
-        v["min_inliers"] = "0";
-    }
-  }
-  else if (!m.record.empty())
-    throw CliError(kExitUsage, "--record is for the normal-bins method");
-  return v;
+    { "merge_points", m.mergePoints ? "true" : "false" },
+    { "options", MethodOptionsJson(m).dump() } };
 }
 
 void Setup(const Common& o)
@@ -215,62 +298,40 @@ double Seconds(std::chrono::steady_clock::time_point t0)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Strength that puts the mark at (just under) an MRMS budget, each
-// candidate measured with the same Metro-style distance as `compare`.
-Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target, double start, double upper)
+// The strength that puts the mark just under an MRMS budget (the
+// evaluation library's calibration, as the bench runs it).
+Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target)
 {
   auto* embed = vtkMeshMarkEmbedFilter::SafeDownCast(p.Stage("embed"));
   vtkAlgorithm* clean = p.Stage("sanitize");
-  auto measure = [&](double a)
-  {
-    embed->SetStrength(a);
-    embed->Update();
-    auto* marked = vtkPolyData::SafeDownCast(embed->GetOutputDataObject(0));
-    if (!marked || marked->GetNumberOfPoints() == 0)
-      RunPipeline(p, o); // reports the stage's error
-    vtkNew<vtkSurfaceDistance> d;
-    d->SetReferenceData(vtkPolyData::SafeDownCast(clean->GetOutputDataObject(0)));
-    d->SetDistortedData(marked);
-    d->Update();
-    return d->GetMRMS();
-  };
+  clean->Update();
   try
   {
-    Calibration c = CalibrateStrength(measure,
-      target,
-      start,
-      1e-5,
-      upper,
-      12,
-      [&](double a, double d)
+    Calibration c = CalibrateEmbedding(
+      embed,
+      vtkPolyData::SafeDownCast(clean->GetOutputDataObject(0)),
+      { "target", "mrms", target },
+      200000,
+      [&]
+      {
+        auto* marked = vtkPolyData::SafeDownCast(embed->GetOutputDataObject(0));
+        if (!marked || marked->GetNumberOfPoints() == 0)
+          RunPipeline(p, o); // reports the stage's error
+      },
+      [&](const std::string& line)
       {
         if (!o.quiet)
-          std::cerr << "calibrate: strength " << a << " -> MRMS " << d << " %\n";
+          std::cerr << "calibrate: " << line << "\n";
       });
-    // As the benchmark does: past what the method can carry (bits left
-    // unreached by its own check), step down while that helps.
-    const auto reduced = ReduceWhileUnreached(
-      [&](double a)
-      {
-        embed->SetStrength(a);
-        embed->Update();
-        const int u = embed->GetUnreachedBits();
-        if (!o.quiet && a != c.strength)
-          std::cerr << "calibrate: strength " << a << " leaves " << u << " bits unreached\n";
-        return u;
-      },
-      c.strength);
-    if (reduced.first != c.strength)
-    {
-      c.strength = reduced.first;
-      c.distortion = measure(c.strength);
-    }
-    embed->SetStrength(c.strength);
     // The trial runs' warnings (strips unreached at strengths not kept)
     // would mislead: the final run reports its own.
     p.ClearMessages();
     embed->Modified();
     return c;
+  }
+  catch (const CliError&)
+  {
+    throw;
   }
   catch (const std::runtime_error& e)
   {
@@ -309,34 +370,13 @@ int CmdEmbed(const Common& o,
   {
     throw CliError(kExitUsage, e.what());
   }
-  if (m.strength > MaxStrength(m.method))
-  {
-    char most[32];
-    std::snprintf(most, sizeof most, "%g", MaxStrength(m.method));
-    throw CliError(kExitUsage,
-      m.method == "normal-bins" ? std::string("--strength: normal-bins takes Delta_max in (0, 1]")
-                                : "--strength: " + m.method + " takes a strength below " + most);
-  }
   Variables v = MarkVariables(o, m, key);
-  if (m.method == "normal-bins")
+  if (m.Given("record"))
   {
-    CheckOutputIsNotInput(o.input, m.record);
-    if (m.record == o.output || m.record == o.inspect)
+    const std::string record = m.Value("record");
+    CheckOutputIsNotInput(o.input, record);
+    if (record == o.output || record == o.inspect)
       throw CliError(kExitUsage, "--record must name a file of its own");
-    v["area_weighted"] = m.areaWeighted ? "true" : "false";
-    v["equal_regions"] = m.equalRegions ? "true" : "false";
-    v["stable_bins"] = m.stableBins ? "true" : "false";
-    v["mean_cost"] = m.meanCost ? "true" : "false";
-    if (m.bins > 0)
-      v["nb_bins"] = std::to_string(m.bins);
-    if (m.radius > 0)
-      v["radius"] = std::to_string(m.radius);
-    if (!m.centres.empty())
-      v["centres"] = m.centres;
-    if (!m.optimiser.empty())
-      v["optimiser"] = m.optimiser;
-    if (!m.avoidRecord.empty())
-      v["avoid_record"] = m.avoidRecord;
   }
   v["payload"] = payloadHex;
   v["output"] = o.output;
@@ -349,12 +389,12 @@ int CmdEmbed(const Common& o,
   const auto t0 = std::chrono::steady_clock::now();
   Calibration cal;
   if (m.targetMrms > 0)
-    cal =
-      CalibrateToMrms(p, o, m.targetMrms, DefaultStrength(m.method), CalibrationCeiling(m.method));
+    cal = CalibrateToMrms(p, o, m.targetMrms);
   RunPipeline(p, o);
   const double secs = Seconds(t0);
   auto* clean = vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0));
-  auto* marked = vtkPolyData::SafeDownCast(p.Stage("embed")->GetOutputDataObject(0));
+  auto* e = vtkMeshMarkEmbedFilter::SafeDownCast(p.Stage("embed"));
+  auto* marked = vtkPolyData::SafeDownCast(e->GetOutputDataObject(0));
   const VertexDistortion d = MeasureVertexDistortion(clean, marked);
   nlohmann::json j = { { "method", m.method },
     { "input", o.input },
@@ -362,19 +402,16 @@ int CmdEmbed(const Common& o,
     { "bits", m.bits },
     { "payload", payloadHex },
     { "ecc", m.ecc },
+    { "strength", e->GetStrengthUsed() },
     { "vertices", marked->GetNumberOfPoints() },
     { "faces", marked->GetNumberOfPolys() },
     { "vertex_rms_displacement_percent", d.rms_percent },
     { "vertex_max_displacement_percent", d.max_percent },
     { "seconds", secs },
-    { "unreached_bits",
-      static_cast<vtkMeshMarkEmbedFilter*>(p.Stage("embed"))->GetUnreachedBits() },
+    { "unreached_bits", e->GetUnreachedBits() },
     { "version", MESHMARK_VERSION } };
-  if (m.strength > 0)
-    j["strength"] = m.strength;
   if (m.targetMrms > 0)
   {
-    j["strength"] = cal.strength;
     j["target_mrms_percent"] = m.targetMrms;
     j["mrms_percent"] = cal.distortion;
     j["calibration_evaluations"] = cal.evaluations.size();
@@ -384,106 +421,68 @@ int CmdEmbed(const Common& o,
   if (o.json)
     PrintJson(j);
   else
-    std::cout << "embedded " << m.bits << " bits (" << m.method << ") into " << o.output << ": "
+    std::cout << "embedded " << m.bits << " bits (" << m.method << ", strength "
+              << e->GetStrengthUsed() << ") into " << o.output << ": "
               << marked->GetNumberOfPoints() << " vertices, vertex displacement RMS "
               << d.rms_percent << " % / max " << d.max_percent
               << " % of the bounding-box diagonal, " << secs << " s\n";
   return kExitOk;
 }
 
-nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x, bool ecc, const std::string& expect)
+// An extraction's results, all from the filter.
+nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x)
 {
   nlohmann::json j = { { "method", x->GetMethodName() },
     { "bits", x->GetBitsString() },
     { "soft", x->GetSoft() },
     { "payload", x->GetPayloadHex() },
-    { "num_bits", x->GetNumberOfBits() },
+    { "num_bits", x->GetNumberOfBitsRead() },
+    { "strength", x->GetStrengthUsed() },
     { "version", MESHMARK_VERSION } };
-  if (ecc)
+  if (x->GetErrorCorrection())
     j["decoded_ok"] = x->GetDecodedOk();
-  if (!expect.empty())
+  if (x->GetCompared())
   {
-    const std::string bits = x->GetBitsString();
-    // Expected raw bits: the payload (no ECC) or its encoding (ECC).
-    Bits want;
-    Bits got(bits.size());
-    for (std::size_t i = 0; i < bits.size(); ++i)
-      got[i] = bits[i] == '1';
-    if (ecc)
-    {
-      // Compare the decoded payload; raw BER against the re-encoded payload.
-      Bits payload = ParseHexBits(expect, EccPayloadBits(bits.size()));
-      const std::uint16_t crc = Crc16(payload);
-      for (int b = 15; b >= 0; --b)
-        payload.push_back(static_cast<std::uint8_t>((crc >> b) & 1));
-      want = ConvolutionalEncode(payload);
-      want.resize(bits.size(), 0);
-      j["payload_ok"] =
-        x->GetPayloadHex() == BitsToHex(ParseHexBits(expect, EccPayloadBits(bits.size())));
-    }
-    else
-      want = ParseHexBits(expect, bits.size());
-    j["ber"] = BitErrorRate(want, got);
-    j["correlation"] = BitCorrelation(want, got);
-    j["expected_payload"] = expect;
+    j["ber"] = x->GetBitErrorRate();
+    j["correlation"] = x->GetCorrelation();
+    j["expected_payload"] = x->GetExpectedPayloadHex();
+    if (x->GetErrorCorrection())
+      j["payload_ok"] = x->GetPayloadOk();
   }
+  if (auto* nb = vtkNormalBinExtract::SafeDownCast(x))
+    j["registration"] = { { "residual_percent", 100 * nb->GetRegistrationResidual() },
+      { "inlier_fraction", nb->GetRegistrationInliers() },
+      { "scale", nb->GetRegistrationScale() },
+      { "matrix", nb->GetRegistrationMatrix() } };
   return j;
-}
-
-// The number of bits a normal-bins record was written for (its "bits"), or
-// `fallback` when the file cannot be read as one: the extraction stage then
-// reports why.
-int RecordBits(const std::string& record, int fallback)
-{
-  std::ifstream in(record);
-  if (!in)
-    return fallback;
-  try
-  {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    if (j.contains("bits") && j["bits"].is_number_unsigned())
-    {
-      const auto b = j["bits"].get<std::uint64_t>();
-      if (b >= 1 && b <= 4096)
-        return static_cast<int>(b);
-    }
-  }
-  catch (const nlohmann::json::exception&)
-  {
-  }
-  return fallback;
 }
 
 int CmdExtract(const Common& o, const MarkOptions& m, const std::string& expect)
 {
   Setup(o);
   const std::string key = ResolveKey(o.keyFile, o.key);
-  if (!expect.empty())
+  const bool bitsKnown = m.Method().blind || m.bitsOption->count() > 0;
+  try
   {
-    try
-    {
+    if (!expect.empty() && bitsKnown)
       ParseHexBits(expect, m.ecc ? EccPayloadBits(m.bits) : static_cast<std::size_t>(m.bits));
-    }
-    catch (const std::invalid_argument& e)
-    {
-      throw CliError(kExitUsage, std::string("--expect: ") + e.what());
-    }
+    else if (m.ecc && bitsKnown)
+      EccPayloadBits(static_cast<std::size_t>(m.bits));
   }
-  else if (m.ecc)
-    EccPayloadBits(static_cast<std::size_t>(m.bits));
+  catch (const std::invalid_argument& e)
+  {
+    throw CliError(kExitUsage, std::string(expect.empty() ? "--bits: " : "--expect: ") + e.what());
+  }
   Variables v = MarkVariables(o, m, key);
+  if (!expect.empty())
+    v["expect"] = expect;
   if (!o.inspect.empty())
     v["inspect"] = o.inspect;
   Pipeline p = Build("extract", v);
   RunPipeline(p, o);
   auto* x = vtkMeshMarkExtractFilter::SafeDownCast(p.Stage("extract"));
-  nlohmann::json j = ExtractResultJson(x, m.ecc, expect);
+  nlohmann::json j = ExtractResultJson(x);
   j["input"] = o.input;
-  if (auto* nb = vtkNormalBinExtract::SafeDownCast(x))
-    j["registration"] = { { "residual_percent", 100 * nb->GetRegistrationResidual() },
-      { "inlier_fraction", nb->GetRegistrationInliers() },
-      { "scale", nb->GetRegistrationScale() },
-      { "matrix", nb->GetRegistrationMatrix() } };
   if (o.json)
     PrintJson(j);
   else
@@ -492,10 +491,125 @@ int CmdExtract(const Common& o, const MarkOptions& m, const std::string& expect)
     if (m.ecc)
       std::cout << (x->GetDecodedOk() ? "  (decoded, CRC ok)" : "  (CRC FAILED: not decoded)");
     std::cout << "\n";
-    if (j.contains("ber"))
-      std::cout << "BER:     " << j["ber"].get<double>() << " against the expected payload "
-                << expect << "\n";
+    if (x->GetCompared())
+      std::cout << "BER:     " << x->GetBitErrorRate() << " against the expected payload " << expect
+                << "\n";
   }
+  return kExitOk;
+}
+
+nlohmann::json ParamJson(const ParamDescription& p)
+{
+  nlohmann::json j = { { "name", p.name },
+    { "flag", p.Flag() },
+    { "type", ParamTypeName(p.type) },
+    { "help", p.help },
+    { "property", p.property },
+    { "required", p.required } };
+  if (!p.default_value.empty())
+    j["default"] = p.default_value;
+  if (p.type == ParamType::Integer || p.type == ParamType::Number)
+  {
+    if (std::isfinite(p.min))
+      j["min"] = p.min;
+    if (std::isfinite(p.max))
+      j["max"] = p.max;
+    j["min_open"] = p.min_open;
+    j["max_open"] = p.max_open;
+  }
+  if (p.type == ParamType::Choice)
+    j["choices"] = p.choices;
+  if (!p.DomainText().empty())
+    j["domain"] = p.DomainText();
+  return j;
+}
+
+int CmdMethods(bool json)
+{
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& d : Methods())
+  {
+    auto params = [&](ParamUse use)
+    {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& p : d.StageParams(use))
+        a.push_back(ParamJson(p));
+      return a;
+    };
+    list.push_back({ { "name", d.name },
+      { "title", d.title },
+      { "reference", d.reference },
+      { "blind", d.blind },
+      { "needs_record", !d.blind },
+      { "strength",
+        { { "meaning", d.strength_meaning },
+          { "default", d.default_strength },
+          { "max", d.max_strength },
+          { "calibration_ceiling", d.calibration_ceiling } } },
+      { "embed_stage", d.EmbedStage() },
+      { "extract_stage", d.ExtractStage() },
+      { "embed_class", d.embed_class },
+      { "extract_class", d.extract_class },
+      { "embed_parameters", params(ParamUse::Embed) },
+      { "extract_parameters", params(ParamUse::Extract) } });
+  }
+  if (json)
+    PrintJson({ { "methods", list }, { "version", MESHMARK_VERSION } });
+  else
+    for (const auto& d : Methods())
+    {
+      std::cout << d.name << (d.blind ? " (blind)" : " (private: needs the owner's record)")
+                << "\n  " << d.title << "\n  strength: " << d.strength_meaning << "; default "
+                << NumberText(d.default_strength) << ", at most " << NumberText(d.max_strength)
+                << ", calibrated up to " << NumberText(d.calibration_ceiling) << "\n";
+      for (const auto& p : d.params)
+        std::cout << "  " << p.param.Flag()
+                  << (p.use == ParamUse::Embed      ? " (embed)"
+                       : p.use == ParamUse::Extract ? " (extract)"
+                                                    : "")
+                  << ": " << p.param.help << DefaultText(p.param) << "\n";
+    }
+  return kExitOk;
+}
+
+int CmdStages(bool json)
+{
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& s : StageDescriptions())
+  {
+    nlohmann::json params = nlohmann::json::array(), in = nlohmann::json::array(),
+                   out = nlohmann::json::array(), fixed = nlohmann::json::object();
+    for (const auto& p : s.params)
+      params.push_back(ParamJson(p));
+    for (const auto& port : s.inputs)
+      in.push_back({ { "name", port.name }, { "help", port.help }, { "optional", port.optional } });
+    for (const auto& port : s.outputs)
+      out.push_back({ { "name", port.name }, { "help", port.help } });
+    for (const auto& f : s.fixed)
+      fixed[f.first] = f.second;
+    nlohmann::json j = { { "type", s.type },
+      { "vtk_class", s.vtk_class },
+      { "label", s.label },
+      { "help", s.help },
+      { "inputs", in },
+      { "outputs", out },
+      { "params", params },
+      { "fixed", fixed } };
+    if (!s.method.empty())
+      j["method"] = s.method;
+    list.push_back(j);
+  }
+  if (json)
+    PrintJson({ { "stages", list }, { "version", MESHMARK_VERSION } });
+  else
+    for (const auto& s : StageDescriptions())
+    {
+      std::cout << s.type << " (" << s.vtk_class << ", " << s.inputs.size() << " in, "
+                << s.outputs.size() << " out): " << s.help << "\n";
+      for (const auto& p : s.params)
+        std::cout << "  " << p.name << " [" << ParamTypeName(p.type) << "]"
+                  << (p.required ? " required" : "") << ": " << p.help << DefaultText(p) << "\n";
+    }
   return kExitOk;
 }
 
@@ -574,7 +688,7 @@ int CmdRun(const Common& o, const std::string& file, const std::vector<std::stri
   nlohmann::json results = nlohmann::json::object();
   for (const auto& id : p.StageIds())
     if (auto* x = vtkMeshMarkExtractFilter::SafeDownCast(p.Stage(id)))
-      results[id] = ExtractResultJson(x, x->GetErrorCorrection(), "");
+      results[id] = ExtractResultJson(x);
   if (!results.empty())
     j["extracted"] = results;
   if (o.json)
@@ -712,7 +826,7 @@ int main(int argc, char** argv)
              "written.\nKeys: --key-file FILE or MESHMARK_KEY.");
 
   Common o;
-  MarkOptions m;
+  MarkOptions m, mx; // embed's and extract's
   std::string payload, message, expect, pipelineFile;
   std::vector<std::string> sets, attackSpecs;
   std::uint64_t seed = 0;
@@ -721,8 +835,7 @@ int main(int argc, char** argv)
   auto* embed = app.add_subcommand("embed", "embed a payload into a mesh");
   AddCommon(embed, o, true);
   AddKey(embed, o);
-  AddMark(embed, m);
-  AddNormalBinsEmbed(embed, m);
+  AddMark(embed, m, ParamUse::Embed);
   auto* pay = embed->add_option("--payload",
     payload,
     "payload in hex, most significant bit of the first digit first (N bits, or N/2-22 with --ecc)");
@@ -744,15 +857,17 @@ int main(int argc, char** argv)
   auto* extract = app.add_subcommand("extract", "extract a payload blindly (needs the key and N)");
   AddCommon(extract, o, false);
   AddKey(extract, o);
-  AddMark(extract, m);
+  AddMark(extract, mx, ParamUse::Extract);
   extract->add_option("--expect", expect, "the payload (hex) that was embedded: reports the BER");
-  extract
-    ->add_option("--max-residual",
-      m.maxResidual,
-      "normal-bins: largest registration residual (RMS, % of the diagonal) of a copy still read "
-      "(default 1; 100 reads any copy, also with few reference points on its surface)")
-    ->check(CLI::Range(1e-6, 100.0));
   extract->add_option("--inspect", o.inspect, "also write the mesh with the BinId array used");
+
+  bool methodsJson = false, stagesJson = false;
+  auto* methods = app.add_subcommand(
+    "methods", "list the methods: strength, parameters (type, default, domain), stages");
+  methods->add_flag("--json", methodsJson, "print one JSON object on stdout");
+  auto* stagesCmd = app.add_subcommand(
+    "stages", "list the pipeline stages: VTK class, ports, parameters (for meshmark run)");
+  stagesCmd->add_flag("--json", stagesJson, "print one JSON object on stdout");
 
   auto* info = app.add_subcommand("info", "report a mesh's topology as read and after sanitizing");
   AddCommon(info, o, false);
@@ -813,12 +928,11 @@ int main(int argc, char** argv)
     if (*embed)
       return CmdEmbed(o, m, payload, message);
     if (*extract)
-    {
-      // normal-bins: N defaults to the record's.
-      if (m.method == "normal-bins" && extract->count("--bits") == 0 && !m.record.empty())
-        m.bits = RecordBits(m.record, m.bits);
-      return CmdExtract(o, m, expect);
-    }
+      return CmdExtract(o, mx, expect);
+    if (*methods)
+      return CmdMethods(methodsJson);
+    if (*stagesCmd)
+      return CmdStages(stagesJson);
     if (*info)
       return CmdInfo(o, mergePoints);
     if (*run)
@@ -834,6 +948,11 @@ int main(int argc, char** argv)
   {
     std::cerr << "meshmark: error: " << e.what() << "\n";
     return e.code;
+  }
+  catch (const EvaluationError& e)
+  {
+    std::cerr << "meshmark: error: " << e.what() << "\n";
+    return static_cast<int>(e.kind);
   }
   catch (const std::invalid_argument& e)
   {

@@ -18,5 +18,9 @@ constexpr const char* Strength = "WatermarkStrength";
 constexpr const char* ExtractedBits = "ExtractedBits";
 constexpr const char* ExtractedSoft = "ExtractedSoft";
 constexpr const char* ExtractedPayload = "ExtractedPayload";
+constexpr const char* ExtractedDecodedOk = "ExtractedDecodedOk";
+constexpr const char* ExtractedBer = "ExtractedBER";
+constexpr const char* ExtractedCorrelation = "ExtractedCorrelation";
+constexpr const char* ExtractedPayloadOk = "ExtractedPayloadOk";
 } // namespace names
 } // namespace meshmark

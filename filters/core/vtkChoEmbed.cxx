@@ -4,11 +4,27 @@
 #include "cho_vertex_norm.h"
 
 #include "vtkObjectFactory.h"
+
 #include "vtkSMPTools.h"
+#include <string>
 
 vtkStandardNewMacro(vtkChoEmbed);
 
-vtkChoEmbed::vtkChoEmbed() = default;
+vtkChoEmbed::vtkChoEmbed()
+{
+  this->FollowDefaultStrength(nullptr);
+}
+
+void vtkChoEmbed::SetVariant(int variant)
+{
+  variant = variant < 0 ? 0 : variant > 1 ? 1 : variant;
+  if (variant == this->Variant)
+    return;
+  const std::string before = this->GetMethodName();
+  this->Variant = variant;
+  this->FollowDefaultStrength(before.c_str());
+  this->Modified();
+}
 vtkChoEmbed::~vtkChoEmbed() = default;
 
 const char* vtkChoEmbed::GetMethodName()
@@ -30,7 +46,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkChoEmbed::EmbedBits(const std::vector<dou
 {
   meshmark::ChoOptions o;
   o.variant = this->Variant == MEAN ? meshmark::ChoVariant::Mean : meshmark::ChoVariant::Variance;
-  o.strength = this->Strength > 0 ? this->Strength : 0.02;
+  o.strength = this->StrengthUsed;
   o.area_weighted = this->AreaWeighted;
   o.max_passes = this->MaxPasses;
   const meshmark::TriMeshView view{ xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3 };

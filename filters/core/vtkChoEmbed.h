@@ -27,7 +27,8 @@ public:
     VARIANCE = 1
   };
   /// Method I (MEAN, default) or method II (VARIANCE).
-  vtkSetClampMacro(Variant, int, MEAN, VARIANCE);
+  /// (The strength follows the variant's default unless it was set.)
+  void SetVariant(int variant);
   vtkGetMacro(Variant, int);
 
   /// Surface centre and area-weighted statistics. Default: off (the paper).

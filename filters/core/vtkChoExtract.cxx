@@ -5,9 +5,25 @@
 
 #include "vtkObjectFactory.h"
 
+#include <string>
+
 vtkStandardNewMacro(vtkChoExtract);
 
-vtkChoExtract::vtkChoExtract() = default;
+vtkChoExtract::vtkChoExtract()
+{
+  this->FollowDefaultStrength(nullptr);
+}
+
+void vtkChoExtract::SetVariant(int variant)
+{
+  variant = variant < 0 ? 0 : variant > 1 ? 1 : variant;
+  if (variant == this->Variant)
+    return;
+  const std::string before = this->GetMethodName();
+  this->Variant = variant;
+  this->FollowDefaultStrength(before.c_str());
+  this->Modified();
+}
 vtkChoExtract::~vtkChoExtract() = default;
 
 const char* vtkChoExtract::GetMethodName()
@@ -28,7 +44,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkChoExtract::ExtractBits(const std::ve
 {
   meshmark::ChoOptions o;
   o.variant = this->Variant == 0 ? meshmark::ChoVariant::Mean : meshmark::ChoVariant::Variance;
-  o.strength = this->Strength > 0 ? this->Strength : 0.02;
+  o.strength = this->StrengthUsed;
   o.area_weighted = this->AreaWeighted;
   const meshmark::TriMeshView view{ xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3 };
   meshmark::ChoExtractResult r =

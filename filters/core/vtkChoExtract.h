@@ -17,7 +17,8 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// 0 = method I (mean, default), 1 = method II (variance).
-  vtkSetClampMacro(Variant, int, 0, 1);
+  /// (The strength follows the variant's default unless it was set.)
+  void SetVariant(int variant);
   vtkGetMacro(Variant, int);
 
   /// As at embedding. Default: off.

@@ -3,6 +3,7 @@
 
 #include "MeshMarkArrayNames.h"
 #include "MeshMarkPolyDataAccess.h"
+#include "method_description.h"
 #include "payload_codec.h"
 
 #include "vtkDoubleArray.h"
@@ -38,6 +39,13 @@ void vtkMeshMarkEmbedFilter::SetKeyBytes(const std::string& key)
   }
 }
 
+void vtkMeshMarkEmbedFilter::FollowDefaultStrength(const char* previous)
+{
+  const double now = meshmark::GetMethod(this->GetMethodName()).default_strength;
+  if (!previous || this->Strength == meshmark::GetMethod(previous).default_strength)
+    this->Strength = now;
+}
+
 void vtkMeshMarkEmbedFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -45,7 +53,8 @@ void vtkMeshMarkEmbedFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PayloadHex: " << this->PayloadHex << "\n";
   os << indent << "NumberOfBits: " << this->NumberOfBits << "\n";
   os << indent << "ErrorCorrection: " << this->ErrorCorrection << "\n";
-  os << indent << "Strength: " << this->Strength << "\n";
+  os << indent << "Strength: " << this->Strength << " (0: the method's default)\n";
+  os << indent << "StrengthUsed: " << this->StrengthUsed << "\n";
   os << indent << "Diagnostics: " << this->Diagnostics << "\n";
 }
 
@@ -61,12 +70,13 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
   if (!why.empty())
   {
     vtkErrorMacro(<< why);
-    return 1;
+    return 0;
   }
   EmbedOutput res;
   this->UnreachedBits = 0;
   try
   {
+    this->StrengthUsed = meshmark::GetMethod(this->GetMethodName()).ResolveStrength(this->Strength);
     const meshmark::Bits bits = meshmark::PrepareEmbeddedBits(this->Key,
       this->PayloadHex,
       static_cast<std::size_t>(this->NumberOfBits),
@@ -77,7 +87,7 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
   catch (const std::exception& e)
   {
     vtkErrorMacro(<< this->GetMethodName() << ": " << e.what());
-    return 1;
+    return 0;
   }
   this->UnreachedBits = res.unreached_bits;
   this->UpdateProgress(0.9);
@@ -123,7 +133,7 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
     nbits->InsertNextValue(this->NumberOfBits);
     vtkNew<vtkDoubleArray> strength;
     strength->SetName(meshmark::names::Strength);
-    strength->InsertNextValue(this->Strength);
+    strength->InsertNextValue(this->StrengthUsed);
     diag->GetFieldData()->AddArray(method);
     diag->GetFieldData()->AddArray(nbits);
     diag->GetFieldData()->AddArray(strength);

@@ -54,9 +54,15 @@ public:
   vtkGetMacro(ErrorCorrection, bool);
   vtkBooleanMacro(ErrorCorrection, bool);
 
-  /// Method strength (its meaning is the method's). Default: method's own.
+  /// Method strength (its meaning and domain are the method's, see
+  /// `meshmark methods`). Default: the method's default strength (0 also
+  /// means it). A value outside (0, the method's maximum] fails the run.
   vtkSetMacro(Strength, double);
   vtkGetMacro(Strength, double);
+
+  /// The strength the last run used: Strength, or the method's default
+  /// when Strength is 0.
+  vtkGetMacro(StrengthUsed, double);
 
   /// Fill output port 1 with diagnostic arrays. Default: off.
   vtkSetMacro(Diagnostics, bool);
@@ -67,7 +73,8 @@ public:
   /// example a histogram bin with too few vertices): they will read as noise.
   vtkGetMacro(UnreachedBits, int);
 
-  /// Method name as the command line spells it ("cho-mean", ...).
+  /// Method name as the command line spells it ("cho-mean", ...): the
+  /// key of its description (method_description.h).
   virtual const char* GetMethodName() = 0;
 
 protected:
@@ -87,17 +94,23 @@ protected:
     // Per-face diagnostic arrays (name, one value per face).
     std::vector<std::pair<std::string, std::vector<double>>> cell_arrays;
   };
-  /// The method: embed `bits` into the triangle mesh (xyz, tri).
-  /// Throw std::exception with a message on failure.
+  /// The method: embed `bits` into the triangle mesh (xyz, tri) at
+  /// StrengthUsed. Throw std::exception with a message on failure.
   virtual EmbedOutput EmbedBits(const std::vector<double>& xyz,
     const std::vector<std::int64_t>& tri,
     const std::vector<unsigned char>& bits) = 0;
+
+  /// Sets Strength to the method's default strength (from a constructor,
+  /// previous_method null), or, when the method changes (SetVariant), to
+  /// the new method's default if it was the previous method's.
+  void FollowDefaultStrength(const char* previous_method);
 
   std::string Key;
   std::string PayloadHex;
   int NumberOfBits = 64;
   bool ErrorCorrection = false;
   double Strength = 0.0;
+  double StrengthUsed = 0.0;
   bool Diagnostics = false;
   int UnreachedBits = 0;
 

@@ -3,6 +3,7 @@
 
 #include "MeshMarkArrayNames.h"
 #include "MeshMarkPolyDataAccess.h"
+#include "method_description.h"
 #include "payload_codec.h"
 
 #include "vtkDoubleArray.h"
@@ -32,13 +33,22 @@ void vtkMeshMarkExtractFilter::SetKeyBytes(const std::string& key)
   }
 }
 
+void vtkMeshMarkExtractFilter::FollowDefaultStrength(const char* previous)
+{
+  const double now = meshmark::GetMethod(this->GetMethodName()).default_strength;
+  if (!previous || this->Strength == meshmark::GetMethod(previous).default_strength)
+    this->Strength = now;
+}
+
 void vtkMeshMarkExtractFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Key: (" << this->Key.size() << " bytes, not shown)\n";
   os << indent << "NumberOfBits: " << this->NumberOfBits << "\n";
   os << indent << "ErrorCorrection: " << this->ErrorCorrection << "\n";
-  os << indent << "Strength: " << this->Strength << "\n";
+  os << indent << "Strength: " << this->Strength << " (0: the method's default)\n";
+  os << indent << "StrengthUsed: " << this->StrengthUsed << "\n";
+  os << indent << "ExpectedPayloadHex: " << this->ExpectedPayloadHex << "\n";
 }
 
 int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
@@ -51,25 +61,50 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   this->Payload.clear();
   this->Soft.clear();
   this->DecodedOk = false;
+  this->Compared = this->PayloadOk = false;
+  this->Ber = this->Correlation = 0;
   meshmark::TriMesh mesh;
   const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
   if (!why.empty())
   {
     vtkErrorMacro(<< why);
-    return 1;
+    return 0;
   }
   ExtractOutput res;
   meshmark::ExtractedPayload p;
+  meshmark::PayloadComparison cmp;
   try
   {
+    const meshmark::MethodDescription& method = meshmark::GetMethod(this->GetMethodName());
+    // A private method's strength and N default to its record's (the
+    // method resolves them); a blind one's to the description's.
+    this->StrengthUsed =
+      !method.blind && this->Strength == 0 ? 0 : method.ResolveStrength(this->Strength);
+    if (method.blind && this->NumberOfBits == 0)
+      throw std::invalid_argument("give the number of bits N (blind extraction)");
     res = this->ExtractBits(mesh.xyz, mesh.tri, static_cast<std::size_t>(this->NumberOfBits));
     p = meshmark::InterpretSoftBits(this->Key, res.soft, this->ErrorCorrection);
+    if (!this->ExpectedPayloadHex.empty())
+    {
+      try
+      {
+        cmp = meshmark::CompareWithExpected(p, this->ExpectedPayloadHex, this->ErrorCorrection);
+      }
+      catch (const std::invalid_argument& e)
+      {
+        throw std::invalid_argument(std::string("expected payload: ") + e.what());
+      }
+      this->Compared = true;
+    }
   }
   catch (const std::exception& e)
   {
     vtkErrorMacro(<< this->GetMethodName() << ": " << e.what());
-    return 1;
+    return 0;
   }
+  this->Ber = cmp.ber;
+  this->Correlation = cmp.correlation;
+  this->PayloadOk = cmp.payload_ok;
   this->Bits = meshmark::BitsToString(p.bits);
   this->Soft = p.soft;
   this->Payload = meshmark::BitsToHex(p.payload);
@@ -99,5 +134,26 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   output->GetFieldData()->AddArray(bits);
   output->GetFieldData()->AddArray(soft);
   output->GetFieldData()->AddArray(payload);
+  if (this->ErrorCorrection)
+  {
+    vtkNew<vtkIntArray> ok;
+    ok->SetName(meshmark::names::ExtractedDecodedOk);
+    ok->InsertNextValue(this->DecodedOk ? 1 : 0);
+    output->GetFieldData()->AddArray(ok);
+  }
+  if (this->Compared)
+  {
+    vtkNew<vtkDoubleArray> ber, corr;
+    ber->SetName(meshmark::names::ExtractedBer);
+    ber->InsertNextValue(this->Ber);
+    corr->SetName(meshmark::names::ExtractedCorrelation);
+    corr->InsertNextValue(this->Correlation);
+    vtkNew<vtkIntArray> ok;
+    ok->SetName(meshmark::names::ExtractedPayloadOk);
+    ok->InsertNextValue(this->PayloadOk ? 1 : 0);
+    output->GetFieldData()->AddArray(ber);
+    output->GetFieldData()->AddArray(corr);
+    output->GetFieldData()->AddArray(ok);
+  }
   return 1;
 }

@@ -6,8 +6,12 @@
  * Calls the method for one soft value per embedded bit, removes the key's
  * whitening stream, optionally decodes the error-correcting layer, and
  * publishes the result both through getters and as field data of its output
- * (ExtractedBits, ExtractedSoft, ExtractedPayload), with the per-vertex BinId
- * the method used. The output is for inspection, not the watermarked mesh.
+ * (ExtractedBits, ExtractedSoft, ExtractedPayload, ExtractedDecodedOk; with
+ * an expected payload also ExtractedBER, ExtractedCorrelation,
+ * ExtractedPayloadOk), with the per-vertex BinId the method used. The
+ * output is for inspection, not the watermarked mesh. A failure (bad input,
+ * a parameter outside its domain) is a vtkErrorMacro and RequestData
+ * returns 0.
  */
 #pragma once
 
@@ -30,8 +34,9 @@ public:
   void SetKeyBytes(const std::string& key);
 #endif
 
-  /// Number of raw embedded bits N. Default: 64.
-  vtkSetClampMacro(NumberOfBits, int, 1, 4096);
+  /// Number of raw embedded bits N. Default: 64 (a private method: 0, the
+  /// owner's record's).
+  vtkSetClampMacro(NumberOfBits, int, 0, 4096);
   vtkGetMacro(NumberOfBits, int);
 
   /// Decode the error-correcting layer. Default: off.
@@ -40,9 +45,18 @@ public:
   vtkBooleanMacro(ErrorCorrection, bool);
 
   /// The strength used at embedding; it only scales the soft values (a soft
-  /// value of +-1 means the embedded strength). Default: method's own.
+  /// value of +-1 means the embedded strength). Default: the method's
+  /// default strength (a private method: 0, the record's).
   vtkSetMacro(Strength, double);
   vtkGetMacro(Strength, double);
+  /// The strength the last run scaled the soft values by.
+  vtkGetMacro(StrengthUsed, double);
+
+  /// The payload (hex) that was embedded, if known: the run then also
+  /// measures the BER, the correlation and whether the payload read is it.
+  /// Default: empty (nothing compared).
+  vtkSetStdStringFromCharMacro(ExpectedPayloadHex);
+  vtkGetCharFromStdStringMacro(ExpectedPayloadHex);
 
   virtual const char* GetMethodName() = 0;
 
@@ -58,6 +72,30 @@ public:
   bool GetDecodedOk() const
   {
     return this->DecodedOk;
+  }
+  /// The number of bits read (N).
+  int GetNumberOfBitsRead() const
+  {
+    return static_cast<int>(this->Bits.size());
+  }
+  /// With an expected payload: the raw bit error rate (against the payload,
+  /// or its encoding with error correction), the correlation of the raw
+  /// bits (+-1), and whether the payload read is the expected one.
+  bool GetCompared() const
+  {
+    return this->Compared;
+  }
+  double GetBitErrorRate() const
+  {
+    return this->Ber;
+  }
+  double GetCorrelation() const
+  {
+    return this->Correlation;
+  }
+  bool GetPayloadOk() const
+  {
+    return this->PayloadOk;
   }
 #ifndef __VTK_WRAP__
   const std::vector<double>& GetSoft() const
@@ -86,10 +124,17 @@ protected:
     const std::vector<std::int64_t>& tri,
     std::size_t nbits) = 0;
 
+  /// Sets Strength to the method's default strength (from a constructor,
+  /// previous_method null), or, when the method changes (SetVariant), to
+  /// the new method's default if it was the previous method's.
+  void FollowDefaultStrength(const char* previous_method);
+
   std::string Key;
   int NumberOfBits = 64;
   bool ErrorCorrection = false;
   double Strength = 0.0;
+  double StrengthUsed = 0.0;
+  std::string ExpectedPayloadHex;
 
 private:
   vtkMeshMarkExtractFilter(const vtkMeshMarkExtractFilter&) = delete;
@@ -97,4 +142,6 @@ private:
   std::string Bits, Payload;
   std::vector<double> Soft;
   bool DecodedOk = false;
+  bool Compared = false, PayloadOk = false;
+  double Ber = 0, Correlation = 0;
 };

@@ -7,9 +7,25 @@
 
 #include "vtkObjectFactory.h"
 
+#include <string>
+
 vtkStandardNewMacro(vtkGeodesicEmbed);
 
-vtkGeodesicEmbed::vtkGeodesicEmbed() = default;
+vtkGeodesicEmbed::vtkGeodesicEmbed()
+{
+  this->FollowDefaultStrength(nullptr);
+}
+
+void vtkGeodesicEmbed::SetVariant(int variant)
+{
+  variant = variant < 0 ? 0 : variant > 1 ? 1 : variant;
+  if (variant == this->Variant)
+    return;
+  const std::string before = this->GetMethodName();
+  this->Variant = variant;
+  this->FollowDefaultStrength(before.c_str());
+  this->Modified();
+}
 vtkGeodesicEmbed::~vtkGeodesicEmbed() = default;
 
 const char* vtkGeodesicEmbed::GetMethodName()
@@ -34,7 +50,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vecto
   meshmark::GeodesicOptions o;
   o.statistic = this->Variant == MEAN ? meshmark::HistogramStatistic::Mean
                                       : meshmark::HistogramStatistic::Variance;
-  o.strength = this->Strength > 0 ? this->Strength : (this->Variant == 0 ? 0.1 : 0.2);
+  o.strength = this->StrengthUsed;
   o.trim = this->Trim;
   o.equal_area = this->EqualAreaStrips;
   o.max_passes = this->MaxPasses;

@@ -30,7 +30,8 @@ public:
     MEAN = 0,
     VARIANCE = 1
   };
-  vtkSetClampMacro(Variant, int, MEAN, VARIANCE);
+  /// (The strength follows the variant's default unless it was set.)
+  void SetVariant(int variant);
   vtkGetMacro(Variant, int);
   /// Fraction of the surface area ignored at each end of the distance range (area-weighted
   /// quantiles). Default: 0.01.

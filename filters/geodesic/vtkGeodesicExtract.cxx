@@ -7,13 +7,29 @@
 
 #include "vtkObjectFactory.h"
 
+#include <string>
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
 vtkStandardNewMacro(vtkGeodesicExtract);
 
-vtkGeodesicExtract::vtkGeodesicExtract() = default;
+vtkGeodesicExtract::vtkGeodesicExtract()
+{
+  this->FollowDefaultStrength(nullptr);
+}
+
+void vtkGeodesicExtract::SetVariant(int variant)
+{
+  variant = variant < 0 ? 0 : variant > 1 ? 1 : variant;
+  if (variant == this->Variant)
+    return;
+  const std::string before = this->GetMethodName();
+  this->Variant = variant;
+  this->FollowDefaultStrength(before.c_str());
+  this->Modified();
+}
 vtkGeodesicExtract::~vtkGeodesicExtract() = default;
 
 const char* vtkGeodesicExtract::GetMethodName()
@@ -39,7 +55,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
   meshmark::GeodesicOptions o;
   o.statistic = this->Variant == 0 ? meshmark::HistogramStatistic::Mean
                                    : meshmark::HistogramStatistic::Variance;
-  o.strength = this->Strength > 0 ? this->Strength : (this->Variant == 0 ? 0.1 : 0.2);
+  o.strength = this->StrengthUsed;
   o.trim = this->Trim;
   o.equal_area = this->EqualAreaStrips;
   const meshmark::TriMeshView view{ xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3 };

@@ -26,7 +26,8 @@ public:
   vtkTypeMacro(vtkGeodesicExtract, vtkMeshMarkExtractFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  vtkSetClampMacro(Variant, int, 0, 1);
+  /// (The strength follows the variant's default unless it was set.)
+  void SetVariant(int variant);
   vtkGetMacro(Variant, int);
   vtkSetClampMacro(Trim, double, 0.0, 0.4);
   vtkGetMacro(Trim, double);

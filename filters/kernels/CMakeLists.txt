@@ -14,6 +14,8 @@ add_library(meshmark_kernels STATIC
   mesh_file_checks.cpp
   mesh_formats.cpp
   mesh_geometry.cpp
+  method_description.cpp
+  param_description.cpp
   msdm2.cpp
   normal_bin_record.cpp
   normal_bin_watermark.cpp

@@ -16,12 +16,20 @@ namespace meshmark
 // moments, norms normalised to [-1,1]).
 using ChoVariant = HistogramStatistic;
 
+/// Strengths (the paper's alpha): the defaults of methods I and II, the
+/// largest accepted (a bin statistic of 1/2 +- alpha stays inside (0, 1)),
+/// and the top of the calibration search.
+constexpr double kChoMeanDefaultStrength = 0.02;
+constexpr double kChoVarianceDefaultStrength = 0.1;
+constexpr double kChoMaxStrength = 0.49;
+constexpr double kChoCalibrationCeiling = 0.45;
+
 struct ChoOptions
 {
   ChoVariant variant = ChoVariant::Mean;
-  double strength = 0.02;     // alpha of the paper
-  bool area_weighted = false; // surface centre and area-weighted statistics
-  int max_passes = 4;         // re-embedding passes while the centre drifts
+  double strength = kChoMeanDefaultStrength; // alpha of the paper
+  bool area_weighted = false;                // surface centre and area-weighted statistics
+  int max_passes = 4;                        // re-embedding passes while the centre drifts
 };
 
 /// Runs body(begin, end) over [0, n); the caller may run it in parallel.

@@ -42,15 +42,25 @@
 
 namespace meshmark
 {
+/// Strengths (alpha): defaults, the largest accepted (ProMean's strip mean
+/// is 1/2 +- alpha, ProVar's second moment 1/3 +- alpha/3, so alpha < 1),
+/// and the top of the calibration search.
+constexpr double kProMeanDefaultStrength = 0.1;
+constexpr double kProVarDefaultStrength = 0.2;
+constexpr double kProMeanMaxStrength = 0.49;
+constexpr double kProVarMaxStrength = 0.98;
+constexpr double kProMeanCalibrationCeiling = 0.45;
+constexpr double kProVarCalibrationCeiling = 0.9;
+
 struct GeodesicOptions
 {
   HistogramStatistic statistic = HistogramStatistic::Mean;
-  double strength = 0.1;   // alpha
-  double trim = 0.01;      // fraction of the area ignored at each end
-  int max_passes = 4;      // embed, verify blind, strengthen failing strips
-  int max_iterations = 50; // VPS steps per vertex (the paper's limit)
-  double max_step = 1.0;   // bound of a move, in shortest incident edges
-  bool equal_area = false; // strips of equal area instead of equal width
+  double strength = kProMeanDefaultStrength; // alpha
+  double trim = 0.01;                        // fraction of the area ignored at each end
+  int max_passes = 4;                        // embed, verify blind, strengthen failing strips
+  int max_iterations = 50;                   // VPS steps per vertex (the paper's limit)
+  double max_step = 1.0;                     // bound of a move, in shortest incident edges
+  bool equal_area = false;                   // strips of equal area instead of equal width
   // Obtuse angles split by unfolding in the method's fast marching. Off by
   // default: a split makes a vertex's distance depend on vertices across
   // the opposite edge, which the placement moves afterwards, so extraction

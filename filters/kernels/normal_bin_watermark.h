@@ -61,11 +61,18 @@ enum class SimplexAlgorithm
 SimplexAlgorithm ParseSimplexAlgorithm(const std::string& name);
 const char* SimplexAlgorithmName(SimplexAlgorithm a);
 
+/// The strength Delta_max: the paper's default, the largest accepted (past
+/// 1 the paper's cost rewards pushing the wrong way), the calibration's top.
+constexpr double kNormalBinDefaultDeltaMax = 0.3;
+constexpr double kNormalBinMaxDeltaMax = 1.0;
+constexpr double kNormalBinCalibrationCeiling = 1.0;
+
 struct NormalBinOptions
 {
-  double delta_max = 0.3; // the strength: largest x shift of a normal, radius units
-  double alpha_deg = 5;   // largest turn of a normal outside the marked bins
-  double beta_deg = 10;   // largest turn of a normal in a marked bin
+  double delta_max =
+    kNormalBinDefaultDeltaMax; // the strength: largest x shift of a normal, radius units
+  double alpha_deg = 5;        // largest turn of a normal outside the marked bins
+  double beta_deg = 10;        // largest turn of a normal in a marked bin
   double w1 = 0.4, w2 = 0.6;
   int iterations = 3;
   int refinements = 2;

@@ -304,4 +304,27 @@ ExtractedPayload InterpretSoftBits(const std::string& key,
   r.payload = decoded;
   return r;
 }
+
+PayloadComparison CompareWithExpected(const ExtractedPayload& got,
+  const std::string& expect_hex,
+  bool ecc)
+{
+  const std::size_t n = got.bits.size();
+  const Bits payload = ParseHexBits(expect_hex, ecc ? EccPayloadBits(n) : n);
+  Bits want = payload;
+  if (ecc)
+  {
+    Bits withCrc = payload;
+    const std::uint16_t crc = Crc16(payload);
+    for (int b = 15; b >= 0; --b)
+      withCrc.push_back(static_cast<std::uint8_t>((crc >> b) & 1));
+    want = ConvolutionalEncode(withCrc);
+    want.resize(n, 0);
+  }
+  PayloadComparison c;
+  c.ber = BitErrorRate(want, got.bits);
+  c.correlation = BitCorrelation(want, got.bits);
+  c.payload_ok = got.payload == payload;
+  return c;
+}
 } // namespace meshmark

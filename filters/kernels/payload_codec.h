@@ -79,4 +79,17 @@ struct ExtractedPayload
 ExtractedPayload InterpretSoftBits(const std::string& key,
   const std::vector<double>& method_soft,
   bool ecc);
+
+/// An extraction against the payload that was embedded.
+struct PayloadComparison
+{
+  double ber = 0;          // raw bits wrong: against the payload (no ECC) or its encoding (ECC)
+  double correlation = 0;  // of the raw bits mapped to +-1 (1 identical, 0 unrelated)
+  bool payload_ok = false; // the payload read (decoded with ECC) is the expected one
+};
+/// `expect_hex` holds the payload (N bits, or EccPayloadBits(N) with ECC,
+/// N = got.bits.size()). Throws std::invalid_argument when it is malformed.
+PayloadComparison CompareWithExpected(const ExtractedPayload& got,
+  const std::string& expect_hex,
+  bool ecc);
 } // namespace meshmark

@@ -13,7 +13,10 @@
 
 vtkStandardNewMacro(vtkNormalBinEmbed);
 
-vtkNormalBinEmbed::vtkNormalBinEmbed() = default;
+vtkNormalBinEmbed::vtkNormalBinEmbed()
+{
+  this->FollowDefaultStrength(nullptr);
+}
 vtkNormalBinEmbed::~vtkNormalBinEmbed() = default;
 
 const char* vtkNormalBinEmbed::GetMethodName()
@@ -80,7 +83,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
 
   // E3.
   NormalBinOptions& o = rec.options;
-  o.delta_max = this->Strength > 0 ? this->Strength : 0.3;
+  o.delta_max = this->StrengthUsed;
   o.alpha_deg = this->AlphaDegrees;
   o.beta_deg = this->BetaDegrees;
   o.w1 = this->W1;

@@ -13,7 +13,10 @@
 
 vtkStandardNewMacro(vtkNormalBinExtract);
 
-vtkNormalBinExtract::vtkNormalBinExtract() = default;
+vtkNormalBinExtract::vtkNormalBinExtract()
+{
+  this->NumberOfBits = 0; // the record's
+}
 vtkNormalBinExtract::~vtkNormalBinExtract() = default;
 
 const char* vtkNormalBinExtract::GetMethodName()
@@ -25,7 +28,7 @@ void vtkNormalBinExtract::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "RecordFile: " << this->RecordFile << "\n";
-  os << indent << "MaxResidual: " << this->MaxResidual << "\n";
+  os << indent << "MaxResidualPercent: " << this->MaxResidualPercent << "\n";
   os << indent << "MinInliers: " << this->MinInliers << "\n";
   os << indent << "SkipRegistration: " << this->SkipRegistration << "\n";
 }
@@ -56,6 +59,8 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
   {
     throw InputError(this->RecordFile + ": " + e.what());
   }
+  if (nbits == 0)
+    nbits = rec.bits;
   if (rec.bits != nbits)
     throw std::invalid_argument("the record is for " + std::to_string(rec.bits) + " bits, " +
                                 std::to_string(nbits) + " asked for (--bits)");
@@ -73,11 +78,13 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
     this->RegistrationResidual = reg.residual;
     this->RegistrationInliers = reg.inlier_fraction;
     this->RegistrationScale = reg.scale;
-    if (reg.residual > this->MaxResidual || reg.inlier_fraction < this->MinInliers)
+    const bool anyCopy = this->MaxResidualPercent >= 100;
+    if (!anyCopy &&
+        (100 * reg.residual > this->MaxResidualPercent || reg.inlier_fraction < this->MinInliers))
     {
       std::ostringstream m;
       m << "the mesh does not match the record: registration residual " << 100 * reg.residual
-        << " % of the diagonal (threshold " << 100 * this->MaxResidual << " %), "
+        << " % of the diagonal (threshold " << this->MaxResidualPercent << " %), "
         << 100 * reg.inlier_fraction << " % of the reference points on its surface";
       throw InputError(m.str());
     }
@@ -88,7 +95,9 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
   const TriMeshView oriented{ p.data(), nv, orient.tri.data(), nf };
   const std::vector<std::size_t> selected =
     SelectEligibleBins(this->Key, rec.layout.eligible, nbits);
-  const double deltaMax = this->Strength > 0 ? this->Strength : rec.options.delta_max;
+  if (this->StrengthUsed == 0)
+    this->StrengthUsed = rec.options.delta_max;
+  const double deltaMax = this->StrengthUsed;
   NormalBinReading r = NormalBinRead(oriented, rec.layout, selected, deltaMax);
   ExtractOutput out;
   out.soft = std::move(r.soft);

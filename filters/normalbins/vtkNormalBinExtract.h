@@ -32,10 +32,11 @@ public:
   /// The owner's record written at embedding. Required.
   vtkSetStdStringFromCharMacro(RecordFile);
   vtkGetCharFromStdStringMacro(RecordFile);
-  /// Largest registration residual (RMS distance over the diagonal) of a
-  /// matching mesh. Default: 0.01 (1 %).
-  vtkSetClampMacro(MaxResidual, double, 0.0, 1.0);
-  vtkGetMacro(MaxResidual, double);
+  /// Largest registration residual (RMS distance, in % of the diagonal) of
+  /// a matching mesh; 100 reads any copy, whatever share of the reference
+  /// points lies on its surface. Default: 1.
+  vtkSetClampMacro(MaxResidualPercent, double, 0.0, 100.0);
+  vtkGetMacro(MaxResidualPercent, double);
   /// Smallest fraction of the reference points that must find the
   /// suspect's surface (within the trimming distance). Default: 0.5.
   vtkSetClampMacro(MinInliers, double, 0.0, 1.0);
@@ -70,7 +71,7 @@ private:
   vtkNormalBinExtract(const vtkNormalBinExtract&) = delete;
   void operator=(const vtkNormalBinExtract&) = delete;
   std::string RecordFile;
-  double MaxResidual = 0.01;
+  double MaxResidualPercent = 1;
   double MinInliers = 0.5;
   bool SkipRegistration = false;
   double RegistrationResidual = 0;

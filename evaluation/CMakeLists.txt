@@ -1,0 +1,13 @@
+# The evaluation library: calibration to an operating point, the attack
+# protocol, one benchmark cell and the reports. Usable from C++ without
+# the command (the bench, the ParaView plugin, batch ranks).
+add_library(meshmark_evaluation STATIC
+  attack_protocol.cpp
+  benchmark.cpp
+  calibration.cpp)
+target_include_directories(meshmark_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshmark_evaluation
+  PUBLIC meshmark_pipelines meshmark_kernels nlohmann_json::nlohmann_json VTK::CommonCore
+    VTK::CommonDataModel VTK::CommonExecutionModel
+  PRIVATE MeshMark::IO MeshMark::Core MeshMark::Metrics)
+target_compile_definitions(meshmark_evaluation PRIVATE MESHMARK_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,774 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "benchmark.h"
+
+#include "attack_protocol.h"
+#include "calibration.h"
+#include "evaluation_error.h"
+#include "keyed_prf.h"
+#include "mesh_cleaning.h"
+#include "mesh_formats.h"
+#include "method_description.h"
+#include "payload_codec.h"
+#include "pipeline.h"
+
+#include "vtkAlgorithm.h"
+#include "vtkMSDM2.h"
+#include "vtkMeshMarkEmbedFilter.h"
+#include "vtkMeshMarkErrorObserver.h"
+#include "vtkMeshMarkExtractFilter.h"
+#include "vtkMeshSanitize.h"
+#include "vtkNew.h"
+#include "vtkPolyData.h"
+#include "vtkSurfaceDistance.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <sys/stat.h>
+#include <thread>
+#include <unistd.h>
+
+namespace meshmark
+{
+namespace
+{
+[[noreturn]] void Bad(const std::string& file, const std::string& what)
+{
+  throw EvaluationError(EvaluationError::Usage, file + ": " + what);
+}
+
+std::string LevelString(const nlohmann::json& v)
+{
+  if (v.is_string())
+    return v.get<std::string>();
+  if (v.is_number_integer())
+    return std::to_string(v.get<long long>());
+  std::ostringstream s;
+  s << v.get<double>();
+  return s.str();
+}
+
+std::string DirOf(const std::string& file)
+{
+  const auto slash = file.find_last_of('/');
+  return slash == std::string::npos ? "." : file.substr(0, slash);
+}
+
+} // namespace
+
+BenchConfig LoadBenchConfig(const std::string& file)
+{
+  std::ifstream in(file);
+  if (!in)
+    throw EvaluationError(EvaluationError::Input, file + ": cannot open the bench configuration");
+  nlohmann::json j;
+  try
+  {
+    j = nlohmann::json::parse(in);
+  }
+  catch (const nlohmann::json::exception& e)
+  {
+    Bad(file, std::string("not valid JSON (") + e.what() + ")");
+  }
+  static const char* known[] = { "name",
+    "description",
+    "seed",
+    "trials",
+    "bits",
+    "samples",
+    "mesh_dir",
+    "meshes",
+    "methods",
+    "operating_points",
+    "attacks" };
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (std::find_if(std::begin(known),
+          std::end(known),
+          [&](const char* k) { return it.key() == k; }) == std::end(known))
+      Bad(file, "unknown key '" + it.key() + "'");
+  BenchConfig c;
+  c.name = j.value("name", std::string("bench"));
+  c.seed = j.value("seed", 1ull);
+  c.trials = j.value("trials", 5);
+  c.bits = j.value("bits", 64);
+  c.samples = j.value("samples", 100000);
+  if (c.trials < 1 || c.bits < 1 || c.samples < 100)
+    Bad(file, "trials, bits and samples must be positive (samples >= 100)");
+  // Mesh folder: "mesh_dir" (relative to the config), else MESHMARK_DATA,
+  // else the project's fetched meshes.
+  std::string dir;
+  if (j.contains("mesh_dir"))
+    dir = j["mesh_dir"].get<std::string>();
+  else if (const char* env = std::getenv("MESHMARK_DATA"))
+    dir = env;
+  else
+    dir = DirOf(file) + "/../data/cache/meshes";
+  if (!dir.empty() && dir[0] != '/' && j.contains("mesh_dir"))
+    dir = DirOf(file) + "/" + dir;
+  if (!j.contains("meshes") || !j["meshes"].is_array() || j["meshes"].empty())
+    Bad(file, "\"meshes\" must be a non-empty array of file names");
+  for (const auto& m : j["meshes"])
+  {
+    const std::string n = m.get<std::string>();
+    c.meshes.push_back({ n, n[0] == '/' ? n : dir + "/" + n });
+  }
+  if (!j.contains("methods") || !j["methods"].is_array() || j["methods"].empty())
+    Bad(file, "\"methods\" must be a non-empty array");
+  for (const auto& m : j["methods"])
+  {
+    BenchMethod s;
+    if (m.is_string())
+      s.method = s.label = m.get<std::string>();
+    else if (m.is_object())
+    {
+      s.method = m.value("method", std::string());
+      // "area_weighted" and "equal_area" at the top level: the method's
+      // parameters of the same names (older configurations).
+      const bool area = m.value("area_weighted", false), equal = m.value("equal_area", false);
+      if (area)
+        s.params["area_weighted"] = "true";
+      if (equal)
+        s.params["equal_area"] = "true";
+      s.label = m.value("label", s.method + (area ? "-area" : "") + (equal ? "-ea" : ""));
+      if (m.contains("params"))
+      {
+        if (!m["params"].is_object())
+          Bad(file, "a method's \"params\" must be an object");
+        for (auto it = m["params"].begin(); it != m["params"].end(); ++it)
+          s.params[it.key()] = it->is_string() ? it->get<std::string>() : it->dump();
+      }
+    }
+    else
+      Bad(file, "a method is a name or an object with \"method\"");
+    const MethodDescription* md = FindMethod(s.method);
+    if (!md)
+      Bad(file, "unknown method '" + s.method + "' (known: " + MethodNames() + ")");
+    for (auto& kv : s.params)
+    {
+      const MethodParam* p = md->FindParam(kv.first);
+      if (!p || p->use == ParamUse::Extract)
+        Bad(file, kv.first + " is not an embedding parameter of " + s.method);
+      try
+      {
+        kv.second = p->param.Check(kv.second);
+      }
+      catch (const std::invalid_argument& e)
+      {
+        Bad(file, s.method + ": " + e.what());
+      }
+    }
+    c.methods.push_back(s);
+  }
+  if (!j.contains("operating_points"))
+    c.points = ProtocolOperatingPoints();
+  else
+    for (const auto& p : j["operating_points"])
+    {
+      OperatingPoint o{
+        p.value("name", std::string()), p.value("metric", std::string()), p.value("target", 0.0)
+      };
+      if ((o.metric != "mrms" && o.metric != "msdm2") || !(o.target > 0) || o.name.empty())
+        Bad(file, "an operating point needs a name, metric 'mrms' or 'msdm2' and a target > 0");
+      c.points.push_back(o);
+    }
+  if (!j.contains("attacks") || !j["attacks"].is_array())
+    Bad(file, "\"attacks\" must be an array");
+  for (const auto& a : j["attacks"])
+  {
+    AttackRun r;
+    r.name = a.is_string() ? a.get<std::string>() : a.value("name", std::string());
+    const AttackSpec* spec = FindAttack(r.name);
+    if (!spec)
+      Bad(file, "unknown attack '" + r.name + "' (see meshmark attack --list)");
+    if (a.is_object() && a.contains("levels"))
+      for (const auto& l : a["levels"])
+        r.levels.push_back(LevelString(l));
+    else
+      r.levels = ProtocolLevels(*spec);
+    c.attacks.push_back(r);
+  }
+  c.hash = BitsToHex(KeyedStream(j.dump(), "bench-config").Bits(64));
+  return c;
+}
+
+namespace
+{
+std::string CellId(const BenchConfig& c, const BenchCell& x)
+{
+  std::string id = c.methods[x.method].label + "__" + c.meshes[x.mesh].name + "__" +
+                   c.points[x.point].name + "__t" + std::to_string(x.trial);
+  for (char& ch : id)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_')
+      ch = '_';
+  return id;
+}
+
+vtkSmartPointer<vtkPolyData> Copy(vtkDataObject* d)
+{
+  auto p = vtkSmartPointer<vtkPolyData>::New();
+  p->DeepCopy(vtkPolyData::SafeDownCast(d));
+  return p;
+}
+
+double Mrms(vtkPolyData* ref, vtkPolyData* dis, int samples, double* hausdorff = nullptr)
+{
+  vtkNew<vtkSurfaceDistance> d;
+  d->SetReferenceData(ref);
+  d->SetDistortedData(dis);
+  d->SetNumberOfSamples(samples);
+  d->Update();
+  if (hausdorff)
+    *hausdorff = d->GetHausdorff();
+  return d->GetMRMS();
+}
+
+double Msdm2(vtkPolyData* ref, vtkPolyData* dis)
+{
+  vtkNew<vtkMSDM2> m;
+  m->SetReferenceData(ref);
+  m->SetDistortedData(dis);
+  m->Update();
+  return m->GetMSDM2();
+}
+
+} // namespace
+
+std::vector<BenchCell> ListBenchCells(const BenchConfig& c)
+{
+  std::vector<BenchCell> cells;
+  for (std::size_t mi = 0; mi < c.methods.size(); ++mi)
+    for (std::size_t me = 0; me < c.meshes.size(); ++me)
+      for (std::size_t pi = 0; pi < c.points.size(); ++pi)
+        for (int t = 0; t < c.trials; ++t)
+        {
+          BenchCell x{ mi, me, pi, t, "" };
+          x.id = CellId(c, x);
+          cells.push_back(x);
+        }
+  return cells;
+}
+
+// One cell: derive key and payload, calibrate, then every attack level.
+nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyData* original)
+{
+  const BenchMethod& m = c.methods[x.method];
+  const MethodDescription& method = GetMethod(m.method);
+  const OperatingPoint& op = c.points[x.point];
+  auto mesh = Copy(original);
+  // Key and payload from the config's seed and the cell's identity only, so
+  // that a rerun, any job count and any cell order give the same numbers.
+  KeyedStream ks(SeedKey(c.seed), "bench-cell:" + x.id);
+  std::string key(32, '\0');
+  for (auto& ch : key)
+    ch = static_cast<char>(ks.NextBelow(256));
+  const Bits payloadBits = ks.Bits(static_cast<std::size_t>(c.bits));
+  const std::string payload = BitsToHex(payloadBits);
+
+  std::map<std::string, std::string> ep = {
+    { "key", key }, { "payload", payload }, { "bits", std::to_string(c.bits) }
+  };
+  // The owner's record of a private method: a temporary file of the cell.
+  struct TempFile
+  {
+    std::string path;
+    ~TempFile()
+    {
+      if (!path.empty())
+        std::remove(path.c_str());
+    }
+  } record;
+  if (!method.blind)
+  {
+    char tmpl[] = "/tmp/meshmark-bench-record-XXXXXX";
+    const int fd = mkstemp(tmpl);
+    if (fd < 0)
+      throw std::runtime_error("cannot create a temporary record file");
+    close(fd);
+    record.path = tmpl;
+    ep["record"] = record.path;
+  }
+  for (const auto& kv : m.params)
+    ep[kv.first] = kv.second;
+  vtkSmartPointer<vtkAlgorithm> embed = MakeStage(method.EmbedStage(), ep);
+  vtkNew<vtkMeshMarkErrorObserver> errors;
+  errors->Watch(embed);
+  embed->SetInputDataObject(mesh);
+  auto* e = vtkMeshMarkEmbedFilter::SafeDownCast(embed);
+  nlohmann::json r = { { "id", x.id },
+    { "config_hash", c.hash },
+    { "method", m.label },
+    { "mesh", c.meshes[x.mesh].name },
+    { "operating_point", op.name },
+    { "trial", x.trial },
+    { "payload", payload } };
+  const auto t0 = std::chrono::steady_clock::now();
+  Calibration cal;
+  try
+  {
+    cal = CalibrateEmbedding(e,
+      mesh,
+      op,
+      c.samples,
+      [&]
+      {
+        if (errors->HasError())
+          throw std::runtime_error(errors->GetErrors().front());
+      });
+  }
+  catch (const std::exception& ex)
+  {
+    r["error"] = ex.what();
+    return r;
+  }
+  if (cal.calibrated_strength > 0)
+    r["calibrated_strength"] = cal.calibrated_strength;
+  e->Update();
+  auto marked = Copy(e->GetOutputDataObject(0));
+  double hausdorff = 0;
+  const double mrms = Mrms(mesh, marked, c.samples, &hausdorff);
+  r["strength"] = cal.strength;
+  r["calibration"] = cal.evaluations;
+  r["mrms_percent"] = mrms;
+  r["hausdorff_percent"] = hausdorff;
+  r["msdm2"] = op.metric == "msdm2" ? cal.distortion : Msdm2(mesh, marked);
+  r["unreached_bits"] = e->GetUnreachedBits();
+  r["embed_and_calibrate_seconds"] =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json attacks = nlohmann::json::array();
+  auto extractBer = [&](vtkAlgorithm* source, std::string& err) -> double
+  {
+    std::map<std::string, std::string> xp = { { "key", key },
+      { "bits", std::to_string(c.bits) },
+      { "strength", NumberText(cal.strength) },
+      { "expected_payload", payload } };
+    // The embedding's values of the parameters both stages share.
+    for (const auto& kv : m.params)
+      if (method.FindParam(kv.first)->use == ParamUse::Both)
+        xp[kv.first] = kv.second;
+    if (!method.blind)
+    {
+      // The benchmark measures bits: extraction never refuses a mesh.
+      xp["record"] = record.path;
+      xp["max_residual"] = "100";
+    }
+    vtkSmartPointer<vtkAlgorithm> xs = MakeStage(method.ExtractStage(), xp);
+    vtkNew<vtkMeshMarkErrorObserver> xe;
+    xe->Watch(xs);
+    if (source)
+      xs->SetInputConnection(source->GetOutputPort());
+    else
+      xs->SetInputDataObject(marked);
+    xs->Update();
+    if (xe->HasError())
+    {
+      err = xe->GetErrors().front();
+      return -1;
+    }
+    return vtkMeshMarkExtractFilter::SafeDownCast(xs)->GetBitErrorRate();
+  };
+  {
+    std::string err;
+    const double ber = extractBer(nullptr, err);
+    attacks.push_back({ { "attack", "none" }, { "level", "" }, { "ber", ber } });
+  }
+  for (const auto& a : c.attacks)
+  {
+    const AttackSpec* spec = FindAttack(a.name);
+    for (const auto& level : a.levels)
+    {
+      nlohmann::json row = { { "attack", a.name }, { "level", level } };
+      try
+      {
+        const std::uint64_t seed =
+          KeyedStream(SeedKey(c.seed), "bench-attack:" + x.id + ":" + a.name + ":" + level)
+            .NextU64() >>
+          1;
+        vtkSmartPointer<vtkAlgorithm> atk =
+          MakeStage(spec->stage, AttackParams(*spec, level, seed));
+        vtkNew<vtkMeshMarkErrorObserver> ae;
+        ae->Watch(atk);
+        atk->SetInputDataObject(marked);
+        atk->Update();
+        std::string err;
+        if (ae->HasError())
+          err = ae->GetErrors().front();
+        const double ber = err.empty() ? extractBer(atk, err) : -1;
+        if (!err.empty())
+          row["error"] = err;
+        else
+        {
+          row["ber"] = ber;
+          row["vertices"] =
+            vtkPolyData::SafeDownCast(atk->GetOutputDataObject(0))->GetNumberOfPoints();
+        }
+      }
+      catch (const std::exception& ex)
+      {
+        row["error"] = ex.what();
+      }
+      attacks.push_back(row);
+    }
+  }
+  r["attacks"] = attacks;
+  return r;
+}
+
+// A report or cell file, written atomically; a failure is an output error.
+void WriteBenchFile(const std::string& path, const std::string& text)
+{
+  try
+  {
+    WriteFileAtomically(path, text);
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw EvaluationError(EvaluationError::Output, e.what());
+  }
+}
+
+void MakeBenchDir(const std::string& d)
+{
+  if (mkdir(d.c_str(), 0755) != 0 && errno != EEXIST)
+    throw EvaluationError(EvaluationError::Output, d + ": cannot create the folder");
+}
+
+namespace
+{
+std::string Fmt(double v, int prec = 3)
+{
+  if (std::isnan(v))
+    return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(prec) << v;
+  return s.str();
+}
+
+} // namespace
+
+std::string ClockText(double s)
+{
+  const int t = static_cast<int>(s + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%d:%02d:%02d", t / 3600, (t / 60) % 60, t % 60);
+  return buf;
+}
+
+namespace
+{
+// Mean over trials, per method x mesh x operating point.
+struct Summary
+{
+  std::vector<double> strength, mrms, hausdorff, msdm2;
+  std::map<std::pair<std::string, std::string>, std::vector<double>> ber; // (attack, level)
+  int errors = 0;
+};
+
+double Mean(const std::vector<double>& v)
+{
+  if (v.empty())
+    return NAN;
+  double s = 0;
+  for (double x : v)
+    s += x;
+  return s / static_cast<double>(v.size());
+}
+
+// Distortion against strength, from every calibration step of every trial:
+// one plot per mesh and operating point, one series per method.
+void WriteDistortionPlots(const BenchConfig& c,
+  const std::vector<nlohmann::json>& cells,
+  const std::string& dir,
+  nlohmann::json& plots)
+{
+  for (const auto& mesh : c.meshes)
+    for (const auto& p : c.points)
+    {
+      const std::string stem = mesh.name + "_" + p.name + "_distortion";
+      const std::string base = dir + "/plots/" + stem;
+      std::ofstream dat(base + ".dat");
+      std::string plotCmd;
+      int index = 0;
+      for (const auto& m : c.methods)
+      {
+        dat << "# " << m.label << "\n";
+        std::vector<std::pair<double, double>> pts;
+        for (const auto& r : cells)
+          if (r.is_object() && r.contains("calibration") && r["mesh"] == mesh.name &&
+              r["operating_point"] == p.name && r["method"] == m.label)
+            for (const auto& e : r["calibration"])
+              pts.emplace_back(e[0].get<double>(), e[1].get<double>());
+        std::sort(pts.begin(), pts.end());
+        for (const auto& q : pts)
+          dat << q.first << " " << q.second << "\n";
+        dat << "\n\n";
+        if (!pts.empty())
+          plotCmd += std::string(plotCmd.empty() ? "" : ", ") + "'" + base + ".dat' index " +
+                     std::to_string(index) + " with points pt 7 title '" + m.label + "'";
+        ++index;
+      }
+      dat.close();
+      if (plotCmd.empty())
+        continue;
+      const std::string metric = p.metric == "mrms" ? "MRMS (% of bbox diagonal)" : "MSDM2";
+      std::ofstream gp(base + ".gp");
+      gp << "set terminal png size 800,500 font ',11'\nset output '" << base << ".png'\n"
+         << "set title '" << metric << " against strength: " << mesh.name << " (" << p.name
+         << " calibration)'\nset xlabel 'strength (alpha)'\nset ylabel '" << metric
+         << "'\nset logscale x\nset grid\nset key outside right\n"
+         << "plot " << plotCmd << ", " << p.target
+         << " with lines dt 2 lc rgb 'gray' title 'budget'\n";
+      gp.close();
+      if (std::system(("gnuplot '" + base + ".gp' 2>/dev/null").c_str()) == 0)
+        plots.push_back("plots/" + stem + ".png");
+    }
+}
+
+void WritePlots(const BenchConfig& c,
+  const std::map<std::string, Summary>& sum,
+  const std::vector<nlohmann::json>& cells,
+  const std::string& dir,
+  bool quiet,
+  nlohmann::json& plots)
+{
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+  {
+    if (!quiet)
+      std::cerr << "bench: gnuplot not found: no plots (apt-get install gnuplot-nox)\n";
+    return;
+  }
+  MakeBenchDir(dir + "/plots");
+  for (const auto& mesh : c.meshes)
+    for (const auto& a : c.attacks)
+    {
+      const AttackSpec* spec = FindAttack(a.name);
+      if (!spec->levelParam || a.levels.size() < 2)
+        continue;
+      bool numeric = true;
+      for (const auto& l : a.levels)
+        numeric = numeric && l.find_first_not_of("0123456789.-") == std::string::npos;
+      const std::string base = dir + "/plots/" + mesh.name + "_" + a.name;
+      std::ofstream dat(base + ".dat");
+      std::string plotCmd;
+      int col = 0;
+      for (const auto& m : c.methods)
+        for (const auto& p : c.points)
+        {
+          const std::string k = m.label + "|" + mesh.name + "|" + p.name;
+          auto it = sum.find(k);
+          if (it == sum.end())
+            continue;
+          dat << "# " << m.label << " " << p.name << "\n";
+          for (std::size_t i = 0; i < a.levels.size(); ++i)
+          {
+            auto b = it->second.ber.find({ a.name, a.levels[i] });
+            dat << (numeric ? a.levels[i] : std::to_string(i)) << " "
+                << (b == it->second.ber.end() ? NAN : Mean(b->second)) << "\n";
+          }
+          dat << "\n\n";
+          plotCmd += std::string(plotCmd.empty() ? "" : ", ") + "'" + base + ".dat' index " +
+                     std::to_string(col++) + " with linespoints lw 2 title '" + m.label + " (" +
+                     p.name + ")'";
+        }
+      dat.close();
+      if (plotCmd.empty())
+        continue;
+      std::ofstream gp(base + ".gp");
+      gp << "set terminal png size 800,500 font ',11'\nset output '" << base << ".png'\n"
+         << "set title 'BER against " << a.name << " level: " << mesh.name << "'\n"
+         << "set xlabel '" << spec->unit << "'\nset ylabel 'BER (mean over " << c.trials
+         << " trial(s))'\nset yrange [0:0.6]\nset grid\nset key outside right\n";
+      if (!numeric)
+      {
+        gp << "set xtics (";
+        for (std::size_t i = 0; i < a.levels.size(); ++i)
+          gp << (i ? ", " : "") << "'" << a.levels[i] << "' " << i;
+        gp << ")\n";
+      }
+      gp << "plot " << plotCmd << "\n";
+      gp.close();
+      if (std::system(("gnuplot '" + base + ".gp' 2>/dev/null").c_str()) == 0)
+        plots.push_back("plots/" + mesh.name + "_" + a.name + ".png");
+    }
+  WriteDistortionPlots(c, cells, dir, plots);
+}
+
+} // namespace
+
+void WriteBenchReports(const BenchConfig& c,
+  const std::vector<nlohmann::json>& cells,
+  const std::map<std::string, nlohmann::json>& meshInfo,
+  const std::string& dir,
+  bool quiet)
+{
+  std::map<std::string, Summary> sum; // method|mesh|point
+  for (const auto& r : cells)
+  {
+    Summary& s = sum[r["method"].get<std::string>() + "|" + r["mesh"].get<std::string>() + "|" +
+                     r["operating_point"].get<std::string>()];
+    if (r.contains("error"))
+    {
+      ++s.errors;
+      continue;
+    }
+    s.strength.push_back(r["strength"].get<double>());
+    s.mrms.push_back(r["mrms_percent"].get<double>());
+    s.hausdorff.push_back(r["hausdorff_percent"].get<double>());
+    s.msdm2.push_back(r["msdm2"].get<double>());
+    for (const auto& a : r["attacks"])
+      if (a.contains("ber"))
+        s.ber[{ a["attack"].get<std::string>(), a["level"].get<std::string>() }].push_back(
+          a["ber"].get<double>());
+  }
+
+  // CSV: one row per method x mesh x point x attack level.
+  std::ostringstream csv;
+  csv << "method,mesh,operating_point,attack,level,trials,mean_ber\n";
+  nlohmann::json summary = nlohmann::json::array();
+  for (const auto& kv : sum)
+  {
+    std::istringstream k(kv.first);
+    std::string method, mesh, point;
+    std::getline(k, method, '|');
+    std::getline(k, mesh, '|');
+    std::getline(k, point, '|');
+    nlohmann::json bers = nlohmann::json::array();
+    for (const auto& b : kv.second.ber)
+    {
+      csv << method << "," << mesh << "," << point << "," << b.first.first << "," << b.first.second
+          << "," << b.second.size() << "," << Mean(b.second) << "\n";
+      bers.push_back({ { "attack", b.first.first },
+        { "level", b.first.second },
+        { "trials", b.second.size() },
+        { "mean_ber", Mean(b.second) } });
+    }
+    summary.push_back({ { "method", method },
+      { "mesh", mesh },
+      { "operating_point", point },
+      { "mean_strength", Mean(kv.second.strength) },
+      { "mean_mrms_percent", Mean(kv.second.mrms) },
+      { "mean_hausdorff_percent", Mean(kv.second.hausdorff) },
+      { "mean_msdm2", Mean(kv.second.msdm2) },
+      { "failed_trials", kv.second.errors },
+      { "ber", bers } });
+  }
+  WriteBenchFile(dir + "/results.csv", csv.str());
+
+  nlohmann::json plots = nlohmann::json::array();
+  WritePlots(c, sum, cells, dir, quiet, plots);
+
+  // Markdown: per mesh, the distortion reached, then BER per attack level
+  // with one column per method and operating point (the protocol's layout).
+  std::ostringstream md;
+  md << "# MeshMark benchmark: " << c.name << "\n\n"
+     << "Mean over " << c.trials << " trial(s), each with its own key and " << c.bits
+     << "-bit payload derived from seed " << c.seed << ". BER = fraction of raw payload bits "
+     << "wrong (no error correction). MRMS and Hausdorff in % of the bounding-box diagonal "
+     << "(Metro-style, " << c.samples << " samples per surface); MSDM2 with c = 1. "
+     << "Simplification levels are the percentage of faces removed.\n\n";
+  for (const auto& mesh : c.meshes)
+  {
+    const nlohmann::json& info = meshInfo.at(mesh.name);
+    md << "## " << mesh.name << " (" << info["vertices"].get<long long>() << " vertices, "
+       << info["faces"].get<long long>() << " faces, "
+       << (info["closed"].get<bool>() ? "closed" : "open") << ")\n\n";
+    std::vector<std::pair<std::string, const Summary*>> cols;
+    for (const auto& m : c.methods)
+      for (const auto& p : c.points)
+      {
+        auto it = sum.find(m.label + "|" + mesh.name + "|" + p.name);
+        if (it != sum.end())
+          cols.push_back({ m.label + ", " + p.name, &it->second });
+      }
+    md << "| | ";
+    for (const auto& col : cols)
+      md << col.first << " | ";
+    md << "\n|---|";
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      md << "---|";
+    md << "\n";
+    auto row = [&](const std::string& label, const std::function<std::string(const Summary&)>& f)
+    {
+      md << "| " << label << " | ";
+      for (const auto& col : cols)
+        md << f(*col.second) << " | ";
+      md << "\n";
+    };
+    row("strength (alpha)", [](const Summary& s) { return Fmt(Mean(s.strength), 4); });
+    row("embedding MRMS %", [](const Summary& s) { return Fmt(Mean(s.mrms), 4); });
+    row("embedding Hausdorff %", [](const Summary& s) { return Fmt(Mean(s.hausdorff), 4); });
+    row("embedding MSDM2", [](const Summary& s) { return Fmt(Mean(s.msdm2), 3); });
+    row("failed trials", [](const Summary& s) { return std::to_string(s.errors); });
+    row("BER, no attack",
+      [](const Summary& s)
+      {
+        auto b = s.ber.find({ "none", "" });
+        return b == s.ber.end() ? std::string("-") : Fmt(Mean(b->second));
+      });
+    for (const auto& a : c.attacks)
+    {
+      std::string label = a.name;
+      if (a.levels.size() > 1 || !a.levels[0].empty())
+      {
+        label += " ";
+        for (std::size_t i = 0; i < a.levels.size(); ++i)
+          label += (i ? " / " : "") + a.levels[i];
+      }
+      row(label,
+        [&](const Summary& s)
+        {
+          std::string cell;
+          for (std::size_t i = 0; i < a.levels.size(); ++i)
+          {
+            auto b = s.ber.find({ a.name, a.levels[i] });
+            cell +=
+              (i ? " / " : "") + (b == s.ber.end() ? std::string("err") : Fmt(Mean(b->second), 2));
+          }
+          return cell;
+        });
+    }
+    row("mean over all attack levels",
+      [&](const Summary& s)
+      {
+        std::vector<double> all;
+        for (const auto& b : s.ber)
+          if (b.first.first != "none")
+            all.push_back(Mean(b.second));
+        return Fmt(Mean(all), 3);
+      });
+    md << "\n";
+    for (const auto& r : cells)
+      if (r.contains("error") && r["mesh"] == mesh.name)
+        md << "- failed: " << r["method"].get<std::string>() << ", "
+           << r["operating_point"].get<std::string>() << ", trial " << r["trial"].get<int>() << ": "
+           << r["error"].get<std::string>() << "\n";
+    md << "\n";
+    for (const auto& p : plots)
+      if (p.get<std::string>().find("plots/" + mesh.name + "_") == 0)
+        md << "![" << p.get<std::string>() << "](" << p.get<std::string>() << ")\n";
+    md << "\n";
+  }
+  WriteBenchFile(dir + "/report.md", md.str());
+
+  nlohmann::json results = { { "config", c.name },
+    { "config_hash", c.hash },
+    { "seed", c.seed },
+    { "trials", c.trials },
+    { "bits", c.bits },
+    { "meshes", meshInfo },
+    { "summary", summary },
+    { "plots", plots },
+    { "cells", cells },
+    { "version", MESHMARK_VERSION } };
+  WriteBenchFile(dir + "/results.json", results.dump(1));
+}
+} // namespace meshmark
