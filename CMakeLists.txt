@@ -60,18 +60,22 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 
 add_subdirectory(filters/kernels)
 
-set(MESHMARK_MODULE_FILES
-  ${CMAKE_CURRENT_SOURCE_DIR}/filters/io/vtk.module
-  ${CMAKE_CURRENT_SOURCE_DIR}/filters/core/vtk.module
-  ${CMAKE_CURRENT_SOURCE_DIR}/filters/attacks/vtk.module
-  ${CMAKE_CURRENT_SOURCE_DIR}/filters/metrics/vtk.module
-  ${CMAKE_CURRENT_SOURCE_DIR}/filters/geodesic/vtk.module
-  ${CMAKE_CURRENT_SOURCE_DIR}/filters/normalbins/vtk.module
-)
+# A VTK module's classes: every vtk*.h beside its CMakeLists.
+function(meshmark_module_classes out)
+  file(GLOB headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/vtk*.h)
+  string(REPLACE ".h" "" classes "${headers}")
+  set(${out} ${classes} PARENT_SCOPE)
+endfunction()
+
+# Every filters/*/vtk.module, and the modules by name: the one list the
+# pipelines, the evaluation library and the command link.
+file(GLOB MESHMARK_MODULE_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/filters/*/vtk.module)
+set(MESHMARK_VTK_MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics
+  MeshMark::Geodesic MeshMark::NormalBins)
 vtk_module_scan(
   MODULE_FILES ${MESHMARK_MODULE_FILES}
-  REQUEST_MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic
-    MeshMark::NormalBins
+  REQUEST_MODULES ${MESHMARK_VTK_MODULES}
   PROVIDES_MODULES meshmark_modules
   ENABLE_TESTS OFF)
 vtk_module_build(

@@ -9,5 +9,5 @@ target_include_directories(meshmark_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(meshmark_evaluation
   PUBLIC meshmark_pipelines meshmark_kernels nlohmann_json::nlohmann_json VTK::CommonCore
     VTK::CommonDataModel VTK::CommonExecutionModel
-  PRIVATE MeshMark::IO MeshMark::Core MeshMark::Metrics)
+  PRIVATE ${MESHMARK_VTK_MODULES})
 target_compile_definitions(meshmark_evaluation PRIVATE MESHMARK_VERSION="${PROJECT_VERSION}")

@@ -17,5 +17,5 @@ target_link_libraries(meshmark_pipelines
   PUBLIC nlohmann_json::nlohmann_json
   PUBLIC VTK::CommonCore
   PUBLIC meshmark_kernels
-  PRIVATE MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins
+  PRIVATE ${MESHMARK_VTK_MODULES}
   VTK::CommonExecutionModel)

@@ -1,12 +1,12 @@
 add_library(meshmark_cli STATIC cli_support.cpp bench.cpp)
 target_include_directories(meshmark_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_cli PUBLIC meshmark_evaluation meshmark_kernels meshmark_pipelines
-  MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins VTK::CommonCore VTK::CommonDataModel
+  ${MESHMARK_VTK_MODULES} VTK::CommonCore VTK::CommonDataModel
   VTK::CommonExecutionModel CLI11::CLI11)
 target_compile_definitions(meshmark_cli PUBLIC MESHMARK_VERSION="${PROJECT_VERSION}")
 
 add_executable(meshmark main.cpp)
 target_link_libraries(meshmark PRIVATE meshmark_cli)
-vtk_module_autoinit(TARGETS meshmark MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins
+vtk_module_autoinit(TARGETS meshmark MODULES ${MESHMARK_VTK_MODULES}
   VTK::CommonCore VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 set_target_properties(meshmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,16 +1,4 @@
-set(classes
-  vtkClusterAttack
-  vtkCropAttack
-  vtkMeshMarkAttack
-  vtkNoiseAttack
-  vtkQuantizeAttack
-  vtkRemeshAttack
-  vtkReorderAttack
-  vtkSimilarityAttack
-  vtkSimplifyAttack
-  vtkSincSmoothAttack
-  vtkSmoothAttack
-  vtkSubdivideAttack
-)
+# Every vtk*.h here is a class of the module (a new filter needs no edit).
+meshmark_module_classes(classes)
 vtk_module_add_module(MeshMark::Attacks CLASSES ${classes})
 vtk_module_link(MeshMark::Attacks PRIVATE meshmark_kernels meshmark_cgal)

@@ -19,7 +19,7 @@ int vtkMeshMarkAttack::RequestData(vtkInformation*,
   if (!why.empty())
   {
     vtkErrorMacro(<< why);
-    return 1;
+    return 0;
   }
   try
   {
@@ -29,6 +29,7 @@ int vtkMeshMarkAttack::RequestData(vtkInformation*,
   {
     vtkErrorMacro(<< this->GetClassName() << ": " << e.what());
     output->Initialize();
+    return 0;
   }
   return 1;
 }

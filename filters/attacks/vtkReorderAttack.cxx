@@ -30,7 +30,7 @@ int vtkReorderAttack::RequestData(vtkInformation*,
       input->GetNumberOfVerts())
   {
     vtkErrorMacro(<< "reordering needs a mesh of polygons only: run the sanitize stage first");
-    return 1;
+    return 0;
   }
   const vtkIdType nv = input->GetNumberOfPoints();
   const vtkIdType nf = input->GetNumberOfPolys();

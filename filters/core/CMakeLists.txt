@@ -1,11 +1,6 @@
-set(classes
-  vtkChoEmbed
-  vtkChoExtract
-  vtkMeshMarkEmbedFilter
-  vtkMeshMarkExtractFilter
-  vtkMeshSanitize
-)
+# Every vtk*.h here is a class of the module (a new filter needs no edit).
+meshmark_module_classes(classes)
 vtk_module_add_module(MeshMark::Core
   CLASSES ${classes}
-  HEADERS MeshMarkArrayNames.h)
+)
 vtk_module_link(MeshMark::Core PRIVATE meshmark_kernels)

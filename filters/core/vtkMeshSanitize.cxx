@@ -95,7 +95,7 @@ int vtkMeshSanitize::RequestData(vtkInformation*,
   if (!input || input->GetNumberOfPoints() == 0)
   {
     vtkErrorMacro(<< "the input mesh has no points");
-    return 1;
+    return 0;
   }
   std::vector<double> xyz(3 * static_cast<std::size_t>(input->GetNumberOfPoints()));
   for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
@@ -121,13 +121,13 @@ int vtkMeshSanitize::RequestData(vtkInformation*,
   catch (const std::exception& e)
   {
     vtkErrorMacro(<< e.what());
-    return 1;
+    return 0;
   }
   this->UpdateProgress(0.7);
   if (res.tri.empty())
   {
     vtkErrorMacro(<< "no valid triangle is left after removing degenerate faces");
-    return 1;
+    return 0;
   }
 
   const vtkIdType nv = static_cast<vtkIdType>(res.vertex_source.size());

@@ -1,11 +1,5 @@
-set(classes
-  vtkFastMarchingGeodesic
-  vtkGeodesicEmbed
-  vtkGeodesicExtract
-  vtkGeodesicSource
-  vtkGeodesicStrips
-  vtkMomentAlignment
-)
+# Every vtk*.h here is a class of the module (a new filter needs no edit).
+meshmark_module_classes(classes)
 vtk_module_add_module(MeshMark::Geodesic
   CLASSES ${classes}
   PRIVATE_HEADERS MeshMarkGeodesicSource.h

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkFastMarchingGeodesic.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "MeshMarkGeodesicSource.h"
 #include "MeshMarkPolyDataAccess.h"
 #include "fast_marching.h"
@@ -60,7 +62,7 @@ int vtkFastMarchingGeodesic::RequestData(vtkInformation*,
   if (!why.empty())
   {
     vtkErrorMacro(<< why);
-    return 1;
+    return 0;
   }
   meshmark::SurfacePoint src;
   src.face = this->SourceFace;
@@ -70,12 +72,12 @@ int vtkFastMarchingGeodesic::RequestData(vtkInformation*,
     inVec[1]->GetNumberOfInformationObjects() > 0 ? vtkPolyData::GetData(inVec[1]) : nullptr;
   if (sourceInfo)
   {
-    vtkDataArray* f = sourceInfo->GetFieldData()->GetArray("GeodesicSourceFace");
-    vtkDataArray* p = sourceInfo->GetFieldData()->GetArray("GeodesicSourcePoint");
+    vtkDataArray* f = sourceInfo->GetFieldData()->GetArray(meshmark::names::GeodesicSourceFace);
+    vtkDataArray* p = sourceInfo->GetFieldData()->GetArray(meshmark::names::GeodesicSourcePoint);
     if (!f || !p)
     {
       vtkErrorMacro(<< "input port 1 is not the output of vtkGeodesicSource");
-      return 1;
+      return 0;
     }
     src.face = static_cast<meshmark::Index>(f->GetComponent(0, 0));
     for (int k = 0; k < 3; ++k)
@@ -92,19 +94,19 @@ int vtkFastMarchingGeodesic::RequestData(vtkInformation*,
     catch (const std::exception& e)
     {
       vtkErrorMacro(<< e.what());
-      return 1;
+      return 0;
     }
   }
   if (src.face < 0 || static_cast<std::size_t>(src.face) >= mesh.num_faces())
   {
     vtkErrorMacro(<< "no source: connect vtkGeodesicSource, set SourceFace and SourcePoint, or "
                      "set a key");
-    return 1;
+    return 0;
   }
   meshmark::FastMarching fm(mesh.view(), this->UnfoldObtuse);
   const auto d = fm.Distances(src);
   this->NumberOfSplitAngles = static_cast<vtkIdType>(fm.NumSplits());
   output->ShallowCopy(input);
-  meshmark::AddPointArrays(output, { { "GeodesicDistance", d } });
+  meshmark::AddPointArrays(output, { { meshmark::names::GeodesicDistance, d } });
   return 1;
 }

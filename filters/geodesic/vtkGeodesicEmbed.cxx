@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicEmbed.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "MeshMarkGeodesicSource.h"
 #include "geodesic_watermark.h"
 #include "volume_moments.h"
@@ -87,7 +89,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vecto
   out.xyz = std::move(r.xyz);
   out.vertex_bin = std::move(r.strip_of);
   out.unreached_bits = static_cast<int>(r.strips_unreached);
-  out.region_array = "StripId";
-  out.extra_arrays.push_back({ "GeodesicDistance", std::move(r.distance) });
+  out.region_array = meshmark::names::StripId;
+  out.extra_arrays.push_back({ meshmark::names::GeodesicDistance, std::move(r.distance) });
   return out;
 }

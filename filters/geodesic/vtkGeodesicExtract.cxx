@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicExtract.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "MeshMarkGeodesicSource.h"
 #include "geodesic_watermark.h"
 #include "volume_moments.h"
@@ -110,8 +112,9 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
   ExtractOutput best;
   best.soft = std::move(reads[chosen].soft);
   best.vertex_bin = std::move(reads[chosen].strip_of);
-  best.extra_arrays.push_back({ "GeodesicDistance", std::move(reads[chosen].distance) });
+  best.extra_arrays.push_back(
+    { meshmark::names::GeodesicDistance, std::move(reads[chosen].distance) });
   this->SignHypotheses = static_cast<int>(signs.size());
-  best.region_array = "StripId";
+  best.region_array = meshmark::names::StripId;
   return best;
 }

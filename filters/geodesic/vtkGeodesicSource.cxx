@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicSource.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "MeshMarkGeodesicSource.h"
 #include "MeshMarkPolyDataAccess.h"
 
@@ -52,7 +54,7 @@ int vtkGeodesicSource::RequestData(vtkInformation*,
   if (!why.empty())
   {
     vtkErrorMacro(<< why);
-    return 1;
+    return 0;
   }
   meshmark::SourceSearch s;
   try
@@ -66,7 +68,7 @@ int vtkGeodesicSource::RequestData(vtkInformation*,
   catch (const std::exception& e)
   {
     vtkErrorMacro(<< e.what());
-    return 1;
+    return 0;
   }
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToDouble();
@@ -77,14 +79,14 @@ int vtkGeodesicSource::RequestData(vtkInformation*,
   output->SetPoints(pts);
   output->SetVerts(verts);
   vtkNew<vtkIdTypeArray> face;
-  face->SetName("GeodesicSourceFace");
+  face->SetName(meshmark::names::GeodesicSourceFace);
   face->InsertNextValue(s.source.face);
   vtkNew<vtkDoubleArray> point;
-  point->SetName("GeodesicSourcePoint");
+  point->SetName(meshmark::names::GeodesicSourcePoint);
   point->SetNumberOfComponents(3);
   point->InsertNextTuple(s.source.point.data());
   vtkNew<vtkIntArray> attempts;
-  attempts->SetName("GeodesicSourceAttempts");
+  attempts->SetName(meshmark::names::GeodesicSourceAttempts);
   attempts->InsertNextValue(s.attempts);
   output->GetFieldData()->AddArray(face);
   output->GetFieldData()->AddArray(point);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicStrips.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "MeshMarkPolyDataAccess.h"
 #include "geodesic_watermark.h"
 #include "mesh_geometry.h"
@@ -34,11 +36,11 @@ int vtkGeodesicStrips::RequestData(vtkInformation*,
 {
   vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
   vtkPolyData* output = vtkPolyData::GetData(outVec);
-  vtkDataArray* dist = input->GetPointData()->GetArray("GeodesicDistance");
+  vtkDataArray* dist = input->GetPointData()->GetArray(meshmark::names::GeodesicDistance);
   if (!dist)
   {
     vtkErrorMacro(<< "the input has no GeodesicDistance point array (run vtkFastMarchingGeodesic)");
-    return 1;
+    return 0;
   }
   std::vector<double> d(static_cast<std::size_t>(dist->GetNumberOfTuples()));
   for (vtkIdType i = 0; i < dist->GetNumberOfTuples(); ++i)
@@ -48,20 +50,20 @@ int vtkGeodesicStrips::RequestData(vtkInformation*,
   if (!why.empty())
   {
     vtkErrorMacro(<< why);
-    return 1;
+    return 0;
   }
   const meshmark::TriMeshView view = mesh.view();
   const auto s = meshmark::BuildGeodesicStrips(
     d, static_cast<std::size_t>(this->NumberOfStrips), this->Trim, &view);
   output->ShallowCopy(input);
   vtkNew<vtkIntArray> id;
-  id->SetName("StripId");
+  id->SetName(meshmark::names::StripId);
   id->SetNumberOfValues(static_cast<vtkIdType>(d.size()));
   for (std::size_t i = 0; i < d.size(); ++i)
     id->SetValue(static_cast<vtkIdType>(i), s.strip_of[i]);
   output->GetPointData()->AddArray(id);
   vtkNew<vtkDoubleArray> range;
-  range->SetName("GeodesicStripRange");
+  range->SetName(meshmark::names::GeodesicStripRange);
   range->InsertNextValue(s.dmin);
   range->InsertNextValue(s.dmax);
   output->GetFieldData()->AddArray(range);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMomentAlignment.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "MeshMarkPolyDataAccess.h"
 #include "mesh_geometry.h"
 #include "volume_moments.h"
@@ -37,11 +39,11 @@ int vtkMomentAlignment::RequestData(vtkInformation*,
   const std::size_t n = xyz.size() / 3;
   if (this->Inverse)
   {
-    vtkDataArray* m = input->GetFieldData()->GetArray("AlignmentMatrix");
+    vtkDataArray* m = input->GetFieldData()->GetArray(meshmark::names::AlignmentMatrix);
     if (!m || m->GetNumberOfTuples() * m->GetNumberOfComponents() != 16)
     {
       vtkErrorMacro(<< "inverse alignment: the input has no AlignmentMatrix field data");
-      return 1;
+      return 0;
     }
     double M[16];
     const int nc = m->GetNumberOfComponents();
@@ -57,7 +59,7 @@ int vtkMomentAlignment::RequestData(vtkInformation*,
         xyz[3 * i + k] = M[k] * y[0] + M[4 + k] * y[1] + M[8 + k] * y[2];
     }
     meshmark::CopyWithPoints(input, xyz, output);
-    output->GetFieldData()->RemoveArray("AlignmentMatrix");
+    output->GetFieldData()->RemoveArray(meshmark::names::AlignmentMatrix);
     return 1;
   }
   meshmark::TriMesh mesh;
@@ -65,7 +67,7 @@ int vtkMomentAlignment::RequestData(vtkInformation*,
   if (!why.empty())
   {
     vtkErrorMacro(<< why);
-    return 1;
+    return 0;
   }
   meshmark::MomentFrame f;
   try
@@ -76,7 +78,7 @@ int vtkMomentAlignment::RequestData(vtkInformation*,
   catch (const std::exception& e)
   {
     vtkErrorMacro(<< e.what());
-    return 1;
+    return 0;
   }
   if (!f.closed && !f.surface_moments)
     vtkWarningMacro(<< "the mesh is not closed: " << f.closing_faces
@@ -85,16 +87,16 @@ int vtkMomentAlignment::RequestData(vtkInformation*,
   meshmark::ApplyAffine(M, xyz);
   meshmark::CopyWithPoints(input, xyz, output);
   vtkNew<vtkDoubleArray> matrix, skew, mass;
-  matrix->SetName("AlignmentMatrix");
+  matrix->SetName(meshmark::names::AlignmentMatrix);
   for (double v : M)
     matrix->InsertNextValue(v);
-  skew->SetName("AlignmentSkewness");
+  skew->SetName(meshmark::names::AlignmentSkewness);
   for (double v : f.skewness)
     skew->InsertNextValue(v);
-  mass->SetName("AlignmentMass");
+  mass->SetName(meshmark::names::AlignmentMass);
   mass->InsertNextValue(f.mass);
   vtkNew<vtkIntArray> surface;
-  surface->SetName("AlignmentSurfaceMoments");
+  surface->SetName(meshmark::names::AlignmentSurfaceMoments);
   surface->InsertNextValue(f.surface_moments ? 1 : 0);
   output->GetFieldData()->AddArray(matrix);
   output->GetFieldData()->AddArray(skew);

@@ -1,9 +1,5 @@
-set(classes
-  vtkMeshMarkErrorObserver
-  vtkMeshMarkOutputWindow
-  vtkMeshMarkReader
-  vtkMeshMarkWriter
-)
+# Every vtk*.h here is a class of the module (a new filter needs no edit).
+meshmark_module_classes(classes)
 vtk_module_add_module(MeshMark::IO
   CLASSES ${classes}
   HEADERS MeshMarkPolyDataAccess.h

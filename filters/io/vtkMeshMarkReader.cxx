@@ -154,7 +154,7 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
   if (name.empty())
   {
     vtkErrorMacro(<< "no input file name given");
-    return 1;
+    return 0;
   }
   bool gz = false;
   const std::string fmt = FormatOf(name, &gz);
@@ -162,23 +162,23 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
   {
     vtkErrorMacro(<< name << ": unknown file extension (accepted: " << SupportedExtensions()
                   << ")");
-    return 1;
+    return 0;
   }
   struct stat st;
   if (stat(name.c_str(), &st) != 0)
   {
     vtkErrorMacro(<< name << ": no such file");
-    return 1;
+    return 0;
   }
   if (S_ISDIR(st.st_mode))
   {
     vtkErrorMacro(<< name << ": is a directory, not a mesh file");
-    return 1;
+    return 0;
   }
   if (st.st_size == 0)
   {
     vtkErrorMacro(<< name << ": empty file");
-    return 1;
+    return 0;
   }
 
   vtkSmartPointer<vtkPolyData> pd;
@@ -246,7 +246,7 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
   if (!error.empty() || !pd)
   {
     vtkErrorMacro(<< name << ": " << (error.empty() ? "cannot read" : error));
-    return 1;
+    return 0;
   }
   output->ShallowCopy(pd);
   return 1;

@@ -1,32 +1,8 @@
 # Pure C++/Eigen kernels: no VTK, testable on their own.
-add_library(meshmark_kernels STATIC
-  attack_geometry.cpp
-  attack_noise.cpp
-  attack_reorder.cpp
-  attack_similarity.cpp
-  cho_vertex_norm.cpp
-  fast_marching.cpp
-  geodesic_watermark.cpp
-  histogram_mapping.cpp
-  mesh_adjacency.cpp
-  keyed_prf.cpp
-  mesh_cleaning.cpp
-  mesh_file_checks.cpp
-  mesh_formats.cpp
-  mesh_geometry.cpp
-  method_description.cpp
-  param_description.cpp
-  msdm2.cpp
-  normal_bin_record.cpp
-  normal_bin_watermark.cpp
-  normal_bins.cpp
-  registration.cpp
-  normal_orientation.cpp
-  payload_codec.cpp
-  surface_sampling.cpp
-  triangle_bvh.cpp
-  volume_moments.cpp
-)
+# Every *.cpp here but the CGAL wrappers (a new kernel needs no edit).
+file(GLOB kernel_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER kernel_sources EXCLUDE REGEX "/cgal_[^/]*[.]cpp$")
+add_library(meshmark_kernels STATIC ${kernel_sources})
 target_include_directories(meshmark_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_kernels
   PUBLIC Eigen3::Eigen

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "normal_bin_watermark.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "keyed_prf.h"
 #include "mesh_adjacency.h"
 #include "mesh_geometry.h"
@@ -585,7 +587,7 @@ std::vector<std::pair<std::string, std::vector<double>>> FaceBinArrays(
     if (face_bin[f] >= 0)
       bit[f] = bitOf[static_cast<std::size_t>(face_bin[f])];
   }
-  return { { "BinId", std::move(bin) }, { "BitIndex", std::move(bit) } };
+  return { { names::BinId, std::move(bin) }, { names::BitIndex, std::move(bit) } };
 }
 
 NormalBinReading NormalBinRead(const TriMeshView& m,

@@ -1,8 +1,5 @@
-set(classes
-  vtkMSDM2
-  vtkMeshComparisonFilter
-  vtkSurfaceDistance
-)
+# Every vtk*.h here is a class of the module (a new filter needs no edit).
+meshmark_module_classes(classes)
 vtk_module_add_module(MeshMark::Metrics
   CLASSES ${classes}
   PRIVATE_HEADERS MeshMarkClosestPoints.h

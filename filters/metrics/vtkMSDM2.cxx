@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMSDM2.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "MeshMarkClosestPoints.h"
 #include "MeshMarkPolyDataAccess.h"
 #include "msdm2.h"
@@ -85,7 +87,7 @@ int vtkMSDM2::RequestData(vtkInformation*,
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh a, b;
   if (!this->GetTriangles(inVec, a, b))
-    return 1;
+    return 0;
   // The "largest bounding-box dimension" is taken along the reference's
   // principal axes rather than the coordinate axes, so that rotating both
   // meshes leaves MSDM2 unchanged (for scans aligned with the axes the two
@@ -102,7 +104,7 @@ int vtkMSDM2::RequestData(vtkInformation*,
   this->MSDM2 = 0.5 * (this->DistortedToReference + this->ReferenceToDistorted);
   output->ShallowCopy(dis);
   vtkNew<vtkDoubleArray> arr;
-  arr->SetName("MSDM2Local");
+  arr->SetName(meshmark::names::MSDM2Local);
   arr->SetNumberOfValues(static_cast<vtkIdType>(local.size()));
   std::copy(local.begin(), local.end(), arr->GetPointer(0));
   output->GetPointData()->AddArray(arr);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSurfaceDistance.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "MeshMarkClosestPoints.h"
 #include "MeshMarkPolyDataAccess.h"
 #include "mesh_geometry.h"
@@ -51,7 +53,7 @@ int vtkSurfaceDistance::RequestData(vtkInformation*,
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh a, b;
   if (!this->GetTriangles(inVec, a, b))
-    return 1;
+    return 0;
   this->Diagonal = meshmark::BoundingBoxDiagonal(a.xyz.data(), a.num_vertices());
   const auto samplesA =
     meshmark::SampleSurface(a.view(), static_cast<std::size_t>(this->NumberOfSamples), this->Seed);
@@ -81,7 +83,7 @@ int vtkSurfaceDistance::RequestData(vtkInformation*,
 
   output->ShallowCopy(dis);
   vtkNew<vtkDoubleArray> arr;
-  arr->SetName("SurfaceDistance");
+  arr->SetName(meshmark::names::SurfaceDistance);
   arr->SetNumberOfValues(static_cast<vtkIdType>(vd.size()));
   std::copy(vd.begin(), vd.end(), arr->GetPointer(0));
   output->GetPointData()->AddArray(arr);

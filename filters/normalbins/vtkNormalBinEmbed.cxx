@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinEmbed.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "mesh_formats.h"
 #include "normal_bin_record.h"
 #include "normal_orientation.h"
@@ -136,7 +138,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   out.xyz = std::move(r.xyz);
   out.unreached_bits = static_cast<int>(r.unreached);
   out.vertex_bin = std::move(r.vertex_bin);
-  out.region_array = "OptimisedBin";
+  out.region_array = meshmark::names::OptimisedBin;
   out.cell_arrays = FaceBinArrays(r.face_bin, selected, centres.size());
   return out;
 }

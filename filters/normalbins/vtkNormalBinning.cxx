@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinning.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "MeshMarkPolyDataAccess.h"
 #include "mesh_geometry.h"
 #include "normal_bin_watermark.h"
@@ -66,7 +68,7 @@ int vtkNormalBinning::RequestData(vtkInformation*,
   if (!why.empty())
   {
     vtkErrorMacro(<< why);
-    return 1;
+    return 0;
   }
   std::vector<meshmark::Direction> centres;
   std::vector<std::size_t> selected;
@@ -78,7 +80,7 @@ int vtkNormalBinning::RequestData(vtkInformation*,
   catch (const std::exception& e)
   {
     vtkErrorMacro(<< e.what());
-    return 1;
+    return 0;
   }
   const auto radii = meshmark::BinRadii(centres, this->RadiusDegrees * M_PI / 180.0);
   // The bins the embedding would mark: the same eligibility and key order.
@@ -95,7 +97,7 @@ int vtkNormalBinning::RequestData(vtkInformation*,
   catch (const std::exception& e)
   {
     vtkErrorMacro(<< e.what());
-    return 1;
+    return 0;
   }
   std::vector<double> area;
   const std::vector<double> normals = meshmark::UnitFaceNormals(mesh.view(), &area);
@@ -103,15 +105,15 @@ int vtkNormalBinning::RequestData(vtkInformation*,
 
   output->ShallowCopy(input);
   vtkNew<vtkIntArray> binId;
-  binId->SetName("BinId");
+  binId->SetName(meshmark::names::BinId);
   binId->SetNumberOfValues(static_cast<vtkIdType>(bin.size()));
   for (std::size_t f = 0; f < bin.size(); ++f)
     binId->SetValue(static_cast<vtkIdType>(f), bin[f]);
   output->GetCellData()->AddArray(binId);
   vtkNew<vtkDoubleArray> fc, fr;
-  fc->SetName("BinCentres");
+  fc->SetName(meshmark::names::BinCentres);
   fc->SetNumberOfComponents(3);
-  fr->SetName("BinRadii");
+  fr->SetName(meshmark::names::BinRadii);
   for (std::size_t b = 0; b < centres.size(); ++b)
   {
     fc->InsertNextTuple(centres[b].data());
@@ -132,11 +134,11 @@ int vtkNormalBinning::RequestData(vtkInformation*,
   pts->SetDataTypeToDouble();
   vtkNew<vtkCellArray> verts;
   vtkNew<vtkDoubleArray> vec;
-  vec->SetName("BinArea");
+  vec->SetName(meshmark::names::BinArea);
   vec->SetNumberOfComponents(3);
   vtkNew<vtkIntArray> sel, eligible;
-  sel->SetName("BinSelectedOrder");
-  eligible->SetName("BinEligible");
+  sel->SetName(meshmark::names::BinSelectedOrder);
+  eligible->SetName(meshmark::names::BinEligible);
   for (std::size_t b = 0; b < centres.size(); ++b)
   {
     const vtkIdType id = pts->InsertNextPoint(centres[b].data());

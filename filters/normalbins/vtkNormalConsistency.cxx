@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalConsistency.h"
 
+#include "MeshMarkArrayNames.h"
+
 #include "MeshMarkPolyDataAccess.h"
 #include "mesh_geometry.h"
 #include "normal_orientation.h"
@@ -38,7 +40,7 @@ int vtkNormalConsistency::RequestData(vtkInformation*,
   if (!why.empty())
   {
     vtkErrorMacro(<< why);
-    return 1;
+    return 0;
   }
   const meshmark::OrientationResult r = this->Rule == CONNECTIVITY
                                           ? meshmark::OrientByConnectivity(mesh.view())
@@ -51,7 +53,7 @@ int vtkNormalConsistency::RequestData(vtkInformation*,
   const std::vector<double> unit = meshmark::UnitFaceNormals(oriented.view());
   vtkNew<vtkCellArray> polys;
   vtkNew<vtkDoubleArray> normals;
-  normals->SetName("Normals");
+  normals->SetName(meshmark::names::Normals);
   normals->SetNumberOfComponents(3);
   normals->SetNumberOfTuples(static_cast<vtkIdType>(mesh.num_faces()));
   for (std::size_t f = 0; f < mesh.num_faces(); ++f)
@@ -71,8 +73,8 @@ int vtkNormalConsistency::RequestData(vtkInformation*,
     a->InsertNextValue(static_cast<vtkIdType>(v));
     output->GetFieldData()->AddArray(a);
   };
-  count("OrientationFlipped", r.flipped);
-  count("OrientationComponents", r.components);
-  count("OrientationNearTangent", r.near_tangent);
+  count(meshmark::names::OrientationFlipped, r.flipped);
+  count(meshmark::names::OrientationComponents, r.components);
+  count(meshmark::names::OrientationNearTangent, r.near_tangent);
   return 1;
 }

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Every array and field-data name MeshMark writes or reads, in one place
+// (the README lists each with its association, type and meaning).
+#pragma once
+
+namespace meshmark
+{
+namespace names
+{
+// Diagnostics of the embed stages (--inspect): point data.
+constexpr const char* BinId = "BinId"; // also the normal bins' cell array
+constexpr const char* Displacement = "Displacement";
+constexpr const char* DisplacementMagnitude = "DisplacementMagnitude";
+constexpr const char* StripId = "StripId";           // geodesic strip of a vertex, -1 none
+constexpr const char* OptimisedBin = "OptimisedBin"; // normal bins: the bin a vertex was moved for
+constexpr const char* BitIndex = "BitIndex"; // normal bins (cells): the bit a face's bin carries
+// Diagnostics: field data (never the key).
+constexpr const char* Method = "WatermarkMethod";
+constexpr const char* NumberOfBits = "WatermarkNumberOfBits";
+constexpr const char* Strength = "WatermarkStrength";
+// Extraction results: field data of the extract stage's output.
+constexpr const char* ExtractedBits = "ExtractedBits";
+constexpr const char* ExtractedSoft = "ExtractedSoft";
+constexpr const char* ExtractedPayload = "ExtractedPayload";
+constexpr const char* ExtractedDecodedOk = "ExtractedDecodedOk";
+constexpr const char* ExtractedBer = "ExtractedBER";
+constexpr const char* ExtractedCorrelation = "ExtractedCorrelation";
+constexpr const char* ExtractedPayloadOk = "ExtractedPayloadOk";
+// Geodesic stages.
+constexpr const char* GeodesicDistance = "GeodesicDistance";             // point data
+constexpr const char* GeodesicSourceFace = "GeodesicSourceFace";         // field data
+constexpr const char* GeodesicSourcePoint = "GeodesicSourcePoint";       // field data
+constexpr const char* GeodesicSourceAttempts = "GeodesicSourceAttempts"; // field data
+constexpr const char* GeodesicStripRange = "GeodesicStripRange";         // field data
+constexpr const char* AlignmentMatrix = "AlignmentMatrix";               // field data, 4x4
+constexpr const char* AlignmentSkewness = "AlignmentSkewness";
+constexpr const char* AlignmentMass = "AlignmentMass";
+constexpr const char* AlignmentSurfaceMoments = "AlignmentSurfaceMoments";
+// Normal-bin stages.
+constexpr const char* Normals = "Normals"; // cell data: oriented unit face normals
+constexpr const char* OrientationFlipped = "OrientationFlipped"; // field data: faces flipped
+constexpr const char* OrientationComponents = "OrientationComponents";
+constexpr const char* OrientationNearTangent = "OrientationNearTangent";
+constexpr const char* BinCentres = "BinCentres"; // field data
+constexpr const char* BinRadii = "BinRadii";     // field data
+constexpr const char* BinArea = "BinArea";       // histogram port: point data
+constexpr const char* BinSelectedOrder = "BinSelectedOrder";
+constexpr const char* BinEligible = "BinEligible";
+// Comparison metrics: point data of the distorted mesh.
+constexpr const char* SurfaceDistance = "SurfaceDistance";
+constexpr const char* MSDM2Local = "MSDM2Local";
+} // namespace names
+} // namespace meshmark
