@@ -52,21 +52,21 @@ vtk_module_autoinit(TARGETS test_geodesic MODULES MeshMark::IO MeshMark::Core Me
 gtest_discover_tests(test_geodesic DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
-add_executable(test_normal_bins test_normal_bins.cpp test_support.cpp)
-target_link_libraries(test_normal_bins PRIVATE meshmark_kernels MeshMark::IO MeshMark::Core
+add_executable(test_normal_bins_stages test_normal_bins_stages.cpp test_support.cpp)
+target_link_libraries(test_normal_bins_stages PRIVATE meshmark_kernels MeshMark::IO MeshMark::Core
   MeshMark::NormalBins VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
-vtk_module_autoinit(TARGETS test_normal_bins MODULES MeshMark::IO MeshMark::Core MeshMark::NormalBins
+vtk_module_autoinit(TARGETS test_normal_bins_stages MODULES MeshMark::IO MeshMark::Core MeshMark::NormalBins
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
-gtest_discover_tests(test_normal_bins DISCOVERY_TIMEOUT 60
+gtest_discover_tests(test_normal_bins_stages DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
-add_executable(test_benedens test_benedens.cpp test_support.cpp test_attack_helper.cpp)
-target_link_libraries(test_benedens PRIVATE meshmark_kernels meshmark_cli
+add_executable(test_normal_bins_method test_normal_bins_method.cpp test_support.cpp test_attack_helper.cpp)
+target_link_libraries(test_normal_bins_method PRIVATE meshmark_kernels meshmark_cli
   MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::NormalBins MeshMark::Metrics
   VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
-vtk_module_autoinit(TARGETS test_benedens MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
+vtk_module_autoinit(TARGETS test_normal_bins_method MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
   MeshMark::NormalBins MeshMark::Metrics VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
-gtest_discover_tests(test_benedens DISCOVERY_TIMEOUT 60
+gtest_discover_tests(test_normal_bins_method DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
 add_executable(test_descriptions test_descriptions.cpp test_support.cpp)

@@ -3,7 +3,7 @@
 
 #include "cho_vertex_norm.h"
 #include "geodesic_watermark.h"
-#include "normal_bin_watermark.h"
+#include "normal_bins_watermark.h"
 
 #include <stdexcept>
 

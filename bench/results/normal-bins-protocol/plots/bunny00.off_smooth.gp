@@ -1,0 +1,9 @@
+set terminal png size 800,500 font ',11'
+set output 'bench/results/normal-bins-protocol/plots/bunny00.off_smooth.png'
+set title 'BER against smooth level: bunny00.off'
+set xlabel 'iterations of Laplacian smoothing, lambda 0.1'
+set ylabel 'BER (mean over 5 trial(s))'
+set yrange [0:0.6]
+set grid
+set key outside right
+plot 'bench/results/normal-bins-protocol/plots/bunny00.off_smooth.dat' index 0 with linespoints lw 2 title 'cho-mean (geometric)', 'bench/results/normal-bins-protocol/plots/bunny00.off_smooth.dat' index 1 with linespoints lw 2 title 'cho-var (geometric)', 'bench/results/normal-bins-protocol/plots/bunny00.off_smooth.dat' index 2 with linespoints lw 2 title 'normal-bins (geometric)', 'bench/results/normal-bins-protocol/plots/bunny00.off_smooth.dat' index 3 with linespoints lw 2 title 'normal-bins-mean (geometric)', 'bench/results/normal-bins-protocol/plots/bunny00.off_smooth.dat' index 4 with linespoints lw 2 title 'normal-bins-mean-area (geometric)'

@@ -1,0 +1,217 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "normal_bins_record.h"
+
+#include "keyed_prf.h"
+
+#include <nlohmann/json.hpp>
+#include <sodium.h>
+
+#include <array>
+
+namespace meshmark
+{
+namespace
+{
+constexpr const char* kFormat = "meshmark-normal-bins-record";
+constexpr int kVersion = 1;
+
+std::string Mac(const std::string& message, const std::string& key)
+{
+  if (sodium_init() < 0)
+    throw std::runtime_error("libsodium failed to initialise");
+  KeyedStream s(key, "normal-bin-record-mac");
+  std::array<unsigned char, crypto_auth_hmacsha256_KEYBYTES> k{};
+  for (std::size_t i = 0; i < k.size(); i += 8)
+  {
+    const std::uint64_t w = s.NextU64();
+    for (std::size_t j = 0; j < 8 && i + j < k.size(); ++j)
+      k[i + j] = static_cast<unsigned char>(w >> (8 * j));
+  }
+  std::array<unsigned char, crypto_auth_hmacsha256_BYTES> tag{};
+  crypto_auth_hmacsha256(
+    tag.data(), reinterpret_cast<const unsigned char*>(message.data()), message.size(), k.data());
+  sodium_memzero(k.data(), k.size());
+  char hex[2 * crypto_auth_hmacsha256_BYTES + 1];
+  sodium_bin2hex(hex, sizeof hex, tag.data(), tag.size());
+  return hex;
+}
+
+nlohmann::json Arr(const Direction& d)
+{
+  return nlohmann::json::array({ d[0], d[1], d[2] });
+}
+
+Direction Dir(const nlohmann::json& j)
+{
+  if (!j.is_array() || j.size() != 3)
+    throw InputError("the record is damaged: a direction is not three numbers");
+  return { j[0].get<double>(), j[1].get<double>(), j[2].get<double>() };
+}
+
+nlohmann::json Body(const NormalBinRecord& r)
+{
+  using nlohmann::json;
+  const NormalBinLayout& L = r.layout;
+  json bins = json::array();
+  for (std::size_t b = 0; b < L.centres.size(); ++b)
+    bins.push_back({ { "centre", Arr(L.centres[b]) },
+      { "radius", L.radii[b] },
+      { "u", Arr(L.frames[b].u) },
+      { "v", Arr(L.frames[b].v) },
+      { "com", json::array({ L.com[b][0], L.com[b][1] }) },
+      { "faces", L.faces[b] },
+      { "eligible", L.eligible[b] != 0 } });
+  const NormalBinOptions& o = r.options;
+  json axes = json::array();
+  for (const auto& a : r.reference.axes)
+    axes.push_back(json::array({ a[0], a[1], a[2] }));
+  return { { "format", kFormat },
+    { "version", kVersion },
+    { "bits", r.bits },
+    { "mesh", { { "vertices", r.vertices }, { "faces", r.faces } } },
+    { "method",
+      { { "delta_max", o.delta_max },
+        { "alpha_deg", o.alpha_deg },
+        { "beta_deg", o.beta_deg },
+        { "w1", o.w1 },
+        { "w2", o.w2 },
+        { "iterations", o.iterations },
+        { "refinements", o.refinements },
+        { "search_range", o.search_range },
+        { "reduce_range", o.reduce_range },
+        { "optimiser", SimplexAlgorithmName(o.algorithm) },
+        { "max_evaluations", o.max_evaluations },
+        { "mean_cost", o.mean_cost },
+        { "scale_constraints", o.scale_constraints },
+        { "area_weighted", L.area_weighted },
+        { "equal_regions", r.equal_regions },
+        { "orientation", "connectivity" } } },
+    { "bins", bins },
+    { "registration",
+      { { "centre",
+          json::array({ r.reference.centre[0], r.reference.centre[1], r.reference.centre[2] }) },
+        { "axes", axes },
+        { "eigenvalues",
+          json::array({ r.reference.eigenvalues[0],
+            r.reference.eigenvalues[1],
+            r.reference.eigenvalues[2] }) },
+        { "scale", r.reference.scale },
+        { "diagonal", r.reference.diagonal },
+        { "points", r.reference.points } } } };
+}
+
+nlohmann::json Parse(const std::string& text)
+{
+  nlohmann::json j;
+  try
+  {
+    j = nlohmann::json::parse(text);
+  }
+  catch (const nlohmann::json::exception&)
+  {
+    throw InputError("the record is not valid JSON (truncated or damaged?)");
+  }
+  if (!j.is_object() || j.value("format", std::string()) != kFormat)
+    throw InputError("this file is not a normal-bins record");
+  if (j.value("version", 0) != kVersion)
+    throw InputError("record version " + std::to_string(j.value("version", 0)) +
+                     " is not supported (this meshmark reads version " + std::to_string(kVersion) +
+                     ")");
+  return j;
+}
+} // namespace
+
+std::string WriteNormalBinRecord(const NormalBinRecord& r, const std::string& key)
+{
+  nlohmann::json j = Body(r);
+  j["mac"] = Mac(j.dump(), key);
+  return j.dump(1) + "\n";
+}
+
+NormalBinRecord ReadNormalBinRecord(const std::string& text, const std::string& key)
+{
+  nlohmann::json j = Parse(text);
+  if (!j.contains("mac") || !j["mac"].is_string())
+    throw InputError("the record has no MAC: it cannot be trusted");
+  const std::string mac = j["mac"].get<std::string>();
+  j.erase("mac");
+  const std::string want = Mac(j.dump(), key);
+  if (mac.size() != want.size() || sodium_memcmp(mac.data(), want.data(), want.size()) != 0)
+    throw InputError("the record does not authenticate with this key: it was edited, or "
+                     "belongs to another key");
+  NormalBinRecord r;
+  try
+  {
+    r.bits = j.at("bits").get<std::size_t>();
+    r.vertices = j.at("mesh").at("vertices").get<std::size_t>();
+    r.faces = j.at("mesh").at("faces").get<std::size_t>();
+    const auto& m = j.at("method");
+    NormalBinOptions& o = r.options;
+    o.delta_max = m.at("delta_max").get<double>();
+    o.alpha_deg = m.at("alpha_deg").get<double>();
+    o.beta_deg = m.at("beta_deg").get<double>();
+    o.w1 = m.at("w1").get<double>();
+    o.w2 = m.at("w2").get<double>();
+    o.iterations = m.at("iterations").get<int>();
+    o.refinements = m.at("refinements").get<int>();
+    o.search_range = m.at("search_range").get<double>();
+    o.reduce_range = m.at("reduce_range").get<bool>();
+    o.algorithm = ParseSimplexAlgorithm(m.at("optimiser").get<std::string>());
+    o.max_evaluations = m.at("max_evaluations").get<int>();
+    o.mean_cost = m.at("mean_cost").get<bool>();
+    o.scale_constraints = m.at("scale_constraints").get<bool>();
+    r.layout.area_weighted = m.at("area_weighted").get<bool>();
+    r.equal_regions = m.at("equal_regions").get<bool>();
+    for (const auto& b : j.at("bins"))
+    {
+      r.layout.centres.push_back(Dir(b.at("centre")));
+      r.layout.radii.push_back(b.at("radius").get<double>());
+      r.layout.frames.push_back({ Dir(b.at("u")), Dir(b.at("v")) });
+      const auto& c = b.at("com");
+      r.layout.com.push_back({ c.at(0).get<double>(), c.at(1).get<double>() });
+      r.layout.faces.push_back(b.at("faces").get<std::size_t>());
+      r.layout.eligible.push_back(b.at("eligible").get<bool>() ? 1 : 0);
+    }
+    const auto& g = j.at("registration");
+    for (int k = 0; k < 3; ++k)
+    {
+      r.reference.centre[static_cast<std::size_t>(k)] = g.at("centre").at(k).get<double>();
+      r.reference.eigenvalues[static_cast<std::size_t>(k)] =
+        g.at("eigenvalues").at(k).get<double>();
+      r.reference.axes[static_cast<std::size_t>(k)] = Dir(g.at("axes").at(k));
+    }
+    r.reference.scale = g.at("scale").get<double>();
+    r.reference.diagonal = g.at("diagonal").get<double>();
+    r.reference.points = g.at("points").get<std::vector<double>>();
+  }
+  catch (const nlohmann::json::exception& e)
+  {
+    throw InputError(std::string("the record is incomplete: ") + e.what());
+  }
+  if (r.layout.centres.empty() || r.bits == 0 || r.bits > r.layout.centres.size() ||
+      r.reference.points.size() % 3 != 0)
+    throw InputError("the record is inconsistent (bins, bits or reference points)");
+  return r;
+}
+
+void ReadRecordBins(const std::string& text,
+  std::vector<Direction>& centres,
+  std::vector<double>& radii)
+{
+  const nlohmann::json j = Parse(text);
+  centres.clear();
+  radii.clear();
+  try
+  {
+    for (const auto& b : j.at("bins"))
+    {
+      centres.push_back(Dir(b.at("centre")));
+      radii.push_back(b.at("radius").get<double>());
+    }
+  }
+  catch (const nlohmann::json::exception& e)
+  {
+    throw InputError(std::string("the record is incomplete: ") + e.what());
+  }
+}
+} // namespace meshmark

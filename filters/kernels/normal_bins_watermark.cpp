@@ -1,0 +1,610 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "normal_bins_watermark.h"
+
+#include "MeshMarkArrayNames.h"
+
+#include "keyed_prf.h"
+#include "mesh_adjacency.h"
+#include "mesh_geometry.h"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace meshmark
+{
+namespace
+{
+constexpr double kDeg = M_PI / 180.0;
+
+double Dot3(const double* a, const double* b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+// Unit normal of (a, b, c); false for a degenerate triangle.
+bool UnitNormal(const double* a, const double* b, const double* c, double* n)
+{
+  const Vec3 v = TriangleNormal(a, b, c);
+  const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (!(l > 0))
+    return false;
+  for (std::size_t k = 0; k < 3; ++k)
+    n[k] = v[k] / l;
+  return true;
+}
+
+std::array<double, 2> Map(const double* n, const NormalBinLayout& L, std::size_t b)
+{
+  return BinMap2D({ n[0], n[1], n[2] }, L.centres[b], L.frames[b], L.radii[b]);
+}
+
+BinFrame Rotated(const BinFrame& f, double cx, double cy)
+{
+  const double r = std::hypot(cx, cy);
+  if (!(r > 0))
+    return f;
+  // New x axis u' = cos t u + sin t v with x'(com) = 0: cos t = cy / r, sin t = -cx / r.
+  const double c = cy / r, s = -cx / r;
+  BinFrame g;
+  for (int k = 0; k < 3; ++k)
+  {
+    g.u[static_cast<std::size_t>(k)] =
+      c * f.u[static_cast<std::size_t>(k)] + s * f.v[static_cast<std::size_t>(k)];
+    g.v[static_cast<std::size_t>(k)] =
+      -s * f.u[static_cast<std::size_t>(k)] + c * f.v[static_cast<std::size_t>(k)];
+  }
+  return g;
+}
+
+// One incident face of the vertex being optimised, with what its cost needs.
+struct FaceTerm
+{
+  const double* q1; // the other corners, in the face's cyclic order after P
+  const double* q2;
+  double original[3];
+  int bin = -1;             // marked bin (selected) or -1
+  double sign = 0;          // +1 bit 1, -1 bit 0
+  double x0 = 0, r0 = 0;    // original 2D x and radius
+  bool near_marked = false; // unmarked face that could enter a marked bin
+};
+
+struct SearchContext
+{
+  const NormalBinLayout* layout;
+  const std::vector<int>* marked_of_bin; // bit index of a bin, -1 unmarked
+  const NormalBinOptions* options;
+  std::vector<FaceTerm> faces;
+  double cos_alpha, cos_beta;
+  std::vector<double> cos_radius;
+  std::size_t evaluations = 0;
+};
+
+// Bin (any candidate) whose cone holds n, -1 none.
+int MarkedBinOf(const double* n, const SearchContext& s)
+{
+  const auto& L = *s.layout;
+  for (std::size_t b = 0; b < L.centres.size(); ++b)
+    if ((*s.marked_of_bin)[b] >= 0 && Dot3(n, L.centres[b].data()) >= s.cos_radius[b])
+      return static_cast<int>(b);
+  return -1;
+}
+
+double Cost(const double* p, SearchContext& s)
+{
+  ++s.evaluations;
+  const auto& o = *s.options;
+  double worst = 0, sum = 0;
+  int counted = 0;
+  for (const FaceTerm& f : s.faces)
+  {
+    double n[3];
+    if (!UnitNormal(p, f.q1, f.q2, n))
+      return 2;
+    const double turn = Dot3(n, f.original);
+    if (f.bin < 0)
+    {
+      if (turn < s.cos_alpha)
+        return 2;
+      if (f.near_marked && MarkedBinOf(n, s) >= 0)
+        return 2;
+      continue;
+    }
+    const auto b = static_cast<std::size_t>(f.bin);
+    if (turn < s.cos_beta || Dot3(n, s.layout->centres[b].data()) < s.cos_radius[b])
+      return 2;
+    const auto q = Map(n, *s.layout, b);
+    const double diff = f.sign * (q[0] - f.x0);
+    const double c1 = std::fabs(std::sqrt(q[0] * q[0] + q[1] * q[1]) - f.r0);
+    double c2;
+    if (std::fabs(diff) > o.delta_max)
+      c2 = 2;
+    else if (diff >= 0)
+      c2 = o.delta_max - diff;
+    else
+      c2 = 1;
+    const double c = o.w1 * c1 + o.w2 * c2;
+    worst = std::max(worst, c);
+    sum += c;
+    ++counted;
+  }
+  return o.mean_cost ? (counted ? sum / counted : 0.0) : worst;
+}
+
+double NloptCost(unsigned, const double* x, double*, void* data)
+{
+  return Cost(x, *static_cast<SearchContext*>(data));
+}
+
+nlopt_algorithm ToNlopt(SimplexAlgorithm a)
+{
+  switch (a)
+  {
+    case SimplexAlgorithm::Subplex:
+      return NLOPT_LN_SBPLX;
+    case SimplexAlgorithm::Cobyla:
+      return NLOPT_LN_COBYLA;
+    case SimplexAlgorithm::Bobyqa:
+      return NLOPT_LN_BOBYQA;
+    case SimplexAlgorithm::Praxis:
+      return NLOPT_LN_PRAXIS;
+    case SimplexAlgorithm::NelderMead:
+    default:
+      return NLOPT_LN_NELDERMEAD;
+  }
+}
+
+double MeanEdgeLength(const TriMeshView& m)
+{
+  double s = 0;
+  for (std::size_t f = 0; f < m.num_faces; ++f)
+    for (int k = 0; k < 3; ++k)
+    {
+      const double* a = m.xyz + 3 * m.tri[3 * f + k];
+      const double* b = m.xyz + 3 * m.tri[3 * f + (k + 1) % 3];
+      s += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                     (a[2] - b[2]) * (a[2] - b[2]));
+    }
+  return m.num_faces ? s / static_cast<double>(3 * m.num_faces) : 0.0;
+}
+} // namespace
+
+namespace
+{
+// Eligible without the survival preference: enough faces, clear of the
+// bins to avoid.
+void PlainEligibility(NormalBinLayout& L, const BinEligibility& e)
+{
+  const std::size_t nb = L.centres.size();
+  L.eligible.assign(nb, 0);
+  for (std::size_t b = 0; b < nb; ++b)
+    L.eligible[b] = L.faces[b] >= std::max<std::size_t>(1, e.min_faces_plain);
+  for (std::size_t b = 0; b < nb; ++b)
+    for (std::size_t k = 0; k < e.avoid_centres.size(); ++k)
+      if (AngleBetween(L.centres[b], e.avoid_centres[k]) < L.radii[b] + e.avoid_radii[k])
+        L.eligible[b] = 0;
+}
+} // namespace
+
+SimplexAlgorithm ParseSimplexAlgorithm(const std::string& name)
+{
+  if (name == "neldermead")
+    return SimplexAlgorithm::NelderMead;
+  if (name == "sbplx")
+    return SimplexAlgorithm::Subplex;
+  if (name == "cobyla")
+    return SimplexAlgorithm::Cobyla;
+  if (name == "bobyqa")
+    return SimplexAlgorithm::Bobyqa;
+  if (name == "praxis")
+    return SimplexAlgorithm::Praxis;
+  throw std::invalid_argument(
+    "unknown optimiser '" + name + "' (neldermead, sbplx, cobyla, bobyqa, praxis)");
+}
+
+const char* SimplexAlgorithmName(SimplexAlgorithm a)
+{
+  switch (a)
+  {
+    case SimplexAlgorithm::Subplex:
+      return "sbplx";
+    case SimplexAlgorithm::Cobyla:
+      return "cobyla";
+    case SimplexAlgorithm::Bobyqa:
+      return "bobyqa";
+    case SimplexAlgorithm::Praxis:
+      return "praxis";
+    case SimplexAlgorithm::NelderMead:
+    default:
+      return "neldermead";
+  }
+}
+
+FaceNormals ComputeFaceNormals(const TriMeshView& m)
+{
+  FaceNormals r;
+  r.normal = UnitFaceNormals(m, &r.area);
+  return r;
+}
+
+std::vector<std::array<double, 2>> BinCentresOfMass(const FaceNormals& n,
+  const std::vector<int>& face_bin,
+  const NormalBinLayout& L,
+  std::vector<std::size_t>* count)
+{
+  const std::size_t nb = L.centres.size();
+  std::vector<std::array<double, 2>> com(nb, { 0.0, 0.0 });
+  std::vector<double> weight(nb, 0.0);
+  if (count)
+    count->assign(nb, 0);
+  for (std::size_t f = 0; f < face_bin.size(); ++f)
+  {
+    if (face_bin[f] < 0)
+      continue;
+    const auto b = static_cast<std::size_t>(face_bin[f]);
+    const double w = L.area_weighted ? n.area[f] : 1.0;
+    const auto q = Map(&n.normal[3 * f], L, b);
+    com[b][0] += w * q[0];
+    com[b][1] += w * q[1];
+    weight[b] += w;
+    if (count)
+      ++(*count)[b];
+  }
+  for (std::size_t b = 0; b < nb; ++b)
+    if (weight[b] > 0)
+    {
+      com[b][0] /= weight[b];
+      com[b][1] /= weight[b];
+    }
+  return com;
+}
+
+NormalBinLayout MakeNormalBinLayout(const TriMeshView& m,
+  const std::vector<Direction>& centres,
+  const std::vector<double>& radii,
+  bool area_weighted,
+  bool equal_regions,
+  const BinEligibility& e)
+{
+  if (centres.size() != radii.size() || centres.empty())
+    throw std::invalid_argument("one radius per bin centre, at least one bin");
+  NormalBinLayout L;
+  L.centres = centres;
+  L.radii = radii;
+  L.area_weighted = area_weighted;
+  L.frames.resize(centres.size());
+  for (std::size_t b = 0; b < centres.size(); ++b)
+    L.frames[b] = MakeBinFrame(centres[b]);
+  const FaceNormals n = ComputeFaceNormals(m);
+  const std::vector<int> bin = AssignToBins(n.normal, centres, radii);
+  L.com = BinCentresOfMass(n, bin, L, &L.faces);
+  if (equal_regions)
+  {
+    for (std::size_t b = 0; b < centres.size(); ++b)
+      L.frames[b] = Rotated(L.frames[b], L.com[b][0], L.com[b][1]);
+    L.com = BinCentresOfMass(n, bin, L, &L.faces);
+  }
+  const std::size_t nb = centres.size();
+  PlainEligibility(L, e);
+  if (!e.prefer_stable)
+    return L;
+  // Border share and roughness (mean turn of the face's normal to its edge
+  // neighbours' normals) per bin.
+  std::vector<double> border(nb, 0.0), rough(nb, 0.0);
+  std::vector<double> face_rough(m.num_faces, 0.0);
+  const std::vector<std::vector<Index>> neighbours = BuildFaceNeighbours(m);
+  for (std::size_t f = 0; f < m.num_faces; ++f)
+  {
+    for (const Index g : neighbours[f])
+      face_rough[f] += std::acos(
+        std::clamp(Dot3(&n.normal[3 * f], &n.normal[3 * static_cast<std::size_t>(g)]), -1.0, 1.0));
+    if (!neighbours[f].empty())
+      face_rough[f] /= static_cast<double>(neighbours[f].size());
+  }
+  for (std::size_t f = 0; f < m.num_faces; ++f)
+  {
+    if (bin[f] < 0)
+      continue;
+    const auto b = static_cast<std::size_t>(bin[f]);
+    const auto q = Map(&n.normal[3 * f], L, b);
+    if (std::hypot(q[0], q[1]) > 0.85)
+      border[b] += 1;
+    rough[b] += face_rough[f];
+  }
+  std::vector<double> nonempty;
+  for (std::size_t b = 0; b < nb; ++b)
+    if (L.faces[b] > 0)
+    {
+      border[b] /= static_cast<double>(L.faces[b]);
+      rough[b] /= static_cast<double>(L.faces[b]);
+      nonempty.push_back(rough[b]);
+    }
+  double median = 0;
+  if (!nonempty.empty())
+  {
+    std::nth_element(nonempty.begin(), nonempty.begin() + nonempty.size() / 2, nonempty.end());
+    median = nonempty[nonempty.size() / 2];
+  }
+  for (std::size_t b = 0; b < nb; ++b)
+    if (L.faces[b] < e.min_faces || border[b] > e.max_border_fraction ||
+        rough[b] > e.max_roughness_ratio * median)
+      L.eligible[b] = 0;
+  return L;
+}
+
+NormalBinLayout MakeNormalBinLayoutFor(std::size_t m,
+  const TriMeshView& oriented,
+  const std::vector<Direction>& centres,
+  const std::vector<double>& radii,
+  bool area_weighted,
+  bool equal_regions,
+  BinEligibility e,
+  bool* relaxed)
+{
+  if (relaxed)
+    *relaxed = false;
+  NormalBinLayout L =
+    MakeNormalBinLayout(oriented, centres, radii, area_weighted, equal_regions, e);
+  const auto eligible = static_cast<std::size_t>(
+    std::count(L.eligible.begin(), L.eligible.end(), static_cast<unsigned char>(1)));
+  if (eligible >= m || e.prefer_stable || e.min_faces_plain <= 1)
+    return L;
+  // Only the face count changes: the layout stays, its eligibility is redone.
+  e.min_faces_plain = 1;
+  PlainEligibility(L, e);
+  if (relaxed)
+    *relaxed = true;
+  return L;
+}
+
+std::vector<std::size_t> SelectEligibleBins(const std::string& key,
+  const std::vector<unsigned char>& eligible,
+  std::size_t m)
+{
+  const auto p = KeyedStream(key, "normal-bin-selection").Permutation(eligible.size());
+  std::vector<std::size_t> out;
+  for (std::size_t b : p)
+    if (out.size() < m && eligible[b])
+      out.push_back(b);
+  if (out.size() < m)
+    throw std::invalid_argument("only " + std::to_string(out.size()) + " of " +
+                                std::to_string(eligible.size()) + " bins can carry a bit, " +
+                                std::to_string(m) +
+                                " asked for: use fewer bits or more (or larger) bins");
+  return out;
+}
+
+NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
+  const NormalBinLayout& L,
+  const std::vector<std::size_t>& selected,
+  const std::vector<unsigned char>& bits,
+  const NormalBinOptions& o,
+  const ParallelFor& parallel)
+{
+  if (selected.size() != bits.size())
+    throw std::invalid_argument("one selected bin per bit");
+  // c2 is Delta_max at diff = 0 and 1 for a push the wrong way: past 1 the
+  // cost would prefer the wrong direction.
+  if (!(o.delta_max > 0 && o.delta_max <= 1))
+    throw std::invalid_argument("Delta_max (the strength) must lie in (0, 1]");
+  const std::size_t nb = L.centres.size(), nv = m.num_vertices, nf = m.num_faces;
+  NormalBinEmbedResult r;
+  r.xyz.assign(m.xyz, m.xyz + 3 * nv);
+  std::vector<int> marked(nb, -1);
+  for (std::size_t i = 0; i < selected.size(); ++i)
+    marked[selected[i]] = static_cast<int>(i);
+
+  const FaceNormals n0 = ComputeFaceNormals(m);
+  const std::vector<int> bin0 = AssignToBins(n0.normal, L.centres, L.radii);
+  SearchContext s;
+  s.layout = &L;
+  s.marked_of_bin = &marked;
+  s.options = &o;
+  const double scale = o.scale_constraints ? o.delta_max / 0.3 : 1.0;
+  const double alpha = std::min(o.alpha_deg * scale, 89.0) * kDeg;
+  const double beta = std::min(o.beta_deg * scale, 89.0) * kDeg;
+  s.cos_alpha = std::cos(alpha);
+  s.cos_beta = std::cos(beta);
+  s.cos_radius.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b)
+    s.cos_radius[b] = std::cos(L.radii[b]);
+
+  // Per face: marked bit, original 2D point, whether it may enter a marked bin.
+  std::vector<int> face_bit(nf, -1);
+  std::vector<std::array<double, 2>> p0(nf, { 0.0, 0.0 });
+  std::vector<unsigned char> near(nf, 0);
+  for (std::size_t f = 0; f < nf; ++f)
+  {
+    const double* nn = &n0.normal[3 * f];
+    if (bin0[f] >= 0 && marked[static_cast<std::size_t>(bin0[f])] >= 0)
+    {
+      face_bit[f] = marked[static_cast<std::size_t>(bin0[f])];
+      p0[f] = Map(nn, L, static_cast<std::size_t>(bin0[f]));
+      continue;
+    }
+    const double reach = alpha;
+    for (std::size_t b = 0; b < nb && !near[f]; ++b)
+      if (marked[b] >= 0 &&
+          std::acos(std::clamp(Dot3(nn, L.centres[b].data()), -1.0, 1.0)) < L.radii[b] + reach)
+        near[f] = 1;
+  }
+  // Vertex -> incident faces.
+  std::vector<std::size_t> start(nv + 1, 0);
+  for (std::size_t k = 0; k < 3 * nf; ++k)
+    ++start[static_cast<std::size_t>(m.tri[k]) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::size_t> inc(3 * nf), fill(start.begin(), start.end() - 1);
+  for (std::size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k)
+      inc[fill[static_cast<std::size_t>(m.tri[3 * f + k])]++] = f;
+  r.vertex_bin.assign(nv, -1);
+  std::vector<std::size_t> work;
+  for (std::size_t v = 0; v < nv; ++v)
+    for (std::size_t k = start[v]; k < start[v + 1]; ++k)
+      if (face_bit[inc[k]] >= 0)
+      {
+        r.vertex_bin[v] = bin0[inc[k]];
+        work.push_back(v);
+        break;
+      }
+  r.optimised_vertices = work.size();
+
+  // Vertices that share no face are independent: a colouring of the work
+  // list over the vertex adjacency (greedy, in index order) gives groups
+  // optimised in parallel with results that do not depend on the threads.
+  const VertexAdjacency adj = BuildVertexAdjacency(m);
+  std::vector<int> colour(nv, -1);
+  std::vector<std::vector<std::size_t>> groups;
+  {
+    std::vector<char> used;
+    for (std::size_t v : work)
+    {
+      used.assign(groups.size() + 1, 0);
+      for (std::size_t k = adj.start[v]; k < adj.start[v + 1]; ++k)
+      {
+        const int c = colour[static_cast<std::size_t>(adj.neighbours[k])];
+        if (c >= 0)
+          used[static_cast<std::size_t>(c)] = 1;
+      }
+      std::size_t c = 0;
+      while (used[c])
+        ++c;
+      if (c == groups.size())
+        groups.emplace_back();
+      groups[c].push_back(v);
+      colour[v] = static_cast<int>(c);
+    }
+  }
+
+  double delta = o.search_range * scale * MeanEdgeLength(m);
+  std::atomic<std::size_t> evaluations{ 0 };
+  // One vertex: `refinements` searches from where it is.
+  auto optimise = [&](std::size_t v, SearchContext& c, nlopt_opt opt)
+  {
+    double* P = &r.xyz[3 * v];
+    // The faces around P, with the other corners in cyclic order after P.
+    c.faces.clear();
+    for (std::size_t k = start[v]; k < start[v + 1]; ++k)
+    {
+      const std::size_t f = inc[k];
+      int at = 0;
+      while (static_cast<std::size_t>(m.tri[3 * f + at]) != v)
+        ++at;
+      FaceTerm t;
+      t.q1 = &r.xyz[3 * m.tri[3 * f + (at + 1) % 3]];
+      t.q2 = &r.xyz[3 * m.tri[3 * f + (at + 2) % 3]];
+      std::copy(&n0.normal[3 * f], &n0.normal[3 * f] + 3, t.original);
+      if (face_bit[f] >= 0)
+      {
+        t.bin = bin0[f];
+        t.sign = bits[static_cast<std::size_t>(face_bit[f])] ? 1.0 : -1.0;
+        t.x0 = p0[f][0];
+        t.r0 = std::hypot(p0[f][0], p0[f][1]);
+      }
+      t.near_marked = near[f] != 0;
+      c.faces.push_back(t);
+    }
+    for (int ref = 0; ref < o.refinements; ++ref)
+    {
+      const double start_cost = Cost(P, c);
+      double x[3] = { P[0], P[1], P[2] };
+      double lo[3], hi[3], step[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = P[k] - delta;
+        hi[k] = P[k] + delta;
+        step[k] = 0.5 * delta;
+      }
+      nlopt_set_lower_bounds(opt, lo);
+      nlopt_set_upper_bounds(opt, hi);
+      nlopt_set_initial_step(opt, step);
+      nlopt_set_xtol_abs1(opt, 1e-3 * delta);
+      double best = start_cost;
+      const nlopt_result res = nlopt_optimize(opt, x, &best);
+      if (res < 0 || !(best < start_cost))
+        break; // no improvement: keep P
+      P[0] = x[0];
+      P[1] = x[1];
+      P[2] = x[2];
+    }
+  };
+  for (int it = 0; it < o.iterations; ++it)
+  {
+    for (const auto& group : groups)
+      parallel(0,
+        group.size(),
+        [&](std::size_t b, std::size_t e)
+        {
+          SearchContext c = s; // own face list and counter per worker
+          c.evaluations = 0;
+          nlopt_opt opt = nlopt_create(ToNlopt(o.algorithm), 3);
+          if (!opt)
+            return;
+          nlopt_set_min_objective(opt, NloptCost, &c);
+          nlopt_set_maxeval(opt, o.max_evaluations);
+          for (std::size_t i = b; i < e; ++i)
+            optimise(group[i], c, opt);
+          nlopt_destroy(opt);
+          evaluations += c.evaluations;
+        });
+    if (o.reduce_range)
+      delta *= 0.5;
+  }
+  r.evaluations = evaluations.load();
+  r.colours = groups.size();
+
+  const TriMeshView out{ r.xyz.data(), nv, m.tri, nf };
+  const FaceNormals n1 = ComputeFaceNormals(out);
+  r.face_bin = AssignToBins(n1.normal, L.centres, L.radii);
+  const auto com = BinCentresOfMass(n1, r.face_bin, L);
+  r.shift.resize(bits.size());
+  for (std::size_t i = 0; i < bits.size(); ++i)
+  {
+    const std::size_t b = selected[i];
+    r.shift[i] = (bits[i] ? 1.0 : -1.0) * (com[b][0] - L.com[b][0]);
+    if (!(r.shift[i] > 0))
+      ++r.unreached;
+  }
+  return r;
+}
+
+std::vector<std::pair<std::string, std::vector<double>>> FaceBinArrays(
+  const std::vector<int>& face_bin,
+  const std::vector<std::size_t>& selected,
+  std::size_t num_bins)
+{
+  std::vector<int> bitOf(num_bins, -1);
+  for (std::size_t i = 0; i < selected.size(); ++i)
+    bitOf[selected[i]] = static_cast<int>(i);
+  std::vector<double> bin(face_bin.size()), bit(face_bin.size(), -1);
+  for (std::size_t f = 0; f < face_bin.size(); ++f)
+  {
+    bin[f] = face_bin[f];
+    if (face_bin[f] >= 0)
+      bit[f] = bitOf[static_cast<std::size_t>(face_bin[f])];
+  }
+  return { { names::BinId, std::move(bin) }, { names::BitIndex, std::move(bit) } };
+}
+
+NormalBinReading NormalBinRead(const TriMeshView& m,
+  const NormalBinLayout& L,
+  const std::vector<std::size_t>& selected,
+  double delta_max)
+{
+  NormalBinReading r;
+  const FaceNormals n = ComputeFaceNormals(m);
+  r.face_bin = AssignToBins(n.normal, L.centres, L.radii);
+  std::vector<std::size_t> count;
+  const auto com = BinCentresOfMass(n, r.face_bin, L, &count);
+  for (std::size_t b : selected)
+  {
+    r.faces.push_back(count[b]);
+    r.soft.push_back(count[b] ? (com[b][0] - L.com[b][0]) / delta_max : 0.0);
+  }
+  return r;
+}
+} // namespace meshmark

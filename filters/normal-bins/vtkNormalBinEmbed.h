@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkNormalBinEmbed
+ * @brief Embeds a private watermark in the distribution of face normals
+ * (Benedens 1999, E1-E3) and writes the owner's record.
+ *
+ * E1: faces oriented by connectivity (outward). E2: candidate bins as
+ * vtkNormalBinning (Centres, Level, NumberOfBins, RadiusDegrees); the key
+ * chooses which eligible bins carry the N bits (PreferStableBins keeps only
+ * bins with enough faces, content away from the border and low roughness;
+ * AvoidRecordFile keeps away from another mark's bins). E3: per-vertex
+ * derivative-free search (nlopt) of the paper's cost, see
+ * normal_bins_watermark.h. Strength is Delta_max (default 0.3, the paper's);
+ * alpha, beta and the search range do not scale with it.
+ *
+ * The record (normal_bins_record.h) is kept as text (GetRecordText) and,
+ * when RecordFile is set, written atomically to that file. It holds every
+ * candidate bin and the registration reference, never the key.
+ */
+#pragma once
+
+#include "MeshMarkNormalBinsModule.h"
+#include "vtkMeshMarkEmbedFilter.h"
+
+#include <string>
+
+class MESHMARKNORMALBINS_EXPORT vtkNormalBinEmbed : public vtkMeshMarkEmbedFilter
+{
+public:
+  static vtkNormalBinEmbed* New();
+  vtkTypeMacro(vtkNormalBinEmbed, vtkMeshMarkEmbedFilter);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum
+  {
+    ICOSAHEDRON = 0,
+    SPREAD = 1,
+    KEY = 2
+  };
+  /// Bin centres. Default: SPREAD.
+  vtkSetClampMacro(Centres, int, ICOSAHEDRON, KEY);
+  vtkGetMacro(Centres, int);
+  /// Icosahedron subdivisions (ICOSAHEDRON). Default: 2 (162 bins).
+  vtkSetClampMacro(Level, int, 0, 5);
+  vtkGetMacro(Level, int);
+  /// Candidate bins (SPREAD, KEY). Default: 100.
+  vtkSetClampMacro(NumberOfBins, int, 1, 10000);
+  vtkGetMacro(NumberOfBins, int);
+  /// Requested bin radius, degrees (capped for non-overlap). Default: 10.
+  vtkSetClampMacro(RadiusDegrees, double, 0.01, 90.0);
+  vtkGetMacro(RadiusDegrees, double);
+
+  /// Largest turn of a normal outside / inside the marked bins (degrees).
+  /// Defaults: 5 and 10 (the paper's alpha and beta).
+  vtkSetClampMacro(AlphaDegrees, double, 0.0, 90.0);
+  vtkGetMacro(AlphaDegrees, double);
+  vtkSetClampMacro(BetaDegrees, double, 0.0, 90.0);
+  vtkGetMacro(BetaDegrees, double);
+  /// Weight w1 of the radius term (w2 = 1 - w1). Default: 0.4.
+  vtkSetClampMacro(W1, double, 0.0, 1.0);
+  vtkGetMacro(W1, double);
+  /// Passes over the vertices and searches per vertex. Defaults: 3 and 2.
+  vtkSetClampMacro(Iterations, int, 1, 100);
+  vtkGetMacro(Iterations, int);
+  vtkSetClampMacro(Refinements, int, 1, 100);
+  vtkGetMacro(Refinements, int);
+  /// Search range delta in mean edge lengths. Default: 0.1.
+  vtkSetClampMacro(SearchRange, double, 1e-6, 10.0);
+  vtkGetMacro(SearchRange, double);
+  /// Halve delta after each pass (the text's "reduce delta"). Default: off
+  /// (its experiments kept delta constant).
+  vtkSetMacro(ReduceRange, bool);
+  vtkGetMacro(ReduceRange, bool);
+  vtkBooleanMacro(ReduceRange, bool);
+  /// nlopt algorithm: neldermead (default), sbplx, cobyla, bobyqa, praxis.
+  vtkSetStdStringFromCharMacro(Optimiser);
+  vtkGetCharFromStdStringMacro(Optimiser);
+  /// Cost evaluations per search. Default: 40.
+  vtkSetClampMacro(MaxEvaluations, int, 4, 10000);
+  vtkGetMacro(MaxEvaluations, int);
+  /// Mean of the face costs instead of the maximum. Default: off.
+  vtkSetMacro(MeanCost, bool);
+  vtkGetMacro(MeanCost, bool);
+  vtkBooleanMacro(MeanCost, bool);
+  /// Area-weighted centres of mass (the paper's improvement). Default: off.
+  vtkSetMacro(AreaWeighted, bool);
+  vtkGetMacro(AreaWeighted, bool);
+  vtkBooleanMacro(AreaWeighted, bool);
+  /// Turn each bin's frame so the centre of mass lies on the y axis: equal
+  /// 0 and 1 regions. Default: off.
+  vtkSetMacro(EqualRegions, bool);
+  vtkGetMacro(EqualRegions, bool);
+  vtkBooleanMacro(EqualRegions, bool);
+  /// Only bins likely to survive carry bits. Default: off.
+  vtkSetMacro(PreferStableBins, bool);
+  vtkGetMacro(PreferStableBins, bool);
+  vtkBooleanMacro(PreferStableBins, bool);
+  /// Write the owner's record here (atomically). Default: none.
+  vtkSetStdStringFromCharMacro(RecordFile);
+  vtkGetCharFromStdStringMacro(RecordFile);
+  /// Another mark's record: bins overlapping its candidate bins are not
+  /// used. Default: none.
+  vtkSetStdStringFromCharMacro(AvoidRecordFile);
+  vtkGetCharFromStdStringMacro(AvoidRecordFile);
+
+#ifndef __VTK_WRAP__
+  /// The record of the last run (JSON text, authenticated).
+  const std::string& GetRecordText() const
+  {
+    return this->RecordText;
+  }
+#endif
+
+  const char* GetMethodName() override;
+
+protected:
+  vtkNormalBinEmbed();
+  ~vtkNormalBinEmbed() override;
+  EmbedOutput EmbedBits(const std::vector<double>& xyz,
+    const std::vector<std::int64_t>& tri,
+    const std::vector<unsigned char>& bits) override;
+
+private:
+  vtkNormalBinEmbed(const vtkNormalBinEmbed&) = delete;
+  void operator=(const vtkNormalBinEmbed&) = delete;
+  int Centres = SPREAD;
+  int Level = 2;
+  int NumberOfBins = 100;
+  double RadiusDegrees = 10;
+  double AlphaDegrees = 5;
+  double BetaDegrees = 10;
+  double W1 = 0.4;
+  int Iterations = 3;
+  int Refinements = 2;
+  double SearchRange = 0.1;
+  bool ReduceRange = false;
+  std::string Optimiser = "neldermead";
+  int MaxEvaluations = 40;
+  bool MeanCost = false;
+  bool AreaWeighted = false;
+  bool EqualRegions = false;
+  bool PreferStableBins = false;
+  std::string RecordFile;
+  std::string AvoidRecordFile;
+  std::string RecordText;
+};

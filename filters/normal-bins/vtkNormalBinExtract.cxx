@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkNormalBinExtract.h"
+
+#include "mesh_formats.h"
+#include "mesh_geometry.h"
+#include "normal_bins_record.h"
+#include "normal_orientation.h"
+
+#include "vtkObjectFactory.h"
+
+#include <sstream>
+#include <stdexcept>
+
+vtkStandardNewMacro(vtkNormalBinExtract);
+
+vtkNormalBinExtract::vtkNormalBinExtract()
+{
+  this->NumberOfBits = 0; // the record's
+}
+vtkNormalBinExtract::~vtkNormalBinExtract() = default;
+
+const char* vtkNormalBinExtract::GetMethodName()
+{
+  return "normal-bins";
+}
+
+void vtkNormalBinExtract::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "RecordFile: " << this->RecordFile << "\n";
+  os << indent << "MaxResidualPercent: " << this->MaxResidualPercent << "\n";
+  os << indent << "MinInliers: " << this->MinInliers << "\n";
+  os << indent << "SkipRegistration: " << this->SkipRegistration << "\n";
+}
+
+vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
+  const std::vector<double>& xyz,
+  const std::vector<std::int64_t>& tri,
+  std::size_t nbits)
+{
+  using namespace meshmark;
+  if (this->RecordFile.empty())
+    throw std::invalid_argument("normal-bins extraction needs the owner's record (--record FILE)");
+  std::string text;
+  try
+  {
+    text = ReadFileBytes(this->RecordFile);
+  }
+  catch (const InputError& e)
+  {
+    throw InputError(std::string("record ") + e.what());
+  }
+  NormalBinRecord rec;
+  try
+  {
+    rec = ReadNormalBinRecord(text, this->Key);
+  }
+  catch (const InputError& e)
+  {
+    throw InputError(this->RecordFile + ": " + e.what());
+  }
+  if (nbits == 0)
+    nbits = rec.bits;
+  if (rec.bits != nbits)
+    throw std::invalid_argument("the record is for " + std::to_string(rec.bits) + " bits, " +
+                                std::to_string(nbits) + " asked for (--bits)");
+  const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
+  std::vector<double> p = xyz;
+  this->RegistrationMatrix = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+  this->RegistrationResidual = 0;
+  this->RegistrationInliers = 1;
+  this->RegistrationScale = 1;
+  if (!this->SkipRegistration)
+  {
+    const RegistrationResult reg =
+      RegisterToReference(TriMeshView{ xyz.data(), nv, tri.data(), nf }, rec.reference);
+    this->RegistrationMatrix = reg.matrix;
+    this->RegistrationResidual = reg.residual;
+    this->RegistrationInliers = reg.inlier_fraction;
+    this->RegistrationScale = reg.scale;
+    const bool anyCopy = this->MaxResidualPercent >= 100;
+    if (!anyCopy &&
+        (100 * reg.residual > this->MaxResidualPercent || reg.inlier_fraction < this->MinInliers))
+    {
+      std::ostringstream m;
+      m << "the mesh does not match the record: registration residual " << 100 * reg.residual
+        << " % of the diagonal (threshold " << this->MaxResidualPercent << " %), "
+        << 100 * reg.inlier_fraction << " % of the reference points on its surface";
+      throw InputError(m.str());
+    }
+    ApplyAffine(reg.matrix, p);
+  }
+  const TriMeshView view{ p.data(), nv, tri.data(), nf };
+  const OrientationResult orient = OrientByConnectivity(view);
+  const TriMeshView oriented{ p.data(), nv, orient.tri.data(), nf };
+  const std::vector<std::size_t> selected =
+    SelectEligibleBins(this->Key, rec.layout.eligible, nbits);
+  if (this->StrengthUsed == 0)
+    this->StrengthUsed = rec.options.delta_max;
+  const double deltaMax = this->StrengthUsed;
+  NormalBinReading r = NormalBinRead(oriented, rec.layout, selected, deltaMax);
+  ExtractOutput out;
+  out.soft = std::move(r.soft);
+  out.cell_arrays = FaceBinArrays(r.face_bin, selected, rec.layout.centres.size());
+  return out;
+}
