@@ -17,13 +17,7 @@ vtkChoEmbed::vtkChoEmbed()
 
 void vtkChoEmbed::SetVariant(int variant)
 {
-  variant = variant < 0 ? 0 : variant > 1 ? 1 : variant;
-  if (variant == this->Variant)
-    return;
-  const std::string before = this->GetMethodName();
-  this->Variant = variant;
-  this->FollowDefaultStrength(before.c_str());
-  this->Modified();
+  this->ChangeVariant(this->Variant, variant);
 }
 vtkChoEmbed::~vtkChoEmbed() = default;
 

@@ -46,6 +46,17 @@ void vtkMeshMarkEmbedFilter::FollowDefaultStrength(const char* previous)
     this->Strength = now;
 }
 
+void vtkMeshMarkEmbedFilter::ChangeVariant(int& variant, int value)
+{
+  value = value < 0 ? 0 : value > 1 ? 1 : value;
+  if (value == variant)
+    return;
+  const std::string before = this->GetMethodName();
+  variant = value;
+  this->FollowDefaultStrength(before.c_str());
+  this->Modified();
+}
+
 void vtkMeshMarkEmbedFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

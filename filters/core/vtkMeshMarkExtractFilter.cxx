@@ -40,6 +40,17 @@ void vtkMeshMarkExtractFilter::FollowDefaultStrength(const char* previous)
     this->Strength = now;
 }
 
+void vtkMeshMarkExtractFilter::ChangeVariant(int& variant, int value)
+{
+  value = value < 0 ? 0 : value > 1 ? 1 : value;
+  if (value == variant)
+    return;
+  const std::string before = this->GetMethodName();
+  variant = value;
+  this->FollowDefaultStrength(before.c_str());
+  this->Modified();
+}
+
 void vtkMeshMarkExtractFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

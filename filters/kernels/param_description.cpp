@@ -30,15 +30,27 @@ const char* ParamTypeName(ParamType t)
   return "string";
 }
 
-ParamDescription BooleanParam(const char* name, const char* property, const char* help)
+namespace
+{
+ParamDescription Described(const char* name,
+  ParamType type,
+  const char* property,
+  std::string default_value,
+  const char* help)
 {
   ParamDescription p;
   p.name = name;
-  p.type = ParamType::Boolean;
-  p.default_value = "false";
+  p.type = type;
   p.property = property;
+  p.default_value = std::move(default_value);
   p.help = help;
   return p;
+}
+} // namespace
+
+ParamDescription BooleanParam(const char* name, const char* property, const char* help)
+{
+  return Described(name, ParamType::Boolean, property, "false", help);
 }
 
 ParamDescription IntegerParam(const char* name,
@@ -48,14 +60,10 @@ ParamDescription IntegerParam(const char* name,
   double max,
   const char* help)
 {
-  ParamDescription p;
-  p.name = name;
-  p.type = ParamType::Integer;
-  p.default_value = std::to_string(default_value);
+  ParamDescription p =
+    Described(name, ParamType::Integer, property, std::to_string(default_value), help);
   p.min = min;
   p.max = max;
-  p.property = property;
-  p.help = help;
   return p;
 }
 
@@ -66,14 +74,10 @@ ParamDescription NumberParam(const char* name,
   double max,
   const char* help)
 {
-  ParamDescription p;
-  p.name = name;
-  p.type = ParamType::Number;
-  p.default_value = NumberText(default_value);
+  ParamDescription p =
+    Described(name, ParamType::Number, property, NumberText(default_value), help);
   p.min = min;
   p.max = max;
-  p.property = property;
-  p.help = help;
   return p;
 }
 
@@ -83,24 +87,15 @@ ParamDescription ChoiceParam(const char* name,
   const char* default_value,
   const char* help)
 {
-  ParamDescription p;
-  p.name = name;
-  p.type = ParamType::Choice;
+  ParamDescription p = Described(name, ParamType::Choice, property, default_value, help);
   p.choices = std::move(choices);
-  p.default_value = default_value;
-  p.property = property;
-  p.help = help;
   return p;
 }
 
 ParamDescription FileParam(const char* name, const char* property, bool required, const char* help)
 {
-  ParamDescription p;
-  p.name = name;
-  p.type = ParamType::File;
-  p.property = property;
+  ParamDescription p = Described(name, ParamType::File, property, "", help);
   p.required = required;
-  p.help = help;
   return p;
 }
 
@@ -109,13 +104,7 @@ ParamDescription StringParam(const char* name,
   const char* default_value,
   const char* help)
 {
-  ParamDescription p;
-  p.name = name;
-  p.type = ParamType::String;
-  p.default_value = default_value;
-  p.property = property;
-  p.help = help;
-  return p;
+  return Described(name, ParamType::String, property, default_value, help);
 }
 
 std::string NumberText(double v)
