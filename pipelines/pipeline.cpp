@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "pipeline.h"
 
+#include "mesh_types.h"
+#include "stage_key.h"
 #include "stage_registry.h"
 #include "vtkAlgorithm.h"
 #include "vtkAlgorithmOutput.h"
@@ -270,10 +272,32 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
     }
     for (const auto& kv : given)
       SetStageParam(st, node.algo, kv.first, kv.second, at);
+    // An unreadable key file is bad input, said before anything runs.
+    if (given.count("key_file"))
+    {
+      try
+      {
+        ReadKeyFile(given["key_file"]);
+      }
+      catch (const InputError& e)
+      {
+        throw RunError(RunError::Input, at + ": " + e.what());
+      }
+    }
     // Required parameters (a key, a payload, a record) must be given.
     for (const auto& d : st.description.params)
-      if (d.required && !given.count(d.name))
-        throw PipelineError(at + ": parameter '" + d.name + "' is required (" + d.help + ")");
+    {
+      if (!d.required || given.count(d.name))
+        continue;
+      // A key may also come from a key file or MESHMARK_KEY.
+      if (d.type == ParamType::Secret && (given.count("key_file") || StageKeyAvailable("", "")))
+        continue;
+      throw PipelineError(
+        at + ": parameter '" + d.name + "' is required (" + d.help + ")" +
+        (d.type == ParamType::Secret ? ": give the key (meshmark run --key-file FILE sets ${key}), "
+                                       "key_file, or MESHMARK_KEY"
+                                     : ""));
+    }
 
     // Connections: "input": "id" or "id:port" (default: the previous
     // stage), or a list for a stage with several inputs.

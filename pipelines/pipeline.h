@@ -110,7 +110,7 @@ vtkSmartPointer<vtkAlgorithm> MakeStage(const std::string& type,
 class Pipeline
 {
 public:
-  /// Throws PipelineError.
+  /// Throws PipelineError; RunError (Input) for an unreadable key file.
   Pipeline(const nlohmann::json& description, const Variables& vars);
   ~Pipeline();
   Pipeline(Pipeline&&) noexcept;

@@ -228,6 +228,7 @@ ParamDescription SeedParam()
 Bindings EmbedCommon()
 {
   return { MM_BIND_SECRET(vtkMeshMarkEmbedFilter, KeyBytes),
+    MM_BIND(vtkMeshMarkEmbedFilter, KeyFile),
     MM_BIND(vtkMeshMarkEmbedFilter, PayloadHex),
     MM_BIND(vtkMeshMarkEmbedFilter, NumberOfBits),
     MM_BIND(vtkMeshMarkEmbedFilter, ErrorCorrection),
@@ -237,6 +238,7 @@ Bindings EmbedCommon()
 Bindings ExtractCommon()
 {
   return { MM_BIND_SECRET(vtkMeshMarkExtractFilter, KeyBytes),
+    MM_BIND(vtkMeshMarkExtractFilter, KeyFile),
     MM_BIND(vtkMeshMarkExtractFilter, NumberOfBits),
     MM_BIND(vtkMeshMarkExtractFilter, ErrorCorrection),
     MM_BIND(vtkMeshMarkExtractFilter, Strength),
@@ -443,9 +445,10 @@ Registry MakeRegistry()
           10000,
           "bits whose bins to show in BinSelectedOrder (needs the key)"),
         BooleanParam("stable_bins", "PreferStableBins", "only bins likely to survive are eligible"),
-        CommonStageParams(ParamUse::Extract).front() });
-    d.params.back().required = false;
-    d.params.back().help = "the key that orders the bins";
+        CommonStageParams(ParamUse::Extract)[0],
+        CommonStageParams(ParamUse::Extract)[1] });
+    d.params[d.params.size() - 2].required = false;
+    d.params[d.params.size() - 2].help = "the key that orders the bins (bytes; else key_file)";
     d.outputs.push_back(Port("Histogram", "the orientation histogram: one point per bin"));
     r.Add(d,
       Factory<vtkNormalBinning>(),
@@ -455,22 +458,25 @@ Registry MakeRegistry()
         MM_BIND(vtkNormalBinning, RadiusDegrees),
         MM_BIND(vtkNormalBinning, SelectedBins),
         MM_BIND(vtkNormalBinning, PreferStableBins),
-        MM_BIND_SECRET(vtkNormalBinning, KeyBytes) });
+        MM_BIND_SECRET(vtkNormalBinning, KeyBytes),
+        MM_BIND(vtkNormalBinning, KeyFile) });
   }
   {
     auto d = Stage("geodesic-distance",
       "vtkFastMarchingGeodesic",
       "Geodesic Distance",
       "fast-marching geodesic distance from the key-driven source (point array GeodesicDistance)",
-      { CommonStageParams(ParamUse::Extract).front(),
+      { CommonStageParams(ParamUse::Extract)[0],
+        CommonStageParams(ParamUse::Extract)[1],
         BooleanParam("unfold", "UnfoldObtuse", "split obtuse angles by unfolding") });
-    d.params[0].help = "the key that drives the source";
+    d.params[0].help = "the key that drives the source (bytes; else key_file)";
     d.params[0].required = false;
-    d.params[1].default_value = "true";
+    d.params[2].default_value = "true";
     d.inputs.push_back(Port("Source", "a source point (the geodesic source's port 1)", true));
     r.Add(d,
       Factory<vtkFastMarchingGeodesic>(),
       { MM_BIND_SECRET(vtkFastMarchingGeodesic, KeyBytes),
+        MM_BIND(vtkFastMarchingGeodesic, KeyFile),
         MM_BIND(vtkFastMarchingGeodesic, UnfoldObtuse) });
   }
   r.Add(Stage("geodesic-strips",

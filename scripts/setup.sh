@@ -6,6 +6,9 @@
 #   bash scripts/setup.sh --no-demo  stop after the build and the data
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+# ccache: paths relative to the clone, so that a fresh clone elsewhere (CI)
+# still hits the cache of an earlier build.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 
 SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi

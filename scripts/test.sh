@@ -4,5 +4,8 @@
 # filters, and the command-line cases, through CTest.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+# ccache: paths relative to the clone, so that a fresh clone elsewhere (CI)
+# still hits the cache of an earlier build.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2 "$@"

@@ -584,6 +584,34 @@ JSON
     fail "a secret parameter has a default"
 }
 
+case_key_sources() {
+  # A stage reads its key from a key file (a state file then saves only the
+  # name), as the command reads --key-file; without any key a pipeline is
+  # refused, not run with an empty key.
+  expect_exit 0 $MM embed --method geodesic-var --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$DATA/cow.off" -o "$WORK/cmd.vtp"
+  cat >"$WORK/p.json" <<JSON
+{ "stages": [
+  { "id": "r", "type": "read", "params": { "file": "$DATA/cow.off" } },
+  { "id": "s", "type": "sanitize" },
+  { "id": "e", "type": "geodesic-var-embed",
+    "params": { "key_file": "$WORK/key", "payload": "0123456789abcdef" } },
+  { "id": "w", "type": "write", "input": "e:0", "params": { "file": "$WORK/run.vtp" } } ] }
+JSON
+  expect_exit 0 $MM run "$WORK/p.json"
+  cmp -s "$WORK/cmd.vtp" "$WORK/run.vtp" || fail "key_file and --key-file give different marks"
+  sed 's/"key_file": "[^"]*", //' "$WORK/p.json" >"$WORK/nokey.json"
+  rm -f "$WORK/run.vtp"
+  expect_exit 2 $MM run "$WORK/nokey.json"
+  grep -q "key" "$WORK/err" || fail "a pipeline without a key is not refused for it"
+  [ ! -e "$WORK/run.vtp" ] || fail "a pipeline without a key wrote its output"
+  MESHMARK_KEY="cli test key" expect_exit 0 $MM run "$WORK/nokey.json"
+  cmp -s "$WORK/cmd.vtp" "$WORK/run.vtp" || fail "MESHMARK_KEY and --key-file give different marks"
+  sed "s#\"key_file\": \"[^\"]*\"#\"key_file\": \"$WORK/missing\"#" "$WORK/p.json" >"$WORK/badkey.json"
+  expect_exit 3 $MM run "$WORK/badkey.json"
+  grep -q "missing" "$WORK/err" || fail "an unreadable key file is not named"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"

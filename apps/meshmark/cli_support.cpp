@@ -4,6 +4,7 @@
 #include "mesh_cleaning.h"
 #include "mesh_formats.h"
 #include "mesh_geometry.h"
+#include "stage_key.h"
 #include "vtkMeshMarkWriter.h"
 
 #include "vtkPolyData.h"
@@ -19,26 +20,16 @@ namespace meshmark
 {
 std::string ResolveKey(const std::string& keyFile, const std::string& keyOption)
 {
-  std::string key;
   if (!keyFile.empty())
   {
     try
     {
-      key = ReadFileBytes(keyFile);
+      return ReadKeyFile(keyFile);
     }
     catch (const InputError& e)
     {
-      throw CliError(kExitInput, std::string("key file ") + e.what());
+      throw CliError(kExitInput, e.what());
     }
-    if (!key.empty() && key.back() == '\n')
-    {
-      key.pop_back();
-      if (!key.empty() && key.back() == '\r')
-        key.pop_back();
-    }
-    if (key.empty())
-      throw CliError(kExitInput, "key file " + keyFile + " is empty");
-    return key;
   }
   if (!keyOption.empty())
   {

@@ -680,6 +680,10 @@ int CmdRun(const Common& o, const std::string& file, const std::vector<std::stri
     {
       throw CliError(kExitUsage, file + ": " + e.what());
     }
+    catch (const RunError& e)
+    {
+      throw CliError(kExitInput, file + ": " + e.what());
+    }
   }();
   RunPipeline(p, o);
   nlohmann::json j = {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkEmbedFilter.h"
 
+#include "stage_key.h"
+
 #include "MeshMarkArrayNames.h"
 #include "MeshMarkPolyDataAccess.h"
 #include "method_description.h"
@@ -32,9 +34,9 @@ void vtkMeshMarkEmbedFilter::SetKeyText(const char* key)
 
 void vtkMeshMarkEmbedFilter::SetKeyBytes(const std::string& key)
 {
-  if (key != this->Key)
+  if (key != this->KeyBytes)
   {
-    this->Key = key;
+    this->KeyBytes = key;
     this->Modified();
   }
 }
@@ -60,7 +62,8 @@ void vtkMeshMarkEmbedFilter::ChangeVariant(int& variant, int value)
 void vtkMeshMarkEmbedFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Key: (" << this->Key.size() << " bytes, not shown)\n";
+  os << indent << "Key: " << (this->KeyBytes.empty() ? "not set" : "set, not shown")
+     << "; KeyFile: " << this->KeyFile << "\n";
   os << indent << "PayloadHex: " << this->PayloadHex << "\n";
   os << indent << "NumberOfBits: " << this->NumberOfBits << "\n";
   os << indent << "ErrorCorrection: " << this->ErrorCorrection << "\n";
@@ -87,6 +90,7 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
   this->UnreachedBits = 0;
   try
   {
+    this->Key = meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile);
     this->StrengthUsed = meshmark::GetMethod(this->GetMethodName()).ResolveStrength(this->Strength);
     const meshmark::Bits bits = meshmark::PrepareEmbeddedBits(this->Key,
       this->PayloadHex,

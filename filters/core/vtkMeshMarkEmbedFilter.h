@@ -28,15 +28,18 @@ public:
   vtkTypeMacro(vtkMeshMarkEmbedFilter, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// The secret key as text (ParaView). Default: empty.
+  /// The secret key: a key file whose bytes are the key (one trailing
+  /// newline stripped, as the command reads --key-file; read when the stage
+  /// runs, so that a state file saves only its name), else the bytes set
+  /// (SetKeyBytes, from C++), else MESHMARK_KEY. Default: none (an error at run time).
+  vtkSetStdStringFromCharMacro(KeyFile);
+  vtkGetCharFromStdStringMacro(KeyFile);
+  /// The key as text (kept for scripts; prefer KeyFile, a text key would be
+  /// saved in a state file).
   void SetKeyText(const char* key);
 #ifndef __VTK_WRAP__
-  /// The secret key as raw bytes (may hold any byte).
+  /// The key as raw bytes (may hold any byte).
   void SetKeyBytes(const std::string& key);
-  const std::string& GetKeyBytes() const
-  {
-    return this->Key;
-  }
 #endif
 
   /// Payload in hex, most significant bit of the first digit first.
@@ -108,7 +111,8 @@ protected:
   /// following the new variant's default unless it was set.
   void ChangeVariant(int& variant, int value);
 
-  std::string Key;
+  std::string KeyBytes, KeyFile;
+  std::string Key; // resolved when the stage runs
   std::string PayloadHex;
   int NumberOfBits = 64;
   bool ErrorCorrection = false;

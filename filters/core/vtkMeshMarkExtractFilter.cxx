@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkExtractFilter.h"
 
+#include "stage_key.h"
+
 #include "MeshMarkArrayNames.h"
 #include "MeshMarkPolyDataAccess.h"
 #include "method_description.h"
@@ -26,9 +28,9 @@ void vtkMeshMarkExtractFilter::SetKeyText(const char* key)
 
 void vtkMeshMarkExtractFilter::SetKeyBytes(const std::string& key)
 {
-  if (key != this->Key)
+  if (key != this->KeyBytes)
   {
-    this->Key = key;
+    this->KeyBytes = key;
     this->Modified();
   }
 }
@@ -54,7 +56,8 @@ void vtkMeshMarkExtractFilter::ChangeVariant(int& variant, int value)
 void vtkMeshMarkExtractFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Key: (" << this->Key.size() << " bytes, not shown)\n";
+  os << indent << "Key: " << (this->KeyBytes.empty() ? "not set" : "set, not shown")
+     << "; KeyFile: " << this->KeyFile << "\n";
   os << indent << "NumberOfBits: " << this->NumberOfBits << "\n";
   os << indent << "ErrorCorrection: " << this->ErrorCorrection << "\n";
   os << indent << "Strength: " << this->Strength << " (0: the method's default)\n";
@@ -86,6 +89,7 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   meshmark::PayloadComparison cmp;
   try
   {
+    this->Key = meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile);
     const meshmark::MethodDescription& method = meshmark::GetMethod(this->GetMethodName());
     // A private method's strength and N default to its record's (the
     // method resolves them); a blind one's to the description's.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkFastMarchingGeodesic.h"
 
+#include "stage_key.h"
+
 #include "MeshMarkArrayNames.h"
 
 #include "MeshMarkGeodesicSource.h"
@@ -30,9 +32,9 @@ void vtkFastMarchingGeodesic::SetKeyText(const char* key)
 
 void vtkFastMarchingGeodesic::SetKeyBytes(const std::string& key)
 {
-  if (key != this->Key)
+  if (key != this->KeyBytes)
   {
-    this->Key = key;
+    this->KeyBytes = key;
     this->Modified();
   }
 }
@@ -83,10 +85,11 @@ int vtkFastMarchingGeodesic::RequestData(vtkInformation*,
     for (int k = 0; k < 3; ++k)
       src.point[static_cast<std::size_t>(k)] = p->GetComponent(0, k);
   }
-  else if (src.face < 0 && !this->Key.empty())
+  else if (src.face < 0 && meshmark::StageKeyAvailable(this->KeyBytes, this->KeyFile))
   {
     try
     {
+      this->Key = meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile);
       src = meshmark::FindGeodesicSource(
         mesh.view(), meshmark::ComputeMomentFrame(mesh.view()), this->Key)
               .source;

@@ -30,10 +30,17 @@ public:
   vtkSetVector3Macro(SourcePoint, double);
   vtkGetVector3Macro(SourcePoint, double);
 
-  /// Key for the key-driven source (used when neither port 1 nor SourceFace
-  /// gives one).
+  /// The secret key: a key file whose bytes are the key (one trailing
+  /// newline stripped, as the command reads --key-file; read when the stage
+  /// runs, so that a state file saves only its name), else the bytes set
+  /// (SetKeyBytes, from C++), else MESHMARK_KEY. Default: none.
+  vtkSetStdStringFromCharMacro(KeyFile);
+  vtkGetCharFromStdStringMacro(KeyFile);
+  /// The key as text (kept for scripts; prefer KeyFile, a text key would be
+  /// saved in a state file).
   void SetKeyText(const char* key);
 #ifndef __VTK_WRAP__
+  /// The key as raw bytes (may hold any byte).
   void SetKeyBytes(const std::string& key);
 #endif
 
@@ -57,6 +64,7 @@ private:
   vtkIdType SourceFace = -1;
   double SourcePoint[3] = { 0, 0, 0 };
   vtkIdType NumberOfSplitAngles = 0;
-  std::string Key;
+  std::string KeyBytes, KeyFile;
+  std::string Key; // resolved when the stage runs
   bool UnfoldObtuse = true;
 };

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicSource.h"
 
+#include "stage_key.h"
+
 #include "MeshMarkArrayNames.h"
 
 #include "MeshMarkGeodesicSource.h"
@@ -30,9 +32,9 @@ void vtkGeodesicSource::SetKeyText(const char* key)
 
 void vtkGeodesicSource::SetKeyBytes(const std::string& key)
 {
-  if (key != this->Key)
+  if (key != this->KeyBytes)
   {
-    this->Key = key;
+    this->KeyBytes = key;
     this->Modified();
   }
 }
@@ -59,6 +61,7 @@ int vtkGeodesicSource::RequestData(vtkInformation*,
   meshmark::SourceSearch s;
   try
   {
+    this->Key = meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile);
     const auto frame =
       meshmark::ComputeMomentFrame(mesh.view(), static_cast<meshmark::MomentDomain>(this->Domain));
     s = meshmark::FindGeodesicSource(mesh.view(), frame, this->Key);

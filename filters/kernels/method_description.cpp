@@ -230,8 +230,13 @@ std::vector<ParamDescription> CommonStageParams(ParamUse use)
   key.type = ParamType::Secret;
   key.property = "KeyBytes";
   key.required = true;
-  key.help = "the secret key (bytes; from a key file or MESHMARK_KEY, never saved)";
-  std::vector<ParamDescription> v{ key };
+  key.help = "the secret key's bytes (from C++ or the command; else key_file, else MESHMARK_KEY)";
+  std::vector<ParamDescription> v{ key,
+    FileParam("key_file",
+      "KeyFile",
+      false,
+      "a file whose bytes are the key (one trailing newline stripped); the key, if given, comes "
+      "first, MESHMARK_KEY last") };
   if (use == ParamUse::Embed)
   {
     ParamDescription payload;

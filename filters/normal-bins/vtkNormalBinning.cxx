@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinning.h"
 
+#include "stage_key.h"
+
 #include "MeshMarkArrayNames.h"
 
 #include "MeshMarkPolyDataAccess.h"
 #include "mesh_geometry.h"
-#include "normal_bins_watermark.h"
 #include "normal_bins.h"
+#include "normal_bins_watermark.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -38,9 +40,9 @@ void vtkNormalBinning::SetKeyText(const char* key)
 
 void vtkNormalBinning::SetKeyBytes(const std::string& key)
 {
-  if (key != this->Key)
+  if (key != this->KeyBytes)
   {
-    this->Key = key;
+    this->KeyBytes = key;
     this->Modified();
   }
 }
@@ -74,6 +76,11 @@ int vtkNormalBinning::RequestData(vtkInformation*,
   std::vector<std::size_t> selected;
   try
   {
+    // The key orders the bins (and draws key centres); without one the
+    // bins still show, none selected.
+    this->Key = meshmark::StageKeyAvailable(this->KeyBytes, this->KeyFile)
+                  ? meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile)
+                  : std::string();
     centres = meshmark::BinCentresFor(
       this->Centres, this->Level, static_cast<std::size_t>(this->NumberOfBins), this->Key);
   }

@@ -61,8 +61,17 @@ public:
   vtkGetMacro(PreferStableBins, bool);
   vtkBooleanMacro(PreferStableBins, bool);
 
+  /// The secret key: a key file whose bytes are the key (one trailing
+  /// newline stripped, as the command reads --key-file; read when the stage
+  /// runs, so that a state file saves only its name), else the bytes set
+  /// (SetKeyBytes, from C++), else MESHMARK_KEY. Default: none.
+  vtkSetStdStringFromCharMacro(KeyFile);
+  vtkGetCharFromStdStringMacro(KeyFile);
+  /// The key as text (kept for scripts; prefer KeyFile, a text key would be
+  /// saved in a state file).
   void SetKeyText(const char* key);
 #ifndef __VTK_WRAP__
+  /// The key as raw bytes (may hold any byte).
   void SetKeyBytes(const std::string& key);
 #endif
 
@@ -80,5 +89,6 @@ private:
   double RadiusDegrees = 10;
   int SelectedBins = 0;
   bool PreferStableBins = false;
-  std::string Key;
+  std::string KeyBytes, KeyFile;
+  std::string Key; // resolved when the stage runs
 };
