@@ -357,9 +357,11 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
         xp[kv.first] = kv.second;
     if (!method.blind)
     {
-      // The benchmark measures bits: extraction never refuses a mesh.
+      // A private method's stages take the owner's record as "record"; the
+      // benchmark measures bits, so extraction never refuses a mesh.
       xp["record"] = record.path;
-      xp["max_residual"] = "100";
+      if (method.FindParam("max_residual"))
+        xp["max_residual"] = "100";
     }
     vtkSmartPointer<vtkAlgorithm> xs = MakeStage(method.ExtractStage(), xp);
     vtkNew<vtkMeshMarkErrorObserver> xe;

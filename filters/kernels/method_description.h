@@ -8,6 +8,8 @@
 //
 // Adding a method: its kernel and filter files, one entry in
 // method_description.cpp, and its stage bindings in pipelines/stages.cpp.
+// A private method (blind = false) names the owner's record "record" in
+// both stages, as the bench and the command expect.
 #pragma once
 
 #include "param_description.h"
