@@ -23,19 +23,9 @@ endif()
 option(MESHMARK_BUILD_TESTS "Build the tests" ON)
 option(MESHMARK_BUILD_BENCHMARKS "Build the speed benchmarks" ON)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
-find_package(ZLIB REQUIRED)
-find_path(FEC_INCLUDE_DIR fec.h REQUIRED)
-find_library(FEC_LIBRARY fec REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(NLopt CONFIG REQUIRED)
-if(TARGET NLopt::nlopt)
-  set(MESHMARK_NLOPT_TARGET NLopt::nlopt)
-else()
-  set(MESHMARK_NLOPT_TARGET NLopt::nlopt_cxx)
-endif()
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+# The kernels' libraries (the ParaView plugin's build includes the same).
+include(MeshMarkDependencies)
 find_package(CLI11 QUIET CONFIG)
 if(NOT CLI11_FOUND)
   find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
@@ -60,19 +50,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 
 add_subdirectory(filters/kernels)
 
-# A VTK module's classes: every vtk*.h beside its CMakeLists.
-function(meshmark_module_classes out)
-  file(GLOB headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
-    ${CMAKE_CURRENT_SOURCE_DIR}/vtk*.h)
-  string(REPLACE ".h" "" classes "${headers}")
-  set(${out} ${classes} PARENT_SCOPE)
-endfunction()
-
-# Every filters/*/vtk.module, and the modules by name: the one list the
-# pipelines, the evaluation library and the command link.
-file(GLOB MESHMARK_MODULE_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/filters/*/vtk.module)
-set(MESHMARK_VTK_MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics
-  MeshMark::Geodesic MeshMark::NormalBins)
+include(MeshMarkModules)
 vtk_module_scan(
   MODULE_FILES ${MESHMARK_MODULE_FILES}
   REQUEST_MODULES ${MESHMARK_VTK_MODULES}

@@ -38,6 +38,7 @@
 #include "vtkSubdivideAttack.h"
 #include "vtkSurfaceDistance.h"
 
+#include <cctype>
 #include <limits>
 #include <stdexcept>
 
@@ -70,10 +71,10 @@ Setter SetterOf(void (B::*f)(double))
   { (static_cast<B*>(a)->*f)(ParseNumber(v)); };
 }
 template<class B>
-Setter SetterOf(void (B::*f)(vtkTypeUInt64))
+Setter SetterOf(void (B::*f)(long long))
 {
   return [f](vtkAlgorithm* a, const ParamDescription&, const std::string& v)
-  { (static_cast<B*>(a)->*f)(static_cast<vtkTypeUInt64>(ParseInteger(v))); };
+  { (static_cast<B*>(a)->*f)(ParseInteger(v)); };
 }
 template<class B>
 Setter SetterOf(void (B::*f)(const char*))
@@ -114,7 +115,7 @@ Getter GetterOf(double (B::*f)())
   { return NumberText((static_cast<B*>(a)->*f)()); };
 }
 template<class B>
-Getter GetterOf(vtkTypeUInt64 (B::*f)())
+Getter GetterOf(long long (B::*f)())
 {
   return [f](vtkAlgorithm* a, const ParamDescription&)
   { return std::to_string((static_cast<B*>(a)->*f)()); };
@@ -189,6 +190,25 @@ public:
   std::map<std::string, StageEntry> Entries;
   std::vector<std::string> Order;
 };
+
+// "geodesic-var" -> "Geodesic Var".
+std::string Title(const std::string& name)
+{
+  std::string o;
+  bool up = true;
+  for (char c : name)
+  {
+    if (c == '-')
+    {
+      o += ' ';
+      up = true;
+      continue;
+    }
+    o += up ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : c;
+    up = false;
+  }
+  return o;
+}
 
 PortDescription Port(const char* name, const char* help, bool optional = false)
 {
@@ -334,7 +354,7 @@ void AddMethodStages(Registry& r)
       d.type = embed ? m.EmbedStage() : m.ExtractStage();
       d.vtk_class = cls;
       d.method = m.name;
-      d.label = "MeshMark " + m.name + (embed ? " embed" : " extract");
+      d.label = "MeshMark " + Title(m.name) + (embed ? " Embed" : " Extract");
       d.help =
         embed ? m.title + " (embedding)"
               : (m.blind ? "blind extraction: " : "extraction with the owner's record: ") + m.title;

@@ -8,4 +8,5 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # still hits the cache of an earlier build.
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 cmake --build build -j2
+bash scripts/paraview.sh
 ctest --test-dir build --output-on-failure -j2 "$@"

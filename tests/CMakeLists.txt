@@ -78,3 +78,12 @@ vtk_module_autoinit(TARGETS test_descriptions MODULES MeshMark::IO MeshMark::Cor
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 gtest_discover_tests(test_descriptions DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
+
+# The ParaView plugin under pvpython (scripts/paraview.sh builds it; the
+# README's set-up does): proxies against the stage descriptions, every
+# method's embedding against the command's, keys in no state or trace.
+add_test(NAME paraview.plugin
+  COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/pvpython.sh ${CMAKE_SOURCE_DIR}/tests/paraview/test_plugin.py
+    $<TARGET_FILE:meshmark> ${MESHMARK_DATA_DIR}/camel.off ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(paraview.plugin PROPERTIES FIXTURES_REQUIRED meshes TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "PASS: paraview plugin" FAIL_REGULAR_EXPRESSION "FAIL:")

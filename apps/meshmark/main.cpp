@@ -8,6 +8,7 @@
 #include "evaluation_error.h"
 #include "mesh_cleaning.h"
 #include "method_description.h"
+#include "paraview_xml.h"
 #include "payload_codec.h"
 #include "pipeline.h"
 
@@ -572,8 +573,13 @@ int CmdMethods(bool json)
   return kExitOk;
 }
 
-int CmdStages(bool json)
+int CmdStages(bool json, bool xml)
 {
+  if (xml)
+  {
+    std::cout << ParaViewServerManagerXml();
+    return kExitOk;
+  }
   nlohmann::json list = nlohmann::json::array();
   for (const auto& s : StageDescriptions())
   {
@@ -865,13 +871,16 @@ int main(int argc, char** argv)
   extract->add_option("--expect", expect, "the payload (hex) that was embedded: reports the BER");
   extract->add_option("--inspect", o.inspect, "also write the mesh with the BinId array used");
 
-  bool methodsJson = false, stagesJson = false;
+  bool methodsJson = false, stagesJson = false, stagesXml = false;
   auto* methods = app.add_subcommand(
     "methods", "list the methods: strength, parameters (type, default, domain), stages");
   methods->add_flag("--json", methodsJson, "print one JSON object on stdout");
   auto* stagesCmd = app.add_subcommand(
     "stages", "list the pipeline stages: VTK class, ports, parameters (for meshmark run)");
   stagesCmd->add_flag("--json", stagesJson, "print one JSON object on stdout");
+  stagesCmd->add_flag("--paraview-xml",
+    stagesXml,
+    "print the ParaView plugin's server-manager XML (one proxy per stage)");
 
   auto* info = app.add_subcommand("info", "report a mesh's topology as read and after sanitizing");
   AddCommon(info, o, false);
@@ -936,7 +945,7 @@ int main(int argc, char** argv)
     if (*methods)
       return CmdMethods(methodsJson);
     if (*stagesCmd)
-      return CmdStages(stagesJson);
+      return CmdStages(stagesJson, stagesXml);
     if (*info)
       return CmdInfo(o, mergePoints);
     if (*run)

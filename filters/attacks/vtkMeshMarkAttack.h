@@ -22,8 +22,8 @@ public:
 
   /// Seed of the attack's randomness (unused by deterministic attacks).
   /// Default: 0.
-  vtkSetMacro(Seed, vtkTypeUInt64);
-  vtkGetMacro(Seed, vtkTypeUInt64);
+  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(Seed, vtkIdType);
 
 protected:
   vtkMeshMarkAttack() = default;
@@ -34,7 +34,7 @@ protected:
   /// std::exception on failure.
   virtual void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) = 0;
 
-  vtkTypeUInt64 Seed = 0;
+  vtkIdType Seed = 0;
 
 private:
   vtkMeshMarkAttack(const vtkMeshMarkAttack&) = delete;

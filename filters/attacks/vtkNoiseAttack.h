@@ -26,8 +26,8 @@ public:
   vtkGetMacro(Distribution, int);
 
   /// Seed of the noise. Default: 0.
-  vtkSetMacro(Seed, vtkTypeUInt64);
-  vtkGetMacro(Seed, vtkTypeUInt64);
+  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(Seed, vtkIdType);
 
 protected:
   vtkNoiseAttack() = default;
@@ -39,5 +39,5 @@ private:
   void operator=(const vtkNoiseAttack&) = delete;
   double Amplitude = 0.1;
   int Distribution = 0;
-  vtkTypeUInt64 Seed = 0;
+  vtkIdType Seed = 0;
 };

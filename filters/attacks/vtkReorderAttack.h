@@ -17,8 +17,8 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Seed of the permutations. Default: 0.
-  vtkSetMacro(Seed, vtkTypeUInt64);
-  vtkGetMacro(Seed, vtkTypeUInt64);
+  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(Seed, vtkIdType);
 
 protected:
   vtkReorderAttack() = default;
@@ -28,5 +28,5 @@ protected:
 private:
   vtkReorderAttack(const vtkReorderAttack&) = delete;
   void operator=(const vtkReorderAttack&) = delete;
-  vtkTypeUInt64 Seed = 0;
+  vtkIdType Seed = 0;
 };

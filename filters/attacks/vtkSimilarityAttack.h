@@ -18,8 +18,8 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Seed of the transform. Default: 0.
-  vtkSetMacro(Seed, vtkTypeUInt64);
-  vtkGetMacro(Seed, vtkTypeUInt64);
+  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(Seed, vtkIdType);
 
 protected:
   vtkSimilarityAttack() = default;
@@ -29,5 +29,5 @@ protected:
 private:
   vtkSimilarityAttack(const vtkSimilarityAttack&) = delete;
   void operator=(const vtkSimilarityAttack&) = delete;
-  vtkTypeUInt64 Seed = 0;
+  vtkIdType Seed = 0;
 };

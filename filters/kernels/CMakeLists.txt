@@ -17,6 +17,9 @@ target_link_libraries(meshmark_cgal PUBLIC meshmark_kernels PRIVATE CGAL::CGAL)
 set_target_properties(meshmark_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Reference geodesics (exact and heat method) for tests and benchmarks only.
-add_library(meshmark_cgal_geodesics STATIC cgal_geodesics.cpp)
-target_link_libraries(meshmark_cgal_geodesics PUBLIC meshmark_kernels PRIVATE CGAL::CGAL Eigen3::Eigen)
-target_compile_definitions(meshmark_cgal_geodesics PRIVATE CGAL_EIGEN3_ENABLED)
+option(MESHMARK_BUILD_REFERENCE_GEODESICS "Build CGAL's reference geodesics (tests, benchmarks)" ON)
+if(MESHMARK_BUILD_REFERENCE_GEODESICS)
+  add_library(meshmark_cgal_geodesics STATIC cgal_geodesics.cpp)
+  target_link_libraries(meshmark_cgal_geodesics PUBLIC meshmark_kernels PRIVATE CGAL::CGAL Eigen3::Eigen)
+  target_compile_definitions(meshmark_cgal_geodesics PRIVATE CGAL_EIGEN3_ENABLED)
+endif()

@@ -57,8 +57,9 @@ int vtkSurfaceDistance::RequestData(vtkInformation*,
   this->Diagonal = meshmark::BoundingBoxDiagonal(a.xyz.data(), a.num_vertices());
   const auto samplesA =
     meshmark::SampleSurface(a.view(), static_cast<std::size_t>(this->NumberOfSamples), this->Seed);
-  const auto samplesB = meshmark::SampleSurface(
-    b.view(), static_cast<std::size_t>(this->NumberOfSamples), this->Seed + 1);
+  const auto samplesB = meshmark::SampleSurface(b.view(),
+    static_cast<std::size_t>(this->NumberOfSamples),
+    static_cast<std::uint64_t>(this->Seed) + 1);
   this->UpdateProgress(0.1);
   // RMS over the area-uniform samples; the maxima also over the vertices
   // (as Metro samples vertices too): a maximum usually sits at a vertex.

@@ -30,8 +30,8 @@ public:
   vtkGetMacro(NumberOfSamples, int);
 
   /// Seed of the sampling. Default: 0.
-  vtkSetMacro(Seed, vtkTypeUInt64);
-  vtkGetMacro(Seed, vtkTypeUInt64);
+  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(Seed, vtkIdType);
 
   /// Results in percent of the reference's bounding-box diagonal.
   vtkGetMacro(MRMS, double);
@@ -52,7 +52,7 @@ private:
   vtkSurfaceDistance(const vtkSurfaceDistance&) = delete;
   void operator=(const vtkSurfaceDistance&) = delete;
   int NumberOfSamples = 200000;
-  vtkTypeUInt64 Seed = 0;
+  vtkIdType Seed = 0;
   double MRMS = 0, Hausdorff = 0;
   double RmsReferenceToDistorted = 0, RmsDistortedToReference = 0;
   double MaxReferenceToDistorted = 0, MaxDistortedToReference = 0;

@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The libraries the kernels need, found once for the main build and the
+# ParaView plugin's (paraview/CMakeLists.txt).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_package(ZLIB REQUIRED)
+find_path(FEC_INCLUDE_DIR fec.h REQUIRED)
+find_library(FEC_LIBRARY fec REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(NLopt CONFIG REQUIRED)
+if(TARGET NLopt::nlopt)
+  set(MESHMARK_NLOPT_TARGET NLopt::nlopt)
+else()
+  set(MESHMARK_NLOPT_TARGET NLopt::nlopt_cxx)
+endif()

@@ -1,0 +1,155 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The ParaView plugin under pvpython (bash scripts/pvpython.sh THIS MESHMARK MESH WORKDIR):
+# - every stage is a proxy labelled "MeshMark ...", and every property's
+#   default, domain and documentation are its stage description's;
+# - for every method, the plugin's embedding with every property at its
+#   default gives the same points as `meshmark embed` without options;
+# - the key, given as a key file, lands neither in a saved state nor in a
+#   Python trace (raw, hex or base64).
+import base64
+import os
+import subprocess
+import sys
+
+from paraview.simple import *
+import paraview.servermanager as sm
+
+meshmark, mesh, work = sys.argv[1], sys.argv[2], sys.argv[3]
+LoadPlugin(os.environ["MESHMARK_PARAVIEW_PLUGIN"], remote=False, ns=globals())
+failures = []
+
+
+def fail(what):
+    failures.append(what)
+    print("FAIL:", what)
+
+
+# A random key of 32 bytes, in a file.
+key = os.urandom(32)
+while b"\n" in key[-1:]:
+    key = os.urandom(32)
+key_file = os.path.join(work, "key.bin")
+with open(key_file, "wb") as f:
+    f.write(key)
+
+# 1. Defaults: each proxy property's default against the stage description
+# it was generated from (`meshmark stages --json`); test_descriptions checks
+# each description's default against the VTK object's Get*() after New().
+import json
+
+stages = json.loads(subprocess.run([meshmark, "stages", "--json"], check=True,
+                                   capture_output=True).stdout)["stages"]
+checked = 0
+proxies = 0
+for st in stages:
+    if not st["outputs"]:
+        continue  # writers are not proxies
+    name = st["label"].replace(" ", "")  # pvpython names a proxy by its label
+    if name not in globals():
+        fail("no proxy %s for stage %s" % (name, st["type"]))
+        continue
+    src = MeshMarkReader(FileName=mesh)
+    if not st["inputs"]:
+        p = src
+    elif len(st["inputs"]) == 2 and not st["inputs"][1]["optional"]:
+        p = globals()[name](**{st["inputs"][0]["name"]: src, st["inputs"][1]["name"]: src})
+    else:
+        p = globals()[name](Input=src)
+    proxies += 1
+    if p.GetXMLLabel() != st["label"] or not p.GetXMLLabel().startswith("MeshMark "):
+        fail("%s: label %r, described %r" % (name, p.GetXMLLabel(), st["label"]))
+    for par in st["params"]:
+        if par["type"] == "secret" or par["name"] == "file":
+            continue
+        prop = p.GetProperty(par["property"])
+        if prop is None:
+            fail("%s: no property %s (%s)" % (name, par["property"], par["name"]))
+            continue
+        got = p.GetPropertyValue(par["property"])
+        if par["type"] == "choice":
+            got = str(p.GetProperty(par["property"]).SMProperty.GetElement(0)) \
+                if hasattr(p.GetProperty(par["property"]).SMProperty, "GetElement") else str(got)
+        if isinstance(got, (list, tuple)):
+            got = got[0] if len(got) else ""
+        want = par.get("default", "")
+        t = par["type"]
+        if t == "boolean":
+            same = int(got) == (1 if want == "true" else 0)
+        elif t == "choice":
+            same = got == want or (got.isdigit() and par["choices"][int(got)] == want)
+        elif t in ("integer", "number"):
+            same = float(got) == float(want or 0)
+        else:
+            same = (got or "") == want
+        checked += 1
+        if not same:
+            fail("%s.%s: proxy default %r, described %r" % (name, par["property"], got, want))
+        if not prop.SMProperty.GetDocumentation():
+            fail("%s.%s: no documentation" % (name, par["property"]))
+    if p is not src:
+        Delete(p)
+    Delete(src)
+print("proxies: %d, defaults compared: %d" % (proxies, checked))
+if proxies < 29 or checked < 100:
+    fail("only %d proxies and %d defaults compared" % (proxies, checked))
+
+
+def points(algo):
+    algo.UpdatePipeline()
+    data = sm.Fetch(algo)
+    pts = data.GetPoints()
+    return [pts.GetPoint(i) for i in range(pts.GetNumberOfPoints())]
+
+
+# 2. Every method: the plugin's embedding against the command's.
+methods = ["ChoMean", "ChoVar", "GeodesicMean", "GeodesicVar", "NormalBins"]
+for m in methods:
+    cli = {"ChoMean": "cho-mean", "ChoVar": "cho-var", "GeodesicMean": "geodesic-mean",
+           "GeodesicVar": "geodesic-var", "NormalBins": "normal-bins"}[m]
+    out = os.path.join(work, cli + ".vtp")
+    args = [meshmark, "embed", "--method", cli, "--key-file", key_file, "--payload",
+            "0123456789abcdef", "-i", mesh, "-o", out, "-q"]
+    if cli == "normal-bins":
+        args += ["--record", os.path.join(work, "cli-record.json")]
+    subprocess.run(args, check=True)
+    reader = MeshMarkReader(FileName=mesh)
+    clean = MeshMarkSanitize(Input=reader)
+    kw = {"Input": clean, "KeyFile": key_file, "PayloadHex": "0123456789abcdef"}
+    if cli == "normal-bins":
+        kw["RecordFile"] = os.path.join(work, "pv-record.json")
+    embed = globals()["MeshMark" + m + "Embed"](**kw)
+    got = points(embed)
+    want = points(MeshMarkReader(FileName=out))
+    if len(got) != len(want) or any(a != b for a, b in zip(got, want)):
+        diff = sum(1 for a, b in zip(got, want) if a != b)
+        fail("%s: plugin points differ from meshmark embed's (%d of %d)" % (cli, diff, len(want)))
+    else:
+        print("%s: %d points identical to meshmark embed" % (cli, len(got)))
+
+# 3. The key in neither a state file nor a trace.
+state = os.path.join(work, "state.pvsm")
+SaveState(state)
+with open(state, "rb") as f:
+    text = f.read()
+for form, needle in (("raw", key), ("hex", key.hex().encode()), ("HEX", key.hex().upper().encode()),
+                     ("base64", base64.b64encode(key)), ("base64url", base64.urlsafe_b64encode(key))):
+    if needle in text:
+        fail("the key (%s) is in the saved state" % form)
+if key_file.encode() not in text:
+    fail("the state does not name the key file")
+from paraview import smtrace
+
+smtrace.start_trace()
+r = MeshMarkReader(FileName=mesh)
+e = MeshMarkGeodesicVarEmbed(Input=MeshMarkSanitize(Input=r), KeyFile=key_file, PayloadHex="00ff00ff00ff00ff")
+e.UpdatePipeline()
+trace = smtrace.stop_trace().encode()
+for form, needle in (("raw", key), ("hex", key.hex().encode()), ("base64", base64.b64encode(key))):
+    if needle in trace:
+        fail("the key (%s) is in the trace" % form)
+print("state and trace checked: %d and %d bytes" % (len(text), len(trace)))
+
+if failures:
+    print("%d failed" % len(failures))
+    sys.exit(1)
+print("PASS: paraview plugin")
