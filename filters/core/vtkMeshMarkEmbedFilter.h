@@ -95,7 +95,7 @@ protected:
     std::string region_array;
     std::vector<std::pair<std::string, std::vector<double>>> extra_arrays;
     // Per-face diagnostic arrays (name, one value per face).
-    std::vector<std::pair<std::string, std::vector<double>>> cell_arrays;
+    std::vector<std::pair<std::string, std::vector<int>>> cell_arrays; // id arrays
   };
   /// The method: embed `bits` into the triangle mesh (xyz, tri) at
   /// StrengthUsed. Throw std::exception with a message on failure.

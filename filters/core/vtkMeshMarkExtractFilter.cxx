@@ -156,6 +156,7 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
     ok->InsertNextValue(this->DecodedOk ? 1 : 0);
     output->GetFieldData()->AddArray(ok);
   }
+  this->AddResultFields(output->GetFieldData());
   if (this->Compared)
   {
     vtkNew<vtkDoubleArray> ber, corr;

@@ -23,6 +23,8 @@
 #include <utility>
 #include <vector>
 
+class vtkFieldData;
+
 class MESHMARKCORE_EXPORT vtkMeshMarkExtractFilter : public vtkPolyDataAlgorithm
 {
 public:
@@ -127,8 +129,10 @@ protected:
     std::string region_array;
     std::vector<std::pair<std::string, std::vector<double>>> extra_arrays;
     // Per-face diagnostic arrays (name, one value per face).
-    std::vector<std::pair<std::string, std::vector<double>>> cell_arrays;
+    std::vector<std::pair<std::string, std::vector<int>>> cell_arrays; // id arrays
   };
+  /// A method's further results as field data of the output (default: none).
+  virtual void AddResultFields(vtkFieldData*) {}
   virtual ExtractOutput ExtractBits(const std::vector<double>& xyz,
     const std::vector<std::int64_t>& tri,
     std::size_t nbits) = 0;

@@ -5,6 +5,7 @@
 #include "vtkCellData.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdTypeArray.h"
+#include "vtkIntArray.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -98,16 +99,16 @@ void AddPointArrays(vtkPolyData* pd,
   }
 }
 void AddCellArrays(vtkPolyData* pd,
-  const std::vector<std::pair<std::string, std::vector<double>>>& arrays)
+  const std::vector<std::pair<std::string, std::vector<int>>>& arrays)
 {
   for (const auto& [name, values] : arrays)
   {
-    vtkNew<vtkDoubleArray> a;
+    vtkNew<vtkIntArray> a;
     a->SetName(name.c_str());
     a->SetNumberOfValues(pd->GetNumberOfCells());
     for (vtkIdType i = 0; i < pd->GetNumberOfCells(); ++i)
       a->SetValue(
-        i, static_cast<std::size_t>(i) < values.size() ? values[static_cast<std::size_t>(i)] : 0.0);
+        i, static_cast<std::size_t>(i) < values.size() ? values[static_cast<std::size_t>(i)] : -1);
     pd->GetCellData()->AddArray(a);
   }
 }

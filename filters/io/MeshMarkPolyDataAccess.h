@@ -32,9 +32,9 @@ MESHMARKIO_EXPORT std::vector<double> PointsOf(vtkPolyData* pd);
 /// Adds double point arrays (name, one value per point) to pd.
 MESHMARKIO_EXPORT void AddPointArrays(vtkPolyData* pd,
   const std::vector<std::pair<std::string, std::vector<double>>>& arrays);
-/// Adds double cell arrays (one value per cell, 0 where missing).
+/// Adds integer (id) cell arrays (one value per cell, -1 where missing).
 MESHMARKIO_EXPORT void AddCellArrays(vtkPolyData* pd,
-  const std::vector<std::pair<std::string, std::vector<double>>>& arrays);
+  const std::vector<std::pair<std::string, std::vector<int>>>& arrays);
 
 /// A new polydata of the mesh's triangles (double points, no arrays).
 MESHMARKIO_EXPORT vtkSmartPointer<vtkPolyData> PolyDataFromTriangles(const TriMesh& mesh);

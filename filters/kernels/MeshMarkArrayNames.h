@@ -26,6 +26,11 @@ constexpr const char* ExtractedDecodedOk = "ExtractedDecodedOk";
 constexpr const char* ExtractedBer = "ExtractedBER";
 constexpr const char* ExtractedCorrelation = "ExtractedCorrelation";
 constexpr const char* ExtractedPayloadOk = "ExtractedPayloadOk";
+// Normal bins' registration of the suspect (field data of the extraction).
+constexpr const char* RegistrationResidualPercent = "RegistrationResidualPercent";
+constexpr const char* RegistrationInlierFraction = "RegistrationInlierFraction";
+constexpr const char* RegistrationScale = "RegistrationScale";
+constexpr const char* RegistrationMatrix = "RegistrationMatrix"; // 16 components, as extract --json
 // Geodesic stages.
 constexpr const char* GeodesicDistance = "GeodesicDistance";             // point data
 constexpr const char* GeodesicSourceFace = "GeodesicSourceFace";         // field data

@@ -572,7 +572,7 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
   return r;
 }
 
-std::vector<std::pair<std::string, std::vector<double>>> FaceBinArrays(
+std::vector<std::pair<std::string, std::vector<int>>> FaceBinArrays(
   const std::vector<int>& face_bin,
   const std::vector<std::size_t>& selected,
   std::size_t num_bins)
@@ -580,7 +580,7 @@ std::vector<std::pair<std::string, std::vector<double>>> FaceBinArrays(
   std::vector<int> bitOf(num_bins, -1);
   for (std::size_t i = 0; i < selected.size(); ++i)
     bitOf[selected[i]] = static_cast<int>(i);
-  std::vector<double> bin(face_bin.size()), bit(face_bin.size(), -1);
+  std::vector<int> bin(face_bin.size()), bit(face_bin.size(), -1);
   for (std::size_t f = 0; f < face_bin.size(); ++f)
   {
     bin[f] = face_bin[f];

@@ -171,7 +171,7 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& oriented,
 
 /// The per-face diagnostic arrays: "BinId" (the face's bin, -1 none) and
 /// "BitIndex" (the bit its bin carries, -1 none).
-std::vector<std::pair<std::string, std::vector<double>>> FaceBinArrays(
+std::vector<std::pair<std::string, std::vector<int>>> FaceBinArrays(
   const std::vector<int>& face_bin,
   const std::vector<std::size_t>& selected,
   std::size_t num_bins);

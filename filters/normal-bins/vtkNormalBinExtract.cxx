@@ -1,11 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinExtract.h"
 
+#include "MeshMarkArrayNames.h"
 #include "mesh_formats.h"
 #include "mesh_geometry.h"
 #include "normal_bins_record.h"
 #include "normal_orientation.h"
 
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 
 #include <sstream>
@@ -31,6 +35,25 @@ void vtkNormalBinExtract::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaxResidualPercent: " << this->MaxResidualPercent << "\n";
   os << indent << "MinInliers: " << this->MinInliers << "\n";
   os << indent << "SkipRegistration: " << this->SkipRegistration << "\n";
+}
+
+void vtkNormalBinExtract::AddResultFields(vtkFieldData* fd)
+{
+  auto scalar = [&](const char* name, double v)
+  {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->InsertNextValue(v);
+    fd->AddArray(a);
+  };
+  scalar(meshmark::names::RegistrationResidualPercent, 100 * this->RegistrationResidual);
+  scalar(meshmark::names::RegistrationInlierFraction, this->RegistrationInliers);
+  scalar(meshmark::names::RegistrationScale, this->RegistrationScale);
+  vtkNew<vtkDoubleArray> m;
+  m->SetName(meshmark::names::RegistrationMatrix);
+  m->SetNumberOfComponents(16);
+  m->InsertNextTuple(this->RegistrationMatrix.data());
+  fd->AddArray(m);
 }
 
 vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(

@@ -63,6 +63,7 @@ public:
 protected:
   vtkNormalBinExtract();
   ~vtkNormalBinExtract() override;
+  void AddResultFields(vtkFieldData* fd) override;
   ExtractOutput ExtractBits(const std::vector<double>& xyz,
     const std::vector<std::int64_t>& tri,
     std::size_t nbits) override;

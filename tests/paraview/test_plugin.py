@@ -126,7 +126,45 @@ for m in methods:
     else:
         print("%s: %d points identical to meshmark embed" % (cli, len(got)))
 
-# 3. The key in neither a state file nor a trace.
+# 3. Embed, attack (simplify 50 % + a similarity) and extract in ParaView:
+# the results are field data of the extraction, the BER against the
+# expected payload among them.
+def field(algo, name):
+    algo.UpdatePipeline()
+    a = sm.Fetch(algo).GetFieldData().GetAbstractArray(name)
+    return None if a is None else a.GetVariantValue(0).ToDouble() if a.GetNumberOfComponents() == 1 else a
+
+
+# Strengths that carry the mark through it (the defaults are the papers'
+# and weaker: BER 0.14 and 0.13 on camel).
+for m, extra, emb in (("GeodesicVar", {}, {"Strength": 0.7}),
+                      ("NormalBins", {"RecordFile": os.path.join(work, "chain-record.json")},
+                       {"Strength": 0.6, "MeanCost": 1})):
+    reader = MeshMarkReader(FileName=mesh)
+    marked = globals()["MeshMark" + m + "Embed"](Input=MeshMarkSanitize(Input=reader), KeyFile=key_file,
+                                                 PayloadHex="fedcba9876543210", **extra, **emb)
+    attacked = MeshMarkSimilarityAttack(Input=MeshMarkSimplifyAttack(Input=marked, Percent=50), Seed=3)
+    x = globals()["MeshMark" + m + "Extract"](Input=attacked, KeyFile=key_file,
+                                              ExpectedPayloadHex="fedcba9876543210", **extra)
+    if m == "GeodesicVar":
+        x.Strength = 0.7
+    ber = field(x, "ExtractedBER")
+    print("%s after simplify 50 %% + similarity: BER %s" % (m, ber))
+    if ber is None or ber > 0.05:
+        fail("%s: BER %s after simplify 50 %% + similarity" % (m, ber))
+    if m == "NormalBins" and field(x, "RegistrationResidualPercent") is None:
+        fail("no registration figures in the normal bins' field data")
+
+# 4. A seeded attack in ParaView is the command's.
+cmd_out = os.path.join(work, "noise7.vtp")
+subprocess.run([meshmark, "attack", "noise:0.1", "--seed", "7", "-i", mesh, "-o", cmd_out, "-q"], check=True)
+noisy = MeshMarkNoiseAttack(Input=MeshMarkSanitize(Input=MeshMarkReader(FileName=mesh)), Amplitude=0.1, Seed=7)
+if points(noisy) != points(MeshMarkReader(FileName=cmd_out)):
+    fail("noise with seed 7 differs from meshmark attack noise:0.1 --seed 7")
+else:
+    print("noise seed 7: identical to meshmark attack")
+
+# 5. The key in neither a state file nor a trace.
 state = os.path.join(work, "state.pvsm")
 SaveState(state)
 with open(state, "rb") as f:
