@@ -46,6 +46,11 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   IOLegacy
   IOPLY
   IOXML
+  IOImage
+  RenderingCore
+  RenderingOpenGL2
+  RenderingAnnotation
+  RenderingFreeType
 )
 
 add_subdirectory(filters/kernels)

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The main job on a default mesh (the Stanford bunny of libcgal-demo):
 # embed a 64-bit payload, attack the result with noise, extract, and print
-# the payload found, the BER and the embedding distortion.
+# the payload found, the BER and the embedding distortion; then render the
+# displacement and the soft values read to PNG pictures.
 #   bash scripts/demo.sh [MESH] [METHOD]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -35,4 +36,8 @@ jq -r --slurpfile e "$out/embed.json" --slurpfile c "$out/compare.json" '
   "BER after noise:      \(.ber)",
   "embedding distortion: MRMS \($c[0].mrms_percent * 10000 | round / 10000) %, Hausdorff \($c[0].hausdorff_percent * 10000 | round / 10000) % of the bounding-box diagonal",
   "vertices:             \($e[0].vertices)"' "$out/extract.json"
-echo "files in $out/ ($name-inspect.vtp shows BinId and Displacement in ParaView)"
+echo "== pictures"
+$MM render -i "$out/$name-marked.vtp" --reference "$mesh" -o "$out/$name-displacement.png" -q
+$MM render --extract-json "$out/extract.json" -o "$out/$name-soft-values.png" --size 900x450 -q
+echo "files in $out/: $name-displacement.png (where the mark moved the surface), $name-soft-values.png"
+echo "(what each bit read after the attack); $name-inspect.vtp shows BinId and Displacement in ParaView"

@@ -612,6 +612,38 @@ JSON
   grep -q "missing" "$WORK/err" || fail "an unreadable key file is not named"
 }
 
+# png_size FILE: "WIDTHxHEIGHT" from the PNG header, or fails.
+png_size() {
+  [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] || fail "$1 is not a PNG"
+  local w h
+  w=$(od -An -tu1 -j16 -N4 "$1" | awk '{ print $1 * 16777216 + $2 * 65536 + $3 * 256 + $4 }')
+  h=$(od -An -tu1 -j20 -N4 "$1" | awk '{ print $1 * 16777216 + $2 * 65536 + $3 * 256 + $4 }')
+  echo "${w}x${h}"
+}
+
+case_render() {
+  # Pictures of a mark, offscreen (under xvfb-run when there is no display).
+  unset DISPLAY
+  expect_exit 0 $MM embed --method geodesic-var --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$DATA/elephant.off" -o "$WORK/m.vtp" --inspect "$WORK/i.vtp"
+  expect_exit 0 $MM render -i "$WORK/m.vtp" --reference "$DATA/elephant.off" -o "$WORK/d.png" --size 640x480
+  [ "$(png_size "$WORK/d.png")" = 640x480 ] || fail "displacement picture size $(png_size "$WORK/d.png")"
+  expect_exit 0 $MM render -i "$WORK/i.vtp" --array StripId -o "$WORK/s.png"
+  [ "$(png_size "$WORK/s.png")" = 1024x768 ] || fail "strip picture size"
+  expect_exit 0 $MM attack noise:0.3 --seed 2 -i "$WORK/m.vtp" -o "$WORK/a.vtp"
+  $MM extract --method geodesic-var --key-file "$WORK/key" -i "$WORK/a.vtp" --expect 0123456789abcdef \
+    --json >"$WORK/x.json" 2>/dev/null || fail "extract for the bar chart"
+  expect_exit 0 $MM render --extract-json "$WORK/x.json" -o "$WORK/b.png" --size 800x400
+  [ "$(png_size "$WORK/b.png")" = 800x400 ] || fail "bar chart size"
+  # A picture is no blank page: a rendered mesh compresses worse than white.
+  [ "$(stat -c %s "$WORK/d.png")" -gt 20000 ] || fail "the displacement picture is nearly empty"
+  expect_exit 2 $MM render -i "$WORK/i.vtp" --array NoSuchArray -o "$WORK/n.png"
+  grep -q "StripId" "$WORK/err" || fail "a missing array is not answered with the arrays there"
+  expect_exit 2 $MM render -i "$WORK/i.vtp" -o "$WORK/n.jpg"
+  expect_exit 3 $MM render --extract-json "$DATA/cow.off" -o "$WORK/n.png"
+  [ ! -e "$WORK/n.png" ] || fail "a refused picture was written"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"

@@ -11,6 +11,7 @@
 #include "paraview_xml.h"
 #include "payload_codec.h"
 #include "pipeline.h"
+#include "render.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkMSDM2.h"
@@ -32,6 +33,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <unistd.h>
 
 using namespace meshmark;
 
@@ -915,6 +917,28 @@ int main(int argc, char** argv)
   compare->add_flag("-q,--quiet", o.quiet, "no progress output");
   compare->add_option("--threads", o.threads, "worker threads (0 = all cores)");
 
+  RenderOptions render;
+  std::string renderSize = "1024x768";
+  auto* renderCmd = app.add_subcommand("render",
+    "write a PNG picture of a mark: the displacement from the original, strips or bins, or the "
+    "soft values of an extraction (offscreen; under xvfb-run when there is no X display)");
+  renderCmd->add_option("-i,--input", render.input, "the mesh (a marked copy, an --inspect file)");
+  renderCmd->add_option("--reference",
+    render.reference,
+    "colour by the displacement from this original (per vertex when the vertices correspond, "
+    "else the distance to its surface)");
+  renderCmd->add_option("--array",
+    render.array,
+    "colour by this point or cell array (ids such as StripId or BinId on categorical colours); "
+    "default: DisplacementMagnitude, StripId, BinId or GeodesicDistance, the first there");
+  renderCmd->add_option("--extract-json",
+    render.extract_json,
+    "a bar chart of the soft value of every bit, from the output of extract --json");
+  renderCmd->add_option("-o,--output", render.output, "the picture (.png)")->required();
+  renderCmd->add_option("--size", renderSize, "width x height in pixels (default 1024x768)");
+  renderCmd->add_option("--title", render.title, "the title (default: what is shown)");
+  renderCmd->add_flag("-q,--quiet", render.quiet, "no progress output");
+
   BenchOptions bench;
   auto* benchCmd = app.add_subcommand("bench",
     "run the benchmark: methods x meshes x operating points x trials x attacks (resumable)");
@@ -956,6 +980,32 @@ int main(int argc, char** argv)
       return CmdCompare(o, compareRef, compareDis, samples);
     if (*benchCmd)
       return RunBench(bench);
+    if (*renderCmd)
+    {
+      if (std::sscanf(renderSize.c_str(), "%dx%d", &render.width, &render.height) != 2)
+        throw CliError(kExitUsage, "--size takes WIDTHxHEIGHT, e.g. 1024x768");
+      // VTK's OpenGL window needs an X server: without a display, run again
+      // under a virtual one.
+      if (!std::getenv("DISPLAY") && !std::getenv("MESHMARK_UNDER_XVFB"))
+      {
+        setenv("MESHMARK_UNDER_XVFB", "1", 1);
+        std::vector<std::string> args = { "xvfb-run", "-a", "-s", "-screen 0 1280x1024x24" };
+        char self[4096];
+        const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+        self[len > 0 ? len : 0] = '\0';
+        for (int i = 0; i < argc; ++i)
+          args.push_back(i == 0 && len > 0 ? std::string(self) : std::string(argv[i]));
+        std::vector<char*> cargs;
+        for (auto& a : args)
+          cargs.push_back(a.data());
+        cargs.push_back(nullptr);
+        execvp("xvfb-run", cargs.data());
+        throw CliError(kExitFailure,
+          "render needs an X display: none is set and xvfb-run is missing (apt-get install xvfb "
+          "xauth)");
+      }
+      return RenderPicture(render);
+    }
   }
   catch (const CliError& e)
   {

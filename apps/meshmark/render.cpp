@@ -1,0 +1,474 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "render.h"
+
+#include "MeshMarkArrayNames.h"
+#include "cli_support.h"
+#include "mesh_formats.h"
+#include "param_description.h"
+
+#include "vtkActor.h"
+#include "vtkActor2D.h"
+#include "vtkCamera.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkImageData.h"
+#include "vtkLookupTable.h"
+#include "vtkMeshMarkErrorObserver.h"
+#include "vtkMeshMarkReader.h"
+#include "vtkMeshSanitize.h"
+#include "vtkNew.h"
+#include "vtkPNGWriter.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkPolyDataNormals.h"
+#include "vtkProperty.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkScalarBarActor.h"
+#include "vtkSmartPointer.h"
+#include "vtkSurfaceDistance.h"
+#include "vtkTextActor.h"
+#include "vtkTextProperty.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkWindowToImageFilter.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <unistd.h>
+
+namespace meshmark
+{
+namespace
+{
+// A qualitative palette (12 well separated hues) for ids: strips, bins.
+const double kPalette[12][3] = { { 0.12, 0.47, 0.71 },
+  { 1.00, 0.50, 0.05 },
+  { 0.17, 0.63, 0.17 },
+  { 0.84, 0.15, 0.16 },
+  { 0.58, 0.40, 0.74 },
+  { 0.55, 0.34, 0.29 },
+  { 0.89, 0.47, 0.76 },
+  { 0.50, 0.50, 0.50 },
+  { 0.74, 0.74, 0.13 },
+  { 0.09, 0.75, 0.81 },
+  { 0.98, 0.60, 0.60 },
+  { 0.40, 0.20, 0.60 } };
+
+vtkSmartPointer<vtkPolyData> Read(const std::string& file, bool sanitize)
+{
+  vtkNew<vtkMeshMarkReader> r;
+  r->SetFileName(file.c_str());
+  vtkNew<vtkMeshMarkErrorObserver> errors;
+  errors->Watch(r);
+  vtkNew<vtkMeshSanitize> s;
+  s->SetInputConnection(r->GetOutputPort());
+  errors->Watch(s);
+  if (sanitize)
+    s->Update();
+  else
+    r->Update();
+  if (errors->HasError())
+    throw CliError(kExitInput, errors->GetErrors().front());
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->ShallowCopy(sanitize ? s->GetOutputDataObject(0) : r->GetOutputDataObject(0));
+  return pd;
+}
+
+std::string Short(double v)
+{
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+double Percentile(std::vector<double> v, double q)
+{
+  if (v.empty())
+    return 0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+void AddTitle(vtkRenderer* ren, const std::string& text, int height, int size = 20)
+{
+  vtkNew<vtkTextActor> t;
+  t->SetInput(text.c_str());
+  t->GetTextProperty()->SetFontSize(size);
+  t->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+  t->GetTextProperty()->SetVerticalJustificationToTop();
+  t->SetDisplayPosition(12, height - 12);
+  ren->AddActor2D(t);
+}
+
+// The picture, written atomically as PNG.
+void Save(vtkRenderWindow* win, const std::string& path)
+{
+  win->Render();
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(win);
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  vtkNew<vtkPNGWriter> png;
+  png->SetInputConnection(grab->GetOutputPort());
+  png->WriteToMemoryOn();
+  png->Write();
+  vtkUnsignedCharArray* bytes = png->GetResult();
+  if (!bytes || bytes->GetNumberOfValues() == 0)
+    throw CliError(kExitFailure, "the picture could not be encoded");
+  try
+  {
+    WriteFileAtomically(path,
+      std::string(reinterpret_cast<const char*>(bytes->GetPointer(0)),
+        static_cast<std::size_t>(bytes->GetNumberOfValues())));
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw CliError(kExitOutput, e.what());
+  }
+}
+
+vtkSmartPointer<vtkRenderWindow> Window(const RenderOptions& o, vtkRenderer* ren)
+{
+  auto win = vtkSmartPointer<vtkRenderWindow>::New();
+  win->SetOffScreenRendering(1);
+  win->SetSize(o.width, o.height);
+  win->SetMultiSamples(0);
+  ren->SetBackground(1, 1, 1);
+  win->AddRenderer(ren);
+  return win;
+}
+
+// The soft value of every bit, one bar each: positive reads 1, negative 0,
+// +-1 the embedded strength.
+int RenderSoftValues(const RenderOptions& o)
+{
+  nlohmann::json j;
+  try
+  {
+    std::ifstream in(o.extract_json);
+    if (!in)
+      throw CliError(kExitInput, o.extract_json + ": cannot open");
+    j = nlohmann::json::parse(in);
+  }
+  catch (const nlohmann::json::exception& e)
+  {
+    throw CliError(
+      kExitInput, o.extract_json + ": not the JSON of extract --json (" + e.what() + ")");
+  }
+  if (!j.is_object() || !j.contains("soft") || !j["soft"].is_array() || j["soft"].empty())
+    throw CliError(
+      kExitInput, o.extract_json + ": no \"soft\" values (extract --json writes them)");
+  std::vector<double> soft;
+  for (const auto& v : j["soft"])
+  {
+    if (!v.is_number() || !std::isfinite(v.get<double>()))
+      throw CliError(kExitInput, o.extract_json + ": a soft value is not a finite number");
+    soft.push_back(v.get<double>());
+  }
+  std::string expected;
+  if (j.contains("expected_payload") && j.contains("bits") && j["bits"].is_string() &&
+      !j.value("ecc", false))
+    expected = j["bits"].get<std::string>();
+  const double top = std::max(1.5,
+    std::min(4.0,
+      Percentile(
+        [&]
+        {
+          std::vector<double> a;
+          for (double s : soft)
+            a.push_back(std::fabs(s));
+          return a;
+        }(),
+        0.98) *
+        1.1));
+  const double n = static_cast<double>(soft.size());
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkCellArray> quads;
+  vtkNew<vtkUnsignedCharArray> colours;
+  colours->SetNumberOfComponents(3);
+  auto quad = [&](double x0, double x1, double y0, double y1, const unsigned char rgb[3])
+  {
+    const vtkIdType b = pts->GetNumberOfPoints();
+    pts->InsertNextPoint(x0, y0, 0);
+    pts->InsertNextPoint(x1, y0, 0);
+    pts->InsertNextPoint(x1, y1, 0);
+    pts->InsertNextPoint(x0, y1, 0);
+    const vtkIdType ids[4] = { b, b + 1, b + 2, b + 3 };
+    quads->InsertNextCell(4, ids);
+    colours->InsertNextTypedTuple(rgb);
+  };
+  const unsigned char one[3] = { 31, 119, 180 }, zero[3] = { 255, 127, 14 },
+                      grey[3] = { 90, 90, 90 }, light[3] = { 200, 200, 200 };
+  for (std::size_t i = 0; i < soft.size(); ++i)
+  {
+    const double s = std::clamp(soft[i], -top, top);
+    quad(static_cast<double>(i) + 0.1,
+      static_cast<double>(i) + 0.9,
+      std::min(0.0, s),
+      std::max(0.0, s),
+      s > 0 ? one : zero);
+  }
+  quad(0, n, -0.004 * top, 0.004 * top, grey); // the axis
+  for (double y : { -1.0, 1.0 })
+    quad(0, n, y - 0.004 * top, y + 0.004 * top, light); // the embedded strength
+  vtkNew<vtkPolyData> bars;
+  bars->SetPoints(pts);
+  bars->SetPolys(quads);
+  bars->GetCellData()->SetScalars(colours);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(bars);
+  mapper->SetColorModeToDirectScalars();
+  mapper->SetScalarModeToUseCellData();
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->LightingOff();
+  // The bars fill the width whatever N: scale x to the picture's aspect.
+  const double aspect = static_cast<double>(o.width) / o.height;
+  actor->SetScale(2 * top * aspect * 0.85 / n, 1, 1);
+  vtkNew<vtkRenderer> ren;
+  ren->AddActor(actor);
+  auto win = Window(o, ren);
+  ren->ResetCamera();
+  ren->GetActiveCamera()->ParallelProjectionOn();
+  ren->GetActiveCamera()->SetParallelScale(top * 1.15);
+  std::string title = o.title;
+  if (title.empty())
+  {
+    title = "Soft value of each of " + std::to_string(soft.size()) + " bits (" +
+            j.value("method", std::string("?")) +
+            ")\nblue reads 1, orange 0; grey lines at +-1, the embedded strength";
+    if (j.contains("ber"))
+      title += "; BER " + Short(j["ber"].get<double>());
+  }
+  AddTitle(ren, title, o.height, 18);
+  Save(win, o.output);
+  return kExitOk;
+}
+
+struct Colouring
+{
+  vtkSmartPointer<vtkDataArray> values;
+  bool cells = false;
+  std::string name, unit;
+};
+
+// The array to colour by: one the file has, or the displacement from the
+// reference computed here (per vertex when the vertices correspond, else
+// the distance to the reference's surface).
+Colouring ChooseColouring(const RenderOptions& o, vtkPolyData* mesh)
+{
+  Colouring c;
+  if (!o.reference.empty())
+  {
+    vtkSmartPointer<vtkPolyData> ref = Read(o.reference, false);
+    double b[6];
+    ref->GetBounds(b);
+    const double diag = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+                                  (b[5] - b[4]) * (b[5] - b[4]));
+    auto d = vtkSmartPointer<vtkDoubleArray>::New();
+    d->SetName("Displacement");
+    if (ref->GetNumberOfPoints() == mesh->GetNumberOfPoints() && diag > 0)
+    {
+      d->SetNumberOfValues(mesh->GetNumberOfPoints());
+      for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i)
+      {
+        double p[3], q[3];
+        mesh->GetPoint(i, p);
+        ref->GetPoint(i, q);
+        d->SetValue(i,
+          100 *
+            std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                      (p[2] - q[2]) * (p[2] - q[2])) /
+            diag);
+      }
+      c.name = "vertex displacement from " + o.reference.substr(o.reference.find_last_of('/') + 1);
+    }
+    else
+    {
+      vtkNew<vtkSurfaceDistance> sd;
+      sd->SetReferenceData(Read(o.reference, true));
+      sd->SetDistortedData(mesh);
+      sd->SetNumberOfSamples(100000);
+      sd->Update();
+      auto* out = vtkPolyData::SafeDownCast(sd->GetOutputDataObject(0));
+      vtkDataArray* a = out ? out->GetPointData()->GetArray(names::SurfaceDistance) : nullptr;
+      if (!a || a->GetNumberOfTuples() != mesh->GetNumberOfPoints())
+        throw CliError(kExitFailure, "the distance to the reference could not be computed");
+      d->DeepCopy(a);
+      d->SetName("Displacement");
+      c.name =
+        "distance to the surface of " + o.reference.substr(o.reference.find_last_of('/') + 1);
+    }
+    c.values = d;
+    c.unit = "% of the bounding-box diagonal";
+    return c;
+  }
+  std::vector<std::string> tries;
+  if (!o.array.empty())
+    tries = { o.array };
+  else
+    tries = { names::DisplacementMagnitude, names::StripId, names::BinId, names::GeodesicDistance };
+  for (const auto& n : tries)
+  {
+    if (vtkDataArray* a = mesh->GetPointData()->GetArray(n.c_str()))
+      return { a, false, n, "" };
+    if (vtkDataArray* a = mesh->GetCellData()->GetArray(n.c_str()))
+      return { a, true, n, "" };
+  }
+  if (!o.array.empty())
+  {
+    std::string have;
+    for (auto* fd : { static_cast<vtkFieldData*>(mesh->GetPointData()),
+           static_cast<vtkFieldData*>(mesh->GetCellData()) })
+      for (int i = 0; i < fd->GetNumberOfArrays(); ++i)
+        if (fd->GetArrayName(i))
+          have += std::string(have.empty() ? "" : ", ") + fd->GetArrayName(i);
+    throw CliError(kExitUsage,
+      o.input + " has no point or cell array '" + o.array +
+        "' (it has: " + (have.empty() ? "none" : have) + ")");
+  }
+  return c;
+}
+
+bool IsId(vtkDataArray* a, const std::string& name)
+{
+  const int t = a->GetDataType();
+  const bool integral = t != VTK_FLOAT && t != VTK_DOUBLE;
+  return integral || (name.size() > 2 && name.compare(name.size() - 2, 2, "Id") == 0);
+}
+
+int RenderMesh(const RenderOptions& o)
+{
+  vtkSmartPointer<vtkPolyData> mesh = Read(o.input, false);
+  Colouring c = ChooseColouring(o, mesh);
+  vtkNew<vtkPolyDataNormals> normals; // smooth shading, arrays kept
+  normals->SetInputData(mesh);
+  normals->SplittingOff();
+  normals->ConsistencyOn();
+  vtkNew<vtkPolyDataMapper> mapper;
+  vtkNew<vtkRenderer> ren;
+  vtkNew<vtkLookupTable> lut;
+  std::string title = o.title;
+  if (c.values && c.values->GetNumberOfComponents() == 1)
+  {
+    if (c.cells)
+      mesh->GetCellData()->SetScalars(c.values);
+    else
+      mesh->GetPointData()->SetScalars(c.values);
+    normals->Update();
+    mapper->SetInputConnection(normals->GetOutputPort());
+    // By name: the file's active scalars may be another array.
+    if (c.cells)
+      mapper->SetScalarModeToUseCellFieldData();
+    else
+      mapper->SetScalarModeToUsePointFieldData();
+    mapper->SelectColorArray(c.values->GetName());
+    mapper->ScalarVisibilityOn();
+    std::vector<double> v(static_cast<std::size_t>(c.values->GetNumberOfTuples()));
+    for (vtkIdType i = 0; i < c.values->GetNumberOfTuples(); ++i)
+      v[static_cast<std::size_t>(i)] = c.values->GetTuple1(i);
+    vtkNew<vtkScalarBarActor> bar;
+    if (IsId(c.values, c.name))
+    {
+      // Ids on a categorical map: each id its colour, -1 (none) grey.
+      std::set<long long> ids;
+      for (double x : v)
+        ids.insert(static_cast<long long>(x));
+      lut->IndexedLookupOn();
+      lut->SetNumberOfTableValues(static_cast<vtkIdType>(ids.size()));
+      vtkIdType k = 0, colour = 0;
+      for (long long id : ids)
+      {
+        lut->SetAnnotation(vtkVariant(id), std::to_string(id));
+        if (id < 0)
+          lut->SetTableValue(k++, 0.8, 0.8, 0.8, 1);
+        else
+        {
+          const double* rgb = kPalette[colour++ % 12];
+          lut->SetTableValue(k++, rgb[0], rgb[1], rgb[2], 1);
+        }
+      }
+      if (title.empty())
+        title = c.name + ": " + std::to_string(ids.size() - (ids.count(-1) ? 1 : 0)) +
+                " regions (categorical colours; grey: none)";
+      bar->SetMaximumNumberOfColors(std::min<int>(static_cast<int>(ids.size()), 32));
+      bar->SetNumberOfLabels(0);
+      bar->DrawAnnotationsOff();
+      bar->SetVisibility(ids.size() <= 16);
+    }
+    else
+    {
+      // A continuous quantity: the range of the bulk (2nd to 98th
+      // percentile), not of a few extreme vertices.
+      const double lo = c.unit.empty() ? Percentile(v, 0.02) : 0.0, hi = Percentile(v, 0.98);
+      lut->SetRange(lo, hi > lo ? hi : lo + 1e-12);
+      lut->SetHueRange(0.667, 0.0);
+      lut->Build();
+      if (title.empty())
+        title = c.name + (c.unit.empty() ? "" : ", " + c.unit) +
+                "\ncolours up to the 98th percentile (" + Short(hi) + "), above it red";
+      bar->SetNumberOfLabels(5);
+    }
+    mapper->SetLookupTable(lut);
+    mapper->UseLookupTableScalarRangeOn();
+    bar->SetLookupTable(lut);
+    bar->SetTitle(c.unit.empty() ? c.name.c_str() : "%");
+    bar->UnconstrainedFontSizeOn();
+    bar->GetTitleTextProperty()->SetFontSize(16);
+    bar->GetLabelTextProperty()->SetFontSize(14);
+    bar->GetTitleTextProperty()->SetColor(0.1, 0.1, 0.1);
+    bar->GetLabelTextProperty()->SetColor(0.1, 0.1, 0.1);
+    bar->SetWidth(0.09);
+    bar->SetHeight(0.7);
+    bar->SetPosition(0.89, 0.12);
+    ren->AddActor2D(bar);
+  }
+  else
+  {
+    normals->Update();
+    mapper->SetInputConnection(normals->GetOutputPort());
+    mapper->ScalarVisibilityOff();
+    if (title.empty())
+      title = o.input;
+  }
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetInterpolationToGouraud();
+  actor->GetProperty()->SetColor(0.85, 0.85, 0.85);
+  ren->AddActor(actor);
+  auto win = Window(o, ren);
+  ren->ResetCamera();
+  ren->GetActiveCamera()->Azimuth(30);
+  ren->GetActiveCamera()->Elevation(20);
+  ren->ResetCamera();
+  ren->GetActiveCamera()->Zoom(1.25);
+  AddTitle(ren, title, o.height, 18);
+  Save(win, o.output);
+  return kExitOk;
+}
+} // namespace
+
+int RenderPicture(const RenderOptions& o)
+{
+  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
+    throw CliError(kExitUsage, "--size: width and height in [16, 8192]");
+  if (o.output.size() < 4 || o.output.compare(o.output.size() - 4, 4, ".png") != 0)
+    throw CliError(kExitUsage, o.output + ": the picture is a .png");
+  if (o.extract_json.empty() && o.input.empty())
+    throw CliError(kExitUsage, "render needs -i MESH or --extract-json FILE");
+  if (!o.extract_json.empty())
+    return RenderSoftValues(o);
+  CheckOutputIsNotInput(o.input, o.output);
+  return RenderMesh(o);
+}
+} // namespace meshmark
