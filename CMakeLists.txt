@@ -47,6 +47,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   IOPLY
   IOXML
   IOImage
+  FiltersSources
   RenderingCore
   RenderingOpenGL2
   RenderingAnnotation

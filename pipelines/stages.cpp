@@ -385,11 +385,17 @@ Registry MakeRegistry()
       "vtkMeshMarkReader",
       "Reader",
       "read a mesh file",
-      { FileParam("file", "FileName", true, "the file to read") });
+      { FileParam("file", "FileName", true, "the file to read"),
+        BooleanParam("require_faces",
+          "RequireFaces",
+          "refuse a file without polygonal faces (off: points and lines too)") });
+    d.params[1].default_value = "true";
     d.help = std::string("read a mesh file (") + vtkMeshMarkReader::SupportedExtensions() + ")";
     d.inputs.clear();
     d.failure = RunError::Input;
-    r.Add(d, Factory<vtkMeshMarkReader>(), { MM_BIND(vtkMeshMarkReader, FileName) });
+    r.Add(d,
+      Factory<vtkMeshMarkReader>(),
+      { MM_BIND(vtkMeshMarkReader, FileName), MM_BIND(vtkMeshMarkReader, RequireFaces) });
   }
   {
     auto d = Stage("write",

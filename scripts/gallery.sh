@@ -17,6 +17,9 @@ $MM render -q -i "$w/camel-inspect.vtp" --array StripId -o "$g/camel-geodesic-va
 $MM embed -q --method normal-bins --record "$w/r.json" --key-file "$w/key" --payload 0123456789abcdef \
   -i "$M/armadillo.off" -o "$w/arma.vtp" --inspect "$w/arma-inspect.vtp"
 $MM render -q -i "$w/arma-inspect.vtp" --array BinId -o "$g/armadillo-normal-bins-bins.png" --size 640x480
+$MM run -q pipelines/normal-histogram.json --key-file "$w/key" --set input="$M/armadillo.off" \
+  --set output="$w/hist.vtp" >/dev/null
+$MM render -q -i "$w/hist.vtp" -o "$g/armadillo-normal-bins-histogram.png" --size 640x480
 $MM attack -q simplify:50 noise:0.1 similarity --seed 4 -i "$w/camel.vtp" -o "$w/camel-attacked.vtp"
 $MM extract -q --method geodesic-var --strength 0.7 --key-file "$w/key" -i "$w/camel-attacked.vtp" \
   --expect 0123456789abcdef --json >"$w/x.json"

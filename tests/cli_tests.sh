@@ -637,6 +637,10 @@ case_render() {
   [ "$(png_size "$WORK/b.png")" = 800x400 ] || fail "bar chart size"
   # A picture is no blank page: a rendered mesh compresses worse than white.
   [ "$(stat -c %s "$WORK/d.png")" -gt 20000 ] || fail "the displacement picture is nearly empty"
+  expect_exit 0 $MM run "$SRC/../pipelines/normal-histogram.json" --key-file "$WORK/key" \
+    --set input="$DATA/elephant.off" --set output="$WORK/h.vtp" --set selected=16
+  expect_exit 0 $MM render -i "$WORK/h.vtp" -o "$WORK/h.png" --size 400x300
+  [ "$(png_size "$WORK/h.png")" = 400x300 ] || fail "histogram picture size"
   expect_exit 2 $MM render -i "$WORK/i.vtp" --array NoSuchArray -o "$WORK/n.png"
   grep -q "StripId" "$WORK/err" || fail "a missing array is not answered with the arrays there"
   expect_exit 2 $MM render -i "$WORK/i.vtp" -o "$WORK/n.jpg"

@@ -2,7 +2,7 @@ add_library(meshmark_cli STATIC cli_support.cpp bench.cpp paraview_xml.cpp rende
 target_include_directories(meshmark_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_cli PUBLIC meshmark_evaluation meshmark_kernels meshmark_pipelines
   ${MESHMARK_VTK_MODULES} VTK::CommonCore VTK::CommonDataModel
-  VTK::CommonExecutionModel VTK::FiltersCore VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2
+  VTK::CommonExecutionModel VTK::FiltersCore VTK::FiltersSources VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2
   VTK::RenderingAnnotation VTK::RenderingFreeType CLI11::CLI11)
 target_compile_definitions(meshmark_cli PUBLIC MESHMARK_VERSION="${PROJECT_VERSION}")
 

@@ -15,6 +15,7 @@
 #include "vtkDoubleArray.h"
 #include "vtkImageData.h"
 #include "vtkLookupTable.h"
+#include "vtkMath.h"
 #include "vtkMeshMarkErrorObserver.h"
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshSanitize.h"
@@ -30,9 +31,11 @@
 #include "vtkRenderer.h"
 #include "vtkScalarBarActor.h"
 #include "vtkSmartPointer.h"
+#include "vtkSphereSource.h"
 #include "vtkSurfaceDistance.h"
 #include "vtkTextActor.h"
 #include "vtkTextProperty.h"
+#include "vtkTubeFilter.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkWindowToImageFilter.h"
 
@@ -67,6 +70,7 @@ vtkSmartPointer<vtkPolyData> Read(const std::string& file, bool sanitize)
 {
   vtkNew<vtkMeshMarkReader> r;
   r->SetFileName(file.c_str());
+  r->SetRequireFaces(sanitize);
   vtkNew<vtkMeshMarkErrorObserver> errors;
   errors->Watch(r);
   vtkNew<vtkMeshSanitize> s;
@@ -347,9 +351,96 @@ bool IsId(vtkDataArray* a, const std::string& name)
   return integral || (name.size() > 2 && name.compare(name.size() - 2, 2, "Id") == 0);
 }
 
+// The normal bins' orientation histogram (normal-binning's port 1): an
+// arrow per bin along its centre, as long as the bin's area; the bins that
+// carry bits in colour, the others grey, on a translucent unit sphere.
+int RenderHistogram(const RenderOptions& o, vtkPolyData* h)
+{
+  vtkDataArray* area = h->GetPointData()->GetArray(names::BinArea);
+  vtkDataArray* order = h->GetPointData()->GetArray(names::BinSelectedOrder);
+  double longest = 0;
+  for (vtkIdType i = 0; i < area->GetNumberOfTuples(); ++i)
+    longest = std::max(longest, vtkMath::Norm(area->GetTuple3(i)));
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkUnsignedCharArray> colours;
+  colours->SetNumberOfComponents(3);
+  int marked = 0;
+  for (vtkIdType i = 0; i < h->GetNumberOfPoints(); ++i)
+  {
+    double p[3], v[3];
+    h->GetPoint(i, p);
+    area->GetTuple(i, v);
+    const double s = longest > 0 ? 0.9 / longest : 0;
+    const vtkIdType a = pts->InsertNextPoint(p);
+    const vtkIdType b = pts->InsertNextPoint(p[0] + s * v[0], p[1] + s * v[1], p[2] + s * v[2]);
+    const vtkIdType ids[2] = { a, b };
+    lines->InsertNextCell(2, ids);
+    const int bit = order ? static_cast<int>(order->GetTuple1(i)) : -1;
+    unsigned char rgb[3] = { 150, 150, 150 };
+    if (bit >= 0)
+    {
+      const double* c = kPalette[3]; // marked bins in red
+      for (int k = 0; k < 3; ++k)
+        rgb[k] = static_cast<unsigned char>(255 * c[k]);
+      ++marked;
+    }
+    colours->InsertNextTypedTuple(rgb);
+  }
+  vtkNew<vtkPolyData> arrows;
+  arrows->SetPoints(pts);
+  arrows->SetLines(lines);
+  arrows->GetCellData()->SetScalars(colours);
+  vtkNew<vtkTubeFilter> tubes;
+  tubes->SetInputData(arrows);
+  tubes->SetRadius(0.02);
+  tubes->SetNumberOfSides(10);
+  tubes->CappingOn();
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputConnection(tubes->GetOutputPort());
+  mapper->SetColorModeToDirectScalars();
+  mapper->SetScalarModeToUseCellData();
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetRadius(0.98);
+  sphere->SetThetaResolution(48);
+  sphere->SetPhiResolution(24);
+  vtkNew<vtkPolyDataMapper> sm;
+  sm->SetInputConnection(sphere->GetOutputPort());
+  vtkNew<vtkActor> sa;
+  sa->SetMapper(sm);
+  sa->GetProperty()->SetColor(0.9, 0.9, 0.95);
+  sa->GetProperty()->SetOpacity(0.35);
+  vtkNew<vtkRenderer> ren;
+  ren->AddActor(actor);
+  ren->AddActor(sa);
+  auto win = Window(o, ren);
+  ren->ResetCamera();
+  ren->GetActiveCamera()->Azimuth(30);
+  ren->GetActiveCamera()->Elevation(25);
+  ren->ResetCamera();
+  ren->GetActiveCamera()->Zoom(1.5);
+  AddTitle(ren,
+    o.title.empty() ? "orientation histogram: " + std::to_string(h->GetNumberOfPoints()) +
+                        " bins of normals, arrows as long as their area\n" +
+                        std::to_string(marked) + " bins carry bits (red), the others grey"
+                    : o.title,
+    o.height,
+    18);
+  Save(win, o.output);
+  return kExitOk;
+}
+
 int RenderMesh(const RenderOptions& o)
 {
   vtkSmartPointer<vtkPolyData> mesh = Read(o.input, false);
+  if (mesh->GetNumberOfPolys() == 0 && o.array.empty() && o.reference.empty())
+  {
+    vtkDataArray* area = mesh->GetPointData()->GetArray(names::BinArea);
+    if (area && area->GetNumberOfComponents() == 3)
+      return RenderHistogram(o, mesh);
+  }
   Colouring c = ChooseColouring(o, mesh);
   vtkNew<vtkPolyDataNormals> normals; // smooth shading, arrays kept
   normals->SetInputData(mesh);

@@ -39,6 +39,7 @@ void vtkMeshMarkReader::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "RequireFaces: " << this->RequireFaces << "\n";
 }
 
 const char* vtkMeshMarkReader::SupportedExtensions()
@@ -113,13 +114,13 @@ vtkSmartPointer<vtkPolyData> RunVtkReader(Reader* reader, std::string& error)
 }
 
 // Checks the structure every later stage relies on; returns "" when fine.
-std::string Validate(vtkPolyData* pd)
+std::string Validate(vtkPolyData* pd, bool requireFaces)
 {
   const vtkIdType np = pd->GetNumberOfPoints();
   if (np == 0)
     return "no points (empty, truncated or unreadable file)";
   const vtkIdType nfaces = pd->GetNumberOfPolys() + pd->GetNumberOfStrips();
-  if (nfaces == 0)
+  if (nfaces == 0 && requireFaces)
     return "no polygonal faces (" + std::to_string(np) + " points, " +
            std::to_string(pd->GetNumberOfLines()) + " lines, " +
            std::to_string(pd->GetNumberOfVerts()) + " vertex cells): MeshMark needs a surface mesh";
@@ -242,7 +243,7 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
       error = error.substr(name.size() + (error.size() > name.size() + 1 ? 2 : 0));
   }
   if (error.empty() && pd)
-    error = Validate(pd);
+    error = Validate(pd, this->RequireFaces);
   if (!error.empty() || !pd)
   {
     vtkErrorMacro(<< name << ": " << (error.empty() ? "cannot read" : error));

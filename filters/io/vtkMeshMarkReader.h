@@ -30,6 +30,12 @@ public:
   vtkSetStringMacro(FileName);
   vtkGetStringMacro(FileName);
 
+  /// Refuse a file without polygonal faces (every stage needs a surface).
+  /// Default: on; off reads points and lines too (a histogram to render).
+  vtkSetMacro(RequireFaces, bool);
+  vtkGetMacro(RequireFaces, bool);
+  vtkBooleanMacro(RequireFaces, bool);
+
   /// The format the extension selects ("vtp", "vtk", "ply", "obj", "stl",
   /// "off", "js"), or "" if the extension is unknown. ".gz" is stripped.
   static std::string FormatOf(const std::string& fileName, bool* gzipped = nullptr);
@@ -43,6 +49,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:
+  bool RequireFaces = true;
   vtkMeshMarkReader(const vtkMeshMarkReader&) = delete;
   void operator=(const vtkMeshMarkReader&) = delete;
   char* FileName = nullptr;
