@@ -5,7 +5,7 @@
 
 #include "vtkObjectFactory.h"
 
-#include "vtkSMPTools.h"
+#include "MeshMarkParallel.h"
 #include <string>
 
 vtkStandardNewMacro(vtkChoEmbed);
@@ -47,15 +47,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkChoEmbed::EmbedBits(const std::vector<dou
   const auto assignment = meshmark::ChoBinAssignment(this->Key, bits.size());
   // Bins are independent, so they may run on any number of threads; each
   // bin's arithmetic is sequential, so the result does not depend on it.
-  auto parallel =
-    [](std::size_t b, std::size_t e, const std::function<void(std::size_t, std::size_t)>& body)
-  {
-    vtkSMPTools::For(static_cast<vtkIdType>(b),
-      static_cast<vtkIdType>(e),
-      1,
-      [&](vtkIdType s, vtkIdType t)
-      { body(static_cast<std::size_t>(s), static_cast<std::size_t>(t)); });
-  };
+  const meshmark::ParallelFor parallel = meshmark::SMPParallelFor(1);
   meshmark::ChoEmbedResult r = meshmark::ChoEmbed(view, bits, assignment, o, parallel);
   if (r.bins_unreached > 0)
     vtkWarningMacro(<< r.bins_unreached << " of " << bits.size()

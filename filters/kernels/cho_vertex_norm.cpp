@@ -11,13 +11,6 @@
 
 namespace meshmark
 {
-void SequentialFor(std::size_t begin,
-  std::size_t end,
-  const std::function<void(std::size_t, std::size_t)>& body)
-{
-  body(begin, end);
-}
-
 std::vector<std::size_t> ChoBinAssignment(const std::string& key, std::size_t num_bits)
 {
   return KeyedStream(key, "cho-bin-assignment").Permutation(num_bits);

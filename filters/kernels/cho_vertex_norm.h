@@ -5,6 +5,7 @@
 
 #include "histogram_mapping.h"
 #include "mesh_types.h"
+#include "parallel_for.h"
 
 #include <cstdint>
 #include <functional>
@@ -31,15 +32,6 @@ struct ChoOptions
   bool area_weighted = false;                // surface centre and area-weighted statistics
   int max_passes = 4;                        // re-embedding passes while the centre drifts
 };
-
-/// Runs body(begin, end) over [0, n); the caller may run it in parallel.
-using ParallelFor = std::function<
-  void(std::size_t, std::size_t, const std::function<void(std::size_t, std::size_t)>&)>;
-
-/// Sequential ParallelFor.
-void SequentialFor(std::size_t begin,
-  std::size_t end,
-  const std::function<void(std::size_t, std::size_t)>& body);
 
 struct ChoEmbedResult
 {

@@ -25,7 +25,7 @@
 // soft value = (cx - cx_original) / Delta_max, positive for a 1.
 #pragma once
 
-#include "cho_vertex_norm.h" // ParallelFor
+#include "parallel_for.h"
 #include "mesh_types.h"
 #include "normal_bins.h"
 

@@ -7,8 +7,8 @@
 #include "normal_bins_record.h"
 #include "normal_orientation.h"
 
+#include "MeshMarkParallel.h"
 #include "vtkObjectFactory.h"
-#include "vtkSMPTools.h"
 
 #include <cmath>
 #include <functional>
@@ -99,15 +99,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   o.mean_cost = this->MeanCost;
   // Vertices of one colour group share no face: any number of threads
   // gives the same result.
-  auto parallel =
-    [](std::size_t b, std::size_t e, const std::function<void(std::size_t, std::size_t)>& body)
-  {
-    vtkSMPTools::For(static_cast<vtkIdType>(b),
-      static_cast<vtkIdType>(e),
-      64,
-      [&](vtkIdType s, vtkIdType t)
-      { body(static_cast<std::size_t>(s), static_cast<std::size_t>(t)); });
-  };
+  const meshmark::ParallelFor parallel = meshmark::SMPParallelFor(64);
   NormalBinEmbedResult r = NormalBinEmbed(oriented, rec.layout, selected, bits, o, parallel);
   if (r.unreached > 0)
   {

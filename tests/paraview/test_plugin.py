@@ -135,16 +135,20 @@ def field(algo, name):
     return None if a is None else a.GetVariantValue(0).ToDouble() if a.GetNumberOfComponents() == 1 else a
 
 
-# Strengths that carry the mark through it (the defaults are the papers'
-# and weaker: BER 0.14 and 0.13 on camel).
+# A fixed key (the BER varies with the key: a test must not draw it), and
+# strengths that carry the mark through the chain (the defaults are the
+# papers' and weaker: BER 0.14 and 0.13 on camel through the command too).
+chain_key = os.path.join(work, "chain.key")
+with open(chain_key, "w") as f:
+    f.write("paraview chain key")
 for m, extra, emb in (("GeodesicVar", {}, {"Strength": 0.7}),
                       ("NormalBins", {"RecordFile": os.path.join(work, "chain-record.json")},
-                       {"Strength": 0.6, "MeanCost": 1})):
+                       {"Strength": 0.8, "MeanCost": 1})):
     reader = MeshMarkReader(FileName=mesh)
-    marked = globals()["MeshMark" + m + "Embed"](Input=MeshMarkSanitize(Input=reader), KeyFile=key_file,
+    marked = globals()["MeshMark" + m + "Embed"](Input=MeshMarkSanitize(Input=reader), KeyFile=chain_key,
                                                  PayloadHex="fedcba9876543210", **extra, **emb)
     attacked = MeshMarkSimilarityAttack(Input=MeshMarkSimplifyAttack(Input=marked, Percent=50), Seed=3)
-    x = globals()["MeshMark" + m + "Extract"](Input=attacked, KeyFile=key_file,
+    x = globals()["MeshMark" + m + "Extract"](Input=attacked, KeyFile=chain_key,
                                               ExpectedPayloadHex="fedcba9876543210", **extra)
     if m == "GeodesicVar":
         x.Strength = 0.7

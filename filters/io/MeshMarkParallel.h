@@ -1,0 +1,14 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The kernels' ParallelFor on vtkSMPTools (its thread count: --threads),
+// written once for every filter.
+#pragma once
+
+#include "MeshMarkIOModule.h"
+#include "parallel_for.h"
+
+namespace meshmark
+{
+/// A ParallelFor that splits [begin, end) into chunks of `grain` items
+/// run by vtkSMPTools.
+MESHMARKIO_EXPORT ParallelFor SMPParallelFor(std::size_t grain);
+} // namespace meshmark
