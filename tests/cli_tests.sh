@@ -559,6 +559,13 @@ case_method_descriptions() {
   expect_exit 2 $MM embed --method cho-mean --strength 0 --key-file "$WORK/key" \
     --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/z.vtp"
   grep -qF "(0, 0.49]" "$WORK/err" || fail "no domain given for --strength 0"
+  for bad in nan inf -0.1; do
+    expect_exit 2 $MM embed --method cho-mean --strength "$bad" --key-file "$WORK/key" \
+      --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/z.vtp"
+  done
+  expect_exit 2 $MM embed --method cho-mean --target-mrms nan --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/z.vtp"
+  [ ! -e "$WORK/z.vtp" ] || fail "a refused embedding wrote its output"
   cat >"$WORK/p.json" <<JSON
 { "stages": [
   { "id": "r", "type": "read", "params": { "file": "$DATA/cow.off" } },

@@ -30,6 +30,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -357,6 +358,9 @@ int CmdEmbed(const Common& o,
     if (o.inspect == o.output)
       throw CliError(kExitUsage, "--inspect and --output name the same file");
   }
+  // CLI11's range check lets NaN through (every comparison with it fails).
+  if (std::isnan(m.targetMrms))
+    throw CliError(kExitUsage, "--target-mrms: 'nan' is not a number in [1e-06, 10]");
   const std::string key = ResolveKey(o.keyFile, o.key);
   std::size_t payloadBits = static_cast<std::size_t>(m.bits);
   try
