@@ -7,9 +7,11 @@
 #include "keyed_prf.h"
 #include "mesh_cleaning.h"
 #include "mesh_formats.h"
+#include "mesh_types.h"
 #include "method_description.h"
 #include "payload_codec.h"
 #include "pipeline.h"
+#include "stage_key.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkMSDM2.h"
@@ -89,7 +91,8 @@ BenchConfig LoadBenchConfig(const std::string& file)
     "meshes",
     "methods",
     "operating_points",
-    "attacks" };
+    "attacks",
+    "key_file" };
   for (auto it = j.begin(); it != j.end(); ++it)
     if (std::find_if(std::begin(known),
           std::end(known),
@@ -114,6 +117,24 @@ BenchConfig LoadBenchConfig(const std::string& file)
     dir = DirOf(file) + "/../data/cache/meshes";
   if (!dir.empty() && dir[0] != '/' && j.contains("mesh_dir"))
     dir = DirOf(file) + "/" + dir;
+  // "key_file" (relative to the config): every cell's key, instead of one
+  // derived per cell, so that a cell can be rebuilt elsewhere (ParaView).
+  if (j.contains("key_file"))
+  {
+    if (!j["key_file"].is_string())
+      Bad(file, "\"key_file\" must be a file name");
+    std::string kf = j["key_file"].get<std::string>();
+    if (!kf.empty() && kf[0] != '/')
+      kf = DirOf(file) + "/" + kf;
+    try
+    {
+      c.key = ReadKeyFile(kf);
+    }
+    catch (const InputError& e)
+    {
+      throw EvaluationError(EvaluationError::Input, file + ": " + e.what());
+    }
+  }
   if (!j.contains("meshes") || !j["meshes"].is_array() || j["meshes"].empty())
     Bad(file, "\"meshes\" must be a non-empty array of file names");
   for (const auto& m : j["meshes"])
@@ -270,6 +291,8 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
   std::string key(32, '\0');
   for (auto& ch : key)
     ch = static_cast<char>(ks.NextBelow(256));
+  if (!c.key.empty())
+    key = c.key; // the payload still comes from the same stream
   const Bits payloadBits = ks.Bits(static_cast<std::size_t>(c.bits));
   const std::string payload = BitsToHex(payloadBits);
 
@@ -395,6 +418,8 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
           KeyedStream(SeedKey(c.seed), "bench-attack:" + x.id + ":" + a.name + ":" + level)
             .NextU64() >>
           1;
+        if (AttackTakesSeed(*spec))
+          row["seed"] = seed;
         vtkSmartPointer<vtkAlgorithm> atk =
           MakeStage(spec->stage, AttackParams(*spec, level, seed));
         vtkNew<vtkMeshMarkErrorObserver> ae;

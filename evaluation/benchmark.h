@@ -50,6 +50,7 @@ struct BenchConfig
   std::vector<OperatingPoint> points;
   std::vector<AttackRun> attacks;
   std::string hash; // of the canonical JSON: cells from another config are recomputed
+  std::string key;  // from "key_file": every cell's key (else one derived per cell)
 };
 
 /// Reads and checks a configuration (README, "The benchmark runner").

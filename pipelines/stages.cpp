@@ -524,11 +524,22 @@ Registry MakeRegistry()
       { NumberParam("amplitude", "Amplitude", 0.1, 0, 100, "A in percent"),
         ChoiceParam(
           "distribution", "Distribution", { "uniform", "gaussian" }, "uniform", "the noise's law"),
-        SeedParam() }),
+        SeedParam(),
+        StringParam("level_series",
+          "LevelSeries",
+          "",
+          "amplitudes as a time series, e.g. \"0.05 0.10 0.30 0.50\": time step k applies the k-th "
+          "(ParaView scrubs through them)"),
+        StringParam("seed_series",
+          "SeedSeries",
+          "",
+          "the seeds of those time steps, one per level (empty: seed)") }),
     Factory<vtkNoiseAttack>(),
     { MM_BIND(vtkNoiseAttack, Amplitude),
       MM_BIND(vtkNoiseAttack, Distribution),
-      MM_BIND(vtkNoiseAttack, Seed) });
+      MM_BIND(vtkNoiseAttack, Seed),
+      MM_BIND(vtkNoiseAttack, LevelSeries),
+      MM_BIND(vtkNoiseAttack, SeedSeries) });
   r.Add(Stage("similarity",
           "vtkSimilarityAttack",
           "Similarity Attack",

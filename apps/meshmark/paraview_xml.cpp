@@ -182,6 +182,12 @@ std::string ParaViewServerManagerXml()
       for (const auto& p : s.params)
         if (!(source && p.name == "file"))
           Property(x, p);
+      // A stage whose levels form a time series tells ParaView its steps.
+      if (s.FindParam("level_series"))
+        x << "      <DoubleVectorProperty name=\"TimestepValues\" repeatable=\"1\" "
+             "information_only=\"1\">\n        <TimeStepsInformationHelper/>\n"
+             "        <Documentation>the time steps: one per level of the series</Documentation>\n"
+             "      </DoubleVectorProperty>\n";
       if (source)
         x << "      <StringVectorProperty name=\"FileName\" command=\"SetFileName\" "
              "number_of_elements=\"1\" animateable=\"0\">\n        <FileListDomain "

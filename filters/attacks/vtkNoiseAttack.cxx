@@ -3,7 +3,9 @@
 
 #include "attack_noise.h"
 
+#include "MeshMarkLevelSeries.h"
 #include "MeshMarkPolyDataAccess.h"
+#include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -18,6 +20,25 @@ void vtkNoiseAttack::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Amplitude: " << this->Amplitude << " %\n";
   os << indent << "Distribution: " << (this->Distribution == 0 ? "uniform" : "gaussian") << "\n";
   os << indent << "Seed: " << this->Seed << "\n";
+  os << indent << "LevelSeries: " << this->LevelSeries << "\n";
+  os << indent << "SeedSeries: " << this->SeedSeries << "\n";
+}
+
+int vtkNoiseAttack::RequestInformation(vtkInformation*,
+  vtkInformationVector**,
+  vtkInformationVector* outVec)
+{
+  try
+  {
+    const auto s = meshmark::ParseLevelSeries(this->LevelSeries, this->SeedSeries);
+    meshmark::AdvertiseLevelSteps(outVec->GetInformationObject(0), s.levels.size());
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "level series: " << e.what());
+    return 0;
+  }
+  return 1;
 }
 
 int vtkNoiseAttack::RequestData(vtkInformation*,
@@ -29,14 +50,36 @@ int vtkNoiseAttack::RequestData(vtkInformation*,
   output->ShallowCopy(input);
   if (!input->GetPoints())
     return 1;
+  double amplitude = this->Amplitude;
+  vtkIdType seed = this->Seed;
+  try
+  {
+    const auto s = meshmark::ParseLevelSeries(this->LevelSeries, this->SeedSeries);
+    if (!s.levels.empty())
+    {
+      const std::size_t k =
+        meshmark::RequestedLevel(outVec->GetInformationObject(0), s.levels.size());
+      amplitude = s.levels[k];
+      if (!(amplitude >= 0 && amplitude <= 100))
+        throw std::invalid_argument("an amplitude lies in [0, 100]");
+      if (!s.seeds.empty())
+        seed = s.seeds[k];
+      output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), static_cast<double>(k));
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "level series: " << e.what());
+    return 0;
+  }
   const vtkIdType n = input->GetNumberOfPoints();
   std::vector<double> xyz = meshmark::PointsOf(input);
   meshmark::AddNoise(xyz.data(),
     static_cast<std::size_t>(n),
-    this->Amplitude,
+    amplitude,
     this->Distribution == 0 ? meshmark::NoiseDistribution::Uniform
                             : meshmark::NoiseDistribution::Gaussian,
-    this->Seed);
+    seed);
   meshmark::CopyWithPoints(input, xyz, output);
   return 1;
 }

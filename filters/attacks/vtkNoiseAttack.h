@@ -10,6 +10,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkPolyDataAlgorithm.h"
 
+#include <string>
+
 class MESHMARKATTACKS_EXPORT vtkNoiseAttack : public vtkPolyDataAlgorithm
 {
 public:
@@ -29,9 +31,19 @@ public:
   vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
   vtkGetMacro(Seed, vtkIdType);
 
+  /// Amplitudes as a time series: "0.05 0.10 0.30 0.50" gives one time
+  /// step per amplitude (step k: the k-th, overriding Amplitude), so that
+  /// ParaView's time controls scrub through them. Default: empty (none).
+  vtkSetStdStringFromCharMacro(LevelSeries);
+  vtkGetCharFromStdStringMacro(LevelSeries);
+  /// The seeds of those steps, one per level (empty: Seed for all).
+  vtkSetStdStringFromCharMacro(SeedSeries);
+  vtkGetCharFromStdStringMacro(SeedSeries);
+
 protected:
   vtkNoiseAttack() = default;
   ~vtkNoiseAttack() override = default;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:
@@ -40,4 +52,5 @@ private:
   double Amplitude = 0.1;
   int Distribution = 0;
   vtkIdType Seed = 0;
+  std::string LevelSeries, SeedSeries;
 };

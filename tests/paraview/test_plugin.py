@@ -94,8 +94,11 @@ if proxies < 29 or checked < 100:
     fail("only %d proxies and %d defaults compared" % (proxies, checked))
 
 
-def points(algo):
-    algo.UpdatePipeline()
+def points(algo, time=None):
+    if time is None:
+        algo.UpdatePipeline()
+    else:
+        algo.UpdatePipeline(time)
     data = sm.Fetch(algo)
     pts = data.GetPoints()
     return [pts.GetPoint(i) for i in range(pts.GetNumberOfPoints())]
@@ -168,7 +171,48 @@ if points(noisy) != points(MeshMarkReader(FileName=cmd_out)):
 else:
     print("noise seed 7: identical to meshmark attack")
 
-# 5. The key in neither a state file nor a trace.
+# 5. Attack levels as a time series: the noise levels of a bench cell,
+# scrubbed in ParaView, give the bench's BERs for that cell (the bench
+# reads the cell's key from "key_file" and records each attack's seed).
+import json as _json
+
+levels = ["0.05", "0.10", "0.30", "0.50"]
+cfg = os.path.join(work, "series.json")
+with open(cfg, "w") as f:
+    _json.dump({"name": "paraview-series", "seed": 11, "trials": 1, "bits": 64, "samples": 20000,
+                "mesh_dir": os.path.dirname(mesh), "meshes": [os.path.basename(mesh)],
+                "methods": ["geodesic-var"], "key_file": chain_key,
+                "operating_points": [{"name": "geometric", "metric": "mrms", "target": 0.02}],
+                "attacks": [{"name": "noise", "levels": levels}]}, f)
+subprocess.run([meshmark, "bench", cfg, "--out", os.path.join(work, "series"), "-q"], check=True)
+with open(os.path.join(work, "series", "results.json")) as f:
+    cell = _json.load(f)["cells"][0]
+rows = [r for r in cell["attacks"] if r["attack"] == "noise"]
+reader = MeshMarkReader(FileName=mesh)
+marked = MeshMarkGeodesicVarEmbed(Input=MeshMarkSanitize(Input=reader), KeyFile=chain_key,
+                                  PayloadHex=cell["payload"], Strength=cell["strength"])
+noisy = MeshMarkNoiseAttack(Input=marked, LevelSeries=" ".join(levels),
+                            SeedSeries=" ".join(str(r["seed"]) for r in rows))
+x = MeshMarkGeodesicVarExtract(Input=noisy, KeyFile=chain_key, Strength=cell["strength"],
+                               ExpectedPayloadHex=cell["payload"])
+if list(noisy.TimestepValues) != [0.0, 1.0, 2.0, 3.0]:
+    fail("the noise levels are not 4 time steps: %s" % list(noisy.TimestepValues))
+scene = GetAnimationScene()
+scene.UpdateAnimationUsingDataTimeSteps()
+got = []
+for k, r in enumerate(rows):
+    scene.AnimationTime = float(k)
+    x.UpdatePipeline(float(k))
+    ber = field(x, "ExtractedBER")
+    got.append(ber)
+    if ber is None or abs(ber - r["ber"]) > 1e-12:
+        fail("noise %s (time step %d): BER %s in ParaView, %s in the bench" % (r["level"], k, ber, r["ber"]))
+print("noise levels %s scrubbed: BER %s, bench %s" % (levels, got, [r["ber"] for r in rows]))
+# The steps are different levels, not one level four times.
+if points(noisy, 3.0) == points(noisy, 0.0):
+    fail("time steps 0 and 3 of the noise series give the same points")
+
+# 6. The key in neither a state file nor a trace.
 state = os.path.join(work, "state.pvsm")
 SaveState(state)
 with open(state, "rb") as f:
