@@ -244,6 +244,27 @@ ParamDescription SeedParam()
   return p;
 }
 
+// A level series (time steps) on an attack with a numeric level.
+std::vector<ParamDescription> SeriesParams(const char* example)
+{
+  return {
+    StringParam("level_series",
+      "LevelSeries",
+      "",
+      (std::string("levels as a time series, e.g. \"") + example +
+        "\": time step k applies the k-th (ParaView scrubs through them)")
+        .c_str()),
+    StringParam(
+      "seed_series", "SeedSeries", "", "the seeds of those time steps, one per level (empty: seed)")
+  };
+}
+std::vector<ParamDescription> Plus(std::vector<ParamDescription> a,
+  const std::vector<ParamDescription>& b)
+{
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 // Common embedding and extraction properties, then each method class's.
 Bindings EmbedCommon()
 {
@@ -581,21 +602,29 @@ Registry MakeRegistry()
           "vtkSimplifyAttack",
           "Simplify Attack",
           "edge-collapse simplification removing a percentage of the faces",
-          { NumberParam("percent", "Percent", 50, 0, 99.9, "percentage of faces removed"),
-            ChoiceParam("method",
-              "Method",
-              { "qem", "lindstrom-turk" },
-              "qem",
-              "Garland-Heckbert QEM (VTK) or Lindstrom-Turk (CGAL)") }),
+          Plus({ NumberParam("percent", "Percent", 50, 0, 99.9, "percentage of faces removed"),
+                 ChoiceParam("method",
+                   "Method",
+                   { "qem", "lindstrom-turk" },
+                   "qem",
+                   "Garland-Heckbert QEM (VTK) or Lindstrom-Turk (CGAL)") },
+            SeriesParams("10 30 50 70 90"))),
     Factory<vtkSimplifyAttack>(),
-    { MM_BIND(vtkSimplifyAttack, Percent), MM_BIND(vtkSimplifyAttack, Method) });
-  r.Add(Stage("cluster",
-          "vtkClusterAttack",
-          "Cluster Attack",
-          "grid vertex clustering removing about a percentage of the faces",
-          { NumberParam("percent", "Percent", 30, 1, 99, "target percentage of faces removed") }),
+    { MM_BIND(vtkSimplifyAttack, Percent),
+      MM_BIND(vtkSimplifyAttack, Method),
+      MM_BIND(vtkSimplifyAttack, LevelSeries),
+      MM_BIND(vtkSimplifyAttack, SeedSeries) });
+  r.Add(
+    Stage("cluster",
+      "vtkClusterAttack",
+      "Cluster Attack",
+      "grid vertex clustering removing about a percentage of the faces",
+      Plus({ NumberParam("percent", "Percent", 30, 1, 99, "target percentage of faces removed") },
+        SeriesParams("15 30 50"))),
     Factory<vtkClusterAttack>(),
-    { MM_BIND(vtkClusterAttack, Percent) });
+    { MM_BIND(vtkClusterAttack, Percent),
+      MM_BIND(vtkClusterAttack, LevelSeries),
+      MM_BIND(vtkClusterAttack, SeedSeries) });
   r.Add(Stage("subdivide",
           "vtkSubdivideAttack",
           "Subdivide Attack",
@@ -607,22 +636,30 @@ Registry MakeRegistry()
             "the subdivision scheme") }),
     Factory<vtkSubdivideAttack>(),
     { MM_BIND(vtkSubdivideAttack, Scheme) });
-  r.Add(Stage("remesh",
-          "vtkRemeshAttack",
-          "Remesh Attack",
-          "CGAL isotropic remeshing to a multiple of the mean edge length",
-          { NumberParam(
-            "edge_factor", "EdgeFactor", 1, 0.1, 100, "target edge length / mean edge length") }),
+  r.Add(
+    Stage("remesh",
+      "vtkRemeshAttack",
+      "Remesh Attack",
+      "CGAL isotropic remeshing to a multiple of the mean edge length",
+      Plus({ NumberParam(
+             "edge_factor", "EdgeFactor", 1, 0.1, 100, "target edge length / mean edge length") },
+        SeriesParams("1 2"))),
     Factory<vtkRemeshAttack>(),
-    { MM_BIND(vtkRemeshAttack, EdgeFactor) });
+    { MM_BIND(vtkRemeshAttack, EdgeFactor),
+      MM_BIND(vtkRemeshAttack, LevelSeries),
+      MM_BIND(vtkRemeshAttack, SeedSeries) });
   r.Add(Stage("crop",
           "vtkCropAttack",
           "Crop Attack",
           "cut by a random plane removing a percentage of the vertices",
-          { NumberParam("percent", "Percent", 10, 0, 99, "percentage of vertices removed"),
-            SeedParam() }),
+          Plus({ NumberParam("percent", "Percent", 10, 0, 99, "percentage of vertices removed"),
+                 SeedParam() },
+            SeriesParams("10 30 50"))),
     Factory<vtkCropAttack>(),
-    { MM_BIND(vtkCropAttack, Percent), MM_BIND(vtkCropAttack, Seed) });
+    { MM_BIND(vtkCropAttack, Percent),
+      MM_BIND(vtkCropAttack, Seed),
+      MM_BIND(vtkCropAttack, LevelSeries),
+      MM_BIND(vtkCropAttack, SeedSeries) });
 
   // Comparison metrics: two inputs.
   {

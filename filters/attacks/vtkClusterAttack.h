@@ -24,6 +24,12 @@ protected:
   vtkClusterAttack() = default;
   ~vtkClusterAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
+  double* LevelMember(double& min, double& max) override
+  {
+    min = 1.0;
+    max = 99.0;
+    return &this->Percent;
+  }
 
 private:
   vtkClusterAttack(const vtkClusterAttack&) = delete;

@@ -24,6 +24,12 @@ protected:
   vtkCropAttack() = default;
   ~vtkCropAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
+  double* LevelMember(double& min, double& max) override
+  {
+    min = 0.0;
+    max = 99.0;
+    return &this->Percent;
+  }
 
 private:
   vtkCropAttack(const vtkCropAttack&) = delete;

@@ -10,6 +10,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkPolyDataAlgorithm.h"
 
+#include <string>
+
 namespace meshmark
 {
 struct TriMesh;
@@ -25,16 +27,36 @@ public:
   vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
   vtkGetMacro(Seed, vtkIdType);
 
+  /// Levels as a time series (attacks with a numeric level: simplify,
+  /// cluster, crop, remesh): "10 30 50 70" gives one time step per level,
+  /// step k applying the k-th instead of the level property, so that
+  /// ParaView scrubs through them. Default: empty (none).
+  vtkSetStdStringFromCharMacro(LevelSeries);
+  vtkGetCharFromStdStringMacro(LevelSeries);
+  /// The seeds of those steps, one per level (empty: Seed for all).
+  vtkSetStdStringFromCharMacro(SeedSeries);
+  vtkGetCharFromStdStringMacro(SeedSeries);
+
 protected:
   vtkMeshMarkAttack() = default;
   ~vtkMeshMarkAttack() override = default;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// The member a level series sets and its domain (nullptr: the attack
+  /// takes none).
+  virtual double* LevelMember(double& min, double& max)
+  {
+    (void)min;
+    (void)max;
+    return nullptr;
+  }
 
   /// Fill output from input, whose triangles are `mesh`. Throw
   /// std::exception on failure.
   virtual void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) = 0;
 
   vtkIdType Seed = 0;
+  std::string LevelSeries, SeedSeries;
 
 private:
   vtkMeshMarkAttack(const vtkMeshMarkAttack&) = delete;

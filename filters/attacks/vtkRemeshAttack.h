@@ -24,6 +24,12 @@ protected:
   vtkRemeshAttack() = default;
   ~vtkRemeshAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
+  double* LevelMember(double& min, double& max) override
+  {
+    min = 0.1;
+    max = 100.0;
+    return &this->EdgeFactor;
+  }
 
 private:
   vtkRemeshAttack(const vtkRemeshAttack&) = delete;

@@ -29,6 +29,12 @@ protected:
   vtkSimplifyAttack() = default;
   ~vtkSimplifyAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
+  double* LevelMember(double& min, double& max) override
+  {
+    min = 0.0;
+    max = 99.9;
+    return &this->Percent;
+  }
 
 private:
   vtkSimplifyAttack(const vtkSimplifyAttack&) = delete;

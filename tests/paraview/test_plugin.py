@@ -212,6 +212,18 @@ print("noise levels %s scrubbed: BER %s, bench %s" % (levels, got, [r["ber"] for
 if points(noisy, 3.0) == points(noisy, 0.0):
     fail("time steps 0 and 3 of the noise series give the same points")
 
+# Simplification levels too: step k of the series is the attack at the k-th level.
+src = MeshMarkSanitize(Input=MeshMarkReader(FileName=mesh))
+series = MeshMarkSimplifyAttack(Input=src, LevelSeries="10 30 50 70")
+counts = []
+for k, pct in enumerate([10, 30, 50, 70]):
+    got = points(series, float(k))
+    want = points(MeshMarkSimplifyAttack(Input=src, Percent=pct))
+    counts.append(len(got))
+    if got != want:
+        fail("simplify series step %d differs from simplify %d %%" % (k, pct))
+print("simplify series: %s vertices at 10/30/50/70 %%" % counts)
+
 # 6. The key in neither a state file nor a trace.
 state = os.path.join(work, "state.pvsm")
 SaveState(state)
