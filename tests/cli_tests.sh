@@ -652,6 +652,9 @@ case_render() {
   grep -q "StripId" "$WORK/err" || fail "a missing array is not answered with the arrays there"
   expect_exit 2 $MM render -i "$WORK/i.vtp" -o "$WORK/n.jpg"
   expect_exit 3 $MM render --extract-json "$DATA/cow.off" -o "$WORK/n.png"
+  for bad in lines.vtk pointcloud.off nan.off truncated.ply garbage.vtp; do
+    expect_exit 3 $MM render -i "$SRC/bad/$bad" -o "$WORK/n.png"
+  done
   [ ! -e "$WORK/n.png" ] || fail "a refused picture was written"
 }
 

@@ -441,6 +441,10 @@ int RenderMesh(const RenderOptions& o)
     if (area && area->GetNumberOfComponents() == 3)
       return RenderHistogram(o, mesh);
   }
+  if (mesh->GetNumberOfPolys() + mesh->GetNumberOfStrips() == 0)
+    throw CliError(kExitInput,
+      o.input + ": no polygonal faces to render (" + std::to_string(mesh->GetNumberOfPoints()) +
+        " points; an orientation histogram has a BinArea array)");
   Colouring c = ChooseColouring(o, mesh);
   vtkNew<vtkPolyDataNormals> normals; // smooth shading, arrays kept
   normals->SetInputData(mesh);
