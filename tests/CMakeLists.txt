@@ -97,4 +97,6 @@ xvfb-run -a -s '-screen 0 1280x1024x24' bash ${CMAKE_SOURCE_DIR}/scripts/pvbatch
 ${CMAKE_SOURCE_DIR}/paraview/views/mark_views.py ${MESHMARK_DATA_DIR}/elephant.off $w/m.vtp $w/i.vtp $w; \
 test $(stat -c %s $w/pv-displacement.png) -gt 20000; test $(stat -c %s $w/pv-regions.png) -gt 20000; echo PASS")
 set_tests_properties(paraview.views PROPERTIES FIXTURES_REQUIRED meshes TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "PASS")
+  PASS_REGULAR_EXPRESSION "PASS" RESOURCE_LOCK xvfb)
+# Virtual X servers started at once may race for a display: one at a time.
+set_tests_properties(cli.render PROPERTIES RESOURCE_LOCK xvfb)

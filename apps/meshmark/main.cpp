@@ -993,7 +993,14 @@ int main(int argc, char** argv)
       if (!std::getenv("DISPLAY") && !std::getenv("MESHMARK_UNDER_XVFB"))
       {
         setenv("MESHMARK_UNDER_XVFB", "1", 1);
-        std::vector<std::string> args = { "xvfb-run", "-a", "-s", "-screen 0 1280x1024x24" };
+        // -a finds a free display from -n on; starting from one of our own
+        // makes two renders started at once unlikely to race for the same.
+        std::vector<std::string> args = { "xvfb-run",
+          "-a",
+          "-n",
+          std::to_string(100 + getpid() % 20000),
+          "-s",
+          "-screen 0 1280x1024x24" };
         char self[4096];
         const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
         self[len > 0 ? len : 0] = '\0';

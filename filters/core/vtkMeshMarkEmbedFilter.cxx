@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkEmbedFilter.h"
 
-#include "stage_key.h"
-
 #include "MeshMarkArrayNames.h"
 #include "MeshMarkPolyDataAccess.h"
 #include "method_description.h"
@@ -27,48 +25,11 @@ vtkMeshMarkEmbedFilter::vtkMeshMarkEmbedFilter()
 
 vtkMeshMarkEmbedFilter::~vtkMeshMarkEmbedFilter() = default;
 
-void vtkMeshMarkEmbedFilter::SetKeyText(const char* key)
-{
-  this->SetKeyBytes(key ? key : "");
-}
-
-void vtkMeshMarkEmbedFilter::SetKeyBytes(const std::string& key)
-{
-  if (key != this->KeyBytes)
-  {
-    this->KeyBytes = key;
-    this->Modified();
-  }
-}
-
-void vtkMeshMarkEmbedFilter::FollowDefaultStrength(const char* previous)
-{
-  const double now = meshmark::GetMethod(this->GetMethodName()).default_strength;
-  if (!previous || this->Strength == meshmark::GetMethod(previous).default_strength)
-    this->Strength = now;
-}
-
-void vtkMeshMarkEmbedFilter::ChangeVariant(int& variant, int value)
-{
-  value = value < 0 ? 0 : value > 1 ? 1 : value;
-  if (value == variant)
-    return;
-  const std::string before = this->GetMethodName();
-  variant = value;
-  this->FollowDefaultStrength(before.c_str());
-  this->Modified();
-}
-
 void vtkMeshMarkEmbedFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Key: " << (this->KeyBytes.empty() ? "not set" : "set, not shown")
-     << "; KeyFile: " << this->KeyFile << "\n";
   os << indent << "PayloadHex: " << this->PayloadHex << "\n";
   os << indent << "NumberOfBits: " << this->NumberOfBits << "\n";
-  os << indent << "ErrorCorrection: " << this->ErrorCorrection << "\n";
-  os << indent << "Strength: " << this->Strength << " (0: the method's default)\n";
-  os << indent << "StrengthUsed: " << this->StrengthUsed << "\n";
   os << indent << "Diagnostics: " << this->Diagnostics << "\n";
 }
 
@@ -90,7 +51,7 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
   this->UnreachedBits = 0;
   try
   {
-    this->Key = meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile);
+    this->ResolveKey();
     this->StrengthUsed = meshmark::GetMethod(this->GetMethodName()).ResolveStrength(this->Strength);
     const meshmark::Bits bits = meshmark::PrepareEmbeddedBits(this->Key,
       this->PayloadHex,

@@ -15,32 +15,18 @@
 #pragma once
 
 #include "MeshMarkCoreModule.h"
-#include "vtkPolyDataAlgorithm.h"
+#include "vtkMeshMarkMethodFilter.h"
 
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
-class MESHMARKCORE_EXPORT vtkMeshMarkEmbedFilter : public vtkPolyDataAlgorithm
+class MESHMARKCORE_EXPORT vtkMeshMarkEmbedFilter : public vtkMeshMarkMethodFilter
 {
 public:
-  vtkTypeMacro(vtkMeshMarkEmbedFilter, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkMeshMarkEmbedFilter, vtkMeshMarkMethodFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
-
-  /// The secret key: a key file whose bytes are the key (one trailing
-  /// newline stripped, as the command reads --key-file; read when the stage
-  /// runs, so that a state file saves only its name), else the bytes set
-  /// (SetKeyBytes, from C++), else MESHMARK_KEY. Default: none (an error at run time).
-  vtkSetStdStringFromCharMacro(KeyFile);
-  vtkGetCharFromStdStringMacro(KeyFile);
-  /// The key as text (kept for scripts; prefer KeyFile, a text key would be
-  /// saved in a state file).
-  void SetKeyText(const char* key);
-#ifndef __VTK_WRAP__
-  /// The key as raw bytes (may hold any byte).
-  void SetKeyBytes(const std::string& key);
-#endif
 
   /// Payload in hex, most significant bit of the first digit first.
   /// Default: empty (an error at run time).
@@ -51,22 +37,6 @@ public:
   vtkSetClampMacro(NumberOfBits, int, 1, 4096);
   vtkGetMacro(NumberOfBits, int);
 
-  /// Error correction (CRC-16 + rate-1/2 convolutional code): the payload
-  /// then has N/2 - 22 bits. Default: off.
-  vtkSetMacro(ErrorCorrection, bool);
-  vtkGetMacro(ErrorCorrection, bool);
-  vtkBooleanMacro(ErrorCorrection, bool);
-
-  /// Method strength (its meaning and domain are the method's, see
-  /// `meshmark methods`). Default: the method's default strength (0 also
-  /// means it). A value outside (0, the method's maximum] fails the run.
-  vtkSetMacro(Strength, double);
-  vtkGetMacro(Strength, double);
-
-  /// The strength the last run used: Strength, or the method's default
-  /// when Strength is 0.
-  vtkGetMacro(StrengthUsed, double);
-
   /// Fill output port 1 with diagnostic arrays. Default: off.
   vtkSetMacro(Diagnostics, bool);
   vtkGetMacro(Diagnostics, bool);
@@ -75,10 +45,6 @@ public:
   /// Bits of the last run whose embedding target could not be reached (for
   /// example a histogram bin with too few vertices): they will read as noise.
   vtkGetMacro(UnreachedBits, int);
-
-  /// Method name as the command line spells it ("cho-mean", ...): the
-  /// key of its description (method_description.h).
-  virtual const char* GetMethodName() = 0;
 
 protected:
   vtkMeshMarkEmbedFilter();
@@ -103,21 +69,8 @@ protected:
     const std::vector<std::int64_t>& tri,
     const std::vector<unsigned char>& bits) = 0;
 
-  /// Sets Strength to the method's default strength (from a constructor,
-  /// previous_method null), or, when the method changes (SetVariant), to
-  /// the new method's default if it was the previous method's.
-  void FollowDefaultStrength(const char* previous_method);
-  /// Sets a two-variant method's Variant (clamped to 0 or 1), the strength
-  /// following the new variant's default unless it was set.
-  void ChangeVariant(int& variant, int value);
-
-  std::string KeyBytes, KeyFile;
-  std::string Key; // resolved when the stage runs
   std::string PayloadHex;
   int NumberOfBits = 64;
-  bool ErrorCorrection = false;
-  double Strength = 0.0;
-  double StrengthUsed = 0.0;
   bool Diagnostics = false;
   int UnreachedBits = 0;
 

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkExtractFilter.h"
 
-#include "stage_key.h"
-
 #include "MeshMarkArrayNames.h"
 #include "MeshMarkPolyDataAccess.h"
 #include "method_description.h"
@@ -21,47 +19,10 @@
 vtkMeshMarkExtractFilter::vtkMeshMarkExtractFilter() = default;
 vtkMeshMarkExtractFilter::~vtkMeshMarkExtractFilter() = default;
 
-void vtkMeshMarkExtractFilter::SetKeyText(const char* key)
-{
-  this->SetKeyBytes(key ? key : "");
-}
-
-void vtkMeshMarkExtractFilter::SetKeyBytes(const std::string& key)
-{
-  if (key != this->KeyBytes)
-  {
-    this->KeyBytes = key;
-    this->Modified();
-  }
-}
-
-void vtkMeshMarkExtractFilter::FollowDefaultStrength(const char* previous)
-{
-  const double now = meshmark::GetMethod(this->GetMethodName()).default_strength;
-  if (!previous || this->Strength == meshmark::GetMethod(previous).default_strength)
-    this->Strength = now;
-}
-
-void vtkMeshMarkExtractFilter::ChangeVariant(int& variant, int value)
-{
-  value = value < 0 ? 0 : value > 1 ? 1 : value;
-  if (value == variant)
-    return;
-  const std::string before = this->GetMethodName();
-  variant = value;
-  this->FollowDefaultStrength(before.c_str());
-  this->Modified();
-}
-
 void vtkMeshMarkExtractFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Key: " << (this->KeyBytes.empty() ? "not set" : "set, not shown")
-     << "; KeyFile: " << this->KeyFile << "\n";
   os << indent << "NumberOfBits: " << this->NumberOfBits << "\n";
-  os << indent << "ErrorCorrection: " << this->ErrorCorrection << "\n";
-  os << indent << "Strength: " << this->Strength << " (0: the method's default)\n";
-  os << indent << "StrengthUsed: " << this->StrengthUsed << "\n";
   os << indent << "ExpectedPayloadHex: " << this->ExpectedPayloadHex << "\n";
 }
 
@@ -89,7 +50,7 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   meshmark::PayloadComparison cmp;
   try
   {
-    this->Key = meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile);
+    this->ResolveKey();
     const meshmark::MethodDescription& method = meshmark::GetMethod(this->GetMethodName());
     // A private method's strength and N default to its record's (the
     // method resolves them); a blind one's to the description's.

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkMeshMarkMethodFilter.h"
+
+#include "method_description.h"
+#include "stage_key.h"
+
+vtkMeshMarkMethodFilter::vtkMeshMarkMethodFilter() = default;
+vtkMeshMarkMethodFilter::~vtkMeshMarkMethodFilter() = default;
+
+void vtkMeshMarkMethodFilter::SetKeyText(const char* key)
+{
+  this->SetKeyBytes(key ? key : "");
+}
+
+void vtkMeshMarkMethodFilter::SetKeyBytes(const std::string& key)
+{
+  if (key != this->KeyBytes)
+  {
+    this->KeyBytes = key;
+    this->Modified();
+  }
+}
+
+void vtkMeshMarkMethodFilter::ResolveKey()
+{
+  this->Key = meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile);
+}
+
+void vtkMeshMarkMethodFilter::FollowDefaultStrength(const char* previous)
+{
+  const double now = meshmark::GetMethod(this->GetMethodName()).default_strength;
+  if (!previous || this->Strength == meshmark::GetMethod(previous).default_strength)
+    this->Strength = now;
+}
+
+void vtkMeshMarkMethodFilter::ChangeVariant(int& variant, int value)
+{
+  value = value < 0 ? 0 : value > 1 ? 1 : value;
+  if (value == variant)
+    return;
+  const std::string before = this->GetMethodName();
+  variant = value;
+  this->FollowDefaultStrength(before.c_str());
+  this->Modified();
+}
+
+void vtkMeshMarkMethodFilter::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Key: " << (this->KeyBytes.empty() ? "not set" : "set, not shown")
+     << "; KeyFile: " << this->KeyFile << "\n";
+  os << indent << "ErrorCorrection: " << this->ErrorCorrection << "\n";
+  os << indent << "Strength: " << this->Strength << " (0: the method's default)\n";
+  os << indent << "StrengthUsed: " << this->StrengthUsed << "\n";
+}

@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkMeshMarkMethodFilter
+ * @brief What every embed and extract stage shares: the key (a key file,
+ * bytes, or MESHMARK_KEY), the error-correction switch and the method's
+ * strength, resolved against the method's description
+ * (method_description.h).
+ */
+#pragma once
+
+#include "MeshMarkCoreModule.h"
+#include "vtkPolyDataAlgorithm.h"
+
+#include <string>
+
+class MESHMARKCORE_EXPORT vtkMeshMarkMethodFilter : public vtkPolyDataAlgorithm
+{
+public:
+  vtkTypeMacro(vtkMeshMarkMethodFilter, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The secret key: a key file whose bytes are the key (one trailing
+  /// newline stripped, as the command reads --key-file; read when the stage
+  /// runs, so that a state file saves only its name), else the bytes set
+  /// (SetKeyBytes, from C++), else MESHMARK_KEY. Default: none (an error
+  /// at run time).
+  vtkSetStdStringFromCharMacro(KeyFile);
+  vtkGetCharFromStdStringMacro(KeyFile);
+  /// The key as text (kept for scripts; prefer KeyFile, a text key would be
+  /// saved in a state file).
+  void SetKeyText(const char* key);
+#ifndef __VTK_WRAP__
+  /// The key as raw bytes (may hold any byte).
+  void SetKeyBytes(const std::string& key);
+#endif
+
+  /// Error correction (CRC-16 + rate-1/2 convolutional code): the payload
+  /// has N/2 - 22 bits. Default: off.
+  vtkSetMacro(ErrorCorrection, bool);
+  vtkGetMacro(ErrorCorrection, bool);
+  vtkBooleanMacro(ErrorCorrection, bool);
+
+  /// The method's strength (its meaning and domain: `meshmark methods`).
+  /// Default: the method's default strength (0 also means it; for a
+  /// private method's extraction, 0: the record's). A value outside the
+  /// method's domain fails the run.
+  vtkSetMacro(Strength, double);
+  vtkGetMacro(Strength, double);
+  /// The strength the last run used.
+  vtkGetMacro(StrengthUsed, double);
+
+  /// Method name as the command line spells it ("cho-mean", ...): the
+  /// key of its description (method_description.h).
+  virtual const char* GetMethodName() = 0;
+
+protected:
+  vtkMeshMarkMethodFilter();
+  ~vtkMeshMarkMethodFilter() override;
+
+  /// Sets Strength to the method's default strength (from a constructor,
+  /// previous_method null), or, when the method changes (SetVariant), to
+  /// the new method's default if it was the previous method's.
+  void FollowDefaultStrength(const char* previous_method);
+  /// Sets a two-variant method's Variant (clamped to 0 or 1), the strength
+  /// following the new variant's default unless it was set.
+  void ChangeVariant(int& variant, int value);
+  /// Key = the key bytes, the key file's or MESHMARK_KEY's; throws
+  /// std::exception when there is none or the file cannot be read.
+  void ResolveKey();
+
+  std::string KeyBytes, KeyFile;
+  std::string Key; // resolved when the stage runs
+  bool ErrorCorrection = false;
+  double Strength = 0.0;
+  double StrengthUsed = 0.0;
+
+private:
+  vtkMeshMarkMethodFilter(const vtkMeshMarkMethodFilter&) = delete;
+  void operator=(const vtkMeshMarkMethodFilter&) = delete;
+};
