@@ -658,6 +658,17 @@ case_render() {
   [ ! -e "$WORK/n.png" ] || fail "a refused picture was written"
 }
 
+case_bench_every_cell_fails() {
+  # A bench that measured nothing is a failure (exit 1), not a report.
+  cat >"$WORK/fail.json" <<JSON
+{ "name": "unreachable", "trials": 1, "samples": 1000, "mesh_dir": "$DATA", "meshes": ["cow.off"],
+  "methods": ["cho-mean"], "attacks": [],
+  "operating_points": [ { "name": "impossible", "metric": "mrms", "target": 1e-9 } ] }
+JSON
+  expect_exit 1 $MM bench "$WORK/fail.json" --out "$WORK/fb" -q
+  grep -q "every cell failed" "$WORK/err" || fail "no reason given: $(cat "$WORK/err")"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"
