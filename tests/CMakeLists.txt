@@ -86,15 +86,17 @@ add_test(NAME paraview.plugin
   COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/pvpython.sh ${CMAKE_SOURCE_DIR}/tests/paraview/test_plugin.py
     $<TARGET_FILE:meshmark> ${MESHMARK_DATA_DIR}/camel.off ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(paraview.plugin PROPERTIES FIXTURES_REQUIRED meshes TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "PASS: paraview plugin" FAIL_REGULAR_EXPRESSION "FAIL:")
+  PASS_REGULAR_EXPRESSION "PASS: paraview plugin" FAIL_REGULAR_EXPRESSION "FAIL:"
+  RESOURCE_LOCK xvfb)
 
 # The same views built inside ParaView (pvbatch under xvfb-run): pictures written.
 add_test(NAME paraview.views
   COMMAND bash -c "set -e; w=$(mktemp -d); trap 'rm -rf $w' EXIT; printf k >$w/k; \
 $<TARGET_FILE:meshmark> embed -q --method geodesic-var --key-file $w/k --payload 0123456789abcdef \
 -i ${MESHMARK_DATA_DIR}/elephant.off -o $w/m.vtp --inspect $w/i.vtp >/dev/null; \
-xvfb-run -a -s '-screen 0 1280x1024x24' bash ${CMAKE_SOURCE_DIR}/scripts/pvbatch.sh \
-${CMAKE_SOURCE_DIR}/paraview/views/mark_views.py ${MESHMARK_DATA_DIR}/elephant.off $w/m.vtp $w/i.vtp $w; \
+for t in 1 2 3; do xvfb-run -a -n $((200 + RANDOM % 5000)) -s '-screen 0 1280x1024x24' \
+bash ${CMAKE_SOURCE_DIR}/scripts/pvbatch.sh ${CMAKE_SOURCE_DIR}/paraview/views/mark_views.py \
+${MESHMARK_DATA_DIR}/elephant.off $w/m.vtp $w/i.vtp $w && break; echo retry: the virtual X server; sleep 1; done; \
 test $(stat -c %s $w/pv-displacement.png) -gt 20000; test $(stat -c %s $w/pv-regions.png) -gt 20000; echo PASS")
 set_tests_properties(paraview.views PROPERTIES FIXTURES_REQUIRED meshes TIMEOUT 300
   PASS_REGULAR_EXPRESSION "PASS" RESOURCE_LOCK xvfb)
