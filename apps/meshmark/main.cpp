@@ -175,8 +175,6 @@ void AddMark(CLI::App* c, MarkOptions& m, ParamUse use)
                               DefaultText(*users[i + 1].second) == DefaultText(*users[i].second);
       help += (help.empty() || help.back() == ' ' ? "" : "; ") + users[i].first->name +
               (sameAsNext ? ", " : ": " + users[i].second->help + DefaultText(*users[i].second));
-      if (sameAsNext)
-        help += "";
     }
     const ParamDescription& p = *users.front().second;
     if (p.type == ParamType::Boolean)

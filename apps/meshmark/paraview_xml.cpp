@@ -36,7 +36,7 @@ std::string Escape(const std::string& s)
 }
 
 // "geodesic-var-embed" -> "GeodesicVarEmbed" (proxy names).
-std::string Camel(const std::string& type, const char* sep)
+std::string Camel(const std::string& type)
 {
   std::string o;
   bool up = true;
@@ -47,8 +47,6 @@ std::string Camel(const std::string& type, const char* sep)
       up = true;
       continue;
     }
-    if (up && !o.empty())
-      o += sep;
     o += up ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : c;
     up = false;
   }
@@ -112,7 +110,7 @@ void Property(std::ostringstream& x, const ParamDescription& p)
     case ParamType::Choice:
     {
       // Int properties take the index; a string property the text.
-      const bool text = p.property == "Optimiser";
+      const bool text = p.choice_as_text;
       if (text)
       {
         head("StringVectorProperty", p.default_value);
@@ -159,7 +157,7 @@ std::string ParaViewServerManagerXml()
       const bool source = s.inputs.empty();
       if (source != (std::string(group) == "sources") || s.outputs.empty())
         continue; // writers: ParaView saves data itself
-      x << "    <SourceProxy name=\"MeshMark" << Camel(s.type, "") << "\" class=\"" << s.vtk_class
+      x << "    <SourceProxy name=\"MeshMark" << Camel(s.type) << "\" class=\"" << s.vtk_class
         << "\" label=\"" << Escape(s.label) << "\">\n"
         << "      <Documentation short_help=\"" << Escape(s.help) << "\">" << Escape(s.help)
         << "</Documentation>\n";

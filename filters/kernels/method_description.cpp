@@ -11,6 +11,13 @@ namespace meshmark
 {
 namespace
 {
+// A choice whose property takes the text (SetOptimiser(const char*)).
+ParamDescription TextChoice(ParamDescription p)
+{
+  p.choice_as_text = true;
+  return p;
+}
+
 MethodDescription Cho(int variant)
 {
   MethodDescription m;
@@ -149,11 +156,11 @@ MethodDescription NormalBins()
         "search box half-width delta, in mean edge lengths (at Delta_max 0.3)"),
       ParamUse::Embed },
     { BooleanParam("reduce_range", "ReduceRange", "halve delta after each pass"), ParamUse::Embed },
-    { ChoiceParam("optimiser",
+    { TextChoice(ChoiceParam("optimiser",
         "Optimiser",
         { "neldermead", "sbplx", "cobyla", "bobyqa", "praxis" },
         "neldermead",
-        "nlopt's derivative-free algorithm"),
+        "nlopt's derivative-free algorithm")),
       ParamUse::Embed },
     { IntegerParam(
         "max_evaluations", "MaxEvaluations", 40, 4, 10000, "cost evaluations per search"),

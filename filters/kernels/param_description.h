@@ -41,6 +41,8 @@ struct ParamDescription
   std::string property;
   /// The stage cannot run without it (e.g. the owner's record).
   bool required = false;
+  /// Choice: the property takes the value's text, not its index.
+  bool choice_as_text = false;
 
   /// The command-line spelling: "--area-weighted".
   std::string Flag() const;
