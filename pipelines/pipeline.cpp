@@ -1,13 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "pipeline.h"
 
+#include "safe_output.h"
+
 #include "mesh_types.h"
 #include "stage_key.h"
 #include "stage_registry.h"
 #include "vtkAlgorithm.h"
 #include "vtkAlgorithmOutput.h"
 #include "vtkCallbackCommand.h"
+#include "vtkDataArray.h"
 #include "vtkMeshMarkErrorObserver.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 
 #include <chrono>
@@ -157,6 +162,13 @@ struct Pipeline::Impl
   std::string name;
   std::vector<Node> nodes;
   std::vector<std::string> warnings;
+  // Every file a stage reads or writes, for the aliasing check.
+  struct FileUse
+  {
+    std::string at, param, path;
+    bool written;
+  };
+  std::vector<FileUse> files;
   Node* Find(const std::string& id)
   {
     for (auto& n : nodes)
@@ -272,6 +284,9 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
     }
     for (const auto& kv : given)
       SetStageParam(st, node.algo, kv.first, kv.second, at);
+    for (const auto& d : st.description.params)
+      if (d.type == ParamType::File && given.count(d.name) && !given[d.name].empty())
+        P->files.push_back({ at, d.name, given[d.name], d.written });
     // An unreadable key file is bad input, said before anything runs.
     if (given.count("key_file"))
     {
@@ -371,6 +386,19 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
   }
   if (P->nodes.empty())
     throw PipelineError("the pipeline has no stages");
+  // No file written over a file read, or written twice: compared by file
+  // identity (links, "./" and hard links), not by spelling.
+  for (std::size_t i = 0; i < P->files.size(); ++i)
+    for (std::size_t k = 0; k < P->files.size(); ++k)
+    {
+      const auto& a = P->files[i];
+      const auto& b = P->files[k];
+      if (i == k || !a.written || (b.written && k < i) || !SameFile(a.path, b.path))
+        continue;
+      throw PipelineError(a.at + ": '" + a.param + "' " + a.path + " is the file that " + b.at +
+                          (b.written ? " also writes" : " reads") + " ('" + b.param + "' " +
+                          b.path + "): refusing to overwrite it");
+    }
 }
 
 Pipeline::~Pipeline() = default;
@@ -413,6 +441,22 @@ void Pipeline::ClearMessages()
   P->warnings.clear();
 }
 
+namespace
+{
+vtkIdType FirstNonFinitePoint(vtkPolyData* pd)
+{
+  vtkPoints* pts = pd->GetPoints();
+  if (!pts)
+    return -1;
+  vtkDataArray* a = pts->GetData();
+  const vtkIdType n = a->GetNumberOfValues();
+  for (vtkIdType k = 0; k < n; ++k)
+    if (!std::isfinite(a->GetComponent(k / 3, static_cast<int>(k % 3))))
+      return k / 3;
+  return -1;
+}
+} // namespace
+
 void Pipeline::Run(bool progress)
 {
   std::vector<vtkSmartPointer<ProgressPrinter>> printers;
@@ -448,7 +492,25 @@ void Pipeline::Run(bool progress)
       n.algo->Update();
       if (const Impl::Node* bad = firstError())
         throw RunError(bad->failure, bad->errors->GetErrors().front());
+      // A non-finite point is a failed computation: never written.
+      if (!isWriter)
+        for (int port = 0; port < n.algo->GetNumberOfOutputPorts(); ++port)
+          if (auto* pd = vtkPolyData::SafeDownCast(n.algo->GetOutputDataObject(port)))
+            if (const vtkIdType bad = FirstNonFinitePoint(pd); bad >= 0)
+              throw RunError(RunError::Processing,
+                "stage '" + n.id + "' (" + n.type +
+                  ") computed a non-finite coordinate at vertex " + std::to_string(bad) +
+                  ": nothing is written");
     }
+  // The writers' files were staged (an open OutputGroup): all in place now.
+  try
+  {
+    CommitOpenOutputGroup();
+  }
+  catch (const OutputError& e)
+  {
+    throw RunError(RunError::Output, e.what());
+  }
   P->warnings.clear();
   for (const auto& n : P->nodes)
     for (const auto& w : n.errors->GetWarnings())

@@ -44,6 +44,15 @@
 
 namespace meshmark
 {
+namespace
+{
+ParamDescription WrittenFile(ParamDescription p)
+{
+  p.written = true;
+  return p;
+}
+} // namespace
+
 namespace detail
 {
 namespace
@@ -283,7 +292,8 @@ Bindings ExtractCommon()
     MM_BIND(vtkMeshMarkExtractFilter, NumberOfBits),
     MM_BIND(vtkMeshMarkExtractFilter, ErrorCorrection),
     MM_BIND(vtkMeshMarkExtractFilter, Strength),
-    MM_BIND(vtkMeshMarkExtractFilter, ExpectedPayloadHex) };
+    MM_BIND(vtkMeshMarkExtractFilter, ExpectedPayloadHex),
+    MM_BIND(vtkMeshMarkExtractFilter, FalseAlarm) };
 }
 Bindings With(Bindings a, const Bindings& b)
 {
@@ -423,7 +433,7 @@ Registry MakeRegistry()
       "vtkMeshMarkWriter",
       "Writer",
       "write a mesh file",
-      { FileParam("file", "FileName", true, "the file to write (atomically)") });
+      { WrittenFile(FileParam("file", "FileName", true, "the file to write (atomically)")) });
     d.help = std::string("write a mesh file atomically (") +
              vtkMeshMarkWriter::SupportedExtensions() + ")";
     d.outputs.clear();

@@ -11,8 +11,17 @@ set(test_env
   MESHMARK=$<TARGET_FILE:meshmark>)
 
 add_executable(test_kernels test_kernels.cpp)
-target_link_libraries(test_kernels PRIVATE meshmark_kernels GTest::gtest_main)
+target_link_libraries(test_kernels PRIVATE meshmark_kernels ZLIB::ZLIB GTest::gtest_main)
 gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60)
+
+# MeshMark's own file parsers against VTK's readers (the reference here only).
+add_executable(test_readers test_readers.cpp test_support.cpp)
+target_link_libraries(test_readers PRIVATE meshmark_kernels MeshMark::IO MeshMark::Core
+  VTK::CommonCore VTK::CommonDataModel VTK::IOPLY VTK::IOLegacy VTK::IOGeometry GTest::gtest_main)
+vtk_module_autoinit(TARGETS test_readers MODULES MeshMark::IO MeshMark::Core
+  VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
+gtest_discover_tests(test_readers DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
 add_executable(test_filters test_cho.cpp test_support.cpp)
 target_link_libraries(test_filters PRIVATE meshmark_kernels MeshMark::IO MeshMark::Core

@@ -113,6 +113,72 @@ case_output_is_not_input() {
   [ "$before" = "$(sha256sum <"$WORK/cow.off")" ] || fail "the input file was modified"
 }
 
+case_outputs_complete_or_absent() {
+  local E="$MM embed --method cho-mean --key-file $WORK/key --message safe -q"
+  # A file-size limit (SIGXFSZ ignored by meshmark) stands for a full disk:
+  # exit 4, the previous file untouched, no temporary file left.
+  for ext in vtp ply obj stl off vtk; do
+    printf 'previous good file\n' >"$WORK/prev.$ext"
+    ( ulimit -f 20; $E -i "$DATA/armadillo.off" -o "$WORK/prev.$ext" ) >"$WORK/out" 2>"$WORK/err"
+    local rc=$?
+    [ $rc = 4 ] || fail ".$ext: exit $rc on a full disk (want 4): $(cat "$WORK/err")"
+    grep -q "file size limit" "$WORK/err" || fail ".$ext: message $(cat "$WORK/err")"
+    [ "$(cat "$WORK/prev.$ext")" = "previous good file" ] || fail ".$ext: the previous file changed"
+  done
+  ls -A "$WORK" | grep -q mmtmp && fail "temporary file left after a full disk"
+  # Outputs compared with inputs and with each other by identity.
+  cp "$DATA/cow.off" "$WORK/v.off"
+  ln -s v.off "$WORK/link.off"
+  ln "$WORK/v.off" "$WORK/hard.off"
+  expect_exit 2 $MM extract --method cho-mean --key-file "$WORK/key" -i "$WORK/v.off" --inspect "$WORK/v.off"
+  expect_exit 2 $E -i "$WORK/v.off" -o "$WORK/m.vtp" --inspect "$WORK/./m.vtp"
+  expect_exit 2 $E --method normal-bins -i "$WORK/v.off" -o "$WORK/r.vtp" --record "$WORK/./r.vtp"
+  expect_exit 2 $E -i "$WORK/v.off" -o "$WORK/link.off"
+  expect_exit 2 $E -i "$WORK/v.off" -o "$WORK/hard.off"
+  expect_exit 2 $E -i "$WORK/v.off" -o "$WORK/m.vtp" --key-file "$WORK/m.vtp"
+  expect_exit 2 $MM run "$SRC/../pipelines/embed.json" --key-file "$WORK/key" --set input="$WORK/v.off" \
+    --set output="$WORK/../$(basename "$WORK")/v.off" --set method=cho-mean --set payload=00000000000000ff
+  grep -q "refusing to overwrite" "$WORK/err" || fail "run over its input: $(cat "$WORK/err")"
+  cmp -s "$WORK/v.off" "$DATA/cow.off" || fail "an input was modified"
+  # A failed --inspect leaves no -o either.
+  expect_exit 4 $E -i "$WORK/v.off" -o "$WORK/o.vtp" --inspect "$WORK/no/dir/i.vtp"
+  [ ! -e "$WORK/o.vtp" ] || fail "a failed run left its other output"
+  # A stale temporary file of a dead owner on this host is removed; that of
+  # a live one stays.
+  local host boot; host=$(hostname | tr -c 'A-Za-z0-9.\n' '_'); boot=$(tr -d -- '-\n' </proc/sys/kernel/random/boot_id | cut -c1-12)
+  local dead=999999; while kill -0 $dead 2>/dev/null; do dead=$((dead - 1)); done
+  : >"$WORK/.m.vtp.mmtmp-$host-$boot-$dead-0"
+  : >"$WORK/.m.vtp.mmtmp-$host-$boot-$$-0"
+  : >"$WORK/.m.vtp.mmtmp-$host-000000000000-$$-1"
+  expect_exit 0 $E -i "$WORK/v.off" -o "$WORK/m.vtp"
+  [ ! -e "$WORK/.m.vtp.mmtmp-$host-$boot-$dead-0" ] || fail "a dead owner's temporary file stayed"
+  [ ! -e "$WORK/.m.vtp.mmtmp-$host-000000000000-$$-1" ] || fail "a temporary file from before boot stayed"
+  [ -e "$WORK/.m.vtp.mmtmp-$host-$boot-$$-0" ] || fail "a live owner's temporary file was removed"
+  rm -f "$WORK"/.m.vtp.mmtmp-*
+  # SIGTERM, SIGINT and kill -9 at seeded random moments: the output is the
+  # old file or the complete new one; signals leave no temporary file, and
+  # the next run removes what kill -9 left.
+  $E -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/ref.vtp" --inspect "$WORK/refi.vtk" 2>/dev/null || fail "reference run"
+  RANDOM=20261215
+  local sig
+  for sig in TERM INT KILL TERM INT KILL KILL KILL; do
+    printf 'old\n' >"$WORK/k.vtp"
+    $E -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/k.vtp" --inspect "$WORK/ki.vtk" 2>/dev/null &
+    local pid=$!
+    sleep "0.$((RANDOM % 10))$((RANDOM % 10))"
+    kill -$sig $pid 2>/dev/null
+    wait $pid 2>/dev/null
+    if ! cmp -s "$WORK/k.vtp" "$WORK/ref.vtp" && [ "$(cat "$WORK/k.vtp")" != old ]; then
+      fail "after SIG$sig the output is neither the old file nor the complete new one"
+    fi
+    if [ $sig != KILL ] && ls -A "$WORK" | grep -q mmtmp; then fail "SIG$sig left a temporary file"; fi
+    $E -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/k.vtp" --inspect "$WORK/ki.vtk" 2>/dev/null || fail "rerun"
+    ls -A "$WORK" | grep -q mmtmp && fail "a temporary file left by SIG$sig survived the next run"
+    cmp -s "$WORK/k.vtp" "$WORK/ref.vtp" || fail "the rerun differs from the reference"
+  done
+  true
+}
+
 case_unwritable_output() {
   expect_exit 4 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
     -i "$DATA/cow.off" -o "$WORK/no/such/dir/out.vtp"
@@ -123,8 +189,14 @@ case_unwritable_output() {
 }
 
 case_bad_inputs() {
+  # Every file under data/bad/ has its expected message in expected.tsv.
   for f in "$SRC"/bad/*; do
     local name; name=$(basename "$f")
+    [ "$name" = expected.tsv ] && continue
+    local want; want=$(awk -F'\t' -v n="$name" '$1 == n { print $2 }' "$SRC/bad/expected.tsv")
+    [ -n "$want" ] || fail "$name has no expected message in data/bad/expected.tsv"
+    expect_exit 3 $MM info -i "$f"
+    grep -qF -- "$want" "$WORK/err" || fail "$name: message '$(cat "$WORK/err")' lacks '$want'"
     expect_exit 3 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
       -i "$f" -o "$WORK/out.vtp"
     grep -q "$name" "$WORK/err" || fail "$name: message does not name the file: $(cat "$WORK/err")"
@@ -137,6 +209,21 @@ case_bad_inputs() {
   expect_exit 3 $MM info -i "$WORK"
   expect_exit 3 $MM embed --method cho-mean --key-file "$WORK/nokey" --payload 0123456789abcdef \
     -i "$DATA/cow.off" -o "$WORK/out.vtp"
+}
+
+case_hostile_inputs() {
+  # Made here rather than committed: a gzip bomb, deep XML, many vertices.
+  head -c $((3 << 20)) /dev/zero | gzip -c >"$WORK/bomb.off.gz"
+  expect_exit 3 $MM info -i "$WORK/bomb.off.gz" --max-gz-size 2
+  grep -q "more than 2 MiB" "$WORK/err" || fail "gzip bomb message: $(cat "$WORK/err")"
+  python3 -c "import sys; sys.stdout.write('<VTKFile>' + '<a>' * 200000)" >"$WORK/deep.vtp"
+  expect_exit 3 $MM info -i "$WORK/deep.vtp"
+  grep -q "nested more than" "$WORK/err" || fail "deep XML message: $(cat "$WORK/err")"
+  expect_exit 3 $MM info -i "$DATA/cow.off" --max-vertices 1000
+  grep -q "2904 vertices is over the limit of 1000" "$WORK/err" || fail "limit: $(cat "$WORK/err")"
+  expect_exit 0 $MM info -i "$DATA/cow.off" --max-vertices 2904
+  expect_exit 0 $MM info -i "$DATA/dragon_vrip_res3.ply.gz" --max-gz-size 64
+  expect_exit 2 $MM info -i "$DATA/cow.off" --max-vertices 0
 }
 
 case_info() {

@@ -2,14 +2,16 @@
 // Kernels without VTK: keyed randomness, payload coding, error correction,
 // histogram mapping, mesh cleaning and file formats.
 #include "attack_noise.h"
+#include "detection.h"
 #include "histogram_mapping.h"
 #include "keyed_prf.h"
 #include "mesh_cleaning.h"
-#include "mesh_file_checks.h"
 #include "mesh_formats.h"
 #include "mesh_geometry.h"
+#include "mesh_readers.h"
 #include "payload_codec.h"
 #include "triangle_bvh.h"
+#include <zlib.h>
 
 #include <gtest/gtest.h>
 
@@ -316,30 +318,67 @@ TEST(Formats, GzipCorruptionIsAnError)
   EXPECT_THROW(Gunzip("not gzip at all", "x.gz"), InputError);
 }
 
-TEST(FileChecks, PlyTruncationDetectedInAllLayouts)
+TEST(Readers, PlyTruncationDetectedInAllLayouts)
 {
   const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                            "property float y\nproperty float z\nelement face 1\n"
                            "property list uchar int vertex_indices\nend_header\n";
-  EXPECT_NO_THROW(CheckPlyComplete(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "a.ply"));
-  EXPECT_THROW(CheckPlyComplete(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n", "a.ply"), InputError);
+  const MeshData a = ParsePly(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "a.ply", {});
+  EXPECT_EQ(a.num_points(), 3u);
+  EXPECT_EQ(a.polys.size(), 1u);
+  EXPECT_THROW(ParsePly(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n", "a.ply", {}), InputError);
   std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
                     "property float y\nproperty float z\nelement face 1\n"
                     "property list uchar int vertex_indices\nend_header\n";
   std::string body(12, '\0');
   body.push_back(3);
   body.append(12, '\0');
-  EXPECT_NO_THROW(CheckPlyComplete(bin + body, "b.ply"));
-  EXPECT_THROW(CheckPlyComplete(bin + body.substr(0, body.size() - 1), "b.ply"), InputError);
-  EXPECT_THROW(CheckPlyComplete("garbage", "c.ply"), InputError);
+  EXPECT_NO_THROW(ParsePly(bin + body, "b.ply", {}));
+  EXPECT_THROW(ParsePly(bin + body.substr(0, body.size() - 1), "b.ply", {}), InputError);
+  EXPECT_THROW(ParsePly("garbage", "c.ply", {}), InputError);
 }
 
-TEST(FileChecks, ObjNonFiniteCoordinates)
+TEST(Readers, CountsAreCheckedBeforeAllocating)
 {
-  EXPECT_NO_THROW(CheckObjVertices("v 0 0 0\nv 1 2 3\nf 1 2 3\n", "a.obj"));
-  EXPECT_THROW(CheckObjVertices("v 0 0 0\nv inf 2 3\n", "a.obj"), InputError);
-  EXPECT_THROW(CheckObjVertices("v 0 nan 0\n", "a.obj"), InputError);
-  EXPECT_THROW(CheckObjVertices("v 0 x 0\n", "a.obj"), InputError);
+  // 3 * nv wraps around for this count (the crash the OFF reader had).
+  EXPECT_THROW(ParseOff("OFF\n6148914691236517206 1 0\n0 0 0\n", "w.off"), InputError);
+  EXPECT_THROW(ParseOff("OFF\n50000000 0 0\n0 0 0\n", "big.off"), InputError);
+  ReadLimits small;
+  small.max_vertices = 2;
+  EXPECT_THROW(ParseOff("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", "x.off", small), InputError);
+  EXPECT_THROW(ParsePly("ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\n"
+                        "property float y\nproperty float z\nend_header\n0 0 0\n",
+                 "p.ply",
+                 {}),
+    InputError);
+}
+
+TEST(Readers, ObjNonFiniteCoordinatesAndBadIndices)
+{
+  EXPECT_NO_THROW(CheckObj("v 0 0 0\nv 1 2 3\nv 0 1 0\nf 1 2 3\n", "a.obj", {}));
+  EXPECT_NO_THROW(CheckObj("v 0 0 0\nv 1 2 3\nv 0 1 0\nf -3/1 -2/2 -1/3\n", "a.obj", {}));
+  EXPECT_THROW(CheckObj("v 0 0 0\nv inf 2 3\n", "a.obj", {}), InputError);
+  EXPECT_THROW(CheckObj("  v inf inf inf\n", "a.obj", {}), InputError);
+  EXPECT_THROW(CheckObj("v 0 nan 0\n", "a.obj", {}), InputError);
+  EXPECT_THROW(CheckObj("v 0 x 0\n", "a.obj", {}), InputError);
+  EXPECT_THROW(CheckObj("v 0 0 0\nf 1 2 99999999999999999999\n", "a.obj", {}), InputError);
+  EXPECT_THROW(CheckObj("v 0 0 0\nf 0 1 1\n", "a.obj", {}), InputError);
+}
+
+TEST(Readers, GzipBombIsCapped)
+{
+  const std::string plain(1 << 20, 'a');
+  std::string packed(compressBound(plain.size()), '\0');
+  uLongf packedSize = packed.size();
+  ASSERT_EQ(compress2(reinterpret_cast<Bytef*>(packed.data()),
+              &packedSize,
+              reinterpret_cast<const Bytef*>(plain.data()),
+              plain.size(),
+              9),
+    Z_OK);
+  packed.resize(packedSize);
+  EXPECT_EQ(Gunzip(packed, "a.gz", 1 << 20), plain);
+  EXPECT_THROW(Gunzip(packed, "a.gz", (1 << 20) - 1), InputError);
 }
 
 TEST(Geometry, CentroidsAreasAndScale)
@@ -448,4 +487,77 @@ TEST(TriangleBvh, MatchesBruteForceAndBreaksTiesByLowestFace)
     ties += count > 1;
   }
   EXPECT_GT(ties, 0); // some queries landed on a duplicated face
+}
+
+TEST(Detection, BinomialTailMatchesDirectSum)
+{
+  for (std::size_t n : { 1u, 8u, 64u, 172u })
+    for (std::size_t k = 0; k <= n; k += (n > 20 ? 7 : 1))
+    {
+      long double s = 0;
+      for (std::size_t j = k; j <= n; ++j)
+      {
+        long double c = 1;
+        for (std::size_t i = 0; i < j; ++i)
+          c = c * static_cast<long double>(n - i) / static_cast<long double>(i + 1);
+        s += c;
+      }
+      const double want = static_cast<double>(s / std::pow(2.0L, static_cast<long double>(n)));
+      EXPECT_NEAR(std::exp(LogBinomialUpperTail(n, k)) / want, 1.0, 1e-9) << n << " " << k;
+    }
+}
+
+TEST(Detection, PValuesAreUniformOnRandomBitsAndSmallOnTheMark)
+{
+  // Random raw bits stand for a mesh without our mark: the randomised
+  // p-value of the expected-payload test is uniform, so a fraction a of
+  // them falls at or below a.
+  const std::string key = "detection key";
+  KeyedStream rng("test", "null bits");
+  const int trials = 20000;
+  int below[3] = { 0, 0, 0 };
+  const double levels[3] = { 0.5, 0.1, 0.01 };
+  for (int t = 0; t < trials; ++t)
+  {
+    ExtractedPayload got;
+    got.bits = rng.Bits(64);
+    const Detection d = Detect(key, got, "0123456789abcdef", false, 1e-6);
+    for (int l = 0; l < 3; ++l)
+      below[l] += d.p_value <= levels[l];
+    EXPECT_FALSE(d.detected && t < 3);
+  }
+  for (int l = 0; l < 3; ++l)
+  {
+    const double sd = std::sqrt(levels[l] * (1 - levels[l]) / trials);
+    EXPECT_NEAR(below[l] / double(trials), levels[l], 4 * sd) << levels[l];
+  }
+  // The payload's own bits: all 64 agree.
+  ExtractedPayload marked;
+  marked.bits = ParseHexBits("0123456789abcdef", 64);
+  const Detection m = Detect(key, marked, "0123456789abcdef", false, 1e-6);
+  EXPECT_EQ(m.agree, 64u);
+  EXPECT_LT(m.p_value, 1e-18);
+  EXPECT_TRUE(m.detected);
+  // Without --expect or error correction there is nothing to test.
+  EXPECT_EQ(Detect(key, marked, "", false, 1e-6).test, "none");
+  EXPECT_EQ(Detect(key, marked, "", false, 1e-6).p_value, 1.0);
+  EXPECT_THROW(Detect(key, marked, "", false, 0.0), std::invalid_argument);
+}
+
+TEST(Detection, ErrorCorrectionTestIsConservativeOnRandomBits)
+{
+  const std::string key = "detection key";
+  KeyedStream rng("test", "null soft");
+  int crcPassed = 0, belowMilli = 0;
+  for (int t = 0; t < 3000; ++t)
+  {
+    std::vector<double> soft(172);
+    for (double& s : soft)
+      s = rng.NextGaussian();
+    const ExtractedPayload got = InterpretSoftBits(key, soft, true);
+    crcPassed += got.decoded_ok;
+    belowMilli += Detect(key, got, "", true, 1e-6).p_value <= 1e-3;
+  }
+  EXPECT_LE(belowMilli, 3); // at most the nominal 1e-3 of 3000
+  EXPECT_LE(crcPassed, 3);
 }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli_support.h"
 
+#include "safe_output.h"
+
 #include "mesh_cleaning.h"
 #include "mesh_formats.h"
 #include "mesh_geometry.h"
@@ -47,9 +49,7 @@ std::string ResolveKey(const std::string& keyFile, const std::string& keyOption)
 
 void CheckOutputIsNotInput(const std::string& input, const std::string& output)
 {
-  struct stat a, b;
-  if (input == output || (stat(input.c_str(), &a) == 0 && stat(output.c_str(), &b) == 0 &&
-                           a.st_dev == b.st_dev && a.st_ino == b.st_ino))
+  if (SameFile(input, output))
     throw CliError(
       kExitUsage, "the output " + output + " is the input file: refusing to overwrite it");
 }

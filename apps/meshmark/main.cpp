@@ -7,11 +7,13 @@
 #include "cli_support.h"
 #include "evaluation_error.h"
 #include "mesh_cleaning.h"
+#include "mesh_readers.h"
 #include "method_description.h"
 #include "paraview_xml.h"
 #include "payload_codec.h"
 #include "pipeline.h"
 #include "render.h"
+#include "safe_output.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkMSDM2.h"
@@ -31,9 +33,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <unistd.h>
 
 using namespace meshmark;
@@ -92,6 +96,27 @@ void AddCommon(CLI::App* c, Common& o, bool output)
   c->add_flag("-q,--quiet", o.quiet, "no progress output");
   c->add_option("--threads", o.threads, "worker threads (0 = all cores); output is the same")
     ->check(CLI::Range(0, 1024));
+}
+
+// Limits on what a reader accepts (every reader of the run).
+struct ReadLimitOptions
+{
+  long long maxVertices = static_cast<long long>(ReadLimits::kDefaultMaxVertices);
+  long long maxGzMiB = static_cast<long long>(ReadLimits::kDefaultMaxExpandedMiB);
+};
+
+void AddReadLimits(CLI::App* c, ReadLimitOptions& l)
+{
+  c->add_option("--max-vertices",
+     l.maxVertices,
+     "refuse a mesh file declaring more vertices than this, before reading it (default " +
+       std::to_string(l.maxVertices) + ")")
+    ->check(CLI::Range(1LL, 1000000000000LL));
+  c->add_option("--max-gz-size",
+     l.maxGzMiB,
+     "refuse a gzip file expanding to more than this many MiB (default " +
+       std::to_string(l.maxGzMiB) + ")")
+    ->check(CLI::Range(1LL, 1LL << 30));
 }
 
 void AddKey(CLI::App* c, Common& o)
@@ -353,7 +378,7 @@ int CmdEmbed(const Common& o,
   {
     CheckOutputExtension(o.inspect);
     CheckOutputIsNotInput(o.input, o.inspect);
-    if (o.inspect == o.output)
+    if (SameFile(o.inspect, o.output))
       throw CliError(kExitUsage, "--inspect and --output name the same file");
   }
   // CLI11's range check lets NaN through (every comparison with it fails).
@@ -380,7 +405,7 @@ int CmdEmbed(const Common& o,
   {
     const std::string record = m.Value("record");
     CheckOutputIsNotInput(o.input, record);
-    if (record == o.output || record == o.inspect)
+    if (SameFile(record, o.output) || (!o.inspect.empty() && SameFile(record, o.inspect)))
       throw CliError(kExitUsage, "--record must name a file of its own");
   }
   v["payload"] = payloadHex;
@@ -446,6 +471,11 @@ nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x)
     { "version", MESHMARK_VERSION } };
   if (x->GetErrorCorrection())
     j["decoded_ok"] = x->GetDecodedOk();
+  j["p_value"] = x->GetPValue();
+  j["detected"] = x->GetDetected();
+  j["false_alarm"] = x->GetFalseAlarm();
+  j["detection_test"] = x->GetDetectionTest();
+  j["agreeing_bits"] = x->GetAgreeingBits();
   if (x->GetCompared())
   {
     j["ber"] = x->GetBitErrorRate();
@@ -462,7 +492,10 @@ nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x)
   return j;
 }
 
-int CmdExtract(const Common& o, const MarkOptions& m, const std::string& expect)
+int CmdExtract(const Common& o,
+  const MarkOptions& m,
+  const std::string& expect,
+  const std::string& falseAlarm)
 {
   Setup(o);
   const std::string key = ResolveKey(o.keyFile, o.key);
@@ -481,6 +514,8 @@ int CmdExtract(const Common& o, const MarkOptions& m, const std::string& expect)
   Variables v = MarkVariables(o, m, key);
   if (!expect.empty())
     v["expect"] = expect;
+  if (!falseAlarm.empty())
+    v["false_alarm"] = falseAlarm;
   if (!o.inspect.empty())
     v["inspect"] = o.inspect;
   Pipeline p = Build("extract", v);
@@ -499,6 +534,14 @@ int CmdExtract(const Common& o, const MarkOptions& m, const std::string& expect)
     if (x->GetCompared())
       std::cout << "BER:     " << x->GetBitErrorRate() << " against the expected payload " << expect
                 << "\n";
+    if (x->GetDetectionTest() == "none")
+      std::cout << "mark:    undecided (give --expect PAYLOAD, or embed and extract with --ecc, "
+                   "for a detection decision)\n";
+    else
+      std::cout << "mark:    " << (x->GetDetected() ? "DETECTED" : "not detected") << ", p-value "
+                << x->GetPValue() << " (false alarm " << x->GetFalseAlarm() << ", "
+                << x->GetDetectionTest() << " test, " << x->GetAgreeingBits() << " of "
+                << x->GetNumberOfBitsRead() << " bits agree)\n";
   }
   return kExitOk;
 }
@@ -742,6 +785,17 @@ int CmdCompare(const Common& o,
   msdm->SetReferenceData(ref);
   msdm->SetDistortedData(dis);
   msdm->Update();
+  // A non-finite measure is a failure, never a result.
+  for (double v : { msdm->GetMSDM2(),
+         d->GetMRMS(),
+         d->GetHausdorff(),
+         d->GetRmsReferenceToDistorted(),
+         d->GetRmsDistortedToReference(),
+         d->GetDiagonal() })
+    if (!std::isfinite(v))
+      throw CliError(kExitFailure,
+        "the distortion of " + distorted + " against " + reference +
+          " is not a finite number (a failed measurement, or empty or degenerate meshes)");
   nlohmann::json j = { { "reference", reference },
     { "distorted", distorted },
     { "msdm2", msdm->GetMSDM2() },
@@ -874,6 +928,11 @@ int main(int argc, char** argv)
   AddMark(extract, mx, ParamUse::Extract);
   extract->add_option("--expect", expect, "the payload (hex) that was embedded: reports the BER");
   extract->add_option("--inspect", o.inspect, "also write the mesh with the BinId array used");
+  std::string falseAlarm;
+  extract->add_option("--false-alarm",
+    falseAlarm,
+    "false-alarm probability of the detection decision: detected when p_value <= it (default "
+    "1e-6; in (0, 0.5])");
 
   bool methodsJson = false, stagesJson = false, stagesXml = false;
   auto* methods = app.add_subcommand(
@@ -941,6 +1000,10 @@ int main(int argc, char** argv)
   renderCmd->add_option("--title", render.title, "the title (default: what is shown)");
   renderCmd->add_flag("-q,--quiet", render.quiet, "no progress output");
 
+  ReadLimitOptions limits;
+  for (CLI::App* c : { embed, extract, info, run, attack, compare, renderCmd })
+    AddReadLimits(c, limits);
+
   BenchOptions bench;
   auto* benchCmd = app.add_subcommand("bench",
     "run the benchmark: methods x meshes x operating points x trials x attacks (resumable)");
@@ -962,12 +1025,22 @@ int main(int argc, char** argv)
     return r == 0 ? kExitOk : kExitUsage;
   }
 
-  try
+  vtkMeshMarkReader::SetDefaultLimits(limits.maxVertices, limits.maxGzMiB);
+  // Outputs appear together at the end of a successful run, or not at all;
+  // an interrupt removes the temporary files; a file-size limit is an
+  // error to report (exit 4), not a signal.
+  InstallTempFileCleanup();
+  std::signal(SIGXFSZ, SIG_IGN);
+  // The bench writes each cell as it finishes (it resumes from them).
+  std::optional<OutputGroup> outputs;
+  if (!*benchCmd)
+    outputs.emplace();
+  auto dispatch = [&]() -> int
   {
     if (*embed)
       return CmdEmbed(o, m, payload, message);
     if (*extract)
-      return CmdExtract(o, mx, expect);
+      return CmdExtract(o, mx, expect, falseAlarm);
     if (*methods)
       return CmdMethods(methodsJson);
     if (*stagesCmd)
@@ -1015,6 +1088,19 @@ int main(int argc, char** argv)
       }
       return RenderPicture(render);
     }
+    return kExitUsage;
+  };
+  try
+  {
+    const int rc = dispatch();
+    if (rc == kExitOk && outputs)
+      outputs->Commit();
+    return rc;
+  }
+  catch (const OutputError& e)
+  {
+    std::cerr << "meshmark: error: " << e.what() << "\n";
+    return kExitOutput;
   }
   catch (const CliError& e)
   {

@@ -3,6 +3,7 @@
 
 #include "MeshMarkArrayNames.h"
 #include "MeshMarkPolyDataAccess.h"
+#include "detection.h"
 #include "method_description.h"
 #include "payload_codec.h"
 
@@ -24,6 +25,7 @@ void vtkMeshMarkExtractFilter::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfBits: " << this->NumberOfBits << "\n";
   os << indent << "ExpectedPayloadHex: " << this->ExpectedPayloadHex << "\n";
+  os << indent << "FalseAlarm: " << this->FalseAlarm << "\n";
 }
 
 int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
@@ -38,6 +40,10 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   this->DecodedOk = false;
   this->Compared = this->PayloadOk = false;
   this->Ber = this->Correlation = 0;
+  this->PValue = 1;
+  this->Detected = false;
+  this->DetectionTest = "none";
+  this->AgreeingBits = 0;
   meshmark::TriMesh mesh;
   const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
   if (!why.empty())
@@ -48,6 +54,7 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   ExtractOutput res;
   meshmark::ExtractedPayload p;
   meshmark::PayloadComparison cmp;
+  meshmark::Detection det;
   try
   {
     this->ResolveKey();
@@ -72,6 +79,8 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
       }
       this->Compared = true;
     }
+    det = meshmark::Detect(
+      this->Key, p, this->ExpectedPayloadHex, this->ErrorCorrection, this->FalseAlarm);
   }
   catch (const std::exception& e)
   {
@@ -85,6 +94,10 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   this->Soft = p.soft;
   this->Payload = meshmark::BitsToHex(p.payload);
   this->DecodedOk = p.decoded_ok;
+  this->PValue = det.p_value;
+  this->Detected = det.detected;
+  this->DetectionTest = det.test;
+  this->AgreeingBits = static_cast<int>(det.agree);
 
   output->ShallowCopy(input);
   vtkNew<vtkIntArray> bin;
@@ -117,6 +130,14 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
     ok->InsertNextValue(this->DecodedOk ? 1 : 0);
     output->GetFieldData()->AddArray(ok);
   }
+  vtkNew<vtkDoubleArray> pv;
+  pv->SetName(meshmark::names::DetectionPValue);
+  pv->InsertNextValue(this->PValue);
+  vtkNew<vtkIntArray> detected;
+  detected->SetName(meshmark::names::Detected);
+  detected->InsertNextValue(this->Detected ? 1 : 0);
+  output->GetFieldData()->AddArray(pv);
+  output->GetFieldData()->AddArray(detected);
   this->AddResultFields(output->GetFieldData());
   if (this->Compared)
   {

@@ -42,6 +42,11 @@ public:
   vtkSetStdStringFromCharMacro(ExpectedPayloadHex);
   vtkGetCharFromStdStringMacro(ExpectedPayloadHex);
 
+  /// The detection decision's false-alarm probability: Detected is
+  /// PValue <= FalseAlarm. Default 1e-6 (filters/kernels/detection.h).
+  vtkSetClampMacro(FalseAlarm, double, 1e-300, 0.5);
+  vtkGetMacro(FalseAlarm, double);
+
   /// Results, valid after Update.
   std::string GetBitsString() const { return this->Bits; }
   std::string GetPayloadHex() const { return this->Payload; }
@@ -55,6 +60,14 @@ public:
   double GetBitErrorRate() const { return this->Ber; }
   double GetCorrelation() const { return this->Correlation; }
   bool GetPayloadOk() const { return this->PayloadOk; }
+  /// The detection decision (filters/kernels/detection.h): the probability
+  /// that a mesh without our mark agrees at least this well, the test used
+  /// ("expected-payload", "error-correction", "none"), the raw bits that
+  /// agree, and PValue <= FalseAlarm.
+  double GetPValue() const { return this->PValue; }
+  bool GetDetected() const { return this->Detected; }
+  std::string GetDetectionTest() const { return this->DetectionTest; }
+  int GetAgreeingBits() const { return this->AgreeingBits; }
 #ifndef __VTK_WRAP__
   const std::vector<double>& GetSoft() const
   {
@@ -86,6 +99,7 @@ protected:
 
   int NumberOfBits = 64;
   std::string ExpectedPayloadHex;
+  double FalseAlarm = 1e-6;
 
 private:
   vtkMeshMarkExtractFilter(const vtkMeshMarkExtractFilter&) = delete;
@@ -95,4 +109,8 @@ private:
   bool DecodedOk = false;
   bool Compared = false, PayloadOk = false;
   double Ber = 0, Correlation = 0;
+  double PValue = 1;
+  bool Detected = false;
+  std::string DetectionTest = "none";
+  int AgreeingBits = 0;
 };

@@ -1,22 +1,23 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkReader.h"
 
-#include "mesh_file_checks.h"
 #include "mesh_formats.h"
+#include "mesh_readers.h"
 #include "vtkMeshMarkErrorObserver.h"
 
 #include "vtkCellArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
 #include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkOBJReader.h"
 #include "vtkObjectFactory.h"
-#include "vtkPLYReader.h"
+#include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
-#include "vtkPolyDataReader.h"
-#include "vtkSTLReader.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkXMLPolyDataReader.h"
 
 #include <algorithm>
@@ -25,7 +26,21 @@
 
 vtkStandardNewMacro(vtkMeshMarkReader);
 
+namespace
+{
+vtkIdType DefaultMaxVertices = static_cast<vtkIdType>(meshmark::ReadLimits::kDefaultMaxVertices);
+vtkIdType DefaultMaxGzipMiB = static_cast<vtkIdType>(meshmark::ReadLimits::kDefaultMaxExpandedMiB);
+} // namespace
+
+void vtkMeshMarkReader::SetDefaultLimits(vtkIdType maxVertices, vtkIdType maxGzipMiB)
+{
+  DefaultMaxVertices = maxVertices;
+  DefaultMaxGzipMiB = maxGzipMiB;
+}
+
 vtkMeshMarkReader::vtkMeshMarkReader()
+  : MaxVertices(DefaultMaxVertices)
+  , MaxGzipMiB(DefaultMaxGzipMiB)
 {
   this->SetNumberOfInputPorts(0);
 }
@@ -40,6 +55,8 @@ void vtkMeshMarkReader::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
   os << indent << "RequireFaces: " << this->RequireFaces << "\n";
+  os << indent << "MaxVertices: " << this->MaxVertices << "\n";
+  os << indent << "MaxGzipMiB: " << this->MaxGzipMiB << "\n";
 }
 
 const char* vtkMeshMarkReader::SupportedExtensions()
@@ -96,6 +113,67 @@ vtkSmartPointer<vtkPolyData> ToPolyData(const meshmark::PolygonMesh& m)
   return pd;
 }
 
+vtkSmartPointer<vtkCellArray> ToCells(const meshmark::CellList& c)
+{
+  vtkNew<vtkIdTypeArray> offsets, conn;
+  offsets->SetNumberOfValues(static_cast<vtkIdType>(c.offsets.size()));
+  std::copy(c.offsets.begin(), c.offsets.end(), offsets->GetPointer(0));
+  conn->SetNumberOfValues(static_cast<vtkIdType>(c.conn.size()));
+  std::copy(c.conn.begin(), c.conn.end(), conn->GetPointer(0));
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  cells->SetData(offsets, conn);
+  return cells;
+}
+
+vtkSmartPointer<vtkPolyData> ToPolyData(const meshmark::MeshData& m)
+{
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> pts;
+  const auto np = static_cast<vtkIdType>(m.num_points());
+  if (m.single_precision)
+  {
+    pts->SetDataTypeToFloat();
+    pts->SetNumberOfPoints(np);
+    auto* f = static_cast<float*>(pts->GetVoidPointer(0));
+    for (std::size_t i = 0; i < m.xyz.size(); ++i)
+      f[i] = static_cast<float>(m.xyz[i]);
+  }
+  else
+  {
+    pts->SetDataTypeToDouble();
+    pts->SetNumberOfPoints(np);
+    std::copy(m.xyz.begin(), m.xyz.end(), static_cast<double*>(pts->GetVoidPointer(0)));
+  }
+  pd->SetPoints(pts);
+  if (m.verts.size())
+    pd->SetVerts(ToCells(m.verts));
+  if (m.lines.size())
+    pd->SetLines(ToCells(m.lines));
+  if (m.polys.size())
+    pd->SetPolys(ToCells(m.polys));
+  if (m.strips.size())
+    pd->SetStrips(ToCells(m.strips));
+  if (!m.normals.empty())
+  {
+    vtkNew<vtkFloatArray> n;
+    n->SetName("Normals");
+    n->SetNumberOfComponents(3);
+    n->SetNumberOfTuples(np);
+    std::copy(m.normals.begin(), m.normals.end(), n->GetPointer(0));
+    pd->GetPointData()->SetNormals(n);
+  }
+  if (!m.colors.empty())
+  {
+    vtkNew<vtkUnsignedCharArray> c;
+    c->SetName(m.color_components == 4 ? "RGBA" : "RGB");
+    c->SetNumberOfComponents(m.color_components);
+    c->SetNumberOfTuples(np);
+    std::copy(m.colors.begin(), m.colors.end(), c->GetPointer(0));
+    pd->GetPointData()->SetScalars(c);
+  }
+  return pd;
+}
+
 template<typename Reader>
 vtkSmartPointer<vtkPolyData> RunVtkReader(Reader* reader, std::string& error)
 {
@@ -112,6 +190,8 @@ vtkSmartPointer<vtkPolyData> RunVtkReader(Reader* reader, std::string& error)
   out->ShallowCopy(reader->GetOutput());
   return out;
 }
+
+constexpr double kMaxCoordinate = 1e30;
 
 // Checks the structure every later stage relies on; returns "" when fine.
 std::string Validate(vtkPolyData* pd, bool requireFaces)
@@ -130,6 +210,12 @@ std::string Validate(vtkPolyData* pd, bool requireFaces)
     pd->GetPoint(i, p);
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
       return "vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or Inf)";
+    // Squares and cubes of coordinates (distances, volumes, curvatures)
+    // must stay finite.
+    if (std::fabs(p[0]) > kMaxCoordinate || std::fabs(p[1]) > kMaxCoordinate ||
+        std::fabs(p[2]) > kMaxCoordinate)
+      return "vertex " + std::to_string(i) + " has a coordinate beyond +-1e30 (no real object " +
+             "is that large; volumes and curvatures of it would overflow)";
   }
   for (vtkCellArray* cells : { pd->GetPolys(), pd->GetStrips() })
   {
@@ -186,54 +272,44 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
   std::string error;
   try
   {
-    if (fmt == "off" || fmt == "js" || fmt == "ply" || gz)
-    {
-      std::string bytes = meshmark::ReadFileBytes(name);
-      if (gz)
-        bytes = meshmark::Gunzip(bytes, name);
-      if (fmt == "off")
-        pd = ToPolyData(meshmark::ParseOff(bytes, name));
-      else if (fmt == "js")
-        pd = ToPolyData(meshmark::ParseJsMesh(bytes, name));
-      else
-      {
-        // VTK 9.1's PLY reader crashes on truncated files: check first.
-        meshmark::CheckPlyComplete(bytes, name);
-        vtkNew<vtkPLYReader> r;
-        r->ReadFromInputStringOn();
-        r->SetInputString(bytes);
-        pd = RunVtkReader(r.Get(), error);
-      }
-    }
+    meshmark::ReadLimits limits;
+    limits.max_vertices = static_cast<std::uint64_t>(this->MaxVertices);
+    limits.max_expanded_bytes = static_cast<std::uint64_t>(this->MaxGzipMiB) << 20;
+    std::string bytes = meshmark::ReadFileBytes(name);
+    if (gz)
+      bytes = meshmark::Gunzip(bytes, name, limits.max_expanded_bytes);
+    if (fmt == "off")
+      pd = ToPolyData(meshmark::ParseOff(bytes, name, limits));
+    else if (fmt == "js")
+      pd = ToPolyData(meshmark::ParseJsMesh(bytes, name, limits));
+    else if (fmt == "ply")
+      pd = ToPolyData(meshmark::ParsePly(bytes, name, limits));
+    else if (fmt == "vtk")
+      pd = ToPolyData(meshmark::ParseLegacyVtk(bytes, name, limits));
+    else if (fmt == "stl")
+      pd = ToPolyData(meshmark::ParseStl(bytes, name, limits));
     else if (fmt == "vtp")
     {
+      // VTK's XML parser recurses once per nesting level.
+      meshmark::CheckXmlDepth(bytes, name);
       vtkNew<vtkXMLPolyDataReader> r;
-      r->SetFileName(name.c_str());
+      r->ReadFromInputStringOn();
+      r->SetInputString(bytes);
       pd = RunVtkReader(r.Get(), error);
-    }
-    else if (fmt == "vtk")
-    {
-      vtkNew<vtkPolyDataReader> r;
-      r->SetFileName(name.c_str());
-      if (!r->IsFilePolyData())
-        error = "not a legacy VTK polydata file";
-      else
-        pd = RunVtkReader(r.Get(), error);
     }
     else if (fmt == "obj")
     {
-      // VTK's OBJ reader takes unparseable coordinates ("inf") as numbers.
-      meshmark::CheckObjVertices(meshmark::ReadFileBytes(name), name);
+      // VTK's OBJ reader takes unparseable coordinates ("inf") as numbers
+      // and does not check face indices.
+      meshmark::CheckObj(bytes, name, limits);
       vtkNew<vtkOBJReader> r;
       r->SetFileName(name.c_str());
       pd = RunVtkReader(r.Get(), error);
     }
-    else if (fmt == "stl")
-    {
-      vtkNew<vtkSTLReader> r;
-      r->SetFileName(name.c_str());
-      pd = RunVtkReader(r.Get(), error);
-    }
+  }
+  catch (const std::bad_alloc&)
+  {
+    error = "not enough memory to read it (lower --max-vertices to refuse such files early)";
   }
   catch (const std::exception& e)
   {

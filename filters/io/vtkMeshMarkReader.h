@@ -6,11 +6,16 @@
  * binary), .ply.gz, .obj, .stl, .off, .off.gz and .js (the JavaScript mesh
  * modules of npm packages).
  *
- * VTK's readers are used where VTK has one; OFF, gzip and .js are read by
- * MeshMark's own kernels. Bad input (missing, empty, truncated or garbage
- * file, non-finite coordinates, no polygonal faces, unknown extension)
- * raises vtkErrorMacro with a message naming the file and leaves the output
- * empty.
+ * Every file is untrusted input. PLY, legacy VTK, STL, OFF, gzip and .js are
+ * read by MeshMark's own parsers (filters/kernels/mesh_readers.h), which
+ * check every count against the file size and the limits below before
+ * allocating; OBJ and VTP go to VTK's readers after a validating pre-pass
+ * (finite coordinates and face indices in range; XML nesting depth). Bad
+ * input (missing, empty, truncated or garbage file, counts over the limits,
+ * non-finite coordinates, no polygonal faces, unknown extension) raises
+ * vtkErrorMacro with a message naming the file and the problem, and leaves
+ * the output empty. Point and cell attributes of legacy VTK files are
+ * checked and not kept; PLY normals and colours are kept ("Normals", "RGB").
  */
 #pragma once
 
@@ -36,6 +41,19 @@ public:
   vtkGetMacro(RequireFaces, bool);
   vtkBooleanMacro(RequireFaces, bool);
 
+  /// Most vertices a file may declare (checked before allocating).
+  /// Default: 20 million; at most 1e12.
+  vtkSetClampMacro(MaxVertices, vtkIdType, 1, 1000000000000LL);
+  vtkGetMacro(MaxVertices, vtkIdType);
+
+  /// Cap on the expanded size of a gzip file, in MiB. Default: 2048.
+  vtkSetClampMacro(MaxGzipMiB, vtkIdType, 1, 1 << 30);
+  vtkGetMacro(MaxGzipMiB, vtkIdType);
+
+  /// The defaults new readers start from (the command's --max-vertices and
+  /// --max-gz-size set them for every reader of a run).
+  static void SetDefaultLimits(vtkIdType maxVertices, vtkIdType maxGzipMiB);
+
   /// The format the extension selects ("vtp", "vtk", "ply", "obj", "stl",
   /// "off", "js"), or "" if the extension is unknown. ".gz" is stripped.
   static std::string FormatOf(const std::string& fileName, bool* gzipped = nullptr);
@@ -50,6 +68,8 @@ protected:
 
 private:
   bool RequireFaces = true;
+  vtkIdType MaxVertices;
+  vtkIdType MaxGzipMiB;
   vtkMeshMarkReader(const vtkMeshMarkReader&) = delete;
   void operator=(const vtkMeshMarkReader&) = delete;
   char* FileName = nullptr;

@@ -7,20 +7,16 @@
 #include "vtkCellArray.h"
 #include "vtkInformation.h"
 #include "vtkNew.h"
-#include "vtkOBJWriter.h"
 #include "vtkObjectFactory.h"
-#include "vtkPLYWriter.h"
 #include "vtkPolyData.h"
 #include "vtkPolyDataWriter.h"
-#include "vtkSTLWriter.h"
 #include "vtkXMLPolyDataWriter.h"
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <unistd.h>
 
 vtkStandardNewMacro(vtkMeshMarkWriter);
 
@@ -66,22 +62,8 @@ std::string vtkMeshMarkWriter::FormatOf(const std::string& name)
 
 namespace
 {
-template<typename W>
-std::string RunVtkWriter(W* w, vtkPolyData* pd, const std::string& file)
-{
-  vtkNew<vtkMeshMarkErrorObserver> obs;
-  obs->Watch(w);
-  w->SetInputData(pd);
-  w->SetFileName(file.c_str());
-  const int ok = w->Write();
-  if (obs->HasError())
-    return obs->GetErrors().front();
-  if (!ok)
-    return "the VTK writer failed";
-  return "";
-}
-
-std::string WriteOff(vtkPolyData* pd, const std::string& file)
+// The polygons and points as the kernels' formatters take them.
+meshmark::PolygonMesh ToPolygonMesh(vtkPolyData* pd)
 {
   meshmark::PolygonMesh m;
   m.xyz.resize(3 * static_cast<std::size_t>(pd->GetNumberOfPoints()));
@@ -95,10 +77,41 @@ std::string WriteOff(vtkPolyData* pd, const std::string& file)
     m.conn.insert(m.conn.end(), ids, ids + n);
     m.offsets.push_back(static_cast<meshmark::Index>(m.conn.size()));
   }
-  std::ofstream out(file, std::ios::binary);
-  out << meshmark::FormatOff(m);
-  out.close();
-  return out ? "" : std::string("write failed: ") + std::strerror(errno);
+  return m;
+}
+
+// VTP and legacy VTK through VTK's writers, into memory.
+std::string VtkBytes(vtkPolyData* pd, const std::string& fmt, std::string& err)
+{
+  vtkNew<vtkMeshMarkErrorObserver> obs;
+  std::string bytes;
+  if (fmt == "vtp")
+  {
+    vtkNew<vtkXMLPolyDataWriter> w;
+    obs->Watch(w);
+    w->SetDataModeToAppended();
+    w->EncodeAppendedDataOff();
+    w->SetCompressorTypeToZLib();
+    w->WriteToOutputStringOn();
+    w->SetInputData(pd);
+    if (!w->Write() && !obs->HasError())
+      err = "the VTK writer failed";
+    bytes = w->GetOutputString();
+  }
+  else
+  {
+    vtkNew<vtkPolyDataWriter> w;
+    obs->Watch(w);
+    w->SetFileTypeToBinary();
+    w->WriteToOutputStringOn();
+    w->SetInputData(pd);
+    if (!w->Write() && !obs->HasError())
+      err = "the VTK writer failed";
+    bytes = w->GetOutputStdString();
+  }
+  if (obs->HasError())
+    err = obs->GetErrors().front();
+  return bytes;
 }
 } // namespace
 
@@ -109,54 +122,40 @@ std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd, const std::string&
     return name + ": nothing to write (the mesh is empty)";
   if (fmt.empty())
     return name + ": unknown output extension (accepted: " + SupportedExtensions() + ")";
-  // Temporary file beside the target, so the final rename stays on one
-  // file system and is atomic.
-  const auto slash = name.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "" : name.substr(0, slash + 1);
-  const std::string base = slash == std::string::npos ? name : name.substr(slash + 1);
-  const std::string tmp = dir + "." + base + ".tmp" + std::to_string(getpid()) + "." + fmt;
-  std::string err;
-  if (fmt == "vtp")
+  // A non-finite point is a failed computation, never an output.
+  for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i)
   {
-    vtkNew<vtkXMLPolyDataWriter> w;
-    w->SetDataModeToAppended();
-    w->EncodeAppendedDataOff();
-    w->SetCompressorTypeToZLib();
-    err = RunVtkWriter(w.Get(), pd, tmp);
+    double p[3];
+    pd->GetPoint(i, p);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      return name + ": not written: vertex " + std::to_string(i) +
+             " has a non-finite coordinate (a failed computation)";
   }
-  else if (fmt == "vtk")
+  std::string err, bytes;
+  try
   {
-    vtkNew<vtkPolyDataWriter> w;
-    w->SetFileTypeToBinary();
-    err = RunVtkWriter(w.Get(), pd, tmp);
+    if (fmt == "vtp" || fmt == "vtk")
+      bytes = VtkBytes(pd, fmt, err);
+    else if (fmt == "ply")
+      bytes = meshmark::FormatPly(ToPolygonMesh(pd));
+    else if (fmt == "obj")
+      bytes = meshmark::FormatObj(ToPolygonMesh(pd));
+    else if (fmt == "stl")
+      bytes = meshmark::FormatStl(ToPolygonMesh(pd));
+    else
+      bytes = meshmark::FormatOff(ToPolygonMesh(pd));
+    if (err.empty())
+      meshmark::WriteFileAtomically(name, bytes);
   }
-  else if (fmt == "ply")
+  catch (const meshmark::OutputError& e)
   {
-    vtkNew<vtkPLYWriter> w;
-    w->SetFileTypeToBinary();
-    err = RunVtkWriter(w.Get(), pd, tmp);
+    return e.what();
   }
-  else if (fmt == "obj")
+  catch (const std::exception& e)
   {
-    vtkNew<vtkOBJWriter> w;
-    err = RunVtkWriter(w.Get(), pd, tmp);
+    err = e.what();
   }
-  else if (fmt == "stl")
-  {
-    vtkNew<vtkSTLWriter> w;
-    w->SetFileTypeToBinary();
-    err = RunVtkWriter(w.Get(), pd, tmp);
-  }
-  else
-    err = WriteOff(pd, tmp);
-  if (err.empty() && std::rename(tmp.c_str(), name.c_str()) != 0)
-    err = std::string("cannot rename the temporary file into place: ") + std::strerror(errno);
-  if (!err.empty())
-  {
-    std::remove(tmp.c_str());
-    return name + ": " + err;
-  }
-  return "";
+  return err.empty() ? "" : name + ": " + err;
 }
 
 void vtkMeshMarkWriter::WriteData()

@@ -26,6 +26,8 @@ constexpr const char* ExtractedDecodedOk = "ExtractedDecodedOk";
 constexpr const char* ExtractedBer = "ExtractedBER";
 constexpr const char* ExtractedCorrelation = "ExtractedCorrelation";
 constexpr const char* ExtractedPayloadOk = "ExtractedPayloadOk";
+constexpr const char* DetectionPValue = "DetectionPValue";
+constexpr const char* Detected = "Detected";
 // Normal bins' registration of the suspect (field data of the extraction).
 constexpr const char* RegistrationResidualPercent = "RegistrationResidualPercent";
 constexpr const char* RegistrationInlierFraction = "RegistrationInlierFraction";

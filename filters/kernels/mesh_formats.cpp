@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "mesh_formats.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -28,33 +31,7 @@ std::string ReadFileBytes(const std::string& path)
   return ss.str();
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& bytes)
-{
-  const auto slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-  const std::string tmp = dir + "." + base + ".tmp" + std::to_string(getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw std::runtime_error(path + ": cannot write (" + std::strerror(errno) + ")");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out)
-    {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(path + ": write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-  {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the temporary file into place (" + why + ")");
-  }
-}
-
-std::string Gunzip(const std::string& compressed, const std::string& name)
+std::string Gunzip(const std::string& compressed, const std::string& name, std::uint64_t max_bytes)
 {
   z_stream zs{};
   if (inflateInit2(&zs, 15 + 32) != Z_OK) // 15 + 32: accept gzip and zlib headers
@@ -77,6 +54,12 @@ std::string Gunzip(const std::string& compressed, const std::string& name)
       throw InputError(name + ": corrupt or truncated gzip data");
     }
     out.append(buf, sizeof(buf) - zs.avail_out);
+    if (out.size() > max_bytes)
+    {
+      inflateEnd(&zs);
+      throw InputError(name + ": expands to more than " + std::to_string(max_bytes >> 20) +
+                       " MiB, the cap on gzip input (--max-gz-size)");
+    }
   } while (ret != Z_STREAM_END && (zs.avail_in > 0 || zs.avail_out == 0));
   inflateEnd(&zs);
   if (ret != Z_STREAM_END)
@@ -137,6 +120,7 @@ public:
       throw InputError(Name + ": bad " + what + " '" + std::string(t) + "' in OFF file");
     return v;
   }
+  std::size_t Left() const { return static_cast<std::size_t>(End - P); }
   // Skip the rest of the current line (colour values after a face).
   void SkipLine()
   {
@@ -151,7 +135,7 @@ private:
 };
 } // namespace
 
-PolygonMesh ParseOff(const std::string& text, const std::string& name)
+PolygonMesh ParseOff(const std::string& text, const std::string& name, const ReadLimits& limits)
 {
   Tokens tok(text, name);
   std::string_view head;
@@ -175,12 +159,29 @@ PolygonMesh ParseOff(const std::string& text, const std::string& name)
   nf = tok.Number<std::size_t>("face count");
   tok.Number<std::size_t>("edge count");
   const bool has_normals = h.find('N') != std::string::npos && h != "OFF";
+  // Counts against the limits and the bytes left (a number takes at least
+  // two: a digit and a separator) before anything is allocated.
+  if (nv > limits.max_vertices)
+    throw InputError(name + ": " + std::to_string(nv) + " vertices is over the limit of " +
+                     std::to_string(limits.max_vertices) + " (--max-vertices)");
+  if (nf > limits.MaxFaces())
+    throw InputError(name + ": " + std::to_string(nf) + " faces is over the limit of " +
+                     std::to_string(limits.MaxFaces()));
+  if (6 * nv + 4 * nf > tok.Left() + 1)
+    throw InputError(name + ": truncated OFF file (the header declares " + std::to_string(nv) +
+                     " vertices and " + std::to_string(nf) + " faces, more than the " +
+                     std::to_string(tok.Left()) + " bytes after it hold)");
   PolygonMesh m;
   m.xyz.resize(3 * nv);
   for (std::size_t i = 0; i < nv; ++i)
   {
     for (int c = 0; c < 3; ++c)
+    {
       m.xyz[3 * i + c] = tok.Number<double>("vertex coordinate");
+      if (!std::isfinite(m.xyz[3 * i + c]))
+        throw InputError(
+          name + ": vertex " + std::to_string(i) + " has a non-finite coordinate (NaN or Inf)");
+    }
     if (has_normals)
       for (int c = 0; c < 3; ++c)
         tok.Number<double>("vertex normal");
@@ -192,6 +193,9 @@ PolygonMesh ParseOff(const std::string& text, const std::string& name)
   for (std::size_t f = 0; f < nf; ++f)
   {
     const auto n = tok.Number<std::size_t>("face size");
+    if (n > tok.Left() / 2 + 1)
+      throw InputError(name + ": truncated OFF file (face " + std::to_string(f) + " declares " +
+                       std::to_string(n) + " vertices)");
     for (std::size_t k = 0; k < n; ++k)
     {
       const auto idx = tok.Number<Index>("vertex index");
@@ -232,6 +236,114 @@ std::string FormatOff(const PolygonMesh& mesh)
     }
     out += '\n';
   }
+  return out;
+}
+
+namespace
+{
+void AppendLE(std::string& out, const void* p, std::size_t n)
+{
+  // Every platform MeshMark builds for is little-endian.
+  out.append(static_cast<const char*>(p), n);
+}
+} // namespace
+
+std::string FormatPly(const PolygonMesh& mesh)
+{
+  std::string out = "ply\nformat binary_little_endian 1.0\ncomment VTK generated PLY File\n"
+                    "obj_info vtkPolyData points and polygons: vtk4.0\nelement vertex " +
+                    std::to_string(mesh.num_vertices()) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                    std::to_string(mesh.num_faces()) +
+                    "\nproperty list uchar int vertex_indices\nend_header\n";
+  out.reserve(out.size() + 12 * mesh.num_vertices() + 13 * mesh.num_faces());
+  for (double v : mesh.xyz)
+  {
+    const float f = static_cast<float>(v);
+    AppendLE(out, &f, 4);
+  }
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+  {
+    const Index n = mesh.offsets[f + 1] - mesh.offsets[f];
+    if (n > 255)
+      throw std::invalid_argument("PLY: a face of more than 255 vertices");
+    out.push_back(static_cast<char>(n));
+    for (Index k = mesh.offsets[f]; k < mesh.offsets[f + 1]; ++k)
+    {
+      const auto id = static_cast<std::int32_t>(mesh.conn[static_cast<std::size_t>(k)]);
+      AppendLE(out, &id, 4);
+    }
+  }
+  return out;
+}
+
+std::string FormatObj(const PolygonMesh& mesh)
+{
+  std::string out = "# Generated by Visualization Toolkit\n";
+  char buf[32];
+  for (std::size_t i = 0; i < mesh.num_vertices(); ++i)
+  {
+    out += 'v';
+    for (int c = 0; c < 3; ++c)
+    {
+      auto r = std::to_chars(buf, buf + sizeof buf, mesh.xyz[3 * i + static_cast<std::size_t>(c)]);
+      out += ' ';
+      out.append(buf, r.ptr);
+    }
+    out += '\n';
+  }
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+  {
+    out += 'f';
+    for (Index k = mesh.offsets[f]; k < mesh.offsets[f + 1]; ++k)
+    {
+      out += ' ';
+      out += std::to_string(mesh.conn[static_cast<std::size_t>(k)] + 1);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string FormatStl(const PolygonMesh& mesh)
+{
+  std::string out = "Visualization Toolkit generated SLA File";
+  out.resize(80, '\0');
+  std::uint32_t count = 0;
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+    count +=
+      static_cast<std::uint32_t>(std::max<Index>(0, mesh.offsets[f + 1] - mesh.offsets[f] - 2));
+  AppendLE(out, &count, 4);
+  auto point = [&](Index v, float* p)
+  {
+    for (int c = 0; c < 3; ++c)
+      p[c] =
+        static_cast<float>(mesh.xyz[3 * static_cast<std::size_t>(v) + static_cast<std::size_t>(c)]);
+  };
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+    for (Index k = mesh.offsets[f] + 1; k + 1 < mesh.offsets[f + 1]; ++k)
+    {
+      float p[3][3];
+      point(mesh.conn[static_cast<std::size_t>(mesh.offsets[f])], p[0]);
+      point(mesh.conn[static_cast<std::size_t>(k)], p[1]);
+      point(mesh.conn[static_cast<std::size_t>(k + 1)], p[2]);
+      double u[3], w[3], n[3];
+      for (int c = 0; c < 3; ++c)
+      {
+        u[c] = double(p[1][c]) - p[0][c];
+        w[c] = double(p[2][c]) - p[0][c];
+      }
+      n[0] = u[1] * w[2] - u[2] * w[1];
+      n[1] = u[2] * w[0] - u[0] * w[2];
+      n[2] = u[0] * w[1] - u[1] * w[0];
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      float nf[3];
+      for (int c = 0; c < 3; ++c)
+        nf[c] = len > 0 ? static_cast<float>(n[c] / len) : 0.0f;
+      AppendLE(out, nf, 12);
+      AppendLE(out, p, 36);
+      out.append(2, '\0');
+    }
   return out;
 }
 
@@ -288,9 +400,12 @@ std::vector<std::vector<double>> JsArrayAfter(const std::string& text,
 }
 } // namespace
 
-PolygonMesh ParseJsMesh(const std::string& text, const std::string& name)
+PolygonMesh ParseJsMesh(const std::string& text, const std::string& name, const ReadLimits& limits)
 {
   const auto pos = JsArrayAfter(text, "positions", name);
+  if (pos.size() > limits.max_vertices)
+    throw InputError(name + ": " + std::to_string(pos.size()) + " vertices is over the limit of " +
+                     std::to_string(limits.max_vertices) + " (--max-vertices)");
   const auto cells = JsArrayAfter(text, "cells", name);
   PolygonMesh m;
   m.xyz.reserve(3 * pos.size());

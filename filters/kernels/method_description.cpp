@@ -105,7 +105,8 @@ MethodDescription NormalBins()
         "RecordFile",
         true,
         "the owner's record: written by the embedding, read by the extraction (never the key)"),
-      ParamUse::Both },
+      ParamUse::Both,
+      true },
     { FileParam("avoid_record",
         "AvoidRecordFile",
         false,
@@ -265,6 +266,17 @@ std::vector<ParamDescription> CommonStageParams(ParamUse use)
       "ExpectedPayloadHex",
       "",
       "the payload (hex) that was embedded: the run also reports the BER"));
+  if (use == ParamUse::Extract)
+  {
+    ParamDescription fa = NumberParam("false_alarm",
+      "FalseAlarm",
+      1e-6,
+      0,
+      0.5,
+      "false-alarm probability of the detection decision: detected when p_value <= it");
+    fa.min_open = true;
+    v.push_back(fa);
+  }
   if (use == ParamUse::Embed)
     v.push_back(BooleanParam(
       "diagnostics", "Diagnostics", "fill output port 1 with diagnostic arrays (never the key)"));
@@ -285,7 +297,10 @@ std::vector<ParamDescription> MethodDescription::StageParams(ParamUse use) const
   v.push_back(StrengthParam(use));
   for (const auto& p : params)
     if (p.use == ParamUse::Both || p.use == use)
+    {
       v.push_back(p.param);
+      v.back().written = use == ParamUse::Embed && p.written_by_embed;
+    }
   return v;
 }
 

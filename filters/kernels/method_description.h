@@ -31,6 +31,8 @@ struct MethodParam
 {
   ParamDescription param;
   ParamUse use = ParamUse::Both;
+  /// A file the embedding writes and the extraction reads (the record).
+  bool written_by_embed = false;
 };
 
 struct MethodDescription

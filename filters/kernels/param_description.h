@@ -43,6 +43,8 @@ struct ParamDescription
   bool required = false;
   /// Choice: the property takes the value's text, not its index.
   bool choice_as_text = false;
+  /// File: the stage writes it (an output), rather than reading it.
+  bool written = false;
 
   /// The command-line spelling: "--area-weighted".
   std::string Flag() const;

@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "detection.h"
+
+#include "keyed_prf.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace meshmark
+{
+namespace
+{
+double LogChoose(std::size_t n, std::size_t k)
+{
+  return std::lgamma(static_cast<double>(n) + 1) - std::lgamma(static_cast<double>(k) + 1) -
+         std::lgamma(static_cast<double>(n - k) + 1);
+}
+
+// log(sum exp(v)) without overflow.
+double LogSumExp(const std::vector<double>& v)
+{
+  double m = -INFINITY;
+  for (double x : v)
+    m = std::max(m, x);
+  if (!std::isfinite(m))
+    return m;
+  double s = 0;
+  for (double x : v)
+    s += std::exp(x - m);
+  return m + std::log(s);
+}
+
+// Our embedding of the payload, before whitening (what the de-whitened
+// bits read should equal).
+Bits EmbeddedCodeword(const Bits& payload, std::size_t n, bool ecc)
+{
+  if (!ecc)
+    return payload;
+  Bits withCrc = payload;
+  const std::uint16_t crc = Crc16(payload);
+  for (int b = 15; b >= 0; --b)
+    withCrc.push_back(static_cast<std::uint8_t>((crc >> b) & 1));
+  Bits coded = ConvolutionalEncode(withCrc);
+  coded.resize(n, 0);
+  return coded;
+}
+
+std::size_t Agreeing(const Bits& a, const Bits& b)
+{
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+    k += a[i] == b[i];
+  return k;
+}
+} // namespace
+
+double LogBinomialUpperTail(std::size_t n, std::size_t k)
+{
+  if (k == 0)
+    return 0;
+  if (k > n)
+    return -INFINITY;
+  std::vector<double> terms;
+  for (std::size_t j = k; j <= n; ++j)
+    terms.push_back(LogChoose(n, j));
+  return LogSumExp(terms) - static_cast<double>(n) * std::log(2.0);
+}
+
+Detection Detect(const std::string& key,
+  const ExtractedPayload& got,
+  const std::string& expected_hex,
+  bool ecc,
+  double false_alarm)
+{
+  if (!(false_alarm > 0 && false_alarm < 1))
+    throw std::invalid_argument("the false-alarm probability must be in (0, 1)");
+  Detection d;
+  d.false_alarm = false_alarm;
+  const std::size_t n = got.bits.size();
+  d.bits = n;
+  if (!expected_hex.empty())
+  {
+    d.test = "expected-payload";
+    const Bits payload = ParseHexBits(expected_hex, ecc ? EccPayloadBits(n) : n);
+    const std::size_t k = Agreeing(EmbeddedCodeword(payload, n, ecc), got.bits);
+    d.agree = k;
+    // Randomised p-value: P[K > k] + U P[K = k], U from a keyed hash of
+    // the bits read (deterministic, independent of K under the null).
+    KeyedStream tie(key, "detection-tiebreak:" + BitsToString(got.bits));
+    const double u = tie.NextDouble();
+    const double above = k + 1 <= n ? std::exp(LogBinomialUpperTail(n, k + 1)) : 0.0;
+    const double at = std::exp(LogChoose(n, k) - static_cast<double>(n) * std::log(2.0));
+    d.p_value = std::min(1.0, above + u * at);
+  }
+  else if (ecc)
+  {
+    d.test = "error-correction";
+    const std::size_t p = EccPayloadBits(n);
+    const std::size_t k = Agreeing(EmbeddedCodeword(got.payload, n, true), got.bits);
+    d.agree = k;
+    if (got.decoded_ok)
+    {
+      // P[Bin(n, 1/2) <= n - k] = P[Bin(n, 1/2) >= k].
+      const double logp = static_cast<double>(p) * std::log(2.0) + LogBinomialUpperTail(n, k);
+      d.p_value = std::min(1.0, std::exp(logp));
+    }
+  }
+  d.detected = d.p_value <= false_alarm;
+  return d;
+}
+} // namespace meshmark

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// MeshMark's own parsers for the mesh files it reads from untrusted sources:
+// PLY (ASCII and both binary byte orders), legacy VTK polydata (ASCII and
+// binary, file versions up to 5.1), STL (ASCII and binary), and a
+// validating pre-pass for OBJ. VTK 9.1's PLY and legacy readers crash on
+// malformed files, so they are not used on input at all.
+//
+// Every parser checks each count against the bytes left in the file before
+// it allocates anything, with overflow-safe arithmetic, and against the
+// caller's limits; every problem throws InputError naming the file and
+// what is wrong. The points a parser returns equal VTK's readers' points
+// (float32 coordinates stay float32: single_precision).
+#pragma once
+
+#include "mesh_types.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace meshmark
+{
+/// Limits on what a reader accepts, checked before any allocation.
+struct ReadLimits
+{
+  /// Default admits meshes of 2 million vertices with room to spare.
+  static constexpr std::uint64_t kDefaultMaxVertices = 20000000;
+  /// Default cap on a gzip file's expanded size, in MiB.
+  static constexpr std::uint64_t kDefaultMaxExpandedMiB = 2048;
+
+  std::uint64_t max_vertices = kDefaultMaxVertices;
+  /// Faces (and cell index entries / 3) are capped at 4x the vertex cap.
+  std::uint64_t MaxFaces() const { return 4 * max_vertices; }
+  std::uint64_t max_expanded_bytes = kDefaultMaxExpandedMiB << 20;
+};
+
+/// Cells of one kind: cell c uses conn[offsets[c] .. offsets[c+1]).
+struct CellList
+{
+  std::vector<Index> offsets{ 0 };
+  std::vector<Index> conn;
+  std::size_t size() const { return offsets.size() - 1; }
+};
+
+/// A mesh as read from a file: points, cells by kind, optional normals and
+/// colours (as VTK's PLY reader names them: "Normals", "RGB"/"RGBA").
+struct MeshData
+{
+  std::vector<double> xyz;       ///< 3 per point
+  bool single_precision = false; ///< the file stores float32 coordinates
+  CellList verts, lines, polys, strips;
+  std::vector<float> normals;       ///< empty or 3 per point
+  std::vector<std::uint8_t> colors; ///< empty or color_components per point
+  int color_components = 0;         ///< 0, 3 or 4
+  std::size_t num_points() const { return xyz.size() / 3; }
+};
+
+/// PLY, `ply` magic, ASCII or binary of either byte order. Reads the
+/// "vertex" element (x, y, z of any scalar type; nx/ny/nz; red/green/blue
+/// [alpha]) and the "face" element's "vertex_indices" (or "vertex_index")
+/// list; other elements and properties are checked and skipped. A file
+/// without a face element is a point cloud (no polys).
+MeshData ParsePly(const std::string& bytes, const std::string& name, const ReadLimits& limits);
+
+/// Legacy VTK `# vtk DataFile Version` files holding POLYDATA: POINTS,
+/// VERTICES, LINES, POLYGONS, TRIANGLE_STRIPS (the old "n size" layout and
+/// the 5.x OFFSETS/CONNECTIVITY one), ASCII or BINARY (big-endian). Field,
+/// point and cell data sections are checked to their end and not kept.
+MeshData ParseLegacyVtk(const std::string& bytes,
+  const std::string& name,
+  const ReadLimits& limits);
+
+/// STL, ASCII ("solid ... endsolid") or binary (80-byte header, a count and
+/// 50 bytes per triangle, exactly). Vertices with equal coordinates are
+/// merged in order of first use and triangles made degenerate by that
+/// merge dropped, as VTK's STL reader does; points are float32.
+MeshData ParseStl(const std::string& bytes, const std::string& name, const ReadLimits& limits);
+
+/// Checks an OBJ file before VTK's OBJ reader sees it: every "v" line has
+/// three finite numbers, every face index is a nonzero integer within the
+/// vertex count (negative ones count back), and the counts are within the
+/// limits.
+void CheckObj(const std::string& bytes, const std::string& name, const ReadLimits& limits);
+
+/// Checks that the XML part of a .vtp file (before its appended data) nests
+/// elements at most max_depth deep; VTK's XML parser recurses per level.
+void CheckXmlDepth(const std::string& bytes, const std::string& name, int max_depth = 64);
+} // namespace meshmark
