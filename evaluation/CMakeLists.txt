@@ -4,7 +4,8 @@
 add_library(meshmark_evaluation STATIC
   attack_protocol.cpp
   benchmark.cpp
-  calibration.cpp)
+  calibration.cpp
+  null_trials.cpp)
 target_include_directories(meshmark_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_evaluation
   PUBLIC meshmark_pipelines meshmark_kernels nlohmann_json::nlohmann_json VTK::CommonCore

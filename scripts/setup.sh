@@ -18,6 +18,7 @@ packages=(
   libvtk9-dev libeigen3-dev libnlopt-cxx-dev libcgal-dev
   libcli11-dev nlohmann-json3-dev libsodium-dev libfec-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev
 )
 # npm (for `npm pack` of the mesh packages) only if the machine has none.
 command -v npm >/dev/null 2>&1 || packages+=(npm)

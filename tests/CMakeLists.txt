@@ -70,7 +70,7 @@ gtest_discover_tests(test_normal_bins_stages DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
 add_executable(test_normal_bins_method test_normal_bins_method.cpp test_support.cpp test_attack_helper.cpp)
-target_link_libraries(test_normal_bins_method PRIVATE meshmark_kernels meshmark_cli
+target_link_libraries(test_normal_bins_method PRIVATE nlohmann_json::nlohmann_json meshmark_kernels meshmark_cli
   MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::NormalBins MeshMark::Metrics
   VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_normal_bins_method MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks

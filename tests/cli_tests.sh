@@ -284,6 +284,53 @@ case_output_has_no_trace() {
   true
 }
 
+case_key_never_written() {
+  # A random 32-byte key must not appear, as raw bytes, hex or base64, in
+  # any output, record, inspect file, report or message.
+  head -c 32 /dev/urandom >"$WORK/rkey"
+  local K="--key-file $WORK/rkey" out="$WORK/k"; mkdir -p "$out"
+  for m in cho-mean cho-var geodesic-mean geodesic-var; do
+    expect_exit 0 $MM embed --method $m $K --payload 0123456789abcdef -i "$DATA/elephant.off" \
+      -o "$out/$m.vtk" --inspect "$out/$m-inspect.vtk" --json
+    cp "$WORK/out" "$out/$m-embed.json"; cp "$WORK/err" "$out/$m-embed.err"
+    expect_exit 0 $MM extract --method $m $K -i "$out/$m.vtk" --inspect "$out/$m-x.vtk" \
+      --expect 0123456789abcdef --json
+    cp "$WORK/out" "$out/$m-extract.json"; cp "$WORK/err" "$out/$m-extract.err"
+  done
+  expect_exit 0 $MM embed --method normal-bins $K --payload 0123456789abcdef -i "$DATA/elephant.off" \
+    -o "$out/nb.off" --record "$out/nb.json" --inspect "$out/nb-inspect.vtk" --json
+  cp "$WORK/out" "$out/nb-embed.json"
+  expect_exit 0 $MM extract --method normal-bins $K --record "$out/nb.json" -i "$out/nb.off" --json
+  cp "$WORK/out" "$out/nb-extract.json"
+  # Another key is refused by the record's MAC, with no bits read.
+  expect_exit 3 $MM extract --method normal-bins --key-file "$WORK/key" --record "$out/nb.json" \
+    -i "$out/nb.off" --json
+  [ ! -s "$WORK/out" ] || fail "a wrong key read bits from the record"
+  cat >"$out/bench.json" <<JSON
+{ "name": "hygiene", "trials": 1, "samples": 20000, "mesh_dir": "$DATA", "meshes": ["elephant.off"],
+  "methods": ["cho-mean"], "attacks": [{"name": "noise", "levels": ["0.10"]}],
+  "key_file": "$WORK/rkey", "operating_points": [ { "name": "g", "metric": "mrms", "target": 0.05 } ] }
+JSON
+  expect_exit 0 $MM bench "$out/bench.json" --out "$out/bench" -q
+  python3 - "$WORK/rkey" "$out" <<'PY' || fail "the key was found in an output"
+import base64, os, sys
+key = open(sys.argv[1], 'rb').read()
+needles = [key, key.hex().encode(), key.hex().upper().encode(), base64.b64encode(key),
+           base64.b64encode(key).rstrip(b'=')]
+# The search itself finds a key written in each encoding.
+for n in needles:
+    assert any(m in b"xx" + n + b"yy" for m in needles)
+found = []
+for root, _, files in os.walk(sys.argv[2]):
+    for f in files:
+        data = open(os.path.join(root, f), 'rb').read()
+        found += [f for n in needles if n in data]
+if found:
+    print("key found in", sorted(set(found)), file=sys.stderr)
+    sys.exit(1)
+PY
+}
+
 case_run_pipeline() {
   cat >"$WORK/p.json" <<JSON
 { "name": "mine", "stages": [

@@ -17,6 +17,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include <iostream>
 
 using namespace meshmark_test;
@@ -363,3 +366,47 @@ TEST(ChoErrorCorrection, DecodesThroughNoiseThatBreaksRawBits)
   EXPECT_EQ(noisy.payload, payload);
 }
 } // namespace
+
+// Read with wrong keys, a marked copy agrees with the true payload as
+// chance does: the matches follow Binomial(N, 1/2) (chi-squared over 1,000
+// keys), so a wrong key learns nothing of the payload.
+TEST(KeyHygiene, WrongKeysMatchThePayloadAsCoinFlips)
+{
+  auto cow = meshmark_test::LoadMesh(meshmark_test::DataPath("cow.off"));
+  meshmark_test::MarkSettings s;
+  s.key = "the right key";
+  const std::string payload = meshmark_test::RandomPayload(11, 64);
+  auto marked = meshmark_test::Embed(cow, s, payload);
+  const std::string want = meshmark_test::HexToBitString(payload, 64);
+  ASSERT_LE(meshmark_test::Ber(meshmark_test::Extract(marked, s).bits, want),
+    0.05); // the right key reads it
+  // Classes of the match count k with expected counts >= 5 at 1,000 keys.
+  const int edges[] = { 0, 25, 27, 29, 30, 31, 32, 33, 34, 35, 37, 39, 65 };
+  const int classes = static_cast<int>(sizeof edges / sizeof edges[0]) - 1;
+  std::vector<double> observed(static_cast<std::size_t>(classes), 0.0);
+  const int keys = 1000;
+  for (int k = 0; k < keys; ++k)
+  {
+    s.key = "wrong key " + std::to_string(k);
+    const std::string got = meshmark_test::Extract(marked, s).bits;
+    int matches = 0;
+    for (std::size_t i = 0; i < want.size(); ++i)
+      matches += got[i] == want[i];
+    for (int c = 0; c < classes; ++c)
+      if (matches >= edges[c] && matches < edges[c + 1])
+        observed[static_cast<std::size_t>(c)] += 1;
+  }
+  double chi2 = 0;
+  for (int c = 0; c < classes; ++c)
+  {
+    double p = 0;
+    for (int m = edges[c]; m < edges[c + 1]; ++m)
+      p += std::exp(
+        std::lgamma(65.0) - std::lgamma(m + 1.0) - std::lgamma(65.0 - m) - 64 * std::log(2.0));
+    const double e = keys * p;
+    chi2 +=
+      (observed[static_cast<std::size_t>(c)] - e) * (observed[static_cast<std::size_t>(c)] - e) / e;
+  }
+  // 11 degrees of freedom: P[chi2 > 31.3] = 0.001.
+  EXPECT_LT(chi2, 31.3) << "the matches with wrong keys are not Binomial(64, 1/2)";
+}

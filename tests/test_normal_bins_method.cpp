@@ -21,7 +21,9 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 
+#include <functional>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -300,6 +302,28 @@ TEST(NormalBinRecord, HoldsAllBinsNeverTheKeyAndRejectsBadRecords)
   const Read wrongKey = ExtractNb(m.mesh, "another key", record, 32);
   EXPECT_NE(wrongKey.error, "");
   EXPECT_EQ(wrongKey.bits, ""); // no bits, not wrong bits
+
+  // Re-signed with the right key, but holding values no writer makes: a
+  // zero radius, a negative scale, axes that are not orthonormal, a bit
+  // count over the bins.
+  EXPECT_NO_THROW(ReadNormalBinRecord(ResignNormalBinRecord(text, key), key));
+  const std::vector<std::function<void(nlohmann::json&)>> forgeries = {
+    [](nlohmann::json& j) { j["bins"][0]["radius"] = 0.0; },
+    [](nlohmann::json& j) { j["bins"][0]["radius"] = 2.0; },
+    [](nlohmann::json& j) {
+      j["bins"][0]["centre"] = { 0.0, 0.0, 0.0 };
+    },
+    [](nlohmann::json& j) { j["registration"]["scale"] = -1.0; },
+    [](nlohmann::json& j) { j["registration"]["axes"][1] = j["registration"]["axes"][0]; },
+    [](nlohmann::json& j) { j["bits"] = 1000; },
+  };
+  for (std::size_t f = 0; f < forgeries.size(); ++f)
+  {
+    nlohmann::json j = nlohmann::json::parse(text);
+    forgeries[f](j);
+    EXPECT_THROW(ReadNormalBinRecord(ResignNormalBinRecord(j.dump(), key), key), InputError)
+      << "forgery " << f;
+  }
 
   // A mesh the record is not for.
   auto other = meshmark_test::LoadMesh(meshmark_test::DataPath("camel.off"));

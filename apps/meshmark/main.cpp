@@ -9,6 +9,7 @@
 #include "mesh_cleaning.h"
 #include "mesh_readers.h"
 #include "method_description.h"
+#include "null_trials.h"
 #include "paraview_xml.h"
 #include "payload_codec.h"
 #include "pipeline.h"
@@ -1000,6 +1001,37 @@ int main(int argc, char** argv)
   renderCmd->add_option("--title", render.title, "the title (default: what is shown)");
   renderCmd->add_flag("-q,--quiet", render.quiet, "no progress output");
 
+  NullTrialOptions nullTrials;
+  auto* nullCmd = app.add_subcommand("null-trials",
+    "validate the detection p-value: extractions from meshes without the mark (unmarked, "
+    "attacked, marked under another key, payload or method), and marked copies after every "
+    "protocol attack; writes a report (KS test, rates against the nominal ones, QQ plot, ROC)");
+  nullCmd->add_option("--method", nullTrials.method, "the method")
+    ->required()
+    ->check(CLI::IsMember(
+      []
+      {
+        std::vector<std::string> v;
+        for (const auto& d : Methods())
+          v.push_back(d.name);
+        return v;
+      }()));
+  nullCmd->add_option("--trials", nullTrials.trials, "null trials (default 10000)")
+    ->check(CLI::Range(1, 100000000));
+  nullCmd->add_option("--mesh-dir", nullTrials.mesh_dir, "folder of meshes (every one is used)")
+    ->required();
+  nullCmd->add_option("--meshes", nullTrials.meshes, "only these meshes of --mesh-dir");
+  nullCmd->add_option("--positive-meshes",
+    nullTrials.positive_meshes,
+    "meshes of --mesh-dir to mark and attack for the detection rates and the ROC");
+  nullCmd->add_option("--bits", nullTrials.bits, "raw bits N (default 64)")
+    ->check(CLI::Range(8, 4096));
+  nullCmd->add_option("--seed", nullTrials.seed, "seed of the trials (default 1)");
+  nullCmd->add_option("--jobs", nullTrials.jobs, "parallel jobs (default: one per core)")
+    ->check(CLI::Range(0, 256));
+  nullCmd->add_option("--out", nullTrials.out, "report folder")->required();
+  nullCmd->add_flag("-q,--quiet", nullTrials.quiet, "no progress output");
+
   ReadLimitOptions limits;
   for (CLI::App* c : { embed, extract, info, run, attack, compare, renderCmd })
     AddReadLimits(c, limits);
@@ -1033,7 +1065,7 @@ int main(int argc, char** argv)
   std::signal(SIGXFSZ, SIG_IGN);
   // The bench writes each cell as it finishes (it resumes from them).
   std::optional<OutputGroup> outputs;
-  if (!*benchCmd)
+  if (!*benchCmd && !*nullCmd)
     outputs.emplace();
   auto dispatch = [&]() -> int
   {
@@ -1055,6 +1087,11 @@ int main(int argc, char** argv)
       return CmdCompare(o, compareRef, compareDis, samples);
     if (*benchCmd)
       return RunBench(bench);
+    if (*nullCmd)
+    {
+      RunNullTrials(nullTrials);
+      return kExitOk;
+    }
     if (*renderCmd)
     {
       if (std::sscanf(renderSize.c_str(), "%dx%d", &render.width, &render.height) != 2)

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "normal_bins_record.h"
 
+#include <cmath>
+
 #include "keyed_prf.h"
 
 #include <nlohmann/json.hpp>
@@ -128,6 +130,74 @@ std::string WriteNormalBinRecord(const NormalBinRecord& r, const std::string& ke
   return j.dump(1) + "\n";
 }
 
+namespace
+{
+bool Finite(const Direction& d)
+{
+  return std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]);
+}
+double DotOf(const Direction& a, const Direction& b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+bool Unit(const Direction& d)
+{
+  return Finite(d) && std::fabs(DotOf(d, d) - 1) < 1e-6;
+}
+
+// Values an authentic record can hold; a valid MAC over anything else
+// means a forged or broken writer, and is refused all the same.
+void CheckRecordValues(const NormalBinRecord& r)
+{
+  const auto bad = [](const std::string& what)
+  { throw InputError("the record holds impossible values: " + what); };
+  const std::size_t n = r.layout.centres.size();
+  if (r.layout.radii.size() != n || r.layout.frames.size() != n || r.layout.com.size() != n ||
+      r.layout.faces.size() != n || r.layout.eligible.size() != n)
+    bad("the bins' fields do not have one entry per bin");
+  std::size_t eligible = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double rad = r.layout.radii[i];
+    if (!(rad > 0 && rad <= M_PI / 2))
+      bad("bin " + std::to_string(i) + " has a radius outside (0, pi/2]");
+    if (!Unit(r.layout.centres[i]) || !Unit(r.layout.frames[i].u) || !Unit(r.layout.frames[i].v))
+      bad("bin " + std::to_string(i) + " has a centre or frame that is not a unit vector");
+    if (!std::isfinite(r.layout.com[i][0]) || !std::isfinite(r.layout.com[i][1]))
+      bad("bin " + std::to_string(i) + " has a non-finite centre of mass");
+    if (r.layout.faces[i] > r.faces)
+      bad("bin " + std::to_string(i) + " has more faces than the mesh");
+    eligible += r.layout.eligible[i] != 0;
+  }
+  if (r.bits > eligible)
+    bad("more bits than eligible bins");
+  const RegistrationReference& g = r.reference;
+  if (!(std::isfinite(g.scale) && g.scale > 0) || !(std::isfinite(g.diagonal) && g.diagonal > 0))
+    bad("the registration scale and diagonal must be finite and positive");
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!Unit(g.axes[static_cast<std::size_t>(a)]) ||
+        !std::isfinite(g.centre[static_cast<std::size_t>(a)]) ||
+        !std::isfinite(g.eigenvalues[static_cast<std::size_t>(a)]))
+      bad("the registration frame is not finite unit axes");
+    for (int b = a + 1; b < 3; ++b)
+      if (std::fabs(
+            DotOf(g.axes[static_cast<std::size_t>(a)], g.axes[static_cast<std::size_t>(b)])) > 1e-6)
+        bad("the registration axes are not orthogonal");
+  }
+  for (double v : g.points)
+    if (!std::isfinite(v))
+      bad("a registration sample is not finite");
+  if (r.vertices == 0 || r.faces == 0)
+    bad("the mesh's size is zero");
+  if (r.options.iterations < 0 || r.options.refinements < 0 || r.options.max_evaluations < 0 ||
+      !std::isfinite(r.options.delta_max) || !std::isfinite(r.options.alpha_deg) ||
+      !std::isfinite(r.options.beta_deg) || !std::isfinite(r.options.w1) ||
+      !std::isfinite(r.options.w2) || !std::isfinite(r.options.search_range))
+    bad("the method parameters are out of range");
+}
+} // namespace
+
 NormalBinRecord ReadNormalBinRecord(const std::string& text, const std::string& key)
 {
   nlohmann::json j = Parse(text);
@@ -191,7 +261,19 @@ NormalBinRecord ReadNormalBinRecord(const std::string& text, const std::string& 
   if (r.layout.centres.empty() || r.bits == 0 || r.bits > r.layout.centres.size() ||
       r.reference.points.size() % 3 != 0)
     throw InputError("the record is inconsistent (bins, bits or reference points)");
+  CheckRecordValues(r);
   return r;
+}
+
+std::string ResignNormalBinRecord(const std::string& text, const std::string& key)
+{
+  nlohmann::json j = Parse(text);
+  if (!j.is_object())
+    throw InputError("the record is not a JSON object");
+  j.erase("mac");
+  const std::string mac = Mac(j.dump(), key);
+  j["mac"] = mac;
+  return j.dump(2) + "\n";
 }
 
 void ReadRecordBins(const std::string& text,

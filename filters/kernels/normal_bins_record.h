@@ -38,6 +38,10 @@ std::string WriteNormalBinRecord(const NormalBinRecord& r, const std::string& ke
 /// (edited, or another key).
 NormalBinRecord ReadNormalBinRecord(const std::string& text, const std::string& key);
 
+/// The record with its MAC recomputed under key (tests and the fuzzer use
+/// it to reach the checks behind the MAC). Throws InputError if not JSON.
+std::string ResignNormalBinRecord(const std::string& text, const std::string& key);
+
 /// Only the candidate bins (centres, radii), without authentication: to
 /// keep a second mark away from another owner's bins.
 void ReadRecordBins(const std::string& text,

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The detection p-value's validation (README "Detection decision"): null
+# trials on every fetched mesh, positives on three meshes no method was
+# tuned on. Writes bench/results/null-trials/<method>/.
+#   bench/null-trials.sh [METHOD...]   (default: all methods)
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+MM=${MESHMARK:-$here/build/bin/meshmark}
+DATA=${MESHMARK_DATA:-$here/data/cache/meshes}
+methods=("$@")
+[ ${#methods[@]} -gt 0 ] || methods=(cho-mean cho-var geodesic-mean geodesic-var normal-bins)
+for m in "${methods[@]}"; do
+  trials=10000
+  case $m in cho-mean) trials=100000 ;; normal-bins) trials=${NORMAL_BINS_TRIALS:-10000} ;; esac
+  "$MM" null-trials --method "$m" --trials "$trials" --mesh-dir "$DATA" \
+    --positive-meshes mushroom.off camel.off elephant.off \
+    --out "$here/bench/results/null-trials/$m"
+done

@@ -1,0 +1,585 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "null_trials.h"
+
+#include "attack_protocol.h"
+#include "benchmark.h"
+#include "detection.h"
+#include "evaluation_error.h"
+#include "keyed_prf.h"
+#include "method_description.h"
+#include "payload_codec.h"
+#include "pipeline.h"
+#include "safe_output.h"
+
+#include "vtkAlgorithm.h"
+#include "vtkMeshMarkErrorObserver.h"
+#include "vtkMeshMarkExtractFilter.h"
+#include "vtkNew.h"
+#include "vtkPolyData.h"
+#include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <dirent.h>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+namespace meshmark
+{
+namespace
+{
+struct Suspect
+{
+  std::string mesh, variant;
+  vtkSmartPointer<vtkPolyData> pd;
+  std::size_t original = 0; // index of its mesh's unmarked copy
+  int record = -1;          // private methods: the record it is read with
+};
+
+struct Record
+{
+  std::string key, payload, path;
+};
+
+struct TrialResult
+{
+  std::size_t trial = 0;
+  std::string mesh, variant, test;
+  double p = 1, p_ecc = -1;
+  int agree = 0;
+  std::string error;
+};
+
+vtkSmartPointer<vtkPolyData> Copy(vtkDataObject* d)
+{
+  auto p = vtkSmartPointer<vtkPolyData>::New();
+  p->DeepCopy(vtkPolyData::SafeDownCast(d));
+  return p;
+}
+
+std::string RandomKey(KeyedStream& ks)
+{
+  std::string key(32, '\0');
+  for (auto& ch : key)
+    ch = static_cast<char>(ks.NextBelow(256));
+  return key;
+}
+
+// Runs one stage on one input; throws with the stage's first error.
+vtkSmartPointer<vtkPolyData> RunStage(vtkAlgorithm* a, vtkPolyData* in)
+{
+  vtkNew<vtkMeshMarkErrorObserver> errors;
+  errors->Watch(a);
+  a->SetInputDataObject(in);
+  a->Update();
+  if (errors->HasError())
+    throw std::runtime_error(errors->GetErrors().front());
+  return Copy(a->GetOutputDataObject(0));
+}
+
+vtkSmartPointer<vtkPolyData> Load(const std::string& path)
+{
+  Pipeline p(ShippedPipeline("info"), { { "input", path } });
+  p.Run(false);
+  return Copy(p.Stage("sanitize")->GetOutputDataObject(0));
+}
+
+std::string TempRecordPath()
+{
+  char tmpl[] = "/tmp/meshmark-null-record-XXXXXX";
+  const int fd = mkstemp(tmpl);
+  if (fd < 0)
+    throw EvaluationError(EvaluationError::Failure, "cannot create a temporary record file");
+  close(fd);
+  return tmpl;
+}
+
+vtkSmartPointer<vtkPolyData> Embed(const MethodDescription& m,
+  vtkPolyData* mesh,
+  const std::string& key,
+  const std::string& payload,
+  std::size_t bits,
+  const std::string& record)
+{
+  std::map<std::string, std::string> p = {
+    { "key", key }, { "payload", payload }, { "bits", std::to_string(bits) }
+  };
+  if (!record.empty())
+    p["record"] = record;
+  auto e = MakeStage(m.EmbedStage(), p);
+  return RunStage(e, mesh);
+}
+
+vtkSmartPointer<vtkPolyData> Attack(const std::string& name,
+  const std::string& level,
+  std::uint64_t seed,
+  vtkPolyData* mesh)
+{
+  const AttackSpec* a = FindAttack(name);
+  auto s = MakeStage(a->stage, AttackParams(*a, level, seed));
+  return RunStage(s, mesh);
+}
+
+struct Extraction
+{
+  double p = 1;
+  int agree = 0;
+  std::string test;
+};
+
+Extraction Extract(const MethodDescription& m,
+  vtkPolyData* suspect,
+  const std::string& key,
+  const std::string& expect,
+  std::size_t bits,
+  bool ecc,
+  const std::string& record)
+{
+  std::map<std::string, std::string> p = { { "key", key },
+    { "bits", std::to_string(m.blind ? bits : 0) },
+    { "ecc", ecc ? "true" : "false" } };
+  if (!expect.empty())
+    p["expected_payload"] = expect;
+  if (!record.empty())
+    p["record"] = record;
+  auto x = MakeStage(m.ExtractStage(), p);
+  RunStage(x, suspect);
+  auto* f = vtkMeshMarkExtractFilter::SafeDownCast(x);
+  return { f->GetPValue(), f->GetAgreeingBits(), f->GetDetectionTest() };
+}
+
+// P[Binomial(n, a) <= c] by summing the terms in log space.
+double BinomialCdf(std::size_t n, double a, std::size_t c)
+{
+  double s = 0;
+  for (std::size_t k = 0; k <= c && k <= n; ++k)
+  {
+    const double lt = std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) +
+                      static_cast<double>(k) * std::log(a) +
+                      static_cast<double>(n - k) * std::log1p(-a);
+    s += std::exp(lt);
+  }
+  return std::min(1.0, s);
+}
+
+// The central 95 % interval of Binomial(n, a) counts.
+std::pair<std::size_t, std::size_t> BinomialInterval(std::size_t n, double a)
+{
+  std::size_t lo = 0, hi = 0;
+  while (lo < n && BinomialCdf(n, a, lo) < 0.025)
+    ++lo;
+  hi = lo;
+  while (hi < n && BinomialCdf(n, a, hi) < 0.975)
+    ++hi;
+  return { lo, hi };
+}
+
+// Kolmogorov's limiting distribution: P[sqrt(n) D > x].
+double KolmogorovQ(double x)
+{
+  if (x < 0.2)
+    return 1;
+  double s = 0;
+  for (int k = 1; k <= 100; ++k)
+    s += (k % 2 ? 2.0 : -2.0) * std::exp(-2.0 * k * k * x * x);
+  return std::clamp(s, 0.0, 1.0);
+}
+
+std::string Num(double v)
+{
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+void Plot(const std::string& script)
+{
+  FILE* g = popen("gnuplot 2>/dev/null", "w");
+  if (!g)
+    return;
+  std::fputs(script.c_str(), g);
+  pclose(g);
+}
+} // namespace
+
+void RunNullTrials(const NullTrialOptions& o)
+{
+  const MethodDescription& method = GetMethod(o.method);
+  const MethodDescription& other =
+    GetMethod(o.method.rfind("cho", 0) == 0 ? "geodesic-var" : "cho-mean");
+  if (o.out.empty())
+    throw EvaluationError(EvaluationError::Usage, "null trials need an output folder");
+  MakeBenchDir(o.out);
+  std::vector<std::string> names = o.meshes;
+  if (names.empty())
+  {
+    DIR* d = opendir(o.mesh_dir.c_str());
+    if (!d)
+      throw EvaluationError(EvaluationError::Input, o.mesh_dir + ": cannot list meshes");
+    while (dirent* e = readdir(d))
+      if (e->d_name[0] != '.')
+        names.push_back(e->d_name);
+    closedir(d);
+    std::sort(names.begin(), names.end());
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto say = [&](const std::string& s)
+  {
+    if (!o.quiet)
+      std::cerr << "null-trials: " << s << "\n";
+  };
+
+  // The pool of suspects, built once (deterministically from the seed).
+  KeyedStream pool(SeedKey(o.seed), "null-trials-pool:" + o.method);
+  std::vector<Suspect> suspects;
+  std::vector<Record> records;
+  std::vector<std::string> skipped;
+  for (const auto& name : names)
+  {
+    vtkSmartPointer<vtkPolyData> mesh;
+    try
+    {
+      mesh = Load(o.mesh_dir + "/" + name);
+    }
+    catch (const std::exception& e)
+    {
+      skipped.push_back(name + ": " + e.what());
+      continue;
+    }
+    const std::size_t first = suspects.size();
+    try
+    {
+      std::vector<Suspect> mine;
+      mine.push_back({ name, "unmarked", mesh, first, -1 });
+      const std::pair<const char*, const char*> attacks[] = {
+        { "noise", "0.30" }, { "smooth", "10" }, { "quantize", "9" }, { "simplify", "50" }
+      };
+      for (const auto& [a, l] : attacks)
+        mine.push_back({ name,
+          std::string(a) + ":" + l,
+          Attack(a, l, pool.NextU64() % 1000000, mesh),
+          first,
+          -1 });
+      // Marked copies: another key; (private) our record's key with its
+      // own payload; another method.
+      const std::string k1 = RandomKey(pool);
+      const std::string p1 = BitsToHex(pool.Bits(o.bits));
+      int rec = -1;
+      if (!method.blind)
+      {
+        Record r{ RandomKey(pool), BitsToHex(pool.Bits(o.bits)), TempRecordPath() };
+        auto marked = Embed(method, mesh, r.key, r.payload, o.bits, r.path);
+        records.push_back(r);
+        rec = static_cast<int>(records.size() - 1);
+        mine.push_back({ name, "marked-same-key-other-payload", marked, first, rec });
+        const std::string tmp = TempRecordPath();
+        mine.push_back(
+          { name, "marked-other-key", Embed(method, mesh, k1, p1, o.bits, tmp), first, rec });
+        std::remove(tmp.c_str());
+        for (auto& s : mine)
+          s.record = rec;
+      }
+      else
+        mine.push_back(
+          { name, "marked-other-key", Embed(method, mesh, k1, p1, o.bits, ""), first, -1 });
+      mine.push_back({ name,
+        "marked-" + other.name,
+        Embed(other, mesh, RandomKey(pool), BitsToHex(pool.Bits(64)), 64, ""),
+        first,
+        rec });
+      suspects.insert(suspects.end(), mine.begin(), mine.end());
+      say(name + ": " + std::to_string(mine.size()) + " suspects");
+    }
+    catch (const std::exception& e)
+    {
+      suspects.resize(first);
+      skipped.push_back(name + ": " + e.what());
+    }
+  }
+  if (suspects.empty())
+    throw EvaluationError(EvaluationError::Input, "no mesh could be used for null trials");
+
+  // The trials, in parallel; each result depends on its number only.
+  const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  vtkSMPTools::Initialize(1);
+  std::vector<TrialResult> results(o.trials);
+  std::atomic<std::size_t> next{ 0 }, done{ 0 };
+  std::mutex outMutex;
+  auto worker = [&]()
+  {
+    // A thread reads its own copies: VTK's pipeline writes into its inputs.
+    std::vector<vtkSmartPointer<vtkPolyData>> mine;
+    for (const auto& s : suspects)
+      mine.push_back(Copy(s.pd));
+    for (std::size_t t; (t = next++) < o.trials;)
+    {
+      TrialResult r;
+      r.trial = t;
+      KeyedStream ks(SeedKey(o.seed), "null-trial:" + o.method + ":" + std::to_string(t));
+      const std::size_t si = static_cast<std::size_t>(ks.NextBelow(suspects.size()));
+      const Suspect& s = suspects[si];
+      r.mesh = s.mesh;
+      r.variant = s.variant;
+      std::string key = RandomKey(ks);
+      const std::string expect = BitsToHex(ks.Bits(o.bits));
+      const bool sameKey = method.blind && ks.NextBelow(8) == 0;
+      const bool alsoEcc = method.blind && ks.NextBelow(4) == 0;
+      try
+      {
+        vtkPolyData* suspect = mine[si];
+        vtkSmartPointer<vtkPolyData> own;
+        std::string record;
+        if (!method.blind)
+        {
+          key = records[static_cast<std::size_t>(s.record)].key;
+          record = records[static_cast<std::size_t>(s.record)].path;
+        }
+        if (sameKey)
+        {
+          // Marked under this very key, with another payload.
+          own = Embed(method, mine[s.original], key, BitsToHex(ks.Bits(o.bits)), o.bits, "");
+          suspect = own;
+          r.variant = "marked-same-key-other-payload";
+        }
+        const Extraction x = Extract(method, suspect, key, expect, o.bits, false, record);
+        r.p = x.p;
+        r.agree = x.agree;
+        r.test = x.test;
+        if (alsoEcc)
+          r.p_ecc = Extract(method, suspect, key, "", 172, true, record).p;
+      }
+      catch (const std::exception& e)
+      {
+        r.error = e.what();
+      }
+      results[t] = r;
+      const std::size_t n = ++done;
+      if (!o.quiet && (n % 1000 == 0 || n == o.trials))
+      {
+        std::lock_guard<std::mutex> lock(outMutex);
+        const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::cerr << "null-trials: " << n << "/" << o.trials << " trials, " << Num(secs) << " s\n";
+      }
+    }
+  };
+  std::vector<std::thread> pool_threads;
+  for (int j = 0; j < jobs; ++j)
+    pool_threads.emplace_back(worker);
+  for (auto& th : pool_threads)
+    th.join();
+
+  // Positive trials: marked copies after each protocol attack.
+  struct Positive
+  {
+    std::string mesh, attack;
+    double p = 1;
+    std::string error;
+  };
+  std::vector<Positive> positives;
+  for (const auto& name : o.positive_meshes)
+  {
+    KeyedStream ks(SeedKey(o.seed), "positive:" + o.method + ":" + name);
+    const std::string key = RandomKey(ks);
+    const std::string payload = BitsToHex(ks.Bits(o.bits));
+    std::string record = method.blind ? "" : TempRecordPath();
+    try
+    {
+      auto mesh = Load(o.mesh_dir + "/" + name);
+      auto marked = Embed(method, mesh, key, payload, o.bits, record);
+      positives.push_back(
+        { name, "none", Extract(method, marked, key, payload, o.bits, false, record).p, "" });
+      for (const auto& a : AttackTable())
+        for (const auto& level : ProtocolLevels(a))
+        {
+          Positive pos{ name, std::string(a.name) + (level.empty() ? "" : ":" + level), 1, "" };
+          try
+          {
+            auto attacked = Attack(a.name, level, ks.NextU64() % 1000000, marked);
+            pos.p = Extract(method, attacked, key, payload, o.bits, false, record).p;
+          }
+          catch (const std::exception& e)
+          {
+            pos.error = e.what();
+          }
+          positives.push_back(pos);
+        }
+      say("positives on " + name + " done");
+    }
+    catch (const std::exception& e)
+    {
+      positives.push_back({ name, "embedding", 1, e.what() });
+    }
+    if (!record.empty())
+      std::remove(record.c_str());
+  }
+  for (const auto& r : records)
+    std::remove(r.path.c_str());
+
+  // Statistics.
+  std::vector<double> ps, eccs;
+  std::size_t errors = 0;
+  std::ostringstream csv;
+  csv << "trial,mesh,variant,p_value,agreeing_bits,p_value_ecc,error\n";
+  for (const auto& r : results)
+  {
+    csv << r.trial << "," << r.mesh << "," << r.variant << "," << Num(r.p) << "," << r.agree << ","
+        << (r.p_ecc >= 0 ? Num(r.p_ecc) : "") << ",\"" << r.error << "\"\n";
+    if (!r.error.empty())
+    {
+      ++errors;
+      continue;
+    }
+    ps.push_back(r.p);
+    if (r.p_ecc >= 0)
+      eccs.push_back(r.p_ecc);
+  }
+  WriteFileAtomically(o.out + "/null.csv", csv.str());
+  std::sort(ps.begin(), ps.end());
+  const std::size_t n = ps.size();
+  double D = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    D = std::max({ D,
+      std::fabs(static_cast<double>(i + 1) / n - ps[i]),
+      std::fabs(ps[i] - static_cast<double>(i) / n) });
+  const double ksP = n ? KolmogorovQ(std::sqrt(static_cast<double>(n)) * D) : 1;
+  nlohmann::json summary = { { "method", o.method },
+    { "bits", o.bits },
+    { "trials", o.trials },
+    { "errors", errors },
+    { "meshes", names },
+    { "skipped", skipped },
+    { "ks_statistic", D },
+    { "ks_p_value", ksP },
+    { "schema_version", 1 } };
+  nlohmann::json rates = nlohmann::json::array();
+  std::ostringstream md;
+  md << "# Null trials: " << o.method << "\n\n"
+     << n << " null trials (" << errors << " failed), " << o.bits << " bits, seed " << o.seed
+     << "; suspects: every usable mesh of " << o.mesh_dir
+     << " unmarked, attacked (noise 0.3 %, 10 smoothing iterations, 9-bit quantization, QEM 50 %), "
+        "marked under another key, under the same key with another payload, and by "
+     << other.name << ". Each trial draws a suspect, a key and a payload.\n\n"
+     << "Kolmogorov-Smirnov against the uniform distribution: D = " << Num(D)
+     << ", p = " << Num(ksP)
+     << ".\n\n| nominal rate | measured alarms | measured rate | 95 % interval of the nominal "
+        "count | within |\n|---|---|---|---|---|\n";
+  for (double a : { 1e-2, 1e-3, 1e-4 })
+  {
+    if (a * static_cast<double>(n) < 3)
+      continue;
+    const std::size_t c =
+      static_cast<std::size_t>(std::upper_bound(ps.begin(), ps.end(), a) - ps.begin());
+    const auto [lo, hi] = BinomialInterval(n, a);
+    const bool within = c >= lo && c <= hi;
+    rates.push_back({ { "nominal", a },
+      { "alarms", c },
+      { "rate", n ? double(c) / n : 0 },
+      { "interval", { lo, hi } },
+      { "within", within } });
+    md << "| " << Num(a) << " | " << c << " | " << Num(n ? double(c) / n : 0) << " | [" << lo
+       << ", " << hi << "] | " << (within ? "yes" : "**no**") << " |\n";
+  }
+  summary["rates"] = rates;
+  std::sort(eccs.begin(), eccs.end());
+  if (!eccs.empty())
+  {
+    nlohmann::json er = nlohmann::json::array();
+    md << "\nError-correction test (no expected payload; 172 raw bits, 64-bit payload), "
+       << eccs.size()
+       << " of the trials: conservative by construction (a union bound over our "
+          "codewords), so at most the nominal rate.\n\n| nominal rate | alarms | "
+          "measured rate |\n|---|---|---|\n";
+    for (double a : { 1e-2, 1e-3, 1e-4 })
+    {
+      const std::size_t c =
+        static_cast<std::size_t>(std::upper_bound(eccs.begin(), eccs.end(), a) - eccs.begin());
+      er.push_back({ { "nominal", a }, { "alarms", c }, { "rate", double(c) / eccs.size() } });
+      md << "| " << Num(a) << " | " << c << " | " << Num(double(c) / eccs.size()) << " |\n";
+    }
+    summary["error_correction_rates"] = er;
+  }
+  // Positives: detection at the default false alarm, per attack.
+  std::ostringstream pcsv;
+  pcsv << "mesh,attack,p_value,detected,error\n";
+  std::map<std::string, std::pair<int, int>> byAttack; // detected, trials
+  std::vector<std::string> order;
+  std::vector<double> pp;
+  for (const auto& pos : positives)
+  {
+    const bool det = pos.error.empty() && pos.p <= kDefaultFalseAlarm;
+    pcsv << pos.mesh << "," << pos.attack << "," << Num(pos.p) << "," << det << ",\"" << pos.error
+         << "\"\n";
+    if (!pos.error.empty())
+      continue;
+    if (!byAttack.count(pos.attack))
+      order.push_back(pos.attack);
+    byAttack[pos.attack].first += det;
+    byAttack[pos.attack].second += 1;
+    pp.push_back(pos.p);
+  }
+  WriteFileAtomically(o.out + "/positive.csv", pcsv.str());
+  if (!positives.empty())
+  {
+    nlohmann::json pj = nlohmann::json::array();
+    md << "\nDetection at the default false alarm (" << Num(kDefaultFalseAlarm)
+       << ") of marked copies of " << o.positive_meshes.size()
+       << " meshes after each protocol attack (default strength):\n\n| attack | detected | "
+          "trials |\n|---|---|---|\n";
+    for (const auto& a : order)
+    {
+      const auto [d, t] = byAttack[a];
+      pj.push_back({ { "attack", a }, { "detected", d }, { "trials", t } });
+      md << "| " << a << " | " << d << " | " << t << " |\n";
+    }
+    summary["positives"] = pj;
+  }
+  // ROC: the false-alarm and detection rates at each threshold.
+  std::sort(pp.begin(), pp.end());
+  std::ostringstream roc;
+  nlohmann::json rocj = nlohmann::json::array();
+  for (double e = -12; e <= 0; e += 0.25)
+  {
+    const double a = std::pow(10.0, e);
+    const double fpr = n ? double(std::upper_bound(ps.begin(), ps.end(), a) - ps.begin()) / n : 0;
+    const double tpr =
+      pp.empty() ? 0 : double(std::upper_bound(pp.begin(), pp.end(), a) - pp.begin()) / pp.size();
+    roc << a << " " << fpr << " " << tpr << "\n";
+    rocj.push_back({ { "threshold", a }, { "false_alarm_rate", fpr }, { "detection_rate", tpr } });
+  }
+  summary["roc"] = rocj;
+  WriteFileAtomically(o.out + "/roc.dat", roc.str());
+  std::ostringstream qq;
+  for (std::size_t i = 0; i < n; ++i)
+    if (i < 2000 || i % 50 == 0)
+      qq << (i + 0.5) / n << " " << std::max(ps[i], 1e-300) << "\n";
+  WriteFileAtomically(o.out + "/qq.dat", qq.str());
+  const double floor = n >= 100000 ? 1e-5 : 1e-4;
+  Plot("set terminal pngcairo size 800,600\nset output '" + o.out +
+       "/qq.png'\nset logscale xy\nset xrange [" + Num(floor) + ":1]\nset yrange [" + Num(floor) +
+       ":1]\nset xlabel 'expected p (uniform)'\nset ylabel 'measured p'\nset key left top\nset "
+       "title 'Null p-values, " +
+       o.method + " (" + std::to_string(n) + " trials)'\nplot '" + o.out +
+       "/qq.dat' using 1:2 with points pt 7 ps 0.4 title 'null trials', x with lines title "
+       "'uniform'\n");
+  Plot("set terminal pngcairo size 800,600\nset output '" + o.out +
+       "/roc.png'\nset logscale x\nset xrange [1e-5:1]\nset yrange [0:1.02]\nset xlabel 'false "
+       "alarm rate (null trials)'\nset ylabel 'detection rate (marked, attacked)'\nset key right "
+       "bottom\nset title 'ROC, " +
+       o.method + "'\nplot '" + o.out + "/roc.dat' using 2:3 with linespoints title 'measured', '" +
+       o.out + "/roc.dat' using 1:1 with lines title 'nominal false alarm' \n");
+  md << "\nPictures: qq.png (tail QQ plot), roc.png. Data: null.csv, positive.csv, summary.json.\n";
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary["seconds"] = secs;
+  md << "\nRun time " << Num(secs) << " s with " << jobs << " jobs.\n";
+  WriteFileAtomically(o.out + "/report.md", md.str());
+  WriteFileAtomically(o.out + "/summary.json", summary.dump(2) + "\n");
+}
+} // namespace meshmark

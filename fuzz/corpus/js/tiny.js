@@ -1,0 +1,1 @@
+exports.positions=[[0,0,0],[1,0,0],[0,1,0]];exports.cells=[[0,1,2]];
