@@ -17,7 +17,7 @@ gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60)
 # MeshMark's own file parsers against VTK's readers (the reference here only).
 add_executable(test_readers test_readers.cpp test_support.cpp)
 target_link_libraries(test_readers PRIVATE meshmark_kernels MeshMark::IO MeshMark::Core
-  VTK::CommonCore VTK::CommonDataModel VTK::IOPLY VTK::IOLegacy VTK::IOGeometry GTest::gtest_main)
+  VTK::CommonCore VTK::CommonDataModel VTK::IOPLY VTK::IOLegacy VTK::IOGeometry VTK::IOXML GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_readers MODULES MeshMark::IO MeshMark::Core
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 gtest_discover_tests(test_readers DISCOVERY_TIMEOUT 60

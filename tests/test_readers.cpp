@@ -23,6 +23,7 @@
 #include "vtkSTLReader.h"
 #include "vtkSTLWriter.h"
 #include "vtkStringArray.h"
+#include "vtkXMLPolyDataWriter.h"
 
 #include <gtest/gtest.h>
 
@@ -215,4 +216,57 @@ TEST(OwnReaders, StlGivesVtksMergedPoints)
     if (binary)
       EXPECT_THROW(ParseStl(bytes.substr(0, bytes.size() - 1), path, {}), InputError);
   }
+}
+
+TEST(OwnReaders, VtpPrePassAcceptsEveryLayoutVtkWrites)
+{
+  auto cow = DecoratedCow(false);
+  int layouts = 0;
+  for (int mode = 0; mode < 4; ++mode)
+    for (int compressor = 0; compressor < 3; ++compressor)
+      for (bool wide : { false, true })
+      {
+        vtkNew<vtkXMLPolyDataWriter> w;
+        w->SetInputData(cow);
+        w->WriteToOutputStringOn();
+        if (mode == 0)
+          w->SetDataModeToAscii();
+        else if (mode == 1)
+          w->SetDataModeToBinary();
+        else
+        {
+          w->SetDataModeToAppended();
+          w->SetEncodeAppendedData(mode == 3);
+        }
+        if (compressor == 0)
+          w->SetCompressorTypeToNone();
+        else if (compressor == 1)
+          w->SetCompressorTypeToZLib();
+        else
+          w->SetCompressorTypeToLZ4();
+        w->SetHeaderTypeToUInt32();
+        if (wide)
+          w->SetHeaderTypeToUInt64();
+        ASSERT_TRUE(w->Write());
+        const std::string bytes = w->GetOutputString();
+        EXPECT_NO_THROW(CheckVtp(bytes, "cow.vtp", {}))
+          << "mode " << mode << " compressor " << compressor << " wide " << wide;
+        ++layouts;
+        // A block count or size blown up in the first header is refused.
+        if (mode == 2 && compressor == 1)
+        {
+          std::string bad = bytes;
+          const std::size_t at = bad.find('_', bad.find("<AppendedData")) + 1;
+          bad[at + 3] = '\x7f';
+          EXPECT_THROW(CheckVtp(bad, "cow.vtp", {}), InputError);
+        }
+      }
+  EXPECT_EQ(layouts, 24);
+  ReadLimits small;
+  small.max_vertices = 100;
+  vtkNew<vtkXMLPolyDataWriter> w;
+  w->SetInputData(cow);
+  w->WriteToOutputStringOn();
+  w->Write();
+  EXPECT_THROW(CheckVtp(w->GetOutputString(), "cow.vtp", small), InputError);
 }

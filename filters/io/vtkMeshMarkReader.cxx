@@ -290,8 +290,9 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
       pd = ToPolyData(meshmark::ParseStl(bytes, name, limits));
     else if (fmt == "vtp")
     {
-      // VTK's XML parser recurses once per nesting level.
-      meshmark::CheckXmlDepth(bytes, name);
+      // VTK's XML reader recurses once per nesting level, and allocates
+      // what the file's counts and data headers say.
+      meshmark::CheckVtp(bytes, name, limits);
       vtkNew<vtkXMLPolyDataReader> r;
       r->ReadFromInputStringOn();
       r->SetInputString(bytes);

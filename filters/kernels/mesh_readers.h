@@ -85,4 +85,11 @@ void CheckObj(const std::string& bytes, const std::string& name, const ReadLimit
 /// Checks that the XML part of a .vtp file (before its appended data) nests
 /// elements at most max_depth deep; VTK's XML parser recurses per level.
 void CheckXmlDepth(const std::string& bytes, const std::string& name, int max_depth = 64);
+
+/// Checks a .vtp file before VTK's XML reader sees it, which trusts what
+/// the file says and allocates by it: the nesting depth; the Piece counts
+/// against the limits; and for every binary DataArray (inline base64, or
+/// appended raw or base64), its size header, or with a compressor its
+/// block header, against the bytes the file holds and the limits.
+void CheckVtp(const std::string& bytes, const std::string& name, const ReadLimits& limits);
 } // namespace meshmark
