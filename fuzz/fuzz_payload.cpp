@@ -5,6 +5,7 @@
 #include "fuzz_common.h"
 #include "payload_codec.h"
 
+#include <cctype>
 #include <cstring>
 #include <vector>
 
@@ -17,7 +18,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try
   {
     const meshmark::Bits b = meshmark::ParseHexBits(text, nbits);
-    if (b.size() != nbits || meshmark::BitsToHex(b) != text)
+    std::string lower = text;
+    for (char& ch : lower)
+      ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (b.size() != nbits || meshmark::BitsToHex(b) != lower)
       std::abort();
   }
   MESHMARK_FUZZ_EXPECTED_ERRORS

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -21,6 +22,13 @@ std::string Quote(std::string_view s)
     if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126)
       c = '?';
   return "'" + out + (s.size() > 40 ? "...'" : "'");
+}
+
+std::string Num(double v)
+{
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  return buf;
 }
 
 // --- Scalar types shared by PLY and legacy VTK -------------------------------
@@ -522,8 +530,8 @@ MeshData ParsePly(const std::string& bytes, const std::string& name, const ReadL
       if (!(n >= 0) || n != std::floor(n))
         c.Fail("bad list length in element '" + e.name + "'");
       if (n > static_cast<double>(c.Left() / min))
-        c.Fail("truncated: a list of " + std::to_string(static_cast<std::uint64_t>(n)) +
-               " values in element '" + e.name + "' runs past the end of the file");
+        c.Fail("truncated: a list of " + Num(n) + " values in element '" + e.name +
+               "' runs past the end of the file");
       auto& l = lists[k];
       l.resize(static_cast<std::size_t>(n));
       for (auto& v : l)
@@ -782,7 +790,9 @@ private:
     for (std::size_t cidx = 0; cidx < a; ++cidx)
     {
       const double n = Value(Scalar::I32, "cell size");
-      if (!(n >= 0) || n != std::floor(n) || used + 1 + static_cast<std::uint64_t>(n) > b)
+      // Compared as doubles first: a cast of a huge value is undefined.
+      if (!(n >= 0) || n != std::floor(n) || n > static_cast<double>(b) ||
+          used + 1 + static_cast<std::uint64_t>(n) > b)
         C.Fail(key + ": cell " + std::to_string(cidx) + " does not fit the declared size " +
                std::to_string(b));
       used += 1 + static_cast<std::uint64_t>(n);
