@@ -20,6 +20,19 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# The whole project under AddressSanitizer and UBSan (scripts/asan.sh);
+# with clang it also builds the pipeline fuzz target (fuzz/fuzz_pipeline.cpp).
+option(MESHMARK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(MESHMARK_SANITIZE)
+  set(MESHMARK_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_compile_options(${MESHMARK_SANITIZER_FLAGS})
+  add_link_options(${MESHMARK_SANITIZER_FLAGS})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
+endif()
+
 option(MESHMARK_BUILD_TESTS "Build the tests" ON)
 option(MESHMARK_BUILD_BENCHMARKS "Build the speed benchmarks" ON)
 
@@ -81,4 +94,11 @@ if(MESHMARK_BUILD_TESTS)
 endif()
 if(MESHMARK_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(MESHMARK_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # The pipeline description, fuzzed through the same builder the command uses.
+  add_executable(fuzz_pipeline fuzz/fuzz_pipeline.cpp)
+  target_link_libraries(fuzz_pipeline PRIVATE meshmark_pipelines)
+  target_link_options(fuzz_pipeline PRIVATE -fsanitize=fuzzer)
+  vtk_module_autoinit(TARGETS fuzz_pipeline MODULES ${MESHMARK_VTK_MODULES})
 endif()

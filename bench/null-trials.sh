@@ -11,8 +11,8 @@ DATA=${MESHMARK_DATA:-$here/data/cache/meshes}
 methods=("$@")
 [ ${#methods[@]} -gt 0 ] || methods=(cho-mean cho-var geodesic-mean geodesic-var normal-bins)
 for m in "${methods[@]}"; do
-  trials=10000
-  case $m in cho-mean) trials=100000 ;; normal-bins) trials=${NORMAL_BINS_TRIALS:-10000} ;; esac
+  trials=${TRIALS:-10000}
+  [ $m = cho-mean ] && trials=${TRIALS:-100000}
   "$MM" null-trials --method "$m" --trials "$trials" --mesh-dir "$DATA" \
     --positive-meshes mushroom.off camel.off elephant.off \
     --out "$here/bench/results/null-trials/$m"

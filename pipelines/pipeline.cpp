@@ -11,6 +11,7 @@
 #include "vtkCallbackCommand.h"
 #include "vtkDataArray.h"
 #include "vtkMeshMarkErrorObserver.h"
+#include "vtkMeshMarkMethodFilter.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
@@ -491,7 +492,15 @@ void Pipeline::Run(bool progress)
         continue;
       n.algo->Update();
       if (const Impl::Node* bad = firstError())
-        throw RunError(bad->failure, bad->errors->GetErrors().front());
+      {
+        // A method stage knows whether its key, record or output failed.
+        RunError::Kind kind = bad->failure;
+        if (auto* m = vtkMeshMarkMethodFilter::SafeDownCast(bad->algo))
+          kind = m->GetFailureKind() == 3   ? RunError::Input
+                 : m->GetFailureKind() == 4 ? RunError::Output
+                                            : kind;
+        throw RunError(kind, bad->errors->GetErrors().front());
+      }
       // A non-finite point is a failed computation: never written.
       if (!isWriter)
         for (int port = 0; port < n.algo->GetNumberOfOutputPorts(); ++port)

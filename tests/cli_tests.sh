@@ -114,12 +114,12 @@ case_output_is_not_input() {
 }
 
 case_outputs_complete_or_absent() {
-  local E="$MM embed --method cho-mean --key-file $WORK/key --message safe -q"
+  local E="$MM embed --key-file $WORK/key --message safe -q" C="--method cho-mean"
   # A file-size limit (SIGXFSZ ignored by meshmark) stands for a full disk:
   # exit 4, the previous file untouched, no temporary file left.
   for ext in vtp ply obj stl off vtk; do
     printf 'previous good file\n' >"$WORK/prev.$ext"
-    ( ulimit -f 20; $E -i "$DATA/armadillo.off" -o "$WORK/prev.$ext" ) >"$WORK/out" 2>"$WORK/err"
+    ( ulimit -f 20; $E $C -i "$DATA/armadillo.off" -o "$WORK/prev.$ext" ) >"$WORK/out" 2>"$WORK/err"
     local rc=$?
     [ $rc = 4 ] || fail ".$ext: exit $rc on a full disk (want 4): $(cat "$WORK/err")"
     grep -q "file size limit" "$WORK/err" || fail ".$ext: message $(cat "$WORK/err")"
@@ -131,17 +131,24 @@ case_outputs_complete_or_absent() {
   ln -s v.off "$WORK/link.off"
   ln "$WORK/v.off" "$WORK/hard.off"
   expect_exit 2 $MM extract --method cho-mean --key-file "$WORK/key" -i "$WORK/v.off" --inspect "$WORK/v.off"
-  expect_exit 2 $E -i "$WORK/v.off" -o "$WORK/m.vtp" --inspect "$WORK/./m.vtp"
+  expect_exit 2 $E $C -i "$WORK/v.off" -o "$WORK/m.vtp" --inspect "$WORK/./m.vtp"
   expect_exit 2 $E --method normal-bins -i "$WORK/v.off" -o "$WORK/r.vtp" --record "$WORK/./r.vtp"
-  expect_exit 2 $E -i "$WORK/v.off" -o "$WORK/link.off"
-  expect_exit 2 $E -i "$WORK/v.off" -o "$WORK/hard.off"
-  expect_exit 2 $E -i "$WORK/v.off" -o "$WORK/m.vtp" --key-file "$WORK/m.vtp"
+  grep -q "record must name a file of its own" "$WORK/err" || fail "record = output: $(cat "$WORK/err")"
+  expect_exit 2 $E $C -i "$WORK/v.off" -o "$WORK/link.off"
+  expect_exit 2 $E $C -i "$WORK/v.off" -o "$WORK/hard.off"
+  cp "$WORK/key" "$WORK/key.off"
+  expect_exit 2 $MM embed $C --key-file "$WORK/key.off" --message safe -q -i "$WORK/v.off" -o "$WORK/key.off"
+  grep -q "refusing to overwrite" "$WORK/err" || fail "output over the key file: $(cat "$WORK/err")"
+  cmp -s "$WORK/key" "$WORK/key.off" || fail "the key file was overwritten"
   expect_exit 2 $MM run "$SRC/../pipelines/embed.json" --key-file "$WORK/key" --set input="$WORK/v.off" \
     --set output="$WORK/../$(basename "$WORK")/v.off" --set method=cho-mean --set payload=00000000000000ff
   grep -q "refusing to overwrite" "$WORK/err" || fail "run over its input: $(cat "$WORK/err")"
   cmp -s "$WORK/v.off" "$DATA/cow.off" || fail "an input was modified"
+  # An owner's record that cannot be written is an output failure (4).
+  expect_exit 4 $E --method normal-bins -i "$WORK/v.off" -o "$WORK/r.vtp" --record "$WORK/no/dir/r.json"
+  [ ! -e "$WORK/r.vtp" ] || fail "a failed record left the marked copy"
   # A failed --inspect leaves no -o either.
-  expect_exit 4 $E -i "$WORK/v.off" -o "$WORK/o.vtp" --inspect "$WORK/no/dir/i.vtp"
+  expect_exit 4 $E $C -i "$WORK/v.off" -o "$WORK/o.vtp" --inspect "$WORK/no/dir/i.vtp"
   [ ! -e "$WORK/o.vtp" ] || fail "a failed run left its other output"
   # A stale temporary file of a dead owner on this host is removed; that of
   # a live one stays.
@@ -150,7 +157,7 @@ case_outputs_complete_or_absent() {
   : >"$WORK/.m.vtp.mmtmp-$host-$boot-$dead-0"
   : >"$WORK/.m.vtp.mmtmp-$host-$boot-$$-0"
   : >"$WORK/.m.vtp.mmtmp-$host-000000000000-$$-1"
-  expect_exit 0 $E -i "$WORK/v.off" -o "$WORK/m.vtp"
+  expect_exit 0 $E $C -i "$WORK/v.off" -o "$WORK/m.vtp"
   [ ! -e "$WORK/.m.vtp.mmtmp-$host-$boot-$dead-0" ] || fail "a dead owner's temporary file stayed"
   [ ! -e "$WORK/.m.vtp.mmtmp-$host-000000000000-$$-1" ] || fail "a temporary file from before boot stayed"
   [ -e "$WORK/.m.vtp.mmtmp-$host-$boot-$$-0" ] || fail "a live owner's temporary file was removed"
@@ -158,12 +165,12 @@ case_outputs_complete_or_absent() {
   # SIGTERM, SIGINT and kill -9 at seeded random moments: the output is the
   # old file or the complete new one; signals leave no temporary file, and
   # the next run removes what kill -9 left.
-  $E -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/ref.vtp" --inspect "$WORK/refi.vtk" 2>/dev/null || fail "reference run"
+  $E $C -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/ref.vtp" --inspect "$WORK/refi.vtk" 2>/dev/null || fail "reference run"
   RANDOM=20261215
   local sig
   for sig in TERM INT KILL TERM INT KILL KILL KILL; do
     printf 'old\n' >"$WORK/k.vtp"
-    $E -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/k.vtp" --inspect "$WORK/ki.vtk" 2>/dev/null &
+    $E $C -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/k.vtp" --inspect "$WORK/ki.vtk" 2>/dev/null &
     local pid=$!
     sleep "0.$((RANDOM % 10))$((RANDOM % 10))"
     kill -$sig $pid 2>/dev/null
@@ -172,7 +179,7 @@ case_outputs_complete_or_absent() {
       fail "after SIG$sig the output is neither the old file nor the complete new one"
     fi
     if [ $sig != KILL ] && ls -A "$WORK" | grep -q mmtmp; then fail "SIG$sig left a temporary file"; fi
-    $E -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/k.vtp" --inspect "$WORK/ki.vtk" 2>/dev/null || fail "rerun"
+    $E $C -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/k.vtp" --inspect "$WORK/ki.vtk" 2>/dev/null || fail "rerun"
     ls -A "$WORK" | grep -q mmtmp && fail "a temporary file left by SIG$sig survived the next run"
     cmp -s "$WORK/k.vtp" "$WORK/ref.vtp" || fail "the rerun differs from the reference"
   done

@@ -50,8 +50,8 @@ std::string ResolveKey(const std::string& keyFile, const std::string& keyOption)
 void CheckOutputIsNotInput(const std::string& input, const std::string& output)
 {
   if (SameFile(input, output))
-    throw CliError(
-      kExitUsage, "the output " + output + " is the input file: refusing to overwrite it");
+    throw CliError(kExitUsage,
+      "the output " + output + " is the input file " + input + ": refusing to overwrite it");
 }
 
 void CheckOutputExtension(const std::string& output)

@@ -375,10 +375,14 @@ int CmdEmbed(const Common& o,
   Setup(o);
   CheckOutputExtension(o.output);
   CheckOutputIsNotInput(o.input, o.output);
+  if (!o.keyFile.empty())
+    CheckOutputIsNotInput(o.keyFile, o.output);
   if (!o.inspect.empty())
   {
     CheckOutputExtension(o.inspect);
     CheckOutputIsNotInput(o.input, o.inspect);
+    if (!o.keyFile.empty())
+      CheckOutputIsNotInput(o.keyFile, o.inspect);
     if (SameFile(o.inspect, o.output))
       throw CliError(kExitUsage, "--inspect and --output name the same file");
   }
@@ -406,6 +410,8 @@ int CmdEmbed(const Common& o,
   {
     const std::string record = m.Value("record");
     CheckOutputIsNotInput(o.input, record);
+    if (!o.keyFile.empty())
+      CheckOutputIsNotInput(o.keyFile, record);
     if (SameFile(record, o.output) || (!o.inspect.empty() && SameFile(record, o.inspect)))
       throw CliError(kExitUsage, "--record must name a file of its own");
   }
@@ -518,7 +524,11 @@ int CmdExtract(const Common& o,
   if (!falseAlarm.empty())
     v["false_alarm"] = falseAlarm;
   if (!o.inspect.empty())
+  {
     v["inspect"] = o.inspect;
+    if (!o.keyFile.empty())
+      CheckOutputIsNotInput(o.keyFile, o.inspect);
+  }
   Pipeline p = Build("extract", v);
   RunPipeline(p, o);
   auto* x = vtkMeshMarkExtractFilter::SafeDownCast(p.Stage("extract"));

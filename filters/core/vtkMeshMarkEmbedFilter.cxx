@@ -40,6 +40,7 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
   vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
   vtkPolyData* output = vtkPolyData::GetData(outVec, 0);
   vtkPolyData* diag = vtkPolyData::GetData(outVec, 1);
+  this->FailureKind = 0;
   meshmark::TriMesh mesh;
   const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
   if (!why.empty())
@@ -62,6 +63,7 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
   }
   catch (const std::exception& e)
   {
+    this->FailureKind = FailureKindOf(e);
     vtkErrorMacro(<< this->GetMethodName() << ": " << e.what());
     return 0;
   }

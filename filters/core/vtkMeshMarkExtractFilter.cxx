@@ -44,6 +44,7 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   this->Detected = false;
   this->DetectionTest = "none";
   this->AgreeingBits = 0;
+  this->FailureKind = 0;
   meshmark::TriMesh mesh;
   const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
   if (!why.empty())
@@ -84,6 +85,7 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   }
   catch (const std::exception& e)
   {
+    this->FailureKind = FailureKindOf(e);
     vtkErrorMacro(<< this->GetMethodName() << ": " << e.what());
     return 0;
   }

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkMethodFilter.h"
 
+#include "mesh_types.h"
+#include "safe_output.h"
+
 #include "method_description.h"
 #include "stage_key.h"
 
@@ -52,4 +55,13 @@ void vtkMeshMarkMethodFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ErrorCorrection: " << this->ErrorCorrection << "\n";
   os << indent << "Strength: " << this->Strength << " (0: the method's default)\n";
   os << indent << "StrengthUsed: " << this->StrengthUsed << "\n";
+}
+
+int vtkMeshMarkMethodFilter::FailureKindOf(const std::exception& e)
+{
+  if (dynamic_cast<const meshmark::OutputError*>(&e))
+    return 4;
+  if (dynamic_cast<const meshmark::InputError*>(&e))
+    return 3;
+  return 0;
 }

@@ -8,6 +8,8 @@
  */
 #pragma once
 
+#include <exception>
+
 #include "MeshMarkCoreModule.h"
 #include "vtkPolyDataAlgorithm.h"
 
@@ -49,12 +51,21 @@ public:
   /// The strength the last run used.
   vtkGetMacro(StrengthUsed, double);
 
+  /// Why the last run failed: 0 (it did not, or a computation failed), 3
+  /// (bad input: a key or record that cannot be read or trusted) or 4 (an
+  /// output, the owner's record, could not be written). The command's exit
+  /// codes.
+  vtkGetMacro(FailureKind, int);
+
   /// Method name as the command line spells it ("cho-mean", ...): the
   /// key of its description (method_description.h).
   virtual const char* GetMethodName() = 0;
 
 protected:
   vtkMeshMarkMethodFilter();
+  int FailureKind = 0;
+  /// The failure kind of an exception (InputError 3, OutputError 4, else 0).
+  static int FailureKindOf(const std::exception& e);
   ~vtkMeshMarkMethodFilter() override;
 
   /// Sets Strength to the method's default strength (from a constructor,
