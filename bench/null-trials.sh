@@ -16,4 +16,5 @@ for m in "${methods[@]}"; do
   "$MM" null-trials --method "$m" --trials "$trials" --mesh-dir "$DATA" \
     --positive-meshes mushroom.off camel.off elephant.off \
     --out "$here/bench/results/null-trials/$m"
+  gzip -9f "$here/bench/results/null-trials/$m/null.csv" # every trial's p-value, compressed
 done

@@ -574,7 +574,7 @@ void RunNullTrials(const NullTrialOptions& o)
        "alarm rate (null trials)'\nset ylabel 'detection rate (marked, attacked)'\nset key right "
        "bottom\nset title 'ROC, " +
        o.method + "'\nplot '" + o.out + "/roc.dat' using 2:3 with linespoints title 'measured', '" +
-       o.out + "/roc.dat' using 1:1 with lines title 'nominal false alarm' \n");
+       o.out + "/roc.dat' using 1:1 with lines title 'chance (detection = false alarm)' \n");
   md << "\nPictures: qq.png (tail QQ plot), roc.png. Data: null.csv, positive.csv, summary.json.\n";
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary["seconds"] = secs;
