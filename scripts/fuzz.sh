@@ -37,7 +37,7 @@ case $cmd in
     mkdir -p "$B/crashes"
     for t in "${targets[@]}"; do
       mkdir -p "$B/corpus/$t"
-      "$B/fuzz_$t" -max_total_time="$secs" -rss_limit_mb=4096 -print_final_stats=1 \
+      "$B/fuzz_$t" -max_total_time="$secs" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
         -artifact_prefix="$B/crashes/$t-" "$B/corpus/$t" "$here/fuzz/corpus/$t" \
         >"$B/run-$t.log" 2>&1 || echo "fuzz: $t stopped with a finding (see $B/crashes)"
       grep -E "stat::number_of_executed_units|stat::peak_rss_mb|cov:" "$B/run-$t.log" | tail -3 | tr '\n' ' '

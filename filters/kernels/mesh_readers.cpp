@@ -579,7 +579,7 @@ MeshData ParsePly(const std::string& bytes, const std::string& name, const ReadL
         m.polys.offsets.push_back(static_cast<Index>(m.polys.conn.size()));
       }
     }
-    else
+    else if (!e.props.empty()) // records without properties take no bytes
       for (std::uint64_t i = 0; i < e.count; ++i)
         readRecord(e);
   }
