@@ -128,6 +128,15 @@ void AddKey(CLI::App* c, Common& o)
   c->add_option("--key", o.key, "the key itself (visible to other users: prefer --key-file)");
 }
 
+// The methods' names, for the --method checks.
+std::vector<std::string> MethodNameList()
+{
+  std::vector<std::string> v;
+  for (const auto& d : Methods())
+    v.push_back(d.name);
+  return v;
+}
+
 bool Applies(const MethodParam& p, ParamUse use)
 {
   return p.use == ParamUse::Both || p.use == use;
@@ -148,14 +157,7 @@ void AddMark(CLI::App* c, MarkOptions& m, ParamUse use)
   m.use = use;
   c->add_option("--method", m.method, "watermarking method: " + MethodNames())
     ->required()
-    ->check(CLI::IsMember(
-      []
-      {
-        std::vector<std::string> v;
-        for (const auto& d : Methods())
-          v.push_back(d.name);
-        return v;
-      }()));
+    ->check(CLI::IsMember(MethodNameList()));
   m.bitsOption = c->add_option("--bits",
                     m.bits,
                     use == ParamUse::Embed
@@ -1018,14 +1020,7 @@ int main(int argc, char** argv)
     "protocol attack; writes a report (KS test, rates against the nominal ones, QQ plot, ROC)");
   nullCmd->add_option("--method", nullTrials.method, "the method")
     ->required()
-    ->check(CLI::IsMember(
-      []
-      {
-        std::vector<std::string> v;
-        for (const auto& d : Methods())
-          v.push_back(d.name);
-        return v;
-      }()));
+    ->check(CLI::IsMember(MethodNameList()));
   nullCmd->add_option("--trials", nullTrials.trials, "null trials (default 10000)")
     ->check(CLI::Range(1, 100000000));
   nullCmd->add_option("--mesh-dir", nullTrials.mesh_dir, "folder of meshes (every one is used)")
