@@ -86,6 +86,7 @@ vtk_module_build(
 
 add_subdirectory(pipelines)
 add_subdirectory(evaluation)
+add_subdirectory(batch)
 add_subdirectory(apps)
 
 if(MESHMARK_BUILD_TESTS)

@@ -3,6 +3,8 @@
 
 #include "method_description.h"
 #include "param_description.h"
+#include "pipeline.h"
+#include "vtkAlgorithm.h"
 #include "vtkMSDM2.h"
 #include "vtkMeshMarkEmbedFilter.h"
 #include "vtkNew.h"
@@ -170,6 +172,33 @@ Calibration CalibrateEmbedding(vtkMeshMarkEmbedFilter* embed,
     c.distortion = measure(c.strength);
   }
   embed->SetStrength(c.strength);
+  return c;
+}
+Calibration CalibratePipelineToMrms(Pipeline& p,
+  double target,
+  const std::function<void(const std::string&)>& report)
+{
+  auto* embed = vtkMeshMarkEmbedFilter::SafeDownCast(p.Stage("embed"));
+  vtkAlgorithm* clean = p.Stage("sanitize");
+  if (!embed || !clean)
+    throw std::runtime_error("calibration needs an embed pipeline (stages sanitize and embed)");
+  clean->Update();
+  Calibration c = CalibrateEmbedding(
+    embed,
+    vtkPolyData::SafeDownCast(clean->GetOutputDataObject(0)),
+    { "target", "mrms", target },
+    200000,
+    [&]
+    {
+      auto* marked = vtkPolyData::SafeDownCast(embed->GetOutputDataObject(0));
+      if (!marked || marked->GetNumberOfPoints() == 0)
+        p.Run(false); // throws the stage's error
+    },
+    report);
+  // The trial runs' warnings (strips unreached at strengths not kept)
+  // would mislead: the final run reports its own.
+  p.ClearMessages();
+  embed->Modified();
   return c;
 }
 } // namespace meshmark

@@ -16,6 +16,7 @@ class vtkPolyData;
 
 namespace meshmark
 {
+class Pipeline;
 struct Calibration
 {
   double strength = 0; // the largest strength found whose distortion <= target
@@ -58,6 +59,15 @@ Calibration CalibrateEmbedding(vtkMeshMarkEmbedFilter* embed,
   const OperatingPoint& point,
   int samples,
   const std::function<void()>& after_update,
+  const std::function<void(const std::string&)>& report = nullptr);
+
+/// The same for a built embed pipeline (the shipped "embed": stages
+/// "sanitize" and "embed") to an MRMS budget in %, with 200,000 samples:
+/// what `meshmark embed --target-mrms` and a batch job's "target_mrms" run.
+/// The pipeline's messages from the trial runs are cleared. Throws
+/// RunError from a failed stage, std::runtime_error when no strength fits.
+Calibration CalibratePipelineToMrms(Pipeline& pipeline,
+  double target_percent,
   const std::function<void(const std::string&)>& report = nullptr);
 
 /// Search on log(strength): proportional steps (distortion grows roughly in

@@ -16,6 +16,7 @@
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -170,6 +171,22 @@ struct Pipeline::Impl
     bool written;
   };
   std::vector<FileUse> files;
+  // No file written over a file read, or written twice: compared by file
+  // identity (links, "./" and hard links), not by spelling.
+  void CheckAliasing() const
+  {
+    for (std::size_t i = 0; i < files.size(); ++i)
+      for (std::size_t k = 0; k < files.size(); ++k)
+      {
+        const auto& a = files[i];
+        const auto& b = files[k];
+        if (i == k || !a.written || (b.written && k < i) || !SameFile(a.path, b.path))
+          continue;
+        throw PipelineError(a.at + ": '" + a.param + "' " + a.path + " is the file that " + b.at +
+                            (b.written ? " also writes" : " reads") + " ('" + b.param + "' " +
+                            b.path + "): refusing to overwrite it");
+      }
+  }
   Node* Find(const std::string& id)
   {
     for (auto& n : nodes)
@@ -387,19 +404,31 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
   }
   if (P->nodes.empty())
     throw PipelineError("the pipeline has no stages");
-  // No file written over a file read, or written twice: compared by file
-  // identity (links, "./" and hard links), not by spelling.
-  for (std::size_t i = 0; i < P->files.size(); ++i)
-    for (std::size_t k = 0; k < P->files.size(); ++k)
-    {
-      const auto& a = P->files[i];
-      const auto& b = P->files[k];
-      if (i == k || !a.written || (b.written && k < i) || !SameFile(a.path, b.path))
-        continue;
-      throw PipelineError(a.at + ": '" + a.param + "' " + a.path + " is the file that " + b.at +
-                          (b.written ? " also writes" : " reads") + " ('" + b.param + "' " +
-                          b.path + "): refusing to overwrite it");
-    }
+  P->CheckAliasing();
+}
+
+void Pipeline::SetParameter(const std::string& id,
+  const std::string& name,
+  const std::string& value)
+{
+  Impl::Node* n = P->Find(id);
+  if (!n)
+    throw PipelineError("no stage '" + id + "' in the pipeline");
+  const std::string at = "stage '" + id + "' (" + n->type + ")";
+  const StageEntry& st = detail::FindStageEntry(n->type, at);
+  SetStageParam(st, n->algo, name, value, at);
+  const ParamDescription* d = st.description.FindParam(name);
+  if (d && d->type == ParamType::File)
+  {
+    auto& files = P->files;
+    files.erase(std::remove_if(files.begin(),
+                  files.end(),
+                  [&](const Impl::FileUse& f) { return f.at == at && f.param == name; }),
+      files.end());
+    if (!value.empty())
+      files.push_back({ at, name, value, d->written });
+    P->CheckAliasing();
+  }
 }
 
 Pipeline::~Pipeline() = default;

@@ -115,6 +115,13 @@ public:
   ~Pipeline();
   Pipeline(Pipeline&&) noexcept;
 
+  /// Changes a parameter of a built stage (value as in "params", checked
+  /// against the stage's description), for rerunning the pipeline with
+  /// only that changed (the batch's next licensee: payload and output).
+  /// A file parameter is checked against the pipeline's other files as the
+  /// constructor does. Throws PipelineError.
+  void SetParameter(const std::string& id, const std::string& name, const std::string& value);
+
   /// Runs every sink (stages nothing else reads from). Throws RunError.
   /// progress: print progress to stderr.
   void Run(bool progress);

@@ -16,7 +16,7 @@ if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
 packages=(
   build-essential cmake ccache pkg-config git ca-certificates jq gnuplot-nox
   libvtk9-dev libeigen3-dev libnlopt-cxx-dev libcgal-dev
-  libcli11-dev nlohmann-json3-dev libsodium-dev libfec-dev zlib1g-dev
+  libcli11-dev nlohmann-json3-dev libsodium-dev libfec-dev zlib1g-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
 )

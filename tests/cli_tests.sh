@@ -810,6 +810,219 @@ JSON
   grep -q "every cell failed" "$WORK/err" || fail "no reason given: $(cat "$WORK/err")"
 }
 
+# A small catalogue for the batch cases: two models of the same base name
+# in two folders (a/cow.off, b/cow.ply), and a third.
+make_catalogue() {
+  mkdir -p "$WORK/job/cat/a" "$WORK/job/cat/b"
+  cp "$DATA/elephant.off" "$WORK/job/cat/a/cow.off"
+  $MM attack reorder -i "$DATA/cow.off" -o "$WORK/job/cat/b/cow.ply" -q || fail "reorder"
+  cp "$DATA/camel.off" "$WORK/job/cat/a/camel.off"
+  head -c 32 /dev/urandom >"$WORK/job/key.bin"
+}
+
+case_batch_embed_trace() {
+  make_catalogue
+  cat >"$WORK/job/embed.json" <<'JSON'
+{ "kind": "embed", "inputs": ["cat/*/*"], "out": "out", "key_file": "key.bin",
+  "licensees": ["ann", "ben", "cat", "dan", "eve"], "method": "cho-mean" }
+JSON
+  expect_exit 0 $MM batch "$WORK/job/embed.json" --json --jobs 2
+  jq -e . "$WORK/out" >/dev/null || fail "batch --json stdout is not pure JSON"
+  [ "$(json_field .copies_made)" = 15 ] || fail "not 15 copies: $(cat "$WORK/out")"
+  [ "$(json_field .codeword_min_distance)" = 32 ] || fail "codewords closer than N/2"
+  grep -q "15/15 copies" "$WORK/err" || fail "no progress shown: $(head -c 300 "$WORK/err")"
+  local reg="$WORK/job/out/registry.sqlite"
+  for l in ann ben cat dan eve; do
+    for m in a/cow.off/$l.off b/cow.ply/$l.ply a/camel.off/$l.off; do
+      [ -s "$WORK/job/out/cat/$m" ] || fail "missing copy out/cat/$m (the naming rule)"
+    done
+  done
+  for f in batch-report.json batch-report.csv batch-report.md; do
+    [ -s "$WORK/job/out/$f" ] || fail "no $f"
+  done
+  [ "$(jq '.copies | map(select(.status == "issued")) | length' "$WORK/job/out/batch-report.json")" = 15 ] ||
+    fail "the report does not list 15 issued copies"
+  # The registry records each copy with the sha256 of the file written.
+  expect_exit 0 $MM registry export --registry "$reg" --key-file "$WORK/job/key.bin"
+  [ "$(jq '.copies | length' "$WORK/out")" = 15 ] || fail "registry: not 15 copies"
+  local out sha
+  out=$(jq -r '.copies[] | select(.model == "cat/b/cow.ply" and .licensee == "dan") | .output' "$WORK/out")
+  sha=$(jq -r '.copies[] | select(.model == "cat/b/cow.ply" and .licensee == "dan") | .output_sha256' "$WORK/out")
+  [ "$(sha256sum "$WORK/job/$out" | cut -d' ' -f1)" = "$sha" ] || fail "registered sha256 is not the file's"
+  local keyhex
+  keyhex=$(od -An -tx1 "$WORK/job/key.bin" | tr -d ' \n')
+  ! grep -qa "$keyhex" "$reg" || fail "the key's hex is in the registry"
+  ! od -An -tx1 "$reg" | tr -d ' \n' | grep -q "$keyhex" || fail "the key's bytes are in the registry"
+  ! grep -qaF "$(base64 -w0 "$WORK/job/key.bin")" "$reg" || fail "the key's base64 is in the registry"
+  # Each copy, attacked, is traced to its licensee; the original to nobody.
+  for l in ann cat eve; do
+    $MM attack noise:0.05 -i "$WORK/job/out/cat/a/camel.off/$l.off" -o "$WORK/s.off" -q
+    expect_exit 0 $MM trace -i "$WORK/s.off" --registry "$reg" --key-file "$WORK/job/key.bin" --json
+    [ "$(json_field .licensee)" = "$l" ] || fail "camel copy of $l traced to $(jq -r .licensee "$WORK/out")"
+    [ "$(json_field .model)" = cat/a/camel.off ] || fail "model not identified"
+    jq -e '.false_accusation < 1e-6 and (.scores | length) > 1' "$WORK/out" >/dev/null ||
+      fail "false_accusation/scores: $(cat "$WORK/out")"
+  done
+  expect_exit 0 $MM trace -i "$WORK/job/cat/a/cow.off" --registry "$reg" --key-file "$WORK/job/key.bin" --json
+  jq -e '.licensee == null and .false_accusation > 1e-6' "$WORK/out" >/dev/null ||
+    fail "the unmarked original accuses someone: $(cat "$WORK/out")"
+  # A trace job over the copies of one licensee and the originals.
+  mkdir -p "$WORK/job/suspects"
+  cp "$WORK/job/out/cat/a/cow.off/ben.off" "$WORK/job/suspects/s1.off"
+  cp "$WORK/job/out/cat/b/cow.ply/ben.ply" "$WORK/job/suspects/s2.ply"
+  cp "$WORK/job/cat/a/camel.off" "$WORK/job/suspects/s3.off"
+  printf 'OFF\n3 1 0\n0 0 0\n' >"$WORK/job/suspects/s4.off" # truncated
+  cat >"$WORK/job/trace.json" <<'JSON'
+{ "kind": "trace", "inputs": ["suspects/*"], "out": "traced", "registry": "out/registry.sqlite",
+  "key_file": "key.bin" }
+JSON
+  expect_exit 5 $MM batch "$WORK/job/trace.json" --json -q
+  [ "$(json_field .accused)" = 2 ] || fail "trace job: not 2 accused: $(cat "$WORK/out")"
+  [ "$(json_field .failed)" = 1 ] || fail "trace job: the truncated suspect is not a failure"
+  jq -e '.suspects | map(select(.licensee == "ben")) | length == 2' "$WORK/job/traced/trace-report.json" \
+    >/dev/null || fail "trace report does not accuse ben twice"
+  grep -q "s4.off.*failed" "$WORK/job/traced/trace-report.md" || fail "trace report omits the failure"
+  # --registry with another key is refused.
+  head -c 32 /dev/urandom >"$WORK/other.key"
+  expect_exit 3 $MM trace -i "$WORK/s.off" --registry "$reg" --key-file "$WORK/other.key"
+  grep -q "another key" "$WORK/err" || fail "wrong key not named: $(cat "$WORK/err")"
+}
+
+case_batch_job_errors() {
+  make_catalogue
+  local j="$WORK/job/j.json"
+  job() { # job LICENSEES-JSON [EXTRA-JSON]
+    printf '{ "kind": "embed", "inputs": ["cat/a/*.off"], "out": "out", "key_file": "key.bin", "licensees": %s, "method": "cho-mean" %s }\n' "$1" "${2:-}" >"$j"
+  }
+  for bad in '["../x"]' '["a/b"]' '[".."]' '["x\u0001y"]' '[".hidden"]' '[""]' '["ann", "ANN"]' '[]'; do
+    job "$bad"
+    expect_exit 2 $MM batch "$j" -q
+    grep -qi "licensee" "$WORK/err" || fail "licensee $bad: no reason: $(cat "$WORK/err")"
+  done
+  [ ! -e "$WORK/job/out" ] || fail "a refused job made its output folder"
+  job '["ann"]' ', "options": { "strenght": 0.1 }'
+  expect_exit 2 $MM batch "$j" -q
+  grep -q "strenght" "$WORK/err" || fail "unknown option not named"
+  job '["ann"]' ', "options": { "strength": 0 }'
+  expect_exit 2 $MM batch "$j" -q
+  job '["ann"]' ', "colour": 1'
+  expect_exit 2 $MM batch "$j" -q
+  printf '{ "kind": "embed", "inputs": ["cat/a/*.off"], "out": "cat", "key_file": "key.bin", "licensees": ["ann"], "method": "cho-mean" }' >"$j"
+  expect_exit 2 $MM batch "$j" -q
+  grep -q "holds the input" "$WORK/err" || fail "an output tree over the catalogue is not refused"
+  printf '{ "kind": "embed", "inputs": ["nothing/*.off"], "out": "out", "key_file": "key.bin", "licensees": ["ann"], "method": "cho-mean" }' >"$j"
+  expect_exit 2 $MM batch "$j" -q
+  job '["ann"]'
+  sed -i 's/key.bin/missing.key/' "$j"
+  expect_exit 3 $MM batch "$j" -q
+  # 65 licensees need more than 64 bits.
+  job "$(jq -cn '[range(65) | "l\(.)"]')"
+  expect_exit 2 $MM batch "$j" -q
+  grep -q "raise \"bits\"" "$WORK/err" || fail "too many licensees: $(cat "$WORK/err")"
+  # A bad file in the catalogue: reported, the others done, exit 5.
+  cp "$SRC/bad/truncated.ply" "$WORK/job/cat/a/broken.ply"
+  printf '{ "kind": "embed", "inputs": ["cat/a/*"], "out": "out", "key_file": "key.bin", "licensees": ["ann", "ben"], "method": "cho-mean" }' >"$j"
+  expect_exit 5 $MM batch "$j" --json -q
+  [ "$(json_field .copies_made)" = 4 ] || fail "the good models were not all marked"
+  [ "$(json_field .copies_failed)" = 2 ] || fail "the bad model's copies are not reported failed"
+  grep -q "broken.ply" "$WORK/err" || fail "the bad file is not named on stderr"
+  jq -e '.copies | map(select(.status == "failed" and .error_kind == "input")) | length == 2' \
+    "$WORK/job/out/batch-report.json" >/dev/null || fail "report: failures"
+  ! ls "$WORK/job/out/cat/a/broken.ply" 2>/dev/null | grep -q . || fail "a failed model left copies"
+}
+
+case_batch_resume_after_kill() {
+  # Killed (SIGKILL) at seeded random moments, then run again: only what is
+  # missing is done, and the files and the registry's logical content end
+  # up as after an uninterrupted run.
+  mkdir -p "$WORK/job/cat"
+  cp "$DATA/camel.off" "$DATA/man.off" "$DATA/fandisk.off" "$WORK/job/cat/"
+  head -c 32 /dev/urandom >"$WORK/job/key.bin"
+  for out in ref run; do
+    cat >"$WORK/job/$out.json" <<JSON
+{ "kind": "embed", "inputs": ["cat/*.off"], "out": "$out", "key_file": "key.bin",
+  "licensees": ["l1", "l2", "l3", "l4", "l5", "l6", "l7", "l8"], "method": "geodesic-var" }
+JSON
+  done
+  local t0 total
+  t0=$(date +%s%N)
+  expect_exit 0 $MM batch "$WORK/job/ref.json" -q --jobs 2
+  total=$(( ($(date +%s%N) - t0) / 1000000 )) # ms
+  RANDOM=${MESHMARK_TEST_SEED:-7}
+  local kills=0
+  for attempt in 1 2 3 4; do
+    local at
+    at=$(awk -v t=$total -v r=$((RANDOM % 900 + 50)) 'BEGIN { printf "%.3f", t * r / 1e6 }')
+    echo "kill after ${at} s of ${total} ms" >&2
+    $MM batch "$WORK/job/run.json" -q --jobs 2 >/dev/null 2>&1 &
+    local pid=$!
+    sleep "$at"
+    kill -9 $pid 2>/dev/null && kills=$((kills + 1))
+    wait $pid 2>/dev/null
+    sleep 0.3 # the workers die with their parent (SIGTERM)
+  done
+  [ $kills -ge 2 ] || fail "the job ended before it could be killed ($kills kills)"
+  expect_exit 0 $MM batch "$WORK/job/run.json" -q --jobs 2 --json
+  [ "$(json_field '.copies_made + .copies_already_done')" = 24 ] || fail "resume: $(cat "$WORK/out")"
+  [ "$(json_field .copies_already_done)" -gt 0 ] || fail "the resumed run redid everything"
+  (cd "$WORK/job/ref" && find cat -type f | sort | xargs sha256sum) >"$WORK/ref.sums"
+  (cd "$WORK/job/run" && find cat -type f | sort | xargs sha256sum) >"$WORK/run.sums"
+  diff "$WORK/ref.sums" "$WORK/run.sums" >/dev/null || fail "outputs differ after the kills"
+  [ "$(wc -l <"$WORK/ref.sums")" = 24 ] || fail "not 24 copies"
+  ! find "$WORK/job/run" -name '.*mmtmp*' | grep -q . || fail "temporary files left behind"
+  for d in ref run; do
+    $MM registry export --registry "$WORK/job/$d/registry.sqlite" --key-file "$WORK/job/key.bin" |
+      jq 'del(.copies[].created) | .copies[].output |= sub("^[a-z]+/"; "")' >"$WORK/$d.export"
+  done
+  diff "$WORK/ref.export" "$WORK/run.export" >/dev/null ||
+    fail "registries differ: $(diff "$WORK/ref.export" "$WORK/run.export" | head -5)"
+  cmp "$WORK/job/ref/batch-report.md" <(sed 's/run\//ref\//g; s/run.json/ref.json/' "$WORK/job/run/batch-report.md") >/dev/null ||
+    fail "reports differ"
+}
+
+case_registry_tamper_and_upgrade() {
+  make_catalogue
+  cat >"$WORK/job/embed.json" <<'JSON'
+{ "kind": "embed", "inputs": ["cat/a/*.off"], "out": "out", "key_file": "key.bin",
+  "licensees": ["ann", "ben"], "method": "cho-mean" }
+JSON
+  expect_exit 0 $MM batch "$WORK/job/embed.json" -q
+  local reg="$WORK/job/out/registry.sqlite" k="$WORK/job/key.bin"
+  expect_exit 0 $MM registry list --registry "$reg" --key-file "$k" --json
+  [ "$(json_field '.copies')" = 4 ] || fail "registry list"
+  expect_exit 0 $MM registry show ann --registry "$reg" --key-file "$k" --json
+  [ "$(json_field '.copies | length')" = 2 ] || fail "registry show ann"
+  # Edits by hand: a codeword changed, a copy deleted, a licensee added.
+  cp "$reg" "$WORK/t1.sqlite"
+  sqlite3 "$WORK/t1.sqlite" "UPDATE copies SET codeword = '0000000000000000' WHERE licensee = 'ann'"
+  expect_exit 3 $MM registry list --registry "$WORK/t1.sqlite" --key-file "$k"
+  grep -q "modified outside meshmark" "$WORK/err" || fail "edited codeword: $(cat "$WORK/err")"
+  cp "$reg" "$WORK/t2.sqlite"
+  sqlite3 "$WORK/t2.sqlite" "DELETE FROM copies WHERE licensee = 'ben'"
+  expect_exit 3 $MM registry list --registry "$WORK/t2.sqlite" --key-file "$k"
+  cp "$reg" "$WORK/t3.sqlite"
+  sqlite3 "$WORK/t3.sqlite" "INSERT INTO licensees(name, codeword_index, mac) VALUES('mallory', 7, '')"
+  expect_exit 3 $MM registry list --registry "$WORK/t3.sqlite" --key-file "$k"
+  cp "$reg" "$WORK/t4.sqlite"
+  sqlite3 "$WORK/t4.sqlite" "UPDATE meta SET value = '0123456789abcdef' WHERE name = 'key_fingerprint'"
+  expect_exit 3 $MM registry list --registry "$WORK/t4.sqlite" --key-file "$k"
+  printf 'not a database at all, but long enough to look like a file header...' >"$WORK/t5.sqlite"
+  expect_exit 3 $MM registry list --registry "$WORK/t5.sqlite" --key-file "$k"
+  expect_exit 3 $MM registry list --registry "$WORK/none.sqlite" --key-file "$k"
+  [ ! -e "$WORK/none.sqlite" ] || fail "reading a missing registry created it"
+  # A version-1 registry (no MACs, no shape or record columns) is upgraded
+  # when opened with the key; its rows then authenticate.
+  sqlite3 "$WORK/v1.sqlite" <"$SRC/registry-v1.sql" || fail "cannot make the version-1 file"
+  expect_exit 0 $MM registry export --registry "$WORK/v1.sqlite" --key-file "$k"
+  [ "$(json_field .schema_version)" = 2 ] || fail "not upgraded to version 2"
+  [ "$(json_field '.copies | length')" = 2 ] || fail "the version-1 copies are lost"
+  [ "$(json_field '.copies[0].codeword')" = 0123456789abcdef ] || fail "a version-1 value changed"
+  [ "$(sqlite3 "$WORK/v1.sqlite" "SELECT value FROM meta WHERE name = 'schema_version'")" = 2 ] ||
+    fail "the file's schema version is not 2"
+  sqlite3 "$WORK/v1.sqlite" "UPDATE models SET vertices = 1"
+  expect_exit 3 $MM registry list --registry "$WORK/v1.sqlite" --key-file "$k"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"

@@ -1,6 +1,6 @@
-add_library(meshmark_cli STATIC cli_support.cpp bench.cpp paraview_xml.cpp render.cpp)
+add_library(meshmark_cli STATIC cli_support.cpp bench.cpp paraview_xml.cpp render.cpp batch_cli.cpp)
 target_include_directories(meshmark_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshmark_cli PUBLIC meshmark_evaluation meshmark_kernels meshmark_pipelines
+target_link_libraries(meshmark_cli PUBLIC meshmark_batch meshmark_evaluation meshmark_kernels meshmark_pipelines
   ${MESHMARK_VTK_MODULES} VTK::CommonCore VTK::CommonDataModel
   VTK::CommonExecutionModel VTK::FiltersCore VTK::FiltersSources VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2
   VTK::RenderingAnnotation VTK::RenderingFreeType CLI11::CLI11)

@@ -23,7 +23,8 @@ enum ExitCode
   kExitFailure = 1, // a stage failed on valid input, or an internal error
   kExitUsage = 2,   // bad command line or pipeline description
   kExitInput = 3,   // unreadable or unusable input mesh / key file
-  kExitOutput = 4   // an output file could not be written
+  kExitOutput = 4,  // an output file could not be written
+  kExitPartial = 5  // batch: the job ran, but some of its files failed (see its report)
 };
 
 /// An error that ends the command with a given exit code.

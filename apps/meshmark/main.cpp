@@ -2,6 +2,7 @@
 // meshmark: embed, extract and inspect 3D mesh watermarks from the shell.
 // Thin by design: parse, build a (shipped) pipeline, run, report.
 #include "attack_protocol.h"
+#include "batch_cli.h"
 #include "bench.h"
 #include "calibration.h"
 #include "cli_support.h"
@@ -293,6 +294,14 @@ void Setup(const Common& o)
   vtkSMPTools::Initialize(o.threads);
 }
 
+CliError ToCliError(const RunError& e)
+{
+  const int code = e.kind == RunError::Input    ? kExitInput
+                   : e.kind == RunError::Output ? kExitOutput
+                                                : kExitFailure;
+  return CliError(code, e.what());
+}
+
 void RunPipeline(Pipeline& p, const Common& o)
 {
   try
@@ -301,10 +310,7 @@ void RunPipeline(Pipeline& p, const Common& o)
   }
   catch (const RunError& e)
   {
-    const int code = e.kind == RunError::Input    ? kExitInput
-                     : e.kind == RunError::Output ? kExitOutput
-                                                  : kExitFailure;
-    throw CliError(code, e.what());
+    throw ToCliError(e);
   }
   if (!o.quiet)
     for (const auto& w : p.Warnings())
@@ -329,39 +335,22 @@ double Seconds(std::chrono::steady_clock::time_point t0)
 }
 
 // The strength that puts the mark just under an MRMS budget (the
-// evaluation library's calibration, as the bench runs it).
+// evaluation library's calibration, as the bench and batch run it).
 Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target)
 {
-  auto* embed = vtkMeshMarkEmbedFilter::SafeDownCast(p.Stage("embed"));
-  vtkAlgorithm* clean = p.Stage("sanitize");
-  clean->Update();
   try
   {
-    Calibration c = CalibrateEmbedding(
-      embed,
-      vtkPolyData::SafeDownCast(clean->GetOutputDataObject(0)),
-      { "target", "mrms", target },
-      200000,
-      [&]
-      {
-        auto* marked = vtkPolyData::SafeDownCast(embed->GetOutputDataObject(0));
-        if (!marked || marked->GetNumberOfPoints() == 0)
-          RunPipeline(p, o); // reports the stage's error
-      },
+    return CalibratePipelineToMrms(p,
+      target,
       [&](const std::string& line)
       {
         if (!o.quiet)
           std::cerr << "calibrate: " << line << "\n";
       });
-    // The trial runs' warnings (strips unreached at strengths not kept)
-    // would mislead: the final run reports its own.
-    p.ClearMessages();
-    embed->Modified();
-    return c;
   }
-  catch (const CliError&)
+  catch (const RunError& e)
   {
-    throw;
+    throw ToCliError(e);
   }
   catch (const std::runtime_error& e)
   {
@@ -904,7 +893,7 @@ int main(int argc, char** argv)
   app.require_subcommand(1);
   app.set_version_flag("--version", MESHMARK_VERSION);
   app.footer("Exit codes: 0 ok, 1 processing failure, 2 usage error, 3 bad input, 4 output not "
-             "written.\nKeys: --key-file FILE or MESHMARK_KEY.");
+             "written, 5 batch: some files failed.\nKeys: --key-file FILE or MESHMARK_KEY.");
 
   Common o;
   MarkOptions m, mx; // embed's and extract's
@@ -1037,8 +1026,12 @@ int main(int argc, char** argv)
   nullCmd->add_option("--out", nullTrials.out, "report folder")->required();
   nullCmd->add_flag("-q,--quiet", nullTrials.quiet, "no progress output");
 
+  CatalogueCommands catalogue;
+  AddCatalogueCommands(app, catalogue);
+
   ReadLimitOptions limits;
-  for (CLI::App* c : { embed, extract, info, run, attack, compare, renderCmd })
+  for (CLI::App* c :
+    { embed, extract, info, run, attack, compare, renderCmd, catalogue.batch, catalogue.trace })
     AddReadLimits(c, limits);
 
   BenchOptions bench;
@@ -1068,9 +1061,10 @@ int main(int argc, char** argv)
   // error to report (exit 4), not a signal.
   InstallTempFileCleanup();
   std::signal(SIGXFSZ, SIG_IGN);
-  // The bench writes each cell as it finishes (it resumes from them).
+  // The bench writes each cell as it finishes (it resumes from them), and
+  // so does a batch (each copy in its worker).
   std::optional<OutputGroup> outputs;
-  if (!*benchCmd && !*nullCmd)
+  if (!*benchCmd && !*nullCmd && !*catalogue.batch)
     outputs.emplace();
   auto dispatch = [&]() -> int
   {
@@ -1092,6 +1086,8 @@ int main(int argc, char** argv)
       return CmdCompare(o, compareRef, compareDis, samples);
     if (*benchCmd)
       return RunBench(bench);
+    if (catalogue.Chosen())
+      return catalogue.Run();
     if (*nullCmd)
     {
       RunNullTrials(nullTrials);

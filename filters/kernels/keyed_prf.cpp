@@ -152,4 +152,43 @@ std::string SeedKey(std::uint64_t seed)
 {
   return "seed:" + std::to_string(seed);
 }
+std::string KeyedMac(const std::string& key, const std::string& purpose, const std::string& message)
+{
+  EnsureSodium();
+  KeyedStream s(key, purpose);
+  std::array<unsigned char, crypto_auth_hmacsha256_KEYBYTES> k{};
+  for (std::size_t i = 0; i < k.size(); i += 8)
+  {
+    const std::uint64_t w = s.NextU64();
+    for (std::size_t j = 0; j < 8 && i + j < k.size(); ++j)
+      k[i + j] = static_cast<unsigned char>(w >> (8 * j));
+  }
+  std::array<unsigned char, crypto_auth_hmacsha256_BYTES> tag{};
+  crypto_auth_hmacsha256(
+    tag.data(), reinterpret_cast<const unsigned char*>(message.data()), message.size(), k.data());
+  sodium_memzero(k.data(), k.size());
+  char hex[2 * crypto_auth_hmacsha256_BYTES + 1];
+  sodium_bin2hex(hex, sizeof hex, tag.data(), tag.size());
+  return hex;
+}
+
+std::string KeyFingerprint(const std::string& key)
+{
+  return KeyedMac(key, "key-fingerprint", "meshmark key fingerprint").substr(0, 16);
+}
+
+std::string Sha256Hex(const std::string& bytes)
+{
+  EnsureSodium();
+  std::array<unsigned char, crypto_hash_sha256_BYTES> h{};
+  crypto_hash_sha256(h.data(), reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
+  char hex[2 * crypto_hash_sha256_BYTES + 1];
+  sodium_bin2hex(hex, sizeof hex, h.data(), h.size());
+  return hex;
+}
+
+bool MacEqual(const std::string& a, const std::string& b)
+{
+  return a.size() == b.size() && sodium_memcmp(a.data(), b.data(), a.size()) == 0;
+}
 } // namespace meshmark

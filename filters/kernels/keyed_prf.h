@@ -47,4 +47,20 @@ private:
 
 /// Key material for seeded (non-secret) randomness such as attacks: "seed:S".
 std::string SeedKey(std::uint64_t seed);
+
+/// HMAC-SHA256 of message under the subkey the key derives for purpose
+/// (its KeyedStream's first 32 bytes), as 64 lowercase hex digits. The
+/// owner's record and the registry authenticate their contents so.
+std::string KeyedMac(const std::string& key,
+  const std::string& purpose,
+  const std::string& message);
+
+/// A keyed fingerprint that identifies a key without revealing it (16 hex
+/// digits of KeyedMac over a fixed message): the registry stores this, never the key.
+std::string KeyFingerprint(const std::string& key);
+
+/// SHA-256 of bytes, as 64 lowercase hex digits.
+std::string Sha256Hex(const std::string& bytes);
+/// Constant-time comparison of two MACs (hex text).
+bool MacEqual(const std::string& a, const std::string& b);
 } // namespace meshmark

@@ -6,7 +6,6 @@
 #include "keyed_prf.h"
 
 #include <nlohmann/json.hpp>
-#include <sodium.h>
 
 #include <array>
 
@@ -19,23 +18,7 @@ constexpr int kVersion = 1;
 
 std::string Mac(const std::string& message, const std::string& key)
 {
-  if (sodium_init() < 0)
-    throw std::runtime_error("libsodium failed to initialise");
-  KeyedStream s(key, "normal-bin-record-mac");
-  std::array<unsigned char, crypto_auth_hmacsha256_KEYBYTES> k{};
-  for (std::size_t i = 0; i < k.size(); i += 8)
-  {
-    const std::uint64_t w = s.NextU64();
-    for (std::size_t j = 0; j < 8 && i + j < k.size(); ++j)
-      k[i + j] = static_cast<unsigned char>(w >> (8 * j));
-  }
-  std::array<unsigned char, crypto_auth_hmacsha256_BYTES> tag{};
-  crypto_auth_hmacsha256(
-    tag.data(), reinterpret_cast<const unsigned char*>(message.data()), message.size(), k.data());
-  sodium_memzero(k.data(), k.size());
-  char hex[2 * crypto_auth_hmacsha256_BYTES + 1];
-  sodium_bin2hex(hex, sizeof hex, tag.data(), tag.size());
-  return hex;
+  return KeyedMac(key, "normal-bin-record-mac", message);
 }
 
 nlohmann::json Arr(const Direction& d)
@@ -206,7 +189,7 @@ NormalBinRecord ReadNormalBinRecord(const std::string& text, const std::string& 
   const std::string mac = j["mac"].get<std::string>();
   j.erase("mac");
   const std::string want = Mac(j.dump(), key);
-  if (mac.size() != want.size() || sodium_memcmp(mac.data(), want.data(), want.size()) != 0)
+  if (!MacEqual(mac, want))
     throw InputError("the record does not authenticate with this key: it was edited, or "
                      "belongs to another key");
   NormalBinRecord r;

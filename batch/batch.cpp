@@ -1,0 +1,995 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "batch.h"
+
+#include "calibration.h"
+#include "keyed_prf.h"
+#include "licensee_codes.h"
+#include "mesh_formats.h"
+#include "mesh_types.h"
+#include "method_description.h"
+#include "payload_codec.h"
+#include "pipeline.h"
+#include "registry.h"
+#include "safe_output.h"
+#include "stage_key.h"
+#include "trace.h"
+#include "worker_pool.h"
+
+#include "vtkMeshMarkEmbedFilter.h"
+#include "vtkMeshMarkWriter.h"
+#include "vtkPolyData.h"
+#include "vtkSMPTools.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <glob.h>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <sys/stat.h>
+#include <thread>
+#include <unistd.h>
+
+namespace meshmark
+{
+namespace
+{
+using nlohmann::json;
+
+std::string Dirname(const std::string& p)
+{
+  const auto s = p.rfind('/');
+  if (s == std::string::npos)
+    return ".";
+  return s == 0 ? "/" : p.substr(0, s);
+}
+
+std::string Join(const std::string& dir, const std::string& rel)
+{
+  if (!rel.empty() && rel[0] == '/')
+    return rel;
+  if (dir.empty() || dir == ".")
+    return rel;
+  return dir + "/" + rel;
+}
+
+std::string RealPath(const std::string& p)
+{
+  char* r = ::realpath(p.c_str(), nullptr);
+  if (!r)
+    return "";
+  std::string s = r;
+  std::free(r);
+  return s;
+}
+
+void MakeDirs(const std::string& dir)
+{
+  std::string path;
+  std::stringstream ss(dir);
+  std::string part;
+  if (!dir.empty() && dir[0] == '/')
+    path = "/";
+  while (std::getline(ss, part, '/'))
+  {
+    if (part.empty())
+      continue;
+    path += (path.empty() || path.back() == '/' ? "" : "/") + part;
+    if (::mkdir(path.c_str(), 0777) != 0 && errno != EEXIST)
+      throw OutputError("cannot create the folder " + path + ": " + std::strerror(errno));
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+      throw OutputError(path + " exists and is not a folder");
+  }
+}
+
+const std::vector<std::string>& InputExtensions()
+{
+  static const std::vector<std::string> e = {
+    ".vtp", ".vtk", ".ply", ".obj", ".stl", ".off", ".js"
+  };
+  return e;
+}
+
+std::string Lower(std::string s)
+{
+  for (char& c : s)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool EndsWith(const std::string& s, const std::string& t)
+{
+  return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
+}
+
+// The mesh extension of a catalogue file (".off" for "x.off.gz"), or "".
+std::string MeshExtension(const std::string& name)
+{
+  std::string l = Lower(name);
+  if (EndsWith(l, ".gz"))
+    l = l.substr(0, l.size() - 3);
+  for (const auto& e : InputExtensions())
+    if (EndsWith(l, e))
+      return e;
+  return "";
+}
+
+std::string Quoted(const std::string& s)
+{
+  return json(s).dump();
+}
+
+// ---------------------------------------------------------------- the job
+
+struct Job
+{
+  std::string file, dir; // the job file and its folder
+  std::string kind;
+  std::vector<std::string> patterns;
+  std::string out, registry, key_file;
+  std::string out_name; // "out" as the job file gives it (the registry's paths start so)
+  std::vector<std::string> licensees;
+  std::string method;
+  json options = json::object(); // checked, canonical (values as text)
+  double target_mrms = 0;
+  std::string format = "same";
+  double false_accusation = kDefaultFalseAccusation;
+  std::string key;
+
+  // The catalogue (or the suspects): names relative to dir, sorted.
+  std::vector<std::string> inputs;
+};
+
+template<class T>
+T Get(const json& j, const std::string& name, const std::string& what)
+{
+  try
+  {
+    return j.at(name).get<T>();
+  }
+  catch (const json::exception&)
+  {
+    throw JobError("job file: \"" + name + "\" must be " + what);
+  }
+}
+
+std::vector<std::string> ExpandInputs(const Job& job)
+{
+  std::set<std::string> seen;
+  std::vector<std::string> out;
+  for (const auto& pattern : job.patterns)
+  {
+    if (pattern.empty())
+      throw JobError("job file: an empty entry in \"inputs\"");
+    if (pattern[0] == '/')
+      throw JobError("job file: inputs are relative to the job file's folder: " + pattern);
+    std::string rel = pattern;
+    while (rel.compare(0, 2, "./") == 0)
+      rel = rel.substr(2);
+    std::vector<std::string> matched;
+    glob_t g{};
+    const std::string full = Join(job.dir, rel);
+    const int rc = ::glob(full.c_str(), GLOB_NOSORT, nullptr, &g);
+    if (rc == 0)
+      for (std::size_t i = 0; i < g.gl_pathc; ++i)
+        matched.push_back(g.gl_pathv[i]);
+    ::globfree(&g);
+    if (matched.empty())
+      throw JobError("job file: no file matches \"" + pattern + "\"");
+    std::sort(matched.begin(), matched.end());
+    for (const auto& m : matched)
+    {
+      std::string name = m;
+      const std::string prefix = job.dir == "." ? "" : job.dir + "/";
+      if (!prefix.empty() && name.compare(0, prefix.size(), prefix) == 0)
+        name = name.substr(prefix.size());
+      if (name.find("../") == 0 || name.find("/../") != std::string::npos)
+        throw JobError("job file: " + pattern + " names a file outside the job file's folder");
+      struct stat st;
+      if (::stat(m.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+        continue; // a glob may match folders
+      if (MeshExtension(name).empty())
+        throw JobError("job file: " + name +
+                       ": not a mesh file (accepted: .vtp .vtk .ply .obj "
+                       ".stl .off .js, and gzipped ones)");
+      for (unsigned char c : name)
+        if (c < 0x20 || c == 0x7f)
+          throw JobError("job file: an input name holds a control character");
+      const std::string real = RealPath(m);
+      if (seen.insert(real.empty() ? m : real).second)
+        out.push_back(name);
+    }
+  }
+  if (out.empty())
+    throw JobError("job file: \"inputs\" match no mesh file");
+  return out;
+}
+
+// The method's options as the stage parameters take them: names without
+// dashes ("-" or "_"), values checked against the description and kept as
+// the text Check gives; bits defaults to 64, ecc to false.
+json CheckOptions(const MethodDescription& m, const json& given)
+{
+  if (!given.is_object())
+    throw JobError("job file: \"options\" must be an object");
+  const std::vector<ParamDescription> params = m.StageParams(ParamUse::Embed);
+  json out = json::object();
+  for (auto it = given.begin(); it != given.end(); ++it)
+  {
+    std::string name = it.key();
+    std::replace(name.begin(), name.end(), '-', '_');
+    const ParamDescription* p = nullptr;
+    for (const auto& d : params)
+      if (d.name == name)
+        p = &d;
+    if (!p || name == "key" || name == "key_file" || name == "payload" || name == "diagnostics" ||
+        p->written)
+    {
+      std::string names;
+      for (const auto& d : params)
+        if (d.name != "key" && d.name != "key_file" && d.name != "payload" &&
+            d.name != "diagnostics" && !d.written)
+          names += (names.empty() ? "" : ", ") + d.name;
+      throw JobError("job file: \"" + it.key() + "\" is not an option of " + m.name +
+                     " in a batch (its options: " + names + ")");
+    }
+    std::string text;
+    if (it->is_string())
+      text = it->get<std::string>();
+    else if (it->is_boolean())
+      text = it->get<bool>() ? "true" : "false";
+    else if (it->is_number())
+      text = it->dump();
+    else
+      throw JobError("job file: option \"" + it.key() + "\" must be a string, number or boolean");
+    try
+    {
+      out[name] = p->Check(text);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw JobError(std::string("job file: option ") + e.what());
+    }
+  }
+  if (!out.contains("bits"))
+    out["bits"] = "64";
+  if (!out.contains("ecc"))
+    out["ecc"] = "false";
+  return out;
+}
+
+Job ParseJob(const std::string& file)
+{
+  Job job;
+  job.file = file;
+  job.dir = Dirname(file);
+  std::string text;
+  try
+  {
+    text = ReadFileBytes(file);
+  }
+  catch (const InputError& e)
+  {
+    throw JobError(e.what());
+  }
+  json j = json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object())
+    throw JobError("job file " + file + " is not a JSON object");
+  static const std::set<std::string> known = { "kind",
+    "inputs",
+    "out",
+    "registry",
+    "key_file",
+    "licensees",
+    "method",
+    "options",
+    "target_mrms",
+    "format",
+    "false_accusation",
+    "description" };
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (!known.count(it.key()))
+      throw JobError("job file: unknown key \"" + it.key() + "\"");
+  for (const char* k : { "kind", "inputs", "out", "key_file" })
+    if (!j.contains(k))
+      throw JobError(std::string("job file: \"") + k + "\" is required");
+  job.kind = Get<std::string>(j, "kind", "\"embed\" or \"trace\"");
+  if (job.kind != "embed" && job.kind != "trace")
+    throw JobError("job file: \"kind\" must be \"embed\" or \"trace\", not " + Quoted(job.kind));
+  if (j["inputs"].is_string())
+    job.patterns = { j["inputs"].get<std::string>() };
+  else
+    job.patterns = Get<std::vector<std::string>>(j, "inputs", "a list of files or globs");
+  job.out = Get<std::string>(j, "out", "a folder");
+  if (job.out.empty())
+    throw JobError("job file: \"out\" is empty");
+  job.key_file = Join(job.dir, Get<std::string>(j, "key_file", "a file name"));
+  if (j.contains("registry"))
+    job.registry = Join(job.dir, Get<std::string>(j, "registry", "a file name"));
+  else if (job.kind == "embed")
+    job.registry = Join(Join(job.dir, job.out), "registry.sqlite");
+  else
+    throw JobError("job file: a trace job needs \"registry\" (the embed job's)");
+  job.out_name = job.out;
+  job.out = Join(job.dir, job.out);
+  if (job.kind == "embed")
+  {
+    for (const char* k : { "licensees", "method" })
+      if (!j.contains(k))
+        throw JobError(std::string("job file: an embed job needs \"") + k + "\"");
+    job.licensees = Get<std::vector<std::string>>(j, "licensees", "a list of names");
+    if (job.licensees.empty())
+      throw JobError("job file: \"licensees\" is empty");
+    std::set<std::string> names;
+    for (const auto& l : job.licensees)
+    {
+      CheckLicenseeName(l);
+      if (!names.insert(Lower(l)).second)
+        throw JobError("job file: licensee " + Quoted(l) +
+                       " is listed twice (names are compared ignoring case)");
+    }
+    job.method = Get<std::string>(j, "method", "a method name");
+    const MethodDescription* m = FindMethod(job.method);
+    if (!m)
+      throw JobError(
+        "job file: unknown method " + Quoted(job.method) + " (methods: " + MethodNames() + ")");
+    job.options = CheckOptions(*m, j.value("options", json::object()));
+    if (j.contains("target_mrms"))
+    {
+      job.target_mrms = Get<double>(j, "target_mrms", "a number (MRMS in %)");
+      if (!(job.target_mrms >= 1e-6 && job.target_mrms <= 10))
+        throw JobError("job file: \"target_mrms\" must be in [1e-06, 10] (%)");
+      if (job.options.contains("strength"))
+        throw JobError("job file: give \"target_mrms\" or the option \"strength\", not both");
+    }
+    if (j.contains("format"))
+    {
+      job.format = Lower(Get<std::string>(j, "format", "an output extension or \"same\""));
+      if (!job.format.empty() && job.format[0] == '.')
+        job.format = job.format.substr(1);
+      if (job.format != "same" && vtkMeshMarkWriter::FormatOf("x." + job.format).empty())
+        throw JobError("job file: \"format\": unknown output format " + Quoted(job.format) +
+                       " (accepted: same, " + vtkMeshMarkWriter::SupportedExtensions() + ")");
+    }
+    const std::size_t bits = std::stoul(job.options["bits"].get<std::string>());
+    const bool ecc = job.options["ecc"] == "true";
+    std::size_t payload = bits;
+    try
+    {
+      if (ecc)
+        payload = EccPayloadBits(bits);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw JobError(std::string("job file: ") + e.what());
+    }
+    if (job.licensees.size() > MaxLicensees(payload))
+      throw JobError("job file: " + std::to_string(job.licensees.size()) + " licensees need more " +
+                     "than " + std::to_string(payload) + " payload bits (at most " +
+                     std::to_string(MaxLicensees(payload)) + " licensees): raise \"bits\"");
+  }
+  else
+  {
+    for (const char* k : { "licensees", "method", "options", "target_mrms", "format" })
+      if (j.contains(k))
+        throw JobError(std::string("job file: \"") + k + "\" belongs to an embed job");
+    if (j.contains("false_accusation"))
+    {
+      job.false_accusation = Get<double>(j, "false_accusation", "a probability");
+      if (!(job.false_accusation > 0 && job.false_accusation < 1))
+        throw JobError("job file: \"false_accusation\" must be in (0, 1)");
+    }
+  }
+  job.inputs = ExpandInputs(job);
+  job.key = ReadKeyFile(job.key_file); // InputError: exit 3
+  return job;
+}
+
+// ------------------------------------------------------------ progress
+
+class Progress
+{
+public:
+  Progress(bool on, std::size_t total, const std::string& what)
+    : On(on && total > 0)
+    , Total(total)
+    , What(what)
+    , Start(std::chrono::steady_clock::now())
+    , Tty(::isatty(2))
+  {
+    Show();
+  }
+  void Step(bool failed)
+  {
+    ++Done;
+    Failed += failed ? 1 : 0;
+    Show();
+  }
+  void Finish()
+  {
+    if (On && Tty)
+      std::cerr << "\n";
+  }
+
+private:
+  static std::string Clock(double s)
+  {
+    const long t = static_cast<long>(std::lround(s));
+    char b[32];
+    std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+    return b;
+  }
+  void Show()
+  {
+    if (!On)
+      return;
+    const double el =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - Start).count();
+    const std::size_t pct = Done * 100 / Total;
+    // Not on a terminal: a line per 10 %, and the last.
+    if (!Tty && Done != Total && pct / 10 == LastDecile)
+      return;
+    LastDecile = pct / 10;
+    const int width = 30;
+    const int fill = static_cast<int>(Done * width / Total);
+    std::string bar(static_cast<std::size_t>(fill), '#');
+    bar += std::string(static_cast<std::size_t>(width - fill), '.');
+    std::string left =
+      Done == 0 ? "?" : Clock(el / static_cast<double>(Done) * static_cast<double>(Total - Done));
+    std::cerr << (Tty ? "\r" : "") << "batch: [" << bar << "] " << Done << "/" << Total << " "
+              << What << (Failed ? ", " + std::to_string(Failed) + " failed" : "") << ", "
+              << Clock(el) << " elapsed, " << left << " left" << (Tty ? "   " : "\n") << std::flush;
+  }
+  bool On;
+  std::size_t Total, Done = 0, Failed = 0;
+  std::size_t LastDecile = 100;
+  std::string What;
+  std::chrono::steady_clock::time_point Start;
+  bool Tty;
+};
+
+int WorkerCount(int jobs, std::size_t tasks)
+{
+  int n = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return static_cast<int>(
+    std::min<std::size_t>(static_cast<std::size_t>(n), std::max<std::size_t>(tasks, 1)));
+}
+
+// Threads per worker: the cores shared among the workers (the output does
+// not depend on it).
+void SetWorkerThreads(int workers)
+{
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  vtkSMPTools::Initialize(std::max(1, cores / std::max(1, workers)));
+}
+
+json ErrorResult(const std::string& kind, const std::string& what)
+{
+  return { { "ok", false }, { "kind", kind }, { "error", what } };
+}
+
+void WriteReports(const std::string& base,
+  const json& report,
+  const std::string& csv,
+  const std::string& md)
+{
+  OutputGroup g;
+  WriteFileAtomically(base + ".json", report.dump(2) + "\n");
+  WriteFileAtomically(base + ".csv", csv);
+  WriteFileAtomically(base + ".md", md);
+  g.Commit();
+}
+
+std::string Csv(const std::string& s)
+{
+  if (s.find_first_of(",\"\n") == std::string::npos)
+    return s;
+  std::string q = "\"";
+  for (char c : s)
+    q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+// ------------------------------------------------------------ embed jobs
+
+struct EmbedWorker
+{
+  const Job& job;
+  const std::vector<LicenseeRow>& licensees; // in the job's order
+  std::size_t payload_bits;
+  bool ecc;
+
+  // The pipeline of the model last worked on (reused for its next licensee).
+  std::size_t model = static_cast<std::size_t>(-1);
+  std::unique_ptr<Pipeline> pipeline;
+  ModelRow row;
+
+  std::string OutputExt(const std::string& input) const
+  {
+    if (job.format != "same")
+      return "." + job.format;
+    const std::string e = MeshExtension(input);
+    return e == ".js" ? ".vtp" : e;
+  }
+  std::string Codeword(std::size_t licensee) const
+  {
+    return BitsToHex(LicenseeCodeword(
+      job.key, static_cast<std::size_t>(licensees[licensee].codeword_index), payload_bits));
+  }
+  bool Private() const { return !GetMethod(job.method).blind; }
+
+  json Run(std::size_t task)
+  {
+    const std::size_t m = task / licensees.size(), l = task % licensees.size();
+    const std::string& name = job.inputs[m];
+    const std::string input = Join(job.dir, name);
+    const std::string& who = licensees[l].name;
+    // Registered relative to the job's folder; written there.
+    const std::string outName = CopyPath(job.out_name, name, who, OutputExt(name));
+    const std::string recName = Private() ? CopyPath(job.out_name, name, who, ".record.json") : "";
+    const std::string output = Join(job.dir, outName);
+    const std::string record = recName.empty() ? "" : Join(job.dir, recName);
+    try
+    {
+      MakeDirs(Dirname(output));
+      if (m != model || !pipeline)
+      {
+        pipeline.reset();
+        model = m;
+        Variables v = { { "input", input },
+          { "method", job.method },
+          { "key", job.key },
+          { "options", job.options.dump() },
+          { "payload", Codeword(l) },
+          { "output", output } };
+        json opts = job.options;
+        if (!record.empty())
+          opts["record"] = record;
+        v["options"] = opts.dump();
+        pipeline = std::make_unique<Pipeline>(ShippedPipeline("embed"), v);
+        if (job.target_mrms > 0)
+        {
+          // One strength per model, calibrated with the first codeword,
+          // whoever the worker serves first: the same in every run.
+          pipeline->SetParameter("embed", "payload", Codeword(0));
+          CalibratePipelineToMrms(*pipeline, job.target_mrms);
+        }
+        pipeline->Stage("sanitize")->Update();
+        const ShapeSummary s = SummarizeShape(
+          vtkPolyData::SafeDownCast(pipeline->Stage("sanitize")->GetOutputDataObject(0)));
+        const std::string bytes = ReadFileBytes(input);
+        row = ModelRow{ name,
+          Sha256Hex(bytes),
+          static_cast<std::int64_t>(bytes.size()),
+          s.vertices,
+          s.faces,
+          s.diagonal,
+          s.area,
+          s.DescriptorJson() };
+      }
+      pipeline->SetParameter("embed", "payload", Codeword(l));
+      pipeline->SetParameter("writer", "file", output);
+      if (!record.empty())
+        pipeline->SetParameter("embed", "record", record);
+      {
+        OutputGroup group;
+        pipeline->Run(false);
+        group.Commit();
+      }
+      auto* e = vtkMeshMarkEmbedFilter::SafeDownCast(pipeline->Stage("embed"));
+      json copy = { { "model", name },
+        { "licensee", who },
+        { "method", job.method },
+        { "options", job.options.dump() },
+        { "strength", e->GetStrengthUsed() },
+        { "unreached_bits", e->GetUnreachedBits() },
+        { "codeword", Codeword(l) },
+        { "output", outName },
+        { "output_sha256", Sha256Hex(ReadFileBytes(output)) },
+        { "record", recName },
+        { "record_sha256", record.empty() ? "" : Sha256Hex(ReadFileBytes(record)) } };
+      json model = { { "name", row.name },
+        { "sha256", row.sha256 },
+        { "bytes", row.bytes },
+        { "vertices", row.vertices },
+        { "faces", row.faces },
+        { "diagonal", row.diagonal },
+        { "area", row.area },
+        { "shape", row.shape } };
+      return { { "ok", true }, { "model", model }, { "copy", copy } };
+    }
+    catch (const RunError& e)
+    {
+      pipeline.reset(); // a failed model is read again for its next licensee
+      return ErrorResult(e.kind == RunError::Input    ? "input"
+                         : e.kind == RunError::Output ? "output"
+                                                      : "processing",
+        e.what());
+    }
+    catch (const InputError& e)
+    {
+      pipeline.reset();
+      return ErrorResult("input", e.what());
+    }
+    catch (const OutputError& e)
+    {
+      pipeline.reset();
+      return ErrorResult("output", e.what());
+    }
+    catch (const std::exception& e)
+    {
+      pipeline.reset();
+      return ErrorResult("processing", e.what());
+    }
+  }
+};
+
+BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
+{
+  const std::string realOut = (MakeDirs(job.out), RealPath(job.out));
+  for (const auto& in : job.inputs)
+  {
+    const std::string r = RealPath(Join(job.dir, in));
+    if (!realOut.empty() && r.compare(0, realOut.size() + 1, realOut + "/") == 0)
+      throw JobError("job file: the output folder " + job.out + " holds the input " + in +
+                     ": give \"out\" a folder of its own");
+  }
+  Registry registry(job.registry, job.key, true);
+  std::vector<LicenseeRow> all = registry.AddLicensees(job.licensees);
+  std::map<std::string, LicenseeRow> byName;
+  for (const auto& l : all)
+    byName[l.name] = l;
+  std::vector<LicenseeRow> licensees;
+  for (const auto& n : job.licensees)
+    licensees.push_back(byName.at(n));
+  const std::size_t bits = std::stoul(job.options["bits"].get<std::string>());
+  const bool ecc = job.options["ecc"] == "true";
+  const std::size_t payload = ecc ? EccPayloadBits(bits) : bits;
+  for (const auto& l : licensees)
+    if (static_cast<std::size_t>(l.codeword_index) >= MaxLicensees(payload))
+      throw JobError("job file: the registry already holds " + std::to_string(all.size()) +
+                     " licensees; " + std::to_string(payload) + " payload bits serve at most " +
+                     std::to_string(MaxLicensees(payload)));
+
+  EmbedWorker worker{ job, licensees, payload, ecc };
+  const std::string options = job.options.dump();
+  // Resume: a copy is done when the registry has it, the model is
+  // unchanged and the file on disk is the one registered.
+  std::vector<std::size_t> tasks;
+  std::size_t skipped = 0;
+  std::map<std::string, std::string> inputSha;
+  for (std::size_t m = 0; m < job.inputs.size(); ++m)
+  {
+    const auto model = registry.FindModel(job.inputs[m]);
+    for (std::size_t l = 0; l < licensees.size(); ++l)
+    {
+      const std::size_t t = m * licensees.size() + l;
+      std::optional<CopyRow> c;
+      if (model)
+        c = registry.FindCopy(job.inputs[m], licensees[l].name, job.method, options);
+      bool done = false;
+      if (c)
+      {
+        try
+        {
+          if (!inputSha.count(job.inputs[m]))
+            inputSha[job.inputs[m]] = Sha256Hex(ReadFileBytes(Join(job.dir, job.inputs[m])));
+          done = inputSha[job.inputs[m]] == model->sha256 &&
+                 Sha256Hex(ReadFileBytes(Join(job.dir, c->output))) == c->output_sha256 &&
+                 (c->record.empty() ||
+                   Sha256Hex(ReadFileBytes(Join(job.dir, c->record))) == c->record_sha256);
+        }
+        catch (const InputError&)
+        {
+          done = false;
+        }
+      }
+      if (done)
+        ++skipped;
+      else
+        tasks.push_back(t);
+    }
+  }
+
+  const int workers = WorkerCount(o.jobs, tasks.size());
+  Progress progress(o.progress, tasks.size(), "copies");
+  std::map<std::size_t, json> failures;
+  std::size_t made = 0;
+  RunInWorkers(
+    tasks,
+    workers,
+    [&](std::size_t t)
+    {
+      SetWorkerThreads(workers);
+      return worker.Run(t).dump();
+    },
+    [&](std::size_t t, const std::string& line)
+    {
+      json r = json::parse(line, nullptr, false);
+      if (line.empty() || r.is_discarded() || !r.is_object())
+        r = ErrorResult("processing", "the worker died on this copy");
+      if (r.value("ok", false))
+      {
+        const json& m = r["model"];
+        const json& c = r["copy"];
+        ModelRow model{ m["name"],
+          m["sha256"],
+          m["bytes"],
+          m["vertices"],
+          m["faces"],
+          m["diagonal"],
+          m["area"],
+          m["shape"] };
+        CopyRow copy;
+        copy.model = c["model"];
+        copy.licensee = c["licensee"];
+        copy.method = c["method"];
+        copy.options = c["options"];
+        copy.strength = c["strength"];
+        copy.unreached_bits = c["unreached_bits"];
+        copy.codeword = c["codeword"];
+        copy.output = c["output"];
+        copy.output_sha256 = c["output_sha256"];
+        copy.record = c["record"];
+        copy.record_sha256 = c["record_sha256"];
+        try
+        {
+          registry.RecordCopy(model, copy); // after the file's rename: see README "Batch"
+          ++made;
+        }
+        catch (const RegistryError& e)
+        {
+          r = ErrorResult("input", e.what());
+        }
+      }
+      if (!r.value("ok", false))
+      {
+        r["model"] = job.inputs[t / licensees.size()];
+        r["licensee"] = licensees[t % licensees.size()].name;
+        failures[t] = r;
+      }
+      progress.Step(!r.value("ok", false));
+    });
+  progress.Finish();
+
+  // The report: the registry's state of this job's copies (the same after
+  // a resumed run as after an uninterrupted one) and the failures.
+  json rows = json::array();
+  std::string csv = "model,licensee,status,output,output_sha256,strength,unreached_bits,error\n";
+  std::string md =
+    "# Batch embed: " + job.file + "\n\nMethod " + job.method + ", options " + options +
+    (job.target_mrms > 0 ? ", target MRMS " + std::to_string(job.target_mrms) + " %" : "") + "; " +
+    std::to_string(job.inputs.size()) + " models x " + std::to_string(licensees.size()) +
+    " licensees.\n\n" +
+    "| model | licensee | status | output | strength | unreached bits "
+    "|\n|---|---|---|---|---|---|\n";
+  std::map<std::string, std::size_t> failedModels;
+  for (std::size_t m = 0; m < job.inputs.size(); ++m)
+    for (std::size_t l = 0; l < licensees.size(); ++l)
+    {
+      const std::size_t t = m * licensees.size() + l;
+      auto f = failures.find(t);
+      if (f != failures.end())
+      {
+        failedModels[job.inputs[m]]++;
+        rows.push_back({ { "model", job.inputs[m] },
+          { "licensee", licensees[l].name },
+          { "status", "failed" },
+          { "error", f->second["error"] },
+          { "error_kind", f->second["kind"] } });
+        csv += Csv(job.inputs[m]) + "," + Csv(licensees[l].name) + ",failed,,,,," +
+               Csv(f->second["error"].get<std::string>()) + "\n";
+        md += "| " + job.inputs[m] + " | " + licensees[l].name +
+              " | failed: " + f->second["error"].get<std::string>() + " | | | |\n";
+        continue;
+      }
+      const auto c = registry.FindCopy(job.inputs[m], licensees[l].name, job.method, options);
+      if (!c)
+        continue;
+      rows.push_back({ { "model", c->model },
+        { "licensee", c->licensee },
+        { "status", "issued" },
+        { "output", c->output },
+        { "output_sha256", c->output_sha256 },
+        { "strength", c->strength },
+        { "unreached_bits", c->unreached_bits },
+        { "codeword", c->codeword } });
+      csv += Csv(c->model) + "," + Csv(c->licensee) + ",issued," + Csv(c->output) + "," +
+             c->output_sha256 + "," + json(c->strength).dump() + "," +
+             std::to_string(c->unreached_bits) + ",\n";
+      md += "| " + c->model + " | " + c->licensee + " | issued | " + c->output + " | " +
+            json(c->strength).dump() + " | " + std::to_string(c->unreached_bits) + " |\n";
+    }
+  std::size_t minDistance =
+    MinimumDistance(job.key, licensees.size() > 0 ? all.size() : 0, payload);
+  md += "\nCodewords: " + std::to_string(payload) + " payload bits, " + std::to_string(all.size()) +
+        " licensees in the registry, minimum Hamming distance " + std::to_string(minDistance) +
+        ".\n";
+  json report = { { "job", job.file },
+    { "kind", "embed" },
+    { "method", job.method },
+    { "options", job.options },
+    { "registry", job.registry },
+    { "models", job.inputs.size() },
+    { "licensees", licensees.size() },
+    { "payload_bits", payload },
+    { "codeword_min_distance", minDistance },
+    { "copies", rows } };
+  if (job.target_mrms > 0)
+    report["target_mrms_percent"] = job.target_mrms;
+  const std::string base = Join(job.out, "batch-report");
+  WriteReports(base, report, csv, md);
+
+  BatchOutcome out;
+  out.failed = failures.size();
+  json failedJson = json::array();
+  for (const auto& f : failures)
+    failedJson.push_back(f.second);
+  out.summary = { { "kind", "embed" },
+    { "job", job.file },
+    { "registry", job.registry },
+    { "copies_total", job.inputs.size() * licensees.size() },
+    { "copies_made", made },
+    { "copies_already_done", skipped },
+    { "copies_failed", failures.size() },
+    { "workers", workers },
+    { "payload_bits", payload },
+    { "codeword_min_distance", minDistance },
+    { "report", base + ".json" },
+    { "failures", failedJson } };
+  return out;
+}
+
+// ------------------------------------------------------------ trace jobs
+
+BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
+{
+  MakeDirs(job.out);
+  Registry registry(job.registry, job.key, false);
+  const TraceCatalogue catalogue = TraceCatalogue::From(registry);
+  std::vector<std::size_t> tasks(job.inputs.size());
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    tasks[i] = i;
+  const int workers = WorkerCount(o.jobs, tasks.size());
+  Progress progress(o.progress, tasks.size(), "suspects");
+  std::vector<json> results(tasks.size());
+  RunInWorkers(
+    tasks,
+    workers,
+    [&](std::size_t t)
+    {
+      SetWorkerThreads(workers);
+      try
+      {
+        TraceResult r =
+          TraceSuspect(Join(job.dir, job.inputs[t]), catalogue, job.key, job.false_accusation);
+        json j = r.ToJson();
+        j["ok"] = true;
+        return j.dump();
+      }
+      catch (const RunError& e)
+      {
+        return ErrorResult(e.kind == RunError::Input ? "input" : "processing", e.what()).dump();
+      }
+      catch (const std::exception& e)
+      {
+        return ErrorResult("processing", e.what()).dump();
+      }
+    },
+    [&](std::size_t t, const std::string& line)
+    {
+      json r = json::parse(line, nullptr, false);
+      if (line.empty() || r.is_discarded() || !r.is_object())
+        r = ErrorResult("processing", "the worker died on this suspect");
+      r["suspect"] = job.inputs[t];
+      results[t] = r;
+      progress.Step(!r.value("ok", false));
+    });
+  progress.Finish();
+
+  std::size_t accused = 0, failed = 0;
+  double sumAccused = 0;
+  json rows = json::array();
+  std::string csv =
+    "suspect,status,model,licensee,false_accusation,best_licensee,best_p_value,error\n";
+  std::string md = "# Batch trace: " + job.file + "\n\nFalse-accusation threshold " +
+                   json(job.false_accusation).dump() + ", registry " + job.registry + ".\n\n" +
+                   "| suspect | model | accused | false-accusation probability | best licensee "
+                   "|\n|---|---|---|---|---|\n";
+  for (const auto& r : results)
+  {
+    rows.push_back(r);
+    const std::string suspect = r["suspect"];
+    if (!r.value("ok", false))
+    {
+      ++failed;
+      csv += Csv(suspect) + ",failed,,,,,," + Csv(r.value("error", "")) + "\n";
+      md += "| " + suspect + " | | failed: " + r.value("error", "") + " | | |\n";
+      continue;
+    }
+    const bool acc = !r["licensee"].is_null();
+    accused += acc ? 1 : 0;
+    if (acc)
+      sumAccused += r["false_accusation"].get<double>();
+    const std::string model = r["model"].is_null() ? "" : r["model"].get<std::string>();
+    const std::string who = acc ? r["licensee"].get<std::string>() : "";
+    const std::string best =
+      r["scores"].empty() ? "" : r["scores"][0]["licensee"].get<std::string>();
+    const std::string bestP = r["scores"].empty() ? "" : r["scores"][0]["p_value"].dump();
+    csv += Csv(suspect) + "," + (acc ? "accused" : "no licensee") + "," + Csv(model) + "," +
+           Csv(who) + "," + r["false_accusation"].dump() + "," + Csv(best) + "," + bestP + ",\n";
+    md += "| " + suspect + " | " + (model.empty() ? "(unknown)" : model) + " | " +
+          (acc ? who : "no licensee") + " | " + r["false_accusation"].dump() + " | " + best +
+          " |\n";
+  }
+  const double expected = static_cast<double>(job.inputs.size()) * job.false_accusation;
+  md += "\nExpected number of false accusations over these " + std::to_string(job.inputs.size()) +
+        " suspects: at most M x threshold = " + json(expected).dump() +
+        " (each suspect's probability of accusing any innocent is at most the threshold).\n";
+  json report = { { "job", job.file },
+    { "kind", "trace" },
+    { "registry", job.registry },
+    { "false_accusation_threshold", job.false_accusation },
+    { "suspects", rows },
+    { "expected_false_accusations_bound", expected } };
+  const std::string base = Join(job.out, "trace-report");
+  WriteReports(base, report, csv, md);
+  BatchOutcome out;
+  out.failed = failed;
+  out.summary = { { "kind", "trace" },
+    { "job", job.file },
+    { "registry", job.registry },
+    { "suspects", job.inputs.size() },
+    { "accused", accused },
+    { "no_licensee", job.inputs.size() - accused - failed },
+    { "failed", failed },
+    { "expected_false_accusations_bound", expected },
+    { "accused_false_accusation_sum", sumAccused },
+    { "workers", workers },
+    { "report", base + ".json" } };
+  return out;
+}
+} // namespace
+
+void CheckLicenseeName(const std::string& name)
+{
+  if (name.empty())
+    throw JobError("a licensee name is empty");
+  if (name.size() > 128)
+    throw JobError(
+      "licensee name " + Quoted(name.substr(0, 40) + "...") + " is longer than 128 bytes");
+  if (name == "." || name == "..")
+    throw JobError("licensee name " + Quoted(name) + " would escape the output tree");
+  if (name[0] == '.')
+    throw JobError(
+      "licensee name " + Quoted(name) + " starts with '.' (hidden and temporary " + "files do)");
+  for (unsigned char c : name)
+  {
+    if (c == '/' || c == '\\')
+      throw JobError("licensee name " + Quoted(name) + " holds a path separator");
+    if (c < 0x20 || c == 0x7f)
+      throw JobError("licensee name " + Quoted(name) + " holds a control character");
+  }
+}
+
+std::string CopyPath(const std::string& out,
+  const std::string& model,
+  const std::string& licensee,
+  const std::string& ext)
+{
+  return Join(out, model) + "/" + licensee + ext;
+}
+
+BatchOutcome RunBatchJob(const std::string& job_file, const BatchOptions& options)
+{
+  const Job job = ParseJob(job_file);
+  return job.kind == "embed" ? RunEmbedJob(job, options) : RunTraceJob(job, options);
+}
+} // namespace meshmark

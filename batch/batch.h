@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `meshmark batch JOB.json`: a catalogue marked for many licensees
+// ("kind": "embed"), or a folder of suspects traced to their licensees
+// ("kind": "trace"), in parallel worker processes, resumable after a
+// crash. README "Batch" documents the job file, the naming rule and the
+// order of the file rename and the registry commit.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace meshmark
+{
+/// A malformed job file (the command's usage error, exit 2).
+class JobError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+struct BatchOptions
+{
+  int jobs = 0;         // worker processes; 0: one per core
+  bool progress = true; // a progress bar with the time left on stderr
+};
+
+struct BatchOutcome
+{
+  nlohmann::json summary; // what --json prints
+  std::size_t failed = 0; // tasks that failed (bad files)
+};
+
+/// Runs the job file. Throws JobError (the job file), InputError (the key
+/// file), RegistryError (the registry), OutputError (the output folder).
+BatchOutcome RunBatchJob(const std::string& job_file, const BatchOptions& options);
+
+/// A licensee name usable as a file name in the output tree: 1 to 128
+/// bytes, no '/', '\\', control characters or leading '.', not "..".
+/// Throws JobError saying why not.
+void CheckLicenseeName(const std::string& name);
+
+/// The output tree's naming rule: <out>/<model>/<licensee><ext>, where
+/// <model> is the catalogue path relative to the job's folder (extension
+/// included, so a/bunny.off and a/bunny.ply differ) and <ext> the output
+/// format's.
+std::string CopyPath(const std::string& out,
+  const std::string& model,
+  const std::string& licensee,
+  const std::string& ext);
+} // namespace meshmark

@@ -1,0 +1,232 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "trace.h"
+
+#include "detection.h"
+#include "method_description.h"
+#include "payload_codec.h"
+#include "pipeline.h"
+#include "vtkCellArray.h"
+#include "vtkIdList.h"
+#include "vtkMeshMarkExtractFilter.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace meshmark
+{
+std::string ShapeSummary::DescriptorJson() const
+{
+  return nlohmann::json(descriptor).dump();
+}
+
+ShapeSummary SummarizeShape(vtkPolyData* mesh)
+{
+  ShapeSummary s;
+  if (!mesh)
+    return s;
+  s.vertices = mesh->GetNumberOfPoints();
+  s.faces = mesh->GetNumberOfPolys();
+  double b[6];
+  mesh->GetBounds(b);
+  s.diagonal = std::sqrt(
+    (b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+  // Area-weighted moments of the triangles (fans of the polygons), about
+  // the area centroid.
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  double area = 0;
+  vtkCellArray* polys = mesh->GetPolys();
+  vtkNew<vtkIdList> ids;
+  vtkPoints* pts = mesh->GetPoints();
+  for (polys->InitTraversal(); pts && polys->GetNextCell(ids);)
+  {
+    if (ids->GetNumberOfIds() < 3)
+      continue;
+    double p0[3];
+    pts->GetPoint(ids->GetId(0), p0);
+    const Eigen::Vector3d a(p0[0], p0[1], p0[2]);
+    for (vtkIdType k = 1; k + 1 < ids->GetNumberOfIds(); ++k)
+    {
+      double p1[3], p2[3];
+      pts->GetPoint(ids->GetId(k), p1);
+      pts->GetPoint(ids->GetId(k + 1), p2);
+      const Eigen::Vector3d u(p1[0], p1[1], p1[2]), v(p2[0], p2[1], p2[2]);
+      const double t = 0.5 * (u - a).cross(v - a).norm();
+      const Eigen::Vector3d c = (a + u + v) / 3;
+      area += t;
+      first += t * c;
+      // Second moment of the triangle about the origin (exact for a triangle).
+      second += t / 12.0 *
+                (9 * c * c.transpose() + a * a.transpose() + u * u.transpose() + v * v.transpose());
+    }
+  }
+  s.area = area;
+  if (area > 0 && s.diagonal > 0)
+  {
+    const Eigen::Vector3d mean = first / area;
+    const Eigen::Matrix3d cov = second / area - mean * mean.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);
+    const double sum = ev.sum();
+    for (int i = 0; i < 3; ++i)
+      s.descriptor.push_back(sum > 0 ? ev[i] / sum : 0);
+    s.descriptor.push_back(area / (s.diagonal * s.diagonal));
+  }
+  return s;
+}
+
+double ShapeDistance(const std::vector<double>& a, const std::vector<double>& b)
+{
+  if (a.size() != b.size() || a.empty())
+    return std::numeric_limits<double>::infinity();
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    const double scale = std::max({ std::abs(a[i]), std::abs(b[i]), 1e-3 });
+    d = std::max(d, std::abs(a[i] - b[i]) / scale);
+  }
+  return d;
+}
+
+TraceCatalogue TraceCatalogue::From(const Registry& r)
+{
+  return { r.Models(), r.Licensees(), r.Copies() };
+}
+
+nlohmann::json TraceResult::ToJson() const
+{
+  using nlohmann::json;
+  json scoresJson = json::array();
+  for (const auto& s : scores)
+    scoresJson.push_back({ { "licensee", s.licensee },
+      { "method", s.method },
+      { "options", json::parse(s.options, nullptr, false) },
+      { "p_value", s.p_value },
+      { "agreeing_bits", s.agreeing_bits },
+      { "bits", s.bits } });
+  json j = { { "suspect", suspect },
+    { "model", model ? json(*model) : json(nullptr) },
+    { "licensee", licensee ? json(*licensee) : json(nullptr) },
+    { "false_accusation", false_accusation },
+    { "threshold", threshold },
+    { "hypotheses", hypotheses },
+    { "scores", scoresJson } };
+  if (model_distance >= 0)
+    j["model_distance"] = model_distance;
+  if (!skipped.empty())
+    j["skipped"] = skipped;
+  return j;
+}
+
+namespace
+{
+// Identification tolerance of the shape descriptor (largest relative
+// difference): attacks that keep the shape stay well within it.
+constexpr double kModelTolerance = 0.25;
+} // namespace
+
+TraceResult TraceSuspect(const std::string& path,
+  const TraceCatalogue& catalogue,
+  const std::string& key,
+  double false_accusation)
+{
+  if (!(false_accusation > 0 && false_accusation < 1))
+    throw std::invalid_argument("the false-accusation probability must be in (0, 1)");
+  TraceResult r;
+  r.suspect = path;
+  r.threshold = false_accusation;
+  // Configurations (method, extraction options) and their licensees' codewords.
+  std::map<std::pair<std::string, std::string>, std::map<std::string, std::string>> configs;
+  for (const auto& c : catalogue.copies)
+  {
+    nlohmann::json all = nlohmann::json::parse(c.options, nullptr, false);
+    const MethodDescription* m = FindMethod(c.method);
+    if (!m || !all.is_object())
+      continue;
+    nlohmann::json x = nlohmann::json::object();
+    std::set<std::string> names;
+    for (const auto& p : m->params)
+      if (p.use == ParamUse::Both && !p.written_by_embed)
+        names.insert(p.param.name);
+    names.insert("bits");
+    names.insert("ecc");
+    for (auto it = all.begin(); it != all.end(); ++it)
+      if (names.count(it.key()))
+        x[it.key()] = *it;
+    configs[{ c.method, x.dump() }][c.licensee] = c.codeword;
+  }
+
+  bool summarized = false;
+  double best = 2;
+  std::size_t hypotheses = 0;
+  for (const auto& cfg : configs)
+  {
+    const MethodDescription& m = GetMethod(cfg.first.first);
+    if (!m.blind)
+    {
+      r.skipped.push_back(m.name + " " + cfg.first.second +
+                          ": a private method, traced with its owner's record (not yet by trace)");
+      continue;
+    }
+    Variables v = {
+      { "input", path }, { "method", m.name }, { "key", key }, { "options", cfg.first.second }
+    };
+    Pipeline p(ShippedPipeline("extract"), v);
+    p.Run(false);
+    if (!summarized)
+    {
+      summarized = true;
+      ShapeSummary s =
+        SummarizeShape(vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0)));
+      for (const auto& model : catalogue.models)
+      {
+        const double d = ShapeDistance(s.descriptor,
+          nlohmann::json::parse(model.shape, nullptr, false).get<std::vector<double>>());
+        if (d < best)
+        {
+          best = d;
+          r.model_distance = d;
+          if (d <= kModelTolerance)
+            r.model = model.name;
+        }
+      }
+    }
+    auto* x = vtkMeshMarkExtractFilter::SafeDownCast(p.Stage("extract"));
+    ExtractedPayload got;
+    for (char c : x->GetBitsString())
+      got.bits.push_back(c == '1' ? 1 : 0);
+    got.soft = x->GetSoft();
+    const bool ecc = x->GetErrorCorrection();
+    for (const auto& lc : cfg.second)
+    {
+      const Detection d = Detect(key, got, lc.second, ecc, 0.5);
+      ++hypotheses;
+      r.scores.push_back({ lc.first, m.name, cfg.first.second, d.p_value, d.agree, d.bits });
+    }
+  }
+  r.hypotheses = hypotheses;
+  std::sort(r.scores.begin(),
+    r.scores.end(),
+    [](const LicenseeScore& a, const LicenseeScore& b)
+    {
+      if (a.p_value != b.p_value)
+        return a.p_value < b.p_value;
+      return a.licensee < b.licensee;
+    });
+  if (!r.scores.empty())
+  {
+    r.false_accusation = std::min(1.0, static_cast<double>(hypotheses) * r.scores.front().p_value);
+    if (r.false_accusation <= false_accusation)
+      r.licensee = r.scores.front().licensee;
+  }
+  if (r.scores.size() > 5)
+    r.scores.resize(5);
+  return r;
+}
+} // namespace meshmark

@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Tracing a suspect copy to the licensee it was issued to, with a bound on
+// the probability of accusing an innocent.
+//
+// The suspect is read once per method configuration found in the registry
+// (method and extraction options). For each licensee holding a copy under
+// that configuration, the raw bits read are tested against the licensee's
+// codeword with the detection p-value of filters/kernels/detection.h (the
+// "expected-payload" test: the number of agreeing raw bits is
+// Binomial(N, 1/2) when the copy is not that licensee's, randomised so
+// that p is exactly uniform, the null model bench/null-trials validates).
+// A licensee's codeword is the same for every model of a configuration, so
+// the hypotheses are the H (configuration, licensee) pairs tested, and the
+// false-accusation probability of the best one is the union bound
+// min(1, H * p_min): the chance that any innocent scores as well. The
+// licensee is accused when that is at most --false-accusation.
+//
+// The model is identified for the report (not for the accusation) by its
+// shape descriptor against the registered models'.
+#pragma once
+
+#include "registry.h"
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+class vtkPolyData;
+
+namespace meshmark
+{
+constexpr double kDefaultFalseAccusation = 1e-6;
+
+/// A mesh's size and shape summary, from its sanitized form. The
+/// descriptor (scale, rotation and translation invariant): the area-weighted
+/// second moments' eigenvalues over their sum, smallest first, and
+/// area / diagonal^2.
+struct ShapeSummary
+{
+  std::int64_t vertices = 0, faces = 0;
+  double diagonal = 0, area = 0;
+  std::vector<double> descriptor;
+  std::string DescriptorJson() const;
+};
+ShapeSummary SummarizeShape(vtkPolyData* mesh);
+/// Distance between two descriptors (the largest relative difference).
+double ShapeDistance(const std::vector<double>& a, const std::vector<double>& b);
+
+/// What the registry holds that tracing needs (loaded once, shared by workers).
+struct TraceCatalogue
+{
+  std::vector<ModelRow> models;
+  std::vector<LicenseeRow> licensees;
+  std::vector<CopyRow> copies;
+  static TraceCatalogue From(const Registry& r);
+};
+
+struct LicenseeScore
+{
+  std::string licensee, method, options;
+  double p_value = 1;
+  std::size_t agreeing_bits = 0, bits = 0;
+};
+
+struct TraceResult
+{
+  std::string suspect;
+  std::optional<std::string> model; // the nearest registered model, if close
+  double model_distance = -1;
+  std::optional<std::string> licensee; // the accused, if any
+  double false_accusation = 1;         // for the best licensee
+  double threshold = kDefaultFalseAccusation;
+  std::size_t hypotheses = 0;
+  std::vector<LicenseeScore> scores; // best first (at most 5)
+  std::vector<std::string> skipped;  // configurations not tried, and why
+  nlohmann::json ToJson() const;
+};
+
+/// Traces one suspect file. Throws RunError (Input for an unreadable
+/// suspect), PipelineError, std::invalid_argument for a bad threshold.
+TraceResult TraceSuspect(const std::string& path,
+  const TraceCatalogue& catalogue,
+  const std::string& key,
+  double false_accusation);
+} // namespace meshmark

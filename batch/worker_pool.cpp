@@ -1,0 +1,251 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "worker_pool.h"
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <deque>
+#include <poll.h>
+#include <stdexcept>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace meshmark
+{
+namespace
+{
+bool WriteAll(int fd, const std::string& s)
+{
+  std::size_t off = 0;
+  while (off < s.size())
+  {
+    const ssize_t n = ::write(fd, s.data() + off, s.size() - off);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+      return false;
+    off += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// Reads one line (without its newline); false at end of file.
+bool ReadLine(int fd, std::string& buffer, std::string& line)
+{
+  for (;;)
+  {
+    const auto nl = buffer.find('\n');
+    if (nl != std::string::npos)
+    {
+      line = buffer.substr(0, nl);
+      buffer.erase(0, nl + 1);
+      return true;
+    }
+    char b[65536];
+    const ssize_t n = ::read(fd, b, sizeof b);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+      return false;
+    buffer.append(b, static_cast<std::size_t>(n));
+  }
+}
+
+struct Worker
+{
+  pid_t pid = -1;
+  int to = -1, from = -1; // task pipe (parent writes), result pipe (parent reads)
+  bool busy = false;
+  std::size_t task = 0;
+  std::string buffer;
+};
+
+[[noreturn]] void ChildLoop(int in, int out, const std::function<std::string(std::size_t)>& work)
+{
+  std::string buffer, line;
+  while (ReadLine(in, buffer, line))
+  {
+    std::string result;
+    try
+    {
+      result = work(static_cast<std::size_t>(std::stoull(line)));
+    }
+    catch (...)
+    {
+      result = "";
+    }
+    for (char& c : result)
+      if (c == '\n')
+        c = ' ';
+    if (!WriteAll(out, result + "\n"))
+      break;
+  }
+  ::_exit(0);
+}
+
+Worker Spawn(const std::function<std::string(std::size_t)>& work, const std::vector<Worker>& all)
+{
+  int down[2], up[2];
+  if (::pipe(down) != 0 || ::pipe(up) != 0)
+    throw std::runtime_error(std::string("cannot create a pipe: ") + std::strerror(errno));
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0)
+    throw std::runtime_error(std::string("cannot start a worker: ") + std::strerror(errno));
+  if (pid == 0)
+  {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) // the parent died before prctl took effect
+      ::_exit(1);
+    ::close(down[1]);
+    ::close(up[0]);
+    for (const auto& w : all) // the other workers' pipes are not ours
+    {
+      if (w.to >= 0)
+        ::close(w.to);
+      if (w.from >= 0)
+        ::close(w.from);
+    }
+    ChildLoop(down[0], up[1], work);
+  }
+  ::close(down[0]);
+  ::close(up[1]);
+  Worker w;
+  w.pid = pid;
+  w.to = down[1];
+  w.from = up[0];
+  return w;
+}
+
+void Stop(Worker& w)
+{
+  if (w.to >= 0)
+    ::close(w.to);
+  if (w.from >= 0)
+    ::close(w.from);
+  w.to = w.from = -1;
+  if (w.pid > 0)
+  {
+    int status = 0;
+    while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR)
+      ;
+  }
+  w.pid = -1;
+}
+} // namespace
+
+void RunInWorkers(const std::vector<std::size_t>& tasks,
+  int jobs,
+  const std::function<std::string(std::size_t)>& work,
+  const std::function<void(std::size_t, const std::string&)>& done)
+{
+  if (tasks.empty())
+    return;
+  if (jobs < 1)
+    jobs = 1;
+  // A worker that has died must not kill the parent on its next write.
+  struct sigaction ignore
+  {
+  }, old{};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGPIPE, &ignore, &old);
+  std::deque<std::size_t> queue(tasks.begin(), tasks.end());
+  std::vector<Worker> workers;
+  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(jobs), tasks.size());
+  try
+  {
+    for (std::size_t k = 0; k < n; ++k)
+      workers.push_back(Spawn(work, workers));
+    std::size_t outstanding = 0;
+    auto hand = [&](Worker& w)
+    {
+      while (!queue.empty() && !w.busy)
+      {
+        const std::size_t t = queue.front();
+        if (!WriteAll(w.to, std::to_string(t) + "\n"))
+          return false; // dead: the caller replaces it
+        queue.pop_front();
+        w.busy = true;
+        w.task = t;
+        ++outstanding;
+      }
+      return true;
+    };
+    for (auto& w : workers)
+      hand(w);
+    while (outstanding > 0)
+    {
+      std::vector<pollfd> fds;
+      for (const auto& w : workers)
+        fds.push_back({ w.from, POLLIN, 0 });
+      if (::poll(fds.data(), fds.size(), -1) < 0)
+      {
+        if (errno == EINTR)
+          continue;
+        throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+      }
+      for (std::size_t k = 0; k < workers.size(); ++k)
+      {
+        if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR)))
+          continue;
+        Worker& w = workers[k];
+        std::string line;
+        // One read's worth: a line may need several polls.
+        char b[65536];
+        const ssize_t got = ::read(w.from, b, sizeof b);
+        if (got > 0)
+          w.buffer.append(b, static_cast<std::size_t>(got));
+        bool dead = got == 0 || (got < 0 && errno != EINTR);
+        for (;;)
+        {
+          const auto nl = w.buffer.find('\n');
+          if (nl == std::string::npos)
+            break;
+          line = w.buffer.substr(0, nl);
+          w.buffer.erase(0, nl + 1);
+          if (w.busy)
+          {
+            w.busy = false;
+            --outstanding;
+            done(w.task, line);
+          }
+        }
+        if (dead)
+        {
+          if (w.busy)
+          {
+            w.busy = false;
+            --outstanding;
+            done(w.task, "");
+          }
+          Stop(w);
+          if (!queue.empty())
+            w = Spawn(work, workers);
+        }
+        if (w.pid > 0 && !hand(w))
+        {
+          Stop(w);
+          w = Spawn(work, workers);
+          hand(w);
+        }
+      }
+      // Workers stopped for good (no more tasks) leave the poll set.
+      workers.erase(
+        std::remove_if(workers.begin(), workers.end(), [](const Worker& w) { return w.pid < 0; }),
+        workers.end());
+    }
+  }
+  catch (...)
+  {
+    for (auto& w : workers)
+      Stop(w);
+    sigaction(SIGPIPE, &old, nullptr);
+    throw;
+  }
+  for (auto& w : workers)
+    Stop(w);
+  sigaction(SIGPIPE, &old, nullptr);
+}
+} // namespace meshmark
