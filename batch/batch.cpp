@@ -584,26 +584,19 @@ struct EmbedWorker
         group.Commit();
       }
       auto* e = vtkMeshMarkEmbedFilter::SafeDownCast(pipeline->Stage("embed"));
-      json copy = { { "model", name },
-        { "licensee", who },
-        { "method", job.method },
-        { "options", job.options.dump() },
-        { "strength", e->GetStrengthUsed() },
-        { "unreached_bits", e->GetUnreachedBits() },
-        { "codeword", Codeword(l) },
-        { "output", outName },
-        { "output_sha256", Sha256Hex(ReadFileBytes(output)) },
-        { "record", recName },
-        { "record_sha256", record.empty() ? "" : Sha256Hex(ReadFileBytes(record)) } };
-      json model = { { "name", row.name },
-        { "sha256", row.sha256 },
-        { "bytes", row.bytes },
-        { "vertices", row.vertices },
-        { "faces", row.faces },
-        { "diagonal", row.diagonal },
-        { "area", row.area },
-        { "shape", row.shape } };
-      return { { "ok", true }, { "model", model }, { "copy", copy } };
+      CopyRow copy;
+      copy.model = name;
+      copy.licensee = who;
+      copy.method = job.method;
+      copy.options = job.options.dump();
+      copy.strength = e->GetStrengthUsed();
+      copy.unreached_bits = e->GetUnreachedBits();
+      copy.codeword = Codeword(l);
+      copy.output = outName;
+      copy.output_sha256 = Sha256Hex(ReadFileBytes(output));
+      copy.record = recName;
+      copy.record_sha256 = record.empty() ? "" : Sha256Hex(ReadFileBytes(record));
+      return { { "ok", true }, { "model", row }, { "copy", copy } };
     }
     catch (const RunError& e)
     {
@@ -717,32 +710,24 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
         r = ErrorResult("processing", "the worker died on this copy");
       if (r.value("ok", false))
       {
-        const json& m = r["model"];
-        const json& c = r["copy"];
-        ModelRow model{ m["name"],
-          m["sha256"],
-          m["bytes"],
-          m["vertices"],
-          m["faces"],
-          m["diagonal"],
-          m["area"],
-          m["shape"] };
+        ModelRow model;
         CopyRow copy;
-        copy.model = c["model"];
-        copy.licensee = c["licensee"];
-        copy.method = c["method"];
-        copy.options = c["options"];
-        copy.strength = c["strength"];
-        copy.unreached_bits = c["unreached_bits"];
-        copy.codeword = c["codeword"];
-        copy.output = c["output"];
-        copy.output_sha256 = c["output_sha256"];
-        copy.record = c["record"];
-        copy.record_sha256 = c["record_sha256"];
         try
         {
-          registry.RecordCopy(model, copy); // after the file's rename: see README "Batch"
-          ++made;
+          model = r.at("model").get<ModelRow>();
+          copy = r.at("copy").get<CopyRow>();
+        }
+        catch (const json::exception&)
+        {
+          r = ErrorResult("processing", "a worker's result is malformed");
+        }
+        try
+        {
+          if (r.value("ok", false))
+          {
+            registry.RecordCopy(model, copy); // after the file's rename: see README "Batch"
+            ++made;
+          }
         }
         catch (const RegistryError& e)
         {

@@ -72,6 +72,14 @@ struct CopyRow
   std::string created;               // UTC, ISO 8601 (not authenticated)
 };
 
+/// The rows as JSON objects (field names as the columns'; shape and
+/// options as their JSON text), and back: what a worker sends its parent.
+/// from_json throws nlohmann::json::exception for a missing field.
+void to_json(nlohmann::json& j, const ModelRow& m);
+void from_json(const nlohmann::json& j, ModelRow& m);
+void to_json(nlohmann::json& j, const CopyRow& c);
+void from_json(const nlohmann::json& j, CopyRow& c);
+
 class Registry
 {
 public:
