@@ -2,6 +2,7 @@
 #include "batch.h"
 
 #include "calibration.h"
+#include "cluster.h"
 #include "keyed_prf.h"
 #include "licensee_codes.h"
 #include "mesh_formats.h"
@@ -30,6 +31,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <sched.h>
 #include <set>
 #include <sstream>
 #include <sys/stat.h>
@@ -466,8 +468,22 @@ int WorkerCount(int jobs, std::size_t tasks)
 // not depend on it).
 void SetWorkerThreads(int workers)
 {
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  vtkSMPTools::Initialize(std::max(1, cores / std::max(1, workers)));
+  // Once per process: the count does not change, and TBB warns about
+  // repeated requests.
+  static const bool done = [&]
+  {
+    // The cores this process may run on (mpirun binds a rank to some).
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (sched_getaffinity(0, sizeof set, &set) == 0)
+      cores = std::max(1, CPU_COUNT(&set));
+    const int threads = std::max(1, cores / std::max(1, workers));
+    if (threads < cores)
+      vtkSMPTools::Initialize(threads);
+    return true;
+  }();
+  (void)done;
 }
 
 json ErrorResult(const std::string& kind, const std::string& what)
@@ -624,7 +640,82 @@ struct EmbedWorker
   }
 };
 
-BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
+// The ranks of an MPI run share rank 0's preparation: what prepare()
+// returns reaches every rank; a failure reaches them as {"ok": false}.
+json ShareSetup(Cluster* cluster, const std::function<json()>& prepare)
+{
+  json setup;
+  try
+  {
+    setup = prepare();
+    setup["ok"] = true;
+  }
+  catch (...)
+  {
+    if (cluster)
+      cluster->Broadcast(R"({"ok":false})");
+    throw;
+  }
+  if (cluster)
+    cluster->Broadcast(setup.dump());
+  return setup;
+}
+
+json LicenseesJson(const std::vector<LicenseeRow>& rows)
+{
+  json j = json::array();
+  for (const auto& l : rows)
+    j.push_back({ { "name", l.name }, { "codeword_index", l.codeword_index } });
+  return j;
+}
+
+std::vector<LicenseeRow> LicenseesFromJson(const json& j)
+{
+  std::vector<LicenseeRow> rows;
+  for (const auto& l : j)
+    rows.push_back({ l.at("name").get<std::string>(), l.at("codeword_index").get<std::int64_t>() });
+  return rows;
+}
+
+std::size_t PayloadBits(const Job& job)
+{
+  const std::size_t bits = std::stoul(job.options["bits"].get<std::string>());
+  return job.options["ecc"] == "true" ? EccPayloadBits(bits) : bits;
+}
+
+// Local workers and, in an MPI run, one per other rank.
+int LocalWorkers(const BatchOptions& o, std::size_t tasks)
+{
+  if (o.cluster && o.cluster->Size() > 1)
+    return o.jobs > 0 ? o.jobs : 1;
+  return WorkerCount(o.jobs, tasks);
+}
+
+std::string TraceOne(const Job& job, const TraceCatalogue& catalogue, std::size_t t)
+{
+  try
+  {
+    TraceResult r =
+      TraceSuspect(Join(job.dir, job.inputs[t]), catalogue, job.key, job.false_accusation);
+    json j = r.ToJson();
+    j["ok"] = true;
+    return j.dump();
+  }
+  catch (const RunError& e)
+  {
+    return ErrorResult(e.kind == RunError::Input ? "input" : "processing", e.what()).dump();
+  }
+  catch (const std::exception& e)
+  {
+    return ErrorResult("processing", e.what()).dump();
+  }
+}
+
+// Rank 0's preparation of an embed job: the output tree checked, the
+// registry opened, the job's licensees registered (in the job's order).
+json PrepareEmbed(const Job& job,
+  std::unique_ptr<Registry>& registryPtr,
+  std::vector<LicenseeRow>& all)
 {
   const std::string realOut = (MakeDirs(job.out), RealPath(job.out));
   for (const auto& in : job.inputs)
@@ -634,23 +725,33 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
       throw JobError("job file: the output folder " + job.out + " holds the input " + in +
                      ": give \"out\" a folder of its own");
   }
-  Registry registry(job.registry, job.key, true);
-  std::vector<LicenseeRow> all = registry.AddLicensees(job.licensees);
+  registryPtr = std::make_unique<Registry>(job.registry, job.key, true);
+  all = registryPtr->AddLicensees(job.licensees);
   std::map<std::string, LicenseeRow> byName;
   for (const auto& l : all)
     byName[l.name] = l;
   std::vector<LicenseeRow> licensees;
   for (const auto& n : job.licensees)
     licensees.push_back(byName.at(n));
-  const std::size_t bits = std::stoul(job.options["bits"].get<std::string>());
-  const bool ecc = job.options["ecc"] == "true";
-  const std::size_t payload = ecc ? EccPayloadBits(bits) : bits;
+  const std::size_t payload = PayloadBits(job);
   for (const auto& l : licensees)
     if (static_cast<std::size_t>(l.codeword_index) >= MaxLicensees(payload))
       throw JobError("job file: the registry already holds " + std::to_string(all.size()) +
                      " licensees; " + std::to_string(payload) + " payload bits serve at most " +
                      std::to_string(MaxLicensees(payload)));
 
+  return { { "licensees", LicenseesJson(licensees) } };
+}
+
+BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
+{
+  std::unique_ptr<Registry> registryPtr;
+  std::vector<LicenseeRow> all;
+  const json setup = ShareSetup(o.cluster, [&] { return PrepareEmbed(job, registryPtr, all); });
+  Registry& registry = *registryPtr;
+  const std::vector<LicenseeRow> licensees = LicenseesFromJson(setup["licensees"]);
+  const std::size_t payload = PayloadBits(job);
+  const bool ecc = job.options["ecc"] == "true";
   EmbedWorker worker{ job, licensees, payload, ecc };
   const std::string options = job.options.dump();
   // Resume: a copy is done when the registry has it, the model is
@@ -691,7 +792,8 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
     }
   }
 
-  const int workers = WorkerCount(o.jobs, tasks.size());
+  const int workers = LocalWorkers(o, tasks.size());
+  const int ranks = o.cluster ? o.cluster->Size() : 1;
   Progress progress(o.progress, tasks.size(), "copies");
   std::map<std::size_t, json> failures;
   std::size_t made = 0;
@@ -741,7 +843,8 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
         failures[t] = r;
       }
       progress.Step(!r.value("ok", false));
-    });
+    },
+    o.cluster);
   progress.Finish();
 
   // The report: the registry's state of this job's copies (the same after
@@ -824,7 +927,8 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
     { "copies_made", made },
     { "copies_already_done", skipped },
     { "copies_failed", failures.size() },
-    { "workers", workers },
+    { "workers", workers + ranks - 1 },
+    { "ranks", ranks },
     { "payload_bits", payload },
     { "codeword_min_distance", minDistance },
     { "report", base + ".json" },
@@ -834,15 +938,36 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
 
 // ------------------------------------------------------------ trace jobs
 
+json CatalogueJson(const TraceCatalogue& c)
+{
+  return {
+    { "models", c.models }, { "licensees", LicenseesJson(c.licensees) }, { "copies", c.copies }
+  };
+}
+
+TraceCatalogue CatalogueFromJson(const json& j)
+{
+  return { j.at("models").get<std::vector<ModelRow>>(),
+    LicenseesFromJson(j.at("licensees")),
+    j.at("copies").get<std::vector<CopyRow>>() };
+}
+
 BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
 {
-  MakeDirs(job.out);
-  Registry registry(job.registry, job.key, false);
-  const TraceCatalogue catalogue = TraceCatalogue::From(registry);
+  TraceCatalogue catalogue;
+  ShareSetup(o.cluster,
+    [&]
+    {
+      MakeDirs(job.out);
+      Registry registry(job.registry, job.key, false);
+      catalogue = TraceCatalogue::From(registry);
+      return json{ { "catalogue", CatalogueJson(catalogue) } };
+    });
   std::vector<std::size_t> tasks(job.inputs.size());
   for (std::size_t i = 0; i < tasks.size(); ++i)
     tasks[i] = i;
-  const int workers = WorkerCount(o.jobs, tasks.size());
+  const int workers = LocalWorkers(o, tasks.size());
+  const int ranks = o.cluster ? o.cluster->Size() : 1;
   Progress progress(o.progress, tasks.size(), "suspects");
   std::vector<json> results(tasks.size());
   RunInWorkers(
@@ -851,22 +976,7 @@ BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
     [&](std::size_t t)
     {
       SetWorkerThreads(workers);
-      try
-      {
-        TraceResult r =
-          TraceSuspect(Join(job.dir, job.inputs[t]), catalogue, job.key, job.false_accusation);
-        json j = r.ToJson();
-        j["ok"] = true;
-        return j.dump();
-      }
-      catch (const RunError& e)
-      {
-        return ErrorResult(e.kind == RunError::Input ? "input" : "processing", e.what()).dump();
-      }
-      catch (const std::exception& e)
-      {
-        return ErrorResult("processing", e.what()).dump();
-      }
+      return TraceOne(job, catalogue, t);
     },
     [&](std::size_t t, const std::string& line)
     {
@@ -876,7 +986,8 @@ BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
       r["suspect"] = job.inputs[t];
       results[t] = r;
       progress.Step(!r.value("ok", false));
-    });
+    },
+    o.cluster);
   progress.Finish();
 
   std::size_t accused = 0, failed = 0;
@@ -937,7 +1048,8 @@ BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
     { "failed", failed },
     { "expected_false_accusations_bound", expected },
     { "accused_false_accusation_sum", sumAccused },
-    { "workers", workers },
+    { "workers", workers + ranks - 1 },
+    { "ranks", ranks },
     { "report", base + ".json" } };
   return out;
 }
@@ -950,11 +1062,6 @@ void CheckLicenseeName(const std::string& name)
   if (name.size() > 128)
     throw JobError(
       "licensee name " + Quoted(name.substr(0, 40) + "...") + " is longer than 128 bytes");
-  if (name == "." || name == "..")
-    throw JobError("licensee name " + Quoted(name) + " would escape the output tree");
-  if (name[0] == '.')
-    throw JobError(
-      "licensee name " + Quoted(name) + " starts with '.' (hidden and temporary " + "files do)");
   for (unsigned char c : name)
   {
     if (c == '/' || c == '\\')
@@ -962,6 +1069,11 @@ void CheckLicenseeName(const std::string& name)
     if (c < 0x20 || c == 0x7f)
       throw JobError("licensee name " + Quoted(name) + " holds a control character");
   }
+  if (name == "." || name == "..")
+    throw JobError("licensee name " + Quoted(name) + " would escape the output tree");
+  if (name[0] == '.')
+    throw JobError(
+      "licensee name " + Quoted(name) + " starts with '.' (hidden and temporary " + "files do)");
 }
 
 std::string CopyPath(const std::string& out,
@@ -972,9 +1084,74 @@ std::string CopyPath(const std::string& out,
   return Join(out, model) + "/" + licensee + ext;
 }
 
+namespace
+{
+// A rank other than 0: rank 0's setup, then tasks until it says stop.
+BatchOutcome ServeRank(const std::string& job_file, const BatchOptions& o)
+{
+  BatchOutcome out;
+  out.summary = { { "rank", o.cluster->Rank() } };
+  const json setup = json::parse(o.cluster->Broadcast(""), nullptr, false);
+  if (!setup.is_object() || !setup.value("ok", false))
+    return out; // rank 0 failed before any work, and says why
+  std::unique_ptr<Job> job;
+  std::string why;
+  try
+  {
+    job = std::make_unique<Job>(ParseJob(job_file));
+  }
+  catch (const std::exception& e)
+  {
+    why = "rank " + std::to_string(o.cluster->Rank()) + " cannot read the job: " + e.what();
+  }
+  const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  const int perMachine = local ? std::max(1, std::atoi(local)) : 1;
+  if (!job)
+  {
+    o.cluster->Serve([&](std::size_t) { return ErrorResult("input", why).dump(); });
+    return out;
+  }
+  if (job->kind == "embed")
+  {
+    const std::vector<LicenseeRow> licensees = LicenseesFromJson(setup.at("licensees"));
+    EmbedWorker worker{ *job, licensees, PayloadBits(*job), job->options["ecc"] == "true" };
+    o.cluster->Serve(
+      [&](std::size_t t)
+      {
+        SetWorkerThreads(perMachine);
+        return worker.Run(t).dump();
+      });
+  }
+  else
+  {
+    const TraceCatalogue catalogue = CatalogueFromJson(setup.at("catalogue"));
+    o.cluster->Serve(
+      [&](std::size_t t)
+      {
+        SetWorkerThreads(perMachine);
+        return TraceOne(*job, catalogue, t);
+      });
+  }
+  return out;
+}
+} // namespace
+
 BatchOutcome RunBatchJob(const std::string& job_file, const BatchOptions& options)
 {
-  const Job job = ParseJob(job_file);
-  return job.kind == "embed" ? RunEmbedJob(job, options) : RunTraceJob(job, options);
+  if (options.cluster && options.cluster->Rank() != 0)
+    return ServeRank(job_file, options);
+  // Rank 0's errors before the setup is shared still release the others.
+  std::unique_ptr<Job> job;
+  try
+  {
+    job = std::make_unique<Job>(ParseJob(job_file));
+  }
+  catch (...)
+  {
+    if (options.cluster)
+      options.cluster->Broadcast(R"({"ok":false})");
+    throw;
+  }
+  return job->kind == "embed" ? RunEmbedJob(*job, options) : RunTraceJob(*job, options);
 }
 } // namespace meshmark

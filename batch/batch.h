@@ -22,10 +22,13 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+class Cluster;
+
 struct BatchOptions
 {
-  int jobs = 0;         // worker processes; 0: one per core
-  bool progress = true; // a progress bar with the time left on stderr
+  int jobs = 0;               // worker processes; 0: one per core (1 on rank 0 of an MPI run)
+  bool progress = true;       // a progress bar with the time left on stderr
+  Cluster* cluster = nullptr; // an MPI run's ranks (cluster.h), or none
 };
 
 struct BatchOutcome
@@ -34,7 +37,9 @@ struct BatchOutcome
   std::size_t failed = 0; // tasks that failed (bad files)
 };
 
-/// Runs the job file. Throws JobError (the job file), InputError (the key
+/// Runs the job file (on every rank of an MPI run: rank 0 schedules,
+/// reports and writes the registry; the others serve it and return an
+/// empty outcome with "rank" in the summary). Throws JobError (the job file), InputError (the key
 /// file), RegistryError (the registry), OutputError (the output folder).
 BatchOutcome RunBatchJob(const std::string& job_file, const BatchOptions& options);
 

@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "worker_pool.h"
 
+#include "cluster.h"
+
+#include <algorithm>
+
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -138,11 +142,17 @@ void Stop(Worker& w)
 void RunInWorkers(const std::vector<std::size_t>& tasks,
   int jobs,
   const std::function<std::string(std::size_t)>& work,
-  const std::function<void(std::size_t, const std::string&)>& done)
+  const std::function<void(std::size_t, const std::string&)>& done,
+  Cluster* cluster)
 {
+  const int remotes = cluster ? cluster->Size() - 1 : 0;
   if (tasks.empty())
+  {
+    if (cluster)
+      cluster->StopAll();
     return;
-  if (jobs < 1)
+  }
+  if (jobs < 1 && remotes < 1)
     jobs = 1;
   // A worker that has died must not kill the parent on its next write.
   struct sigaction ignore
@@ -153,26 +163,48 @@ void RunInWorkers(const std::vector<std::size_t>& tasks,
   sigaction(SIGPIPE, &ignore, &old);
   std::deque<std::size_t> queue(tasks.begin(), tasks.end());
   std::vector<Worker> workers;
-  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(jobs), tasks.size());
+  std::vector<Worker> ranks(static_cast<std::size_t>(std::max(remotes, 0))); // busy, task
+  const std::size_t n =
+    std::min<std::size_t>(static_cast<std::size_t>(std::max(jobs, 0)), tasks.size());
+  std::size_t outstanding = 0;
+  auto finish = [&](Worker& w, const std::string& line)
+  {
+    if (!w.busy)
+      return;
+    w.busy = false;
+    --outstanding;
+    done(w.task, line);
+  };
   try
   {
     for (std::size_t k = 0; k < n; ++k)
       workers.push_back(Spawn(work, workers));
-    std::size_t outstanding = 0;
     auto hand = [&](Worker& w)
     {
-      while (!queue.empty() && !w.busy)
-      {
-        const std::size_t t = queue.front();
-        if (!WriteAll(w.to, std::to_string(t) + "\n"))
-          return false; // dead: the caller replaces it
-        queue.pop_front();
-        w.busy = true;
-        w.task = t;
-        ++outstanding;
-      }
+      if (queue.empty() || w.busy)
+        return true;
+      const std::size_t t = queue.front();
+      if (!WriteAll(w.to, std::to_string(t) + "\n"))
+        return false; // dead: the caller replaces it
+      queue.pop_front();
+      w.busy = true;
+      w.task = t;
+      ++outstanding;
       return true;
     };
+    auto handRemote = [&](int r)
+    {
+      Worker& w = ranks[static_cast<std::size_t>(r - 1)];
+      if (queue.empty() || w.busy)
+        return;
+      w.task = queue.front();
+      queue.pop_front();
+      w.busy = true;
+      ++outstanding;
+      cluster->SendTask(r, w.task);
+    };
+    for (int r = 1; r <= remotes; ++r)
+      handRemote(r);
     for (auto& w : workers)
       hand(w);
     while (outstanding > 0)
@@ -180,46 +212,29 @@ void RunInWorkers(const std::vector<std::size_t>& tasks,
       std::vector<pollfd> fds;
       for (const auto& w : workers)
         fds.push_back({ w.from, POLLIN, 0 });
-      if (::poll(fds.data(), fds.size(), -1) < 0)
-      {
-        if (errno == EINTR)
-          continue;
+      // With other ranks, wake up often to look for their results.
+      const int rc = ::poll(fds.data(), fds.size(), remotes > 0 ? 2 : -1);
+      if (rc < 0 && errno != EINTR)
         throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
-      }
-      for (std::size_t k = 0; k < workers.size(); ++k)
+      for (std::size_t k = 0; rc > 0 && k < workers.size(); ++k)
       {
         if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR)))
           continue;
         Worker& w = workers[k];
-        std::string line;
-        // One read's worth: a line may need several polls.
         char b[65536];
         const ssize_t got = ::read(w.from, b, sizeof b);
         if (got > 0)
           w.buffer.append(b, static_cast<std::size_t>(got));
-        bool dead = got == 0 || (got < 0 && errno != EINTR);
-        for (;;)
+        const bool dead = got == 0 || (got < 0 && errno != EINTR);
+        for (auto nl = w.buffer.find('\n'); nl != std::string::npos; nl = w.buffer.find('\n'))
         {
-          const auto nl = w.buffer.find('\n');
-          if (nl == std::string::npos)
-            break;
-          line = w.buffer.substr(0, nl);
+          const std::string line = w.buffer.substr(0, nl);
           w.buffer.erase(0, nl + 1);
-          if (w.busy)
-          {
-            w.busy = false;
-            --outstanding;
-            done(w.task, line);
-          }
+          finish(w, line);
         }
         if (dead)
         {
-          if (w.busy)
-          {
-            w.busy = false;
-            --outstanding;
-            done(w.task, "");
-          }
+          finish(w, "");
           Stop(w);
           if (!queue.empty())
             w = Spawn(work, workers);
@@ -231,21 +246,35 @@ void RunInWorkers(const std::vector<std::size_t>& tasks,
           hand(w);
         }
       }
+      int r = 0;
+      std::string line;
+      while (remotes > 0 && cluster->TryReceiveResult(r, line))
+        if (r >= 1 && r <= remotes)
+        {
+          finish(ranks[static_cast<std::size_t>(r - 1)], line);
+          handRemote(r);
+        }
       // Workers stopped for good (no more tasks) leave the poll set.
       workers.erase(
         std::remove_if(workers.begin(), workers.end(), [](const Worker& w) { return w.pid < 0; }),
         workers.end());
+      if (remotes == 0 && workers.empty() && outstanding > 0)
+        throw std::runtime_error("every worker died");
     }
   }
   catch (...)
   {
     for (auto& w : workers)
       Stop(w);
+    if (cluster)
+      cluster->StopAll();
     sigaction(SIGPIPE, &old, nullptr);
     throw;
   }
   for (auto& w : workers)
     Stop(w);
+  if (cluster)
+    cluster->StopAll();
   sigaction(SIGPIPE, &old, nullptr);
 }
 } // namespace meshmark

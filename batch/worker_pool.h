@@ -13,13 +13,18 @@
 
 namespace meshmark
 {
+class Cluster;
+
 /// Runs work(i) for every task i in `tasks` in `jobs` forked workers.
 /// work runs in a child and returns one line of text (no newline), its
 /// result; done(i, result) runs in the parent as results arrive. A worker
 /// that dies gives done(i, "") and is replaced. The children die with the
-/// parent (SIGTERM, which removes their temporary files). jobs >= 1.
+/// parent (SIGTERM, which removes their temporary files). jobs >= 0 (0:
+/// none local, then cluster must have other ranks). With a cluster (rank
+/// 0 of an MPI run), each other rank is one more worker, served the same way.
 void RunInWorkers(const std::vector<std::size_t>& tasks,
   int jobs,
   const std::function<std::string(std::size_t)>& work,
-  const std::function<void(std::size_t, const std::string&)>& done);
+  const std::function<void(std::size_t, const std::string&)>& done,
+  Cluster* cluster = nullptr);
 } // namespace meshmark

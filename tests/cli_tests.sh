@@ -1023,6 +1023,52 @@ JSON
   expect_exit 3 $MM registry list --registry "$WORK/v1.sqlite" --key-file "$k"
 }
 
+case_batch_mpi() {
+  # mpirun -np 2 and 3 on this machine: the same files and registry as one
+  # process; rank 0 alone writes the registry and the reports.
+  command -v mpirun >/dev/null || fail "mpirun is missing (scripts/setup.sh installs openmpi-bin)"
+  mkdir -p "$WORK/job/cat"
+  cp "$DATA/camel.off" "$DATA/fandisk.off" "$DATA/cow.off" "$WORK/job/cat/"
+  head -c 32 /dev/urandom >"$WORK/job/key.bin"
+  local mpi=(mpirun --allow-run-as-root --oversubscribe)
+  for run in one np2 np3; do
+    cat >"$WORK/job/$run.json" <<JSON
+{ "kind": "embed", "inputs": ["cat/*.off"], "out": "$run", "key_file": "key.bin",
+  "licensees": ["l1", "l2", "l3", "l4", "l5"], "method": "geodesic-var" }
+JSON
+  done
+  expect_exit 0 $MM batch "$WORK/job/one.json" -q --json
+  [ "$(json_field .ranks)" = 1 ] || fail "a single process reports ranks"
+  expect_exit 0 "${mpi[@]}" -np 2 $MM batch "$WORK/job/np2.json" -q --json
+  [ "$(json_field .ranks)" = 2 ] || fail "np 2: $(cat "$WORK/out")"
+  [ "$(json_field .copies_made)" = 15 ] || fail "np 2 made $(jq .copies_made "$WORK/out") copies"
+  expect_exit 0 "${mpi[@]}" -np 3 $MM batch "$WORK/job/np3.json" -q --json
+  [ "$(json_field .ranks)" = 3 ] || fail "np 3: $(cat "$WORK/out")"
+  for run in one np2 np3; do
+    (cd "$WORK/job/$run" && find cat -type f | sort | xargs sha256sum) >"$WORK/$run.sums"
+    $MM registry export --registry "$WORK/job/$run/registry.sqlite" --key-file "$WORK/job/key.bin" |
+      jq 'del(.copies[].created) | .copies[].output |= sub("^[a-z0-9]+/"; "")' >"$WORK/$run.export"
+  done
+  [ "$(wc -l <"$WORK/one.sums")" = 15 ] || fail "not 15 copies"
+  for run in np2 np3; do
+    diff "$WORK/one.sums" "$WORK/$run.sums" >/dev/null || fail "$run: the copies differ"
+    diff "$WORK/one.export" "$WORK/$run.export" >/dev/null || fail "$run: the registries differ"
+  done
+  # A trace job under mpirun, and a bad job that must not hang the ranks.
+  mkdir -p "$WORK/job/sus"
+  cp "$WORK/job/one/cat/camel.off/l4.off" "$WORK/job/sus/x.off"
+  cp "$DATA/cow.off" "$WORK/job/sus/y.off"
+  printf '{ "kind": "trace", "inputs": ["sus/*"], "out": "tr", "registry": "one/registry.sqlite", "key_file": "key.bin" }' >"$WORK/job/t.json"
+  expect_exit 0 timeout 300 "${mpi[@]}" -np 2 $MM batch "$WORK/job/t.json" -q --json
+  [ "$(json_field .accused)" = 1 ] || fail "trace under mpirun: $(cat "$WORK/out")"
+  jq -e '.suspects[0].licensee == "l4" and .suspects[1].licensee == null' "$WORK/job/tr/trace-report.json" \
+    >/dev/null || fail "trace under mpirun accused the wrong licensee"
+  sed 's/"l1"/"a\/b"/' "$WORK/job/np2.json" >"$WORK/job/bad.json"
+  timeout 120 "${mpi[@]}" -np 2 $MM batch "$WORK/job/bad.json" -q >/dev/null 2>&1
+  local rc=$?
+  [ $rc != 0 ] && [ $rc != 124 ] || fail "a bad job under mpirun: exit $rc (124: it hung)"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"

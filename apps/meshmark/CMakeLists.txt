@@ -1,10 +1,23 @@
-add_library(meshmark_cli STATIC cli_support.cpp bench.cpp paraview_xml.cpp render.cpp batch_cli.cpp)
+add_library(meshmark_cli STATIC cli_support.cpp bench.cpp paraview_xml.cpp render.cpp batch_cli.cpp
+  batch_mpi.cpp)
 target_include_directories(meshmark_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_cli PUBLIC meshmark_batch meshmark_evaluation meshmark_kernels meshmark_pipelines
   ${MESHMARK_VTK_MODULES} VTK::CommonCore VTK::CommonDataModel
   VTK::CommonExecutionModel VTK::FiltersCore VTK::FiltersSources VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2
   VTK::RenderingAnnotation VTK::RenderingFreeType CLI11::CLI11)
 target_compile_definitions(meshmark_cli PUBLIC MESHMARK_VERSION="${PROJECT_VERSION}")
+# Open MPI for batch jobs across machines (mpirun -np K meshmark batch);
+# optional: without it meshmark still runs batch jobs on one machine.
+option(MESHMARK_WITH_MPI "Build the batch's MPI ranks (needs libopenmpi-dev)" ON)
+if(MESHMARK_WITH_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    set_source_files_properties(batch_mpi.cpp PROPERTIES COMPILE_DEFINITIONS MESHMARK_WITH_MPI)
+    target_link_libraries(meshmark_cli PRIVATE MPI::MPI_C)
+  else()
+    message(STATUS "MPI not found: meshmark batch runs on one machine only")
+  endif()
+endif()
 
 add_executable(meshmark main.cpp)
 target_link_libraries(meshmark PRIVATE meshmark_cli)

@@ -2,6 +2,7 @@
 #include "batch_cli.h"
 
 #include "batch.h"
+#include "batch_mpi.h"
 #include "cli_support.h"
 #include "licensee_codes.h"
 #include "mesh_types.h"
@@ -38,6 +39,20 @@ int CmdBatch(const CatalogueCommands& c)
   BatchOptions o;
   o.jobs = c.jobs;
   o.progress = !c.quiet;
+  // Under mpirun: rank 0 schedules and reports, the others serve it (the
+  // cluster's end releases them and finalises MPI, errors included).
+  std::unique_ptr<Cluster> cluster;
+  try
+  {
+    cluster = StartCluster();
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw CliError(kExitUsage, e.what());
+  }
+  o.cluster = cluster.get();
+  if (cluster && cluster->Rank() != 0)
+    o.progress = false;
   BatchOutcome r;
   try
   {
@@ -55,6 +70,8 @@ int CmdBatch(const CatalogueCommands& c)
   {
     throw CliError(kExitInput, e.what());
   }
+  if (cluster && cluster->Rank() != 0)
+    return kExitOk; // rank 0 reports
   if (c.json)
     PrintJson(r.summary);
   else if (r.summary["kind"] == "embed")
