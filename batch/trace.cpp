@@ -94,6 +94,28 @@ double ShapeDistance(const std::vector<double>& a, const std::vector<double>& b)
   return d;
 }
 
+std::vector<LicenseeScore> ScoreLicensees(const std::vector<double>& soft,
+  const std::vector<std::pair<std::string, std::string>>& codewords,
+  bool ecc)
+{
+  const SoftAgreementTest test(soft);
+  std::vector<LicenseeScore> scores;
+  for (const auto& lc : codewords)
+  {
+    const Bits expected = ExpectedRawBits(lc.second, soft.size(), ecc);
+    std::size_t agree = 0;
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      agree += expected[i] == (soft[i] > 0 ? 1 : 0);
+    LicenseeScore sc;
+    sc.licensee = lc.first;
+    sc.p_value = test.PValue(expected);
+    sc.agreeing_bits = agree;
+    sc.bits = expected.size();
+    scores.push_back(sc);
+  }
+  return scores;
+}
+
 TraceCatalogue TraceCatalogue::From(const Registry& r)
 {
   return { r.Models(), r.Licensees(), r.Copies() };
@@ -198,16 +220,14 @@ TraceResult TraceSuspect(const std::string& path,
       }
     }
     auto* x = vtkMeshMarkExtractFilter::SafeDownCast(p.Stage("extract"));
-    ExtractedPayload got;
-    for (char c : x->GetBitsString())
-      got.bits.push_back(c == '1' ? 1 : 0);
-    got.soft = x->GetSoft();
-    const bool ecc = x->GetErrorCorrection();
-    for (const auto& lc : cfg.second)
+    std::vector<std::pair<std::string, std::string>> codewords(
+      cfg.second.begin(), cfg.second.end());
+    for (auto& s : ScoreLicensees(x->GetSoft(), codewords, x->GetErrorCorrection()))
     {
-      const Detection d = Detect(key, got, lc.second, ecc, 0.5);
+      s.method = m.name;
+      s.options = cfg.first.second;
+      r.scores.push_back(s);
       ++hypotheses;
-      r.scores.push_back({ lc.first, m.name, cfg.first.second, d.p_value, d.agree, d.bits });
     }
   }
   r.hypotheses = hypotheses;

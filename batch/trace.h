@@ -4,16 +4,17 @@
 //
 // The suspect is read once per method configuration found in the registry
 // (method and extraction options). For each licensee holding a copy under
-// that configuration, the raw bits read are tested against the licensee's
-// codeword with the detection p-value of filters/kernels/detection.h (the
-// "expected-payload" test: the number of agreeing raw bits is
-// Binomial(N, 1/2) when the copy is not that licensee's, randomised so
-// that p is exactly uniform, the null model bench/null-trials validates).
-// A licensee's codeword is the same for every model of a configuration, so
-// the hypotheses are the H (configuration, licensee) pairs tested, and the
-// false-accusation probability of the best one is the union bound
-// min(1, H * p_min): the chance that any innocent scores as well. The
-// licensee is accused when that is at most --false-accusation.
+// that configuration, the soft values read are tested against the
+// licensee's codeword with the soft-weighted agreement test of
+// filters/kernels/detection.h: conditional on the magnitudes read, the
+// signs of a copy that is not that licensee's are fair coins (the
+// whitening argument of the detection p-value), so the weighted agreement
+// has an exact null tail. A licensee's codeword is the same for every
+// model of a configuration, so the hypotheses are the H (configuration,
+// licensee) pairs tested, and the false-accusation probability of the
+// best one is the union bound min(1, H * p_min): the chance that any
+// innocent scores as well. The licensee is accused when that is at most
+// --false-accusation.
 //
 // The model is identified for the report (not for the accusation) by its
 // shape descriptor against the registered models'.
@@ -63,6 +64,13 @@ struct LicenseeScore
   double p_value = 1;
   std::size_t agreeing_bits = 0, bits = 0;
 };
+
+/// One extraction's soft values (de-whitened, one per raw bit) scored
+/// against each (licensee, codeword hex) with the soft-weighted agreement
+/// test; method and options left empty.
+std::vector<LicenseeScore> ScoreLicensees(const std::vector<double>& soft,
+  const std::vector<std::pair<std::string, std::string>>& codewords,
+  bool ecc);
 
 struct TraceResult
 {

@@ -5,7 +5,8 @@ add_library(meshmark_evaluation STATIC
   attack_protocol.cpp
   benchmark.cpp
   calibration.cpp
-  null_trials.cpp)
+  null_trials.cpp
+  trial_support.cpp)
 target_include_directories(meshmark_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_evaluation
   PUBLIC meshmark_pipelines meshmark_kernels nlohmann_json::nlohmann_json VTK::CommonCore

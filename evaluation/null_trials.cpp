@@ -10,6 +10,7 @@
 #include "payload_codec.h"
 #include "pipeline.h"
 #include "safe_output.h"
+#include "trial_support.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkMeshMarkErrorObserver.h"
@@ -33,6 +34,7 @@
 
 namespace meshmark
 {
+using namespace trials;
 namespace
 {
 struct Suspect
@@ -56,76 +58,6 @@ struct TrialResult
   int agree = 0;
   std::string error;
 };
-
-vtkSmartPointer<vtkPolyData> Copy(vtkDataObject* d)
-{
-  auto p = vtkSmartPointer<vtkPolyData>::New();
-  p->DeepCopy(vtkPolyData::SafeDownCast(d));
-  return p;
-}
-
-std::string RandomKey(KeyedStream& ks)
-{
-  std::string key(32, '\0');
-  for (auto& ch : key)
-    ch = static_cast<char>(ks.NextBelow(256));
-  return key;
-}
-
-// Runs one stage on one input; throws with the stage's first error.
-vtkSmartPointer<vtkPolyData> RunStage(vtkAlgorithm* a, vtkPolyData* in)
-{
-  vtkNew<vtkMeshMarkErrorObserver> errors;
-  errors->Watch(a);
-  a->SetInputDataObject(in);
-  a->Update();
-  if (errors->HasError())
-    throw std::runtime_error(errors->GetErrors().front());
-  return Copy(a->GetOutputDataObject(0));
-}
-
-vtkSmartPointer<vtkPolyData> Load(const std::string& path)
-{
-  Pipeline p(ShippedPipeline("info"), { { "input", path } });
-  p.Run(false);
-  return Copy(p.Stage("sanitize")->GetOutputDataObject(0));
-}
-
-std::string TempRecordPath()
-{
-  char tmpl[] = "/tmp/meshmark-null-record-XXXXXX";
-  const int fd = mkstemp(tmpl);
-  if (fd < 0)
-    throw EvaluationError(EvaluationError::Failure, "cannot create a temporary record file");
-  close(fd);
-  return tmpl;
-}
-
-vtkSmartPointer<vtkPolyData> Embed(const MethodDescription& m,
-  vtkPolyData* mesh,
-  const std::string& key,
-  const std::string& payload,
-  std::size_t bits,
-  const std::string& record)
-{
-  std::map<std::string, std::string> p = {
-    { "key", key }, { "payload", payload }, { "bits", std::to_string(bits) }
-  };
-  if (!record.empty())
-    p["record"] = record;
-  auto e = MakeStage(m.EmbedStage(), p);
-  return RunStage(e, mesh);
-}
-
-vtkSmartPointer<vtkPolyData> Attack(const std::string& name,
-  const std::string& level,
-  std::uint64_t seed,
-  vtkPolyData* mesh)
-{
-  const AttackSpec* a = FindAttack(name);
-  auto s = MakeStage(a->stage, AttackParams(*a, level, seed));
-  return RunStage(s, mesh);
-}
 
 struct Extraction
 {
@@ -155,58 +87,6 @@ Extraction Extract(const MethodDescription& m,
   return { f->GetPValue(), f->GetAgreeingBits(), f->GetDetectionTest() };
 }
 
-// P[Binomial(n, a) <= c] by summing the terms in log space.
-double BinomialCdf(std::size_t n, double a, std::size_t c)
-{
-  double s = 0;
-  for (std::size_t k = 0; k <= c && k <= n; ++k)
-  {
-    const double lt = std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) +
-                      static_cast<double>(k) * std::log(a) +
-                      static_cast<double>(n - k) * std::log1p(-a);
-    s += std::exp(lt);
-  }
-  return std::min(1.0, s);
-}
-
-// The central 95 % interval of Binomial(n, a) counts.
-std::pair<std::size_t, std::size_t> BinomialInterval(std::size_t n, double a)
-{
-  std::size_t lo = 0, hi = 0;
-  while (lo < n && BinomialCdf(n, a, lo) < 0.025)
-    ++lo;
-  hi = lo;
-  while (hi < n && BinomialCdf(n, a, hi) < 0.975)
-    ++hi;
-  return { lo, hi };
-}
-
-// Kolmogorov's limiting distribution: P[sqrt(n) D > x].
-double KolmogorovQ(double x)
-{
-  if (x < 0.2)
-    return 1;
-  double s = 0;
-  for (int k = 1; k <= 100; ++k)
-    s += (k % 2 ? 2.0 : -2.0) * std::exp(-2.0 * k * k * x * x);
-  return std::clamp(s, 0.0, 1.0);
-}
-
-std::string Num(double v)
-{
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
-void Plot(const std::string& script)
-{
-  FILE* g = popen("gnuplot 2>/dev/null", "w");
-  if (!g)
-    return;
-  std::fputs(script.c_str(), g);
-  pclose(g);
-}
 } // namespace
 
 void RunNullTrials(const NullTrialOptions& o)

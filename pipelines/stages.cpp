@@ -9,6 +9,7 @@
 
 #include "method_description.h"
 #include "vtkAlgorithm.h"
+#include "vtkAverageAttack.h"
 #include "vtkChoEmbed.h"
 #include "vtkChoExtract.h"
 #include "vtkClusterAttack.h"
@@ -670,6 +671,19 @@ Registry MakeRegistry()
       MM_BIND(vtkCropAttack, Seed),
       MM_BIND(vtkCropAttack, LevelSeries),
       MM_BIND(vtkCropAttack, SeedSeries) });
+
+  // Collusion: two copies averaged (two inputs).
+  {
+    auto d = Stage("average",
+      "vtkAverageAttack",
+      "Average Attack",
+      "collusion: two licensees' copies of the same model averaged vertex by vertex",
+      { NumberParam("weight", "Weight", 0.5, 0, 1, "weight of the second copy (0.5: the mean)") });
+    d.inputs = { Port("Input", "a marked copy"),
+      Port("Other", "another marked copy of the same model (the same vertices)") };
+    d.failure = RunError::Input; // two different models are unusable input
+    r.Add(d, Factory<vtkAverageAttack>(), { MM_BIND(vtkAverageAttack, Weight) });
+  }
 
   // Comparison metrics: two inputs.
   {

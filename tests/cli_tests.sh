@@ -866,6 +866,19 @@ JSON
   expect_exit 0 $MM trace -i "$WORK/job/cat/a/cow.off" --registry "$reg" --key-file "$WORK/job/key.bin" --json
   jq -e '.licensee == null and .false_accusation > 1e-6' "$WORK/out" >/dev/null ||
     fail "the unmarked original accuses someone: $(cat "$WORK/out")"
+  # Two licensees average their copies (collusion): the trace accuses one
+  # of the two, or nobody, never an innocent.
+  expect_exit 0 $MM attack average --with "$WORK/job/out/cat/a/camel.off/ben.off" \
+    -i "$WORK/job/out/cat/a/camel.off/dan.off" -o "$WORK/avg.off" -q
+  expect_exit 0 $MM trace -i "$WORK/avg.off" --registry "$reg" --key-file "$WORK/job/key.bin" --json
+  jq -e '.licensee == null or .licensee == "ben" or .licensee == "dan"' "$WORK/out" >/dev/null ||
+    fail "an average of ben's and dan's copies accuses $(jq -r .licensee "$WORK/out")"
+  jq -e '[.scores[0].licensee, .scores[1].licensee] | sort == ["ben", "dan"]' "$WORK/out" >/dev/null ||
+    fail "the colluders do not score best: $(jq -c .scores "$WORK/out")"
+  expect_exit 3 $MM attack average --with "$WORK/job/out/cat/a/cow.off/ben.off" \
+    -i "$WORK/job/out/cat/a/camel.off/dan.off" -o "$WORK/avg2.off" -q
+  grep -q "same vertices" "$WORK/err" || fail "averaging two models: $(cat "$WORK/err")"
+  expect_exit 2 $MM attack average -i "$WORK/job/out/cat/a/camel.off/dan.off" -o "$WORK/avg2.off"
   # A trace job over the copies of one licensee and the originals.
   mkdir -p "$WORK/job/suspects"
   cp "$WORK/job/out/cat/a/cow.off/ben.off" "$WORK/job/suspects/s1.off"
@@ -1067,6 +1080,17 @@ JSON
   timeout 120 "${mpi[@]}" -np 2 $MM batch "$WORK/job/bad.json" -q >/dev/null 2>&1
   local rc=$?
   [ $rc != 0 ] && [ $rc != 124 ] || fail "a bad job under mpirun: exit $rc (124: it hung)"
+}
+
+case_trace_trials_quick() {
+  expect_exit 0 $MM trace-trials --method cho-mean --trials 40 --mesh-dir "$DATA" \
+    --meshes cow.off camel.off --licensees 20 --out "$WORK/tt" --jobs 2 -q
+  for f in report.md summary.json trials.csv; do [ -s "$WORK/tt/$f" ] || fail "no $f"; done
+  [ "$(jq .wrong_accusations "$WORK/tt/summary.json")" = 0 ] || fail "an innocent was accused"
+  [ "$(jq '[.bounds[] | select(.within | not)] | length' "$WORK/tt/summary.json")" = 0 ] ||
+    fail "a measured rate exceeds its bound"
+  [ "$(($(wc -l <"$WORK/tt/trials.csv") - 1))" = 40 ] || fail "not 40 trials"
+  expect_exit 2 $MM trace-trials --method normal-bins --mesh-dir "$DATA" --out "$WORK/tt2"
 }
 
 # Dispatch last, once every case is defined; an unknown case is a failure.

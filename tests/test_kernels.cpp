@@ -625,3 +625,78 @@ TEST(KeyedMac, FingerprintAndMacDependOnTheKey)
   // The SHA-256 of "abc" (FIPS 180-2 example).
   EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
+
+// The soft-weighted agreement test: the binomial test for equal weights,
+// conservative for any weights, and unmoved by bits read as zero.
+TEST(SoftAgreement, EqualWeightsGiveTheBinomialTail)
+{
+  const std::size_t n = 64;
+  KeyedStream rng("test", "soft agreement equal");
+  for (int trial = 0; trial < 20; ++trial)
+  {
+    std::vector<double> soft(n);
+    Bits expected(n);
+    std::size_t agree = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      soft[i] = rng.NextDouble() < 0.5 ? -2.5 : 2.5;
+      expected[i] = rng.NextDouble() < 0.7 ? (soft[i] > 0) : (soft[i] <= 0);
+      agree += (soft[i] > 0) == (expected[i] != 0);
+    }
+    const double want = std::exp(LogBinomialUpperTail(n, agree));
+    EXPECT_NEAR(SoftAgreementTest(soft).PValue(expected) / want, 1.0, 1e-9) << agree;
+  }
+}
+
+TEST(SoftAgreement, ConservativeUnderTheNullWithUnequalWeights)
+{
+  const std::size_t n = 64, trials = 20000;
+  KeyedStream rng("test", "soft agreement null");
+  std::size_t below[3] = { 0, 0, 0 };
+  const double alpha[3] = { 0.1, 0.01, 0.001 };
+  for (std::size_t t = 0; t < trials; ++t)
+  {
+    std::vector<double> soft(n);
+    Bits expected(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const double w = std::exp(2 * rng.NextGaussian()); // very unequal magnitudes
+      soft[i] = rng.NextDouble() < 0.5 ? -w : w;
+      expected[i] = rng.NextDouble() < 0.5 ? 1 : 0; // independent of the signs: the null
+    }
+    const double p = SoftAgreementTest(soft).PValue(expected);
+    ASSERT_GE(p, 0.0);
+    ASSERT_LE(p, 1.0);
+    for (int k = 0; k < 3; ++k)
+      below[k] += p <= alpha[k];
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    const double rate = static_cast<double>(below[k]) / trials;
+    const double sd = std::sqrt(alpha[k] * (1 - alpha[k]) / trials);
+    EXPECT_LE(rate, alpha[k] + 3 * sd) << alpha[k];
+    EXPECT_GE(rate, 0.5 * alpha[k] - 3 * sd) << alpha[k] << ": far too conservative";
+  }
+}
+
+TEST(SoftAgreement, BitsReadAsZeroDoNotDilute)
+{
+  // Half the bits strong and agreeing, half near zero with random signs (an
+  // averaged collusion): about 2^-32, where the binomial test on all 64
+  // bits with ~48 agreeing gives only ~1e-5.
+  const std::size_t n = 64;
+  KeyedStream rng("test", "soft agreement collusion");
+  std::vector<double> soft(n);
+  Bits expected(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    expected[i] = rng.NextDouble() < 0.5 ? 1 : 0;
+    if (i % 2 == 0)
+      soft[i] = expected[i] ? 1.0 : -1.0;
+    else
+      soft[i] = (rng.NextDouble() < 0.5 ? -1 : 1) * 1e-3 * rng.NextDouble();
+  }
+  const double p = SoftAgreementTest(soft).PValue(expected);
+  EXPECT_LT(p, 1e-9);
+  EXPECT_GT(p, 1e-11);
+}

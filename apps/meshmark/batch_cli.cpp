@@ -227,6 +227,24 @@ void AddCatalogueCommands(CLI::App& app, CatalogueCommands& c)
   c.trace->add_flag("--json", c.json, "print one JSON object on stdout");
   c.trace->add_flag("-q,--quiet", c.quiet, "no progress output");
 
+  c.traceTrials = app.add_subcommand("trace-trials",
+    "validate tracing: suspects marked for nobody, for one licensee or averaged from two, after "
+    "the protocol attacks; measures the false-accusation rates against the bound");
+  c.traceTrials->add_option("--method", c.trials.method, "a blind method")->required();
+  c.traceTrials->add_option("--trials", c.trials.trials, "trials (default 3000)")
+    ->check(CLI::Range(1, 100000000));
+  c.traceTrials->add_option("--mesh-dir", c.trials.mesh_dir, "folder of meshes")->required();
+  c.traceTrials->add_option("--meshes", c.trials.meshes, "only these meshes of --mesh-dir");
+  c.traceTrials->add_option("--licensees", c.trials.licensees, "licensees (default 50)")
+    ->check(CLI::Range(3, 4096));
+  c.traceTrials->add_option("--bits", c.trials.bits, "payload bits (default 64)")
+    ->check(CLI::Range(8, 4096));
+  c.traceTrials->add_option("--seed", c.trials.seed, "seed of the trials (default 1)");
+  c.traceTrials->add_option("--jobs", c.trials.jobs, "parallel jobs (default: one per core)")
+    ->check(CLI::Range(0, 256));
+  c.traceTrials->add_option("--out", c.trials.out, "report folder")->required();
+  c.traceTrials->add_flag("-q,--quiet", c.trials.quiet, "no progress output");
+
   c.registry = app.add_subcommand("registry", "read the licensee registry");
   c.registry->require_subcommand(1);
   c.list = c.registry->add_subcommand("list", "the models and licensees");
@@ -246,7 +264,7 @@ void AddCatalogueCommands(CLI::App& app, CatalogueCommands& c)
 
 bool CatalogueCommands::Chosen() const
 {
-  return *batch || *trace || *registry;
+  return *batch || *trace || *registry || *traceTrials;
 }
 
 int CatalogueCommands::Run() const
@@ -255,6 +273,11 @@ int CatalogueCommands::Run() const
     return CmdBatch(*this);
   if (*trace)
     return CmdTrace(*this);
+  if (*traceTrials)
+  {
+    RunTraceTrials(trials);
+    return kExitOk;
+  }
   return CmdRegistry(*this);
 }
 } // namespace meshmark

@@ -3,6 +3,8 @@
 // suspects), trace (one suspect) and registry (list, show, export).
 #pragma once
 
+#include "trace_trials.h"
+
 #include <CLI/CLI.hpp>
 
 #include <string>
@@ -17,6 +19,8 @@ struct CatalogueCommands
   CLI::App* list = nullptr;
   CLI::App* show = nullptr;
   CLI::App* exportCmd = nullptr;
+  CLI::App* traceTrials = nullptr;
+  TraceTrialOptions trials;
 
   std::string job;
   int jobs = 0;
@@ -31,6 +35,6 @@ struct CatalogueCommands
   int Run() const;
 };
 
-/// Adds batch, trace and registry to the command line.
+/// Adds batch, trace, registry and trace-trials to the command line.
 void AddCatalogueCommands(CLI::App& app, CatalogueCommands& c);
 } // namespace meshmark

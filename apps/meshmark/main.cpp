@@ -820,18 +820,28 @@ int CmdCompare(const Common& o,
   return kExitOk;
 }
 
-int CmdAttack(const Common& o, const std::vector<std::string>& specs, std::uint64_t seed, bool list)
+int CmdAttack(const Common& o,
+  const std::vector<std::string>& specs,
+  std::uint64_t seed,
+  bool list,
+  const std::string& with)
 {
   if (list)
   {
     nlohmann::json j = nlohmann::json::array();
     for (const auto& a : AttackTable())
       j.push_back({ { "name", a.name }, { "unit", a.unit }, { "levels", a.levels } });
+    j.push_back(
+      { { "name", "average" }, { "unit", "weight of --with's copy" }, { "levels", "0.5" } });
     if (o.json)
       PrintJson(j);
     else
+    {
       for (const auto& a : AttackTable())
         std::cout << a.name << "  unit: " << a.unit << "  levels: " << a.levels << "\n";
+      std::cout << "average  unit: weight of the copy given by --with (collusion of two "
+                   "licensees)  levels: 0.5\n";
+    }
     return kExitOk;
   }
   if (o.input.empty() || o.output.empty() || specs.empty())
@@ -840,6 +850,12 @@ int CmdAttack(const Common& o, const std::vector<std::string>& specs, std::uint6
   CheckOutputExtension(o.output);
   CheckOutputIsNotInput(o.input, o.output);
   nlohmann::json stages = nlohmann::json::array();
+  if (!with.empty()) // the other copy of a collusion (average), read first
+  {
+    stages.push_back(
+      { { "id", "with-reader" }, { "type", "read" }, { "params", { { "file", with } } } });
+    stages.push_back({ { "id", "with-sanitize" }, { "type", "sanitize" } });
+  }
   stages.push_back(
     { { "id", "reader" }, { "type", "read" }, { "params", { { "file", o.input } } } });
   stages.push_back({ { "id", "sanitize" }, { "type", "sanitize" } });
@@ -849,6 +865,22 @@ int CmdAttack(const Common& o, const std::vector<std::string>& specs, std::uint6
     const auto colon = spec.find(':');
     const std::string name = spec.substr(0, colon);
     const std::string level = colon == std::string::npos ? "" : spec.substr(colon + 1);
+    if (name == "average")
+    {
+      // Collusion: the chain so far averaged with another copy (--with).
+      if (with.empty())
+        throw CliError(kExitUsage, "average needs the other copy: --with FILE");
+      CheckOutputIsNotInput(with, o.output);
+      const std::string previous = stages.back()["id"];
+      nlohmann::json params = nlohmann::json::object();
+      if (!level.empty())
+        params["weight"] = level;
+      stages.push_back({ { "id", "attack" + std::to_string(++n) + "-average" },
+        { "type", "average" },
+        { "input", { previous, "with-sanitize" } },
+        { "params", params } });
+      continue;
+    }
     const AttackSpec* a = FindAttack(name);
     if (!a)
       throw CliError(kExitUsage, "unknown attack '" + name + "' (see meshmark attack --list)");
@@ -965,6 +997,10 @@ int main(int argc, char** argv)
   attack->add_option("-o,--output", o.output, "output mesh file");
   attack->add_option("--seed", seed, "seed of the attacks' randomness (default 0)");
   attack->add_flag("--list", list, "list the attacks, their units and the protocol's levels");
+  std::string attackWith;
+  attack->add_option("--with",
+    attackWith,
+    "average: the other licensee's copy of the same model (collusion), e.g. average --with b.vtp");
   attack->add_flag("--json", o.json, "print JSON on stdout");
   attack->add_flag("-q,--quiet", o.quiet, "no progress output");
 
@@ -1064,7 +1100,7 @@ int main(int argc, char** argv)
   // The bench writes each cell as it finishes (it resumes from them), and
   // so does a batch (each copy in its worker).
   std::optional<OutputGroup> outputs;
-  if (!*benchCmd && !*nullCmd && !*catalogue.batch)
+  if (!*benchCmd && !*nullCmd && !*catalogue.batch && !*catalogue.traceTrials)
     outputs.emplace();
   auto dispatch = [&]() -> int
   {
@@ -1081,7 +1117,7 @@ int main(int argc, char** argv)
     if (*run)
       return CmdRun(o, pipelineFile, sets);
     if (*attack)
-      return CmdAttack(o, attackSpecs, seed, list);
+      return CmdAttack(o, attackSpecs, seed, list, attackWith);
     if (*compare)
       return CmdCompare(o, compareRef, compareDis, samples);
     if (*benchCmd)

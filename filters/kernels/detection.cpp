@@ -3,6 +3,7 @@
 
 #include "keyed_prf.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -107,5 +108,85 @@ Detection Detect(const std::string& key,
   }
   d.detected = d.p_value <= false_alarm;
   return d;
+}
+Bits ExpectedRawBits(const std::string& expected_hex, std::size_t n, bool ecc)
+{
+  return EmbeddedCodeword(ParseHexBits(expected_hex, ecc ? EccPayloadBits(n) : n), n, ecc);
+}
+
+SoftAgreementTest::SoftAgreementTest(const std::vector<double>& soft)
+  : Soft(soft)
+{
+  constexpr long kLevels = 512;
+  double wmax = 0;
+  for (double v : soft)
+  {
+    const double w = std::isfinite(v) ? std::abs(v) : 0.0;
+    Weight.push_back(w);
+    wmax = std::max(wmax, w);
+  }
+  long total = 0;
+  if (wmax > 0)
+  {
+    Unit = wmax / kLevels;
+    for (double w : Weight)
+    {
+      const long q = std::lround(w / Unit);
+      Level.push_back(q);
+      RoundingError += std::abs(w - static_cast<double>(q) * Unit);
+      total += q;
+    }
+  }
+  // Distribution of T_q = sum e_i q_i over [-total, total], then its upper tail.
+  Offset = total;
+  std::vector<double> pmf(static_cast<std::size_t>(2 * total + 1), 0.0), next(pmf.size());
+  pmf[static_cast<std::size_t>(Offset)] = 1;
+  long reach = 0; // current support [-reach, reach]
+  for (long q : Level)
+  {
+    if (q == 0)
+      continue;
+    std::fill(next.begin(), next.end(), 0.0);
+    for (long v = -reach; v <= reach; ++v)
+    {
+      const double p = pmf[static_cast<std::size_t>(v + Offset)];
+      if (p == 0)
+        continue;
+      next[static_cast<std::size_t>(v + q + Offset)] += 0.5 * p;
+      next[static_cast<std::size_t>(v - q + Offset)] += 0.5 * p;
+    }
+    reach += q;
+    pmf.swap(next);
+  }
+  Tail.assign(pmf.size() + 1, 0.0);
+  for (long i = static_cast<long>(pmf.size()) - 1; i >= 0; --i)
+    Tail[static_cast<std::size_t>(i)] =
+      std::min(1.0, Tail[static_cast<std::size_t>(i + 1)] + pmf[static_cast<std::size_t>(i)]);
+}
+
+double SoftAgreementTest::Score(const Bits& expected) const
+{
+  if (expected.size() != Soft.size())
+    throw std::invalid_argument("the expected bits and the soft values differ in number");
+  double t = 0;
+  for (std::size_t i = 0; i < Soft.size(); ++i)
+  {
+    const bool one = Soft[i] > 0;
+    t += (one == (expected[i] != 0) ? 1.0 : -1.0) * Weight[i];
+  }
+  return t;
+}
+
+double SoftAgreementTest::PValue(const Bits& expected) const
+{
+  const double t = Score(expected);
+  if (Unit <= 0)
+    return 1;
+  // T >= t implies T_q * unit >= t - RoundingError.
+  const double v = std::ceil((t - RoundingError) / Unit - 1e-9);
+  const long index = static_cast<long>(std::max(-static_cast<double>(Offset), v)) + Offset;
+  if (index > 2 * Offset)
+    return 0;
+  return Tail[static_cast<std::size_t>(std::max(0L, index))];
 }
 } // namespace meshmark

@@ -33,6 +33,7 @@
 #include "payload_codec.h"
 
 #include <string>
+#include <vector>
 
 namespace meshmark
 {
@@ -46,6 +47,42 @@ struct Detection
   std::size_t agree = 0; ///< raw bits agreeing with the expected / decoded codeword
   double false_alarm = kDefaultFalseAlarm;
   bool detected = false;
+};
+
+/// The N raw bits an expected payload (hex) is embedded as, before
+/// whitening: the payload itself, or with ecc its CRC and convolutional
+/// encoding. Throws std::invalid_argument for a malformed payload.
+Bits ExpectedRawBits(const std::string& expected_hex, std::size_t n, bool ecc);
+
+/// A soft-weighted agreement test, conditional on the soft values read.
+/// Under the null (a mesh without this codeword's mark) the de-whitened
+/// signs are fair coins independent of their magnitudes w_i = |soft_i|,
+/// so T = sum_i e_i w_i (e_i = +1 where the sign agrees with the expected
+/// bit, -1 where not) is a weighted Rademacher sum whose exact tail, given
+/// the w_i, is the p-value. The weights are rounded to 512 levels of the
+/// largest and the rounding's total error is subtracted from the observed
+/// T, so the p-value is never below the exact one. Reliable bits count
+/// more: after an averaging collusion the bits where the two codewords
+/// differ read near 0 and no longer dilute the ones they share. With equal
+/// weights it is the binomial test. Built once per extraction (the tail
+/// table depends only on the magnitudes), then asked for many codewords.
+class SoftAgreementTest
+{
+public:
+  explicit SoftAgreementTest(const std::vector<double>& soft);
+  /// P[T >= t_observed] for these expected raw bits (size N).
+  double PValue(const Bits& expected) const;
+  /// The observed T for these bits (in units of the soft values).
+  double Score(const Bits& expected) const;
+
+private:
+  std::vector<double> Soft;
+  std::vector<double> Weight;  // |soft|, non-finite as 0
+  std::vector<long> Level;     // rounded weights
+  double Unit = 0;             // the value of one level
+  double RoundingError = 0;    // sum |w_i - level_i * unit|
+  std::vector<double> Tail;    // Tail[v + offset] = P[T_q >= v]
+  long Offset = 0;
 };
 
 /// log P[K >= k] for K ~ Binomial(n, 1/2) (k <= n), accurate far in the tail.

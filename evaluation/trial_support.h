@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// What the trial runners (null trials, trace trials) share: meshes loaded
+// and copied for a thread, one stage run on one mesh, marks and attacks by
+// name, keys drawn from a stream, binomial intervals, the KS
+// distribution, plots. Not installed.
+#pragma once
+
+#include "keyed_prf.h"
+#include "method_description.h"
+#include "vtkSmartPointer.h"
+
+#include <cstdint>
+#include <string>
+#include <utility>
+
+class vtkAlgorithm;
+class vtkDataObject;
+class vtkPolyData;
+
+namespace meshmark
+{
+namespace trials
+{
+/// A deep copy (VTK's pipeline writes into its inputs: one per thread).
+vtkSmartPointer<vtkPolyData> Copy(vtkDataObject* d);
+/// 32 random key bytes.
+std::string RandomKey(KeyedStream& ks);
+/// Runs one stage on one input; throws std::runtime_error with its first error.
+vtkSmartPointer<vtkPolyData> RunStage(vtkAlgorithm* a, vtkPolyData* in);
+/// A mesh file read and sanitized (the shipped "info" pipeline).
+vtkSmartPointer<vtkPolyData> Load(const std::string& path);
+/// A fresh temporary file name for a record (the caller removes it).
+std::string TempRecordPath();
+/// The method's embedding of payload (hex) under key at its default strength.
+vtkSmartPointer<vtkPolyData> Embed(const MethodDescription& m,
+  vtkPolyData* mesh,
+  const std::string& key,
+  const std::string& payload,
+  std::size_t bits,
+  const std::string& record);
+/// A protocol attack by name and level (attack_protocol.h), seeded.
+vtkSmartPointer<vtkPolyData> Attack(const std::string& name,
+  const std::string& level,
+  std::uint64_t seed,
+  vtkPolyData* mesh);
+/// P[Binomial(n, a) <= c].
+double BinomialCdf(std::size_t n, double a, std::size_t c);
+/// The central 95 % interval of Binomial(n, a) counts.
+std::pair<std::size_t, std::size_t> BinomialInterval(std::size_t n, double a);
+/// Kolmogorov's limiting distribution: P[sqrt(n) D > x].
+double KolmogorovQ(double x);
+/// "%.6g".
+std::string Num(double v);
+/// Runs a gnuplot script (no picture when gnuplot is missing).
+void Plot(const std::string& script);
+} // namespace trials
+} // namespace meshmark
