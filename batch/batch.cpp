@@ -61,6 +61,65 @@ std::string Join(const std::string& dir, const std::string& rel)
   return dir + "/" + rel;
 }
 
+// An absolute path without "." and ".." (lexically; links are kept).
+std::string Absolute(const std::string& p)
+{
+  std::string full = p;
+  if (full.empty() || full[0] != '/')
+  {
+    char cwd[4096];
+    if (!::getcwd(cwd, sizeof cwd))
+      throw OutputError(std::string("cannot read the working folder: ") + std::strerror(errno));
+    full = std::string(cwd) + "/" + p;
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(full);
+  for (std::string part; std::getline(ss, part, '/');)
+  {
+    if (part.empty() || part == ".")
+      continue;
+    if (part == "..")
+    {
+      if (!parts.empty())
+        parts.pop_back();
+      continue;
+    }
+    parts.push_back(part);
+  }
+  std::string out;
+  for (const auto& part : parts)
+    out += "/" + part;
+  return out.empty() ? "/" : out;
+}
+
+} // namespace
+
+std::string RelativePath(const std::string& path, const std::string& dir)
+{
+  const std::string a = Absolute(path), b = Absolute(dir);
+  auto split = [](const std::string& s)
+  {
+    std::vector<std::string> v;
+    std::stringstream ss(s);
+    for (std::string part; std::getline(ss, part, '/');)
+      if (!part.empty())
+        v.push_back(part);
+    return v;
+  };
+  const auto pa = split(a), pb = split(b);
+  std::size_t common = 0;
+  while (common < pa.size() && common < pb.size() && pa[common] == pb[common])
+    ++common;
+  std::string rel;
+  for (std::size_t i = common; i < pb.size(); ++i)
+    rel += "../";
+  for (std::size_t i = common; i < pa.size(); ++i)
+    rel += pa[i] + (i + 1 < pa.size() ? "/" : "");
+  return rel.empty() ? "." : rel;
+}
+
+namespace
+{
 std::string RealPath(const std::string& p)
 {
   char* r = ::realpath(p.c_str(), nullptr);
@@ -136,7 +195,6 @@ struct Job
   std::string kind;
   std::vector<std::string> patterns;
   std::string out, registry, key_file;
-  std::string out_name; // "out" as the job file gives it (the registry's paths start so)
   std::vector<std::string> licensees;
   std::string method;
   json options = json::object(); // checked, canonical (values as text)
@@ -319,7 +377,6 @@ Job ParseJob(const std::string& file)
     job.registry = Join(Join(job.dir, job.out), "registry.sqlite");
   else
     throw JobError("job file: a trace job needs \"registry\" (the embed job's)");
-  job.out_name = job.out;
   job.out = Join(job.dir, job.out);
   if (job.kind == "embed")
   {
@@ -547,11 +604,13 @@ struct EmbedWorker
     const std::string& name = job.inputs[m];
     const std::string input = Join(job.dir, name);
     const std::string& who = licensees[l].name;
-    // Registered relative to the job's folder; written there.
-    const std::string outName = CopyPath(job.out_name, name, who, OutputExt(name));
-    const std::string recName = Private() ? CopyPath(job.out_name, name, who, ".record.json") : "";
-    const std::string output = Join(job.dir, outName);
-    const std::string record = recName.empty() ? "" : Join(job.dir, recName);
+    // Registered relative to the registry's folder (so that a trace finds
+    // the records wherever the tree is moved with its registry).
+    const std::string output = CopyPath(job.out, name, who, OutputExt(name));
+    const std::string record = Private() ? CopyPath(job.out, name, who, ".record.json") : "";
+    const std::string base = Dirname(job.registry);
+    const std::string outName = RelativePath(output, base);
+    const std::string recName = record.empty() ? "" : RelativePath(record, base);
     try
     {
       MakeDirs(Dirname(output));
@@ -775,10 +834,11 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
         {
           if (!inputSha.count(job.inputs[m]))
             inputSha[job.inputs[m]] = Sha256Hex(ReadFileBytes(Join(job.dir, job.inputs[m])));
-          done = inputSha[job.inputs[m]] == model->sha256 &&
-                 Sha256Hex(ReadFileBytes(Join(job.dir, c->output))) == c->output_sha256 &&
-                 (c->record.empty() ||
-                   Sha256Hex(ReadFileBytes(Join(job.dir, c->record))) == c->record_sha256);
+          done =
+            inputSha[job.inputs[m]] == model->sha256 &&
+            Sha256Hex(ReadFileBytes(Join(Dirname(job.registry), c->output))) == c->output_sha256 &&
+            (c->record.empty() ||
+              Sha256Hex(ReadFileBytes(Join(Dirname(job.registry), c->record))) == c->record_sha256);
         }
         catch (const InputError&)
         {
@@ -940,16 +1000,18 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
 
 json CatalogueJson(const TraceCatalogue& c)
 {
-  return {
-    { "models", c.models }, { "licensees", LicenseesJson(c.licensees) }, { "copies", c.copies }
-  };
+  return { { "models", c.models },
+    { "licensees", LicenseesJson(c.licensees) },
+    { "copies", c.copies },
+    { "root", c.root } };
 }
 
 TraceCatalogue CatalogueFromJson(const json& j)
 {
   return { j.at("models").get<std::vector<ModelRow>>(),
     LicenseesFromJson(j.at("licensees")),
-    j.at("copies").get<std::vector<CopyRow>>() };
+    j.at("copies").get<std::vector<CopyRow>>(),
+    j.at("root").get<std::string>() };
 }
 
 BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)

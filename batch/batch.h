@@ -48,6 +48,10 @@ BatchOutcome RunBatchJob(const std::string& job_file, const BatchOptions& option
 /// Throws JobError saying why not.
 void CheckLicenseeName(const std::string& name);
 
+/// path relative to the folder dir (both made absolute lexically: "." and
+/// ".." resolved, links kept), e.g. "cat/a/cow.off/ann.off" or "../x".
+std::string RelativePath(const std::string& path, const std::string& dir);
+
 /// The output tree's naming rule: <out>/<model>/<licensee><ext>, where
 /// <model> is the catalogue path relative to the job's folder (extension
 /// included, so a/bunny.off and a/bunny.ply differ) and <ext> the output

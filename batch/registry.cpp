@@ -411,6 +411,11 @@ Registry::Registry(const std::string& path, const std::string& key, bool create)
 
 Registry::~Registry() = default;
 
+const std::string& Registry::Path() const
+{
+  return P->path;
+}
+
 int Registry::OpenedVersion() const
 {
   return P->opened_version;

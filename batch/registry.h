@@ -93,6 +93,8 @@ public:
   Registry(const Registry&) = delete;
   Registry& operator=(const Registry&) = delete;
 
+  /// The file, as given.
+  const std::string& Path() const;
   /// The schema version the file had when opened (1 if it was upgraded).
   int OpenedVersion() const;
 

@@ -5,6 +5,7 @@
 #include "method_description.h"
 #include "payload_codec.h"
 #include "pipeline.h"
+#include "trial_support.h"
 #include "vtkCellArray.h"
 #include "vtkIdList.h"
 #include "vtkMeshMarkExtractFilter.h"
@@ -118,7 +119,12 @@ std::vector<LicenseeScore> ScoreLicensees(const std::vector<double>& soft,
 
 TraceCatalogue TraceCatalogue::From(const Registry& r)
 {
-  return { r.Models(), r.Licensees(), r.Copies() };
+  const std::string path = r.Path();
+  const auto slash = path.rfind('/');
+  return { r.Models(),
+    r.Licensees(),
+    r.Copies(),
+    slash == std::string::npos ? "." : path.substr(0, std::max<std::size_t>(slash, 1)) };
 }
 
 nlohmann::json TraceResult::ToJson() const
@@ -127,6 +133,7 @@ nlohmann::json TraceResult::ToJson() const
   json scoresJson = json::array();
   for (const auto& s : scores)
     scoresJson.push_back({ { "licensee", s.licensee },
+      { "model", s.model },
       { "method", s.method },
       { "options", json::parse(s.options, nullptr, false) },
       { "p_value", s.p_value },
@@ -163,8 +170,14 @@ TraceResult TraceSuspect(const std::string& path,
   TraceResult r;
   r.suspect = path;
   r.threshold = false_accusation;
-  // Configurations (method, extraction options) and their licensees' codewords.
-  std::map<std::pair<std::string, std::string>, std::map<std::string, std::string>> configs;
+  // Configurations (method, extraction options): per model, each
+  // licensee's codeword and record.
+  struct Issued
+  {
+    std::string codeword, record;
+  };
+  using Holders = std::map<std::string, Issued>; // by licensee
+  std::map<std::pair<std::string, std::string>, std::map<std::string, Holders>> configs;
   for (const auto& c : catalogue.copies)
   {
     nlohmann::json all = nlohmann::json::parse(c.options, nullptr, false);
@@ -181,53 +194,99 @@ TraceResult TraceSuspect(const std::string& path,
     for (auto it = all.begin(); it != all.end(); ++it)
       if (names.count(it.key()))
         x[it.key()] = *it;
-    configs[{ c.method, x.dump() }][c.licensee] = c.codeword;
+    configs[{ c.method, x.dump() }][c.model][c.licensee] = { c.codeword, c.record };
   }
 
-  bool summarized = false;
-  double best = 2;
+  // The suspect, read once; its nearest registered shapes.
+  const vtkSmartPointer<vtkPolyData> suspect = trials::Load(path);
+  const ShapeSummary summary = SummarizeShape(suspect);
+  std::vector<std::pair<double, std::string>> nearest;
+  for (const auto& model : catalogue.models)
+  {
+    const nlohmann::json d = nlohmann::json::parse(model.shape, nullptr, false);
+    nearest.push_back(
+      { d.is_array() ? ShapeDistance(summary.descriptor, d.get<std::vector<double>>())
+                     : std::numeric_limits<double>::infinity(),
+        model.name });
+  }
+  std::sort(nearest.begin(), nearest.end());
+  if (!nearest.empty() && std::isfinite(nearest.front().first))
+  {
+    r.model_distance = nearest.front().first;
+    if (nearest.front().first <= kModelTolerance)
+      r.model = nearest.front().second;
+  }
+
   std::size_t hypotheses = 0;
+  auto extract = [&](const MethodDescription& m,
+                   const std::string& options,
+                   const std::string& record,
+                   const Holders& holders,
+                   const std::string& model)
+  {
+    std::map<std::string, std::string> params = { { "key", key } };
+    const nlohmann::json o = nlohmann::json::parse(options);
+    for (auto it = o.begin(); it != o.end(); ++it)
+      params[it.key()] = it->is_string() ? it->get<std::string>() : it->dump();
+    if (!record.empty())
+      params["record"] = record;
+    auto x = MakeStage(m.ExtractStage(), params);
+    trials::RunStage(x, trials::Copy(suspect));
+    auto* f = vtkMeshMarkExtractFilter::SafeDownCast(x);
+    std::vector<std::pair<std::string, std::string>> codewords;
+    for (const auto& h : holders)
+      codewords.push_back({ h.first, h.second.codeword });
+    for (auto& s : ScoreLicensees(f->GetSoft(), codewords, f->GetErrorCorrection()))
+    {
+      s.method = m.name;
+      s.options = options;
+      s.model = model;
+      r.scores.push_back(s);
+      ++hypotheses;
+    }
+  };
   for (const auto& cfg : configs)
   {
     const MethodDescription& m = GetMethod(cfg.first.first);
-    if (!m.blind)
+    if (m.blind)
     {
-      r.skipped.push_back(m.name + " " + cfg.first.second +
-                          ": a private method, traced with its owner's record (not yet by trace)");
+      // Blind: one reading, every licensee of the configuration.
+      Holders all;
+      for (const auto& model : cfg.second)
+        for (const auto& h : model.second)
+          all[h.first] = h.second;
+      extract(m, cfg.first.second, "", all, "");
       continue;
     }
-    Variables v = {
-      { "input", path }, { "method", m.name }, { "key", key }, { "options", cfg.first.second }
-    };
-    Pipeline p(ShippedPipeline("extract"), v);
-    p.Run(false);
-    if (!summarized)
+    // Private: read with the record of each candidate model (the nearest
+    // shapes within the tolerance, at most three, or else the nearest),
+    // each a hypothesis per licensee of that model.
+    std::vector<std::string> candidates;
+    for (const auto& n : nearest)
+      if (cfg.second.count(n.second) && (n.first <= kModelTolerance || candidates.empty()) &&
+          candidates.size() < 3)
+        candidates.push_back(n.second);
+    for (const auto& model : candidates)
     {
-      summarized = true;
-      ShapeSummary s =
-        SummarizeShape(vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0)));
-      for (const auto& model : catalogue.models)
+      const Holders& holders = cfg.second.at(model);
+      const std::string record = holders.begin()->second.record;
+      if (record.empty())
       {
-        const double d = ShapeDistance(s.descriptor,
-          nlohmann::json::parse(model.shape, nullptr, false).get<std::vector<double>>());
-        if (d < best)
-        {
-          best = d;
-          r.model_distance = d;
-          if (d <= kModelTolerance)
-            r.model = model.name;
-        }
+        r.skipped.push_back(m.name + " " + model + ": no record registered");
+        continue;
       }
-    }
-    auto* x = vtkMeshMarkExtractFilter::SafeDownCast(p.Stage("extract"));
-    std::vector<std::pair<std::string, std::string>> codewords(
-      cfg.second.begin(), cfg.second.end());
-    for (auto& s : ScoreLicensees(x->GetSoft(), codewords, x->GetErrorCorrection()))
-    {
-      s.method = m.name;
-      s.options = cfg.first.second;
-      r.scores.push_back(s);
-      ++hypotheses;
+      const std::string path =
+        record[0] == '/' || catalogue.root.empty() ? record : catalogue.root + "/" + record;
+      try
+      {
+        extract(m, cfg.first.second, path, holders, model);
+      }
+      catch (const std::exception& e)
+      {
+        // Registration against the wrong model's record may fail: that
+        // candidate is out, the others stand.
+        r.skipped.push_back(m.name + " with the record of " + model + ": " + e.what());
+      }
     }
   }
   r.hypotheses = hypotheses;

@@ -16,8 +16,10 @@
 // innocent scores as well. The licensee is accused when that is at most
 // --false-accusation.
 //
-// The model is identified for the report (not for the accusation) by its
-// shape descriptor against the registered models'.
+// A private method's copy is read with the record of each candidate model
+// (the registered shapes nearest the suspect's, at most three), and each
+// (model, licensee) is a hypothesis. For the blind methods the model is
+// identified for the report only.
 #pragma once
 
 #include "registry.h"
@@ -55,12 +57,14 @@ struct TraceCatalogue
   std::vector<ModelRow> models;
   std::vector<LicenseeRow> licensees;
   std::vector<CopyRow> copies;
+  std::string root; // the registry's folder: copies' and records' paths are relative to it
   static TraceCatalogue From(const Registry& r);
 };
 
 struct LicenseeScore
 {
   std::string licensee, method, options;
+  std::string model; // a private method's: the model whose record read it
   double p_value = 1;
   std::size_t agreeing_bits = 0, bits = 0;
 };

@@ -848,7 +848,8 @@ JSON
   local out sha
   out=$(jq -r '.copies[] | select(.model == "cat/b/cow.ply" and .licensee == "dan") | .output' "$WORK/out")
   sha=$(jq -r '.copies[] | select(.model == "cat/b/cow.ply" and .licensee == "dan") | .output_sha256' "$WORK/out")
-  [ "$(sha256sum "$WORK/job/$out" | cut -d' ' -f1)" = "$sha" ] || fail "registered sha256 is not the file's"
+  [ "$out" = cat/b/cow.ply/dan.ply ] || fail "output not registered relative to the registry: $out"
+  [ "$(sha256sum "$WORK/job/out/$out" | cut -d' ' -f1)" = "$sha" ] || fail "registered sha256 is not the file's"
   local keyhex
   keyhex=$(od -An -tx1 "$WORK/job/key.bin" | tr -d ' \n')
   ! grep -qa "$keyhex" "$reg" || fail "the key's hex is in the registry"
@@ -985,7 +986,7 @@ JSON
   ! find "$WORK/job/run" -name '.*mmtmp*' | grep -q . || fail "temporary files left behind"
   for d in ref run; do
     $MM registry export --registry "$WORK/job/$d/registry.sqlite" --key-file "$WORK/job/key.bin" |
-      jq 'del(.copies[].created) | .copies[].output |= sub("^[a-z]+/"; "")' >"$WORK/$d.export"
+      jq 'del(.copies[].created)' >"$WORK/$d.export"
   done
   diff "$WORK/ref.export" "$WORK/run.export" >/dev/null ||
     fail "registries differ: $(diff "$WORK/ref.export" "$WORK/run.export" | head -5)"
@@ -1060,7 +1061,7 @@ JSON
   for run in one np2 np3; do
     (cd "$WORK/job/$run" && find cat -type f | sort | xargs sha256sum) >"$WORK/$run.sums"
     $MM registry export --registry "$WORK/job/$run/registry.sqlite" --key-file "$WORK/job/key.bin" |
-      jq 'del(.copies[].created) | .copies[].output |= sub("^[a-z0-9]+/"; "")' >"$WORK/$run.export"
+      jq 'del(.copies[].created)' >"$WORK/$run.export"
   done
   [ "$(wc -l <"$WORK/one.sums")" = 15 ] || fail "not 15 copies"
   for run in np2 np3; do
@@ -1091,6 +1092,30 @@ case_trace_trials_quick() {
     fail "a measured rate exceeds its bound"
   [ "$(($(wc -l <"$WORK/tt/trials.csv") - 1))" = 40 ] || fail "not 40 trials"
   expect_exit 2 $MM trace-trials --method normal-bins --mesh-dir "$DATA" --out "$WORK/tt2"
+}
+
+case_batch_private_method() {
+  # normal-bins: each copy's owner's record beside it, registered; a trace
+  # reads the suspect with the records of the nearest registered models,
+  # also after the tree has moved with its registry.
+  make_catalogue
+  cat >"$WORK/job/nb.json" <<'JSON'
+{ "kind": "embed", "inputs": ["cat/a/*.off"], "out": "out", "key_file": "key.bin",
+  "licensees": ["ann", "ben", "cat"], "method": "normal-bins" }
+JSON
+  expect_exit 0 $MM batch "$WORK/job/nb.json" -q --json
+  [ "$(json_field .copies_made)" = 6 ] || fail "normal-bins: not 6 copies"
+  [ -s "$WORK/job/out/cat/a/camel.off/ben.record.json" ] || fail "no record beside the copy"
+  expect_exit 0 $MM registry show ben --registry "$WORK/job/out/registry.sqlite" --key-file "$WORK/job/key.bin" --json
+  jq -e '.copies | all(.record | endswith(".record.json"))' "$WORK/out" >/dev/null ||
+    fail "records not registered: $(cat "$WORK/out")"
+  mv "$WORK/job/out" "$WORK/moved"
+  $MM attack noise:0.05 similarity -i "$WORK/moved/cat/a/camel.off/ben.off" -o "$WORK/s.off" -q
+  expect_exit 0 $MM trace -i "$WORK/s.off" --registry "$WORK/moved/registry.sqlite" --key-file "$WORK/job/key.bin" --json
+  [ "$(json_field .licensee)" = ben ] || fail "normal-bins copy traced to $(jq -r .licensee "$WORK/out"): $(cat "$WORK/out")"
+  [ "$(json_field '.scores[0].model')" = cat/a/camel.off ] || fail "read with the wrong record"
+  expect_exit 0 $MM trace -i "$WORK/job/cat/a/cow.off" --registry "$WORK/moved/registry.sqlite" --key-file "$WORK/job/key.bin" --json
+  [ "$(jq -r .licensee "$WORK/out")" = null ] || fail "the unmarked original accuses someone"
 }
 
 # Dispatch last, once every case is defined; an unknown case is a failure.
