@@ -75,18 +75,7 @@ void RunTraceTrials(const TraceTrialOptions& o)
       "trace trials need 3 to " + std::to_string(MaxLicensees(o.bits)) + " licensees for " +
         std::to_string(o.bits) + " bits");
   MakeBenchDir(o.out);
-  std::vector<std::string> names = o.meshes;
-  if (names.empty())
-  {
-    DIR* d = opendir(o.mesh_dir.c_str());
-    if (!d)
-      throw EvaluationError(EvaluationError::Input, o.mesh_dir + ": cannot list meshes");
-    while (dirent* e = readdir(d))
-      if (e->d_name[0] != '.')
-        names.push_back(e->d_name);
-    closedir(d);
-    std::sort(names.begin(), names.end());
-  }
+  const std::vector<std::string> names = MeshNames(o.mesh_dir, o.meshes);
   const auto t0 = std::chrono::steady_clock::now();
   auto say = [&](const std::string& s)
   {
@@ -134,9 +123,7 @@ void RunTraceTrials(const TraceTrialOptions& o)
   const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   vtkSMPTools::Initialize(1);
   std::vector<Trial> results(o.trials);
-  std::atomic<std::size_t> next{ 0 }, done{ 0 };
-  std::mutex outMutex;
-  auto worker = [&]()
+  auto makeWorker = [&]() -> std::function<void(std::size_t)>
   {
     std::vector<std::vector<vtkSmartPointer<vtkPolyData>>> mine;
     for (const auto& m : meshes)
@@ -145,7 +132,7 @@ void RunTraceTrials(const TraceTrialOptions& o)
       for (const auto& v : m.variants)
         mine.back().push_back(Copy(v.second));
     }
-    for (std::size_t t; (t = next++) < o.trials;)
+    return [&, mine](std::size_t t) mutable
     {
       Trial r;
       r.trial = t;
@@ -215,21 +202,9 @@ void RunTraceTrials(const TraceTrialOptions& o)
         r.error = e.what();
       }
       results[t] = r;
-      const std::size_t n = ++done;
-      if (!o.quiet && (n % 200 == 0 || n == o.trials))
-      {
-        std::lock_guard<std::mutex> lock(outMutex);
-        const double secs =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::cerr << "trace-trials: " << n << "/" << o.trials << " trials, " << Num(secs) << " s\n";
-      }
-    }
+    };
   };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < jobs; ++j)
-    threads.emplace_back(worker);
-  for (auto& th : threads)
-    th.join();
+  RunTrials(o.trials, jobs, makeWorker, "trace-trials", 200, o.quiet);
 
   // The report.
   std::ostringstream csv;

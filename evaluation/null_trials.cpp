@@ -97,18 +97,7 @@ void RunNullTrials(const NullTrialOptions& o)
   if (o.out.empty())
     throw EvaluationError(EvaluationError::Usage, "null trials need an output folder");
   MakeBenchDir(o.out);
-  std::vector<std::string> names = o.meshes;
-  if (names.empty())
-  {
-    DIR* d = opendir(o.mesh_dir.c_str());
-    if (!d)
-      throw EvaluationError(EvaluationError::Input, o.mesh_dir + ": cannot list meshes");
-    while (dirent* e = readdir(d))
-      if (e->d_name[0] != '.')
-        names.push_back(e->d_name);
-    closedir(d);
-    std::sort(names.begin(), names.end());
-  }
+  const std::vector<std::string> names = MeshNames(o.mesh_dir, o.meshes);
   const auto t0 = std::chrono::steady_clock::now();
   auto say = [&](const std::string& s)
   {
@@ -190,15 +179,13 @@ void RunNullTrials(const NullTrialOptions& o)
   const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   vtkSMPTools::Initialize(1);
   std::vector<TrialResult> results(o.trials);
-  std::atomic<std::size_t> next{ 0 }, done{ 0 };
-  std::mutex outMutex;
-  auto worker = [&]()
+  auto makeWorker = [&]() -> std::function<void(std::size_t)>
   {
     // A thread reads its own copies: VTK's pipeline writes into its inputs.
     std::vector<vtkSmartPointer<vtkPolyData>> mine;
     for (const auto& s : suspects)
       mine.push_back(Copy(s.pd));
-    for (std::size_t t; (t = next++) < o.trials;)
+    return [&, mine](std::size_t t) mutable
     {
       TrialResult r;
       r.trial = t;
@@ -240,21 +227,9 @@ void RunNullTrials(const NullTrialOptions& o)
         r.error = e.what();
       }
       results[t] = r;
-      const std::size_t n = ++done;
-      if (!o.quiet && (n % 1000 == 0 || n == o.trials))
-      {
-        std::lock_guard<std::mutex> lock(outMutex);
-        const double secs =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::cerr << "null-trials: " << n << "/" << o.trials << " trials, " << Num(secs) << " s\n";
-      }
-    }
+    };
   };
-  std::vector<std::thread> pool_threads;
-  for (int j = 0; j < jobs; ++j)
-    pool_threads.emplace_back(worker);
-  for (auto& th : pool_threads)
-    th.join();
+  RunTrials(o.trials, jobs, makeWorker, "null-trials", 1000, o.quiet);
 
   // Positive trials: marked copies after each protocol attack.
   struct Positive

@@ -11,11 +11,18 @@
 #include "vtkPolyData.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <dirent.h>
+#include <iostream>
 #include <map>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <unistd.h>
+#include <vector>
 
 namespace meshmark
 {
@@ -143,5 +150,54 @@ void Plot(const std::string& script)
   std::fputs(script.c_str(), g);
   pclose(g);
 }
+std::vector<std::string> MeshNames(const std::string& dir, const std::vector<std::string>& given)
+{
+  if (!given.empty())
+    return given;
+  std::vector<std::string> names;
+  DIR* d = opendir(dir.c_str());
+  if (!d)
+    throw EvaluationError(EvaluationError::Input, dir + ": cannot list meshes");
+  while (dirent* e = readdir(d))
+    if (e->d_name[0] != '.')
+      names.push_back(e->d_name);
+  closedir(d);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void RunTrials(std::size_t n,
+  int jobs,
+  const std::function<std::function<void(std::size_t)>()>& make_worker,
+  const std::string& what,
+  std::size_t every,
+  bool quiet)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  std::atomic<std::size_t> next{ 0 }, done{ 0 };
+  std::mutex outMutex;
+  auto loop = [&]()
+  {
+    const std::function<void(std::size_t)> trial = make_worker();
+    for (std::size_t t; (t = next++) < n;)
+    {
+      trial(t);
+      const std::size_t k = ++done;
+      if (!quiet && (k % every == 0 || k == n))
+      {
+        std::lock_guard<std::mutex> lock(outMutex);
+        const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::cerr << what << ": " << k << "/" << n << " trials, " << Num(secs) << " s\n";
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::max(1, jobs); ++j)
+    threads.emplace_back(loop);
+  for (auto& th : threads)
+    th.join();
+}
+
 } // namespace trials
 } // namespace meshmark

@@ -10,8 +10,10 @@
 #include "vtkSmartPointer.h"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
+#include <vector>
 
 class vtkAlgorithm;
 class vtkDataObject;
@@ -49,6 +51,21 @@ double BinomialCdf(std::size_t n, double a, std::size_t c);
 std::pair<std::size_t, std::size_t> BinomialInterval(std::size_t n, double a);
 /// Kolmogorov's limiting distribution: P[sqrt(n) D > x].
 double KolmogorovQ(double x);
+/// The given names, or (none given) every file in dir, sorted. Throws
+/// EvaluationError (Input) when dir cannot be listed.
+std::vector<std::string> MeshNames(const std::string& dir, const std::vector<std::string>& given);
+
+/// Runs trials 0..n-1 on `jobs` threads. make_worker() is called once per
+/// thread and returns that thread's trial function (holding its own copies
+/// of the meshes: VTK's pipeline writes into its inputs). Unless quiet,
+/// prints "<what>: k/n trials, S s" every `every` trials and at the end.
+void RunTrials(std::size_t n,
+  int jobs,
+  const std::function<std::function<void(std::size_t)>()>& make_worker,
+  const std::string& what,
+  std::size_t every,
+  bool quiet);
+
 /// "%.6g".
 std::string Num(double v);
 /// Runs a gnuplot script (no picture when gnuplot is missing).

@@ -1118,6 +1118,20 @@ JSON
   [ "$(jq -r .licensee "$WORK/out")" = null ] || fail "the unmarked original accuses someone"
 }
 
+case_null_trials_quick() {
+  # The p-value's validation runner: a report, and the same trials whatever
+  # the number of threads.
+  for j in 1 2; do
+    expect_exit 0 $MM null-trials --method cho-mean --trials 120 --mesh-dir "$DATA" \
+      --meshes cow.off camel.off --out "$WORK/nt$j" --jobs $j -q
+  done
+  for f in report.md summary.json null.csv; do [ -s "$WORK/nt1/$f" ] || fail "no $f"; done
+  cmp "$WORK/nt1/null.csv" "$WORK/nt2/null.csv" >/dev/null || fail "null trials depend on --jobs"
+  [ "$(jq .trials "$WORK/nt1/summary.json")" = 120 ] || fail "not 120 trials"
+  jq -e '.ks_p_value >= 0 and .ks_p_value <= 1' "$WORK/nt1/summary.json" >/dev/null || fail "KS p"
+  expect_exit 2 $MM null-trials --method no-such --mesh-dir "$DATA" --out "$WORK/x"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"
