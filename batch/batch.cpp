@@ -628,7 +628,7 @@ struct EmbedWorker
         if (!record.empty())
           opts["record"] = record;
         v["options"] = opts.dump();
-        pipeline = std::make_unique<Pipeline>(ShippedPipeline("embed"), v);
+        pipeline = std::make_unique<Pipeline>(ShippedPipeline("embed-copy"), v);
         if (job.target_mrms > 0)
         {
           // One strength per model, calibrated with the first codeword,

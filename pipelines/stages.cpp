@@ -20,6 +20,7 @@
 #include "vtkGeodesicStrips.h"
 #include "vtkMSDM2.h"
 #include "vtkMeshMarkReader.h"
+#include "vtkMeshMarkRestore.h"
 #include "vtkMeshMarkWriter.h"
 #include "vtkMeshSanitize.h"
 #include "vtkMomentAlignment.h"
@@ -647,14 +648,17 @@ Registry MakeRegistry()
             "the subdivision scheme") }),
     Factory<vtkSubdivideAttack>(),
     { MM_BIND(vtkSubdivideAttack, Scheme) });
-  r.Add(
-    Stage("remesh",
-      "vtkRemeshAttack",
-      "Remesh Attack",
-      "CGAL isotropic remeshing to a multiple of the mean edge length",
-      Plus({ NumberParam(
-             "edge_factor", "EdgeFactor", 1, 0.1, 100, "target edge length / mean edge length") },
-        SeriesParams("1 2"))),
+  r.Add(Stage("remesh",
+          "vtkRemeshAttack",
+          "Remesh Attack",
+          "CGAL isotropic remeshing to a multiple of the mean edge length",
+          Plus({ NumberParam("edge_factor",
+                 "EdgeFactor",
+                 1,
+                 0.5,
+                 100,
+                 "target edge length / mean edge length (from 0.5: at most about 4x the faces)") },
+            SeriesParams("1 2"))),
     Factory<vtkRemeshAttack>(),
     { MM_BIND(vtkRemeshAttack, EdgeFactor),
       MM_BIND(vtkRemeshAttack, LevelSeries),
@@ -671,6 +675,27 @@ Registry MakeRegistry()
       MM_BIND(vtkCropAttack, Seed),
       MM_BIND(vtkCropAttack, LevelSeries),
       MM_BIND(vtkCropAttack, SeedSeries) });
+
+  // A marked copy put back into the structure the mesh was read with.
+  {
+    auto d = Stage("restore",
+      "vtkMeshMarkRestore",
+      "Restore Structure",
+      "the mesh as read, its points moved as the marked copy moved them: polygons, unreferenced "
+      "points and every array kept, normals recomputed",
+      { BooleanParam("merge_points", "MergePoints", "as the sanitize stage that came before"),
+        NumberParam("merge_tolerance",
+          "MergeTolerance",
+          0,
+          0,
+          0.1,
+          "as the sanitize stage that came before") });
+    d.inputs = { Port("Original", "the mesh as read (the reader's output)"),
+      Port("Marked", "its marked copy (an embedding's output)") };
+    r.Add(d,
+      Factory<vtkMeshMarkRestore>(),
+      { MM_BIND(vtkMeshMarkRestore, MergePoints), MM_BIND(vtkMeshMarkRestore, MergeTolerance) });
+  }
 
   // Collusion: two copies averaged (two inputs).
   {

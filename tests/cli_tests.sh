@@ -1132,6 +1132,84 @@ case_null_trials_quick() {
   expect_exit 2 $MM null-trials --method no-such --mesh-dir "$DATA" --out "$WORK/x"
 }
 
+# A bumpy sphere of quads (triangles at the poles) with texture
+# coordinates and rough radial normals, as an OBJ: 4,514 vertices, 4,608 faces.
+make_blob_obj() {
+  awk 'BEGIN {
+    pi = atan2(0, -1); nu = 96; nv = 48
+    for (j = 1; j < nv; j++) for (i = 0; i < nu; i++) {
+      th = 2 * pi * i / nu; ph = pi * j / nv
+      r = 1 + 0.25 * sin(3 * th) * cos(2 * ph) + 0.15 * cos(5 * ph) + 0.1 * sin(7 * th + ph)
+      x = sin(ph) * cos(th); y = sin(ph) * sin(th); z = cos(ph)
+      printf "v %.9f %.9f %.9f\n", r * x, r * y, r * z
+      vt = vt sprintf("vt %.6f %.6f\n", i / nu, j / nv)
+      vn = vn sprintf("vn %.6f %.6f %.6f\n", x, y, z)
+    }
+    printf "v 0 0 %.9f\nv 0 0 %.9f\n", 1.25, -(1 + 0.15 * cos(5 * pi))
+    printf "%svt 0.5 0\nvt 0.5 1\n%svn 0 0 1\nvn 0 0 -1\n", vt, vn
+    top = (nv - 1) * nu + 1; bot = top + 1
+    for (j = 0; j < nv - 2; j++) for (i = 0; i < nu; i++) {
+      a = j * nu + i + 1; b = j * nu + (i + 1) % nu + 1; c = (j + 1) * nu + (i + 1) % nu + 1; d = (j + 1) * nu + i + 1
+      printf "f %d/%d/%d %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, d, d, d, c, c, c, b, b, b
+    }
+    base = (nv - 2) * nu
+    for (i = 0; i < nu; i++) {
+      a = i + 1; b = (i + 1) % nu + 1
+      printf "f %d/%d/%d %d/%d/%d %d/%d/%d\n", top, top, top, a, a, a, b, b, b
+      a = base + (i + 1) % nu + 1; b = base + i + 1
+      printf "f %d/%d/%d %d/%d/%d %d/%d/%d\n", bot, bot, bot, a, a, a, b, b, b
+    }
+  }' >"$1"
+}
+
+case_batch_copies_keep_structure() {
+  # A catalogue model with quads, texture coordinates and normals comes out
+  # with its quads and the same texture coordinates, points moved, normals
+  # recomputed; as OBJ and as PLY.
+  mkdir -p "$WORK/job/cat"
+  make_blob_obj "$WORK/job/cat/blob.obj"
+  $MM attack reorder -i "$WORK/job/cat/blob.obj" -o "$WORK/job/cat/blob.ply" -q || fail "to PLY"
+  head -c 32 /dev/urandom >"$WORK/job/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*"], "out": "out", "key_file": "key.bin", "licensees": ["ann", "ben"], "method": "cho-mean" }' >"$WORK/job/j.json"
+  expect_exit 0 $MM batch "$WORK/job/j.json" -q --json
+  [ "$(json_field .copies_made)" = 4 ] || fail "not 4 copies"
+  local in="$WORK/job/cat/blob.obj" out="$WORK/job/out/cat/blob.obj/ben.obj"
+  [ "$(grep -c '^f ' "$out")" = 4608 ] || fail "faces: $(grep -c '^f ' "$out")"
+  [ "$(grep -Ec '^f [^ ]+ [^ ]+ [^ ]+ [^ ]+$' "$out")" = 4416 ] || fail "the quads did not stay quads"
+  cmp <(grep '^vt' "$in" | awk '{ printf "%.6f %.6f\n", $2, $3 }') \
+    <(grep '^vt' "$out" | awk '{ printf "%.6f %.6f\n", $2, $3 }') >/dev/null || fail "texture coordinates changed"
+  local moved
+  moved=$(paste -d' ' <(grep '^v ' "$in") <(grep '^v ' "$out") |
+    awk '{ d = ($2-$6)^2 + ($3-$7)^2 + ($4-$8)^2; if (d > 1e-14) n++ } END { print n + 0 }')
+  [ "$moved" -gt 1000 ] || fail "only $moved points moved"
+  # Normals recomputed from the moved points: unit length, and not the input's.
+  grep '^vn' "$out" | awk '{ l = sqrt($2^2 + $3^2 + $4^2); if (l < 0.999 || l > 1.001) bad++ } END { exit bad > 0 }' ||
+    fail "normals are not unit vectors"
+  ! cmp -s <(grep '^vn' "$in") <(grep '^vn' "$out") || fail "the normals were not recomputed"
+  expect_exit 0 $MM info -i "$WORK/job/cat/blob.ply" --json
+  local plyFaces
+  plyFaces=$(json_field .as_read.faces)
+  expect_exit 0 $MM info -i "$WORK/job/out/cat/blob.ply/ann.ply" --json
+  [ "$(json_field .as_read.faces)" = "$plyFaces" ] || fail "PLY copy: faces"
+  head -c 600 "$WORK/job/out/cat/blob.ply/ann.ply" | grep -aq "property float u" || fail "PLY copy lost its texture coordinates"
+  expect_exit 0 $MM trace -i "$out" --registry "$WORK/job/out/registry.sqlite" --key-file "$WORK/job/key.bin" --json
+  [ "$(json_field .licensee)" = ben ] || fail "the quad copy is not traced to ben: $(cat "$WORK/out")"
+}
+
+case_remesh_crash_is_an_error() {
+  # CGAL 5.5's isotropic remeshing crashed (SIGSEGV) on dragon_vrip_res3 at
+  # edge factor 2 (found by the trace trials): now an error of the attack,
+  # never a signal of the command.
+  $MM attack remesh:2 -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/r.vtp" -q >"$WORK/out" 2>"$WORK/err"
+  local rc=$?
+  [ $rc = 0 ] || [ $rc = 1 ] || fail "remesh:2 on dragon_vrip_res3: exit $rc: $(cat "$WORK/err")"
+  if [ $rc = 1 ]; then
+    grep -q "isotropic remeshing failed" "$WORK/err" || fail "no reason given: $(cat "$WORK/err")"
+    [ ! -e "$WORK/r.vtp" ] || fail "a failed attack wrote its output"
+  fi
+  expect_exit 0 $MM attack remesh:1 -i "$DATA/cow.off" -o "$WORK/c.vtp" -q
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"

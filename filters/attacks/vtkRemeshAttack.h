@@ -17,7 +17,7 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Target edge length / mean edge length. Default: 1.
-  vtkSetClampMacro(EdgeFactor, double, 0.1, 100.0);
+  vtkSetClampMacro(EdgeFactor, double, 0.5, 100.0);
   vtkGetMacro(EdgeFactor, double);
 
 protected:

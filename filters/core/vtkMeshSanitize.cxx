@@ -92,6 +92,7 @@ int vtkMeshSanitize::RequestData(vtkInformation*,
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   *this->InputReport = meshmark::MeshReport();
   *this->OutputReport = meshmark::MeshReport();
+  this->PointTargets.clear();
   if (!input || input->GetNumberOfPoints() == 0)
   {
     vtkErrorMacro(<< "the input mesh has no points");
@@ -130,6 +131,7 @@ int vtkMeshSanitize::RequestData(vtkInformation*,
     return 0;
   }
 
+  this->PointTargets.assign(res.vertex_target.begin(), res.vertex_target.end());
   const vtkIdType nv = static_cast<vtkIdType>(res.vertex_source.size());
   vtkNew<vtkPoints> pts;
   pts->SetDataType(input->GetPoints()->GetDataType());

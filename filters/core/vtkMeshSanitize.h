@@ -17,6 +17,7 @@
 #include "vtkPolyDataAlgorithm.h"
 
 #include <memory>
+#include <vector>
 
 namespace meshmark
 {
@@ -50,6 +51,14 @@ public:
   /// Topology of the input as read and of the output (valid after Update).
   const meshmark::MeshReport& GetInputReport() const;
   const meshmark::MeshReport& GetOutputReport() const;
+  /// For every input point, the output point it became (through its
+  /// representative when merged), or -1 when it was dropped (valid after
+  /// Update). vtkMeshMarkRestore uses it to put a marked copy's points
+  /// back into the input's own structure.
+  const std::vector<vtkIdType>& GetPointTargets() const
+  {
+    return this->PointTargets;
+  }
 #endif
 
 protected:
@@ -64,4 +73,5 @@ private:
   double MergeTolerance = 0.0;
   bool DropDuplicateFaces = true;
   std::unique_ptr<meshmark::MeshReport> InputReport, OutputReport;
+  std::vector<vtkIdType> PointTargets;
 };

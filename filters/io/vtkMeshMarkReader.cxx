@@ -162,6 +162,15 @@ vtkSmartPointer<vtkPolyData> ToPolyData(const meshmark::MeshData& m)
     std::copy(m.normals.begin(), m.normals.end(), n->GetPointer(0));
     pd->GetPointData()->SetNormals(n);
   }
+  if (!m.uv.empty())
+  {
+    vtkNew<vtkFloatArray> t;
+    t->SetName("TCoords");
+    t->SetNumberOfComponents(2);
+    t->SetNumberOfTuples(np);
+    std::copy(m.uv.begin(), m.uv.end(), t->GetPointer(0));
+    pd->GetPointData()->SetTCoords(t);
+  }
   if (!m.colors.empty())
   {
     vtkNew<vtkUnsignedCharArray> c;

@@ -8,8 +8,10 @@
 #include "vtkInformation.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPointData.h"
 #include "vtkPolyData.h"
 #include "vtkPolyDataWriter.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkXMLPolyDataWriter.h"
 
 #include <algorithm>
@@ -80,6 +82,30 @@ meshmark::PolygonMesh ToPolygonMesh(vtkPolyData* pd)
   return m;
 }
 
+// The point arrays a PLY or OBJ copy carries: normals, texture coordinates
+// and 3- or 4-component unsigned-char colours (the reader's names).
+meshmark::PointAttributes ToAttributes(vtkPolyData* pd)
+{
+  meshmark::PointAttributes a;
+  const vtkIdType n = pd->GetNumberOfPoints();
+  vtkPointData* p = pd->GetPointData();
+  if (vtkDataArray* nr = p->GetNormals(); nr && nr->GetNumberOfComponents() == 3)
+    for (vtkIdType i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c)
+        a.normals.push_back(static_cast<float>(nr->GetComponent(i, c)));
+  if (vtkDataArray* t = p->GetTCoords(); t && t->GetNumberOfComponents() >= 2)
+    for (vtkIdType i = 0; i < n; ++i)
+      for (int c = 0; c < 2; ++c)
+        a.uv.push_back(static_cast<float>(t->GetComponent(i, c)));
+  auto* rgb = vtkUnsignedCharArray::SafeDownCast(p->GetScalars());
+  if (rgb && (rgb->GetNumberOfComponents() == 3 || rgb->GetNumberOfComponents() == 4))
+  {
+    a.color_components = rgb->GetNumberOfComponents();
+    a.colors.assign(rgb->GetPointer(0), rgb->GetPointer(0) + a.color_components * n);
+  }
+  return a;
+}
+
 // VTP and legacy VTK through VTK's writers, into memory.
 std::string VtkBytes(vtkPolyData* pd, const std::string& fmt, std::string& err)
 {
@@ -137,9 +163,9 @@ std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd, const std::string&
     if (fmt == "vtp" || fmt == "vtk")
       bytes = VtkBytes(pd, fmt, err);
     else if (fmt == "ply")
-      bytes = meshmark::FormatPly(ToPolygonMesh(pd));
+      bytes = meshmark::FormatPly(ToPolygonMesh(pd), ToAttributes(pd));
     else if (fmt == "obj")
-      bytes = meshmark::FormatObj(ToPolygonMesh(pd));
+      bytes = meshmark::FormatObj(ToPolygonMesh(pd), ToAttributes(pd));
     else if (fmt == "stl")
       bytes = meshmark::FormatStl(ToPolygonMesh(pd));
     else

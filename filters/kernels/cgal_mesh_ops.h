@@ -17,6 +17,8 @@ TriMesh Sqrt3Subdivide(const TriMeshView& mesh);
 
 /// Isotropic remeshing to a target edge length of `factor` times the mean
 /// edge length of the input (3 iterations, borders kept).
+/// Runs in a child process: CGAL 5.5 crashes on some meshes, which then
+/// gives std::runtime_error instead.
 TriMesh IsotropicRemesh(const TriMeshView& mesh, double factor);
 
 /// CGAL's approximate Hausdorff distance from a to b (one-sided), with

@@ -308,6 +308,11 @@ SanitizeResult SanitizeMesh(const PolygonView& m, const SanitizeOptions& opt)
     else if (rep[v] == static_cast<Index>(v))
       ++res.unreferenced_removed;
   }
+  // Every input vertex's output vertex (through its representative when
+  // merged), or -1 when dropped.
+  res.vertex_target.resize(m.num_vertices);
+  for (std::size_t v = 0; v < m.num_vertices; ++v)
+    res.vertex_target[v] = newIndex[static_cast<std::size_t>(rep[v])];
   res.tri.reserve(3 * nt);
   res.face_source.reserve(nt);
   for (std::size_t t = 0; t < nt; ++t)

@@ -43,7 +43,9 @@ struct SanitizeResult
 {
   std::vector<Index> tri;           // 3 per output face, in output vertex numbering
   std::vector<Index> vertex_source; // output vertex -> input vertex
-  std::vector<Index> face_source;   // output face -> input face (polygon)
+  std::vector<Index>
+    vertex_target; // input vertex -> output vertex (merged: its representative's), -1: dropped
+  std::vector<Index> face_source; // output face -> input face (polygon)
   std::size_t degenerate_removed = 0;
   std::size_t duplicates_removed = 0;
   std::size_t unreferenced_removed = 0;

@@ -29,13 +29,25 @@ PolygonMesh ParseOff(const std::string& text,
   const ReadLimits& limits = ReadLimits());
 std::string FormatOff(const PolygonMesh& mesh);
 
+/// Per-point attributes a PLY or OBJ copy carries (each empty, or one
+/// tuple per point): normals (3), texture coordinates (2), colours
+/// (color_components 3 or 4, PLY only).
+struct PointAttributes
+{
+  std::vector<float> normals, uv;
+  std::vector<std::uint8_t> colors;
+  int color_components = 0;
+};
+
 /// Binary little-endian PLY with float32 points and "vertex_indices", the
-/// layout (and header) VTK's PLY writer gives.
-std::string FormatPly(const PolygonMesh& mesh);
+/// layout (and header) VTK's PLY writer gives; with attributes, also the
+/// vertex properties nx ny nz, u v, red green blue [alpha].
+std::string FormatPly(const PolygonMesh& mesh, const PointAttributes& attributes = {});
 
 /// OBJ "v" and "f" lines; coordinates in the shortest text that reads back
-/// exactly.
-std::string FormatObj(const PolygonMesh& mesh);
+/// exactly; with attributes, "vt" and "vn" lines (one per point) and faces
+/// "f v/vt/vn".
+std::string FormatObj(const PolygonMesh& mesh, const PointAttributes& attributes = {});
 
 /// Binary STL (float32); polygons are split into fans of triangles.
 std::string FormatStl(const PolygonMesh& mesh);

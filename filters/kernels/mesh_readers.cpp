@@ -481,6 +481,19 @@ MeshData ParsePly(const std::string& bytes, const std::string& name, const ReadL
     vertex->Find("red"), vertex->Find("green"), vertex->Find("blue"), vertex->Find("alpha")
   };
   const bool haveColors = pc[0] >= 0 && pc[1] >= 0 && pc[2] >= 0;
+  // Texture coordinates, under the names VTK's PLY reader knows.
+  int pt[2] = { vertex->Find("u"), vertex->Find("v") };
+  if (pt[0] < 0 || pt[1] < 0)
+  {
+    pt[0] = vertex->Find("texture_u");
+    pt[1] = vertex->Find("texture_v");
+  }
+  if (pt[0] < 0 || pt[1] < 0)
+  {
+    pt[0] = vertex->Find("s");
+    pt[1] = vertex->Find("t");
+  }
+  const bool haveUv = pt[0] >= 0 && pt[1] >= 0;
   int faceList = -1;
   if (face)
   {
@@ -502,6 +515,8 @@ MeshData ParsePly(const std::string& bytes, const std::string& name, const ReadL
   m.xyz.resize(3 * nv);
   if (haveNormals)
     m.normals.resize(3 * nv);
+  if (haveUv)
+    m.uv.resize(2 * nv);
   if (haveColors)
   {
     m.color_components = pc[3] >= 0 ? 4 : 3;
@@ -555,6 +570,10 @@ MeshData ParsePly(const std::string& bytes, const std::string& name, const ReadL
           for (int k = 0; k < 3; ++k)
             m.normals[3 * i + static_cast<std::size_t>(k)] =
               static_cast<float>(values[static_cast<std::size_t>(pn[k])]);
+        if (haveUv)
+          for (int k = 0; k < 2; ++k)
+            m.uv[2 * i + static_cast<std::size_t>(k)] =
+              static_cast<float>(values[static_cast<std::size_t>(pt[k])]);
         if (haveColors)
           for (int k = 0; k < m.color_components; ++k)
           {

@@ -50,16 +50,17 @@ struct MeshData
   bool single_precision = false; ///< the file stores float32 coordinates
   CellList verts, lines, polys, strips;
   std::vector<float> normals;       ///< empty or 3 per point
+  std::vector<float> uv;            ///< empty or 2 per point (texture coordinates)
   std::vector<std::uint8_t> colors; ///< empty or color_components per point
   int color_components = 0;         ///< 0, 3 or 4
   std::size_t num_points() const { return xyz.size() / 3; }
 };
 
 /// PLY, `ply` magic, ASCII or binary of either byte order. Reads the
-/// "vertex" element (x, y, z of any scalar type; nx/ny/nz; red/green/blue
-/// [alpha]) and the "face" element's "vertex_indices" (or "vertex_index")
-/// list; other elements and properties are checked and skipped. A file
-/// without a face element is a point cloud (no polys).
+/// "vertex" element (x, y, z of any scalar type; nx/ny/nz; u/v, texture_u/
+/// texture_v or s/t; red/green/blue [alpha]) and the "face" element's "vertex_indices" (or
+/// "vertex_index") list; other elements and properties are checked and skipped. A file without a
+/// face element is a point cloud (no polys).
 MeshData ParsePly(const std::string& bytes, const std::string& name, const ReadLimits& limits);
 
 /// Legacy VTK `# vtk DataFile Version` files holding POLYDATA: POINTS,
