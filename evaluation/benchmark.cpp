@@ -32,6 +32,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -100,10 +101,28 @@ BenchConfig LoadBenchConfig(const std::string& file)
       Bad(file, "unknown key '" + it.key() + "'");
   BenchConfig c;
   c.name = j.value("name", std::string("bench"));
-  c.seed = j.value("seed", 1ull);
-  c.trials = j.value("trials", 5);
-  c.bits = j.value("bits", 64);
-  c.samples = j.value("samples", 100000);
+  // Integers checked before conversion (a float such as 1e300 would not fit).
+  auto integer = [&](const char* name, long long fallback, long long lo, long long hi)
+  {
+    if (!j.contains(name))
+      return fallback;
+    const auto& v = j[name];
+    if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<unsigned long long>() >
+                                                               static_cast<unsigned long long>(hi)))
+      Bad(file,
+        std::string("\"") + name + "\" must be an integer in [" + std::to_string(lo) + ", " +
+          std::to_string(hi) + "]");
+    const long long x = v.get<long long>();
+    if (x < lo || x > hi)
+      Bad(file,
+        std::string("\"") + name + "\" must be an integer in [" + std::to_string(lo) + ", " +
+          std::to_string(hi) + "]");
+    return x;
+  };
+  c.seed = static_cast<std::uint64_t>(integer("seed", 1, 0, std::numeric_limits<long long>::max()));
+  c.trials = static_cast<int>(integer("trials", 5, 1, 1000000));
+  c.bits = static_cast<int>(integer("bits", 64, 1, 4096));
+  c.samples = static_cast<int>(integer("samples", 100000, 100, 100000000));
   if (c.trials < 1 || c.bits < 1 || c.samples < 100)
     Bad(file, "trials, bits and samples must be positive (samples >= 100)");
   // Mesh folder: "mesh_dir" (relative to the config), else MESHMARK_DATA,

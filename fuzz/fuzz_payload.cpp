@@ -21,6 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::string lower = text;
     for (char& ch : lower)
       ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (lower.size() > 2 && lower[0] == '0' && lower[1] == 'x') // the accepted prefix
+      lower = lower.substr(2);
     if (b.size() != nbits || meshmark::BitsToHex(b) != lower)
       std::abort();
   }

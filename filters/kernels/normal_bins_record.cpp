@@ -21,6 +21,24 @@ std::string Mac(const std::string& message, const std::string& key)
   return KeyedMac(key, "normal-bin-record-mac", message);
 }
 
+// A count or a small integer of the record: an integer JSON number within
+// [lo, hi] (nlohmann's get<integer> of a float such as 1e104 is undefined
+// behaviour; found by the record fuzz target).
+template<class T>
+T Integer(const nlohmann::json& v, const char* what, long long lo, long long hi)
+{
+  if (!v.is_number_integer())
+    throw InputError(std::string("the record is damaged: ") + what + " is not an integer");
+  const long long x = v.is_number_unsigned()
+                        ? (v.get<unsigned long long>() > static_cast<unsigned long long>(hi)
+                              ? hi + 1
+                              : static_cast<long long>(v.get<unsigned long long>()))
+                        : v.get<long long>();
+  if (x < lo || x > hi)
+    throw InputError(std::string("the record is damaged: ") + what + " is out of range");
+  return static_cast<T>(x);
+}
+
 nlohmann::json Arr(const Direction& d)
 {
   return nlohmann::json::array({ d[0], d[1], d[2] });
@@ -98,8 +116,9 @@ nlohmann::json Parse(const std::string& text)
   }
   if (!j.is_object() || j.value("format", std::string()) != kFormat)
     throw InputError("this file is not a normal-bins record");
-  if (j.value("version", 0) != kVersion)
-    throw InputError("record version " + std::to_string(j.value("version", 0)) +
+  const nlohmann::json version = j.contains("version") ? j["version"] : nlohmann::json();
+  if (!version.is_number_integer() || version.get<long long>() != kVersion)
+    throw InputError("record version " + version.dump() +
                      " is not supported (this meshmark reads version " + std::to_string(kVersion) +
                      ")");
   return j;
@@ -195,9 +214,10 @@ NormalBinRecord ReadNormalBinRecord(const std::string& text, const std::string& 
   NormalBinRecord r;
   try
   {
-    r.bits = j.at("bits").get<std::size_t>();
-    r.vertices = j.at("mesh").at("vertices").get<std::size_t>();
-    r.faces = j.at("mesh").at("faces").get<std::size_t>();
+    r.bits = Integer<std::size_t>(j.at("bits"), "bits", 0, 1LL << 40);
+    r.vertices =
+      Integer<std::size_t>(j.at("mesh").at("vertices"), "the vertex count", 0, 1LL << 40);
+    r.faces = Integer<std::size_t>(j.at("mesh").at("faces"), "the face count", 0, 1LL << 40);
     const auto& m = j.at("method");
     NormalBinOptions& o = r.options;
     o.delta_max = m.at("delta_max").get<double>();
@@ -205,12 +225,12 @@ NormalBinRecord ReadNormalBinRecord(const std::string& text, const std::string& 
     o.beta_deg = m.at("beta_deg").get<double>();
     o.w1 = m.at("w1").get<double>();
     o.w2 = m.at("w2").get<double>();
-    o.iterations = m.at("iterations").get<int>();
-    o.refinements = m.at("refinements").get<int>();
+    o.iterations = Integer<int>(m.at("iterations"), "iterations", 0, 1 << 30);
+    o.refinements = Integer<int>(m.at("refinements"), "refinements", 0, 1 << 30);
     o.search_range = m.at("search_range").get<double>();
     o.reduce_range = m.at("reduce_range").get<bool>();
     o.algorithm = ParseSimplexAlgorithm(m.at("optimiser").get<std::string>());
-    o.max_evaluations = m.at("max_evaluations").get<int>();
+    o.max_evaluations = Integer<int>(m.at("max_evaluations"), "max_evaluations", 0, 1 << 30);
     o.mean_cost = m.at("mean_cost").get<bool>();
     o.scale_constraints = m.at("scale_constraints").get<bool>();
     r.layout.area_weighted = m.at("area_weighted").get<bool>();
@@ -222,7 +242,8 @@ NormalBinRecord ReadNormalBinRecord(const std::string& text, const std::string& 
       r.layout.frames.push_back({ Dir(b.at("u")), Dir(b.at("v")) });
       const auto& c = b.at("com");
       r.layout.com.push_back({ c.at(0).get<double>(), c.at(1).get<double>() });
-      r.layout.faces.push_back(b.at("faces").get<std::size_t>());
+      r.layout.faces.push_back(
+        Integer<std::size_t>(b.at("faces"), "a bin's face count", 0, 1LL << 40));
       r.layout.eligible.push_back(b.at("eligible").get<bool>() ? 1 : 0);
     }
     const auto& g = j.at("registration");
