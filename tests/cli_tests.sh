@@ -808,6 +808,13 @@ case_bench_every_cell_fails() {
 JSON
   expect_exit 1 $MM bench "$WORK/fail.json" --out "$WORK/fb" -q
   grep -q "every cell failed" "$WORK/err" || fail "no reason given: $(cat "$WORK/err")"
+  # Integers of the configuration are checked before they are converted.
+  for bad in '"trials": 1e300' '"trials": 2.5' '"bits": -3' '"seed": "x"' '"samples": 1e9'; do
+    printf '{ "name": "b", %s, "mesh_dir": "%s", "meshes": ["cow.off"], "methods": ["cho-mean"], "attacks": [] }' \
+      "$bad" "$DATA" >"$WORK/badint.json"
+    expect_exit 2 $MM bench "$WORK/badint.json" --out "$WORK/bi" -q
+    grep -q "must be an integer" "$WORK/err" || fail "$bad: $(cat "$WORK/err")"
+  done
 }
 
 # A small catalogue for the batch cases: two models of the same base name
