@@ -83,6 +83,13 @@ const AttackSpec* FindAttack(const std::string& name)
   for (const auto& a : AttackTable())
     if (name == a.name)
       return &a;
+  // Collusion needs a second marked copy: not a protocol attack of one
+  // mesh (so not in the table), but the bench runs it (benchmark.cpp).
+  static const AttackSpec average = {
+    "average", "average", "weight", "weight of a second licensee's copy", "0.5", nullptr
+  };
+  if (name == average.name)
+    return &average;
   return nullptr;
 }
 

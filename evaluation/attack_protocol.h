@@ -21,6 +21,8 @@ struct AttackSpec
   const char* extra;  // a fixed parameter "k=v", or nullptr
 };
 const std::vector<AttackSpec>& AttackTable();
+/// A protocol attack by name, or "average" (collusion: not in the table,
+/// since it needs a second marked copy; the bench makes one).
 const AttackSpec* FindAttack(const std::string& name);
 /// Whether the attack's stage takes a seed (its description has one).
 bool AttackTakesSeed(const AttackSpec& a);

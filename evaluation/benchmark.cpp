@@ -444,6 +444,37 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
         vtkNew<vtkMeshMarkErrorObserver> ae;
         ae->Watch(atk);
         atk->SetInputDataObject(marked);
+        vtkSmartPointer<vtkPolyData> other;
+        if (std::string(spec->name) == "average")
+        {
+          // Collusion: a second licensee's copy (another payload, the same
+          // key and strength), averaged with this one; the BER is against
+          // this cell's payload (the other colluder's is symmetric).
+          std::map<std::string, std::string> ep2 = ep;
+          ep2["payload"] = BitsToHex(KeyedStream(SeedKey(c.seed), "bench-collusion:" + x.id)
+                                       .Bits(static_cast<std::size_t>(c.bits)));
+          ep2["strength"] = NumberText(cal.strength);
+          TempFile record2;
+          if (!method.blind)
+          {
+            char tmpl[] = "/tmp/meshmark-bench-record-XXXXXX";
+            const int fd = mkstemp(tmpl);
+            if (fd < 0)
+              throw std::runtime_error("cannot create a temporary record file");
+            close(fd);
+            record2.path = tmpl;
+            ep2["record"] = record2.path;
+          }
+          vtkSmartPointer<vtkAlgorithm> e2 = MakeStage(method.EmbedStage(), ep2);
+          vtkNew<vtkMeshMarkErrorObserver> e2e;
+          e2e->Watch(e2);
+          e2->SetInputDataObject(mesh);
+          e2->Update();
+          if (e2e->HasError())
+            throw std::runtime_error(e2e->GetErrors().front());
+          other = Copy(e2->GetOutputDataObject(0));
+          atk->SetInputDataObject(1, other);
+        }
         atk->Update();
         std::string err;
         if (ae->HasError())

@@ -1217,6 +1217,21 @@ case_remesh_crash_is_an_error() {
   expect_exit 0 $MM attack remesh:1 -i "$DATA/cow.off" -o "$WORK/c.vtp" -q
 }
 
+case_bench_average() {
+  # Collusion in the bench: a second copy under another payload, averaged;
+  # about half the bits differ between two payloads, so the BER against
+  # either is near 1/4.
+  cat >"$WORK/avg.json" <<JSON
+{ "name": "avg", "trials": 1, "samples": 5000, "mesh_dir": "$DATA", "meshes": ["camel.off"],
+  "methods": ["cho-mean"], "attacks": ["average"],
+  "operating_points": [ { "name": "geometric", "metric": "mrms", "target": 0.02 } ] }
+JSON
+  expect_exit 0 $MM bench "$WORK/avg.json" --out "$WORK/avg" -q --json
+  jq -e '.cells[0].attacks[] | select(.attack == "average") | .ber > 0.1 and .ber < 0.45' \
+    "$WORK/avg/results.json" >/dev/null || fail "average: $(jq -c '.cells[0].attacks' "$WORK/avg/results.json")"
+  grep -q "average 0.5" "$WORK/avg/report.md" || fail "the report has no average row"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"
