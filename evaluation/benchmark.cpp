@@ -49,6 +49,28 @@ namespace
   throw EvaluationError(EvaluationError::Usage, file + ": " + what);
 }
 
+// A configuration value of the expected type, or the default when absent.
+std::string Text(const std::string& file,
+  const nlohmann::json& j,
+  const char* name,
+  const std::string& fallback)
+{
+  if (!j.contains(name))
+    return fallback;
+  if (!j[name].is_string())
+    Bad(file, std::string("\"") + name + "\" must be a string");
+  return j[name].get<std::string>();
+}
+
+bool Flag(const std::string& file, const nlohmann::json& j, const char* name)
+{
+  if (!j.contains(name))
+    return false;
+  if (!j[name].is_boolean())
+    Bad(file, std::string("\"") + name + "\" must be true or false");
+  return j[name].get<bool>();
+}
+
 std::string LevelString(const nlohmann::json& v)
 {
   if (v.is_string())
@@ -100,7 +122,7 @@ BenchConfig LoadBenchConfig(const std::string& file)
           [&](const char* k) { return it.key() == k; }) == std::end(known))
       Bad(file, "unknown key '" + it.key() + "'");
   BenchConfig c;
-  c.name = j.value("name", std::string("bench"));
+  c.name = Text(file, j, "name", "bench");
   // Integers checked before conversion (a float such as 1e300 would not fit).
   auto integer = [&](const char* name, long long fallback, long long lo, long long hi)
   {
@@ -170,15 +192,15 @@ BenchConfig LoadBenchConfig(const std::string& file)
       s.method = s.label = m.get<std::string>();
     else if (m.is_object())
     {
-      s.method = m.value("method", std::string());
+      s.method = Text(file, m, "method", "");
       // "area_weighted" and "equal_area" at the top level: the method's
       // parameters of the same names (older configurations).
-      const bool area = m.value("area_weighted", false), equal = m.value("equal_area", false);
+      const bool area = Flag(file, m, "area_weighted"), equal = Flag(file, m, "equal_area");
       if (area)
         s.params["area_weighted"] = "true";
       if (equal)
         s.params["equal_area"] = "true";
-      s.label = m.value("label", s.method + (area ? "-area" : "") + (equal ? "-ea" : ""));
+      s.label = Text(file, m, "label", s.method + (area ? "-area" : "") + (equal ? "-ea" : ""));
       if (m.contains("params"))
       {
         if (!m["params"].is_object())
@@ -213,8 +235,10 @@ BenchConfig LoadBenchConfig(const std::string& file)
   else
     for (const auto& p : j["operating_points"])
     {
+      if (!p.is_object() || (p.contains("target") && !p["target"].is_number()))
+        Bad(file, "an operating point needs a name, metric 'mrms' or 'msdm2' and a target > 0");
       OperatingPoint o{
-        p.value("name", std::string()), p.value("metric", std::string()), p.value("target", 0.0)
+        Text(file, p, "name", ""), Text(file, p, "metric", ""), p.value("target", 0.0)
       };
       if ((o.metric != "mrms" && o.metric != "msdm2") || !(o.target > 0) || o.name.empty())
         Bad(file, "an operating point needs a name, metric 'mrms' or 'msdm2' and a target > 0");
@@ -225,7 +249,7 @@ BenchConfig LoadBenchConfig(const std::string& file)
   for (const auto& a : j["attacks"])
   {
     AttackRun r;
-    r.name = a.is_string() ? a.get<std::string>() : a.value("name", std::string());
+    r.name = a.is_string() ? a.get<std::string>() : a.is_object() ? Text(file, a, "name", "") : "";
     const AttackSpec* spec = FindAttack(r.name);
     if (!spec)
       Bad(file, "unknown attack '" + r.name + "' (see meshmark attack --list)");

@@ -204,6 +204,8 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
   for (auto it = d.begin(); it != d.end(); ++it)
     if (it.key() != "name" && it.key() != "stages" && it.key() != "description")
       throw PipelineError("unknown pipeline key '" + it.key() + "'");
+  if (d.contains("name") && !d["name"].is_string())
+    throw PipelineError("the pipeline's \"name\" must be a string");
   P->name = d.value("name", std::string("pipeline"));
   std::string previous;
   std::size_t index = 0;
@@ -221,6 +223,8 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
     bool unset;
     const std::string where = "stage " + std::to_string(index);
     const std::string type = Substitute(s["type"].get<std::string>(), vars, unset, where);
+    if (s.contains("id") && !s["id"].is_string())
+      throw PipelineError(where + ": \"id\" must be a string");
     const std::string id = s.value("id", type + std::to_string(index));
     const std::string at = "stage '" + id + "' (" + type + ")";
     if (s.contains("when"))

@@ -1217,6 +1217,26 @@ case_remesh_crash_is_an_error() {
   expect_exit 0 $MM attack remesh:1 -i "$DATA/cow.off" -o "$WORK/c.vtp" -q
 }
 
+case_json_types_checked() {
+  # A value of the wrong JSON type is a usage error naming it, not an
+  # internal error: pipelines, bench configurations, records.
+  printf '{"name": 5, "stages": [{"type": "read"}]}' >"$WORK/p1.json"
+  expect_exit 2 $MM run "$WORK/p1.json"
+  grep -q '"name" must be a string' "$WORK/err" || fail "$(cat "$WORK/err")"
+  printf '{"stages": [{"id": [1], "type": "read"}]}' >"$WORK/p2.json"
+  expect_exit 2 $MM run "$WORK/p2.json"
+  printf '{ "name": 3, "mesh_dir": "%s", "meshes": ["cow.off"], "methods": ["cho-mean"], "attacks": [] }' "$DATA" >"$WORK/b1.json"
+  expect_exit 2 $MM bench "$WORK/b1.json" --out "$WORK/b1" -q
+  printf '{ "mesh_dir": "%s", "meshes": ["cow.off"], "methods": [{"method": "cho-mean", "area_weighted": "yes"}], "attacks": [] }' "$DATA" >"$WORK/b2.json"
+  expect_exit 2 $MM bench "$WORK/b2.json" --out "$WORK/b2" -q
+  grep -q "true or false" "$WORK/err" || fail "$(cat "$WORK/err")"
+  expect_exit 0 $MM embed --method normal-bins --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$DATA/cow.off" -o "$WORK/nb.off" --record "$WORK/r.json" -q
+  jq '.format = {"x": 1}' "$WORK/r.json" >"$WORK/r2.json"
+  expect_exit 3 $MM extract --method normal-bins --key-file "$WORK/key" -i "$WORK/nb.off" --record "$WORK/r2.json"
+  grep -q "not a normal-bins record" "$WORK/err" || fail "$(cat "$WORK/err")"
+}
+
 case_bench_average() {
   # Collusion in the bench: a second copy under another payload, averaged;
   # about half the bits differ between two payloads, so the BER against

@@ -114,7 +114,10 @@ nlohmann::json Parse(const std::string& text)
   {
     throw InputError("the record is not valid JSON (truncated or damaged?)");
   }
-  if (!j.is_object() || j.value("format", std::string()) != kFormat)
+  // (value("format", ...) would throw a type error for a format that is not
+  // a string: found by the record fuzz target.)
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
+      j["format"].get<std::string>() != kFormat)
     throw InputError("this file is not a normal-bins record");
   const nlohmann::json version = j.contains("version") ? j["version"] : nlohmann::json();
   if (!version.is_number_integer() || version.get<long long>() != kVersion)
