@@ -1215,6 +1215,12 @@ case_remesh_crash_is_an_error() {
     [ ! -e "$WORK/r.vtp" ] || fail "a failed attack wrote its output"
   fi
   expect_exit 0 $MM attack remesh:1 -i "$DATA/cow.off" -o "$WORK/c.vtp" -q
+  # VTK's subdivision filters refuse a non-manifold mesh: an error of the
+  # attack that says so (exit 1), not "nothing to write" (exit 4).
+  for s in midpoint loop; do
+    expect_exit 1 $MM attack subdivide:$s -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/s.vtp" -q
+    grep -q "non-manifold" "$WORK/err" || fail "subdivide:$s: $(cat "$WORK/err")"
+  done
 }
 
 case_json_types_checked() {

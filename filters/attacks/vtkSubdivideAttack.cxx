@@ -5,8 +5,12 @@
 #include "cgal_mesh_ops.h"
 #include "vtkLinearSubdivisionFilter.h"
 #include "vtkLoopSubdivisionFilter.h"
+#include "vtkMeshMarkErrorObserver.h"
+
 #include "vtkNew.h"
 #include "vtkSmartPointer.h"
+#include <stdexcept>
+#include <string>
 
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
@@ -38,6 +42,15 @@ void vtkSubdivideAttack::Attack(vtkPolyData* input,
     s = vtkSmartPointer<vtkLoopSubdivisionFilter>::New();
   s->SetNumberOfSubdivisions(1);
   s->SetInputData(tris);
+  // VTK's subdivision filters refuse non-manifold meshes with an empty
+  // output (and a message of their own): an error of this attack, said so.
+  vtkNew<vtkMeshMarkErrorObserver> errors;
+  errors->Watch(s);
   s->Update();
+  if (!s->GetOutput() || s->GetOutput()->GetNumberOfPoints() == 0)
+    throw std::runtime_error(
+      std::string(this->Scheme == 0 ? "midpoint" : "Loop") +
+      " subdivision (VTK) refuses this mesh" +
+      (errors->HasError() ? ": " + errors->GetErrors().front() : std::string(" (non-manifold?)")));
   output->ShallowCopy(s->GetOutput());
 }
