@@ -12,6 +12,7 @@
 #include "payload_codec.h"
 #include "pipeline.h"
 #include "stage_key.h"
+#include "trial_support.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkMSDM2.h"
@@ -354,12 +355,7 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
   } record;
   if (!method.blind)
   {
-    char tmpl[] = "/tmp/meshmark-bench-record-XXXXXX";
-    const int fd = mkstemp(tmpl);
-    if (fd < 0)
-      throw std::runtime_error("cannot create a temporary record file");
-    close(fd);
-    record.path = tmpl;
+    record.path = trials::TempRecordPath();
     ep["record"] = record.path;
   }
   for (const auto& kv : m.params)
@@ -481,12 +477,7 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
           TempFile record2;
           if (!method.blind)
           {
-            char tmpl[] = "/tmp/meshmark-bench-record-XXXXXX";
-            const int fd = mkstemp(tmpl);
-            if (fd < 0)
-              throw std::runtime_error("cannot create a temporary record file");
-            close(fd);
-            record2.path = tmpl;
+            record2.path = trials::TempRecordPath();
             ep2["record"] = record2.path;
           }
           vtkSmartPointer<vtkAlgorithm> e2 = MakeStage(method.EmbedStage(), ep2);

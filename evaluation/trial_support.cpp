@@ -64,7 +64,7 @@ vtkSmartPointer<vtkPolyData> Load(const std::string& path)
 
 std::string TempRecordPath()
 {
-  char tmpl[] = "/tmp/meshmark-null-record-XXXXXX";
+  char tmpl[] = "/tmp/meshmark-record-XXXXXX";
   const int fd = mkstemp(tmpl);
   if (fd < 0)
     throw EvaluationError(EvaluationError::Failure, "cannot create a temporary record file");
