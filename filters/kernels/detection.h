@@ -77,11 +77,11 @@ public:
 
 private:
   std::vector<double> Soft;
-  std::vector<double> Weight;  // |soft|, non-finite as 0
-  std::vector<long> Level;     // rounded weights
-  double Unit = 0;             // the value of one level
-  double RoundingError = 0;    // sum |w_i - level_i * unit|
-  std::vector<double> Tail;    // Tail[v + offset] = P[T_q >= v]
+  std::vector<double> Weight; // |soft|, non-finite as 0
+  std::vector<long> Level;    // rounded weights
+  double Unit = 0;            // the value of one level
+  double RoundingError = 0;   // sum |w_i - level_i * unit|
+  std::vector<double> Tail;   // Tail[v + offset] = P[T_q >= v]
   long Offset = 0;
 };
 
