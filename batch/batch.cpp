@@ -577,7 +577,6 @@ struct EmbedWorker
   const Job& job;
   const std::vector<LicenseeRow>& licensees; // in the job's order
   std::size_t payload_bits;
-  bool ecc;
 
   // The pipeline of the model last worked on (reused for its next licensee).
   std::size_t model = static_cast<std::size_t>(-1);
@@ -618,16 +617,15 @@ struct EmbedWorker
       {
         pipeline.reset();
         model = m;
-        Variables v = { { "input", input },
-          { "method", job.method },
-          { "key", job.key },
-          { "options", job.options.dump() },
-          { "payload", Codeword(l) },
-          { "output", output } };
         json opts = job.options;
         if (!record.empty())
           opts["record"] = record;
-        v["options"] = opts.dump();
+        const Variables v = { { "input", input },
+          { "method", job.method },
+          { "key", job.key },
+          { "options", opts.dump() },
+          { "payload", Codeword(l) },
+          { "output", output } };
         pipeline = std::make_unique<Pipeline>(ShippedPipeline("embed-copy"), v);
         if (job.target_mrms > 0)
         {
@@ -810,8 +808,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
   Registry& registry = *registryPtr;
   const std::vector<LicenseeRow> licensees = LicenseesFromJson(setup["licensees"]);
   const std::size_t payload = PayloadBits(job);
-  const bool ecc = job.options["ecc"] == "true";
-  EmbedWorker worker{ job, licensees, payload, ecc };
+  EmbedWorker worker{ job, licensees, payload };
   const std::string options = job.options.dump();
   // Resume: a copy is done when the registry has it, the model is
   // unchanged and the file on disk is the one registered.
@@ -1176,7 +1173,7 @@ BatchOutcome ServeRank(const std::string& job_file, const BatchOptions& o)
   if (job->kind == "embed")
   {
     const std::vector<LicenseeRow> licensees = LicenseesFromJson(setup.at("licensees"));
-    EmbedWorker worker{ *job, licensees, PayloadBits(*job), job->options["ecc"] == "true" };
+    EmbedWorker worker{ *job, licensees, PayloadBits(*job) };
     o.cluster->Serve(
       [&](std::size_t t)
       {

@@ -21,13 +21,11 @@
 #include "vtkSmartPointer.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <dirent.h>
 #include <iostream>
-#include <mutex>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
