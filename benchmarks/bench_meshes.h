@@ -20,11 +20,17 @@ namespace meshmark_bench
 {
 constexpr const char* kMeshes[] = { "bunny.js", "bunny00.off", "dragon_vrip.ply.gz" };
 
+/// The file of mesh i of kMeshes.
+inline std::string MeshPath(int i)
+{
+  const char* dir = std::getenv("MESHMARK_DATA");
+  return std::string(dir ? dir : "data/cache/meshes") + "/" + kMeshes[i];
+}
+
 /// Mesh i of kMeshes, sanitized; exits with a message when it is missing.
 inline vtkSmartPointer<vtkPolyData> LoadMesh(int i)
 {
-  const char* dir = std::getenv("MESHMARK_DATA");
-  const std::string path = std::string(dir ? dir : "data/cache/meshes") + "/" + kMeshes[i];
+  const std::string path = MeshPath(i);
   vtkNew<vtkMeshMarkReader> r;
   r->SetFileName(path.c_str());
   vtkNew<vtkMeshSanitize> s;

@@ -28,6 +28,7 @@ using meshmark_bench::kMeshes;
 
 struct Loaded
 {
+  vtkSmartPointer<vtkPolyData> read;   // as read, not sanitized
   vtkSmartPointer<vtkPolyData> mesh;   // sanitized
   vtkSmartPointer<vtkPolyData> marked; // cho-mean watermarked
   std::string vtp;                     // the mesh as meshmark writes it
@@ -37,6 +38,13 @@ Loaded Make(int i)
 {
   Loaded l;
   l.mesh = meshmark_bench::LoadMesh(i);
+  {
+    vtkNew<vtkMeshMarkReader> r;
+    r->SetFileName(meshmark_bench::MeshPath(i).c_str());
+    r->Update();
+    l.read = vtkSmartPointer<vtkPolyData>::New();
+    l.read->DeepCopy(r->GetOutput());
+  }
   l.vtp = "/tmp/meshmark-bench-" + std::to_string(getpid()) + "-" + std::to_string(i) + ".vtp";
   vtkMeshMarkWriter::WritePolyData(l.mesh, l.vtp);
   vtkNew<vtkChoEmbed> e;
@@ -70,6 +78,46 @@ void BM_ReadVtp(benchmark::State& state)
     r->Update();
     benchmark::DoNotOptimize(r->GetOutput()->GetNumberOfPoints());
   }
+  Label(state, i);
+}
+
+// Reading the fetched file itself (.js, .off, .ply.gz).
+void BM_ReadFetched(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  const std::string file = meshmark_bench::MeshPath(i);
+  for (auto _ : state)
+  {
+    vtkNew<vtkMeshMarkReader> r;
+    r->SetFileName(file.c_str());
+    r->Update();
+    benchmark::DoNotOptimize(r->GetOutput()->GetNumberOfPoints());
+  }
+  Label(state, i);
+}
+
+void BM_Sanitize(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  vtkPolyData* read = Get(i).read;
+  for (auto _ : state)
+  {
+    vtkNew<vtkMeshSanitize> s;
+    s->SetInputData(read);
+    s->Update();
+    benchmark::DoNotOptimize(s->GetOutput()->GetNumberOfPoints());
+  }
+  Label(state, i);
+}
+
+void BM_WriteVtp(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  vtkPolyData* mesh = Get(i).marked;
+  const std::string file = Get(i).vtp + ".out.vtp";
+  for (auto _ : state)
+    vtkMeshMarkWriter::WritePolyData(mesh, file);
+  std::remove(file.c_str());
   Label(state, i);
 }
 
@@ -110,6 +158,9 @@ void BM_Extract(benchmark::State& state, int variant, bool area)
 } // namespace
 
 BENCHMARK(BM_ReadVtp)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadFetched)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Sanitize)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WriteVtp)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Embed, cho_mean, 0, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Embed, cho_var, 1, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Embed, cho_mean_area, 0, true)

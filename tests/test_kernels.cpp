@@ -18,7 +18,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
+#include <random>
 #include <set>
 
 using namespace meshmark;
@@ -267,6 +269,90 @@ TEST(MeshCleaning, MergesCoincidentVerticesOnRequest)
   const MeshReport r = ComputeMeshReport({ nullptr, 4, offs.data(), s.tri.data(), 2 });
   EXPECT_EQ(r.components, 1u);
   EXPECT_EQ(r.boundary_edges, 4u);
+}
+
+// The grouped counting of edges and duplicate faces against a direct
+// count with std::map, on random polygon soups with many repeats: small
+// vertex ranges make duplicate faces, degenerate faces, non-manifold edges
+// and unreferenced vertices common.
+TEST(MeshCleaning, ReportAndDuplicatesMatchADirectCount)
+{
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 200; ++trial)
+  {
+    const std::size_t nv = 3 + rng() % 12, nf = rng() % 40;
+    const bool triangles = trial % 2 == 0;
+    std::vector<double> xyz(3 * nv);
+    for (auto& c : xyz)
+      c = static_cast<double>(rng() % 3); // coincident points for merging
+    std::vector<Index> offs{ 0 }, conn;
+    for (std::size_t f = 0; f < nf; ++f)
+    {
+      const std::size_t n = triangles ? 3 : 1 + rng() % 5;
+      for (std::size_t k = 0; k < n; ++k)
+        conn.push_back(static_cast<Index>(rng() % nv));
+      offs.push_back(static_cast<Index>(conn.size()));
+    }
+    const PolygonView v{ xyz.data(), nv, offs.data(), conn.data(), nf };
+    const MeshReport r = ComputeMeshReport(v);
+
+    std::map<std::pair<Index, Index>, int> edges;
+    std::set<std::vector<Index>> seen;
+    std::size_t degenerate = 0, duplicates = 0, boundary = 0, nonmanifold = 0;
+    std::vector<bool> used(nv, false);
+    for (std::size_t f = 0; f < nf; ++f)
+    {
+      std::vector<Index> c(conn.begin() + offs[f], conn.begin() + offs[f + 1]);
+      for (std::size_t i = 0; i < c.size(); ++i)
+      {
+        used[static_cast<std::size_t>(c[i])] = true;
+        const Index a = c[i], b = c[(i + 1) % c.size()];
+        if (a != b)
+          ++edges[{ std::min(a, b), std::max(a, b) }];
+      }
+      std::vector<Index> sorted = c;
+      std::sort(sorted.begin(), sorted.end());
+      if (sorted.size() < 3 || std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+      {
+        ++degenerate;
+        continue;
+      }
+      if (!seen.insert(sorted).second)
+        ++duplicates;
+    }
+    for (const auto& e : edges)
+    {
+      boundary += e.second == 1;
+      nonmanifold += e.second > 2;
+    }
+    ASSERT_EQ(r.degenerate_faces, degenerate) << trial;
+    ASSERT_EQ(r.duplicate_faces, duplicates) << trial;
+    ASSERT_EQ(r.boundary_edges, boundary) << trial;
+    ASSERT_EQ(r.nonmanifold_edges, nonmanifold) << trial;
+    ASSERT_EQ(r.unreferenced_vertices,
+      static_cast<std::size_t>(std::count(used.begin(), used.end(), false)))
+      << trial;
+
+    // The clean-up keeps exactly the first triangle of every vertex set.
+    for (const bool merge : { false, true })
+    {
+      SanitizeOptions o;
+      o.merge_points = merge;
+      const SanitizeResult s = SanitizeMesh(v, o);
+      std::set<std::vector<Index>> kept;
+      for (std::size_t t = 0; t < s.tri.size() / 3; ++t)
+      {
+        std::vector<Index> k(s.tri.begin() + static_cast<std::ptrdiff_t>(3 * t),
+          s.tri.begin() + static_cast<std::ptrdiff_t>(3 * t + 3));
+        std::sort(k.begin(), k.end());
+        ASSERT_TRUE(std::adjacent_find(k.begin(), k.end()) == k.end()) << trial;
+        ASSERT_TRUE(kept.insert(k).second) << trial << ": a duplicate was kept";
+      }
+      if (triangles && !merge)
+        ASSERT_EQ(kept.size(), nf - degenerate - duplicates) << trial;
+      ASSERT_TRUE(std::is_sorted(s.face_source.begin(), s.face_source.end())) << trial;
+    }
+  }
 }
 
 TEST(MeshCleaning, RejectsNonFiniteCoordinates)

@@ -46,6 +46,7 @@ int RunBench(const BenchOptions& opt)
   for (const auto& m : c.meshes)
   {
     Pipeline p(ShippedPipeline("info"), { { "input", m.path } });
+    vtkMeshSanitize::SafeDownCast(p.Stage("sanitize"))->ComputeReportsOn();
     try
     {
       p.Run(false);

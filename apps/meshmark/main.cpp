@@ -673,8 +673,9 @@ int CmdInfo(const Common& o, bool mergePoints)
   Setup(o);
   Pipeline p =
     Build("info", { { "input", o.input }, { "merge_points", mergePoints ? "true" : "false" } });
-  RunPipeline(p, o);
   auto* s = vtkMeshSanitize::SafeDownCast(p.Stage("sanitize"));
+  s->ComputeReportsOn();
+  RunPipeline(p, o);
   nlohmann::json j = ReportToJson(s->GetInputReport());
   j["file"] = o.input;
   j["as_read"] = ReportToJson(s->GetInputReport());

@@ -6,6 +6,8 @@
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
 #include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -40,6 +42,7 @@ void vtkMeshSanitize::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MergePoints: " << this->MergePoints << "\n";
   os << indent << "MergeTolerance: " << this->MergeTolerance << "\n";
   os << indent << "DropDuplicateFaces: " << this->DropDuplicateFaces << "\n";
+  os << indent << "ComputeReports: " << this->ComputeReports << "\n";
 }
 
 namespace
@@ -51,20 +54,38 @@ void CollectFaces(vtkPolyData* in,
   std::vector<meshmark::Index>& conn,
   std::vector<vtkIdType>& faceCell)
 {
-  offsets.assign(1, 0);
-  conn.clear();
-  faceCell.clear();
   const vtkIdType polyBase = in->GetNumberOfVerts() + in->GetNumberOfLines();
+  vtkCellArray* polys = in->GetPolys();
+  const vtkIdType np = polys->GetNumberOfCells();
+  // The polygons' offsets and connectivity, read as arrays rather than cell
+  // by cell.
+  offsets.resize(static_cast<std::size_t>(np) + 1);
+  conn.resize(static_cast<std::size_t>(polys->GetNumberOfConnectivityIds()));
+  const auto copy = [](auto* array, std::vector<meshmark::Index>& to)
+  {
+    const auto* p = array->GetPointer(0);
+    for (std::size_t k = 0; k < to.size(); ++k)
+      to[k] = static_cast<meshmark::Index>(p[k]);
+  };
+  if (np == 0)
+    conn.clear();
+  else if (polys->IsStorage64Bit())
+  {
+    copy(polys->GetOffsetsArray64(), offsets);
+    copy(polys->GetConnectivityArray64(), conn);
+  }
+  else
+  {
+    copy(polys->GetOffsetsArray32(), offsets);
+    copy(polys->GetConnectivityArray32(), conn);
+  }
+  offsets[0] = 0;
+  faceCell.resize(static_cast<std::size_t>(np));
+  for (vtkIdType c = 0; c < np; ++c)
+    faceCell[static_cast<std::size_t>(c)] = polyBase + c;
   vtkIdType n;
   const vtkIdType* ids;
-  vtkCellArray* polys = in->GetPolys();
   vtkIdType c = 0;
-  for (polys->InitTraversal(); polys->GetNextCell(n, ids); ++c)
-  {
-    conn.insert(conn.end(), ids, ids + n);
-    offsets.push_back(static_cast<meshmark::Index>(conn.size()));
-    faceCell.push_back(polyBase + c);
-  }
   const vtkIdType stripBase = polyBase + in->GetNumberOfPolys();
   vtkCellArray* strips = in->GetStrips();
   c = 0;
@@ -82,6 +103,43 @@ void CollectFaces(vtkPolyData* in,
     }
   }
 }
+// The points as 3 doubles each; float and double arrays are read directly.
+std::vector<double> PointsAsDoubles(vtkDataArray* points)
+{
+  std::vector<double> xyz(3 * static_cast<std::size_t>(points->GetNumberOfTuples()));
+  const auto copy = [&](const auto* p) { std::copy(p, p + xyz.size(), xyz.begin()); };
+  if (auto* f = vtkFloatArray::FastDownCast(points))
+    copy(f->GetPointer(0));
+  else if (auto* d = vtkDoubleArray::FastDownCast(points))
+    copy(d->GetPointer(0));
+  else
+    for (vtkIdType i = 0; i < points->GetNumberOfTuples(); ++i)
+      points->GetTuple(i, &xyz[3 * static_cast<std::size_t>(i)]);
+  return xyz;
+}
+
+// out[i] = in[source[i]] for the 3-component point arrays; float and double
+// arrays directly.
+void GatherPoints(vtkDataArray* in, const std::vector<meshmark::Index>& source, vtkDataArray* out)
+{
+  const auto gather = [&](const auto* from, auto* to)
+  {
+    for (std::size_t i = 0; i < source.size(); ++i)
+      for (std::size_t k = 0; k < 3; ++k)
+        to[3 * i + k] = from[3 * static_cast<std::size_t>(source[i]) + k];
+  };
+  auto* fi = vtkFloatArray::FastDownCast(in);
+  auto* fo = vtkFloatArray::FastDownCast(out);
+  auto* di = vtkDoubleArray::FastDownCast(in);
+  auto* dout = vtkDoubleArray::FastDownCast(out);
+  if (fi && fo)
+    gather(fi->GetPointer(0), fo->GetPointer(0));
+  else if (di && dout)
+    gather(di->GetPointer(0), dout->GetPointer(0));
+  else
+    for (std::size_t i = 0; i < source.size(); ++i)
+      out->SetTuple(static_cast<vtkIdType>(i), static_cast<vtkIdType>(source[i]), in);
+}
 } // namespace
 
 int vtkMeshSanitize::RequestData(vtkInformation*,
@@ -98,9 +156,7 @@ int vtkMeshSanitize::RequestData(vtkInformation*,
     vtkErrorMacro(<< "the input mesh has no points");
     return 0;
   }
-  std::vector<double> xyz(3 * static_cast<std::size_t>(input->GetNumberOfPoints()));
-  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
-    input->GetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
+  std::vector<double> xyz = PointsAsDoubles(input->GetPoints()->GetData());
   std::vector<meshmark::Index> offsets, conn;
   std::vector<vtkIdType> faceCell;
   CollectFaces(input, offsets, conn, faceCell);
@@ -110,7 +166,8 @@ int vtkMeshSanitize::RequestData(vtkInformation*,
   meshmark::SanitizeResult res;
   try
   {
-    *this->InputReport = meshmark::ComputeMeshReport(view);
+    if (this->ComputeReports)
+      *this->InputReport = meshmark::ComputeMeshReport(view);
     this->UpdateProgress(0.3);
     meshmark::SanitizeOptions opt;
     opt.merge_points = this->MergePoints;
@@ -139,12 +196,11 @@ int vtkMeshSanitize::RequestData(vtkInformation*,
   vtkPointData* inPD = input->GetPointData();
   vtkPointData* outPD = output->GetPointData();
   outPD->CopyAllocate(inPD, nv);
-  for (vtkIdType i = 0; i < nv; ++i)
-  {
-    const vtkIdType src = static_cast<vtkIdType>(res.vertex_source[static_cast<std::size_t>(i)]);
-    pts->SetPoint(i, input->GetPoint(src));
-    outPD->CopyData(inPD, src, i);
-  }
+  GatherPoints(input->GetPoints()->GetData(), res.vertex_source, pts->GetData());
+  if (inPD->GetNumberOfArrays() > 0)
+    for (vtkIdType i = 0; i < nv; ++i)
+      outPD->CopyData(
+        inPD, static_cast<vtkIdType>(res.vertex_source[static_cast<std::size_t>(i)]), i);
   const vtkIdType nf = static_cast<vtkIdType>(res.face_source.size());
   vtkNew<vtkIdTypeArray> offArr, connArr;
   offArr->SetNumberOfValues(nf + 1);
@@ -157,20 +213,31 @@ int vtkMeshSanitize::RequestData(vtkInformation*,
   vtkCellData* inCD = input->GetCellData();
   vtkCellData* outCD = output->GetCellData();
   outCD->CopyAllocate(inCD, nf);
-  for (vtkIdType f = 0; f < nf; ++f)
-    outCD->CopyData(inCD, faceCell[static_cast<std::size_t>(res.face_source[f])], f);
+  if (inCD->GetNumberOfArrays() > 0)
+    for (vtkIdType f = 0; f < nf; ++f)
+      outCD->CopyData(inCD, faceCell[static_cast<std::size_t>(res.face_source[f])], f);
   output->SetPoints(pts);
   output->SetPolys(polys);
   output->GetFieldData()->PassData(input->GetFieldData());
 
-  std::vector<meshmark::Index> outOffsets(static_cast<std::size_t>(nf) + 1);
-  for (std::size_t f = 0; f < outOffsets.size(); ++f)
-    outOffsets[f] = static_cast<meshmark::Index>(3 * f);
-  *this->OutputReport = meshmark::ComputeMeshReport(meshmark::PolygonView{ nullptr,
-    static_cast<std::size_t>(nv),
-    outOffsets.data(),
-    res.tri.data(),
-    static_cast<std::size_t>(nf) });
+  // Nothing removed, merged or triangulated: the output's topology is the
+  // input's.
+  const bool unchanged = res.degenerate_removed == 0 && res.duplicates_removed == 0 &&
+                         res.unreferenced_removed == 0 && res.vertices_merged == 0 &&
+                         res.polygons_triangulated == 0;
+  if (this->ComputeReports && unchanged)
+    *this->OutputReport = *this->InputReport;
+  else if (this->ComputeReports)
+  {
+    std::vector<meshmark::Index> outOffsets(static_cast<std::size_t>(nf) + 1);
+    for (std::size_t f = 0; f < outOffsets.size(); ++f)
+      outOffsets[f] = static_cast<meshmark::Index>(3 * f);
+    *this->OutputReport = meshmark::ComputeMeshReport(meshmark::PolygonView{ nullptr,
+      static_cast<std::size_t>(nv),
+      outOffsets.data(),
+      res.tri.data(),
+      static_cast<std::size_t>(nf) });
+  }
   this->UpdateProgress(1.0);
   return 1;
 }

@@ -47,8 +47,16 @@ public:
   vtkGetMacro(DropDuplicateFaces, bool);
   vtkBooleanMacro(DropDuplicateFaces, bool);
 
+  /// Compute the topology reports (GetInputReport, GetOutputReport): edge
+  /// and component counts cost about as much again as the clean-up itself,
+  /// so only `meshmark info` and the bench ask for them. Default: off.
+  vtkSetMacro(ComputeReports, bool);
+  vtkGetMacro(ComputeReports, bool);
+  vtkBooleanMacro(ComputeReports, bool);
+
 #ifndef __VTK_WRAP__
-  /// Topology of the input as read and of the output (valid after Update).
+  /// Topology of the input as read and of the output (valid after Update
+  /// with ComputeReports on; all zero otherwise).
   const meshmark::MeshReport& GetInputReport() const;
   const meshmark::MeshReport& GetOutputReport() const;
   /// For every input point, the output point it became (through its
@@ -72,6 +80,7 @@ private:
   bool MergePoints = false;
   double MergeTolerance = 0.0;
   bool DropDuplicateFaces = true;
+  bool ComputeReports = false;
   std::unique_ptr<meshmark::MeshReport> InputReport, OutputReport;
   std::vector<vtkIdType> PointTargets;
 };

@@ -38,38 +38,115 @@ struct UnionFind
   std::vector<Index> Parent;
 };
 
-// Counts faces whose sorted vertex list equals an earlier face's, marking them.
-// Triangle-only fast path of MarkDuplicateFaces: sort (sorted corners, face).
-std::vector<bool> MarkDuplicateTriangles(const Index* conn,
-  std::size_t nf,
+// Items grouped by an integer key in [0, num_keys), in the order they were
+// added within each key (a counting sort): the items of key k are
+// [Begin(k), End(k)). Filled in two passes over the same data: Count(k) for
+// every item, EndCounting(), then Place(k, item) in the same order. Items
+// are 32-bit: the read limits keep meshes far below 2^32 corners.
+class Buckets
+{
+public:
+  explicit Buckets(std::size_t num_keys)
+    : Start(num_keys + 1, 0)
+  {
+    if (num_keys >= kMax)
+      throw InputError("too many vertices to sanitize (" + std::to_string(num_keys) + ")");
+  }
+  void Count(Index key) { ++Start[static_cast<std::size_t>(key) + 1]; }
+  void EndCounting()
+  {
+    std::uint64_t total = 0;
+    for (std::size_t k = 1; k < Start.size(); ++k)
+    {
+      total += Start[k];
+      if (total >= kMax)
+        throw InputError("too many corners to sanitize (" + std::to_string(total) + ")");
+      Start[k] = total;
+    }
+    Item.resize(Start.back());
+    Next.assign(Start.begin(), Start.end() - 1);
+  }
+  void Place(Index key, Index item)
+  {
+    Item[Next[static_cast<std::size_t>(key)]++] = static_cast<std::uint32_t>(item);
+  }
+  std::size_t NumKeys() const { return Start.size() - 1; }
+  std::uint32_t* Begin(std::size_t k) { return Item.data() + Start[k]; }
+  std::uint32_t* End(std::size_t k) { return Item.data() + Start[k + 1]; }
+
+private:
+  static constexpr std::uint64_t kMax = 0xffffffffu;
+  std::vector<std::uint64_t> Start;
+  std::vector<std::uint64_t> Next;
+  std::vector<std::uint32_t> Item;
+};
+
+// The faces taking part (take(f)), grouped by their smallest corner.
+template<class Take, class MinCorner>
+Buckets GroupByMinCorner(std::size_t nv, std::size_t nf, Take take, MinCorner minCorner)
+{
+  Buckets g(nv);
+  if (nf >= 0xffffffffu)
+    throw InputError("too many faces to sanitize (" + std::to_string(nf) + ")");
+  for (std::size_t f = 0; f < nf; ++f)
+    if (take(f))
+      g.Count(minCorner(f));
+  g.EndCounting();
+  for (std::size_t f = 0; f < nf; ++f)
+    if (take(f))
+      g.Place(minCorner(f), static_cast<Index>(f));
+  return g;
+}
+
+// Marks every triangle (3 corners each in tri) with the vertex set of a
+// triangle of smaller index; triangles with skip[t] take no part. Grouped by
+// the smallest corner, then each group sorted: linear time but for the
+// logarithm of the largest group.
+std::vector<bool> MarkDuplicateTriangles(const Index* tri,
+  std::size_t nv,
+  std::size_t nt,
   const std::vector<bool>& skip)
 {
-  std::vector<std::array<Index, 4>> keys;
-  keys.reserve(nf);
-  for (std::size_t f = 0; f < nf; ++f)
+  auto groups = GroupByMinCorner(
+    nv,
+    nt,
+    [&](std::size_t t) { return !skip[t]; },
+    [&](std::size_t t) {
+      return std::min({ tri[3 * t], tri[3 * t + 1], tri[3 * t + 2] });
+    });
+  std::vector<bool> dup(nt, false);
+  std::vector<std::array<Index, 3>> keys; // (middle corner, largest corner, triangle)
+  for (std::size_t k = 0; k < groups.NumKeys(); ++k)
   {
-    if (skip[f])
+    if (groups.End(k) - groups.Begin(k) < 2)
       continue;
-    std::array<Index, 4> k{ conn[3 * f], conn[3 * f + 1], conn[3 * f + 2], static_cast<Index>(f) };
-    if (k[0] > k[1])
-      std::swap(k[0], k[1]);
-    if (k[1] > k[2])
-      std::swap(k[1], k[2]);
-    if (k[0] > k[1])
-      std::swap(k[0], k[1]);
-    keys.push_back(k);
+    keys.clear();
+    for (const std::uint32_t* it = groups.Begin(k); it != groups.End(k); ++it)
+    {
+      const Index* c = tri + 3 * static_cast<std::size_t>(*it);
+      Index x = c[0], y = c[1], z = c[2];
+      if (x > y)
+        std::swap(x, y);
+      if (y > z)
+        std::swap(y, z);
+      if (x > y)
+        std::swap(x, y);
+      keys.push_back({ y, z, static_cast<Index>(*it) });
+    }
+    std::sort(keys.begin(), keys.end());
+    for (std::size_t i = 1; i < keys.size(); ++i)
+      if (keys[i][0] == keys[i - 1][0] && keys[i][1] == keys[i - 1][1])
+        dup[static_cast<std::size_t>(keys[i][2])] = true;
   }
-  std::sort(keys.begin(), keys.end());
-  std::vector<bool> dup(nf, false);
-  for (std::size_t i = 1; i < keys.size(); ++i)
-    if (keys[i][0] == keys[i - 1][0] && keys[i][1] == keys[i - 1][1] &&
-        keys[i][2] == keys[i - 1][2])
-      dup[static_cast<std::size_t>(keys[i][3])] = true;
   return dup;
 }
 
+// The same for polygons of any size: a face is a duplicate when its sorted
+// corner list equals that of a face of smaller index. Empty faces and faces
+// with skip[f] take no part.
 std::vector<bool> MarkDuplicateFaces(const Index* offsets,
   const Index* conn,
+  std::size_t nv,
   std::size_t nf,
   const std::vector<bool>& skip)
 {
@@ -77,39 +154,40 @@ std::vector<bool> MarkDuplicateFaces(const Index* offsets,
   for (std::size_t f = 0; f < nf && allTriangles; ++f)
     allTriangles = offsets[f + 1] - offsets[f] == 3 && offsets[f] == static_cast<Index>(3 * f);
   if (allTriangles)
-    return MarkDuplicateTriangles(conn, nf, skip);
+    return MarkDuplicateTriangles(conn, nv, nf, skip);
+  auto groups = GroupByMinCorner(
+    nv,
+    nf,
+    [&](std::size_t f) { return !skip[f] && offsets[f + 1] > offsets[f]; },
+    [&](std::size_t f) { return *std::min_element(conn + offsets[f], conn + offsets[f + 1]); });
   std::vector<Index> sorted(conn, conn + (nf ? offsets[nf] : 0));
   for (std::size_t f = 0; f < nf; ++f)
     std::sort(sorted.begin() + offsets[f], sorted.begin() + offsets[f + 1]);
-  std::vector<Index> order;
-  order.reserve(nf);
-  for (std::size_t f = 0; f < nf; ++f)
-    if (!skip[f])
-      order.push_back(static_cast<Index>(f));
-  auto less = [&](Index a, Index b)
+  const auto same = [&](std::uint32_t a, std::uint32_t b)
   {
-    const bool r = std::lexicographical_compare(sorted.begin() + offsets[a],
+    return std::equal(sorted.begin() + offsets[a],
       sorted.begin() + offsets[a + 1],
       sorted.begin() + offsets[b],
       sorted.begin() + offsets[b + 1]);
-    if (r)
-      return true;
-    const bool r2 = std::lexicographical_compare(sorted.begin() + offsets[b],
-      sorted.begin() + offsets[b + 1],
-      sorted.begin() + offsets[a],
-      sorted.begin() + offsets[a + 1]);
-    return !r2 && a < b; // equal keys: earlier face first
   };
-  std::sort(order.begin(), order.end(), less);
-  std::vector<bool> dup(nf, false);
-  for (std::size_t i = 1; i < order.size(); ++i)
+  const auto less = [&](std::uint32_t a, std::uint32_t b)
   {
-    const Index a = order[i - 1], b = order[i];
-    if (std::equal(sorted.begin() + offsets[a],
+    if (std::lexicographical_compare(sorted.begin() + offsets[a],
           sorted.begin() + offsets[a + 1],
           sorted.begin() + offsets[b],
           sorted.begin() + offsets[b + 1]))
-      dup[b] = true;
+      return true;
+    return a < b && same(a, b); // equal keys: earlier face first
+  };
+  std::vector<bool> dup(nf, false);
+  for (std::size_t k = 0; k < groups.NumKeys(); ++k)
+  {
+    if (groups.End(k) - groups.Begin(k) < 2)
+      continue;
+    std::sort(groups.Begin(k), groups.End(k), less);
+    for (const std::uint32_t* it = groups.Begin(k) + 1; it != groups.End(k); ++it)
+      if (same(it[-1], it[0]))
+        dup[it[0]] = true;
   }
   return dup;
 }
@@ -143,13 +221,20 @@ MeshReport ComputeMeshReport(const PolygonView& m)
   r.vertices = m.num_vertices;
   r.faces = m.num_faces;
   std::vector<bool> degenerate(m.num_faces, false);
-  // Undirected edges as one integer each (smaller * nv + larger): sorting
-  // integers is several times faster than sorting pairs.
-  std::vector<std::uint64_t> edges;
-  edges.reserve(m.num_faces ? static_cast<std::size_t>(m.offsets[m.num_faces]) : 0);
-  const auto nv64 = static_cast<std::uint64_t>(m.num_vertices);
   std::vector<bool> used(m.num_vertices, false);
   UnionFind uf(m.num_vertices);
+  // Undirected edges grouped by their smaller vertex, then counted within
+  // each group.
+  Buckets edges(m.num_vertices);
+  for (std::size_t f = 0; f < m.num_faces; ++f)
+  {
+    const Index *b = m.conn + m.offsets[f], *e = m.conn + m.offsets[f + 1];
+    const std::size_t n = static_cast<std::size_t>(e - b);
+    for (std::size_t i = 0; i < n; ++i)
+      if (b[i] != b[(i + 1) % n])
+        edges.Count(std::min(b[i], b[(i + 1) % n]));
+  }
+  edges.EndCounting();
   for (std::size_t f = 0; f < m.num_faces; ++f)
   {
     const Index *b = m.conn + m.offsets[f], *e = m.conn + m.offsets[f + 1];
@@ -167,24 +252,27 @@ MeshReport ComputeMeshReport(const PolygonView& m)
       const Index u = b[i], v = b[(i + 1) % n];
       uf.Unite(u, v);
       if (u != v)
-        edges.push_back(static_cast<std::uint64_t>(std::min(u, v)) * nv64 +
-                        static_cast<std::uint64_t>(std::max(u, v)));
+        edges.Place(std::min(u, v), std::max(u, v));
     }
   }
-  std::sort(edges.begin(), edges.end());
-  for (std::size_t i = 0; i < edges.size();)
+  for (std::size_t u = 0; u < edges.NumKeys(); ++u)
   {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i])
-      ++j;
-    const std::size_t count = j - i;
-    if (count == 1)
-      ++r.boundary_edges;
-    else if (count > 2)
-      ++r.nonmanifold_edges;
-    i = j;
+    std::uint32_t *first = edges.Begin(u), *last = edges.End(u);
+    std::sort(first, last);
+    for (std::uint32_t* i = first; i != last;)
+    {
+      std::uint32_t* j = i;
+      while (j != last && *j == *i)
+        ++j;
+      const std::ptrdiff_t count = j - i;
+      if (count == 1)
+        ++r.boundary_edges;
+      else if (count > 2)
+        ++r.nonmanifold_edges;
+      i = j;
+    }
   }
-  const auto dup = MarkDuplicateFaces(m.offsets, m.conn, m.num_faces, degenerate);
+  const auto dup = MarkDuplicateFaces(m.offsets, m.conn, m.num_vertices, m.num_faces, degenerate);
   r.duplicate_faces = static_cast<std::size_t>(std::count(dup.begin(), dup.end(), true));
   for (std::size_t v = 0; v < m.num_vertices; ++v)
   {
@@ -270,20 +358,20 @@ SanitizeResult SanitizeMesh(const PolygonView& m, const SanitizeOptions& opt)
         ++res.degenerate_removed;
         continue;
       }
-      tri.insert(tri.end(), { a, c, d });
+      tri.push_back(a);
+      tri.push_back(c);
+      tri.push_back(d);
       src.push_back(static_cast<Index>(f));
     }
   }
 
   // Duplicates among the triangles.
-  std::size_t nt = src.size();
+  const std::size_t nt = src.size();
   std::vector<bool> keep(nt, true);
   if (opt.drop_duplicates && nt > 0)
   {
-    std::vector<Index> offs(nt + 1);
-    for (std::size_t t = 0; t <= nt; ++t)
-      offs[t] = static_cast<Index>(3 * t);
-    const auto dup = MarkDuplicateFaces(offs.data(), tri.data(), nt, std::vector<bool>(nt, false));
+    const auto dup =
+      MarkDuplicateTriangles(tri.data(), m.num_vertices, nt, std::vector<bool>(nt, false));
     for (std::size_t t = 0; t < nt; ++t)
       if (dup[t])
       {
@@ -298,6 +386,7 @@ SanitizeResult SanitizeMesh(const PolygonView& m, const SanitizeOptions& opt)
     if (keep[t])
       for (int c = 0; c < 3; ++c)
         newIndex[tri[3 * t + c]] = 0;
+  res.vertex_source.reserve(m.num_vertices);
   for (std::size_t v = 0; v < m.num_vertices; ++v)
   {
     if (newIndex[v] == 0)
@@ -313,16 +402,20 @@ SanitizeResult SanitizeMesh(const PolygonView& m, const SanitizeOptions& opt)
   res.vertex_target.resize(m.num_vertices);
   for (std::size_t v = 0; v < m.num_vertices; ++v)
     res.vertex_target[v] = newIndex[static_cast<std::size_t>(rep[v])];
-  res.tri.reserve(3 * nt);
-  res.face_source.reserve(nt);
+  // The kept triangles in output numbering, compacted in place.
+  std::size_t out = 0;
   for (std::size_t t = 0; t < nt; ++t)
   {
     if (!keep[t])
       continue;
-    for (int c = 0; c < 3; ++c)
-      res.tri.push_back(newIndex[tri[3 * t + c]]);
-    res.face_source.push_back(src[t]);
+    for (std::size_t c = 0; c < 3; ++c)
+      tri[3 * out + c] = newIndex[tri[3 * t + c]];
+    src[out++] = src[t];
   }
+  tri.resize(3 * out);
+  src.resize(out);
+  res.tri = std::move(tri);
+  res.face_source = std::move(src);
   return res;
 }
 } // namespace meshmark
