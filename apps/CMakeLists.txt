@@ -1,1 +1,2 @@
+add_subdirectory(allocator)
 add_subdirectory(meshmark)

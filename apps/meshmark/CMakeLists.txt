@@ -20,7 +20,7 @@ if(MESHMARK_WITH_MPI)
 endif()
 
 add_executable(meshmark main.cpp)
-target_link_libraries(meshmark PRIVATE meshmark_cli)
+target_link_libraries(meshmark PRIVATE meshmark_cli meshmark_allocator)
 vtk_module_autoinit(TARGETS meshmark MODULES ${MESHMARK_VTK_MODULES}
   VTK::CommonCore VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy VTK::RenderingOpenGL2
   VTK::RenderingFreeType)
