@@ -972,8 +972,10 @@ JSON
   RANDOM=${MESHMARK_TEST_SEED:-7}
   local kills=0
   for attempt in 1 2 3 4; do
+    # Within 5-30 % of the uninterrupted time: each attempt does at most
+    # that much of what is left, so that the later ones are still killed.
     local at
-    at=$(awk -v t=$total -v r=$((RANDOM % 900 + 50)) 'BEGIN { printf "%.3f", t * r / 1e6 }')
+    at=$(awk -v t=$total -v r=$((RANDOM % 250 + 50)) 'BEGIN { printf "%.3f", t * r / 1e6 }')
     echo "kill after ${at} s of ${total} ms" >&2
     $MM batch "$WORK/job/run.json" -q --jobs 2 >/dev/null 2>&1 &
     local pid=$!
