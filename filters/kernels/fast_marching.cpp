@@ -124,31 +124,55 @@ FastMarching::FastMarching(const TriMeshView& mesh, bool split_obtuse)
     vf_start_[i + 1] += vf_start_[i];
   vf_.resize(3 * nf);
   std::vector<Index> fill(vf_start_.begin(), vf_start_.end() - 1);
+  // Each vertex's corners: 3 f + k with k the first corner of face f at
+  // that vertex.
   for (std::size_t f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k)
-      vf_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.tri[3 * f + k])]++)] =
-        static_cast<Index>(f);
-  // Face across each face edge (e: corners e, e+1); -1 on a boundary or
-  // a non-manifold edge.
-  std::vector<std::pair<std::uint64_t, Index>> edges;
-  edges.reserve(3 * nf);
-  for (std::size_t f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k)
-      edges.push_back({ EdgeKey(mesh.tri[3 * f + k], mesh.tri[3 * f + (k + 1) % 3]),
-        static_cast<Index>(3 * f + k) });
-  std::sort(edges.begin(), edges.end());
-  face_adj_.assign(3 * nf, -1);
-  for (std::size_t i = 0; i < edges.size();)
-  {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j].first == edges[i].first)
-      ++j;
-    if (j - i == 2)
     {
-      face_adj_[static_cast<std::size_t>(edges[i].second)] = edges[i + 1].second / 3;
-      face_adj_[static_cast<std::size_t>(edges[i + 1].second)] = edges[i].second / 3;
+      const Index v = mesh.tri[3 * f + k];
+      int first = 0;
+      while (mesh.tri[3 * f + first] != v)
+        ++first;
+      vf_[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] =
+        static_cast<Index>(3 * f + first);
     }
-    i = j;
+  // Face across each face edge (e: corners e, e+1); -1 on a boundary or
+  // a non-manifold edge. The face edges are grouped by their smaller
+  // vertex (a counting sort), then matched within each group by the larger.
+  std::vector<Index> start(n + 1, 0);
+  for (std::size_t c = 0; c < 3 * nf; ++c)
+  {
+    const Index a = mesh.tri[c], b = mesh.tri[c - c % 3 + (c + 1) % 3];
+    ++start[static_cast<std::size_t>(std::min(a, b)) + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    start[i + 1] += start[i];
+  std::vector<std::pair<Index, Index>> byLow(3 * nf); // (larger vertex, face edge)
+  fill.assign(start.begin(), start.end() - 1);
+  for (std::size_t c = 0; c < 3 * nf; ++c)
+  {
+    const Index a = mesh.tri[c], b = mesh.tri[c - c % 3 + (c + 1) % 3];
+    byLow[static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(a, b))]++)] = {
+      std::max(a, b), static_cast<Index>(c)
+    };
+  }
+  face_adj_.assign(3 * nf, -1);
+  for (std::size_t u = 0; u < n; ++u)
+  {
+    const auto first = byLow.begin() + start[u], last = byLow.begin() + start[u + 1];
+    std::sort(first, last);
+    for (auto i = first; i != last;)
+    {
+      auto j = i;
+      while (j != last && j->first == i->first)
+        ++j;
+      if (j - i == 2)
+      {
+        face_adj_[static_cast<std::size_t>(i->second)] = (i + 1)->second / 3;
+        face_adj_[static_cast<std::size_t>((i + 1)->second)] = i->second / 3;
+      }
+      i = j;
+    }
   }
   SetGeometry(mesh.xyz);
 }
@@ -259,27 +283,42 @@ void FastMarching::SetGeometry(const double* xyz)
   // Dependents: when a vertex of a split's chain is accepted, the corner
   // the split serves is updated again.
   const std::size_t n = mesh_.num_vertices;
-  std::vector<std::pair<Index, Index>> deps; // (chain vertex, corner)
+  // Per chain vertex, the corners in increasing order (a counting sort
+  // over the corners taken in order).
+  dep_start_.assign(n + 1, 0);
   for (std::size_t c = 0; c < split_of_corner_.size(); ++c)
     if (split_of_corner_[c] >= 0)
     {
       const auto sp = static_cast<std::size_t>(split_of_corner_[c]);
       for (Index j = chain_start_[sp]; j < chain_start_[sp + 1]; ++j)
-        deps.push_back({ chain_vertex_[static_cast<std::size_t>(j)], static_cast<Index>(c) });
+        ++dep_start_[static_cast<std::size_t>(chain_vertex_[static_cast<std::size_t>(j)]) + 1];
     }
-  std::sort(deps.begin(), deps.end());
-  dep_start_.assign(n + 1, 0);
-  dep_corner_.resize(deps.size());
-  for (std::size_t i = 0; i < deps.size(); ++i)
-  {
-    ++dep_start_[static_cast<std::size_t>(deps[i].first) + 1];
-    dep_corner_[i] = deps[i].second;
-  }
   for (std::size_t i = 0; i < n; ++i)
     dep_start_[i + 1] += dep_start_[i];
+  dep_corner_.resize(static_cast<std::size_t>(dep_start_[n]));
+  std::vector<Index> next(dep_start_.begin(), dep_start_.end() - 1);
+  for (std::size_t c = 0; c < split_of_corner_.size(); ++c)
+    if (split_of_corner_[c] >= 0)
+    {
+      const auto sp = static_cast<std::size_t>(split_of_corner_[c]);
+      for (Index j = chain_start_[sp]; j < chain_start_[sp + 1]; ++j)
+      {
+        const auto x = static_cast<std::size_t>(chain_vertex_[static_cast<std::size_t>(j)]);
+        dep_corner_[static_cast<std::size_t>(next[x]++)] = static_cast<Index>(c);
+      }
+    }
 }
 
-double FastMarching::Evaluate(Index v, const double* pos, double* direction) const
+// The candidates of vertex v at position pos, from its faces in order; the
+// first smallest wins. Only the faces relevant(A, B, split) says may have
+// changed are looked at (see March); without direction, no directions are
+// computed (the distances are the same).
+template<bool WithDirection, class Relevant, class Fresh>
+double FastMarching::EvaluateFaces(Index v,
+  const double* pos,
+  double* direction,
+  Relevant relevant,
+  Fresh fresh) const
 {
   const V3 p{ pos[0], pos[1], pos[2] };
   double best = kInf;
@@ -296,33 +335,41 @@ double FastMarching::Evaluate(Index v, const double* pos, double* direction) con
   {
     const V3 e = Sub(p, At(xyz_, a));
     const double l = Norm(e);
-    offer(dist_[static_cast<std::size_t>(a)] + l, l > 0 ? Mul(e, 1.0 / l) : V3{ 0, 0, 0 });
+    if constexpr (WithDirection)
+      offer(dist_[static_cast<std::size_t>(a)] + l, l > 0 ? Mul(e, 1.0 / l) : V3{ 0, 0, 0 });
+    else
+      offer(dist_[static_cast<std::size_t>(a)] + l, V3{ 0, 0, 0 });
   };
+  V3* dirOut = nullptr;
   for (Index j = vf_start_[static_cast<std::size_t>(v)];
        j < vf_start_[static_cast<std::size_t>(v) + 1];
        ++j)
   {
-    const Index f = vf_[static_cast<std::size_t>(j)];
-    int k = 0;
-    while (mesh_.tri[3 * f + k] != v)
-      ++k;
+    const Index f = vf_[static_cast<std::size_t>(j)] / 3;
+    const int k = static_cast<int>(vf_[static_cast<std::size_t>(j)] % 3);
     const Index A = mesh_.tri[3 * f + (k + 1) % 3], B = mesh_.tri[3 * f + (k + 2) % 3];
+    const int sp = split_of_corner_[static_cast<std::size_t>(3 * f + k)];
+    if (!relevant(A, B, sp))
+      continue;
     const bool okA = accepted_[static_cast<std::size_t>(A)] != 0;
     const bool okB = accepted_[static_cast<std::size_t>(B)] != 0;
-    if (okA)
+    // An edge candidate of a neighbour accepted before the last
+    // evaluation is no lower than then.
+    if (okA && fresh(A))
       edge(A);
-    if (okB)
+    if (okB && fresh(B))
       edge(B);
     const V3 a = At(xyz_, A), b = At(xyz_, B);
-    const int sp = split_of_corner_[static_cast<std::size_t>(3 * f + k)];
     V3 dir{ 0, 0, 0 };
+    if constexpr (WithDirection)
+      dirOut = &dir;
     // The angle at v as it is now: acute angles take the direct update.
     if (sp < 0 || Dot(Sub(a, p), Sub(b, p)) >= 0)
     {
       if (okA && okB)
       {
         const double d = SolveTriangle(
-          p, a, dist_[static_cast<std::size_t>(A)], b, dist_[static_cast<std::size_t>(B)], &dir);
+          p, a, dist_[static_cast<std::size_t>(A)], b, dist_[static_cast<std::size_t>(B)], dirOut);
         offer(d, dir);
       }
       continue;
@@ -383,17 +430,23 @@ double FastMarching::Evaluate(Index v, const double* pos, double* direction) con
     const V3 d3 = Add(p, Add(Mul(ex, d2.x), Mul(ey, d2.y)));
     const double dD = dist_[static_cast<std::size_t>(D)];
     if (okA)
-      offer(SolveTriangle(p, a, dist_[static_cast<std::size_t>(A)], d3, dD, &dir), dir);
+      offer(SolveTriangle(p, a, dist_[static_cast<std::size_t>(A)], d3, dD, dirOut), dir);
     if (okB)
-      offer(SolveTriangle(p, d3, dD, b, dist_[static_cast<std::size_t>(B)], &dir), dir);
+      offer(SolveTriangle(p, d3, dD, b, dist_[static_cast<std::size_t>(B)], dirOut), dir);
   }
-  if (direction)
+  if (WithDirection && direction)
   {
     direction[0] = bestDir.x;
     direction[1] = bestDir.y;
     direction[2] = bestDir.z;
   }
   return best;
+}
+
+double FastMarching::Evaluate(Index v, const double* pos, double* direction) const
+{
+  return EvaluateFaces<true>(
+    v, pos, direction, [](Index, Index, int) { return true; }, [](Index) { return true; });
 }
 
 std::vector<double> FastMarching::Distances(const SurfacePoint& source)
@@ -440,6 +493,14 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
   // neighbours nearer than itself, as marching over the final mesh gives.
   std::vector<unsigned char>& reopened = reopened_;
   reopened.assign(n, 0);
+  // Acceptance times: changed[x] is when x was last accepted (its
+  // position, distance and status as a corner are those of that moment),
+  // evaluated[w] when w was last evaluated. Times count acceptances.
+  std::vector<Index>& changed = changed_;
+  std::vector<Index>& evaluated = evaluated_;
+  changed.assign(n, -2);
+  evaluated.assign(n, -1);
+  Index clock = 0;
   auto relax = [&](Index w, Index by)
   {
     const auto wi = static_cast<std::size_t>(w);
@@ -450,8 +511,30 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
     if (wasAccepted &&
         (dist_[wi] <= dist_[static_cast<std::size_t>(by)] || reopened[wi] >= kMaxReopen))
       return;
-    double d3[3];
-    const double d = Evaluate(w, xyz + 3 * w, d3);
+    // Only the faces of w that changed since its last evaluation: a corner
+    // (or a vertex of the split's chain) accepted since. Every other
+    // candidate was offered then, with the same values, and is not below
+    // dist[w] (the tentative value is the minimum of all offers made so
+    // far), so the minimum, and the first face reaching it, are those of a
+    // full evaluation.
+    const Index since = evaluated[wi];
+    const auto newer = [&](Index x) { return changed[static_cast<std::size_t>(x)] > since; };
+    const auto faceChanged = [&](Index A, Index B, int sp)
+    {
+      if (newer(A) || newer(B))
+        return true;
+      if (sp < 0)
+        return false;
+      const auto spi = static_cast<std::size_t>(sp);
+      for (Index j = chain_start_[spi]; j < chain_start_[spi + 1]; ++j)
+        if (newer(chain_vertex_[static_cast<std::size_t>(j)]))
+          return true;
+      return false;
+    };
+    double d3[3] = { 0, 0, 0 };
+    const double d = visit ? EvaluateFaces<true>(w, xyz + 3 * w, d3, faceChanged, newer)
+                           : EvaluateFaces<false>(w, xyz + 3 * w, nullptr, faceChanged, newer);
+    evaluated[wi] = clock;
     if (d < dist_[wi] - (wasAccepted ? 1e-12 * dist_[wi] : 0.0))
     {
       if (wasAccepted)
@@ -472,11 +555,12 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
     if (accepted_[vi] || d != dist_[vi])
       continue;
     accepted_[vi] = 1;
+    changed[vi] = ++clock;
     if (visit)
       dist_[vi] = visit(Front{ v, d, dir[vi], reopened[vi] > 0 });
     for (Index j = vf_start_[vi]; j < vf_start_[vi + 1]; ++j)
     {
-      const Index f = vf_[static_cast<std::size_t>(j)];
+      const Index f = vf_[static_cast<std::size_t>(j)] / 3;
       for (int k = 0; k < 3; ++k)
         relax(mesh_.tri[3 * f + k], v);
     }

@@ -81,12 +81,19 @@ public:
   std::size_t NumUnsplit() const { return unsplit_; }
 
 private:
+  template<bool WithDirection, class Relevant, class Fresh>
+  double EvaluateFaces(Index v,
+    const double* pos,
+    double* direction,
+    Relevant relevant,
+    Fresh fresh) const;
+
   TriMeshView mesh_;
   const double* xyz_ = nullptr;          // coordinates of the current march
   const double* xyz_geometry_ = nullptr; // coordinates the splits were made for
   std::vector<Index> face_adj_;          // face across each face edge
   bool split_obtuse_ = true;
-  std::vector<Index> vf_start_, vf_;
+  std::vector<Index> vf_start_, vf_; // per vertex its corners (3 face + k)
   std::vector<int> split_of_corner_; // per face corner: split index or -1
   std::vector<Index> split_vertex_;  // D
   // Per split: the vertices unfolded across AB one after another (CSR),
@@ -103,5 +110,6 @@ private:
   std::vector<Index> stamp_;
   std::vector<std::pair<double, Index>> heap_storage_;
   std::vector<unsigned char> reopened_;
+  std::vector<Index> changed_, evaluated_;
 };
 } // namespace meshmark
