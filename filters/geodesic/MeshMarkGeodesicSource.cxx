@@ -1,13 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "MeshMarkGeodesicSource.h"
 
-#include "MeshMarkPolyDataAccess.h"
 #include "keyed_prf.h"
-
-#include "vtkIdList.h"
-#include "vtkNew.h"
-#include "vtkPolyData.h"
-#include "vtkStaticCellLocator.h"
 
 #include <cmath>
 
@@ -67,21 +61,7 @@ SourceSearch FindGeodesicSource(const TriMeshView& m,
   const std::string& key,
   int max_attempts)
 {
-  TriMesh copy;
-  copy.xyz.assign(m.xyz, m.xyz + 3 * m.num_vertices);
-  copy.tri.assign(m.tri, m.tri + 3 * m.num_faces);
-  vtkSmartPointer<vtkPolyData> pd = PolyDataFromTriangles(copy);
-  vtkNew<vtkStaticCellLocator> locator;
-  locator->SetDataSet(pd);
-  locator->BuildLocator();
-  double bounds[6];
-  pd->GetBounds(bounds);
-  const double diag = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
-                                (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
-                                (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
-  const double reach = 2 * diag + 1;
   KeyedStream stream(key, "geodesic-source-direction");
-  vtkNew<vtkIdList> cells;
   SourceSearch r;
   const double* c = frame.centre.data();
   const int axis = SymmetryAxis(frame);
@@ -101,19 +81,13 @@ SourceSearch FindGeodesicSource(const TriMeshView& m,
       w[k] = frame.axes[0][static_cast<std::size_t>(k)] * u[0] +
              frame.axes[1][static_cast<std::size_t>(k)] * u[1] +
              frame.axes[2][static_cast<std::size_t>(k)] * u[2];
-    double p1[3], p2[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      p1[k] = c[k] - reach * w[k];
-      p2[k] = c[k] + reach * w[k];
-    }
-    cells->Reset();
-    locator->FindCellsAlongLine(p1, p2, 1e-9 * diag, cells);
+    // Every triangle is tried (a few milliseconds for a million): the
+    // whole line, the farthest crossing, ties to the lowest index.
     double bestT = 0;
     Index bestFace = -1;
-    for (vtkIdType j = 0; j < cells->GetNumberOfIds(); ++j)
+    for (std::size_t fi = 0; fi < m.num_faces; ++fi)
     {
-      const Index f = cells->GetId(j);
+      const auto f = static_cast<Index>(fi);
       const Index* t = m.tri + 3 * f;
       double tt;
       if (!LineTriangle(c, w, m.xyz + 3 * t[0], m.xyz + 3 * t[1], m.xyz + 3 * t[2], tt))

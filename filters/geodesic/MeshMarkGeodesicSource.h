@@ -3,9 +3,8 @@
 // a direction drawn from the key in the moment frame; the whole line
 // through the centre along it (s = c + t r, t in R) meets the surface; the
 // intersection farthest from the centre is the source. When the line
-// misses, the next direction is drawn. Candidate triangles come from a VTK
-// cell locator (vtkStaticCellLocator::FindCellsAlongLine); each is then
-// intersected exactly, and ties go to the lowest triangle index.
+// misses, the next direction is drawn. Every triangle is intersected
+// exactly with the line, and ties go to the lowest triangle index.
 // Private to the module.
 #pragma once
 

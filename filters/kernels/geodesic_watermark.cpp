@@ -240,10 +240,13 @@ struct Placement
           static_cast<Index>(f);
   }
 
-  // Closest point to q on the original surface.
-  void Project(const double* q, double* out) const
+  // Closest point to q on the original surface (q near vertex v: its
+  // faces are tried first).
+  void Project(Index v, const double* q, double* out) const
   {
-    const ClosestHit h = bvh.Closest(q);
+    const auto vi = static_cast<std::size_t>(v);
+    const ClosestHit h = bvh.Closest(
+      q, vf.data() + vf_start[vi], static_cast<std::size_t>(vf_start[vi + 1] - vf_start[vi]));
     std::copy(h.point.begin(), h.point.end(), out);
   }
 
@@ -436,14 +439,14 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
         step = clamped;
         for (int k = 0; k < 3; ++k)
           q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
-        place.Project(q, p);
+        place.Project(f.vertex, q, p);
         int halvings = 0;
         while ((Dist(p, x0) > bound || !place.NoFlip(f.vertex, p, cur)) && halvings < 8)
         {
           step *= 0.5;
           for (int k = 0; k < 3; ++k)
             q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
-          place.Project(q, p);
+          place.Project(f.vertex, q, p);
           ++halvings;
         }
         if (halvings == 8)

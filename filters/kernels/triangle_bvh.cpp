@@ -177,7 +177,7 @@ Index TriangleBvh::Build(Index begin, Index end, std::vector<std::array<double, 
   return id;
 }
 
-ClosestHit TriangleBvh::Closest(const double* p) const
+ClosestHit TriangleBvh::Closest(const double* p, const Index* hints, std::size_t num_hints) const
 {
   ClosestHit best;
   double best2 = std::numeric_limits<double>::infinity();
@@ -186,10 +186,30 @@ ClosestHit TriangleBvh::Closest(const double* p) const
     best.distance = best2;
     return best;
   }
+  double q[3], w[3];
+  // The smallest (squared distance, face index) wins, whatever the order in
+  // which faces are tried: a box farther than the best so far holds no
+  // face that could still win.
+  auto tryFace = [&](Index f)
+  {
+    const Index* t = mesh_.tri + 3 * f;
+    ClosestPointOnTriangle(
+      p, mesh_.xyz + 3 * t[0], mesh_.xyz + 3 * t[1], mesh_.xyz + 3 * t[2], q, w);
+    const double d2 = Dist2(p, q);
+    if (d2 < best2 || (d2 == best2 && f < best.face))
+    {
+      best2 = d2;
+      best.face = f;
+      std::copy(q, q + 3, best.point.begin());
+      std::copy(w, w + 3, best.weights.begin());
+    }
+  };
+  for (std::size_t h = 0; h < num_hints; ++h)
+    if (hints[h] >= 0 && static_cast<std::size_t>(hints[h]) < mesh_.num_faces)
+      tryFace(hints[h]);
   Index stack[128];
   int top = 0;
   stack[top++] = 0;
-  double q[3], w[3];
   while (top > 0)
   {
     const Index id = stack[--top];
@@ -199,20 +219,7 @@ ClosestHit TriangleBvh::Closest(const double* p) const
     if (node.count > 0)
     {
       for (Index i = node.first; i < node.first + node.count; ++i)
-      {
-        const Index f = order_[static_cast<std::size_t>(i)];
-        const Index* t = mesh_.tri + 3 * f;
-        ClosestPointOnTriangle(
-          p, mesh_.xyz + 3 * t[0], mesh_.xyz + 3 * t[1], mesh_.xyz + 3 * t[2], q, w);
-        const double d2 = Dist2(p, q);
-        if (d2 < best2 || (d2 == best2 && f < best.face))
-        {
-          best2 = d2;
-          best.face = f;
-          std::copy(q, q + 3, best.point.begin());
-          std::copy(w, w + 3, best.weights.begin());
-        }
-      }
+        tryFace(order_[static_cast<std::size_t>(i)]);
       continue;
     }
     // Visit the nearer child first (pushed last).

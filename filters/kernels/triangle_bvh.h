@@ -34,7 +34,13 @@ public:
   /// The mesh must outlive the hierarchy.
   explicit TriangleBvh(const TriMeshView& mesh);
 
-  ClosestHit Closest(const double* p) const;
+  /// The closest point of the mesh to p (the lowest face index among
+  /// equally close ones). Faces likely to be close (hints, num_hints of
+  /// them: e.g. those around the vertex being moved) are tried first, which
+  /// bounds the search from the start; the result does not depend on them.
+  ClosestHit Closest(const double* p,
+    const Index* hints = nullptr,
+    std::size_t num_hints = 0) const;
 
 private:
   struct Node
