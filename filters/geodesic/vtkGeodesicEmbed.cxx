@@ -4,6 +4,7 @@
 #include "MeshMarkArrayNames.h"
 
 #include "MeshMarkGeodesicSource.h"
+#include "MeshMarkParallel.h"
 #include "geodesic_watermark.h"
 #include "volume_moments.h"
 
@@ -50,6 +51,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicEmbed::EmbedBits(const std::vecto
   o.trim = this->Trim;
   o.equal_area = this->EqualAreaStrips;
   o.max_passes = this->MaxPasses;
+  o.parallel = meshmark::SMPConcurrent();
   const std::size_t n = xyz.size() / 3, nf = tri.size() / 3;
   const meshmark::TriMeshView view{ xyz.data(), n, tri.data(), nf };
   const auto domain = static_cast<meshmark::MomentDomain>(this->Domain);

@@ -4,6 +4,7 @@
 #include "MeshMarkArrayNames.h"
 
 #include "MeshMarkGeodesicSource.h"
+#include "fast_marching.h"
 #include "geodesic_watermark.h"
 #include "volume_moments.h"
 
@@ -80,10 +81,11 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
   // (bunny00 ProVar after noise 0.5 %: 0.02 against 0.11).
   std::vector<meshmark::GeodesicExtractResult> reads;
   std::vector<double> pooled;
+  meshmark::FastMarching marching(view, o.unfold_obtuse); // set up once for every hypothesis
   for (const auto& [f1, f2] : signs)
   {
     const auto src = meshmark::FindGeodesicSource(view, frame.WithSigns(f1, f2), this->Key).source;
-    reads.push_back(meshmark::GeodesicExtract(view, src, assignment, o));
+    reads.push_back(meshmark::GeodesicExtract(marching, view, src, assignment, o));
     for (double v : reads.back().soft)
       pooled.push_back(std::fabs(v));
   }

@@ -17,4 +17,11 @@ ParallelFor SMPParallelFor(std::size_t grain)
       { body(static_cast<std::size_t>(s), static_cast<std::size_t>(t)); });
   };
 }
+
+ParallelFor SMPConcurrent()
+{
+  if (vtkSMPTools::GetEstimatedNumberOfThreads() > 1)
+    return SMPParallelFor(1);
+  return {};
+}
 } // namespace meshmark

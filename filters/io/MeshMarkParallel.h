@@ -11,4 +11,8 @@ namespace meshmark
 /// A ParallelFor that splits [begin, end) into chunks of `grain` items
 /// run by vtkSMPTools.
 MESHMARKIO_EXPORT ParallelFor SMPParallelFor(std::size_t grain);
+
+/// SMPParallelFor(1) when vtkSMPTools has two threads or more, else empty:
+/// for kernels that start work ahead only when it can run beside.
+MESHMARKIO_EXPORT ParallelFor SMPConcurrent();
 } // namespace meshmark

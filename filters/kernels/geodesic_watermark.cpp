@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 
@@ -198,6 +200,38 @@ void MappingValues(const std::vector<double>& d,
       stat, NormaliseInBin(stat, d[static_cast<std::size_t>(members[j])], s.Lower(b), s.Upper(b)));
 }
 
+// Runs a and b, side by side when parallel is set; an exception of either
+// is rethrown here.
+void RunBoth(const ParallelFor& parallel,
+  const std::function<void()>& a,
+  const std::function<void()>& b)
+{
+  if (!parallel)
+  {
+    a();
+    b();
+    return;
+  }
+  std::exception_ptr error[2];
+  parallel(0,
+    2,
+    [&](std::size_t begin, std::size_t end)
+    {
+      for (std::size_t i = begin; i < end; ++i)
+        try
+        {
+          (i == 0 ? a : b)();
+        }
+        catch (...)
+        {
+          error[i] = std::current_exception();
+        }
+    });
+  for (const auto& e : error)
+    if (e)
+      std::rethrow_exception(e);
+}
+
 double Dist(const double* a, const double* b)
 {
   return std::sqrt(
@@ -303,6 +337,18 @@ GeodesicExtractResult GeodesicExtract(const TriMeshView& mesh,
   if (nstrips == 0)
     throw std::invalid_argument("geodesic extraction: no bits");
   FastMarching fm(mesh, o.unfold_obtuse);
+  return GeodesicExtract(fm, mesh, source, assignment, o);
+}
+
+GeodesicExtractResult GeodesicExtract(FastMarching& fm,
+  const TriMeshView& mesh,
+  const SurfacePoint& source,
+  const std::vector<std::size_t>& assignment,
+  const GeodesicOptions& o)
+{
+  const std::size_t nstrips = assignment.size();
+  if (nstrips == 0)
+    throw std::invalid_argument("geodesic extraction: no bits");
   GeodesicExtractResult r;
   r.distance = fm.Distances(source);
   const GeodesicStrips s = BuildGeodesicStrips(r.distance, nstrips, o.trim, &mesh, o.equal_area);
@@ -334,9 +380,11 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     wanted[assignment[i]] = bits[i] ? 1 : -1;
 
   const std::vector<double> original(mesh.xyz, mesh.xyz + 3 * mesh.num_vertices);
-  FastMarching fm0(mesh, o.unfold_obtuse),
-    fm(mesh, o.unfold_obtuse); // original distances; marching over the result
-  const Placement place(mesh, o);
+  // fm0: the original distances; fm: marching over the result (a copy of
+  // the same set-up).
+  FastMarching fm0(mesh, o.unfold_obtuse);
+  FastMarching fm = fm0;
+  std::unique_ptr<const Placement> placement;
   const double neutral = NeutralStatistic(o.statistic);
   std::vector<double> boost(nstrips, 1.0);
   // Per-vertex correction of the goal: fast marching on the result (new
@@ -348,11 +396,24 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   SurfacePoint source = find_source(original);
   std::vector<double> cur;
   std::size_t lastFailing = nstrips + 1;
+  // The original distances from the next pass's source, when computed
+  // ahead (beside the verification of the pass before).
+  std::vector<double> d0Next;
 
   for (int pass = 0; pass < std::max(1, o.max_passes); ++pass)
   {
     // Targets from the original distances.
-    const std::vector<double> d0 = fm0.Distances(source);
+    std::vector<double> d0;
+    if (pass == 0)
+      RunBoth(
+        o.parallel,
+        [&] { d0 = fm0.Distances(source); },
+        [&] { placement = std::make_unique<const Placement>(mesh, o); });
+    else if (!d0Next.empty())
+      d0.swap(d0Next);
+    else
+      d0 = fm0.Distances(source);
+    const Placement& place = *placement;
     const GeodesicStrips s = BuildGeodesicStrips(d0, nstrips, o.trim, &mesh, o.equal_area);
     if (!(s.dmax > s.dmin))
       throw InputError("geodesic embedding: the distances from the source span no range");
@@ -482,7 +543,18 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     const SurfacePoint found = find_source(cur);
     fm.SetGeometry(cur.data());
     const TriMeshView result{ cur.data(), mesh.num_vertices, mesh.tri, mesh.num_faces };
-    std::vector<double> dW = fm.Distances(found);
+    std::vector<double> dW;
+    // Beside it, on a second thread, the original distances the next pass
+    // would start from (unused when this pass is the last).
+    const bool ahead = o.parallel && pass + 1 < std::max(1, o.max_passes);
+    RunBoth(
+      o.parallel,
+      [&] { dW = fm.Distances(found); },
+      [&]
+      {
+        if (ahead)
+          d0Next = fm0.Distances(found);
+      });
     const GeodesicStrips sW = BuildGeodesicStrips(dW, nstrips, o.trim, &result, o.equal_area);
     const auto soft = StripSoftValues(dW, sW, o);
     std::size_t failing = 0;

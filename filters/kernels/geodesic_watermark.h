@@ -35,8 +35,10 @@
 #include "histogram_mapping.h"
 #include "mesh_types.h"
 
+#include "parallel_for.h"
 #include <cstdint>
 #include <functional>
+
 #include <string>
 #include <vector>
 
@@ -68,6 +70,10 @@ struct GeodesicOptions
   // cow.off: 0.10 strip widths apart on average with splits, 0.0006
   // without), while the accuracy hardly differs (see the tests).
   bool unfold_obtuse = false;
+  // Set (to a runner with two threads or more): independent marches run
+  // side by side, and the next pass's is started before it is known to be
+  // needed. The results are the same without.
+  ParallelFor parallel;
 };
 
 struct GeodesicStrips
@@ -132,6 +138,14 @@ struct GeodesicExtractResult
 };
 
 GeodesicExtractResult GeodesicExtract(const TriMeshView& mesh,
+  const SurfacePoint& source,
+  const std::vector<std::size_t>& assignment,
+  const GeodesicOptions& options);
+
+/// The same with the caller's fast marching over mesh (set up once for
+/// several sources: its unfold setting is the one used).
+GeodesicExtractResult GeodesicExtract(FastMarching& marching,
+  const TriMeshView& mesh,
   const SurfacePoint& source,
   const std::vector<std::size_t>& assignment,
   const GeodesicOptions& options);
