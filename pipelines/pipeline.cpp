@@ -103,6 +103,25 @@ std::string Substitute(const std::string& s,
   return out;
 }
 
+// Wall time of one stage's own work (its RequestData: VTK brackets it with
+// StartEvent and EndEvent; the stages upstream are not included). The
+// pairs may nest (a writer fires its own inside the executive's).
+class StageTimer : public vtkCommand
+{
+public:
+  static StageTimer* New() { return new StageTimer; }
+  double Seconds = 0;
+  int Depth = 0;
+  std::chrono::steady_clock::time_point Start;
+  void Execute(vtkObject*, unsigned long event, void*) override
+  {
+    if (event == vtkCommand::StartEvent && Depth++ == 0)
+      Start = std::chrono::steady_clock::now();
+    else if (event == vtkCommand::EndEvent && Depth > 0 && --Depth == 0)
+      Seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - Start).count();
+  }
+};
+
 class ProgressPrinter : public vtkCommand
 {
 public:
@@ -158,6 +177,7 @@ struct Pipeline::Impl
     std::string id, type;
     vtkSmartPointer<vtkAlgorithm> algo;
     vtkSmartPointer<vtkMeshMarkErrorObserver> errors;
+    vtkSmartPointer<StageTimer> timer;
     RunError::Kind failure;
     bool consumed = false;
   };
@@ -244,6 +264,9 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
     node.failure = st.description.failure;
     node.errors = vtkSmartPointer<vtkMeshMarkErrorObserver>::New();
     node.errors->Watch(node.algo);
+    node.timer = vtkSmartPointer<StageTimer>::New();
+    node.algo->AddObserver(vtkCommand::StartEvent, node.timer);
+    node.algo->AddObserver(vtkCommand::EndEvent, node.timer);
 
     // Parameters: "params", then "options" (an object, or a variable that
     // holds one as JSON text); a parameter given in both is an error.
@@ -491,8 +514,21 @@ vtkIdType FirstNonFinitePoint(vtkPolyData* pd)
 }
 } // namespace
 
+std::vector<std::pair<std::string, double>> Pipeline::StageSeconds() const
+{
+  std::vector<std::pair<std::string, double>> r;
+  for (const auto& n : P->nodes)
+    r.emplace_back(n.id, n.timer->Seconds);
+  return r;
+}
+
 void Pipeline::Run(bool progress)
 {
+  for (auto& n : P->nodes)
+  {
+    n.timer->Seconds = 0;
+    n.timer->Depth = 0;
+  }
   std::vector<vtkSmartPointer<ProgressPrinter>> printers;
   if (progress)
   {

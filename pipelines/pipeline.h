@@ -25,6 +25,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -125,6 +126,10 @@ public:
   /// Runs every sink (stages nothing else reads from). Throws RunError.
   /// progress: print progress to stderr.
   void Run(bool progress);
+
+  /// Wall seconds of each stage's own work in the last Run (description
+  /// order; a stage not updated: 0).
+  std::vector<std::pair<std::string, double>> StageSeconds() const;
 
   const std::string& Name() const;
   /// nullptr if the stage does not exist (or its "when" was unset).

@@ -641,6 +641,22 @@ case_geodesic_strength_limits() {
     fail "geodesic-var at 0.7: soft values far below the strength"
 }
 
+case_stage_seconds_reported() {
+  # --json gives each stage's own wall time; they add up to no more than the
+  # whole run (a stage timed twice, or with the stages upstream, would).
+  printf 'stage key' >"$WORK/k"
+  expect_exit 0 $MM embed -i "$DATA/cow.off" -o "$WORK/m.vtp" --method geodesic-var \
+    --key-file "$WORK/k" --payload 0123456789abcdef -q --json
+  for s in reader sanitize embed writer; do
+    jq -e ".stage_seconds.$s >= 0" "$WORK/out" >/dev/null || fail "no time for stage $s"
+  done
+  jq -e '.stage_seconds.embed > 0' "$WORK/out" >/dev/null || fail "embed took no time"
+  jq -e '([.stage_seconds[]] | add) <= .seconds * 1.02 + 0.02' "$WORK/out" >/dev/null ||
+    fail "stage times exceed the run: $(jq -c '[.stage_seconds, .seconds]' "$WORK/out")"
+  expect_exit 0 $MM extract -i "$WORK/m.vtp" --method geodesic-var --key-file "$WORK/k" -q --json
+  jq -e '.stage_seconds.extract > 0' "$WORK/out" >/dev/null || fail "extract: no stage time"
+}
+
 case_pinned_outputs() {
   # One marked mesh per method and variant, on a fetched mesh with a fixed
   # key: their SHA-256 must stay what tests/pinned_outputs.txt records

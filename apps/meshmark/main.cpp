@@ -358,6 +358,16 @@ Calibration CalibrateToMrms(Pipeline& p, const Common& o, double target)
   }
 }
 
+// Each stage's own wall time in the last run, for --json ("stage_seconds"):
+// where the time of a large mesh goes (read, sanitize, embed, write).
+nlohmann::json StageSecondsJson(const Pipeline& p)
+{
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [id, secs] : p.StageSeconds())
+    j[id] = secs;
+  return j;
+}
+
 int CmdEmbed(const Common& o,
   const MarkOptions& m,
   std::string payloadHex,
@@ -436,6 +446,7 @@ int CmdEmbed(const Common& o,
     { "vertex_rms_displacement_percent", d.rms_percent },
     { "vertex_max_displacement_percent", d.max_percent },
     { "seconds", secs },
+    { "stage_seconds", StageSecondsJson(p) },
     { "unreached_bits", e->GetUnreachedBits() },
     { "version", MESHMARK_VERSION } };
   if (m.targetMrms > 0)
@@ -525,6 +536,7 @@ int CmdExtract(const Common& o,
   auto* x = vtkMeshMarkExtractFilter::SafeDownCast(p.Stage("extract"));
   nlohmann::json j = ExtractResultJson(x);
   j["input"] = o.input;
+  j["stage_seconds"] = StageSecondsJson(p);
   if (o.json)
     PrintJson(j);
   else
@@ -742,9 +754,10 @@ int CmdRun(const Common& o, const std::string& file, const std::vector<std::stri
     }
   }();
   RunPipeline(p, o);
-  nlohmann::json j = {
-    { "pipeline", p.Name() }, { "stages", p.StageIds() }, { "version", MESHMARK_VERSION }
-  };
+  nlohmann::json j = { { "pipeline", p.Name() },
+    { "stages", p.StageIds() },
+    { "stage_seconds", StageSecondsJson(p) },
+    { "version", MESHMARK_VERSION } };
   nlohmann::json results = nlohmann::json::object();
   for (const auto& id : p.StageIds())
     if (auto* x = vtkMeshMarkExtractFilter::SafeDownCast(p.Stage(id)))
