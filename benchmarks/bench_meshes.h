@@ -58,6 +58,15 @@ Fixture& Cached(int i, Fixture (*make)(int))
   return it->second;
 }
 
+/// The benchmarks' thread count: MESHMARK_BENCH_THREADS, default 1 (the
+/// targets are stated for one thread unless they say both).
+inline int BenchThreads()
+{
+  const char* t = std::getenv("MESHMARK_BENCH_THREADS");
+  const int n = t ? std::atoi(t) : 1;
+  return n > 0 ? n : 1;
+}
+
 /// Labels a benchmark with mesh i's name and vertex count, also as the
 /// "vertices" counter.
 inline void Label(benchmark::State& state, int i, vtkPolyData* mesh)

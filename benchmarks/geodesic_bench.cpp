@@ -156,7 +156,7 @@ BENCHMARK_CAPTURE(BM_GeodesicExtract, var, 1)->DenseRange(0, 2)->Unit(benchmark:
 int main(int argc, char** argv)
 {
   vtkMeshMarkOutputWindow::Install();
-  vtkSMPTools::Initialize(1); // one core, as the targets are stated
+  vtkSMPTools::Initialize(meshmark_bench::BenchThreads());
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -113,7 +113,7 @@ BENCHMARK(BM_NormalBinExtract)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv)
 {
-  vtkSMPTools::Initialize(1); // one core, as the targets are stated
+  vtkSMPTools::Initialize(meshmark_bench::BenchThreads());
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   for (int i = 0; i < 3; ++i)

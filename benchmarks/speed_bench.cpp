@@ -175,6 +175,7 @@ BENCHMARK_CAPTURE(BM_Extract, cho_mean_area, 0, true)
 int main(int argc, char** argv)
 {
   vtkMeshMarkOutputWindow::Install();
+  vtkSMPTools::Initialize(meshmark_bench::BenchThreads());
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

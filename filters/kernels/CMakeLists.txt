@@ -22,4 +22,14 @@ if(MESHMARK_BUILD_REFERENCE_GEODESICS)
   add_library(meshmark_cgal_geodesics STATIC cgal_geodesics.cpp)
   target_link_libraries(meshmark_cgal_geodesics PUBLIC meshmark_kernels PRIVATE CGAL::CGAL Eigen3::Eigen)
   target_compile_definitions(meshmark_cgal_geodesics PRIVATE CGAL_EIGEN3_ENABLED)
+  # Under the sanitizers, UBSan's bool check stops the tests inside CGAL 5.5:
+  # Eigen_sparse_matrix's default constructor leaves m_is_symmetric
+  # uninitialised, and the heat method's update_kronecker_delta() swaps such
+  # a matrix (Surface_mesh_geodesic_distances_3.h:263), loading the bool; the
+  # value lands in a temporary that is destroyed. This library is the heat
+  # method the tests and the geodesic benchmark compare the fast marching
+  # with (not part of meshmark), so the check is off here alone.
+  if(MESHMARK_SANITIZE)
+    target_compile_options(meshmark_cgal_geodesics PRIVATE -fno-sanitize=bool)
+  endif()
 endif()

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <queue>
 #include <stdexcept>
 #include <utility>
@@ -117,13 +118,17 @@ FastMarching::FastMarching(const TriMeshView& mesh, bool split_obtuse)
   const std::size_t n = mesh.num_vertices, nf = mesh.num_faces;
   if (n >= (std::size_t(1) << 32))
     throw InputError("fast marching: too many vertices");
-  vf_start_.assign(n + 1, 0);
+  if (nf >= (std::size_t(1) << 31) / 3)
+    throw InputError("fast marching: too many triangles");
+  auto shared = std::make_shared<Topology>();
+  Topology& topo = *shared;
+  topo.vf_start.assign(n + 1, 0);
   for (std::size_t i = 0; i < 3 * nf; ++i)
-    ++vf_start_[static_cast<std::size_t>(mesh.tri[i]) + 1];
+    ++topo.vf_start[static_cast<std::size_t>(mesh.tri[i]) + 1];
   for (std::size_t i = 0; i < n; ++i)
-    vf_start_[i + 1] += vf_start_[i];
-  vf_.resize(3 * nf);
-  std::vector<Index> fill(vf_start_.begin(), vf_start_.end() - 1);
+    topo.vf_start[i + 1] += topo.vf_start[i];
+  topo.vf.resize(3 * nf);
+  std::vector<Index> fill(topo.vf_start.begin(), topo.vf_start.end() - 1);
   // Each vertex's corners: 3 f + k with k the first corner of face f at
   // that vertex.
   for (std::size_t f = 0; f < nf; ++f)
@@ -133,8 +138,8 @@ FastMarching::FastMarching(const TriMeshView& mesh, bool split_obtuse)
       int first = 0;
       while (mesh.tri[3 * f + first] != v)
         ++first;
-      vf_[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] =
-        static_cast<Index>(3 * f + first);
+      topo.vf[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] =
+        static_cast<std::uint32_t>(3 * f + static_cast<std::size_t>(first));
     }
   // Face across each face edge (e: corners e, e+1); -1 on a boundary or
   // a non-manifold edge. The face edges are grouped by their smaller
@@ -156,7 +161,7 @@ FastMarching::FastMarching(const TriMeshView& mesh, bool split_obtuse)
       std::max(a, b), static_cast<Index>(c)
     };
   }
-  face_adj_.assign(3 * nf, -1);
+  topo.face_adj.assign(3 * nf, -1);
   for (std::size_t u = 0; u < n; ++u)
   {
     const auto first = byLow.begin() + start[u], last = byLow.begin() + start[u + 1];
@@ -168,12 +173,15 @@ FastMarching::FastMarching(const TriMeshView& mesh, bool split_obtuse)
         ++j;
       if (j - i == 2)
       {
-        face_adj_[static_cast<std::size_t>(i->second)] = (i + 1)->second / 3;
-        face_adj_[static_cast<std::size_t>((i + 1)->second)] = i->second / 3;
+        topo.face_adj[static_cast<std::size_t>(i->second)] =
+          static_cast<std::int32_t>((i + 1)->second / 3);
+        topo.face_adj[static_cast<std::size_t>((i + 1)->second)] =
+          static_cast<std::int32_t>(i->second / 3);
       }
       i = j;
     }
   }
+  topo_ = std::move(shared);
   SetGeometry(mesh.xyz);
 }
 
@@ -195,7 +203,7 @@ void FastMarching::SetGeometry(const double* xyz)
     {
       const Index u = mesh_.tri[3 * face + e], v = mesh_.tri[3 * face + (e + 1) % 3];
       if ((u == a && v == b) || (u == b && v == a))
-        return face_adj_[static_cast<std::size_t>(3 * face + e)];
+        return topo_->face_adj[static_cast<std::size_t>(3 * face + e)];
     }
     return -1;
   };
@@ -341,12 +349,12 @@ double FastMarching::EvaluateFaces(Index v,
       offer(dist_[static_cast<std::size_t>(a)] + l, V3{ 0, 0, 0 });
   };
   V3* dirOut = nullptr;
-  for (Index j = vf_start_[static_cast<std::size_t>(v)];
-       j < vf_start_[static_cast<std::size_t>(v) + 1];
+  for (Index j = topo_->vf_start[static_cast<std::size_t>(v)];
+       j < topo_->vf_start[static_cast<std::size_t>(v) + 1];
        ++j)
   {
-    const Index f = vf_[static_cast<std::size_t>(j)] / 3;
-    const int k = static_cast<int>(vf_[static_cast<std::size_t>(j)] % 3);
+    const Index f = topo_->vf[static_cast<std::size_t>(j)] / 3;
+    const int k = static_cast<int>(topo_->vf[static_cast<std::size_t>(j)] % 3);
     const Index A = mesh_.tri[3 * f + (k + 1) % 3], B = mesh_.tri[3 * f + (k + 2) % 3];
     const int sp = split_of_corner_[static_cast<std::size_t>(3 * f + k)];
     if (!relevant(A, B, sp))
@@ -465,7 +473,8 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
   dist_.assign(n, kInf);
   accepted_.assign(n, 0);
   std::vector<std::array<double, 3>>& dir = dir_;
-  dir.assign(n, { 0, 0, 0 });
+  // Directions only for a visitor (plain distances never read them).
+  dir.assign(visit ? n : 0, { 0, 0, 0 });
   using Item = std::pair<double, Index>;
   heap_storage_.clear();
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap(
@@ -479,7 +488,7 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
     if (d < dist_[static_cast<std::size_t>(v)])
     {
       dist_[static_cast<std::size_t>(v)] = d;
-      if (d > 0)
+      if (visit && d > 0)
         dir[static_cast<std::size_t>(v)] = { e.x / d, e.y / d, e.z / d };
       heap.push({ d, v });
     }
@@ -543,7 +552,8 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
         ++reopened[wi];
       }
       dist_[wi] = d;
-      dir[wi] = { d3[0], d3[1], d3[2] };
+      if (visit)
+        dir[wi] = { d3[0], d3[1], d3[2] };
       heap.push({ d, w });
     }
   };
@@ -558,9 +568,9 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
     changed[vi] = ++clock;
     if (visit)
       dist_[vi] = visit(Front{ v, d, dir[vi], reopened[vi] > 0 });
-    for (Index j = vf_start_[vi]; j < vf_start_[vi + 1]; ++j)
+    for (Index j = topo_->vf_start[vi]; j < topo_->vf_start[vi + 1]; ++j)
     {
-      const Index f = vf_[static_cast<std::size_t>(j)] / 3;
+      const Index f = topo_->vf[static_cast<std::size_t>(j)] / 3;
       for (int k = 0; k < 3; ++k)
         relax(mesh_.tri[3 * f + k], v);
     }

@@ -23,7 +23,9 @@
 #include "mesh_types.h"
 
 #include <array>
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -91,9 +93,15 @@ private:
   TriMeshView mesh_;
   const double* xyz_ = nullptr;          // coordinates of the current march
   const double* xyz_geometry_ = nullptr; // coordinates the splits were made for
-  std::vector<Index> face_adj_;          // face across each face edge
+  // The mesh's connectivity, shared by copies (one set-up for several
+  // marchings over the same triangles).
+  struct Topology
+  {
+    std::vector<Index> face_adj;     // face across each face edge
+    std::vector<Index> vf_start, vf; // per vertex its corners (3 face + k)
+  };
+  std::shared_ptr<const Topology> topo_;
   bool split_obtuse_ = true;
-  std::vector<Index> vf_start_, vf_; // per vertex its corners (3 face + k)
   std::vector<int> split_of_corner_; // per face corner: split index or -1
   std::vector<Index> split_vertex_;  // D
   // Per split: the vertices unfolded across AB one after another (CSR),

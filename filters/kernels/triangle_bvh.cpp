@@ -30,6 +30,15 @@ inline double BoxDist2(const double* p, const double* lo, const double* hi)
   return s;
 }
 constexpr Index kLeafSize = 4;
+
+// Nodes of the tree over n faces (median splits down to kLeafSize): the
+// exact count, so that the node array is allocated once.
+std::size_t NodeCount(Index n)
+{
+  if (n <= kLeafSize)
+    return 1;
+  return 1 + NodeCount(n / 2) + NodeCount(n - n / 2);
+}
 } // namespace
 
 void ClosestPointOnTriangle(const double* p,
@@ -112,7 +121,7 @@ TriangleBvh::TriangleBvh(const TriMeshView& mesh)
           mesh.xyz[3 * mesh.tri[3 * f + 2] + k]) /
         3.0;
   }
-  nodes_.reserve(static_cast<std::size_t>(2 * (n / kLeafSize + 1)));
+  nodes_.reserve(NodeCount(n));
   if (n > 0)
     Build(0, n, centroid);
 }
