@@ -23,6 +23,10 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 printf 'speed bench key' >"$work/key"
 P=0123456789abcdef
+# SPEED_PARTS: which measurements to (re)run, default all; the report is
+# made from whatever $OUT holds.
+PARTS=${SPEED_PARTS:-"stages1 stages2 whole memory throughput perfile"}
+part() { [[ " $PARTS " == *" $1 "* ]]; }
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 say() { echo "speed: $*" >&2; }
 
@@ -34,12 +38,17 @@ gb() { # gb BINARY THREADS FILTER
     --benchmark_repetitions="$REPS" --benchmark_report_aggregates_only=true \
     --benchmark_out="$OUT/$1-t$2.json" --benchmark_out_format=json >/dev/null
 }
+if part stages1; then
 gb speed_bench 1 "(ReadVtp|ReadFetched|Sanitize|WriteVtp|Embed/cho_mean|Extract/cho_mean)/$M\$"
 gb geodesic_bench 1 "(FastMarching/direct|GeodesicEmbed/var|GeodesicEmbed/mean|GeodesicExtract/var|GeodesicExtract/mean)/$M\$"
-gb geodesic_bench 2 "(GeodesicEmbed/var|GeodesicEmbed/mean)/$M\$"
 gb normal_bins_bench 1 "NormalBin(Embed|Extract)/$M\$"
-gb normal_bins_bench 2 "NormalBinEmbed/$M\$"
+fi
+if part stages2; then
+  gb geodesic_bench 2 "(GeodesicEmbed/var|GeodesicEmbed/mean)/$M\$"
+  gb normal_bins_bench 2 "NormalBinEmbed/$M\$"
+fi
 ms() { # ms BINARY THREADS NAME: the median in ms
+  [ -f "$OUT/$1-t$2.json" ] || return 0
   jq -r --arg n "$3" '[.benchmarks[] | select(.run_name == $n and
     (.aggregate_name == "median" or .aggregate_name == null))] | last | .real_time' \
     "$OUT/$1-t$2.json"
@@ -47,8 +56,9 @@ ms() { # ms BINARY THREADS NAME: the median in ms
 
 # 2. The whole path of a Cho embed, .vtp in and .vtp out, as a user runs it
 #    (process start to exit), against reading and writing the .vtp.
-say "whole path, cho-mean, .vtp in and out"
 "$MM" attack -i "$DATA/$INPUT" -o "$work/dragon.vtp" similarity --seed 1 -q
+if part whole; then
+say "whole path, cho-mean, .vtp in and out"
 echo "run,process_s,reader_s,sanitize_s,embed_s,writer_s" >"$OUT/cho-whole-path.csv"
 for r in $(seq "$REPS"); do
   /usr/bin/time -f %e -o "$work/t" "$MM" embed -i "$work/dragon.vtp" -o "$work/c.vtp" \
@@ -57,10 +67,12 @@ for r in $(seq "$REPS"); do
     '[$r, $t, .stage_seconds.reader, .stage_seconds.sanitize, .stage_seconds.embed,
       .stage_seconds.writer] | @csv' "$work/j" >>"$OUT/cho-whole-path.csv"
 done
+fi
 col() { tail -n +2 "$1" | cut -d, -f"$2" | tr -d '"' | median; }
 
 # 3. Peak memory per vertex, every method, on the dragon and on the dragon
 #    after one Loop subdivision (1.75M vertices); all cores.
+if part memory; then
 say "memory: dragon after one Loop subdivision"
 "$MM" attack -i "$work/dragon.vtp" -o "$work/dragon-loop.vtp" subdivide:loop -q
 echo "mesh,vertices,method,seconds,peak_rss_kib,bytes_per_vertex" >"$OUT/memory.csv"
@@ -76,15 +88,19 @@ for mesh in dragon dragon-loop; do
     echo "$mesh,$nv,$m,$secs,$kib,$((kib * 1024 / nv))" >>"$OUT/memory.csv"
   done
 done
+fi
 
 # 4. Batch throughput: the fetched .off meshes (10 models) x 2 licensees,
 #    files per second against --jobs and mpirun ranks; and the time per
 #    file split into stages (one embed per model, its stage_seconds).
 mkdir -p "$work/job/cat"
 for f in ${SPEED_CATALOGUE:-$DATA/*.off}; do cp "$f" "$work/job/cat/"; done
-rm -f "$work/job/cat/cube_quad.off" # a quad test cube, not a model
+# A quad test cube, and a 162-vertex ellipsoid too small for 64 geodesic
+# strips: not catalogue models.
+rm -f "$work/job/cat/cube_quad.off" "$work/job/cat/ellipsoid.off"
 nfiles=$(find "$work/job/cat" -name '*.off' | wc -l)
 cp "$work/key" "$work/job/key.bin"
+if part throughput; then
 echo "method,runner,workers,copies,seconds,copies_per_s" >"$OUT/throughput.csv"
 mpi=()
 command -v mpirun >/dev/null && mpi=(mpirun --allow-run-as-root --oversubscribe)
@@ -112,6 +128,8 @@ JSON
     done
   done
 done
+fi
+if part perfile; then
 echo "method,model,vertices,reader_s,sanitize_s,embed_s,writer_s,process_s" >"$OUT/per-file.csv"
 for m in cho-mean geodesic-var; do
   for f in "$work"/job/cat/*.off; do
@@ -122,6 +140,7 @@ for m in cho-mean geodesic-var; do
         .stage_seconds.writer, ($t | tonumber)] | @csv' "$work/j" >>"$OUT/per-file.csv"
   done
 done
+fi
 
 # The report.
 {
@@ -134,7 +153,10 @@ done
   echo
   echo "| figure | threads | median |"
   echo "|---|---|---|"
-  row() { printf '| %s | %s | %.0f ms |\n' "$1" "$2" "$3"; }
+  row() {
+    if [ -n "$3" ] && [ "$3" != null ]; then printf '| %s | %s | %.0f ms |\n' "$1" "$2" "$3"
+    else printf '| %s | %s | not measured |\n' "$1" "$2"; fi
+  }
   row "read the fetched .ply.gz" 1 "$(ms speed_bench 1 BM_ReadFetched/$M)"
   row "read the .vtp meshmark writes" 1 "$(ms speed_bench 1 BM_ReadVtp/$M)"
   row "sanitize" 1 "$(ms speed_bench 1 BM_Sanitize/$M)"

@@ -29,7 +29,7 @@ inline double BoxDist2(const double* p, const double* lo, const double* hi)
   }
   return s;
 }
-constexpr Index kLeafSize = 4;
+constexpr Index kLeafSize = 8;
 
 // Nodes of the tree over n faces (median splits down to kLeafSize): the
 // exact count, so that the node array is allocated once.
