@@ -67,10 +67,9 @@ void Label(benchmark::State& state, int i)
   meshmark_bench::Label(state, i, Get(i).mesh);
 }
 
-void BM_ReadVtp(benchmark::State& state)
+// Reading file with meshmark's reader, each iteration a fresh reader.
+void ReadLoop(benchmark::State& state, const std::string& file)
 {
-  const int i = static_cast<int>(state.range(0));
-  const std::string file = Get(i).vtp;
   for (auto _ : state)
   {
     vtkNew<vtkMeshMarkReader> r;
@@ -78,21 +77,23 @@ void BM_ReadVtp(benchmark::State& state)
     r->Update();
     benchmark::DoNotOptimize(r->GetOutput()->GetNumberOfPoints());
   }
+}
+
+// The .vtp that meshmark writes.
+void BM_ReadVtp(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  ReadLoop(state, Get(i).vtp);
   Label(state, i);
 }
 
-// Reading the fetched file itself (.js, .off, .ply.gz).
+// The fetched file itself (.js, .off, .ply.gz).
 void BM_ReadFetched(benchmark::State& state)
 {
   const int i = static_cast<int>(state.range(0));
   const std::string file = meshmark_bench::MeshPath(i);
-  for (auto _ : state)
-  {
-    vtkNew<vtkMeshMarkReader> r;
-    r->SetFileName(file.c_str());
-    r->Update();
-    benchmark::DoNotOptimize(r->GetOutput()->GetNumberOfPoints());
-  }
+  Get(i); // the fixture first, outside the timing
+  ReadLoop(state, file);
   Label(state, i);
 }
 

@@ -333,9 +333,6 @@ GeodesicExtractResult GeodesicExtract(const TriMeshView& mesh,
   const std::vector<std::size_t>& assignment,
   const GeodesicOptions& o)
 {
-  const std::size_t nstrips = assignment.size();
-  if (nstrips == 0)
-    throw std::invalid_argument("geodesic extraction: no bits");
   FastMarching fm(mesh, o.unfold_obtuse);
   return GeodesicExtract(fm, mesh, source, assignment, o);
 }
