@@ -393,21 +393,19 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   SurfacePoint source = find_source(original);
   std::vector<double> cur;
   std::size_t lastFailing = nstrips + 1;
-  // The original distances from the next pass's source, when computed
-  // ahead (beside the verification of the pass before).
-  std::vector<double> d0Next;
 
   for (int pass = 0; pass < std::max(1, o.max_passes); ++pass)
   {
-    // Targets from the original distances.
+    // Targets from the original distances, the first beside the
+    // placement's set-up. (Computing the next pass's beside the
+    // verification march, before knowing it is needed, was slower on the
+    // 2-core machine: 5.2 s against 3.5 s for the dragon's embedding.)
     std::vector<double> d0;
     if (pass == 0)
       RunBoth(
         o.parallel,
         [&] { d0 = fm0.Distances(source); },
         [&] { placement = std::make_unique<const Placement>(mesh, o); });
-    else if (!d0Next.empty())
-      d0.swap(d0Next);
     else
       d0 = fm0.Distances(source);
     const Placement& place = *placement;
@@ -540,18 +538,7 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     const SurfacePoint found = find_source(cur);
     fm.SetGeometry(cur.data());
     const TriMeshView result{ cur.data(), mesh.num_vertices, mesh.tri, mesh.num_faces };
-    std::vector<double> dW;
-    // Beside it, on a second thread, the original distances the next pass
-    // would start from (unused when this pass is the last).
-    const bool ahead = o.parallel && pass + 1 < std::max(1, o.max_passes);
-    RunBoth(
-      o.parallel,
-      [&] { dW = fm.Distances(found); },
-      [&]
-      {
-        if (ahead)
-          d0Next = fm0.Distances(found);
-      });
+    const std::vector<double> dW = fm.Distances(found);
     const GeodesicStrips sW = BuildGeodesicStrips(dW, nstrips, o.trim, &result, o.equal_area);
     const auto soft = StripSoftValues(dW, sW, o);
     std::size_t failing = 0;

@@ -70,9 +70,8 @@ struct GeodesicOptions
   // cow.off: 0.10 strip widths apart on average with splits, 0.0006
   // without), while the accuracy hardly differs (see the tests).
   bool unfold_obtuse = false;
-  // Set (to a runner with two threads or more): independent marches run
-  // side by side, and the next pass's is started before it is known to be
-  // needed. The results are the same without.
+  // Set (to a runner with two threads or more): the first march runs
+  // beside the placement's set-up. The results are the same without.
   ParallelFor parallel;
 };
 
