@@ -177,9 +177,10 @@ fi
   echo "## The whole path of a Cho embed, .vtp in and out"
   echo
   c=$OUT/cho-whole-path.csv
-  proc=$(col "$c" 2) rd=$(col "$c" 3) sa=$(col "$c" 4) em=$(col "$c" 5) wr=$(col "$c" 6)
-  echo "\`meshmark embed -i dragon.vtp -o marked.vtp --method cho-mean\`, process start to exit:"
-  awk -v p="$proc" -v r="$rd" -v s="$sa" -v e="$em" -v w="$wr" 'BEGIN {
+  [ -f "$c" ] || echo "(not measured)"
+  [ -f "$c" ] && proc=$(col "$c" 2) rd=$(col "$c" 3) sa=$(col "$c" 4) em=$(col "$c" 5) wr=$(col "$c" 6)
+  [ -f "$c" ] && echo "\`meshmark embed -i dragon.vtp -o marked.vtp --method cho-mean\`, process start to exit:"
+  [ -f "$c" ] && awk -v p="$proc" -v r="$rd" -v s="$sa" -v e="$em" -v w="$wr" 'BEGIN {
     printf "%.2f s; its stages: read %.2f s, sanitize %.2f s, embed %.2f s, write %.2f s.\n", p, r, s, e, w
     printf "The whole path is %.2f x read + write (%.2f s).\n", p / (r + w), r + w }'
   echo
@@ -187,7 +188,7 @@ fi
   echo
   echo "| mesh | vertices | method | seconds | peak RSS | per vertex |"
   echo "|---|---|---|---|---|---|"
-  tail -n +2 "$OUT/memory.csv" | while IFS=, read -r mesh nv m secs kib bpv; do
+  [ -f "$OUT/memory.csv" ] && tail -n +2 "$OUT/memory.csv" | while IFS=, read -r mesh nv m secs kib bpv; do
     awk -v a="$mesh" -v b="$nv" -v c="$m" -v d="$secs" -v e="$kib" -v f="$bpv" \
       'BEGIN { printf "| %s | %s | %s | %s | %.0f MiB | %s B |\n", a, b, c, d, e / 1024, f }'
   done
@@ -196,7 +197,7 @@ fi
   echo
   echo "| method | runner | workers | copies | seconds | copies per second |"
   echo "|---|---|---|---|---|---|"
-  tail -n +2 "$OUT/throughput.csv" | while IFS=, read -r m r k n s cps; do
+  [ -f "$OUT/throughput.csv" ] && tail -n +2 "$OUT/throughput.csv" | while IFS=, read -r m r k n s cps; do
     [ "$r" = jobs ] && r="--jobs" || r="mpirun -np"
     echo "| $m | $r $k | $k | $n | $s | $cps |"
   done
@@ -206,10 +207,11 @@ fi
   echo "| method | read | sanitize | embed | write | process |"
   echo "|---|---|---|---|---|---|"
   for m in cho-mean geodesic-var; do
-    grep "^\"$m\"" "$OUT/per-file.csv" | tr -d '"' |
+    [ -f "$OUT/per-file.csv" ] && grep "^\"$m\"" "$OUT/per-file.csv" | tr -d '"' |
       awk -F, -v m=$m '{ r += $4; s += $5; e += $6; w += $7; p += $8 }
         END { printf "| %s | %.2f s | %.2f s | %.2f s | %.2f s | %.2f s |\n", m, r, s, e, w, p }'
   done
+  true
 } >"$OUT/report.md"
 say "wrote $OUT/report.md"
 cat "$OUT/report.md"
