@@ -480,14 +480,7 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
             record2.path = trials::TempRecordPath();
             ep2["record"] = record2.path;
           }
-          vtkSmartPointer<vtkAlgorithm> e2 = MakeStage(method.EmbedStage(), ep2);
-          vtkNew<vtkMeshMarkErrorObserver> e2e;
-          e2e->Watch(e2);
-          e2->SetInputDataObject(mesh);
-          e2->Update();
-          if (e2e->HasError())
-            throw std::runtime_error(e2e->GetErrors().front());
-          other = Copy(e2->GetOutputDataObject(0));
+          other = trials::RunStage(MakeStage(method.EmbedStage(), ep2), mesh);
           atk->SetInputDataObject(1, other);
         }
         atk->Update();

@@ -79,16 +79,14 @@ void CollectFaces(vtkPolyData* in,
     copy(polys->GetOffsetsArray32(), offsets);
     copy(polys->GetConnectivityArray32(), conn);
   }
-  offsets[0] = 0;
   faceCell.resize(static_cast<std::size_t>(np));
   for (vtkIdType c = 0; c < np; ++c)
     faceCell[static_cast<std::size_t>(c)] = polyBase + c;
   vtkIdType n;
   const vtkIdType* ids;
-  vtkIdType c = 0;
   const vtkIdType stripBase = polyBase + in->GetNumberOfPolys();
   vtkCellArray* strips = in->GetStrips();
-  c = 0;
+  vtkIdType c = 0;
   for (strips->InitTraversal(); strips->GetNextCell(n, ids); ++c)
   {
     for (vtkIdType k = 0; k + 2 < n; ++k)
