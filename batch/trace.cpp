@@ -95,23 +95,39 @@ double ShapeDistance(const std::vector<double>& a, const std::vector<double>& b)
   return d;
 }
 
-std::vector<LicenseeScore> ScoreLicensees(const std::vector<double>& soft,
+std::vector<LicenseeScore> ScoreLicensees(const std::vector<std::vector<double>>& readings,
   const std::vector<std::pair<std::string, std::string>>& codewords,
   bool ecc)
 {
-  const SoftAgreementTest test(soft);
+  if (readings.empty())
+    throw std::invalid_argument("no reading to score");
+  std::vector<SoftAgreementTest> tests;
+  for (const auto& soft : readings)
+  {
+    if (soft.size() != readings.front().size())
+      throw std::invalid_argument("readings of different sizes");
+    tests.emplace_back(soft);
+  }
+  const std::size_t n = readings.front().size();
   std::vector<LicenseeScore> scores;
   for (const auto& lc : codewords)
   {
-    const Bits expected = ExpectedRawBits(lc.second, soft.size(), ecc);
-    std::size_t agree = 0;
-    for (std::size_t i = 0; i < expected.size(); ++i)
-      agree += expected[i] == (soft[i] > 0 ? 1 : 0);
+    const Bits expected = ExpectedRawBits(lc.second, n, ecc);
     LicenseeScore sc;
     sc.licensee = lc.first;
-    sc.p_value = test.PValue(expected);
-    sc.agreeing_bits = agree;
     sc.bits = expected.size();
+    sc.readings = readings.size();
+    for (std::size_t h = 0; h < readings.size(); ++h)
+    {
+      const double p = tests[h].PValue(expected);
+      if (h > 0 && !(p < sc.p_value))
+        continue;
+      std::size_t agree = 0;
+      for (std::size_t i = 0; i < expected.size(); ++i)
+        agree += expected[i] == (readings[h][i] > 0 ? 1 : 0);
+      sc.p_value = p;
+      sc.agreeing_bits = agree;
+    }
     scores.push_back(sc);
   }
   return scores;
@@ -138,6 +154,7 @@ nlohmann::json TraceResult::ToJson() const
       { "options", json::parse(s.options, nullptr, false) },
       { "p_value", s.p_value },
       { "agreeing_bits", s.agreeing_bits },
+      { "readings", s.readings },
       { "bits", s.bits } });
   json j = { { "suspect", suspect },
     { "model", model ? json(*model) : json(nullptr) },
@@ -236,13 +253,13 @@ TraceResult TraceSuspect(const std::string& path,
     std::vector<std::pair<std::string, std::string>> codewords;
     for (const auto& h : holders)
       codewords.push_back({ h.first, h.second.codeword });
-    for (auto& s : ScoreLicensees(f->GetSoft(), codewords, f->GetErrorCorrection()))
+    for (auto& s : ScoreLicensees(f->GetSoftReadings(), codewords, f->GetErrorCorrection()))
     {
       s.method = m.name;
       s.options = options;
       s.model = model;
+      hypotheses += s.readings;
       r.scores.push_back(s);
-      ++hypotheses;
     }
   };
   for (const auto& cfg : configs)

@@ -64,15 +64,21 @@ struct TraceCatalogue
 struct LicenseeScore
 {
   std::string licensee, method, options;
-  std::string model; // a private method's: the model whose record read it
-  double p_value = 1;
-  std::size_t agreeing_bits = 0, bits = 0;
+  std::string model;                       // a private method's: the model whose record read it
+  double p_value = 1;                      // the smallest over the readings
+  std::size_t agreeing_bits = 0, bits = 0; // of the reading with that p_value
+  std::size_t readings = 1;                // readings tested: hypotheses for the union bound
 };
 
-/// One extraction's soft values (de-whitened, one per raw bit) scored
-/// against each (licensee, codeword hex) with the soft-weighted agreement
-/// test; method and options left empty.
-std::vector<LicenseeScore> ScoreLicensees(const std::vector<double>& soft,
+/// One extraction's readings (GetSoftReadings: soft values de-whitened,
+/// one per raw bit, the chosen reading first, then the frame hypotheses it
+/// did not choose) scored against each (licensee, codeword hex) with the
+/// soft-weighted agreement test: each licensee's best reading, every
+/// reading a hypothesis of the union bound (an averaging collusion halves
+/// the mark, so the extraction's choice of frame may miss the one that
+/// carries it). Method and options left empty. Throws
+/// std::invalid_argument for readings of different sizes or none.
+std::vector<LicenseeScore> ScoreLicensees(const std::vector<std::vector<double>>& readings,
   const std::vector<std::pair<std::string, std::string>>& codewords,
   bool ecc);
 

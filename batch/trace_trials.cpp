@@ -49,14 +49,14 @@ vtkSmartPointer<vtkPolyData> Average(vtkPolyData* a, vtkPolyData* b)
   return RunStage(avg, a);
 }
 
-std::vector<double> ExtractSoft(const MethodDescription& m,
+std::vector<std::vector<double>> ExtractReadings(const MethodDescription& m,
   vtkPolyData* suspect,
   const std::string& key,
   std::size_t bits)
 {
   auto x = MakeStage(m.ExtractStage(), { { "key", key }, { "bits", std::to_string(bits) } });
   RunStage(x, suspect);
-  return vtkMeshMarkExtractFilter::SafeDownCast(x)->GetSoft();
+  return vtkMeshMarkExtractFilter::SafeDownCast(x)->GetSoftReadings();
 }
 } // namespace
 
@@ -176,8 +176,10 @@ void RunTraceTrials(const TraceTrialOptions& o)
             suspect = Attack(at.first, at.second, ks.NextU64() % 1000000, suspect);
         }
         const std::vector<LicenseeScore> scores =
-          ScoreLicensees(ExtractSoft(method, suspect, key, o.bits), codewords, false);
-        const double h = static_cast<double>(scores.size());
+          ScoreLicensees(ExtractReadings(method, suspect, key, o.bits), codewords, false);
+        double h = 0;
+        for (const auto& s : scores)
+          h += static_cast<double>(s.readings);
         double best = 1, innocent = 1;
         std::string bestName;
         for (const auto& s : scores)
@@ -261,8 +263,9 @@ void RunTraceTrials(const TraceTrialOptions& o)
      << " licensees with key-derived Reed-Muller codewords of " << o.bits
      << " bits, a fresh key per trial, meshes of " << o.mesh_dir << " (" << meshes.size()
      << " usable). Every suspect is scored against all " << o.licensees
-     << " codewords as `meshmark trace` does (soft-weighted agreement test, union bound over "
-        "the licensees).\n\n**Wrong accusations at the default threshold ("
+     << " codewords as `meshmark trace` does (soft-weighted agreement test on every reading the "
+        "extraction tried, union bound over the licensees and the readings).\n\n**Wrong "
+        "accusations at the default threshold ("
      << Num(kDefaultFalseAccusation) << "): " << wrong << ".**\n\n"
      << "## The false-accusation bound, measured\n\nThe rate at which an innocent's "
         "false-accusation probability falls below a threshold must not exceed it (a union "

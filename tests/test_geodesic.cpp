@@ -5,9 +5,14 @@
 #include "calibration.h"
 #include "cgal_geodesics.h"
 #include "cli_support.h"
+#include "detection.h"
 #include "fast_marching.h"
 #include "geodesic_watermark.h"
+#include "licensee_codes.h"
+#include "payload_codec.h"
 #include "pipeline.h"
+#include "trace.h"
+#include "trial_support.h"
 #include "triangle_bvh.h"
 #include "volume_moments.h"
 
@@ -844,4 +849,83 @@ TEST(Calibration, StrengthStepsDownWhileThatLeavesFewerBitsUnreached)
   const auto same = ReduceWhileUnreached([](double) { return 0; }, 0.3);
   EXPECT_EQ(same.first, 0.3);
   EXPECT_EQ(same.second, 0);
+}
+
+namespace
+{
+std::vector<std::pair<std::string, std::string>> Codewords(const std::string& key, std::size_t l)
+{
+  std::vector<std::pair<std::string, std::string>> c;
+  for (std::size_t i = 0; i < l; ++i)
+    c.push_back({ "L" + std::to_string(i), meshmark::BitsToHex(LicenseeCodeword(key, i, 64)) });
+  return c;
+}
+} // namespace
+
+TEST(Trace, EveryReadingIsAHypothesisAndTheBestCounts)
+{
+  // Synthetic readings: the first carries nothing of L3, the second is L3's
+  // codeword with soft magnitudes 1. The score is the second's, and both
+  // readings count for the union bound.
+  const std::string key = "trace readings";
+  const auto cw = Codewords(key, 8);
+  const Bits l3 = ExpectedRawBits(cw[3].second, 64, false);
+  std::vector<double> noise(64), match(64);
+  for (std::size_t i = 0; i < 64; ++i)
+  {
+    noise[i] = (i * 7919 % 13) % 2 ? 0.3 : -0.3;
+    match[i] = l3[i] ? 1.0 : -1.0;
+  }
+  const auto alone = ScoreLicensees({ noise }, cw, false);
+  const auto both = ScoreLicensees({ noise, match }, cw, false);
+  ASSERT_EQ(both.size(), cw.size());
+  EXPECT_EQ(alone[3].readings, 1u);
+  EXPECT_EQ(both[3].readings, 2u);
+  EXPECT_GT(alone[3].p_value, 1e-3);
+  EXPECT_NEAR(both[3].p_value, std::ldexp(1.0, -64), 1e-25);
+  EXPECT_EQ(both[3].agreeing_bits, 64u);
+  for (std::size_t i = 0; i < cw.size(); ++i)
+    if (i != 3)
+      EXPECT_GT(both[i].p_value, 1e-3) << i; // orthogonal codewords: half the bits
+  EXPECT_THROW(ScoreLicensees({}, cw, false), std::invalid_argument);
+  EXPECT_THROW(ScoreLicensees({ noise, std::vector<double>(8) }, cw, false), std::invalid_argument);
+}
+
+TEST(Trace, AnAveragedCopyIsTracedThroughTheFrameTheExtractionDidNotChoose)
+{
+  // man.off (e2's skewness 0.009: two sign hypotheses), geodesic-var, the
+  // copies of L6 and L10 averaged. Half the strips then read near 0 and,
+  // with this key, the extraction's confidence picks the wrong sign of e2:
+  // its own reading accuses nobody. The other reading carries the half
+  // the two codewords share, and tracing tests both.
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("man.off"));
+  const std::string key = "collusion key 1";
+  const auto cw = Codewords(key, 50);
+  const Marked a = GeodesicEmbedMesh(pd, 1, key, cw[6].second);
+  const Marked b = GeodesicEmbedMesh(pd, 1, key, cw[10].second);
+  auto avg = MakeStage("average", {});
+  avg->SetInputDataObject(1, b.mesh);
+  const auto ab = trials::RunStage(avg, a.mesh);
+  vtkNew<vtkGeodesicExtract> x;
+  x->SetVariant(1);
+  x->SetKeyText(key.c_str());
+  x->SetNumberOfBits(64);
+  x->SetInputData(ab);
+  x->Update();
+  ASSERT_EQ(x->GetSignHypotheses(), 2);
+  ASSERT_EQ(x->GetSoftReadings().size(), 2u);
+  EXPECT_EQ(x->GetSoftReadings()[0], x->GetSoft());
+  const auto chosen = ScoreLicensees({ x->GetSoft() }, cw, false);
+  const auto all = ScoreLicensees(x->GetSoftReadings(), cw, false);
+  std::printf("L6 + L10 averaged: chosen reading p %g / %g, every reading p %g / %g\n",
+    chosen[6].p_value,
+    chosen[10].p_value,
+    all[6].p_value,
+    all[10].p_value);
+  EXPECT_GT(50 * std::min(chosen[6].p_value, chosen[10].p_value), 1e-6);
+  const double h = 100; // 50 licensees x 2 readings
+  EXPECT_LE(h * std::min(all[6].p_value, all[10].p_value), 1e-6);
+  for (std::size_t i = 0; i < cw.size(); ++i)
+    if (i != 6 && i != 10)
+      EXPECT_GT(h * all[i].p_value, 1e-2) << cw[i].first;
 }

@@ -37,6 +37,7 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   this->Bits.clear();
   this->Payload.clear();
   this->Soft.clear();
+  this->SoftReadings.clear();
   this->DecodedOk = false;
   this->Compared = this->PayloadOk = false;
   this->Ber = this->Correlation = 0;
@@ -94,6 +95,9 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   this->PayloadOk = cmp.payload_ok;
   this->Bits = meshmark::BitsToString(p.bits);
   this->Soft = p.soft;
+  this->SoftReadings.push_back(p.soft);
+  for (const auto& alt : res.alternatives)
+    this->SoftReadings.push_back(meshmark::InterpretSoftBits(this->Key, alt, false).soft);
   this->Payload = meshmark::BitsToHex(p.payload);
   this->DecodedOk = p.decoded_ok;
   this->PValue = det.p_value;

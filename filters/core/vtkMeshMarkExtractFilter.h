@@ -73,6 +73,14 @@ public:
   {
     return this->Soft;
   }
+  /// The soft values of every reading the method tried, de-whitened like
+  /// GetSoft: the chosen one first (GetSoft), then the others (the
+  /// geodesic methods' frame sign hypotheses; one entry for the others). A
+  /// trace tests a codeword against each, a hypothesis more per reading.
+  const std::vector<std::vector<double>>& GetSoftReadings() const
+  {
+    return this->SoftReadings;
+  }
 #endif
 
 protected:
@@ -83,6 +91,9 @@ protected:
   struct ExtractOutput
   {
     std::vector<double> soft; // one per bit, > 0 means the embedded bit was 1
+    // The other readings the method tried and did not choose (the same
+    // size as soft each), for a trace: see GetSoftReadings.
+    std::vector<std::vector<double>> alternatives;
     std::vector<int> vertex_bin;
     // Name of the vertex_bin array ("BinId" unless the method says), and
     // further per-vertex diagnostic arrays (name, one value per vertex).
@@ -106,6 +117,7 @@ private:
   void operator=(const vtkMeshMarkExtractFilter&) = delete;
   std::string Bits, Payload;
   std::vector<double> Soft;
+  std::vector<std::vector<double>> SoftReadings;
   bool DecodedOk = false;
   bool Compared = false, PayloadOk = false;
   double Ber = 0, Correlation = 0;

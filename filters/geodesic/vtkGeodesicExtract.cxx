@@ -107,6 +107,9 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
   }
   ExtractOutput best;
   best.soft = std::move(reads[chosen].soft);
+  for (std::size_t h = 0; h < reads.size(); ++h)
+    if (h != chosen)
+      best.alternatives.push_back(std::move(reads[h].soft));
   best.vertex_bin = std::move(reads[chosen].strip_of);
   best.extra_arrays.push_back(
     { meshmark::names::GeodesicDistance, std::move(reads[chosen].distance) });
