@@ -12,6 +12,7 @@
 #include "mesh_readers.h"
 #include "payload_codec.h"
 #include "triangle_bvh.h"
+#include "volume_moments.h"
 #include <zlib.h>
 
 #include <gtest/gtest.h>
@@ -785,4 +786,46 @@ TEST(SoftAgreement, BitsReadAsZeroDoNotDilute)
   const double p = SoftAgreementTest(soft).PValue(expected);
   EXPECT_LT(p, 1e-9);
   EXPECT_GT(p, 1e-11);
+}
+
+TEST(MomentTopology, OpenEdgesMatchADirectCount)
+{
+  // Random triangles over few vertices: open edges, repeated directed
+  // edges and inconsistent orientations, against a map of directed edges.
+  std::mt19937 rng(11);
+  for (int round = 0; round < 50; ++round)
+  {
+    const std::size_t nv = 4 + rng() % 12, nf = 1 + rng() % 30;
+    std::vector<Index> tri;
+    for (std::size_t f = 0; f < nf; ++f)
+    {
+      Index a = rng() % nv, b = rng() % nv, c = rng() % nv;
+      while (b == a)
+        b = rng() % nv;
+      while (c == a || c == b)
+        c = rng() % nv;
+      tri.insert(tri.end(), { a, b, c });
+    }
+    const std::vector<double> xyz(3 * nv, 0.0);
+    const TriMeshView m{ xyz.data(), nv, tri.data(), nf };
+    std::map<std::pair<Index, Index>, int> count;
+    for (std::size_t k = 0; k < tri.size(); ++k)
+      ++count[{ tri[k], tri[k - k % 3 + (k % 3 + 1) % 3] }];
+    std::vector<std::pair<Index, Index>> open;
+    bool duplicated = false;
+    for (const auto& [e, n] : count)
+    {
+      duplicated = duplicated || n > 1;
+      if (!count.count({ e.second, e.first }))
+        open.insert(open.end(), static_cast<std::size_t>(n), e);
+    }
+    const MomentTopology t = AnalyseMomentTopology(m);
+    EXPECT_EQ(t.open_edges, open) << round;
+    EXPECT_EQ(t.duplicated, duplicated) << round;
+    EXPECT_EQ(IsClosedOriented(m), open.empty() && !duplicated) << round;
+  }
+  const std::vector<double> xyz(9, 0.0);
+  const std::vector<Index> bad = { 0, 1, 5 };
+  EXPECT_THROW(
+    AnalyseMomentTopology(TriMeshView{ xyz.data(), 3, bad.data(), 1 }), std::invalid_argument);
 }

@@ -103,13 +103,6 @@ double MeanDistanceToCentroid(const double* xyz, std::size_t n)
                    (xyz[3 * i + 2] - c[2]) * (xyz[3 * i + 2] - c[2]));
   return n ? s / static_cast<double>(n) : 0;
 }
-Vec3 TriangleNormal(const double* a, const double* b, const double* c)
-{
-  const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-  const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-  return { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0] };
-}
-
 std::vector<double> UnitFaceNormals(const TriMeshView& m, std::vector<double>* areas)
 {
   std::vector<double> n(3 * m.num_faces);

@@ -16,8 +16,14 @@ Vec3 VertexCentroid(const double* xyz, std::size_t n);
 /// Falls back to the vertex centroid when the total area is zero.
 Vec3 SurfaceCentroid(const TriMeshView& mesh);
 /// Cross product (b - a) x (c - a): the triangle's normal, its length
-/// twice the area.
-Vec3 TriangleNormal(const double* a, const double* b, const double* c);
+/// twice the area. Inline: the normal-bin search calls it per cost
+/// evaluation.
+inline Vec3 TriangleNormal(const double* a, const double* b, const double* c)
+{
+  const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+  return { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0] };
+}
 /// Unit normal of every face (zero for a degenerate face), xyz interleaved;
 /// areas (optional) receives each face's area.
 std::vector<double> UnitFaceNormals(const TriMeshView& mesh, std::vector<double>* areas = nullptr);

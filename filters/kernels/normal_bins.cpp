@@ -205,18 +205,4 @@ BinFrame MakeBinFrame(const Direction& c)
   return { u, v };
 }
 
-std::array<double, 2> BinMap2D(const Direction& n,
-  const Direction& c,
-  const BinFrame& f,
-  double radius)
-{
-  const double x = Dot(n, f.u), y = Dot(n, f.v);
-  const double t =
-    std::sqrt(x * x + y * y); // not hypot: the embedding calls this millions of times
-  const double angle = std::atan2(t, Dot(n, c));
-  if (!(t > 0))
-    return { 0, 0 };
-  const double s = angle / radius / t;
-  return { x * s, y * s };
-}
 } // namespace meshmark

@@ -8,6 +8,7 @@
 #include "mesh_types.h"
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -52,9 +53,23 @@ struct BinFrame
 BinFrame MakeBinFrame(const Direction& centre);
 
 /// 2D map of direction n in the bin of `centre` and `radius`: angle to the
-/// centre over the radius, along the tangent direction of n.
-std::array<double, 2> BinMap2D(const Direction& n,
-  const Direction& centre,
-  const BinFrame& frame,
-  double radius);
+/// centre over the radius, along the tangent direction of n. Inline: the
+/// normal-bin search calls it per cost evaluation.
+inline std::array<double, 2> BinMap2D(const Direction& n,
+  const Direction& c,
+  const BinFrame& f,
+  double radius)
+{
+  const auto dot = [](const Direction& a, const Direction& b)
+  { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  const double x = dot(n, f.u), y = dot(n, f.v);
+  const double t =
+    std::sqrt(x * x + y * y); // not hypot: the embedding calls this millions of times
+  const double angle = std::atan2(t, dot(n, c));
+  if (!(t > 0))
+    return { 0, 0 };
+  const double s = angle / radius / t;
+  return { x * s, y * s };
+}
+
 } // namespace meshmark

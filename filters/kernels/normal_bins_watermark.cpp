@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -67,16 +69,19 @@ struct FaceTerm
   const double* q1; // the other corners, in the face's cyclic order after P
   const double* q2;
   double original[3];
-  int bin = -1;             // marked bin (selected) or -1
-  double sign = 0;          // +1 bit 1, -1 bit 0
-  double x0 = 0, r0 = 0;    // original 2D x and radius
-  bool near_marked = false; // unmarked face that could enter a marked bin
+  int bin = -1;          // marked bin (selected) or -1
+  double sign = 0;       // +1 bit 1, -1 bit 0
+  double x0 = 0, r0 = 0; // original 2D x and radius
+  // An unmarked face that could enter a marked bin: the marked bins it
+  // could enter (empty range: none).
+  const std::uint16_t* near_begin = nullptr;
+  const std::uint16_t* near_end = nullptr;
 };
 
 struct SearchContext
 {
   const NormalBinLayout* layout;
-  const std::vector<int>* marked_of_bin; // bit index of a bin, -1 unmarked
+  const std::vector<std::uint16_t>* all_marked; // the marked bins, in index order
   const NormalBinOptions* options;
   std::vector<FaceTerm> faces;
   double cos_alpha, cos_beta;
@@ -84,14 +89,22 @@ struct SearchContext
   std::size_t evaluations = 0;
 };
 
-// Bin (any candidate) whose cone holds n, -1 none.
-int MarkedBinOf(const double* n, const SearchContext& s)
+// A face's candidate list holding only this: every marked bin.
+constexpr std::uint16_t kAllMarked = 0xFFFF;
+
+// Whether one of the face's candidate marked bins holds n in its cone.
+bool InMarkedBin(const double* n, const FaceTerm& f, const SearchContext& s)
 {
-  const auto& L = *s.layout;
-  for (std::size_t b = 0; b < L.centres.size(); ++b)
-    if ((*s.marked_of_bin)[b] >= 0 && Dot3(n, L.centres[b].data()) >= s.cos_radius[b])
-      return static_cast<int>(b);
-  return -1;
+  const std::uint16_t *b = f.near_begin, *e = f.near_end;
+  if (*b == kAllMarked)
+  {
+    b = s.all_marked->data();
+    e = b + s.all_marked->size();
+  }
+  for (; b != e; ++b)
+    if (Dot3(n, s.layout->centres[*b].data()) >= s.cos_radius[*b])
+      return true;
+  return false;
 }
 
 double Cost(const double* p, SearchContext& s)
@@ -110,7 +123,7 @@ double Cost(const double* p, SearchContext& s)
     {
       if (turn < s.cos_alpha)
         return 2;
-      if (f.near_marked && MarkedBinOf(n, s) >= 0)
+      if (f.near_begin != f.near_end && InMarkedBin(n, f, s))
         return 2;
       continue;
     }
@@ -402,7 +415,13 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
   const std::vector<int> bin0 = AssignToBins(n0.normal, L.centres, L.radii);
   SearchContext s;
   s.layout = &L;
-  s.marked_of_bin = &marked;
+  std::vector<std::uint16_t> allMarked;
+  if (nb >= kAllMarked)
+    throw std::invalid_argument("at most 65534 candidate bins");
+  for (std::size_t b = 0; b < nb; ++b)
+    if (marked[b] >= 0)
+      allMarked.push_back(static_cast<std::uint16_t>(b));
+  s.all_marked = &allMarked;
   s.options = &o;
   const double scale = o.scale_constraints ? o.delta_max / 0.3 : 1.0;
   const double alpha = std::min(o.alpha_deg * scale, 89.0) * kDeg;
@@ -416,9 +435,28 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
   // Per face: marked bit, original 2D point, whether it may enter a marked bin.
   std::vector<int> face_bit(nf, -1);
   std::vector<std::array<double, 2>> p0(nf, { 0.0, 0.0 });
-  std::vector<unsigned char> near(nf, 0);
+  // Per unmarked face, the marked bins it could enter: those within the
+  // bin's radius plus alpha of its normal (a normal turned by at most
+  // alpha). The face is "near" by that test in acos; its list keeps every
+  // bin within a margin more, so that rounding cannot leave out a bin the
+  // turned normal may reach. Dot products decide clear cases, acos the
+  // rest. A list longer than kMaxList becomes the one entry kAllMarked,
+  // which bounds the memory whatever alpha.
+  constexpr double kMargin = 1e-6;
+  constexpr std::size_t kMaxList = 8;
+  std::vector<std::uint32_t> nearStart(nf + 1, 0);
+  std::vector<std::uint16_t> nearBins;
+  std::vector<double> cosIn(nb), cosOut(nb), cosList(nb);
+  for (std::size_t b = 0; b < nb; ++b)
+  {
+    const double R = L.radii[b] + alpha;
+    cosIn[b] = R - kMargin >= M_PI ? -2.0 : std::cos(R - kMargin);  // above: surely near
+    cosOut[b] = R + kMargin >= M_PI ? -2.0 : std::cos(R + kMargin); // at or below: surely not
+    cosList[b] = R + 2 * kMargin >= M_PI ? -2.0 : std::cos(R + 2 * kMargin);
+  }
   for (std::size_t f = 0; f < nf; ++f)
   {
+    nearStart[f + 1] = nearStart[f];
     const double* nn = &n0.normal[3 * f];
     if (bin0[f] >= 0 && marked[static_cast<std::size_t>(bin0[f])] >= 0)
     {
@@ -426,11 +464,28 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
       p0[f] = Map(nn, L, static_cast<std::size_t>(bin0[f]));
       continue;
     }
-    const double reach = alpha;
-    for (std::size_t b = 0; b < nb && !near[f]; ++b)
-      if (marked[b] >= 0 &&
-          std::acos(std::clamp(Dot3(nn, L.centres[b].data()), -1.0, 1.0)) < L.radii[b] + reach)
-        near[f] = 1;
+    bool isNear = false;
+    const auto first = nearBins.size();
+    for (std::size_t b = 0; b < nb; ++b)
+    {
+      if (marked[b] < 0)
+        continue;
+      const double d = Dot3(nn, L.centres[b].data());
+      if (d > cosList[b])
+        nearBins.push_back(static_cast<std::uint16_t>(b));
+      if (!isNear && d > cosOut[b])
+        isNear = d > cosIn[b] || std::acos(std::clamp(d, -1.0, 1.0)) < L.radii[b] + alpha;
+    }
+    if (!isNear)
+      nearBins.resize(first);
+    else if (nearBins.size() - first > kMaxList)
+    {
+      nearBins.resize(first);
+      nearBins.push_back(kAllMarked);
+    }
+    if (nearBins.size() > std::numeric_limits<std::uint32_t>::max())
+      throw std::length_error("too many faces near the marked bins");
+    nearStart[f + 1] = static_cast<std::uint32_t>(nearBins.size());
   }
   // Vertex -> incident faces.
   std::vector<std::size_t> start(nv + 1, 0);
@@ -505,7 +560,8 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
         t.x0 = p0[f][0];
         t.r0 = std::hypot(p0[f][0], p0[f][1]);
       }
-      t.near_marked = near[f] != 0;
+      t.near_begin = nearBins.data() + nearStart[f];
+      t.near_end = nearBins.data() + nearStart[f + 1];
       c.faces.push_back(t);
     }
     for (int ref = 0; ref < o.refinements; ++ref)

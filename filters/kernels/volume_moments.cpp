@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -116,25 +118,47 @@ namespace
 // non-manifold edge).
 std::vector<std::pair<Index, Index>> UnmatchedEdges(const TriMeshView& m, bool& duplicated)
 {
-  const std::uint64_t n = m.num_vertices;
-  std::vector<std::uint64_t> directed;
-  directed.reserve(3 * m.num_faces);
-  for (std::size_t f = 0; f < m.num_faces; ++f)
-    for (int k = 0; k < 3; ++k)
-    {
-      const auto a = static_cast<std::uint64_t>(m.tri[3 * f + k]);
-      const auto b = static_cast<std::uint64_t>(m.tri[3 * f + (k + 1) % 3]);
-      directed.push_back(a * n + b);
-    }
-  std::sort(directed.begin(), directed.end());
-  duplicated = std::adjacent_find(directed.begin(), directed.end()) != directed.end();
-  std::vector<std::pair<Index, Index>> out;
-  for (const std::uint64_t e : directed)
+  // The directed edges bucketed by their first vertex, each bucket sorted:
+  // linear in the faces (the buckets hold a vertex's few edges), and the
+  // edges come out in (a, b) order as a global sort would give them.
+  const std::size_t n = m.num_vertices, e = 3 * m.num_faces;
+  std::vector<std::size_t> start(n + 1, 0);
+  for (std::size_t k = 0; k < e; ++k)
   {
-    const std::uint64_t rev = (e % n) * n + e / n;
-    if (!std::binary_search(directed.begin(), directed.end(), rev))
-      out.push_back({ static_cast<Index>(e / n), static_cast<Index>(e % n) });
+    const Index a = m.tri[k];
+    if (a < 0 || static_cast<std::size_t>(a) >= n)
+      throw std::invalid_argument("a triangle refers to a vertex that does not exist");
+    ++start[static_cast<std::size_t>(a) + 1];
   }
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<Index> to(e);
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t f = 0; f < m.num_faces; ++f)
+      for (int k = 0; k < 3; ++k)
+      {
+        const auto a = static_cast<std::size_t>(m.tri[3 * f + k]);
+        to[fill[a]++] = m.tri[3 * f + (k + 1) % 3];
+      }
+  }
+  duplicated = false;
+  for (std::size_t a = 0; a < n; ++a)
+  {
+    const auto b = to.begin() + static_cast<std::ptrdiff_t>(start[a]);
+    const auto c = to.begin() + static_cast<std::ptrdiff_t>(start[a + 1]);
+    std::sort(b, c);
+    duplicated = duplicated || std::adjacent_find(b, c) != c;
+  }
+  std::vector<std::pair<Index, Index>> out;
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t k = start[a]; k < start[a + 1]; ++k)
+    {
+      const auto b = static_cast<std::size_t>(to[k]);
+      const auto first = to.begin() + static_cast<std::ptrdiff_t>(start[b]);
+      const auto last = to.begin() + static_cast<std::ptrdiff_t>(start[b + 1]);
+      if (!std::binary_search(first, last, static_cast<Index>(a)))
+        out.push_back({ static_cast<Index>(a), to[k] });
+    }
   return out;
 }
 } // namespace
