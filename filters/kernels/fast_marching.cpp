@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "fast_marching.h"
 
+#include "vec3.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -19,51 +21,22 @@ constexpr int kMaxUnfold = 16;
 constexpr unsigned char kMaxReopen = 4;
 constexpr double kSplitFromCos = 0.17; // about 80 degrees
 
-struct V3
-{
-  double x, y, z;
-};
-inline V3 At(const double* xyz, Index i)
-{
-  return { xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2] };
-}
-inline V3 Sub(V3 a, V3 b)
-{
-  return { a.x - b.x, a.y - b.y, a.z - b.z };
-}
-inline V3 Add(V3 a, V3 b)
-{
-  return { a.x + b.x, a.y + b.y, a.z + b.z };
-}
-inline V3 Mul(V3 a, double s)
-{
-  return { a.x * s, a.y * s, a.z * s };
-}
-inline double Dot(V3 a, V3 b)
-{
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-inline double Norm(V3 a)
-{
-  return std::sqrt(Dot(a, a));
-}
-
 // Planar wavefront update of C from P (dP) and Q (dQ), all in one plane.
 // Returns inf when the virtual source's ray to C does not cross PQ.
-double SolveTriangle(V3 c, V3 p, double dP, V3 q, double dQ, V3* direction)
+double SolveTriangle(Vec3 c, Vec3 p, double dP, Vec3 q, double dQ, Vec3* direction)
 {
-  const V3 e = Sub(q, p);
+  const Vec3 e = q - p;
   const double L = Norm(e);
   if (!(L > 0))
     return kInf;
-  const V3 ex = Mul(e, 1.0 / L);
-  const V3 cp = Sub(c, p);
+  const Vec3 ex = e * (1.0 / L);
+  const Vec3 cp = c - p;
   const double cx = Dot(cp, ex);
-  const V3 perp = Sub(cp, Mul(ex, cx));
+  const Vec3 perp = cp - ex * cx;
   const double cy = Norm(perp);
   if (!(cy > 0))
     return kInf;
-  const V3 ey = Mul(perp, 1.0 / cy);
+  const Vec3 ey = perp * (1.0 / cy);
   const double sx = (dP * dP - dQ * dQ + L * L) / (2 * L);
   const double sy2 = dP * dP - sx * sx;
   if (sy2 < 0)
@@ -75,7 +48,7 @@ double SolveTriangle(V3 c, V3 p, double dP, V3 q, double dQ, V3* direction)
   const double dx = cx - sx, dy = cy - sy;
   const double d = std::sqrt(dx * dx + dy * dy);
   if (direction)
-    *direction = Add(Mul(ex, dx / d), Mul(ey, dy / d));
+    *direction = (ex * (dx / d)) + (ey * (dy / d));
   return d;
 }
 
@@ -217,14 +190,14 @@ void FastMarching::SetGeometry(const double* xyz)
     }
     return -1;
   };
-  auto len = [&](Index a, Index b) { return Norm(Sub(At(X, a), At(X, b))); };
+  auto len = [&](Index a, Index b) { return Norm(At(X, a) - At(X, b)); };
 
   for (std::size_t f = 0; f < (split_obtuse_ ? nf : 0); ++f)
     for (int k = 0; k < 3; ++k)
     {
       const Index C = mesh_.tri[3 * f + k], A = mesh_.tri[3 * f + (k + 1) % 3],
                   B = mesh_.tri[3 * f + (k + 2) % 3];
-      const V3 ca = Sub(At(X, A), At(X, C)), cb = Sub(At(X, B), At(X, C));
+      const Vec3 ca = At(X, A) - At(X, C), cb = At(X, B) - At(X, C);
       // 2D frame: C at the origin, A on the x axis, B above.
       const double la = Norm(ca), lb = Norm(cb);
       if (!(la > 0 && lb > 0))
@@ -328,10 +301,10 @@ double FastMarching::EvaluateFaces(Index v,
   Relevant relevant,
   Fresh fresh) const
 {
-  const V3 p{ pos[0], pos[1], pos[2] };
+  const Vec3 p{ pos[0], pos[1], pos[2] };
   double best = kInf;
-  V3 bestDir{ 0, 0, 0 };
-  auto offer = [&](double d, V3 dir)
+  Vec3 bestDir{ 0, 0, 0 };
+  auto offer = [&](double d, Vec3 dir)
   {
     if (d < best)
     {
@@ -341,14 +314,14 @@ double FastMarching::EvaluateFaces(Index v,
   };
   auto edge = [&](Index a)
   {
-    const V3 e = Sub(p, At(xyz_, a));
+    const Vec3 e = p - At(xyz_, a);
     const double l = Norm(e);
     if constexpr (WithDirection)
-      offer(dist_[static_cast<std::size_t>(a)] + l, l > 0 ? Mul(e, 1.0 / l) : V3{ 0, 0, 0 });
+      offer(dist_[static_cast<std::size_t>(a)] + l, l > 0 ? e * (1.0 / l) : Vec3{ 0, 0, 0 });
     else
-      offer(dist_[static_cast<std::size_t>(a)] + l, V3{ 0, 0, 0 });
+      offer(dist_[static_cast<std::size_t>(a)] + l, Vec3{ 0, 0, 0 });
   };
-  V3* dirOut = nullptr;
+  Vec3* dirOut = nullptr;
   for (Index j = topo_->vf_start[static_cast<std::size_t>(v)];
        j < topo_->vf_start[static_cast<std::size_t>(v) + 1];
        ++j)
@@ -367,12 +340,12 @@ double FastMarching::EvaluateFaces(Index v,
       edge(A);
     if (okB && fresh(B))
       edge(B);
-    const V3 a = At(xyz_, A), b = At(xyz_, B);
-    V3 dir{ 0, 0, 0 };
+    const Vec3 a = At(xyz_, A), b = At(xyz_, B);
+    Vec3 dir{ 0, 0, 0 };
     if constexpr (WithDirection)
       dirOut = &dir;
     // The angle at v as it is now: acute angles take the direct update.
-    if (sp < 0 || Dot(Sub(a, p), Sub(b, p)) >= 0)
+    if (sp < 0 || Dot(a - p, b - p) >= 0)
     {
       if (okA && okB)
       {
@@ -396,17 +369,17 @@ double FastMarching::EvaluateFaces(Index v,
       ready = accepted_[static_cast<std::size_t>(chain_vertex_[static_cast<std::size_t>(j2)])] != 0;
     if (!ready)
       continue;
-    const V3 ca = Sub(a, p), cb = Sub(b, p);
+    const Vec3 ca = a - p, cb = b - p;
     const double la = Norm(ca);
     if (!(la > 0))
       continue;
-    const V3 ex = Mul(ca, 1.0 / la);
+    const Vec3 ex = ca * (1.0 / la);
     const double bx = Dot(cb, ex);
-    const V3 bperp = Sub(cb, Mul(ex, bx));
+    const Vec3 bperp = cb - ex * bx;
     const double by = Norm(bperp);
     if (!(by > 0))
       continue;
-    const V3 ey = Mul(bperp, 1.0 / by);
+    const Vec3 ey = bperp * (1.0 / by);
     const P2 a2{ la, 0 }, b2{ bx, by };
     Index P = A, Q = B;
     P2 p2 = a2, q2 = b2, r2{ 0, 0 }, d2{ 0, 0 };
@@ -414,9 +387,8 @@ double FastMarching::EvaluateFaces(Index v,
     for (Index j2 = c0; j2 < c1 && ok; ++j2)
     {
       const Index x = chain_vertex_[static_cast<std::size_t>(j2)];
-      const V3 X3 = At(xyz_, x);
-      const P2 x2 =
-        UnfoldAcross(p2, q2, r2, Norm(Sub(X3, At(xyz_, P))), Norm(Sub(X3, At(xyz_, Q))), ok);
+      const Vec3 X3 = At(xyz_, x);
+      const P2 x2 = UnfoldAcross(p2, q2, r2, Norm(X3 - At(xyz_, P)), Norm(X3 - At(xyz_, Q)), ok);
       const char side = chain_side_[static_cast<std::size_t>(j2)];
       if (side == 0)
       {
@@ -435,7 +407,7 @@ double FastMarching::EvaluateFaces(Index v,
     }
     if (!ok || !(d2.x * a2.x + d2.y * a2.y > 0 && d2.x * b2.x + d2.y * b2.y > 0))
       continue; // D left the section: the direct and edge updates remain
-    const V3 d3 = Add(p, Add(Mul(ex, d2.x), Mul(ey, d2.y)));
+    const Vec3 d3 = p + (ex * d2.x + ey * d2.y);
     const double dD = dist_[static_cast<std::size_t>(D)];
     if (okA)
       offer(SolveTriangle(p, a, dist_[static_cast<std::size_t>(A)], d3, dD, dirOut), dir);
@@ -444,9 +416,9 @@ double FastMarching::EvaluateFaces(Index v,
   }
   if (WithDirection && direction)
   {
-    direction[0] = bestDir.x;
-    direction[1] = bestDir.y;
-    direction[2] = bestDir.z;
+    direction[0] = bestDir[0];
+    direction[1] = bestDir[1];
+    direction[2] = bestDir[2];
   }
   return best;
 }
@@ -479,17 +451,17 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
   heap_storage_.clear();
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap(
     std::greater<Item>(), std::move(heap_storage_));
-  const V3 s{ source.point[0], source.point[1], source.point[2] };
+  const Vec3 s{ source.point[0], source.point[1], source.point[2] };
   for (int k = 0; k < 3; ++k)
   {
     const Index v = mesh_.tri[3 * source.face + k];
-    const V3 e = Sub(At(xyz, v), s);
+    const Vec3 e = At(xyz, v) - s;
     const double d = Norm(e);
     if (d < dist_[static_cast<std::size_t>(v)])
     {
       dist_[static_cast<std::size_t>(v)] = d;
       if (visit && d > 0)
-        dir[static_cast<std::size_t>(v)] = { e.x / d, e.y / d, e.z / d };
+        dir[static_cast<std::size_t>(v)] = { e[0] / d, e[1] / d, e[2] / d };
       heap.push({ d, v });
     }
   }

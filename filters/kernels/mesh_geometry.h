@@ -3,13 +3,12 @@
 #pragma once
 
 #include "mesh_types.h"
+#include "vec3.h"
 
 #include <array>
 
 namespace meshmark
 {
-using Vec3 = std::array<double, 3>;
-
 /// Mean of the vertex positions.
 Vec3 VertexCentroid(const double* xyz, std::size_t n);
 /// Centre of mass of the surface (triangle centroids weighted by area).

@@ -19,10 +19,6 @@ Direction Normalised(Direction d)
   const double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   return { d[0] / l, d[1] / l, d[2] / l };
 }
-double Dot(const Direction& a, const Direction& b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
 } // namespace
 
 double AngleBetween(const Direction& a, const Direction& b)

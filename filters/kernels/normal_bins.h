@@ -6,6 +6,7 @@
 #pragma once
 
 #include "mesh_types.h"
+#include "vec3.h"
 
 #include <array>
 #include <cmath>
@@ -14,7 +15,7 @@
 
 namespace meshmark
 {
-using Direction = std::array<double, 3>;
+using Direction = Vec3;
 
 /// Angle between two unit directions (radians).
 double AngleBetween(const Direction& a, const Direction& b);
@@ -60,12 +61,10 @@ inline std::array<double, 2> BinMap2D(const Direction& n,
   const BinFrame& f,
   double radius)
 {
-  const auto dot = [](const Direction& a, const Direction& b)
-  { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
-  const double x = dot(n, f.u), y = dot(n, f.v);
+  const double x = Dot(n, f.u), y = Dot(n, f.v);
   const double t =
     std::sqrt(x * x + y * y); // not hypot: the embedding calls this millions of times
-  const double angle = std::atan2(t, dot(n, c));
+  const double angle = std::atan2(t, Dot(n, c));
   if (!(t > 0))
     return { 0, 0 };
   const double s = angle / radius / t;

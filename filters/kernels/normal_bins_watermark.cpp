@@ -23,11 +23,6 @@ namespace
 {
 constexpr double kDeg = M_PI / 180.0;
 
-double Dot3(const double* a, const double* b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 // Unit normal of (a, b, c); false for a degenerate triangle.
 bool UnitNormal(const double* a, const double* b, const double* c, double* n)
 {
@@ -102,7 +97,7 @@ bool InMarkedBin(const double* n, const FaceTerm& f, const SearchContext& s)
     e = b + s.all_marked->size();
   }
   for (; b != e; ++b)
-    if (Dot3(n, s.layout->centres[*b].data()) >= s.cos_radius[*b])
+    if (Dot(n, s.layout->centres[*b].data()) >= s.cos_radius[*b])
       return true;
   return false;
 }
@@ -118,7 +113,7 @@ double Cost(const double* p, SearchContext& s)
     double n[3];
     if (!UnitNormal(p, f.q1, f.q2, n))
       return 2;
-    const double turn = Dot3(n, f.original);
+    const double turn = Dot(n, f.original);
     if (f.bin < 0)
     {
       if (turn < s.cos_alpha)
@@ -128,7 +123,7 @@ double Cost(const double* p, SearchContext& s)
       continue;
     }
     const auto b = static_cast<std::size_t>(f.bin);
-    if (turn < s.cos_beta || Dot3(n, s.layout->centres[b].data()) < s.cos_radius[b])
+    if (turn < s.cos_beta || Dot(n, s.layout->centres[b].data()) < s.cos_radius[b])
       return 2;
     const auto q = Map(n, *s.layout, b);
     const double diff = f.sign * (q[0] - f.x0);
@@ -314,7 +309,7 @@ NormalBinLayout MakeNormalBinLayout(const TriMeshView& m,
   {
     for (const Index g : neighbours[f])
       face_rough[f] += std::acos(
-        std::clamp(Dot3(&n.normal[3 * f], &n.normal[3 * static_cast<std::size_t>(g)]), -1.0, 1.0));
+        std::clamp(Dot(&n.normal[3 * f], &n.normal[3 * static_cast<std::size_t>(g)]), -1.0, 1.0));
     if (!neighbours[f].empty())
       face_rough[f] /= static_cast<double>(neighbours[f].size());
   }
@@ -470,7 +465,7 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
     {
       if (marked[b] < 0)
         continue;
-      const double d = Dot3(nn, L.centres[b].data());
+      const double d = Dot(nn, L.centres[b].data());
       if (d > cosList[b])
         nearBins.push_back(static_cast<std::uint16_t>(b));
       if (!isNear && d > cosOut[b])

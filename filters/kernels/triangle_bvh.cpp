@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "triangle_bvh.h"
 
+#include "vec3.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,15 +11,6 @@ namespace meshmark
 {
 namespace
 {
-inline double Dot(const double* u, const double* v)
-{
-  return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-}
-inline double Dist2(const double* u, const double* v)
-{
-  const double d[3] = { u[0] - v[0], u[1] - v[1], u[2] - v[2] };
-  return Dot(d, d);
-}
 // Squared distance from p to an axis-aligned box (0 inside).
 inline double BoxDist2(const double* p, const double* lo, const double* hi)
 {
