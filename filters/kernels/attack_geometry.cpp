@@ -2,7 +2,7 @@
 #include "attack_geometry.h"
 
 #include "keyed_prf.h"
-#include "mesh_adjacency.h"
+#include "mesh_topology.h"
 
 #include <algorithm>
 #include <cmath>

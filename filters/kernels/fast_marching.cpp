@@ -95,65 +95,8 @@ FastMarching::FastMarching(const TriMeshView& mesh, bool split_obtuse)
     throw InputError("fast marching: too many triangles");
   auto shared = std::make_shared<Topology>();
   Topology& topo = *shared;
-  topo.vf_start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < 3 * nf; ++i)
-    ++topo.vf_start[static_cast<std::size_t>(mesh.tri[i]) + 1];
-  for (std::size_t i = 0; i < n; ++i)
-    topo.vf_start[i + 1] += topo.vf_start[i];
-  topo.vf.resize(3 * nf);
-  std::vector<Index> fill(topo.vf_start.begin(), topo.vf_start.end() - 1);
-  // Each vertex's corners: 3 f + k with k the first corner of face f at
-  // that vertex.
-  for (std::size_t f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k)
-    {
-      const Index v = mesh.tri[3 * f + k];
-      int first = 0;
-      while (mesh.tri[3 * f + first] != v)
-        ++first;
-      topo.vf[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] =
-        static_cast<std::uint32_t>(3 * f + static_cast<std::size_t>(first));
-    }
-  // Face across each face edge (e: corners e, e+1); -1 on a boundary or
-  // a non-manifold edge. The face edges are grouped by their smaller
-  // vertex (a counting sort), then matched within each group by the larger.
-  std::vector<Index> start(n + 1, 0);
-  for (std::size_t c = 0; c < 3 * nf; ++c)
-  {
-    const Index a = mesh.tri[c], b = mesh.tri[c - c % 3 + (c + 1) % 3];
-    ++start[static_cast<std::size_t>(std::min(a, b)) + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    start[i + 1] += start[i];
-  std::vector<std::pair<Index, Index>> byLow(3 * nf); // (larger vertex, face edge)
-  fill.assign(start.begin(), start.end() - 1);
-  for (std::size_t c = 0; c < 3 * nf; ++c)
-  {
-    const Index a = mesh.tri[c], b = mesh.tri[c - c % 3 + (c + 1) % 3];
-    byLow[static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(a, b))]++)] = {
-      std::max(a, b), static_cast<Index>(c)
-    };
-  }
-  topo.face_adj.assign(3 * nf, -1);
-  for (std::size_t u = 0; u < n; ++u)
-  {
-    const auto first = byLow.begin() + start[u], last = byLow.begin() + start[u + 1];
-    std::sort(first, last);
-    for (auto i = first; i != last;)
-    {
-      auto j = i;
-      while (j != last && j->first == i->first)
-        ++j;
-      if (j - i == 2)
-      {
-        topo.face_adj[static_cast<std::size_t>(i->second)] =
-          static_cast<std::int32_t>((i + 1)->second / 3);
-        topo.face_adj[static_cast<std::size_t>((i + 1)->second)] =
-          static_cast<std::int32_t>(i->second / 3);
-      }
-      i = j;
-    }
-  }
+  topo.corners = BuildVertexCorners(mesh);
+  topo.face_adj = BuildFaceAcross(mesh);
   topo_ = std::move(shared);
   SetGeometry(mesh.xyz);
 }
@@ -322,12 +265,12 @@ double FastMarching::EvaluateFaces(Index v,
       offer(dist_[static_cast<std::size_t>(a)] + l, Vec3{ 0, 0, 0 });
   };
   Vec3* dirOut = nullptr;
-  for (Index j = topo_->vf_start[static_cast<std::size_t>(v)];
-       j < topo_->vf_start[static_cast<std::size_t>(v) + 1];
+  for (Index j = topo_->corners.start[static_cast<std::size_t>(v)];
+       j < topo_->corners.start[static_cast<std::size_t>(v) + 1];
        ++j)
   {
-    const Index f = topo_->vf[static_cast<std::size_t>(j)] / 3;
-    const int k = static_cast<int>(topo_->vf[static_cast<std::size_t>(j)] % 3);
+    const Index f = topo_->corners.corner[static_cast<std::size_t>(j)] / 3;
+    const int k = static_cast<int>(topo_->corners.corner[static_cast<std::size_t>(j)] % 3);
     const Index A = mesh_.tri[3 * f + (k + 1) % 3], B = mesh_.tri[3 * f + (k + 2) % 3];
     const int sp = split_of_corner_[static_cast<std::size_t>(3 * f + k)];
     if (!relevant(A, B, sp))
@@ -540,9 +483,9 @@ std::vector<double> FastMarching::March(const SurfacePoint& source,
     changed[vi] = ++clock;
     if (visit)
       dist_[vi] = visit(Front{ v, d, dir[vi], reopened[vi] > 0 });
-    for (Index j = topo_->vf_start[vi]; j < topo_->vf_start[vi + 1]; ++j)
+    for (Index j = topo_->corners.start[vi]; j < topo_->corners.start[vi + 1]; ++j)
     {
-      const Index f = topo_->vf[static_cast<std::size_t>(j)] / 3;
+      const Index f = topo_->corners.corner[static_cast<std::size_t>(j)] / 3;
       for (int k = 0; k < 3; ++k)
         relax(mesh_.tri[3 * f + k], v);
     }

@@ -20,6 +20,7 @@
 // over the final mesh gives.
 #pragma once
 
+#include "mesh_topology.h"
 #include "mesh_types.h"
 
 #include <array>
@@ -46,6 +47,10 @@ public:
   /// split_obtuse = false: every angle takes the direct update (with the
   /// crossing check and the edge updates), no unfolding.
   explicit FastMarching(const TriMeshView& mesh, bool split_obtuse = true);
+
+  /// The mesh's vertex-to-corner table (shared by copies of this object;
+  /// others may use it rather than build their own).
+  const VertexCorners& Corners() const { return topo_->corners; }
 
   /// New coordinates, same triangles: the obtuse splits are recomputed
   /// (the topology is kept). The array must outlive its use.
@@ -97,8 +102,8 @@ private:
   // marchings over the same triangles).
   struct Topology
   {
-    std::vector<Index> face_adj;     // face across each face edge
-    std::vector<Index> vf_start, vf; // per vertex its corners (3 face + k)
+    std::vector<Index> face_adj; // face across each face edge (BuildFaceAcross)
+    VertexCorners corners;       // per vertex its corners (3 face + k)
   };
   std::shared_ptr<const Topology> topo_;
   bool split_obtuse_ = true;

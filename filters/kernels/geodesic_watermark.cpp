@@ -243,35 +243,26 @@ struct Placement
 {
   const TriMeshView& mesh;
   const GeodesicOptions& o;
-  std::vector<Index> vf_start, vf; // vertex -> faces
-  std::vector<double> min_edge;    // shortest original edge at each vertex
-  TriangleBvh bvh;                 // the original surface
+  const VertexCorners& corners; // vertex -> corners (the marching's table)
+  std::vector<double> min_edge; // shortest original edge at each vertex
+  TriangleBvh bvh;              // the original surface
 
-  Placement(const TriMeshView& m, const GeodesicOptions& opt)
+  Placement(const TriMeshView& m, const VertexCorners& c, const GeodesicOptions& opt)
     : mesh(m)
     , o(opt)
+    , corners(c)
     , bvh(m)
   {
     const std::size_t n = m.num_vertices;
-    vf_start.assign(n + 1, 0);
     min_edge.assign(n, std::numeric_limits<double>::infinity());
     for (std::size_t f = 0; f < m.num_faces; ++f)
       for (int k = 0; k < 3; ++k)
       {
         const Index a = m.tri[3 * f + k], b = m.tri[3 * f + (k + 1) % 3];
-        ++vf_start[static_cast<std::size_t>(a) + 1];
         const double l = Dist(m.xyz + 3 * a, m.xyz + 3 * b);
         min_edge[static_cast<std::size_t>(a)] = std::min(min_edge[static_cast<std::size_t>(a)], l);
         min_edge[static_cast<std::size_t>(b)] = std::min(min_edge[static_cast<std::size_t>(b)], l);
       }
-    for (std::size_t i = 0; i < n; ++i)
-      vf_start[i + 1] += vf_start[i];
-    vf.resize(3 * m.num_faces);
-    std::vector<Index> fill(vf_start.begin(), vf_start.end() - 1);
-    for (std::size_t f = 0; f < m.num_faces; ++f)
-      for (int k = 0; k < 3; ++k)
-        vf[static_cast<std::size_t>(fill[static_cast<std::size_t>(m.tri[3 * f + k])]++)] =
-          static_cast<Index>(f);
   }
 
   // Closest point to q on the original surface (q near vertex v: its
@@ -279,8 +270,19 @@ struct Placement
   void Project(Index v, const double* q, double* out) const
   {
     const auto vi = static_cast<std::size_t>(v);
-    const ClosestHit h = bvh.Closest(
-      q, vf.data() + vf_start[vi], static_cast<std::size_t>(vf_start[vi + 1] - vf_start[vi]));
+    const Index b = corners.Begin(vi), e = corners.End(vi);
+    constexpr Index kLocal = 32;
+    Index local[kLocal];
+    std::vector<Index> many;
+    Index* faces = local;
+    if (e - b > kLocal)
+    {
+      many.resize(static_cast<std::size_t>(e - b));
+      faces = many.data();
+    }
+    for (Index j = b; j < e; ++j)
+      faces[j - b] = corners.FaceAt(j);
+    const ClosestHit h = bvh.Closest(q, faces, static_cast<std::size_t>(e - b));
     std::copy(h.point.begin(), h.point.end(), out);
   }
 
@@ -288,11 +290,11 @@ struct Placement
   // with v at p and the neighbours where they are now.
   bool NoFlip(Index v, const double* p, const std::vector<double>& cur) const
   {
-    for (Index j = vf_start[static_cast<std::size_t>(v)];
-         j < vf_start[static_cast<std::size_t>(v) + 1];
+    for (Index j = corners.Begin(static_cast<std::size_t>(v));
+         j < corners.End(static_cast<std::size_t>(v));
          ++j)
     {
-      const Index* t = mesh.tri + 3 * vf[static_cast<std::size_t>(j)];
+      const Index* t = mesh.tri + 3 * corners.FaceAt(j);
       const double* now[3];
       for (int k = 0; k < 3; ++k)
         now[k] = t[k] == v ? p : cur.data() + 3 * t[k];
@@ -405,7 +407,7 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
       RunBoth(
         o.parallel,
         [&] { d0 = fm0.Distances(source); },
-        [&] { placement = std::make_unique<const Placement>(mesh, o); });
+        [&] { placement = std::make_unique<const Placement>(mesh, fm0.Corners(), o); });
     else
       d0 = fm0.Distances(source);
     const Placement& place = *placement;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "msdm2.h"
 
-#include "mesh_adjacency.h"
+#include "mesh_topology.h"
 
 #include <Eigen/Dense>
 

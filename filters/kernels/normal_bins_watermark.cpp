@@ -4,8 +4,8 @@
 #include "MeshMarkArrayNames.h"
 
 #include "keyed_prf.h"
-#include "mesh_adjacency.h"
 #include "mesh_geometry.h"
+#include "mesh_topology.h"
 
 #include <nlopt.h>
 
@@ -166,19 +166,6 @@ nlopt_algorithm ToNlopt(SimplexAlgorithm a)
   }
 }
 
-double MeanEdgeLength(const TriMeshView& m)
-{
-  double s = 0;
-  for (std::size_t f = 0; f < m.num_faces; ++f)
-    for (int k = 0; k < 3; ++k)
-    {
-      const double* a = m.xyz + 3 * m.tri[3 * f + k];
-      const double* b = m.xyz + 3 * m.tri[3 * f + (k + 1) % 3];
-      s += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                     (a[2] - b[2]) * (a[2] - b[2]));
-    }
-  return m.num_faces ? s / static_cast<double>(3 * m.num_faces) : 0.0;
-}
 } // namespace
 
 namespace
@@ -483,21 +470,14 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
     nearStart[f + 1] = static_cast<std::uint32_t>(nearBins.size());
   }
   // Vertex -> incident faces.
-  std::vector<std::size_t> start(nv + 1, 0);
-  for (std::size_t k = 0; k < 3 * nf; ++k)
-    ++start[static_cast<std::size_t>(m.tri[k]) + 1];
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::size_t> inc(3 * nf), fill(start.begin(), start.end() - 1);
-  for (std::size_t f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k)
-      inc[fill[static_cast<std::size_t>(m.tri[3 * f + k])]++] = f;
+  const VertexCorners vc = BuildVertexCorners(m);
   r.vertex_bin.assign(nv, -1);
   std::vector<std::size_t> work;
   for (std::size_t v = 0; v < nv; ++v)
-    for (std::size_t k = start[v]; k < start[v + 1]; ++k)
-      if (face_bit[inc[k]] >= 0)
+    for (Index k = vc.Begin(v); k < vc.End(v); ++k)
+      if (face_bit[static_cast<std::size_t>(vc.FaceAt(k))] >= 0)
       {
-        r.vertex_bin[v] = bin0[inc[k]];
+        r.vertex_bin[v] = bin0[static_cast<std::size_t>(vc.FaceAt(k))];
         work.push_back(v);
         break;
       }
@@ -538,9 +518,9 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
     double* P = &r.xyz[3 * v];
     // The faces around P, with the other corners in cyclic order after P.
     c.faces.clear();
-    for (std::size_t k = start[v]; k < start[v + 1]; ++k)
+    for (Index k = vc.Begin(v); k < vc.End(v); ++k)
     {
-      const std::size_t f = inc[k];
+      const auto f = static_cast<std::size_t>(vc.FaceAt(k));
       int at = 0;
       while (static_cast<std::size_t>(m.tri[3 * f + at]) != v)
         ++at;

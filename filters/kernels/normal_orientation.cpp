@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "normal_orientation.h"
 
-#include "mesh_adjacency.h"
 #include "mesh_geometry.h"
+#include "mesh_topology.h"
 
 #include <algorithm>
 #include <cmath>
