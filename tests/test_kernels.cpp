@@ -789,6 +789,26 @@ TEST(SoftAgreement, BitsReadAsZeroDoNotDilute)
   EXPECT_GT(p, 1e-11);
 }
 
+namespace
+{
+// nf triangles of three distinct vertices each over nv vertices, drawn at
+// random: boundaries, non-manifold and repeated edges, both orientations.
+std::vector<Index> RandomTriangles(std::mt19937& rng, std::size_t nv, std::size_t nf)
+{
+  std::vector<Index> tri;
+  for (std::size_t f = 0; f < nf; ++f)
+  {
+    Index a = rng() % nv, b = rng() % nv, c = rng() % nv;
+    while (b == a)
+      b = rng() % nv;
+    while (c == a || c == b)
+      c = rng() % nv;
+    tri.insert(tri.end(), { a, b, c });
+  }
+  return tri;
+}
+} // namespace
+
 TEST(MomentTopology, OpenEdgesMatchADirectCount)
 {
   // Random triangles over few vertices: open edges, repeated directed
@@ -797,16 +817,7 @@ TEST(MomentTopology, OpenEdgesMatchADirectCount)
   for (int round = 0; round < 50; ++round)
   {
     const std::size_t nv = 4 + rng() % 12, nf = 1 + rng() % 30;
-    std::vector<Index> tri;
-    for (std::size_t f = 0; f < nf; ++f)
-    {
-      Index a = rng() % nv, b = rng() % nv, c = rng() % nv;
-      while (b == a)
-        b = rng() % nv;
-      while (c == a || c == b)
-        c = rng() % nv;
-      tri.insert(tri.end(), { a, b, c });
-    }
+    const std::vector<Index> tri = RandomTriangles(rng, nv, nf);
     const std::vector<double> xyz(3 * nv, 0.0);
     const TriMeshView m{ xyz.data(), nv, tri.data(), nf };
     std::map<std::pair<Index, Index>, int> count;
@@ -839,16 +850,7 @@ TEST(MeshTopology, TablesMatchADirectCount)
   for (int round = 0; round < 50; ++round)
   {
     const std::size_t nv = 4 + rng() % 10, nf = 1 + rng() % 25;
-    std::vector<Index> tri;
-    for (std::size_t f = 0; f < nf; ++f)
-    {
-      Index a = rng() % nv, b = rng() % nv, c = rng() % nv;
-      while (b == a)
-        b = rng() % nv;
-      while (c == a || c == b)
-        c = rng() % nv;
-      tri.insert(tri.end(), { a, b, c });
-    }
+    const std::vector<Index> tri = RandomTriangles(rng, nv, nf);
     std::vector<double> xyz(3 * nv);
     for (auto& x : xyz)
       x = static_cast<double>(rng() % 1000) / 100.0;
