@@ -38,12 +38,8 @@ int vtkMeshMarkAttack::RequestData(vtkInformation*,
   vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh mesh;
-  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
-  if (!why.empty())
-  {
-    vtkErrorMacro(<< why);
+  if (!meshmark::InputTriangles(this, input, mesh))
     return 0;
-  }
   // A level series: this step's level (and seed) for this run only.
   double lo = 0, hi = 0;
   double* level = this->LevelMember(lo, hi);

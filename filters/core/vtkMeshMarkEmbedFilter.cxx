@@ -42,12 +42,8 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
   vtkPolyData* diag = vtkPolyData::GetData(outVec, 1);
   this->FailureKind = 0;
   meshmark::TriMesh mesh;
-  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
-  if (!why.empty())
-  {
-    vtkErrorMacro(<< why);
+  if (!meshmark::InputTriangles(this, input, mesh))
     return 0;
-  }
   EmbedOutput res;
   this->UnreachedBits = 0;
   try

@@ -47,12 +47,8 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   this->AgreeingBits = 0;
   this->FailureKind = 0;
   meshmark::TriMesh mesh;
-  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
-  if (!why.empty())
-  {
-    vtkErrorMacro(<< why);
+  if (!meshmark::InputTriangles(this, input, mesh))
     return 0;
-  }
   ExtractOutput res;
   meshmark::ExtractedPayload p;
   meshmark::PayloadComparison cmp;

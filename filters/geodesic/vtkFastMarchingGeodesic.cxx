@@ -60,12 +60,8 @@ int vtkFastMarchingGeodesic::RequestData(vtkInformation*,
   vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh mesh;
-  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
-  if (!why.empty())
-  {
-    vtkErrorMacro(<< why);
+  if (!meshmark::InputTriangles(this, input, mesh))
     return 0;
-  }
   meshmark::SurfacePoint src;
   src.face = this->SourceFace;
   for (int k = 0; k < 3; ++k)

@@ -52,12 +52,8 @@ int vtkGeodesicSource::RequestData(vtkInformation*,
   vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh mesh;
-  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
-  if (!why.empty())
-  {
-    vtkErrorMacro(<< why);
+  if (!meshmark::InputTriangles(this, input, mesh))
     return 0;
-  }
   meshmark::SourceSearch s;
   try
   {

@@ -46,12 +46,8 @@ int vtkGeodesicStrips::RequestData(vtkInformation*,
   for (vtkIdType i = 0; i < dist->GetNumberOfTuples(); ++i)
     d[static_cast<std::size_t>(i)] = dist->GetComponent(i, 0);
   meshmark::TriMesh mesh;
-  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
-  if (!why.empty())
-  {
-    vtkErrorMacro(<< why);
+  if (!meshmark::InputTriangles(this, input, mesh))
     return 0;
-  }
   const meshmark::TriMeshView view = mesh.view();
   const auto s = meshmark::BuildGeodesicStrips(
     d, static_cast<std::size_t>(this->NumberOfStrips), this->Trim, &view);

@@ -63,12 +63,8 @@ int vtkMomentAlignment::RequestData(vtkInformation*,
     return 1;
   }
   meshmark::TriMesh mesh;
-  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
-  if (!why.empty())
-  {
-    vtkErrorMacro(<< why);
+  if (!meshmark::InputTriangles(this, input, mesh))
     return 0;
-  }
   meshmark::MomentFrame f;
   try
   {

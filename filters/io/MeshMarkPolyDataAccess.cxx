@@ -7,12 +7,23 @@
 #include "vtkIdTypeArray.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
+#include "vtkObject.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSetGet.h"
 
 namespace meshmark
 {
+bool InputTriangles(vtkObject* filter, vtkPolyData* input, TriMesh& mesh)
+{
+  const std::string why = TrianglesFromPolyData(input, mesh);
+  if (why.empty())
+    return true;
+  vtkErrorWithObjectMacro(filter, << why);
+  return false;
+}
+
 std::string TrianglesFromPolyData(vtkPolyData* pd, TriMesh& mesh)
 {
   if (!pd || pd->GetNumberOfPoints() == 0)

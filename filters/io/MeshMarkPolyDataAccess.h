@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+class vtkObject;
 class vtkPolyData;
 
 namespace meshmark
@@ -19,6 +20,11 @@ namespace meshmark
 /// Copies points and triangles out of pd. Returns "" or why it cannot
 /// (no points, or cells that are not triangles: run the sanitize stage).
 MESHMARKIO_EXPORT std::string TrianglesFromPolyData(vtkPolyData* pd, TriMesh& mesh);
+
+/// The mesh-access step of a filter's RequestData: TrianglesFromPolyData
+/// of its input; when that fails, reports why as the filter's error (as
+/// vtkErrorMacro in the filter would) and returns false.
+MESHMARKIO_EXPORT bool InputTriangles(vtkObject* filter, vtkPolyData* input, TriMesh& mesh);
 
 /// out = structure, point/cell/field data of in, with points set to xyz
 /// (kept in the input's point precision).

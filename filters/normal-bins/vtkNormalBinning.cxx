@@ -66,12 +66,8 @@ int vtkNormalBinning::RequestData(vtkInformation*,
   vtkPolyData* output = vtkPolyData::GetData(outVec, 0);
   vtkPolyData* histogram = vtkPolyData::GetData(outVec, 1);
   meshmark::TriMesh mesh;
-  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
-  if (!why.empty())
-  {
-    vtkErrorMacro(<< why);
+  if (!meshmark::InputTriangles(this, input, mesh))
     return 0;
-  }
   std::vector<meshmark::Direction> centres;
   std::vector<std::size_t> selected;
   try

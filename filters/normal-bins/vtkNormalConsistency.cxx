@@ -36,12 +36,8 @@ int vtkNormalConsistency::RequestData(vtkInformation*,
   vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh mesh;
-  const std::string why = meshmark::TrianglesFromPolyData(input, mesh);
-  if (!why.empty())
-  {
-    vtkErrorMacro(<< why);
+  if (!meshmark::InputTriangles(this, input, mesh))
     return 0;
-  }
   const meshmark::OrientationResult r = this->Rule == CONNECTIVITY
                                           ? meshmark::OrientByConnectivity(mesh.view())
                                           : meshmark::OrientFromCentre(mesh.view());
