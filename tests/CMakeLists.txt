@@ -10,29 +10,38 @@ set(test_env
   MESHMARK_SOURCE_DATA=${CMAKE_SOURCE_DIR}/data
   MESHMARK=$<TARGET_FILE:meshmark>)
 
+# The tests' shared helpers, each compiled once.
+add_library(meshmark_test_support STATIC test_support.cpp)
+target_include_directories(meshmark_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshmark_test_support PUBLIC meshmark_kernels MeshMark::IO MeshMark::Core
+  VTK::CommonCore VTK::CommonDataModel GTest::gtest)
+add_library(meshmark_test_attack_helper STATIC test_attack_helper.cpp)
+target_link_libraries(meshmark_test_attack_helper PUBLIC meshmark_test_support meshmark_evaluation
+  meshmark_pipelines VTK::CommonExecutionModel)
+
 add_executable(test_kernels test_kernels.cpp)
 target_link_libraries(test_kernels PRIVATE meshmark_kernels ZLIB::ZLIB GTest::gtest_main)
 gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60)
 
 # MeshMark's own file parsers against VTK's readers (the reference here only).
-add_executable(test_readers test_readers.cpp test_support.cpp)
-target_link_libraries(test_readers PRIVATE meshmark_kernels MeshMark::IO MeshMark::Core
+add_executable(test_readers test_readers.cpp)
+target_link_libraries(test_readers PRIVATE meshmark_test_support meshmark_kernels MeshMark::IO MeshMark::Core
   VTK::CommonCore VTK::CommonDataModel VTK::IOPLY VTK::IOLegacy VTK::IOGeometry VTK::IOXML GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_readers MODULES MeshMark::IO MeshMark::Core
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 gtest_discover_tests(test_readers DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
-add_executable(test_filters test_cho.cpp test_support.cpp)
-target_link_libraries(test_filters PRIVATE meshmark_kernels MeshMark::IO MeshMark::Core
+add_executable(test_filters test_cho.cpp)
+target_link_libraries(test_filters PRIVATE meshmark_test_support meshmark_kernels MeshMark::IO MeshMark::Core
   MeshMark::Attacks VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_filters MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 gtest_discover_tests(test_filters DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
-add_executable(test_attacks_metrics test_attacks_metrics.cpp test_support.cpp)
-target_link_libraries(test_attacks_metrics PRIVATE meshmark_kernels meshmark_cgal MeshMark::IO
+add_executable(test_attacks_metrics test_attacks_metrics.cpp)
+target_link_libraries(test_attacks_metrics PRIVATE meshmark_test_support meshmark_kernels meshmark_cgal MeshMark::IO
   MeshMark::Core MeshMark::Attacks MeshMark::Metrics VTK::CommonCore VTK::CommonDataModel
   GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_attacks_metrics MODULES MeshMark::IO MeshMark::Core
@@ -51,8 +60,8 @@ foreach(c ${cli_cases})
     TIMEOUT 300)
 endforeach()
 
-add_executable(test_geodesic test_geodesic.cpp test_support.cpp test_attack_helper.cpp)
-target_link_libraries(test_geodesic PRIVATE meshmark_kernels meshmark_cgal_geodesics meshmark_cli
+add_executable(test_geodesic test_geodesic.cpp)
+target_link_libraries(test_geodesic PRIVATE meshmark_test_attack_helper meshmark_kernels meshmark_cgal_geodesics meshmark_cli
   MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Geodesic MeshMark::Metrics
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersModeling GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_geodesic MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
@@ -61,16 +70,16 @@ vtk_module_autoinit(TARGETS test_geodesic MODULES MeshMark::IO MeshMark::Core Me
 gtest_discover_tests(test_geodesic DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
-add_executable(test_normal_bins_stages test_normal_bins_stages.cpp test_support.cpp)
-target_link_libraries(test_normal_bins_stages PRIVATE meshmark_kernels MeshMark::IO MeshMark::Core
+add_executable(test_normal_bins_stages test_normal_bins_stages.cpp)
+target_link_libraries(test_normal_bins_stages PRIVATE meshmark_test_support meshmark_kernels MeshMark::IO MeshMark::Core
   MeshMark::NormalBins VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_normal_bins_stages MODULES MeshMark::IO MeshMark::Core MeshMark::NormalBins
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 gtest_discover_tests(test_normal_bins_stages DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
-add_executable(test_normal_bins_method test_normal_bins_method.cpp test_support.cpp test_attack_helper.cpp)
-target_link_libraries(test_normal_bins_method PRIVATE nlohmann_json::nlohmann_json meshmark_kernels meshmark_cli
+add_executable(test_normal_bins_method test_normal_bins_method.cpp)
+target_link_libraries(test_normal_bins_method PRIVATE meshmark_test_attack_helper nlohmann_json::nlohmann_json meshmark_kernels meshmark_cli
   MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::NormalBins MeshMark::Metrics
   VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_normal_bins_method MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
@@ -78,8 +87,8 @@ vtk_module_autoinit(TARGETS test_normal_bins_method MODULES MeshMark::IO MeshMar
 gtest_discover_tests(test_normal_bins_method DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
-add_executable(test_descriptions test_descriptions.cpp test_support.cpp)
-target_link_libraries(test_descriptions PRIVATE meshmark_kernels meshmark_pipelines MeshMark::IO
+add_executable(test_descriptions test_descriptions.cpp)
+target_link_libraries(test_descriptions PRIVATE meshmark_test_support meshmark_kernels meshmark_pipelines MeshMark::IO
   MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_descriptions MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks

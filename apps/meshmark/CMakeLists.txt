@@ -1,4 +1,4 @@
-add_library(meshmark_cli STATIC cli_support.cpp bench.cpp paraview_xml.cpp render.cpp batch_cli.cpp
+add_library(meshmark_cli STATIC cli_support.cpp commands.cpp bench.cpp paraview_xml.cpp render.cpp batch_cli.cpp
   batch_mpi.cpp)
 target_include_directories(meshmark_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_cli PUBLIC meshmark_batch meshmark_evaluation meshmark_kernels meshmark_pipelines

@@ -12,7 +12,7 @@ set_target_properties(meshmark_kernels PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # CGAL is a heavy header library: one translation unit, its own library.
 find_package(CGAL REQUIRED)
-add_library(meshmark_cgal STATIC cgal_mesh_ops.cpp)
+add_library(meshmark_cgal STATIC cgal_mesh_ops.cpp cgal_simplify.cpp cgal_remesh.cpp)
 target_link_libraries(meshmark_cgal PUBLIC meshmark_kernels PRIVATE CGAL::CGAL)
 set_target_properties(meshmark_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
