@@ -70,6 +70,13 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 
 add_subdirectory(filters/kernels)
 
+# The VTK modules as static (default) or shared libraries; the ParaView
+# plugin's own build makes them shared. An installed shared build finds its
+# libraries next to the command.
+option(BUILD_SHARED_LIBS "Build MeshMark's VTK modules as shared libraries" OFF)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set(MESHMARK_CMAKE_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/MeshMark)
+
 include(MeshMarkModules)
 vtk_module_scan(
   MODULE_FILES ${MESHMARK_MODULE_FILES}
@@ -78,12 +85,33 @@ vtk_module_scan(
   ENABLE_TESTS OFF)
 vtk_module_build(
   MODULES ${meshmark_modules}
-  ARCHIVE_DESTINATION lib
-  HEADERS_DESTINATION include/meshmark
-  LIBRARY_DESTINATION lib
-  RUNTIME_DESTINATION bin
-  CMAKE_DESTINATION lib/cmake/meshmark
-  LICENSE_DESTINATION share/licenses/meshmark)
+  INSTALL_EXPORT MeshMark
+  ARCHIVE_DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  HEADERS_DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/meshmark
+  LIBRARY_DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME_DESTINATION ${CMAKE_INSTALL_BINDIR}
+  CMAKE_DESTINATION ${MESHMARK_CMAKE_DESTINATION}
+  LICENSE_DESTINATION ${CMAKE_INSTALL_DATADIR}/licenses/meshmark)
+
+# The installed package: find_package(MeshMark) gives MeshMark::IO, Core,
+# Attacks, Metrics, Geodesic and NormalBins (cmake/MeshMarkConfig.cmake.in).
+# The kernels are exported too, without their headers (no installed header
+# speaks their types): a static module needs them at link time.
+install(TARGETS meshmark_kernels meshmark_cgal EXPORT MeshMarkKernels
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT MeshMarkKernels NAMESPACE MeshMark:: FILE MeshMarkKernels-targets.cmake
+  DESTINATION ${MESHMARK_CMAKE_DESTINATION})
+export(EXPORT MeshMarkKernels NAMESPACE MeshMark::
+  FILE ${CMAKE_BINARY_DIR}/${MESHMARK_CMAKE_DESTINATION}/MeshMarkKernels-targets.cmake)
+include(CMakePackageConfigHelpers)
+configure_file(cmake/MeshMarkConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/MeshMarkConfig.cmake @ONLY)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/MeshMarkConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/MeshMarkConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/MeshMarkConfigVersion.cmake
+  DESTINATION ${MESHMARK_CMAKE_DESTINATION})
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/licenses/meshmark)
 
 add_subdirectory(pipelines)
 add_subdirectory(evaluation)

@@ -120,3 +120,10 @@ set_tests_properties(paraview.views PROPERTIES FIXTURES_REQUIRED meshes TIMEOUT 
   PASS_REGULAR_EXPRESSION "PASS" RESOURCE_LOCK xvfb)
 # Virtual X servers started at once may race for a display: one at a time.
 set_tests_properties(cli.render PROPERTIES RESOURCE_LOCK xvfb)
+
+# The installable package, used by a project of its own (find_package).
+add_test(NAME install.consumer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${CMAKE_BINARY_DIR}
+    ${MESHMARK_DATA_DIR}/bunny00.off)
+set_tests_properties(install.consumer PROPERTIES FIXTURES_REQUIRED meshes TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "PASS: find_package")

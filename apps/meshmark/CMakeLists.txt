@@ -25,5 +25,6 @@ vtk_module_autoinit(TARGETS meshmark MODULES ${MESHMARK_VTK_MODULES}
   VTK::CommonCore VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy VTK::RenderingOpenGL2
   VTK::RenderingFreeType)
 set_target_properties(meshmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+install(TARGETS meshmark RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # render.cpp makes the render window: the OpenGL and font factories there.
 vtk_module_autoinit(TARGETS meshmark_cli MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType)

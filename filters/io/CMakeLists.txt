@@ -2,7 +2,8 @@
 meshmark_module_classes(classes)
 vtk_module_add_module(MeshMark::IO
   CLASSES ${classes}
-  HEADERS MeshMarkPolyDataAccess.h MeshMarkParallel.h
+  # Not installed: they speak the kernels' types (TriMesh, ParallelFor).
+  PRIVATE_HEADERS MeshMarkPolyDataAccess.h MeshMarkParallel.h
   SOURCES MeshMarkPolyDataAccess.cxx MeshMarkParallel.cxx)
 # Public: MeshMarkPolyDataAccess.h speaks the kernels' mesh types.
 vtk_module_link(MeshMark::IO PUBLIC meshmark_kernels)

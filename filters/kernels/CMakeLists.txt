@@ -3,7 +3,7 @@
 file(GLOB kernel_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER kernel_sources EXCLUDE REGEX "/cgal_[^/]*[.]cpp$")
 add_library(meshmark_kernels STATIC ${kernel_sources})
-target_include_directories(meshmark_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(meshmark_kernels PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(meshmark_kernels
   PUBLIC Eigen3::Eigen
   PRIVATE PkgConfig::SODIUM ZLIB::ZLIB ${FEC_LIBRARY} ${MESHMARK_NLOPT_TARGET} nlohmann_json::nlohmann_json)
