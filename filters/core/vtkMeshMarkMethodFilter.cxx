@@ -10,25 +10,6 @@
 vtkMeshMarkMethodFilter::vtkMeshMarkMethodFilter() = default;
 vtkMeshMarkMethodFilter::~vtkMeshMarkMethodFilter() = default;
 
-void vtkMeshMarkMethodFilter::SetKeyText(const char* key)
-{
-  this->SetKeyBytes(key ? key : "");
-}
-
-void vtkMeshMarkMethodFilter::SetKeyBytes(const std::string& key)
-{
-  if (key != this->KeyBytes)
-  {
-    this->KeyBytes = key;
-    this->Modified();
-  }
-}
-
-void vtkMeshMarkMethodFilter::ResolveKey()
-{
-  this->Key = meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile);
-}
-
 void vtkMeshMarkMethodFilter::FollowDefaultStrength(const char* previous)
 {
   const double now = meshmark::GetMethod(this->GetMethodName()).default_strength;
@@ -50,8 +31,6 @@ void vtkMeshMarkMethodFilter::ChangeVariant(int& variant, int value)
 void vtkMeshMarkMethodFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Key: " << (this->KeyBytes.empty() ? "not set" : "set, not shown")
-     << "; KeyFile: " << this->KeyFile << "\n";
   os << indent << "ErrorCorrection: " << this->ErrorCorrection << "\n";
   os << indent << "Strength: " << this->Strength << " (0: the method's default)\n";
   os << indent << "StrengthUsed: " << this->StrengthUsed << "\n";

@@ -11,30 +11,15 @@
 #include <exception>
 
 #include "MeshMarkCoreModule.h"
-#include "vtkPolyDataAlgorithm.h"
+#include "vtkMeshMarkKeyedAlgorithm.h"
 
 #include <string>
 
-class MESHMARKCORE_EXPORT vtkMeshMarkMethodFilter : public vtkPolyDataAlgorithm
+class MESHMARKCORE_EXPORT vtkMeshMarkMethodFilter : public vtkMeshMarkKeyedAlgorithm
 {
 public:
-  vtkTypeMacro(vtkMeshMarkMethodFilter, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkMeshMarkMethodFilter, vtkMeshMarkKeyedAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
-
-  /// The secret key: a key file whose bytes are the key (one trailing
-  /// newline stripped, as the command reads --key-file; read when the stage
-  /// runs, so that a state file saves only its name), else the bytes set
-  /// (SetKeyBytes, from C++), else MESHMARK_KEY. Default: none (an error
-  /// at run time).
-  vtkSetStdStringFromCharMacro(KeyFile);
-  vtkGetCharFromStdStringMacro(KeyFile);
-  /// The key as text (kept for scripts; prefer KeyFile, a text key would be
-  /// saved in a state file).
-  void SetKeyText(const char* key);
-#ifndef __VTK_WRAP__
-  /// The key as raw bytes (may hold any byte).
-  void SetKeyBytes(const std::string& key);
-#endif
 
   /// Error correction (CRC-16 + rate-1/2 convolutional code): the payload
   /// has N/2 - 22 bits. Default: off.
@@ -75,12 +60,7 @@ protected:
   /// Sets a two-variant method's Variant (clamped to 0 or 1), the strength
   /// following the new variant's default unless it was set.
   void ChangeVariant(int& variant, int value);
-  /// Key = the key bytes, the key file's or MESHMARK_KEY's; throws
-  /// std::exception when there is none or the file cannot be read.
-  void ResolveKey();
 
-  std::string KeyBytes, KeyFile;
-  std::string Key; // resolved when the stage runs
   bool ErrorCorrection = false;
   double Strength = 0.0;
   double StrengthUsed = 0.0;

@@ -25,20 +25,6 @@ vtkFastMarchingGeodesic::vtkFastMarchingGeodesic()
 }
 vtkFastMarchingGeodesic::~vtkFastMarchingGeodesic() = default;
 
-void vtkFastMarchingGeodesic::SetKeyText(const char* key)
-{
-  this->SetKeyBytes(key ? std::string(key) : std::string());
-}
-
-void vtkFastMarchingGeodesic::SetKeyBytes(const std::string& key)
-{
-  if (key != this->KeyBytes)
-  {
-    this->KeyBytes = key;
-    this->Modified();
-  }
-}
-
 void vtkFastMarchingGeodesic::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -81,11 +67,11 @@ int vtkFastMarchingGeodesic::RequestData(vtkInformation*,
     for (int k = 0; k < 3; ++k)
       src.point[static_cast<std::size_t>(k)] = p->GetComponent(0, k);
   }
-  else if (src.face < 0 && meshmark::StageKeyAvailable(this->KeyBytes, this->KeyFile))
+  else if (src.face < 0 && this->KeyAvailable())
   {
     try
     {
-      this->Key = meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile);
+      this->ResolveKey();
       src = meshmark::FindGeodesicSource(
         mesh.view(), meshmark::ComputeMomentFrame(mesh.view()), this->Key)
               .source;

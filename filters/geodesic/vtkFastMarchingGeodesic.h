@@ -13,15 +13,15 @@
 #pragma once
 
 #include "MeshMarkGeodesicModule.h"
-#include "vtkPolyDataAlgorithm.h"
+#include "vtkMeshMarkKeyedAlgorithm.h"
 
 #include <string>
 
-class MESHMARKGEODESIC_EXPORT vtkFastMarchingGeodesic : public vtkPolyDataAlgorithm
+class MESHMARKGEODESIC_EXPORT vtkFastMarchingGeodesic : public vtkMeshMarkKeyedAlgorithm
 {
 public:
   static vtkFastMarchingGeodesic* New();
-  vtkTypeMacro(vtkFastMarchingGeodesic, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkFastMarchingGeodesic, vtkMeshMarkKeyedAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// The triangle holding the source. Default: -1 (use input port 1).
@@ -29,20 +29,6 @@ public:
   vtkGetMacro(SourceFace, vtkIdType);
   vtkSetVector3Macro(SourcePoint, double);
   vtkGetVector3Macro(SourcePoint, double);
-
-  /// The secret key: a key file whose bytes are the key (one trailing
-  /// newline stripped, as the command reads --key-file; read when the stage
-  /// runs, so that a state file saves only its name), else the bytes set
-  /// (SetKeyBytes, from C++), else MESHMARK_KEY. Default: none.
-  vtkSetStdStringFromCharMacro(KeyFile);
-  vtkGetCharFromStdStringMacro(KeyFile);
-  /// The key as text (kept for scripts; prefer KeyFile, a text key would be
-  /// saved in a state file).
-  void SetKeyText(const char* key);
-#ifndef __VTK_WRAP__
-  /// The key as raw bytes (may hold any byte).
-  void SetKeyBytes(const std::string& key);
-#endif
 
   /// Split obtuse angles by unfolding (Kimmel & Sethian). Default: on.
   vtkSetMacro(UnfoldObtuse, bool);
@@ -64,7 +50,5 @@ private:
   vtkIdType SourceFace = -1;
   double SourcePoint[3] = { 0, 0, 0 };
   vtkIdType NumberOfSplitAngles = 0;
-  std::string KeyBytes, KeyFile;
-  std::string Key; // resolved when the stage runs
   bool UnfoldObtuse = true;
 };

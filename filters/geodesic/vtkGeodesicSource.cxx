@@ -25,20 +25,6 @@ vtkStandardNewMacro(vtkGeodesicSource);
 vtkGeodesicSource::vtkGeodesicSource() = default;
 vtkGeodesicSource::~vtkGeodesicSource() = default;
 
-void vtkGeodesicSource::SetKeyText(const char* key)
-{
-  this->SetKeyBytes(key ? std::string(key) : std::string());
-}
-
-void vtkGeodesicSource::SetKeyBytes(const std::string& key)
-{
-  if (key != this->KeyBytes)
-  {
-    this->KeyBytes = key;
-    this->Modified();
-  }
-}
-
 void vtkGeodesicSource::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -57,7 +43,7 @@ int vtkGeodesicSource::RequestData(vtkInformation*,
   meshmark::SourceSearch s;
   try
   {
-    this->Key = meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile);
+    this->ResolveKey();
     const auto frame =
       meshmark::ComputeMomentFrame(mesh.view(), static_cast<meshmark::MomentDomain>(this->Domain));
     s = meshmark::FindGeodesicSource(mesh.view(), frame, this->Key);

@@ -14,30 +14,16 @@
 #pragma once
 
 #include "MeshMarkGeodesicModule.h"
-#include "vtkPolyDataAlgorithm.h"
+#include "vtkMeshMarkKeyedAlgorithm.h"
 
 #include <string>
 
-class MESHMARKGEODESIC_EXPORT vtkGeodesicSource : public vtkPolyDataAlgorithm
+class MESHMARKGEODESIC_EXPORT vtkGeodesicSource : public vtkMeshMarkKeyedAlgorithm
 {
 public:
   static vtkGeodesicSource* New();
-  vtkTypeMacro(vtkGeodesicSource, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkGeodesicSource, vtkMeshMarkKeyedAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
-
-  /// The secret key: a key file whose bytes are the key (one trailing
-  /// newline stripped, as the command reads --key-file; read when the stage
-  /// runs, so that a state file saves only its name), else the bytes set
-  /// (SetKeyBytes, from C++), else MESHMARK_KEY. Default: none.
-  vtkSetStdStringFromCharMacro(KeyFile);
-  vtkGetCharFromStdStringMacro(KeyFile);
-  /// The key as text (kept for scripts; prefer KeyFile, a text key would be
-  /// saved in a state file).
-  void SetKeyText(const char* key);
-#ifndef __VTK_WRAP__
-  /// The key as raw bytes (may hold any byte).
-  void SetKeyBytes(const std::string& key);
-#endif
 
   /// As vtkMomentAlignment's Domain: 0 volume (default), 1 surface.
   vtkSetClampMacro(Domain, int, 0, 1);
@@ -51,7 +37,5 @@ protected:
 private:
   vtkGeodesicSource(const vtkGeodesicSource&) = delete;
   void operator=(const vtkGeodesicSource&) = delete;
-  std::string KeyBytes, KeyFile;
-  std::string Key; // resolved when the stage runs
   int Domain = 0;
 };

@@ -33,20 +33,6 @@ vtkNormalBinning::vtkNormalBinning()
 }
 vtkNormalBinning::~vtkNormalBinning() = default;
 
-void vtkNormalBinning::SetKeyText(const char* key)
-{
-  this->SetKeyBytes(key ? std::string(key) : std::string());
-}
-
-void vtkNormalBinning::SetKeyBytes(const std::string& key)
-{
-  if (key != this->KeyBytes)
-  {
-    this->KeyBytes = key;
-    this->Modified();
-  }
-}
-
 void vtkNormalBinning::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -74,9 +60,9 @@ int vtkNormalBinning::RequestData(vtkInformation*,
   {
     // The key orders the bins (and draws key centres); without one the
     // bins still show, none selected.
-    this->Key = meshmark::StageKeyAvailable(this->KeyBytes, this->KeyFile)
-                  ? meshmark::ResolveStageKey(this->KeyBytes, this->KeyFile)
-                  : std::string();
+    this->Key.clear();
+    if (this->KeyAvailable())
+      this->ResolveKey();
     centres = meshmark::BinCentresFor(
       this->Centres, this->Level, static_cast<std::size_t>(this->NumberOfBins), this->Key);
   }

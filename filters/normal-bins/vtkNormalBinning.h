@@ -22,15 +22,15 @@
 #pragma once
 
 #include "MeshMarkNormalBinsModule.h"
-#include "vtkPolyDataAlgorithm.h"
+#include "vtkMeshMarkKeyedAlgorithm.h"
 
 #include <string>
 
-class MESHMARKNORMALBINS_EXPORT vtkNormalBinning : public vtkPolyDataAlgorithm
+class MESHMARKNORMALBINS_EXPORT vtkNormalBinning : public vtkMeshMarkKeyedAlgorithm
 {
 public:
   static vtkNormalBinning* New();
-  vtkTypeMacro(vtkNormalBinning, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkNormalBinning, vtkMeshMarkKeyedAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum
@@ -61,20 +61,6 @@ public:
   vtkGetMacro(PreferStableBins, bool);
   vtkBooleanMacro(PreferStableBins, bool);
 
-  /// The secret key: a key file whose bytes are the key (one trailing
-  /// newline stripped, as the command reads --key-file; read when the stage
-  /// runs, so that a state file saves only its name), else the bytes set
-  /// (SetKeyBytes, from C++), else MESHMARK_KEY. Default: none.
-  vtkSetStdStringFromCharMacro(KeyFile);
-  vtkGetCharFromStdStringMacro(KeyFile);
-  /// The key as text (kept for scripts; prefer KeyFile, a text key would be
-  /// saved in a state file).
-  void SetKeyText(const char* key);
-#ifndef __VTK_WRAP__
-  /// The key as raw bytes (may hold any byte).
-  void SetKeyBytes(const std::string& key);
-#endif
-
 protected:
   vtkNormalBinning();
   ~vtkNormalBinning() override;
@@ -89,6 +75,4 @@ private:
   double RadiusDegrees = 10;
   int SelectedBins = 0;
   bool PreferStableBins = false;
-  std::string KeyBytes, KeyFile;
-  std::string Key; // resolved when the stage runs
 };
