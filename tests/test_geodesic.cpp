@@ -522,14 +522,7 @@ TEST(GeodesicWatermark, RefusesWhenTheFrontReachesTooFewVertices)
   ASSERT_EQ(TrianglesFromPolyData(pd, m), "");
   ASSERT_GE(m.num_vertices(), 4u * 64u); // the plain vertex count would pass
   auto onFirstFace = [&](const std::vector<double>& xyz)
-  {
-    SurfacePoint s;
-    s.face = 0;
-    for (int k = 0; k < 3; ++k)
-      for (int c = 0; c < 3; ++c)
-        s.point[static_cast<std::size_t>(c)] += xyz[3 * static_cast<std::size_t>(m.tri[k]) + c] / 3;
-    return s;
-  };
+  { return FaceCentroid(xyz.data(), m.tri.data(), 0); };
   GeodesicOptions o;
   const std::vector<std::uint8_t> bits(64, 1);
   try

@@ -2,7 +2,10 @@
 // Kernels without VTK: keyed randomness, payload coding, error correction,
 // histogram mapping, mesh cleaning and file formats.
 #include "attack_noise.h"
+#include "cho_vertex_norm.h"
 #include "detection.h"
+#include "fast_marching.h"
+#include "geodesic_watermark.h"
 #include "histogram_mapping.h"
 #include "keyed_prf.h"
 #include "licensee_codes.h"
@@ -11,6 +14,8 @@
 #include "mesh_geometry.h"
 #include "mesh_readers.h"
 #include "mesh_topology.h"
+#include "normal_bins_watermark.h"
+#include "parallel_for.h"
 #include "payload_codec.h"
 #include "triangle_bvh.h"
 #include "volume_moments.h"
@@ -912,5 +917,253 @@ TEST(MeshTopology, TablesMatchADirectCount)
       sum += std::sqrt(Dist2(a, b));
     }
     EXPECT_NEAR(MeanEdgeLength(m), sum / static_cast<double>(3 * nf), 1e-12);
+  }
+}
+
+namespace
+{
+// A closed, outward-oriented, bumpy ellipsoid: an icosahedron subdivided
+// `levels` times, its vertices pushed onto x^2 + (y/0.8)^2 + (z/0.6)^2 = 1
+// with a low-frequency bump, so that its normals and geodesics vary.
+TriMesh BumpyEllipsoid(int levels)
+{
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  TriMesh m;
+  m.xyz = { -1,
+    t,
+    0,
+    1,
+    t,
+    0,
+    -1,
+    -t,
+    0,
+    1,
+    -t,
+    0,
+    0,
+    -1,
+    t,
+    0,
+    1,
+    t,
+    0,
+    -1,
+    -t,
+    0,
+    1,
+    -t,
+    t,
+    0,
+    -1,
+    t,
+    0,
+    1,
+    -t,
+    0,
+    -1,
+    -t,
+    0,
+    1 };
+  m.tri = { 0,
+    11,
+    5,
+    0,
+    5,
+    1,
+    0,
+    1,
+    7,
+    0,
+    7,
+    10,
+    0,
+    10,
+    11,
+    1,
+    5,
+    9,
+    5,
+    11,
+    4,
+    11,
+    10,
+    2,
+    10,
+    7,
+    6,
+    7,
+    1,
+    8,
+    3,
+    9,
+    4,
+    3,
+    4,
+    2,
+    3,
+    2,
+    6,
+    3,
+    6,
+    8,
+    3,
+    8,
+    9,
+    4,
+    9,
+    5,
+    2,
+    4,
+    11,
+    6,
+    2,
+    10,
+    8,
+    6,
+    7,
+    9,
+    8,
+    1 };
+  for (int l = 0; l < levels; ++l)
+  {
+    std::map<std::pair<Index, Index>, Index> mid;
+    auto middle = [&](Index a, Index b)
+    {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end())
+        return it->second;
+      const auto i = static_cast<Index>(m.xyz.size() / 3);
+      for (int k = 0; k < 3; ++k)
+        m.xyz.push_back(0.5 * (m.xyz[3 * a + k] + m.xyz[3 * b + k]));
+      mid[key] = i;
+      return i;
+    };
+    std::vector<Index> next;
+    for (std::size_t f = 0; f < m.tri.size() / 3; ++f)
+    {
+      const Index a = m.tri[3 * f], b = m.tri[3 * f + 1], c = m.tri[3 * f + 2];
+      const Index ab = middle(a, b), bc = middle(b, c), ca = middle(c, a);
+      next.insert(next.end(), { a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca });
+    }
+    m.tri = next;
+  }
+  for (std::size_t i = 0; i < m.xyz.size() / 3; ++i)
+  {
+    double* p = &m.xyz[3 * i];
+    const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    const double bump = 1 + 0.08 * std::sin(3 * p[0] / r) * std::cos(2 * p[1] / r);
+    p[0] = bump * p[0] / r;
+    p[1] = 0.8 * bump * p[1] / r;
+    p[2] = 0.6 * bump * p[2] / r;
+  }
+  return m;
+}
+
+std::vector<std::uint8_t> KeyBits(std::size_t n, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::vector<std::uint8_t> b(n);
+  for (auto& x : b)
+    x = static_cast<std::uint8_t>(rng() & 1);
+  return b;
+}
+} // namespace
+
+TEST(GeodesicKernel, EmbedThenExtractReadsTheBitsFromTheSameSource)
+{
+  // The kernel alone (no VTK, no moments): the source is the centroid of
+  // face 0, wherever the vertices are; 16 strips on 2,562 vertices.
+  const TriMesh m = BumpyEllipsoid(4);
+  ASSERT_EQ(m.num_vertices(), 2562u);
+  auto onFace0 = [&](const std::vector<double>& xyz)
+  { return FaceCentroid(xyz.data(), m.tri.data(), 0); };
+  const auto bits = KeyBits(16, 3);
+  const auto assignment = GeodesicStripAssignment("kernel key", 16);
+  GeodesicOptions o;
+  o.statistic = HistogramStatistic::Variance;
+  o.strength = 0.2;
+  const GeodesicEmbedResult r = GeodesicEmbed(m.view(), bits, assignment, o, onFace0);
+  ASSERT_EQ(r.xyz.size(), m.xyz.size());
+  EXPECT_EQ(r.strips_unreached, 0u);
+  double moved = 0;
+  for (std::size_t i = 0; i < r.xyz.size(); ++i)
+    moved = std::max(moved, std::fabs(r.xyz[i] - m.xyz[i]));
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LT(moved, 0.05); // the ellipsoid's diameter is 2
+  const TriMeshView marked{ r.xyz.data(), m.num_vertices(), m.tri.data(), m.num_faces() };
+  const GeodesicExtractResult x = GeodesicExtract(marked, onFace0(r.xyz), assignment, o);
+  ASSERT_EQ(x.soft.size(), 16u);
+  for (std::size_t i = 0; i < 16; ++i)
+    EXPECT_EQ(x.soft[i] > 0, bits[i] != 0) << i << " soft " << x.soft[i];
+  // The unmarked surface reads its own values: not the bits.
+  const GeodesicExtractResult plain = GeodesicExtract(m.view(), onFace0(m.xyz), assignment, o);
+  std::size_t agree = 0;
+  for (std::size_t i = 0; i < 16; ++i)
+    agree += (plain.soft[i] > 0) == (bits[i] != 0);
+  EXPECT_LT(agree, 16u);
+}
+
+TEST(NormalBinKernel, EmbedMovesEveryMarkedBinTowardItsBitAndReadsBack)
+{
+  const TriMesh m = BumpyEllipsoid(4);
+  const auto centres = BinCentresFor(1, 0, 40, "kernel key");
+  const auto radii = BinRadii(centres, 10 * M_PI / 180);
+  BinEligibility elig;
+  bool relaxed = false;
+  const std::size_t nbits = 12;
+  const NormalBinLayout L =
+    MakeNormalBinLayoutFor(nbits, m.view(), centres, radii, false, false, elig, &relaxed);
+  EXPECT_FALSE(relaxed);
+  const auto selected = SelectEligibleBins("kernel key", L.eligible, nbits);
+  ASSERT_EQ(selected.size(), nbits);
+  const auto b8 = KeyBits(nbits, 5);
+  const std::vector<unsigned char> bits(b8.begin(), b8.end());
+  NormalBinOptions o;
+  const NormalBinEmbedResult r = NormalBinEmbed(m.view(), L, selected, bits, o, SequentialFor);
+  EXPECT_EQ(r.unreached, 0u);
+  EXPECT_GT(r.optimised_vertices, 0u);
+  ASSERT_EQ(r.shift.size(), nbits);
+  const TriMeshView marked{ r.xyz.data(), m.num_vertices(), m.tri.data(), m.num_faces() };
+  const NormalBinReading read = NormalBinRead(marked, L, selected, o.delta_max);
+  for (std::size_t i = 0; i < nbits; ++i)
+  {
+    EXPECT_GT(r.shift[i], 0.0) << i;
+    EXPECT_EQ(read.soft[i] > 0, bits[i] != 0) << i << " soft " << read.soft[i];
+  }
+  // The same with a parallel runner that splits every range: the same bytes.
+  const ParallelFor split = [](std::size_t b, std::size_t e, const auto& body)
+  {
+    for (std::size_t i = b; i < e; ++i)
+      body(i, i + 1);
+  };
+  const NormalBinEmbedResult r2 = NormalBinEmbed(m.view(), L, selected, bits, o, split);
+  EXPECT_EQ(r2.xyz, r.xyz);
+}
+
+TEST(ChoKernel, BothVariantsReadBackAndAreIndependentOfTheRunner)
+{
+  const TriMesh m = BumpyEllipsoid(4);
+  const auto bits = KeyBits(32, 9);
+  const auto assignment = ChoBinAssignment("kernel key", 32);
+  for (ChoVariant v : { ChoVariant::Mean, ChoVariant::Variance })
+  {
+    ChoOptions o;
+    o.variant = v;
+    o.strength = v == ChoVariant::Mean ? kChoMeanDefaultStrength : kChoVarianceDefaultStrength;
+    const ChoEmbedResult r = ChoEmbed(m.view(), bits, assignment, o);
+    EXPECT_EQ(r.bins_unreached, 0u);
+    const TriMeshView marked{ r.xyz.data(), m.num_vertices(), m.tri.data(), m.num_faces() };
+    const ChoExtractResult x = ChoExtract(marked, assignment, o);
+    ASSERT_EQ(x.soft.size(), 32u);
+    for (std::size_t i = 0; i < 32; ++i)
+      EXPECT_EQ(x.soft[i] > 0, bits[i] != 0) << i << " soft " << x.soft[i];
+    const ParallelFor split = [](std::size_t b, std::size_t e, const auto& body)
+    {
+      for (std::size_t i = b; i < e; ++i)
+        body(i, i + 1);
+    };
+    EXPECT_EQ(ChoEmbed(m.view(), bits, assignment, o, split).xyz, r.xyz);
   }
 }

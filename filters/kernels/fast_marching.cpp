@@ -84,6 +84,16 @@ inline std::uint64_t EdgeKey(Index a, Index b)
 }
 } // namespace
 
+SurfacePoint FaceCentroid(const double* xyz, const Index* tri, Index face)
+{
+  SurfacePoint s;
+  s.face = face;
+  for (int k = 0; k < 3; ++k)
+    for (int c = 0; c < 3; ++c)
+      s.point[static_cast<std::size_t>(c)] += xyz[3 * tri[3 * face + k] + c] / 3;
+  return s;
+}
+
 FastMarching::FastMarching(const TriMeshView& mesh, bool split_obtuse)
   : mesh_(mesh)
   , split_obtuse_(split_obtuse)

@@ -39,6 +39,11 @@ struct SurfacePoint
   std::array<double, 3> point{};
 };
 
+/// The centroid of face `face` (of the triangles tri, over the interleaved
+/// coordinates xyz) as a surface point: a fixed source for tests and
+/// callers that choose the face themselves.
+SurfacePoint FaceCentroid(const double* xyz, const Index* tri, Index face);
+
 class FastMarching
 {
 public:

@@ -359,6 +359,85 @@ GeodesicExtractResult GeodesicExtract(FastMarching& fm,
   return r;
 }
 
+// GeodesicEmbed's first pass: at least 4 vertices per strip, on the
+// source's connected component (the only one the front reaches); throws
+// InputError otherwise. Returns the vertices the front does not reach.
+std::size_t CheckReach(const std::vector<double>& d0, const GeodesicStrips& s, std::size_t nstrips)
+{
+  std::size_t inStrips = 0, unreachable = 0;
+  for (std::size_t i = 0; i < d0.size(); ++i)
+  {
+    inStrips += s.strip_of[i] >= 0;
+    unreachable += !std::isfinite(d0[i]);
+  }
+  if (inStrips < 4 * nstrips)
+    throw InputError(
+      "only " + std::to_string(inStrips) + " of " + std::to_string(d0.size()) +
+      " vertices lie in the strips the front from the source reaches" +
+      (unreachable ? " (" + std::to_string(unreachable) + " lie on other connected components)"
+                   : std::string()) +
+      ": too few for " + std::to_string(nstrips) + " strips");
+  return unreachable;
+}
+
+// Each pass's goal: per vertex in a strip, the distance the histogram
+// mapping of its strip gives it (NaN outside the strips), the strip's
+// statistic pushed to neutral +- boost x strength toward its bit.
+std::vector<double> StripTargets(const std::vector<double>& d0,
+  const GeodesicStrips& s,
+  const std::vector<std::vector<Index>>& members,
+  const std::vector<int>& wanted,
+  const std::vector<double>& boost,
+  const GeodesicOptions& o)
+{
+  const double neutral = NeutralStatistic(o.statistic);
+  std::vector<double> target(d0.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> y;
+  for (std::size_t b = 0; b < members.size(); ++b)
+  {
+    MappingValues(d0, s, b, members[b], o.statistic, y);
+    if (y.size() < 2)
+      continue;
+    const double goal = neutral + wanted[b] * boost[b] * StatisticScale(o.statistic, o.strength);
+    const MappingSolution sol = SolveMappingExponent(y.data(), nullptr, y.size(), goal);
+    for (const Index v : members[b])
+    {
+      const double x =
+        NormaliseInBin(o.statistic, d0[static_cast<std::size_t>(v)], s.Lower(b), s.Upper(b));
+      target[static_cast<std::size_t>(v)] =
+        DenormaliseInBin(o.statistic, MapNormalised(x, sol.k), s.Lower(b), s.Upper(b));
+    }
+  }
+  return target;
+}
+
+// After a pass: what each vertex missed, as a fraction of its strip in the
+// result's strips sW (the ones the blind reading uses) against the
+// fraction wanted in the original's s, added to its correction, bounded.
+void UpdateCorrection(const std::vector<double>& target,
+  const std::vector<double>& dW,
+  const GeodesicStrips& s,
+  const GeodesicStrips& sW,
+  const GeodesicOptions& o,
+  std::vector<double>& correction)
+{
+  const double width = (s.dmax - s.dmin) / static_cast<double>(s.num_strips);
+  // The correction may not exceed the mark itself (a strip width times
+  // the strength): at small strengths it would otherwise chase the
+  // marching's own noise and move vertices more than the mark needs.
+  const double budget = std::min(0.5, 2 * o.strength) * width;
+  // What each vertex missed, as a fraction of its strip in the result's
+  // strips (the ones the blind reading uses) against the fraction wanted.
+  for (std::size_t i = 0; i < target.size(); ++i)
+    if (!std::isnan(target[i]) && std::isfinite(dW[i]))
+    {
+      const auto b = static_cast<std::size_t>(s.strip_of[i]);
+      const double wR = sW.Upper(b) - sW.Lower(b), w0 = s.Upper(b) - s.Lower(b);
+      const double miss = ((target[i] - s.Lower(b)) / w0 - (dW[i] - sW.Lower(b)) / wR) * wR;
+      correction[i] = std::clamp(correction[i] + miss, -budget, budget);
+    }
+}
+
 GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   const std::vector<std::uint8_t>& bits,
   const std::vector<std::size_t>& assignment,
@@ -384,7 +463,6 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   FastMarching fm0(mesh, o.unfold_obtuse);
   FastMarching fm = fm0;
   std::unique_ptr<const Placement> placement;
-  const double neutral = NeutralStatistic(o.statistic);
   std::vector<double> boost(nstrips, 1.0);
   // Per-vertex correction of the goal: fast marching on the result (new
   // triangle shapes, a slightly different source) does not give back
@@ -416,42 +494,8 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
       throw InputError("geodesic embedding: the distances from the source span no range");
     const auto members = StripMembers(s);
     if (pass == 0)
-    {
-      std::size_t inStrips = 0;
-      res.vertices_unreachable = 0;
-      for (std::size_t i = 0; i < mesh.num_vertices; ++i)
-      {
-        inStrips += s.strip_of[i] >= 0;
-        res.vertices_unreachable += !std::isfinite(d0[i]);
-      }
-      // At least 4 vertices per strip, on the source's connected component
-      // (the only one the front reaches).
-      if (inStrips < 4 * nstrips)
-        throw InputError(
-          "only " + std::to_string(inStrips) + " of " + std::to_string(mesh.num_vertices) +
-          " vertices lie in the strips the front from the source reaches" +
-          (res.vertices_unreachable ? " (" + std::to_string(res.vertices_unreachable) +
-                                        " lie on other connected components)"
-                                    : std::string()) +
-          ": too few for " + std::to_string(nstrips) + " strips");
-    }
-    std::vector<double> target(mesh.num_vertices, std::numeric_limits<double>::quiet_NaN());
-    std::vector<double> y;
-    for (std::size_t b = 0; b < nstrips; ++b)
-    {
-      MappingValues(d0, s, b, members[b], o.statistic, y);
-      if (y.size() < 2)
-        continue;
-      const double goal = neutral + wanted[b] * boost[b] * StatisticScale(o.statistic, o.strength);
-      const MappingSolution sol = SolveMappingExponent(y.data(), nullptr, y.size(), goal);
-      for (const Index v : members[b])
-      {
-        const double x =
-          NormaliseInBin(o.statistic, d0[static_cast<std::size_t>(v)], s.Lower(b), s.Upper(b));
-        target[static_cast<std::size_t>(v)] =
-          DenormaliseInBin(o.statistic, MapNormalised(x, sol.k), s.Lower(b), s.Upper(b));
-      }
-    }
+      res.vertices_unreachable = CheckReach(d0, s, nstrips);
+    const std::vector<double> target = StripTargets(d0, s, members, wanted, boost, o);
     // Every pass places the vertices anew from the original surface.
     cur = original;
     std::vector<char> pinned(mesh.num_vertices, 0);
@@ -568,21 +612,7 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     for (std::size_t b = 0; b < nstrips; ++b)
       if (wanted[b] * soft[b] < 0.5)
         boost[b] = std::min({ boost[b] * 1.5, 3.0, 0.9 * max_strength / o.strength });
-    const double width = (s.dmax - s.dmin) / static_cast<double>(nstrips);
-    // The correction may not exceed the mark itself (a strip width times
-    // the strength): at small strengths it would otherwise chase the
-    // marching's own noise and move vertices more than the mark needs.
-    const double budget = std::min(0.5, 2 * o.strength) * width;
-    // What each vertex missed, as a fraction of its strip in the result's
-    // strips (the ones the blind reading uses) against the fraction wanted.
-    for (std::size_t i = 0; i < mesh.num_vertices; ++i)
-      if (!std::isnan(target[i]) && std::isfinite(dW[i]))
-      {
-        const auto b = static_cast<std::size_t>(s.strip_of[i]);
-        const double wR = sW.Upper(b) - sW.Lower(b), w0 = s.Upper(b) - s.Lower(b);
-        const double miss = ((target[i] - s.Lower(b)) / w0 - (dW[i] - sW.Lower(b)) / wR) * wR;
-        correction[i] = std::clamp(correction[i] + miss, -budget, budget);
-      }
+    UpdateCorrection(target, dW, s, sW, o, correction);
     source = found;
   }
   return res;

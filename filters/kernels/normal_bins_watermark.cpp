@@ -373,6 +373,157 @@ std::vector<std::size_t> SelectEligibleBins(const std::string& key,
   return out;
 }
 
+namespace
+{
+// Step 1 of NormalBinEmbed: per face, its bit and original 2D point when
+// it lies in a marked bin, else the marked bins it could enter (a CSR list
+// per face, empty when none).
+struct FaceClasses
+{
+  std::vector<int> bit;                  // per face: its bit, -1 unmarked
+  std::vector<std::array<double, 2>> p0; // per marked face: its original 2D point
+  std::vector<std::uint32_t> near_start; // per face (nf + 1)
+  std::vector<std::uint16_t> near_bins;  // bins or the one entry kAllMarked
+};
+
+FaceClasses ClassifyFaces(const NormalBinLayout& L,
+  const FaceNormals& n0,
+  const std::vector<int>& bin0,
+  const std::vector<int>& marked,
+  double alpha)
+{
+  const std::size_t nb = L.centres.size(), nf = bin0.size();
+  FaceClasses fc;
+  fc.bit.assign(nf, -1);
+  fc.p0.assign(nf, { 0.0, 0.0 });
+  fc.near_start.assign(nf + 1, 0);
+  // The marked bins an unmarked face could enter: those within the bin's
+  // radius plus alpha of its normal (a normal turned by at most alpha).
+  // The face is "near" by that test in acos; its list keeps every bin
+  // within a margin more, so that rounding cannot leave out a bin the
+  // turned normal may reach. Dot products decide clear cases, acos the
+  // rest. A list longer than kMaxList becomes the one entry kAllMarked,
+  // which bounds the memory whatever alpha.
+  constexpr double kMargin = 1e-6;
+  constexpr std::size_t kMaxList = 8;
+  std::vector<double> cosIn(nb), cosOut(nb), cosList(nb);
+  for (std::size_t b = 0; b < nb; ++b)
+  {
+    const double R = L.radii[b] + alpha;
+    cosIn[b] = R - kMargin >= M_PI ? -2.0 : std::cos(R - kMargin);  // above: surely near
+    cosOut[b] = R + kMargin >= M_PI ? -2.0 : std::cos(R + kMargin); // at or below: surely not
+    cosList[b] = R + 2 * kMargin >= M_PI ? -2.0 : std::cos(R + 2 * kMargin);
+  }
+  for (std::size_t f = 0; f < nf; ++f)
+  {
+    fc.near_start[f + 1] = fc.near_start[f];
+    const double* nn = &n0.normal[3 * f];
+    if (bin0[f] >= 0 && marked[static_cast<std::size_t>(bin0[f])] >= 0)
+    {
+      fc.bit[f] = marked[static_cast<std::size_t>(bin0[f])];
+      fc.p0[f] = Map(nn, L, static_cast<std::size_t>(bin0[f]));
+      continue;
+    }
+    bool isNear = false;
+    const auto first = fc.near_bins.size();
+    for (std::size_t b = 0; b < nb; ++b)
+    {
+      if (marked[b] < 0)
+        continue;
+      const double d = Dot(nn, L.centres[b].data());
+      if (d > cosList[b])
+        fc.near_bins.push_back(static_cast<std::uint16_t>(b));
+      if (!isNear && d > cosOut[b])
+        isNear = d > cosIn[b] || std::acos(std::clamp(d, -1.0, 1.0)) < L.radii[b] + alpha;
+    }
+    if (!isNear)
+      fc.near_bins.resize(first);
+    else if (fc.near_bins.size() - first > kMaxList)
+    {
+      fc.near_bins.resize(first);
+      fc.near_bins.push_back(kAllMarked);
+    }
+    if (fc.near_bins.size() > std::numeric_limits<std::uint32_t>::max())
+      throw std::length_error("too many faces near the marked bins");
+    fc.near_start[f + 1] = static_cast<std::uint32_t>(fc.near_bins.size());
+  }
+  return fc;
+}
+
+// Step 2: the vertices touching a marked face, in index order; each one's
+// bin (of its first marked face) into vertex_bin.
+std::vector<std::size_t> WorkVertices(const VertexCorners& vc,
+  const FaceClasses& fc,
+  const std::vector<int>& bin0,
+  std::vector<int>& vertex_bin)
+{
+  const std::size_t nv = vc.start.size() - 1;
+  vertex_bin.assign(nv, -1);
+  std::vector<std::size_t> work;
+  for (std::size_t v = 0; v < nv; ++v)
+    for (Index k = vc.Begin(v); k < vc.End(v); ++k)
+      if (fc.bit[static_cast<std::size_t>(vc.FaceAt(k))] >= 0)
+      {
+        vertex_bin[v] = bin0[static_cast<std::size_t>(vc.FaceAt(k))];
+        work.push_back(v);
+        break;
+      }
+  return work;
+}
+
+// Step 3: vertices that share no face are independent: a colouring of the
+// work list over the vertex adjacency (greedy, in index order) gives groups
+// optimised in parallel with results that do not depend on the threads.
+std::vector<std::vector<std::size_t>> ColourGroups(const TriMeshView& m,
+  const std::vector<std::size_t>& work)
+{
+  const VertexAdjacency adj = BuildVertexAdjacency(m);
+  std::vector<int> colour(m.num_vertices, -1);
+  std::vector<std::vector<std::size_t>> groups;
+  std::vector<char> used;
+  for (std::size_t v : work)
+  {
+    used.assign(groups.size() + 1, 0);
+    for (std::size_t k = adj.start[v]; k < adj.start[v + 1]; ++k)
+    {
+      const int c = colour[static_cast<std::size_t>(adj.neighbours[k])];
+      if (c >= 0)
+        used[static_cast<std::size_t>(c)] = 1;
+    }
+    std::size_t c = 0;
+    while (used[c])
+      ++c;
+    if (c == groups.size())
+      groups.emplace_back();
+    groups[c].push_back(v);
+    colour[v] = static_cast<int>(c);
+  }
+  return groups;
+}
+
+// Step 5: the result's bins and the shift of each marked bin's centre of
+// mass toward its bit (unreached where it is not positive).
+void MeasureShifts(const TriMeshView& m,
+  const NormalBinLayout& L,
+  const std::vector<std::size_t>& selected,
+  const std::vector<unsigned char>& bits,
+  NormalBinEmbedResult& r)
+{
+  const TriMeshView out{ r.xyz.data(), m.num_vertices, m.tri, m.num_faces };
+  const FaceNormals n1 = ComputeFaceNormals(out);
+  r.face_bin = AssignToBins(n1.normal, L.centres, L.radii);
+  const auto com = BinCentresOfMass(n1, r.face_bin, L);
+  r.shift.resize(bits.size());
+  for (std::size_t i = 0; i < bits.size(); ++i)
+  {
+    const std::size_t b = selected[i];
+    r.shift[i] = (bits[i] ? 1.0 : -1.0) * (com[b][0] - L.com[b][0]);
+    if (!(r.shift[i] > 0))
+      ++r.unreached;
+  }
+}
+} // namespace
+
 NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
   const NormalBinLayout& L,
   const std::vector<std::size_t>& selected,
@@ -386,23 +537,22 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
   // cost would prefer the wrong direction.
   if (!(o.delta_max > 0 && o.delta_max <= 1))
     throw std::invalid_argument("Delta_max (the strength) must lie in (0, 1]");
-  const std::size_t nb = L.centres.size(), nv = m.num_vertices, nf = m.num_faces;
+  const std::size_t nb = L.centres.size(), nv = m.num_vertices;
+  if (nb >= kAllMarked)
+    throw std::invalid_argument("at most 65534 candidate bins");
   NormalBinEmbedResult r;
   r.xyz.assign(m.xyz, m.xyz + 3 * nv);
   std::vector<int> marked(nb, -1);
   for (std::size_t i = 0; i < selected.size(); ++i)
     marked[selected[i]] = static_cast<int>(i);
-
-  const FaceNormals n0 = ComputeFaceNormals(m);
-  const std::vector<int> bin0 = AssignToBins(n0.normal, L.centres, L.radii);
-  SearchContext s;
-  s.layout = &L;
   std::vector<std::uint16_t> allMarked;
-  if (nb >= kAllMarked)
-    throw std::invalid_argument("at most 65534 candidate bins");
   for (std::size_t b = 0; b < nb; ++b)
     if (marked[b] >= 0)
       allMarked.push_back(static_cast<std::uint16_t>(b));
+
+  // The constraints and what the cost needs of them.
+  SearchContext s;
+  s.layout = &L;
   s.all_marked = &allMarked;
   s.options = &o;
   const double scale = o.scale_constraints ? o.delta_max / 0.3 : 1.0;
@@ -414,105 +564,19 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
   for (std::size_t b = 0; b < nb; ++b)
     s.cos_radius[b] = std::cos(L.radii[b]);
 
-  // Per face: marked bit, original 2D point, whether it may enter a marked bin.
-  std::vector<int> face_bit(nf, -1);
-  std::vector<std::array<double, 2>> p0(nf, { 0.0, 0.0 });
-  // Per unmarked face, the marked bins it could enter: those within the
-  // bin's radius plus alpha of its normal (a normal turned by at most
-  // alpha). The face is "near" by that test in acos; its list keeps every
-  // bin within a margin more, so that rounding cannot leave out a bin the
-  // turned normal may reach. Dot products decide clear cases, acos the
-  // rest. A list longer than kMaxList becomes the one entry kAllMarked,
-  // which bounds the memory whatever alpha.
-  constexpr double kMargin = 1e-6;
-  constexpr std::size_t kMaxList = 8;
-  std::vector<std::uint32_t> nearStart(nf + 1, 0);
-  std::vector<std::uint16_t> nearBins;
-  std::vector<double> cosIn(nb), cosOut(nb), cosList(nb);
-  for (std::size_t b = 0; b < nb; ++b)
-  {
-    const double R = L.radii[b] + alpha;
-    cosIn[b] = R - kMargin >= M_PI ? -2.0 : std::cos(R - kMargin);  // above: surely near
-    cosOut[b] = R + kMargin >= M_PI ? -2.0 : std::cos(R + kMargin); // at or below: surely not
-    cosList[b] = R + 2 * kMargin >= M_PI ? -2.0 : std::cos(R + 2 * kMargin);
-  }
-  for (std::size_t f = 0; f < nf; ++f)
-  {
-    nearStart[f + 1] = nearStart[f];
-    const double* nn = &n0.normal[3 * f];
-    if (bin0[f] >= 0 && marked[static_cast<std::size_t>(bin0[f])] >= 0)
-    {
-      face_bit[f] = marked[static_cast<std::size_t>(bin0[f])];
-      p0[f] = Map(nn, L, static_cast<std::size_t>(bin0[f]));
-      continue;
-    }
-    bool isNear = false;
-    const auto first = nearBins.size();
-    for (std::size_t b = 0; b < nb; ++b)
-    {
-      if (marked[b] < 0)
-        continue;
-      const double d = Dot(nn, L.centres[b].data());
-      if (d > cosList[b])
-        nearBins.push_back(static_cast<std::uint16_t>(b));
-      if (!isNear && d > cosOut[b])
-        isNear = d > cosIn[b] || std::acos(std::clamp(d, -1.0, 1.0)) < L.radii[b] + alpha;
-    }
-    if (!isNear)
-      nearBins.resize(first);
-    else if (nearBins.size() - first > kMaxList)
-    {
-      nearBins.resize(first);
-      nearBins.push_back(kAllMarked);
-    }
-    if (nearBins.size() > std::numeric_limits<std::uint32_t>::max())
-      throw std::length_error("too many faces near the marked bins");
-    nearStart[f + 1] = static_cast<std::uint32_t>(nearBins.size());
-  }
-  // Vertex -> incident faces.
+  // Steps 1-3: the faces, the vertices to move, their independent groups.
+  const FaceNormals n0 = ComputeFaceNormals(m);
+  const std::vector<int> bin0 = AssignToBins(n0.normal, L.centres, L.radii);
+  const FaceClasses fc = ClassifyFaces(L, n0, bin0, marked, alpha);
   const VertexCorners vc = BuildVertexCorners(m);
-  r.vertex_bin.assign(nv, -1);
-  std::vector<std::size_t> work;
-  for (std::size_t v = 0; v < nv; ++v)
-    for (Index k = vc.Begin(v); k < vc.End(v); ++k)
-      if (face_bit[static_cast<std::size_t>(vc.FaceAt(k))] >= 0)
-      {
-        r.vertex_bin[v] = bin0[static_cast<std::size_t>(vc.FaceAt(k))];
-        work.push_back(v);
-        break;
-      }
+  const std::vector<std::size_t> work = WorkVertices(vc, fc, bin0, r.vertex_bin);
   r.optimised_vertices = work.size();
+  const std::vector<std::vector<std::size_t>> groups = ColourGroups(m, work);
 
-  // Vertices that share no face are independent: a colouring of the work
-  // list over the vertex adjacency (greedy, in index order) gives groups
-  // optimised in parallel with results that do not depend on the threads.
-  const VertexAdjacency adj = BuildVertexAdjacency(m);
-  std::vector<int> colour(nv, -1);
-  std::vector<std::vector<std::size_t>> groups;
-  {
-    std::vector<char> used;
-    for (std::size_t v : work)
-    {
-      used.assign(groups.size() + 1, 0);
-      for (std::size_t k = adj.start[v]; k < adj.start[v + 1]; ++k)
-      {
-        const int c = colour[static_cast<std::size_t>(adj.neighbours[k])];
-        if (c >= 0)
-          used[static_cast<std::size_t>(c)] = 1;
-      }
-      std::size_t c = 0;
-      while (used[c])
-        ++c;
-      if (c == groups.size())
-        groups.emplace_back();
-      groups[c].push_back(v);
-      colour[v] = static_cast<int>(c);
-    }
-  }
-
+  // Step 4: `iterations` passes over the groups; per vertex `refinements`
+  // searches from where it is.
   double delta = o.search_range * scale * MeanEdgeLength(m);
   std::atomic<std::size_t> evaluations{ 0 };
-  // One vertex: `refinements` searches from where it is.
   auto optimise = [&](std::size_t v, SearchContext& c, nlopt_opt opt)
   {
     double* P = &r.xyz[3 * v];
@@ -528,15 +592,15 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
       t.q1 = &r.xyz[3 * m.tri[3 * f + (at + 1) % 3]];
       t.q2 = &r.xyz[3 * m.tri[3 * f + (at + 2) % 3]];
       std::copy(&n0.normal[3 * f], &n0.normal[3 * f] + 3, t.original);
-      if (face_bit[f] >= 0)
+      if (fc.bit[f] >= 0)
       {
         t.bin = bin0[f];
-        t.sign = bits[static_cast<std::size_t>(face_bit[f])] ? 1.0 : -1.0;
-        t.x0 = p0[f][0];
-        t.r0 = std::hypot(p0[f][0], p0[f][1]);
+        t.sign = bits[static_cast<std::size_t>(fc.bit[f])] ? 1.0 : -1.0;
+        t.x0 = fc.p0[f][0];
+        t.r0 = std::hypot(fc.p0[f][0], fc.p0[f][1]);
       }
-      t.near_begin = nearBins.data() + nearStart[f];
-      t.near_end = nearBins.data() + nearStart[f + 1];
+      t.near_begin = fc.near_bins.data() + fc.near_start[f];
+      t.near_end = fc.near_bins.data() + fc.near_start[f + 1];
       c.faces.push_back(t);
     }
     for (int ref = 0; ref < o.refinements; ++ref)
@@ -587,19 +651,7 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
   }
   r.evaluations = evaluations.load();
   r.colours = groups.size();
-
-  const TriMeshView out{ r.xyz.data(), nv, m.tri, nf };
-  const FaceNormals n1 = ComputeFaceNormals(out);
-  r.face_bin = AssignToBins(n1.normal, L.centres, L.radii);
-  const auto com = BinCentresOfMass(n1, r.face_bin, L);
-  r.shift.resize(bits.size());
-  for (std::size_t i = 0; i < bits.size(); ++i)
-  {
-    const std::size_t b = selected[i];
-    r.shift[i] = (bits[i] ? 1.0 : -1.0) * (com[b][0] - L.com[b][0]);
-    if (!(r.shift[i] > 0))
-      ++r.unreached;
-  }
+  MeasureShifts(m, L, selected, bits, r);
   return r;
 }
 
