@@ -51,13 +51,20 @@ struct ChoExtractResult
 /// Bin of bit i = assignment[i]: a key-driven permutation of 0..N-1.
 std::vector<std::size_t> ChoBinAssignment(const std::string& key, std::size_t num_bits);
 
-/// bits: the (already whitened) bits to embed; assignment as above.
+/// Cho et al.'s embedding. Inputs: mesh, V vertices and F triangles
+/// (0 <= tri[i] < V); bits, N values 0/1 (already whitened); assignment,
+/// N distinct bins in [0, N) (ChoBinAssignment). Preconditions: N >= 1,
+/// 0 < options.strength <= kChoMaxStrength; fewer vertices than bins leave
+/// bins unreached (reported, not an error). Output: 3 V coordinates, the
+/// same bytes whatever `parallel`.
 ChoEmbedResult ChoEmbed(const TriMeshView& mesh,
   const std::vector<std::uint8_t>& bits,
   const std::vector<std::size_t>& assignment,
   const ChoOptions& options,
   const ParallelFor& parallel = SequentialFor);
 
+/// The blind reading: N soft values (> 0 reads 1, +-1 at the strength) of
+/// the bins assignment[i] of the vertex norms about the centre.
 ChoExtractResult ChoExtract(const TriMeshView& mesh,
   const std::vector<std::size_t>& assignment,
   const ChoOptions& options);

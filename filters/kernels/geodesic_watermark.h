@@ -112,10 +112,10 @@ using SourceFinder = std::function<SurfacePoint(const std::vector<double>& xyz)>
 
 struct GeodesicEmbedResult
 {
-  std::vector<double> xyz;
-  std::vector<int> strip_of;
-  std::vector<double> distance;   // geodesic distance on the result
-  std::vector<double> strip_soft; // blind statistic per strip on the result
+  std::vector<double> xyz;        // 3 V: the marked coordinates (same topology)
+  std::vector<int> strip_of;      // V: strip of each vertex on the result, -1 outside
+  std::vector<double> distance;   // V: geodesic distance on the result (inf: unreached)
+  std::vector<double> strip_soft; // N: blind statistic per strip on the result
   int passes = 0;
   std::size_t strips_unreached = 0;     // strips not carrying their bit at the end
   std::size_t vertices_unreached = 0;   // strip vertices short of their target
@@ -123,6 +123,16 @@ struct GeodesicEmbedResult
   SurfacePoint source;                  // the source the result is read from
 };
 
+/// Luo & Bors' embedding (ProMean or ProVar by options.statistic).
+/// Inputs: mesh, V vertices and F triangles (0 <= tri[i] < V; the
+/// sanitize stage's output: no repeated or degenerate faces needed, but
+/// allowed); bits, N values 0/1 (already whitened); assignment, N distinct
+/// strips in [0, N) (GeodesicStripAssignment); find_source, called on the
+/// original and on each pass's result (3 V coordinates) for the source.
+/// Preconditions: N >= 1, 0 < options.strength < MaxGeodesicStrength.
+/// Throws std::invalid_argument for those, InputError when fewer than 4 N
+/// vertices lie in the strips the front reaches. Deterministic: the same
+/// output bytes whatever options.parallel.
 GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   const std::vector<std::uint8_t>& bits,
   const std::vector<std::size_t>& assignment,
@@ -131,11 +141,15 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
 
 struct GeodesicExtractResult
 {
-  std::vector<double> soft; // one per bit
-  std::vector<int> strip_of;
-  std::vector<double> distance;
+  std::vector<double> soft;     // N: one per bit, > 0 reads 1, +-1 at the strength
+  std::vector<int> strip_of;    // V: strip of each vertex, -1 outside
+  std::vector<double> distance; // V: geodesic distance from the source
 };
 
+/// The blind reading: the strips of the distances from source (a point on
+/// face source.face, 0 <= face < F), the statistic of strip assignment[i]
+/// as bit i. assignment: N distinct strips in [0, N). No key: the caller
+/// removes the whitening.
 GeodesicExtractResult GeodesicExtract(const TriMeshView& mesh,
   const SurfacePoint& source,
   const std::vector<std::size_t>& assignment,

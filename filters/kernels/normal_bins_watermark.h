@@ -25,9 +25,9 @@
 // soft value = (cx - cx_original) / Delta_max, positive for a 1.
 #pragma once
 
-#include "parallel_for.h"
 #include "mesh_types.h"
 #include "normal_bins.h"
+#include "parallel_for.h"
 
 #include <array>
 #include <cstdint>
@@ -147,9 +147,9 @@ std::vector<std::array<double, 2>> BinCentresOfMass(const FaceNormals& n,
 
 struct NormalBinEmbedResult
 {
-  std::vector<double> xyz;
-  std::vector<int> face_bin;   // bin of each face after embedding
-  std::vector<int> vertex_bin; // marked bin the vertex was optimised for, -1 none
+  std::vector<double> xyz;     // 3 V: the marked coordinates
+  std::vector<int> face_bin;   // F: bin of each face after embedding, -1 none
+  std::vector<int> vertex_bin; // V: marked bin the vertex was optimised for, -1 none
   std::vector<double> shift;   // per bit: achieved (cx - cx0) toward the bit, radius units
   std::size_t unreached = 0;   // bits whose shift is not positive
   std::size_t optimised_vertices = 0;
@@ -162,6 +162,12 @@ struct NormalBinEmbedResult
 /// groups that share no face (a greedy colouring in index order); within a
 /// group they are independent, so `parallel` may run them on any number of
 /// threads with the same result.
+/// Inputs: oriented, V vertices and F triangles (0 <= tri[i] < V);
+/// layout, B candidate bins (MakeNormalBinLayoutFor on this mesh, B <
+/// 65535); selected, N distinct bins in [0, B); bits, N values 0/1.
+/// Preconditions: 0 < options.delta_max <= 1. Throws
+/// std::invalid_argument otherwise. Bits whose bin's centre of mass does
+/// not move toward them are counted in `unreached`, not an error.
 NormalBinEmbedResult NormalBinEmbed(const TriMeshView& oriented,
   const NormalBinLayout& layout,
   const std::vector<std::size_t>& selected,
