@@ -124,11 +124,10 @@ struct GeodesicEmbedResult
 };
 
 /// Luo & Bors' embedding (ProMean or ProVar by options.statistic).
-/// Inputs: mesh, V vertices and F triangles (0 <= tri[i] < V; the
-/// sanitize stage's output: no repeated or degenerate faces needed, but
-/// allowed); bits, N values 0/1 (already whitened); assignment, N distinct
-/// strips in [0, N) (GeodesicStripAssignment); find_source, called on the
-/// original and on each pass's result (3 V coordinates) for the source.
+/// Inputs: mesh, V vertices and F triangles (0 <= tri[i] < V); bits, N
+/// values 0/1 (already whitened); assignment, N distinct strips in
+/// [0, N) (GeodesicStripAssignment); find_source, called on the original
+/// and on each pass's result (3 V coordinates) for the source.
 /// Preconditions: N >= 1, 0 < options.strength < MaxGeodesicStrength.
 /// Throws std::invalid_argument for those, InputError when fewer than 4 N
 /// vertices lie in the strips the front reaches. Deterministic: the same
