@@ -36,7 +36,6 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   this->Bits.clear();
   this->Payload.clear();
-  this->Soft.clear();
   this->SoftReadings.clear();
   this->DecodedOk = false;
   this->Compared = this->PayloadOk = false;
@@ -90,7 +89,6 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   this->Correlation = cmp.correlation;
   this->PayloadOk = cmp.payload_ok;
   this->Bits = meshmark::BitsToString(p.bits);
-  this->Soft = p.soft;
   this->SoftReadings.push_back(p.soft);
   for (const auto& alt : res.alternatives)
     this->SoftReadings.push_back(meshmark::InterpretSoftBits(this->Key, alt, false).soft);
@@ -120,7 +118,7 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   payload->InsertNextValue(this->Payload);
   vtkNew<vtkDoubleArray> soft;
   soft->SetName(meshmark::names::ExtractedSoft);
-  for (double s : this->Soft)
+  for (double s : this->GetSoft())
     soft->InsertNextValue(s);
   output->GetFieldData()->AddArray(bits);
   output->GetFieldData()->AddArray(soft);

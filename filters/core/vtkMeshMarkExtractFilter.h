@@ -69,9 +69,12 @@ public:
   std::string GetDetectionTest() const { return this->DetectionTest; }
   int GetAgreeingBits() const { return this->AgreeingBits; }
 #ifndef __VTK_WRAP__
+  /// The soft values of the chosen reading, de-whitened (one per raw bit;
+  /// empty before a successful run).
   const std::vector<double>& GetSoft() const
   {
-    return this->Soft;
+    static const std::vector<double> none;
+    return this->SoftReadings.empty() ? none : this->SoftReadings.front();
   }
   /// The soft values of every reading the method tried, de-whitened like
   /// GetSoft: the chosen one first (GetSoft), then the others (the
@@ -116,8 +119,7 @@ private:
   vtkMeshMarkExtractFilter(const vtkMeshMarkExtractFilter&) = delete;
   void operator=(const vtkMeshMarkExtractFilter&) = delete;
   std::string Bits, Payload;
-  std::vector<double> Soft;
-  std::vector<std::vector<double>> SoftReadings;
+  std::vector<std::vector<double>> SoftReadings; // the chosen reading first
   bool DecodedOk = false;
   bool Compared = false, PayloadOk = false;
   double Ber = 0, Correlation = 0;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "geodesic_watermark.h"
 
+#include "vec3.h"
+
 #include "keyed_prf.h"
 #include "mesh_geometry.h"
 #include "triangle_bvh.h"
@@ -234,8 +236,7 @@ void RunBoth(const ParallelFor& parallel,
 
 double Dist(const double* a, const double* b)
 {
-  return std::sqrt(
-    (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+  return std::sqrt(Dist2(a, b));
 }
 
 // The vertex placement of one pass, from the original coordinates.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "mesh_topology.h"
 
+#include "vec3.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -145,8 +147,7 @@ double MeanEdgeLength(const TriMeshView& m)
     {
       const double* a = m.xyz + 3 * m.tri[3 * f + k];
       const double* b = m.xyz + 3 * m.tri[3 * f + (k + 1) % 3];
-      s += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                     (a[2] - b[2]) * (a[2] - b[2]));
+      s += std::sqrt(Dist2(a, b));
     }
   return m.num_faces ? s / static_cast<double>(3 * m.num_faces) : 0.0;
 }

@@ -390,6 +390,7 @@ FaceClasses ClassifyFaces(const NormalBinLayout& L,
   const FaceNormals& n0,
   const std::vector<int>& bin0,
   const std::vector<int>& marked,
+  const std::vector<std::uint16_t>& all_marked,
   double alpha)
 {
   const std::size_t nb = L.centres.size(), nf = bin0.size();
@@ -426,13 +427,11 @@ FaceClasses ClassifyFaces(const NormalBinLayout& L,
     }
     bool isNear = false;
     const auto first = fc.near_bins.size();
-    for (std::size_t b = 0; b < nb; ++b)
+    for (const std::uint16_t b : all_marked)
     {
-      if (marked[b] < 0)
-        continue;
       const double d = Dot(nn, L.centres[b].data());
       if (d > cosList[b])
-        fc.near_bins.push_back(static_cast<std::uint16_t>(b));
+        fc.near_bins.push_back(b);
       if (!isNear && d > cosOut[b])
         isNear = d > cosIn[b] || std::acos(std::clamp(d, -1.0, 1.0)) < L.radii[b] + alpha;
     }
@@ -567,7 +566,7 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
   // Steps 1-3: the faces, the vertices to move, their independent groups.
   const FaceNormals n0 = ComputeFaceNormals(m);
   const std::vector<int> bin0 = AssignToBins(n0.normal, L.centres, L.radii);
-  const FaceClasses fc = ClassifyFaces(L, n0, bin0, marked, alpha);
+  const FaceClasses fc = ClassifyFaces(L, n0, bin0, marked, allMarked, alpha);
   const VertexCorners vc = BuildVertexCorners(m);
   const std::vector<std::size_t> work = WorkVertices(vc, fc, bin0, r.vertex_bin);
   r.optimised_vertices = work.size();
