@@ -79,6 +79,7 @@ struct SearchContext
   const std::vector<std::uint16_t>* all_marked; // the marked bins, in index order
   const NormalBinOptions* options;
   std::vector<FaceTerm> faces;
+  std::vector<double> normals; // scratch: the faces' unit normals at the point tried
   double cos_alpha, cos_beta;
   std::vector<double> cos_radius;
   std::size_t evaluations = 0;
@@ -106,11 +107,14 @@ double Cost(const double* p, SearchContext& s)
 {
   ++s.evaluations;
   const auto& o = *s.options;
-  double worst = 0, sum = 0;
-  int counted = 0;
-  for (const FaceTerm& f : s.faces)
+  // First every face's constraints, which refuse the point outright (cost
+  // 2), then the costs of the marked faces: the 2D maps (an arc tangent
+  // each) are only computed for points every face accepts.
+  double* normal = s.normals.data();
+  for (std::size_t i = 0; i < s.faces.size(); ++i)
   {
-    double n[3];
+    const FaceTerm& f = s.faces[i];
+    double* n = normal + 3 * i;
     if (!UnitNormal(p, f.q1, f.q2, n))
       return 2;
     const double turn = Dot(n, f.original);
@@ -125,7 +129,15 @@ double Cost(const double* p, SearchContext& s)
     const auto b = static_cast<std::size_t>(f.bin);
     if (turn < s.cos_beta || Dot(n, s.layout->centres[b].data()) < s.cos_radius[b])
       return 2;
-    const auto q = Map(n, *s.layout, b);
+  }
+  double worst = 0, sum = 0;
+  int counted = 0;
+  for (std::size_t i = 0; i < s.faces.size(); ++i)
+  {
+    const FaceTerm& f = s.faces[i];
+    if (f.bin < 0)
+      continue;
+    const auto q = Map(normal + 3 * i, *s.layout, static_cast<std::size_t>(f.bin));
     const double diff = f.sign * (q[0] - f.x0);
     const double c1 = std::fabs(std::sqrt(q[0] * q[0] + q[1] * q[1]) - f.r0);
     double c2;
@@ -602,6 +614,7 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
       t.near_end = fc.near_bins.data() + fc.near_start[f + 1];
       c.faces.push_back(t);
     }
+    c.normals.resize(3 * c.faces.size());
     for (int ref = 0; ref < o.refinements; ++ref)
     {
       const double start_cost = Cost(P, c);

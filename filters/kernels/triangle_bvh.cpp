@@ -209,36 +209,51 @@ ClosestHit TriangleBvh::Closest(const double* p, const Index* hints, std::size_t
   for (std::size_t h = 0; h < num_hints; ++h)
     if (hints[h] >= 0 && static_cast<std::size_t>(hints[h]) < mesh_.num_faces)
       tryFace(hints[h]);
-  Index stack[128];
+  auto isHint = [&](Index f)
+  {
+    for (std::size_t h = 0; h < num_hints; ++h)
+      if (hints[h] == f)
+        return true;
+    return false;
+  };
+  // Each entry keeps its box's distance, computed once when its parent was
+  // opened; a box is skipped when farther than the best so far, at push
+  // and again at pop (the best may have improved in between).
+  struct Entry
+  {
+    Index id;
+    double dist2;
+  };
+  Entry stack[128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = { 0, BoxDist2(p, nodes_[0].lo, nodes_[0].hi) };
   while (top > 0)
   {
-    const Index id = stack[--top];
-    const Node& node = nodes_[static_cast<std::size_t>(id)];
-    if (BoxDist2(p, node.lo, node.hi) > best2)
+    const Entry e = stack[--top];
+    if (e.dist2 > best2)
       continue;
+    const Node& node = nodes_[static_cast<std::size_t>(e.id)];
     if (node.count > 0)
     {
       for (Index i = node.first; i < node.first + node.count; ++i)
-        tryFace(order_[static_cast<std::size_t>(i)]);
+      {
+        const Index f = order_[static_cast<std::size_t>(i)];
+        if (!isHint(f))
+          tryFace(f);
+      }
       continue;
     }
     // Visit the nearer child first (pushed last).
-    const Index left = id + 1, right = node.first;
+    const Index left = e.id + 1, right = node.first;
     const Node& l = nodes_[static_cast<std::size_t>(left)];
     const Node& r = nodes_[static_cast<std::size_t>(right)];
     const double dl = BoxDist2(p, l.lo, l.hi), dr = BoxDist2(p, r.lo, r.hi);
-    if (dl <= dr)
-    {
-      stack[top++] = right;
-      stack[top++] = left;
-    }
-    else
-    {
-      stack[top++] = left;
-      stack[top++] = right;
-    }
+    const Entry near = dl <= dr ? Entry{ left, dl } : Entry{ right, dr };
+    const Entry far = dl <= dr ? Entry{ right, dr } : Entry{ left, dl };
+    if (far.dist2 <= best2)
+      stack[top++] = far;
+    if (near.dist2 <= best2)
+      stack[top++] = near;
   }
   best.distance = std::sqrt(best2);
   return best;
