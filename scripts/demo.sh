@@ -1,40 +1,45 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The main job on a default mesh (the Stanford bunny of libcgal-demo):
-# embed a 64-bit payload, attack the result with noise, extract, and print
-# the payload found, the BER and the embedding distortion; then render the
-# displacement and the soft values read to PNG pictures.
-#   bash scripts/demo.sh [MESH] [METHOD]
+# embed a text into 172 raw bits with error correction (ProVar, strength
+# 0.7), attack the copy with a realistic chain (simplify 50 %, noise 0.1 %,
+# a similarity), extract, and print the text recovered, decoded_ok, the raw
+# BER and the embedding distortion; then render the displacement and the
+# soft values read to PNG pictures.
+#   bash scripts/demo.sh [MESH] [METHOD] [STRENGTH]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 MM=build/bin/meshmark
 mesh=${1:-$(bash data/fetch.sh --path)/bunny00.off}
-method=${2:-cho-mean}
+method=${2:-geodesic-var}
+strength=${3:-0.7}
 out=out/demo
 mkdir -p "$out"
 key="$out/demo.key"
 # A fresh random key per demo: keep it to extract later.
 [ -s "$key" ] || head -c 32 /dev/urandom | od -An -tx1 | tr -d ' \n' >"$key"
-payload=c0ffee0123456789
+message=MeshMark # 8 bytes: the 64 payload bits that 172 bits carry with --ecc
+mark=(--method "$method" --strength "$strength" --ecc --bits 172)
 name=$(basename "$mesh")
 name=${name%%.*}
 
-echo "== embed $payload ($method) into $mesh"
-$MM embed --method "$method" --key-file "$key" --payload "$payload" \
+echo "== embed the text \"$message\" ($method, strength $strength, 172 bits with error correction) into $mesh"
+$MM embed "${mark[@]}" --key-file "$key" --message "$message" \
   -i "$mesh" -o "$out/$name-marked.vtp" --inspect "$out/$name-inspect.vtp" --json >"$out/embed.json"
 echo "== embedding distortion (Metro-style, against the original)"
 $MM compare "$mesh" "$out/$name-marked.vtp" --json >"$out/compare.json"
-echo "== attack: uniform noise, 0.1 % of the mean vertex distance to the centre"
-$MM attack noise:0.1 --seed 1 -i "$out/$name-marked.vtp" -o "$out/$name-noisy.vtp"
+echo "== attack chain: simplify 50 % (QEM), uniform noise 0.1 %, a random similarity"
+$MM attack simplify:50 noise:0.1 similarity --seed 1 -i "$out/$name-marked.vtp" -o "$out/$name-attacked.vtp"
 echo "== extract from the attacked copy"
-$MM extract --method "$method" --key-file "$key" -i "$out/$name-noisy.vtp" \
-  --expect "$payload" --json >"$out/extract.json"
+$MM extract "${mark[@]}" --key-file "$key" -i "$out/$name-attacked.vtp" \
+  --expect-message "$message" --json >"$out/extract.json"
 
-jq -r --slurpfile e "$out/embed.json" --slurpfile c "$out/compare.json" '
-  "payload embedded:     \(.expected_payload)",
-  "payload found:        \(.payload)",
-  "BER after noise:      \(.ber)",
-  "embedding distortion: MRMS \($c[0].mrms_percent * 10000 | round / 10000) %, Hausdorff \($c[0].hausdorff_percent * 10000 | round / 10000) % of the bounding-box diagonal",
+jq -r --slurpfile e "$out/embed.json" --slurpfile c "$out/compare.json" --arg m "$message" '
+  "text embedded:        \($m)",
+  "text recovered:       \(.message // "(none)")",
+  "decoded_ok:           \(.decoded_ok)",
+  "raw BER after attack: \(.ber * 10000 | round / 10000) (\(.num_bits) bits)",
+  "embedding distortion: MRMS \($c[0].mrms_percent * 10000 | round / 10000) %, Hausdorff \($c[0].hausdorff_percent * 10000 | round / 10000) % of the bounding-box diagonal, MSDM2 \($c[0].msdm2 * 1000 | round / 1000)",
   "vertices:             \($e[0].vertices)"' "$out/extract.json"
 echo "== pictures"
 $MM render -i "$out/$name-marked.vtp" --reference "$mesh" -o "$out/$name-displacement.png" -q

@@ -296,7 +296,7 @@ case_key_never_written() {
   # any output, record, inspect file, report or message.
   head -c 32 /dev/urandom >"$WORK/rkey"
   local K="--key-file $WORK/rkey" out="$WORK/k"; mkdir -p "$out"
-  for m in cho-mean cho-var geodesic-mean geodesic-var; do
+  for m in cho-mean cho-var geodesic-mean geodesic-var geodesic-robust; do
     expect_exit 0 $MM embed --method $m $K --payload 0123456789abcdef -i "$DATA/elephant.off" \
       -o "$out/$m.vtk" --inspect "$out/$m-inspect.vtk" --json
     cp "$WORK/out" "$out/$m-embed.json"; cp "$WORK/err" "$out/$m-embed.err"
@@ -433,10 +433,10 @@ case_attacks_all() {
 
 
 case_geodesic_round_trip() {
-  # Both geodesic methods through the command: clean copy, then a copy in
+  # The geodesic methods through the command: clean copy, then a copy in
   # another pose and vertex order; the output carries no trace, the
   # inspection file has the strip diagnostics.
-  for m in geodesic-mean geodesic-var; do
+  for m in geodesic-mean geodesic-var geodesic-robust; do
     expect_exit 0 $MM embed --method $m --key-file "$WORK/key" --payload 0123456789abcdef \
       -i "$DATA/bunny00.off" -o "$WORK/g.vtp" --inspect "$WORK/gi.vtp" --json
     json_field .unreached_bits >/dev/null
@@ -455,6 +455,37 @@ case_geodesic_round_trip() {
     done
   done
   true
+}
+
+case_message_round_trip() {
+  # A text through the main job's chain (geodesic-robust, 172 bits with
+  # error correction; simplify 50 %, noise 0.1 %, a similarity): the
+  # extraction gives the text back, decoded_ok, and --expect-message the
+  # BER; a hex payload that is no text reads as message null.
+  local mark=(--method geodesic-robust --ecc --bits 172 --key-file "$WORK/key")
+  expect_exit 0 $MM embed "${mark[@]}" --message "MeshMark" -i "$DATA/bunny00.off" -o "$WORK/t.vtp"
+  expect_exit 0 $MM attack simplify:50 noise:0.1 similarity --seed 1 -i "$WORK/t.vtp" -o "$WORK/ta.vtp"
+  expect_exit 0 $MM extract "${mark[@]}" -i "$WORK/ta.vtp" --expect-message "MeshMark" --json
+  [ "$(json_field .message)" = MeshMark ] || fail "message read: $(json_field .message)"
+  [ "$(json_field .decoded_ok)" = true ] || fail "not decoded"
+  [ "$(json_field .payload_ok)" = true ] || fail "payload_ok false"
+  awk -v b="$(json_field .ber)" 'BEGIN { exit !(b <= 0.1) }' || fail "BER $(json_field .ber)"
+  expect_exit 0 $MM extract "${mark[@]}" -i "$WORK/ta.vtp"
+  grep -qF 'message: "MeshMark"' "$WORK/out" || fail "the human output lacks the message"
+  # Too long for the 64 payload bits, and with --expect: refused.
+  expect_exit 2 $MM extract "${mark[@]}" -i "$WORK/ta.vtp" --expect-message "MeshMark!"
+  grep -q "expect-message" "$WORK/err" || fail "no reason for the long message"
+  expect_exit 2 $MM extract "${mark[@]}" -i "$WORK/ta.vtp" --expect-message a --expect 00
+  # Raw bytes (a control character) are no message.
+  expect_exit 0 $MM embed --method geodesic-var --key-file "$WORK/key" --payload 01ffffffffffffff \
+    -i "$DATA/cow.off" -o "$WORK/h.vtp"
+  expect_exit 0 $MM extract --method geodesic-var --key-file "$WORK/key" -i "$WORK/h.vtp" --json
+  [ "$(jq -r .message "$WORK/out")" = null ] || fail "a binary payload read as text"
+  local cafe; cafe=$(printf 'caf\xc3\xa9')
+  expect_exit 0 $MM embed --method geodesic-var --key-file "$WORK/key" --message "$cafe" \
+    -i "$DATA/cow.off" -o "$WORK/u.vtp"
+  expect_exit 0 $MM extract --method geodesic-var --key-file "$WORK/key" -i "$WORK/u.vtp" --json
+  [ "$(json_field .message)" = "$cafe" ] || fail "UTF-8 text read as $(json_field .message)"
 }
 
 case_geodesic_deterministic() {
@@ -689,9 +720,9 @@ case_method_descriptions() {
   # given explicitly writes.
   expect_exit 0 $MM methods --json
   cp "$WORK/out" "$WORK/methods.json"
-  [ "$(jq '.methods | length' "$WORK/methods.json")" = 5 ] || fail "not 5 methods"
+  [ "$(jq '.methods | length' "$WORK/methods.json")" = 6 ] || fail "not 6 methods"
   [ "$(jq -r '.schema_version' "$WORK/methods.json")" = 1 ] || fail "no schema_version"
-  for m in cho-mean cho-var geodesic-mean geodesic-var; do
+  for m in cho-mean cho-var geodesic-mean geodesic-var geodesic-robust; do
     local def; def=$(jq -r ".methods[] | select(.name == \"$m\") | .strength.default" "$WORK/methods.json")
     expect_exit 0 $MM embed --method "$m" --key-file "$WORK/key" --payload 0123456789abcdef \
       -i "$DATA/cow.off" -o "$WORK/d.vtp" --json

@@ -5,6 +5,7 @@
 #include "cho_vertex_norm.h"
 #include "detection.h"
 #include "fast_marching.h"
+#include "geodesic_sync.h"
 #include "geodesic_watermark.h"
 #include "histogram_mapping.h"
 #include "keyed_prf.h"
@@ -137,6 +138,26 @@ TEST(Payload, MessageIsUtf8BytesMsbFirstZeroPadded)
   EXPECT_EQ(BitsToString(b), "0100000100000000");
   EXPECT_THROW(MessageToBits("too long", 16), std::invalid_argument);
   EXPECT_EQ(BitsToHex(MessageToBits("\xc3\xa9", 16)), "c3a9");
+}
+
+TEST(Payload, BitsReadAsAMessageOnlyWhenTheyHoldText)
+{
+  std::string t;
+  ASSERT_TRUE(BitsToMessage(MessageToBits("MeshMark", 64), t));
+  EXPECT_EQ(t, "MeshMark");
+  ASSERT_TRUE(BitsToMessage(MessageToBits("caf\xc3\xa9", 64), t));
+  EXPECT_EQ(t, "caf\xc3\xa9");
+  ASSERT_TRUE(BitsToMessage(MessageToBits("A", 13), t)); // 5 zero bits after the byte
+  EXPECT_EQ(t, "A");
+  const std::string before = t;
+  EXPECT_FALSE(BitsToMessage(Bits(64, 0), t));                          // nothing
+  EXPECT_FALSE(BitsToMessage(ParseHexBits("01ffffffffffffff", 64), t)); // a control byte
+  EXPECT_FALSE(BitsToMessage(ParseHexBits("4100410000000000", 64), t)); // a zero inside
+  EXPECT_FALSE(BitsToMessage(ParseHexBits("c3", 8), t));                // truncated UTF-8
+  EXPECT_FALSE(BitsToMessage(ParseHexBits("c0af", 16), t));             // overlong
+  EXPECT_FALSE(BitsToMessage(ParseHexBits("eda080", 24), t));           // a surrogate
+  EXPECT_FALSE(BitsToMessage(ParseHexBits("41c", 12), t));              // a stray bit after "A"
+  EXPECT_EQ(t, before);                                                 // untouched when false
 }
 
 TEST(Payload, WhiteningHidesAnAllZeroPayloadAndInverts)
@@ -1103,6 +1124,81 @@ TEST(GeodesicKernel, EmbedThenExtractReadsTheBitsFromTheSameSource)
   for (std::size_t i = 0; i < 16; ++i)
     agree += (plain.soft[i] > 0) == (bits[i] != 0);
   EXPECT_LT(agree, 16u);
+}
+
+TEST(GeodesicKernel, TheSourceSearchFindsTheEmbeddedSourceFromANearbyOne)
+{
+  // Embedded from face 0's centroid with 32 strips; read from a point a
+  // third of a strip width away, most bits are lost; the compass search
+  // from there goes back near the centroid and reads them again, scoring
+  // by the magnitudes alone.
+  const TriMesh m = BumpyEllipsoid(4);
+  auto onFace0 = [&](const std::vector<double>& xyz)
+  { return FaceCentroid(xyz.data(), m.tri.data(), 0); };
+  const std::size_t n = 32;
+  const auto bits = KeyBits(n, 7);
+  const auto assignment = GeodesicStripAssignment("kernel key", n);
+  GeodesicOptions o;
+  o.statistic = HistogramStatistic::Variance;
+  o.strength = 0.7;
+  const GeodesicEmbedResult r = GeodesicEmbed(m.view(), bits, assignment, o, onFace0);
+  const TriMeshView marked{ r.xyz.data(), m.num_vertices(), m.tri.data(), m.num_faces() };
+  FastMarching fm(marked, o.unfold_obtuse);
+  const SurfacePoint truth = onFace0(r.xyz);
+  const GeodesicExtractResult atTruth = GeodesicExtract(fm, marked, truth, assignment, o);
+  auto errors = [&](const std::vector<double>& soft)
+  {
+    std::size_t e = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      e += (soft[i] > 0) != (bits[i] != 0);
+    return e;
+  };
+  ASSERT_EQ(errors(atTruth.soft), 0u);
+  // A point off the truth along the face's first edge, on the surface.
+  const TriangleBvh bvh(marked);
+  const Index* t = m.tri.data();
+  const Vec3 a = At(r.xyz.data(), t[0]), b = At(r.xyz.data(), t[1]);
+  const Vec3 e = (b - a) * (1.0 / Norm(b - a));
+  const Vec3 p{ truth.point[0], truth.point[1], truth.point[2] };
+  const Vec3 q = p + e * (0.35 * atTruth.strip_width);
+  const ClosestHit h = bvh.Closest(q.data());
+  SurfacePoint off;
+  off.face = h.face;
+  off.point = h.point;
+  GeodesicExtractResult atOff = GeodesicExtract(fm, marked, off, assignment, o);
+  const std::size_t offErrors = errors(atOff.soft);
+  EXPECT_GE(offErrors, 4u);
+  auto confidence = [](const std::vector<double>& soft)
+  {
+    double c = 0;
+    for (double v : soft)
+      c += std::min(std::fabs(v), 1.0);
+    return c;
+  };
+  SourceSearchOptions so;
+  so.max_reads = 64;
+  const RefinedReading rr =
+    RefineGeodesicSource(fm, marked, bvh, off, atOff, assignment, o, confidence, so);
+  EXPECT_GT(rr.moves, 0);
+  EXPECT_LE(rr.reads, so.max_reads);
+  EXPECT_LT(errors(rr.reading.soft), offErrors / 2) << "from " << offErrors;
+  EXPECT_LT(
+    Norm(Vec3{ rr.source.point[0], rr.source.point[1], rr.source.point[2] } - p), Norm(q - p));
+  EXPECT_GT(rr.score, confidence(atOff.soft));
+  // The same search again: the same source and reading.
+  const RefinedReading again =
+    RefineGeodesicSource(fm, marked, bvh, off, std::move(atOff), assignment, o, confidence, so);
+  EXPECT_EQ(again.source.face, rr.source.face);
+  EXPECT_EQ(again.source.point, rr.source.point);
+  EXPECT_EQ(again.reading.soft, rr.reading.soft);
+  // No search: the reading given back as it was.
+  so.max_reads = 0;
+  GeodesicExtractResult copy = GeodesicExtract(fm, marked, off, assignment, o);
+  const std::vector<double> softOff = copy.soft;
+  const RefinedReading none =
+    RefineGeodesicSource(fm, marked, bvh, off, std::move(copy), assignment, o, confidence, so);
+  EXPECT_EQ(none.reads, 0);
+  EXPECT_EQ(none.reading.soft, softOff);
 }
 
 TEST(NormalBinKernel, EmbedMovesEveryMarkedBinTowardItsBitAndReadsBack)

@@ -329,6 +329,7 @@ nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x)
     { "version", MESHMARK_VERSION } };
   if (x->GetErrorCorrection())
     j["decoded_ok"] = x->GetDecodedOk();
+  j["message"] = x->GetHasMessage() ? nlohmann::json(x->GetMessage()) : nlohmann::json(nullptr);
   j["p_value"] = x->GetPValue();
   j["detected"] = x->GetDetected();
   j["false_alarm"] = x->GetFalseAlarm();
@@ -352,14 +353,25 @@ nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x)
 
 int CmdExtract(const Common& o,
   const MarkOptions& m,
-  const std::string& expect,
+  const std::string& expectHex,
+  const std::string& expectMessage,
   const std::string& falseAlarm)
 {
   Setup(o);
   const std::string key = ResolveKey(o.keyFile, o.key);
   const bool bitsKnown = m.Method().blind || m.BitsGiven();
+  std::string expect = expectHex;
   try
   {
+    if (!expectMessage.empty())
+    {
+      if (!bitsKnown)
+        throw std::invalid_argument(
+          "give --bits N with --expect-message (N is the record's otherwise, unknown before "
+          "reading it)");
+      const std::size_t nb = m.ecc ? EccPayloadBits(m.bits) : static_cast<std::size_t>(m.bits);
+      expect = BitsToHex(MessageToBits(expectMessage, nb));
+    }
     if (!expect.empty() && bitsKnown)
       ParseHexBits(expect, m.ecc ? EccPayloadBits(m.bits) : static_cast<std::size_t>(m.bits));
     else if (m.ecc && bitsKnown)
@@ -367,7 +379,10 @@ int CmdExtract(const Common& o,
   }
   catch (const std::invalid_argument& e)
   {
-    throw CliError(kExitUsage, std::string(expect.empty() ? "--bits: " : "--expect: ") + e.what());
+    throw CliError(kExitUsage,
+      std::string(!expectMessage.empty() ? "--expect-message: "
+                                         : (expect.empty() ? "--bits: " : "--expect: ")) +
+        e.what());
   }
   Variables v = MarkVariables(o, m, key);
   if (!expect.empty())
@@ -394,6 +409,8 @@ int CmdExtract(const Common& o,
     if (m.ecc)
       std::cout << (x->GetDecodedOk() ? "  (decoded, CRC ok)" : "  (CRC FAILED: not decoded)");
     std::cout << "\n";
+    if (x->GetHasMessage())
+      std::cout << "message: " << nlohmann::json(x->GetMessage()).dump() << "\n";
     if (x->GetCompared())
       std::cout << "BER:     " << x->GetBitErrorRate() << " against the expected payload " << expect
                 << "\n";

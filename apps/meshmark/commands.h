@@ -73,6 +73,7 @@ int CmdEmbed(const Common& o,
 int CmdExtract(const Common& o,
   const MarkOptions& m,
   const std::string& expect,
+  const std::string& expectMessage,
   const std::string& falseAlarm);
 int CmdMethods(bool json);
 int CmdStages(bool json, bool xml);

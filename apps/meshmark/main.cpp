@@ -198,7 +198,14 @@ int main(int argc, char** argv)
   AddCommon(extract, o, false);
   AddKey(extract, o);
   AddMark(extract, mx, ParamUse::Extract);
-  extract->add_option("--expect", expect, "the payload (hex) that was embedded: reports the BER");
+  auto* expectHex =
+    extract->add_option("--expect", expect, "the payload (hex) that was embedded: reports the BER");
+  std::string expectMessage;
+  extract
+    ->add_option("--expect-message",
+      expectMessage,
+      "the text that was embedded (--message): reports the BER, as --expect does")
+    ->excludes(expectHex);
   extract->add_option("--inspect", o.inspect, "also write the mesh with the BinId array used");
   std::string falseAlarm;
   extract->add_option("--false-alarm",
@@ -345,7 +352,7 @@ int main(int argc, char** argv)
     if (*embed)
       return CmdEmbed(o, m, payload, message);
     if (*extract)
-      return CmdExtract(o, mx, expect, falseAlarm);
+      return CmdExtract(o, mx, expect, expectMessage, falseAlarm);
     if (*methods)
       return CmdMethods(methodsJson);
     if (*stagesCmd)

@@ -94,6 +94,8 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
     this->SoftReadings.push_back(meshmark::InterpretSoftBits(this->Key, alt, false).soft);
   this->Payload = meshmark::BitsToHex(p.payload);
   this->DecodedOk = p.decoded_ok;
+  this->Message.clear();
+  this->HasMessage = meshmark::BitsToMessage(p.payload, this->Message);
   this->PValue = det.p_value;
   this->Detected = det.detected;
   this->DetectionTest = det.test;
@@ -123,6 +125,13 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   output->GetFieldData()->AddArray(bits);
   output->GetFieldData()->AddArray(soft);
   output->GetFieldData()->AddArray(payload);
+  if (this->HasMessage)
+  {
+    vtkNew<vtkStringArray> message;
+    message->SetName(meshmark::names::ExtractedMessage);
+    message->InsertNextValue(this->Message);
+    output->GetFieldData()->AddArray(message);
+  }
   if (this->ErrorCorrection)
   {
     vtkNew<vtkIntArray> ok;

@@ -51,6 +51,10 @@ public:
   std::string GetBitsString() const { return this->Bits; }
   std::string GetPayloadHex() const { return this->Payload; }
   bool GetDecodedOk() const { return this->DecodedOk; }
+  /// The payload read as text (meshmark::BitsToMessage: a payload embedded
+  /// with a message), and whether it reads as one at all.
+  bool GetHasMessage() const { return this->HasMessage; }
+  std::string GetMessage() const { return this->Message; }
   /// The number of bits read (N).
   int GetNumberOfBitsRead() const { return static_cast<int>(this->Bits.size()); }
   /// With an expected payload: the raw bit error rate (against the payload,
@@ -118,7 +122,8 @@ protected:
 private:
   vtkMeshMarkExtractFilter(const vtkMeshMarkExtractFilter&) = delete;
   void operator=(const vtkMeshMarkExtractFilter&) = delete;
-  std::string Bits, Payload;
+  std::string Bits, Payload, Message;
+  bool HasMessage = false;
   std::vector<std::vector<double>> SoftReadings; // the chosen reading first
   bool DecodedOk = false;
   bool Compared = false, PayloadOk = false;

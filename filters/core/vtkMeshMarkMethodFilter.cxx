@@ -17,9 +17,9 @@ void vtkMeshMarkMethodFilter::FollowDefaultStrength(const char* previous)
     this->Strength = now;
 }
 
-void vtkMeshMarkMethodFilter::ChangeVariant(int& variant, int value)
+void vtkMeshMarkMethodFilter::ChangeVariant(int& variant, int value, int max_variant)
 {
-  value = value < 0 ? 0 : value > 1 ? 1 : value;
+  value = value < 0 ? 0 : value > max_variant ? max_variant : value;
   if (value == variant)
     return;
   const std::string before = this->GetMethodName();

@@ -57,9 +57,9 @@ protected:
   /// previous_method null), or, when the method changes (SetVariant), to
   /// the new method's default if it was the previous method's.
   void FollowDefaultStrength(const char* previous_method);
-  /// Sets a two-variant method's Variant (clamped to 0 or 1), the strength
+  /// Sets a method's Variant (clamped to [0, max_variant]), the strength
   /// following the new variant's default unless it was set.
-  void ChangeVariant(int& variant, int value);
+  void ChangeVariant(int& variant, int value, int max_variant = 1);
 
   bool ErrorCorrection = false;
   double Strength = 0.0;

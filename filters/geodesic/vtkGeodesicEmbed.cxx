@@ -21,19 +21,20 @@ vtkGeodesicEmbed::vtkGeodesicEmbed()
 
 void vtkGeodesicEmbed::SetVariant(int variant)
 {
-  this->ChangeVariant(this->Variant, variant);
+  this->ChangeVariant(this->Variant, variant, ROBUST);
 }
 vtkGeodesicEmbed::~vtkGeodesicEmbed() = default;
 
 const char* vtkGeodesicEmbed::GetMethodName()
 {
-  return this->Variant == MEAN ? "geodesic-mean" : "geodesic-var";
+  return this->Variant == MEAN ? "geodesic-mean"
+                               : (this->Variant == ROBUST ? "geodesic-robust" : "geodesic-var");
 }
 
 void vtkGeodesicEmbed::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Variant: " << (this->Variant == MEAN ? "Mean" : "Variance") << "\n";
+  os << indent << "Variant: " << this->GetMethodName() << "\n";
   os << indent << "Trim: " << this->Trim << "\n";
   os << indent << "MaxPasses: " << this->MaxPasses << "\n";
   os << indent << "Domain: " << this->Domain << "\n";

@@ -3,7 +3,10 @@
  * @class vtkGeodesicEmbed
  * @brief Embeds a watermark in the histograms of geodesic distances (Luo &
  * Bors 2011): ProMean (Variant = MEAN, strip mean vs 1/2) or ProVar
- * (VARIANCE, strip second moment vs 1/3).
+ * (VARIANCE, strip second moment vs 1/3), or ROBUST ("geodesic-robust",
+ * MeshMark's own): ProVar's embedding at a strength that uses the
+ * distortion budget (0.7 by default), for a reading whose source is
+ * refined (vtkGeodesicExtract).
  *
  * Moment frame and key-driven source as vtkGeodesicSource, fast marching,
  * strips as vtkGeodesicStrips, then the vertex placement scheme (see
@@ -28,7 +31,8 @@ public:
   enum
   {
     MEAN = 0,
-    VARIANCE = 1
+    VARIANCE = 1,
+    ROBUST = 2
   };
   /// (The strength follows the variant's default unless it was set.)
   void SetVariant(int variant);

@@ -5,7 +5,9 @@
 
 #include "MeshMarkGeodesicSource.h"
 #include "fast_marching.h"
+#include "geodesic_sync.h"
 #include "geodesic_watermark.h"
+#include "triangle_bvh.h"
 #include "volume_moments.h"
 
 #include "vtkObjectFactory.h"
@@ -23,25 +25,40 @@ vtkGeodesicExtract::vtkGeodesicExtract()
   this->FollowDefaultStrength(nullptr);
 }
 
+namespace
+{
+// The source search a variant reads with unless told otherwise: the
+// papers' methods read from the source found, the robust one refines it.
+int DefaultSourceSearch(int variant)
+{
+  return variant == vtkGeodesicExtract::ROBUST ? 16 : 0;
+}
+}
+
 void vtkGeodesicExtract::SetVariant(int variant)
 {
-  this->ChangeVariant(this->Variant, variant);
+  const int before = this->Variant;
+  this->ChangeVariant(this->Variant, variant, ROBUST);
+  if (this->SourceSearch == DefaultSourceSearch(before))
+    this->SourceSearch = DefaultSourceSearch(this->Variant);
 }
 vtkGeodesicExtract::~vtkGeodesicExtract() = default;
 
 const char* vtkGeodesicExtract::GetMethodName()
 {
-  return this->Variant == 0 ? "geodesic-mean" : "geodesic-var";
+  return this->Variant == 0 ? "geodesic-mean"
+                            : (this->Variant == ROBUST ? "geodesic-robust" : "geodesic-var");
 }
 
 void vtkGeodesicExtract::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Variant: " << (this->Variant == 0 ? "Mean" : "Variance") << "\n";
+  os << indent << "Variant: " << this->GetMethodName() << "\n";
   os << indent << "Trim: " << this->Trim << "\n";
   os << indent << "Domain: " << this->Domain << "\n";
   os << indent << "EqualAreaStrips: " << this->EqualAreaStrips << "\n";
   os << indent << "SignMargin: " << this->SignMargin << "\n";
+  os << indent << "SourceSearch: " << this->SourceSearch << "\n";
 }
 
 vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
@@ -80,11 +97,13 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
   // of |soft|) it keeps choosing right when an attack scatters the mark
   // (bunny00 ProVar after noise 0.5 %: 0.02 against 0.11).
   std::vector<meshmark::GeodesicExtractResult> reads;
+  std::vector<meshmark::SurfacePoint> sources;
   std::vector<double> pooled;
   meshmark::FastMarching marching(view, o.unfold_obtuse); // set up once for every hypothesis
   for (const auto& [f1, f2] : signs)
   {
     const auto src = meshmark::FindGeodesicSource(view, frame.WithSigns(f1, f2), this->Key).source;
+    sources.push_back(src);
     reads.push_back(meshmark::GeodesicExtract(marching, view, src, assignment, o));
     for (double v : reads.back().soft)
       pooled.push_back(std::fabs(v));
@@ -92,18 +111,44 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicExtract::ExtractBits(
   std::nth_element(
     pooled.begin(), pooled.begin() + static_cast<std::ptrdiff_t>(pooled.size() / 2), pooled.end());
   const double scale = pooled.empty() ? 0 : pooled[pooled.size() / 2];
+  auto confidence = [scale](const std::vector<double>& soft)
+  {
+    double c = 0;
+    for (double v : soft)
+      c += scale > 0 ? std::min(std::fabs(v) / scale, 1.0) : 0.0;
+    return c;
+  };
   std::size_t chosen = 0;
   double bestConfidence = -1;
   for (std::size_t h = 0; h < reads.size(); ++h)
   {
-    double confidence = 0;
-    for (double v : reads[h].soft)
-      confidence += scale > 0 ? std::min(std::fabs(v) / scale, 1.0) : 0.0;
-    if (confidence > bestConfidence)
+    const double c = confidence(reads[h].soft);
+    if (c > bestConfidence)
     {
-      bestConfidence = confidence;
+      bestConfidence = c;
       chosen = h;
     }
+  }
+  // The chosen frame's source refined by the same confidence (magnitudes
+  // only: see geodesic_sync.h).
+  this->SourceReads = this->SourceMoves = 0;
+  if (this->SourceSearch > 0)
+  {
+    const meshmark::TriangleBvh bvh(view);
+    meshmark::SourceSearchOptions so;
+    so.max_reads = this->SourceSearch;
+    meshmark::RefinedReading r = meshmark::RefineGeodesicSource(marching,
+      view,
+      bvh,
+      sources[chosen],
+      std::move(reads[chosen]),
+      assignment,
+      o,
+      confidence,
+      so);
+    reads[chosen] = std::move(r.reading);
+    this->SourceReads = r.reads;
+    this->SourceMoves = r.moves;
   }
   ExtractOutput best;
   best.soft = std::move(reads[chosen].soft);

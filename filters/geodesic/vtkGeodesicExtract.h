@@ -13,6 +13,12 @@
  * depend on the Strength given). The output has StripId and
  * GeodesicDistance for the frame kept, and field data
  * GeodesicSignHypotheses (how many were tried).
+ *
+ * Variant ROBUST ("geodesic-robust", MeshMark's own): ProVar's strips,
+ * read with the chosen frame's source refined by a compass search on the
+ * surface that maximises the same confidence (SourceSearch readings at
+ * most; geodesic_sync.h). The papers' variants read from the source found
+ * (SourceSearch 0) unless told otherwise.
  */
 #pragma once
 
@@ -26,7 +32,14 @@ public:
   vtkTypeMacro(vtkGeodesicExtract, vtkMeshMarkExtractFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// (The strength follows the variant's default unless it was set.)
+  enum
+  {
+    MEAN = 0,
+    VARIANCE = 1,
+    ROBUST = 2
+  };
+  /// (The strength and SourceSearch follow the variant's defaults unless
+  /// they were set.)
   void SetVariant(int variant);
   vtkGetMacro(Variant, int);
   vtkSetClampMacro(Trim, double, 0.0, 0.4);
@@ -40,6 +53,13 @@ public:
   vtkGetMacro(SignMargin, double);
   /// Hypotheses tried in the last run.
   vtkGetMacro(SignHypotheses, int);
+  /// Readings the source search may add (0: read from the source found).
+  /// Default: 0, for ROBUST 16.
+  vtkSetClampMacro(SourceSearch, int, 0, 1000);
+  vtkGetMacro(SourceSearch, int);
+  /// Readings the search made in the last run, and how often it moved.
+  vtkGetMacro(SourceReads, int);
+  vtkGetMacro(SourceMoves, int);
 
   /// Strips of equal area (boundaries at area quantiles of the distance)
   /// instead of the paper's equal geodesic width; must match at
@@ -66,4 +86,6 @@ private:
   bool EqualAreaStrips = false;
   double SignMargin = 0.05;
   int SignHypotheses = 0;
+  int SourceSearch = 0;
+  int SourceReads = 0, SourceMoves = 0;
 };

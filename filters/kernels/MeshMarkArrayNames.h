@@ -23,6 +23,7 @@ constexpr const char* ExtractedBits = "ExtractedBits";
 constexpr const char* ExtractedSoft = "ExtractedSoft";
 constexpr const char* ExtractedPayload = "ExtractedPayload";
 constexpr const char* ExtractedDecodedOk = "ExtractedDecodedOk";
+constexpr const char* ExtractedMessage = "ExtractedMessage";
 constexpr const char* ExtractedBer = "ExtractedBER";
 constexpr const char* ExtractedCorrelation = "ExtractedCorrelation";
 constexpr const char* ExtractedPayloadOk = "ExtractedPayloadOk";

@@ -357,6 +357,7 @@ GeodesicExtractResult GeodesicExtract(FastMarching& fm,
   for (std::size_t i = 0; i < nstrips; ++i)
     r.soft[i] = soft[assignment[i]];
   r.strip_of = s.strip_of;
+  r.strip_width = (s.dmax - s.dmin) / static_cast<double>(nstrips);
   return r;
 }
 

@@ -53,6 +53,10 @@ constexpr double kProMeanMaxStrength = 0.49;
 constexpr double kProVarMaxStrength = 0.98;
 constexpr double kProMeanCalibrationCeiling = 0.45;
 constexpr double kProVarCalibrationCeiling = 0.9;
+// geodesic-robust: ProVar's strips at a strength that spends the
+// perceptual budget (bunny00: MSDM2 0.08, MRMS 0.002 %, against 0.03 and
+// 0.001 % at 0.2), its reading's source refined (geodesic_sync.h).
+constexpr double kRobustGeodesicDefaultStrength = 0.7;
 
 struct GeodesicOptions
 {
@@ -143,6 +147,7 @@ struct GeodesicExtractResult
   std::vector<double> soft;     // N: one per bit, > 0 reads 1, +-1 at the strength
   std::vector<int> strip_of;    // V: strip of each vertex, -1 outside
   std::vector<double> distance; // V: geodesic distance from the source
+  double strip_width = 0;       // (dmax - dmin) / N of the strips read
 };
 
 /// The blind reading: the strips of the distances from source (a point on

@@ -49,15 +49,20 @@ MethodDescription Cho(int variant)
 MethodDescription Geodesic(int variant)
 {
   MethodDescription m;
-  m.name = variant == 0 ? "geodesic-mean" : "geodesic-var";
+  const bool robust = variant == 2;
+  m.name = variant == 0 ? "geodesic-mean" : (robust ? "geodesic-robust" : "geodesic-var");
   m.title = variant == 0 ? "Luo & Bors 2011, ProMean: geodesic-distance histogram strip means"
-                         : "Luo & Bors 2011, ProVar: geodesic-distance histogram strip variances";
+            : robust
+              ? "MeshMark: ProVar's strips at the distortion budget, the source refined at reading"
+              : "Luo & Bors 2011, ProVar: geodesic-distance histogram strip variances";
   m.reference = "M. Luo, A. G. Bors, Surface-preserving robust watermarking of 3-D shapes, "
                 "IEEE TIP 20(10), 2011";
   m.blind = true;
   m.strength_meaning = variant == 0 ? "alpha: the strip mean is 1/2 +- alpha"
                                     : "alpha: the strip's second moment is 1/3 +- alpha/3";
-  m.default_strength = variant == 0 ? kProMeanDefaultStrength : kProVarDefaultStrength;
+  m.default_strength = variant == 0 ? kProMeanDefaultStrength
+                       : robust     ? kRobustGeodesicDefaultStrength
+                                    : kProVarDefaultStrength;
   m.max_strength = variant == 0 ? kProMeanMaxStrength : kProVarMaxStrength;
   m.calibration_ceiling = variant == 0 ? kProMeanCalibrationCeiling : kProVarCalibrationCeiling;
   m.embed_class = "vtkGeodesicEmbed";
@@ -84,6 +89,15 @@ MethodDescription Geodesic(int variant)
         "|skewness| of an axis below which both of its signs are tried"),
       ParamUse::Extract },
   };
+  if (robust)
+    m.params.push_back({ IntegerParam("source_search",
+                           "SourceSearch",
+                           16,
+                           0,
+                           1000,
+                           "readings a compass search of the source may add (0: read from the "
+                           "source found)"),
+      ParamUse::Extract });
   return m;
 }
 
@@ -206,7 +220,7 @@ MethodDescription NormalBins()
 
 std::vector<MethodDescription> MakeMethods()
 {
-  return { Cho(0), Cho(1), Geodesic(0), Geodesic(1), NormalBins() };
+  return { Cho(0), Cho(1), Geodesic(0), Geodesic(1), Geodesic(2), NormalBins() };
 }
 } // namespace
 

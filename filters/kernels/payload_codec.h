@@ -23,6 +23,12 @@ std::string BitsToHex(const Bits& bits);
 /// then zero bits up to nbits. Throws when the text needs more than nbits.
 Bits MessageToBits(const std::string& text, std::size_t nbits);
 
+/// The inverse of MessageToBits, for reading: the bits' bytes as text when
+/// they hold one (valid UTF-8 without control characters other than tab
+/// and line breaks, then only zero bytes and zero bits); false otherwise,
+/// e.g. for a payload given in hex, or one the reading got wrong.
+bool BitsToMessage(const Bits& bits, std::string& text);
+
 /// "0101..." string.
 std::string BitsToString(const Bits& bits);
 

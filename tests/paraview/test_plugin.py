@@ -105,10 +105,11 @@ def points(algo, time=None):
 
 
 # 2. Every method: the plugin's embedding against the command's.
-methods = ["ChoMean", "ChoVar", "GeodesicMean", "GeodesicVar", "NormalBins"]
+methods = ["ChoMean", "ChoVar", "GeodesicMean", "GeodesicVar", "GeodesicRobust", "NormalBins"]
 for m in methods:
     cli = {"ChoMean": "cho-mean", "ChoVar": "cho-var", "GeodesicMean": "geodesic-mean",
-           "GeodesicVar": "geodesic-var", "NormalBins": "normal-bins"}[m]
+           "GeodesicVar": "geodesic-var", "GeodesicRobust": "geodesic-robust",
+           "NormalBins": "normal-bins"}[m]
     out = os.path.join(work, cli + ".vtp")
     args = [meshmark, "embed", "--method", cli, "--key-file", key_file, "--payload",
             "0123456789abcdef", "-i", mesh, "-o", out, "-q"]
