@@ -1,29 +1,30 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The main job on a default mesh (the Stanford bunny of libcgal-demo):
-# embed a text into 172 raw bits with error correction (ProVar, strength
-# 0.7), attack the copy with a realistic chain (simplify 50 %, noise 0.1 %,
+# embed a text into 172 raw bits with error correction (geodesic-robust:
+# ProVar's strips at strength 0.7, the reading's source refined), attack the copy with a realistic chain (simplify 50 %, noise 0.1 %,
 # a similarity), extract, and print the text recovered, decoded_ok, the raw
 # BER and the embedding distortion; then render the displacement and the
 # soft values read to PNG pictures.
-#   bash scripts/demo.sh [MESH] [METHOD] [STRENGTH]
+#   bash scripts/demo.sh [MESH] [METHOD] [STRENGTH]   (strength: the method's default)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 MM=build/bin/meshmark
 mesh=${1:-$(bash data/fetch.sh --path)/bunny00.off}
-method=${2:-geodesic-var}
-strength=${3:-0.7}
+method=${2:-geodesic-robust}
+strength=${3:-}
 out=out/demo
 mkdir -p "$out"
 key="$out/demo.key"
 # A fresh random key per demo: keep it to extract later.
 [ -s "$key" ] || head -c 32 /dev/urandom | od -An -tx1 | tr -d ' \n' >"$key"
 message=MeshMark # 8 bytes: the 64 payload bits that 172 bits carry with --ecc
-mark=(--method "$method" --strength "$strength" --ecc --bits 172)
+mark=(--method "$method" --ecc --bits 172)
+[ -z "$strength" ] || mark+=(--strength "$strength")
 name=$(basename "$mesh")
 name=${name%%.*}
 
-echo "== embed the text \"$message\" ($method, strength $strength, 172 bits with error correction) into $mesh"
+echo "== embed the text \"$message\" ($method${strength:+, strength $strength}, 172 bits with error correction) into $mesh"
 $MM embed "${mark[@]}" --key-file "$key" --message "$message" \
   -i "$mesh" -o "$out/$name-marked.vtp" --inspect "$out/$name-inspect.vtp" --json >"$out/embed.json"
 echo "== embedding distortion (Metro-style, against the original)"
@@ -45,4 +46,4 @@ echo "== pictures"
 $MM render -i "$out/$name-marked.vtp" --reference "$mesh" -o "$out/$name-displacement.png" -q
 $MM render --extract-json "$out/extract.json" -o "$out/$name-soft-values.png" --size 900x450 -q
 echo "files in $out/: $name-displacement.png (where the mark moved the surface), $name-soft-values.png"
-echo "(what each bit read after the attack); $name-inspect.vtp shows BinId and Displacement in ParaView"
+echo "(what each bit read after the attack); $name-inspect.vtp shows the regions (StripId or BinId) and Displacement in ParaView"
