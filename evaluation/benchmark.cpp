@@ -91,6 +91,28 @@ std::string DirOf(const std::string& file)
 
 } // namespace
 
+std::vector<std::pair<std::string, std::string>> ChainSteps(const std::string& chain)
+{
+  std::vector<std::pair<std::string, std::string>> steps;
+  std::size_t at = 0;
+  while (at <= chain.size())
+  {
+    const std::size_t end = std::min(chain.find('+', at), chain.size());
+    const std::string step = chain.substr(at, end - at);
+    const std::size_t colon = step.find(':');
+    const std::string name = step.substr(0, colon);
+    const std::string level = colon == std::string::npos ? "" : step.substr(colon + 1);
+    const AttackSpec* spec = FindAttack(name);
+    if (!spec || name == "average")
+      throw EvaluationError(EvaluationError::Usage,
+        "chain '" + chain + "': unknown attack '" + name + "' (see meshmark attack --list)");
+    AttackParams(*spec, level, 0); // checks the level
+    steps.push_back({ name, level });
+    at = end + 1;
+  }
+  return steps;
+}
+
 BenchConfig LoadBenchConfig(const std::string& file)
 {
   std::ifstream in(file);
@@ -110,6 +132,7 @@ BenchConfig LoadBenchConfig(const std::string& file)
     "seed",
     "trials",
     "bits",
+    "ecc",
     "samples",
     "mesh_dir",
     "meshes",
@@ -146,6 +169,14 @@ BenchConfig LoadBenchConfig(const std::string& file)
   c.trials = static_cast<int>(integer("trials", 5, 1, 1000000));
   c.bits = static_cast<int>(integer("bits", 64, 1, 4096));
   c.samples = static_cast<int>(integer("samples", 100000, 100, 100000000));
+  if (j.contains("ecc"))
+  {
+    if (!j["ecc"].is_boolean())
+      Bad(file, "\"ecc\" must be true or false");
+    c.ecc = j["ecc"].get<bool>();
+    if (c.ecc && c.bits < static_cast<int>(CodedLength(1)))
+      Bad(file, "\"ecc\" needs at least " + std::to_string(CodedLength(1) + 32) + " bits");
+  }
   if (c.trials < 1 || c.bits < 1 || c.samples < 100)
     Bad(file, "trials, bits and samples must be positive (samples >= 100)");
   // Mesh folder: "mesh_dir" (relative to the config), else MESHMARK_DATA,
@@ -251,6 +282,25 @@ BenchConfig LoadBenchConfig(const std::string& file)
   {
     AttackRun r;
     r.name = a.is_string() ? a.get<std::string>() : a.is_object() ? Text(file, a, "name", "") : "";
+    if (r.name == "chain")
+    {
+      if (!a.is_object() || !a.contains("levels") || !a["levels"].is_array() || a["levels"].empty())
+        Bad(file, "a chain needs \"levels\": a list such as \"simplify:50+noise:0.1\"");
+      for (const auto& l : a["levels"])
+      {
+        r.levels.push_back(LevelString(l));
+        try
+        {
+          ChainSteps(r.levels.back());
+        }
+        catch (const EvaluationError& e)
+        {
+          Bad(file, e.what());
+        }
+      }
+      c.attacks.push_back(r);
+      continue;
+    }
     const AttackSpec* spec = FindAttack(r.name);
     if (!spec)
       Bad(file, "unknown attack '" + r.name + "' (see meshmark attack --list)");
@@ -337,12 +387,16 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
     ch = static_cast<char>(ks.NextBelow(256));
   if (!c.key.empty())
     key = c.key; // the payload still comes from the same stream
-  const Bits payloadBits = ks.Bits(static_cast<std::size_t>(c.bits));
+  const std::size_t payloadSize =
+    c.ecc ? EccPayloadBits(static_cast<std::size_t>(c.bits)) : static_cast<std::size_t>(c.bits);
+  const Bits payloadBits = ks.Bits(payloadSize);
   const std::string payload = BitsToHex(payloadBits);
 
   std::map<std::string, std::string> ep = {
     { "key", key }, { "payload", payload }, { "bits", std::to_string(c.bits) }
   };
+  if (c.ecc)
+    ep["ecc"] = "true";
   // The owner's record of a private method: a temporary file of the cell.
   struct TempFile
   {
@@ -407,12 +461,16 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   nlohmann::json attacks = nlohmann::json::array();
+  bool decoded = false, payloadOk = false; // the last extraction's CRC and payload (with ecc)
   auto extractBer = [&](vtkAlgorithm* source, std::string& err) -> double
   {
+    decoded = payloadOk = false;
     std::map<std::string, std::string> xp = { { "key", key },
       { "bits", std::to_string(c.bits) },
       { "strength", NumberText(cal.strength) },
       { "expected_payload", payload } };
+    if (c.ecc)
+      xp["ecc"] = "true";
     // The embedding's values of the parameters both stages share.
     for (const auto& kv : m.params)
       if (method.FindParam(kv.first)->use == ParamUse::Both)
@@ -438,19 +496,77 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
       err = xe->GetErrors().front();
       return -1;
     }
-    return vtkMeshMarkExtractFilter::SafeDownCast(xs)->GetBitErrorRate();
+    auto* xf = vtkMeshMarkExtractFilter::SafeDownCast(xs);
+    decoded = xf->GetDecodedOk();
+    payloadOk = xf->GetPayloadOk();
+    return xf->GetBitErrorRate();
   };
   {
     std::string err;
     const double ber = extractBer(nullptr, err);
-    attacks.push_back({ { "attack", "none" }, { "level", "" }, { "ber", ber } });
+    nlohmann::json row = { { "attack", "none" }, { "level", "" }, { "ber", ber } };
+    if (c.ecc)
+    {
+      row["decoded_ok"] = decoded;
+      row["payload_ok"] = payloadOk;
+    }
+    attacks.push_back(row);
   }
   for (const auto& a : c.attacks)
   {
-    const AttackSpec* spec = FindAttack(a.name);
+    const AttackSpec* spec = a.name == "chain" ? nullptr : FindAttack(a.name);
     for (const auto& level : a.levels)
     {
       nlohmann::json row = { { "attack", a.name }, { "level", level } };
+      if (!spec)
+      {
+        // A chain: its steps connected in order, a seed each.
+        try
+        {
+          std::vector<vtkSmartPointer<vtkAlgorithm>> stages;
+          vtkNew<vtkMeshMarkErrorObserver> ae;
+          const auto steps = ChainSteps(level);
+          for (std::size_t k = 0; k < steps.size(); ++k)
+          {
+            const AttackSpec* st = FindAttack(steps[k].first);
+            const std::uint64_t seed =
+              KeyedStream(SeedKey(c.seed),
+                "bench-attack:" + x.id + ":chain:" + level + ":" + std::to_string(k))
+                .NextU64() >>
+              1;
+            stages.push_back(MakeStage(st->stage, AttackParams(*st, steps[k].second, seed)));
+            ae->Watch(stages.back());
+            if (k == 0)
+              stages.back()->SetInputDataObject(marked);
+            else
+              stages.back()->SetInputConnection(stages[k - 1]->GetOutputPort());
+          }
+          stages.back()->Update();
+          std::string err;
+          if (ae->HasError())
+            err = ae->GetErrors().front();
+          const double ber = err.empty() ? extractBer(stages.back(), err) : -1;
+          if (!err.empty())
+            row["error"] = err;
+          else
+          {
+            row["ber"] = ber;
+            if (c.ecc)
+            {
+              row["decoded_ok"] = decoded;
+              row["payload_ok"] = payloadOk;
+            }
+            row["vertices"] =
+              vtkPolyData::SafeDownCast(stages.back()->GetOutputDataObject(0))->GetNumberOfPoints();
+          }
+        }
+        catch (const std::exception& ex)
+        {
+          row["error"] = ex.what();
+        }
+        attacks.push_back(row);
+        continue;
+      }
       try
       {
         const std::uint64_t seed =
@@ -493,6 +609,11 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
         else
         {
           row["ber"] = ber;
+          if (c.ecc)
+          {
+            row["decoded_ok"] = decoded;
+            row["payload_ok"] = payloadOk;
+          }
           row["vertices"] =
             vtkPolyData::SafeDownCast(atk->GetOutputDataObject(0))->GetNumberOfPoints();
         }
@@ -556,6 +677,9 @@ struct Summary
   std::vector<double> strength, mrms, hausdorff, msdm2;
   std::map<std::pair<std::string, std::string>, std::vector<double>> ber; // (attack, level)
   int errors = 0;
+  // With ecc: attack levels read (not "none"), those whose payload came
+  // back right, and those with a raw BER <= 0.05 but no payload.
+  int read = 0, payload_ok = 0, missed_at_low_ber = 0;
 };
 
 double Mean(const std::vector<double>& v)
@@ -636,8 +760,8 @@ void WritePlots(const BenchConfig& c,
     for (const auto& a : c.attacks)
     {
       const AttackSpec* spec = FindAttack(a.name);
-      if (!spec->levelParam || a.levels.size() < 2)
-        continue;
+      if (!spec || !spec->levelParam || a.levels.size() < 2)
+        continue; // chains: in the tables only
       bool numeric = true;
       for (const auto& l : a.levels)
         numeric = numeric && l.find_first_not_of("0123456789.-") == std::string::npos;
@@ -711,8 +835,17 @@ void WriteBenchReports(const BenchConfig& c,
     s.msdm2.push_back(r["msdm2"].get<double>());
     for (const auto& a : r["attacks"])
       if (a.contains("ber"))
+      {
         s.ber[{ a["attack"].get<std::string>(), a["level"].get<std::string>() }].push_back(
           a["ber"].get<double>());
+        if (a.contains("payload_ok") && a["attack"] != "none")
+        {
+          const bool ok = a["payload_ok"].get<bool>();
+          ++s.read;
+          s.payload_ok += ok;
+          s.missed_at_low_ber += !ok && a["ber"].get<double>() <= 0.05;
+        }
+      }
   }
 
   // CSV: one row per method x mesh x point x attack level.
@@ -755,9 +888,13 @@ void WriteBenchReports(const BenchConfig& c,
   // with one column per method and operating point (the protocol's layout).
   std::ostringstream md;
   md << "# MeshMark benchmark: " << c.name << "\n\n"
-     << "Mean over " << c.trials << " trial(s), each with its own key and " << c.bits
-     << "-bit payload derived from seed " << c.seed << ". BER = fraction of raw payload bits "
-     << "wrong (no error correction). MRMS and Hausdorff in % of the bounding-box diagonal "
+     << "Mean over " << c.trials << " trial(s), each with its own key and "
+     << (c.ecc ? std::to_string(EccPayloadBits(static_cast<std::size_t>(c.bits))) +
+                   "-bit payload in " + std::to_string(c.bits) +
+                   " raw bits (error correction: CRC-16 and the rate-1/2 code)"
+               : std::to_string(c.bits) + "-bit payload")
+     << " derived from seed " << c.seed << ". BER = fraction of raw embedded bits "
+     << "wrong (before any error correction). MRMS and Hausdorff in % of the bounding-box diagonal "
      << "(Metro-style, " << c.samples << " samples per surface); MSDM2 with c = 1. "
      << "Simplification levels are the percentage of faces removed.\n\n";
   for (const auto& mesh : c.meshes)
@@ -821,6 +958,14 @@ void WriteBenchReports(const BenchConfig& c,
           return cell;
         });
     }
+    if (c.ecc)
+    {
+      row("payload decoded right (ECC), attacked",
+        [](const Summary& s)
+        { return std::to_string(s.payload_ok) + " of " + std::to_string(s.read); });
+      row("not decoded though raw BER <= 0.05",
+        [](const Summary& s) { return std::to_string(s.missed_at_low_ber); });
+    }
     row("mean over all attack levels",
       [&](const Summary& s)
       {
@@ -849,6 +994,7 @@ void WriteBenchReports(const BenchConfig& c,
     { "seed", c.seed },
     { "trials", c.trials },
     { "bits", c.bits },
+    { "ecc", c.ecc },
     { "meshes", meshInfo },
     { "summary", summary },
     { "plots", plots },

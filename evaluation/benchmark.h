@@ -29,9 +29,16 @@ struct BenchMethod
 
 struct AttackRun
 {
-  std::string name;                // command-line attack name (attack_protocol.h)
+  std::string name;                // command-line attack name (attack_protocol.h), or "chain"
   std::vector<std::string> levels; // {""} for attacks without a level
+  // "chain": each level is a sequence of attacks applied in order, written
+  // "simplify:50+noise:0.1+similarity" (each step as `meshmark attack`
+  // takes it); every step gets its own seed.
 };
+
+/// The steps of a chain's level: (attack, level) pairs. Throws
+/// EvaluationError (Usage) for an unknown attack or a missing level.
+std::vector<std::pair<std::string, std::string>> ChainSteps(const std::string& chain);
 
 struct BenchMesh
 {
@@ -44,6 +51,7 @@ struct BenchConfig
   std::uint64_t seed = 1;
   int trials = 5;
   int bits = 64;
+  bool ecc = false;     // error correction: bits raw bits carry EccPayloadBits(bits)
   int samples = 100000; // MRMS samples per surface
   std::vector<BenchMesh> meshes;
   std::vector<BenchMethod> methods;

@@ -1307,6 +1307,38 @@ JSON
   grep -q "average 0.5" "$WORK/avg/report.md" || fail "the report has no average row"
 }
 
+case_bench_chain_ecc() {
+  # Attack chains and error correction in the bench: a 64-bit payload in
+  # 172 raw bits through simplify 50 % + noise 0.1 % + a similarity; the
+  # rows say whether the payload came back; a chain with an unknown step,
+  # or one given as a plain attack, is refused before any work.
+  cat >"$WORK/ch.json" <<JSON
+{ "name": "ch", "trials": 1, "samples": 5000, "bits": 172, "ecc": true, "mesh_dir": "$DATA",
+  "meshes": ["bunny00.off"], "methods": ["geodesic-robust"],
+  "attacks": [ { "name": "chain", "levels": ["simplify:50+noise:0.1+similarity"] } ],
+  "operating_points": [ { "name": "geometric", "metric": "mrms", "target": 0.02 } ] }
+JSON
+  expect_exit 0 $MM bench "$WORK/ch.json" --out "$WORK/ch" -q --json
+  local row; row=$(jq -c '.cells[0].attacks[] | select(.attack == "chain")' "$WORK/ch/results.json")
+  echo "$row" | jq -e '.level == "simplify:50+noise:0.1+similarity" and .ber < 0.1 and
+    .payload_ok == true and .decoded_ok == true and .vertices < 20000' >/dev/null ||
+    fail "chain row: $row"
+  jq -e '.ecc == true and .cells[0].payload != null' "$WORK/ch/results.json" >/dev/null ||
+    fail "results.json lacks ecc"
+  [ "$(jq -r '.cells[0].payload | length' "$WORK/ch/results.json")" = 16 ] ||
+    fail "not a 64-bit payload"
+  grep -q "payload decoded right (ECC), attacked | 1 of 1" "$WORK/ch/report.md" ||
+    fail "the report has no decoding row"
+  sed 's/noise:0.1+similarity/nosuch:3/' "$WORK/ch.json" >"$WORK/ch2.json"
+  expect_exit 2 $MM bench "$WORK/ch2.json" --out "$WORK/ch2" -q
+  grep -q "nosuch" "$WORK/err" || fail "no reason for the unknown chain step"
+  sed 's/"simplify:50+noise:0.1+similarity"/"simplify"/' "$WORK/ch.json" >"$WORK/ch3.json"
+  expect_exit 2 $MM bench "$WORK/ch3.json" --out "$WORK/ch3" -q
+  sed 's/"ecc": true/"ecc": 1/' "$WORK/ch.json" >"$WORK/ch4.json"
+  expect_exit 2 $MM bench "$WORK/ch4.json" --out "$WORK/ch4" -q
+  [ ! -e "$WORK/ch2/results.json" ] || fail "a refused config wrote results"
+}
+
 # Dispatch last, once every case is defined; an unknown case is a failure.
 declare -F "case_${1:?case name}" >/dev/null || fail "no case '$1'"
 "case_$1" && echo "PASS: $1"
