@@ -17,6 +17,8 @@
 #include "vtkFastMarchingGeodesic.h"
 #include "vtkGeodesicEmbed.h"
 #include "vtkGeodesicExtract.h"
+#include "vtkGeodesicPrivateEmbed.h"
+#include "vtkGeodesicPrivateExtract.h"
 #include "vtkGeodesicStrips.h"
 #include "vtkMSDM2.h"
 #include "vtkMeshMarkReader.h"
@@ -343,6 +345,16 @@ std::map<std::string, MethodClass> MethodClasses()
           MM_BIND(vtkGeodesicExtract, EqualAreaStrips),
           MM_BIND(vtkGeodesicExtract, SignMargin),
           MM_BIND(vtkGeodesicExtract, SourceSearch) })) },
+    { "vtkGeodesicPrivateEmbed",
+      Method<vtkGeodesicPrivateEmbed>(With(EmbedCommon(),
+        { MM_BIND(vtkGeodesicPrivateEmbed, RecordFile),
+          MM_BIND(vtkGeodesicPrivateEmbed, Regions),
+          MM_BIND(vtkGeodesicPrivateEmbed, Trim),
+          MM_BIND(vtkGeodesicPrivateEmbed, MaxPasses) })) },
+    { "vtkGeodesicPrivateExtract",
+      Method<vtkGeodesicPrivateExtract>(With(ExtractCommon(),
+        { MM_BIND(vtkGeodesicPrivateExtract, RecordFile),
+          MM_BIND(vtkGeodesicPrivateExtract, MaxSourceOffsetPercent) })) },
     { "vtkNormalBinEmbed",
       Method<vtkNormalBinEmbed>(With(EmbedCommon(),
         { MM_BIND(vtkNormalBinEmbed, RecordFile),
@@ -400,7 +412,8 @@ void AddMethodStages(Registry& r)
         d.outputs = { Port(
           "Output", "the input with the regions read and the results as field data") };
       d.params = m.StageParams(use);
-      if (cls != "vtkNormalBinEmbed" && cls != "vtkNormalBinExtract")
+      if (cls != "vtkNormalBinEmbed" && cls != "vtkNormalBinExtract" &&
+          cls != "vtkGeodesicPrivateEmbed" && cls != "vtkGeodesicPrivateExtract")
         d.fixed = { { "Variant", std::to_string(m.variant) } };
       if (!m.blind && !embed)
         d.failure = RunError::Input; // the record, or a mesh that does not match it

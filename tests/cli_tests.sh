@@ -698,7 +698,7 @@ case_pinned_outputs() {
   while read -r label want opts; do
     case "$label" in '#'* | '') continue ;; esac
     local extra=()
-    case "$opts" in *normal-bins*) extra=(--record "$WORK/$label.json") ;; esac
+    case "$opts" in *normal-bins* | *geodesic-private*) extra=(--record "$WORK/$label.json") ;; esac
     # shellcheck disable=SC2086
     expect_exit 0 $MM embed $opts "${extra[@]}" --key-file "$WORK/pkey" --message pin \
       -i "$DATA/cow.off" -o "$WORK/$label.vtp"
@@ -720,7 +720,7 @@ case_method_descriptions() {
   # given explicitly writes.
   expect_exit 0 $MM methods --json
   cp "$WORK/out" "$WORK/methods.json"
-  [ "$(jq '.methods | length' "$WORK/methods.json")" = 6 ] || fail "not 6 methods"
+  [ "$(jq '.methods | length' "$WORK/methods.json")" = 7 ] || fail "not 7 methods"
   [ "$(jq -r '.schema_version' "$WORK/methods.json")" = 1 ] || fail "no schema_version"
   for m in cho-mean cho-var geodesic-mean geodesic-var geodesic-robust; do
     local def; def=$(jq -r ".methods[] | select(.name == \"$m\") | .strength.default" "$WORK/methods.json")
@@ -1305,6 +1305,44 @@ JSON
   jq -e '.cells[0].attacks[] | select(.attack == "average") | .ber > 0.1 and .ber < 0.45' \
     "$WORK/avg/results.json" >/dev/null || fail "average: $(jq -c '.cells[0].attacks' "$WORK/avg/results.json")"
   grep -q "average 0.5" "$WORK/avg/report.md" || fail "the report has no average row"
+}
+
+case_geodesic_private() {
+  # The private geodesic method: the record written at embedding, the
+  # clean copy read exactly, a copy cropped by 30 % in its own pose and a
+  # copy in another pose after QEM 50 % and noise read through the record
+  # (the blind reading loses both crops); the record is refused with
+  # another key or once edited, and required.
+  local P=0123456789abcdef K=(--key-file "$WORK/key") R=(--record "$WORK/gp.json")
+  expect_exit 0 $MM embed --method geodesic-private "${K[@]}" "${R[@]}" --payload $P \
+    -i "$DATA/bunny00.off" -o "$WORK/gp.vtp" --json
+  [ "$(json_field .unreached_bits)" = 0 ] || fail "unreached bits"
+  jq -e '.format == "meshmark-geodesic-private-record" and (.sources | length) == 2 and
+    (.mac | length) > 0' "$WORK/gp.json" >/dev/null || fail "no record"
+  grep -q "cli test key" "$WORK/gp.json" && fail "the record holds the key"
+  expect_exit 0 $MM extract --method geodesic-private "${K[@]}" "${R[@]}" -i "$WORK/gp.vtp" \
+    --expect $P --json
+  [ "$(json_field .ber)" = 0 ] || fail "BER $(json_field .ber) on the clean copy"
+  [ "$(json_field .num_bits)" = 64 ] || fail "N is not the record's"
+  expect_exit 0 $MM attack crop:30 --seed 3 -i "$WORK/gp.vtp" -o "$WORK/gpc.vtp"
+  expect_exit 0 $MM extract --method geodesic-private "${K[@]}" "${R[@]}" -i "$WORK/gpc.vtp" \
+    --expect $P --json
+  [ "$(json_field .ber)" = 0 ] || fail "BER $(json_field .ber) after crop 30"
+  [ "$(json_field .registration.regions_read)" -ge 1 ] || fail "no region read"
+  expect_exit 0 $MM attack simplify:50 noise:0.1 similarity --seed 2 -i "$WORK/gp.vtp" -o "$WORK/gps.vtp"
+  expect_exit 0 $MM extract --method geodesic-private "${K[@]}" "${R[@]}" -i "$WORK/gps.vtp" \
+    --expect $P --json
+  awk -v b="$(json_field .ber)" 'BEGIN { exit !(b <= 0.05) }' || fail "BER $(json_field .ber) after the chain"
+  printf 'another key' >"$WORK/k2"
+  expect_exit 3 $MM extract --method geodesic-private --key-file "$WORK/k2" "${R[@]}" -i "$WORK/gp.vtp"
+  grep -q "authenticate" "$WORK/err" || fail "no MAC reason for another key"
+  sed 's/"bits": 64/"bits": 63/' "$WORK/gp.json" >"$WORK/gp2.json"
+  expect_exit 3 $MM extract --method geodesic-private "${K[@]}" --record "$WORK/gp2.json" -i "$WORK/gp.vtp"
+  head -c 300 "$WORK/gp.json" >"$WORK/gp3.json"
+  expect_exit 3 $MM extract --method geodesic-private "${K[@]}" --record "$WORK/gp3.json" -i "$WORK/gp.vtp"
+  expect_exit 2 $MM extract --method geodesic-private "${K[@]}" -i "$WORK/gp.vtp"
+  expect_exit 2 $MM embed --method geodesic-private "${K[@]}" --payload $P -i "$DATA/bunny00.off" -o "$WORK/x.vtp"
+  [ ! -e "$WORK/x.vtp" ] || fail "an embedding without --record wrote its output"
 }
 
 case_bench_chain_ecc() {

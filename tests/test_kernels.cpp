@@ -5,6 +5,7 @@
 #include "cho_vertex_norm.h"
 #include "detection.h"
 #include "fast_marching.h"
+#include "geodesic_private.h"
 #include "geodesic_sync.h"
 #include "geodesic_watermark.h"
 #include "histogram_mapping.h"
@@ -1199,6 +1200,63 @@ TEST(GeodesicKernel, TheSourceSearchFindsTheEmbeddedSourceFromANearbyOne)
     RefineGeodesicSource(fm, marked, bvh, off, std::move(copy), assignment, o, confidence, so);
   EXPECT_EQ(none.reads, 0);
   EXPECT_EQ(none.reading.soft, softOff);
+}
+
+TEST(GeodesicPrivateKernel, EveryRegionCarriesThePayloadAndTheRecordAuthenticates)
+{
+  // Two regions on 10,242 vertices, 16 bits each: read back through the
+  // record; with one source "cropped away" (moved off the surface) the
+  // other region alone still gives every bit.
+  const TriMesh m = BumpyEllipsoid(5);
+  const std::size_t n = 16;
+  const auto bits = KeyBits(n, 11);
+  const auto assignment = GeodesicStripAssignment("kernel key", n);
+  GeodesicOptions o;
+  o.statistic = HistogramStatistic::Variance;
+  o.strength = 0.7;
+  GeodesicPrivateEmbedResult r = GeodesicPrivateEmbed(m.view(), bits, assignment, o, 2);
+  ASSERT_EQ(r.record.sources.size(), 2u);
+  EXPECT_EQ(r.strips_unreached, 0u);
+  std::size_t inRegion[2] = { 0, 0 };
+  for (int g : r.region_of)
+  {
+    ASSERT_GE(g, 0);
+    ++inRegion[g];
+  }
+  EXPECT_GT(inRegion[0], m.num_vertices() / 4);
+  EXPECT_GT(inRegion[1], m.num_vertices() / 4);
+  const TriMeshView marked{ r.xyz.data(), m.num_vertices(), m.tri.data(), m.num_faces() };
+  r.record.reference = MakeRegistrationReference(marked, 64);
+  const std::string text = WriteGeodesicRecord(r.record, "kernel key");
+  const GeodesicPrivateRecord rec = ReadGeodesicRecord(text, "kernel key");
+  EXPECT_EQ(rec.sources, r.record.sources);
+  EXPECT_EQ(rec.ranges, r.record.ranges);
+  EXPECT_THROW(ReadGeodesicRecord(text, "other key"), InputError);
+  std::string edited = text;
+  edited.replace(edited.find("\"bits\": 16"), 11, "\"bits\": 17");
+  EXPECT_THROW(ReadGeodesicRecord(edited, "kernel key"), InputError);
+  EXPECT_THROW(ReadGeodesicRecord(text.substr(0, text.size() / 2), "kernel key"), InputError);
+  auto errors = [&](const std::vector<double>& soft)
+  {
+    std::size_t e = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      e += (soft[i] > 0) != (bits[i] != 0);
+    return e;
+  };
+  const GeodesicPrivateReading both = GeodesicPrivateRead(marked, rec, assignment, o, 1e-3);
+  EXPECT_EQ(both.regions_read, 2u);
+  EXPECT_EQ(errors(both.soft), 0u);
+  GeodesicPrivateRecord one = rec;
+  one.sources[1] = { 10, 10, 10 }; // far off the surface: that region is gone
+  const GeodesicPrivateReading half = GeodesicPrivateRead(marked, one, assignment, o, 1e-3);
+  EXPECT_EQ(half.regions_read, 1u);
+  EXPECT_EQ(errors(half.soft), 0u);
+  // The unmarked surface through the same record: not the bits.
+  const GeodesicPrivateReading plain = GeodesicPrivateRead(m.view(), rec, assignment, o, 1e-3);
+  EXPECT_GT(errors(plain.soft), 0u);
+  // Nearest source: ties to the lower one, -1 where none reaches.
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(NearestSourceRegions({ { 1, 2, inf }, { 1, 1, inf } }), (std::vector<int>{ 0, 1, -1 }));
 }
 
 TEST(NormalBinKernel, EmbedMovesEveryMarkedBinTowardItsBitAndReadsBack)

@@ -19,6 +19,7 @@
 #include "safe_output.h"
 
 #include "vtkAlgorithm.h"
+#include "vtkGeodesicPrivateExtract.h"
 #include "vtkMSDM2.h"
 #include "vtkMeshMarkEmbedFilter.h"
 #include "vtkMeshMarkExtractFilter.h"
@@ -343,6 +344,10 @@ nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x)
     if (x->GetErrorCorrection())
       j["payload_ok"] = x->GetPayloadOk();
   }
+  if (auto* gp = vtkGeodesicPrivateExtract::SafeDownCast(x))
+    j["registration"] = { { "residual_percent", 100 * gp->GetRegistrationResidual() },
+      { "inlier_fraction", gp->GetRegistrationInliers() },
+      { "regions_read", gp->GetRegionsRead() } };
   if (auto* nb = vtkNormalBinExtract::SafeDownCast(x))
     j["registration"] = { { "residual_percent", 100 * nb->GetRegistrationResidual() },
       { "inlier_fraction", nb->GetRegistrationInliers() },

@@ -11,7 +11,8 @@ namespace names
 constexpr const char* BinId = "BinId"; // also the normal bins' cell array
 constexpr const char* Displacement = "Displacement";
 constexpr const char* DisplacementMagnitude = "DisplacementMagnitude";
-constexpr const char* StripId = "StripId";           // geodesic strip of a vertex, -1 none
+constexpr const char* StripId = "StripId"; // geodesic strip of a vertex, -1 none
+constexpr const char* GeodesicRegion = "GeodesicRegion";
 constexpr const char* OptimisedBin = "OptimisedBin"; // normal bins: the bin a vertex was moved for
 constexpr const char* BitIndex = "BitIndex"; // normal bins (cells): the bit a face's bin carries
 // Diagnostics: field data (never the key).

@@ -449,6 +449,8 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   const std::size_t nstrips = bits.size();
   if (nstrips == 0 || assignment.size() != nstrips)
     throw std::invalid_argument("geodesic embedding: bits and strip assignment differ in size");
+  if (!o.region.empty() && o.region.size() != mesh.num_vertices)
+    throw std::invalid_argument("geodesic embedding: the region needs one flag per vertex");
   // ProMean's strip mean lies in [0, 1]: 1/2 +- alpha needs alpha < 1/2.
   // ProVar's second moment lies in [0, 1]: 1/3 +- alpha/3 allows alpha < 1.
   const double max_strength = MaxGeodesicStrength(o.statistic);
@@ -483,6 +485,15 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     // verification march, before knowing it is needed, was slower on the
     // 2-core machine: 5.2 s against 3.5 s for the dragon's embedding.)
     std::vector<double> d0;
+    // Outside the region (when there is one) a vertex lies in no strip.
+    auto restricted = [&](std::vector<double> d)
+    {
+      if (!o.region.empty())
+        for (std::size_t i = 0; i < d.size(); ++i)
+          if (!o.region[i])
+            d[i] = std::numeric_limits<double>::infinity();
+      return d;
+    };
     if (pass == 0)
       RunBoth(
         o.parallel,
@@ -490,6 +501,7 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
         [&] { placement = std::make_unique<const Placement>(mesh, fm0.Corners(), o); });
     else
       d0 = fm0.Distances(source);
+    d0 = restricted(std::move(d0));
     const Placement& place = *placement;
     const GeodesicStrips s = BuildGeodesicStrips(d0, nstrips, o.trim, &mesh, o.equal_area);
     if (!(s.dmax > s.dmin))
@@ -586,7 +598,7 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
     const SurfacePoint found = find_source(cur);
     fm.SetGeometry(cur.data());
     const TriMeshView result{ cur.data(), mesh.num_vertices, mesh.tri, mesh.num_faces };
-    const std::vector<double> dW = fm.Distances(found);
+    const std::vector<double> dW = restricted(fm.Distances(found));
     const GeodesicStrips sW = BuildGeodesicStrips(dW, nstrips, o.trim, &result, o.equal_area);
     const auto soft = StripSoftValues(dW, sW, o);
     std::size_t failing = 0;
@@ -602,6 +614,8 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
       res.strips_unreached = failing;
       res.vertices_unreached = short_of;
       res.source = found;
+      res.dmin = sW.dmin;
+      res.dmax = sW.dmax;
     }
     res.passes = pass + 1;
     // Done when every strip carries its bit, or when a pass no longer

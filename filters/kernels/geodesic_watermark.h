@@ -77,6 +77,10 @@ struct GeodesicOptions
   // Set (to a runner with two threads or more): the first march runs
   // beside the placement's set-up. The results are the same without.
   ParallelFor parallel;
+  // The vertices that carry the mark (one flag per vertex), empty for all:
+  // the strips, the targets and the verification count only these, and
+  // only these move (geodesic-private's regions, geodesic_private.h).
+  std::vector<char> region;
 };
 
 struct GeodesicStrips
@@ -125,6 +129,7 @@ struct GeodesicEmbedResult
   std::size_t vertices_unreached = 0;   // strip vertices short of their target
   std::size_t vertices_unreachable = 0; // on components the front never reaches
   SurfacePoint source;                  // the source the result is read from
+  double dmin = 0, dmax = 0;            // the result's strips span [dmin, dmax]
 };
 
 /// Luo & Bors' embedding (ProMean or ProVar by options.statistic).

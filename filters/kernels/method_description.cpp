@@ -2,6 +2,7 @@
 #include "method_description.h"
 
 #include "cho_vertex_norm.h"
+#include "geodesic_private.h"
 #include "geodesic_watermark.h"
 #include "normal_bins_watermark.h"
 
@@ -98,6 +99,55 @@ MethodDescription Geodesic(int variant)
                            "readings a compass search of the source may add (0: read from the "
                            "source found)"),
       ParamUse::Extract });
+  return m;
+}
+
+MethodDescription GeodesicPrivate()
+{
+  MethodDescription m;
+  m.name = "geodesic-private";
+  m.title = "MeshMark: ProVar's strips in K regions, read with the owner's record (private)";
+  m.reference = "after M. Luo, A. G. Bors, IEEE TIP 20(10), 2011; the record and regions are "
+                "MeshMark's";
+  m.blind = false;
+  m.strength_meaning = "alpha: the strip's second moment is 1/3 +- alpha/3";
+  m.default_strength = kPrivateGeodesicDefaultStrength;
+  m.max_strength = kProVarMaxStrength;
+  m.calibration_ceiling = kProVarCalibrationCeiling;
+  m.embed_class = "vtkGeodesicPrivateEmbed";
+  m.extract_class = "vtkGeodesicPrivateExtract";
+  m.params = {
+    { FileParam("record",
+        "RecordFile",
+        true,
+        "the owner's record: written by the embedding, read by the extraction (never the key)"),
+      ParamUse::Both,
+      true },
+    { IntegerParam("regions",
+        "Regions",
+        2,
+        1,
+        16,
+        "regions of the surface, each with its own source and the whole payload"),
+      ParamUse::Embed },
+    { NumberParam("trim",
+        "Trim",
+        0.01,
+        0,
+        0.4,
+        "fraction of a region's area ignored at each end of its distance range"),
+      ParamUse::Embed },
+    { IntegerParam("max_passes", "MaxPasses", 4, 1, 20, "embed-and-verify passes per region"),
+      ParamUse::Embed },
+    { NumberParam("max_source_offset",
+        "MaxSourceOffsetPercent",
+        1,
+        0,
+        100,
+        "a recorded source farther than this from the registered copy's surface (% of the "
+        "diagonal) was cropped away"),
+      ParamUse::Extract },
+  };
   return m;
 }
 
@@ -220,7 +270,7 @@ MethodDescription NormalBins()
 
 std::vector<MethodDescription> MakeMethods()
 {
-  return { Cho(0), Cho(1), Geodesic(0), Geodesic(1), Geodesic(2), NormalBins() };
+  return { Cho(0), Cho(1), Geodesic(0), Geodesic(1), Geodesic(2), GeodesicPrivate(), NormalBins() };
 }
 } // namespace
 

@@ -188,12 +188,25 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
   }
   const auto hyps = AxisHypotheses(close);
   IcpState best;
-  for (const Mat3& Q : hyps)
+  // The moment frames' poses, and the copy's own pose: a copy handed out
+  // and then cropped keeps the original's pose, while its moments (and the
+  // scale from its volume) move with the crop (bunny00 cropped by 30 %:
+  // the moment poses converged 1.6 % of the diagonal off).
+  for (std::size_t h = 0; h <= hyps.size(); ++h)
   {
     Sim3 T;
-    T.s = s;
-    T.R = Ao.transpose() * Q * As;
-    T.t = co - s * (T.R * cs);
+    if (h < hyps.size())
+    {
+      T.s = s;
+      T.R = Ao.transpose() * hyps[h] * As;
+      T.t = co - s * (T.R * cs);
+    }
+    else
+    {
+      T.s = 1;
+      T.R = Mat3::Identity();
+      T.t = Vec::Zero();
+    }
     IcpState st = Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride);
     // Prefer many inliers, then a small residual.
     const double score = st.residual / std::max(st.inliers, 1e-3);
@@ -203,7 +216,7 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
   }
   const IcpState fine = Icp(bvh, ref, best.T, o.max_iterations, o.trim, 1);
   RegistrationResult r;
-  r.hypotheses = static_cast<int>(hyps.size());
+  r.hypotheses = static_cast<int>(hyps.size()) + 1;
   r.iterations = fine.iterations;
   r.scale = fine.T.s;
   r.residual = fine.residual / ref.diagonal;

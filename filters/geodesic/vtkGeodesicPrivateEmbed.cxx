@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkGeodesicPrivateEmbed.h"
+
+#include "MeshMarkArrayNames.h"
+#include "MeshMarkParallel.h"
+
+#include "geodesic_private.h"
+#include "safe_output.h"
+
+#include "vtkObjectFactory.h"
+
+vtkStandardNewMacro(vtkGeodesicPrivateEmbed);
+
+vtkGeodesicPrivateEmbed::vtkGeodesicPrivateEmbed()
+{
+  this->FollowDefaultStrength(nullptr);
+}
+vtkGeodesicPrivateEmbed::~vtkGeodesicPrivateEmbed() = default;
+
+void vtkGeodesicPrivateEmbed::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Regions: " << this->Regions << "\n";
+  os << indent << "Trim: " << this->Trim << "\n";
+  os << indent << "MaxPasses: " << this->MaxPasses << "\n";
+  os << indent << "RecordFile: " << this->RecordFile << "\n";
+}
+
+vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicPrivateEmbed::EmbedBits(
+  const std::vector<double>& xyz,
+  const std::vector<std::int64_t>& tri,
+  const std::vector<unsigned char>& bits)
+{
+  using namespace meshmark;
+  this->RecordText.clear();
+  GeodesicOptions o;
+  o.statistic = HistogramStatistic::Variance;
+  o.strength = this->StrengthUsed;
+  o.trim = this->Trim;
+  o.max_passes = this->MaxPasses;
+  o.parallel = SMPConcurrent();
+  const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
+  const TriMeshView view{ xyz.data(), nv, tri.data(), nf };
+  GeodesicPrivateEmbedResult r = GeodesicPrivateEmbed(view,
+    bits,
+    GeodesicStripAssignment(this->Key, bits.size()),
+    o,
+    static_cast<std::size_t>(this->Regions));
+  if (r.strips_unreached > 0)
+    vtkWarningMacro(<< r.strips_unreached << " of " << bits.size() * r.record.sources.size()
+                    << " strips (over " << r.record.sources.size()
+                    << " regions) do not carry their bit");
+  // The registration reference from the marked mesh (the copy handed out,
+  // in the original's pose): an unattacked copy registers exactly.
+  r.record.reference = MakeRegistrationReference(TriMeshView{ r.xyz.data(), nv, tri.data(), nf });
+  this->RecordText = WriteGeodesicRecord(r.record, this->Key);
+  if (!this->RecordFile.empty())
+    WriteFileAtomically(this->RecordFile, this->RecordText);
+  EmbedOutput out;
+  out.xyz = std::move(r.xyz);
+  out.unreached_bits = static_cast<int>(r.strips_unreached);
+  out.vertex_bin = std::move(r.strip_of);
+  out.region_array = names::StripId;
+  std::vector<double> region(r.region_of.begin(), r.region_of.end());
+  out.extra_arrays.push_back({ names::GeodesicRegion, std::move(region) });
+  return out;
+}

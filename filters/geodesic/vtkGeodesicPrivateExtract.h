@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkGeodesicPrivateExtract
+ * @brief Reads a geodesic-private mark with the owner's record and the key.
+ *
+ * The record is read and authenticated; the suspect is registered to the
+ * original's pose (registration.h, as vtkNormalBinExtract does), each
+ * recorded source still on its surface (within MaxSourceOffsetPercent of
+ * the diagonal) is marched from, every vertex goes to its nearest source,
+ * and each region's strips are read between their recorded bounds; the
+ * soft value of a bit is the mean over the regions that read it. Output:
+ * the input with StripId and GeodesicRegion.
+ */
+#pragma once
+
+#include "MeshMarkGeodesicModule.h"
+#include "vtkMeshMarkExtractFilter.h"
+
+#include <array>
+#include <string>
+
+class MESHMARKGEODESIC_EXPORT vtkGeodesicPrivateExtract : public vtkMeshMarkExtractFilter
+{
+public:
+  static vtkGeodesicPrivateExtract* New();
+  vtkTypeMacro(vtkGeodesicPrivateExtract, vtkMeshMarkExtractFilter);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The owner's record written at embedding. Required.
+  vtkSetStdStringFromCharMacro(RecordFile);
+  vtkGetCharFromStdStringMacro(RecordFile);
+  /// A recorded source farther than this from the registered suspect's
+  /// surface (in % of the diagonal) was cropped away. Default: 1.
+  vtkSetClampMacro(MaxSourceOffsetPercent, double, 0.0, 100.0);
+  vtkGetMacro(MaxSourceOffsetPercent, double);
+  /// Results of the last run: the registration, and the regions read.
+  double GetRegistrationResidual() const { return this->RegistrationResidual; }
+  double GetRegistrationInliers() const { return this->RegistrationInliers; }
+  int GetRegionsRead() const { return this->RegionsRead; }
+
+  const char* GetMethodName() override { return "geodesic-private"; }
+
+protected:
+  vtkGeodesicPrivateExtract();
+  ~vtkGeodesicPrivateExtract() override;
+  ExtractOutput ExtractBits(const std::vector<double>& xyz,
+    const std::vector<std::int64_t>& tri,
+    std::size_t nbits) override;
+
+private:
+  vtkGeodesicPrivateExtract(const vtkGeodesicPrivateExtract&) = delete;
+  void operator=(const vtkGeodesicPrivateExtract&) = delete;
+  std::string RecordFile;
+  double MaxSourceOffsetPercent = 1;
+  double RegistrationResidual = 0, RegistrationInliers = 0;
+  int RegionsRead = 0;
+};

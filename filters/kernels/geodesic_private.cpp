@@ -1,0 +1,352 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "geodesic_private.h"
+
+#include "keyed_prf.h"
+#include "triangle_bvh.h"
+#include "volume_moments.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace meshmark
+{
+namespace
+{
+constexpr const char* kFormat = "meshmark-geodesic-private-record";
+constexpr int kVersion = 1;
+
+std::string Mac(const std::string& message, const std::string& key)
+{
+  return KeyedMac(key, "geodesic-record-mac", message);
+}
+
+nlohmann::json Body(const GeodesicPrivateRecord& r)
+{
+  using nlohmann::json;
+  json sources = json::array(), ranges = json::array(), axes = json::array();
+  for (const auto& s : r.sources)
+    sources.push_back(json::array({ s[0], s[1], s[2] }));
+  for (const auto& g : r.ranges)
+    ranges.push_back(json::array({ g[0], g[1] }));
+  for (const auto& a : r.reference.axes)
+    axes.push_back(json::array({ a[0], a[1], a[2] }));
+  const RegistrationReference& g = r.reference;
+  return { { "format", kFormat },
+    { "version", kVersion },
+    { "bits", r.bits },
+    { "strength", r.strength },
+    { "trim", r.trim },
+    { "mesh", { { "vertices", r.vertices }, { "faces", r.faces } } },
+    { "sources", sources },
+    { "ranges", ranges },
+    { "registration",
+      { { "centre", json::array({ g.centre[0], g.centre[1], g.centre[2] }) },
+        { "axes", axes },
+        { "eigenvalues", json::array({ g.eigenvalues[0], g.eigenvalues[1], g.eigenvalues[2] }) },
+        { "scale", g.scale },
+        { "diagonal", g.diagonal },
+        { "points", g.points } } } };
+}
+
+std::size_t Count(const nlohmann::json& v, const char* what, std::size_t hi)
+{
+  if (!v.is_number_integer() || v.get<long long>() < 0 ||
+      static_cast<unsigned long long>(v.get<long long>()) > hi)
+    throw InputError(std::string("the record is damaged: ") + what + " is not a count");
+  return static_cast<std::size_t>(v.get<long long>());
+}
+
+double Finite(const nlohmann::json& v, const char* what)
+{
+  if (!v.is_number())
+    throw InputError(std::string("the record is damaged: ") + what + " is not a number");
+  const double x = v.get<double>();
+  if (!std::isfinite(x))
+    throw InputError(std::string("the record holds impossible values: ") + what);
+  return x;
+}
+
+std::array<double, 3> Triple(const nlohmann::json& v, const char* what)
+{
+  if (!v.is_array() || v.size() != 3)
+    throw InputError(std::string("the record is damaged: ") + what + " is not three numbers");
+  return { Finite(v[0], what), Finite(v[1], what), Finite(v[2], what) };
+}
+} // namespace
+
+std::string WriteGeodesicRecord(const GeodesicPrivateRecord& r, const std::string& key)
+{
+  nlohmann::json j = Body(r);
+  j["mac"] = Mac(j.dump(), key);
+  return j.dump(1) + "\n";
+}
+
+GeodesicPrivateRecord ReadGeodesicRecord(const std::string& text, const std::string& key)
+{
+  nlohmann::json j;
+  try
+  {
+    j = nlohmann::json::parse(text);
+  }
+  catch (const nlohmann::json::exception&)
+  {
+    throw InputError("the record is not valid JSON (truncated or damaged?)");
+  }
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
+      j["format"].get<std::string>() != kFormat)
+    throw InputError("this file is not a geodesic-private record");
+  if (!j.contains("version") || !j["version"].is_number_integer() ||
+      j["version"].get<long long>() != kVersion)
+    throw InputError("record version " + (j.contains("version") ? j["version"].dump() : "none") +
+                     " is not supported (this meshmark reads version " + std::to_string(kVersion) +
+                     ")");
+  if (!j.contains("mac") || !j["mac"].is_string())
+    throw InputError("the record has no MAC: it cannot be trusted");
+  const std::string mac = j["mac"].get<std::string>();
+  j.erase("mac");
+  if (!MacEqual(mac, Mac(j.dump(), key)))
+    throw InputError("the record does not authenticate with this key: it was edited, or "
+                     "belongs to another key");
+  GeodesicPrivateRecord r;
+  try
+  {
+    r.bits = Count(j.at("bits"), "bits", 4096);
+    r.strength = Finite(j.at("strength"), "the strength");
+    r.trim = Finite(j.at("trim"), "the trim");
+    r.vertices = Count(j.at("mesh").at("vertices"), "the vertex count", 1ULL << 40);
+    r.faces = Count(j.at("mesh").at("faces"), "the face count", 1ULL << 40);
+    const auto& s = j.at("sources");
+    const auto& g = j.at("ranges");
+    if (!s.is_array() || !g.is_array() || s.size() != g.size() || s.empty() ||
+        s.size() > kPrivateGeodesicMaxRegions)
+      throw InputError("the record's sources and ranges do not match");
+    for (std::size_t k = 0; k < s.size(); ++k)
+    {
+      r.sources.push_back(Triple(s[k], "a source"));
+      if (!g[k].is_array() || g[k].size() != 2)
+        throw InputError("the record is damaged: a range is not two numbers");
+      const double lo = Finite(g[k][0], "a range"), hi = Finite(g[k][1], "a range");
+      if (!(lo >= 0 && hi > lo))
+        throw InputError("the record holds impossible values: a strip range");
+      r.ranges.push_back({ lo, hi });
+    }
+    const auto& reg = j.at("registration");
+    r.reference.centre = Triple(reg.at("centre"), "the centre");
+    r.reference.eigenvalues = Triple(reg.at("eigenvalues"), "the eigenvalues");
+    for (std::size_t k = 0; k < 3; ++k)
+      r.reference.axes[k] = Triple(reg.at("axes").at(k), "an axis");
+    r.reference.scale = Finite(reg.at("scale"), "the scale");
+    r.reference.diagonal = Finite(reg.at("diagonal"), "the diagonal");
+    const auto& pts = reg.at("points");
+    if (!pts.is_array() || pts.size() % 3 != 0 || pts.empty())
+      throw InputError("the record's registration points are not xyz triples");
+    for (const auto& v : pts)
+      r.reference.points.push_back(Finite(v, "a registration point"));
+  }
+  catch (const nlohmann::json::exception& e)
+  {
+    throw InputError(std::string("the record is incomplete: ") + e.what());
+  }
+  if (r.bits == 0 || !(r.strength > 0 && r.strength < kProVarMaxStrength) ||
+      !(r.trim >= 0 && r.trim < 0.5) || !(r.reference.scale > 0) || !(r.reference.diagonal > 0) ||
+      r.vertices == 0 || r.faces == 0)
+    throw InputError("the record holds impossible values (bits, strength, trim, scale or size)");
+  return r;
+}
+
+std::vector<SurfacePoint> PrivateGeodesicSources(const TriMeshView& m, std::size_t regions)
+{
+  if (regions == 0 || regions > kPrivateGeodesicMaxRegions)
+    throw std::invalid_argument("geodesic-private: 1 to 16 regions");
+  const MomentFrame f = ComputeMomentFrame(m);
+  const auto& e1 = f.axes[0];
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < m.num_vertices; ++i)
+  {
+    double t = 0;
+    for (int k = 0; k < 3; ++k)
+      t += (m.xyz[3 * i + k] - f.centre[static_cast<std::size_t>(k)]) *
+           e1[static_cast<std::size_t>(k)];
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  const TriangleBvh bvh(m);
+  std::vector<SurfacePoint> out;
+  for (std::size_t r = 0; r < regions; ++r)
+  {
+    const double t =
+      regions == 1 ? 0.0
+                   : lo + (hi - lo) * (static_cast<double>(r) + 0.5) / static_cast<double>(regions);
+    double q[3];
+    for (int k = 0; k < 3; ++k)
+      q[k] = f.centre[static_cast<std::size_t>(k)] + t * e1[static_cast<std::size_t>(k)];
+    const ClosestHit h = bvh.Closest(q);
+    if (h.face < 0)
+      throw InputError("geodesic-private: the mesh has no faces");
+    SurfacePoint s;
+    s.face = h.face;
+    s.point = h.point;
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<int> NearestSourceRegions(const std::vector<std::vector<double>>& d)
+{
+  const std::size_t n = d.empty() ? 0 : d[0].size();
+  std::vector<int> region(n, -1);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < d.size(); ++k)
+      if (d[k][i] < best)
+      {
+        best = d[k][i];
+        region[i] = static_cast<int>(k);
+      }
+  }
+  return region;
+}
+
+GeodesicPrivateEmbedResult GeodesicPrivateEmbed(const TriMeshView& mesh,
+  const std::vector<std::uint8_t>& bits,
+  const std::vector<std::size_t>& assignment,
+  GeodesicOptions o,
+  std::size_t regions)
+{
+  const std::vector<SurfacePoint> sources = PrivateGeodesicSources(mesh, regions);
+  GeodesicPrivateEmbedResult res;
+  {
+    FastMarching fm(mesh, o.unfold_obtuse);
+    std::vector<std::vector<double>> d;
+    for (const auto& s : sources)
+      d.push_back(fm.Distances(s));
+    res.region_of = NearestSourceRegions(d);
+  }
+  // Each source as barycentric weights of its face: the placement pins the
+  // source face's corners, so the point stays where it was.
+  std::vector<std::array<double, 3>> weights;
+  for (const auto& s : sources)
+  {
+    const Index* t = mesh.tri + 3 * s.face;
+    double q[3], w[3];
+    ClosestPointOnTriangle(
+      s.point.data(), mesh.xyz + 3 * t[0], mesh.xyz + 3 * t[1], mesh.xyz + 3 * t[2], q, w);
+    weights.push_back({ w[0], w[1], w[2] });
+  }
+  res.xyz.assign(mesh.xyz, mesh.xyz + 3 * mesh.num_vertices);
+  res.strip_of.assign(mesh.num_vertices, -1);
+  res.record.bits = assignment.size();
+  res.record.strength = o.strength;
+  res.record.trim = o.trim;
+  res.record.vertices = mesh.num_vertices;
+  res.record.faces = mesh.num_faces;
+  o.equal_area = false; // the reading rebuilds equal-width strips from the range
+  for (std::size_t k = 0; k < sources.size(); ++k)
+  {
+    o.region.assign(mesh.num_vertices, 0);
+    for (std::size_t i = 0; i < mesh.num_vertices; ++i)
+      o.region[i] = res.region_of[i] == static_cast<int>(k);
+    const Index face = sources[k].face;
+    const std::array<double, 3> w = weights[k];
+    auto fixed = [&, face, w](const std::vector<double>& xyz)
+    {
+      SurfacePoint s;
+      s.face = face;
+      const Index* t = mesh.tri + 3 * face;
+      for (int c = 0; c < 3; ++c)
+        s.point[static_cast<std::size_t>(c)] =
+          w[0] * xyz[3 * t[0] + c] + w[1] * xyz[3 * t[1] + c] + w[2] * xyz[3 * t[2] + c];
+      return s;
+    };
+    const TriMeshView now{ res.xyz.data(), mesh.num_vertices, mesh.tri, mesh.num_faces };
+    GeodesicEmbedResult r = GeodesicEmbed(now, bits, assignment, o, fixed);
+    res.xyz = std::move(r.xyz);
+    res.strips_unreached += r.strips_unreached;
+    for (std::size_t i = 0; i < mesh.num_vertices; ++i)
+      if (o.region[i])
+        res.strip_of[i] = r.strip_of[i];
+    const SurfacePoint s = fixed(res.xyz);
+    res.record.sources.push_back(s.point);
+    res.record.ranges.push_back({ r.dmin, r.dmax });
+  }
+  return res;
+}
+
+GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
+  const GeodesicPrivateRecord& rec,
+  const std::vector<std::size_t>& assignment,
+  const GeodesicOptions& o,
+  double max_offset)
+{
+  const std::size_t n = assignment.size(), nv = posed.num_vertices;
+  GeodesicPrivateReading out;
+  out.soft.assign(n, 0.0);
+  out.region_of.assign(nv, -1);
+  out.strip_of.assign(nv, -1);
+  const TriangleBvh bvh(posed);
+  FastMarching fm(posed, o.unfold_obtuse);
+  std::vector<std::vector<double>> d;
+  std::vector<std::size_t> found;
+  for (std::size_t k = 0; k < rec.sources.size(); ++k)
+  {
+    const ClosestHit h = bvh.Closest(rec.sources[k].data());
+    if (h.face < 0 || !(h.distance <= max_offset))
+      continue; // cropped away
+    SurfacePoint s;
+    s.face = h.face;
+    s.point = h.point;
+    d.push_back(fm.Distances(s));
+    found.push_back(k);
+  }
+  out.regions_read = found.size();
+  if (found.empty())
+    return out;
+  const std::vector<int> nearest = NearestSourceRegions(d);
+  std::vector<double> sum(n, 0.0);
+  std::vector<int> count(n, 0);
+  for (std::size_t j = 0; j < found.size(); ++j)
+  {
+    const std::size_t k = found[j];
+    GeodesicStrips s;
+    s.num_strips = n;
+    s.dmin = rec.ranges[k][0];
+    s.dmax = rec.ranges[k][1];
+    s.bounds.resize(n + 1);
+    for (std::size_t b = 0; b <= n; ++b)
+      s.bounds[b] = s.dmin + (s.dmax - s.dmin) * static_cast<double>(b) / static_cast<double>(n);
+    s.strip_of.assign(nv, -1);
+    std::vector<std::size_t> members(n, 0);
+    std::vector<double> dk(nv, std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < nv; ++i)
+    {
+      if (nearest[i] != static_cast<int>(j) || !(d[j][i] > s.dmin && d[j][i] < s.dmax))
+        continue;
+      const auto it = std::upper_bound(s.bounds.begin(), s.bounds.end(), d[j][i]);
+      const long b =
+        std::clamp(static_cast<long>(it - s.bounds.begin()) - 1, 0L, static_cast<long>(n) - 1);
+      s.strip_of[i] = static_cast<int>(b);
+      dk[i] = d[j][i];
+      ++members[static_cast<std::size_t>(b)];
+      out.region_of[i] = static_cast<int>(k);
+      out.strip_of[i] = static_cast<int>(b);
+    }
+    const std::vector<double> soft = StripSoftValues(dk, s, o);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const std::size_t b = assignment[i];
+      if (members[b] >= 4 && std::isfinite(soft[b]))
+      {
+        sum[i] += soft[b];
+        ++count[i];
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    out.soft[i] = count[i] ? sum[i] / count[i] : 0.0;
+  return out;
+}
+} // namespace meshmark
