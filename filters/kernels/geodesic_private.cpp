@@ -308,7 +308,18 @@ GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
   const std::vector<int> nearest = NearestSourceRegions(d);
   std::vector<double> sum(n, 0.0);
   std::vector<int> count(n, 0);
-  for (std::size_t j = 0; j < found.size(); ++j)
+  // A region's strips between its recorded bounds, the copy's distances
+  // divided by lambda: noise, quantization or a coarser mesh lengthen the
+  // marching's distances by a few per cent, which moves the far strips by
+  // whole widths (bunny00 after noise 0.3 %: BER 0.54 at lambda = 1).
+  struct RegionRead
+  {
+    std::vector<double> soft;      // per strip
+    std::vector<std::size_t> size; // vertices per strip
+    std::vector<int> strip_of;
+    double score = 0;
+  };
+  auto readRegion = [&](std::size_t j, double lambda)
   {
     const std::size_t k = found[j];
     GeodesicStrips s;
@@ -319,28 +330,71 @@ GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
     for (std::size_t b = 0; b <= n; ++b)
       s.bounds[b] = s.dmin + (s.dmax - s.dmin) * static_cast<double>(b) / static_cast<double>(n);
     s.strip_of.assign(nv, -1);
-    std::vector<std::size_t> members(n, 0);
+    RegionRead rr;
+    rr.size.assign(n, 0);
     std::vector<double> dk(nv, std::numeric_limits<double>::infinity());
     for (std::size_t i = 0; i < nv; ++i)
     {
-      if (nearest[i] != static_cast<int>(j) || !(d[j][i] > s.dmin && d[j][i] < s.dmax))
+      const double di = d[j][i] / lambda;
+      if (nearest[i] != static_cast<int>(j) || !(di > s.dmin && di < s.dmax))
         continue;
-      const auto it = std::upper_bound(s.bounds.begin(), s.bounds.end(), d[j][i]);
-      const long b =
-        std::clamp(static_cast<long>(it - s.bounds.begin()) - 1, 0L, static_cast<long>(n) - 1);
+      const auto it = std::upper_bound(s.bounds.begin(), s.bounds.end(), di);
+      const long b = std::clamp(
+        static_cast<long>(it - s.bounds.begin()) - 1, 0L, static_cast<long>(n) - 1);
       s.strip_of[i] = static_cast<int>(b);
-      dk[i] = d[j][i];
-      ++members[static_cast<std::size_t>(b)];
-      out.region_of[i] = static_cast<int>(k);
-      out.strip_of[i] = static_cast<int>(b);
+      dk[i] = di;
+      ++rr.size[static_cast<std::size_t>(b)];
     }
-    const std::vector<double> soft = StripSoftValues(dk, s, o);
+    rr.soft = StripSoftValues(dk, s, o);
+    for (std::size_t b = 0; b < n; ++b)
+    {
+      if (rr.size[b] < 4 || !std::isfinite(rr.soft[b]))
+        rr.soft[b] = 0;
+      rr.score += std::min(std::fabs(rr.soft[b]), 1.0); // magnitudes only: the null holds
+    }
+    rr.strip_of = std::move(s.strip_of);
+    return rr;
+  };
+  for (std::size_t j = 0; j < found.size(); ++j)
+  {
+    // lambda from 0.9 to 1.1 by 0.005, then by 0.001 around the best; a
+    // lambda must beat the best so far by kMinGain per bit (a weak mark,
+    // after remeshing, otherwise follows a chance peak: bunny00 remesh x1,
+    // BER 0.10 at lambda = 1 against 0.49 chosen freely).
+    constexpr double kMinGain = 0.05;
+    const double gain = kMinGain * static_cast<double>(n);
+    double bestLambda = 1;
+    RegionRead best = readRegion(j, 1.0);
+    auto consider = [&](double lambda)
+    {
+      RegionRead rr = readRegion(j, lambda);
+      if (rr.score > best.score + gain)
+      {
+        best = std::move(rr);
+        bestLambda = lambda;
+      }
+    };
+    for (int t = -20; t <= 20; ++t)
+      if (t != 0)
+        consider(1.0 + 0.005 * t);
+    const double centre = bestLambda;
+    for (int t = -4; t <= 4; ++t)
+      if (t != 0)
+        consider(centre + 0.001 * t);
+    out.lambda.push_back(bestLambda);
+    const std::size_t k = found[j];
+    for (std::size_t i = 0; i < nv; ++i)
+      if (best.strip_of[i] >= 0)
+      {
+        out.region_of[i] = static_cast<int>(k);
+        out.strip_of[i] = best.strip_of[i];
+      }
     for (std::size_t i = 0; i < n; ++i)
     {
       const std::size_t b = assignment[i];
-      if (members[b] >= 4 && std::isfinite(soft[b]))
+      if (best.size[b] >= 4)
       {
-        sum[i] += soft[b];
+        sum[i] += best.soft[b];
         ++count[i];
       }
     }

@@ -9,7 +9,10 @@
 // original's pose (registration.h), marches from each recorded source that
 // still lies on it, assigns every vertex to its nearest source, reads each
 // region's strips between their recorded bounds and averages the regions'
-// soft values per bit; a strip with fewer than 4 vertices counts 0.
+// soft values per bit; a strip with fewer than 4 vertices counts 0. The
+// copy's distances are divided by a scale lambda in [0.9, 1.1] chosen per
+// region by the strips' confidence (magnitudes only), since noise and
+// resampling lengthen the marching's distances.
 //
 // Measured before this method existed (bunny00 and armadillo, 64 bits,
 // one region from the blind source, the strips' recorded bounds): crops of
@@ -79,6 +82,7 @@ struct GeodesicPrivateReading
   std::vector<double> soft;             // N, the regions' mean
   std::vector<int> region_of, strip_of; // per vertex of the suspect
   std::size_t regions_read = 0;         // sources found on the suspect
+  std::vector<double> lambda;           // per region read: the distance scale chosen
 };
 
 /// Reads a suspect already in the original's pose (the caller registers

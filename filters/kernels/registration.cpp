@@ -92,11 +92,14 @@ IcpState Icp(const TriangleBvh& bvh,
       d[i] = (q[i] - r[i]).norm();
     }
     sorted = d;
-    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
-    const double median = sorted[n / 2];
-    // Trimming relative to the median, but never below 0.2 % of the diagonal:
-    // on a close match the median is tiny and most pairs are still good.
-    const double cut = std::max(trim * median, 2e-3 * ref.diagonal);
+    std::nth_element(sorted.begin(), sorted.begin() + n / 4, sorted.end());
+    const double quartile = sorted[n / 4];
+    // Trimming relative to the lower quartile (a crop leaves up to half the
+    // reference points without a counterpart, so the median would lie
+    // among them: bunny00 cropped by 50 % registered 0.13 % of the diagonal
+    // off), but never below 0.2 % of the diagonal: on a close match the
+    // quartile is tiny and most pairs are still good.
+    const double cut = std::max(trim * quartile, 2e-3 * ref.diagonal);
     std::vector<std::size_t> keep;
     double ss = 0;
     for (std::size_t i = 0; i < n; ++i)
@@ -187,11 +190,11 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
       close = true;
   }
   const auto hyps = AxisHypotheses(close);
-  IcpState best;
   // The moment frames' poses, and the copy's own pose: a copy handed out
   // and then cropped keeps the original's pose, while its moments (and the
   // scale from its volume) move with the crop (bunny00 cropped by 30 %:
   // the moment poses converged 1.6 % of the diagonal off).
+  std::vector<IcpState> coarse;
   for (std::size_t h = 0; h <= hyps.size(); ++h)
   {
     Sim3 T;
@@ -207,16 +210,63 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
       T.R = Mat3::Identity();
       T.t = Vec::Zero();
     }
-    IcpState st = Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride);
-    // Prefer many inliers, then a small residual.
-    const double score = st.residual / std::max(st.inliers, 1e-3);
-    const double bestScore = best.residual / std::max(best.inliers, 1e-3);
-    if (score < bestScore)
-      best = st;
+    coarse.push_back(Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride));
   }
-  const IcpState fine = Icp(bvh, ref, best.T, o.max_iterations, o.trim, 1);
+  // Prefer many inliers, then a small residual; the best few coarse poses
+  // are refined in full and the best refined one is kept (after a crop
+  // the right pose can score second after the coarse iterations).
+  auto score = [](const IcpState& st) { return st.residual / std::max(st.inliers, 1e-3); };
+  std::vector<std::size_t> order(coarse.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
+  std::stable_sort(order.begin(),
+    order.end(),
+    [&](std::size_t a, std::size_t b) { return score(coarse[a]) < score(coarse[b]); });
+  IcpState fine;
+  for (std::size_t i = 0; i < std::min<std::size_t>(order.size(), o.refined_poses); ++i)
+  {
+    IcpState st = Icp(bvh, ref, coarse[order[i]].T, o.max_iterations, o.trim, 1);
+    if (i == 0 || score(st) < score(fine))
+      fine = st;
+  }
+  std::size_t tried = coarse.size();
+  if (fine.residual > o.retry_residual * ref.diagonal)
+  {
+    // No pose fits: the moments moved too far (a large crop turns the
+    // principal axes). Every axis order and sign, each also turned by
+    // 45 degrees about one of the axes, from the centres; the best few
+    // refined in full.
+    const auto all = AxisHypotheses(true);
+    std::vector<Mat3> tilts{ Mat3::Identity() };
+    for (int axis = 0; axis < 3; ++axis)
+      for (double a : { -M_PI / 4, M_PI / 4 })
+        tilts.push_back(Eigen::AngleAxisd(a, Vec::Unit(axis)).toRotationMatrix());
+    std::vector<IcpState> wide;
+    for (const Mat3& Q : all)
+      for (const Mat3& W : tilts)
+      {
+        Sim3 T;
+        T.s = s;
+        T.R = Ao.transpose() * W * Q * As;
+        T.t = co - T.s * (T.R * cs);
+        wide.push_back(Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride));
+      }
+    tried += wide.size();
+    std::vector<std::size_t> w(wide.size());
+    for (std::size_t i = 0; i < w.size(); ++i)
+      w[i] = i;
+    std::stable_sort(w.begin(),
+      w.end(),
+      [&](std::size_t a, std::size_t b) { return score(wide[a]) < score(wide[b]); });
+    for (std::size_t i = 0; i < std::min<std::size_t>(w.size(), o.refined_poses); ++i)
+    {
+      IcpState st = Icp(bvh, ref, wide[w[i]].T, o.max_iterations, o.trim, 1);
+      if (score(st) < score(fine))
+        fine = st;
+    }
+  }
   RegistrationResult r;
-  r.hypotheses = static_cast<int>(hyps.size()) + 1;
+  r.hypotheses = static_cast<int>(tried);
   r.iterations = fine.iterations;
   r.scale = fine.T.s;
   r.residual = fine.residual / ref.diagonal;
