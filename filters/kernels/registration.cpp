@@ -73,7 +73,8 @@ IcpState Icp(const TriangleBvh& bvh,
   Sim3 T,
   int iterations,
   double trim,
-  std::size_t stride)
+  std::size_t stride,
+  bool quartile_trim = false)
 {
   // Every stride-th reference point (the coarse hypotheses need few).
   const std::size_t n = (ref.points.size() / 3 + stride - 1) / stride;
@@ -92,14 +93,16 @@ IcpState Icp(const TriangleBvh& bvh,
       d[i] = (q[i] - r[i]).norm();
     }
     sorted = d;
-    std::nth_element(sorted.begin(), sorted.begin() + n / 4, sorted.end());
-    const double quartile = sorted[n / 4];
-    // Trimming relative to the lower quartile (a crop leaves up to half the
-    // reference points without a counterpart, so the median would lie
-    // among them: bunny00 cropped by 50 % registered 0.13 % of the diagonal
-    // off), but never below 0.2 % of the diagonal: on a close match the
-    // quartile is tiny and most pairs are still good.
-    const double cut = std::max(trim * quartile, 2e-3 * ref.diagonal);
+    // Trimming relative to the median, or for the final polish to the lower
+    // quartile (a crop leaves up to half the reference points without a
+    // counterpart, so the median then lies among them: bunny00 cropped by
+    // 50 % registered 0.13 % of the diagonal off; the quartile from the
+    // start narrows the basin of a re-posed copy), but never below 0.2 % of
+    // the diagonal: on a close match most pairs are still good.
+    const std::size_t at = quartile_trim ? n / 4 : n / 2;
+    std::nth_element(
+      sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(at), sorted.end());
+    const double cut = std::max(trim * sorted[at], 2e-3 * ref.diagonal);
     std::vector<std::size_t> keep;
     double ss = 0;
     for (std::size_t i = 0; i < n; ++i)
@@ -265,6 +268,8 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
         fine = st;
     }
   }
+  // The polish: the chosen pose refined with the quartile trimming.
+  fine = Icp(bvh, ref, fine.T, o.max_iterations, o.trim, 1, true);
   RegistrationResult r;
   r.hypotheses = static_cast<int>(tried);
   r.iterations = fine.iterations;
