@@ -4,8 +4,8 @@
 #include "MeshMarkArrayNames.h"
 
 #include "geodesic_private.h"
-#include "mesh_formats.h"
 #include "mesh_geometry.h"
+#include "owner_record.h"
 #include "registration.h"
 
 #include "vtkObjectFactory.h"
@@ -31,18 +31,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicPrivateExtract::ExtractBits(
   std::size_t nbits)
 {
   using namespace meshmark;
-  if (this->RecordFile.empty())
-    throw std::invalid_argument(
-      "geodesic-private extraction needs the owner's record (--record FILE)");
-  std::string text;
-  try
-  {
-    text = ReadFileBytes(this->RecordFile);
-  }
-  catch (const InputError& e)
-  {
-    throw InputError(std::string("record ") + e.what());
-  }
+  const std::string text = ReadRecordFile(this->RecordFile, "geodesic-private");
   GeodesicPrivateRecord rec;
   try
   {
@@ -52,11 +41,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicPrivateExtract::ExtractBits(
   {
     throw InputError(this->RecordFile + ": " + e.what());
   }
-  if (nbits == 0)
-    nbits = rec.bits;
-  if (rec.bits != nbits)
-    throw std::invalid_argument("the record is for " + std::to_string(rec.bits) + " bits, " +
-                                std::to_string(nbits) + " asked for (--bits)");
+  nbits = RecordBits(nbits, rec.bits);
   if (this->StrengthUsed == 0)
     this->StrengthUsed = rec.strength;
   const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;

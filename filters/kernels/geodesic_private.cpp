@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "geodesic_private.h"
 
-#include "keyed_prf.h"
+#include "owner_record.h"
 #include "triangle_bvh.h"
 #include "volume_moments.h"
 
@@ -18,22 +18,16 @@ namespace
 constexpr const char* kFormat = "meshmark-geodesic-private-record";
 constexpr int kVersion = 1;
 
-std::string Mac(const std::string& message, const std::string& key)
-{
-  return KeyedMac(key, "geodesic-record-mac", message);
-}
+constexpr const char* kMacPurpose = "geodesic-record-mac";
 
 nlohmann::json Body(const GeodesicPrivateRecord& r)
 {
   using nlohmann::json;
-  json sources = json::array(), ranges = json::array(), axes = json::array();
+  json sources = json::array(), ranges = json::array();
   for (const auto& s : r.sources)
     sources.push_back(json::array({ s[0], s[1], s[2] }));
   for (const auto& g : r.ranges)
     ranges.push_back(json::array({ g[0], g[1] }));
-  for (const auto& a : r.reference.axes)
-    axes.push_back(json::array({ a[0], a[1], a[2] }));
-  const RegistrationReference& g = r.reference;
   return { { "format", kFormat },
     { "version", kVersion },
     { "bits", r.bits },
@@ -42,13 +36,7 @@ nlohmann::json Body(const GeodesicPrivateRecord& r)
     { "mesh", { { "vertices", r.vertices }, { "faces", r.faces } } },
     { "sources", sources },
     { "ranges", ranges },
-    { "registration",
-      { { "centre", json::array({ g.centre[0], g.centre[1], g.centre[2] }) },
-        { "axes", axes },
-        { "eigenvalues", json::array({ g.eigenvalues[0], g.eigenvalues[1], g.eigenvalues[2] }) },
-        { "scale", g.scale },
-        { "diagonal", g.diagonal },
-        { "points", g.points } } } };
+    { "registration", RegistrationReferenceJson(r.reference) } };
 }
 
 std::size_t Count(const nlohmann::json& v, const char* what, std::size_t hi)
@@ -79,37 +67,13 @@ std::array<double, 3> Triple(const nlohmann::json& v, const char* what)
 
 std::string WriteGeodesicRecord(const GeodesicPrivateRecord& r, const std::string& key)
 {
-  nlohmann::json j = Body(r);
-  j["mac"] = Mac(j.dump(), key);
-  return j.dump(1) + "\n";
+  return WriteSignedRecord(Body(r), key, kMacPurpose);
 }
 
 GeodesicPrivateRecord ReadGeodesicRecord(const std::string& text, const std::string& key)
 {
-  nlohmann::json j;
-  try
-  {
-    j = nlohmann::json::parse(text);
-  }
-  catch (const nlohmann::json::exception&)
-  {
-    throw InputError("the record is not valid JSON (truncated or damaged?)");
-  }
-  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
-      j["format"].get<std::string>() != kFormat)
-    throw InputError("this file is not a geodesic-private record");
-  if (!j.contains("version") || !j["version"].is_number_integer() ||
-      j["version"].get<long long>() != kVersion)
-    throw InputError("record version " + (j.contains("version") ? j["version"].dump() : "none") +
-                     " is not supported (this meshmark reads version " + std::to_string(kVersion) +
-                     ")");
-  if (!j.contains("mac") || !j["mac"].is_string())
-    throw InputError("the record has no MAC: it cannot be trusted");
-  const std::string mac = j["mac"].get<std::string>();
-  j.erase("mac");
-  if (!MacEqual(mac, Mac(j.dump(), key)))
-    throw InputError("the record does not authenticate with this key: it was edited, or "
-                     "belongs to another key");
+  const nlohmann::json j =
+    ReadSignedRecord(text, key, kFormat, kVersion, kMacPurpose, "a geodesic-private record");
   GeodesicPrivateRecord r;
   try
   {
@@ -133,18 +97,17 @@ GeodesicPrivateRecord ReadGeodesicRecord(const std::string& text, const std::str
         throw InputError("the record holds impossible values: a strip range");
       r.ranges.push_back({ lo, hi });
     }
-    const auto& reg = j.at("registration");
-    r.reference.centre = Triple(reg.at("centre"), "the centre");
-    r.reference.eigenvalues = Triple(reg.at("eigenvalues"), "the eigenvalues");
-    for (std::size_t k = 0; k < 3; ++k)
-      r.reference.axes[k] = Triple(reg.at("axes").at(k), "an axis");
-    r.reference.scale = Finite(reg.at("scale"), "the scale");
-    r.reference.diagonal = Finite(reg.at("diagonal"), "the diagonal");
-    const auto& pts = reg.at("points");
-    if (!pts.is_array() || pts.size() % 3 != 0 || pts.empty())
+    r.reference = ParseRegistrationReference(j.at("registration"));
+    for (double v : r.reference.points)
+      if (!std::isfinite(v))
+        throw InputError("the record holds impossible values: a registration point");
+    if (r.reference.points.empty() || r.reference.points.size() % 3 != 0)
       throw InputError("the record's registration points are not xyz triples");
-    for (const auto& v : pts)
-      r.reference.points.push_back(Finite(v, "a registration point"));
+    for (std::size_t k = 0; k < 3; ++k)
+      if (!std::isfinite(r.reference.centre[k]) || !std::isfinite(r.reference.eigenvalues[k]) ||
+          !std::isfinite(r.reference.axes[k][0]) || !std::isfinite(r.reference.axes[k][1]) ||
+          !std::isfinite(r.reference.axes[k][2]))
+        throw InputError("the record holds impossible values: the registration frame");
   }
   catch (const nlohmann::json::exception& e)
   {
@@ -339,8 +302,8 @@ GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
       if (nearest[i] != static_cast<int>(j) || !(di > s.dmin && di < s.dmax))
         continue;
       const auto it = std::upper_bound(s.bounds.begin(), s.bounds.end(), di);
-      const long b = std::clamp(
-        static_cast<long>(it - s.bounds.begin()) - 1, 0L, static_cast<long>(n) - 1);
+      const long b =
+        std::clamp(static_cast<long>(it - s.bounds.begin()) - 1, 0L, static_cast<long>(n) - 1);
       s.strip_of[i] = static_cast<int>(b);
       dk[i] = di;
       ++rr.size[static_cast<std::size_t>(b)];

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "keyed_prf.h"
+#include "owner_record.h"
 
 #include <nlohmann/json.hpp>
 
@@ -16,10 +17,8 @@ namespace
 constexpr const char* kFormat = "meshmark-normal-bins-record";
 constexpr int kVersion = 1;
 
-std::string Mac(const std::string& message, const std::string& key)
-{
-  return KeyedMac(key, "normal-bin-record-mac", message);
-}
+constexpr const char* kMacPurpose = "normal-bin-record-mac";
+constexpr const char* kWhat = "a normal-bins record";
 
 // A count or a small integer of the record: an integer JSON number within
 // [lo, hi] (nlohmann's get<integer> of a float such as 1e104 is undefined
@@ -65,9 +64,6 @@ nlohmann::json Body(const NormalBinRecord& r)
       { "faces", L.faces[b] },
       { "eligible", L.eligible[b] != 0 } });
   const NormalBinOptions& o = r.options;
-  json axes = json::array();
-  for (const auto& a : r.reference.axes)
-    axes.push_back(json::array({ a[0], a[1], a[2] }));
   return { { "format", kFormat },
     { "version", kVersion },
     { "bits", r.bits },
@@ -90,49 +86,18 @@ nlohmann::json Body(const NormalBinRecord& r)
         { "equal_regions", r.equal_regions },
         { "orientation", "connectivity" } } },
     { "bins", bins },
-    { "registration",
-      { { "centre",
-          json::array({ r.reference.centre[0], r.reference.centre[1], r.reference.centre[2] }) },
-        { "axes", axes },
-        { "eigenvalues",
-          json::array({ r.reference.eigenvalues[0],
-            r.reference.eigenvalues[1],
-            r.reference.eigenvalues[2] }) },
-        { "scale", r.reference.scale },
-        { "diagonal", r.reference.diagonal },
-        { "points", r.reference.points } } } };
+    { "registration", RegistrationReferenceJson(r.reference) } };
 }
 
 nlohmann::json Parse(const std::string& text)
 {
-  nlohmann::json j;
-  try
-  {
-    j = nlohmann::json::parse(text);
-  }
-  catch (const nlohmann::json::exception&)
-  {
-    throw InputError("the record is not valid JSON (truncated or damaged?)");
-  }
-  // (value("format", ...) would throw a type error for a format that is not
-  // a string: found by the record fuzz target.)
-  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
-      j["format"].get<std::string>() != kFormat)
-    throw InputError("this file is not a normal-bins record");
-  const nlohmann::json version = j.contains("version") ? j["version"] : nlohmann::json();
-  if (!version.is_number_integer() || version.get<long long>() != kVersion)
-    throw InputError("record version " + version.dump() +
-                     " is not supported (this meshmark reads version " + std::to_string(kVersion) +
-                     ")");
-  return j;
+  return ParseRecordText(text, kFormat, kVersion, kWhat);
 }
 } // namespace
 
 std::string WriteNormalBinRecord(const NormalBinRecord& r, const std::string& key)
 {
-  nlohmann::json j = Body(r);
-  j["mac"] = Mac(j.dump(), key);
-  return j.dump(1) + "\n";
+  return WriteSignedRecord(Body(r), key, kMacPurpose);
 }
 
 namespace
@@ -205,15 +170,7 @@ void CheckRecordValues(const NormalBinRecord& r)
 
 NormalBinRecord ReadNormalBinRecord(const std::string& text, const std::string& key)
 {
-  nlohmann::json j = Parse(text);
-  if (!j.contains("mac") || !j["mac"].is_string())
-    throw InputError("the record has no MAC: it cannot be trusted");
-  const std::string mac = j["mac"].get<std::string>();
-  j.erase("mac");
-  const std::string want = Mac(j.dump(), key);
-  if (!MacEqual(mac, want))
-    throw InputError("the record does not authenticate with this key: it was edited, or "
-                     "belongs to another key");
+  const nlohmann::json j = ReadSignedRecord(text, key, kFormat, kVersion, kMacPurpose, kWhat);
   NormalBinRecord r;
   try
   {
@@ -249,17 +206,7 @@ NormalBinRecord ReadNormalBinRecord(const std::string& text, const std::string& 
         Integer<std::size_t>(b.at("faces"), "a bin's face count", 0, 1LL << 40));
       r.layout.eligible.push_back(b.at("eligible").get<bool>() ? 1 : 0);
     }
-    const auto& g = j.at("registration");
-    for (int k = 0; k < 3; ++k)
-    {
-      r.reference.centre[static_cast<std::size_t>(k)] = g.at("centre").at(k).get<double>();
-      r.reference.eigenvalues[static_cast<std::size_t>(k)] =
-        g.at("eigenvalues").at(k).get<double>();
-      r.reference.axes[static_cast<std::size_t>(k)] = Dir(g.at("axes").at(k));
-    }
-    r.reference.scale = g.at("scale").get<double>();
-    r.reference.diagonal = g.at("diagonal").get<double>();
-    r.reference.points = g.at("points").get<std::vector<double>>();
+    r.reference = ParseRegistrationReference(j.at("registration"));
   }
   catch (const nlohmann::json::exception& e)
   {
@@ -278,8 +225,7 @@ std::string ResignNormalBinRecord(const std::string& text, const std::string& ke
   if (!j.is_object())
     throw InputError("the record is not a JSON object");
   j.erase("mac");
-  const std::string mac = Mac(j.dump(), key);
-  j["mac"] = mac;
+  j["mac"] = KeyedMac(key, kMacPurpose, j.dump());
   return j.dump(2) + "\n";
 }
 

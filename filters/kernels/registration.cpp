@@ -268,8 +268,13 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
         fine = st;
     }
   }
-  // The polish: the chosen pose refined with the quartile trimming.
-  fine = Icp(bvh, ref, fine.T, o.max_iterations, o.trim, 1, true);
+  // The polish: the chosen pose refined with the quartile trimming, then
+  // measured with the median one (residual and inliers decide whether the
+  // copy matches the record: the quartile's would pass another model).
+  const int fineIterations = fine.iterations;
+  const IcpState polished = Icp(bvh, ref, fine.T, o.max_iterations, o.trim, 1, true);
+  fine = Icp(bvh, ref, polished.T, 0, o.trim, 1);
+  fine.iterations = fineIterations + polished.iterations;
   RegistrationResult r;
   r.hypotheses = static_cast<int>(tried);
   r.iterations = fine.iterations;

@@ -6,6 +6,7 @@
 #include "mesh_geometry.h"
 #include "normal_bins_record.h"
 #include "normal_orientation.h"
+#include "owner_record.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -62,17 +63,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
   std::size_t nbits)
 {
   using namespace meshmark;
-  if (this->RecordFile.empty())
-    throw std::invalid_argument("normal-bins extraction needs the owner's record (--record FILE)");
-  std::string text;
-  try
-  {
-    text = ReadFileBytes(this->RecordFile);
-  }
-  catch (const InputError& e)
-  {
-    throw InputError(std::string("record ") + e.what());
-  }
+  const std::string text = ReadRecordFile(this->RecordFile, "normal-bins");
   NormalBinRecord rec;
   try
   {
@@ -82,11 +73,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
   {
     throw InputError(this->RecordFile + ": " + e.what());
   }
-  if (nbits == 0)
-    nbits = rec.bits;
-  if (rec.bits != nbits)
-    throw std::invalid_argument("the record is for " + std::to_string(rec.bits) + " bits, " +
-                                std::to_string(nbits) + " asked for (--bits)");
+  nbits = RecordBits(nbits, rec.bits);
   const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
   std::vector<double> p = xyz;
   this->RegistrationMatrix = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };

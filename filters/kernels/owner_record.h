@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// What the owner's records of the private methods share (normal-bins,
+// geodesic-private): signed JSON text whose "mac" is HMAC-SHA-256 of the
+// compact dump of the other members under a subkey of the secret key (one
+// purpose per record kind), a format name and version, the registration
+// reference, and reading the record file a filter names.
+#pragma once
+
+#include "registration.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <string>
+
+namespace meshmark
+{
+/// body with its "mac" added, pretty-printed (one space), newline-ended.
+std::string WriteSignedRecord(nlohmann::json body, const std::string& key, const char* purpose);
+
+/// Parses text as a record of this format and version and checks its MAC;
+/// returns the members without "mac". Throws InputError with a reason a
+/// person can act on: not JSON (truncated?), not such a record, another
+/// version, no MAC, a MAC that does not match (edited, or another key).
+/// `what` names the kind in messages ("a normal-bins record").
+nlohmann::json ReadSignedRecord(const std::string& text,
+  const std::string& key,
+  const char* format,
+  int version,
+  const char* purpose,
+  const char* what);
+
+/// Only the format and version checks of ReadSignedRecord (no MAC): for
+/// tools that re-sign or read public parts. Throws InputError.
+nlohmann::json ParseRecordText(const std::string& text,
+  const char* format,
+  int version,
+  const char* what);
+
+nlohmann::json RegistrationReferenceJson(const RegistrationReference& r);
+/// Throws nlohmann::json exceptions for missing members (the callers turn
+/// them into "incomplete record").
+RegistrationReference ParseRegistrationReference(const nlohmann::json& j);
+
+/// The bytes of the record file a private extraction was given; InputError
+/// "record PATH: ..." when it cannot be read, std::invalid_argument when
+/// no file was given (`method` names the method in the message).
+std::string ReadRecordFile(const std::string& path, const char* method);
+
+/// N for a private extraction: asked (0: the record's), which must be the
+/// record's. Throws std::invalid_argument.
+std::size_t RecordBits(std::size_t asked, std::size_t recorded);
+} // namespace meshmark
