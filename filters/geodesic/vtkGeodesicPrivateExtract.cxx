@@ -23,6 +23,7 @@ void vtkGeodesicPrivateExtract::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "RecordFile: " << this->RecordFile << "\n";
   os << indent << "MaxSourceOffsetPercent: " << this->MaxSourceOffsetPercent << "\n";
+  os << indent << "SourceSearch: " << this->SourceSearch << "\n";
 }
 
 vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicPrivateExtract::ExtractBits(
@@ -59,7 +60,8 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicPrivateExtract::ExtractBits(
     rec,
     GeodesicStripAssignment(this->Key, nbits),
     o,
-    this->MaxSourceOffsetPercent / 100 * rec.reference.diagonal);
+    this->MaxSourceOffsetPercent / 100 * rec.reference.diagonal,
+    SourceSearchOptions{ this->SourceSearch });
   this->RegionsRead = static_cast<int>(r.regions_read);
   if (r.regions_read == 0)
     vtkWarningMacro(<< "no recorded source lies on the suspect's surface (cropped away, or "

@@ -33,6 +33,12 @@ public:
   /// surface (in % of the diagonal) was cropped away. Default: 1.
   vtkSetClampMacro(MaxSourceOffsetPercent, double, 0.0, 100.0);
   vtkGetMacro(MaxSourceOffsetPercent, double);
+  /// Readings the compass search of each source may add (0: read from the
+  /// recorded source's closest point). Default: 0 (on bunny00 after noise
+  /// 0.5 %, remeshing, crop 50 % and smoothing 30 it changed no BER but one,
+  /// for the worse, at three times the time).
+  vtkSetClampMacro(SourceSearch, int, 0, 1000);
+  vtkGetMacro(SourceSearch, int);
   /// Results of the last run: the registration, and the regions read.
   double GetRegistrationResidual() const { return this->RegistrationResidual; }
   double GetRegistrationInliers() const { return this->RegistrationInliers; }
@@ -52,6 +58,7 @@ private:
   void operator=(const vtkGeodesicPrivateExtract&) = delete;
   std::string RecordFile;
   double MaxSourceOffsetPercent = 1;
+  int SourceSearch = 0;
   double RegistrationResidual = 0, RegistrationInliers = 0;
   int RegionsRead = 0;
 };

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "geodesic_private.h"
 
+#include "geodesic_sync.h"
 #include "owner_record.h"
 #include "triangle_bvh.h"
 #include "volume_moments.h"
@@ -243,7 +244,8 @@ GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
   const GeodesicPrivateRecord& rec,
   const std::vector<std::size_t>& assignment,
   const GeodesicOptions& o,
-  double max_offset)
+  double max_offset,
+  const SourceSearchOptions& search)
 {
   const std::size_t n = assignment.size(), nv = posed.num_vertices;
   GeodesicPrivateReading out;
@@ -254,6 +256,7 @@ GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
   FastMarching fm(posed, o.unfold_obtuse);
   std::vector<std::vector<double>> d;
   std::vector<std::size_t> found;
+  std::vector<SurfacePoint> at; // the sources on the copy
   for (std::size_t k = 0; k < rec.sources.size(); ++k)
   {
     const ClosestHit h = bvh.Closest(rec.sources[k].data());
@@ -264,11 +267,12 @@ GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
     s.point = h.point;
     d.push_back(fm.Distances(s));
     found.push_back(k);
+    at.push_back(s);
   }
   out.regions_read = found.size();
   if (found.empty())
     return out;
-  const std::vector<int> nearest = NearestSourceRegions(d);
+  std::vector<int> nearest = NearestSourceRegions(d);
   std::vector<double> sum(n, 0.0);
   std::vector<int> count(n, 0);
   // A region's strips between its recorded bounds, the copy's distances
@@ -282,13 +286,12 @@ GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
     std::vector<int> strip_of;
     double score = 0;
   };
-  auto readRegion = [&](std::size_t j, double lambda)
+  auto readRegion = [&](std::size_t j, double lambda, double dmin, double dmax)
   {
-    const std::size_t k = found[j];
     GeodesicStrips s;
     s.num_strips = n;
-    s.dmin = rec.ranges[k][0];
-    s.dmax = rec.ranges[k][1];
+    s.dmin = dmin;
+    s.dmax = dmax;
     s.bounds.resize(n + 1);
     for (std::size_t b = 0; b <= n; ++b)
       s.bounds[b] = s.dmin + (s.dmax - s.dmin) * static_cast<double>(b) / static_cast<double>(n);
@@ -318,34 +321,105 @@ GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
     rr.strip_of = std::move(s.strip_of);
     return rr;
   };
-  for (std::size_t j = 0; j < found.size(); ++j)
+  struct Choice
   {
-    // lambda from 0.9 to 1.1 by 0.005, then by 0.001 around the best; a
-    // lambda must beat the best so far by kMinGain per bit (a weak mark,
-    // after remeshing, otherwise follows a chance peak: bunny00 remesh x1,
-    // BER 0.10 at lambda = 1 against 0.49 chosen freely).
-    constexpr double kMinGain = 0.05;
-    const double gain = kMinGain * static_cast<double>(n);
-    double bestLambda = 1;
-    RegionRead best = readRegion(j, 1.0);
+    RegionRead read;
+    double lambda = 1, dmin = 0, dmax = 0; // lambda 0: the region's own range
+  };
+  // lambda from 0.9 to 1.1 by 0.005, then by 0.001 around the best; a
+  // lambda must beat the best so far by kMinGain per bit (a weak mark,
+  // after remeshing, otherwise follows a chance peak: bunny00 remesh x1,
+  // BER 0.10 at lambda = 1 against 0.49 chosen freely).
+  constexpr double kMinGain = 0.05;
+  const double gain = kMinGain * static_cast<double>(n);
+  auto chooseRange = [&](std::size_t j)
+  {
+    const std::size_t k = found[j];
+    Choice c;
+    c.dmin = rec.ranges[k][0];
+    c.dmax = rec.ranges[k][1];
+    c.read = readRegion(j, 1.0, c.dmin, c.dmax);
     auto consider = [&](double lambda)
     {
-      RegionRead rr = readRegion(j, lambda);
-      if (rr.score > best.score + gain)
+      RegionRead rr = readRegion(j, lambda, rec.ranges[k][0], rec.ranges[k][1]);
+      if (rr.score > c.read.score + gain)
       {
-        best = std::move(rr);
-        bestLambda = lambda;
+        c.read = std::move(rr);
+        c.lambda = lambda;
       }
     };
     for (int t = -20; t <= 20; ++t)
       if (t != 0)
         consider(1.0 + 0.005 * t);
-    const double centre = bestLambda;
+    const double centre = c.lambda;
     for (int t = -4; t <= 4; ++t)
       if (t != 0)
         consider(centre + 0.001 * t);
-    out.lambda.push_back(bestLambda);
+    // The region's own range too, as the blind reading takes it (area
+    // quantiles of its distances, trimmed): when the region is whole, it
+    // follows what smoothing or subdivision do to the distances better
+    // than a scale of the recorded range (armadillo after 10 smoothing
+    // iterations: BER 0.55 with the recorded range, 0.18 with its own).
+    std::vector<double> dj(nv, std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < nv; ++i)
+      if (nearest[i] == static_cast<int>(j))
+        dj[i] = d[j][i];
+    const GeodesicStrips own = BuildGeodesicStrips(dj, n, rec.trim, &posed, false);
+    if (own.dmax > own.dmin)
+    {
+      RegionRead rr = readRegion(j, 1.0, own.dmin, own.dmax);
+      if (rr.score > c.read.score + gain)
+      {
+        c.read = std::move(rr);
+        c.lambda = 0;
+        c.dmin = own.dmin;
+        c.dmax = own.dmax;
+      }
+    }
+    return c;
+  };
+  for (std::size_t j = 0; j < found.size(); ++j)
+  {
     const std::size_t k = found[j];
+    Choice c = chooseRange(j);
+    if (search.max_reads > 0)
+    {
+      // The recorded source, projected onto a smoothed or subdivided copy,
+      // lies off the embedded one by a fraction of a strip: the compass
+      // search of geodesic_sync.h, reading this region with the range
+      // chosen, then the range chosen again from where it ends.
+      const double lambda = c.lambda > 0 ? c.lambda : 1.0;
+      const double dmin = c.dmin, dmax = c.dmax;
+      auto read = [&](const SurfacePoint& sp)
+      {
+        d[j] = fm.Distances(sp);
+        nearest = NearestSourceRegions(d);
+        GeodesicExtractResult r;
+        r.soft = readRegion(j, lambda, dmin, dmax).soft;
+        r.strip_width = lambda * (dmax - dmin) / static_cast<double>(n);
+        return r;
+      };
+      GeodesicExtractResult first;
+      first.soft = c.read.soft;
+      first.strip_width = lambda * (dmax - dmin) / static_cast<double>(n);
+      auto score = [](const std::vector<double>& soft)
+      {
+        double sc = 0;
+        for (double v : soft)
+          sc += std::min(std::fabs(v), 1.0);
+        return sc;
+      };
+      const RefinedReading r =
+        RefineSource(posed, bvh, at[j], std::move(first), read, score, search);
+      at[j] = r.source;
+      d[j] = fm.Distances(at[j]);
+      nearest = NearestSourceRegions(d);
+      out.source_moves += r.moves;
+      c = chooseRange(j);
+    }
+    const double bestLambda = c.lambda;
+    RegionRead& best = c.read;
+    out.lambda.push_back(bestLambda);
     for (std::size_t i = 0; i < nv; ++i)
       if (best.strip_of[i] >= 0)
       {

@@ -12,7 +12,8 @@
 // soft values per bit; a strip with fewer than 4 vertices counts 0. The
 // copy's distances are divided by a scale lambda in [0.9, 1.1] chosen per
 // region by the strips' confidence (magnitudes only), since noise and
-// resampling lengthen the marching's distances.
+// resampling lengthen the marching's distances; the region's own range, as
+// the blind reading takes it, is a candidate too.
 //
 // Measured before this method existed (bunny00 and armadillo, 64 bits,
 // one region from the blind source, the strips' recorded bounds): crops of
@@ -21,6 +22,7 @@
 #pragma once
 
 #include "fast_marching.h"
+#include "geodesic_sync.h"
 #include "geodesic_watermark.h"
 #include "mesh_types.h"
 #include "registration.h"
@@ -82,15 +84,18 @@ struct GeodesicPrivateReading
   std::vector<double> soft;             // N, the regions' mean
   std::vector<int> region_of, strip_of; // per vertex of the suspect
   std::size_t regions_read = 0;         // sources found on the suspect
-  std::vector<double> lambda;           // per region read: the distance scale chosen
+  std::vector<double> lambda; // per region read: the distance scale chosen (0: its own range)
+  int source_moves = 0;       // moves of the sources' search, over the regions
 };
 
 /// Reads a suspect already in the original's pose (the caller registers
 /// it). A recorded source farther than max_offset from the suspect's
-/// surface counts as cropped away.
+/// surface counts as cropped away. Each source is refined by the compass
+/// search (search.max_reads readings per region; 0: none).
 GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
   const GeodesicPrivateRecord& record,
   const std::vector<std::size_t>& assignment,
   const GeodesicOptions& options,
-  double max_offset);
+  double max_offset,
+  const SourceSearchOptions& search = SourceSearchOptions{ 0 });
 } // namespace meshmark

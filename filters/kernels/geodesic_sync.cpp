@@ -36,6 +36,24 @@ RefinedReading RefineGeodesicSource(FastMarching& marching,
   const ReadingScore& score,
   const SourceSearchOptions& search)
 {
+  return RefineSource(
+    mesh,
+    bvh,
+    start,
+    std::move(first),
+    [&](const SurfacePoint& s) { return GeodesicExtract(marching, mesh, s, assignment, options); },
+    score,
+    search);
+}
+
+RefinedReading RefineSource(const TriMeshView& mesh,
+  const TriangleBvh& bvh,
+  const SurfacePoint& start,
+  GeodesicExtractResult first,
+  const SourceReader& read,
+  const ReadingScore& score,
+  const SourceSearchOptions& search)
+{
   RefinedReading best;
   best.source = start;
   best.score = score(first.soft);
@@ -69,7 +87,7 @@ RefinedReading RefineGeodesicSource(FastMarching& marching,
       SurfacePoint candidate;
       candidate.face = h.face;
       candidate.point = h.point;
-      GeodesicExtractResult r = GeodesicExtract(marching, mesh, candidate, assignment, options);
+      GeodesicExtractResult r = read(candidate);
       ++best.reads;
       const double sc = score(r.soft);
       if (sc > winnerScore)

@@ -42,6 +42,20 @@ struct RefinedReading
 /// magnitudes only.
 using ReadingScore = std::function<double(const std::vector<double>& soft)>;
 
+/// Reads the mark from a source (the soft values and the strip width are
+/// what the search uses).
+using SourceReader = std::function<GeodesicExtractResult(const SurfacePoint& source)>;
+
+/// The compass search with the caller's reading (geodesic-private reads a
+/// region between recorded bounds).
+RefinedReading RefineSource(const TriMeshView& mesh,
+  const TriangleBvh& bvh,
+  const SurfacePoint& start,
+  GeodesicExtractResult first,
+  const SourceReader& read,
+  const ReadingScore& score,
+  const SourceSearchOptions& search);
+
 /// Compass search from `start` (read as `first`): the eight points at the
 /// current step around the source, in its face's tangent plane, projected
 /// onto the surface (bvh, of mesh); the best strictly better one becomes

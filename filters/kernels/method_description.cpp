@@ -19,6 +19,20 @@ ParamDescription TextChoice(ParamDescription p)
   return p;
 }
 
+// The owner's record of a private method: written by the embedding, read
+// by the extraction.
+MethodParam RecordParam()
+{
+  return {
+    FileParam("record",
+      "RecordFile",
+      true,
+      "the owner's record: written by the embedding, read by the extraction (never the key)"),
+    ParamUse::Both,
+    true
+  };
+}
+
 MethodDescription Cho(int variant)
 {
   MethodDescription m;
@@ -117,12 +131,7 @@ MethodDescription GeodesicPrivate()
   m.embed_class = "vtkGeodesicPrivateEmbed";
   m.extract_class = "vtkGeodesicPrivateExtract";
   m.params = {
-    { FileParam("record",
-        "RecordFile",
-        true,
-        "the owner's record: written by the embedding, read by the extraction (never the key)"),
-      ParamUse::Both,
-      true },
+    RecordParam(),
     { IntegerParam("regions",
         "Regions",
         2,
@@ -147,6 +156,13 @@ MethodDescription GeodesicPrivate()
         "a recorded source farther than this from the registered copy's surface (% of the "
         "diagonal) was cropped away"),
       ParamUse::Extract },
+    { IntegerParam("source_search",
+        "SourceSearch",
+        0,
+        0,
+        1000,
+        "readings a compass search of each source may add (0: the recorded source)"),
+      ParamUse::Extract },
   };
   return m;
 }
@@ -165,12 +181,7 @@ MethodDescription NormalBins()
   m.embed_class = "vtkNormalBinEmbed";
   m.extract_class = "vtkNormalBinExtract";
   m.params = {
-    { FileParam("record",
-        "RecordFile",
-        true,
-        "the owner's record: written by the embedding, read by the extraction (never the key)"),
-      ParamUse::Both,
-      true },
+    RecordParam(),
     { FileParam("avoid_record",
         "AvoidRecordFile",
         false,
