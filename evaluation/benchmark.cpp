@@ -512,6 +512,27 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
     }
     attacks.push_back(row);
   }
+  // The row of an attacked copy (the output of `last`, whose stages the
+  // observer watched): its BER, and with ecc whether the payload came back.
+  auto readAttacked = [&](nlohmann::json& row, vtkAlgorithm* last, vtkMeshMarkErrorObserver* ae)
+  {
+    std::string err;
+    if (ae->HasError())
+      err = ae->GetErrors().front();
+    const double ber = err.empty() ? extractBer(last, err) : -1;
+    if (!err.empty())
+    {
+      row["error"] = err;
+      return;
+    }
+    row["ber"] = ber;
+    if (c.ecc)
+    {
+      row["decoded_ok"] = decoded;
+      row["payload_ok"] = payloadOk;
+    }
+    row["vertices"] = vtkPolyData::SafeDownCast(last->GetOutputDataObject(0))->GetNumberOfPoints();
+  };
   for (const auto& a : c.attacks)
   {
     const AttackSpec* spec = a.name == "chain" ? nullptr : FindAttack(a.name);
@@ -542,23 +563,7 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
               stages.back()->SetInputConnection(stages[k - 1]->GetOutputPort());
           }
           stages.back()->Update();
-          std::string err;
-          if (ae->HasError())
-            err = ae->GetErrors().front();
-          const double ber = err.empty() ? extractBer(stages.back(), err) : -1;
-          if (!err.empty())
-            row["error"] = err;
-          else
-          {
-            row["ber"] = ber;
-            if (c.ecc)
-            {
-              row["decoded_ok"] = decoded;
-              row["payload_ok"] = payloadOk;
-            }
-            row["vertices"] =
-              vtkPolyData::SafeDownCast(stages.back()->GetOutputDataObject(0))->GetNumberOfPoints();
-          }
+          readAttacked(row, stages.back(), ae);
         }
         catch (const std::exception& ex)
         {
@@ -600,23 +605,7 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
           atk->SetInputDataObject(1, other);
         }
         atk->Update();
-        std::string err;
-        if (ae->HasError())
-          err = ae->GetErrors().front();
-        const double ber = err.empty() ? extractBer(atk, err) : -1;
-        if (!err.empty())
-          row["error"] = err;
-        else
-        {
-          row["ber"] = ber;
-          if (c.ecc)
-          {
-            row["decoded_ok"] = decoded;
-            row["payload_ok"] = payloadOk;
-          }
-          row["vertices"] =
-            vtkPolyData::SafeDownCast(atk->GetOutputDataObject(0))->GetNumberOfPoints();
-        }
+        readAttacked(row, atk, ae);
       }
       catch (const std::exception& ex)
       {
