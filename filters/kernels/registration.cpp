@@ -225,15 +225,21 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
   std::stable_sort(order.begin(),
     order.end(),
     [&](std::size_t a, std::size_t b) { return score(coarse[a]) < score(coarse[b]); });
-  IcpState fine;
-  for (std::size_t i = 0; i < std::min<std::size_t>(order.size(), o.refined_poses); ++i)
+  // The best coarse pose refined; the next ones only when it does not fit
+  // (each full refinement costs as much as the rest: the dragon's
+  // extraction took 3.7 s against 1.6 s when three were always refined).
+  const double fits = o.retry_residual * ref.diagonal;
+  IcpState fine = Icp(bvh, ref, coarse[order[0]].T, o.max_iterations, o.trim, 1);
+  for (std::size_t i = 1; i < std::min<std::size_t>(order.size(), o.refined_poses); ++i)
   {
+    if (fine.residual <= fits)
+      break;
     IcpState st = Icp(bvh, ref, coarse[order[i]].T, o.max_iterations, o.trim, 1);
-    if (i == 0 || score(st) < score(fine))
+    if (score(st) < score(fine))
       fine = st;
   }
   std::size_t tried = coarse.size();
-  if (fine.residual > o.retry_residual * ref.diagonal)
+  if (fine.residual > fits)
   {
     // No pose fits: the moments moved too far (a large crop turns the
     // principal axes). Every axis order and sign, each also turned by

@@ -45,7 +45,7 @@ struct RegistrationOptions
   std::size_t coarse_stride = 8; // the hypotheses use every 8th reference point
   int max_iterations = 40;       // stops earlier once a step turns < 1e-7 rad and moves < 1e-7 d
   double trim = 3.0;             // pairs beyond trim * lower-quartile distance are dropped
-  std::size_t refined_poses = 3; // the best coarse poses refined in full
+  std::size_t refined_poses = 3; // coarse poses refined in full while none fits
   double retry_residual = 2e-3;  // above this (of the diagonal): a wider search of poses
 };
 
