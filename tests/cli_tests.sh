@@ -1250,6 +1250,22 @@ case_batch_copies_keep_structure() {
   head -c 600 "$WORK/job/out/cat/blob.ply/ann.ply" | grep -aq "property float u" || fail "PLY copy lost its texture coordinates"
   expect_exit 0 $MM trace -i "$out" --registry "$WORK/job/out/registry.sqlite" --key-file "$WORK/job/key.bin" --json
   [ "$(json_field .licensee)" = ben ] || fail "the quad copy is not traced to ben: $(cat "$WORK/out")"
+  # meshmark embed --keep-structure writes the same kind of copy; without it
+  # the sanitized triangle mesh. Both read back.
+  local one="$WORK/one.obj" tri="$WORK/tri.obj"
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/job/key.bin" --payload 0123456789abcdef \
+    -i "$in" -o "$one" --keep-structure -q --json
+  [ "$(json_field .keep_structure)" = true ] || fail "keep_structure not reported"
+  [ "$(grep -Ec '^f [^ ]+ [^ ]+ [^ ]+ [^ ]+$' "$one")" = 4416 ] || fail "embed --keep-structure: the quads did not stay quads"
+  cmp <(grep '^vt' "$in" | awk '{ printf "%.6f %.6f\n", $2, $3 }') \
+    <(grep '^vt' "$one" | awk '{ printf "%.6f %.6f\n", $2, $3 }') >/dev/null || fail "embed --keep-structure: texture coordinates changed"
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/job/key.bin" --payload 0123456789abcdef \
+    -i "$in" -o "$tri" -q
+  [ "$(grep -Ec '^f [^ ]+ [^ ]+ [^ ]+ [^ ]+$' "$tri")" = 0 ] || fail "embed: the sanitized copy has quads"
+  for f in "$one" "$tri"; do
+    expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/job/key.bin" -i "$f" --expect 0123456789abcdef --json -q
+    [ "$(json_field .ber)" = 0 ] || fail "$f reads BER $(json_field .ber)"
+  done
 }
 
 case_remesh_crash_is_an_error() {

@@ -273,7 +273,7 @@ int CmdEmbed(const Common& o,
     v["inspect"] = o.inspect;
     v["diagnostics"] = "true";
   }
-  Pipeline p = Build("embed", v);
+  Pipeline p = Build(m.keepStructure ? "embed-copy" : "embed", v);
   const auto t0 = std::chrono::steady_clock::now();
   Calibration cal;
   if (m.targetMrms > 0)
@@ -298,6 +298,7 @@ int CmdEmbed(const Common& o,
     { "seconds", secs },
     { "stage_seconds", StageSecondsJson(p) },
     { "unreached_bits", e->GetUnreachedBits() },
+    { "keep_structure", m.keepStructure },
     { "version", MESHMARK_VERSION } };
   if (m.targetMrms > 0)
   {

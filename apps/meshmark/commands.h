@@ -39,6 +39,7 @@ struct MarkOptions
   std::string strength;
   bool mergePoints = false;
   double targetMrms = 0;                      // embed: calibrate the strength to this MRMS (%)
+  bool keepStructure = false;                 // embed: the copy keeps the input's cells and arrays
   std::map<std::string, CLI::Option*> option; // by parameter name
   std::map<std::string, std::string> text;
   std::map<std::string, bool> flag;

@@ -190,6 +190,11 @@ int main(int argc, char** argv)
       "calibrate the strength so that the MRMS (Metro-style, % of the bbox diagonal) is just "
       "under this budget, e.g. 0.02 (the benchmark's geometric operating point)")
     ->check(CLI::Range(1e-6, 10.0));
+  embed->add_flag("--keep-structure",
+    m.keepStructure,
+    "the copy keeps the input's structure: only points move; polygons stay polygons, point and "
+    "cell arrays (texture coordinates, colours) are carried over, normals recomputed (the "
+    "pipeline embed-copy, as batch jobs write; default: the sanitized triangle mesh)");
   embed->add_option("--inspect",
     o.inspect,
     "also write a diagnostics mesh (BinId, Displacement, DisplacementMagnitude; never the key)");
