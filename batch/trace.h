@@ -6,7 +6,7 @@
 // (method and extraction options). For each licensee holding a copy under
 // that configuration, the soft values read are tested against the
 // licensee's codeword with the soft-weighted agreement test of
-// filters/kernels/detection.h: conditional on the magnitudes read, the
+// filters/kernels/crypto/detection.h: conditional on the magnitudes read, the
 // signs of a copy that is not that licensee's are fair coins (the
 // whitening argument of the detection p-value), so the weighted agreement
 // has an exact null tail. A licensee's codeword is the same for every

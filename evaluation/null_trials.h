@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Validation of the detection p-value (filters/kernels/detection.h).
+// Validation of the detection p-value (filters/kernels/crypto/detection.h).
 //
 // Null trials: meshes that do not carry the mark tested for. Each fetched
 // mesh gives a pool of suspects: the mesh itself, attacked unmarked copies

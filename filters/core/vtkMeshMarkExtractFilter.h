@@ -43,7 +43,7 @@ public:
   vtkGetCharFromStdStringMacro(ExpectedPayloadHex);
 
   /// The detection decision's false-alarm probability: Detected is
-  /// PValue <= FalseAlarm. Default 1e-6 (filters/kernels/detection.h).
+  /// PValue <= FalseAlarm. Default 1e-6 (filters/kernels/crypto/detection.h).
   vtkSetClampMacro(FalseAlarm, double, 1e-300, 0.5);
   vtkGetMacro(FalseAlarm, double);
 
@@ -64,7 +64,7 @@ public:
   double GetBitErrorRate() const { return this->Ber; }
   double GetCorrelation() const { return this->Correlation; }
   bool GetPayloadOk() const { return this->PayloadOk; }
-  /// The detection decision (filters/kernels/detection.h): the probability
+  /// The detection decision (filters/kernels/crypto/detection.h): the probability
   /// that a mesh without our mark agrees at least this well, the test used
   /// ("expected-payload", "error-correction", "none"), the raw bits that
   /// agree, and PValue <= FalseAlarm.

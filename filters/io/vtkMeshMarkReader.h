@@ -7,7 +7,7 @@
  * modules of npm packages).
  *
  * Every file is untrusted input. PLY, legacy VTK, STL, OFF, gzip and .js are
- * read by MeshMark's own parsers (filters/kernels/mesh_readers.h), which
+ * read by MeshMark's own parsers (filters/kernels/formats/mesh_readers.h), which
  * check every count against the file size and the limits below before
  * allocating; OBJ and VTP go to VTK's readers after a validating pre-pass
  * (finite coordinates and face indices in range; XML nesting depth). Bad

@@ -64,32 +64,40 @@ struct ParamDescription
 
 /// Descriptions of each type (property: the VTK property, "" if none).
 ParamDescription BooleanParam(const char* name, const char* property, const char* help);
+/// An integer in [min, max] (a default inside it).
 ParamDescription IntegerParam(const char* name,
   const char* property,
   long long default_value,
   double min,
   double max,
   const char* help);
+/// A finite real number in [min, max] (a default inside it).
 ParamDescription NumberParam(const char* name,
   const char* property,
   double default_value,
   double min,
   double max,
   const char* help);
+/// One of `choices` (non-empty; the default one of them).
 ParamDescription ChoiceParam(const char* name,
   const char* property,
   std::vector<std::string> choices,
   const char* default_value,
   const char* help);
+/// A file path (required: the method cannot run without it).
 ParamDescription FileParam(const char* name, const char* property, bool required, const char* help);
+/// Free text.
 ParamDescription StringParam(const char* name,
   const char* property,
   const char* default_value,
   const char* help);
 
 /// Parses text as the parameter types read it; throw std::invalid_argument.
+/// ParseNumber: a finite decimal number, the whole text (no NaN or Inf).
 double ParseNumber(const std::string& text);
+/// ParseInteger: a decimal integer that fits in long long, the whole text.
 long long ParseInteger(const std::string& text);
+/// ParseBoolean: "true", "false", "1" or "0".
 bool ParseBoolean(const std::string& text);
 /// A double as text that reads back to the same double ("%.17g", shortest).
 std::string NumberText(double v);

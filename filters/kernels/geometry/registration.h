@@ -26,6 +26,10 @@ struct RegistrationReference
   std::vector<double> points; // surface samples, xyz interleaved
 };
 
+/// The reference of an original: its moment frame and `points` area-uniform
+/// surface samples (deterministic: a fixed seed). Precondition: a mesh with
+/// faces enclosing a non-zero volume (holes closed by the moments' cones);
+/// throws std::invalid_argument otherwise.
 RegistrationReference MakeRegistrationReference(const TriMeshView& original,
   std::size_t points = 1024);
 
@@ -49,6 +53,11 @@ struct RegistrationOptions
   double retry_residual = 2e-3;  // above this (of the diagonal): a wider search of poses
 };
 
+/// The similarity taking the suspect onto the reference's pose. The suspect
+/// may be cropped, simplified, noised or turned; a result with a large
+/// residual or a small inlier fraction did not fit (the caller decides).
+/// Preconditions: a suspect with faces enclosing a volume, a reference with
+/// at least 4 points (throws std::invalid_argument otherwise).
 RegistrationResult RegisterToReference(const TriMeshView& suspect,
   const RegistrationReference& reference,
   const RegistrationOptions& options = {});

@@ -20,6 +20,7 @@ inline Vec3 At(const double* xyz, std::int64_t i)
 {
   return { xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2] };
 }
+/// Componentwise a + b, a - b, and a scaled by s.
 inline Vec3 operator+(const Vec3& a, const Vec3& b)
 {
   return { a[0] + b[0], a[1] + b[1], a[2] + b[2] };
@@ -42,6 +43,7 @@ inline double Dot(const double* a, const double* b)
 {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
+/// a x b (right-handed).
 inline Vec3 Cross(const Vec3& a, const Vec3& b)
 {
   return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };

@@ -30,6 +30,8 @@ struct MeshReport
   bool closed = false;               // faces, no boundary and no non-manifold edge
 };
 
+/// The counts above for any polygon soup (faces of any size; offsets
+/// ascending). An index of conn out of range throws InputError.
 MeshReport ComputeMeshReport(const PolygonView& mesh);
 
 struct SanitizeOptions

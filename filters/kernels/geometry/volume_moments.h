@@ -72,6 +72,7 @@ struct MomentTopology
   std::vector<std::pair<Index, Index>> open_edges;
   bool duplicated = false;
 };
+/// From the triangles only (any mesh; the coordinates are not read).
 MomentTopology AnalyseMomentTopology(const TriMeshView& mesh);
 
 /// True when every directed edge has exactly one opposite directed edge.

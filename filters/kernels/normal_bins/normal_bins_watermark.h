@@ -59,6 +59,7 @@ enum class SimplexAlgorithm
 };
 /// "neldermead", "sbplx", "cobyla", "bobyqa", "praxis"; throws otherwise.
 SimplexAlgorithm ParseSimplexAlgorithm(const std::string& name);
+/// The name ParseSimplexAlgorithm reads back.
 const char* SimplexAlgorithmName(SimplexAlgorithm a);
 
 /// The strength Delta_max: the paper's default, the largest accepted (past

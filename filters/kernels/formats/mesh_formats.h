@@ -27,6 +27,8 @@ std::string Gunzip(const std::string& compressed,
 PolygonMesh ParseOff(const std::string& text,
   const std::string& name_for_errors,
   const ReadLimits& limits = ReadLimits());
+/// The mesh as OFF text: coordinates at full precision ("%.17g"), faces of
+/// any size. Precondition: every index of mesh.conn is below num_vertices().
 std::string FormatOff(const PolygonMesh& mesh);
 
 /// Per-point attributes a PLY or OBJ copy carries (each empty, or one

@@ -37,6 +37,9 @@ nlohmann::json ParseRecordText(const std::string& text,
   int version,
   const char* what);
 
+/// The reference as record members: centre, axes, eigenvalues, scale,
+/// diagonal and the points (3 per sample). ParseRegistrationReference reads
+/// it back exactly.
 nlohmann::json RegistrationReferenceJson(const RegistrationReference& r);
 /// Throws nlohmann::json exceptions for missing members (the callers turn
 /// them into "incomplete record").

@@ -51,6 +51,8 @@ struct BinFrame
 {
   Direction u, v;
 };
+/// Precondition: a unit centre. Deterministic: u is the axis least aligned
+/// with the centre, projected and normalised; v = centre x u.
 BinFrame MakeBinFrame(const Direction& centre);
 
 /// 2D map of direction n in the bin of `centre` and `radius`: angle to the

@@ -28,6 +28,9 @@ struct OrientationResult
   std::size_t near_tangent = 0; // centre rule: faces within 5 degrees of tangent to the ray
 };
 
+/// The two rules above. Input: any triangle mesh (valid indices;
+/// non-manifold edges are not crossed). Output: tri with 3 * num_faces
+/// indices, each face its input corners or their reverse.
 OrientationResult OrientByConnectivity(const TriMeshView& mesh);
 OrientationResult OrientFromCentre(const TriMeshView& mesh);
 

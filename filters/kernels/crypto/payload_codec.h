@@ -50,6 +50,7 @@ double BitCorrelation(const Bits& a, const Bits& b);
 std::size_t CodedLength(std::size_t payload_bits);
 /// Payload bits that fit in `coded_bits` embedded bits (throws if none fit).
 std::size_t PayloadLengthForCoded(std::size_t coded_bits);
+/// n payload bits -> CodedLength(n) = 2(n + 6) coded bits (any n >= 0).
 Bits ConvolutionalEncode(const Bits& payload);
 /// soft: one value per coded bit, > 0 means 1, |value| = confidence (1 is
 /// the embedded strength). Returns the decoded payload bits.
@@ -62,6 +63,7 @@ namespace meshmark
 /// (CCITT, polynomial 0x1021, initial 0xFFFF), then the rate-1/2 code.
 /// `embedded_bits` raw bits carry EccPayloadBits(embedded_bits) payload bits.
 std::size_t EccPayloadBits(std::size_t embedded_bits);
+/// CRC-16 of a bit string (any length; bits MSB first), as above.
 std::uint16_t Crc16(const Bits& bits);
 
 /// The N bits a method embeds: the payload (hex, N bits without error
