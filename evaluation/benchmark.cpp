@@ -806,8 +806,10 @@ void WriteBenchReports(const BenchConfig& c,
   const std::vector<nlohmann::json>& cells,
   const std::map<std::string, nlohmann::json>& meshInfo,
   const std::string& dir,
-  bool quiet)
+  bool quiet,
+  std::size_t cells_in_config)
 {
+  const bool partial = cells_in_config > cells.size();
   std::map<std::string, Summary> sum; // method|mesh|point
   for (const auto& r : cells)
   {
@@ -876,8 +878,12 @@ void WriteBenchReports(const BenchConfig& c,
   // Markdown: per mesh, the distortion reached, then BER per attack level
   // with one column per method and operating point (the protocol's layout).
   std::ostringstream md;
-  md << "# MeshMark benchmark: " << c.name << "\n\n"
-     << "Mean over " << c.trials << " trial(s), each with its own key and "
+  md << "# MeshMark benchmark: " << c.name << "\n\n";
+  if (partial)
+    md << "**Partial report: " << cells.size() << " of " << cells_in_config
+       << " cells done** (cells run trial by trial; the row \"trials\" gives each column's count, "
+          "and every mean below is over those trials only).\n\n";
+  md << "Mean over " << c.trials << " trial(s), each with its own key and "
      << (c.ecc ? std::to_string(EccPayloadBits(static_cast<std::size_t>(c.bits))) +
                    "-bit payload in " + std::to_string(c.bits) +
                    " raw bits (error correction: CRC-16 and the rate-1/2 code)"
@@ -918,6 +924,7 @@ void WriteBenchReports(const BenchConfig& c,
     row("embedding MRMS %", [](const Summary& s) { return Fmt(Mean(s.mrms), 4); });
     row("embedding Hausdorff %", [](const Summary& s) { return Fmt(Mean(s.hausdorff), 4); });
     row("embedding MSDM2", [](const Summary& s) { return Fmt(Mean(s.msdm2), 3); });
+    row("trials", [](const Summary& s) { return std::to_string(s.strength.size() + s.errors); });
     row("failed trials", [](const Summary& s) { return std::to_string(s.errors); });
     row("BER, no attack",
       [](const Summary& s)
@@ -988,6 +995,8 @@ void WriteBenchReports(const BenchConfig& c,
     { "summary", summary },
     { "plots", plots },
     { "cells", cells },
+    { "cells_in_config", partial ? cells_in_config : cells.size() },
+    { "partial", partial },
     { "version", MESHMARK_VERSION } };
   WriteBenchFile(dir + "/results.json", results.dump(1));
 }

@@ -80,12 +80,15 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& cell, vtkPoly
 
 /// Writes results.json, results.csv, report.md and plots/ into `dir`.
 /// meshInfo: per mesh name, {file, vertices, faces, closed, components}.
-/// Throws EvaluationError (Output).
+/// cells_in_config: how many cells the configuration has (0: as many as
+/// given); fewer given make a partial report that says so. Throws
+/// EvaluationError (Output).
 void WriteBenchReports(const BenchConfig& c,
   const std::vector<nlohmann::json>& cells,
   const std::map<std::string, nlohmann::json>& meshInfo,
   const std::string& dir,
-  bool quiet);
+  bool quiet,
+  std::size_t cells_in_config = 0);
 
 /// A report or cell file, written atomically; throws EvaluationError (Output).
 void WriteBenchFile(const std::string& path, const std::string& text);

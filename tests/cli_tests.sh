@@ -416,6 +416,18 @@ case_bench_quick() {
   # Reproducible whatever the job count.
   expect_exit 0 $MM bench "$cfg" --out "$WORK/b1" --jobs 1 -q
   cmp -s "$WORK/first.csv" "$WORK/b1/results.csv" || fail "1 job and the default give different numbers"
+  # --report-only: the reports of the cells done, computing none; a partial
+  # one says how many of the configuration's cells it holds.
+  ls "$WORK"/b1/cells/*.json | head -n 5 | xargs rm -f
+  expect_exit 0 $MM bench "$cfg" --out "$WORK/b1" --report-only --json
+  [ "$(json_field .computed)" = 0 ] || fail "--report-only computed cells"
+  [ "$(json_field .cells_reported)" = 7 ] || fail "--report-only reported $(json_field .cells_reported) cells"
+  grep -q "Partial report: 7 of 12 cells done" "$WORK/b1/report.md" || fail "the partial report does not say so"
+  jq -e '.partial == true and .cells_in_config == 12 and (.cells | length) == 7' "$WORK/b1/results.json" >/dev/null ||
+    fail "results.json does not say it is partial"
+  rm -f "$WORK"/b1/cells/*.json
+  expect_exit 1 $MM bench "$cfg" --out "$WORK/b1" --report-only
+  grep -q "no cell is done yet" "$WORK/err" || fail "$(cat "$WORK/err")"
 }
 
 case_attacks_all() {
@@ -686,6 +698,26 @@ case_stage_seconds_reported() {
     fail "stage times exceed the run: $(jq -c '[.stage_seconds, .seconds]' "$WORK/out")"
   expect_exit 0 $MM extract -i "$WORK/m.vtp" --method geodesic-var --key-file "$WORK/k" -q --json
   jq -e '.stage_seconds.extract > 0' "$WORK/out" >/dev/null || fail "extract: no stage time"
+}
+
+case_frozen_parameters() {
+  # The robustness methods' defaults are the frozen parameter file's
+  # (bench/robustness-params.json): a change to one needs a new freeze.
+  local frozen="$SRC/../bench/robustness-params.json"
+  expect_exit 0 $MM methods --json
+  jq -S '[.methods[]? // .[] | select(.name == "geodesic-robust" or .name == "geodesic-private")
+    | {key: .name, value: {embed: ([.embed_parameters[] | select(.default != null and .name != "diagnostics")
+    | {(.name): .default}] | add), extract: ([.extract_parameters[] | select(.default != null)
+    | {(.name): .default}] | add)}}] | from_entries' "$WORK/out" >"$WORK/now.json" || fail "methods --json"
+  jq -S '.methods' "$frozen" >"$WORK/frozen.json" || fail "the frozen file is not JSON"
+  [ "$(jq 'keys | length' "$WORK/frozen.json")" = 2 ] || fail "the frozen file lists $(jq -c keys "$WORK/frozen.json")"
+  diff "$WORK/frozen.json" "$WORK/now.json" >"$WORK/diff" || fail "defaults differ from the frozen file: $(cat "$WORK/diff")"
+  # The unseen set is fetched into a folder of its own, never the test meshes'.
+  local m
+  for m in $(jq -r '.unseen_set.meshes[]' "$frozen"); do
+    [ ! -e "$DATA/$m" ] || fail "$m, of the unseen set, is among the test meshes"
+    grep -q "^$m " "$SRC/../data/fetch.sh" || fail "$m is not in data/fetch.sh"
+  done
 }
 
 case_pinned_outputs() {

@@ -89,6 +89,14 @@ int RunBench(const BenchOptions& opt)
     else
       todo.push_back(i);
   }
+  // Trial by trial: a run stopped early has every method, mesh and
+  // operating point at the same number of trials (the numbers do not
+  // depend on the order).
+  std::stable_sort(todo.begin(),
+    todo.end(),
+    [&](std::size_t a, std::size_t b) { return cells[a].trial < cells[b].trial; });
+  if (opt.report_only)
+    todo.clear();
   const int jobs =
     std::max(1, opt.jobs > 0 ? opt.jobs : static_cast<int>(std::thread::hardware_concurrency()));
   if (!opt.quiet)
@@ -159,12 +167,20 @@ int RunBench(const BenchOptions& opt)
   std::size_t failed = 0;
   for (const auto& r : results)
     failed += r.is_object() && r.contains("error") ? 1 : 0;
+  // --report-only: the cells done so far (a partial report says so).
+  std::vector<nlohmann::json> present;
+  for (const auto& r : results)
+    if (r.is_object())
+      present.push_back(r);
+  if (present.empty())
+    throw CliError(kExitFailure, "bench: no cell is done yet in " + opt.out + "/cells");
 
-  WriteBenchReports(c, results, meshInfo, opt.out, opt.quiet);
+  WriteBenchReports(c, present, meshInfo, opt.out, opt.quiet, cells.size());
   if (opt.json)
     PrintJson({ { "out", opt.out },
       { "cells", cells.size() },
       { "computed", todo.size() },
+      { "cells_reported", present.size() },
       { "failed_cells", failed },
       { "schema_version", kJsonSchemaVersion },
       { "report", opt.out + "/report.md" },
@@ -172,7 +188,7 @@ int RunBench(const BenchOptions& opt)
   else if (!opt.quiet)
     std::cerr << "bench: wrote " << opt.out << "/report.md, results.json, results.csv\n";
   // A run in which every cell failed measured nothing.
-  if (failed == cells.size())
+  if (failed == present.size())
     throw CliError(kExitFailure, "bench: every cell failed (see report.md)");
   return kExitOk;
 }

@@ -15,6 +15,7 @@ struct BenchOptions
   int jobs = 0; // 0 = one per core
   bool quiet = false;
   bool json = false;
+  bool report_only = false; // compute nothing: the reports of the cells done
 };
 
 /// Returns an exit code; throws CliError or EvaluationError.

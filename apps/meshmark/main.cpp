@@ -328,6 +328,10 @@ int main(int argc, char** argv)
     ->required();
   benchCmd->add_option("--jobs", bench.jobs, "parallel jobs (default: one per core)")
     ->check(CLI::Range(0, 256));
+  benchCmd->add_flag("--report-only",
+    bench.report_only,
+    "compute no cell: write the reports from the cells done so far (a partial report says how "
+    "many of the configuration's cells it holds)");
   benchCmd->add_flag("--json", bench.json, "print a JSON summary on stdout");
   benchCmd->add_flag("-q,--quiet", bench.quiet, "no progress output");
 
