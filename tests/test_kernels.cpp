@@ -1217,6 +1217,22 @@ TEST(GeodesicPrivateKernel, EveryRegionCarriesThePayloadAndTheRecordAuthenticate
   GeodesicPrivateEmbedResult r = GeodesicPrivateEmbed(m.view(), bits, assignment, o, 2);
   ASSERT_EQ(r.record.sources.size(), 2u);
   EXPECT_EQ(r.strips_unreached, 0u);
+  EXPECT_EQ(r.bits_unreached, 0u);
+  {
+    // Moves too short to carry every strip: the strips short are counted
+    // over the regions (up to 2 N), the bits short in the regions' mean (at
+    // most N, and only where a region's strip is short).
+    GeodesicOptions weak = o;
+    weak.strength = 0.95;
+    weak.max_passes = 1;
+    weak.max_iterations = 1;
+    weak.max_step = 0.02;
+    const GeodesicPrivateEmbedResult w = GeodesicPrivateEmbed(m.view(), bits, assignment, weak, 2);
+    EXPECT_GT(w.strips_unreached, 0u);
+    EXPECT_LE(w.bits_unreached, n);
+    EXPECT_LE(w.bits_unreached, w.strips_unreached);
+    EXPECT_GT(w.bits_unreached, 0u);
+  }
   std::size_t inRegion[2] = { 0, 0 };
   for (int g : r.region_of)
   {

@@ -49,7 +49,8 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicPrivateEmbed::EmbedBits(
   if (r.strips_unreached > 0)
     vtkWarningMacro(<< r.strips_unreached << " of " << bits.size() * r.record.sources.size()
                     << " strips (over " << r.record.sources.size()
-                    << " regions) do not carry their bit");
+                    << " regions) do not carry their bit; " << r.bits_unreached
+                    << " bits do not in the regions' mean");
   // The registration reference from the marked mesh (the copy handed out,
   // in the original's pose): an unattacked copy registers exactly.
   r.record.reference = MakeRegistrationReference(TriMeshView{ r.xyz.data(), nv, tri.data(), nf });
@@ -58,7 +59,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicPrivateEmbed::EmbedBits(
     WriteFileAtomically(this->RecordFile, this->RecordText);
   EmbedOutput out;
   out.xyz = std::move(r.xyz);
-  out.unreached_bits = static_cast<int>(r.strips_unreached);
+  out.unreached_bits = static_cast<int>(r.bits_unreached);
   out.vertex_bin = std::move(r.strip_of);
   out.region_array = names::StripId;
   std::vector<double> region(r.region_of.begin(), r.region_of.end());

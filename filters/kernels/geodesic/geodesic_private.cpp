@@ -209,6 +209,7 @@ GeodesicPrivateEmbedResult GeodesicPrivateEmbed(const TriMeshView& mesh,
   res.record.vertices = mesh.num_vertices;
   res.record.faces = mesh.num_faces;
   o.equal_area = false; // the reading rebuilds equal-width strips from the range
+  std::vector<double> soft_sum(assignment.size(), 0.0);
   for (std::size_t k = 0; k < sources.size(); ++k)
   {
     o.region.assign(mesh.num_vertices, 0);
@@ -230,6 +231,10 @@ GeodesicPrivateEmbedResult GeodesicPrivateEmbed(const TriMeshView& mesh,
     GeodesicEmbedResult r = GeodesicEmbed(now, bits, assignment, o, fixed);
     res.xyz = std::move(r.xyz);
     res.strips_unreached += r.strips_unreached;
+    // Region k's vertices stay where this pass put them: its soft values
+    // on the result are final.
+    for (std::size_t i = 0; i < assignment.size(); ++i)
+      soft_sum[i] += r.strip_soft[assignment[i]];
     for (std::size_t i = 0; i < mesh.num_vertices; ++i)
       if (o.region[i])
         res.strip_of[i] = r.strip_of[i];
@@ -237,6 +242,11 @@ GeodesicPrivateEmbedResult GeodesicPrivateEmbed(const TriMeshView& mesh,
     res.record.sources.push_back(s.point);
     res.record.ranges.push_back({ r.dmin, r.dmax });
   }
+  // The embedding's criterion for a strip (half the strength), on the mean.
+  const double k = static_cast<double>(sources.size());
+  for (std::size_t i = 0; i < assignment.size(); ++i)
+    if ((bits[i] ? 1.0 : -1.0) * soft_sum[i] / k < 0.5)
+      ++res.bits_unreached;
   return res;
 }
 

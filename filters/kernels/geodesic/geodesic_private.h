@@ -67,7 +67,11 @@ struct GeodesicPrivateEmbedResult
   std::vector<double> xyz;
   std::vector<int> region_of, strip_of; // per vertex, -1 outside
   GeodesicPrivateRecord record;         // without the registration reference
-  std::size_t strips_unreached = 0;     // over all regions
+  std::size_t strips_unreached = 0;     // over all regions (up to K N)
+  // Bits (of N) whose soft value averaged over the regions, as the
+  // reading combines them, is short of half the strength on the result
+  // (the criterion a strip is held to).
+  std::size_t bits_unreached = 0;
 };
 
 /// Embeds bits (N = assignment.size()) in every region, region after
