@@ -19,6 +19,7 @@
 #include "vtkMeshMarkEmbedFilter.h"
 #include "vtkMeshMarkErrorObserver.h"
 #include "vtkMeshMarkExtractFilter.h"
+#include "vtkMeshMarkWriter.h"
 #include "vtkMeshSanitize.h"
 #include "vtkNew.h"
 #include "vtkPolyData.h"
@@ -373,7 +374,10 @@ std::vector<BenchCell> ListBenchCells(const BenchConfig& c)
 }
 
 // One cell: derive key and payload, calibrate, then every attack level.
-nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyData* original)
+nlohmann::json RunBenchCell(const BenchConfig& c,
+  const BenchCell& x,
+  vtkPolyData* original,
+  const std::string& marked_out)
 {
   const BenchMethod& m = c.methods[x.method];
   const MethodDescription& method = GetMethod(m.method);
@@ -459,6 +463,14 @@ nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& x, vtkPolyDat
   r["unreached_bits"] = e->GetUnreachedBits();
   r["embed_and_calibrate_seconds"] =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!marked_out.empty())
+  {
+    const std::string err = vtkMeshMarkWriter::WritePolyData(marked, marked_out);
+    if (!err.empty())
+      throw EvaluationError(EvaluationError::Output, err);
+    r["marked_out"] = marked_out;
+    return r;
+  }
 
   nlohmann::json attacks = nlohmann::json::array();
   bool decoded = false, payloadOk = false; // the last extraction's CRC and payload (with ecc)

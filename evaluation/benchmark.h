@@ -76,7 +76,12 @@ std::vector<BenchCell> ListBenchCells(const BenchConfig& c);
 
 /// Runs one cell on the (sanitized) mesh: the result as saved under
 /// cells/ID.json. A cell whose calibration fails has an "error".
-nlohmann::json RunBenchCell(const BenchConfig& c, const BenchCell& cell, vtkPolyData* original);
+/// marked_out: when given, the cell's marked mesh is written there (the
+/// same bytes the cell measured, for pictures) and no attack is run.
+nlohmann::json RunBenchCell(const BenchConfig& c,
+  const BenchCell& cell,
+  vtkPolyData* original,
+  const std::string& marked_out = "");
 
 /// Writes results.json, results.csv, report.md and plots/ into `dir`.
 /// meshInfo: per mesh name, {file, vertices, faces, closed, components}.

@@ -416,6 +416,16 @@ case_bench_quick() {
   # Reproducible whatever the job count.
   expect_exit 0 $MM bench "$cfg" --out "$WORK/b1" --jobs 1 -q
   cmp -s "$WORK/first.csv" "$WORK/b1/results.csv" || fail "1 job and the default give different numbers"
+  # --rebuild-cell: the embedding a cell measured, written out (the same
+  # strength and distortion as its cell file).
+  local cell=cho-mean__elephant_off__perceptual__t0
+  expect_exit 0 $MM bench "$cfg" --rebuild-cell $cell --marked-out "$WORK/cell.vtp" --json
+  [ -s "$WORK/cell.vtp" ] || fail "no marked mesh written"
+  for f in strength mrms_percent msdm2 hausdorff_percent; do
+    [ "$(json_field .$f)" = "$(jq .$f "$WORK/b1/cells/$cell.json")" ] || fail "rebuilt $f differs"
+  done
+  expect_exit 2 $MM bench "$cfg" --rebuild-cell no-such-cell --marked-out "$WORK/x.vtp"
+  expect_exit 2 $MM bench "$cfg" -q
   # --report-only: the reports of the cells done, computing none; a partial
   # one says how many of the configuration's cells it holds.
   ls "$WORK"/b1/cells/*.json | head -n 5 | xargs rm -f

@@ -37,8 +37,13 @@ vtkSmartPointer<vtkPolyData> Copy(vtkDataObject* d)
 int RunBench(const BenchOptions& opt)
 {
   const BenchConfig c = LoadBenchConfig(opt.config);
-  MakeBenchDir(opt.out);
-  MakeBenchDir(opt.out + "/cells");
+  if (opt.rebuild_cell.empty())
+  {
+    if (opt.out.empty())
+      throw CliError(kExitUsage, "--out is required: the folder of the cells and reports");
+    MakeBenchDir(opt.out);
+    MakeBenchDir(opt.out + "/cells");
+  }
 
   // Meshes: read and sanitize once.
   std::map<std::string, vtkSmartPointer<vtkPolyData>> meshes;
@@ -65,6 +70,32 @@ int RunBench(const BenchOptions& opt)
   }
 
   const std::vector<BenchCell> cells = ListBenchCells(c);
+
+  // --rebuild-cell: one cell's embedding again (deterministic), its marked
+  // mesh written out; nothing else is computed or written.
+  if (!opt.rebuild_cell.empty())
+  {
+    if (opt.marked_out.empty())
+      throw CliError(kExitUsage, "--rebuild-cell needs --marked-out FILE");
+    auto it = std::find_if(
+      cells.begin(), cells.end(), [&](const BenchCell& x) { return x.id == opt.rebuild_cell; });
+    if (it == cells.end())
+      throw CliError(kExitUsage,
+        "--rebuild-cell: no cell '" + opt.rebuild_cell + "' in " + opt.config +
+          " (the ids are the file names under cells/, without .json)");
+    nlohmann::json r = RunBenchCell(c, *it, meshes[c.meshes[it->mesh].name], opt.marked_out);
+    if (r.contains("error"))
+      throw CliError(kExitFailure, "bench: " + it->id + ": " + r["error"].get<std::string>());
+    r.erase("calibration");
+    r["mesh_file"] = c.meshes[it->mesh].path;
+    if (opt.json)
+      PrintJson(r);
+    else if (!opt.quiet)
+      std::cerr << "bench: wrote " << opt.marked_out << " (" << it->id << ": strength "
+                << r["strength"].get<double>() << ", MRMS " << r["mrms_percent"].get<double>()
+                << " %, MSDM2 " << r["msdm2"].get<double>() << ")\n";
+    return kExitOk;
+  }
 
   // Resume: a cell whose result file exists for this configuration is done.
   std::vector<nlohmann::json> results(cells.size());

@@ -16,6 +16,8 @@ struct BenchOptions
   bool quiet = false;
   bool json = false;
   bool report_only = false; // compute nothing: the reports of the cells done
+  std::string rebuild_cell; // a cell's id: embed it again, write its marked mesh
+  std::string marked_out;   // where (with rebuild_cell)
 };
 
 /// Returns an exit code; throws CliError or EvaluationError.

@@ -324,10 +324,16 @@ int main(int argc, char** argv)
   auto* benchCmd = app.add_subcommand("bench",
     "run the benchmark: methods x meshes x operating points x trials x attacks (resumable)");
   benchCmd->add_option("config", bench.config, "benchmark configuration (JSON)")->required();
-  benchCmd->add_option("--out", bench.out, "output folder (cells/, results.*, report.md, plots/)")
-    ->required();
+  benchCmd->add_option("--out",
+    bench.out,
+    "output folder (cells/, results.*, report.md, plots/); required but with --rebuild-cell");
   benchCmd->add_option("--jobs", bench.jobs, "parallel jobs (default: one per core)")
     ->check(CLI::Range(0, 256));
+  benchCmd->add_option("--rebuild-cell",
+    bench.rebuild_cell,
+    "embed one cell again (its id: a file name under cells/ without .json) and write its marked "
+    "mesh to --marked-out: the embedding the cell measured, for a picture");
+  benchCmd->add_option("--marked-out", bench.marked_out, "the marked mesh of --rebuild-cell");
   benchCmd->add_flag("--report-only",
     bench.report_only,
     "compute no cell: write the reports from the cells done so far (a partial report says how "
