@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The geodesic method's speed: our fast marching against CGAL's heat method
 // for one source (precomputation included), and the geodesic embed and
-// extract filters, on about 2k, 40k and 400k vertices, one thread.
+// extract filters (geodesic-mean, -var, -robust, -private), on about 2k,
+// 40k and 400k vertices, one thread. The extractions read an unattacked
+// copy (geodesic-robust's source search spends its readings all the same:
+// no step gains, so it halves the step until its budget of 16 is used).
 //   geodesic_bench [--benchmark_filter=...]   (MESHMARK_DATA: fetched meshes)
 #include "MeshMarkPolyDataAccess.h"
 #include "bench_meshes.h"
@@ -9,6 +12,8 @@
 #include "fast_marching.h"
 #include "vtkGeodesicEmbed.h"
 #include "vtkGeodesicExtract.h"
+#include "vtkGeodesicPrivateEmbed.h"
+#include "vtkGeodesicPrivateExtract.h"
 #include "vtkMeshMarkOutputWindow.h"
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshSanitize.h"
@@ -21,17 +26,29 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <string>
+#include <unistd.h>
+#include <vector>
 
 namespace
 {
 using meshmark_bench::kMeshes;
 
+// geodesic-private's record files, removed at exit.
+std::vector<std::string>& RecordFiles()
+{
+  static std::vector<std::string> files;
+  return files;
+}
+
 struct Loaded
 {
   vtkSmartPointer<vtkPolyData> mesh;
   meshmark::TriMesh tri;
-  vtkSmartPointer<vtkPolyData> marked[2]; // geodesic-mean, geodesic-var
+  vtkSmartPointer<vtkPolyData> marked[3]; // geodesic-mean, -var, -robust
+  vtkSmartPointer<vtkPolyData> privateMarked;
+  std::string record; // geodesic-private's record file
 };
 
 Loaded Make(int i)
@@ -43,7 +60,7 @@ Loaded Make(int i)
     std::fprintf(stderr, "%s: not a triangle mesh\n", kMeshes[i]);
     std::exit(1);
   }
-  for (int v = 0; v < 2; ++v)
+  for (int v = 0; v < 3; ++v)
   {
     vtkNew<vtkGeodesicEmbed> e;
     e->SetVariant(v);
@@ -54,6 +71,24 @@ Loaded Make(int i)
     l.marked[v] = vtkSmartPointer<vtkPolyData>::New();
     l.marked[v]->DeepCopy(e->GetOutput());
   }
+  char path[] = "/tmp/meshmark-bench-record-XXXXXX";
+  const int fd = mkstemp(path);
+  if (fd < 0)
+  {
+    std::perror("mkstemp");
+    std::exit(1);
+  }
+  close(fd);
+  l.record = path;
+  vtkNew<vtkGeodesicPrivateEmbed> p;
+  p->SetKeyBytes("bench");
+  p->SetPayloadHex("0123456789abcdef");
+  p->SetRecordFile(l.record.c_str());
+  p->SetInputData(l.mesh);
+  p->Update();
+  l.privateMarked = vtkSmartPointer<vtkPolyData>::New();
+  l.privateMarked->DeepCopy(p->GetOutput());
+  RecordFiles().push_back(l.record);
   return l;
 }
 
@@ -126,6 +161,38 @@ void BM_GeodesicEmbed(benchmark::State& state, int variant)
   Label(state, i);
 }
 
+void BM_GeodesicPrivateEmbed(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  vtkPolyData* mesh = Get(i).mesh;
+  for (auto _ : state)
+  {
+    vtkNew<vtkGeodesicPrivateEmbed> e;
+    e->SetKeyBytes("bench");
+    e->SetPayloadHex("0123456789abcdef");
+    e->SetInputData(mesh);
+    e->Update();
+    benchmark::DoNotOptimize(e->GetRecordText().size());
+  }
+  Label(state, i);
+}
+
+void BM_GeodesicPrivateExtract(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  const Loaded& l = Get(i);
+  for (auto _ : state)
+  {
+    vtkNew<vtkGeodesicPrivateExtract> x;
+    x->SetKeyBytes("bench");
+    x->SetRecordFile(l.record.c_str());
+    x->SetInputData(l.privateMarked);
+    x->Update();
+    benchmark::DoNotOptimize(x->GetBitsString());
+  }
+  Label(state, i);
+}
+
 void BM_GeodesicExtract(benchmark::State& state, int variant)
 {
   const int i = static_cast<int>(state.range(0));
@@ -152,6 +219,10 @@ BENCHMARK_CAPTURE(BM_GeodesicEmbed, mean, 0)->DenseRange(0, 2)->Unit(benchmark::
 BENCHMARK_CAPTURE(BM_GeodesicEmbed, var, 1)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_GeodesicExtract, mean, 0)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_GeodesicExtract, var, 1)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GeodesicEmbed, robust, 2)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_GeodesicExtract, robust, 2)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeodesicPrivateEmbed)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeodesicPrivateExtract)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv)
 {
@@ -160,5 +231,7 @@ int main(int argc, char** argv)
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  for (const auto& f : RecordFiles())
+    std::remove(f.c_str());
   return 0;
 }
