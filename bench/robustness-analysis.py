@@ -93,12 +93,13 @@ def main():
     # per (method, point, family): {(mesh, trial): [ber of each level]}
     fam = defaultdict(lambda: defaultdict(list))
     methods, points = [], []
+    for c in r["cells"]:  # the configuration's order, failed cells too
+        if c["method"] not in methods:
+            methods.append(c["method"])
+        if c["operating_point"] not in points:
+            points.append(c["operating_point"])
     for c in cells:
         m, p = c["method"], c["operating_point"]
-        if m not in methods:
-            methods.append(m)
-        if p not in points:
-            points.append(p)
         for a in c["attacks"]:
             if "ber" not in a:
                 continue
@@ -131,6 +132,11 @@ def main():
             out.append("| " + " | ".join(row) + " |")
         out.append("| mean over the families | | " + " | ".join(
             fmt(mean([x for x in overall[m] if x == x])) for m in methods) + " |")
+        # A cell that failed (the method could not embed: too few bins on a
+        # mesh, say) has no BER: counted here, left out of the means.
+        out.append("| failed cells (no BER) | | " + " | ".join(
+            str(sum(1 for c in errors if c["method"] == m and c["operating_point"] == p))
+            for m in methods) + " |")
         out.append("\n✓: the 95 % upper bound of the mean is at or under the goal.\n")
         # Paired: each new method against the best existing one per family.
         old = [m for m in methods if m not in new]

@@ -730,6 +730,37 @@ case_frozen_parameters() {
   done
 }
 
+case_robustness_analysis() {
+  # The analysis of the robustness report on a results file whose numbers
+  # are known: three methods, three trials at BER base + 0.01 t.
+  command -v python3 >/dev/null || fail "python3 missing"
+  python3 - "$WORK/r.json" <<'PY' || fail "could not write the input"
+import json, sys
+cells = []
+for m, base in (("old-a", 0.30), ("old-b", 0.10), ("new", 0.02)):
+    for t in range(3):
+        att = [{"attack": "none", "level": "", "ber": 0.0}]
+        for a, l in (("noise", "0.1"), ("remesh", "1"), ("crop", "10"), ("chain", "simplify:50")):
+            att.append({"attack": a, "level": l, "ber": base + 0.01 * t})
+        cells.append({"id": f"{m}_t{t}", "method": m, "mesh": "x.off",
+                      "operating_point": "geometric", "trial": t, "attacks": att})
+cells.append({"id": "new_f", "method": "new", "mesh": "y.off", "operating_point": "geometric",
+              "trial": 0, "error": "boom"})
+json.dump({"config": "synthetic", "cells": cells, "cells_in_config": 12, "partial": True},
+          open(sys.argv[1], "w"))
+PY
+  python3 "$SRC/../bench/robustness-analysis.py" "$WORK/r.json" --new new >"$WORK/a.md" 2>"$WORK/err" ||
+    fail "analysis failed: $(cat "$WORK/err")"
+  # new: 0.02, 0.03, 0.04: mean 0.030, upper 0.03 + 2.920 * 0.01 / sqrt(3) = 0.047.
+  grep -q "^| isotropic remeshing x1, x2 | 0.05 | 0.310 (0.327, n=3) | 0.110 (0.127, n=3) | 0.030 (0.047, n=3) ✓ |" "$WORK/a.md" ||
+    fail "remeshing row: $(grep remeshing "$WORK/a.md" | head -1)"
+  # cropping 10 %: goal 0.02, upper bound 0.047: not met.
+  grep "^| cropping 10 %" "$WORK/a.md" | head -1 | grep -q "✓" && fail "cropping 10 % marked as met"
+  grep -q "^| failed cells (no BER) | | 0 | 0 | 1 |" "$WORK/a.md" || fail "failed cells not counted"
+  grep -q "^| chains | old-b | 0.110 | 0.030 | -0.080 (-0.080, -0.080) | 3 |" "$WORK/a.md" || fail "paired row"
+  grep -q "10 of 12 cells (partial run); 1 failed." "$WORK/a.md" || fail "counts"
+}
+
 case_pinned_outputs() {
   # One marked mesh per method and variant, on a fetched mesh with a fixed
   # key: their SHA-256 must stay what tests/pinned_outputs.txt records
