@@ -138,6 +138,25 @@ def main():
             str(sum(1 for c in errors if c["method"] == m and c["operating_point"] == p))
             for m in methods) + " |")
         out.append("\n✓: the 95 % upper bound of the mean is at or under the goal.\n")
+        # Per mesh: the mean over the families (each family's mean over the
+        # mesh's trials), to see where a method fails.
+        meshes = []
+        for c in r["cells"]:
+            if c["mesh"] not in meshes:
+                meshes.append(c["mesh"])
+        out.append("\nMean over the families, per mesh:\n")
+        out.append("| mesh | " + " | ".join(methods) + " |")
+        out.append("|---|" + "---|" * len(methods))
+        for mesh in meshes:
+            row = [mesh]
+            for m in methods:
+                fm = []
+                for name, _, _ in FAMILIES:
+                    v = [x for k, x in trial_values(m, p, name).items() if k[0] == mesh]
+                    if v:
+                        fm.append(mean(v))
+                row.append(fmt(mean(fm)) if fm else "-")
+            out.append("| " + " | ".join(row) + " |")
         # Paired: each new method against the best existing one per family.
         old = [m for m in methods if m not in new]
         for nm in [m for m in new if m in methods]:
