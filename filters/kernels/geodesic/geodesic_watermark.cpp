@@ -48,38 +48,83 @@ struct SublevelAreas
     }
   }
 
-  // Area of {x : d(x) < t}.
+  // Face f's area below t: the area of {x in f : d(x) < t}.
+  double Term(std::size_t f, double t) const
+  {
+    const auto& v = value[f];
+    if (t <= v[0])
+      return 0;
+    double frac;
+    if (t >= v[2])
+      frac = 1;
+    else if (t <= v[1])
+      frac = (t - v[0]) * (t - v[0]) / ((v[1] - v[0]) * (v[2] - v[0]));
+    else
+      frac = 1 - (v[2] - t) * (v[2] - t) / ((v[2] - v[0]) * (v[2] - v[1]));
+    return area[f] * frac;
+  }
+
+  // Area of {x : d(x) < t}, summed in face order.
   double Below(double t) const
   {
     double sum = 0;
     for (std::size_t f = 0; f < value.size(); ++f)
-    {
-      const auto& v = value[f];
-      if (t <= v[0])
-        continue;
-      double frac;
-      if (t >= v[2])
-        frac = 1;
-      else if (t <= v[1])
-        frac = (t - v[0]) * (t - v[0]) / ((v[1] - v[0]) * (v[2] - v[0]));
-      else
-        frac = 1 - (v[2] - t) * (v[2] - t) / ((v[2] - v[0]) * (v[2] - v[1]));
-      sum += area[f] * frac;
-    }
+      if (t > value[f][0])
+        sum += Term(f, t);
     return sum;
   }
 
   // Distance below which the fraction `level` of the area lies (bisection
-  // on the continuous, increasing sublevel area).
+  // on the continuous, increasing sublevel area). Each step needs only
+  // whether Below(mid) lies under level * total: the faces wholly below
+  // the bracket [lo, hi] count their area, those wholly above nothing, so
+  // only the faces straddling the bracket are evaluated, and the bracket
+  // halves every step. That sum is in another order than Below's, so it
+  // decides only when it is clear of the target by more than its rounding
+  // can move it; otherwise Below itself decides. The steps, and so the
+  // result, are those of the bisection on Below alone.
   double Quantile(double lo, double hi, double level) const
   {
+    const double target = level * total;
+    // Each addition rounds by at most eps times the partial sum (<= total):
+    // twice the faces' count bounds the difference of two orders.
+    const double margin =
+      4.0 * static_cast<double>(value.size() + 1) * std::numeric_limits<double>::epsilon() * total;
+    std::vector<std::uint32_t> straddling;
+    straddling.reserve(value.size());
+    double whole = 0; // area of the faces wholly below lo
+    for (std::size_t f = 0; f < value.size(); ++f)
+      if (value[f][2] <= lo)
+        whole += area[f];
+      else if (value[f][0] < hi)
+        straddling.push_back(static_cast<std::uint32_t>(f));
     for (int it = 0; it < 48; ++it)
     {
       const double mid = 0.5 * (lo + hi);
-      if (Below(mid) < level * total)
+      double sum = whole;
+      for (std::uint32_t f : straddling)
+        sum += Term(f, mid);
+      bool below;
+      if (sum < target - margin)
+        below = true;
+      else if (sum > target + margin)
+        below = false;
+      else
+        below = Below(mid) < target;
+      if (below)
         lo = mid;
       else
         hi = mid;
+      // Faces now wholly below lo or wholly above hi leave the list.
+      std::size_t k = 0;
+      for (std::uint32_t f : straddling)
+      {
+        if (value[f][2] <= lo)
+          whole += area[f];
+        else if (value[f][0] < hi)
+          straddling[k++] = f;
+      }
+      straddling.resize(k);
     }
     return 0.5 * (lo + hi);
   }
