@@ -161,6 +161,8 @@ def main():
         old = [m for m in methods if m not in new]
         for nm in [m for m in new if m in methods]:
             out.append(f"\n### {nm} against the best existing method, paired over (mesh, trial)\n")
+            out.append("Best existing: the lowest mean BER of the family among the old methods; "
+                       "both means over the pairs only.\n")
             out.append("| family | best existing | its mean | "
                        f"{nm} | difference (95 % interval) | pairs |")
             out.append("|---|---|---|---|---|---|")
@@ -176,7 +178,8 @@ def main():
                 keys = sorted(set(a) & set(b))
                 d = [a[k] - b[k] for k in keys]
                 lo, hi = interval95(d)
-                out.append(f"| {name} | {best} | {fmt(bestv)} | {fmt(mean([a[k] for k in keys]))} | "
+                out.append(f"| {name} | {best} | {fmt(mean([b[k] for k in keys]))} | "
+                           f"{fmt(mean([a[k] for k in keys]))} | "
                            f"{fmt(mean(d))} ({fmt(lo)}, {fmt(hi)}) | {len(keys)} |")
     print("\n".join(out))
     return 0
