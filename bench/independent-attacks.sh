@@ -8,7 +8,9 @@
 # (mean BER per method and attack).
 #   bench/independent-attacks.sh OUT [MESH ...]   (default: the tuning
 #   meshes bunny00.off armadillo.off)
-# KEYS (default 3) keys per mesh; METHODS (default below).
+# KEYS (default 3) keys per mesh; METHODS, ATTACKS (defaults below; the
+# MeshLab remeshing, ATTACKS="mlremesh:1 mlremesh:2", also needs Debian's
+# meshlab and xvfb-run).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 MM=${MESHMARK:-$here/build/bin/meshmark}
@@ -67,7 +69,7 @@ awk -F, 'NR > 1 {
     if (!($4 in seena)) { seena[$4] = 1; as[++na] = $4 }
   }
   END {
-    printf "| attack (Open3D) |"; for (i = 1; i <= nm; i++) printf " %s |", ms[i]; printf "\n|---|"
+    printf "| attack |"; for (i = 1; i <= nm; i++) printf " %s |", ms[i]; printf "\n|---|"
     for (i = 1; i <= nm; i++) printf "---|"; printf "\n"
     for (j = 1; j <= na; j++) {
       printf "| %s |", as[j]
@@ -81,7 +83,9 @@ awk -F, 'NR > 1 {
     }
   }' "$csv" >"$out/table.md"
 {
-  echo "# Attacks by another tool (Open3D $("$PY" -c 'import open3d; print(open3d.__version__)'))"
+  ml=""
+  case " $ATTACKS " in *" mlremesh:"*) ml="; MeshLab $(dpkg-query -W -f '${Version}' meshlab 2>/dev/null) for mlremesh" ;; esac
+  echo "# Attacks by other tools (Open3D $("$PY" -c 'import open3d; print(open3d.__version__)')$ml)"
   echo
   echo "Meshes: ${meshes[*]}; $KEYS key(s) each; 64 bits at the geometric operating point"
   echo "(--target-mrms 0.02); mean raw BER. bench/independent-attacks.sh; attack definitions in"

@@ -16,13 +16,53 @@ IN and OUT: PLY, OFF, OBJ or STL (OUT's extension decides). ATTACK:
   loop         one Loop subdivision (Open3D)
   midpoint     one midpoint subdivision (Open3D)
   turn         a random rotation, translation and uniform scale
+  mlremesh:F   MeshLab's isotropic explicit remeshing (Debian's meshlab:
+               meshlabserver under xvfb-run), 3 iterations, target edge
+               length F times the mean edge length
 Exit 0 when OUT was written.
 """
 import argparse
+import os
+import subprocess
 import sys
+import tempfile
 
 import numpy as np
 import open3d as o3d
+
+
+MLX = """<!DOCTYPE FilterScript>
+<FilterScript>
+ <filter name="Remeshing: Isotropic Explicit Remeshing">
+  <Param type="RichInt" value="3" name="Iterations"/>
+  <Param type="RichBool" value="false" name="Adaptive"/>
+  <Param type="RichBool" value="false" name="SelectedOnly"/>
+  <Param type="RichAbsPerc" value="{target}" min="0" max="{target10}" name="TargetLen"/>
+  <Param type="RichFloat" value="30" name="FeatureDeg"/>
+  <Param type="RichBool" value="false" name="CheckSurfDist"/>
+  <Param type="RichAbsPerc" value="{target}" min="0" max="{target10}" name="MaxSurfDist"/>
+  <Param type="RichBool" value="true" name="SplitFlag"/>
+  <Param type="RichBool" value="true" name="CollapseFlag"/>
+  <Param type="RichBool" value="true" name="SwapFlag"/>
+  <Param type="RichBool" value="true" name="SmoothFlag"/>
+  <Param type="RichBool" value="true" name="ReprojectFlag"/>
+ </filter>
+</FilterScript>
+"""
+
+
+def meshlab_remesh(m, target):
+    """MeshLab's isotropic explicit remeshing of m at this edge length."""
+    with tempfile.TemporaryDirectory() as d:
+        src, dst, mlx = (os.path.join(d, n) for n in ("in.ply", "out.ply", "remesh.mlx"))
+        o3d.io.write_triangle_mesh(src, m, write_ascii=False)
+        with open(mlx, "w") as f:
+            f.write(MLX.format(target=repr(target), target10=repr(10 * target)))
+        r = subprocess.run(["xvfb-run", "-a", "meshlabserver", "-i", src, "-o", dst, "-s", mlx],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=1800)
+        if r.returncode != 0 or not os.path.exists(dst):
+            raise RuntimeError("meshlabserver failed: " + r.stderr.decode(errors="replace")[-300:])
+        return o3d.io.read_triangle_mesh(dst)
 
 
 def main():
@@ -66,6 +106,11 @@ def main():
         m = m.subdivide_loop(number_of_iterations=1)
     elif name == "midpoint":
         m = m.subdivide_midpoint(number_of_iterations=1)
+    elif name == "mlremesh":
+        t = np.asarray(m.triangles)
+        edges = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
+        mean_edge = float(np.linalg.norm(v[edges[:, 0]] - v[edges[:, 1]], axis=1).mean())
+        m = meshlab_remesh(m, float(level) * mean_edge)
     elif name == "turn":
         q = rng.normal(size=4)
         q /= np.linalg.norm(q)
