@@ -45,11 +45,28 @@ int RunBench(const BenchOptions& opt)
     MakeBenchDir(opt.out + "/cells");
   }
 
+  const std::vector<BenchCell> cells = ListBenchCells(c);
+  auto it = cells.end(); // --rebuild-cell's cell
+  if (!opt.rebuild_cell.empty())
+  {
+    if (opt.marked_out.empty())
+      throw CliError(kExitUsage, "--rebuild-cell needs --marked-out FILE");
+    it = std::find_if(
+      cells.begin(), cells.end(), [&](const BenchCell& x) { return x.id == opt.rebuild_cell; });
+    if (it == cells.end())
+      throw CliError(kExitUsage,
+        "--rebuild-cell: no cell '" + opt.rebuild_cell + "' in " + opt.config +
+          " (the ids are the file names under cells/, without .json)");
+  }
+
   // Meshes: read and sanitize once.
   std::map<std::string, vtkSmartPointer<vtkPolyData>> meshes;
   std::map<std::string, nlohmann::json> meshInfo;
+  // (Only the cell's mesh for --rebuild-cell.)
   for (const auto& m : c.meshes)
   {
+    if (it != cells.end() && m.name != c.meshes[it->mesh].name)
+      continue;
     Pipeline p(ShippedPipeline("info"), { { "input", m.path } });
     vtkMeshSanitize::SafeDownCast(p.Stage("sanitize"))->ComputeReportsOn();
     try
@@ -69,20 +86,10 @@ int RunBench(const BenchOptions& opt)
       { "components", rep.components } };
   }
 
-  const std::vector<BenchCell> cells = ListBenchCells(c);
-
   // --rebuild-cell: one cell's embedding again (deterministic), its marked
   // mesh written out; nothing else is computed or written.
-  if (!opt.rebuild_cell.empty())
+  if (it != cells.end())
   {
-    if (opt.marked_out.empty())
-      throw CliError(kExitUsage, "--rebuild-cell needs --marked-out FILE");
-    auto it = std::find_if(
-      cells.begin(), cells.end(), [&](const BenchCell& x) { return x.id == opt.rebuild_cell; });
-    if (it == cells.end())
-      throw CliError(kExitUsage,
-        "--rebuild-cell: no cell '" + opt.rebuild_cell + "' in " + opt.config +
-          " (the ids are the file names under cells/, without .json)");
     nlohmann::json r = RunBenchCell(c, *it, meshes[c.meshes[it->mesh].name], opt.marked_out);
     if (r.contains("error"))
       throw CliError(kExitFailure, "bench: " + it->id + ": " + r["error"].get<std::string>());

@@ -86,8 +86,9 @@ struct SublevelAreas
   double Quantile(double lo, double hi, double level) const
   {
     const double target = level * total;
-    // Each addition rounds by at most eps times the partial sum (<= total):
-    // twice the faces' count bounds the difference of two orders.
+    // Each addition rounds by at most eps/2 times the partial sum (<= total),
+    // so either order's sum lies within faces * eps/2 * total of the exact
+    // one; four times the faces' count of eps * total is a safe margin.
     const double margin =
       4.0 * static_cast<double>(value.size() + 1) * std::numeric_limits<double>::epsilon() * total;
     std::vector<std::uint32_t> straddling;
