@@ -106,7 +106,7 @@ std::vector<LicenseeScore> ScoreLicensees(const std::vector<std::vector<double>>
   {
     if (soft.size() != readings.front().size())
       throw std::invalid_argument("readings of different sizes");
-    tests.emplace_back(soft);
+    tests.emplace_back(soft, kWeightCap);
   }
   const std::size_t n = readings.front().size();
   std::vector<LicenseeScore> scores;

@@ -816,6 +816,50 @@ TEST(SoftAgreement, BitsReadAsZeroDoNotDilute)
   EXPECT_GT(p, 1e-11);
 }
 
+TEST(SoftAgreement, CappedWeightsAreTheTestOfTheCappedValues)
+{
+  // Half the bits agree at the embedding's 1, half are the mesh's own
+  // offsets (random signs, up to 8): capped at 1 the offsets no longer
+  // outweigh the mark.
+  const std::size_t n = 64;
+  KeyedStream rng("test", "soft agreement cap");
+  std::vector<double> soft(n), capped(n);
+  Bits expected(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    expected[i] = rng.NextDouble() < 0.5 ? 1 : 0;
+    const double m = i % 2 == 0 ? 1.0 : 8 * rng.NextDouble();
+    const bool one = i % 2 == 0 ? expected[i] != 0 : rng.NextDouble() < 0.5;
+    soft[i] = one ? m : -m;
+    capped[i] = one ? std::min(m, 1.0) : -std::min(m, 1.0);
+  }
+  const double p = SoftAgreementTest(soft, 1.0).PValue(expected);
+  EXPECT_DOUBLE_EQ(p, SoftAgreementTest(capped).PValue(expected));
+  EXPECT_LT(p, 1e-4 * SoftAgreementTest(soft).PValue(expected));
+  EXPECT_THROW(SoftAgreementTest(soft, 0.0), std::invalid_argument);
+  EXPECT_THROW(SoftAgreementTest(soft, std::nan("")), std::invalid_argument);
+
+  // Still conservative under the null (32 bits: capped weights make the
+  // exact tail's table large).
+  const std::size_t trials = 4000, m = 32;
+  soft.resize(m);
+  expected.resize(m);
+  std::size_t below = 0;
+  for (std::size_t t = 0; t < trials; ++t)
+  {
+    for (std::size_t i = 0; i < m; ++i)
+    {
+      const double w = std::exp(2 * rng.NextGaussian());
+      soft[i] = rng.NextDouble() < 0.5 ? -w : w;
+      expected[i] = rng.NextDouble() < 0.5 ? 1 : 0;
+    }
+    below += SoftAgreementTest(soft, 1.0).PValue(expected) <= 0.05;
+  }
+  const double rate = static_cast<double>(below) / trials, sd = std::sqrt(0.05 * 0.95 / trials);
+  EXPECT_LE(rate, 0.05 + 3 * sd);
+  EXPECT_GE(rate, 0.025 - 3 * sd) << "far too conservative";
+}
+
 namespace
 {
 // nf triangles of three distinct vertices each over nv vertices, drawn at

@@ -114,14 +114,16 @@ Bits ExpectedRawBits(const std::string& expected_hex, std::size_t n, bool ecc)
   return EmbeddedCodeword(ParseHexBits(expected_hex, ecc ? EccPayloadBits(n) : n), n, ecc);
 }
 
-SoftAgreementTest::SoftAgreementTest(const std::vector<double>& soft)
+SoftAgreementTest::SoftAgreementTest(const std::vector<double>& soft, double cap)
   : Soft(soft)
 {
+  if (!(cap > 0))
+    throw std::invalid_argument("the weights' cap must be positive");
   constexpr long kLevels = 512;
   double wmax = 0;
   for (double v : soft)
   {
-    const double w = std::isfinite(v) ? std::abs(v) : 0.0;
+    const double w = std::isfinite(v) ? std::min(std::abs(v), cap) : 0.0;
     Weight.push_back(w);
     wmax = std::max(wmax, w);
   }

@@ -32,6 +32,7 @@
 
 #include "payload_codec.h"
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -69,7 +70,10 @@ Bits ExpectedRawBits(const std::string& expected_hex, std::size_t n, bool ecc);
 class SoftAgreementTest
 {
 public:
-  explicit SoftAgreementTest(const std::vector<double>& soft);
+  /// Weights w_i = min(|soft_i|, cap) (any function of the magnitudes
+  /// keeps the null). Throws std::invalid_argument for cap <= 0.
+  explicit SoftAgreementTest(const std::vector<double>& soft,
+    double cap = std::numeric_limits<double>::infinity());
   /// P[T >= t_observed] for these expected raw bits (size N).
   double PValue(const Bits& expected) const;
   /// The observed T for these bits (in units of the soft values).
