@@ -172,11 +172,12 @@ case_outputs_complete_or_absent() {
     printf 'old\n' >"$WORK/k.vtp"
     $E $C -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/k.vtp" --inspect "$WORK/ki.vtk" 2>/dev/null &
     local pid=$!
-    sleep "0.$((RANDOM % 10))$((RANDOM % 10))"
+    local delay="$((RANDOM % 10))$((RANDOM % 10))"
+    sleep "0.$delay"
     kill -$sig $pid 2>/dev/null
     wait $pid 2>/dev/null
-    if ! cmp -s "$WORK/k.vtp" "$WORK/ref.vtp" && [ "$(cat "$WORK/k.vtp")" != old ]; then
-      fail "after SIG$sig the output is neither the old file nor the complete new one"
+    if ! cmp -s "$WORK/k.vtp" "$WORK/ref.vtp" && [ "$(cat "$WORK/k.vtp" 2>&1)" != old ]; then
+      fail "after SIG$sig (at 0.$delay s) the output is neither the old file nor the complete new one: $(ls -la "$WORK")"
     fi
     if [ $sig != KILL ] && ls -A "$WORK" | grep -q mmtmp; then fail "SIG$sig left a temporary file"; fi
     $E $C -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/k.vtp" --inspect "$WORK/ki.vtk" 2>/dev/null || fail "rerun"
