@@ -9,7 +9,8 @@ per method and operating point: the mean BER over every level and trial,
 its 95 % upper bound (one-sided, Student t over the per-trial family means)
 and the number of trials; then, per family, the new methods against the
 best existing one, paired over (mesh, trial): the mean difference and its
-95 % interval. Prints markdown on stdout. Reads only results.json; a
+95 % interval; for a run with error correction, whether decoded_ok holds in
+every reading whose raw BER is at most 0.05. Prints markdown on stdout. Reads only results.json; a
 partial run is analysed as far as it goes (the counts say so).
 """
 import argparse
@@ -30,6 +31,9 @@ FAMILIES = [
     ("cropping 50 %", 0.20, lambda a, l: a == "crop" and l == "50"),
     ("chains", 0.05, lambda a, l: a == "chain"),
 ]
+
+# The error-correction check: decoded_ok wherever the raw BER is at most this.
+ECC_BER = 0.05
 
 # One-sided 95 % Student t quantiles by degrees of freedom (1..30), then
 # the normal's.
@@ -181,6 +185,40 @@ def main():
                 out.append(f"| {name} | {best} | {fmt(mean([b[k] for k in keys]))} | "
                            f"{fmt(mean([a[k] for k in keys]))} | "
                            f"{fmt(mean(d))} ({fmt(lo)}, {fmt(hi)}) | {len(keys)} |")
+    # Error correction (a run with "ecc": rows carry decoded_ok): the
+    # issue's check, decoded_ok in every reading whose raw BER is at most
+    # 0.05, per method and operating point; and how often the payload came
+    # back at all.
+    ecc_rows = defaultdict(list)  # (method, point): [(ber, decoded_ok, id, attack, level)]
+    for c in cells:
+        for a in c["attacks"]:
+            if "ber" in a and "decoded_ok" in a:
+                ecc_rows[(c["method"], c["operating_point"])].append(
+                    (a["ber"], bool(a["decoded_ok"]), c["id"], a["attack"], a["level"]))
+    if ecc_rows:
+        out.append(f"\n## Error correction: decoded_ok where the raw BER is at most {ECC_BER}\n")
+        out.append("| method | operating point | readings | raw BER <= "
+                   f"{ECC_BER} | decoded_ok among them | not decoded (must be 0) | "
+                   "decoded_ok, all readings |")
+        out.append("|---|---|---|---|---|---|---|")
+        misses = []
+        for m in methods:
+            for p in points:
+                rows = ecc_rows.get((m, p))
+                if not rows:
+                    continue
+                low = [x for x in rows if x[0] <= ECC_BER]
+                bad = [x for x in low if not x[1]]
+                misses += [(m, p) + x for x in bad]
+                out.append(f"| {m} | {p} | {len(rows)} | {len(low)} | "
+                           f"{sum(1 for x in low if x[1])} | {len(bad)} | "
+                           f"{sum(1 for x in rows if x[1])} |")
+        if misses:
+            out.append("\nReadings at a raw BER within the bound that did not decode:\n")
+            for m, p, ber, _, cid, att, lvl in misses[:50]:
+                out.append(f"- {cid}: {att}{':' + lvl if lvl else ''}, raw BER {fmt(ber)}")
+            if len(misses) > 50:
+                out.append(f"- ... and {len(misses) - 50} more")
     print("\n".join(out))
     return 0
 

@@ -760,6 +760,27 @@ PY
   grep -q "^| failed cells (no BER) | | 0 | 0 | 1 |" "$WORK/a.md" || fail "failed cells not counted"
   grep -q "^| chains | old-b | 0.110 | 0.030 | -0.080 (-0.080, -0.080) | 3 |" "$WORK/a.md" || fail "paired row"
   grep -q "10 of 12 cells (partial run); 1 failed." "$WORK/a.md" || fail "counts"
+  grep -q "Error correction" "$WORK/a.md" && fail "an error-correction table without ecc rows"
+  # With error correction: one reading at raw BER 0.04 that did not decode
+  # must be named; one at 0.20 that did not is no violation.
+  python3 - "$WORK/r.json" "$WORK/e.json" <<'PY' || fail "could not write the ecc input"
+import json, sys
+r = json.load(open(sys.argv[1]))
+for c in r["cells"]:
+    for a in c.get("attacks", []):
+        a["decoded_ok"] = a["ber"] <= 0.05
+r["cells"][6]["attacks"][1].update(ber=0.04, decoded_ok=False)
+r["cells"][0]["attacks"][1].update(ber=0.20, decoded_ok=False)
+json.dump(r, open(sys.argv[2], "w"))
+PY
+  python3 "$SRC/../bench/robustness-analysis.py" "$WORK/e.json" --new new >"$WORK/e.md" 2>"$WORK/err" ||
+    fail "ecc analysis failed: $(cat "$WORK/err")"
+  # new: 3 cells x 5 readings, all at BER <= 0.05, one not decoded.
+  grep -q "^| new | geometric | 15 | 15 | 14 | 1 | 14 |" "$WORK/e.md" ||
+    fail "ecc row of new: $(grep '^| new' "$WORK/e.md")"
+  grep -q "^| old-a | geometric | 15 | 3 | 3 | 0 | 3 |" "$WORK/e.md" ||
+    fail "ecc row of old-a: $(grep '^| old-a' "$WORK/e.md")"
+  grep -q "^- new_t0: noise:0.1, raw BER 0.040" "$WORK/e.md" || fail "the miss is not named: $(cat "$WORK/e.md")"
 }
 
 case_pinned_outputs() {
