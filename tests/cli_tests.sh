@@ -196,6 +196,80 @@ case_unwritable_output() {
   true
 }
 
+case_hostile_array_names() {
+  # Array names come from the input (an OBJ's materials name its texture
+  # coordinate arrays): XML specials and a byte that is not UTF-8 must not
+  # make a .vtp that no parser reads (VTK writes names as they are). Two
+  # names equal once made safe stay distinct.
+  local o="$WORK/h.obj"
+  {
+    printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 1 1 1\nvt 0 0\nvt 1 0\nvt 0 1\n'
+    printf 'usemtl a"<&\nf 1/1 2/2 3/3\nusemtl a>\x27\xe6\nf 1/1 2/2 4/3\n'
+    printf 'usemtl b\nf 1/1 3/2 4/3\nf 2/1 3/2 4/3\nf 2/1 3/2 5/3\n'
+  } >"$o"
+  local f
+  for f in h.vtp h.vtk; do
+    expect_exit 0 $MM attack -q reorder --seed 1 -i "$o" -o "$WORK/$f"
+    expect_exit 0 $MM info -i "$WORK/$f" --json
+  done
+  grep -aq 'Name="a___"' "$WORK/h.vtp" || fail "names: $(grep -ao 'Name="[^"]*"' "$WORK/h.vtp" | head -5)"
+  grep -aq 'Name="a____2"' "$WORK/h.vtp" || fail "the second name is not kept apart"
+  grep -aq 'Name="b"' "$WORK/h.vtp" || fail "a safe name was changed"
+  true
+}
+
+case_third_party_inputs() {
+  # Another project's odd and broken files (assimp-testmodels: UTF-16,
+  # exotic numbers, truncated binary PLY, out-of-range indices, point
+  # clouds, a count meant to exhaust memory, ...), fetched by data/fetch.sh.
+  # Every command exits 0 (and what it wrote reads back), 1 or 3 with a
+  # message: never a crash, a hang or another code.
+  local dir rc n=0 accepted=0 refused=0
+  dir="$(dirname "$DATA")/third-party"
+  [ -f "$dir/.complete" ] || fail "no third-party files in $dir (data/fetch.sh fetches them)"
+  check() { # label, then the command
+    local label=$1
+    shift
+    timeout 120 "$@" >"$WORK/out" 2>"$WORK/err"
+    rc=$?
+    case $rc in
+      0) accepted=$((accepted + 1)) ;;
+      1 | 3)
+        refused=$((refused + 1))
+        grep -q "^meshmark: error: ." "$WORK/err" || fail "$label: exit $rc without a message: $(head -c 300 "$WORK/err")"
+        ;;
+      *) fail "$label: exit $rc: $(head -c 300 "$WORK/err")" ;;
+    esac
+  }
+  for f in "$dir"/*; do
+    n=$((n + 1))
+    local b
+    b=$(basename "$f")
+    check "info $b" $MM info -i "$f" --json
+    for m in cho-mean geodesic-var normal-bins; do
+      rm -f "$WORK/o.vtp" "$WORK/r.json"
+      local rec=()
+      [ $m = normal-bins ] && rec=(--record "$WORK/r.json")
+      check "embed $m $b" $MM embed -q --method $m "${rec[@]}" --key-file "$WORK/key" \
+        --payload 0123456789abcdef -i "$f" -o "$WORK/o.vtp"
+      if [ $rc = 0 ]; then
+        $MM info -q -i "$WORK/o.vtp" >/dev/null 2>&1 || fail "embed $m $b: exit 0 but its output does not read"
+      else
+        [ ! -e "$WORK/o.vtp" ] || fail "embed $m $b: exit $rc but an output was written"
+      fi
+    done
+    check "attack $b" $MM attack -q noise:0.1 --seed 1 -i "$f" -o "$WORK/a.vtp"
+    check "extract $b" $MM extract -q --method geodesic-var --key-file "$WORK/key" -i "$f"
+  done
+  # Not vacuous: the corpus is there, some files are meshes, most are not.
+  echo "third-party: $n files, $accepted runs accepted, $refused refused" >&2
+  [ $n -ge 35 ] || fail "only $n third-party files"
+  [ $accepted -ge 20 ] || fail "only $accepted runs accepted"
+  [ $refused -ge 100 ] || fail "only $refused runs refused"
+  ls -A "$WORK" | grep -q mmtmp && fail "a temporary file was left"
+  true
+}
+
 case_bad_inputs() {
   # Every file under data/bad/ has its expected message in expected.tsv.
   for f in "$SRC"/bad/*; do

@@ -5,6 +5,8 @@
 #include "vtkMeshMarkErrorObserver.h"
 
 #include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkFieldData.h"
 #include "vtkInformation.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -19,6 +21,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <set>
+#include <string>
 
 vtkStandardNewMacro(vtkMeshMarkWriter);
 
@@ -106,9 +110,85 @@ meshmark::PointAttributes ToAttributes(vtkPolyData* pd)
   return a;
 }
 
-// VTP and legacy VTK through VTK's writers, into memory.
-std::string VtkBytes(vtkPolyData* pd, const std::string& fmt, std::string& err)
+// An array name as an XML attribute may hold it: valid UTF-8 is kept; a
+// byte of an invalid sequence, a control character and " & < > ' become
+// '_'. VTK 9.1's XML writer writes names as they are, so a name read from
+// a hostile file (an OBJ material "a<b", a Latin-1 byte) made a .vtp no
+// XML parser reads.
+std::string XmlSafeName(const std::string& s)
 {
+  std::string out;
+  for (std::size_t i = 0; i < s.size();)
+  {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t len = c < 0x80           ? 1
+                      : (c >> 5) == 0x6  ? 2
+                      : (c >> 4) == 0xE  ? 3
+                      : (c >> 3) == 0x1E ? 4
+                                         : 0;
+    bool ok = len > 0 && i + len <= s.size();
+    for (std::size_t k = 1; ok && k < len; ++k)
+      ok = (static_cast<unsigned char>(s[i + k]) & 0xC0) == 0x80;
+    if (ok && len == 2)
+      ok = c >= 0xC2; // no overlong form
+    if (ok && len == 1)
+      ok = c >= 0x20 && c != 0x7F && std::strchr("\"&<>'", c) == nullptr;
+    if (!ok)
+    {
+      out += '_';
+      ++i;
+      continue;
+    }
+    out.append(s, i, len);
+    i += len;
+  }
+  return out;
+}
+
+bool HasUnsafeName(vtkFieldData* fd)
+{
+  for (int i = 0; i < fd->GetNumberOfArrays(); ++i)
+    if (const char* n = fd->GetAbstractArray(i)->GetName(); n && XmlSafeName(n) != n)
+      return true;
+  return false;
+}
+
+// Renames the unsafe names of fd's arrays (fd belongs to a deep copy),
+// keeping the names distinct.
+void MakeNamesSafe(vtkFieldData* fd)
+{
+  std::set<std::string> taken;
+  for (int i = 0; i < fd->GetNumberOfArrays(); ++i)
+    if (const char* n = fd->GetAbstractArray(i)->GetName(); n && XmlSafeName(n) == n)
+      taken.insert(n);
+  for (int i = 0; i < fd->GetNumberOfArrays(); ++i)
+  {
+    vtkAbstractArray* a = fd->GetAbstractArray(i);
+    if (!a->GetName() || XmlSafeName(a->GetName()) == a->GetName())
+      continue;
+    const std::string base = XmlSafeName(a->GetName());
+    std::string name = base;
+    for (int k = 2; taken.count(name); ++k)
+      name = base + "_" + std::to_string(k);
+    taken.insert(name);
+    a->SetName(name.c_str());
+  }
+}
+
+// VTP and legacy VTK through VTK's writers, into memory.
+std::string VtkBytes(vtkPolyData* input, const std::string& fmt, std::string& err)
+{
+  vtkPolyData* pd = input;
+  vtkNew<vtkPolyData> renamed;
+  if (HasUnsafeName(input->GetPointData()) || HasUnsafeName(input->GetCellData()) ||
+      HasUnsafeName(input->GetFieldData()))
+  {
+    renamed->DeepCopy(input); // the input's arrays keep their names
+    MakeNamesSafe(renamed->GetPointData());
+    MakeNamesSafe(renamed->GetCellData());
+    MakeNamesSafe(renamed->GetFieldData());
+    pd = renamed;
+  }
   vtkNew<vtkMeshMarkErrorObserver> obs;
   std::string bytes;
   if (fmt == "vtp")
