@@ -215,6 +215,30 @@ case_hostile_array_names() {
   grep -aq 'Name="a___"' "$WORK/h.vtp" || fail "names: $(grep -ao 'Name="[^"]*"' "$WORK/h.vtp" | head -5)"
   grep -aq 'Name="a____2"' "$WORK/h.vtp" || fail "the second name is not kept apart"
   grep -aq 'Name="b"' "$WORK/h.vtp" || fail "a safe name was changed"
+  # A VTP's escaped names read unescaped: array and component names alike.
+  cat >"$WORK/c.vtp" <<'VTP'
+<?xml version="1.0"?>
+<VTKFile type="PolyData" version="0.1" byte_order="LittleEndian">
+  <PolyData>
+    <Piece NumberOfPoints="4" NumberOfPolys="4">
+      <PointData>
+        <DataArray type="Float32" Name="v&lt;1" NumberOfComponents="2" ComponentName0="a&quot;b" ComponentName1="c&amp;d" format="ascii">0 0 1 0 0 1 1 1</DataArray>
+      </PointData>
+      <Points>
+        <DataArray type="Float32" NumberOfComponents="3" format="ascii">0 0 0 1 0 0 0 1 0 0 0 1</DataArray>
+      </Points>
+      <Polys>
+        <DataArray type="Int32" Name="connectivity" format="ascii">0 1 2 0 1 3 0 2 3 1 2 3</DataArray>
+        <DataArray type="Int32" Name="offsets" format="ascii">3 6 9 12</DataArray>
+      </Polys>
+    </Piece>
+  </PolyData>
+</VTKFile>
+VTP
+  expect_exit 0 $MM attack -q reorder --seed 1 -i "$WORK/c.vtp" -o "$WORK/c2.vtp"
+  expect_exit 0 $MM info -i "$WORK/c2.vtp" --json
+  grep -aq 'Name="v_1" NumberOfComponents="2" ComponentName0="a_b" ComponentName1="c_d"' "$WORK/c2.vtp" ||
+    fail "component names: $(grep -ao '<DataArray[^>]*Name="v[^>]*' "$WORK/c2.vtp")"
   true
 }
 

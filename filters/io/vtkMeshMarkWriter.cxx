@@ -145,16 +145,30 @@ std::string XmlSafeName(const std::string& s)
   return out;
 }
 
+bool IsUnsafe(const char* n)
+{
+  return n && XmlSafeName(n) != n;
+}
+
+// An array's name or one of its component names (a VTP input's
+// ComponentName0="a&quot;b" reads as a"b) is unsafe.
 bool HasUnsafeName(vtkFieldData* fd)
 {
   for (int i = 0; i < fd->GetNumberOfArrays(); ++i)
-    if (const char* n = fd->GetAbstractArray(i)->GetName(); n && XmlSafeName(n) != n)
+  {
+    vtkAbstractArray* a = fd->GetAbstractArray(i);
+    if (IsUnsafe(a->GetName()))
       return true;
+    if (a->HasAComponentName())
+      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+        if (IsUnsafe(a->GetComponentName(c)))
+          return true;
+  }
   return false;
 }
 
-// Renames the unsafe names of fd's arrays (fd belongs to a deep copy),
-// keeping the names distinct.
+// Renames the unsafe names of fd's arrays and of their components (fd
+// belongs to a deep copy), keeping the array names distinct.
 void MakeNamesSafe(vtkFieldData* fd)
 {
   std::set<std::string> taken;
@@ -164,7 +178,11 @@ void MakeNamesSafe(vtkFieldData* fd)
   for (int i = 0; i < fd->GetNumberOfArrays(); ++i)
   {
     vtkAbstractArray* a = fd->GetAbstractArray(i);
-    if (!a->GetName() || XmlSafeName(a->GetName()) == a->GetName())
+    if (a->HasAComponentName())
+      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+        if (IsUnsafe(a->GetComponentName(c)))
+          a->SetComponentName(c, XmlSafeName(a->GetComponentName(c)).c_str());
+    if (!IsUnsafe(a->GetName()))
       continue;
     const std::string base = XmlSafeName(a->GetName());
     std::string name = base;
