@@ -172,6 +172,12 @@ case_outputs_complete_or_absent() {
     printf 'old\n' >"$WORK/k.vtp"
     $E $C -i "$DATA/dragon_vrip_res3.ply.gz" -o "$WORK/k.vtp" --inspect "$WORK/ki.vtk" 2>/dev/null &
     local pid=$!
+    # Signal meshmark, not the shell's child before its exec: that child
+    # still runs this script's EXIT trap, which removed $WORK (a short
+    # delay under load made k.vtp, and the whole folder, vanish).
+    local exe
+    exe=$(readlink -f "${MM%% *}")
+    while kill -0 $pid 2>/dev/null && [ "$(readlink /proc/$pid/exe 2>/dev/null)" != "$exe" ]; do sleep 0.001; done
     local delay="$((RANDOM % 10))$((RANDOM % 10))"
     sleep "0.$delay"
     kill -$sig $pid 2>/dev/null
