@@ -560,9 +560,21 @@ void WriteReports(const std::string& base,
   g.Commit();
 }
 
+// A markdown table cell: a '|' escaped, line breaks as spaces (a suspect's
+// file name or an error message may hold either).
+std::string Md(const std::string& s)
+{
+  std::string out;
+  for (char c : s)
+    out += c == '|'                   ? std::string("\\|")
+           : (c == '\n' || c == '\r') ? std::string(" ")
+                                      : std::string(1, c);
+  return out;
+}
+
 std::string Csv(const std::string& s)
 {
-  if (s.find_first_of(",\"\n") == std::string::npos)
+  if (s.find_first_of(",\"\n\r") == std::string::npos)
     return s;
   std::string q = "\"";
   for (char c : s)
@@ -931,8 +943,8 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
           { "error_kind", f->second["kind"] } });
         csv += Csv(job.inputs[m]) + "," + Csv(licensees[l].name) + ",failed,,,,," +
                Csv(f->second["error"].get<std::string>()) + "\n";
-        md += "| " + job.inputs[m] + " | " + licensees[l].name +
-              " | failed: " + f->second["error"].get<std::string>() + " | | | |\n";
+        md += "| " + Md(job.inputs[m]) + " | " + Md(licensees[l].name) +
+              " | failed: " + Md(f->second["error"].get<std::string>()) + " | | | |\n";
         continue;
       }
       const auto c = registry.FindCopy(job.inputs[m], licensees[l].name, job.method, options);
@@ -949,7 +961,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
       csv += Csv(c->model) + "," + Csv(c->licensee) + ",issued," + Csv(c->output) + "," +
              c->output_sha256 + "," + json(c->strength).dump() + "," +
              std::to_string(c->unreached_bits) + ",\n";
-      md += "| " + c->model + " | " + c->licensee + " | issued | " + c->output + " | " +
+      md += "| " + Md(c->model) + " | " + Md(c->licensee) + " | issued | " + Md(c->output) + " | " +
             json(c->strength).dump() + " | " + std::to_string(c->unreached_bits) + " |\n";
     }
   std::size_t minDistance =
@@ -1066,7 +1078,7 @@ BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
     {
       ++failed;
       csv += Csv(suspect) + ",failed,,,,,," + Csv(r.value("error", "")) + "\n";
-      md += "| " + suspect + " | | failed: " + r.value("error", "") + " | | |\n";
+      md += "| " + Md(suspect) + " | | failed: " + Md(r.value("error", "")) + " | | |\n";
       continue;
     }
     const bool acc = !r["licensee"].is_null();
@@ -1080,9 +1092,9 @@ BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
     const std::string bestP = r["scores"].empty() ? "" : r["scores"][0]["p_value"].dump();
     csv += Csv(suspect) + "," + (acc ? "accused" : "no licensee") + "," + Csv(model) + "," +
            Csv(who) + "," + r["false_accusation"].dump() + "," + Csv(best) + "," + bestP + ",\n";
-    md += "| " + suspect + " | " + (model.empty() ? "(unknown)" : model) + " | " +
-          (acc ? who : "no licensee") + " | " + r["false_accusation"].dump() + " | " + best +
-          " |\n";
+    md += "| " + Md(suspect) + " | " + (model.empty() ? "(unknown)" : Md(model)) + " | " +
+          (acc ? Md(who) : "no licensee") + " | " + r["false_accusation"].dump() + " | " +
+          Md(best) + " |\n";
   }
   const double expected = static_cast<double>(job.inputs.size()) * job.false_accusation;
   md += "\nExpected number of false accusations over these " + std::to_string(job.inputs.size()) +

@@ -1196,6 +1196,18 @@ case_batch_job_errors() {
   jq -e '.copies | map(select(.status == "failed" and .error_kind == "input")) | length == 2' \
     "$WORK/job/out/batch-report.json" >/dev/null || fail "report: failures"
   ! ls "$WORK/job/out/cat/a/broken.ply" 2>/dev/null | grep -q . || fail "a failed model left copies"
+  # A file name with a '|' keeps the markdown table one row per copy and
+  # the CSV one record per copy (a line break is refused: a control
+  # character).
+  rm -rf "$WORK/job/out" "$WORK/job/cat/a/broken.ply"
+  cp "$SRC/bad/truncated.ply" "$WORK/job/cat/a/x|y.ply"
+  expect_exit 5 $MM batch "$j" -q
+  local md="$WORK/job/out/batch-report.md"
+  grep -q 'x\\|y.ply' "$md" || fail "markdown cell: $(grep -n 'ply' "$md")"
+  [ "$(grep -c '^| ' "$md")" = "$(($(jq '.copies | length' "$WORK/job/out/batch-report.json") + 1))" ] ||
+    fail "markdown rows: $(cat "$md")"
+  python3 -c 'import csv,sys; r=list(csv.reader(open(sys.argv[1]))); assert len(r) == 7 and all(len(x) == 8 for x in r), r' \
+    "$WORK/job/out/batch-report.csv" || fail "csv: $(cat "$WORK/job/out/batch-report.csv")"
 }
 
 case_batch_resume_after_kill() {
