@@ -211,7 +211,7 @@ case_hostile_array_names() {
   {
     printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 1 1 1\nvt 0 0\nvt 1 0\nvt 0 1\n'
     printf 'usemtl a"<&\nf 1/1 2/2 3/3\nusemtl a>\x27\xe6\nf 1/1 2/2 4/3\n'
-    printf 'usemtl b\nf 1/1 3/2 4/3\nf 2/1 3/2 4/3\nf 2/1 3/2 5/3\n'
+    printf 'usemtl b\nf 1/1 3/2 4/3\nusemtl c\xed\xa0\x80\xc3\xa9\nf 2/1 3/2 4/3\nf 2/1 3/2 5/3\n'
   } >"$o"
   local f
   for f in h.vtp h.vtk; do
@@ -221,6 +221,7 @@ case_hostile_array_names() {
   grep -aq 'Name="a___"' "$WORK/h.vtp" || fail "names: $(grep -ao 'Name="[^"]*"' "$WORK/h.vtp" | head -5)"
   grep -aq 'Name="a____2"' "$WORK/h.vtp" || fail "the second name is not kept apart"
   grep -aq 'Name="b"' "$WORK/h.vtp" || fail "a safe name was changed"
+  grep -aq "Name=\"c___$(printf '\xc3\xa9')\"" "$WORK/h.vtp" || fail "a surrogate is kept, or valid UTF-8 is not"
   # A VTP's escaped names read unescaped: array and component names alike.
   cat >"$WORK/c.vtp" <<'VTP'
 <?xml version="1.0"?>

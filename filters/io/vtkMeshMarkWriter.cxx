@@ -110,9 +110,9 @@ meshmark::PointAttributes ToAttributes(vtkPolyData* pd)
   return a;
 }
 
-// An array name as an XML attribute may hold it: valid UTF-8 is kept; a
-// byte of an invalid sequence, a control character and " & < > ' become
-// '_'. VTK 9.1's XML writer writes names as they are, so a name read from
+// An array name as an XML attribute may hold it: valid UTF-8 of characters
+// XML allows is kept; every byte of anything else, a control character and
+// " & < > ' become '_'. VTK 9.1's XML writer writes names as they are, so a name read from
 // a hostile file (an OBJ material "a<b", a Latin-1 byte) made a .vtp no
 // XML parser reads.
 std::string XmlSafeName(const std::string& s)
@@ -129,10 +129,16 @@ std::string XmlSafeName(const std::string& s)
     bool ok = len > 0 && i + len <= s.size();
     for (std::size_t k = 1; ok && k < len; ++k)
       ok = (static_cast<unsigned char>(s[i + k]) & 0xC0) == 0x80;
-    if (ok && len == 2)
-      ok = c >= 0xC2; // no overlong form
+    const auto c1 = ok && len > 1 ? static_cast<unsigned char>(s[i + 1]) : 0;
     if (ok && len == 1)
       ok = c >= 0x20 && c != 0x7F && std::strchr("\"&<>'", c) == nullptr;
+    else if (ok && len == 2)
+      ok = c >= 0xC2;        // no overlong form
+    else if (ok && len == 3) // no overlong form, no surrogate, not U+FFFE or U+FFFF
+      ok = !(c == 0xE0 && c1 < 0xA0) && !(c == 0xED && c1 >= 0xA0) &&
+           !(c == 0xEF && c1 == 0xBF && static_cast<unsigned char>(s[i + 2]) >= 0xBE);
+    else if (ok && len == 4) // no overlong form, nothing past U+10FFFF
+      ok = c <= 0xF4 && !(c == 0xF0 && c1 < 0x90) && !(c == 0xF4 && c1 >= 0x90);
     if (!ok)
     {
       out += '_';
