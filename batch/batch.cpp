@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "batch.h"
+#include "text.h"
 
 #include "calibration.h"
 #include "cluster.h"
@@ -184,7 +185,7 @@ std::string MeshExtension(const std::string& name)
 
 std::string Quoted(const std::string& s)
 {
-  return json(s).dump();
+  return JsonText(json(s));
 }
 
 // ---------------------------------------------------------------- the job
@@ -262,6 +263,9 @@ std::vector<std::string> ExpandInputs(const Job& job)
       for (unsigned char c : name)
         if (c < 0x20 || c == 0x7f)
           throw JobError("job file: an input name holds a control character");
+      // The registry, the reports and the workers' messages are JSON text.
+      if (!IsValidUtf8(name))
+        throw JobError("job file: an input name is not UTF-8 text");
       const std::string real = RealPath(m);
       if (seen.insert(real.empty() ? m : real).second)
         out.push_back(name);
@@ -554,7 +558,7 @@ void WriteReports(const std::string& base,
   const std::string& md)
 {
   OutputGroup g;
-  WriteFileAtomically(base + ".json", report.dump(2) + "\n");
+  WriteFileAtomically(base + ".json", JsonText(report, 2) + "\n");
   WriteFileAtomically(base + ".csv", csv);
   WriteFileAtomically(base + ".md", md);
   g.Commit();
@@ -635,7 +639,7 @@ struct EmbedWorker
         const Variables v = { { "input", input },
           { "method", job.method },
           { "key", job.key },
-          { "options", opts.dump() },
+          { "options", JsonText(opts) },
           { "payload", Codeword(l) },
           { "output", output } };
         pipeline = std::make_unique<Pipeline>(ShippedPipeline("embed-copy"), v);
@@ -673,7 +677,7 @@ struct EmbedWorker
       copy.model = name;
       copy.licensee = who;
       copy.method = job.method;
-      copy.options = job.options.dump();
+      copy.options = JsonText(job.options);
       copy.strength = e->GetStrengthUsed();
       copy.unreached_bits = e->GetUnreachedBits();
       copy.codeword = Codeword(l);
@@ -726,7 +730,7 @@ json ShareSetup(Cluster* cluster, const std::function<json()>& prepare)
     throw;
   }
   if (cluster)
-    cluster->Broadcast(setup.dump());
+    cluster->Broadcast(JsonText(setup));
   return setup;
 }
 
@@ -768,15 +772,15 @@ std::string TraceOne(const Job& job, const TraceCatalogue& catalogue, std::size_
       TraceSuspect(Join(job.dir, job.inputs[t]), catalogue, job.key, job.false_accusation);
     json j = r.ToJson();
     j["ok"] = true;
-    return j.dump();
+    return JsonText(j);
   }
   catch (const RunError& e)
   {
-    return ErrorResult(e.kind == RunError::Input ? "input" : "processing", e.what()).dump();
+    return JsonText(ErrorResult(e.kind == RunError::Input ? "input" : "processing", e.what()));
   }
   catch (const std::exception& e)
   {
-    return ErrorResult("processing", e.what()).dump();
+    return JsonText(ErrorResult("processing", e.what()));
   }
 }
 
@@ -821,7 +825,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
   const std::vector<LicenseeRow> licensees = LicenseesFromJson(setup["licensees"]);
   const std::size_t payload = PayloadBits(job);
   EmbedWorker worker{ job, licensees, payload };
-  const std::string options = job.options.dump();
+  const std::string options = JsonText(job.options);
   // Resume: a copy is done when the registry has it, the model is
   // unchanged and the file on disk is the one registered.
   std::vector<std::size_t> tasks;
@@ -872,7 +876,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
     [&](std::size_t t)
     {
       SetWorkerThreads(workers);
-      return worker.Run(t).dump();
+      return JsonText(worker.Run(t));
     },
     [&](std::size_t t, const std::string& line)
     {
@@ -1179,7 +1183,7 @@ BatchOutcome ServeRank(const std::string& job_file, const BatchOptions& o)
   const int perMachine = local ? std::max(1, std::atoi(local)) : 1;
   if (!job)
   {
-    o.cluster->Serve([&](std::size_t) { return ErrorResult("input", why).dump(); });
+    o.cluster->Serve([&](std::size_t) { return JsonText(ErrorResult("input", why)); });
     return out;
   }
   if (job->kind == "embed")
@@ -1190,7 +1194,7 @@ BatchOutcome ServeRank(const std::string& job_file, const BatchOptions& o)
       [&](std::size_t t)
       {
         SetWorkerThreads(perMachine);
-        return worker.Run(t).dump();
+        return JsonText(worker.Run(t));
       });
   }
   else

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "trace.h"
+#include "text.h"
 
 #include "detection.h"
 #include "method_description.h"
@@ -211,7 +212,7 @@ TraceResult TraceSuspect(const std::string& path,
     for (auto it = all.begin(); it != all.end(); ++it)
       if (names.count(it.key()))
         x[it.key()] = *it;
-    configs[{ c.method, x.dump() }][c.model][c.licensee] = { c.codeword, c.record };
+    configs[{ c.method, JsonText(x) }][c.model][c.licensee] = { c.codeword, c.record };
   }
 
   // The suspect, read once; its nearest registered shapes.

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "trace_trials.h"
+#include "text.h"
 
 #include "attack_protocol.h"
 #include "benchmark.h"
@@ -324,6 +325,6 @@ void RunTraceTrials(const TraceTrialOptions& o)
   md << "\nData: trials.csv, summary.json. Run time " << Num(secs) << " s with " << jobs
      << " jobs.\n";
   WriteFileAtomically(o.out + "/report.md", md.str());
-  WriteFileAtomically(o.out + "/summary.json", summary.dump(2) + "\n");
+  WriteFileAtomically(o.out + "/summary.json", JsonText(summary, 2) + "\n");
 }
 } // namespace meshmark

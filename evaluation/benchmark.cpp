@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "benchmark.h"
+#include "text.h"
 
 #include "attack_protocol.h"
 #include "calibration.h"
@@ -312,7 +313,7 @@ BenchConfig LoadBenchConfig(const std::string& file)
       r.levels = ProtocolLevels(*spec);
     c.attacks.push_back(r);
   }
-  c.hash = BitsToHex(KeyedStream(j.dump(), "bench-config").Bits(64));
+  c.hash = BitsToHex(KeyedStream(JsonText(j), "bench-config").Bits(64));
   return c;
 }
 
@@ -1010,6 +1011,6 @@ void WriteBenchReports(const BenchConfig& c,
     { "cells_in_config", partial ? cells_in_config : cells.size() },
     { "partial", partial },
     { "version", MESHMARK_VERSION } };
-  WriteBenchFile(dir + "/results.json", results.dump(1));
+  WriteBenchFile(dir + "/results.json", JsonText(results, 1));
 }
 } // namespace meshmark

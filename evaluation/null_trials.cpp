@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "null_trials.h"
+#include "text.h"
 
 #include "attack_protocol.h"
 #include "benchmark.h"
@@ -433,6 +434,6 @@ void RunNullTrials(const NullTrialOptions& o)
   summary["seconds"] = secs;
   md << "\nRun time " << Num(secs) << " s with " << jobs << " jobs.\n";
   WriteFileAtomically(o.out + "/report.md", md.str());
-  WriteFileAtomically(o.out + "/summary.json", summary.dump(2) + "\n");
+  WriteFileAtomically(o.out + "/summary.json", JsonText(summary, 2) + "\n");
 }
 } // namespace meshmark

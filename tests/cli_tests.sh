@@ -249,6 +249,31 @@ VTP
   true
 }
 
+case_non_utf8_file_names() {
+  # A file name is bytes: one that is not UTF-8 (a Latin-1 'e' acute) is
+  # read and written, and the JSON names it with U+FFFD instead of failing
+  # after the output was written. A batch job refuses such an input name
+  # (its registry and reports are JSON): exit 2, nothing made.
+  local in out
+  in="$WORK/m$(printf '\xe9').off"
+  out="$WORK/o$(printf '\xe9').vtp"
+  cp "$DATA/cow.off" "$in"
+  expect_exit 0 $MM info -i "$in" --json
+  jq -e . "$WORK/out" >/dev/null || fail "info: not JSON"
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef -i "$in" -o "$out" --json
+  [ "$(jq -r .output "$WORK/out")" = "$WORK/o$(printf '\xef\xbf\xbd').vtp" ] || fail "output name: $(cat "$WORK/out")"
+  [ -s "$out" ] || fail "no output"
+  expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/key" -i "$out" --expect 0123456789abcdef --json
+  [ "$(jq -r .ber "$WORK/out")" = 0 ] || fail "extract: $(cat "$WORK/out")"
+  mkdir -p "$WORK/job/cat"
+  mv "$in" "$WORK/job/cat/"
+  head -c 32 /dev/urandom >"$WORK/job/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*.off"], "out": "out", "key_file": "key.bin", "licensees": ["ann"], "method": "cho-mean" }' >"$WORK/job/j.json"
+  expect_exit 2 $MM batch "$WORK/job/j.json" -q
+  grep -q "not UTF-8" "$WORK/err" || fail "batch: $(cat "$WORK/err")"
+  [ ! -e "$WORK/job/out" ] || fail "a refused job made its output folder"
+}
+
 case_third_party_inputs() {
   # Another project's odd and broken files (assimp-testmodels: UTF-16,
   # exotic numbers, truncated binary PLY, out-of-range indices, point

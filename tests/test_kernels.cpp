@@ -19,6 +19,7 @@
 #include "normal_bins_watermark.h"
 #include "parallel_for.h"
 #include "payload_codec.h"
+#include "text.h"
 #include "triangle_bvh.h"
 #include "volume_moments.h"
 #include <zlib.h>
@@ -743,6 +744,30 @@ TEST(KeyedMac, FingerprintAndMacDependOnTheKey)
 
 // The soft-weighted agreement test: the binomial test for equal weights,
 // conservative for any weights, and unmoved by bits read as zero.
+TEST(Text, Utf8DecodingRefusesWhatIsNotUtf8)
+{
+  auto len = [](const std::string& s) { return DecodeUtf8(s, 0).length; };
+  EXPECT_EQ(len("a"), 1u);
+  EXPECT_EQ(len("\xc3\xa9"), 2u); // U+00E9
+  EXPECT_EQ(DecodeUtf8("\xc3\xa9", 0).code_point, 0xe9u);
+  EXPECT_EQ(len("\xe2\x82\xac"), 3u);     // U+20AC
+  EXPECT_EQ(len("\xf0\x9f\x98\x80"), 4u); // U+1F600
+  EXPECT_EQ(DecodeUtf8("\xf0\x9f\x98\x80", 0).code_point, 0x1f600u);
+  EXPECT_EQ(len("\xe6"), 0u);             // Latin-1 byte, truncated
+  EXPECT_EQ(len("\x80"), 0u);             // stray continuation byte
+  EXPECT_EQ(len("\xc0\xaf"), 0u);         // overlong '/'
+  EXPECT_EQ(len("\xe0\x80\xaf"), 0u);     // overlong
+  EXPECT_EQ(len("\xed\xa0\x80"), 0u);     // surrogate U+D800
+  EXPECT_EQ(len("\xf4\x90\x80\x80"), 0u); // past U+10FFFF
+  EXPECT_EQ(len("\xc3("), 0u);            // bad continuation
+  EXPECT_TRUE(IsValidUtf8("caf\xc3\xa9 \xe2\x82\xac"));
+  EXPECT_TRUE(IsValidUtf8(""));
+  EXPECT_FALSE(IsValidUtf8("m\xe6.off"));
+  // JSON text replaces instead of throwing.
+  const std::string t = JsonText(nlohmann::json{ { "input", "m\xe6.off" } });
+  EXPECT_EQ(t, "{\"input\":\"m\xef\xbf\xbd.off\"}");
+}
+
 TEST(SoftAgreement, EqualWeightsGiveTheBinomialTail)
 {
   const std::size_t n = 64;

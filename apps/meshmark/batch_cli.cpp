@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "batch_cli.h"
+#include "text.h"
 
 #include "batch.h"
 #include "batch_mpi.h"
@@ -149,9 +150,9 @@ int CmdRegistry(const CatalogueCommands& c)
   if (*c.exportCmd)
   {
     if (c.out.empty() || c.out == "-")
-      std::cout << all.dump(2) << "\n";
+      std::cout << JsonText(all, 2) << "\n";
     else
-      WriteFileAtomically(c.out, all.dump(2) + "\n");
+      WriteFileAtomically(c.out, JsonText(all, 2) + "\n");
     return kExitOk;
   }
   if (*c.list)

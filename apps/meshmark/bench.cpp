@@ -2,6 +2,7 @@
 // `meshmark bench`: schedules the cells of the evaluation library's
 // benchmark over threads, resumes from cells/, shows progress and prints.
 #include "bench.h"
+#include "text.h"
 
 #include "benchmark.h"
 #include "cli_support.h"
@@ -157,7 +158,7 @@ int RunBench(const BenchOptions& opt)
       try
       {
         r = RunBenchCell(c, cells[i], meshes[c.meshes[cells[i].mesh].name]);
-        WriteBenchFile(opt.out + "/cells/" + cells[i].id + ".json", r.dump(1));
+        WriteBenchFile(opt.out + "/cells/" + cells[i].id + ".json", JsonText(r, 1));
       }
       catch (const std::exception& e)
       {

@@ -2,6 +2,7 @@
 #include "cli_support.h"
 
 #include "safe_output.h"
+#include "text.h"
 
 #include "mesh_cleaning.h"
 #include "mesh_formats.h"
@@ -109,6 +110,6 @@ void PrintJson(const nlohmann::json& doc)
   nlohmann::json j = doc;
   if (j.is_object() && !j.contains("schema_version"))
     j["schema_version"] = kJsonSchemaVersion;
-  std::cout << j.dump(isatty(fileno(stdout)) ? 2 : -1) << std::endl;
+  std::cout << JsonText(j, isatty(fileno(stdout)) ? 2 : -1) << std::endl;
 }
 } // namespace meshmark

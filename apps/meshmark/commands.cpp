@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The subcommands of meshmark (commands.h): build a (shipped) pipeline, run, report.
 #include "commands.h"
+#include "text.h"
 
 #include "attack_protocol.h"
 #include "batch_cli.h"
@@ -136,7 +137,7 @@ Variables MarkVariables(const Common& o, const MarkOptions& m, const std::string
     { "method", m.method },
     { "key", key },
     { "merge_points", m.mergePoints ? "true" : "false" },
-    { "options", MethodOptionsJson(m).dump() } };
+    { "options", JsonText(MethodOptionsJson(m)) } };
 }
 
 void Setup(const Common& o)

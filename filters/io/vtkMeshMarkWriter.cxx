@@ -2,6 +2,7 @@
 #include "vtkMeshMarkWriter.h"
 
 #include "mesh_formats.h"
+#include "text.h"
 #include "vtkMeshMarkErrorObserver.h"
 
 #include "vtkCellArray.h"
@@ -110,43 +111,26 @@ meshmark::PointAttributes ToAttributes(vtkPolyData* pd)
   return a;
 }
 
-// An array name as an XML attribute may hold it: valid UTF-8 of characters
-// XML allows is kept; every byte of anything else, a control character and
-// " & < > ' become '_'. VTK 9.1's XML writer writes names as they are, so a name read from
-// a hostile file (an OBJ material "a<b", a Latin-1 byte) made a .vtp no
-// XML parser reads.
+// An array name as an XML attribute may hold it: valid UTF-8 (text.h) of
+// characters XML allows is kept; every byte of anything else, a control
+// character and " & < > ' become '_'. VTK 9.1's XML writer writes names as they are, so a name read
+// from a hostile file (an OBJ material "a<b", a Latin-1 byte) made a .vtp no XML parser reads.
 std::string XmlSafeName(const std::string& s)
 {
   std::string out;
   for (std::size_t i = 0; i < s.size();)
   {
-    const auto c = static_cast<unsigned char>(s[i]);
-    std::size_t len = c < 0x80           ? 1
-                      : (c >> 5) == 0x6  ? 2
-                      : (c >> 4) == 0xE  ? 3
-                      : (c >> 3) == 0x1E ? 4
-                                         : 0;
-    bool ok = len > 0 && i + len <= s.size();
-    for (std::size_t k = 1; ok && k < len; ++k)
-      ok = (static_cast<unsigned char>(s[i + k]) & 0xC0) == 0x80;
-    const auto c1 = ok && len > 1 ? static_cast<unsigned char>(s[i + 1]) : 0;
-    if (ok && len == 1)
-      ok = c >= 0x20 && c != 0x7F && std::strchr("\"&<>'", c) == nullptr;
-    else if (ok && len == 2)
-      ok = c >= 0xC2;        // no overlong form
-    else if (ok && len == 3) // no overlong form, no surrogate, not U+FFFE or U+FFFF
-      ok = !(c == 0xE0 && c1 < 0xA0) && !(c == 0xED && c1 >= 0xA0) &&
-           !(c == 0xEF && c1 == 0xBF && static_cast<unsigned char>(s[i + 2]) >= 0xBE);
-    else if (ok && len == 4) // no overlong form, nothing past U+10FFFF
-      ok = c <= 0xF4 && !(c == 0xF0 && c1 < 0x90) && !(c == 0xF4 && c1 >= 0x90);
-    if (!ok)
+    const meshmark::Utf8Char u = meshmark::DecodeUtf8(s, i);
+    const std::uint32_t cp = u.code_point;
+    if (u.length == 0 || cp < 0x20 || cp == 0x7f || cp == 0xfffe || cp == 0xffff ||
+        (cp < 0x80 && std::strchr("\"&<>'", static_cast<int>(cp))))
     {
-      out += '_';
-      ++i;
+      out.append(std::max<std::size_t>(u.length, 1), '_');
+      i += std::max<std::size_t>(u.length, 1);
       continue;
     }
-    out.append(s, i, len);
-    i += len;
+    out.append(s, i, u.length);
+    i += u.length;
   }
   return out;
 }

@@ -2,6 +2,7 @@
 #include "payload_codec.h"
 
 #include "keyed_prf.h"
+#include "text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -119,50 +120,16 @@ bool BitsToMessage(const Bits& bits, std::string& text)
     bytes.pop_back();
   if (bytes.empty())
     return false;
-  // UTF-8: the lead byte gives the length; continuation bytes 10xxxxxx;
-  // no overlong forms, surrogates or code points past U+10FFFF.
+  // UTF-8 (text.h), without control characters but tab and line breaks
+  // (C1 controls included).
   for (std::size_t i = 0; i < bytes.size();)
   {
-    const auto c = static_cast<unsigned char>(bytes[i]);
-    if (c < 0x80)
-    {
-      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f)
-        return false;
-      ++i;
-      continue;
-    }
-    std::size_t len;
-    std::uint32_t cp;
-    if (c >= 0xc2 && c <= 0xdf)
-    {
-      len = 2;
-      cp = c & 0x1fu;
-    }
-    else if (c >= 0xe0 && c <= 0xef)
-    {
-      len = 3;
-      cp = c & 0x0fu;
-    }
-    else if (c >= 0xf0 && c <= 0xf4)
-    {
-      len = 4;
-      cp = c & 0x07u;
-    }
-    else
+    const Utf8Char u = DecodeUtf8(bytes, i);
+    const std::uint32_t cp = u.code_point;
+    if (u.length == 0 || (cp < 0x20 && cp != '\t' && cp != '\n' && cp != '\r') || cp == 0x7f ||
+        (cp >= 0x80 && cp < 0xa0))
       return false;
-    if (i + len > bytes.size())
-      return false;
-    for (std::size_t k = 1; k < len; ++k)
-    {
-      const auto d = static_cast<unsigned char>(bytes[i + k]);
-      if ((d & 0xc0u) != 0x80u)
-        return false;
-      cp = (cp << 6) | (d & 0x3fu);
-    }
-    if ((len == 3 && cp < 0x800) || (len == 4 && (cp < 0x10000 || cp > 0x10ffff)) ||
-        (cp >= 0xd800 && cp <= 0xdfff) || (cp >= 0x80 && cp < 0xa0))
-      return false;
-    i += len;
+    i += u.length;
   }
   text = bytes;
   return true;

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Text from outside: UTF-8 decoding, and JSON text that never throws on a
+// string that is not UTF-8 (file names and messages quoting a hostile
+// file are bytes).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace meshmark
+{
+/// The UTF-8 sequence starting at s[i]: its code point and length in
+/// bytes, or length 0 when it is not valid UTF-8 (a stray continuation
+/// byte, an overlong form, a surrogate, a code point past U+10FFFF, a
+/// truncated sequence). Precondition: i < s.size().
+struct Utf8Char
+{
+  std::uint32_t code_point = 0;
+  std::size_t length = 0;
+};
+Utf8Char DecodeUtf8(const std::string& s, std::size_t i);
+
+/// Whether every byte of s belongs to a valid UTF-8 sequence.
+bool IsValidUtf8(const std::string& s);
+
+/// j as JSON text (indent as nlohmann's dump: -1 compact); a string that
+/// is not UTF-8 has its invalid bytes replaced by U+FFFD instead of
+/// throwing.
+std::string JsonText(const nlohmann::json& j, int indent = -1);
+} // namespace meshmark
