@@ -359,6 +359,10 @@ Registry::Registry(const std::string& path, const std::string& key, bool create)
       any.Step();
       if (any.Int(0) != 0)
         throw RegistryError(path + " is an SQLite file but not a MeshMark registry");
+      // An empty file opens as an empty database: only a job that issues
+      // copies makes a registry (a trace or a listing must not write one).
+      if (!create)
+        throw RegistryError(path + " is empty: not a MeshMark registry");
       P->Exec("BEGIN IMMEDIATE");
       P->Exec(kSchema);
       P->SetMeta("schema_version", std::to_string(kSchemaVersion));

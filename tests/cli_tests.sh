@@ -1317,6 +1317,13 @@ JSON
   expect_exit 3 $MM registry list --registry "$WORK/t5.sqlite" --key-file "$k"
   expect_exit 3 $MM registry list --registry "$WORK/none.sqlite" --key-file "$k"
   [ ! -e "$WORK/none.sqlite" ] || fail "reading a missing registry created it"
+  # An empty file opens as an empty database: reading it must not make it
+  # a registry (a trace against it exited 0 and wrote the schema).
+  : >"$WORK/empty.sqlite"
+  expect_exit 3 $MM registry list --registry "$WORK/empty.sqlite" --key-file "$k"
+  grep -q "is empty: not a MeshMark registry" "$WORK/err" || fail "empty registry: $(cat "$WORK/err")"
+  expect_exit 3 $MM trace -i "$WORK/job/cat/a/$(ls "$WORK/job/cat/a" | head -1)" --registry "$WORK/empty.sqlite" --key-file "$k"
+  [ ! -s "$WORK/empty.sqlite" ] || fail "a trace wrote into an empty file"
   # A version-1 registry (no MACs, no shape or record columns) is upgraded
   # when opened with the key; its rows then authenticate.
   sqlite3 "$WORK/v1.sqlite" <"$SRC/registry-v1.sql" || fail "cannot make the version-1 file"
