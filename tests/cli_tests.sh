@@ -249,7 +249,7 @@ VTP
   true
 }
 
-case_non_utf8_file_names() {
+case_file_names_not_utf_text() {
   # A file name is bytes: one that is not UTF-8 (a Latin-1 'e' acute) is
   # read and written, and the JSON names it with U+FFFD instead of failing
   # after the output was written. A batch job refuses such an input name
