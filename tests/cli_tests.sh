@@ -7,7 +7,7 @@
 set -uo pipefail
 
 if [ "${1:-}" = "--list" ]; then
-  grep -o '^case_[a-z_]*' "${BASH_SOURCE[0]}" | sed 's/^case_//'
+  grep -o '^case_[a-z0-9_]*' "${BASH_SOURCE[0]}" | sed 's/^case_//'
   exit 0
 fi
 
