@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "batch.h"
-#include "text.h"
 
 #include "calibration.h"
 #include "cluster.h"
@@ -14,6 +13,7 @@
 #include "registry.h"
 #include "safe_output.h"
 #include "stage_key.h"
+#include "text.h"
 #include "trace.h"
 #include "worker_pool.h"
 

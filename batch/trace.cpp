@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "trace.h"
-#include "text.h"
 
 #include "detection.h"
 #include "method_description.h"
 #include "payload_codec.h"
 #include "pipeline.h"
+#include "text.h"
 #include "trial_support.h"
 #include "vtkCellArray.h"
 #include "vtkIdList.h"

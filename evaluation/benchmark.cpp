@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "benchmark.h"
-#include "text.h"
 
 #include "attack_protocol.h"
 #include "calibration.h"
@@ -13,6 +12,7 @@
 #include "payload_codec.h"
 #include "pipeline.h"
 #include "stage_key.h"
+#include "text.h"
 #include "trial_support.h"
 
 #include "vtkAlgorithm.h"

@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "null_trials.h"
-#include "text.h"
 
 #include "attack_protocol.h"
 #include "benchmark.h"
@@ -11,6 +10,7 @@
 #include "payload_codec.h"
 #include "pipeline.h"
 #include "safe_output.h"
+#include "text.h"
 #include "trial_support.h"
 
 #include "vtkAlgorithm.h"

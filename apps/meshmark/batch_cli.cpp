@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "batch_cli.h"
-#include "text.h"
 
 #include "batch.h"
 #include "batch_mpi.h"
@@ -11,6 +10,7 @@
 #include "pipeline.h"
 #include "registry.h"
 #include "safe_output.h"
+#include "text.h"
 #include "trace.h"
 
 #include <iostream>

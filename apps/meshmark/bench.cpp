@@ -2,12 +2,12 @@
 // `meshmark bench`: schedules the cells of the evaluation library's
 // benchmark over threads, resumes from cells/, shows progress and prints.
 #include "bench.h"
-#include "text.h"
 
 #include "benchmark.h"
 #include "cli_support.h"
 #include "mesh_cleaning.h"
 #include "pipeline.h"
+#include "text.h"
 
 #include "vtkMeshSanitize.h"
 #include "vtkPolyData.h"

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The subcommands of meshmark (commands.h): build a (shipped) pipeline, run, report.
 #include "commands.h"
-#include "text.h"
 
 #include "attack_protocol.h"
 #include "batch_cli.h"
@@ -18,6 +17,7 @@
 #include "pipeline.h"
 #include "render.h"
 #include "safe_output.h"
+#include "text.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkGeodesicPrivateExtract.h"
