@@ -256,6 +256,8 @@ std::vector<std::string> ExpandInputs(const Job& job)
       struct stat st;
       if (::stat(m.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
         continue; // a glob may match folders
+      if (::stat(m.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+        throw JobError("job file: " + name + " is not a regular file (a device or a pipe?)");
       if (MeshExtension(name).empty())
         throw JobError("job file: " + name +
                        ": not a mesh file (accepted: .vtp .vtk .ply .obj "
@@ -337,7 +339,7 @@ Job ParseJob(const std::string& file)
   std::string text;
   try
   {
-    text = ReadFileBytes(file);
+    text = ReadFileBytes(file, std::uint64_t(64) << 20);
   }
   catch (const InputError& e)
   {

@@ -274,6 +274,30 @@ case_file_names_not_utf_text() {
   [ ! -e "$WORK/job/out" ] || fail "a refused job made its output folder"
 }
 
+case_endless_files() {
+  # A device that never ends (/dev/zero) given as a key, a record, a job or
+  # a catalogue entry: refused with a message, never read until memory runs
+  # out. A key from a pipe still works.
+  expect_exit 3 $MM embed -q --method cho-mean --key-file /dev/zero --payload 0123456789abcdef \
+    -i "$DATA/cow.off" -o "$WORK/o.vtp"
+  grep -q "longer than" "$WORK/err" || fail "key: $(cat "$WORK/err")"
+  expect_exit 0 $MM embed -q --method normal-bins --record "$WORK/r.json" --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/o.vtp"
+  expect_exit 3 $MM extract -q --method normal-bins --record /dev/zero --key-file "$WORK/key" -i "$WORK/o.vtp"
+  grep -q "longer than" "$WORK/err" || fail "record: $(cat "$WORK/err")"
+  expect_exit 2 $MM batch /dev/zero -q
+  grep -q "longer than" "$WORK/err" || fail "job: $(cat "$WORK/err")"
+  mkdir -p "$WORK/job/cat"
+  cp "$DATA/cow.off" "$WORK/job/cat/"
+  ln -s /dev/zero "$WORK/job/cat/zero.off"
+  head -c 32 /dev/urandom >"$WORK/job/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*.off"], "out": "out", "key_file": "key.bin", "licensees": ["ann"], "method": "cho-mean" }' >"$WORK/job/j.json"
+  expect_exit 2 $MM batch "$WORK/job/j.json" -q
+  grep -q "zero.off is not a regular file" "$WORK/err" || fail "catalogue: $(cat "$WORK/err")"
+  expect_exit 0 $MM embed -q --method cho-mean --key-file <(printf 'a key from a pipe') \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/p.vtp"
+}
+
 case_third_party_inputs() {
   # Another project's odd and broken files (assimp-testmodels: UTF-16,
   # exotic numbers, truncated binary PLY, out-of-range indices, point

@@ -6,6 +6,7 @@
 #include "mesh_formats.h"
 #include "normal_bins_record.h"
 #include "normal_orientation.h"
+#include "owner_record.h"
 
 #include "MeshMarkParallel.h"
 #include "vtkObjectFactory.h"
@@ -69,7 +70,9 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   BinEligibility elig;
   elig.prefer_stable = this->PreferStableBins;
   if (!this->AvoidRecordFile.empty())
-    ReadRecordBins(ReadFileBytes(this->AvoidRecordFile), elig.avoid_centres, elig.avoid_radii);
+    ReadRecordBins(ReadFileBytes(this->AvoidRecordFile, kMaxRecordFileBytes),
+      elig.avoid_centres,
+      elig.avoid_radii);
   NormalBinRecord rec;
   bool relaxed = false;
   rec.layout = MakeNormalBinLayoutFor(

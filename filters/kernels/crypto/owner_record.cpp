@@ -100,7 +100,7 @@ std::string ReadRecordFile(const std::string& path, const char* method)
       std::string(method) + " extraction needs the owner's record (--record FILE)");
   try
   {
-    return ReadFileBytes(path);
+    return ReadFileBytes(path, kMaxRecordFileBytes);
   }
   catch (const InputError& e)
   {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace meshmark
@@ -45,9 +46,13 @@ nlohmann::json RegistrationReferenceJson(const RegistrationReference& r);
 /// them into "incomplete record").
 RegistrationReference ParseRegistrationReference(const nlohmann::json& j);
 
+/// An owner's record longer than this is refused (the dragon's is 120 KB).
+constexpr std::uint64_t kMaxRecordFileBytes = std::uint64_t(256) << 20;
+
 /// The bytes of the record file a private extraction was given; InputError
-/// "record PATH: ..." when it cannot be read, std::invalid_argument when
-/// no file was given (`method` names the method in the message).
+/// "record PATH: ..." when it cannot be read or is longer than
+/// kMaxRecordFileBytes, std::invalid_argument when no file was given
+/// (`method` names the method in the message).
 std::string ReadRecordFile(const std::string& path, const char* method);
 
 /// N for a private extraction: asked (0: the record's), which must be the

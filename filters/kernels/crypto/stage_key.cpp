@@ -13,7 +13,7 @@ std::string ReadKeyFile(const std::string& path)
   std::string key;
   try
   {
-    key = ReadFileBytes(path);
+    key = ReadFileBytes(path, kMaxKeyFileBytes);
   }
   catch (const InputError& e)
   {

@@ -5,13 +5,18 @@
 // saves), else the MESHMARK_KEY environment variable. Never printed.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 namespace meshmark
 {
+/// A key file longer than this is not a key (a device such as /dev/zero
+/// would otherwise be read until memory runs out).
+constexpr std::uint64_t kMaxKeyFileBytes = std::uint64_t(1) << 20;
+
 /// A key file's bytes, one trailing "\n" or "\r\n" stripped, as the command
-/// reads --key-file. Throws InputError when the file cannot be read or
-/// holds no key.
+/// reads --key-file. Throws InputError when the file cannot be read, is
+/// longer than kMaxKeyFileBytes or holds no key.
 std::string ReadKeyFile(const std::string& path);
 
 /// The key of a stage: `bytes` if set, else the bytes of `file` (as

@@ -15,20 +15,27 @@
 
 namespace meshmark
 {
-std::string ReadFileBytes(const std::string& path)
+std::string ReadFileBytes(const std::string& path, std::uint64_t max_bytes)
 {
   std::ifstream in(path, std::ios::binary);
   if (!in)
   {
     throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  std::string out;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0)
+  {
+    out.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (out.size() > max_bytes)
+      throw InputError(path + ": longer than " + std::to_string(max_bytes) +
+                       " bytes (a device or pipe that does not end?)");
+  }
   if (in.bad())
   {
     throw InputError(path + ": read error");
   }
-  return ss.str();
+  return out;
 }
 
 std::string Gunzip(const std::string& compressed, const std::string& name, std::uint64_t max_bytes)

@@ -8,12 +8,19 @@
 #include "mesh_types.h"
 #include "safe_output.h"
 
+#include <cstdint>
 #include <string>
 
 namespace meshmark
 {
-/// Whole file as bytes. Throws InputError naming the file if it is missing.
-std::string ReadFileBytes(const std::string& path);
+/// Files read whole: at most this many bytes unless the caller says less
+/// (a key, a record, a job file); a device or pipe such as /dev/zero
+/// otherwise reads until memory runs out.
+constexpr std::uint64_t kMaxFileBytes = std::uint64_t(2) << 30;
+
+/// Whole file as bytes. Throws InputError naming the file if it is
+/// missing, unreadable or longer than max_bytes.
+std::string ReadFileBytes(const std::string& path, std::uint64_t max_bytes = kMaxFileBytes);
 
 /// Decompresses a gzip stream held in memory. Throws InputError if it is
 /// corrupt or expands to more than max_bytes (a gzip bomb).
