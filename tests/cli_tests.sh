@@ -298,6 +298,29 @@ case_endless_files() {
     --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/p.vtp"
 }
 
+case_hostile_fan() {
+  # A fan of 20,000 faces around one point makes every closest-point query
+  # of the registration test most faces (it took 19 s at 10,000, 100 s at
+  # 40,000): the private methods refuse it quickly instead.
+  awk 'BEGIN { n = 20000; pi = atan2(0, -1); print "OFF"; print n + 1, n, 0; print "0 0 1"
+    for (i = 0; i < n; i++) printf "%.9f %.9f 0\n", cos(2 * pi * i / n), sin(2 * pi * i / n)
+    for (i = 0; i < n; i++) print 3, 0, 1 + i, 1 + (i + 1) % n }' >"$WORK/fan.off"
+  expect_exit 0 $MM embed -q --method normal-bins --record "$WORK/nb.json" --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/nb.vtp"
+  expect_exit 0 $MM embed -q --method geodesic-private --record "$WORK/gp.json" --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/gp.vtp"
+  local m
+  for m in normal-bins:nb geodesic-private:gp; do
+    expect_exit 3 timeout 60 $MM extract -q --method "${m%%:*}" --record "$WORK/${m##*:}.json" \
+      --key-file "$WORK/key" -i "$WORK/fan.off"
+    grep -q "defeats the closest-point search" "$WORK/err" || fail "${m%%:*}: $(cat "$WORK/err")"
+  done
+  # The marked copies themselves still read.
+  expect_exit 0 $MM extract -q --method normal-bins --record "$WORK/nb.json" --key-file "$WORK/key" \
+    -i "$WORK/nb.vtp" --expect 0123456789abcdef --json
+  [ "$(jq -r .ber "$WORK/out")" = 0 ] || fail "the normal-bins copy: $(cat "$WORK/out")"
+}
+
 case_third_party_inputs() {
   # Another project's odd and broken files (assimp-testmodels: UTF-16,
   # exotic numbers, truncated binary PLY, out-of-range indices, point

@@ -81,6 +81,11 @@ IcpState Icp(const TriangleBvh& bvh,
   std::vector<Vec> q(n), r(n);
   std::vector<double> d(n), sorted(n);
   IcpState st;
+  // A hostile suspect: on a fan of faces around one point every query
+  // tests most faces (a 10k-face fan took 19 s, 40k 100 s). A real mesh
+  // tests a few dozen per query.
+  constexpr std::size_t kFacesPerQuery = 2000, kSlack = 100000;
+  std::size_t tried = 0, queries = 0;
   for (int it = 0; it <= iterations; ++it)
   {
     for (std::size_t i = 0; i < n; ++i)
@@ -88,7 +93,11 @@ IcpState Icp(const TriangleBvh& bvh,
       const std::size_t k = 3 * i * stride;
       r[i] = Vec(ref.points[k], ref.points[k + 1], ref.points[k + 2]);
       const Vec x = T.Inverse(r[i]);
-      const ClosestHit h = bvh.Closest(x.data());
+      const ClosestHit h = bvh.Closest(x.data(), nullptr, 0, &tried);
+      if (tried > kFacesPerQuery * ++queries + kSlack)
+        throw std::invalid_argument(
+          "the suspect mesh defeats the closest-point search of the registration (its queries "
+          "test most of its faces: a fan of faces around one point?)");
       q[i] = T.Apply(Vec(h.point[0], h.point[1], h.point[2]));
       d[i] = (q[i] - r[i]).norm();
     }

@@ -179,8 +179,12 @@ Index TriangleBvh::Build(Index begin, Index end, std::vector<std::array<double, 
   return id;
 }
 
-ClosestHit TriangleBvh::Closest(const double* p, const Index* hints, std::size_t num_hints) const
+ClosestHit TriangleBvh::Closest(const double* p,
+  const Index* hints,
+  std::size_t num_hints,
+  std::size_t* faces_tried) const
 {
+  std::size_t tried = 0;
   ClosestHit best;
   double best2 = std::numeric_limits<double>::infinity();
   if (nodes_.empty())
@@ -194,6 +198,7 @@ ClosestHit TriangleBvh::Closest(const double* p, const Index* hints, std::size_t
   // face that could still win.
   auto tryFace = [&](Index f)
   {
+    ++tried;
     const Index* t = mesh_.tri + 3 * f;
     ClosestPointOnTriangle(
       p, mesh_.xyz + 3 * t[0], mesh_.xyz + 3 * t[1], mesh_.xyz + 3 * t[2], q, w);
@@ -256,6 +261,8 @@ ClosestHit TriangleBvh::Closest(const double* p, const Index* hints, std::size_t
       stack[top++] = near;
   }
   best.distance = std::sqrt(best2);
+  if (faces_tried)
+    *faces_tried += tried;
   return best;
 }
 

@@ -38,9 +38,12 @@ public:
   /// equally close ones). Faces likely to be close (hints, num_hints of
   /// them: e.g. those around the vertex being moved) are tried first, which
   /// bounds the search from the start; the result does not depend on them.
+  /// faces_tried, if given, is increased by the number of faces tested
+  /// (a degenerate mesh such as a fan makes every query test most faces).
   ClosestHit Closest(const double* p,
     const Index* hints = nullptr,
-    std::size_t num_hints = 0) const;
+    std::size_t num_hints = 0,
+    std::size_t* faces_tried = nullptr) const;
 
 private:
   struct Node
