@@ -321,6 +321,29 @@ case_hostile_fan() {
   [ "$(jq -r .ber "$WORK/out")" = 0 ] || fail "the normal-bins copy: $(cat "$WORK/out")"
 }
 
+case_tiny_mesh() {
+  # A mesh scaled by 1e-300: its squared lengths underflow to 0, so cho-mean
+  # embedded with exit 0 a copy that read back at BER 0.5. Refused on
+  # reading; 1e-29 still round-trips.
+  local sc
+  for sc in 1e-300 1e-29; do
+    awk -v s=$sc 'NF == 0 { next } k == 0 { print; k = 1; next } k == 1 { print; nv = $1; k = 2; next }
+      nv > 0 { printf "%.17g %.17g %.17g\n", $1 * s, $2 * s, $3 * s; nv--; next } { print }' \
+      "$DATA/cow.off" >"$WORK/t.off"
+    if [ $sc = 1e-300 ]; then
+      expect_exit 3 $MM embed -q --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+        -i "$WORK/t.off" -o "$WORK/t.vtp"
+      grep -q "would underflow" "$WORK/err" || fail "tiny mesh: $(cat "$WORK/err")"
+    else
+      expect_exit 0 $MM embed -q --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+        -i "$WORK/t.off" -o "$WORK/t.vtp"
+      expect_exit 0 $MM extract -q --method cho-mean --key-file "$WORK/key" -i "$WORK/t.vtp" \
+        --expect 0123456789abcdef --json
+      [ "$(jq -r .ber "$WORK/out")" = 0 ] || fail "1e-29: $(cat "$WORK/out")"
+    fi
+  done
+}
+
 case_third_party_inputs() {
   # Another project's odd and broken files (assimp-testmodels: UTF-16,
   # exotic numbers, truncated binary PLY, out-of-range indices, point

@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sys/stat.h>
 
 vtkStandardNewMacro(vtkMeshMarkReader);
@@ -201,6 +202,11 @@ vtkSmartPointer<vtkPolyData> RunVtkReader(Reader* reader, std::string& error)
 }
 
 constexpr double kMaxCoordinate = 1e30;
+// The smallest extent (the bounding box's largest side) of a mesh read: powers of
+// its lengths up to the sixth (moments, variances) must stay normal
+// doubles. A cow scaled by 1e-300 embedded with exit 0 and read back at a
+// BER of 0.5 (its squared norms were 0).
+constexpr double kMinExtent = 1e-30;
 
 // Checks the structure every later stage relies on; returns "" when fine.
 std::string Validate(vtkPolyData* pd, bool requireFaces)
@@ -225,6 +231,17 @@ std::string Validate(vtkPolyData* pd, bool requireFaces)
         std::fabs(p[2]) > kMaxCoordinate)
       return "vertex " + std::to_string(i) + " has a coordinate beyond +-1e30 (no real object " +
              "is that large; volumes and curvatures of it would overflow)";
+  }
+  double b[6];
+  pd->GetBounds(b);
+  // The largest side, not the diagonal: squaring a side of 1e-300 gives 0.
+  const double extent = std::max({ b[1] - b[0], b[3] - b[2], b[5] - b[4] });
+  if (extent > 0 && extent < kMinExtent)
+  {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g", extent);
+    return std::string("the mesh spans only ") + buf +
+           " units (under 1e-30): its squared lengths would underflow; rescale it";
   }
   for (vtkCellArray* cells : { pd->GetPolys(), pd->GetStrips() })
   {
