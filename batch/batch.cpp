@@ -254,10 +254,13 @@ std::vector<std::string> ExpandInputs(const Job& job)
       if (name.find("../") == 0 || name.find("/../") != std::string::npos)
         throw JobError("job file: " + pattern + " names a file outside the job file's folder");
       struct stat st;
-      if (::stat(m.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-        continue; // a glob may match folders
-      if (::stat(m.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-        throw JobError("job file: " + name + " is not a regular file (a device or a pipe?)");
+      if (::stat(m.c_str(), &st) == 0)
+      {
+        if (S_ISDIR(st.st_mode))
+          continue; // a glob may match folders
+        if (!S_ISREG(st.st_mode))
+          throw JobError("job file: " + name + " is not a regular file (a device or a pipe?)");
+      }
       if (MeshExtension(name).empty())
         throw JobError("job file: " + name +
                        ": not a mesh file (accepted: .vtp .vtk .ply .obj "

@@ -38,9 +38,10 @@ constexpr double kDefaultFalseAccusation = 1e-6;
 /// The soft-weighted test's weights are min(|soft|, kWeightCap). Soft
 /// values are in units of the embedding's strength, and every method's
 /// embedding moves a bit to read 1 and no further: a larger magnitude is
-/// the mesh's own offset, not more of the mark. After an averaging collusion the bits where the two
-/// codewords differ keep those offsets (Cho's embedding leaves a bin that
-/// already lies beyond the margin), so uncapped they outweigh the shared bits.
+/// the mesh's own offset, not more of the mark. After an averaging
+/// collusion the bits where the two codewords differ keep those offsets
+/// (Cho's embedding leaves a bin that already lies beyond the margin), so
+/// uncapped they outweigh the shared bits.
 constexpr double kWeightCap = 1.0;
 
 /// A mesh's size and shape summary, from its sanitized form. The

@@ -202,9 +202,9 @@ vtkSmartPointer<vtkPolyData> RunVtkReader(Reader* reader, std::string& error)
 }
 
 constexpr double kMaxCoordinate = 1e30;
-// The smallest extent (the bounding box's largest side) of a mesh read: powers of
-// its lengths up to the sixth (moments, variances) must stay normal
-// doubles. A cow scaled by 1e-300 embedded with exit 0 and read back at a
+// The smallest extent (the bounding box's largest side) of a mesh read:
+// powers of its lengths up to the sixth (moments, variances) must stay
+// normal doubles. A cow scaled by 1e-300 embedded with exit 0 and read back at a
 // BER of 0.5 (its squared norms were 0).
 constexpr double kMinExtent = 1e-30;
 

@@ -113,8 +113,9 @@ meshmark::PointAttributes ToAttributes(vtkPolyData* pd)
 
 // An array name as an XML attribute may hold it: valid UTF-8 (text.h) of
 // characters XML allows is kept; every byte of anything else, a control
-// character and " & < > ' become '_'. VTK 9.1's XML writer writes names as they are, so a name read
-// from a hostile file (an OBJ material "a<b", a Latin-1 byte) made a .vtp no XML parser reads.
+// character and " & < > ' become '_'. VTK 9.1's XML writer writes names
+// as they are, so a name read from a hostile file (an OBJ material "a<b",
+// a Latin-1 byte) made a .vtp no XML parser reads.
 std::string XmlSafeName(const std::string& s)
 {
   std::string out;
