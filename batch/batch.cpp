@@ -618,83 +618,57 @@ struct EmbedWorker
   }
   bool Private() const { return !GetMethod(job.method).blind; }
 
-  json Run(std::size_t task)
+  // The pipeline and the model's row for model m (kept while the worker
+  // stays on that model). output and record: the first task's files.
+  void Prepare(std::size_t m, const std::string& record, const std::string& output)
   {
-    const std::size_t m = task / licensees.size(), l = task % licensees.size();
+    if (m == model && pipeline)
+      return;
+    pipeline.reset();
+    model = m;
     const std::string& name = job.inputs[m];
     const std::string input = Join(job.dir, name);
-    const std::string& who = licensees[l].name;
-    // Registered relative to the registry's folder (so that a trace finds
-    // the records wherever the tree is moved with its registry).
-    const std::string output = CopyPath(job.out, name, who, OutputExt(name));
-    const std::string record = Private() ? CopyPath(job.out, name, who, ".record.json") : "";
-    const std::string base = Dirname(job.registry);
-    const std::string outName = RelativePath(output, base);
-    const std::string recName = record.empty() ? "" : RelativePath(record, base);
+    json opts = job.options;
+    if (!record.empty())
+      opts["record"] = record;
+    const Variables v = { { "input", input },
+      { "method", job.method },
+      { "key", job.key },
+      { "options", JsonText(opts) },
+      { "payload", Codeword(0) },
+      { "output", output } };
+    pipeline = std::make_unique<Pipeline>(ShippedPipeline("embed-copy"), v);
+    if (job.target_mrms > 0)
+    {
+      // One strength per model, calibrated with the first codeword,
+      // whoever the worker serves first: the same in every run.
+      pipeline->SetParameter("embed", "payload", Codeword(0));
+      CalibratePipelineToMrms(*pipeline, job.target_mrms);
+    }
+    pipeline->UpdateChecked("sanitize");
+    const ShapeSummary s = SummarizeShape(
+      vtkPolyData::SafeDownCast(pipeline->Stage("sanitize")->GetOutputDataObject(0)));
+    const std::string bytes = ReadFileBytes(input);
+    row = ModelRow{ name,
+      Sha256Hex(bytes),
+      static_cast<std::int64_t>(bytes.size()),
+      s.vertices,
+      s.faces,
+      s.diagonal,
+      s.area,
+      s.DescriptorJson() };
+  }
+
+  template<typename F>
+  json Guarded(F&& work)
+  {
     try
     {
-      MakeDirs(Dirname(output));
-      if (m != model || !pipeline)
-      {
-        pipeline.reset();
-        model = m;
-        json opts = job.options;
-        if (!record.empty())
-          opts["record"] = record;
-        const Variables v = { { "input", input },
-          { "method", job.method },
-          { "key", job.key },
-          { "options", JsonText(opts) },
-          { "payload", Codeword(l) },
-          { "output", output } };
-        pipeline = std::make_unique<Pipeline>(ShippedPipeline("embed-copy"), v);
-        if (job.target_mrms > 0)
-        {
-          // One strength per model, calibrated with the first codeword,
-          // whoever the worker serves first: the same in every run.
-          pipeline->SetParameter("embed", "payload", Codeword(0));
-          CalibratePipelineToMrms(*pipeline, job.target_mrms);
-        }
-        pipeline->Stage("sanitize")->Update();
-        const ShapeSummary s = SummarizeShape(
-          vtkPolyData::SafeDownCast(pipeline->Stage("sanitize")->GetOutputDataObject(0)));
-        const std::string bytes = ReadFileBytes(input);
-        row = ModelRow{ name,
-          Sha256Hex(bytes),
-          static_cast<std::int64_t>(bytes.size()),
-          s.vertices,
-          s.faces,
-          s.diagonal,
-          s.area,
-          s.DescriptorJson() };
-      }
-      pipeline->SetParameter("embed", "payload", Codeword(l));
-      pipeline->SetParameter("writer", "file", output);
-      if (!record.empty())
-        pipeline->SetParameter("embed", "record", record);
-      {
-        OutputGroup group;
-        pipeline->Run(false);
-        group.Commit();
-      }
-      auto* e = vtkMeshMarkEmbedFilter::SafeDownCast(pipeline->Stage("embed"));
-      CopyRow copy;
-      copy.model = name;
-      copy.licensee = who;
-      copy.method = job.method;
-      copy.options = JsonText(job.options);
-      copy.strength = e->GetStrengthUsed();
-      copy.unreached_bits = e->GetUnreachedBits();
-      copy.codeword = Codeword(l);
-      copy.output = outName;
-      copy.output_sha256 = Sha256Hex(ReadFileBytes(output));
-      copy.record = recName;
-      copy.record_sha256 = record.empty() ? "" : Sha256Hex(ReadFileBytes(record));
-      return { { "ok", true }, { "model", row }, { "copy", copy } };
+      return work();
     }
     catch (const RunError& e)
     {
-      pipeline.reset(); // a failed model is read again for its next licensee
+      pipeline.reset(); // a failed model is read again for its next task
       return ErrorResult(e.kind == RunError::Input    ? "input"
                          : e.kind == RunError::Output ? "output"
                                                       : "processing",
@@ -715,6 +689,84 @@ struct EmbedWorker
       pipeline.reset();
       return ErrorResult("processing", e.what());
     }
+  }
+
+  // The owner's reference readings of model m (blind methods): the model
+  // marked as its copies are (same options and strength) with the
+  // reference pattern and with its complement, as raw bits (no error
+  // correction), each read back from the marked (sanitized) mesh. Nothing
+  // is written.
+  json RunReference(std::size_t m)
+  {
+    return Guarded(
+      [&]
+      {
+        const std::string& name = job.inputs[m];
+        Prepare(m, "", CopyPath(job.out, name, licensees.front().name, OutputExt(name)));
+        const MethodDescription& method = GetMethod(job.method);
+        const std::string options = JsonText(job.options);
+        const std::size_t bits = std::stoul(job.options["bits"].get<std::string>());
+        ReferenceRow ref{ name, job.method, options, {}, {} };
+        pipeline->SetParameter("embed", "ecc", "false");
+        for (const bool complement : { false, true })
+        {
+          pipeline->SetParameter("embed", "payload", ReferencePatternHex(bits, complement));
+          pipeline->UpdateChecked("embed");
+          auto* marked =
+            vtkPolyData::SafeDownCast(pipeline->Stage("embed")->GetOutputDataObject(0));
+          auto soft =
+            ReadSoftValues(method, ExtractionOptions(method, options), job.key, "", marked).front();
+          (complement ? ref.complement : ref.pattern) = soft;
+        }
+        pipeline->SetParameter("embed", "ecc", job.options["ecc"].get<std::string>());
+        return json{ { "ok", true }, { "model", row }, { "reference", ref } };
+      });
+  }
+
+  json Run(std::size_t task)
+  {
+    if (task >= job.inputs.size() * licensees.size())
+      return RunReference(task - job.inputs.size() * licensees.size());
+    const std::size_t m = task / licensees.size(), l = task % licensees.size();
+    const std::string& name = job.inputs[m];
+    const std::string input = Join(job.dir, name);
+    const std::string& who = licensees[l].name;
+    // Registered relative to the registry's folder (so that a trace finds
+    // the records wherever the tree is moved with its registry).
+    const std::string output = CopyPath(job.out, name, who, OutputExt(name));
+    const std::string record = Private() ? CopyPath(job.out, name, who, ".record.json") : "";
+    const std::string base = Dirname(job.registry);
+    const std::string outName = RelativePath(output, base);
+    const std::string recName = record.empty() ? "" : RelativePath(record, base);
+    return Guarded(
+      [&]
+      {
+        MakeDirs(Dirname(output));
+        Prepare(m, record, output);
+        pipeline->SetParameter("embed", "payload", Codeword(l));
+        pipeline->SetParameter("writer", "file", output);
+        if (!record.empty())
+          pipeline->SetParameter("embed", "record", record);
+        {
+          OutputGroup group;
+          pipeline->Run(false);
+          group.Commit();
+        }
+        auto* e = vtkMeshMarkEmbedFilter::SafeDownCast(pipeline->Stage("embed"));
+        CopyRow copy;
+        copy.model = name;
+        copy.licensee = who;
+        copy.method = job.method;
+        copy.options = JsonText(job.options);
+        copy.strength = e->GetStrengthUsed();
+        copy.unreached_bits = e->GetUnreachedBits();
+        copy.codeword = Codeword(l);
+        copy.output = outName;
+        copy.output_sha256 = Sha256Hex(ReadFileBytes(output));
+        copy.record = recName;
+        copy.record_sha256 = record.empty() ? "" : Sha256Hex(ReadFileBytes(record));
+        return json{ { "ok", true }, { "model", row }, { "copy", copy } };
+      });
   }
 };
 
@@ -869,10 +921,48 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
         tasks.push_back(t);
     }
   }
+  // The owner's reference readings, one task per model (blind methods):
+  // done when registered for this model, method and options and the
+  // model is unchanged. Each goes before its model's copies, so that the
+  // worker that takes it goes on with the same pipeline.
+  std::size_t referencesMade = 0, referencesDone = 0;
+  if (GetMethod(job.method).blind && !licensees.empty())
+  {
+    std::vector<std::size_t> ordered;
+    std::size_t next = 0;
+    for (std::size_t m = 0; m < job.inputs.size(); ++m)
+    {
+      const auto model = registry.FindModel(job.inputs[m]);
+      bool done = false;
+      if (model && registry.FindReference(job.inputs[m], job.method, options))
+      {
+        try
+        {
+          if (!inputSha.count(job.inputs[m]))
+            inputSha[job.inputs[m]] = Sha256Hex(ReadFileBytes(Join(job.dir, job.inputs[m])));
+          done = inputSha[job.inputs[m]] == model->sha256;
+        }
+        catch (const InputError&)
+        {
+        }
+      }
+      if (done)
+        ++referencesDone;
+      else
+        ordered.push_back(job.inputs.size() * licensees.size() + m);
+      while (next < tasks.size() && tasks[next] < (m + 1) * licensees.size())
+        ordered.push_back(tasks[next++]);
+    }
+    tasks = ordered;
+  }
+  const std::size_t copyTasks = job.inputs.size() * licensees.size();
 
   const int workers = LocalWorkers(o, tasks.size());
   const int ranks = o.cluster ? o.cluster->Size() : 1;
-  Progress progress(o.progress, tasks.size(), "copies");
+  Progress progress(o.progress,
+    static_cast<std::size_t>(
+      std::count_if(tasks.begin(), tasks.end(), [&](std::size_t t) { return t < copyTasks; })),
+    "copies");
   std::map<std::size_t, json> failures;
   std::size_t made = 0;
   RunInWorkers(
@@ -892,10 +982,14 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
       {
         ModelRow model;
         CopyRow copy;
+        ReferenceRow reference;
         try
         {
           model = r.at("model").get<ModelRow>();
-          copy = r.at("copy").get<CopyRow>();
+          if (t < copyTasks)
+            copy = r.at("copy").get<CopyRow>();
+          else
+            reference = r.at("reference").get<ReferenceRow>();
         }
         catch (const json::exception&)
         {
@@ -903,7 +997,12 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
         }
         try
         {
-          if (r.value("ok", false))
+          if (r.value("ok", false) && t >= copyTasks)
+          {
+            registry.RecordReference(model, reference);
+            ++referencesMade;
+          }
+          else if (r.value("ok", false))
           {
             registry.RecordCopy(model, copy); // after the file's rename: see README "Batch"
             ++made;
@@ -916,11 +1015,20 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
       }
       if (!r.value("ok", false))
       {
-        r["model"] = job.inputs[t / licensees.size()];
-        r["licensee"] = licensees[t % licensees.size()].name;
+        if (t >= copyTasks)
+        {
+          r["model"] = job.inputs[t - copyTasks];
+          r["reference_readings"] = true;
+        }
+        else
+        {
+          r["model"] = job.inputs[t / licensees.size()];
+          r["licensee"] = licensees[t % licensees.size()].name;
+        }
         failures[t] = r;
       }
-      progress.Step(!r.value("ok", false));
+      if (t < copyTasks)
+        progress.Step(!r.value("ok", false));
     },
     o.cluster);
   progress.Finish();
@@ -975,6 +1083,32 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
     }
   std::size_t minDistance =
     MinimumDistance(job.key, licensees.size() > 0 ? all.size() : 0, payload);
+  // The owner's reference readings (blind methods), from the registry.
+  json refRows = json::array();
+  if (GetMethod(job.method).blind)
+  {
+    std::size_t registered = 0;
+    std::string failedText;
+    for (std::size_t m = 0; m < job.inputs.size(); ++m)
+    {
+      auto f = failures.find(copyTasks + m);
+      if (f != failures.end())
+      {
+        refRows.push_back(
+          { { "model", job.inputs[m] }, { "status", "failed" }, { "error", f->second["error"] } });
+        failedText += (failedText.empty() ? "" : "; ") + Md(job.inputs[m]) + ": " +
+                      Md(f->second["error"].get<std::string>());
+      }
+      else if (registry.FindReference(job.inputs[m], job.method, options))
+      {
+        refRows.push_back({ { "model", job.inputs[m] }, { "status", "registered" } });
+        ++registered;
+      }
+    }
+    md += "\nReference readings (tracing's thresholds): " + std::to_string(registered) + " of " +
+          std::to_string(job.inputs.size()) + " models registered" +
+          (failedText.empty() ? "" : "; failed: " + failedText) + ".\n";
+  }
   md += "\nCodewords: " + std::to_string(payload) + " payload bits, " + std::to_string(all.size()) +
         " licensees in the registry, minimum Hamming distance " + std::to_string(minDistance) +
         ".\n";
@@ -987,7 +1121,8 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
     { "licensees", licensees.size() },
     { "payload_bits", payload },
     { "codeword_min_distance", minDistance },
-    { "copies", rows } };
+    { "copies", rows },
+    { "reference_readings", refRows } };
   if (job.target_mrms > 0)
     report["target_mrms_percent"] = job.target_mrms;
   const std::string base = Join(job.out, "batch-report");
@@ -1004,7 +1139,14 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
     { "copies_total", job.inputs.size() * licensees.size() },
     { "copies_made", made },
     { "copies_already_done", skipped },
-    { "copies_failed", failures.size() },
+    { "copies_failed",
+      static_cast<std::size_t>(std::count_if(
+        failures.begin(), failures.end(), [&](const auto& f) { return f.first < copyTasks; })) },
+    { "reference_readings_made", referencesMade },
+    { "reference_readings_already_done", referencesDone },
+    { "reference_readings_failed",
+      static_cast<std::size_t>(std::count_if(
+        failures.begin(), failures.end(), [&](const auto& f) { return f.first >= copyTasks; })) },
     { "workers", workers + ranks - 1 },
     { "ranks", ranks },
     { "payload_bits", payload },
@@ -1021,6 +1163,7 @@ json CatalogueJson(const TraceCatalogue& c)
   return { { "models", c.models },
     { "licensees", LicenseesJson(c.licensees) },
     { "copies", c.copies },
+    { "references", c.references },
     { "root", c.root } };
 }
 
@@ -1029,6 +1172,7 @@ TraceCatalogue CatalogueFromJson(const json& j)
   return { j.at("models").get<std::vector<ModelRow>>(),
     LicenseesFromJson(j.at("licensees")),
     j.at("copies").get<std::vector<CopyRow>>(),
+    j.at("references").get<std::vector<ReferenceRow>>(),
     j.at("root").get<std::string>() };
 }
 

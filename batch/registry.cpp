@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <map>
 
 namespace meshmark
@@ -118,6 +119,29 @@ std::vector<std::string> Fields(const CopyRow& c)
     c.record_sha256 };
 }
 
+// A reading as JSON text: exact doubles, non-finite values as null.
+std::string ReadingText(const std::vector<double>& v)
+{
+  std::string t = "[";
+  for (std::size_t i = 0; i < v.size(); ++i)
+    t += (i ? "," : "") + (std::isfinite(v[i]) ? Num(v[i]) : std::string("null"));
+  return t + "]";
+}
+std::vector<double> ParseReading(const std::string& text)
+{
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  std::vector<double> v;
+  if (!j.is_array())
+    return v;
+  for (const auto& x : j)
+    v.push_back(x.is_number() ? x.get<double>() : std::numeric_limits<double>::quiet_NaN());
+  return v;
+}
+std::vector<std::string> Fields(const ReferenceRow& r)
+{
+  return { r.model, r.method, r.options, ReadingText(r.pattern), ReadingText(r.complement) };
+}
+
 std::string NowUtc()
 {
   std::time_t t = std::time(nullptr);
@@ -143,6 +167,9 @@ CREATE TABLE IF NOT EXISTS copies(model TEXT NOT NULL REFERENCES models(name),
   record TEXT NOT NULL DEFAULT '', record_sha256 TEXT NOT NULL DEFAULT '',
   created TEXT NOT NULL, mac TEXT NOT NULL DEFAULT '',
   PRIMARY KEY(model, licensee, method, options));
+CREATE TABLE IF NOT EXISTS reference_readings(model TEXT NOT NULL REFERENCES models(name),
+  method TEXT NOT NULL, options TEXT NOT NULL, pattern TEXT NOT NULL, complement TEXT NOT NULL,
+  mac TEXT NOT NULL DEFAULT '', PRIMARY KEY(model, method, options));
 )SQL";
 } // namespace
 
@@ -167,6 +194,22 @@ struct Registry::Impl
       throw RegistryError("registry " + path + ": " + why);
     }
   }
+  // work() in one transaction: committed, or rolled back on any exception.
+  template<typename F>
+  void InTransaction(F&& work)
+  {
+    Exec("BEGIN IMMEDIATE");
+    try
+    {
+      work();
+      Exec("COMMIT");
+    }
+    catch (...)
+    {
+      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+  }
   std::string Mac(const std::string& text) const { return KeyedMac(key, "registry-row", text); }
   std::optional<std::string> Meta(const std::string& name) const
   {
@@ -180,6 +223,13 @@ struct Registry::Impl
   {
     Statement s(db, "INSERT OR REPLACE INTO meta(name, value) VALUES(?, ?)");
     s.Bind(1, name).Bind(2, value).Step();
+  }
+  bool HasTable(const std::string& table) const
+  {
+    Statement s(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?");
+    s.Bind(1, table);
+    s.Step();
+    return s.Int(0) > 0;
   }
   bool HasColumn(const std::string& table, const std::string& column) const
   {
@@ -213,6 +263,10 @@ struct Registry::Impl
       verify("licensees", l.first.name, Fields(l.first), l.second);
     for (const auto& c : LoadCopies())
       verify("copies", c.first.model + "/" + c.first.licensee, Fields(c.first), c.second);
+    if (HasTable("reference_readings"))
+      for (const auto& r : LoadReferences())
+        verify(
+          "reference_readings", r.first.model + "/" + r.first.method, Fields(r.first), r.second);
     return std::to_string(rows) + ":" + all;
   }
   std::string Digest() const { return KeyedMac(key, "registry-digest", CheckRows(false)); }
@@ -280,6 +334,66 @@ struct Registry::Impl
     return out;
   }
 
+  std::vector<std::pair<ReferenceRow, std::string>> LoadReferences(const std::string& where = "",
+    const std::vector<std::string>& args = {}) const
+  {
+    Statement s(db,
+      "SELECT model, method, options, pattern, complement, mac FROM reference_readings " + where +
+        " ORDER BY model, method, options");
+    for (std::size_t i = 0; i < args.size(); ++i)
+      s.Bind(static_cast<int>(i + 1), args[i]);
+    std::vector<std::pair<ReferenceRow, std::string>> out;
+    while (s.Step())
+    {
+      ReferenceRow r;
+      r.model = s.Text(0);
+      r.method = s.Text(1);
+      r.options = s.Text(2);
+      r.pattern = ParseReading(s.Text(3));
+      r.complement = ParseReading(s.Text(4));
+      out.emplace_back(r, s.Text(5));
+    }
+    return out;
+  }
+
+  // A model's row inserted if new; refused if registered with another sha256.
+  void EnsureModel(const ModelRow& model)
+  {
+    auto existing = LoadModels("WHERE name = ?", model.name);
+    if (existing.empty())
+    {
+      Statement s(db,
+        "INSERT INTO models(name, sha256, bytes, vertices, faces, diagonal, area, shape, mac) "
+        "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      s.Bind(1, model.name)
+        .Bind(2, model.sha256)
+        .Bind(3, model.bytes)
+        .Bind(4, model.vertices)
+        .Bind(5, model.faces)
+        .Bind(6, model.diagonal)
+        .Bind(7, model.area)
+        .Bind(8, model.shape)
+        .Bind(9, Mac(RowText("models", Fields(model))))
+        .Step();
+    }
+    else if (existing.front().first.sha256 != model.sha256)
+      throw RegistryError("model " + model.name +
+                          " has changed since it was registered (its sha256 differs): give the "
+                          "new version another name");
+  }
+
+  // Version 2 -> 3: the reference readings' table (no row changes).
+  void UpgradeFromVersion2()
+  {
+    InTransaction(
+      [&]
+      {
+        Exec(kSchema);
+        SetMeta("schema_version", std::to_string(Registry::kSchemaVersion));
+        UpdateDigest();
+      });
+  }
+
   // Version 1 -> 2: the missing columns, then every row authenticated.
   void UpgradeFromVersion1()
   {
@@ -300,6 +414,7 @@ struct Registry::Impl
       for (const auto& a : added)
         if (!HasColumn(a.first, a.second.substr(0, a.second.find(' '))))
           Exec("ALTER TABLE " + a.first + " ADD COLUMN " + a.second);
+      Exec(kSchema); // the tables version 1 did not have
       for (const auto& m : LoadModels())
       {
         Statement s(db, "UPDATE models SET mac = ? WHERE name = ?");
@@ -411,6 +526,8 @@ Registry::Registry(const std::string& path, const std::string& key, bool create)
     throw RegistryError("registry " + path +
                         " has been modified outside meshmark (rows added or removed): refusing "
                         "to use it");
+  if (v == 2)
+    P->UpgradeFromVersion2(); // after its rows and digest checked as version 2's
 }
 
 Registry::~Registry() = default;
@@ -485,61 +602,69 @@ std::optional<CopyRow> Registry::FindCopy(const std::string& model,
 
 void Registry::RecordCopy(const ModelRow& model, const CopyRow& copy)
 {
-  P->Exec("BEGIN IMMEDIATE");
-  try
-  {
-    auto existing = P->LoadModels("WHERE name = ?", model.name);
-    if (existing.empty())
+  P->InTransaction(
+    [&]
     {
+      P->EnsureModel(model);
       Statement s(P->db,
-        "INSERT INTO models(name, sha256, bytes, vertices, faces, diagonal, area, shape, mac) "
-        "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
-      s.Bind(1, model.name)
-        .Bind(2, model.sha256)
-        .Bind(3, model.bytes)
-        .Bind(4, model.vertices)
-        .Bind(5, model.faces)
-        .Bind(6, model.diagonal)
-        .Bind(7, model.area)
-        .Bind(8, model.shape)
-        .Bind(9, P->Mac(RowText("models", Fields(model))))
+        "INSERT OR REPLACE INTO copies(model, licensee, method, options, strength, unreached_bits, "
+        "codeword, output, output_sha256, record, record_sha256, created, mac) "
+        "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      s.Bind(1, copy.model)
+        .Bind(2, copy.licensee)
+        .Bind(3, copy.method)
+        .Bind(4, copy.options)
+        .Bind(5, copy.strength)
+        .Bind(6, copy.unreached_bits)
+        .Bind(7, copy.codeword)
+        .Bind(8, copy.output)
+        .Bind(9, copy.output_sha256)
+        .Bind(10, copy.record)
+        .Bind(11, copy.record_sha256)
+        .Bind(12, copy.created.empty() ? NowUtc() : copy.created)
+        .Bind(13, P->Mac(RowText("copies", Fields(copy))))
         .Step();
-    }
-    else if (existing.front().first.sha256 != model.sha256)
-      throw RegistryError("model " + model.name +
-                          " has changed since it was registered (its sha256 differs): give the "
-                          "new version another name");
-    Statement s(P->db,
-      "INSERT OR REPLACE INTO copies(model, licensee, method, options, strength, unreached_bits, "
-      "codeword, output, output_sha256, record, record_sha256, created, mac) "
-      "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    s.Bind(1, copy.model)
-      .Bind(2, copy.licensee)
-      .Bind(3, copy.method)
-      .Bind(4, copy.options)
-      .Bind(5, copy.strength)
-      .Bind(6, copy.unreached_bits)
-      .Bind(7, copy.codeword)
-      .Bind(8, copy.output)
-      .Bind(9, copy.output_sha256)
-      .Bind(10, copy.record)
-      .Bind(11, copy.record_sha256)
-      .Bind(12, copy.created.empty() ? NowUtc() : copy.created)
-      .Bind(13, P->Mac(RowText("copies", Fields(copy))))
-      .Step();
-    P->UpdateDigest();
-    P->Exec("COMMIT");
-  }
-  catch (const RegistryError&)
-  {
-    sqlite3_exec(P->db, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
-  catch (...)
-  {
-    sqlite3_exec(P->db, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
+      P->UpdateDigest();
+    });
+}
+
+void Registry::RecordReference(const ModelRow& model, const ReferenceRow& r)
+{
+  P->InTransaction(
+    [&]
+    {
+      P->EnsureModel(model);
+      Statement s(P->db,
+        "INSERT OR REPLACE INTO reference_readings(model, method, options, pattern, complement, "
+        "mac) VALUES(?, ?, ?, ?, ?, ?)");
+      s.Bind(1, r.model)
+        .Bind(2, r.method)
+        .Bind(3, r.options)
+        .Bind(4, ReadingText(r.pattern))
+        .Bind(5, ReadingText(r.complement))
+        .Bind(6, P->Mac(RowText("reference_readings", Fields(r))))
+        .Step();
+      P->UpdateDigest();
+    });
+}
+
+std::optional<ReferenceRow> Registry::FindReference(const std::string& model,
+  const std::string& method,
+  const std::string& options) const
+{
+  auto rows =
+    P->LoadReferences("WHERE model = ? AND method = ? AND options = ?", { model, method, options });
+  if (rows.empty())
+    return std::nullopt;
+  return rows.front().first;
+}
+
+std::vector<ReferenceRow> Registry::References() const
+{
+  std::vector<ReferenceRow> out;
+  for (auto& r : P->LoadReferences())
+    out.push_back(r.first);
+  return out;
 }
 
 std::vector<ModelRow> Registry::Models() const
@@ -622,6 +747,25 @@ void from_json(const nlohmann::json& j, CopyRow& c)
   c.created = j.value("created", "");
 }
 
+void to_json(nlohmann::json& j, const ReferenceRow& r)
+{
+  // Non-finite values as null (nlohmann writes NaN as null too).
+  j = { { "model", r.model },
+    { "method", r.method },
+    { "options", r.options },
+    { "pattern", nlohmann::json::parse(ReadingText(r.pattern)) },
+    { "complement", nlohmann::json::parse(ReadingText(r.complement)) } };
+}
+
+void from_json(const nlohmann::json& j, ReferenceRow& r)
+{
+  j.at("model").get_to(r.model);
+  j.at("method").get_to(r.method);
+  j.at("options").get_to(r.options);
+  r.pattern = ParseReading(j.at("pattern").dump());
+  r.complement = ParseReading(j.at("complement").dump());
+}
+
 nlohmann::json Registry::Export() const
 {
   using nlohmann::json;
@@ -640,10 +784,18 @@ nlohmann::json Registry::Export() const
     row["options"] = json::parse(c.options, nullptr, false);
     copies.push_back(row);
   }
+  json references = json::array();
+  for (const auto& r : References())
+  {
+    json row = r;
+    row["options"] = json::parse(r.options, nullptr, false);
+    references.push_back(row);
+  }
   return { { "schema_version", kSchemaVersion },
     { "key_fingerprint", P->Meta("key_fingerprint").value_or("") },
     { "models", models },
     { "licensees", licensees },
-    { "copies", copies } };
+    { "copies", copies },
+    { "reference_readings", references } };
 }
 } // namespace meshmark

@@ -72,6 +72,16 @@ struct CopyRow
   std::string created;               // UTC, ISO 8601 (not authenticated)
 };
 
+/// The owner's reference readings of a model under one method and options
+/// (trace.h, ReferenceReadings): the original marked with the reference
+/// pattern and with its complement, read back. Never issued.
+struct ReferenceRow
+{
+  std::string model, method;
+  std::string options; // as the copies' options
+  std::vector<double> pattern, complement;
+};
+
 /// The rows as JSON objects (field names as the columns'; shape and
 /// options as their JSON text), and back: what a worker sends its parent.
 /// from_json throws nlohmann::json::exception for a missing field.
@@ -79,14 +89,16 @@ void to_json(nlohmann::json& j, const ModelRow& m);
 void from_json(const nlohmann::json& j, ModelRow& m);
 void to_json(nlohmann::json& j, const CopyRow& c);
 void from_json(const nlohmann::json& j, CopyRow& c);
+void to_json(nlohmann::json& j, const ReferenceRow& r);
+void from_json(const nlohmann::json& j, ReferenceRow& r);
 
 class Registry
 {
 public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
 
   /// Opens (create: or creates) the registry at path for the key. Checks
-  /// the key's fingerprint and every MAC; upgrades a version-1 file.
+  /// the key's fingerprint and every MAC; upgrades a version-1 or -2 file.
   /// Throws RegistryError.
   Registry(const std::string& path, const std::string& key, bool create);
   ~Registry();
@@ -95,7 +107,7 @@ public:
 
   /// The file, as given.
   const std::string& Path() const;
-  /// The schema version the file had when opened (1 if it was upgraded).
+  /// The schema version the file had when opened (1 or 2 if it was upgraded).
   int OpenedVersion() const;
 
   /// Adds the licensees not yet registered, in order, each with the next
@@ -114,9 +126,17 @@ public:
   /// registered before with another sha256 is refused (RegistryError).
   void RecordCopy(const ModelRow& model, const CopyRow& copy);
 
+  /// Records the reference readings (and the model, if new) in one
+  /// transaction, replacing those of the same model, method and options.
+  void RecordReference(const ModelRow& model, const ReferenceRow& reference);
+  std::optional<ReferenceRow> FindReference(const std::string& model,
+    const std::string& method,
+    const std::string& options) const;
+
   std::vector<ModelRow> Models() const;
   std::vector<LicenseeRow> Licensees() const;
   std::vector<CopyRow> Copies() const;
+  std::vector<ReferenceRow> References() const;
 
   /// The logical content: every table in key order, as JSON (timestamps
   /// included under "created"; MACs left out).

@@ -96,12 +96,84 @@ double ShapeDistance(const std::vector<double>& a, const std::vector<double>& b)
   return d;
 }
 
-std::vector<LicenseeScore> ScoreLicensees(const std::vector<std::vector<double>>& readings,
-  const std::vector<std::pair<std::string, std::string>>& codewords,
-  bool ecc)
+std::string ReferencePatternHex(std::size_t n, bool complement)
 {
-  if (readings.empty())
+  Bits b(n);
+  for (std::size_t i = 0; i < n; ++i)
+    b[i] = ((i % 2 == 0) != complement) ? 1 : 0;
+  return BitsToHex(b);
+}
+
+std::vector<double> StandardizeReading(const std::vector<double>& soft,
+  const ReferenceReadings& references)
+{
+  if (references.pattern.size() != soft.size() || references.complement.size() != soft.size())
+    throw std::invalid_argument("the reference readings and the reading differ in size");
+  std::vector<double> out(soft.size(), 0.0);
+  for (std::size_t i = 0; i < soft.size(); ++i)
+  {
+    const bool one = i % 2 == 0; // the pattern's bit
+    const double hi = one ? references.pattern[i] : references.complement[i];
+    const double lo = one ? references.complement[i] : references.pattern[i];
+    if (!std::isfinite(soft[i]) || !std::isfinite(hi) || !std::isfinite(lo))
+      continue;
+    const double t = 0.5 * (hi + lo), h = 0.5 * (hi - lo);
+    out[i] = (soft[i] - t) / std::max(h, 1.0);
+  }
+  return out;
+}
+
+std::string ExtractionOptions(const MethodDescription& m, const std::string& copy_options)
+{
+  const nlohmann::json all = nlohmann::json::parse(copy_options, nullptr, false);
+  nlohmann::json x = nlohmann::json::object();
+  if (!all.is_object())
+    return JsonText(x);
+  std::set<std::string> names;
+  for (const auto& p : m.params)
+    if (p.use == ParamUse::Both && !p.written_by_embed)
+      names.insert(p.param.name);
+  names.insert("bits");
+  names.insert("ecc");
+  for (auto it = all.begin(); it != all.end(); ++it)
+    if (names.count(it.key()))
+      x[it.key()] = *it;
+  return JsonText(x);
+}
+
+std::vector<std::vector<double>> ReadSoftValues(const MethodDescription& m,
+  const std::string& extraction_options,
+  const std::string& key,
+  const std::string& record,
+  vtkPolyData* mesh,
+  bool* ecc)
+{
+  std::map<std::string, std::string> params = { { "key", key } };
+  const nlohmann::json o = nlohmann::json::parse(extraction_options);
+  for (auto it = o.begin(); it != o.end(); ++it)
+    params[it.key()] = it->is_string() ? it->get<std::string>() : it->dump();
+  if (!record.empty())
+    params["record"] = record;
+  auto x = MakeStage(m.ExtractStage(), params);
+  trials::RunStage(x, trials::Copy(mesh));
+  auto* f = vtkMeshMarkExtractFilter::SafeDownCast(x);
+  if (ecc)
+    *ecc = f->GetErrorCorrection();
+  return f->GetSoftReadings();
+}
+
+std::vector<LicenseeScore> ScoreLicensees(const std::vector<std::vector<double>>& given,
+  const std::vector<std::pair<std::string, std::string>>& codewords,
+  bool ecc,
+  const ReferenceReadings& references)
+{
+  if (given.empty())
     throw std::invalid_argument("no reading to score");
+  std::vector<std::vector<double>> standardized;
+  if (!references.Empty())
+    for (const auto& soft : given)
+      standardized.push_back(StandardizeReading(soft, references));
+  const auto& readings = references.Empty() ? given : standardized;
   std::vector<SoftAgreementTest> tests;
   for (const auto& soft : readings)
   {
@@ -141,6 +213,7 @@ TraceCatalogue TraceCatalogue::From(const Registry& r)
   return { r.Models(),
     r.Licensees(),
     r.Copies(),
+    r.References(),
     slash == std::string::npos ? "." : path.substr(0, std::max<std::size_t>(slash, 1)) };
 }
 
@@ -156,6 +229,7 @@ nlohmann::json TraceResult::ToJson() const
       { "p_value", s.p_value },
       { "agreeing_bits", s.agreeing_bits },
       { "readings", s.readings },
+      { "thresholds", s.references ? "references" : "blind" },
       { "bits", s.bits } });
   json j = { { "suspect", suspect },
     { "model", model ? json(*model) : json(nullptr) },
@@ -198,21 +272,11 @@ TraceResult TraceSuspect(const std::string& path,
   std::map<std::pair<std::string, std::string>, std::map<std::string, Holders>> configs;
   for (const auto& c : catalogue.copies)
   {
-    nlohmann::json all = nlohmann::json::parse(c.options, nullptr, false);
     const MethodDescription* m = FindMethod(c.method);
-    if (!m || !all.is_object())
+    if (!m || !nlohmann::json::parse(c.options, nullptr, false).is_object())
       continue;
-    nlohmann::json x = nlohmann::json::object();
-    std::set<std::string> names;
-    for (const auto& p : m->params)
-      if (p.use == ParamUse::Both && !p.written_by_embed)
-        names.insert(p.param.name);
-    names.insert("bits");
-    names.insert("ecc");
-    for (auto it = all.begin(); it != all.end(); ++it)
-      if (names.count(it.key()))
-        x[it.key()] = *it;
-    configs[{ c.method, JsonText(x) }][c.model][c.licensee] = { c.codeword, c.record };
+    configs[{ c.method, ExtractionOptions(*m, c.options) }][c.model][c.licensee] = { c.codeword,
+      c.record };
   }
 
   // The suspect, read once; its nearest registered shapes.
@@ -242,23 +306,31 @@ TraceResult TraceSuspect(const std::string& path,
                    const Holders& holders,
                    const std::string& model)
   {
-    std::map<std::string, std::string> params = { { "key", key } };
-    const nlohmann::json o = nlohmann::json::parse(options);
-    for (auto it = o.begin(); it != o.end(); ++it)
-      params[it.key()] = it->is_string() ? it->get<std::string>() : it->dump();
-    if (!record.empty())
-      params["record"] = record;
-    auto x = MakeStage(m.ExtractStage(), params);
-    trials::RunStage(x, trials::Copy(suspect));
-    auto* f = vtkMeshMarkExtractFilter::SafeDownCast(x);
+    bool ecc = false;
+    const auto readings = ReadSoftValues(m, options, key, record, suspect, &ecc);
     std::vector<std::pair<std::string, std::string>> codewords;
     for (const auto& h : holders)
       codewords.push_back({ h.first, h.second.codeword });
-    for (auto& s : ScoreLicensees(f->GetSoftReadings(), codewords, f->GetErrorCorrection()))
+    // A blind configuration's reading is standardized with the identified
+    // model's reference readings under it (the first registered, if
+    // several embeddings share the extraction's options).
+    ReferenceReadings refs;
+    if (m.blind && r.model)
+      for (const auto& ref : catalogue.references)
+        if (ref.model == *r.model && ref.method == m.name &&
+            ExtractionOptions(m, ref.options) == options &&
+            ref.pattern.size() == readings.front().size() &&
+            ref.complement.size() == readings.front().size())
+        {
+          refs = { ref.pattern, ref.complement };
+          break;
+        }
+    for (auto& s : ScoreLicensees(readings, codewords, ecc, refs))
     {
       s.method = m.name;
       s.options = options;
       s.model = model;
+      s.references = !refs.Empty();
       hypotheses += s.readings;
       r.scores.push_back(s);
     }

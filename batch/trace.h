@@ -19,7 +19,9 @@
 // A private method's copy is read with the record of each candidate model
 // (the registered shapes nearest the suspect's, at most three), and each
 // (model, licensee) is a hypothesis. For the blind methods the model is
-// identified for the report only.
+// identified to standardize the reading with its reference readings (the
+// owner's, registered by the embed job): a suspect that matches no
+// registered shape is read with the blind threshold 0.
 #pragma once
 
 #include "registry.h"
@@ -60,14 +62,31 @@ ShapeSummary SummarizeShape(vtkPolyData* mesh);
 double ShapeDistance(const std::vector<double>& a, const std::vector<double>& b);
 
 /// What the registry holds that tracing needs (loaded once, shared by workers).
+struct MethodDescription;
+
 struct TraceCatalogue
 {
   std::vector<ModelRow> models;
   std::vector<LicenseeRow> licensees;
   std::vector<CopyRow> copies;
+  std::vector<ReferenceRow> references;
   std::string root; // the registry's folder: copies' and records' paths are relative to it
   static TraceCatalogue From(const Registry& r);
 };
+
+/// The extraction's options of a copy's options (JSON object text, values
+/// as text): the parameters both stages take that the embedding does not
+/// write, bits and ecc. What a configuration is.
+std::string ExtractionOptions(const MethodDescription& m, const std::string& copy_options);
+/// The soft readings of a mesh under a configuration (GetSoftReadings);
+/// record for a private method. ecc (if given) receives whether the
+/// payload carries error correction. Throws as the extraction stage does.
+std::vector<std::vector<double>> ReadSoftValues(const MethodDescription& m,
+  const std::string& extraction_options,
+  const std::string& key,
+  const std::string& record,
+  vtkPolyData* mesh,
+  bool* ecc = nullptr);
 
 struct LicenseeScore
 {
@@ -76,7 +95,35 @@ struct LicenseeScore
   double p_value = 1;                      // the smallest over the readings
   std::size_t agreeing_bits = 0, bits = 0; // of the reading with that p_value
   std::size_t readings = 1;                // readings tested: hypotheses for the union bound
+  bool references = false;                 // standardized with the model's reference readings
 };
+
+/// The owner's two reference readings of a model under one configuration:
+/// the original marked with the reference pattern (bit i = 1 for even i)
+/// and with its complement, each read back (the extraction's chosen
+/// reading). They are marked by the issuer, never issued, and depend on
+/// the key, the original and the method's options only, not on any
+/// licensee's codeword.
+struct ReferenceReadings
+{
+  std::vector<double> pattern, complement;
+  bool Empty() const { return pattern.empty(); }
+};
+/// The reference pattern of n raw bits, as hex (n padded as BitsToHex does).
+std::string ReferencePatternHex(std::size_t n, bool complement);
+/// A reading standardized with the references (informed thresholds): bit
+/// i's threshold is the midpoint t_i of the two references' values there
+/// and its scale h_i half their distance, so the value is
+/// (soft_i - t_i) / max(h_i, 1): a bit marked as in either reference reads
+/// +1 or -1, and one where two averaged copies disagree reads near 0, even
+/// where the original already lay beyond the margin (Cho's embedding
+/// leaves such a bin as it is for one bit value, so the blind threshold 0
+/// reads the original's offset there). A function of the suspect's and
+/// the references' values only, so the null of the soft-weighted test
+/// stands. Non-finite values read 0. Throws std::invalid_argument for
+/// sizes that differ.
+std::vector<double> StandardizeReading(const std::vector<double>& soft,
+  const ReferenceReadings& references);
 
 /// One extraction's readings (GetSoftReadings: soft values de-whitened,
 /// one per raw bit, the chosen reading first, then the frame hypotheses it
@@ -86,9 +133,11 @@ struct LicenseeScore
 /// the mark, so the extraction's choice of frame may miss the one that
 /// carries it). Method and options left empty. Throws
 /// std::invalid_argument for readings of different sizes or none.
+/// With references, every reading is first standardized with them.
 std::vector<LicenseeScore> ScoreLicensees(const std::vector<std::vector<double>>& readings,
   const std::vector<std::pair<std::string, std::string>>& codewords,
-  bool ecc);
+  bool ecc,
+  const ReferenceReadings& references = {});
 
 struct TraceResult
 {

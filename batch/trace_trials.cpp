@@ -176,8 +176,22 @@ void RunTraceTrials(const TraceTrialOptions& o)
           if (at.first != "none")
             suspect = Attack(at.first, at.second, ks.NextU64() % 1000000, suspect);
         }
+        ReferenceReadings refs;
+        if (!o.blind_thresholds)
+        {
+          auto read = [&](bool complement)
+          {
+            return ExtractReadings(method,
+              Embed(method, mine[mi][0], key, ReferencePatternHex(o.bits, complement), o.bits, ""),
+              key,
+              o.bits)
+              .front();
+          };
+          refs.pattern = read(false);
+          refs.complement = read(true);
+        }
         const std::vector<LicenseeScore> scores =
-          ScoreLicensees(ExtractReadings(method, suspect, key, o.bits), codewords, false);
+          ScoreLicensees(ExtractReadings(method, suspect, key, o.bits), codewords, false, refs);
         double h = 0;
         for (const auto& s : scores)
           h += static_cast<double>(s.readings);
@@ -257,6 +271,7 @@ void RunTraceTrials(const TraceTrialOptions& o)
     { "meshes", names },
     { "skipped", skipped },
     { "wrong_accusations", wrong },
+    { "thresholds", o.blind_thresholds ? "blind" : "references" },
     { "schema_version", 1 } };
   std::ostringstream md;
   md << "# Trace trials: " << o.method << "\n\n"
@@ -265,7 +280,10 @@ void RunTraceTrials(const TraceTrialOptions& o)
      << " bits, a fresh key per trial, meshes of " << o.mesh_dir << " (" << meshes.size()
      << " usable). Every suspect is scored against all " << o.licensees
      << " codewords as `meshmark trace` does (soft-weighted agreement test on every reading the "
-        "extraction tried, union bound over the licensees and the readings).\n\n**Wrong "
+        "extraction tried, "
+     << (o.blind_thresholds ? "blind thresholds"
+                            : "standardized with the trial's two reference readings")
+     << ", union bound over the licensees and the readings).\n\n**Wrong "
         "accusations at the default threshold ("
      << Num(kDefaultFalseAccusation) << "): " << wrong << ".**\n\n"
      << "## The false-accusation bound, measured\n\nThe rate at which an innocent's "

@@ -11,9 +11,10 @@
 //   collusion two licensees' copies averaged vertex by vertex (average),
 //             then an attack or none: the other L-2 are innocent.
 // Each is read once and scored against all L codewords as `meshmark trace`
-// does; the trial records the false-accusation probability of the best
-// licensee, and that of the best innocent. The report gives the measured
-// rates of innocents below 1e-2 and 1e-3 against those bounds, and the
+// does, standardized with the trial's reference readings (the mesh marked
+// with the reference pattern and its complement under the trial's key); the trial records the
+// false-accusation probability of the best licensee, and that of the best innocent. The report
+// gives the measured rates of innocents below 1e-2 and 1e-3 against those bounds, and the
 // accusation rates (right, wrong) per attack at the default threshold.
 #pragma once
 
@@ -35,6 +36,9 @@ struct TraceTrialOptions
   std::uint64_t seed = 1;
   std::string out; ///< report folder
   bool quiet = false;
+  /// Score the soft values with the blind threshold 0, not standardized
+  /// with the owner's reference readings (trace.h) as `meshmark trace` does.
+  bool blind_thresholds = false;
 };
 
 /// Runs the trials and writes out/{trials.csv, summary.json, report.md}.

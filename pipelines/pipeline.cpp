@@ -522,6 +522,33 @@ std::vector<std::pair<std::string, double>> Pipeline::StageSeconds() const
   return r;
 }
 
+void Pipeline::UpdateChecked(const std::string& id)
+{
+  Impl::Node* n = P->Find(id);
+  if (!n)
+    throw PipelineError("no stage '" + id + "' in the pipeline");
+  n->algo->Update();
+  for (const auto& b : P->nodes)
+    if (b.errors->HasError())
+    {
+      // A method stage knows whether its key, record or output failed.
+      RunError::Kind kind = b.failure;
+      if (auto* m = vtkMeshMarkMethodFilter::SafeDownCast(b.algo))
+        kind = m->GetFailureKind() == 3   ? RunError::Input
+               : m->GetFailureKind() == 4 ? RunError::Output
+                                          : kind;
+      throw RunError(kind, b.errors->GetErrors().front());
+    }
+  // A non-finite point is a failed computation: never written.
+  if (n->type != "write")
+    for (int port = 0; port < n->algo->GetNumberOfOutputPorts(); ++port)
+      if (auto* pd = vtkPolyData::SafeDownCast(n->algo->GetOutputDataObject(port)))
+        if (const vtkIdType bad = FirstNonFinitePoint(pd); bad >= 0)
+          throw RunError(RunError::Processing,
+            "stage '" + n->id + "' (" + n->type + ") computed a non-finite coordinate at vertex " +
+              std::to_string(bad) + ": nothing is written");
+}
+
 void Pipeline::Run(bool progress)
 {
   for (auto& n : P->nodes)
@@ -544,13 +571,6 @@ void Pipeline::Run(bool progress)
       printers.push_back(pr);
     }
   }
-  auto firstError = [&]() -> const Impl::Node*
-  {
-    for (const auto& n : P->nodes)
-      if (n.errors->HasError())
-        return &n;
-    return nullptr;
-  };
   // Everything but the writers first: a writer must not run (and leave a
   // file) when a stage before it failed.
   for (int writers = 0; writers < 2; ++writers)
@@ -559,26 +579,7 @@ void Pipeline::Run(bool progress)
       const bool isWriter = n.type == "write";
       if (isWriter != (writers == 1))
         continue;
-      n.algo->Update();
-      if (const Impl::Node* bad = firstError())
-      {
-        // A method stage knows whether its key, record or output failed.
-        RunError::Kind kind = bad->failure;
-        if (auto* m = vtkMeshMarkMethodFilter::SafeDownCast(bad->algo))
-          kind = m->GetFailureKind() == 3   ? RunError::Input
-                 : m->GetFailureKind() == 4 ? RunError::Output
-                                            : kind;
-        throw RunError(kind, bad->errors->GetErrors().front());
-      }
-      // A non-finite point is a failed computation: never written.
-      if (!isWriter)
-        for (int port = 0; port < n.algo->GetNumberOfOutputPorts(); ++port)
-          if (auto* pd = vtkPolyData::SafeDownCast(n.algo->GetOutputDataObject(port)))
-            if (const vtkIdType bad = FirstNonFinitePoint(pd); bad >= 0)
-              throw RunError(RunError::Processing,
-                "stage '" + n.id + "' (" + n.type +
-                  ") computed a non-finite coordinate at vertex " + std::to_string(bad) +
-                  ": nothing is written");
+      UpdateChecked(n.id);
     }
   // The writers' files were staged (an open OutputGroup): all in place now.
   try

@@ -126,6 +126,10 @@ public:
   /// Runs every sink (stages nothing else reads from). Throws RunError.
   /// progress: print progress to stderr.
   void Run(bool progress);
+  /// Updates one stage (and what it reads), then throws RunError as Run
+  /// does for the first error of any stage or a non-finite point in its
+  /// output. Throws PipelineError for an unknown stage.
+  void UpdateChecked(const std::string& id);
 
   /// Wall seconds of each stage's own work in the last Run (description
   /// order; a stage not updated: 0).

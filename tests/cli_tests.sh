@@ -1367,6 +1367,7 @@ JSON
   local reg="$WORK/job/out/registry.sqlite" k="$WORK/job/key.bin"
   expect_exit 0 $MM registry list --registry "$reg" --key-file "$k" --json
   [ "$(json_field '.copies')" = 4 ] || fail "registry list"
+  [ "$(json_field '.reference_readings')" = 2 ] || fail "registry list: reference readings"
   expect_exit 0 $MM registry show ann --registry "$reg" --key-file "$k" --json
   [ "$(json_field '.copies | length')" = 2 ] || fail "registry show ann"
   # Edits by hand: a codeword changed, a copy deleted, a licensee added.
@@ -1398,13 +1399,35 @@ JSON
   # when opened with the key; its rows then authenticate.
   sqlite3 "$WORK/v1.sqlite" <"$SRC/registry-v1.sql" || fail "cannot make the version-1 file"
   expect_exit 0 $MM registry export --registry "$WORK/v1.sqlite" --key-file "$k"
-  [ "$(json_field .schema_version)" = 2 ] || fail "not upgraded to version 2"
+  [ "$(json_field .schema_version)" = 3 ] || fail "not upgraded to version 3"
   [ "$(json_field '.copies | length')" = 2 ] || fail "the version-1 copies are lost"
   [ "$(json_field '.copies[0].codeword')" = 0123456789abcdef ] || fail "a version-1 value changed"
-  [ "$(sqlite3 "$WORK/v1.sqlite" "SELECT value FROM meta WHERE name = 'schema_version'")" = 2 ] ||
-    fail "the file's schema version is not 2"
+  [ "$(sqlite3 "$WORK/v1.sqlite" "SELECT value FROM meta WHERE name = 'schema_version'")" = 3 ] ||
+    fail "the file's schema version is not 3"
+  # A version-2 registry (no reference readings' table) is upgraded too: a
+  # file without reference rows has the same digest in both versions.
+  cp "$WORK/v1.sqlite" "$WORK/v2.sqlite"
+  sqlite3 "$WORK/v2.sqlite" "DROP TABLE reference_readings; UPDATE meta SET value = '2' WHERE name = 'schema_version'"
+  expect_exit 0 $MM registry export --registry "$WORK/v2.sqlite" --key-file "$k"
+  [ "$(json_field .schema_version)" = 3 ] || fail "version 2 not upgraded to 3"
+  [ "$(json_field '.copies | length')" = 2 ] || fail "the version-2 copies are lost"
+  [ "$(sqlite3 "$WORK/v2.sqlite" "SELECT count(*) FROM reference_readings")" = 0 ] ||
+    fail "no reference readings' table after the upgrade"
   sqlite3 "$WORK/v1.sqlite" "UPDATE models SET vertices = 1"
   expect_exit 3 $MM registry list --registry "$WORK/v1.sqlite" --key-file "$k"
+  # The embed job registered the reference readings of both models; one
+  # edited by hand is refused like any other row, and so is one removed
+  # (the digest counts every row).
+  expect_exit 0 $MM registry export --registry "$reg" --key-file "$k"
+  [ "$(json_field '.reference_readings | length')" = 2 ] || fail "no reference readings registered"
+  [ "$(json_field '.reference_readings[0].pattern | length')" = 64 ] || fail "reference reading size"
+  cp "$reg" "$WORK/t6.sqlite"
+  sqlite3 "$WORK/t6.sqlite" "UPDATE reference_readings SET pattern = replace(pattern, '1', '2')"
+  expect_exit 3 $MM registry list --registry "$WORK/t6.sqlite" --key-file "$k"
+  grep -q "table reference_readings" "$WORK/err" || fail "edited reference: $(cat "$WORK/err")"
+  cp "$reg" "$WORK/t7.sqlite"
+  sqlite3 "$WORK/t7.sqlite" "DELETE FROM reference_readings WHERE rowid = 1"
+  expect_exit 3 $MM registry list --registry "$WORK/t7.sqlite" --key-file "$k"
 }
 
 case_batch_mpi() {

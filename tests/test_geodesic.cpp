@@ -922,3 +922,67 @@ TEST(Trace, AnAveragedCopyIsTracedThroughTheFrameTheExtractionDidNotChoose)
     if (i != 6 && i != 10)
       EXPECT_GT(h * all[i].p_value, 1e-2) << cw[i].first;
 }
+
+TEST(Trace, ReferenceReadingsSetEachBitsThresholdAndScale)
+{
+  // Bit 0: the original lay at +3.2, beyond the margin, so the pattern's
+  // bit 1 left it there and the complement moved it to -1. Bit 1: an
+  // ordinary bin (complement's 1 at +1, pattern's 0 at -1). Bit 2: a bin
+  // that barely moves (scale floored at 1). Bit 3: not finite.
+  const ReferenceReadings refs{ { 3.2, -1.0, 0.1, 1.0 }, { -1.0, 1.0, -0.1, NAN } };
+  auto z = StandardizeReading(refs.pattern, refs);
+  EXPECT_DOUBLE_EQ(z[0], 1.0);
+  EXPECT_DOUBLE_EQ(z[1], -1.0);
+  EXPECT_DOUBLE_EQ(z[2], 0.1); // (0.1 - 0) / max(0.1, 1)
+  EXPECT_EQ(z[3], 0.0);
+  z = StandardizeReading(refs.complement, refs);
+  EXPECT_DOUBLE_EQ(z[0], -1.0);
+  EXPECT_DOUBLE_EQ(z[1], 1.0);
+  // Two copies averaged where their bits differ: midway, so 0, where the
+  // blind threshold reads the original's +1.1 at bit 0.
+  z = StandardizeReading({ 1.1, 0.0, 0.0, 0.0 }, refs);
+  EXPECT_NEAR(z[0], 0.0, 1e-12);
+  EXPECT_NEAR(z[1], 0.0, 1e-12);
+  EXPECT_THROW(StandardizeReading({ 1.0 }, refs), std::invalid_argument);
+  EXPECT_EQ(ReferencePatternHex(8, false), "aa");
+  EXPECT_EQ(ReferencePatternHex(8, true), "55");
+}
+
+TEST(Trace, ReferenceReadingsTraceAnAveragedChoCopyTheBlindThresholdMisses)
+{
+  // cow.off, cho-mean, 50 licensees: the copies of L6 and L10 averaged.
+  // Where the two codewords differ, a bin whose original lay beyond the
+  // margin keeps part of that offset (Cho's embedding leaves it for one
+  // bit value), which the blind threshold reads as weight-1 noise. With
+  // this key the blind test accuses nobody; standardized with the two
+  // reference readings it accuses a colluder, and no innocent comes near.
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("cow.off"));
+  const MethodDescription& cho = GetMethod("cho-mean");
+  const std::string key = "collusion key 3";
+  const auto cw = Codewords(key, 50);
+  const std::string opts = R"({"bits":"64"})";
+  auto read = [&](vtkPolyData* m) { return ReadSoftValues(cho, opts, key, "", m); };
+  auto ab = [&]
+  {
+    auto avg = MakeStage("average", {});
+    avg->SetInputDataObject(1, trials::Embed(cho, pd, key, cw[10].second, 64, ""));
+    return trials::RunStage(avg, trials::Embed(cho, pd, key, cw[6].second, 64, ""));
+  }();
+  ReferenceReadings refs;
+  refs.pattern = read(trials::Embed(cho, pd, key, ReferencePatternHex(64, false), 64, "")).front();
+  refs.complement =
+    read(trials::Embed(cho, pd, key, ReferencePatternHex(64, true), 64, "")).front();
+  const auto blind = ScoreLicensees(read(ab), cw, false);
+  const auto informed = ScoreLicensees(read(ab), cw, false, refs);
+  std::printf("L6 + L10 averaged on cow: blind p %g / %g, with references %g / %g\n",
+    blind[6].p_value,
+    blind[10].p_value,
+    informed[6].p_value,
+    informed[10].p_value);
+  const double h = 50.0 * static_cast<double>(informed[6].readings);
+  EXPECT_GT(h * std::min(blind[6].p_value, blind[10].p_value), 1e-6);
+  EXPECT_LE(h * std::min(informed[6].p_value, informed[10].p_value), 1e-6);
+  for (std::size_t i = 0; i < cw.size(); ++i)
+    if (i != 6 && i != 10)
+      EXPECT_GT(h * informed[i].p_value, 1e-2) << cw[i].first;
+}

@@ -161,7 +161,8 @@ int CmdRegistry(const CatalogueCommands& c)
     {
       json j = { { "models", json::array() },
         { "licensees", json::array() },
-        { "copies", all["copies"].size() } };
+        { "copies", all["copies"].size() },
+        { "reference_readings", all["reference_readings"].size() } };
       for (const auto& m : all["models"])
         j["models"].push_back(m["name"]);
       for (const auto& l : all["licensees"])
@@ -170,7 +171,8 @@ int CmdRegistry(const CatalogueCommands& c)
       return kExitOk;
     }
     std::cout << all["models"].size() << " models, " << all["licensees"].size() << " licensees, "
-              << all["copies"].size() << " copies issued\nmodels:\n";
+              << all["copies"].size() << " copies issued, " << all["reference_readings"].size()
+              << " reference readings\nmodels:\n";
     for (const auto& m : all["models"])
       std::cout << "  " << m["name"].get<std::string>() << "  (" << m["vertices"]
                 << " vertices, sha256 " << m["sha256"].get<std::string>().substr(0, 16) << "...)\n";
@@ -245,6 +247,9 @@ void AddCatalogueCommands(CLI::App& app, CatalogueCommands& c)
     ->check(CLI::Range(0, 256));
   c.traceTrials->add_option("--out", c.trials.out, "report folder")->required();
   c.traceTrials->add_flag("-q,--quiet", c.trials.quiet, "no progress output");
+  c.traceTrials->add_flag("--blind-thresholds",
+    c.trials.blind_thresholds,
+    "score the soft values against the threshold 0, without the reference readings");
 
   c.registry = app.add_subcommand("registry", "read the licensee registry");
   c.registry->require_subcommand(1);
