@@ -1216,13 +1216,16 @@ JSON
   expect_exit 0 $MM trace -i "$WORK/job/cat/a/cow.off" --registry "$reg" --key-file "$WORK/job/key.bin" --json
   jq -e '.licensee == null and .false_accusation > 1e-6' "$WORK/out" >/dev/null ||
     fail "the unmarked original accuses someone: $(cat "$WORK/out")"
-  # Two licensees average their copies (collusion): the trace accuses one
-  # of the two, or nobody, never an innocent.
+  # Two licensees average their copies (collusion): the trace, its reading
+  # standardized with the model's reference readings, accuses one of the
+  # two, never an innocent.
   expect_exit 0 $MM attack average --with "$WORK/job/out/cat/a/camel.off/ben.off" \
     -i "$WORK/job/out/cat/a/camel.off/dan.off" -o "$WORK/avg.off" -q
   expect_exit 0 $MM trace -i "$WORK/avg.off" --registry "$reg" --key-file "$WORK/job/key.bin" --json
-  jq -e '.licensee == null or .licensee == "ben" or .licensee == "dan"' "$WORK/out" >/dev/null ||
+  jq -e '.licensee == "ben" or .licensee == "dan"' "$WORK/out" >/dev/null ||
     fail "an average of ben's and dan's copies accuses $(jq -r .licensee "$WORK/out")"
+  jq -e '.scores[0].thresholds == "references" and .false_accusation <= 1e-6' "$WORK/out" >/dev/null ||
+    fail "the average is not read with the references: $(jq -c '.scores[0]' "$WORK/out")"
   jq -e '[.scores[0].licensee, .scores[1].licensee] | sort == ["ben", "dan"]' "$WORK/out" >/dev/null ||
     fail "the colluders do not score best: $(jq -c .scores "$WORK/out")"
   expect_exit 3 $MM attack average --with "$WORK/job/out/cat/a/cow.off/ben.off" \
