@@ -115,7 +115,7 @@ done
 third="$cache/third-party"
 third_deb="assimp-testmodels_5.2.5~ds0-1_all.deb"
 third_sha=526f326186000cd6f631ea806128548a7d3d391abd8149fddc5c4c8513e80b8a
-if [ "${1:-}" != "--unseen" ] && [ ! -f "$third/.complete" ]; then
+if [ "${1:-}" != "--unseen" ] && [ ! -f "$third/.openscad" ]; then
   say "assimp-testmodels: third-party input files"
   if [ ! -f "$cache/download/$third_deb" ]; then
     (cd "$cache/download" && apt-get download assimp-testmodels=5.2.5~ds0-1 >/dev/null 2>&1) || {
@@ -144,8 +144,27 @@ if [ "${1:-}" != "--unseen" ] && [ ! -f "$third/.complete" ]; then
         cp "$f" "$third.part/$d-$(basename "$f")"
       done
   done
+  # The STL files of Debian's openscad-testing-data: OpenSCAD's bug-report
+  # and import tests (bad-stl-*, toomanyvertices, invalidvertex, zero-area
+  # and back-to-back triangles), named openscad-<file>.
+  scad_deb="openscad-testing-data_2021.01-6_all.deb"
+  scad_sha=4a05b16116ca8da7cb10224809f66094a991d5b4d7de75c087d1d85120536857
+  if [ ! -f "$cache/download/$scad_deb" ]; then
+    (cd "$cache/download" && apt-get download openscad-testing-data=2021.01-6 >/dev/null 2>&1) || {
+      echo "fetch: error: 'apt-get download openscad-testing-data=2021.01-6' failed (run 'apt-get update' first?)" >&2
+      exit 1
+    }
+  fi
+  if ! echo "$scad_sha  $cache/download/$scad_deb" | sha256sum --check --status; then
+    echo "fetch: error: $scad_deb: checksum mismatch (expected sha256 $scad_sha)" >&2
+    rm -f "$cache/download/$scad_deb"
+    exit 1
+  fi
+  dpkg-deb --fsys-tarfile "$cache/download/$scad_deb" | tar x -C "$ttmp" --wildcards '*.stl'
+  find "$ttmp/usr/share/openscad" -type f -iname '*.stl' -print0 |
+    while IFS= read -r -d '' f; do cp "$f" "$third.part/openscad-$(basename "$f")"; done
   rm -rf "$ttmp" "$third"
-  touch "$third.part/.complete"
+  touch "$third.part/.complete" "$third.part/.openscad"
   mv "$third.part" "$third"
 fi
 

@@ -389,7 +389,7 @@ case_third_party_inputs() {
   done
   # Not vacuous: the corpus is there, some files are meshes, most are not.
   echo "third-party: $n files, $accepted runs accepted, $refused refused" >&2
-  [ $n -ge 35 ] || fail "only $n third-party files"
+  [ $n -ge 55 ] || fail "only $n third-party files"
   [ $accepted -ge 20 ] || fail "only $accepted runs accepted"
   [ $refused -ge 100 ] || fail "only $refused runs refused"
   ls -A "$WORK" | grep -q mmtmp && fail "a temporary file was left"
