@@ -4,13 +4,13 @@
 # null cases and the accusations after every protocol attack, on fetched
 # meshes no method was tuned on (not armadillo, not bunny00). Writes
 # bench/results/trace-trials/<method>/.
-#   bench/trace-trials.sh [METHOD...]   (default: cho-mean geodesic-var)
+#   bench/trace-trials.sh [METHOD...]   (default: cho-mean cho-var geodesic-var)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 MM=${MESHMARK:-$here/build/bin/meshmark}
 DATA=${MESHMARK_DATA:-$here/data/cache/meshes}
 methods=("$@")
-[ ${#methods[@]} -gt 0 ] || methods=(cho-mean geodesic-var)
+[ ${#methods[@]} -gt 0 ] || methods=(cho-mean cho-var geodesic-var)
 for m in "${methods[@]}"; do
   "$MM" trace-trials --method "$m" --trials "${TRIALS:-3000}" --mesh-dir "$DATA" \
     --meshes camel.off cow.off elephant.off elephant-with-holes.off fandisk.off man.off \
