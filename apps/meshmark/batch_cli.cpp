@@ -136,7 +136,8 @@ int CmdTrace(const CatalogueCommands& c)
               << ", false-accusation probability " << r.false_accusation << " > " << fa << ")\n";
   for (const auto& s : r.scores)
     std::cout << "  " << s.licensee << ": " << s.agreeing_bits << " of " << s.bits
-              << " bits agree, p " << s.p_value << " (" << s.method << ")\n";
+              << " bits agree, p " << s.p_value << " (" << s.method
+              << (s.references ? ", the model's reference thresholds" : "") << ")\n";
   for (const auto& s : r.skipped)
     std::cout << "  not tried: " << s << "\n";
   return kExitOk;
