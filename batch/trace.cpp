@@ -96,11 +96,20 @@ double ShapeDistance(const std::vector<double>& a, const std::vector<double>& b)
   return d;
 }
 
+namespace
+{
+// Bit i of the reference pattern.
+bool ReferencePatternBit(std::size_t i)
+{
+  return i % 2 == 0;
+}
+} // namespace
+
 std::string ReferencePatternHex(std::size_t n, bool complement)
 {
   Bits b(n);
   for (std::size_t i = 0; i < n; ++i)
-    b[i] = ((i % 2 == 0) != complement) ? 1 : 0;
+    b[i] = ReferencePatternBit(i) != complement ? 1 : 0;
   return BitsToHex(b);
 }
 
@@ -112,7 +121,7 @@ std::vector<double> StandardizeReading(const std::vector<double>& soft,
   std::vector<double> out(soft.size(), 0.0);
   for (std::size_t i = 0; i < soft.size(); ++i)
   {
-    const bool one = i % 2 == 0; // the pattern's bit
+    const bool one = ReferencePatternBit(i);
     const double hi = one ? references.pattern[i] : references.complement[i];
     const double lo = one ? references.complement[i] : references.pattern[i];
     if (!std::isfinite(soft[i]) || !std::isfinite(hi) || !std::isfinite(lo))

@@ -13,7 +13,7 @@
 #include "trace.h"
 #include "trial_support.h"
 
-#include "vtkMeshMarkExtractFilter.h"
+#include "vtkAlgorithm.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
 
@@ -50,15 +50,6 @@ vtkSmartPointer<vtkPolyData> Average(vtkPolyData* a, vtkPolyData* b)
   return RunStage(avg, a);
 }
 
-std::vector<std::vector<double>> ExtractReadings(const MethodDescription& m,
-  vtkPolyData* suspect,
-  const std::string& key,
-  std::size_t bits)
-{
-  auto x = MakeStage(m.ExtractStage(), { { "key", key }, { "bits", std::to_string(bits) } });
-  RunStage(x, suspect);
-  return vtkMeshMarkExtractFilter::SafeDownCast(x)->GetSoftReadings();
-}
 } // namespace
 
 void RunTraceTrials(const TraceTrialOptions& o)
@@ -119,6 +110,8 @@ void RunTraceTrials(const TraceTrialOptions& o)
     for (const auto& level : ProtocolLevels(a))
       attacks.push_back({ a.name, level });
 
+  // Read as `meshmark trace` reads: the extraction's options of a copy.
+  const std::string readOptions = JsonText(nlohmann::json{ { "bits", std::to_string(o.bits) } });
   const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   vtkSMPTools::Initialize(1);
   std::vector<Trial> results(o.trials);
@@ -181,17 +174,18 @@ void RunTraceTrials(const TraceTrialOptions& o)
         {
           auto read = [&](bool complement)
           {
-            return ExtractReadings(method,
-              Embed(method, mine[mi][0], key, ReferencePatternHex(o.bits, complement), o.bits, ""),
+            return ReadSoftValues(method,
+              readOptions,
               key,
-              o.bits)
+              "",
+              Embed(method, mine[mi][0], key, ReferencePatternHex(o.bits, complement), o.bits, ""))
               .front();
           };
           refs.pattern = read(false);
           refs.complement = read(true);
         }
-        const std::vector<LicenseeScore> scores =
-          ScoreLicensees(ExtractReadings(method, suspect, key, o.bits), codewords, false, refs);
+        const std::vector<LicenseeScore> scores = ScoreLicensees(
+          ReadSoftValues(method, readOptions, key, "", suspect), codewords, false, refs);
         double h = 0;
         for (const auto& s : scores)
           h += static_cast<double>(s.readings);
