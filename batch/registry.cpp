@@ -394,59 +394,54 @@ struct Registry::Impl
       });
   }
 
-  // Version 1 -> 2: the missing columns, then every row authenticated.
+  // Version 1 -> current: the missing columns and tables, then every row
+  // authenticated.
   void UpgradeFromVersion1()
   {
-    Exec("BEGIN IMMEDIATE");
-    try
-    {
-      const std::vector<std::pair<std::string, std::string>> added = {
-        { "models", "diagonal REAL NOT NULL DEFAULT 0" },
-        { "models", "area REAL NOT NULL DEFAULT 0" },
-        { "models", "shape TEXT NOT NULL DEFAULT '[]'" },
-        { "models", "mac TEXT NOT NULL DEFAULT ''" },
-        { "licensees", "mac TEXT NOT NULL DEFAULT ''" },
-        { "copies", "unreached_bits INTEGER NOT NULL DEFAULT 0" },
-        { "copies", "record TEXT NOT NULL DEFAULT ''" },
-        { "copies", "record_sha256 TEXT NOT NULL DEFAULT ''" },
-        { "copies", "mac TEXT NOT NULL DEFAULT ''" },
-      };
-      for (const auto& a : added)
-        if (!HasColumn(a.first, a.second.substr(0, a.second.find(' '))))
-          Exec("ALTER TABLE " + a.first + " ADD COLUMN " + a.second);
-      Exec(kSchema); // the tables version 1 did not have
-      for (const auto& m : LoadModels())
+    InTransaction(
+      [&]
       {
-        Statement s(db, "UPDATE models SET mac = ? WHERE name = ?");
-        s.Bind(1, Mac(RowText("models", Fields(m.first)))).Bind(2, m.first.name).Step();
-      }
-      for (const auto& l : LoadLicensees())
-      {
-        Statement s(db, "UPDATE licensees SET mac = ? WHERE name = ?");
-        s.Bind(1, Mac(RowText("licensees", Fields(l.first)))).Bind(2, l.first.name).Step();
-      }
-      for (const auto& c : LoadCopies())
-      {
-        Statement s(db,
-          "UPDATE copies SET mac = ? WHERE model = ? AND licensee = ? AND method = ? AND "
-          "options = ?");
-        s.Bind(1, Mac(RowText("copies", Fields(c.first))))
-          .Bind(2, c.first.model)
-          .Bind(3, c.first.licensee)
-          .Bind(4, c.first.method)
-          .Bind(5, c.first.options)
-          .Step();
-      }
-      SetMeta("key_fingerprint", KeyFingerprint(key));
-      SetMeta("schema_version", std::to_string(Registry::kSchemaVersion));
-      UpdateDigest();
-      Exec("COMMIT");
-    }
-    catch (...)
-    {
-      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
-      throw;
-    }
+        const std::vector<std::pair<std::string, std::string>> added = {
+          { "models", "diagonal REAL NOT NULL DEFAULT 0" },
+          { "models", "area REAL NOT NULL DEFAULT 0" },
+          { "models", "shape TEXT NOT NULL DEFAULT '[]'" },
+          { "models", "mac TEXT NOT NULL DEFAULT ''" },
+          { "licensees", "mac TEXT NOT NULL DEFAULT ''" },
+          { "copies", "unreached_bits INTEGER NOT NULL DEFAULT 0" },
+          { "copies", "record TEXT NOT NULL DEFAULT ''" },
+          { "copies", "record_sha256 TEXT NOT NULL DEFAULT ''" },
+          { "copies", "mac TEXT NOT NULL DEFAULT ''" },
+        };
+        for (const auto& a : added)
+          if (!HasColumn(a.first, a.second.substr(0, a.second.find(' '))))
+            Exec("ALTER TABLE " + a.first + " ADD COLUMN " + a.second);
+        Exec(kSchema); // the tables version 1 did not have
+        for (const auto& m : LoadModels())
+        {
+          Statement s(db, "UPDATE models SET mac = ? WHERE name = ?");
+          s.Bind(1, Mac(RowText("models", Fields(m.first)))).Bind(2, m.first.name).Step();
+        }
+        for (const auto& l : LoadLicensees())
+        {
+          Statement s(db, "UPDATE licensees SET mac = ? WHERE name = ?");
+          s.Bind(1, Mac(RowText("licensees", Fields(l.first)))).Bind(2, l.first.name).Step();
+        }
+        for (const auto& c : LoadCopies())
+        {
+          Statement s(db,
+            "UPDATE copies SET mac = ? WHERE model = ? AND licensee = ? AND method = ? AND "
+            "options = ?");
+          s.Bind(1, Mac(RowText("copies", Fields(c.first))))
+            .Bind(2, c.first.model)
+            .Bind(3, c.first.licensee)
+            .Bind(4, c.first.method)
+            .Bind(5, c.first.options)
+            .Step();
+        }
+        SetMeta("key_fingerprint", KeyFingerprint(key));
+        SetMeta("schema_version", std::to_string(Registry::kSchemaVersion));
+        UpdateDigest();
+      });
   }
 };
 
@@ -478,13 +473,15 @@ Registry::Registry(const std::string& path, const std::string& key, bool create)
       // copies makes a registry (a trace or a listing must not write one).
       if (!create)
         throw RegistryError(path + " is empty: not a MeshMark registry");
-      P->Exec("BEGIN IMMEDIATE");
-      P->Exec(kSchema);
-      P->SetMeta("schema_version", std::to_string(kSchemaVersion));
-      P->SetMeta("key_fingerprint", KeyFingerprint(key));
-      P->SetMeta("created", NowUtc());
-      P->UpdateDigest();
-      P->Exec("COMMIT");
+      P->InTransaction(
+        [&]
+        {
+          P->Exec(kSchema);
+          P->SetMeta("schema_version", std::to_string(kSchemaVersion));
+          P->SetMeta("key_fingerprint", KeyFingerprint(key));
+          P->SetMeta("created", NowUtc());
+          P->UpdateDigest();
+        });
       return;
     }
   }
@@ -544,39 +541,33 @@ int Registry::OpenedVersion() const
 
 std::vector<LicenseeRow> Registry::AddLicensees(const std::vector<std::string>& names)
 {
-  P->Exec("BEGIN IMMEDIATE");
-  try
-  {
-    std::map<std::string, std::int64_t> have;
-    std::int64_t next = 0;
-    for (const auto& l : P->LoadLicensees())
+  P->InTransaction(
+    [&]
     {
-      have[l.first.name] = l.first.codeword_index;
-      next = std::max(next, l.first.codeword_index + 1);
-    }
-    bool added = false;
-    for (const auto& n : names)
-    {
-      if (have.count(n))
-        continue;
-      LicenseeRow row{ n, next++ };
-      Statement s(P->db, "INSERT INTO licensees(name, codeword_index, mac) VALUES(?, ?, ?)");
-      s.Bind(1, row.name)
-        .Bind(2, row.codeword_index)
-        .Bind(3, P->Mac(RowText("licensees", Fields(row))))
-        .Step();
-      have[n] = row.codeword_index;
-      added = true;
-    }
-    if (added)
-      P->UpdateDigest();
-    P->Exec("COMMIT");
-  }
-  catch (...)
-  {
-    sqlite3_exec(P->db, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
+      std::map<std::string, std::int64_t> have;
+      std::int64_t next = 0;
+      for (const auto& l : P->LoadLicensees())
+      {
+        have[l.first.name] = l.first.codeword_index;
+        next = std::max(next, l.first.codeword_index + 1);
+      }
+      bool added = false;
+      for (const auto& n : names)
+      {
+        if (have.count(n))
+          continue;
+        LicenseeRow row{ n, next++ };
+        Statement s(P->db, "INSERT INTO licensees(name, codeword_index, mac) VALUES(?, ?, ?)");
+        s.Bind(1, row.name)
+          .Bind(2, row.codeword_index)
+          .Bind(3, P->Mac(RowText("licensees", Fields(row))))
+          .Step();
+        have[n] = row.codeword_index;
+        added = true;
+      }
+      if (added)
+        P->UpdateDigest();
+    });
   return Licensees();
 }
 
