@@ -41,6 +41,8 @@
 #include "vtkSmoothAttack.h"
 #include "vtkSubdivideAttack.h"
 #include "vtkSurfaceDistance.h"
+#include "vtkSurfacePrivateEmbed.h"
+#include "vtkSurfacePrivateExtract.h"
 
 #include <cctype>
 #include <limits>
@@ -383,6 +385,15 @@ std::map<std::string, MethodClass> MethodClasses()
           MM_BIND(vtkNormalBinExtract, MaxResidualPercent),
           MM_BIND(vtkNormalBinExtract, MinInliers),
           MM_BIND(vtkNormalBinExtract, SkipRegistration) })) },
+    { "vtkSurfacePrivateEmbed",
+      Method<vtkSurfacePrivateEmbed>(With(EmbedCommon(),
+        { MM_BIND(vtkSurfacePrivateEmbed, RecordFile),
+          MM_BIND(vtkSurfacePrivateEmbed, Replicas),
+          MM_BIND(vtkSurfacePrivateEmbed, Samples) })) },
+    { "vtkSurfacePrivateExtract",
+      Method<vtkSurfacePrivateExtract>(With(ExtractCommon(),
+        { MM_BIND(vtkSurfacePrivateExtract, RecordFile),
+          MM_BIND(vtkSurfacePrivateExtract, MaxOffsetPercent) })) },
   };
 }
 
@@ -414,7 +425,8 @@ void AddMethodStages(Registry& r)
           "Output", "the input with the regions read and the results as field data") };
       d.params = m.StageParams(use);
       if (cls != "vtkNormalBinEmbed" && cls != "vtkNormalBinExtract" &&
-          cls != "vtkGeodesicPrivateEmbed" && cls != "vtkGeodesicPrivateExtract")
+          cls != "vtkGeodesicPrivateEmbed" && cls != "vtkGeodesicPrivateExtract" &&
+          cls != "vtkSurfacePrivateEmbed" && cls != "vtkSurfacePrivateExtract")
         d.fixed = { { "Variant", std::to_string(m.variant) } };
       if (!m.blind && !embed)
         d.failure = RunError::Input; // the record, or a mesh that does not match it

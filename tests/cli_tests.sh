@@ -993,7 +993,7 @@ case_pinned_outputs() {
   while read -r label want opts; do
     case "$label" in '#'* | '') continue ;; esac
     local extra=()
-    case "$opts" in *normal-bins* | *geodesic-private*) extra=(--record "$WORK/$label.json") ;; esac
+    case "$opts" in *normal-bins* | *-private*) extra=(--record "$WORK/$label.json") ;; esac
     # shellcheck disable=SC2086
     expect_exit 0 $MM embed $opts "${extra[@]}" --key-file "$WORK/pkey" --message pin \
       -i "$DATA/cow.off" -o "$WORK/$label.vtp"
@@ -1015,7 +1015,7 @@ case_method_descriptions() {
   # given explicitly writes.
   expect_exit 0 $MM methods --json
   cp "$WORK/out" "$WORK/methods.json"
-  [ "$(jq '.methods | length' "$WORK/methods.json")" = 7 ] || fail "not 7 methods"
+  [ "$(jq '.methods | length' "$WORK/methods.json")" = 8 ] || fail "not 8 methods"
   [ "$(jq -r '.schema_version' "$WORK/methods.json")" = 1 ] || fail "no schema_version"
   for m in cho-mean cho-var geodesic-mean geodesic-var geodesic-robust; do
     local def; def=$(jq -r ".methods[] | select(.name == \"$m\") | .strength.default" "$WORK/methods.json")
@@ -1703,6 +1703,49 @@ case_geodesic_private() {
   expect_exit 3 $MM extract --method geodesic-private "${K[@]}" --record "$WORK/gp3.json" -i "$WORK/gp.vtp"
   expect_exit 2 $MM extract --method geodesic-private "${K[@]}" -i "$WORK/gp.vtp"
   expect_exit 2 $MM embed --method geodesic-private "${K[@]}" --payload $P -i "$DATA/bunny00.off" -o "$WORK/x.vtp"
+  [ ! -e "$WORK/x.vtp" ] || fail "an embedding without --record wrote its output"
+}
+
+case_surface_private() {
+  # The surface bumps, private: the record written at embedding, the same
+  # bytes with 1 and 2 threads, the clean copy read exactly, then copies
+  # after crop 30 % + QEM 50 %, remeshing and smoothing, and QEM 50 % +
+  # noise 0.1 % + a similarity, read through the record (each at BER
+  # <= 0.05 on camel, 9,770 vertices, a mesh no parameter was chosen on); the record
+  # is refused with another key or once edited, and required.
+  local P=0123456789abcdef K=(--key-file "$WORK/key") R=(--record "$WORK/sp.json")
+  expect_exit 0 $MM embed --method surface-private "${K[@]}" "${R[@]}" --payload $P --threads 1 \
+    -i "$DATA/camel.off" -o "$WORK/sp.vtp" --json
+  [ "$(json_field .unreached_bits)" = 0 ] || fail "unreached bits"
+  expect_exit 0 $MM embed --method surface-private "${K[@]}" --record "$WORK/sp2.json" --payload $P \
+    --threads 2 -i "$DATA/camel.off" -o "$WORK/sp2.vtp"
+  cmp -s "$WORK/sp.vtp" "$WORK/sp2.vtp" || fail "2 threads wrote other bytes"
+  cmp -s "$WORK/sp.json" "$WORK/sp2.json" || fail "2 threads wrote another record"
+  jq -e '.format == "meshmark-surface-private-record" and (.centres | length) == 192 and
+    (.mac | length) > 0 and (.smoothing | length) == 2' "$WORK/sp.json" >/dev/null || fail "no record"
+  expect_exit 0 $MM extract --method surface-private "${K[@]}" "${R[@]}" -i "$WORK/sp.vtp" \
+    --expect $P --json
+  [ "$(json_field .ber)" = 0 ] || fail "BER $(json_field .ber) on the clean copy"
+  [ "$(json_field .num_bits)" = 64 ] || fail "N is not the record's"
+  [ "$(json_field .registration.patches_read)" = 192 ] || fail "not every patch read"
+  local chain
+  for chain in "crop:30 simplify:50" "remesh:1 smooth:5" "simplify:50 noise:0.1 similarity"; do
+    # shellcheck disable=SC2086
+    expect_exit 0 $MM attack $chain --seed 4 -i "$WORK/sp.vtp" -o "$WORK/spa.vtp"
+    expect_exit 0 $MM extract --method surface-private "${K[@]}" "${R[@]}" -i "$WORK/spa.vtp" \
+      --expect $P --json
+    awk -v b="$(json_field .ber)" 'BEGIN { exit !(b <= 0.05) }' || fail "BER $(json_field .ber) after $chain"
+    [ "$(json_field .detected)" = true ] || fail "not detected after $chain"
+  done
+  printf 'another key' >"$WORK/k2"
+  expect_exit 3 $MM extract --method surface-private --key-file "$WORK/k2" "${R[@]}" -i "$WORK/sp.vtp"
+  grep -q "authenticate" "$WORK/err" || fail "no MAC reason for another key"
+  sed 's/"bits": 64/"bits": 63/' "$WORK/sp.json" >"$WORK/sp3.json"
+  expect_exit 3 $MM extract --method surface-private "${K[@]}" --record "$WORK/sp3.json" -i "$WORK/sp.vtp"
+  head -c 300 "$WORK/sp.json" >"$WORK/sp4.json"
+  expect_exit 3 $MM extract --method surface-private "${K[@]}" --record "$WORK/sp4.json" -i "$WORK/sp.vtp"
+  expect_exit 2 $MM extract --method surface-private "${K[@]}" -i "$WORK/sp.vtp"
+  expect_exit 2 $MM embed --method surface-private "${K[@]}" --payload $P -i "$DATA/camel.off" -o "$WORK/x.vtp"
   [ ! -e "$WORK/x.vtp" ] || fail "an embedding without --record wrote its output"
 }
 

@@ -112,7 +112,8 @@ TEST(MethodDescriptions, EveryMethodHasItsStagesAndSaneStrengths)
         EXPECT_NE(x.FindParam(p.param.name), nullptr) << m.name << " " << p.param.name;
       }
   }
-  EXPECT_EQ(names.size(), 7u); // the papers' five, geodesic-robust and geodesic-private
+  EXPECT_EQ(
+    names.size(), 8u); // the papers' five, geodesic-robust, geodesic-private, surface-private
   EXPECT_THROW(GetMethod("benedens"), std::invalid_argument);
 }
 

@@ -19,6 +19,7 @@
 #include "normal_bins_watermark.h"
 #include "parallel_for.h"
 #include "payload_codec.h"
+#include "surface_private.h"
 #include "text.h"
 #include "triangle_bvh.h"
 #include "volume_moments.h"
@@ -1342,6 +1343,184 @@ TEST(GeodesicPrivateKernel, EveryRegionCarriesThePayloadAndTheRecordAuthenticate
   // Nearest source: ties to the lower one, -1 where none reaches.
   const double inf = std::numeric_limits<double>::infinity();
   EXPECT_EQ(NearestSourceRegions({ { 1, 2, inf }, { 1, 1, inf } }), (std::vector<int>{ 0, 1, -1 }));
+}
+
+TEST(TriangleBvh, NearestOnLineIsTheBruteForceCrossingOfSmallestAbsT)
+{
+  // Two parallel squares, z = 0 and z = 1: from z = 0.4 upward the nearer
+  // one is below (t = -0.4); with |t| <= 0.3 neither is met.
+  const TriMesh two{ { 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1 },
+    { 0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7 } };
+  const TriangleBvh b2(two.view());
+  const double o[3] = { 0.3, 0.2, 0.4 }, up[3] = { 0, 0, 1 };
+  LineHit h = b2.NearestOnLine(o, up, 10);
+  EXPECT_EQ(h.face, 0);
+  EXPECT_NEAR(h.t, -0.4, 1e-15);
+  EXPECT_EQ(b2.NearestOnLine(o, up, 0.3).face, -1);
+  const double o2[3] = { 0.3, 0.2, 0.7 };
+  h = b2.NearestOnLine(o2, up, 10);
+  EXPECT_GE(h.face, 2);
+  EXPECT_NEAR(h.t, 0.3, 1e-15);
+  const double side[3] = { 1, 0, 0 };
+  EXPECT_EQ(b2.NearestOnLine(o, side, 10).face, -1); // parallel to both
+  // Random lines through a bumpy ellipsoid against every face.
+  const TriMesh m = BumpyEllipsoid(3);
+  const TriangleBvh bvh(m.view());
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  int met = 0;
+  for (int k = 0; k < 200; ++k)
+  {
+    const double p[3] = { u(rng), u(rng), u(rng) }, d[3] = { u(rng), u(rng), u(rng) };
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t f = 0; f < m.num_faces(); ++f)
+    {
+      // Brute force: the plane crossing, inside by barycentric signs.
+      const double* a = &m.xyz[3 * m.tri[3 * f]];
+      const double* b = &m.xyz[3 * m.tri[3 * f + 1]];
+      const double* c = &m.xyz[3 * m.tri[3 * f + 2]];
+      const Vec3 n = TriangleNormal(a, b, c);
+      const double den = Dot(n.data(), d);
+      if (den == 0)
+        continue;
+      const double ap[3] = { a[0] - p[0], a[1] - p[1], a[2] - p[2] };
+      const double t = Dot(n.data(), ap) / den;
+      const double x[3] = { p[0] + t * d[0], p[1] + t * d[1], p[2] + t * d[2] };
+      const Vec3 n0 = TriangleNormal(x, b, c), n1 = TriangleNormal(a, x, c),
+                 n2 = TriangleNormal(a, b, x);
+      if (Dot(n0.data(), n.data()) >= 0 && Dot(n1.data(), n.data()) >= 0 &&
+          Dot(n2.data(), n.data()) >= 0 && std::fabs(t) <= 0.8 && std::fabs(t) < std::fabs(best))
+        best = t;
+    }
+    const LineHit hit = bvh.NearestOnLine(p, d, 0.8);
+    if (std::isfinite(best))
+    {
+      ++met;
+      ASSERT_GE(hit.face, 0) << k;
+      EXPECT_NEAR(std::fabs(hit.t), std::fabs(best), 1e-9) << k;
+    }
+    else
+      EXPECT_EQ(hit.face, -1) << k;
+  }
+  EXPECT_GT(met, 50);
+}
+
+TEST(Text, Base64RoundTripsAndRefusesWhatIsNotStrictBase64)
+{
+  EXPECT_EQ(Base64Encode("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(Base64Encode("fo"), "Zm8=");
+  EXPECT_EQ(Base64Encode("f"), "Zg==");
+  EXPECT_EQ(Base64Encode(""), "");
+  std::string bytes;
+  for (int i = 0; i < 256; ++i)
+    bytes.push_back(static_cast<char>(i));
+  for (std::size_t n = 0; n < 8; ++n)
+  {
+    std::string back;
+    ASSERT_TRUE(Base64Decode(Base64Encode(bytes.substr(n)), back));
+    EXPECT_EQ(back, bytes.substr(n));
+  }
+  std::string out;
+  for (const char* bad : { "Zm8", "Zm=8", "Z===", "Zm9v YmFy", "Zg==Zg==", "Zm9\x01" })
+    EXPECT_FALSE(Base64Decode(bad, out)) << bad;
+}
+
+TEST(SurfacePrivateKernel, ReadsBackExactlyAfterACropAndNotOnTheOriginal)
+{
+  // 10,242 vertices, 16 bits in 3 patches each: the marked mesh reads every
+  // bit at soft +-1; the original through the same record reads 0; with
+  // half the surface cut away the patches left still give their bits.
+  const TriMesh m = BumpyEllipsoid(5);
+  const std::size_t n = 16;
+  const auto bits = KeyBits(n, 13);
+  SurfacePrivateOptions o;
+  o.strength = 0.1;
+  SurfacePrivateEmbedResult r = SurfacePrivateEmbed(m.view(), bits, "kernel key", o);
+  ASSERT_EQ(r.record.patches.centres.size(), 3 * n);
+  const TriMeshView marked{ r.xyz.data(), m.num_vertices(), m.tri.data(), m.num_faces() };
+  r.record.reference = MakeRegistrationReference(marked, 64);
+  // The largest move is the strength, along the normal.
+  double largest = 0;
+  for (double b : r.bump)
+    largest = std::max(largest, std::fabs(b));
+  const double diagonal = BoundingBoxDiagonal(m.xyz.data(), m.num_vertices());
+  EXPECT_NEAR(largest / diagonal, 0.001, 1e-4);
+  EXPECT_LE(largest / diagonal, 0.001 + 1e-12);
+
+  const std::string text = WriteSurfaceRecord(r.record, "kernel key");
+  const SurfacePrivateRecord rec = ReadSurfaceRecord(text, "kernel key");
+  EXPECT_EQ(rec.patches.centres, r.record.patches.centres);
+  EXPECT_EQ(rec.patches.depth, r.record.patches.depth);
+  ASSERT_EQ(rec.samples.size(), r.record.samples.size());
+  for (std::size_t i = 0; i < rec.samples.size(); ++i)
+    ASSERT_NEAR(rec.samples[i], r.record.samples[i], diagonal * 1e-7);
+  ASSERT_EQ(rec.templates.size(), 2u);
+  EXPECT_THROW(ReadSurfaceRecord(text, "other key"), InputError);
+  std::string edited = text;
+  edited.replace(edited.find("\"bits\": 16"), 10, "\"bits\": 15");
+  EXPECT_THROW(ReadSurfaceRecord(edited, "kernel key"), InputError);
+  EXPECT_THROW(ReadSurfaceRecord(text.substr(0, text.size() / 2), "kernel key"), InputError);
+
+  const double offset = 0.01 * diagonal;
+  const SurfacePrivateReading read = SurfacePrivateRead(marked, rec, "kernel key", offset);
+  EXPECT_EQ(read.patches_read, 3 * n);
+  EXPECT_EQ(read.samples_met, rec.samples.size() / 3);
+  for (std::size_t i = 0; i < n; ++i)
+    EXPECT_NEAR(read.soft[i], bits[i] ? 1.0 : -1.0, 1e-3) << i;
+  const SurfacePrivateReading plain = SurfacePrivateRead(m.view(), rec, "kernel key", offset);
+  for (std::size_t i = 0; i < n; ++i)
+    EXPECT_LT(std::fabs(plain.soft[i]), 1e-3) << i;
+  // Another key reads the same patches with other signs and bits.
+  const SurfacePrivateReading other = SurfacePrivateRead(marked, rec, "other key", offset);
+  std::size_t agree = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    agree += (other.soft[i] > 0) == (bits[i] != 0);
+  EXPECT_LT(agree, n);
+
+  // Cut at x > 0: the faces with every corner kept.
+  std::vector<Index> kept;
+  for (std::size_t f = 0; f < m.num_faces(); ++f)
+  {
+    bool keep = true;
+    for (int c = 0; c < 3; ++c)
+      keep = keep && r.xyz[3 * static_cast<std::size_t>(m.tri[3 * f + c])] <= 0;
+    if (keep)
+      kept.insert(kept.end(), &m.tri[3 * f], &m.tri[3 * f] + 3);
+  }
+  const TriMeshView cut{ r.xyz.data(), m.num_vertices(), kept.data(), kept.size() / 3 };
+  const SurfacePrivateReading half = SurfacePrivateRead(cut, rec, "kernel key", offset);
+  EXPECT_LT(half.patches_read, 3 * n);
+  EXPECT_GT(half.patches_read, n);
+  std::size_t read_bits = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (half.soft[i] != 0)
+    {
+      ++read_bits;
+      EXPECT_EQ(half.soft[i] > 0, bits[i] != 0) << i << " soft " << half.soft[i];
+    }
+  // A bit is lost when its 3 patches all lie in the half cut away (1 in 8).
+  EXPECT_GE(read_bits, n / 2);
+  EXPECT_LT(read_bits, n);
+
+  // A runner that splits every range gives the same bytes.
+  SurfacePrivateOptions split = o;
+  split.parallel = [](std::size_t b, std::size_t e, const auto& body)
+  {
+    for (std::size_t i = e; i > b; --i)
+      body(i - 1, i);
+  };
+  EXPECT_EQ(SurfacePrivateEmbed(m.view(), bits, "kernel key", split).xyz, r.xyz);
+  // Fewer replicas where a patch would have fewer than 32 vertices:
+  // 10,242 / (128 x 32) = 2 patches per bit; too few vertices for one
+  // patch of 4 per bit is refused.
+  SurfacePrivateOptions many = o;
+  many.replicas = 64;
+  EXPECT_EQ(SurfacePrivateEmbed(m.view(), KeyBits(128, 1), "kernel key", many)
+              .record.patches.centres.size(),
+    256u);
+  const TriMesh tiny = BumpyEllipsoid(1);
+  ASSERT_LT(tiny.num_vertices(), 4u * 64u);
+  EXPECT_THROW(SurfacePrivateEmbed(tiny.view(), KeyBits(64, 1), "kernel key", o), InputError);
 }
 
 TEST(NormalBinKernel, EmbedMovesEveryMarkedBinTowardItsBitAndReadsBack)

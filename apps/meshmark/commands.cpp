@@ -33,6 +33,7 @@
 #include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 #include "vtkSurfaceDistance.h"
+#include "vtkSurfacePrivateExtract.h"
 
 #include <chrono>
 #include <cmath>
@@ -355,6 +356,13 @@ nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x)
       { "inlier_fraction", nb->GetRegistrationInliers() },
       { "scale", nb->GetRegistrationScale() },
       { "matrix", nb->GetRegistrationMatrix() } };
+  if (auto* sp = vtkSurfacePrivateExtract::SafeDownCast(x))
+    j["registration"] = { { "residual_percent", 100 * sp->GetRegistrationResidual() },
+      { "inlier_fraction", sp->GetRegistrationInliers() },
+      { "scale", sp->GetRegistrationScale() },
+      { "matrix", sp->GetRegistrationMatrix() },
+      { "patches_read", sp->GetPatchesRead() },
+      { "samples_met", sp->GetSamplesMet() } };
   return j;
 }
 

@@ -20,6 +20,29 @@
 vtkMeshMarkExtractFilter::vtkMeshMarkExtractFilter() = default;
 vtkMeshMarkExtractFilter::~vtkMeshMarkExtractFilter() = default;
 
+void vtkMeshMarkExtractFilter::AddRegistrationFields(vtkFieldData* fd,
+  double residual,
+  double inliers,
+  double scale,
+  const double matrix[16])
+{
+  auto scalar = [&](const char* name, double v)
+  {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->InsertNextValue(v);
+    fd->AddArray(a);
+  };
+  scalar(meshmark::names::RegistrationResidualPercent, 100 * residual);
+  scalar(meshmark::names::RegistrationInlierFraction, inliers);
+  scalar(meshmark::names::RegistrationScale, scale);
+  vtkNew<vtkDoubleArray> m;
+  m->SetName(meshmark::names::RegistrationMatrix);
+  m->SetNumberOfComponents(16);
+  m->InsertNextTuple(matrix);
+  fd->AddArray(m);
+}
+
 void vtkMeshMarkExtractFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

@@ -111,6 +111,14 @@ protected:
   };
   /// A method's further results as field data of the output (default: none).
   virtual void AddResultFields(vtkFieldData*) {}
+  /// A private method's registration of the suspect as field data
+  /// (RegistrationResidualPercent, RegistrationInlierFraction,
+  /// RegistrationScale, RegistrationMatrix); residual as a fraction.
+  static void AddRegistrationFields(vtkFieldData* fd,
+    double residual,
+    double inliers,
+    double scale,
+    const double matrix[16]);
   virtual ExtractOutput ExtractBits(const std::vector<double>& xyz,
     const std::vector<std::int64_t>& tri,
     std::size_t nbits) = 0;

@@ -2,44 +2,12 @@
 #include "MeshMarkGeodesicSource.h"
 
 #include "keyed_prf.h"
+#include "triangle_bvh.h"
 
 #include <cmath>
 
 namespace meshmark
 {
-namespace
-{
-// Line o + t w against triangle (a, b, c): true and t when it crosses.
-bool LineTriangle(const double* o,
-  const double* w,
-  const double* a,
-  const double* b,
-  const double* c,
-  double& t)
-{
-  const double e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-  const double e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
-  const double p[3] = {
-    w[1] * e2[2] - w[2] * e2[1], w[2] * e2[0] - w[0] * e2[2], w[0] * e2[1] - w[1] * e2[0]
-  };
-  const double det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
-  if (det == 0)
-    return false;
-  const double inv = 1.0 / det;
-  const double s[3] = { o[0] - a[0], o[1] - a[1], o[2] - a[2] };
-  const double u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) * inv;
-  if (u < 0 || u > 1)
-    return false;
-  const double q[3] = {
-    s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2], s[0] * e1[1] - s[1] * e1[0]
-  };
-  const double v = (w[0] * q[0] + w[1] * q[1] + w[2] * q[2]) * inv;
-  if (v < 0 || u + v > 1)
-    return false;
-  t = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) * inv;
-  return true;
-}
-} // namespace
 
 std::string SymmetryWarning(const MomentFrame& frame)
 {
@@ -90,7 +58,7 @@ SourceSearch FindGeodesicSource(const TriMeshView& m,
       const auto f = static_cast<Index>(fi);
       const Index* t = m.tri + 3 * f;
       double tt;
-      if (!LineTriangle(c, w, m.xyz + 3 * t[0], m.xyz + 3 * t[1], m.xyz + 3 * t[2], tt))
+      if (!LineCrossesTriangle(c, w, m.xyz + 3 * t[0], m.xyz + 3 * t[1], m.xyz + 3 * t[2], tt))
         continue;
       if (bestFace < 0 || std::fabs(tt) > std::fabs(bestT) ||
           (std::fabs(tt) == std::fabs(bestT) && f < bestFace))

@@ -32,16 +32,9 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicPrivateExtract::ExtractBits(
   std::size_t nbits)
 {
   using namespace meshmark;
-  const std::string text = ReadRecordFile(this->RecordFile, "geodesic-private");
-  GeodesicPrivateRecord rec;
-  try
-  {
-    rec = ReadGeodesicRecord(text, this->Key);
-  }
-  catch (const InputError& e)
-  {
-    throw InputError(this->RecordFile + ": " + e.what());
-  }
+  const GeodesicPrivateRecord rec = ReadOwnerRecord(this->RecordFile,
+    "geodesic-private",
+    [&](const std::string& text) { return ReadGeodesicRecord(text, this->Key); });
   nbits = RecordBits(nbits, rec.bits);
   if (this->StrengthUsed == 0)
     this->StrengthUsed = rec.strength;

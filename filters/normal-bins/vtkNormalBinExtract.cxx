@@ -40,21 +40,11 @@ void vtkNormalBinExtract::PrintSelf(ostream& os, vtkIndent indent)
 
 void vtkNormalBinExtract::AddResultFields(vtkFieldData* fd)
 {
-  auto scalar = [&](const char* name, double v)
-  {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
-    a->InsertNextValue(v);
-    fd->AddArray(a);
-  };
-  scalar(meshmark::names::RegistrationResidualPercent, 100 * this->RegistrationResidual);
-  scalar(meshmark::names::RegistrationInlierFraction, this->RegistrationInliers);
-  scalar(meshmark::names::RegistrationScale, this->RegistrationScale);
-  vtkNew<vtkDoubleArray> m;
-  m->SetName(meshmark::names::RegistrationMatrix);
-  m->SetNumberOfComponents(16);
-  m->InsertNextTuple(this->RegistrationMatrix.data());
-  fd->AddArray(m);
+  AddRegistrationFields(fd,
+    this->RegistrationResidual,
+    this->RegistrationInliers,
+    this->RegistrationScale,
+    this->RegistrationMatrix.data());
 }
 
 vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
@@ -63,16 +53,9 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
   std::size_t nbits)
 {
   using namespace meshmark;
-  const std::string text = ReadRecordFile(this->RecordFile, "normal-bins");
-  NormalBinRecord rec;
-  try
-  {
-    rec = ReadNormalBinRecord(text, this->Key);
-  }
-  catch (const InputError& e)
-  {
-    throw InputError(this->RecordFile + ": " + e.what());
-  }
+  const NormalBinRecord rec = ReadOwnerRecord(this->RecordFile,
+    "normal-bins",
+    [&](const std::string& text) { return ReadNormalBinRecord(text, this->Key); });
   nbits = RecordBits(nbits, rec.bits);
   const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
   std::vector<double> p = xyz;

@@ -106,21 +106,22 @@ def points(algo, time=None):
 
 # 2. Every method: the plugin's embedding against the command's.
 methods = ["ChoMean", "ChoVar", "GeodesicMean", "GeodesicVar", "GeodesicRobust",
-           "GeodesicPrivate", "NormalBins"]
+           "GeodesicPrivate", "NormalBins", "SurfacePrivate"]
 for m in methods:
     cli = {"ChoMean": "cho-mean", "ChoVar": "cho-var", "GeodesicMean": "geodesic-mean",
            "GeodesicVar": "geodesic-var", "GeodesicRobust": "geodesic-robust",
-           "GeodesicPrivate": "geodesic-private", "NormalBins": "normal-bins"}[m]
+           "GeodesicPrivate": "geodesic-private", "NormalBins": "normal-bins",
+           "SurfacePrivate": "surface-private"}[m]
     out = os.path.join(work, cli + ".vtp")
     args = [meshmark, "embed", "--method", cli, "--key-file", key_file, "--payload",
             "0123456789abcdef", "-i", mesh, "-o", out, "-q"]
-    if cli in ("normal-bins", "geodesic-private"):
+    if cli in ("normal-bins", "geodesic-private", "surface-private"):
         args += ["--record", os.path.join(work, "cli-record.json")]
     subprocess.run(args, check=True)
     reader = MeshMarkReader(FileName=mesh)
     clean = MeshMarkSanitize(Input=reader)
     kw = {"Input": clean, "KeyFile": key_file, "PayloadHex": "0123456789abcdef"}
-    if cli in ("normal-bins", "geodesic-private"):
+    if cli in ("normal-bins", "geodesic-private", "surface-private"):
         kw["RecordFile"] = os.path.join(work, "pv-record.json")
     embed = globals()["MeshMark" + m + "Embed"](**kw)
     got = points(embed)

@@ -5,6 +5,7 @@
 #include "mesh_formats.h"
 #include "mesh_types.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace meshmark
@@ -91,6 +92,51 @@ RegistrationReference ParseRegistrationReference(const nlohmann::json& g)
   r.diagonal = g.at("diagonal").get<double>();
   r.points = g.at("points").get<std::vector<double>>();
   return r;
+}
+
+std::size_t RecordCount(const nlohmann::json& v, const char* what, std::size_t hi)
+{
+  if (!v.is_number_integer() || v.get<long long>() < 0 ||
+      static_cast<unsigned long long>(v.get<long long>()) > hi)
+    throw InputError(std::string("the record is damaged: ") + what + " is not a count");
+  return static_cast<std::size_t>(v.get<long long>());
+}
+
+double RecordFinite(const nlohmann::json& v, const char* what)
+{
+  if (!v.is_number())
+    throw InputError(std::string("the record is damaged: ") + what + " is not a number");
+  const double x = v.get<double>();
+  if (!std::isfinite(x))
+    throw InputError(std::string("the record holds impossible values: ") + what);
+  return x;
+}
+
+void CheckRegistrationReference(const RegistrationReference& g)
+{
+  const auto bad = [](const std::string& what)
+  { throw InputError("the record holds impossible values: " + what); };
+  const auto unit = [](const std::array<double, 3>& d)
+  {
+    return std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]) &&
+           std::fabs(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - 1) < 1e-6;
+  };
+  if (!(std::isfinite(g.scale) && g.scale > 0) || !(std::isfinite(g.diagonal) && g.diagonal > 0))
+    bad("the registration scale and diagonal must be finite and positive");
+  for (std::size_t a = 0; a < 3; ++a)
+  {
+    if (!unit(g.axes[a]) || !std::isfinite(g.centre[a]) || !std::isfinite(g.eigenvalues[a]))
+      bad("the registration frame is not finite unit axes");
+    for (std::size_t b = a + 1; b < 3; ++b)
+      if (std::fabs(g.axes[a][0] * g.axes[b][0] + g.axes[a][1] * g.axes[b][1] +
+                    g.axes[a][2] * g.axes[b][2]) > 1e-6)
+        bad("the registration axes are not orthogonal");
+  }
+  if (g.points.empty() || g.points.size() % 3 != 0)
+    bad("the registration points are not xyz triples");
+  for (double v : g.points)
+    if (!std::isfinite(v))
+      bad("a registration sample is not finite");
 }
 
 std::string ReadRecordFile(const std::string& path, const char* method)

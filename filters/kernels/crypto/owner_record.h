@@ -6,6 +6,7 @@
 // reference, and reading the record file a filter names.
 #pragma once
 
+#include "mesh_types.h"
 #include "registration.h"
 
 #include <nlohmann/json.hpp>
@@ -45,6 +46,16 @@ nlohmann::json RegistrationReferenceJson(const RegistrationReference& r);
 /// Throws nlohmann::json exceptions for missing members (the callers turn
 /// them into "incomplete record").
 RegistrationReference ParseRegistrationReference(const nlohmann::json& j);
+/// Values an authentic reference holds: finite, a positive scale and
+/// diagonal, orthonormal axes, xyz triples of finite points. Throws
+/// InputError "the record holds impossible values: ..." otherwise.
+void CheckRegistrationReference(const RegistrationReference& r);
+
+/// A record member that must be an integer in [0, hi] / a finite number;
+/// InputError "the record is damaged: WHAT is not a count" (or "... holds
+/// impossible values") otherwise.
+std::size_t RecordCount(const nlohmann::json& v, const char* what, std::size_t hi);
+double RecordFinite(const nlohmann::json& v, const char* what);
 
 /// An owner's record longer than this is refused (the dragon's is 120 KB).
 constexpr std::uint64_t kMaxRecordFileBytes = std::uint64_t(256) << 20;
@@ -54,6 +65,23 @@ constexpr std::uint64_t kMaxRecordFileBytes = std::uint64_t(256) << 20;
 /// kMaxRecordFileBytes, std::invalid_argument when no file was given
 /// (`method` names the method in the message).
 std::string ReadRecordFile(const std::string& path, const char* method);
+
+/// The record at path parsed by parse(text) (e.g. ReadNormalBinRecord with
+/// the key); its InputError prefixed with the path, so the user knows
+/// which file was refused.
+template<class Parse>
+auto ReadOwnerRecord(const std::string& path, const char* method, Parse parse)
+{
+  const std::string text = ReadRecordFile(path, method);
+  try
+  {
+    return parse(text);
+  }
+  catch (const InputError& e)
+  {
+    throw InputError(path + ": " + e.what());
+  }
+}
 
 /// N for a private extraction: asked (0: the record's), which must be the
 /// record's. Throws std::invalid_argument.

@@ -5,6 +5,7 @@
 #include "geodesic_private.h"
 #include "geodesic_watermark.h"
 #include "normal_bins_watermark.h"
+#include "surface_private.h"
 
 #include <stdexcept>
 
@@ -279,9 +280,60 @@ MethodDescription NormalBins()
   return m;
 }
 
+MethodDescription SurfacePrivate()
+{
+  MethodDescription m;
+  m.name = "surface-private";
+  m.title = "MeshMark: key-signed smooth bumps of the surface in R patches per bit, read against "
+            "the owner's samples of the original (private)";
+  m.reference = "after E. Praun, H. Hoppe, A. Finkelstein, Robust mesh watermarking, SIGGRAPH "
+                "1999; the patches, weights and reading are MeshMark's";
+  m.blind = false;
+  m.strength_meaning = "the bumps' peak height along the normal, in % of the bounding-box diagonal";
+  m.default_strength = kSurfacePrivateDefaultStrength;
+  m.max_strength = kSurfacePrivateMaxStrength;
+  m.calibration_ceiling = kSurfacePrivateCalibrationCeiling;
+  m.embed_class = "vtkSurfacePrivateEmbed";
+  m.extract_class = "vtkSurfacePrivateExtract";
+  m.params = {
+    RecordParam(),
+    { IntegerParam("replicas",
+        "Replicas",
+        3,
+        1,
+        64,
+        "patches per bit, spread over the surface (a crop removes some, not all); fewer on a "
+        "small mesh, so that a patch has 32 vertices or more"),
+      ParamUse::Embed },
+    { IntegerParam("samples",
+        "Samples",
+        256,
+        4,
+        100000,
+        "samples of the original kept per patch in the record (at most)"),
+      ParamUse::Embed },
+    { NumberParam("max_offset",
+        "MaxOffsetPercent",
+        1,
+        0,
+        100,
+        "the farthest crossing of a sample's normal line with the suspect that is read (% of the "
+        "diagonal)"),
+      ParamUse::Extract },
+  };
+  return m;
+}
+
 std::vector<MethodDescription> MakeMethods()
 {
-  return { Cho(0), Cho(1), Geodesic(0), Geodesic(1), Geodesic(2), GeodesicPrivate(), NormalBins() };
+  return { Cho(0),
+    Cho(1),
+    Geodesic(0),
+    Geodesic(1),
+    Geodesic(2),
+    GeodesicPrivate(),
+    NormalBins(),
+    SurfacePrivate() };
 }
 } // namespace
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "mesh_readers.h"
 
+#include "text.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -1371,21 +1373,6 @@ std::uint64_t Attr(const XmlTag& t, const char* key, const std::string& name)
     throw InputError(name + ": " + t.name + " " + key + "=\"" + s.substr(0, 30) +
                      "\" is not a non-negative integer");
   return v;
-}
-
-int Base64Value(char c)
-{
-  if (c >= 'A' && c <= 'Z')
-    return c - 'A';
-  if (c >= 'a' && c <= 'z')
-    return c - 'a' + 26;
-  if (c >= '0' && c <= '9')
-    return c - '0' + 52;
-  if (c == '+')
-    return 62;
-  if (c == '/')
-    return 63;
-  return -1;
 }
 
 // Decodes up to `want` bytes of base64 text from `at` (whitespace skipped).

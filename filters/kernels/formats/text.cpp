@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "text.h"
 
+#include <algorithm>
+
 namespace meshmark
 {
 Utf8Char DecodeUtf8(const std::string& s, std::size_t i)
@@ -57,5 +59,67 @@ bool IsValidUtf8(const std::string& s)
 std::string JsonText(const nlohmann::json& j, int indent)
 {
   return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+int Base64Value(char c)
+{
+  if (c >= 'A' && c <= 'Z')
+    return c - 'A';
+  if (c >= 'a' && c <= 'z')
+    return c - 'a' + 26;
+  if (c >= '0' && c <= '9')
+    return c - '0' + 52;
+  if (c == '+')
+    return 62;
+  if (c == '/')
+    return 63;
+  return -1;
+}
+
+std::string Base64Encode(const std::string& bytes)
+{
+  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3)
+  {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 3; ++k)
+      v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+    for (std::size_t k = 0; k < 4; ++k)
+      out.push_back(k <= n ? digits[(v >> (18 - 6 * k)) & 63] : '=');
+  }
+  return out;
+}
+
+bool Base64Decode(const std::string& text, std::string& bytes)
+{
+  bytes.clear();
+  if (text.size() % 4 != 0)
+    return false;
+  bytes.reserve(text.size() / 4 * 3);
+  for (std::size_t i = 0; i < text.size(); i += 4)
+  {
+    const bool last = i + 4 == text.size();
+    std::uint32_t v = 0;
+    std::size_t pad = 0;
+    for (std::size_t k = 0; k < 4; ++k)
+    {
+      const char c = text[i + k];
+      if (c == '=' && last && k >= 2)
+      {
+        ++pad;
+        v <<= 6;
+        continue;
+      }
+      const int d = Base64Value(c);
+      if (d < 0 || pad > 0)
+        return false;
+      v = (v << 6) | static_cast<std::uint32_t>(d);
+    }
+    for (std::size_t k = 0; k < 3 - pad; ++k)
+      bytes.push_back(static_cast<char>((v >> (16 - 8 * k)) & 0xFF));
+  }
+  return true;
 }
 } // namespace meshmark

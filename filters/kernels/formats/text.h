@@ -30,4 +30,13 @@ bool IsValidUtf8(const std::string& s);
 /// is not UTF-8 has its invalid bytes replaced by U+FFFD instead of
 /// throwing.
 std::string JsonText(const nlohmann::json& j, int indent = -1);
+
+/// The value of a base64 digit (RFC 4648: A-Z a-z 0-9 + /), -1 for any
+/// other character.
+int Base64Value(char c);
+/// bytes as base64 text, '='-padded to a multiple of 4.
+std::string Base64Encode(const std::string& bytes);
+/// The bytes of strict base64 text (a multiple of 4 digits, padding only at
+/// the end, nothing else); false for anything else.
+bool Base64Decode(const std::string& text, std::string& bytes);
 } // namespace meshmark

@@ -40,29 +40,11 @@ nlohmann::json Body(const GeodesicPrivateRecord& r)
     { "registration", RegistrationReferenceJson(r.reference) } };
 }
 
-std::size_t Count(const nlohmann::json& v, const char* what, std::size_t hi)
-{
-  if (!v.is_number_integer() || v.get<long long>() < 0 ||
-      static_cast<unsigned long long>(v.get<long long>()) > hi)
-    throw InputError(std::string("the record is damaged: ") + what + " is not a count");
-  return static_cast<std::size_t>(v.get<long long>());
-}
-
-double Finite(const nlohmann::json& v, const char* what)
-{
-  if (!v.is_number())
-    throw InputError(std::string("the record is damaged: ") + what + " is not a number");
-  const double x = v.get<double>();
-  if (!std::isfinite(x))
-    throw InputError(std::string("the record holds impossible values: ") + what);
-  return x;
-}
-
 std::array<double, 3> Triple(const nlohmann::json& v, const char* what)
 {
   if (!v.is_array() || v.size() != 3)
     throw InputError(std::string("the record is damaged: ") + what + " is not three numbers");
-  return { Finite(v[0], what), Finite(v[1], what), Finite(v[2], what) };
+  return { RecordFinite(v[0], what), RecordFinite(v[1], what), RecordFinite(v[2], what) };
 }
 } // namespace
 
@@ -78,11 +60,11 @@ GeodesicPrivateRecord ReadGeodesicRecord(const std::string& text, const std::str
   GeodesicPrivateRecord r;
   try
   {
-    r.bits = Count(j.at("bits"), "bits", 4096);
-    r.strength = Finite(j.at("strength"), "the strength");
-    r.trim = Finite(j.at("trim"), "the trim");
-    r.vertices = Count(j.at("mesh").at("vertices"), "the vertex count", 1ULL << 40);
-    r.faces = Count(j.at("mesh").at("faces"), "the face count", 1ULL << 40);
+    r.bits = RecordCount(j.at("bits"), "bits", 4096);
+    r.strength = RecordFinite(j.at("strength"), "the strength");
+    r.trim = RecordFinite(j.at("trim"), "the trim");
+    r.vertices = RecordCount(j.at("mesh").at("vertices"), "the vertex count", 1ULL << 40);
+    r.faces = RecordCount(j.at("mesh").at("faces"), "the face count", 1ULL << 40);
     const auto& s = j.at("sources");
     const auto& g = j.at("ranges");
     if (!s.is_array() || !g.is_array() || s.size() != g.size() || s.empty() ||
@@ -93,22 +75,13 @@ GeodesicPrivateRecord ReadGeodesicRecord(const std::string& text, const std::str
       r.sources.push_back(Triple(s[k], "a source"));
       if (!g[k].is_array() || g[k].size() != 2)
         throw InputError("the record is damaged: a range is not two numbers");
-      const double lo = Finite(g[k][0], "a range"), hi = Finite(g[k][1], "a range");
+      const double lo = RecordFinite(g[k][0], "a range"), hi = RecordFinite(g[k][1], "a range");
       if (!(lo >= 0 && hi > lo))
         throw InputError("the record holds impossible values: a strip range");
       r.ranges.push_back({ lo, hi });
     }
     r.reference = ParseRegistrationReference(j.at("registration"));
-    for (double v : r.reference.points)
-      if (!std::isfinite(v))
-        throw InputError("the record holds impossible values: a registration point");
-    if (r.reference.points.empty() || r.reference.points.size() % 3 != 0)
-      throw InputError("the record's registration points are not xyz triples");
-    for (std::size_t k = 0; k < 3; ++k)
-      if (!std::isfinite(r.reference.centre[k]) || !std::isfinite(r.reference.eigenvalues[k]) ||
-          !std::isfinite(r.reference.axes[k][0]) || !std::isfinite(r.reference.axes[k][1]) ||
-          !std::isfinite(r.reference.axes[k][2]))
-        throw InputError("the record holds impossible values: the registration frame");
+    CheckRegistrationReference(r.reference);
   }
   catch (const nlohmann::json::exception& e)
   {

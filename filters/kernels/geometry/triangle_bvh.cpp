@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace meshmark
 {
@@ -22,6 +23,43 @@ inline double BoxDist2(const double* p, const double* lo, const double* hi)
   }
   return s;
 }
+// The part [t0, t1] of [-max_t, max_t] where origin + t dir lies in the
+// box (slabs); false when none.
+inline bool LineInBox(const double* o,
+  const double* d,
+  double max_t,
+  const double* lo,
+  const double* hi,
+  double& t0,
+  double& t1)
+{
+  t0 = -max_t;
+  t1 = max_t;
+  for (int k = 0; k < 3; ++k)
+  {
+    if (d[k] == 0)
+    {
+      if (o[k] < lo[k] || o[k] > hi[k])
+        return false;
+      continue;
+    }
+    double a = (lo[k] - o[k]) / d[k], b = (hi[k] - o[k]) / d[k];
+    if (a > b)
+      std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1)
+      return false;
+  }
+  return true;
+}
+
+// Smallest |t| over [t0, t1].
+inline double NearestAbs(double t0, double t1)
+{
+  return t0 <= 0 && t1 >= 0 ? 0.0 : std::min(std::fabs(t0), std::fabs(t1));
+}
+
 constexpr Index kLeafSize = 8;
 
 // Nodes of the tree over n faces (median splits down to kLeafSize): the
@@ -33,6 +71,37 @@ std::size_t NodeCount(Index n)
   return 1 + NodeCount(n / 2) + NodeCount(n - n / 2);
 }
 } // namespace
+
+bool LineCrossesTriangle(const double* o,
+  const double* w,
+  const double* a,
+  const double* b,
+  const double* c,
+  double& t,
+  double margin)
+{
+  const double e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  const double e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+  const double p[3] = {
+    w[1] * e2[2] - w[2] * e2[1], w[2] * e2[0] - w[0] * e2[2], w[0] * e2[1] - w[1] * e2[0]
+  };
+  const double det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
+  if (det == 0)
+    return false;
+  const double inv = 1.0 / det;
+  const double s[3] = { o[0] - a[0], o[1] - a[1], o[2] - a[2] };
+  const double u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) * inv;
+  if (u < -margin || u > 1 + margin)
+    return false;
+  const double q[3] = {
+    s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2], s[0] * e1[1] - s[1] * e1[0]
+  };
+  const double v = (w[0] * q[0] + w[1] * q[1] + w[2] * q[2]) * inv;
+  if (v < -margin || u + v > 1 + margin)
+    return false;
+  t = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) * inv;
+  return true;
+}
 
 void ClosestPointOnTriangle(const double* p,
   const double* a,
@@ -263,6 +332,76 @@ ClosestHit TriangleBvh::Closest(const double* p,
   best.distance = std::sqrt(best2);
   if (faces_tried)
     *faces_tried += tried;
+  return best;
+}
+
+LineHit TriangleBvh::NearestOnLine(const double* origin, const double* dir, double max_t) const
+{
+  LineHit best;
+  double bestAbs = std::numeric_limits<double>::infinity();
+  if (nodes_.empty() || !(max_t >= 0))
+    return best;
+  struct Entry
+  {
+    Index id;
+    double near; // smallest |t| the box can hold
+  };
+  Entry stack[128];
+  int top = 0;
+  double t0, t1;
+  if (!LineInBox(origin, dir, max_t, nodes_[0].lo, nodes_[0].hi, t0, t1))
+    return best;
+  stack[top++] = { 0, NearestAbs(t0, t1) };
+  while (top > 0)
+  {
+    const Entry e = stack[--top];
+    if (e.near > bestAbs)
+      continue;
+    const Node& node = nodes_[static_cast<std::size_t>(e.id)];
+    if (node.count > 0)
+    {
+      for (Index i = node.first; i < node.first + node.count; ++i)
+      {
+        const Index f = order_[static_cast<std::size_t>(i)];
+        const Index* c = mesh_.tri + 3 * f;
+        // A margin of 1e-9 in the barycentric coordinates: a line through a
+        // shared corner or edge meets at least one face around it whatever
+        // the rounding.
+        double t;
+        if (!LineCrossesTriangle(origin,
+              dir,
+              mesh_.xyz + 3 * c[0],
+              mesh_.xyz + 3 * c[1],
+              mesh_.xyz + 3 * c[2],
+              t,
+              1e-9) ||
+            !(std::fabs(t) <= max_t))
+          continue;
+        const double a = std::fabs(t);
+        if (a < bestAbs || (a == bestAbs && f < best.face))
+        {
+          bestAbs = a;
+          best.t = t;
+          best.face = f;
+        }
+      }
+      continue;
+    }
+    const Index kids[2] = { e.id + 1, node.first };
+    Entry open[2];
+    int n = 0;
+    for (const Index k : kids)
+    {
+      const Node& b = nodes_[static_cast<std::size_t>(k)];
+      if (LineInBox(origin, dir, max_t, b.lo, b.hi, t0, t1) && NearestAbs(t0, t1) <= bestAbs)
+        open[n++] = { k, NearestAbs(t0, t1) };
+    }
+    // The nearer box is visited first (pushed last).
+    if (n == 2 && open[0].near < open[1].near)
+      std::swap(open[0], open[1]);
+    for (int k = 0; k < n; ++k)
+      stack[top++] = open[k];
+  }
   return best;
 }
 

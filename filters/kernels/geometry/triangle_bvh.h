@@ -28,6 +28,25 @@ void ClosestPointOnTriangle(const double* p,
   double* closest,
   double* weights);
 
+/// Where a line meets the mesh: the parameter t of origin + t dir, and the
+/// face (-1: no face within the range asked).
+struct LineHit
+{
+  double t = 0;
+  Index face = -1;
+};
+
+/// Whether the line o + t w crosses triangle (a, b, c) (Moller-Trumbore:
+/// o + t w = a + u (b - a) + v (c - a) with u, v >= -margin and u + v <=
+/// 1 + margin), and its t; false when the line is parallel to the plane.
+bool LineCrossesTriangle(const double* o,
+  const double* w,
+  const double* a,
+  const double* b,
+  const double* c,
+  double& t,
+  double margin = 0);
+
 class TriangleBvh
 {
 public:
@@ -44,6 +63,11 @@ public:
     const Index* hints = nullptr,
     std::size_t num_hints = 0,
     std::size_t* faces_tried = nullptr) const;
+
+  /// The crossing of the line origin + t dir (|t| <= max_t) with the mesh
+  /// of smallest |t| (between equal ones the lowest face index), or no
+  /// face. dir need not be unit: t is in its units.
+  LineHit NearestOnLine(const double* origin, const double* dir, double max_t) const;
 
 private:
   struct Node

@@ -55,6 +55,11 @@ constexpr const char* BinRadii = "BinRadii";     // field data
 constexpr const char* BinArea = "BinArea";       // histogram port: point data
 constexpr const char* BinSelectedOrder = "BinSelectedOrder";
 constexpr const char* BinEligible = "BinEligible";
+// surface-private stages.
+constexpr const char* SurfacePatch = "SurfacePatch"; // point data: the patch of a vertex
+constexpr const char* SurfaceBump = "SurfaceBump"; // point data: the displacement along the normal
+constexpr const char* SurfacePatchesRead = "SurfacePatchesRead"; // field data
+constexpr const char* SurfaceSamplesMet = "SurfaceSamplesMet";   // field data
 // Comparison metrics: point data of the distorted mesh.
 constexpr const char* SurfaceDistance = "SurfaceDistance";
 constexpr const char* MSDM2Local = "MSDM2Local";

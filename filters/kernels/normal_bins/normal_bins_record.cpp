@@ -141,23 +141,7 @@ void CheckRecordValues(const NormalBinRecord& r)
   }
   if (r.bits > eligible)
     bad("more bits than eligible bins");
-  const RegistrationReference& g = r.reference;
-  if (!(std::isfinite(g.scale) && g.scale > 0) || !(std::isfinite(g.diagonal) && g.diagonal > 0))
-    bad("the registration scale and diagonal must be finite and positive");
-  for (int a = 0; a < 3; ++a)
-  {
-    if (!Unit(g.axes[static_cast<std::size_t>(a)]) ||
-        !std::isfinite(g.centre[static_cast<std::size_t>(a)]) ||
-        !std::isfinite(g.eigenvalues[static_cast<std::size_t>(a)]))
-      bad("the registration frame is not finite unit axes");
-    for (int b = a + 1; b < 3; ++b)
-      if (std::fabs(
-            DotOf(g.axes[static_cast<std::size_t>(a)], g.axes[static_cast<std::size_t>(b)])) > 1e-6)
-        bad("the registration axes are not orthogonal");
-  }
-  for (double v : g.points)
-    if (!std::isfinite(v))
-      bad("a registration sample is not finite");
+  CheckRegistrationReference(r.reference);
   if (r.vertices == 0 || r.faces == 0)
     bad("the mesh's size is zero");
   if (r.options.iterations < 0 || r.options.refinements < 0 || r.options.max_evaluations < 0 ||

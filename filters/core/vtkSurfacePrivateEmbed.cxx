@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkSurfacePrivateEmbed.h"
+
+#include "MeshMarkArrayNames.h"
+#include "MeshMarkParallel.h"
+
+#include "safe_output.h"
+#include "surface_private.h"
+
+#include "vtkObjectFactory.h"
+
+vtkStandardNewMacro(vtkSurfacePrivateEmbed);
+
+vtkSurfacePrivateEmbed::vtkSurfacePrivateEmbed()
+{
+  this->FollowDefaultStrength(nullptr);
+}
+vtkSurfacePrivateEmbed::~vtkSurfacePrivateEmbed() = default;
+
+void vtkSurfacePrivateEmbed::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Replicas: " << this->Replicas << "\n";
+  os << indent << "Samples: " << this->Samples << "\n";
+  os << indent << "RecordFile: " << this->RecordFile << "\n";
+}
+
+vtkMeshMarkEmbedFilter::EmbedOutput vtkSurfacePrivateEmbed::EmbedBits(
+  const std::vector<double>& xyz,
+  const std::vector<std::int64_t>& tri,
+  const std::vector<unsigned char>& bits)
+{
+  using namespace meshmark;
+  this->RecordText.clear();
+  SurfacePrivateOptions o;
+  o.strength = this->StrengthUsed;
+  o.replicas = static_cast<std::size_t>(this->Replicas);
+  o.samples = static_cast<std::size_t>(this->Samples);
+  o.parallel = SMPParallelFor(1);
+  const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
+  SurfacePrivateEmbedResult r =
+    SurfacePrivateEmbed(TriMeshView{ xyz.data(), nv, tri.data(), nf }, bits, this->Key, o);
+  // The registration reference from the marked mesh (the copy handed out,
+  // in the original's pose): an unattacked copy registers exactly.
+  r.record.reference = MakeRegistrationReference(TriMeshView{ r.xyz.data(), nv, tri.data(), nf });
+  this->RecordText = WriteSurfaceRecord(r.record, this->Key);
+  if (!this->RecordFile.empty())
+    WriteFileAtomically(this->RecordFile, this->RecordText);
+  EmbedOutput out;
+  out.xyz = std::move(r.xyz);
+  out.vertex_bin = std::move(r.patch_of);
+  out.region_array = names::SurfacePatch;
+  out.extra_arrays.push_back({ names::SurfaceBump, std::move(r.bump) });
+  return out;
+}

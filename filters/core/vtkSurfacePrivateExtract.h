@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+/**
+ * @class vtkSurfacePrivateExtract
+ * @brief Reads a surface-private mark with the owner's record and the key.
+ *
+ * The record is read and authenticated; the suspect is registered to the
+ * original's pose (registration.h); the line through each recorded sample
+ * of the original, along its normal, meets the suspect's surface (within
+ * MaxOffsetPercent of the diagonal); each patch's crossings give its bump
+ * by least squares, and a bit's soft value is the weighted mean over its
+ * patches read (surface_private.h). Output: the input with SurfacePatch
+ * and the registration as field data.
+ */
+#pragma once
+
+#include "MeshMarkCoreModule.h"
+#include "vtkMeshMarkExtractFilter.h"
+
+#include <array>
+#include <string>
+
+class MESHMARKCORE_EXPORT vtkSurfacePrivateExtract : public vtkMeshMarkExtractFilter
+{
+public:
+  static vtkSurfacePrivateExtract* New();
+  vtkTypeMacro(vtkSurfacePrivateExtract, vtkMeshMarkExtractFilter);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The owner's record written at embedding. Required.
+  vtkSetStdStringFromCharMacro(RecordFile);
+  vtkGetCharFromStdStringMacro(RecordFile);
+  /// The farthest crossing of a sample's line with the suspect that is
+  /// taken (% of the diagonal). Default: 1.
+  vtkSetClampMacro(MaxOffsetPercent, double, 0.0, 100.0);
+  vtkGetMacro(MaxOffsetPercent, double);
+  /// Results of the last run: the registration, the samples met and the
+  /// patches read.
+  double GetRegistrationResidual() const { return this->RegistrationResidual; }
+  double GetRegistrationInliers() const { return this->RegistrationInliers; }
+  double GetRegistrationScale() const { return this->RegistrationScale; }
+  const std::array<double, 16>& GetRegistrationMatrix() const { return this->RegistrationMatrix; }
+  int GetPatchesRead() const { return this->PatchesRead; }
+  double GetSamplesMet() const { return this->SamplesMet; }
+
+  const char* GetMethodName() override { return "surface-private"; }
+
+protected:
+  vtkSurfacePrivateExtract();
+  ~vtkSurfacePrivateExtract() override;
+  void AddResultFields(vtkFieldData* fd) override;
+  ExtractOutput ExtractBits(const std::vector<double>& xyz,
+    const std::vector<std::int64_t>& tri,
+    std::size_t nbits) override;
+
+private:
+  vtkSurfacePrivateExtract(const vtkSurfacePrivateExtract&) = delete;
+  void operator=(const vtkSurfacePrivateExtract&) = delete;
+  std::string RecordFile;
+  double MaxOffsetPercent = 1;
+  double RegistrationResidual = 0, RegistrationInliers = 0, RegistrationScale = 1;
+  std::array<double, 16> RegistrationMatrix{};
+  int PatchesRead = 0;
+  double SamplesMet = 0;
+};
