@@ -912,23 +912,34 @@ case_stage_seconds_reported() {
 }
 
 case_frozen_parameters() {
-  # The robustness methods' defaults are the frozen parameter file's
-  # (bench/robustness-params.json): a change to one needs a new freeze.
-  local frozen="$SRC/../bench/robustness-params.json"
+  # The robustness methods' defaults are their frozen parameter files'
+  # (bench/robustness-params.json: geodesic-robust and geodesic-private;
+  # bench/robustness-params-surface.json: surface-private): a change to one
+  # needs a new freeze. Each unseen set is fetched into a folder of its own,
+  # never the test meshes', and the two sets share no mesh.
   expect_exit 0 $MM methods --json
-  jq -S '[.methods[]? // .[] | select(.name == "geodesic-robust" or .name == "geodesic-private")
-    | {key: .name, value: {embed: ([.embed_parameters[] | select(.default != null and .name != "diagnostics")
-    | {(.name): .default}] | add), extract: ([.extract_parameters[] | select(.default != null)
-    | {(.name): .default}] | add)}}] | from_entries' "$WORK/out" >"$WORK/now.json" || fail "methods --json"
-  jq -S '.methods' "$frozen" >"$WORK/frozen.json" || fail "the frozen file is not JSON"
-  [ "$(jq 'keys | length' "$WORK/frozen.json")" = 2 ] || fail "the frozen file lists $(jq -c keys "$WORK/frozen.json")"
-  diff "$WORK/frozen.json" "$WORK/now.json" >"$WORK/diff" || fail "defaults differ from the frozen file: $(cat "$WORK/diff")"
-  # The unseen set is fetched into a folder of its own, never the test meshes'.
-  local m
-  for m in $(jq -r '.unseen_set.meshes[]' "$frozen"); do
-    [ ! -e "$DATA/$m" ] || fail "$m, of the unseen set, is among the test meshes"
-    grep -q "^$m " "$SRC/../data/fetch.sh" || fail "$m is not in data/fetch.sh"
+  cp "$WORK/out" "$WORK/methods.json"
+  local frozen names m
+  for frozen in "$SRC/../bench/robustness-params.json" "$SRC/../bench/robustness-params-surface.json"; do
+    names=$(jq -c '.methods | keys' "$frozen") || fail "$frozen is not JSON"
+    jq -S --argjson names "$names" '[.methods[]? // .[] | select(.name as $n | $names | index($n))
+      | {key: .name, value: {embed: ([.embed_parameters[] | select(.default != null and .name != "diagnostics")
+      | {(.name): .default}] | add), extract: ([.extract_parameters[] | select(.default != null)
+      | {(.name): .default}] | add)}}] | from_entries' "$WORK/methods.json" >"$WORK/now.json" || fail "methods --json"
+    jq -S '.methods' "$frozen" >"$WORK/frozen.json"
+    [ "$(jq 'keys | length' "$WORK/now.json")" = "$(jq 'keys | length' "$WORK/frozen.json")" ] ||
+      fail "$frozen lists $(jq -c keys "$WORK/frozen.json"), methods has $(jq -c keys "$WORK/now.json")"
+    diff "$WORK/frozen.json" "$WORK/now.json" >"$WORK/diff" || fail "defaults differ from $frozen: $(cat "$WORK/diff")"
+    for m in $(jq -r '.unseen_set.meshes[]' "$frozen"); do
+      [ ! -e "$DATA/$m" ] || fail "$m, of an unseen set, is among the test meshes"
+      grep -q "^$m " "$SRC/../data/fetch.sh" || fail "$m is not in data/fetch.sh"
+    done
   done
+  [ "$(jq -c '.methods | keys' "$SRC/../bench/robustness-params.json")" = '["geodesic-private","geodesic-robust"]' ] ||
+    fail "the first freeze's methods changed"
+  local shared
+  shared=$(jq -r '.unseen_set.meshes[]' "$SRC/../bench/robustness-params.json" "$SRC/../bench/robustness-params-surface.json" | sort | uniq -d)
+  [ -z "$shared" ] || fail "the unseen sets share $shared"
 }
 
 case_robustness_analysis() {
