@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The main job on a default mesh (the Stanford bunny of libcgal-demo):
-# embed a text into 172 raw bits with error correction (geodesic-robust:
-# ProVar's strips at strength 0.7, the reading's source refined), attack the copy with a realistic chain (simplify 50 %, noise 0.1 %,
-# a similarity), extract, and print the text recovered, decoded_ok, the raw
-# BER and the embedding distortion; then render the displacement and the
-# soft values read to PNG pictures.
+# embed a text into 172 raw bits with error correction (surface-private:
+# key-signed smooth bumps of the surface, read with the owner's record
+# against the original's samples), attack the copy with a realistic chain
+# (simplify 50 %, noise 0.1 %, a similarity), extract, and print the text
+# recovered, decoded_ok, the raw BER and the embedding distortion; then
+# render the displacement and the soft values read to PNG pictures. A
+# private method's record is written to out/demo/demo-record.json.
 #   bash scripts/demo.sh [MESH] [METHOD] [STRENGTH]   (strength: the method's default)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 MM=build/bin/meshmark
 mesh=${1:-$(bash data/fetch.sh --path)/bunny00.off}
-method=${2:-geodesic-robust}
+method=${2:-surface-private}
 strength=${3:-}
 out=out/demo
 mkdir -p "$out"
@@ -21,6 +23,10 @@ key="$out/demo.key"
 message=MeshMark # 8 bytes: the 64 payload bits that 172 bits carry with --ecc
 mark=(--method "$method" --ecc --bits 172)
 [ -z "$strength" ] || mark+=(--strength "$strength")
+# A private method reads with the owner's record that its embedding writes.
+if [ "$($MM methods --json | jq -r --arg m "$method" '.methods[] | select(.name == $m) | .blind')" = false ]; then
+  mark+=(--record "$out/demo-record.json")
+fi
 name=$(basename "$mesh")
 name=${name%%.*}
 
@@ -46,4 +52,4 @@ echo "== pictures"
 $MM render -i "$out/$name-marked.vtp" --reference "$mesh" -o "$out/$name-displacement.png" -q
 $MM render --extract-json "$out/extract.json" -o "$out/$name-soft-values.png" --size 900x450 -q
 echo "files in $out/: $name-displacement.png (where the mark moved the surface), $name-soft-values.png"
-echo "(what each bit read after the attack); $name-inspect.vtp shows the regions (StripId or BinId) and Displacement in ParaView"
+echo "(what each bit read after the attack); $name-inspect.vtp shows the regions (StripId, BinId or SurfacePatch) and Displacement in ParaView"

@@ -24,4 +24,8 @@ $MM attack -q simplify:50 noise:0.1 similarity --seed 4 -i "$w/camel.vtp" -o "$w
 $MM extract -q --method geodesic-var --strength 0.7 --key-file "$w/key" -i "$w/camel-attacked.vtp" \
   --expect 0123456789abcdef --json >"$w/x.json"
 $MM render -q --extract-json "$w/x.json" -o "$g/camel-geodesic-var-soft-after-attacks.png" --size 800x400
+$MM embed -q --method surface-private --record "$w/s.json" --key-file "$w/key" --payload 0123456789abcdef \
+  -i "$M/bunny00.off" -o "$w/bunny.vtp" --inspect "$w/bunny-inspect.vtp"
+$MM render -q -i "$w/bunny.vtp" --reference "$M/bunny00.off" -o "$g/bunny00-surface-private-displacement.png" --size 640x480
+$MM render -q -i "$w/bunny-inspect.vtp" --array SurfacePatch -o "$g/bunny00-surface-private-patches.png" --size 640x480
 ls -la "$g"

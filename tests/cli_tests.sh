@@ -1760,6 +1760,30 @@ case_surface_private() {
   [ ! -e "$WORK/x.vtp" ] || fail "an embedding without --record wrote its output"
 }
 
+case_batch_surface_private() {
+  # surface-private in a batch: each copy's record beside it and
+  # registered; a copy cropped by 30 %, simplified by half and turned is
+  # traced to its licensee through its record; an unmarked original of the
+  # catalogue (man) accuses nobody.
+  mkdir -p "$WORK/sj/cat"
+  cp "$DATA/camel.off" "$DATA/man.off" "$WORK/sj/cat/"
+  head -c 32 /dev/urandom >"$WORK/sj/key.bin"
+  cat >"$WORK/sj/job.json" <<'JSON'
+{ "kind": "embed", "inputs": ["cat/*.off"], "out": "out", "key_file": "key.bin",
+  "licensees": ["ann", "ben"], "method": "surface-private" }
+JSON
+  expect_exit 0 $MM batch "$WORK/sj/job.json" -q --json
+  [ "$(json_field .copies_made)" = 4 ] || fail "not 4 copies"
+  [ -s "$WORK/sj/out/cat/camel.off/ben.record.json" ] || fail "no record beside the copy"
+  expect_exit 0 $MM attack crop:30 simplify:50 similarity --seed 2 -i "$WORK/sj/out/cat/camel.off/ben.off" \
+    -o "$WORK/sj/s.off" -q
+  expect_exit 0 $MM trace -i "$WORK/sj/s.off" --registry "$WORK/sj/out/registry.sqlite" --key-file "$WORK/sj/key.bin" --json
+  [ "$(json_field .licensee)" = ben ] || fail "traced to $(jq -r .licensee "$WORK/out"): $(cat "$WORK/out")"
+  [ "$(json_field '.scores[0].model')" = cat/camel.off ] || fail "read with the wrong record"
+  expect_exit 0 $MM trace -i "$WORK/sj/cat/man.off" --registry "$WORK/sj/out/registry.sqlite" --key-file "$WORK/sj/key.bin" --json
+  [ "$(jq -r .licensee "$WORK/out")" = null ] || fail "the unmarked original accuses someone"
+}
+
 case_bench_chain_ecc() {
   # Attack chains and error correction in the bench: a 64-bit payload in
   # 172 raw bits through simplify 50 % + noise 0.1 % + a similarity; the

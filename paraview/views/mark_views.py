@@ -3,8 +3,8 @@
 #   xvfb-run -a bash scripts/pvbatch.sh paraview/views/mark_views.py ORIGINAL MARKED INSPECT OUTDIR
 # ORIGINAL: the mesh before marking; MARKED: the marked copy; INSPECT: its
 # --inspect file. Writes OUTDIR/pv-displacement.png (the surface coloured by
-# each vertex's displacement, the colour range up to the 98th percentile) and OUTDIR/pv-regions.png (StripId or BinId on a categorical
-# map). Open the same pipeline in the GUI with `paraview --script=...`.
+# each vertex's displacement, the colour range up to the 98th percentile) and OUTDIR/pv-regions.png (StripId, BinId or SurfacePatch on a
+# categorical map). Open the same pipeline in the GUI with `paraview --script=...`.
 import os
 import sys
 
@@ -12,6 +12,7 @@ from paraview.simple import *
 import paraview.servermanager as sm
 
 original, marked, inspect, out = sys.argv[1:5]
+os.makedirs(out, exist_ok=True)
 LoadPlugin(os.environ["MESHMARK_PARAVIEW_PLUGIN"], remote=False, ns=globals())
 
 # The displacement of every vertex (the inspect file's DisplacementMagnitude:
@@ -54,7 +55,8 @@ regions.UpdatePipeline()
 data = sm.Fetch(regions)
 name, assoc = None, None
 for n, a, fd in (("StripId", "POINTS", data.GetPointData()), ("BinId", "CELLS", data.GetCellData()),
-                 ("BinId", "POINTS", data.GetPointData())):
+                 ("BinId", "POINTS", data.GetPointData()),
+                 ("SurfacePatch", "POINTS", data.GetPointData())):
     if fd.GetArray(n) is not None:
         name, assoc = n, a
         break
@@ -74,4 +76,7 @@ if name:
                             for k, i in enumerate(ids)), [])
 view.ResetCamera()
 SaveScreenshot(os.path.join(out, "pv-regions.png"), view, ImageResolution=[800, 600])
+for picture in ("pv-displacement.png", "pv-regions.png"):
+    if not os.path.isfile(os.path.join(out, picture)) or os.path.getsize(os.path.join(out, picture)) == 0:
+        sys.exit("mark_views: %s was not written" % os.path.join(out, picture))
 print("wrote", os.path.join(out, "pv-displacement.png"), "and pv-regions.png")
