@@ -45,7 +45,7 @@ gb normal_bins_bench 1 "NormalBin(Embed|Extract)/$M\$"
 fi
 if part stages2; then
   gb geodesic_bench 2 "(GeodesicEmbed/var|GeodesicEmbed/mean)/$M\$"
-  gb normal_bins_bench 2 "NormalBinEmbed/$M\$"
+  gb normal_bins_bench 2 "(NormalBinEmbed|SurfacePrivateEmbed|SurfacePrivateExtract)/$M\$"
 fi
 ms() { # ms BINARY THREADS NAME: the median in ms
   [ -f "$OUT/$1-t$2.json" ] || return 0
@@ -173,6 +173,8 @@ fi
   row "normal-bins embed" 1 "$(ms normal_bins_bench 1 BM_NormalBinEmbed/$M)"
   row "normal-bins embed" 2 "$(ms normal_bins_bench 2 BM_NormalBinEmbed/$M)"
   row "normal-bins extract (registration included)" 1 "$(ms normal_bins_bench 1 BM_NormalBinExtract/$M)"
+  row "surface-private embed" 2 "$(ms normal_bins_bench 2 BM_SurfacePrivateEmbed/$M)"
+  row "surface-private extract (registration included)" 2 "$(ms normal_bins_bench 2 BM_SurfacePrivateExtract/$M)"
   echo
   echo "## The whole path of a Cho embed, .vtp in and out"
   echo

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The Benedens normal-bin method's speed: the embed filter (E1-E3 and the
-// owner's record) and the extract filter (record, registration, bins), on
-// about 2k, 40k and 400k vertices, one thread. The extraction reads a copy
-// in another pose, so registration does its full work.
+// The speed of the private methods with a record of their own: Benedens'
+// normal bins (the embed filter, E1-E3 and the owner's record; the extract
+// filter, record, registration and bins) and surface-private (embed with
+// its record; extract: record, registration, the samples' lines), on about
+// 2k, 40k and 400k vertices (MESHMARK_BENCH_THREADS threads, default 1).
+// The extractions read a copy in another pose, so registration does its
+// full work.
 //   normal_bins_bench [--benchmark_filter=...]   (MESHMARK_DATA: fetched meshes)
 #include "attack_similarity.h"
 #include "bench_meshes.h"
@@ -13,6 +16,8 @@
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
+#include "vtkSurfacePrivateEmbed.h"
+#include "vtkSurfacePrivateExtract.h"
 
 #include <benchmark/benchmark.h>
 
@@ -31,8 +36,29 @@ std::string RecordPath(int i)
 
 struct Loaded
 {
-  vtkSmartPointer<vtkPolyData> mesh, moved;
+  vtkSmartPointer<vtkPolyData> mesh, moved, surfaceMoved;
 };
+
+// A deep copy of data in another pose (a fixed similarity).
+vtkSmartPointer<vtkPolyData> Moved(vtkPolyData* data)
+{
+  auto moved = vtkSmartPointer<vtkPolyData>::New();
+  moved->DeepCopy(data);
+  const meshmark::Similarity s = meshmark::DrawSimilarity(7, 1.0);
+  for (vtkIdType p = 0; p < moved->GetNumberOfPoints(); ++p)
+  {
+    double x[3];
+    moved->GetPoints()->GetPoint(p, x);
+    meshmark::ApplySimilarity(x, 1, s);
+    moved->GetPoints()->SetPoint(p, x);
+  }
+  return moved;
+}
+
+std::string SurfaceRecordPath(int i)
+{
+  return RecordPath(i) + ".surface";
+}
 
 Loaded Make(int i)
 {
@@ -44,16 +70,14 @@ Loaded Make(int i)
   e->SetRecordFile(RecordPath(i).c_str());
   e->SetInputData(l.mesh);
   e->Update();
-  l.moved = vtkSmartPointer<vtkPolyData>::New();
-  l.moved->DeepCopy(e->GetOutput());
-  const meshmark::Similarity s = meshmark::DrawSimilarity(7, 1.0);
-  for (vtkIdType p = 0; p < l.moved->GetNumberOfPoints(); ++p)
-  {
-    double x[3];
-    l.moved->GetPoints()->GetPoint(p, x);
-    meshmark::ApplySimilarity(x, 1, s);
-    l.moved->GetPoints()->SetPoint(p, x);
-  }
+  l.moved = Moved(e->GetOutput());
+  vtkNew<vtkSurfacePrivateEmbed> sp;
+  sp->SetKeyBytes("bench");
+  sp->SetPayloadHex("0123456789abcdef");
+  sp->SetRecordFile(SurfaceRecordPath(i).c_str());
+  sp->SetInputData(l.mesh);
+  sp->Update();
+  l.surfaceMoved = Moved(sp->GetOutput());
   return l;
 }
 
@@ -106,10 +130,52 @@ void BM_NormalBinExtract(benchmark::State& state)
   }
   Label(state, i);
 }
+void BM_SurfacePrivateEmbed(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  vtkPolyData* mesh = Get(i).mesh;
+  const std::string record = SurfaceRecordPath(i) + ".embed";
+  for (auto _ : state)
+  {
+    vtkNew<vtkSurfacePrivateEmbed> e;
+    e->SetKeyBytes("bench");
+    e->SetPayloadHex("0123456789abcdef");
+    e->SetRecordFile(record.c_str());
+    e->SetInputData(mesh);
+    e->Update();
+    benchmark::DoNotOptimize(e->GetOutput()->GetNumberOfPoints());
+  }
+  std::remove(record.c_str());
+  Label(state, i);
+}
+
+void BM_SurfacePrivateExtract(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  vtkPolyData* mesh = Get(i).surfaceMoved;
+  const std::string record = SurfaceRecordPath(i);
+  for (auto _ : state)
+  {
+    vtkNew<vtkSurfacePrivateExtract> x;
+    x->SetKeyBytes("bench");
+    x->SetRecordFile(record.c_str());
+    x->SetExpectedPayloadHex("0123456789abcdef");
+    x->SetInputData(mesh);
+    x->Update();
+    if (x->GetBitErrorRate() != 0)
+    {
+      state.SkipWithError("extraction failed");
+      break;
+    }
+  }
+  Label(state, i);
+}
 } // namespace
 
 BENCHMARK(BM_NormalBinEmbed)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NormalBinExtract)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SurfacePrivateEmbed)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SurfacePrivateExtract)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv)
 {
@@ -117,6 +183,9 @@ int main(int argc, char** argv)
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   for (int i = 0; i < 3; ++i)
+  {
     std::remove(RecordPath(i).c_str());
+    std::remove(SurfaceRecordPath(i).c_str());
+  }
   return 0;
 }
