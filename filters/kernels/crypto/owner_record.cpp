@@ -61,6 +61,18 @@ nlohmann::json ReadSignedRecord(const std::string& text,
   return j;
 }
 
+std::string ResignRecord(const std::string& text,
+  const std::string& key,
+  const char* format,
+  int version,
+  const char* purpose,
+  const char* what)
+{
+  nlohmann::json j = ParseRecordText(text, format, version, what);
+  j.erase("mac");
+  return WriteSignedRecord(std::move(j), key, purpose);
+}
+
 nlohmann::json RegistrationReferenceJson(const RegistrationReference& r)
 {
   using nlohmann::json;

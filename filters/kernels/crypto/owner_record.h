@@ -39,6 +39,16 @@ nlohmann::json ParseRecordText(const std::string& text,
   int version,
   const char* what);
 
+/// The record text re-signed under key (format and version checked, the
+/// old MAC dropped): for tools and fuzzers that must reach the checks
+/// behind the MAC. Throws InputError.
+std::string ResignRecord(const std::string& text,
+  const std::string& key,
+  const char* format,
+  int version,
+  const char* purpose,
+  const char* what);
+
 /// The reference as record members: centre, axes, eigenvalues, scale,
 /// diagonal and the points (3 per sample). ParseRegistrationReference reads
 /// it back exactly.

@@ -205,12 +205,7 @@ NormalBinRecord ReadNormalBinRecord(const std::string& text, const std::string& 
 
 std::string ResignNormalBinRecord(const std::string& text, const std::string& key)
 {
-  nlohmann::json j = Parse(text);
-  if (!j.is_object())
-    throw InputError("the record is not a JSON object");
-  j.erase("mac");
-  j["mac"] = KeyedMac(key, kMacPurpose, j.dump());
-  return j.dump(2) + "\n";
+  return ResignRecord(text, key, kFormat, kVersion, kMacPurpose, kWhat);
 }
 
 void ReadRecordBins(const std::string& text,

@@ -244,6 +244,11 @@ std::string WriteSurfaceRecord(const SurfacePrivateRecord& r, const std::string&
   return WriteSignedRecord(body, key, kMacPurpose);
 }
 
+std::string ResignSurfaceRecord(const std::string& text, const std::string& key)
+{
+  return ResignRecord(text, key, kFormat, kVersion, kMacPurpose, kWhat);
+}
+
 SurfacePrivateRecord ReadSurfaceRecord(const std::string& text, const std::string& key)
 {
   const nlohmann::json j = ReadSignedRecord(text, key, kFormat, kVersion, kMacPurpose, kWhat);

@@ -100,6 +100,9 @@ struct SurfacePrivateRecord
 /// kept as integers: coordinates in 2^-24 of the diagonal from the
 /// registration centre, normals in 2^-15.
 std::string WriteSurfaceRecord(const SurfacePrivateRecord& r, const std::string& key);
+/// The record re-signed under key (for the fuzzer: the checks behind the
+/// MAC). Throws InputError.
+std::string ResignSurfaceRecord(const std::string& text, const std::string& key);
 /// Parse, authenticate and check. Throws InputError with a reason.
 SurfacePrivateRecord ReadSurfaceRecord(const std::string& text, const std::string& key);
 
