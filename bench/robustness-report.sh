@@ -7,6 +7,8 @@
 # complete.
 #   bench/robustness-report.sh CONFIG RUN_DIR RESULTS_DIR
 # e.g. bench/robustness-report.sh bench/robustness-unseen.json out/robustness-unseen bench/results/robustness-unseen
+# NEW=M1,M2 names the new methods of the analysis (its --new; default the
+# script's: geodesic-robust,geodesic-private).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 MM=${MESHMARK:-$here/build/bin/meshmark}
@@ -29,6 +31,6 @@ fi
 cp "$work/report.md" "$work/results.csv" "$dest/"
 gzip -9 -c "$work/results.json" >"$dest/.results.json.gz.part"
 mv "$dest/.results.json.gz.part" "$dest/results.json.gz"
-python3 "$here/bench/robustness-analysis.py" "$work/results.json" >"$dest/.TABLES.md.part"
+python3 "$here/bench/robustness-analysis.py" "$work/results.json" ${NEW:+--new "$NEW"} >"$dest/.TABLES.md.part"
 mv "$dest/.TABLES.md.part" "$dest/TABLES.md"
 echo "robustness-report: wrote $dest ($(jq -r '"\(.cells | length) of \(.cells_in_config) cells"' "$work/results.json"))" >&2
