@@ -91,14 +91,16 @@ void Label(benchmark::State& state, int i)
   meshmark_bench::Label(state, i, Get(i).mesh);
 }
 
-void BM_NormalBinEmbed(benchmark::State& state)
+// The embed filter Embed on mesh i, writing its record to a file of its
+// own (the fixture's record stays for the extraction).
+template<class Embed>
+void EmbedWithRecord(benchmark::State& state, const std::string& record)
 {
   const int i = static_cast<int>(state.range(0));
   vtkPolyData* mesh = Get(i).mesh;
-  const std::string record = RecordPath(i) + ".embed";
   for (auto _ : state)
   {
-    vtkNew<vtkNormalBinEmbed> e;
+    vtkNew<Embed> e;
     e->SetKeyBytes("bench");
     e->SetPayloadHex("0123456789abcdef");
     e->SetRecordFile(record.c_str());
@@ -110,57 +112,18 @@ void BM_NormalBinEmbed(benchmark::State& state)
   Label(state, i);
 }
 
-void BM_NormalBinExtract(benchmark::State& state)
+// The extract filter Extract on the fixture's copy in another pose, which
+// must read every bit.
+template<class Extract>
+void ExtractWithRecord(benchmark::State& state, vtkPolyData* moved, const std::string& record)
 {
-  const int i = static_cast<int>(state.range(0));
-  vtkPolyData* mesh = Get(i).moved;
-  const std::string record = RecordPath(i);
   for (auto _ : state)
   {
-    vtkNew<vtkNormalBinExtract> x;
-    x->SetKeyBytes("bench");
-    x->SetRecordFile(record.c_str());
-    x->SetInputData(mesh);
-    x->Update();
-    if (x->GetBitsString().size() != 64)
-    {
-      state.SkipWithError("extraction failed");
-      break;
-    }
-  }
-  Label(state, i);
-}
-void BM_SurfacePrivateEmbed(benchmark::State& state)
-{
-  const int i = static_cast<int>(state.range(0));
-  vtkPolyData* mesh = Get(i).mesh;
-  const std::string record = SurfaceRecordPath(i) + ".embed";
-  for (auto _ : state)
-  {
-    vtkNew<vtkSurfacePrivateEmbed> e;
-    e->SetKeyBytes("bench");
-    e->SetPayloadHex("0123456789abcdef");
-    e->SetRecordFile(record.c_str());
-    e->SetInputData(mesh);
-    e->Update();
-    benchmark::DoNotOptimize(e->GetOutput()->GetNumberOfPoints());
-  }
-  std::remove(record.c_str());
-  Label(state, i);
-}
-
-void BM_SurfacePrivateExtract(benchmark::State& state)
-{
-  const int i = static_cast<int>(state.range(0));
-  vtkPolyData* mesh = Get(i).surfaceMoved;
-  const std::string record = SurfaceRecordPath(i);
-  for (auto _ : state)
-  {
-    vtkNew<vtkSurfacePrivateExtract> x;
+    vtkNew<Extract> x;
     x->SetKeyBytes("bench");
     x->SetRecordFile(record.c_str());
     x->SetExpectedPayloadHex("0123456789abcdef");
-    x->SetInputData(mesh);
+    x->SetInputData(moved);
     x->Update();
     if (x->GetBitErrorRate() != 0)
     {
@@ -168,7 +131,31 @@ void BM_SurfacePrivateExtract(benchmark::State& state)
       break;
     }
   }
-  Label(state, i);
+  Label(state, static_cast<int>(state.range(0)));
+}
+
+void BM_NormalBinEmbed(benchmark::State& state)
+{
+  EmbedWithRecord<vtkNormalBinEmbed>(
+    state, RecordPath(static_cast<int>(state.range(0))) + ".embed");
+}
+
+void BM_NormalBinExtract(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  ExtractWithRecord<vtkNormalBinExtract>(state, Get(i).moved, RecordPath(i));
+}
+
+void BM_SurfacePrivateEmbed(benchmark::State& state)
+{
+  EmbedWithRecord<vtkSurfacePrivateEmbed>(
+    state, SurfaceRecordPath(static_cast<int>(state.range(0))) + ".embed");
+}
+
+void BM_SurfacePrivateExtract(benchmark::State& state)
+{
+  const int i = static_cast<int>(state.range(0));
+  ExtractWithRecord<vtkSurfacePrivateExtract>(state, Get(i).surfaceMoved, SurfaceRecordPath(i));
 }
 } // namespace
 
