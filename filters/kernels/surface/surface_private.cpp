@@ -103,14 +103,13 @@ std::vector<std::array<double, 3>> FarthestPoints(const TriMeshView& m,
   return centres;
 }
 
-// Nearest centre of x (lowest index among equally near ones) and the
-// distance h to the nearest bisector plane with another centre.
-std::pair<int, double> NearestAndBisector(const SurfacePatches& p, const double* x)
+// Nearest centre of x (lowest index among equally near ones; -1 with no
+// centre) and its squared distance.
+std::pair<int, double> NearestCentre(const SurfacePatches& p, const double* x)
 {
-  const std::size_t n = p.centres.size();
   int best = -1;
   double b2 = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < n; ++k)
+  for (std::size_t k = 0; k < p.centres.size(); ++k)
   {
     const double d = Dist2(x, p.centres[k].data());
     if (d < b2)
@@ -119,6 +118,15 @@ std::pair<int, double> NearestAndBisector(const SurfacePatches& p, const double*
       best = static_cast<int>(k);
     }
   }
+  return { best, b2 };
+}
+
+// Nearest centre of x and the distance h to the nearest bisector plane
+// with another centre.
+std::pair<int, double> NearestAndBisector(const SurfacePatches& p, const double* x)
+{
+  const std::size_t n = p.centres.size();
+  const auto [best, b2] = NearestCentre(p, x);
   double h = std::numeric_limits<double>::infinity();
   if (best < 0)
     return { best, 0.0 };
@@ -449,7 +457,7 @@ SurfacePrivateReading SurfacePrivateRead(const TriMeshView& posed,
     [&](std::size_t b0, std::size_t b1)
     {
       for (std::size_t v = b0 * kBlock; v < std::min(nv, b1 * kBlock); ++v)
-        out.patch_of[v] = NearestAndBisector(rec.patches, &posed.xyz[3 * v]).first;
+        out.patch_of[v] = NearestCentre(rec.patches, &posed.xyz[3 * v]).first;
     });
   if (posed.num_faces == 0)
     return out;
