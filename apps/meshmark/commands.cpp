@@ -347,22 +347,21 @@ nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x)
     if (x->GetErrorCorrection())
       j["payload_ok"] = x->GetPayloadOk();
   }
-  if (auto* gp = vtkGeodesicPrivateExtract::SafeDownCast(x))
-    j["registration"] = { { "residual_percent", 100 * gp->GetRegistrationResidual() },
-      { "inlier_fraction", gp->GetRegistrationInliers() },
-      { "regions_read", gp->GetRegionsRead() } };
-  if (auto* nb = vtkNormalBinExtract::SafeDownCast(x))
-    j["registration"] = { { "residual_percent", 100 * nb->GetRegistrationResidual() },
-      { "inlier_fraction", nb->GetRegistrationInliers() },
-      { "scale", nb->GetRegistrationScale() },
-      { "matrix", nb->GetRegistrationMatrix() } };
-  if (auto* sp = vtkSurfacePrivateExtract::SafeDownCast(x))
-    j["registration"] = { { "residual_percent", 100 * sp->GetRegistrationResidual() },
-      { "inlier_fraction", sp->GetRegistrationInliers() },
-      { "scale", sp->GetRegistrationScale() },
-      { "matrix", sp->GetRegistrationMatrix() },
-      { "patches_read", sp->GetPatchesRead() },
-      { "samples_met", sp->GetSamplesMet() } };
+  if (x->GetRegistered())
+  {
+    nlohmann::json& r = j["registration"];
+    r = { { "residual_percent", 100 * x->GetRegistrationResidual() },
+      { "inlier_fraction", x->GetRegistrationInliers() },
+      { "scale", x->GetRegistrationScale() },
+      { "matrix", x->GetRegistrationMatrix() } };
+    if (auto* gp = vtkGeodesicPrivateExtract::SafeDownCast(x))
+      r["regions_read"] = gp->GetRegionsRead();
+    if (auto* sp = vtkSurfacePrivateExtract::SafeDownCast(x))
+    {
+      r["patches_read"] = sp->GetPatchesRead();
+      r["samples_met"] = sp->GetSamplesMet();
+    }
+  }
   return j;
 }
 

@@ -4,8 +4,10 @@
 #include "MeshMarkArrayNames.h"
 #include "MeshMarkPolyDataAccess.h"
 #include "detection.h"
+#include "mesh_geometry.h"
 #include "method_description.h"
 #include "payload_codec.h"
+#include "registration.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -20,11 +22,29 @@
 vtkMeshMarkExtractFilter::vtkMeshMarkExtractFilter() = default;
 vtkMeshMarkExtractFilter::~vtkMeshMarkExtractFilter() = default;
 
-void vtkMeshMarkExtractFilter::AddRegistrationFields(vtkFieldData* fd,
+std::vector<double> vtkMeshMarkExtractFilter::RegisterSuspect(const std::vector<double>& xyz,
+  const std::vector<std::int64_t>& tri,
+  const meshmark::RegistrationReference& reference)
+{
+  const meshmark::RegistrationResult reg = meshmark::RegisterToReference(
+    meshmark::TriMeshView{ xyz.data(), xyz.size() / 3, tri.data(), tri.size() / 3 }, reference);
+  this->Registered = true;
+  this->RegistrationMatrix = reg.matrix;
+  this->RegistrationResidual = reg.residual;
+  this->RegistrationInliers = reg.inlier_fraction;
+  this->RegistrationScale = reg.scale;
+  std::vector<double> p = xyz;
+  meshmark::ApplyAffine(reg.matrix, p);
+  return p;
+}
+
+namespace
+{
+void AddRegistrationFields(vtkFieldData* fd,
   double residual,
   double inliers,
   double scale,
-  const double matrix[16])
+  const std::array<double, 16>& matrix)
 {
   auto scalar = [&](const char* name, double v)
   {
@@ -39,9 +59,10 @@ void vtkMeshMarkExtractFilter::AddRegistrationFields(vtkFieldData* fd,
   vtkNew<vtkDoubleArray> m;
   m->SetName(meshmark::names::RegistrationMatrix);
   m->SetNumberOfComponents(16);
-  m->InsertNextTuple(matrix);
+  m->InsertNextTuple(matrix.data());
   fd->AddArray(m);
 }
+} // namespace
 
 void vtkMeshMarkExtractFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
@@ -67,6 +88,10 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   this->Detected = false;
   this->DetectionTest = "none";
   this->AgreeingBits = 0;
+  this->Registered = false;
+  this->RegistrationResidual = this->RegistrationInliers = 0;
+  this->RegistrationScale = 1;
+  this->RegistrationMatrix = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
   this->FailureKind = 0;
   meshmark::TriMesh mesh;
   if (!meshmark::InputTriangles(this, input, mesh))
@@ -170,6 +195,12 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   detected->InsertNextValue(this->Detected ? 1 : 0);
   output->GetFieldData()->AddArray(pv);
   output->GetFieldData()->AddArray(detected);
+  if (this->Registered)
+    AddRegistrationFields(output->GetFieldData(),
+      this->RegistrationResidual,
+      this->RegistrationInliers,
+      this->RegistrationScale,
+      this->RegistrationMatrix);
   this->AddResultFields(output->GetFieldData());
   if (this->Compared)
   {

@@ -18,12 +18,19 @@
 #include "MeshMarkCoreModule.h"
 #include "vtkMeshMarkMethodFilter.h"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
 class vtkFieldData;
+#ifndef __VTK_WRAP__
+namespace meshmark
+{
+struct RegistrationReference;
+}
+#endif
 
 class MESHMARKCORE_EXPORT vtkMeshMarkExtractFilter : public vtkMeshMarkMethodFilter
 {
@@ -72,7 +79,22 @@ public:
   bool GetDetected() const { return this->Detected; }
   std::string GetDetectionTest() const { return this->DetectionTest; }
   int GetAgreeingBits() const { return this->AgreeingBits; }
+  /// A private method's registration of the suspect onto the original's
+  /// pose (registration.h): whether the last run registered it, the RMS
+  /// distance of the reference points as a fraction of the diagonal, the
+  /// fraction of them on the suspect's surface, and the similarity's scale.
+  /// Also field data of the output (RegistrationResidualPercent,
+  /// RegistrationInlierFraction, RegistrationScale, RegistrationMatrix).
+  bool GetRegistered() const { return this->Registered; }
+  double GetRegistrationResidual() const { return this->RegistrationResidual; }
+  double GetRegistrationInliers() const { return this->RegistrationInliers; }
+  double GetRegistrationScale() const { return this->RegistrationScale; }
 #ifndef __VTK_WRAP__
+  /// The similarity (suspect to original, row-major 4x4).
+  const std::array<double, 16>& GetRegistrationMatrix() const
+  {
+    return this->RegistrationMatrix;
+  }
   /// The soft values of the chosen reading, de-whitened (one per raw bit;
   /// empty before a successful run).
   const std::vector<double>& GetSoft() const
@@ -111,14 +133,14 @@ protected:
   };
   /// A method's further results as field data of the output (default: none).
   virtual void AddResultFields(vtkFieldData*) {}
-  /// A private method's registration of the suspect as field data
-  /// (RegistrationResidualPercent, RegistrationInlierFraction,
-  /// RegistrationScale, RegistrationMatrix); residual as a fraction.
-  static void AddRegistrationFields(vtkFieldData* fd,
-    double residual,
-    double inliers,
-    double scale,
-    const double matrix[16]);
+#ifndef __VTK_WRAP__
+  /// For a private method's ExtractBits: registers the suspect onto the
+  /// owner's record's reference, keeps the result for the getters and the
+  /// field data, and returns the suspect's points in the original's pose.
+  std::vector<double> RegisterSuspect(const std::vector<double>& xyz,
+    const std::vector<std::int64_t>& tri,
+    const meshmark::RegistrationReference& reference);
+#endif
   virtual ExtractOutput ExtractBits(const std::vector<double>& xyz,
     const std::vector<std::int64_t>& tri,
     std::size_t nbits) = 0;
@@ -140,4 +162,7 @@ private:
   bool Detected = false;
   std::string DetectionTest = "none";
   int AgreeingBits = 0;
+  bool Registered = false;
+  double RegistrationResidual = 0, RegistrationInliers = 0, RegistrationScale = 1;
+  std::array<double, 16> RegistrationMatrix{};
 };

@@ -31,11 +31,6 @@ void vtkSurfacePrivateExtract::PrintSelf(ostream& os, vtkIndent indent)
 
 void vtkSurfacePrivateExtract::AddResultFields(vtkFieldData* fd)
 {
-  AddRegistrationFields(fd,
-    this->RegistrationResidual,
-    this->RegistrationInliers,
-    this->RegistrationScale,
-    this->RegistrationMatrix.data());
   for (const auto& [name, value] :
     { std::pair<const char*, double>{ meshmark::names::SurfacePatchesRead, this->PatchesRead },
       std::pair<const char*, double>{ meshmark::names::SurfaceSamplesMet, this->SamplesMet } })
@@ -60,14 +55,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkSurfacePrivateExtract::ExtractBits(
   if (this->StrengthUsed == 0)
     this->StrengthUsed = rec.strength;
   const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
-  const RegistrationResult reg =
-    RegisterToReference(TriMeshView{ xyz.data(), nv, tri.data(), nf }, rec.reference);
-  this->RegistrationMatrix = reg.matrix;
-  this->RegistrationResidual = reg.residual;
-  this->RegistrationInliers = reg.inlier_fraction;
-  this->RegistrationScale = reg.scale;
-  std::vector<double> p = xyz;
-  ApplyAffine(reg.matrix, p);
+  std::vector<double> p = this->RegisterSuspect(xyz, tri, rec.reference);
   const SurfacePrivateReading r = SurfacePrivateRead(TriMeshView{ p.data(), nv, tri.data(), nf },
     rec,
     this->Key,

@@ -33,12 +33,8 @@ public:
   /// taken (% of the diagonal). Default: 1.
   vtkSetClampMacro(MaxOffsetPercent, double, 0.0, 100.0);
   vtkGetMacro(MaxOffsetPercent, double);
-  /// Results of the last run: the registration, the samples met and the
-  /// patches read.
-  double GetRegistrationResidual() const { return this->RegistrationResidual; }
-  double GetRegistrationInliers() const { return this->RegistrationInliers; }
-  double GetRegistrationScale() const { return this->RegistrationScale; }
-  const std::array<double, 16>& GetRegistrationMatrix() const { return this->RegistrationMatrix; }
+  /// Results of the last run (the registration: the base class's): the
+  /// samples met and the patches read.
   int GetPatchesRead() const { return this->PatchesRead; }
   double GetSamplesMet() const { return this->SamplesMet; }
 
@@ -57,8 +53,6 @@ private:
   void operator=(const vtkSurfacePrivateExtract&) = delete;
   std::string RecordFile;
   double MaxOffsetPercent = 1;
-  double RegistrationResidual = 0, RegistrationInliers = 0, RegistrationScale = 1;
-  std::array<double, 16> RegistrationMatrix{};
   int PatchesRead = 0;
   double SamplesMet = 0;
 };

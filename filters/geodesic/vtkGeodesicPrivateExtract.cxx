@@ -39,12 +39,7 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicPrivateExtract::ExtractBits(
   if (this->StrengthUsed == 0)
     this->StrengthUsed = rec.strength;
   const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
-  const RegistrationResult reg =
-    RegisterToReference(TriMeshView{ xyz.data(), nv, tri.data(), nf }, rec.reference);
-  this->RegistrationResidual = reg.residual;
-  this->RegistrationInliers = reg.inlier_fraction;
-  std::vector<double> p = xyz;
-  ApplyAffine(reg.matrix, p);
+  const std::vector<double> p = this->RegisterSuspect(xyz, tri, rec.reference);
   GeodesicOptions o;
   o.statistic = HistogramStatistic::Variance;
   o.strength = this->StrengthUsed;

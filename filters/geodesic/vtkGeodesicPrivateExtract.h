@@ -39,9 +39,8 @@ public:
   /// for the worse, at three times the time).
   vtkSetClampMacro(SourceSearch, int, 0, 1000);
   vtkGetMacro(SourceSearch, int);
-  /// Results of the last run: the registration, and the regions read.
-  double GetRegistrationResidual() const { return this->RegistrationResidual; }
-  double GetRegistrationInliers() const { return this->RegistrationInliers; }
+  /// Results of the last run (the registration: the base class's): the
+  /// regions read.
   int GetRegionsRead() const { return this->RegionsRead; }
 
   const char* GetMethodName() override { return "geodesic-private"; }
@@ -59,6 +58,5 @@ private:
   std::string RecordFile;
   double MaxSourceOffsetPercent = 1;
   int SourceSearch = 0;
-  double RegistrationResidual = 0, RegistrationInliers = 0;
   int RegionsRead = 0;
 };

@@ -8,9 +8,6 @@
 #include "normal_orientation.h"
 #include "owner_record.h"
 
-#include "vtkDoubleArray.h"
-#include "vtkFieldData.h"
-#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 
 #include <sstream>
@@ -38,15 +35,6 @@ void vtkNormalBinExtract::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SkipRegistration: " << this->SkipRegistration << "\n";
 }
 
-void vtkNormalBinExtract::AddResultFields(vtkFieldData* fd)
-{
-  AddRegistrationFields(fd,
-    this->RegistrationResidual,
-    this->RegistrationInliers,
-    this->RegistrationScale,
-    this->RegistrationMatrix.data());
-}
-
 vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
   const std::vector<double>& xyz,
   const std::vector<std::int64_t>& tri,
@@ -59,29 +47,20 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
   nbits = RecordBits(nbits, rec.bits);
   const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
   std::vector<double> p = xyz;
-  this->RegistrationMatrix = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
-  this->RegistrationResidual = 0;
-  this->RegistrationInliers = 1;
-  this->RegistrationScale = 1;
   if (!this->SkipRegistration)
   {
-    const RegistrationResult reg =
-      RegisterToReference(TriMeshView{ xyz.data(), nv, tri.data(), nf }, rec.reference);
-    this->RegistrationMatrix = reg.matrix;
-    this->RegistrationResidual = reg.residual;
-    this->RegistrationInliers = reg.inlier_fraction;
-    this->RegistrationScale = reg.scale;
+    p = this->RegisterSuspect(xyz, tri, rec.reference);
+    const double residual = this->GetRegistrationResidual();
+    const double inliers = this->GetRegistrationInliers();
     const bool anyCopy = this->MaxResidualPercent >= 100;
-    if (!anyCopy &&
-        (100 * reg.residual > this->MaxResidualPercent || reg.inlier_fraction < this->MinInliers))
+    if (!anyCopy && (100 * residual > this->MaxResidualPercent || inliers < this->MinInliers))
     {
       std::ostringstream m;
-      m << "the mesh does not match the record: registration residual " << 100 * reg.residual
-        << " % of the diagonal (threshold " << this->MaxResidualPercent << " %), "
-        << 100 * reg.inlier_fraction << " % of the reference points on its surface";
+      m << "the mesh does not match the record: registration residual " << 100 * residual
+        << " % of the diagonal (threshold " << this->MaxResidualPercent << " %), " << 100 * inliers
+        << " % of the reference points on its surface";
       throw InputError(m.str());
     }
-    ApplyAffine(reg.matrix, p);
   }
   const TriMeshView view{ p.data(), nv, tri.data(), nf };
   const OrientationResult orient = OrientByConnectivity(view);

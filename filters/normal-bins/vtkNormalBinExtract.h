@@ -47,23 +47,11 @@ public:
   vtkGetMacro(SkipRegistration, bool);
   vtkBooleanMacro(SkipRegistration, bool);
 
-  /// Registration of the last run.
-  vtkGetMacro(RegistrationResidual, double);
-  vtkGetMacro(RegistrationInliers, double);
-  vtkGetMacro(RegistrationScale, double);
-#ifndef __VTK_WRAP__
-  const std::array<double, 16>& GetRegistrationMatrix() const
-  {
-    return this->RegistrationMatrix;
-  }
-#endif
-
   const char* GetMethodName() override;
 
 protected:
   vtkNormalBinExtract();
   ~vtkNormalBinExtract() override;
-  void AddResultFields(vtkFieldData* fd) override;
   ExtractOutput ExtractBits(const std::vector<double>& xyz,
     const std::vector<std::int64_t>& tri,
     std::size_t nbits) override;
@@ -75,8 +63,4 @@ private:
   double MaxResidualPercent = 1;
   double MinInliers = 0.5;
   bool SkipRegistration = false;
-  double RegistrationResidual = 0;
-  double RegistrationInliers = 0;
-  double RegistrationScale = 1;
-  std::array<double, 16> RegistrationMatrix{};
 };
