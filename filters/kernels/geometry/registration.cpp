@@ -30,6 +30,38 @@ struct Sim3
   Vec Inverse(const Vec& y) const { return R.transpose() * (y - t) / s; }
 };
 
+// The similarity U (least squares, Umeyama) taking from[k] onto to[k] for
+// the pairs k kept; U.s = 0 when the pairs are degenerate.
+Sim3 FitSimilarity(const std::vector<Vec>& from,
+  const std::vector<Vec>& to,
+  const std::vector<std::size_t>& keep)
+{
+  Eigen::Matrix3Xd a(3, keep.size()), b(3, keep.size());
+  for (std::size_t k = 0; k < keep.size(); ++k)
+  {
+    a.col(static_cast<Eigen::Index>(k)) = from[keep[k]];
+    b.col(static_cast<Eigen::Index>(k)) = to[keep[k]];
+  }
+  const Eigen::Matrix4d D = Eigen::umeyama(a, b, true);
+  const Mat3 sR = D.block<3, 3>(0, 0);
+  const double ds = std::cbrt(sR.determinant());
+  Sim3 U;
+  U.s = ds > 0 ? ds : 0;
+  U.R = ds > 0 ? Mat3(sR / ds) : Mat3::Identity();
+  U.t = D.block<3, 1>(0, 3);
+  return U;
+}
+
+// U after T.
+Sim3 Then(const Sim3& U, const Sim3& T)
+{
+  Sim3 N;
+  N.s = U.s * T.s;
+  N.R = U.R * T.R;
+  N.t = U.s * (U.R * T.t) + U.t;
+  return N;
+}
+
 Mat3 Rows(const std::array<std::array<double, 3>, 3>& a)
 {
   Mat3 m;
@@ -59,12 +91,23 @@ std::vector<Mat3> AxisHypotheses(bool permutations)
   return out;
 }
 
+// The wide search's suspect-side ICP: suspect samples, reference points
+// (at most), iterations.
+constexpr std::size_t kSuspectSamples = 128, kReferenceSide = 512;
+constexpr int kSuspectSideIterations = 10;
+
 struct IcpState
 {
   Sim3 T;
   double residual = std::numeric_limits<double>::infinity(); // RMS of inliers (absolute)
   double inliers = 0;
   int iterations = 0;
+  // The same pose measured with the lower-quartile trimming: the score that
+  // ranks poses (a crop of half the copy leaves the median among the
+  // reference points without a counterpart, where a wrong pose that
+  // covers more of them looked better).
+  double quartile_residual = std::numeric_limits<double>::infinity();
+  double quartile_inliers = 0;
 };
 
 // ICP iterations from T; returns the state after `iterations` (or convergence).
@@ -125,26 +168,28 @@ IcpState Icp(const TriangleBvh& bvh,
                                : std::sqrt(ss / static_cast<double>(keep.size()));
     st.inliers = static_cast<double>(keep.size()) / static_cast<double>(n);
     st.iterations = it;
+    {
+      std::nth_element(
+        sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(n / 4), sorted.end());
+      const double qcut = std::max(trim * sorted[n / 4], 2e-3 * ref.diagonal);
+      double qs = 0;
+      std::size_t qn = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        if (d[i] <= qcut)
+        {
+          qs += d[i] * d[i];
+          ++qn;
+        }
+      st.quartile_residual =
+        qn == 0 ? std::numeric_limits<double>::infinity() : std::sqrt(qs / static_cast<double>(qn));
+      st.quartile_inliers = static_cast<double>(qn) / static_cast<double>(n);
+    }
     if (it == iterations || keep.size() < 4)
       break;
-    Eigen::Matrix3Xd src(3, keep.size()), dst(3, keep.size());
-    for (std::size_t k = 0; k < keep.size(); ++k)
-    {
-      src.col(static_cast<Eigen::Index>(k)) = q[keep[k]];
-      dst.col(static_cast<Eigen::Index>(k)) = r[keep[k]];
-    }
-    const Eigen::Matrix4d D = Eigen::umeyama(src, dst, true);
-    const Mat3 sR = D.block<3, 3>(0, 0);
-    const double ds = std::cbrt(sR.determinant());
-    Sim3 U;
-    U.s = ds;
-    U.R = sR / ds;
-    U.t = D.block<3, 1>(0, 3);
-    // T <- U o T
-    Sim3 N;
-    N.s = U.s * T.s;
-    N.R = U.R * T.R;
-    N.t = U.s * (U.R * T.t) + U.t;
+    const Sim3 U = FitSimilarity(q, r, keep);
+    if (!(U.s > 0))
+      break;
+    const Sim3 N = Then(U, T);
     const double angle = Eigen::AngleAxisd(U.R).angle();
     const double move = U.t.norm() + std::fabs(U.s - 1) * ref.diagonal;
     T = N;
@@ -155,6 +200,55 @@ IcpState Icp(const TriangleBvh& bvh,
     }
   }
   return st;
+}
+// ICP from the suspect's side, for the wide search: its surface samples xs
+// paired with their nearest reference point. A cropped copy leaves every
+// one of its points a counterpart, so its missing part does not drag the
+// pose, as it drags the reference side's pairing from a far start (camel
+// cropped by 30 %: its centroid 15 % of the diagonal off, its axes 20
+// degrees). Point to point against the reference's samples: coarse only.
+Sim3 SuspectSideIcp(const std::vector<Vec>& xs,
+  const std::vector<Vec>& ref,
+  Sim3 T,
+  int iterations,
+  double trim)
+{
+  const std::size_t n = xs.size();
+  std::vector<Vec> src(n), dst(n);
+  std::vector<double> d(n), sorted(n);
+  for (int it = 0; it < iterations; ++it)
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      src[i] = T.Apply(xs[i]);
+      double best = std::numeric_limits<double>::infinity();
+      for (const Vec& r : ref)
+      {
+        const double e = (r - src[i]).squaredNorm();
+        if (e < best)
+        {
+          best = e;
+          dst[i] = r;
+        }
+      }
+      d[i] = std::sqrt(best);
+    }
+    sorted = d;
+    std::nth_element(
+      sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(n / 2), sorted.end());
+    const double cut = trim * sorted[n / 2];
+    std::vector<std::size_t> keep;
+    for (std::size_t i = 0; i < n; ++i)
+      if (d[i] <= cut)
+        keep.push_back(i);
+    if (keep.size() < 4)
+      break;
+    const Sim3 U = FitSimilarity(src, dst, keep);
+    if (!(U.s > 0))
+      break;
+    T = Then(U, T);
+  }
+  return T;
 }
 } // namespace
 
@@ -222,12 +316,18 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
       T.R = Mat3::Identity();
       T.t = Vec::Zero();
     }
-    coarse.push_back(Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride));
+    // The copy's own pose is searched with the quartile trimming: a copy
+    // cropped by half keeps its pose, but the median pairs of the other
+    // trimming lie in the missing half and pull it away.
+    coarse.push_back(
+      Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride, h == hyps.size()));
   }
+  const auto own = [&](std::size_t i) { return i == hyps.size(); };
   // Prefer many inliers, then a small residual; the best few coarse poses
   // are refined in full and the best refined one is kept (after a crop
   // the right pose can score second after the coarse iterations).
-  auto score = [](const IcpState& st) { return st.residual / std::max(st.inliers, 1e-3); };
+  auto score = [](const IcpState& st)
+  { return st.quartile_residual / std::max(st.quartile_inliers, 1e-3); };
   std::vector<std::size_t> order(coarse.size());
   for (std::size_t i = 0; i < order.size(); ++i)
     order[i] = i;
@@ -238,12 +338,12 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
   // (each full refinement costs as much as the rest: the dragon's
   // extraction took 3.7 s against 1.6 s when three were always refined).
   const double fits = o.retry_residual * ref.diagonal;
-  IcpState fine = Icp(bvh, ref, coarse[order[0]].T, o.max_iterations, o.trim, 1);
+  IcpState fine = Icp(bvh, ref, coarse[order[0]].T, o.max_iterations, o.trim, 1, own(order[0]));
   for (std::size_t i = 1; i < std::min<std::size_t>(order.size(), o.refined_poses); ++i)
   {
     if (fine.residual <= fits)
       break;
-    IcpState st = Icp(bvh, ref, coarse[order[i]].T, o.max_iterations, o.trim, 1);
+    IcpState st = Icp(bvh, ref, coarse[order[i]].T, o.max_iterations, o.trim, 1, own(order[i]));
     if (score(st) < score(fine))
       fine = st;
   }
@@ -260,6 +360,17 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
       for (double a : { -M_PI / 4, M_PI / 4 })
         tilts.push_back(Eigen::AngleAxisd(a, Vec::Unit(axis)).toRotationMatrix());
     std::vector<IcpState> wide;
+    std::vector<Vec> xs, refSide;
+    {
+      const std::vector<double> sx = SampleSurface(m, kSuspectSamples, 0x5eed);
+      for (std::size_t i = 0; i + 2 < sx.size(); i += 3)
+        xs.emplace_back(sx[i], sx[i + 1], sx[i + 2]);
+      const std::size_t stride = std::max<std::size_t>(1, ref.points.size() / 3 / kReferenceSide);
+      for (std::size_t i = 0; 3 * i * stride + 2 < ref.points.size(); ++i)
+        refSide.emplace_back(ref.points[3 * i * stride],
+          ref.points[3 * i * stride + 1],
+          ref.points[3 * i * stride + 2]);
+    }
     for (const Mat3& Q : all)
       for (const Mat3& W : tilts)
       {
@@ -268,6 +379,14 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
         T.R = Ao.transpose() * W * Q * As;
         T.t = co - T.s * (T.R * cs);
         wide.push_back(Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride));
+        if (!xs.empty())
+          wide.push_back(Icp(bvh,
+            ref,
+            SuspectSideIcp(xs, refSide, T, kSuspectSideIterations, o.trim),
+            o.coarse_iterations,
+            o.trim,
+            o.coarse_stride,
+            true));
       }
     tried += wide.size();
     std::vector<std::size_t> w(wide.size());
@@ -278,7 +397,7 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
       [&](std::size_t a, std::size_t b) { return score(wide[a]) < score(wide[b]); });
     for (std::size_t i = 0; i < std::min<std::size_t>(w.size(), o.refined_poses); ++i)
     {
-      IcpState st = Icp(bvh, ref, wide[w[i]].T, o.max_iterations, o.trim, 1);
+      IcpState st = Icp(bvh, ref, wide[w[i]].T, o.max_iterations, o.trim, 1, true);
       if (score(st) < score(fine))
         fine = st;
     }
