@@ -1732,8 +1732,9 @@ case_surface_private() {
     --threads 2 -i "$DATA/camel.off" -o "$WORK/sp2.vtp"
   cmp -s "$WORK/sp.vtp" "$WORK/sp2.vtp" || fail "2 threads wrote other bytes"
   cmp -s "$WORK/sp.json" "$WORK/sp2.json" || fail "2 threads wrote another record"
-  jq -e '.format == "meshmark-surface-private-record" and (.centres | length) == 192 and
-    (.mac | length) > 0 and (.smoothing | length) == 2' "$WORK/sp.json" >/dev/null || fail "no record"
+  jq -e '.format == "meshmark-surface-private-record" and .version == 2 and .layers == 1 and
+    (.centres | length) == 192 and .assignment == "spread" and (.mac | length) > 0 and
+    (.smoothing | length) == 2' "$WORK/sp.json" >/dev/null || fail "no record"
   expect_exit 0 $MM extract --method surface-private "${K[@]}" "${R[@]}" -i "$WORK/sp.vtp" \
     --expect $P --json
   [ "$(json_field .ber)" = 0 ] || fail "BER $(json_field .ber) on the clean copy"
@@ -1756,6 +1757,24 @@ case_surface_private() {
   head -c 300 "$WORK/sp.json" >"$WORK/sp4.json"
   expect_exit 3 $MM extract --method surface-private "${K[@]}" --record "$WORK/sp4.json" -i "$WORK/sp.vtp"
   expect_exit 2 $MM extract --method surface-private "${K[@]}" -i "$WORK/sp.vtp"
+  # A copy marked by the first version (record version 1: one layer, the
+  # patches by a plain key permutation; data/fixtures/surface-private-v1,
+  # made by commit 15cc406 from the fetched cow) still reads through its
+  # record as it did (every bit at soft +-1), and another version is refused.
+  local V1="$SRC/fixtures/surface-private-v1"
+  gunzip -c "$V1/cow-v1.record.json.gz" >"$WORK/v1.json"
+  jq -e '.version == 1 and (has("layers") | not)' "$WORK/v1.json" >/dev/null || fail "not a v1 record"
+  expect_exit 0 $MM extract --method surface-private --key-file "$V1/key" --record "$WORK/v1.json" \
+    -i "$V1/cow-v1.ply.gz" --bits 16 --expect-message v1 --json
+  [ "$(json_field .ber)" = 0 ] || fail "BER $(json_field .ber) on the version 1 copy"
+  [ "$(json_field .message)" = v1 ] || fail "the version 1 copy's text is not read"
+  # 47 of its 48 patches, as version 1 read them (one is too thin to fit).
+  [ "$(json_field .registration.patches_read)" = 47 ] || fail "not the version 1 patches read"
+  jq -e '[.soft[] | if . < 0 then -. else . end] | min > 0.9' "$WORK/out" >/dev/null || fail "a version 1 bit reads weakly"
+  sed 's/"version": 1/"version": 3/' "$WORK/v1.json" >"$WORK/v3.json"
+  expect_exit 3 $MM extract --method surface-private --key-file "$V1/key" --record "$WORK/v3.json" \
+    -i "$V1/cow-v1.ply.gz"
+  grep -q "versions 1 to 2" "$WORK/err" || fail "no reason for a record of another version"
   expect_exit 2 $MM embed --method surface-private "${K[@]}" --payload $P -i "$DATA/camel.off" -o "$WORK/x.vtp"
   [ ! -e "$WORK/x.vtp" ] || fail "an embedding without --record wrote its output"
 }

@@ -27,6 +27,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -1425,20 +1427,57 @@ TEST(Text, Base64RoundTripsAndRefusesWhatIsNotStrictBase64)
     EXPECT_FALSE(Base64Decode(bad, out)) << bad;
 }
 
+namespace
+{
+// BumpyEllipsoid(5) (10,242 vertices) marked by surface-private at strength
+// 0.1, with the registration reference of the marked mesh.
+struct MarkedEllipsoid
+{
+  TriMesh mesh = BumpyEllipsoid(5);
+  std::vector<std::uint8_t> bits;
+  SurfacePrivateOptions options;
+  SurfacePrivateEmbedResult result;
+  MarkedEllipsoid(std::size_t n, unsigned seed, const std::string& key)
+    : bits(KeyBits(n, seed))
+  {
+    options.strength = 0.1;
+    result = SurfacePrivateEmbed(mesh.view(), bits, key, options);
+    result.record.reference = MakeRegistrationReference(marked(), 64);
+  }
+  TriMeshView marked() const
+  {
+    return { result.xyz.data(), mesh.num_vertices(), mesh.tri.data(), mesh.num_faces() };
+  }
+  // The marked mesh cut at x > 0: the faces with every corner kept.
+  std::vector<Index> HalfFaces() const
+  {
+    std::vector<Index> kept;
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+    {
+      bool keep = true;
+      for (int c = 0; c < 3; ++c)
+        keep = keep && result.xyz[3 * static_cast<std::size_t>(mesh.tri[3 * f + c])] <= 0;
+      if (keep)
+        kept.insert(kept.end(), &mesh.tri[3 * f], &mesh.tri[3 * f] + 3);
+    }
+    return kept;
+  }
+};
+} // namespace
+
 TEST(SurfacePrivateKernel, ReadsBackExactlyAfterACropAndNotOnTheOriginal)
 {
   // 10,242 vertices, 16 bits in 3 patches each: the marked mesh reads every
   // bit at soft +-1; the original through the same record reads 0; with
   // half the surface cut away the patches left still give their bits.
-  const TriMesh m = BumpyEllipsoid(5);
   const std::size_t n = 16;
-  const auto bits = KeyBits(n, 13);
-  SurfacePrivateOptions o;
-  o.strength = 0.1;
-  SurfacePrivateEmbedResult r = SurfacePrivateEmbed(m.view(), bits, "kernel key", o);
+  const MarkedEllipsoid e(n, 13, "kernel key");
+  const TriMesh& m = e.mesh;
+  const auto& bits = e.bits;
+  const SurfacePrivateOptions& o = e.options;
+  const SurfacePrivateEmbedResult& r = e.result;
   ASSERT_EQ(r.record.patches.centres.size(), 3 * n);
-  const TriMeshView marked{ r.xyz.data(), m.num_vertices(), m.tri.data(), m.num_faces() };
-  r.record.reference = MakeRegistrationReference(marked, 64);
+  const TriMeshView marked = e.marked();
   // The largest move is the strength, along the normal.
   double largest = 0;
   for (double b : r.bump)
@@ -1477,16 +1516,7 @@ TEST(SurfacePrivateKernel, ReadsBackExactlyAfterACropAndNotOnTheOriginal)
     agree += (other.soft[i] > 0) == (bits[i] != 0);
   EXPECT_LT(agree, n);
 
-  // Cut at x > 0: the faces with every corner kept.
-  std::vector<Index> kept;
-  for (std::size_t f = 0; f < m.num_faces(); ++f)
-  {
-    bool keep = true;
-    for (int c = 0; c < 3; ++c)
-      keep = keep && r.xyz[3 * static_cast<std::size_t>(m.tri[3 * f + c])] <= 0;
-    if (keep)
-      kept.insert(kept.end(), &m.tri[3 * f], &m.tri[3 * f] + 3);
-  }
+  const std::vector<Index> kept = e.HalfFaces();
   const TriMeshView cut{ r.xyz.data(), m.num_vertices(), kept.data(), kept.size() / 3 };
   const SurfacePrivateReading half = SurfacePrivateRead(cut, rec, "kernel key", offset);
   EXPECT_LT(half.patches_read, 3 * n);
@@ -1498,9 +1528,28 @@ TEST(SurfacePrivateKernel, ReadsBackExactlyAfterACropAndNotOnTheOriginal)
       ++read_bits;
       EXPECT_EQ(half.soft[i] > 0, bits[i] != 0) << i << " soft " << half.soft[i];
     }
-  // A bit is lost when its 3 patches all lie in the half cut away (1 in 8).
-  EXPECT_GE(read_bits, n / 2);
-  EXPECT_LT(read_bits, n);
+  // A bit is lost only when its 3 patches all lie in the half cut away:
+  // spread over the surface, at most one here (a plain permutation of the
+  // patches loses 1 in 8).
+  EXPECT_GE(read_bits, n - 1);
+  // Spread: every bit's patches at least a quarter of the diagonal apart,
+  // and its worst bit better spread than under a plain key permutation.
+  const PatchBits spread = SpreadPatchBits("kernel key", rec.patches, n);
+  const PatchBits plainPerm = SurfacePatchBits("kernel key", rec.patches.centres.size(), n);
+  double worstSpread = std::numeric_limits<double>::infinity();
+  double worstPlain = worstSpread;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    worstSpread = std::min(worstSpread, ReplicaSeparation(rec.patches, spread, i));
+    worstPlain = std::min(worstPlain, ReplicaSeparation(rec.patches, plainPerm, i));
+  }
+  EXPECT_GT(worstSpread, 0.25 * diagonal);
+  EXPECT_GT(worstSpread, worstPlain);
+  std::vector<std::size_t> perBit(n, 0);
+  for (const std::size_t b : spread.bit)
+    ++perBit[b];
+  for (std::size_t i = 0; i < n; ++i)
+    EXPECT_EQ(perBit[i], 3u) << i;
 
   // A runner that splits every range gives the same bytes.
   SurfacePrivateOptions split = o;
@@ -1510,17 +1559,64 @@ TEST(SurfacePrivateKernel, ReadsBackExactlyAfterACropAndNotOnTheOriginal)
       body(i - 1, i);
   };
   EXPECT_EQ(SurfacePrivateEmbed(m.view(), bits, "kernel key", split).xyz, r.xyz);
-  // Fewer replicas where a patch would have fewer than 32 vertices:
-  // 10,242 / (128 x 32) = 2 patches per bit; too few vertices for one
-  // patch of 4 per bit is refused.
-  SurfacePrivateOptions many = o;
-  many.replicas = 64;
-  EXPECT_EQ(SurfacePrivateEmbed(m.view(), KeyBits(128, 1), "kernel key", many)
-              .record.patches.centres.size(),
-    256u);
+  // Too few vertices for one patch of 4 per bit is refused.
   const TriMesh tiny = BumpyEllipsoid(1);
   ASSERT_LT(tiny.num_vertices(), 4u * 64u);
   EXPECT_THROW(SurfacePrivateEmbed(tiny.view(), KeyBits(64, 1), "kernel key", o), InputError);
+}
+
+TEST(SurfacePrivateKernel, LayersOnASmallMeshReadBackAndSurviveACrop)
+{
+  // 10,242 vertices are too few for 3 x 128 patches of 32: 3 layers of 128
+  // patches instead, every vertex carrying three bumps of 1 / sqrt(3) the
+  // strength. The joint fit reads every bit back; half the surface cut
+  // away loses at most a few (each bit's three patches lie in different
+  // layers, spread apart); the original reads 0.
+  const std::size_t n = 128;
+  const MarkedEllipsoid e(n, 7, "layer key");
+  const TriMesh& m = e.mesh;
+  const auto& bits = e.bits;
+  const SurfacePrivateEmbedResult& r = e.result;
+  ASSERT_EQ(r.record.patches.layers, 3u);
+  ASSERT_EQ(r.record.patches.centres.size(), 3 * n);
+  const TriMeshView marked = e.marked();
+  const SurfacePrivateRecord rec =
+    ReadSurfaceRecord(WriteSurfaceRecord(r.record, "layer key"), "layer key");
+  EXPECT_EQ(rec.patches.layers, 3u);
+  // Each bit has one patch in each layer.
+  const PatchBits pb = SpreadPatchBits("layer key", rec.patches, n);
+  for (std::size_t l = 0; l < 3; ++l)
+  {
+    std::vector<int> seen(n, 0);
+    for (std::size_t q = l * n; q < (l + 1) * n; ++q)
+      ++seen[pb.bit[q]];
+    for (std::size_t i = 0; i < n; ++i)
+      ASSERT_EQ(seen[i], 1) << "layer " << l << " bit " << i;
+  }
+  const double diagonal = BoundingBoxDiagonal(m.xyz.data(), m.num_vertices());
+  const double offset = 0.01 * diagonal;
+  const SurfacePrivateReading read = SurfacePrivateRead(marked, rec, "layer key", offset);
+  EXPECT_EQ(read.patches_read, 3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    EXPECT_NEAR(read.soft[i], bits[i] ? 1.0 : -1.0, 0.02) << i;
+  const SurfacePrivateReading plain = SurfacePrivateRead(m.view(), rec, "layer key", offset);
+  for (std::size_t i = 0; i < n; ++i)
+    EXPECT_LT(std::fabs(plain.soft[i]), 0.02) << i;
+
+  const std::vector<Index> kept = e.HalfFaces();
+  const TriMeshView cut{ r.xyz.data(), m.num_vertices(), kept.data(), kept.size() / 3 };
+  const SurfacePrivateReading half = SurfacePrivateRead(cut, rec, "layer key", offset);
+  EXPECT_LT(half.patches_read, 3 * n);
+  std::size_t right = 0, lost = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    if (half.soft[i] == 0)
+      ++lost;
+    else
+      right += (half.soft[i] > 0) == (bits[i] != 0);
+  }
+  EXPECT_EQ(right + lost, n);
+  EXPECT_LE(lost, n / 16);
 }
 
 TEST(NormalBinKernel, EmbedMovesEveryMarkedBinTowardItsBitAndReadsBack)

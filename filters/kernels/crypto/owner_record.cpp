@@ -18,7 +18,7 @@ std::string WriteSignedRecord(nlohmann::json body, const std::string& key, const
 
 nlohmann::json ParseRecordText(const std::string& text,
   const char* format,
-  int version,
+  RecordVersions version,
   const char* what)
 {
   nlohmann::json j;
@@ -36,17 +36,21 @@ nlohmann::json ParseRecordText(const std::string& text,
       j["format"].get<std::string>() != format)
     throw InputError(std::string("this file is not ") + what);
   const nlohmann::json v = j.contains("version") ? j["version"] : nlohmann::json();
-  if (!v.is_number_integer() || v.get<long long>() != version)
-    throw InputError("record version " + v.dump() +
-                     " is not supported (this meshmark reads version " + std::to_string(version) +
-                     ")");
+  if (!v.is_number_integer() || v.get<long long>() < version.oldest ||
+      v.get<long long>() > version.newest)
+    throw InputError(
+      "record version " + v.dump() + " is not supported (this meshmark reads " +
+      (version.oldest == version.newest ? "version " + std::to_string(version.newest)
+                                        : "versions " + std::to_string(version.oldest) + " to " +
+                                            std::to_string(version.newest)) +
+      ")");
   return j;
 }
 
 nlohmann::json ReadSignedRecord(const std::string& text,
   const std::string& key,
   const char* format,
-  int version,
+  RecordVersions version,
   const char* purpose,
   const char* what)
 {
@@ -64,7 +68,7 @@ nlohmann::json ReadSignedRecord(const std::string& text,
 std::string ResignRecord(const std::string& text,
   const std::string& key,
   const char* format,
-  int version,
+  RecordVersions version,
   const char* purpose,
   const char* what)
 {

@@ -20,6 +20,23 @@ namespace meshmark
 /// body with its "mac" added, pretty-printed (one space), newline-ended.
 std::string WriteSignedRecord(nlohmann::json body, const std::string& key, const char* purpose);
 
+/// The versions of a record format a reader accepts: oldest to newest (an
+/// int: that one alone).
+struct RecordVersions
+{
+  RecordVersions(int only) // NOLINT: an int is the common case
+    : oldest(only)
+    , newest(only)
+  {
+  }
+  RecordVersions(int first, int last)
+    : oldest(first)
+    , newest(last)
+  {
+  }
+  int oldest, newest;
+};
+
 /// Parses text as a record of this format and version and checks its MAC;
 /// returns the members without "mac". Throws InputError with a reason a
 /// person can act on: not JSON (truncated?), not such a record, another
@@ -28,7 +45,7 @@ std::string WriteSignedRecord(nlohmann::json body, const std::string& key, const
 nlohmann::json ReadSignedRecord(const std::string& text,
   const std::string& key,
   const char* format,
-  int version,
+  RecordVersions version,
   const char* purpose,
   const char* what);
 
@@ -36,7 +53,7 @@ nlohmann::json ReadSignedRecord(const std::string& text,
 /// tools that re-sign or read public parts. Throws InputError.
 nlohmann::json ParseRecordText(const std::string& text,
   const char* format,
-  int version,
+  RecordVersions version,
   const char* what);
 
 /// The record text re-signed under key (format and version checked, the
@@ -45,7 +62,7 @@ nlohmann::json ParseRecordText(const std::string& text,
 std::string ResignRecord(const std::string& text,
   const std::string& key,
   const char* format,
-  int version,
+  RecordVersions version,
   const char* purpose,
   const char* what);
 

@@ -302,8 +302,8 @@ MethodDescription SurfacePrivate()
         3,
         1,
         64,
-        "patches per bit, spread over the surface (a crop removes some, not all); fewer on a "
-        "small mesh, so that a patch has 32 vertices or more"),
+        "patches per bit, spread over the surface (a crop removes some, not all); on a mesh too "
+        "small for patches of 32 vertices, as layers of N patches over one another"),
       ParamUse::Embed },
     { IntegerParam("samples",
         "Samples",

@@ -22,7 +22,7 @@ namespace meshmark
 namespace
 {
 constexpr const char* kFormat = "meshmark-surface-private-record";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2; // 1: one layer, a plain key permutation of the patches
 constexpr const char* kMacPurpose = "surface-record-mac";
 constexpr const char* kWhat = "a surface-private record";
 constexpr double kCoordinateScale = 16777216.0; // 2^24 per diagonal
@@ -30,6 +30,11 @@ constexpr double kNormalScale = 32767.0;
 constexpr std::size_t kMaxPatches = 65536;
 constexpr std::size_t kBlock = 4096; // vertices per block of the parallel loops
 constexpr std::size_t kMinPatchVertices = 32;
+// The joint fit of layered patches solves for the patches of every layer
+// but the first at once (a dense system): at most this many.
+constexpr std::size_t kMaxSharedUnknowns = 4096;
+// Candidates the spread assignment weighs per choice (in key order).
+constexpr std::size_t kSpreadCandidates = 1024;
 
 // Unit, area-weighted vertex normals of a consistently oriented mesh (zero
 // where the incident faces cancel or have no area).
@@ -103,13 +108,21 @@ std::vector<std::array<double, 3>> FarthestPoints(const TriMeshView& m,
   return centres;
 }
 
-// Nearest centre of x (lowest index among equally near ones; -1 with no
-// centre) and its squared distance.
-std::pair<int, double> NearestCentre(const SurfacePatches& p, const double* x)
+// The centres of a layer: [first, last).
+std::pair<std::size_t, std::size_t> LayerRange(const SurfacePatches& p, std::size_t layer)
+{
+  const std::size_t n = p.layers > 0 ? p.centres.size() / p.layers : 0;
+  return { layer * n, (layer + 1) * n };
+}
+
+// Nearest centre of x in a layer (lowest index among equally near ones; -1
+// with no centre) and its squared distance.
+std::pair<int, double> NearestCentre(const SurfacePatches& p, const double* x, std::size_t layer)
 {
   int best = -1;
   double b2 = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < p.centres.size(); ++k)
+  const auto [first, last] = LayerRange(p, layer);
+  for (std::size_t k = first; k < last; ++k)
   {
     const double d = Dist2(x, p.centres[k].data());
     if (d < b2)
@@ -121,17 +134,19 @@ std::pair<int, double> NearestCentre(const SurfacePatches& p, const double* x)
   return { best, b2 };
 }
 
-// Nearest centre of x and the distance h to the nearest bisector plane
-// with another centre.
-std::pair<int, double> NearestAndBisector(const SurfacePatches& p, const double* x)
+// Nearest centre of x in a layer and the distance h to the nearest
+// bisector plane with another centre of the layer.
+std::pair<int, double> NearestAndBisector(const SurfacePatches& p,
+  const double* x,
+  std::size_t layer)
 {
-  const std::size_t n = p.centres.size();
-  const auto [best, b2] = NearestCentre(p, x);
+  const auto [best, b2] = NearestCentre(p, x, layer);
   double h = std::numeric_limits<double>::infinity();
   if (best < 0)
     return { best, 0.0 };
   const double* cp = p.centres[static_cast<std::size_t>(best)].data();
-  for (std::size_t k = 0; k < n; ++k)
+  const auto [first, last] = LayerRange(p, layer);
+  for (std::size_t k = first; k < last; ++k)
   {
     if (static_cast<int>(k) == best)
       continue;
@@ -190,9 +205,9 @@ std::vector<long long> UnpackIntegers(const nlohmann::json& j, int width, const 
 
 } // namespace
 
-PatchWeight WeightAt(const SurfacePatches& p, const double* x)
+PatchWeight WeightAt(const SurfacePatches& p, const double* x, std::size_t layer)
 {
-  const auto [patch, h] = NearestAndBisector(p, x);
+  const auto [patch, h] = NearestAndBisector(p, x, layer);
   PatchWeight w;
   w.patch = patch;
   if (patch >= 0 && p.depth[static_cast<std::size_t>(patch)] > 0)
@@ -215,6 +230,146 @@ PatchBits SurfacePatchBits(const std::string& key, std::size_t patches, std::siz
     r.sign[k] = s[k] ? 1.0 : -1.0;
   return r;
 }
+
+namespace
+{
+double CentreDistance(const SurfacePatches& p, std::size_t a, std::size_t b)
+{
+  return std::sqrt(Dist2(p.centres[a].data(), p.centres[b].data()));
+}
+
+// The smallest distance between the patches of one bit.
+double Separation(const SurfacePatches& p, const std::vector<std::size_t>& of)
+{
+  double s = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < of.size(); ++i)
+    for (std::size_t j = i + 1; j < of.size(); ++j)
+      s = std::min(s, CentreDistance(p, of[i], of[j]));
+  return s;
+}
+} // namespace
+
+PatchBits SpreadPatchBits(const std::string& key, const SurfacePatches& p, std::size_t bits)
+{
+  const std::size_t P = p.centres.size(), L = p.layers;
+  if (bits == 0 || L == 0 || P % L != 0 || (P / L) % bits != 0 || P / L < bits)
+    throw std::invalid_argument("surface-private: a layer's patches must be a multiple of the "
+                                "bits");
+  const std::size_t Pl = P / L, perLayer = Pl / bits, rounds = L * perLayer;
+  const std::vector<std::size_t> order = KeyedStream(key, "surface-spread-bits").Permutation(bits);
+  const std::vector<std::size_t> perm = KeyedStream(key, "surface-spread-patches").Permutation(P);
+  // Each layer's patches in key order: candidates are taken in this order,
+  // at most kSpreadCandidates per choice (exact up to that many per layer).
+  std::vector<std::vector<std::size_t>> byRank(L);
+  for (std::size_t k = 0; k < P; ++k)
+    byRank[perm[k] / Pl].push_back(perm[k]);
+  std::vector<std::vector<std::size_t>> of(bits);
+  std::vector<char> taken(P, 0);
+  for (std::size_t r = 0; r < rounds; ++r)
+  {
+    const std::vector<std::size_t>& layer = byRank[r / perLayer];
+    for (const std::size_t b : order)
+    {
+      // The free patch of the layer farthest from the bit's others (the
+      // first round: the key's first free one); ties by key rank.
+      std::size_t best = P, seen = 0;
+      double bestSep = -1;
+      for (std::size_t i = 0; i < layer.size() && seen < kSpreadCandidates; ++i)
+      {
+        const std::size_t q = layer[i];
+        if (taken[q])
+          continue;
+        ++seen;
+        double sep = std::numeric_limits<double>::infinity();
+        for (const std::size_t o : of[b])
+          sep = std::min(sep, CentreDistance(p, q, o));
+        if (sep > bestSep)
+        {
+          best = q;
+          bestSep = sep;
+        }
+      }
+      taken[best] = 1;
+      of[b].push_back(best);
+    }
+  }
+  std::vector<std::size_t> bitOf(P, 0);
+  for (std::size_t b = 0; b < bits; ++b)
+    for (const std::size_t q : of[b])
+      bitOf[q] = b;
+  // Swaps within a layer between a patch of the worst-spread bit and one of
+  // another bit, while the smaller of the two bits' separations rises above
+  // the worst (at most 4 N swaps).
+  for (std::size_t iter = 0; rounds > 1 && iter < 4 * bits; ++iter)
+  {
+    std::size_t worst = order[0];
+    double worstSep = Separation(p, of[worst]);
+    for (const std::size_t b : order)
+    {
+      const double sep = Separation(p, of[b]);
+      if (sep < worstSep)
+      {
+        worst = b;
+        worstSep = sep;
+      }
+    }
+    double gain = worstSep;
+    std::size_t swapSlot = 0, swapWith = P;
+    for (std::size_t slot = 0; slot < of[worst].size(); ++slot)
+    {
+      const std::size_t x = of[worst][slot];
+      const std::vector<std::size_t>& layer = byRank[x / Pl];
+      for (std::size_t i = 0; i < layer.size() && i < kSpreadCandidates; ++i)
+      {
+        const std::size_t y = layer[i], other = bitOf[y];
+        if (other == worst)
+          continue;
+        std::vector<std::size_t> mine = of[worst], theirs = of[other];
+        mine[slot] = y;
+        *std::find(theirs.begin(), theirs.end(), y) = x;
+        const double sep = std::min(Separation(p, mine), Separation(p, theirs));
+        if (sep > gain) // the first in key order among equals
+        {
+          gain = sep;
+          swapSlot = slot;
+          swapWith = y;
+        }
+      }
+    }
+    if (swapWith == P)
+      break;
+    const std::size_t x = of[worst][swapSlot], other = bitOf[swapWith];
+    of[worst][swapSlot] = swapWith;
+    *std::find(of[other].begin(), of[other].end(), swapWith) = x;
+    bitOf[swapWith] = worst;
+    bitOf[x] = other;
+  }
+  PatchBits r;
+  r.bit = std::move(bitOf);
+  const auto s = KeyedStream(key, "surface-patch-signs").Bits(P);
+  r.sign.resize(P);
+  for (std::size_t k = 0; k < P; ++k)
+    r.sign[k] = s[k] ? 1.0 : -1.0;
+  return r;
+}
+
+double ReplicaSeparation(const SurfacePatches& p, const PatchBits& pb, std::size_t bit)
+{
+  std::vector<std::size_t> of;
+  for (std::size_t q = 0; q < pb.bit.size(); ++q)
+    if (pb.bit[q] == bit)
+      of.push_back(q);
+  return Separation(p, of);
+}
+
+namespace
+{
+PatchBits RecordPatchBits(const SurfacePrivateRecord& rec, const std::string& key)
+{
+  return rec.version == 1 ? SurfacePatchBits(key, rec.patches.centres.size(), rec.bits)
+                          : SpreadPatchBits(key, rec.patches, rec.bits);
+}
+} // namespace
 
 std::string WriteSurfaceRecord(const SurfacePrivateRecord& r, const std::string& key)
 {
@@ -244,6 +399,8 @@ std::string WriteSurfaceRecord(const SurfacePrivateRecord& r, const std::string&
     { "mesh", { { "vertices", r.vertices }, { "faces", r.faces } } },
     { "centres", centres },
     { "depths", r.patches.depth },
+    { "layers", r.patches.layers },
+    { "assignment", "spread" },
     { "encoding", "base64 little-endian int32 (normals int16)" },
     { "samples", PackIntegers(at, 4) },
     { "normals", PackIntegers(dir, 2) },
@@ -254,15 +411,23 @@ std::string WriteSurfaceRecord(const SurfacePrivateRecord& r, const std::string&
 
 std::string ResignSurfaceRecord(const std::string& text, const std::string& key)
 {
-  return ResignRecord(text, key, kFormat, kVersion, kMacPurpose, kWhat);
+  return ResignRecord(text, key, kFormat, { 1, kVersion }, kMacPurpose, kWhat);
 }
 
 SurfacePrivateRecord ReadSurfaceRecord(const std::string& text, const std::string& key)
 {
-  const nlohmann::json j = ReadSignedRecord(text, key, kFormat, kVersion, kMacPurpose, kWhat);
+  const nlohmann::json j =
+    ReadSignedRecord(text, key, kFormat, { 1, kVersion }, kMacPurpose, kWhat);
   SurfacePrivateRecord r;
   try
   {
+    r.version = j.at("version").get<int>();
+    if (r.version >= 2)
+    {
+      r.patches.layers = RecordCount(j.at("layers"), "the layers", 64);
+      if (j.at("assignment") != "spread")
+        throw InputError("the record's patch assignment is not one this version reads");
+    }
     r.bits = RecordCount(j.at("bits"), "bits", 4096);
     r.strength = RecordFinite(j.at("strength"), "the strength");
     r.vertices = RecordCount(j.at("mesh").at("vertices"), "the vertex count", 1ULL << 40);
@@ -271,8 +436,11 @@ SurfacePrivateRecord ReadSurfaceRecord(const std::string& text, const std::strin
     CheckRegistrationReference(r.reference);
     const auto& c = j.at("centres");
     const auto& d = j.at("depths");
+    const std::size_t L = r.patches.layers;
     if (!c.is_array() || !d.is_array() || c.size() != d.size() || c.size() < r.bits ||
-        c.size() > kMaxPatches)
+        c.size() > kMaxPatches || L == 0 || c.size() % L != 0 ||
+        (r.version >= 2 && (r.bits == 0 || (c.size() / L) % r.bits != 0)) ||
+        (L > 1 && c.size() - c.size() / L > kMaxSharedUnknowns))
       throw InputError("the record's centres and depths do not match its bits");
     for (std::size_t k = 0; k < c.size(); ++k)
     {
@@ -344,18 +512,19 @@ SurfacePrivateEmbedResult SurfacePrivateEmbed(const TriMeshView& m,
                                 "diagonal");
   if (o.replicas < 1 || o.replicas > 64 || o.samples < 4)
     throw std::invalid_argument("surface-private: 1 to 64 replicas, at least 4 samples");
-  // Fewer replicas on a small mesh: a patch keeps kMinPatchVertices or more.
+  // On a mesh too small for R N patches of kMinPatchVertices or more: R
+  // layers of N patches.
   const std::size_t nv = m.num_vertices;
-  const std::size_t replicas =
-    std::max<std::size_t>(1, std::min(o.replicas, nv / (bits.size() * kMinPatchVertices)));
-  const std::size_t P = bits.size() * replicas;
+  const bool fits = nv / (bits.size() * kMinPatchVertices) >= o.replicas;
+  const std::size_t L = fits ? 1 : o.replicas;
+  const std::size_t Pl = bits.size() * (fits ? o.replicas : 1), P = L * Pl;
   if (m.num_faces == 0)
     throw InputError("surface-private: the mesh has no faces");
-  if (P > kMaxPatches)
+  if (P > kMaxPatches || (L > 1 && P - Pl > kMaxSharedUnknowns))
     throw std::invalid_argument("surface-private: too many patches (bits x replicas)");
-  if (nv < 4 * P)
+  if (nv < 4 * Pl)
     throw InputError("surface-private: " + std::to_string(nv) + " vertices are too few for " +
-                     std::to_string(P) + " patches (bits x replicas) of 4 vertices or more");
+                     std::to_string(Pl) + " patches of 4 vertices or more");
   SurfacePrivateEmbedResult r;
   const OrientationResult orient = OrientByConnectivity(m);
   const TriMeshView oriented{ m.xyz, nv, orient.tri.data(), m.num_faces };
@@ -368,41 +537,51 @@ SurfacePrivateEmbedResult SurfacePrivateEmbed(const TriMeshView& m,
   const std::size_t start = KeyedStream(key, "surface-patch-start").NextBelow(nv);
   patches.centres = FarthestPoints(m, start, P, o.parallel);
   patches.depth.assign(P, 0.0);
+  patches.layers = L;
   const std::size_t blocks = (nv + kBlock - 1) / kBlock;
-  std::vector<double> h(nv, 0.0);
-  r.patch_of.assign(nv, -1);
+  // Per layer and vertex: its patch and its distance to the patch border.
+  std::vector<int> patchOf(L * nv, -1);
+  std::vector<double> h(L * nv, 0.0);
   o.parallel(0,
     blocks,
     [&](std::size_t b0, std::size_t b1)
     {
-      for (std::size_t v = b0 * kBlock; v < std::min(nv, b1 * kBlock); ++v)
-      {
-        const auto [p, d] = NearestAndBisector(patches, &m.xyz[3 * v]);
-        r.patch_of[v] = p;
-        h[v] = d;
-      }
+      for (std::size_t l = 0; l < L; ++l)
+        for (std::size_t v = b0 * kBlock; v < std::min(nv, b1 * kBlock); ++v)
+        {
+          const auto [p, d] = NearestAndBisector(patches, &m.xyz[3 * v], l);
+          patchOf[l * nv + v] = p;
+          h[l * nv + v] = d;
+        }
     });
-  for (std::size_t v = 0; v < nv; ++v)
-    patches.depth[static_cast<std::size_t>(r.patch_of[v])] =
-      std::max(patches.depth[static_cast<std::size_t>(r.patch_of[v])], h[v]);
+  for (std::size_t i = 0; i < L * nv; ++i)
+    patches.depth[static_cast<std::size_t>(patchOf[i])] =
+      std::max(patches.depth[static_cast<std::size_t>(patchOf[i])], h[i]);
+  r.patch_of.assign(patchOf.begin(), patchOf.begin() + static_cast<std::ptrdiff_t>(nv));
 
-  const PatchBits pb = SurfacePatchBits(key, P, bits.size());
-  const double a = o.strength / 100 * diagonal;
+  const PatchBits pb = SpreadPatchBits(key, patches, bits.size());
+  const double a = o.strength / 100 * diagonal / std::sqrt(static_cast<double>(L));
   r.xyz.assign(m.xyz, m.xyz + 3 * nv);
   r.bump.assign(nv, 0.0);
-  std::vector<std::size_t> members(P, 0), kept(P, 0);
+  std::vector<std::size_t> members(Pl, 0), kept(Pl, 0);
   for (std::size_t v = 0; v < nv; ++v)
     ++members[static_cast<std::size_t>(r.patch_of[v])];
-  std::vector<std::size_t> seen(P, 0), sampled;
+  std::vector<std::size_t> seen(Pl, 0), sampled;
   for (std::size_t v = 0; v < nv; ++v)
   {
     const auto p = static_cast<std::size_t>(r.patch_of[v]);
     const double* n = &normal[3 * v];
     const bool hasNormal = Dot(n, n) > 0;
-    if (hasNormal && patches.depth[p] > 0)
+    if (hasNormal)
     {
-      const double bump =
-        a * pb.sign[p] * (bits[pb.bit[p]] ? 1.0 : -1.0) * Smooth(h[v] / patches.depth[p]);
+      double bump = 0;
+      for (std::size_t l = 0; l < L; ++l)
+      {
+        const auto q = static_cast<std::size_t>(patchOf[l * nv + v]);
+        if (patches.depth[q] > 0)
+          bump += a * pb.sign[q] * (bits[pb.bit[q]] ? 1.0 : -1.0) *
+                  Smooth(h[l * nv + v] / patches.depth[q]);
+      }
       r.bump[v] = bump;
       for (int k = 0; k < 3; ++k)
         r.xyz[3 * v + static_cast<std::size_t>(k)] += bump * n[k];
@@ -446,8 +625,9 @@ SurfacePrivateReading SurfacePrivateRead(const TriMeshView& posed,
   double max_offset,
   const ParallelFor& parallel)
 {
-  const std::size_t P = rec.patches.centres.size(), N = rec.bits;
-  const PatchBits pb = SurfacePatchBits(key, P, N);
+  const std::size_t P = rec.patches.centres.size(), N = rec.bits, L = rec.patches.layers;
+  const std::size_t Pl = P / L, Q = P - Pl; // first-layer patches, shared unknowns
+  const PatchBits pb = RecordPatchBits(rec, key);
   SurfacePrivateReading out;
   out.soft.assign(N, 0.0);
   const std::size_t nv = posed.num_vertices;
@@ -457,13 +637,13 @@ SurfacePrivateReading SurfacePrivateRead(const TriMeshView& posed,
     [&](std::size_t b0, std::size_t b1)
     {
       for (std::size_t v = b0 * kBlock; v < std::min(nv, b1 * kBlock); ++v)
-        out.patch_of[v] = NearestCentre(rec.patches, &posed.xyz[3 * v]).first;
+        out.patch_of[v] = NearestCentre(rec.patches, &posed.xyz[3 * v], 0).first;
     });
   if (posed.num_faces == 0)
     return out;
   const TriangleBvh bvh(posed);
   const std::size_t S = rec.samples.size() / 3;
-  std::vector<PatchWeight> w(S);
+  std::vector<PatchWeight> w(L * S); // per layer and sample
   std::vector<double> d(S, std::numeric_limits<double>::quiet_NaN());
   parallel(0,
     (S + kBlock - 1) / kBlock,
@@ -471,41 +651,51 @@ SurfacePrivateReading SurfacePrivateRead(const TriMeshView& posed,
     {
       for (std::size_t j = b0 * kBlock; j < std::min(S, b1 * kBlock); ++j)
       {
-        w[j] = WeightAt(rec.patches, &rec.samples[3 * j]);
+        for (std::size_t l = 0; l < L; ++l)
+          w[l * S + j] = WeightAt(rec.patches, &rec.samples[3 * j], l);
         const LineHit hit = bvh.NearestOnLine(&rec.samples[3 * j], &rec.normals[3 * j], max_offset);
         if (hit.face >= 0)
           d[j] = hit.t;
       }
     });
-  // Per patch, the least squares d = c + beta w + sum gamma_t template_t
-  // over its samples met.
+  // Per first-layer patch, the least squares d = c + beta w + sum gamma_t
+  // template_t over its samples met (with layers, plus the shared betas of
+  // the other layers' patches times their weights).
   constexpr int K = 2 + static_cast<int>(std::size(kSmoothingTemplates));
   using Mat = Eigen::Matrix<double, K, K>;
   using Vec = Eigen::Matrix<double, K, 1>;
-  std::vector<Mat> A(P, Mat::Zero());
-  std::vector<Vec> b(P, Vec::Zero());
-  std::vector<double> dd(P, 0.0), n(P, 0.0);
+  std::vector<Mat> A(Pl, Mat::Zero());
+  std::vector<Vec> b(Pl, Vec::Zero());
+  std::vector<double> dd(Pl, 0.0), n(Pl, 0.0);
   const bool templated = rec.templates.size() == std::size(kSmoothingTemplates);
-  for (std::size_t j = 0; j < S; ++j)
+  auto row = [&](std::size_t j)
   {
-    if (!std::isfinite(d[j]) || w[j].patch < 0)
-      continue;
-    ++out.samples_met;
-    const auto p = static_cast<std::size_t>(w[j].patch);
     Vec x;
     x(0) = 1;
     x(1) = w[j].weight;
     for (int t = 0; t + 2 < K; ++t)
       x(t + 2) = templated ? rec.templates[static_cast<std::size_t>(t)][j] : 0.0;
+    return x;
+  };
+  auto used = [&](std::size_t j) { return std::isfinite(d[j]) && w[j].patch >= 0; };
+  for (std::size_t j = 0; j < S; ++j)
+  {
+    if (!used(j))
+      continue;
+    ++out.samples_met;
+    const auto p = static_cast<std::size_t>(w[j].patch);
+    const Vec x = row(j);
     A[p] += x * x.transpose();
     b[p] += x * d[j];
     dd[p] += d[j] * d[j];
     n[p] += 1;
   }
-  const double a = rec.strength / 100 * rec.reference.diagonal;
+  const double a = rec.strength / 100 * rec.reference.diagonal / std::sqrt(static_cast<double>(L));
   const double floor2 = 0.05 * a * 0.05 * a;
-  std::vector<double> num(N, 0.0), den(N, 0.0);
-  for (std::size_t p = 0; p < P; ++p)
+  // The patches that can be fitted, with the inverse of their normal matrix.
+  std::vector<char> fitted(Pl, 0);
+  std::vector<Mat> Ainv(Pl, Mat::Zero());
+  for (std::size_t p = 0; p < Pl; ++p)
   {
     if (n[p] < 2 * K)
       continue;
@@ -521,18 +711,172 @@ SurfacePrivateReading SurfacePrivateRead(const TriMeshView& posed,
     const Eigen::LDLT<Mat> ldlt(As);
     if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-9))
       continue;
-    const Vec xs = ldlt.solve(scale.asDiagonal() * b[p]);
-    const Mat inv = ldlt.solve(Mat::Identity());
-    const double varUnit = inv(1, 1) * scale(1) * scale(1); // of beta, per unit residual variance
+    Ainv[p] = scale.asDiagonal() * ldlt.solve(Mat::Identity()) * scale.asDiagonal();
+    fitted[p] = 1;
+  }
+  // The other layers' betas: the normal equations of the joint fit with
+  // every fitted patch's own unknowns eliminated (a Schur complement).
+  Eigen::VectorXd shared = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(Q));
+  Eigen::VectorXd sharedVarUnit = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(Q));
+  std::vector<double> sharedCount(Q, 0.0);
+  if (L > 1)
+  {
+    Eigen::MatrixXd Sm =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(Q), static_cast<Eigen::Index>(Q));
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(Q));
+    // Per fitted patch, its cross terms with the shared unknowns it meets.
+    std::vector<std::vector<std::pair<std::size_t, Vec>>> cross(Pl);
+    for (std::size_t j = 0; j < S; ++j)
+    {
+      if (!used(j) || !fitted[static_cast<std::size_t>(w[j].patch)])
+        continue;
+      const auto p = static_cast<std::size_t>(w[j].patch);
+      const Vec x = row(j);
+      for (std::size_t l = 1; l < L; ++l)
+      {
+        const PatchWeight& u = w[l * S + j];
+        if (u.patch < 0 || !(u.weight > 0))
+          continue;
+        const std::size_t qa = static_cast<std::size_t>(u.patch) - Pl;
+        sharedCount[qa] += 1;
+        rhs(static_cast<Eigen::Index>(qa)) += u.weight * d[j];
+        for (std::size_t m = 1; m < L; ++m)
+        {
+          const PatchWeight& v = w[m * S + j];
+          if (v.patch >= 0 && v.weight > 0)
+            Sm(static_cast<Eigen::Index>(qa),
+              static_cast<Eigen::Index>(v.patch) - static_cast<Eigen::Index>(Pl)) +=
+              u.weight * v.weight;
+        }
+        auto it = std::find_if(cross[p].begin(),
+          cross[p].end(),
+          [&](const std::pair<std::size_t, Vec>& e) { return e.first == qa; });
+        if (it == cross[p].end())
+        {
+          cross[p].push_back({ qa, Vec::Zero() });
+          it = cross[p].end() - 1;
+        }
+        it->second += x * u.weight;
+      }
+    }
+    for (std::size_t p = 0; p < Pl; ++p)
+      for (const auto& [qa, ba] : cross[p])
+      {
+        const Vec t = Ainv[p] * ba;
+        rhs(static_cast<Eigen::Index>(qa)) -= t.dot(b[p]);
+        for (const auto& [qb, bb] : cross[p])
+          Sm(static_cast<Eigen::Index>(qa), static_cast<Eigen::Index>(qb)) -= t.dot(bb);
+      }
+    // Solve for the shared unknowns met by enough samples.
+    std::vector<Eigen::Index> keep;
+    for (std::size_t q = 0; q < Q; ++q)
+      if (sharedCount[q] >= 2 * K &&
+          Sm(static_cast<Eigen::Index>(q), static_cast<Eigen::Index>(q)) > 0)
+        keep.push_back(static_cast<Eigen::Index>(q));
+    const auto k = static_cast<Eigen::Index>(keep.size());
+    if (k > 0)
+    {
+      Eigen::VectorXd scale(k);
+      Eigen::MatrixXd Sk(k, k);
+      Eigen::VectorXd rk(k);
+      for (Eigen::Index i = 0; i < k; ++i)
+        scale(i) =
+          1 / std::sqrt(Sm(keep[static_cast<std::size_t>(i)], keep[static_cast<std::size_t>(i)]));
+      for (Eigen::Index i = 0; i < k; ++i)
+      {
+        rk(i) = scale(i) * rhs(keep[static_cast<std::size_t>(i)]);
+        for (Eigen::Index jj = 0; jj < k; ++jj)
+          Sk(i, jj) = scale(i) *
+                      Sm(keep[static_cast<std::size_t>(i)], keep[static_cast<std::size_t>(jj)]) *
+                      scale(jj);
+      }
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(Sk);
+      if (ldlt.info() == Eigen::Success && ldlt.rcond() > 1e-9)
+      {
+        const Eigen::VectorXd x = ldlt.solve(rk);
+        const Eigen::MatrixXd inv = ldlt.solve(Eigen::MatrixXd::Identity(k, k));
+        for (Eigen::Index i = 0; i < k; ++i)
+        {
+          const Eigen::Index q = keep[static_cast<std::size_t>(i)];
+          shared(q) = scale(i) * x(i);
+          sharedVarUnit(q) = inv(i, i) * scale(i) * scale(i);
+        }
+      }
+    }
+    // Each fitted patch's own unknowns given the shared ones.
+    for (std::size_t p = 0; p < Pl; ++p)
+      for (const auto& [qa, ba] : cross[p])
+        b[p] -= ba * shared(static_cast<Eigen::Index>(qa));
+  }
+  // Residual variance per fitted patch (with layers: from the residuals).
+  std::vector<Vec> theta(Pl, Vec::Zero());
+  std::vector<double> rss(Pl, 0.0);
+  for (std::size_t p = 0; p < Pl; ++p)
+    if (fitted[p])
+    {
+      theta[p] = Ainv[p] * b[p];
+      rss[p] = std::max(0.0, dd[p] - theta[p].dot(b[p]));
+    }
+  std::vector<double> qVar(Q, 0.0), qW(Q, 0.0);
+  if (L > 1)
+  {
+    std::fill(rss.begin(), rss.end(), 0.0);
+    for (std::size_t j = 0; j < S; ++j)
+    {
+      if (!used(j) || !fitted[static_cast<std::size_t>(w[j].patch)])
+        continue;
+      const auto p = static_cast<std::size_t>(w[j].patch);
+      double e = d[j] - row(j).dot(theta[p]);
+      for (std::size_t l = 1; l < L; ++l)
+        if (w[l * S + j].patch >= 0)
+          e -= w[l * S + j].weight * shared(static_cast<Eigen::Index>(w[l * S + j].patch) -
+                                            static_cast<Eigen::Index>(Pl));
+      rss[p] += e * e;
+    }
+  }
+  std::vector<double> num(N, 0.0), den(N, 0.0);
+  for (std::size_t p = 0; p < Pl; ++p)
+  {
+    if (!fitted[p])
+      continue;
+    const double varUnit = Ainv[p](1, 1); // of beta, per unit residual variance
     if (!(varUnit > 0) || !(1 / varUnit > 1e-3 * n[p]))
       continue;
-    const Vec x = scale.asDiagonal() * xs;
-    const double beta = x(1);
-    const double rss = std::max(0.0, dd[p] - x.dot(b[p]));
-    const double weight = 1 / varUnit / (rss / (n[p] - K) + floor2);
-    num[pb.bit[p]] += pb.sign[p] * beta * weight;
+    const double var2 = rss[p] / (n[p] - K);
+    const double weight = 1 / varUnit / (var2 + floor2);
+    num[pb.bit[p]] += pb.sign[p] * theta[p](1) * weight;
     den[pb.bit[p]] += weight;
     ++out.patches_read;
+  }
+  if (L > 1)
+  {
+    // A shared patch's residual variance: its samples' patches', by weight.
+    for (std::size_t j = 0; j < S; ++j)
+    {
+      if (!used(j) || !fitted[static_cast<std::size_t>(w[j].patch)])
+        continue;
+      const auto p = static_cast<std::size_t>(w[j].patch);
+      for (std::size_t l = 1; l < L; ++l)
+      {
+        const PatchWeight& u = w[l * S + j];
+        if (u.patch < 0 || !(u.weight > 0))
+          continue;
+        const std::size_t qa = static_cast<std::size_t>(u.patch) - Pl;
+        qVar[qa] += u.weight * u.weight * rss[p] / (n[p] - K);
+        qW[qa] += u.weight * u.weight;
+      }
+    }
+    for (std::size_t qa = 0; qa < Q; ++qa)
+    {
+      const double varUnit = sharedVarUnit(static_cast<Eigen::Index>(qa));
+      if (!(varUnit > 0) || !(1 / varUnit > 1e-3 * sharedCount[qa]) || !(qW[qa] > 0))
+        continue;
+      const double weight = 1 / varUnit / (qVar[qa] / qW[qa] + floor2);
+      const std::size_t q = qa + Pl;
+      num[pb.bit[q]] += pb.sign[q] * shared(static_cast<Eigen::Index>(qa)) * weight;
+      den[pb.bit[q]] += weight;
+      ++out.patches_read;
+    }
   }
   for (std::size_t i = 0; i < N; ++i)
     if (den[i] > 0)

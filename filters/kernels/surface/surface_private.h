@@ -5,11 +5,19 @@
 // 1999: a private mark in low-frequency displacements of the surface,
 // read by comparing the registered suspect with the original).
 //
-// Patches: P = R N centres by farthest-point sampling of the vertices (R
-// lowered on a small mesh until a patch has 32 vertices or more, at least 1)
+// Patches: P = R N centres by farthest-point sampling of the vertices
 // (Euclidean, from a key-chosen vertex), each vertex in the patch of its
-// nearest centre. Every bit owns R patches (a key permutation) and every
-// patch a key sign sigma. A vertex's weight rises smoothly from 0 on its
+// nearest centre. A mesh too small for R N patches of 32 vertices or more
+// gets R layers of N patches instead: the farthest-point sampling goes on
+// for R N centres and layer l is its l-th run of N, so a layer's centres
+// sit in the gaps of the layers before it; each layer is a partition of
+// its own, and every vertex carries one bump per layer, each 1 / sqrt(R)
+// of the strength. Every bit owns R patches, spread: a key order of the
+// bits, each bit's next patch the free one farthest from its others, then
+// swaps that part the closest pair of the worst-spread bit while the
+// minimum grows, so that a crop rarely takes all of a bit's patches
+// (record version 1: a plain key permutation, one layer). Every patch has
+// a key sign sigma. A vertex's weight rises smoothly from 0 on its
 // patch's border to 1 at its deepest point: w = s(h / depth), s(u) = u^2
 // (3 - 2 u), h the distance to the nearest bisector plane with another
 // centre, depth the largest h of the patch. The embedding moves each
@@ -26,7 +34,9 @@
 // beta w per patch (least squares: the constant takes up what smoothing or
 // simplification shift the patch by), and averages sigma beta / a over a
 // bit's patches, weighted by their information over residual variance. A
-// bit without a patch read (cropped away) reads 0.
+// bit without a patch read (cropped away) reads 0. With layers, the fit is
+// joint: each first-layer patch has its own constant and templates, the
+// other layers' betas are shared unknowns (eliminated patch by patch).
 #pragma once
 
 #include "mesh_types.h"
@@ -49,35 +59,46 @@ constexpr int kSmoothingTemplates[] = { 10, 50 };
 struct SurfacePrivateOptions
 {
   double strength = kSurfacePrivateDefaultStrength; // peak height, % of the diagonal
-  std::size_t replicas = 3;  // patches per bit (fewer where a patch would have < 32 vertices)
+  std::size_t replicas = 3;  // patches per bit (as layers where a patch would have < 32 vertices)
   std::size_t samples = 256; // samples kept per patch (at most)
   ParallelFor parallel = SequentialFor;
 };
 
 /// The patches: centres (farthest-point sampling from a key-chosen vertex)
-/// and each patch's depth.
+/// and each patch's depth, in `layers` equal runs (layer l: centres l P/L
+/// to (l + 1) P/L - 1).
 struct SurfacePatches
 {
   std::vector<std::array<double, 3>> centres;
   std::vector<double> depth;
+  std::size_t layers = 1;
 };
 
-/// Patch and weight of a point: the nearest centre (the lowest index among
-/// equally near ones) and s(h / depth) (0 with one patch or no depth).
+/// Patch and weight of a point in a layer: the nearest centre of the layer
+/// (the lowest index among equally near ones) and s(h / depth) (0 with one
+/// patch or no depth).
 struct PatchWeight
 {
   int patch = -1;
   double weight = 0;
 };
-PatchWeight WeightAt(const SurfacePatches& p, const double* x);
+PatchWeight WeightAt(const SurfacePatches& p, const double* x, std::size_t layer = 0);
 
-/// Bit and sign of every patch: patch perm[k] carries bit k mod N.
+/// Bit and sign of every patch.
 struct PatchBits
 {
   std::vector<std::size_t> bit;
   std::vector<double> sign;
 };
+/// Record version 1: patch perm[k] carries bit k mod N (a key permutation).
 PatchBits SurfacePatchBits(const std::string& key, std::size_t patches, std::size_t bits);
+/// Version 2: every layer carries each bit P / (L N) times, and a bit's
+/// patches are spread over the surface (see the top). Needs P / L a
+/// multiple of bits.
+PatchBits SpreadPatchBits(const std::string& key, const SurfacePatches& p, std::size_t bits);
+/// The smallest distance between two patch centres of one bit (infinite
+/// for a bit with one patch): how well the assignment spreads it.
+double ReplicaSeparation(const SurfacePatches& p, const PatchBits& pb, std::size_t bit);
 
 struct SurfacePrivateRecord
 {
@@ -93,6 +114,7 @@ struct SurfacePrivateRecord
   std::size_t bits = 0;
   double strength = 0; // % of the diagonal
   std::size_t vertices = 0, faces = 0;
+  int version = 2; // 1: one layer, patches by a plain key permutation
 };
 
 /// The record as signed JSON text ("mac": HMAC-SHA-256 under a subkey,
