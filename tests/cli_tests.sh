@@ -914,13 +914,16 @@ case_stage_seconds_reported() {
 case_frozen_parameters() {
   # The robustness methods' defaults are their frozen parameter files'
   # (bench/robustness-params.json: geodesic-robust and geodesic-private;
-  # bench/robustness-params-surface.json: surface-private): a change to one
-  # needs a new freeze. Each unseen set is fetched into a folder of its own,
-  # never the test meshes', and the two sets share no mesh.
+  # bench/robustness-params-surface.json and -v2.json: surface-private's
+  # record versions 1 and 2): a change to one needs a new freeze. Each
+  # unseen set is fetched into a folder of its own, never the test meshes',
+  # and no two sets share a mesh.
   expect_exit 0 $MM methods --json
   cp "$WORK/out" "$WORK/methods.json"
   local frozen names m
-  for frozen in "$SRC/../bench/robustness-params.json" "$SRC/../bench/robustness-params-surface.json"; do
+  local params=("$SRC/../bench/robustness-params.json" "$SRC/../bench/robustness-params-surface.json"
+    "$SRC/../bench/robustness-params-surface-v2.json")
+  for frozen in "${params[@]}"; do
     names=$(jq -c '.methods | keys' "$frozen") || fail "$frozen is not JSON"
     jq -S --argjson names "$names" '[.methods[]? // .[] | select(.name as $n | $names | index($n))
       | {key: .name, value: {embed: ([.embed_parameters[] | select(.default != null and .name != "diagnostics")
@@ -938,8 +941,10 @@ case_frozen_parameters() {
   [ "$(jq -c '.methods | keys' "$SRC/../bench/robustness-params.json")" = '["geodesic-private","geodesic-robust"]' ] ||
     fail "the first freeze's methods changed"
   local shared
-  shared=$(jq -r '.unseen_set.meshes[]' "$SRC/../bench/robustness-params.json" "$SRC/../bench/robustness-params-surface.json" | sort | uniq -d)
+  shared=$(jq -r '.unseen_set.meshes[]' "${params[@]}" | sort | uniq -d)
   [ -z "$shared" ] || fail "the unseen sets share $shared"
+  # Each set in a folder of its own.
+  [ "$(jq -r '.unseen_set.folder' "${params[@]}" | sort -u | wc -l)" = 3 ] || fail "unseen sets share a folder"
 }
 
 case_robustness_analysis() {
