@@ -1782,6 +1782,12 @@ case_surface_private() {
   grep -q "versions 1 to 2" "$WORK/err" || fail "no reason for a record of another version"
   expect_exit 2 $MM embed --method surface-private "${K[@]}" --payload $P -i "$DATA/camel.off" -o "$WORK/x.vtp"
   [ ! -e "$WORK/x.vtp" ] || fail "an embedding without --record wrote its output"
+  # 512 bits on elephant's 2,775 vertices: patches of about 5 vertices, too
+  # few to fit; the bits that cannot read back are counted and warned of.
+  expect_exit 0 $MM embed --method surface-private "${K[@]}" --record "$WORK/big.json" --bits 512 \
+    --payload "$(printf '%0128x' 7)" -i "$DATA/elephant.off" -o "$WORK/big.vtp" --json
+  [ "$(json_field .unreached_bits)" -gt 100 ] || fail "unreadable bits not counted"
+  grep -q "will read as noise" "$WORK/err" || fail "no warning for unreadable bits"
 }
 
 case_batch_surface_private() {

@@ -1579,6 +1579,7 @@ TEST(SurfacePrivateKernel, LayersOnASmallMeshReadBackAndSurviveACrop)
   const SurfacePrivateEmbedResult& r = e.result;
   ASSERT_EQ(r.record.patches.layers, 3u);
   ASSERT_EQ(r.record.patches.centres.size(), 3 * n);
+  EXPECT_EQ(r.unreadable_bits, 0u);
   const TriMeshView marked = e.marked();
   const SurfacePrivateRecord rec =
     ReadSurfaceRecord(WriteSurfaceRecord(r.record, "layer key"), "layer key");

@@ -310,6 +310,12 @@ int CmdEmbed(const Common& o,
   }
   if (!o.inspect.empty())
     j["inspect"] = o.inspect;
+  // Warnings go to stderr whatever --quiet says: the copy was written, but
+  // these bits will not read back.
+  if (e->GetUnreachedBits() > 0)
+    std::cerr << "meshmark: warning: " << e->GetUnreachedBits() << " of " << m.bits
+              << " bits did not reach their target and will read as noise (a mesh too small "
+                 "for this many bits? try fewer --bits)\n";
   if (o.json)
     PrintJson(j);
   else

@@ -47,6 +47,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkSurfacePrivateEmbed::EmbedBits(
   if (!this->RecordFile.empty())
     WriteFileAtomically(this->RecordFile, this->RecordText);
   EmbedOutput out;
+  out.unreached_bits = static_cast<int>(r.unreadable_bits);
   out.xyz = std::move(r.xyz);
   out.vertex_bin = std::move(r.patch_of);
   out.region_array = names::SurfacePatch;

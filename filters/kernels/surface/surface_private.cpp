@@ -612,6 +612,26 @@ SurfacePrivateEmbedResult SurfacePrivateEmbed(const TriMeshView& m,
     }
     r.record.templates.push_back(std::move(t));
   }
+  // The patches a reading can fit on the unattacked copy: a first-layer
+  // patch with 2 K samples or more, another layer's with as many in such
+  // patches where its weight is positive.
+  {
+    constexpr std::size_t kFit = 2 * (2 + std::size(kSmoothingTemplates));
+    std::vector<std::size_t> count(P, 0);
+    for (const std::size_t v : sampled)
+      ++count[static_cast<std::size_t>(patchOf[v])];
+    std::vector<std::size_t> shared(P, 0);
+    for (const std::size_t v : sampled)
+      if (count[static_cast<std::size_t>(patchOf[v])] >= kFit)
+        for (std::size_t l = 1; l < L; ++l)
+          if (h[l * nv + v] > 0)
+            ++shared[static_cast<std::size_t>(patchOf[l * nv + v])];
+    std::vector<char> readable(bits.size(), 0);
+    for (std::size_t q = 0; q < P; ++q)
+      if ((q < Pl ? count[q] : shared[q]) >= kFit)
+        readable[pb.bit[q]] = 1;
+    r.unreadable_bits = static_cast<std::size_t>(std::count(readable.begin(), readable.end(), 0));
+  }
   r.record.bits = bits.size();
   r.record.strength = o.strength;
   r.record.vertices = nv;

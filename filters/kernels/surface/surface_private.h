@@ -134,6 +134,10 @@ struct SurfacePrivateEmbedResult
   std::vector<int> patch_of;   // per vertex
   std::vector<double> bump;    // per vertex: the displacement along the normal
   SurfacePrivateRecord record; // without the registration reference
+  // Bits none of whose patches has the samples a reading fits (8: patches
+  // of fewer vertices, too many bits for the mesh): they read 0 even on
+  // the unattacked copy.
+  std::size_t unreadable_bits = 0;
 };
 
 /// Embeds bits into the mesh. Throws InputError for a mesh with fewer
