@@ -835,12 +835,12 @@ SurfacePrivateReading SurfacePrivateRead(const TriMeshView& posed,
     if (fitted[p])
     {
       theta[p] = Ainv[p] * b[p];
-      rss[p] = std::max(0.0, dd[p] - theta[p].dot(b[p]));
+      if (L == 1)
+        rss[p] = std::max(0.0, dd[p] - theta[p].dot(b[p]));
     }
   std::vector<double> qVar(Q, 0.0), qW(Q, 0.0);
   if (L > 1)
   {
-    std::fill(rss.begin(), rss.end(), 0.0);
     for (std::size_t j = 0; j < S; ++j)
     {
       if (!used(j) || !fitted[static_cast<std::size_t>(w[j].patch)])
