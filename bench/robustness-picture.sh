@@ -5,6 +5,7 @@
 # again exactly (`meshmark bench --rebuild-cell`), rendered coloured by the
 # displacement from the original (`meshmark render --reference`).
 #   bench/robustness-picture.sh CONFIG RESULTS.json[.gz] OUT.png
+# METHOD=NAME limits the choice to one method's cells.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 MM=${MESHMARK:-$here/build/bin/meshmark}
@@ -12,7 +13,8 @@ cfg=${1:?usage: robustness-picture.sh CONFIG RESULTS.json[.gz] OUT.png}
 res=${2:?usage: robustness-picture.sh CONFIG RESULTS.json[.gz] OUT.png}
 png=${3:?usage: robustness-picture.sh CONFIG RESULTS.json[.gz] OUT.png}
 case $res in *.gz) reader=(gunzip -c "$res") ;; *) reader=(cat "$res") ;; esac
-read -r id msdm2 mrms haus < <("${reader[@]}" | jq -r '[.cells[] | select(.error == null)]
+read -r id msdm2 mrms haus < <("${reader[@]}" | jq -r --arg method "${METHOD:-}" '[.cells[] | select(.error == null)
+  | select($method == "" or .method == $method)]
   | max_by(.msdm2) | "\(.id) \(.msdm2) \(.mrms_percent) \(.hausdorff_percent)"')
 [ -n "$id" ] && [ "$id" != null ] || { echo "robustness-picture: no cell in $res" >&2; exit 3; }
 work=$(mktemp -d)
