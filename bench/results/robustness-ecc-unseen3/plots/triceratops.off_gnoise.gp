@@ -1,0 +1,9 @@
+set terminal png size 800,500 font ',11'
+set output '/tmp/tmp.yxbiQMlNos/plots/triceratops.off_gnoise.png'
+set title 'BER against gnoise level: triceratops.off'
+set xlabel '% of the mean vertex-centroid distance (Gaussian sigma)'
+set ylabel 'BER (mean over 20 trial(s))'
+set yrange [0:0.6]
+set grid
+set key outside right
+plot '/tmp/tmp.yxbiQMlNos/plots/triceratops.off_gnoise.dat' index 0 with linespoints lw 2 title 'surface-private (geometric)', '/tmp/tmp.yxbiQMlNos/plots/triceratops.off_gnoise.dat' index 1 with linespoints lw 2 title 'surface-private (perceptual)'
