@@ -11,16 +11,19 @@ set(test_env
   MESHMARK=$<TARGET_FILE:meshmark>)
 
 # The tests' shared helpers, each compiled once.
+add_library(meshmark_test_meshes STATIC test_meshes.cpp)
+target_include_directories(meshmark_test_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshmark_test_meshes PUBLIC meshmark_kernels)
 add_library(meshmark_test_support STATIC test_support.cpp)
 target_include_directories(meshmark_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshmark_test_support PUBLIC meshmark_kernels MeshMark::IO MeshMark::Core
+target_link_libraries(meshmark_test_support PUBLIC meshmark_test_meshes meshmark_kernels MeshMark::IO MeshMark::Core
   VTK::CommonCore VTK::CommonDataModel GTest::gtest)
 add_library(meshmark_test_attack_helper STATIC test_attack_helper.cpp)
 target_link_libraries(meshmark_test_attack_helper PUBLIC meshmark_test_support meshmark_evaluation
   meshmark_pipelines VTK::CommonExecutionModel)
 
 add_executable(test_kernels test_kernels.cpp)
-target_link_libraries(test_kernels PRIVATE meshmark_kernels ZLIB::ZLIB GTest::gtest_main)
+target_link_libraries(test_kernels PRIVATE meshmark_test_meshes meshmark_kernels ZLIB::ZLIB GTest::gtest_main)
 gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60)
 
 # MeshMark's own file parsers against VTK's readers (the reference here only).

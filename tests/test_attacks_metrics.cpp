@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The benchmark's attacks against their definitions, and the Metro-style
 // distances against analytic cases and CGAL's independent computation.
+#include "test_meshes.h"
 #include "test_support.h"
 
 #include "MeshMarkPolyDataAccess.h"
@@ -310,4 +311,48 @@ TEST(Msdm2, ZeroForIdenticalGrowsWithNoiseInvariantToSimilarity)
   m->SetDistortedData(meshmark::PolyDataFromTriangles(d2));
   m->Update();
   EXPECT_NEAR(m->GetMSDM2(), before, 1e-3 * before);
+}
+
+TEST(Msdm2, SplitSeamsAreMeasuredAsTheWeldedSurface)
+{
+  // elephant in two pieces that meet at a split seam (coincident copies of
+  // the seam's vertices). Such a mesh is measured as the surface it shows:
+  // a reordering of it measures 0, and a displacement that moves each copy
+  // with its original measures what it measures on the unsplit mesh.
+  auto mesh = LoadMesh(DataPath("elephant.off"));
+  const meshmark::TriMesh whole = Tri(mesh);
+  std::vector<meshmark::Index> copies;
+  const meshmark::TriMesh split = SplitAtSeam(whole, &copies);
+  ASSERT_GT(copies.size(), 20u);
+  // The vertices in reverse order.
+  meshmark::TriMesh reversed = split;
+  const auto nv = static_cast<meshmark::Index>(split.num_vertices());
+  for (meshmark::Index v = 0; v < nv; ++v)
+    std::copy(&split.xyz[3 * static_cast<std::size_t>(v)],
+      &split.xyz[3 * static_cast<std::size_t>(v)] + 3,
+      &reversed.xyz[3 * static_cast<std::size_t>(nv - 1 - v)]);
+  for (auto& i : reversed.tri)
+    i = nv - 1 - i;
+  auto msdm2 = [](const meshmark::TriMesh& r, const meshmark::TriMesh& d)
+  {
+    vtkNew<vtkMSDM2> m;
+    m->SetReferenceData(meshmark::PolyDataFromTriangles(r));
+    m->SetDistortedData(meshmark::PolyDataFromTriangles(d));
+    m->Update();
+    EXPECT_EQ(m->GetOutput()->GetNumberOfPoints(), static_cast<vtkIdType>(d.num_vertices()));
+    return m->GetMSDM2();
+  };
+  EXPECT_LT(msdm2(split, reversed), 1e-9);
+
+  const meshmark::TriMesh noisy =
+    Tri(ApplyAttack<vtkNoiseAttack>(mesh, [&](vtkNoiseAttack* n) { n->SetAmplitude(0.2); }));
+  meshmark::TriMesh noisySplit = split;
+  std::copy(noisy.xyz.begin(), noisy.xyz.end(), noisySplit.xyz.begin());
+  for (std::size_t c = 0; c < copies.size(); ++c)
+    std::copy(&noisy.xyz[3 * static_cast<std::size_t>(copies[c])],
+      &noisy.xyz[3 * static_cast<std::size_t>(copies[c])] + 3,
+      &noisySplit.xyz[3 * (whole.num_vertices() + c)]);
+  const double unsplit = msdm2(whole, noisy);
+  EXPECT_GT(unsplit, 0.05);
+  EXPECT_NEAR(msdm2(split, noisySplit), unsplit, 1e-9 * unsplit);
 }

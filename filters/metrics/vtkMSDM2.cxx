@@ -5,6 +5,7 @@
 
 #include "MeshMarkClosestPoints.h"
 #include "MeshMarkPolyDataAccess.h"
+#include "mesh_cleaning.h"
 #include "msdm2.h"
 
 #include "vtkDoubleArray.h"
@@ -88,6 +89,61 @@ int vtkMSDM2::RequestData(vtkInformation*,
   meshmark::TriMesh a, b;
   if (!this->GetTriangles(inVec, a, b))
     return 0;
+  // A mesh in pieces that meet at coincident vertices (split seams) is
+  // measured as the surface it shows: the pieces welded there. Otherwise a
+  // seam vertex's curvature would come from its own piece only, and the
+  // closest point of a moved vertex could fall on either copy: a plain
+  // reordering of such a mesh measured 0.31. A distorted mesh with the
+  // reference's triangles (an embedding) is welded where the reference is,
+  // each welded vertex at the mean of its copies, so that copies moved
+  // apart by a hair do not turn the seam into a border; another mesh is
+  // welded where its own vertices coincide. Meshes without coincident
+  // vertices are measured as they are.
+  std::vector<meshmark::Index> target;
+  try
+  {
+    std::size_t merged = 0;
+    meshmark::CoincidentRepresentatives(a.xyz.data(), a.num_vertices(), 0, &merged);
+    const bool sameTriangles = a.num_vertices() == b.num_vertices() && a.tri == b.tri;
+    if (merged > 0 && sameTriangles)
+    {
+      a = meshmark::WeldCoincident(a.view(), &target);
+      meshmark::TriMesh w;
+      w.tri = a.tri;
+      w.xyz.assign(a.xyz.size(), 0.0);
+      std::vector<double> copies(a.num_vertices(), 0.0);
+      for (std::size_t v = 0; v < target.size(); ++v)
+        if (target[v] >= 0)
+        {
+          const auto t = static_cast<std::size_t>(target[v]);
+          for (std::size_t k = 0; k < 3; ++k)
+            w.xyz[3 * t + k] += b.xyz[3 * v + k];
+          copies[t] += 1;
+        }
+      for (std::size_t t = 0; t < copies.size(); ++t)
+        for (std::size_t k = 0; k < 3; ++k)
+          w.xyz[3 * t + k] /= copies[t];
+      b = std::move(w);
+    }
+    else if (!sameTriangles)
+    {
+      const auto weld = [](meshmark::TriMesh& m, std::vector<meshmark::Index>* t)
+      {
+        std::size_t n = 0;
+        meshmark::CoincidentRepresentatives(m.xyz.data(), m.num_vertices(), 0, &n);
+        if (n > 0)
+          m = meshmark::WeldCoincident(m.view(), t);
+      };
+      if (merged > 0)
+        a = meshmark::WeldCoincident(a.view(), nullptr);
+      weld(b, &target);
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "MSDM2: " << e.what());
+    return 0;
+  }
   // The "largest bounding-box dimension" is taken along the reference's
   // principal axes rather than the coordinate axes, so that rotating both
   // meshes leaves MSDM2 unchanged (for scans aligned with the axes the two
@@ -105,6 +161,15 @@ int vtkMSDM2::RequestData(vtkInformation*,
   output->ShallowCopy(dis);
   vtkNew<vtkDoubleArray> arr;
   arr->SetName(meshmark::names::MSDM2Local);
+  if (!target.empty())
+  {
+    // Back to the distorted input's vertices (0 for one no face uses).
+    std::vector<double> perInput(target.size(), 0.0);
+    for (std::size_t v = 0; v < target.size(); ++v)
+      if (target[v] >= 0)
+        perInput[v] = local[static_cast<std::size_t>(target[v])];
+    local = std::move(perInput);
+  }
   arr->SetNumberOfValues(static_cast<vtkIdType>(local.size()));
   std::copy(local.begin(), local.end(), arr->GetPointer(0));
   output->GetPointData()->AddArray(arr);

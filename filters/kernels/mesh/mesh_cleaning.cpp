@@ -285,6 +285,73 @@ MeshReport ComputeMeshReport(const PolygonView& m)
   return r;
 }
 
+std::vector<Index> CoincidentRepresentatives(const double* xyz,
+  std::size_t num_vertices,
+  double tolerance,
+  std::size_t* merged)
+{
+  std::vector<Index> rep(num_vertices);
+  std::iota(rep.begin(), rep.end(), Index(0));
+  std::size_t count = 0;
+  const double cell = tolerance > 0 ? tolerance : 0;
+  struct KeyHash
+  {
+    std::size_t operator()(const std::array<double, 3>& k) const
+    {
+      std::size_t h = 1469598103934665603ull;
+      for (double d : k)
+      {
+        std::uint64_t bits;
+        std::memcpy(&bits, &d, sizeof bits);
+        h = (h ^ bits) * 1099511628211ull;
+      }
+      return h;
+    }
+  };
+  std::unordered_map<std::array<double, 3>, Index, KeyHash> first;
+  first.reserve(num_vertices);
+  for (std::size_t v = 0; v < num_vertices; ++v)
+  {
+    std::array<double, 3> k{ xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2] };
+    if (cell > 0)
+      for (double& c : k)
+        c = std::floor(c / cell);
+    for (double& c : k)
+      if (c == 0)
+        c = 0; // -0 and +0 are the same point
+    auto it = first.emplace(k, static_cast<Index>(v));
+    if (!it.second)
+    {
+      rep[v] = it.first->second;
+      ++count;
+    }
+  }
+  if (merged)
+    *merged += count;
+  return rep;
+}
+
+TriMesh WeldCoincident(const TriMeshView& m, std::vector<Index>* target)
+{
+  std::vector<Index> offsets(m.num_faces + 1);
+  for (std::size_t f = 0; f <= m.num_faces; ++f)
+    offsets[f] = static_cast<Index>(3 * f);
+  const PolygonView pv{ m.xyz, m.num_vertices, offsets.data(), m.tri, m.num_faces };
+  SanitizeOptions o;
+  o.merge_points = true;
+  o.drop_duplicates = false;
+  SanitizeResult r = SanitizeMesh(pv, o);
+  TriMesh w;
+  w.xyz.resize(3 * r.vertex_source.size());
+  for (std::size_t v = 0; v < r.vertex_source.size(); ++v)
+    for (std::size_t k = 0; k < 3; ++k)
+      w.xyz[3 * v + k] = m.xyz[3 * static_cast<std::size_t>(r.vertex_source[v]) + k];
+  w.tri = std::move(r.tri);
+  if (target)
+    *target = std::move(r.vertex_target);
+  return w;
+}
+
 SanitizeResult SanitizeMesh(const PolygonView& m, const SanitizeOptions& opt)
 {
   CheckIndices(m);
@@ -294,44 +361,15 @@ SanitizeResult SanitizeMesh(const PolygonView& m, const SanitizeOptions& opt)
                        std::to_string(m.xyz[i]) + ")");
 
   // Vertex representatives after optional merging.
-  std::vector<Index> rep(m.num_vertices);
-  std::iota(rep.begin(), rep.end(), Index(0));
   SanitizeResult res;
+  std::vector<Index> rep;
   if (opt.merge_points)
+    rep =
+      CoincidentRepresentatives(m.xyz, m.num_vertices, opt.merge_tolerance, &res.vertices_merged);
+  else
   {
-    const double cell = opt.merge_tolerance > 0 ? opt.merge_tolerance : 0;
-    struct KeyHash
-    {
-      std::size_t operator()(const std::array<double, 3>& k) const
-      {
-        std::size_t h = 1469598103934665603ull;
-        for (double d : k)
-        {
-          std::uint64_t bits;
-          std::memcpy(&bits, &d, sizeof bits);
-          h = (h ^ bits) * 1099511628211ull;
-        }
-        return h;
-      }
-    };
-    std::unordered_map<std::array<double, 3>, Index, KeyHash> first;
-    first.reserve(m.num_vertices);
-    for (std::size_t v = 0; v < m.num_vertices; ++v)
-    {
-      std::array<double, 3> k{ m.xyz[3 * v], m.xyz[3 * v + 1], m.xyz[3 * v + 2] };
-      if (cell > 0)
-        for (double& c : k)
-          c = std::floor(c / cell);
-      for (double& c : k)
-        if (c == 0)
-          c = 0; // -0 and +0 are the same point
-      auto it = first.emplace(k, static_cast<Index>(v));
-      if (!it.second)
-      {
-        rep[v] = it.first->second;
-        ++res.vertices_merged;
-      }
-    }
+    rep.resize(m.num_vertices);
+    std::iota(rep.begin(), rep.end(), Index(0));
   }
 
   // Triangulate with representatives, dropping degenerate triangles.

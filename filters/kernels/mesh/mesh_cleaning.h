@@ -55,6 +55,22 @@ struct SanitizeResult
   std::size_t polygons_triangulated = 0;
 };
 
+/// Per vertex, the first vertex (lowest index) with the same coordinates
+/// (tolerance 0; -0 and +0 equal) or in the same cell of side `tolerance`:
+/// itself when none comes before it. `merged` (optional) is increased by
+/// the vertices that are not their own representative.
+std::vector<Index> CoincidentRepresentatives(const double* xyz,
+  std::size_t num_vertices,
+  double tolerance = 0,
+  std::size_t* merged = nullptr);
+
+/// The surface of a mesh whose pieces meet at coincident vertices (split
+/// seams): coincident vertices merged into one, triangles made degenerate
+/// by that dropped (SanitizeMesh with merge_points, duplicates kept).
+/// `target` (optional) receives each input vertex's vertex in the result
+/// (-1 when no triangle uses it any more).
+TriMesh WeldCoincident(const TriMeshView& mesh, std::vector<Index>* target = nullptr);
+
 /// Triangulates polygons (fan from the first corner), optionally merges
 /// coincident vertices, drops degenerate and duplicate faces and unreferenced
 /// vertices. Throws InputError for NaN/Inf coordinates or indices out of range.

@@ -3,6 +3,7 @@
 
 #include "attack_geometry.h"
 #include "keyed_prf.h"
+#include "mesh_cleaning.h"
 #include "mesh_geometry.h"
 #include "normal_orientation.h"
 #include "owner_record.h"
@@ -37,7 +38,10 @@ constexpr std::size_t kMaxSharedUnknowns = 4096;
 constexpr std::size_t kSpreadCandidates = 1024;
 
 // Unit, area-weighted vertex normals of a consistently oriented mesh (zero
-// where the incident faces cancel or have no area).
+// where the incident faces cancel or have no area). Coincident vertices
+// (the split seams of a mesh in pieces) share one normal, the sum of their
+// faces' oriented as the first of them: they move as one and the seam stays
+// closed.
 std::vector<double> VertexNormals(const TriMeshView& m)
 {
   std::vector<double> area;
@@ -50,6 +54,24 @@ std::vector<double> VertexNormals(const TriMeshView& m)
       for (int k = 0; k < 3; ++k)
         n[3 * v + static_cast<std::size_t>(k)] += area[f] * fn[3 * f + static_cast<std::size_t>(k)];
     }
+  std::size_t merged = 0;
+  const std::vector<Index> rep = CoincidentRepresentatives(m.xyz, m.num_vertices, 0, &merged);
+  if (merged > 0)
+  {
+    std::vector<double> sum(n);
+    for (std::size_t v = 0; v < m.num_vertices; ++v)
+    {
+      const auto r = static_cast<std::size_t>(rep[v]);
+      if (r == v)
+        continue;
+      const double s = Dot(&n[3 * v], &n[3 * r]) < 0 ? -1.0 : 1.0;
+      for (std::size_t k = 0; k < 3; ++k)
+        sum[3 * r + k] += s * n[3 * v + k];
+    }
+    for (std::size_t v = 0; v < m.num_vertices; ++v)
+      for (std::size_t k = 0; k < 3; ++k)
+        n[3 * v + k] = sum[3 * static_cast<std::size_t>(rep[v]) + k];
+  }
   for (std::size_t v = 0; v < m.num_vertices; ++v)
   {
     const double l = std::sqrt(Dot(&n[3 * v], &n[3 * v]));
