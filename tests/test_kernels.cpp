@@ -20,6 +20,7 @@
 #include "parallel_for.h"
 #include "payload_codec.h"
 #include "surface_private.h"
+#include "test_meshes.h"
 #include "text.h"
 #include "triangle_bvh.h"
 #include "volume_moments.h"
@@ -662,6 +663,30 @@ TEST(Detection, PValuesAreUniformOnRandomBitsAndSmallOnTheMark)
   EXPECT_EQ(Detect(key, marked, "", false, 1e-6).test, "none");
   EXPECT_EQ(Detect(key, marked, "", false, 1e-6).p_value, 1.0);
   EXPECT_THROW(Detect(key, marked, "", false, 0.0), std::invalid_argument);
+}
+
+TEST(Detection, PValuesAreUniformForOneReadingAgainstManyClaimedPayloads)
+{
+  // One copy read once (its bits fixed) and tested against many claimed
+  // payloads, as the null trials of a private method do with one owner's
+  // record: the p-value stays uniform, because the tie-break depends on the
+  // claimed codeword too. (With a tie-break from the bits read alone, every
+  // claim shared one U and the p-values fell on a lattice of 65 values.)
+  const std::string key = "detection key";
+  KeyedStream rng("test", "claimed payloads");
+  ExtractedPayload got;
+  got.bits = rng.Bits(64);
+  const int trials = 20000;
+  std::vector<double> p(trials);
+  for (int t = 0; t < trials; ++t)
+    p[static_cast<std::size_t>(t)] = Detect(key, got, BitsToHex(rng.Bits(64)), false, 1e-6).p_value;
+  std::sort(p.begin(), p.end());
+  double d = 0; // Kolmogorov-Smirnov statistic against the uniform law
+  for (int i = 0; i < trials; ++i)
+    d = std::max({ d,
+      std::abs(p[static_cast<std::size_t>(i)] - i / double(trials)),
+      std::abs(p[static_cast<std::size_t>(i)] - (i + 1) / double(trials)) });
+  EXPECT_LT(d, 1.95 / std::sqrt(double(trials))); // the 0.1 % critical value
 }
 
 TEST(Detection, ErrorCorrectionTestIsConservativeOnRandomBits)
@@ -1618,6 +1643,39 @@ TEST(SurfacePrivateKernel, LayersOnASmallMeshReadBackAndSurviveACrop)
   }
   EXPECT_EQ(right + lost, n);
   EXPECT_LE(lost, n / 16);
+}
+
+TEST(SurfacePrivateKernel, SplitSeamsStayClosedAndReadBack)
+{
+  // A mesh in two pieces that meet at a split seam (as texture seams come):
+  // each copy of a seam vertex moves exactly as its original, so the seam
+  // does not open, and the mark reads back.
+  std::vector<Index> copies;
+  const TriMesh m = meshmark_test::SplitAtSeam(BumpyEllipsoid(4), &copies);
+  ASSERT_GT(copies.size(), 20u);
+  const std::size_t n = 16;
+  const auto bits = KeyBits(n, 5);
+  SurfacePrivateOptions o;
+  o.strength = 0.1;
+  SurfacePrivateEmbedResult r = SurfacePrivateEmbed(m.view(), bits, "seam key", o);
+  const std::size_t first = m.num_vertices() - copies.size();
+  std::size_t moved = 0;
+  for (std::size_t c = 0; c < copies.size(); ++c)
+  {
+    const auto v = static_cast<std::size_t>(copies[c]);
+    for (std::size_t k = 0; k < 3; ++k)
+      ASSERT_EQ(r.xyz[3 * (first + c) + k], r.xyz[3 * v + k]) << "copy of " << v;
+    moved += r.xyz[3 * v] != m.xyz[3 * v];
+  }
+  EXPECT_GT(moved, copies.size() / 2);
+  const TriMeshView marked{ r.xyz.data(), m.num_vertices(), m.tri.data(), m.num_faces() };
+  r.record.reference = MakeRegistrationReference(marked, 64);
+  const SurfacePrivateRecord rec =
+    ReadSurfaceRecord(WriteSurfaceRecord(r.record, "seam key"), "seam key");
+  const double diagonal = BoundingBoxDiagonal(m.xyz.data(), m.num_vertices());
+  const SurfacePrivateReading read = SurfacePrivateRead(marked, rec, "seam key", 0.01 * diagonal);
+  for (std::size_t i = 0; i < n; ++i)
+    EXPECT_NEAR(read.soft[i], bits[i] ? 1.0 : -1.0, 0.02) << i;
 }
 
 TEST(NormalBinKernel, EmbedMovesEveryMarkedBinTowardItsBitAndReadsBack)

@@ -83,11 +83,16 @@ Detection Detect(const std::string& key,
   {
     d.test = "expected-payload";
     const Bits payload = ParseHexBits(expected_hex, ecc ? EccPayloadBits(n) : n);
-    const std::size_t k = Agreeing(EmbeddedCodeword(payload, n, ecc), got.bits);
+    const Bits codeword = EmbeddedCodeword(payload, n, ecc);
+    const std::size_t k = Agreeing(codeword, got.bits);
     d.agree = k;
     // Randomised p-value: P[K > k] + U P[K = k], U from a keyed hash of
-    // the bits read (deterministic, independent of K under the null).
-    KeyedStream tie(key, "detection-tiebreak:" + BitsToString(got.bits));
+    // the bits read and of the claimed codeword (deterministic, independent
+    // of K under the null). With the codeword in the hash, one reading
+    // tested against many claimed payloads draws a fresh U for each, so the
+    // p-value stays uniform given the copy, not only over copies.
+    KeyedStream tie(
+      key, "detection-tiebreak:" + BitsToString(got.bits) + ":" + BitsToString(codeword));
     const double u = tie.NextDouble();
     const double above = k + 1 <= n ? std::exp(LogBinomialUpperTail(n, k + 1)) : 0.0;
     const double at = std::exp(LogChoose(n, k) - static_cast<double>(n) * std::log(2.0));

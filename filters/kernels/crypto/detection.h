@@ -12,8 +12,9 @@
 // - with the expected payload ("expected-payload" test), the number K of
 //   raw bits that agree with its embedding is Binomial(N, 1/2), and
 //   p = P[K > k] + U P[K = k], with U uniform in [0, 1) from a keyed hash
-//   of the bits read (a randomised p-value: exactly uniform under the
-//   null, not only bounded by it, and the same on every run);
+//   of the bits read and of the expected codeword (a randomised p-value:
+//   exactly uniform under the null, not only bounded by it, also for one
+//   copy tested against many claimed payloads; the same on every run);
 // - without it, with error correction ("error-correction" test), a mark is
 //   a codeword whose CRC-16 checks: of the 2^N words only 2^P (P payload
 //   bits) are ours. If the decoded payload's CRC checks and its codeword
