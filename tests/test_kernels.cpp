@@ -305,6 +305,31 @@ TEST(MeshCleaning, MergesCoincidentVerticesOnRequest)
   EXPECT_EQ(r.boundary_edges, 4u);
 }
 
+TEST(MeshCleaning, WeldsCoincidentVerticesOfATriangleMesh)
+{
+  // The square of two triangles above, in two pieces: vertices 3 and 5
+  // repeat 1 and 2, and 6 (-0, 0, 0) repeats 0. The representatives are the
+  // first vertex at each position; the weld has 4 vertices, keeps both
+  // triangles and drops the one made degenerate (6, 0, 1).
+  const std::vector<double> xyz = {
+    0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, -0.0, 0, 0
+  };
+  std::size_t merged = 0;
+  EXPECT_EQ(CoincidentRepresentatives(xyz.data(), 7, 0, &merged),
+    (std::vector<Index>{ 0, 1, 2, 1, 4, 2, 0 }));
+  EXPECT_EQ(merged, 3u);
+  const std::vector<Index> tri = { 0, 1, 2, 3, 4, 5, 6, 0, 1 };
+  std::vector<Index> target;
+  const TriMesh w = WeldCoincident({ xyz.data(), 7, tri.data(), 3 }, &target);
+  EXPECT_EQ(w.num_vertices(), 4u);
+  EXPECT_EQ(w.tri, (std::vector<Index>{ 0, 1, 2, 1, 3, 2 }));
+  EXPECT_EQ(target, (std::vector<Index>{ 0, 1, 2, 1, 3, 2, 0 }));
+  // Within a tolerance: cells of that side.
+  const std::vector<double> near = { 0.01, 0, 0, 0.02, 0, 0, 0.5, 0, 0 };
+  EXPECT_EQ(CoincidentRepresentatives(near.data(), 3, 0.1), (std::vector<Index>{ 0, 0, 2 }));
+  EXPECT_EQ(CoincidentRepresentatives(near.data(), 3), (std::vector<Index>{ 0, 1, 2 }));
+}
+
 // The grouped counting of edges and duplicate faces against a direct
 // count with std::map, on random polygon soups with many repeats: small
 // vertex ranges make duplicate faces, degenerate faces, non-manifold edges
