@@ -1790,6 +1790,72 @@ case_surface_private() {
   grep -q "will read as noise" "$WORK/err" || fail "no warning for unreadable bits"
 }
 
+case_split_seams() {
+  # camel in two pieces that meet at a split seam (copies of the seam's
+  # vertices, as texture seams come). A method that moves the copies apart
+  # is warned about, with the fix; --merge-points --keep-structure then
+  # writes the same vertices with the seam closed, and reads back;
+  # cho-mean and surface-private keep the copies together.
+  local P=0123456789abcdef K=(--key-file "$WORK/key")
+  expect_exit 0 $MM attack -i "$DATA/camel.off" -o "$WORK/c.off" reorder
+  python3 - "$WORK/c.off" "$WORK/split.off" <<'PY' || fail "could not split the mesh"
+import sys
+words = open(sys.argv[1]).read().split()
+nv, nf = int(words[1]), int(words[2])
+xyz = [tuple(map(float, words[4 + 3 * i:7 + 3 * i])) for i in range(nv)]
+at = 4 + 3 * nv
+tri = [tuple(map(int, words[at + 4 * f + 1:at + 4 * f + 4])) for f in range(nf)]
+east = [sum(xyz[v][0] for v in t) >= 0 for t in tri]
+west_uses = {v for t, e in zip(tri, east) if not e for v in t}
+east_uses = {v for t, e in zip(tri, east) if e for v in t}
+shared = sorted(west_uses & east_uses)
+copy = {v: nv + k for k, v in enumerate(shared)}
+with open(sys.argv[2], "w") as out:
+    out.write("OFF\n%d %d 0\n" % (nv + len(shared), nf))
+    for p in xyz + [xyz[v] for v in shared]:
+        out.write("%r %r %r\n" % p)
+    for t, e in zip(tri, east):
+        out.write("3 %d %d %d\n" % tuple(copy.get(v, v) if e else v for v in t))
+assert len(shared) > 50, len(shared)
+PY
+  expect_exit 0 $MM embed --method geodesic-var "${K[@]}" --payload $P -i "$WORK/split.off" \
+    -o "$WORK/g.vtp" --json
+  [ "$(json_field .coincident_vertices)" -gt 50 ] || fail "the copies were not counted"
+  [ "$(json_field .seams_opened)" -gt 0 ] || fail "geodesic-var opened no seam"
+  grep -q "split seams" "$WORK/err" || fail "no warning for the opened seams"
+  grep -q -- "--merge-points --keep-structure" "$WORK/err" || fail "the warning names no fix"
+  expect_exit 0 $MM embed --method geodesic-var "${K[@]}" --payload $P -i "$WORK/split.off" \
+    -o "$WORK/gm.off" --merge-points --keep-structure
+  ! grep -q "split seams" "$WORK/err" || fail "a warning with --merge-points"
+  python3 - "$WORK/split.off" "$WORK/gm.off" <<'PY' || fail "the welded copy opened a seam"
+import sys
+def read(path):
+    w = open(path).read().split()
+    nv = int(w[1])
+    return [tuple(map(float, w[4 + 3 * i:7 + 3 * i])) for i in range(nv)]
+a, b = read(sys.argv[1]), read(sys.argv[2])
+assert len(a) == len(b), (len(a), len(b))
+first, moved = {}, 0
+for i, p in enumerate(a):
+    j = first.setdefault(p, i)
+    if j != i:
+        assert b[i] == b[j], (i, j, b[i], b[j])
+    moved += b[i] != p
+assert moved > 100, moved
+PY
+  expect_exit 0 $MM extract --method geodesic-var "${K[@]}" --merge-points --expect $P \
+    -i "$WORK/gm.off" --json
+  [ "$(json_field .ber)" = 0 ] || fail "the welded copy read BER $(json_field .ber)"
+  for m in cho-mean surface-private; do
+    local rec=()
+    [ $m = surface-private ] && rec=(--record "$WORK/k.json")
+    expect_exit 0 $MM embed --method $m "${K[@]}" --payload $P -i "$WORK/split.off" \
+      -o "$WORK/k.vtp" "${rec[@]}" --json
+    [ "$(json_field .seams_opened)" = 0 ] || fail "$m opened $(json_field .seams_opened) seams"
+    ! grep -q "split seams" "$WORK/err" || fail "$m: a warning, with no seam opened"
+  done
+}
+
 case_batch_surface_private() {
   # surface-private in a batch: each copy's record beside it and
   # registered; a copy cropped by 30 %, simplified by half and turned is

@@ -97,10 +97,28 @@ VertexDistortion MeasureVertexDistortion(vtkPolyData* before, vtkPolyData* after
     mx = std::max(mx, e);
   }
   const double diag = BoundingBoxDiagonal(xyz.data(), static_cast<std::size_t>(n));
+  const std::vector<Index> rep =
+    CoincidentRepresentatives(xyz.data(), static_cast<std::size_t>(n), 0, &d.coincident_vertices);
+  double gap = 0;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const auto r = static_cast<vtkIdType>(rep[static_cast<std::size_t>(i)]);
+    if (r == i)
+      continue;
+    double p[3], q[3];
+    after->GetPoint(i, p);
+    after->GetPoint(r, q);
+    const double e =
+      (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
+    if (e > 0)
+      ++d.seams_opened;
+    gap = std::max(gap, e);
+  }
   if (diag > 0)
   {
     d.rms_percent = 100.0 * std::sqrt(sum / static_cast<double>(n)) / diag;
     d.max_percent = 100.0 * std::sqrt(mx) / diag;
+    d.seam_gap_max_percent = 100.0 * std::sqrt(gap) / diag;
   }
   return d;
 }

@@ -52,11 +52,16 @@ void CheckOutputExtension(const std::string& output);
 nlohmann::json ReportToJson(const MeshReport& r);
 
 /// Per-vertex displacement between two meshes with the same vertices, in
-/// percent of the bounding-box diagonal of `before`.
+/// percent of the bounding-box diagonal of `before`; and the split seams:
+/// vertices of `before` at the same position as an earlier one, and how
+/// far `after` moved them apart from it (a seam opened).
 struct VertexDistortion
 {
   double rms_percent = 0;
   double max_percent = 0;
+  std::size_t coincident_vertices = 0;
+  std::size_t seams_opened = 0;    // of those, moved apart from their first copy
+  double seam_gap_max_percent = 0; // the widest such gap
 };
 VertexDistortion MeasureVertexDistortion(vtkPolyData* before, vtkPolyData* after);
 

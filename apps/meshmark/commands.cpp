@@ -300,6 +300,9 @@ int CmdEmbed(const Common& o,
     { "seconds", secs },
     { "stage_seconds", StageSecondsJson(p) },
     { "unreached_bits", e->GetUnreachedBits() },
+    { "coincident_vertices", d.coincident_vertices },
+    { "seams_opened", d.seams_opened },
+    { "seam_gap_max_percent", d.seam_gap_max_percent },
     { "keep_structure", m.keepStructure },
     { "version", MESHMARK_VERSION } };
   if (m.targetMrms > 0)
@@ -316,6 +319,13 @@ int CmdEmbed(const Common& o,
     std::cerr << "meshmark: warning: " << e->GetUnreachedBits() << " of " << m.bits
               << " bits did not reach their target and will read as noise (a mesh too small "
                  "for this many bits? try fewer --bits)\n";
+  if (d.seams_opened > 0)
+    std::cerr << "meshmark: warning: the mark moved " << d.seams_opened
+              << " vertices apart from a vertex at the same position (split seams, such as "
+                 "texture seams), opening gaps of up to "
+              << d.seam_gap_max_percent
+              << " % of the bounding-box diagonal; --merge-points --keep-structure marks the "
+                 "welded surface and keeps the file's structure\n";
   if (o.json)
     PrintJson(j);
   else
