@@ -5,7 +5,9 @@
 #include "cluster.h"
 #include "keyed_prf.h"
 #include "licensee_codes.h"
+#include "mesh_cleaning.h"
 #include "mesh_formats.h"
+#include "mesh_geometry.h"
 #include "mesh_types.h"
 #include "method_description.h"
 #include "payload_codec.h"
@@ -593,6 +595,27 @@ std::string Csv(const std::string& s)
 
 // ------------------------------------------------------------ embed jobs
 
+// The split seams the mark opened: vertices of the sanitized input at the
+// position of an earlier one that the marked mesh put elsewhere (widest gap
+// in % of the diagonal).
+SeamGaps OpenedSeams(vtkPolyData* before, vtkPolyData* after)
+{
+  SeamGaps g;
+  if (!before || !after || before->GetNumberOfPoints() != after->GetNumberOfPoints())
+    return g;
+  const auto n = static_cast<std::size_t>(before->GetNumberOfPoints());
+  std::vector<double> a(3 * n), b(3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    before->GetPoint(static_cast<vtkIdType>(i), &a[3 * i]);
+    after->GetPoint(static_cast<vtkIdType>(i), &b[3 * i]);
+  }
+  g = MeasureSeamGaps(a.data(), b.data(), n);
+  const double diag = BoundingBoxDiagonal(a.data(), n);
+  g.widest = diag > 0 ? 100.0 * g.widest / diag : 0.0;
+  return g;
+}
+
 struct EmbedWorker
 {
   const Job& job;
@@ -765,7 +788,14 @@ struct EmbedWorker
         copy.output_sha256 = Sha256Hex(ReadFileBytes(output));
         copy.record = recName;
         copy.record_sha256 = record.empty() ? "" : Sha256Hex(ReadFileBytes(record));
-        return json{ { "ok", true }, { "model", row }, { "copy", copy } };
+        json result{ { "ok", true }, { "model", row }, { "copy", copy } };
+        const SeamGaps seams = OpenedSeams(
+          vtkPolyData::SafeDownCast(pipeline->Stage("sanitize")->GetOutputDataObject(0)),
+          vtkPolyData::SafeDownCast(e->GetOutputDataObject(0)));
+        if (seams.opened > 0)
+          result["seams_opened"] = { { "vertices", seams.opened },
+            { "widest_percent", seams.widest } };
+        return result;
       });
   }
 };
@@ -964,6 +994,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
       std::count_if(tasks.begin(), tasks.end(), [&](std::size_t t) { return t < copyTasks; })),
     "copies");
   std::map<std::size_t, json> failures;
+  std::set<std::size_t> warnedSeams; // models whose opened seams were reported
   std::size_t made = 0;
   RunInWorkers(
     tasks,
@@ -978,6 +1009,15 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
       json r = json::parse(line, nullptr, false);
       if (line.empty() || r.is_discarded() || !r.is_object())
         r = ErrorResult("processing", "the worker died on this copy");
+      if (r.value("ok", false) && r.contains("seams_opened") && r["seams_opened"].is_object() &&
+          warnedSeams.insert(t / std::max<std::size_t>(1, licensees.size())).second)
+        std::cerr << "meshmark: warning: " << job.inputs[t / licensees.size()]
+                  << ": the mark moved " << r["seams_opened"].value("vertices", 0)
+                  << " vertices apart from a vertex at the "
+                  << "same position (split seams, such as texture seams), opening gaps of up to "
+                  << r["seams_opened"].value("widest_percent", 0.0)
+                  << " % of the bounding-box diagonal; cho-mean, cho-var and surface-private keep "
+                     "them together\n";
       if (r.value("ok", false))
       {
         ModelRow model;

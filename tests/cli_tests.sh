@@ -1846,6 +1846,19 @@ PY
   expect_exit 0 $MM extract --method geodesic-var "${K[@]}" --merge-points --expect $P \
     -i "$WORK/gm.off" --json
   [ "$(json_field .ber)" = 0 ] || fail "the welded copy read BER $(json_field .ber)"
+  # A batch says so too, once per model.
+  mkdir -p "$WORK/job"
+  cp "$WORK/split.off" "$WORK/job/split.off"
+  for m in geodesic-var cho-mean; do
+    printf '{ "kind": "embed", "inputs": ["split.off"], "out": "out-%s", "key_file": "../key",\n  "licensees": ["ann", "ben"], "method": "%s" }\n' $m $m >"$WORK/job/$m.json"
+    expect_exit 0 $MM batch "$WORK/job/$m.json" --jobs 1 --json
+  done
+  [ "$(grep -c "split seams" "$WORK/err")" = 0 ] || fail "batch cho-mean: a seam warning"
+  expect_exit 0 $MM batch "$WORK/job/geodesic-var.json" --jobs 1 --json
+  [ "$(jq -r .copies_made "$WORK/out")" = 0 ] || fail "the rerun remade copies"
+  rm -rf "$WORK/job/out-geodesic-var"
+  expect_exit 0 $MM batch "$WORK/job/geodesic-var.json" --jobs 1 --json
+  [ "$(grep -c "split seams" "$WORK/err")" = 1 ] || fail "batch: not one seam warning for the model"
   for m in cho-mean surface-private; do
     local rec=()
     [ $m = surface-private ] && rec=(--record "$WORK/k.json")

@@ -83,42 +83,28 @@ VertexDistortion MeasureVertexDistortion(vtkPolyData* before, vtkPolyData* after
   const vtkIdType n = before->GetNumberOfPoints();
   if (n == 0 || after->GetNumberOfPoints() != n)
     return d;
-  std::vector<double> xyz(3 * static_cast<std::size_t>(n));
+  std::vector<double> xyz(3 * static_cast<std::size_t>(n)), moved(xyz.size());
   double sum = 0, mx = 0;
   for (vtkIdType i = 0; i < n; ++i)
   {
-    double p[3], q[3];
+    double* p = &xyz[3 * static_cast<std::size_t>(i)];
+    double* q = &moved[3 * static_cast<std::size_t>(i)];
     before->GetPoint(i, p);
     after->GetPoint(i, q);
-    std::copy(p, p + 3, &xyz[3 * static_cast<std::size_t>(i)]);
     const double e =
       (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
     sum += e;
     mx = std::max(mx, e);
   }
   const double diag = BoundingBoxDiagonal(xyz.data(), static_cast<std::size_t>(n));
-  const std::vector<Index> rep =
-    CoincidentRepresentatives(xyz.data(), static_cast<std::size_t>(n), 0, &d.coincident_vertices);
-  double gap = 0;
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    const auto r = static_cast<vtkIdType>(rep[static_cast<std::size_t>(i)]);
-    if (r == i)
-      continue;
-    double p[3], q[3];
-    after->GetPoint(i, p);
-    after->GetPoint(r, q);
-    const double e =
-      (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
-    if (e > 0)
-      ++d.seams_opened;
-    gap = std::max(gap, e);
-  }
+  const SeamGaps seams = MeasureSeamGaps(xyz.data(), moved.data(), static_cast<std::size_t>(n));
+  d.coincident_vertices = seams.coincident;
+  d.seams_opened = seams.opened;
   if (diag > 0)
   {
     d.rms_percent = 100.0 * std::sqrt(sum / static_cast<double>(n)) / diag;
     d.max_percent = 100.0 * std::sqrt(mx) / diag;
-    d.seam_gap_max_percent = 100.0 * std::sqrt(gap) / diag;
+    d.seam_gap_max_percent = 100.0 * seams.widest / diag;
   }
   return d;
 }

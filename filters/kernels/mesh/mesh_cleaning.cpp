@@ -331,6 +331,27 @@ std::vector<Index> CoincidentRepresentatives(const double* xyz,
   return rep;
 }
 
+SeamGaps MeasureSeamGaps(const double* before, const double* after, std::size_t n)
+{
+  SeamGaps g;
+  const std::vector<Index> rep = CoincidentRepresentatives(before, n, 0, &g.coincident);
+  double widest = 0;
+  for (std::size_t v = 0; v < n; ++v)
+  {
+    const auto r = static_cast<std::size_t>(rep[v]);
+    if (r == v)
+      continue;
+    double e = 0;
+    for (std::size_t k = 0; k < 3; ++k)
+      e += (after[3 * v + k] - after[3 * r + k]) * (after[3 * v + k] - after[3 * r + k]);
+    if (e > 0)
+      ++g.opened;
+    widest = std::max(widest, e);
+  }
+  g.widest = std::sqrt(widest);
+  return g;
+}
+
 TriMesh WeldCoincident(const TriMeshView& m, std::vector<Index>* target)
 {
   std::vector<Index> offsets(m.num_faces + 1);

@@ -64,6 +64,18 @@ std::vector<Index> CoincidentRepresentatives(const double* xyz,
   double tolerance = 0,
   std::size_t* merged = nullptr);
 
+/// Split seams a change of the vertex positions opened: the vertices of
+/// `before` at the position of an earlier one (`coincident`), those of them
+/// that `after` put elsewhere than that first one (`opened`), and the widest
+/// such gap (model units).
+struct SeamGaps
+{
+  std::size_t coincident = 0;
+  std::size_t opened = 0;
+  double widest = 0;
+};
+SeamGaps MeasureSeamGaps(const double* before, const double* after, std::size_t num_vertices);
+
 /// The surface of a mesh whose pieces meet at coincident vertices (split
 /// seams): coincident vertices merged into one, triangles made degenerate
 /// by that dropped (SanitizeMesh with merge_points, duplicates kept).
