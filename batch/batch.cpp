@@ -363,6 +363,7 @@ Job ParseJob(const std::string& file)
     "options",
     "target_mrms",
     "format",
+    "merge_points",
     "false_accusation",
     "description" };
   for (auto it = j.begin(); it != j.end(); ++it)
@@ -411,6 +412,10 @@ Job ParseJob(const std::string& file)
       throw JobError(
         "job file: unknown method " + Quoted(job.method) + " (methods: " + MethodNames() + ")");
     job.options = CheckOptions(*m, j.value("options", json::object()));
+    // Marking on the welded surface (split seams stay closed in the
+    // copies): kept with the options, so that a trace reads the same way.
+    if (j.contains("merge_points") && Get<bool>(j, "merge_points", "true or false"))
+      job.options["merge_points"] = "true";
     if (j.contains("target_mrms"))
     {
       job.target_mrms = Get<double>(j, "target_mrms", "a number (MRMS in %)");
@@ -447,7 +452,8 @@ Job ParseJob(const std::string& file)
   }
   else
   {
-    for (const char* k : { "licensees", "method", "options", "target_mrms", "format" })
+    for (const char* k :
+      { "licensees", "method", "options", "target_mrms", "format", "merge_points" })
       if (j.contains(k))
         throw JobError(std::string("job file: \"") + k + "\" belongs to an embed job");
     if (j.contains("false_accusation"))
@@ -652,6 +658,8 @@ struct EmbedWorker
     const std::string& name = job.inputs[m];
     const std::string input = Join(job.dir, name);
     json opts = job.options;
+    const bool merge = opts.contains("merge_points");
+    opts.erase("merge_points"); // the sanitizer's and the restore's, not the method's
     if (!record.empty())
       opts["record"] = record;
     const Variables v = { { "input", input },
@@ -659,7 +667,8 @@ struct EmbedWorker
       { "key", job.key },
       { "options", JsonText(opts) },
       { "payload", Codeword(0) },
-      { "output", output } };
+      { "output", output },
+      { "merge_points", merge ? "true" : "false" } };
     pipeline = std::make_unique<Pipeline>(ShippedPipeline("embed-copy"), v);
     if (job.target_mrms > 0)
     {
@@ -1016,8 +1025,8 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
                   << " vertices apart from a vertex at the "
                   << "same position (split seams, such as texture seams), opening gaps of up to "
                   << r["seams_opened"].value("widest_percent", 0.0)
-                  << " % of the bounding-box diagonal; cho-mean, cho-var and surface-private keep "
-                     "them together\n";
+                  << " % of the bounding-box diagonal; \"merge_points\": true in the job closes "
+                     "them\n";
       if (r.value("ok", false))
       {
         ModelRow model;

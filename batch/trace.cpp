@@ -144,6 +144,7 @@ std::string ExtractionOptions(const MethodDescription& m, const std::string& cop
       names.insert(p.param.name);
   names.insert("bits");
   names.insert("ecc");
+  names.insert("merge_points"); // the copies were marked on the welded surface
   for (auto it = all.begin(); it != all.end(); ++it)
     if (names.count(it.key()))
       x[it.key()] = *it;
@@ -158,13 +159,23 @@ std::vector<std::vector<double>> ReadSoftValues(const MethodDescription& m,
   bool* ecc)
 {
   std::map<std::string, std::string> params = { { "key", key } };
-  const nlohmann::json o = nlohmann::json::parse(extraction_options);
+  nlohmann::json o = nlohmann::json::parse(extraction_options);
+  // Copies marked with "merge_points" are read as they were marked: with
+  // their coincident vertices merged (the sanitizer's own merge).
+  const bool merge = o.contains("merge_points") && o["merge_points"] == "true";
+  o.erase("merge_points");
   for (auto it = o.begin(); it != o.end(); ++it)
     params[it.key()] = it->is_string() ? it->get<std::string>() : it->dump();
   if (!record.empty())
     params["record"] = record;
+  vtkSmartPointer<vtkPolyData> input = trials::Copy(mesh);
+  if (merge)
+  {
+    auto s = MakeStage("sanitize", { { "merge_points", "true" } });
+    input = trials::RunStage(s, input);
+  }
   auto x = MakeStage(m.ExtractStage(), params);
-  trials::RunStage(x, trials::Copy(mesh));
+  trials::RunStage(x, input);
   auto* f = vtkMeshMarkExtractFilter::SafeDownCast(x);
   if (ecc)
     *ecc = f->GetErrorCorrection();

@@ -1859,6 +1859,27 @@ PY
   rm -rf "$WORK/job/out-geodesic-var"
   expect_exit 0 $MM batch "$WORK/job/geodesic-var.json" --jobs 1 --json
   [ "$(grep -c "split seams" "$WORK/err")" = 1 ] || fail "batch: not one seam warning for the model"
+  # "merge_points": the copies are marked on the welded surface, keep the
+  # file's vertices with the seams closed, and trace to their licensee.
+  printf '{ "kind": "embed", "inputs": ["split.off"], "out": "out-m", "key_file": "../key",\n  "licensees": ["ann", "ben"], "method": "geodesic-var", "merge_points": true }\n' >"$WORK/job/m.json"
+  expect_exit 0 $MM batch "$WORK/job/m.json" --jobs 1 --json
+  ! grep -q "split seams" "$WORK/err" || fail "batch merge_points: a seam warning"
+  local copy="$WORK/job/out-m/split.off/ben.off"
+  [ -s "$copy" ] || fail "no copy $copy"
+  python3 - "$WORK/split.off" "$copy" <<'PY' || fail "a batch copy opened a seam"
+import sys
+def read(path):
+    w = open(path).read().split()
+    return [tuple(map(float, w[4 + 3 * i:7 + 3 * i])) for i in range(int(w[1]))]
+a, b = read(sys.argv[1]), read(sys.argv[2])
+assert len(a) == len(b), (len(a), len(b))
+first = {}
+for i, p in enumerate(a):
+    j = first.setdefault(p, i)
+    assert b[i] == b[j], (i, j)
+PY
+  expect_exit 0 $MM trace -i "$copy" --registry "$WORK/job/out-m/registry.sqlite" --key-file "$WORK/key" --json
+  [ "$(json_field .licensee)" = ben ] || fail "the welded copy traced to $(jq -c .licensee "$WORK/out")"
   for m in cho-mean surface-private; do
     local rec=()
     [ $m = surface-private ] && rec=(--record "$WORK/k.json")
