@@ -1818,6 +1818,10 @@ with open(sys.argv[2], "w") as out:
         out.write("3 %d %d %d\n" % tuple(copy.get(v, v) if e else v for v in t))
 assert len(shared) > 50, len(shared)
 PY
+  expect_exit 0 $MM info -i "$WORK/split.off" --json
+  [ "$(json_field .as_read.coincident_vertices)" -gt 50 ] || fail "info counts no coincident vertex"
+  expect_exit 0 $MM info -i "$WORK/split.off" --merge-points --json
+  [ "$(json_field .sanitized.coincident_vertices)" = 0 ] || fail "merged, yet coincident vertices"
   expect_exit 0 $MM embed --method geodesic-var "${K[@]}" --payload $P -i "$WORK/split.off" \
     -o "$WORK/g.vtp" --json
   [ "$(json_field .coincident_vertices)" -gt 50 ] || fail "the copies were not counted"

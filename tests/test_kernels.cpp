@@ -294,6 +294,7 @@ TEST(MeshCleaning, MergesCoincidentVerticesOnRequest)
   m.offsets = { 0, 3, 6 };
   const PolygonView v{ m.xyz.data(), 6, m.offsets.data(), m.conn.data(), 2 };
   EXPECT_EQ(ComputeMeshReport(v).components, 2u);
+  EXPECT_EQ(ComputeMeshReport(v).coincident_vertices, 2u);
   SanitizeOptions o;
   o.merge_points = true;
   const SanitizeResult s = SanitizeMesh(v, o);

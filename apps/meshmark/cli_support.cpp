@@ -74,7 +74,8 @@ nlohmann::json ReportToJson(const MeshReport& r)
     { "duplicate_faces", r.duplicate_faces },
     { "degenerate_faces", r.degenerate_faces },
     { "non_triangles", r.non_triangles },
-    { "unreferenced_vertices", r.unreferenced_vertices } };
+    { "unreferenced_vertices", r.unreferenced_vertices },
+    { "coincident_vertices", r.coincident_vertices } };
 }
 
 VertexDistortion MeasureVertexDistortion(vtkPolyData* before, vtkPolyData* after)

@@ -600,7 +600,8 @@ int CmdInfo(const Common& o, bool mergePoints)
                 << (r.closed ? "closed" : "open") << "; boundary edges " << r.boundary_edges
                 << ", non-manifold edges " << r.nonmanifold_edges << ", duplicate faces "
                 << r.duplicate_faces << ", degenerate faces " << r.degenerate_faces
-                << ", unreferenced vertices " << r.unreferenced_vertices << "\n";
+                << ", unreferenced vertices " << r.unreferenced_vertices << ", coincident vertices "
+                << r.coincident_vertices << "\n";
     };
     std::cout << o.input << "\n";
     line("  as read:   ", s->GetInputReport());

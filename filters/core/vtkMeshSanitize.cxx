@@ -230,7 +230,8 @@ int vtkMeshSanitize::RequestData(vtkInformation*,
     std::vector<meshmark::Index> outOffsets(static_cast<std::size_t>(nf) + 1);
     for (std::size_t f = 0; f < outOffsets.size(); ++f)
       outOffsets[f] = static_cast<meshmark::Index>(3 * f);
-    *this->OutputReport = meshmark::ComputeMeshReport(meshmark::PolygonView{ nullptr,
+    const std::vector<double> outXyz = PointsAsDoubles(pts->GetData());
+    *this->OutputReport = meshmark::ComputeMeshReport(meshmark::PolygonView{ outXyz.data(),
       static_cast<std::size_t>(nv),
       outOffsets.data(),
       res.tri.data(),

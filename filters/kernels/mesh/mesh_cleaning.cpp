@@ -282,6 +282,8 @@ MeshReport ComputeMeshReport(const PolygonView& m)
       ++r.components;
   }
   r.closed = r.faces > 0 && r.boundary_edges == 0 && r.nonmanifold_edges == 0;
+  if (m.xyz)
+    CoincidentRepresentatives(m.xyz, m.num_vertices, 0, &r.coincident_vertices);
   return r;
 }
 

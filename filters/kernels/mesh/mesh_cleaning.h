@@ -24,14 +24,16 @@ struct MeshReport
   std::size_t degenerate_faces = 0; // a vertex index repeated within a face
   std::size_t duplicate_faces = 0;  // same vertex set as an earlier face
   std::size_t unreferenced_vertices = 0;
-  std::size_t boundary_edges = 0;    // edges used by exactly one face
-  std::size_t nonmanifold_edges = 0; // edges used by three or more faces
-  std::size_t components = 0;        // vertex-connected components of the faces
-  bool closed = false;               // faces, no boundary and no non-manifold edge
+  std::size_t boundary_edges = 0;      // edges used by exactly one face
+  std::size_t nonmanifold_edges = 0;   // edges used by three or more faces
+  std::size_t components = 0;          // vertex-connected components of the faces
+  std::size_t coincident_vertices = 0; // at the position of an earlier vertex (split seams)
+  bool closed = false;                 // faces, no boundary and no non-manifold edge
 };
 
 /// The counts above for any polygon soup (faces of any size; offsets
-/// ascending). An index of conn out of range throws InputError.
+/// ascending); coincident vertices only when xyz is given. An index of conn
+/// out of range throws InputError.
 MeshReport ComputeMeshReport(const PolygonView& mesh);
 
 struct SanitizeOptions
