@@ -7,7 +7,6 @@
 #include "licensee_codes.h"
 #include "mesh_cleaning.h"
 #include "mesh_formats.h"
-#include "mesh_geometry.h"
 #include "mesh_types.h"
 #include "method_description.h"
 #include "payload_codec.h"
@@ -17,6 +16,7 @@
 #include "stage_key.h"
 #include "text.h"
 #include "trace.h"
+#include "trial_support.h"
 #include "worker_pool.h"
 
 #include "vtkMeshMarkEmbedFilter.h"
@@ -601,27 +601,6 @@ std::string Csv(const std::string& s)
 
 // ------------------------------------------------------------ embed jobs
 
-// The split seams the mark opened: vertices of the sanitized input at the
-// position of an earlier one that the marked mesh put elsewhere (widest gap
-// in % of the diagonal).
-SeamGaps OpenedSeams(vtkPolyData* before, vtkPolyData* after)
-{
-  SeamGaps g;
-  if (!before || !after || before->GetNumberOfPoints() != after->GetNumberOfPoints())
-    return g;
-  const auto n = static_cast<std::size_t>(before->GetNumberOfPoints());
-  std::vector<double> a(3 * n), b(3 * n);
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    before->GetPoint(static_cast<vtkIdType>(i), &a[3 * i]);
-    after->GetPoint(static_cast<vtkIdType>(i), &b[3 * i]);
-  }
-  g = MeasureSeamGaps(a.data(), b.data(), n);
-  const double diag = BoundingBoxDiagonal(a.data(), n);
-  g.widest = diag > 0 ? 100.0 * g.widest / diag : 0.0;
-  return g;
-}
-
 struct EmbedWorker
 {
   const Job& job;
@@ -798,7 +777,7 @@ struct EmbedWorker
         copy.record = recName;
         copy.record_sha256 = record.empty() ? "" : Sha256Hex(ReadFileBytes(record));
         json result{ { "ok", true }, { "model", row }, { "copy", copy } };
-        const SeamGaps seams = OpenedSeams(
+        const SeamGaps seams = trials::OpenedSeams(
           vtkPolyData::SafeDownCast(pipeline->Stage("sanitize")->GetOutputDataObject(0)),
           vtkPolyData::SafeDownCast(e->GetOutputDataObject(0)));
         if (seams.opened > 0)

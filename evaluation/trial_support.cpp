@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "trial_support.h"
 
+#include "mesh_geometry.h"
+
 #include "attack_protocol.h"
 #include "evaluation_error.h"
 #include "pipeline.h"
@@ -33,6 +35,24 @@ vtkSmartPointer<vtkPolyData> Copy(vtkDataObject* d)
   auto p = vtkSmartPointer<vtkPolyData>::New();
   p->DeepCopy(vtkPolyData::SafeDownCast(d));
   return p;
+}
+
+SeamGaps OpenedSeams(vtkPolyData* before, vtkPolyData* after)
+{
+  SeamGaps g;
+  if (!before || !after || before->GetNumberOfPoints() != after->GetNumberOfPoints())
+    return g;
+  const auto n = static_cast<std::size_t>(before->GetNumberOfPoints());
+  std::vector<double> a(3 * n), b(3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    before->GetPoint(static_cast<vtkIdType>(i), &a[3 * i]);
+    after->GetPoint(static_cast<vtkIdType>(i), &b[3 * i]);
+  }
+  g = MeasureSeamGaps(a.data(), b.data(), n);
+  const double diag = BoundingBoxDiagonal(a.data(), n);
+  g.widest = diag > 0 ? 100.0 * g.widest / diag : 0.0;
+  return g;
 }
 
 std::string RandomKey(KeyedStream& ks)

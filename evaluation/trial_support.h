@@ -6,6 +6,7 @@
 #pragma once
 
 #include "keyed_prf.h"
+#include "mesh_cleaning.h"
 #include "method_description.h"
 #include "vtkSmartPointer.h"
 
@@ -25,6 +26,11 @@ namespace trials
 {
 /// A deep copy (VTK's pipeline writes into its inputs: one per thread).
 vtkSmartPointer<vtkPolyData> Copy(vtkDataObject* d);
+/// The split seams `after` opened in `before` (same vertices): vertices at
+/// the position of an earlier one put elsewhere than it; the widest gap in %
+/// of the bounding-box diagonal of `before`. Empty for meshes of different
+/// sizes.
+SeamGaps OpenedSeams(vtkPolyData* before, vtkPolyData* after);
 /// 32 random key bytes.
 std::string RandomKey(KeyedStream& ks);
 /// Runs one stage on one input; throws std::runtime_error with its first error.

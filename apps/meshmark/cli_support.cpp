@@ -3,6 +3,7 @@
 
 #include "safe_output.h"
 #include "text.h"
+#include "trial_support.h"
 
 #include "mesh_cleaning.h"
 #include "mesh_formats.h"
@@ -84,29 +85,29 @@ VertexDistortion MeasureVertexDistortion(vtkPolyData* before, vtkPolyData* after
   const vtkIdType n = before->GetNumberOfPoints();
   if (n == 0 || after->GetNumberOfPoints() != n)
     return d;
-  std::vector<double> xyz(3 * static_cast<std::size_t>(n)), moved(xyz.size());
+  std::vector<double> xyz(3 * static_cast<std::size_t>(n));
   double sum = 0, mx = 0;
   for (vtkIdType i = 0; i < n; ++i)
   {
-    double* p = &xyz[3 * static_cast<std::size_t>(i)];
-    double* q = &moved[3 * static_cast<std::size_t>(i)];
+    double p[3], q[3];
     before->GetPoint(i, p);
     after->GetPoint(i, q);
+    std::copy(p, p + 3, &xyz[3 * static_cast<std::size_t>(i)]);
     const double e =
       (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
     sum += e;
     mx = std::max(mx, e);
   }
   const double diag = BoundingBoxDiagonal(xyz.data(), static_cast<std::size_t>(n));
-  const SeamGaps seams = MeasureSeamGaps(xyz.data(), moved.data(), static_cast<std::size_t>(n));
-  d.coincident_vertices = seams.coincident;
-  d.seams_opened = seams.opened;
   if (diag > 0)
   {
     d.rms_percent = 100.0 * std::sqrt(sum / static_cast<double>(n)) / diag;
     d.max_percent = 100.0 * std::sqrt(mx) / diag;
-    d.seam_gap_max_percent = 100.0 * seams.widest / diag;
   }
+  const SeamGaps seams = trials::OpenedSeams(before, after);
+  d.coincident_vertices = seams.coincident;
+  d.seams_opened = seams.opened;
+  d.seam_gap_max_percent = seams.widest;
   return d;
 }
 
