@@ -10,7 +10,8 @@ its 95 % upper bound (one-sided, Student t over the per-trial family means)
 and the number of trials; then, per family, the new methods against the
 best existing one, paired over (mesh, trial): the mean difference and its
 95 % interval; for a run with error correction, whether decoded_ok holds in
-every reading whose raw BER is at most 0.05. Prints markdown on stdout. Reads only results.json; a
+every reading whose raw BER is at most 0.05; and every embedding's
+distortion (MRMS, Hausdorff distance, MSDM2). Prints markdown on stdout. Reads only results.json; a
 partial run is analysed as far as it goes (the counts say so).
 """
 import argparse
@@ -219,6 +220,36 @@ def main():
                 out.append(f"- {cid}: {att}{':' + lvl if lvl else ''}, raw BER {fmt(ber)}")
             if len(misses) > 50:
                 out.append(f"- ... and {len(misses) - 50} more")
+    # Imperceptibility: every embedding's distortion, over the cells with a
+    # BER (a failed cell has no copy), mean / maximum per method and point.
+    metrics = [("mrms_percent", "MRMS %", 4), ("hausdorff_percent", "Hausdorff %", 3),
+               ("msdm2", "MSDM2", 3)]
+    out.append("\n## Imperceptibility\n")
+    out.append("Over the cells with a BER, mean / maximum (MRMS and Hausdorff distance in % "
+               "of the bounding-box diagonal).\n")
+    out.append("| method | point | cells | " + " | ".join(h for _, h, _ in metrics) + " |")
+    out.append("|---|---|---|" + "---|" * len(metrics))
+    for m in methods:
+        for p in points:
+            sel = [c for c in cells if c["method"] == m and c["operating_point"] == p]
+            if not sel:
+                continue
+            row = [m, p, str(len(sel))]
+            for key, _, d in metrics:
+                v = [c[key] for c in sel if key in c]
+                row.append(f"{fmt(mean(v), d)} / {fmt(max(v), d)}" if v else "-")
+            out.append("| " + " | ".join(row) + " |")
+    out.append("\nThe cell of largest MSDM2 of each method:\n")
+    out.append("| method | cell | MRMS % | Hausdorff % | MSDM2 |")
+    out.append("|---|---|---|---|---|")
+    for m in methods:
+        top = max((c for c in cells if c["method"] == m and "msdm2" in c),
+                  key=lambda c: c["msdm2"], default=None)
+        if top is not None:
+            out.append(f"| {m} | {top['id']} | "
+                       f"{fmt(top.get('mrms_percent', float('nan')), 4)} | "
+                       f"{fmt(top.get('hausdorff_percent', float('nan')))} | "
+                       f"{fmt(top['msdm2'])} |")
     print("\n".join(out))
     return 0
 
