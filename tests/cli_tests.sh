@@ -960,7 +960,9 @@ for m, base in (("old-a", 0.30), ("old-b", 0.10), ("new", 0.02)):
         for a, l in (("noise", "0.1"), ("remesh", "1"), ("crop", "10"), ("chain", "simplify:50")):
             att.append({"attack": a, "level": l, "ber": base + 0.01 * t})
         cells.append({"id": f"{m}_t{t}", "method": m, "mesh": "x.off",
-                      "operating_point": "geometric", "trial": t, "attacks": att})
+                      "operating_point": "geometric", "trial": t, "attacks": att,
+                      "mrms_percent": 0.01 * (t + 1), "hausdorff_percent": 0.1,
+                      "msdm2": 0.1 + 0.01 * t})
 cells.append({"id": "new_f", "method": "new", "mesh": "y.off", "operating_point": "geometric",
               "trial": 0, "error": "boom"})
 json.dump({"config": "synthetic", "cells": cells, "cells_in_config": 12, "partial": True},
@@ -977,6 +979,11 @@ PY
   grep -q "^| chains | old-b | 0.110 | 0.030 | -0.080 (-0.080, -0.080) | 3 |" "$WORK/a.md" || fail "paired row"
   grep -q "10 of 12 cells (partial run); 1 failed." "$WORK/a.md" || fail "counts"
   grep -q "Error correction" "$WORK/a.md" && fail "an error-correction table without ecc rows"
+  # Imperceptibility: new's three cells, MRMS 0.01-0.03, MSDM2 0.10-0.12,
+  # mean / maximum; its largest MSDM2 is trial 2's.
+  grep -q "^| new | geometric | 3 | 0.0200 / 0.0300 | 0.100 / 0.100 | 0.110 / 0.120 |" "$WORK/a.md" ||
+    fail "imperceptibility row: $(grep '^| new | geometric' "$WORK/a.md")"
+  grep -q "^| new | new_t2 | 0.0300 | 0.100 | 0.120 |" "$WORK/a.md" || fail "largest MSDM2 row"
   # With error correction: one reading at raw BER 0.04 that did not decode
   # must be named; one at 0.20 that did not is no violation.
   python3 - "$WORK/r.json" "$WORK/e.json" <<'PY' || fail "could not write the ecc input"
