@@ -999,13 +999,10 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
         r = ErrorResult("processing", "the worker died on this copy");
       if (r.value("ok", false) && r.contains("seams_opened") && r["seams_opened"].is_object() &&
           warnedSeams.insert(t / std::max<std::size_t>(1, licensees.size())).second)
-        std::cerr << "meshmark: warning: " << job.inputs[t / licensees.size()]
-                  << ": the mark moved " << r["seams_opened"].value("vertices", 0)
-                  << " vertices apart from a vertex at the "
-                  << "same position (split seams, such as texture seams), opening gaps of up to "
-                  << r["seams_opened"].value("widest_percent", 0.0)
-                  << " % of the bounding-box diagonal; \"merge_points\": true in the job closes "
-                     "them\n";
+        std::cerr << "meshmark: warning: " << job.inputs[t / licensees.size()] << ": "
+                  << trials::OpenedSeamsText(r["seams_opened"].value("vertices", std::size_t{ 0 }),
+                       r["seams_opened"].value("widest_percent", 0.0))
+                  << "; \"merge_points\": true in the job closes them\n";
       if (r.value("ok", false))
       {
         ModelRow model;

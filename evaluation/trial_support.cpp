@@ -21,6 +21,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <unistd.h>
@@ -53,6 +54,16 @@ SeamGaps OpenedSeams(vtkPolyData* before, vtkPolyData* after)
   const double diag = BoundingBoxDiagonal(a.data(), n);
   g.widest = diag > 0 ? 100.0 * g.widest / diag : 0.0;
   return g;
+}
+
+std::string OpenedSeamsText(std::size_t opened, double widest_percent)
+{
+  std::ostringstream s;
+  s << "the mark moved " << opened
+    << " vertices apart from a vertex at the same position (split seams, such as texture "
+       "seams), opening gaps of up to "
+    << widest_percent << " % of the bounding-box diagonal";
+  return s.str();
 }
 
 std::string RandomKey(KeyedStream& ks)

@@ -31,6 +31,9 @@ vtkSmartPointer<vtkPolyData> Copy(vtkDataObject* d);
 /// of the bounding-box diagonal of `before`. Empty for meshes of different
 /// sizes.
 SeamGaps OpenedSeams(vtkPolyData* before, vtkPolyData* after);
+/// What a warning about opened seams says, without the fix (each front end
+/// names its own): "the mark moved N vertices apart ... diagonal".
+std::string OpenedSeamsText(std::size_t opened, double widest_percent);
 /// 32 random key bytes.
 std::string RandomKey(KeyedStream& ks);
 /// Runs one stage on one input; throws std::runtime_error with its first error.

@@ -18,6 +18,7 @@
 #include "render.h"
 #include "safe_output.h"
 #include "text.h"
+#include "trial_support.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkGeodesicPrivateExtract.h"
@@ -320,12 +321,10 @@ int CmdEmbed(const Common& o,
               << " bits did not reach their target and will read as noise (a mesh too small "
                  "for this many bits? try fewer --bits)\n";
   if (d.seams_opened > 0)
-    std::cerr << "meshmark: warning: the mark moved " << d.seams_opened
-              << " vertices apart from a vertex at the same position (split seams, such as "
-                 "texture seams), opening gaps of up to "
-              << d.seam_gap_max_percent
-              << " % of the bounding-box diagonal; --merge-points --keep-structure marks the "
-                 "welded surface and keeps the file's structure\n";
+    std::cerr << "meshmark: warning: "
+              << trials::OpenedSeamsText(d.seams_opened, d.seam_gap_max_percent)
+              << "; --merge-points --keep-structure marks the welded surface and keeps the "
+                 "file's structure\n";
   if (o.json)
     PrintJson(j);
   else
