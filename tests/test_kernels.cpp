@@ -1052,7 +1052,12 @@ TEST(MeshTopology, TablesMatchADirectCount)
         wantNb[cs[1] / 3].push_back(static_cast<Index>(cs[0] / 3));
       }
     }
-    EXPECT_EQ(neighbours, wantNb) << round; // the map iterates in edge-key order
+    for (std::size_t f = 0; f < nf; ++f) // the map iterates in edge-key order
+    {
+      EXPECT_EQ(std::vector<Index>(neighbours.Begin(f), neighbours.End(f)), wantNb[f]) << round;
+      for (std::size_t k = neighbours.Count(f); k < 3; ++k)
+        EXPECT_EQ(neighbours.face[3 * f + k], -1) << round;
+    }
 
     double sum = 0;
     for (std::size_t c = 0; c < 3 * nf; ++c)

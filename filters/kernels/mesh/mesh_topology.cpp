@@ -116,11 +116,12 @@ std::vector<Index> BuildFaceAcross(const TriMeshView& m)
   return across;
 }
 
-std::vector<std::vector<Index>> BuildFaceNeighbours(const TriMeshView& m)
+FaceNeighbours BuildFaceNeighbours(const TriMeshView& m)
 {
   const std::vector<Index> across = BuildFaceAcross(m);
   const auto n = static_cast<std::uint64_t>(m.num_vertices);
-  std::vector<std::vector<Index>> adj(m.num_faces);
+  FaceNeighbours adj;
+  adj.face.assign(3 * m.num_faces, -1);
   for (std::size_t f = 0; f < m.num_faces; ++f)
   {
     std::pair<std::uint64_t, Index> e[3];
@@ -134,7 +135,7 @@ std::vector<std::vector<Index>> BuildFaceNeighbours(const TriMeshView& m)
       }
     std::sort(e, e + k);
     for (int i = 0; i < k; ++i)
-      adj[f].push_back(e[i].second);
+      adj.face[3 * f + static_cast<std::size_t>(i)] = e[i].second;
   }
   return adj;
 }

@@ -46,8 +46,23 @@ VertexAdjacency BuildVertexAdjacency(const TriMeshView& mesh);
 std::vector<Index> BuildFaceAcross(const TriMeshView& mesh);
 
 /// Per face, the faces across its manifold edges (BuildFaceAcross), in
-/// ascending order of the edge key min(a, b) * num_vertices + max(a, b).
-std::vector<std::vector<Index>> BuildFaceNeighbours(const TriMeshView& mesh);
+/// ascending order of the edge key min(a, b) * num_vertices + max(a, b):
+/// face f's are face[3 f] .. face[3 f + Count(f)), the rest of its three
+/// entries -1 (flat: no allocation per face).
+struct FaceNeighbours
+{
+  std::vector<Index> face;
+  std::size_t Count(std::size_t f) const
+  {
+    std::size_t k = 0;
+    while (k < 3 && face[3 * f + k] >= 0)
+      ++k;
+    return k;
+  }
+  const Index* Begin(std::size_t f) const { return face.data() + 3 * f; }
+  const Index* End(std::size_t f) const { return Begin(f) + Count(f); }
+};
+FaceNeighbours BuildFaceNeighbours(const TriMeshView& mesh);
 
 /// Mean length of the 3 num_faces face edges (an interior edge counts
 /// twice, a boundary edge once); 0 without faces.

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <queue>
 #include <utility>
 
 namespace meshmark
@@ -43,7 +42,7 @@ OrientationResult OrientByConnectivity(const TriMeshView& m)
   r.tri.assign(m.tri, m.tri + 3 * m.num_faces);
   const std::size_t nf = m.num_faces;
   // Faces connect across edges that exactly two faces share.
-  const std::vector<std::vector<Index>> adj = BuildFaceNeighbours(m);
+  const FaceNeighbours adj = BuildFaceNeighbours(m);
   std::vector<int> piece(nf, -1);
   std::vector<char> flipped(nf, 0);
   for (std::size_t seed = 0; seed < nf; ++seed)
@@ -51,17 +50,18 @@ OrientationResult OrientByConnectivity(const TriMeshView& m)
     if (piece[seed] >= 0)
       continue;
     const int id = static_cast<int>(r.components++);
+    // Breadth first: members, in the order reached, is the queue.
     std::vector<Index> members{ static_cast<Index>(seed) };
-    std::queue<Index> q;
-    q.push(static_cast<Index>(seed));
     piece[seed] = id;
-    while (!q.empty())
+    for (std::size_t next = 0; next < members.size(); ++next)
     {
-      const Index f = q.front();
-      q.pop();
+      const Index f = members[next];
       const Index* tf = &r.tri[static_cast<std::size_t>(3 * f)];
-      for (const Index g : adj[static_cast<std::size_t>(f)])
+      for (const Index* gp = adj.Begin(static_cast<std::size_t>(f));
+           gp != adj.End(static_cast<std::size_t>(f));
+           ++gp)
       {
+        const Index g = *gp;
         if (piece[static_cast<std::size_t>(g)] >= 0)
           continue;
         Index* tg = &r.tri[static_cast<std::size_t>(3 * g)];
@@ -81,7 +81,6 @@ OrientationResult OrientByConnectivity(const TriMeshView& m)
         }
         piece[static_cast<std::size_t>(g)] = id;
         members.push_back(g);
-        q.push(g);
       }
     }
     // Outward: a positive signed volume about the piece's vertex mean.
