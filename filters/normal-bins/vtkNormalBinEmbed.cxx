@@ -73,10 +73,20 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
     ReadRecordBins(ReadFileBytes(this->AvoidRecordFile, kMaxRecordFileBytes),
       elig.avoid_centres,
       elig.avoid_radii);
+  // Vertices of one colour group share no face, and the per-face steps
+  // are independent: any number of threads gives the same result.
+  const meshmark::ParallelFor parallel = meshmark::SMPParallelFor(64);
   NormalBinRecord rec;
   bool relaxed = false;
-  rec.layout = MakeNormalBinLayoutFor(
-    bits.size(), oriented, centres, radii, this->AreaWeighted, this->EqualRegions, elig, &relaxed);
+  rec.layout = MakeNormalBinLayoutFor(bits.size(),
+    oriented,
+    centres,
+    radii,
+    this->AreaWeighted,
+    this->EqualRegions,
+    elig,
+    &relaxed,
+    parallel);
   // A small or faceted mesh: bins of 1 to 3 faces too, which may leave bits
   // unreached (reported), rather than no mark at all.
   if (relaxed)
@@ -100,9 +110,6 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   o.algorithm = ParseSimplexAlgorithm(this->Optimiser);
   o.max_evaluations = this->MaxEvaluations;
   o.mean_cost = this->MeanCost;
-  // Vertices of one colour group share no face: any number of threads
-  // gives the same result.
-  const meshmark::ParallelFor parallel = meshmark::SMPParallelFor(64);
   NormalBinEmbedResult r = NormalBinEmbed(oriented, rec.layout, selected, bits, o, parallel);
   if (r.unreached > 0)
   {

@@ -164,23 +164,29 @@ std::vector<double> BinRadii(const std::vector<Direction>& c, double requested)
 
 std::vector<int> AssignToBins(const std::vector<double>& d,
   const std::vector<Direction>& c,
-  const std::vector<double>& radii)
+  const std::vector<double>& radii,
+  const ParallelFor& parallel)
 {
   const std::size_t n = d.size() / 3;
   std::vector<int> bin(n, -1);
   std::vector<double> cosr(c.size());
   for (std::size_t b = 0; b < c.size(); ++b)
     cosr[b] = std::cos(radii[b]);
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    const Direction x{ d[3 * i], d[3 * i + 1], d[3 * i + 2] };
-    for (std::size_t b = 0; b < c.size(); ++b)
-      if (Dot(x, c[b]) >= cosr[b])
+  parallel(0,
+    n,
+    [&](std::size_t begin, std::size_t end)
+    {
+      for (std::size_t i = begin; i < end; ++i)
       {
-        bin[i] = static_cast<int>(b); // radii keep bins apart: at most one
-        break;
+        const Direction x{ d[3 * i], d[3 * i + 1], d[3 * i + 2] };
+        for (std::size_t b = 0; b < c.size(); ++b)
+          if (Dot(x, c[b]) >= cosr[b])
+          {
+            bin[i] = static_cast<int>(b); // radii keep bins apart: at most one
+            break;
+          }
       }
-  }
+    });
   return bin;
 }
 

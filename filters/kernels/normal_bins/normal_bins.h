@@ -6,6 +6,7 @@
 #pragma once
 
 #include "mesh_types.h"
+#include "parallel_for.h"
 #include "vec3.h"
 
 #include <array>
@@ -40,10 +41,12 @@ std::vector<Direction> BinCentresFor(int layout, int level, std::size_t n, const
 std::vector<double> BinRadii(const std::vector<Direction>& centres, double requested);
 
 /// Bin of each direction (unit vectors, xyz interleaved): the centre whose
-/// cone of its radius holds it, -1 for none.
+/// cone of its radius holds it, -1 for none. Each direction on its own:
+/// the same result with any ParallelFor.
 std::vector<int> AssignToBins(const std::vector<double>& directions,
   const std::vector<Direction>& centres,
-  const std::vector<double>& radii);
+  const std::vector<double>& radii,
+  const ParallelFor& parallel = SequentialFor);
 
 /// An orthonormal frame (u, v) of the plane orthogonal to the centre: the
 /// 2D map of a bin is expressed in it.
@@ -58,19 +61,27 @@ BinFrame MakeBinFrame(const Direction& centre);
 /// 2D map of direction n in the bin of `centre` and `radius`: angle to the
 /// centre over the radius, along the tangent direction of n. Inline: the
 /// normal-bin search calls it per cost evaluation.
-inline std::array<double, 2> BinMap2D(const Direction& n,
-  const Direction& c,
+/// BinMap2D given cos_to_centre = Dot(n, c), for a caller that has it.
+inline std::array<double, 2> BinMap2DGivenCos(const Direction& n,
+  double cos_to_centre,
   const BinFrame& f,
   double radius)
 {
   const double x = Dot(n, f.u), y = Dot(n, f.v);
   const double t =
     std::sqrt(x * x + y * y); // not hypot: the embedding calls this millions of times
-  const double angle = std::atan2(t, Dot(n, c));
+  const double angle = std::atan2(t, cos_to_centre);
   if (!(t > 0))
     return { 0, 0 };
   const double s = angle / radius / t;
   return { x * s, y * s };
+}
+inline std::array<double, 2> BinMap2D(const Direction& n,
+  const Direction& c,
+  const BinFrame& f,
+  double radius)
+{
+  return BinMap2DGivenCos(n, Dot(n, c), f, radius);
 }
 
 } // namespace meshmark

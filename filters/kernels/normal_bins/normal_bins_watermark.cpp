@@ -13,6 +13,10 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -35,7 +39,7 @@ bool UnitNormal(const double* a, const double* b, const double* c, double* n)
   return true;
 }
 
-std::array<double, 2> Map(const double* n, const NormalBinLayout& L, std::size_t b)
+inline std::array<double, 2> Map(const double* n, const NormalBinLayout& L, std::size_t b)
 {
   return BinMap2D({ n[0], n[1], n[2] }, L.centres[b], L.frames[b], L.radii[b]);
 }
@@ -73,16 +77,107 @@ struct FaceTerm
   const std::uint16_t* near_end = nullptr;
 };
 
+// Two doubles, for the cost's arithmetic on two faces at once: each lane
+// computes exactly what the scalar expression would (IEEE operations, no
+// contraction), so the result does not depend on this; only the divisions
+// and square roots, two per instruction, are faster.
+typedef double Pair __attribute__((vector_size(16)));
+
+Pair Load(const double* p)
+{
+  Pair r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
+}
+void Store(double* p, Pair v)
+{
+  std::memcpy(p, &v, sizeof v);
+}
+Pair Sqrt(Pair a)
+{
+#if defined(__SSE2__)
+  return reinterpret_cast<Pair>(_mm_sqrt_pd(reinterpret_cast<__m128d>(a)));
+#else
+  return Pair{ std::sqrt(a[0]), std::sqrt(a[1]) };
+#endif
+}
+
 struct SearchContext
 {
   const NormalBinLayout* layout;
   const std::vector<std::uint16_t>* all_marked; // the marked bins, in index order
   const NormalBinOptions* options;
   std::vector<FaceTerm> faces;
-  std::vector<double> normals; // scratch: the faces' unit normals at the point tried
   double cos_alpha, cos_beta;
   std::vector<double> cos_radius;
   std::size_t evaluations = 0;
+  // The face that refused the last refused point is tested first: a
+  // refused point costs 2 whichever face refuses it.
+  std::size_t first_test = 0;
+  // The point a search starts from and its cost: the optimiser evaluates
+  // it again first.
+  double start[3] = { 0, 0, 0 };
+  double start_cost = 0;
+
+  // Per face, lanes of an even count (the last face repeated): the other
+  // corners' coordinates (q1 x, y, z, q2 x, y, z) and, at the point tried,
+  // the normal (x, y, z) and its length.
+  std::size_t lanes = 0;
+  std::vector<double> corners; // 6 lanes-long slices
+  std::vector<double> normal;  // 4 slices: x, y, z, length
+  std::vector<double> cos_centre;
+  // The marked faces (indices into faces, in order, an even count: the last
+  // repeated), their bins' frames (u x, y, z, v x, y, z) and radii, and
+  // scratch for their maps (x, radius).
+  std::vector<std::size_t> marked;
+  std::size_t marked_faces = 0; // without the repeat
+  std::vector<double> frame;    // 7 marked-long slices: u, v, radius
+  std::vector<double> map;      // 2 marked-long slices
+
+  // The faces' corners as they are now, into `corners`.
+  void LoadCorners()
+  {
+    const std::size_t L = lanes;
+    for (std::size_t k = 0; k < L; ++k)
+    {
+      const FaceTerm& f = faces[std::min(k, faces.size() - 1)];
+      for (int d = 0; d < 3; ++d)
+      {
+        corners[static_cast<std::size_t>(d) * L + k] = f.q1[d];
+        corners[static_cast<std::size_t>(3 + d) * L + k] = f.q2[d];
+      }
+    }
+  }
+  // After faces is filled: the lanes, the marked list and their frames.
+  void Prepare()
+  {
+    lanes = faces.size() + faces.size() % 2;
+    corners.resize(6 * lanes);
+    normal.resize(4 * lanes);
+    cos_centre.resize(lanes);
+    marked.clear();
+    for (std::size_t i = 0; i < faces.size(); ++i)
+      if (faces[i].bin >= 0)
+        marked.push_back(i);
+    marked_faces = marked.size();
+    if (marked.size() % 2)
+      marked.push_back(marked.back());
+    const std::size_t M = marked.size();
+    frame.resize(7 * M);
+    map.resize(2 * M);
+    for (std::size_t k = 0; k < M; ++k)
+    {
+      const auto b = static_cast<std::size_t>(faces[marked[k]].bin);
+      const BinFrame& fr = layout->frames[b];
+      for (std::size_t d = 0; d < 3; ++d)
+      {
+        frame[d * M + k] = fr.u[d];
+        frame[(3 + d) * M + k] = fr.v[d];
+      }
+      frame[6 * M + k] = layout->radii[b];
+    }
+    LoadCorners();
+  }
 };
 
 // A face's candidate list holding only this: every marked bin.
@@ -103,6 +198,28 @@ bool InMarkedBin(const double* n, const FaceTerm& f, const SearchContext& s)
   return false;
 }
 
+// The faces' unit normals at p (UnitNormal's arithmetic, two faces at a
+// time), into s.normal.
+void FaceNormalsAt(const double* p, SearchContext& s)
+{
+  const std::size_t L = s.lanes;
+  const double* c = s.corners.data();
+  double* out = s.normal.data();
+  const Pair px = { p[0], p[0] }, py = { p[1], p[1] }, pz = { p[2], p[2] };
+  for (std::size_t k = 0; k < L; k += 2)
+  {
+    const Pair ux = Load(c + k) - px, uy = Load(c + L + k) - py, uz = Load(c + 2 * L + k) - pz;
+    const Pair wx = Load(c + 3 * L + k) - px, wy = Load(c + 4 * L + k) - py,
+               wz = Load(c + 5 * L + k) - pz;
+    const Pair nx = uy * wz - uz * wy, ny = uz * wx - ux * wz, nz = ux * wy - uy * wx;
+    const Pair l = Sqrt(nx * nx + ny * ny + nz * nz);
+    Store(out + k, nx / l);
+    Store(out + L + k, ny / l);
+    Store(out + 2 * L + k, nz / l);
+    Store(out + 3 * L + k, l);
+  }
+}
+
 double Cost(const double* p, SearchContext& s)
 {
   ++s.evaluations;
@@ -110,36 +227,64 @@ double Cost(const double* p, SearchContext& s)
   // First every face's constraints, which refuse the point outright (cost
   // 2), then the costs of the marked faces: the 2D maps (an arc tangent
   // each) are only computed for points every face accepts.
-  double* normal = s.normals.data();
-  for (std::size_t i = 0; i < s.faces.size(); ++i)
+  FaceNormalsAt(p, s);
+  const std::size_t L = s.lanes;
+  const double* nrm = s.normal.data();
+  const std::size_t nfaces = s.faces.size();
+  for (std::size_t j = 0, i = s.first_test; j < nfaces; ++j, i = i + 1 == nfaces ? 0 : i + 1)
   {
     const FaceTerm& f = s.faces[i];
-    double* n = normal + 3 * i;
-    if (!UnitNormal(p, f.q1, f.q2, n))
-      return 2;
-    const double turn = Dot(n, f.original);
-    if (f.bin < 0)
+    const double n[3] = { nrm[i], nrm[L + i], nrm[2 * L + i] };
+    bool refused;
+    if (!(nrm[3 * L + i] > 0)) // a degenerate face
+      refused = true;
+    else if (f.bin < 0)
     {
-      if (turn < s.cos_alpha)
-        return 2;
-      if (f.near_begin != f.near_end && InMarkedBin(n, f, s))
-        return 2;
-      continue;
+      const double turn = Dot(n, f.original);
+      refused = turn < s.cos_alpha || (f.near_begin != f.near_end && InMarkedBin(n, f, s));
     }
-    const auto b = static_cast<std::size_t>(f.bin);
-    if (turn < s.cos_beta || Dot(n, s.layout->centres[b].data()) < s.cos_radius[b])
+    else
+    {
+      const auto b = static_cast<std::size_t>(f.bin);
+      s.cos_centre[i] = Dot(n, s.layout->centres[b].data());
+      refused = Dot(n, f.original) < s.cos_beta || s.cos_centre[i] < s.cos_radius[b];
+    }
+    if (refused)
+    {
+      s.first_test = i;
       return 2;
+    }
+  }
+  // The marked faces' maps (BinMap2DGivenCos, two at a time): x and the
+  // radius of the 2D point.
+  const std::size_t M = s.marked.size();
+  const double* fr = s.frame.data();
+  for (std::size_t k = 0; k < M; k += 2)
+  {
+    const std::size_t a = s.marked[k], b = s.marked[k + 1];
+    const Pair nx = { nrm[a], nrm[b] }, ny = { nrm[L + a], nrm[L + b] },
+               nz = { nrm[2 * L + a], nrm[2 * L + b] };
+    const Pair x = nx * Load(fr + k) + ny * Load(fr + M + k) + nz * Load(fr + 2 * M + k);
+    const Pair y =
+      nx * Load(fr + 3 * M + k) + ny * Load(fr + 4 * M + k) + nz * Load(fr + 5 * M + k);
+    const Pair t = Sqrt(x * x + y * y);
+    const Pair angle = { std::atan2(t[0], s.cos_centre[a]), std::atan2(t[1], s.cos_centre[b]) };
+    const Pair sc = angle / Load(fr + 6 * M + k) / t;
+    Pair q0 = x * sc, q1 = y * sc;
+    for (int l = 0; l < 2; ++l)
+      if (!(t[l] > 0))
+        q0[l] = q1[l] = 0;
+    Store(s.map.data() + k, q0);
+    Store(s.map.data() + M + k, Sqrt(q0 * q0 + q1 * q1));
   }
   double worst = 0, sum = 0;
   int counted = 0;
-  for (std::size_t i = 0; i < s.faces.size(); ++i)
+  for (std::size_t k = 0; k < s.marked_faces; ++k)
   {
-    const FaceTerm& f = s.faces[i];
-    if (f.bin < 0)
-      continue;
-    const auto q = Map(normal + 3 * i, *s.layout, static_cast<std::size_t>(f.bin));
-    const double diff = f.sign * (q[0] - f.x0);
-    const double c1 = std::fabs(std::sqrt(q[0] * q[0] + q[1] * q[1]) - f.r0);
+    const FaceTerm& f = s.faces[s.marked[k]];
+    const double q0 = s.map[k], radius = s.map[M + k];
+    const double diff = f.sign * (q0 - f.x0);
+    const double c1 = std::fabs(radius - f.r0);
     double c2;
     if (std::fabs(diff) > o.delta_max)
       c2 = 2;
@@ -157,7 +302,10 @@ double Cost(const double* p, SearchContext& s)
 
 double NloptCost(unsigned, const double* x, double*, void* data)
 {
-  return Cost(x, *static_cast<SearchContext*>(data));
+  auto& s = *static_cast<SearchContext*>(data);
+  if (std::memcmp(x, s.start, sizeof s.start) == 0)
+    return s.start_cost;
+  return Cost(x, s);
 }
 
 nlopt_algorithm ToNlopt(SimplexAlgorithm a)
@@ -275,7 +423,8 @@ NormalBinLayout MakeNormalBinLayout(const TriMeshView& m,
   const std::vector<double>& radii,
   bool area_weighted,
   bool equal_regions,
-  const BinEligibility& e)
+  const BinEligibility& e,
+  const ParallelFor& parallel)
 {
   if (centres.size() != radii.size() || centres.empty())
     throw std::invalid_argument("one radius per bin centre, at least one bin");
@@ -287,7 +436,7 @@ NormalBinLayout MakeNormalBinLayout(const TriMeshView& m,
   for (std::size_t b = 0; b < centres.size(); ++b)
     L.frames[b] = MakeBinFrame(centres[b]);
   const FaceNormals n = ComputeFaceNormals(m);
-  const std::vector<int> bin = AssignToBins(n.normal, centres, radii);
+  const std::vector<int> bin = AssignToBins(n.normal, centres, radii, parallel);
   L.com = BinCentresOfMass(n, bin, L, &L.faces);
   if (equal_regions)
   {
@@ -303,14 +452,14 @@ NormalBinLayout MakeNormalBinLayout(const TriMeshView& m,
   // neighbours' normals) per bin.
   std::vector<double> border(nb, 0.0), rough(nb, 0.0);
   std::vector<double> face_rough(m.num_faces, 0.0);
-  const std::vector<std::vector<Index>> neighbours = BuildFaceNeighbours(m);
+  const FaceNeighbours neighbours = BuildFaceNeighbours(m);
   for (std::size_t f = 0; f < m.num_faces; ++f)
   {
-    for (const Index g : neighbours[f])
+    for (const Index* g = neighbours.Begin(f); g != neighbours.End(f); ++g)
       face_rough[f] += std::acos(
-        std::clamp(Dot(&n.normal[3 * f], &n.normal[3 * static_cast<std::size_t>(g)]), -1.0, 1.0));
-    if (!neighbours[f].empty())
-      face_rough[f] /= static_cast<double>(neighbours[f].size());
+        std::clamp(Dot(&n.normal[3 * f], &n.normal[3 * static_cast<std::size_t>(*g)]), -1.0, 1.0));
+    if (const std::size_t k = neighbours.Count(f))
+      face_rough[f] /= static_cast<double>(k);
   }
   for (std::size_t f = 0; f < m.num_faces; ++f)
   {
@@ -350,12 +499,13 @@ NormalBinLayout MakeNormalBinLayoutFor(std::size_t m,
   bool area_weighted,
   bool equal_regions,
   BinEligibility e,
-  bool* relaxed)
+  bool* relaxed,
+  const ParallelFor& parallel)
 {
   if (relaxed)
     *relaxed = false;
   NormalBinLayout L =
-    MakeNormalBinLayout(oriented, centres, radii, area_weighted, equal_regions, e);
+    MakeNormalBinLayout(oriented, centres, radii, area_weighted, equal_regions, e, parallel);
   const auto eligible = static_cast<std::size_t>(
     std::count(L.eligible.begin(), L.eligible.end(), static_cast<unsigned char>(1)));
   if (eligible >= m || e.prefer_stable || e.min_faces_plain <= 1)
@@ -394,6 +544,7 @@ struct FaceClasses
 {
   std::vector<int> bit;                  // per face: its bit, -1 unmarked
   std::vector<std::array<double, 2>> p0; // per marked face: its original 2D point
+  std::vector<double> r0;                // and that point's radius
   std::vector<std::uint32_t> near_start; // per face (nf + 1)
   std::vector<std::uint16_t> near_bins;  // bins or the one entry kAllMarked
 };
@@ -403,12 +554,14 @@ FaceClasses ClassifyFaces(const NormalBinLayout& L,
   const std::vector<int>& bin0,
   const std::vector<int>& marked,
   const std::vector<std::uint16_t>& all_marked,
-  double alpha)
+  double alpha,
+  const ParallelFor& parallel)
 {
   const std::size_t nb = L.centres.size(), nf = bin0.size();
   FaceClasses fc;
   fc.bit.assign(nf, -1);
   fc.p0.assign(nf, { 0.0, 0.0 });
+  fc.r0.assign(nf, 0.0);
   fc.near_start.assign(nf + 1, 0);
   // The marked bins an unmarked face could enter: those within the bin's
   // radius plus alpha of its normal (a normal turned by at most alpha).
@@ -427,37 +580,60 @@ FaceClasses ClassifyFaces(const NormalBinLayout& L,
     cosOut[b] = R + kMargin >= M_PI ? -2.0 : std::cos(R + kMargin); // at or below: surely not
     cosList[b] = R + 2 * kMargin >= M_PI ? -2.0 : std::cos(R + 2 * kMargin);
   }
-  for (std::size_t f = 0; f < nf; ++f)
+  // Blocks of faces in parallel, each with its own lists (near_start[f + 1]
+  // first holds face f's list length), then joined in face order.
+  constexpr std::size_t kBlock = 1024;
+  const std::size_t blocks = (nf + kBlock - 1) / kBlock;
+  std::vector<std::vector<std::uint16_t>> lists(blocks);
+  parallel(0,
+    blocks,
+    [&](std::size_t b0, std::size_t b1)
+    {
+      for (std::size_t k = b0; k < b1; ++k)
+        for (std::size_t f = k * kBlock; f < std::min(nf, (k + 1) * kBlock); ++f)
+        {
+          const double* nn = &n0.normal[3 * f];
+          if (bin0[f] >= 0 && marked[static_cast<std::size_t>(bin0[f])] >= 0)
+          {
+            fc.bit[f] = marked[static_cast<std::size_t>(bin0[f])];
+            fc.p0[f] = Map(nn, L, static_cast<std::size_t>(bin0[f]));
+            fc.r0[f] = std::hypot(fc.p0[f][0], fc.p0[f][1]);
+            continue;
+          }
+          std::vector<std::uint16_t>& list = lists[k];
+          bool isNear = false;
+          const auto first = list.size();
+          for (const std::uint16_t b : all_marked)
+          {
+            const double d = Dot(nn, L.centres[b].data());
+            if (d > cosList[b])
+              list.push_back(b);
+            if (!isNear && d > cosOut[b])
+              isNear = d > cosIn[b] || std::acos(std::clamp(d, -1.0, 1.0)) < L.radii[b] + alpha;
+          }
+          if (!isNear)
+            list.resize(first);
+          else if (list.size() - first > kMaxList)
+          {
+            list.resize(first);
+            list.push_back(kAllMarked);
+          }
+          fc.near_start[f + 1] = static_cast<std::uint32_t>(list.size() - first);
+        }
+    });
+  std::size_t total = 0;
+  for (const auto& list : lists)
+    total += list.size();
+  if (total > std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("too many faces near the marked bins");
+  fc.near_bins.reserve(total);
+  for (std::size_t k = 0; k < blocks; ++k)
   {
-    fc.near_start[f + 1] = fc.near_start[f];
-    const double* nn = &n0.normal[3 * f];
-    if (bin0[f] >= 0 && marked[static_cast<std::size_t>(bin0[f])] >= 0)
-    {
-      fc.bit[f] = marked[static_cast<std::size_t>(bin0[f])];
-      fc.p0[f] = Map(nn, L, static_cast<std::size_t>(bin0[f]));
-      continue;
-    }
-    bool isNear = false;
-    const auto first = fc.near_bins.size();
-    for (const std::uint16_t b : all_marked)
-    {
-      const double d = Dot(nn, L.centres[b].data());
-      if (d > cosList[b])
-        fc.near_bins.push_back(b);
-      if (!isNear && d > cosOut[b])
-        isNear = d > cosIn[b] || std::acos(std::clamp(d, -1.0, 1.0)) < L.radii[b] + alpha;
-    }
-    if (!isNear)
-      fc.near_bins.resize(first);
-    else if (fc.near_bins.size() - first > kMaxList)
-    {
-      fc.near_bins.resize(first);
-      fc.near_bins.push_back(kAllMarked);
-    }
-    if (fc.near_bins.size() > std::numeric_limits<std::uint32_t>::max())
-      throw std::length_error("too many faces near the marked bins");
-    fc.near_start[f + 1] = static_cast<std::uint32_t>(fc.near_bins.size());
+    fc.near_bins.insert(fc.near_bins.end(), lists[k].begin(), lists[k].end());
+    std::vector<std::uint16_t>().swap(lists[k]);
   }
+  for (std::size_t f = 0; f < nf; ++f)
+    fc.near_start[f + 1] += fc.near_start[f];
   return fc;
 }
 
@@ -486,20 +662,25 @@ std::vector<std::size_t> WorkVertices(const VertexCorners& vc,
 // work list over the vertex adjacency (greedy, in index order) gives groups
 // optimised in parallel with results that do not depend on the threads.
 std::vector<std::vector<std::size_t>> ColourGroups(const TriMeshView& m,
+  const VertexCorners& vc,
   const std::vector<std::size_t>& work)
 {
-  const VertexAdjacency adj = BuildVertexAdjacency(m);
   std::vector<int> colour(m.num_vertices, -1);
   std::vector<std::vector<std::size_t>> groups;
   std::vector<char> used;
   for (std::size_t v : work)
   {
     used.assign(groups.size() + 1, 0);
-    for (std::size_t k = adj.start[v]; k < adj.start[v + 1]; ++k)
+    // The neighbours: the other corners of v's faces.
+    for (Index k = vc.Begin(v); k < vc.End(v); ++k)
     {
-      const int c = colour[static_cast<std::size_t>(adj.neighbours[k])];
-      if (c >= 0)
-        used[static_cast<std::size_t>(c)] = 1;
+      const Index* t = m.tri + 3 * vc.FaceAt(k);
+      for (int j = 0; j < 3; ++j)
+      {
+        const int c = colour[static_cast<std::size_t>(t[j])];
+        if (c >= 0)
+          used[static_cast<std::size_t>(c)] = 1;
+      }
     }
     std::size_t c = 0;
     while (used[c])
@@ -518,11 +699,12 @@ void MeasureShifts(const TriMeshView& m,
   const NormalBinLayout& L,
   const std::vector<std::size_t>& selected,
   const std::vector<unsigned char>& bits,
-  NormalBinEmbedResult& r)
+  NormalBinEmbedResult& r,
+  const ParallelFor& parallel)
 {
   const TriMeshView out{ r.xyz.data(), m.num_vertices, m.tri, m.num_faces };
   const FaceNormals n1 = ComputeFaceNormals(out);
-  r.face_bin = AssignToBins(n1.normal, L.centres, L.radii);
+  r.face_bin = AssignToBins(n1.normal, L.centres, L.radii, parallel);
   const auto com = BinCentresOfMass(n1, r.face_bin, L);
   r.shift.resize(bits.size());
   for (std::size_t i = 0; i < bits.size(); ++i)
@@ -577,12 +759,12 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
 
   // Steps 1-3: the faces, the vertices to move, their independent groups.
   const FaceNormals n0 = ComputeFaceNormals(m);
-  const std::vector<int> bin0 = AssignToBins(n0.normal, L.centres, L.radii);
-  const FaceClasses fc = ClassifyFaces(L, n0, bin0, marked, allMarked, alpha);
+  const std::vector<int> bin0 = AssignToBins(n0.normal, L.centres, L.radii, parallel);
+  const FaceClasses fc = ClassifyFaces(L, n0, bin0, marked, allMarked, alpha, parallel);
   const VertexCorners vc = BuildVertexCorners(m);
   const std::vector<std::size_t> work = WorkVertices(vc, fc, bin0, r.vertex_bin);
   r.optimised_vertices = work.size();
-  const std::vector<std::vector<std::size_t>> groups = ColourGroups(m, work);
+  const std::vector<std::vector<std::size_t>> groups = ColourGroups(m, vc, work);
 
   // Step 4: `iterations` passes over the groups; per vertex `refinements`
   // searches from where it is.
@@ -593,12 +775,11 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
     double* P = &r.xyz[3 * v];
     // The faces around P, with the other corners in cyclic order after P.
     c.faces.clear();
+    bool selfFace = false;
     for (Index k = vc.Begin(v); k < vc.End(v); ++k)
     {
       const auto f = static_cast<std::size_t>(vc.FaceAt(k));
-      int at = 0;
-      while (static_cast<std::size_t>(m.tri[3 * f + at]) != v)
-        ++at;
+      const auto at = static_cast<std::size_t>(vc.corner[static_cast<std::size_t>(k)]) % 3;
       FaceTerm t;
       t.q1 = &r.xyz[3 * m.tri[3 * f + (at + 1) % 3]];
       t.q2 = &r.xyz[3 * m.tri[3 * f + (at + 2) % 3]];
@@ -608,16 +789,29 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
         t.bin = bin0[f];
         t.sign = bits[static_cast<std::size_t>(fc.bit[f])] ? 1.0 : -1.0;
         t.x0 = fc.p0[f][0];
-        t.r0 = std::hypot(fc.p0[f][0], fc.p0[f][1]);
+        t.r0 = fc.r0[f];
       }
       t.near_begin = fc.near_bins.data() + fc.near_start[f];
       t.near_end = fc.near_bins.data() + fc.near_start[f + 1];
       c.faces.push_back(t);
+      if (t.q1 == P || t.q2 == P)
+        selfFace = true;
     }
-    c.normals.resize(3 * c.faces.size());
+    c.Prepare();
+    c.first_test = 0;
+    // The cost depends on P only (the other corners do not move while P
+    // is optimised): a refinement starts from the cost the last one
+    // reached, unless a face has P twice (then its corners move with P).
+    double start_cost = Cost(P, c);
     for (int ref = 0; ref < o.refinements; ++ref)
     {
-      const double start_cost = Cost(P, c);
+      if (ref > 0 && selfFace)
+      {
+        c.LoadCorners();
+        start_cost = Cost(P, c);
+      }
+      std::copy(P, P + 3, c.start);
+      c.start_cost = start_cost;
       double x[3] = { P[0], P[1], P[2] };
       double lo[3], hi[3], step[3];
       for (int k = 0; k < 3; ++k)
@@ -637,8 +831,25 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
       P[0] = x[0];
       P[1] = x[1];
       P[2] = x[2];
+      start_cost = best;
     }
   };
+  // What the next vertex's search reads of its faces, requested while the
+  // current one is searched (the faces around a vertex lie anywhere in
+  // memory; only the speed changes).
+  auto prefetch = [&](std::size_t v)
+  {
+    for (Index k = vc.Begin(v); k < vc.End(v); ++k)
+    {
+      const auto f = static_cast<std::size_t>(vc.FaceAt(k));
+      __builtin_prefetch(&m.tri[3 * f]);
+      __builtin_prefetch(&n0.normal[3 * f]);
+      __builtin_prefetch(&fc.bit[f]);
+      __builtin_prefetch(&fc.p0[f]);
+      __builtin_prefetch(&fc.near_start[f]);
+    }
+  };
+  std::atomic<bool> noOptimiser{ false };
   for (int it = 0; it < o.iterations; ++it)
   {
     for (const auto& group : groups)
@@ -650,20 +861,29 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
           c.evaluations = 0;
           nlopt_opt opt = nlopt_create(ToNlopt(o.algorithm), 3);
           if (!opt)
+          {
+            noOptimiser = true;
             return;
+          }
           nlopt_set_min_objective(opt, NloptCost, &c);
           nlopt_set_maxeval(opt, o.max_evaluations);
           for (std::size_t i = b; i < e; ++i)
+          {
+            if (i + 1 < e)
+              prefetch(group[i + 1]);
             optimise(group[i], c, opt);
+          }
           nlopt_destroy(opt);
           evaluations += c.evaluations;
         });
+    if (noOptimiser)
+      throw std::runtime_error("nlopt could not create an optimiser (out of memory)");
     if (o.reduce_range)
       delta *= 0.5;
   }
   r.evaluations = evaluations.load();
   r.colours = groups.size();
-  MeasureShifts(m, L, selected, bits, r);
+  MeasureShifts(m, L, selected, bits, r, parallel);
   return r;
 }
 

@@ -118,7 +118,8 @@ NormalBinLayout MakeNormalBinLayout(const TriMeshView& oriented,
   const std::vector<double>& radii,
   bool area_weighted,
   bool equal_regions,
-  const BinEligibility& eligibility);
+  const BinEligibility& eligibility,
+  const ParallelFor& parallel = SequentialFor);
 
 /// MakeNormalBinLayout for m bits: when fewer than m bins hold
 /// min_faces_plain faces (and prefer_stable is off), smaller non-empty
@@ -131,7 +132,8 @@ NormalBinLayout MakeNormalBinLayoutFor(std::size_t m,
   bool area_weighted,
   bool equal_regions,
   BinEligibility eligibility,
-  bool* relaxed = nullptr);
+  bool* relaxed = nullptr,
+  const ParallelFor& parallel = SequentialFor);
 
 /// The m bins that carry bits, in bit order: the first m eligible bins of
 /// the key's permutation of all n. Throws when fewer than m are eligible.
