@@ -7,6 +7,7 @@
 #include "normal_bins_record.h"
 #include "normal_orientation.h"
 #include "owner_record.h"
+#include "volume_moments.h"
 
 #include "MeshMarkParallel.h"
 #include "vtkObjectFactory.h"
@@ -59,8 +60,14 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   this->RecordText.clear();
   const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
   const TriMeshView view{ xyz.data(), nv, tri.data(), nf };
-  // E1: one consistent, outward orientation (the output keeps the input's).
-  const OrientationResult orient = OrientByConnectivity(view);
+  // E1: one consistent, outward orientation (the output keeps the input's);
+  // beside it, what the record's moments need of the input's triangles.
+  OrientationResult orient;
+  MomentTopology topology;
+  RunBoth(
+    SMPConcurrent(),
+    [&] { orient = OrientByConnectivity(view); },
+    [&] { topology = AnalyseMomentTopology(view); });
   const TriMeshView oriented{ xyz.data(), nv, orient.tri.data(), nf };
 
   // E2: candidate bins, eligibility, the key's choice.
@@ -127,7 +134,8 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   // The owner's record: bins, and the registration reference taken from
   // the watermarked mesh (the copy that is handed out, in the original's
   // pose): an unattacked copy then registers exactly.
-  rec.reference = MakeRegistrationReference(TriMeshView{ r.xyz.data(), nv, tri.data(), nf });
+  rec.reference =
+    MakeRegistrationReference(TriMeshView{ r.xyz.data(), nv, tri.data(), nf }, 1024, &topology);
   rec.equal_regions = this->EqualRegions;
   rec.bits = bits.size();
   rec.vertices = nv;

@@ -248,38 +248,6 @@ void MappingValues(const std::vector<double>& d,
       stat, NormaliseInBin(stat, d[static_cast<std::size_t>(members[j])], s.Lower(b), s.Upper(b)));
 }
 
-// Runs a and b, side by side when parallel is set; an exception of either
-// is rethrown here.
-void RunBoth(const ParallelFor& parallel,
-  const std::function<void()>& a,
-  const std::function<void()>& b)
-{
-  if (!parallel)
-  {
-    a();
-    b();
-    return;
-  }
-  std::exception_ptr error[2];
-  parallel(0,
-    2,
-    [&](std::size_t begin, std::size_t end)
-    {
-      for (std::size_t i = begin; i < end; ++i)
-        try
-        {
-          (i == 0 ? a : b)();
-        }
-        catch (...)
-        {
-          error[i] = std::current_exception();
-        }
-    });
-  for (const auto& e : error)
-    if (e)
-      std::rethrow_exception(e);
-}
-
 double Dist(const double* a, const double* b)
 {
   return std::sqrt(Dist2(a, b));

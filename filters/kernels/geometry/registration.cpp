@@ -252,12 +252,14 @@ Sim3 SuspectSideIcp(const std::vector<Vec>& xs,
 }
 } // namespace
 
-RegistrationReference MakeRegistrationReference(const TriMeshView& m, std::size_t points)
+RegistrationReference MakeRegistrationReference(const TriMeshView& m,
+  std::size_t points,
+  const MomentTopology* topology)
 {
   if (m.num_faces == 0)
     throw std::invalid_argument("registration needs a mesh with faces");
   RegistrationReference ref;
-  const MomentFrame f = ComputeMomentFrame(m);
+  const MomentFrame f = ComputeMomentFrame(m, MomentDomain::Volume, topology);
   if (!(std::fabs(f.mass) > 0))
     throw std::invalid_argument("the mesh encloses no volume: no moment frame for registration");
   ref.centre = f.centre;

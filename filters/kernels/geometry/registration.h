@@ -15,6 +15,8 @@
 
 namespace meshmark
 {
+struct MomentTopology;
+
 /// What the owner keeps of the original for registration.
 struct RegistrationReference
 {
@@ -30,8 +32,10 @@ struct RegistrationReference
 /// surface samples (deterministic: a fixed seed). Precondition: a mesh with
 /// faces enclosing a non-zero volume (holes closed by the moments' cones);
 /// throws std::invalid_argument otherwise.
+/// topology: AnalyseMomentTopology of its triangles, when the caller has it.
 RegistrationReference MakeRegistrationReference(const TriMeshView& original,
-  std::size_t points = 1024);
+  std::size_t points = 1024,
+  const MomentTopology* topology = nullptr);
 
 struct RegistrationResult
 {

@@ -18,4 +18,10 @@ using ParallelFor = std::function<
 void SequentialFor(std::size_t begin,
   std::size_t end,
   const std::function<void(std::size_t, std::size_t)>& body);
+
+/// Runs a and b, side by side when parallel is set (else one after the
+/// other); an exception of either is rethrown here.
+void RunBoth(const ParallelFor& parallel,
+  const std::function<void()>& a,
+  const std::function<void()>& b);
 } // namespace meshmark
