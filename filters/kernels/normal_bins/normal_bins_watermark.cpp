@@ -111,9 +111,6 @@ struct SearchContext
   double cos_alpha, cos_beta;
   std::vector<double> cos_radius;
   std::size_t evaluations = 0;
-  // The face that refused the last refused point is tested first: a
-  // refused point costs 2 whichever face refuses it.
-  std::size_t first_test = 0;
   // The point a search starts from and its cost: the optimiser evaluates
   // it again first.
   double start[3] = { 0, 0, 0 };
@@ -125,6 +122,12 @@ struct SearchContext
   std::size_t lanes = 0;
   std::vector<double> corners; // 6 lanes-long slices
   std::vector<double> normal;  // 4 slices: x, y, z, length
+  // Per face lane, the constraints: the original normal (x, y, z), the
+  // least cosine of its turn (alpha unmarked, beta marked), the bin centre
+  // (x, y, z; 0 unmarked) and the least cosine to it (the bin's radius;
+  // -2 unmarked: no limit).
+  std::vector<double> limits;          // 8 slices
+  std::vector<std::size_t> near_faces; // unmarked faces that could enter a marked bin
   std::vector<double> cos_centre;
   // The marked faces (indices into faces, in order, an even count: the last
   // repeated), their bins' frames (u x, y, z, v x, y, z) and radii, and
@@ -155,6 +158,32 @@ struct SearchContext
     corners.resize(6 * lanes);
     normal.resize(4 * lanes);
     cos_centre.resize(lanes);
+    limits.resize(8 * lanes);
+    near_faces.clear();
+    for (std::size_t k = 0; k < lanes; ++k)
+    {
+      const std::size_t i = std::min(k, faces.size() - 1);
+      const FaceTerm& f = faces[i];
+      for (std::size_t d = 0; d < 3; ++d)
+        limits[d * lanes + k] = f.original[d];
+      if (f.bin < 0)
+      {
+        limits[3 * lanes + k] = cos_alpha;
+        for (std::size_t d = 0; d < 3; ++d)
+          limits[(4 + d) * lanes + k] = 0;
+        limits[7 * lanes + k] = -2;
+        if (k == i && f.near_begin != f.near_end)
+          near_faces.push_back(i);
+      }
+      else
+      {
+        const auto b = static_cast<std::size_t>(f.bin);
+        limits[3 * lanes + k] = cos_beta;
+        for (std::size_t d = 0; d < 3; ++d)
+          limits[(4 + d) * lanes + k] = layout->centres[b][d];
+        limits[7 * lanes + k] = cos_radius[b];
+      }
+    }
     marked.clear();
     for (std::size_t i = 0; i < faces.size(); ++i)
       if (faces[i].bin >= 0)
@@ -230,31 +259,38 @@ double Cost(const double* p, SearchContext& s)
   FaceNormalsAt(p, s);
   const std::size_t L = s.lanes;
   const double* nrm = s.normal.data();
-  const std::size_t nfaces = s.faces.size();
-  for (std::size_t j = 0, i = s.first_test; j < nfaces; ++j, i = i + 1 == nfaces ? 0 : i + 1)
+  const double* lim = s.limits.data();
+  // Refused: a degenerate face, a turn past its limit, a marked face's
+  // normal out of its bin (two faces at a time), or an unmarked face's
+  // normal in a marked bin.
+  bool refused = false;
+  for (std::size_t k = 0; k < L; k += 2)
   {
-    const FaceTerm& f = s.faces[i];
-    const double n[3] = { nrm[i], nrm[L + i], nrm[2 * L + i] };
-    bool refused;
-    if (!(nrm[3 * L + i] > 0)) // a degenerate face
+    const Pair nx = Load(nrm + k), ny = Load(nrm + L + k), nz = Load(nrm + 2 * L + k);
+    const Pair turn = nx * Load(lim + k) + ny * Load(lim + L + k) + nz * Load(lim + 2 * L + k);
+    const Pair cc =
+      nx * Load(lim + 4 * L + k) + ny * Load(lim + 5 * L + k) + nz * Load(lim + 6 * L + k);
+    Store(s.cos_centre.data() + k, cc);
+    const Pair len = Load(nrm + 3 * L + k), zero = { 0, 0 };
+    const auto bad = !(len > zero) | (turn < Load(lim + 3 * L + k)) | (cc < Load(lim + 7 * L + k));
+    if (bad[0] || bad[1])
+    {
       refused = true;
-    else if (f.bin < 0)
-    {
-      const double turn = Dot(n, f.original);
-      refused = turn < s.cos_alpha || (f.near_begin != f.near_end && InMarkedBin(n, f, s));
-    }
-    else
-    {
-      const auto b = static_cast<std::size_t>(f.bin);
-      s.cos_centre[i] = Dot(n, s.layout->centres[b].data());
-      refused = Dot(n, f.original) < s.cos_beta || s.cos_centre[i] < s.cos_radius[b];
-    }
-    if (refused)
-    {
-      s.first_test = i;
-      return 2;
+      break;
     }
   }
+  if (!refused)
+    for (const std::size_t i : s.near_faces)
+    {
+      const double n[3] = { nrm[i], nrm[L + i], nrm[2 * L + i] };
+      if (InMarkedBin(n, s.faces[i], s))
+      {
+        refused = true;
+        break;
+      }
+    }
+  if (refused)
+    return 2;
   // The marked faces' maps (BinMap2DGivenCos, two at a time): x and the
   // radius of the 2D point.
   const std::size_t M = s.marked.size();
@@ -798,7 +834,6 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
         selfFace = true;
     }
     c.Prepare();
-    c.first_test = 0;
     // The cost depends on P only (the other corners do not move while P
     // is optimised): a refinement starts from the cost the last one
     // reached, unless a face has P twice (then its corners move with P).
