@@ -304,7 +304,9 @@ double Cost(const double* p, SearchContext& s)
     const Pair y =
       nx * Load(fr + 3 * M + k) + ny * Load(fr + 4 * M + k) + nz * Load(fr + 5 * M + k);
     const Pair t = Sqrt(x * x + y * y);
-    const Pair angle = { std::atan2(t[0], s.cos_centre[a]), std::atan2(t[1], s.cos_centre[b]) };
+    // The repeat that pads an odd count needs no arc tangent.
+    const Pair angle = { std::atan2(t[0], s.cos_centre[a]),
+      k + 1 < s.marked_faces ? std::atan2(t[1], s.cos_centre[b]) : 0.0 };
     const Pair sc = angle / Load(fr + 6 * M + k) / t;
     Pair q0 = x * sc, q1 = y * sc;
     for (int l = 0; l < 2; ++l)
