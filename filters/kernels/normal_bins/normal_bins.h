@@ -59,29 +59,23 @@ struct BinFrame
 BinFrame MakeBinFrame(const Direction& centre);
 
 /// 2D map of direction n in the bin of `centre` and `radius`: angle to the
-/// centre over the radius, along the tangent direction of n. Inline: the
-/// normal-bin search calls it per cost evaluation.
-/// BinMap2D given cos_to_centre = Dot(n, c), for a caller that has it.
-inline std::array<double, 2> BinMap2DGivenCos(const Direction& n,
-  double cos_to_centre,
+/// centre over the radius, along the tangent direction of n. The
+/// normal-bin search computes the same arithmetic two faces at a time
+/// (Cost in normal_bins_watermark.cpp): a change here belongs there too,
+/// and the pinned outputs (tests/pinned_outputs.txt) show a difference.
+inline std::array<double, 2> BinMap2D(const Direction& n,
+  const Direction& c,
   const BinFrame& f,
   double radius)
 {
   const double x = Dot(n, f.u), y = Dot(n, f.v);
   const double t =
     std::sqrt(x * x + y * y); // not hypot: the embedding calls this millions of times
-  const double angle = std::atan2(t, cos_to_centre);
+  const double angle = std::atan2(t, Dot(n, c));
   if (!(t > 0))
     return { 0, 0 };
   const double s = angle / radius / t;
   return { x * s, y * s };
-}
-inline std::array<double, 2> BinMap2D(const Direction& n,
-  const Direction& c,
-  const BinFrame& f,
-  double radius)
-{
-  return BinMap2DGivenCos(n, Dot(n, c), f, radius);
 }
 
 } // namespace meshmark

@@ -27,19 +27,7 @@ namespace
 {
 constexpr double kDeg = M_PI / 180.0;
 
-// Unit normal of (a, b, c); false for a degenerate triangle.
-bool UnitNormal(const double* a, const double* b, const double* c, double* n)
-{
-  const Vec3 v = TriangleNormal(a, b, c);
-  const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  if (!(l > 0))
-    return false;
-  for (std::size_t k = 0; k < 3; ++k)
-    n[k] = v[k] / l;
-  return true;
-}
-
-inline std::array<double, 2> Map(const double* n, const NormalBinLayout& L, std::size_t b)
+std::array<double, 2> Map(const double* n, const NormalBinLayout& L, std::size_t b)
 {
   return BinMap2D({ n[0], n[1], n[2] }, L.centres[b], L.frames[b], L.radii[b]);
 }
@@ -227,8 +215,9 @@ bool InMarkedBin(const double* n, const FaceTerm& f, const SearchContext& s)
   return false;
 }
 
-// The faces' unit normals at p (UnitNormal's arithmetic, two faces at a
-// time), into s.normal.
+// The faces' unit normals at p, two faces at a time, into s.normal: the
+// normal of (p, q1, q2) divided by its length, which is 0 (and the normal
+// not finite) for a degenerate face.
 void FaceNormalsAt(const double* p, SearchContext& s)
 {
   const std::size_t L = s.lanes;
@@ -291,8 +280,8 @@ double Cost(const double* p, SearchContext& s)
     }
   if (refused)
     return 2;
-  // The marked faces' maps (BinMap2DGivenCos, two at a time): x and the
-  // radius of the 2D point.
+  // The marked faces' maps (BinMap2D's arithmetic, its Dot(n, c) being
+  // cos_centre, two at a time): x and the radius of the 2D point.
   const std::size_t M = s.marked.size();
   const double* fr = s.frame.data();
   for (std::size_t k = 0; k < M; k += 2)
