@@ -4,6 +4,7 @@
 #include "attack_protocol.h"
 #include "calibration.h"
 #include "evaluation_error.h"
+#include "file_policy.h"
 #include "keyed_prf.h"
 #include "mesh_cleaning.h"
 #include "mesh_formats.h"
@@ -117,18 +118,20 @@ std::vector<std::pair<std::string, std::string>> ChainSteps(const std::string& c
 
 BenchConfig LoadBenchConfig(const std::string& file)
 {
-  std::ifstream in(file);
-  if (!in)
-    throw EvaluationError(EvaluationError::Input, file + ": cannot open the bench configuration");
-  nlohmann::json j;
+  std::string text;
   try
   {
-    j = nlohmann::json::parse(in);
+    text = ReadFileBytes(file, std::uint64_t(64) << 20);
   }
-  catch (const nlohmann::json::exception& e)
+  catch (const InputError& e)
   {
-    Bad(file, std::string("not valid JSON (") + e.what() + ")");
+    throw EvaluationError(
+      EvaluationError::Input, std::string(e.what()) + " (the bench configuration)");
   }
+  std::string why;
+  const nlohmann::json j = ParseJsonBounded(text, kMaxJsonDepth, &why);
+  if (j.is_discarded())
+    Bad(file, "not valid JSON (" + why + ")");
   static const char* known[] = { "name",
     "description",
     "seed",
@@ -706,7 +709,7 @@ void WriteDistortionPlots(const BenchConfig& c,
     {
       const std::string stem = mesh.name + "_" + p.name + "_distortion";
       const std::string base = dir + "/plots/" + stem;
-      std::ofstream dat(base + ".dat");
+      std::ostringstream dat;
       std::string plotCmd;
       int index = 0;
       for (const auto& m : c.methods)
@@ -727,18 +730,19 @@ void WriteDistortionPlots(const BenchConfig& c,
                      std::to_string(index) + " with points pt 7 title '" + m.label + "'";
         ++index;
       }
-      dat.close();
+      WriteFileAtomically(base + ".dat", dat.str());
       if (plotCmd.empty())
         continue;
       const std::string metric = p.metric == "mrms" ? "MRMS (% of bbox diagonal)" : "MSDM2";
-      std::ofstream gp(base + ".gp");
+      std::ostringstream gp;
       gp << "set terminal png size 800,500 font ',11'\nset output '" << base << ".png'\n"
          << "set title '" << metric << " against strength: " << mesh.name << " (" << p.name
          << " calibration)'\nset xlabel 'strength (alpha)'\nset ylabel '" << metric
          << "'\nset logscale x\nset grid\nset key outside right\n"
          << "plot " << plotCmd << ", " << p.target
          << " with lines dt 2 lc rgb 'gray' title 'budget'\n";
-      gp.close();
+      WriteFileAtomically(base + ".gp", gp.str());
+      CheckOutputFile(base + ".png", "a plot"); // gnuplot writes it
       if (std::system(("gnuplot '" + base + ".gp' 2>/dev/null").c_str()) == 0)
         plots.push_back("plots/" + stem + ".png");
     }
@@ -768,7 +772,7 @@ void WritePlots(const BenchConfig& c,
       for (const auto& l : a.levels)
         numeric = numeric && l.find_first_not_of("0123456789.-") == std::string::npos;
       const std::string base = dir + "/plots/" + mesh.name + "_" + a.name;
-      std::ofstream dat(base + ".dat");
+      std::ostringstream dat;
       std::string plotCmd;
       int col = 0;
       for (const auto& m : c.methods)
@@ -790,10 +794,10 @@ void WritePlots(const BenchConfig& c,
                      std::to_string(col++) + " with linespoints lw 2 title '" + m.label + " (" +
                      p.name + ")'";
         }
-      dat.close();
+      WriteFileAtomically(base + ".dat", dat.str());
       if (plotCmd.empty())
         continue;
-      std::ofstream gp(base + ".gp");
+      std::ostringstream gp;
       gp << "set terminal png size 800,500 font ',11'\nset output '" << base << ".png'\n"
          << "set title 'BER against " << a.name << " level: " << mesh.name << "'\n"
          << "set xlabel '" << spec->unit << "'\nset ylabel 'BER (mean over " << c.trials
@@ -806,7 +810,8 @@ void WritePlots(const BenchConfig& c,
         gp << ")\n";
       }
       gp << "plot " << plotCmd << "\n";
-      gp.close();
+      WriteFileAtomically(base + ".gp", gp.str());
+      CheckOutputFile(base + ".png", "a plot"); // gnuplot writes it
       if (std::system(("gnuplot '" + base + ".gp' 2>/dev/null").c_str()) == 0)
         plots.push_back("plots/" + mesh.name + "_" + a.name + ".png");
     }

@@ -49,13 +49,6 @@ std::string ResolveKey(const std::string& keyFile, const std::string& keyOption)
   throw CliError(kExitUsage, "no key: give --key-file FILE or set MESHMARK_KEY");
 }
 
-void CheckOutputIsNotInput(const std::string& input, const std::string& output)
-{
-  if (SameFile(input, output))
-    throw CliError(kExitUsage,
-      "the output " + output + " is the input file " + input + ": refusing to overwrite it");
-}
-
 void CheckOutputExtension(const std::string& output)
 {
   if (vtkMeshMarkWriter::FormatOf(output).empty())

@@ -44,8 +44,6 @@ public:
 /// MESHMARK_KEY environment variable. Throws CliError when there is none.
 std::string ResolveKey(const std::string& keyFile, const std::string& keyOption);
 
-/// Refuses an output that is the input (same path or same file).
-void CheckOutputIsNotInput(const std::string& input, const std::string& output);
 /// Refuses an output whose extension no writer handles.
 void CheckOutputExtension(const std::string& output);
 

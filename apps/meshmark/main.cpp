@@ -7,6 +7,7 @@
 #include "bench.h"
 #include "cli_support.h"
 #include "evaluation_error.h"
+#include "file_policy.h"
 #include "mesh_readers.h"
 #include "method_description.h"
 #include "null_trials.h"
@@ -362,6 +363,12 @@ int main(int argc, char** argv)
   std::optional<OutputGroup> outputs;
   if (!*benchCmd && !*nullCmd && !*catalogue.batch && !*catalogue.traceTrials)
     outputs.emplace();
+  // What the run reads and writes, for the output policy (file_policy.h);
+  // the bench and the trials write into their own --out folder, a batch
+  // opens scopes of its own.
+  std::optional<RunFiles> runFiles;
+  if (!*benchCmd && !*nullCmd && !*catalogue.traceTrials)
+    runFiles.emplace();
   auto dispatch = [&]() -> int
   {
     if (*embed)

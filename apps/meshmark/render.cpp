@@ -3,8 +3,10 @@
 
 #include "MeshMarkArrayNames.h"
 #include "cli_support.h"
+#include "file_policy.h"
 #include "mesh_formats.h"
 #include "param_description.h"
+#include "text.h"
 
 #include "vtkActor.h"
 #include "vtkActor2D.h"
@@ -50,6 +52,17 @@
 
 namespace meshmark
 {
+namespace
+{
+// Caps no picture a person makes reaches: 8K UHD is 33.2 million pixels
+// (a render takes about 40 bytes a pixel); a chart of more bars than this
+// is unreadable, and an extract --json of the largest payload is far below
+// the file cap.
+constexpr long long kMaxRenderPixels = 36000000;
+constexpr std::size_t kMaxRenderedBits = 65536;
+constexpr std::uint64_t kMaxExtractJsonBytes = std::uint64_t(16) << 20;
+} // namespace
+
 namespace
 {
 // A qualitative palette (12 well separated hues) for ids: strips, bins.
@@ -156,22 +169,26 @@ vtkSmartPointer<vtkRenderWindow> Window(const RenderOptions& o, vtkRenderer* ren
 // +-1 the embedded strength.
 int RenderSoftValues(const RenderOptions& o)
 {
-  nlohmann::json j;
+  std::string text;
   try
   {
-    std::ifstream in(o.extract_json);
-    if (!in)
-      throw CliError(kExitInput, o.extract_json + ": cannot open");
-    j = nlohmann::json::parse(in);
+    text = ReadFileBytes(o.extract_json, kMaxExtractJsonBytes);
   }
-  catch (const nlohmann::json::exception& e)
+  catch (const InputError& e)
   {
-    throw CliError(
-      kExitInput, o.extract_json + ": not the JSON of extract --json (" + e.what() + ")");
+    throw CliError(kExitInput, e.what());
   }
+  std::string why;
+  const nlohmann::json j = ParseJsonBounded(text, kMaxJsonDepth, &why);
+  if (j.is_discarded())
+    throw CliError(kExitInput, o.extract_json + ": not the JSON of extract --json (" + why + ")");
   if (!j.is_object() || !j.contains("soft") || !j["soft"].is_array() || j["soft"].empty())
     throw CliError(
       kExitInput, o.extract_json + ": no \"soft\" values (extract --json writes them)");
+  if (j["soft"].size() > kMaxRenderedBits)
+    throw CliError(kExitUsage,
+      o.extract_json + ": " + std::to_string(j["soft"].size()) +
+        " soft values; a chart shows at most " + std::to_string(kMaxRenderedBits));
   std::vector<double> soft;
   for (const auto& v : j["soft"])
   {
@@ -557,13 +574,20 @@ int RenderPicture(const RenderOptions& o)
 {
   if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
     throw CliError(kExitUsage, "--size: width and height in [16, 8192]");
+  if (static_cast<long long>(o.width) * o.height > kMaxRenderPixels)
+    throw CliError(kExitUsage,
+      "--size: at most " + std::to_string(kMaxRenderPixels / 1000000) +
+        " million pixels (8K UHD, 7680x4320, fits)");
   if (o.output.size() < 4 || o.output.compare(o.output.size() - 4, 4, ".png") != 0)
     throw CliError(kExitUsage, o.output + ": the picture is a .png");
   if (o.extract_json.empty() && o.input.empty())
     throw CliError(kExitUsage, "render needs -i MESH or --extract-json FILE");
+  DeclareInputFile(o.input, "the input mesh");
+  DeclareInputFile(o.reference, "the reference");
+  DeclareInputFile(o.extract_json, "the extraction's JSON");
+  CheckOutputFile(o.output, "the picture");
   if (!o.extract_json.empty())
     return RenderSoftValues(o);
-  CheckOutputIsNotInput(o.input, o.output);
   return RenderMesh(o);
 }
 } // namespace meshmark

@@ -45,7 +45,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkSurfacePrivateEmbed::EmbedBits(
   r.record.reference = MakeRegistrationReference(TriMeshView{ r.xyz.data(), nv, tri.data(), nf });
   this->RecordText = WriteSurfaceRecord(r.record, this->Key);
   if (!this->RecordFile.empty())
-    WriteFileAtomically(this->RecordFile, this->RecordText);
+    WriteFileAtomically(this->RecordFile, this->RecordText, meshmark::FileAccess::OwnerOnly);
   EmbedOutput out;
   out.unreached_bits = static_cast<int>(r.unreadable_bits);
   out.xyz = std::move(r.xyz);

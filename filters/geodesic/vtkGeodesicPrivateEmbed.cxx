@@ -56,7 +56,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicPrivateEmbed::EmbedBits(
   r.record.reference = MakeRegistrationReference(TriMeshView{ r.xyz.data(), nv, tri.data(), nf });
   this->RecordText = WriteGeodesicRecord(r.record, this->Key);
   if (!this->RecordFile.empty())
-    WriteFileAtomically(this->RecordFile, this->RecordText);
+    WriteFileAtomically(this->RecordFile, this->RecordText, meshmark::FileAccess::OwnerOnly);
   EmbedOutput out;
   out.xyz = std::move(r.xyz);
   out.unreached_bits = static_cast<int>(r.bits_unreached);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkReader.h"
 
+#include "file_policy.h"
+
 #include "mesh_formats.h"
 #include "mesh_readers.h"
 #include "vtkMeshMarkErrorObserver.h"
@@ -301,6 +303,7 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
     meshmark::ReadLimits limits;
     limits.max_vertices = static_cast<std::uint64_t>(this->MaxVertices);
     limits.max_expanded_bytes = static_cast<std::uint64_t>(this->MaxGzipMiB) << 20;
+    meshmark::DeclareInputFile(name, "the input mesh");
     std::string bytes = meshmark::ReadFileBytes(name);
     if (gz)
       bytes = meshmark::Gunzip(bytes, name, limits.max_expanded_bytes);

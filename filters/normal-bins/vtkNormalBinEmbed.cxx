@@ -142,7 +142,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   rec.faces = nf;
   this->RecordText = WriteNormalBinRecord(rec, this->Key);
   if (!this->RecordFile.empty())
-    WriteFileAtomically(this->RecordFile, this->RecordText);
+    WriteFileAtomically(this->RecordFile, this->RecordText, meshmark::FileAccess::OwnerOnly);
 
   EmbedOutput out;
   out.xyz = std::move(r.xyz);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "stage_key.h"
 
+#include "file_policy.h"
 #include "mesh_formats.h"
 
 #include <cstdlib>
@@ -11,6 +12,7 @@ namespace meshmark
 std::string ReadKeyFile(const std::string& path)
 {
   std::string key;
+  DeclareInputFile(path, "the key file");
   try
   {
     key = ReadFileBytes(path, kMaxKeyFileBytes);

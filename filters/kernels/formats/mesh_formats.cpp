@@ -23,6 +23,13 @@ std::string ReadFileBytes(const std::string& path, std::uint64_t max_bytes)
     throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
   }
   std::string out;
+  // A regular file's size, reserved at once (no doubling of the buffer).
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0 && static_cast<std::uint64_t>(size) <= max_bytes)
+    out.reserve(static_cast<std::size_t>(size));
+  in.clear();
   char buf[1 << 16];
   while (in.read(buf, sizeof buf) || in.gcount() > 0)
   {

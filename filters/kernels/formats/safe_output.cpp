@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "safe_output.h"
 
+#include "file_policy.h"
+
 #include <atomic>
 #include <cerrno>
+#include <climits>
 #include <csignal>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <dirent.h>
 #include <fcntl.h>
@@ -140,15 +145,29 @@ void FsyncFolder(const std::string& dir)
 }
 
 // Writes and syncs the temporary file; returns its registry slot.
-int WriteTemp(const std::string& path, const std::string& tmp, const std::string& bytes)
+int WriteTemp(const std::string& path,
+  const std::string& tmp,
+  const std::string& bytes,
+  FileAccess access)
 {
   const int slot = RegisterTemp(tmp);
-  const int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  const int fd = open(tmp.c_str(),
+    O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW,
+    access == FileAccess::OwnerOnly ? 0600 : 0666);
   if (fd < 0)
   {
     const int err = errno;
     ReleaseTemp(slot);
     throw OutputError(path + ": cannot write (" + Reason(err) + ")");
+  }
+  // 0600 whatever the umask (which can only take bits away from it).
+  if (access == FileAccess::OwnerOnly && fchmod(fd, 0600) != 0)
+  {
+    const int err = errno;
+    close(fd);
+    unlink(tmp.c_str());
+    ReleaseTemp(slot);
+    throw OutputError(path + ": cannot set its permissions (" + Reason(err) + ")");
   }
   auto fail = [&](int err)
   {
@@ -243,19 +262,43 @@ bool SameFile(const std::string& a, const std::string& b)
   return x.dev == y.dev && x.ino == y.ino && x.name == y.name;
 }
 
+namespace
+{
+// The temporary files' prefix for a final name: "." + name + ".mmtmp-",
+// with a name too long for the rest to fit NAME_MAX cut short and followed
+// by a hash of the whole name (FNV-1a, 64 bits), so that two long names
+// that share their start still get prefixes of their own.
+std::string TempPrefix(const std::string& name)
+{
+  // The rest: host, boot id (12), pid (<= 10), counter (<= 10), dashes.
+  const std::size_t rest = Host().size() + 12 + 10 + 10 + 3;
+  const std::size_t fixed = 1 + std::string(".mmtmp-").size() + rest;
+  const std::size_t room = NAME_MAX > fixed ? NAME_MAX - fixed : 0;
+  if (name.size() <= room)
+    return "." + name + ".mmtmp-";
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : name)
+    h = (h ^ c) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  const std::size_t keep = room > 17 ? room - 17 : 0;
+  return "." + name.substr(0, keep) + "~" + hex + ".mmtmp-";
+}
+} // namespace
+
 std::string TempFileName(const std::string& path)
 {
   static std::atomic<unsigned> counter{ 0 };
   const auto [dir, name] = SplitPath(path);
   const std::string prefix = path.find('/') == std::string::npos ? "" : dir + "/";
-  return prefix + "." + name + ".mmtmp-" + Host() + "-" + Boot() + "-" + std::to_string(getpid()) +
-         "-" + std::to_string(counter++);
+  return prefix + TempPrefix(name) + Host() + "-" + Boot() + "-" + std::to_string(getpid()) + "-" +
+         std::to_string(counter++);
 }
 
 void RemoveStaleTempFiles(const std::string& path)
 {
   const auto [dir, name] = SplitPath(path);
-  const std::string prefix = "." + name + ".mmtmp-";
+  const std::string prefix = TempPrefix(name);
   DIR* d = opendir(dir.c_str());
   if (!d)
     return;
@@ -284,11 +327,12 @@ void RemoveStaleTempFiles(const std::string& path)
     unlink(s.c_str());
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& bytes)
+void WriteFileAtomically(const std::string& path, const std::string& bytes, FileAccess access)
 {
+  CheckOutputFile(path);
   RemoveStaleTempFiles(path);
   Pending p{ path, TempFileName(path), -1 };
-  p.slot = WriteTemp(path, p.tmp, bytes);
+  p.slot = WriteTemp(path, p.tmp, bytes, access);
   Group& g = TheGroup();
   {
     std::lock_guard<std::mutex> lock(g.mutex);

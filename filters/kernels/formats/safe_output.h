@@ -29,9 +29,22 @@ public:
 /// parent folder (device and inode, after links) and the same name.
 bool SameFile(const std::string& a, const std::string& b);
 
-/// Writes bytes to path completely or not at all (see above). Throws
-/// OutputError naming the path and the reason (disk full, no permission).
-void WriteFileAtomically(const std::string& path, const std::string& bytes);
+/// Who may read a file written: as the umask says (copies, reports), or
+/// its owner alone (0600 whatever the umask: owner's records).
+enum class FileAccess
+{
+  Umask,
+  OwnerOnly
+};
+
+/// Writes bytes to path completely or not at all (see above), after the
+/// output policy (CheckOutputFile, file_policy.h): its FilePolicyError
+/// (an output that is a device, a pipe, or another file of the run)
+/// propagates. Throws OutputError naming the path and the reason (disk
+/// full, no permission).
+void WriteFileAtomically(const std::string& path,
+  const std::string& bytes,
+  FileAccess access = FileAccess::Umask);
 
 /// While alive, WriteFileAtomically defers its renames to Commit(); the
 /// destructor of an uncommitted group removes the temporary files. One
@@ -61,6 +74,8 @@ void InstallTempFileCleanup();
 /// whose owner process is dead, or made before the last boot.
 void RemoveStaleTempFiles(const std::string& path);
 
-/// The name a temporary file for path gets (exposed for tests).
+/// The name a temporary file for path gets (exposed for tests): it fits
+/// NAME_MAX whatever the final name's length (a long name is shortened,
+/// with a hash of it kept).
 std::string TempFileName(const std::string& path);
 } // namespace meshmark
