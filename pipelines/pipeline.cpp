@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "pipeline.h"
 
+#include "file_policy.h"
 #include "safe_output.h"
+#include "text.h"
 
 #include "mesh_types.h"
 #include "stage_key.h"
@@ -56,12 +58,20 @@ void SetStageParam(const StageEntry& st,
   }
 }
 
+// The variable that holds the key (meshmark run --key-file sets it): it
+// is expanded only in a key parameter, so that its bytes can reach no file
+// name, message or other parameter.
+constexpr const char* kKeyVariable = "key";
+
 // ${var} and ${var:-default} substitution; `whole_unset` tells whether the
 // value was exactly one reference to an unset variable without default.
+// secret: the value is a key parameter's (the only place ${key} expands).
+// Messages never quote the value (it may hold what a variable expanded to).
 std::string Substitute(const std::string& s,
   const Variables& vars,
   bool& whole_unset,
-  const std::string& where)
+  const std::string& where,
+  bool secret = false)
 {
   whole_unset = false;
   std::string out;
@@ -75,7 +85,7 @@ std::string Substitute(const std::string& s,
     }
     const std::size_t close = s.find('}', i);
     if (close == std::string::npos)
-      throw PipelineError(where + ": unterminated '${' in '" + s + "'");
+      throw PipelineError(where + ": unterminated '${'");
     std::string ref = s.substr(i + 2, close - i - 2);
     std::string def;
     bool hasDefault = false;
@@ -86,6 +96,10 @@ std::string Substitute(const std::string& s,
       ref = ref.substr(0, dash);
       hasDefault = true;
     }
+    if (ref == kKeyVariable && !secret)
+      throw PipelineError(where + ": ${" + ref +
+                          "} may be used only in a key parameter (\"key\"), never in a file "
+                          "name, a type, an input or another parameter");
     auto it = vars.find(ref);
     if (it != vars.end())
       out += it->second;
@@ -191,21 +205,31 @@ struct Pipeline::Impl
     bool written;
   };
   std::vector<FileUse> files;
-  // No file written over a file read, or written twice: compared by file
-  // identity (links, "./" and hard links), not by spelling.
+  // No file written over a file read, or written twice: the output
+  // policy (file_policy.h), in a scope of the pipeline's own nested in the
+  // run's, so that the command's key file and outputs count too.
   void CheckAliasing() const
   {
     for (std::size_t i = 0; i < files.size(); ++i)
-      for (std::size_t k = 0; k < files.size(); ++k)
-      {
-        const auto& a = files[i];
-        const auto& b = files[k];
-        if (i == k || !a.written || (b.written && k < i) || !SameFile(a.path, b.path))
-          continue;
-        throw PipelineError(a.at + ": '" + a.param + "' " + a.path + " is the file that " + b.at +
-                            (b.written ? " also writes" : " reads") + " ('" + b.param + "' " +
-                            b.path + "): refusing to overwrite it");
-      }
+      for (std::size_t k = i + 1; k < files.size(); ++k)
+        if (files[i].written && files[k].written && files[i].path == files[k].path)
+          throw PipelineError(files[k].at + ": '" + files[k].param + "' " + files[k].path +
+                              " is the file that " + files[i].at + " also writes ('" +
+                              files[i].param + "'): refusing to overwrite it");
+    RunFiles scope;
+    try
+    {
+      for (const auto& f : files)
+        if (!f.written)
+          DeclareInputFile(f.path, f.at + " '" + f.param + "'");
+      for (const auto& f : files)
+        if (f.written)
+          CheckOutputFile(f.path, f.at + " '" + f.param + "'");
+    }
+    catch (const FilePolicyError& e)
+    {
+      throw PipelineError(e.what());
+    }
   }
   Node* Find(const std::string& id)
   {
@@ -226,6 +250,9 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
       throw PipelineError("unknown pipeline key '" + it.key() + "'");
   if (d.contains("name") && !d["name"].is_string())
     throw PipelineError("the pipeline's \"name\" must be a string");
+  if (d["stages"].size() > kMaxStages)
+    throw PipelineError("the pipeline has " + std::to_string(d["stages"].size()) +
+                        " stages; at most " + std::to_string(kMaxStages) + " are accepted");
   P->name = d.value("name", std::string("pipeline"));
   std::string previous;
   std::size_t index = 0;
@@ -278,8 +305,12 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
         std::string value;
         if (it->is_string())
         {
-          value =
-            Substitute(it->get<std::string>(), vars, unset, at + " parameter '" + it.key() + "'");
+          const ParamDescription* pd = st.description.FindParam(it.key());
+          value = Substitute(it->get<std::string>(),
+            vars,
+            unset,
+            at + " parameter '" + it.key() + "'",
+            pd && pd->type == ParamType::Secret);
           if (unset)
             continue; // left at the stage's default (shipped pipelines rely on it)
         }
@@ -313,14 +344,10 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
           opts = nlohmann::json::object();
         else
         {
-          try
-          {
-            opts = nlohmann::json::parse(text);
-          }
-          catch (const nlohmann::json::exception&)
-          {
-            throw PipelineError(at + ": \"options\" must hold a JSON object, got '" + text + "'");
-          }
+          std::string why;
+          opts = ParseJsonBounded(text, kMaxJsonDepth, &why);
+          if (opts.is_discarded())
+            throw PipelineError(at + ": \"options\" must hold a JSON object (" + why + ")");
         }
       }
       if (!opts.is_object())

@@ -14,6 +14,8 @@
 // String values may use ${var} and ${var:-default}. A parameter whose whole
 // value is ${var} with var unset (and no default) is left at the stage's
 // default; a stage with "when": "var" exists only when var is set.
+// ${key} (the key, from meshmark run --key-file) expands only in a key
+// parameter: never in a file name, a type, an input or "options" text.
 // "options": a JSON object of further parameters, or "${var}" naming a
 // variable that holds one as JSON text (the shipped pipelines pass a
 // method's options so: one object, not one variable per option).
@@ -38,6 +40,10 @@ class vtkAlgorithm;
 namespace meshmark
 {
 using Variables = std::map<std::string, std::string>;
+
+/// A pipeline holds at most this many stages (the shipped ones hold 9): a
+/// description of 10^4 stages took minutes and a gigabyte to refuse.
+constexpr std::size_t kMaxStages = 256;
 
 /// A malformed description: unknown stage type or parameter, bad value, bad
 /// connection. The message names the stage and the parameter.

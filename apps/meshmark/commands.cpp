@@ -8,7 +8,9 @@
 #include "calibration.h"
 #include "cli_support.h"
 #include "evaluation_error.h"
+#include "file_policy.h"
 #include "mesh_cleaning.h"
+#include "mesh_formats.h"
 #include "mesh_readers.h"
 #include "method_description.h"
 #include "null_trials.h"
@@ -228,17 +230,13 @@ int CmdEmbed(const Common& o,
 {
   Setup(o);
   CheckOutputExtension(o.output);
-  CheckOutputIsNotInput(o.input, o.output);
-  if (!o.keyFile.empty())
-    CheckOutputIsNotInput(o.keyFile, o.output);
+  DeclareInputFile(o.input, "the input mesh");
+  DeclareInputFile(o.keyFile, "the key file");
+  CheckOutputFile(o.output, "the output");
   if (!o.inspect.empty())
   {
     CheckOutputExtension(o.inspect);
-    CheckOutputIsNotInput(o.input, o.inspect);
-    if (!o.keyFile.empty())
-      CheckOutputIsNotInput(o.keyFile, o.inspect);
-    if (SameFile(o.inspect, o.output))
-      throw CliError(kExitUsage, "--inspect and --output name the same file");
+    CheckOutputFile(o.inspect, "--inspect");
   }
   // CLI11's range check lets NaN through (every comparison with it fails).
   if (std::isnan(m.targetMrms))
@@ -261,14 +259,7 @@ int CmdEmbed(const Common& o,
   }
   Variables v = MarkVariables(o, m, key);
   if (m.Given("record"))
-  {
-    const std::string record = m.Value("record");
-    CheckOutputIsNotInput(o.input, record);
-    if (!o.keyFile.empty())
-      CheckOutputIsNotInput(o.keyFile, record);
-    if (SameFile(record, o.output) || (!o.inspect.empty() && SameFile(record, o.inspect)))
-      throw CliError(kExitUsage, "--record must name a file of its own");
-  }
+    CheckOutputFile(m.Value("record"), "the record");
   v["payload"] = payloadHex;
   v["output"] = o.output;
   if (!o.inspect.empty())
@@ -418,11 +409,14 @@ int CmdExtract(const Common& o,
     v["expect"] = expect;
   if (!falseAlarm.empty())
     v["false_alarm"] = falseAlarm;
+  DeclareInputFile(o.input, "the input mesh");
+  DeclareInputFile(o.keyFile, "the key file");
+  if (m.Given("record"))
+    DeclareInputFile(m.Value("record"), "the owner's record");
   if (!o.inspect.empty())
   {
     v["inspect"] = o.inspect;
-    if (!o.keyFile.empty())
-      CheckOutputIsNotInput(o.keyFile, o.inspect);
+    CheckOutputFile(o.inspect, "--inspect");
   }
   Pipeline p = Build("extract", v);
   RunPipeline(p, o);
@@ -609,21 +603,30 @@ int CmdInfo(const Common& o, bool mergePoints)
   return kExitOk;
 }
 
+namespace
+{
+// A pipeline file is a few kilobytes; 16 MiB is far beyond any.
+constexpr std::uint64_t kMaxPipelineFileBytes = std::uint64_t(16) << 20;
+} // namespace
+
 int CmdRun(const Common& o, const std::string& file, const std::vector<std::string>& sets)
 {
   Setup(o);
-  nlohmann::json desc;
+  std::string text;
   try
   {
-    std::ifstream in(file);
-    if (!in)
-      throw CliError(kExitInput, file + ": cannot open pipeline file");
-    desc = nlohmann::json::parse(in);
+    text = ReadFileBytes(file, kMaxPipelineFileBytes);
   }
-  catch (const nlohmann::json::exception& e)
+  catch (const InputError& e)
   {
-    throw CliError(kExitUsage, file + ": not valid JSON (" + e.what() + ")");
+    throw CliError(kExitInput, std::string(e.what()) + " (the pipeline file)");
   }
+  std::string why;
+  const nlohmann::json desc = ParseJsonBounded(text, kMaxJsonDepth, &why);
+  if (desc.is_discarded())
+    throw CliError(kExitUsage, file + ": not valid JSON (" + why + ")");
+  DeclareInputFile(file, "the pipeline file");
+  DeclareInputFile(o.keyFile, "the key file");
   Variables v;
   for (const auto& s : sets)
   {
@@ -758,7 +761,9 @@ int CmdAttack(const Common& o,
     throw CliError(kExitUsage, "attack needs NAME[:LEVEL] ..., -i IN and -o OUT (or --list)");
   Setup(o);
   CheckOutputExtension(o.output);
-  CheckOutputIsNotInput(o.input, o.output);
+  DeclareInputFile(o.input, "the input mesh");
+  DeclareInputFile(with, "the other copy (--with)");
+  CheckOutputFile(o.output, "the output");
   nlohmann::json stages = nlohmann::json::array();
   if (!with.empty()) // the other copy of a collusion (average), read first
   {
@@ -780,7 +785,6 @@ int CmdAttack(const Common& o,
       // Collusion: the chain so far averaged with another copy (--with).
       if (with.empty())
         throw CliError(kExitUsage, "average needs the other copy: --with FILE");
-      CheckOutputIsNotInput(with, o.output);
       const std::string previous = stages.back()["id"];
       nlohmann::json params = nlohmann::json::object();
       if (!level.empty())

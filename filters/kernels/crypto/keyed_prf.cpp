@@ -152,24 +152,43 @@ std::string SeedKey(std::uint64_t seed)
 {
   return "seed:" + std::to_string(seed);
 }
-std::string KeyedMac(const std::string& key, const std::string& purpose, const std::string& message)
+KeyedMacer::KeyedMacer(const std::string& key, const std::string& purpose)
 {
   EnsureSodium();
+  static_assert(crypto_auth_hmacsha256_KEYBYTES == 32, "HMAC-SHA256 takes 32-byte keys");
   KeyedStream s(key, purpose);
-  std::array<unsigned char, crypto_auth_hmacsha256_KEYBYTES> k{};
-  for (std::size_t i = 0; i < k.size(); i += 8)
+  for (std::size_t i = 0; i < Key.size(); i += 8)
   {
     const std::uint64_t w = s.NextU64();
-    for (std::size_t j = 0; j < 8 && i + j < k.size(); ++j)
-      k[i + j] = static_cast<unsigned char>(w >> (8 * j));
+    for (std::size_t j = 0; j < 8 && i + j < Key.size(); ++j)
+      Key[i + j] = static_cast<unsigned char>(w >> (8 * j));
   }
+}
+
+KeyedMacer::~KeyedMacer()
+{
+  sodium_memzero(Key.data(), Key.size());
+}
+
+std::array<unsigned char, 32> KeyedMacer::MacBytes(std::string_view message) const
+{
   std::array<unsigned char, crypto_auth_hmacsha256_BYTES> tag{};
   crypto_auth_hmacsha256(
-    tag.data(), reinterpret_cast<const unsigned char*>(message.data()), message.size(), k.data());
-  sodium_memzero(k.data(), k.size());
+    tag.data(), reinterpret_cast<const unsigned char*>(message.data()), message.size(), Key.data());
+  return tag;
+}
+
+std::string KeyedMacer::Mac(std::string_view message) const
+{
+  const auto tag = MacBytes(message);
   char hex[2 * crypto_auth_hmacsha256_BYTES + 1];
   sodium_bin2hex(hex, sizeof hex, tag.data(), tag.size());
   return hex;
+}
+
+std::string KeyedMac(const std::string& key, const std::string& purpose, const std::string& message)
+{
+  return KeyedMacer(key, purpose).Mac(message);
 }
 
 std::string KeyFingerprint(const std::string& key)

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace meshmark
@@ -54,6 +55,24 @@ std::string SeedKey(std::uint64_t seed);
 std::string KeyedMac(const std::string& key,
   const std::string& purpose,
   const std::string& message);
+
+/// KeyedMac for many messages under one (key, purpose): the subkey is
+/// derived once. Mac(m) equals KeyedMac(key, purpose, m).
+class KeyedMacer
+{
+public:
+  KeyedMacer(const std::string& key, const std::string& purpose);
+  ~KeyedMacer();
+  KeyedMacer(const KeyedMacer&) = default;
+  KeyedMacer& operator=(const KeyedMacer&) = default;
+  /// The MAC as 64 lowercase hex digits.
+  std::string Mac(std::string_view message) const;
+  /// The MAC's 32 bytes.
+  std::array<unsigned char, 32> MacBytes(std::string_view message) const;
+
+private:
+  std::array<unsigned char, 32> Key;
+};
 
 /// A keyed fingerprint that identifies a key without revealing it (16 hex
 /// digits of KeyedMac over a fixed message): the registry stores this, never the key.

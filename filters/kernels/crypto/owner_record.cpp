@@ -1,35 +1,76 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "owner_record.h"
 
+#include "file_policy.h"
 #include "keyed_prf.h"
 #include "mesh_formats.h"
 #include "mesh_types.h"
+#include "text.h"
 
 #include <cmath>
 #include <stdexcept>
 
 namespace meshmark
 {
-std::string WriteSignedRecord(nlohmann::json body, const std::string& key, const char* purpose)
+namespace
 {
-  body["mac"] = KeyedMac(key, purpose, body.dump());
-  return body.dump(1) + "\n";
+// The record's layout: its members as `body.dump(1)` gives them, then the
+// MAC as the last member, on a line of its own:
+//   {
+//    "format": ...,
+//    ...
+//    "version": 2,
+//    "mac": "<64 hex digits>"
+//   }
+// The MAC is HMAC-SHA256 (under the record kind's subkey, purpose
+// "<purpose>.bytes") of every byte before `,\n "mac": "`, so it is checked
+// over the file's bytes before anything is parsed. Records written before
+// (the MAC of the re-serialised members, purpose "<purpose>") stay
+// readable: a bounded parse, then that MAC.
+const std::string kMacLead = ",\n \"mac\": \"";
+const std::string kMacTail = "\"\n}\n";
+constexpr std::size_t kMacHexDigits = 64;
+
+std::string BytesPurpose(const char* purpose)
+{
+  return std::string(purpose) + ".bytes";
 }
 
-nlohmann::json ParseRecordText(const std::string& text,
+// The signed bytes of text in the current layout (a view into it), or false.
+bool SignedPart(const std::string& text, std::string_view& part, std::string& mac)
+{
+  const std::size_t trailer = kMacLead.size() + kMacHexDigits + kMacTail.size();
+  if (text.size() <= trailer + 1)
+    return false;
+  const std::size_t at = text.size() - trailer;
+  if (text.compare(at, kMacLead.size(), kMacLead) != 0 ||
+      text.compare(text.size() - kMacTail.size(), kMacTail.size(), kMacTail) != 0)
+    return false;
+  mac = text.substr(at + kMacLead.size(), kMacHexDigits);
+  for (char c : mac)
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f')))
+      return false;
+  part = std::string_view(text).substr(0, at);
+  return true;
+}
+
+nlohmann::json ParseBoundedRecord(const std::string& text)
+{
+  std::string why;
+  nlohmann::json j = ParseJsonBounded(text, kMaxRecordDepth, &why);
+  if (j.is_discarded())
+    throw InputError(why.rfind("nested", 0) == 0
+                       ? "the record is " + why + " (no record is): refused"
+                       : "the record is not valid JSON (truncated or damaged?)");
+  return j;
+}
+
+// The format and version checks of a parsed record.
+void CheckFormat(const nlohmann::json& j,
   const char* format,
   RecordVersions version,
   const char* what)
 {
-  nlohmann::json j;
-  try
-  {
-    j = nlohmann::json::parse(text);
-  }
-  catch (const nlohmann::json::exception&)
-  {
-    throw InputError("the record is not valid JSON (truncated or damaged?)");
-  }
   // (value("format", ...) would throw a type error for a format that is not
   // a string: found by the record fuzz target.)
   if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
@@ -44,6 +85,33 @@ nlohmann::json ParseRecordText(const std::string& text,
                                         : "versions " + std::to_string(version.oldest) + " to " +
                                             std::to_string(version.newest)) +
       ")");
+}
+} // namespace
+
+std::string WriteSignedRecord(nlohmann::json body, const std::string& key, const char* purpose)
+{
+  body.erase("mac");
+  std::string text = body.dump(1);
+  // An object's dump ends with "\n}" (or is "{}").
+  if (text.size() < 2 || text.compare(text.size() - 2, 2, "\n}") != 0)
+    throw std::invalid_argument("a record is a JSON object with members");
+  text.resize(text.size() - 2);
+  const std::string mac = KeyedMacer(key, BytesPurpose(purpose)).Mac(text);
+  return text + kMacLead + mac + kMacTail;
+}
+
+nlohmann::json ParseRecordText(const std::string& text,
+  const char* format,
+  RecordVersions version,
+  const char* what)
+{
+  std::string_view part;
+  std::string mac;
+  if (!SignedPart(text, part, mac) && text.size() > kMaxLegacyRecordBytes)
+    throw InputError("the record is larger than a record of its layout can be (" +
+                     std::to_string(text.size()) + " bytes)");
+  nlohmann::json j = ParseBoundedRecord(text);
+  CheckFormat(j, format, version, what);
   return j;
 }
 
@@ -54,12 +122,31 @@ nlohmann::json ReadSignedRecord(const std::string& text,
   const char* purpose,
   const char* what)
 {
-  nlohmann::json j = ParseRecordText(text, format, version, what);
+  std::string_view part;
+  std::string mac;
+  if (SignedPart(text, part, mac))
+  {
+    // The MAC over the file's bytes first: nothing of an unauthentic
+    // record is parsed.
+    if (!MacEqual(mac, KeyedMacer(key, BytesPurpose(purpose)).Mac(part)))
+      throw InputError("the record does not authenticate with this key: it was edited, or "
+                       "belongs to another key");
+    nlohmann::json j = ParseBoundedRecord(text);
+    CheckFormat(j, format, version, what);
+    j.erase("mac");
+    return j;
+  }
+  // A record of the earlier layout: bounded in size and depth, then its MAC.
+  if (text.size() > kMaxLegacyRecordBytes)
+    throw InputError("the record is larger than a record of its layout can be (" +
+                     std::to_string(text.size()) + " bytes): refused before parsing it");
+  nlohmann::json j = ParseBoundedRecord(text);
+  CheckFormat(j, format, version, what);
   if (!j.contains("mac") || !j["mac"].is_string())
     throw InputError("the record has no MAC: it cannot be trusted");
-  const std::string mac = j["mac"].get<std::string>();
+  const std::string old = j["mac"].get<std::string>();
   j.erase("mac");
-  if (!MacEqual(mac, KeyedMac(key, purpose, j.dump())))
+  if (!MacEqual(old, KeyedMac(key, purpose, j.dump())))
     throw InputError("the record does not authenticate with this key: it was edited, or "
                      "belongs to another key");
   return j;
@@ -160,6 +247,7 @@ std::string ReadRecordFile(const std::string& path, const char* method)
   if (path.empty())
     throw std::invalid_argument(
       std::string(method) + " extraction needs the owner's record (--record FILE)");
+  DeclareInputFile(path, "the owner's record");
   try
   {
     return ReadFileBytes(path, kMaxRecordFileBytes);

@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // What the owner's records of the private methods share (normal-bins,
-// geodesic-private): signed JSON text whose "mac" is HMAC-SHA-256 of the
-// compact dump of the other members under a subkey of the secret key (one
-// purpose per record kind), a format name and version, the registration
-// reference, and reading the record file a filter names.
+// geodesic-private, surface-private): signed JSON text whose last member
+// "mac" is HMAC-SHA-256 of the file's bytes before it, under a subkey of
+// the secret key (one purpose per record kind), checked before anything is
+// parsed (records of the earlier layout, whose MAC covers the compact dump
+// of the other members, stay readable: a parse bounded in size and depth,
+// then their MAC); a format name and version, the registration reference,
+// and reading the record file a filter names.
 #pragma once
 
 #include "mesh_types.h"
@@ -86,6 +89,11 @@ double RecordFinite(const nlohmann::json& v, const char* what);
 
 /// An owner's record longer than this is refused (the dragon's is 120 KB).
 constexpr std::uint64_t kMaxRecordFileBytes = std::uint64_t(256) << 20;
+/// A record of the earlier layout (its MAC over the parsed members) is
+/// parsed before its MAC can be checked, so it is refused beyond this size.
+constexpr std::uint64_t kMaxLegacyRecordBytes = std::uint64_t(64) << 20;
+/// A record nests a few levels (an object of arrays of numbers).
+constexpr std::size_t kMaxRecordDepth = 16;
 
 /// The bytes of the record file a private extraction was given; InputError
 /// "record PATH: ..." when it cannot be read or is longer than

@@ -56,6 +56,58 @@ bool IsValidUtf8(const std::string& s)
   return true;
 }
 
+std::size_t JsonNestingDepth(const std::string& text, std::size_t max_depth)
+{
+  std::size_t depth = 0, deepest = 0;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i)
+  {
+    const char c = text[i];
+    if (inString)
+    {
+      if (c == '\\')
+        ++i; // the escaped character, whatever it is
+      else if (c == '"')
+        inString = false;
+      continue;
+    }
+    if (c == '"')
+      inString = true;
+    else if (c == '[' || c == '{')
+    {
+      deepest = std::max(deepest, ++depth);
+      if (deepest > max_depth)
+        return deepest;
+    }
+    else if ((c == ']' || c == '}') && depth > 0)
+      --depth;
+  }
+  return deepest;
+}
+
+nlohmann::json ParseJsonBounded(const std::string& text, std::size_t max_depth, std::string* why)
+{
+  if (JsonNestingDepth(text, max_depth) > max_depth)
+  {
+    if (why)
+      *why = "nested deeper than " + std::to_string(max_depth) + " levels";
+    return nlohmann::json(nlohmann::json::value_t::discarded);
+  }
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() && why)
+  {
+    try
+    {
+      (void)nlohmann::json::parse(text);
+    }
+    catch (const nlohmann::json::exception& e)
+    {
+      *why = e.what();
+    }
+  }
+  return j;
+}
+
 std::string JsonText(const nlohmann::json& j, int indent)
 {
   return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);

@@ -31,6 +31,23 @@ bool IsValidUtf8(const std::string& s);
 /// throwing.
 std::string JsonText(const nlohmann::json& j, int indent = -1);
 
+/// JSON from outside (a job file, a pipeline, an owner's record, a
+/// registry's column, a worker's result) nests at most this deep: deeper
+/// text is refused before it is parsed (serialising a value nested 10^5
+/// deep overflows the stack).
+constexpr std::size_t kMaxJsonDepth = 64;
+
+/// The deepest nesting of arrays and objects in text (strings and their
+/// escapes skipped), scanning no further than max_depth + 1 levels: a
+/// linear pass with no allocation, for any bytes.
+std::size_t JsonNestingDepth(const std::string& text, std::size_t max_depth = kMaxJsonDepth);
+
+/// text parsed as JSON if it nests at most max_depth deep, else a discarded
+/// value; never throws. why (if given) says what was wrong.
+nlohmann::json ParseJsonBounded(const std::string& text,
+  std::size_t max_depth = kMaxJsonDepth,
+  std::string* why = nullptr);
+
 /// The value of a base64 digit (RFC 4648: A-Z a-z 0-9 + /), -1 for any
 /// other character.
 int Base64Value(char c);
