@@ -1,9 +1,10 @@
 # The catalogue library: the licensee registry (SQLite), batch jobs in
 # worker processes, tracing suspects. Usable from C++ without the command.
 find_package(SQLite3 REQUIRED)
-add_library(meshmark_batch STATIC batch.cpp registry.cpp trace.cpp trace_trials.cpp worker_pool.cpp)
+add_library(meshmark_batch STATIC batch.cpp licensee_names.cpp registry.cpp trace.cpp trace_trials.cpp
+  worker_pool.cpp)
 target_include_directories(meshmark_batch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_batch
   PUBLIC meshmark_evaluation meshmark_pipelines meshmark_kernels nlohmann_json::nlohmann_json
-  PRIVATE SQLite::SQLite3 Eigen3::Eigen ${MESHMARK_VTK_MODULES} VTK::CommonCore
+  PRIVATE SQLite::SQLite3 PkgConfig::UTF8PROC Eigen3::Eigen ${MESHMARK_VTK_MODULES} VTK::CommonCore
     VTK::CommonDataModel VTK::CommonExecutionModel)

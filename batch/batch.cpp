@@ -3,8 +3,10 @@
 
 #include "calibration.h"
 #include "cluster.h"
+#include "file_policy.h"
 #include "keyed_prf.h"
 #include "licensee_codes.h"
+#include "licensee_names.h"
 #include "mesh_cleaning.h"
 #include "mesh_formats.h"
 #include "mesh_types.h"
@@ -133,7 +135,11 @@ std::string RealPath(const std::string& p)
   return s;
 }
 
-void MakeDirs(const std::string& dir)
+// Creates dir and the folders above it that are missing. With a root (an
+// existing folder above dir), every folder from the root down must stay
+// within the root's real path: a link in the output tree that leads out
+// of it is refused (FilePolicyError) before anything is created there.
+void MakeDirs(const std::string& dir, const std::string& root = "")
 {
   std::string path;
   std::stringstream ss(dir);
@@ -145,11 +151,19 @@ void MakeDirs(const std::string& dir)
     if (part.empty())
       continue;
     path += (path.empty() || path.back() == '/' ? "" : "/") + part;
+    const bool below = !root.empty() && path.size() > root.size() &&
+                       path.compare(0, root.size(), root) == 0 && path[root.size()] == '/';
+    if (below && !IsWithin(Dirname(path), root))
+      throw FilePolicyError("the folder " + Dirname(path) + " lies outside the output folder " +
+                            root + " once its links are resolved: refused");
     if (::mkdir(path.c_str(), 0777) != 0 && errno != EEXIST)
       throw OutputError("cannot create the folder " + path + ": " + std::strerror(errno));
     struct stat st;
     if (::stat(path.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
       throw OutputError(path + " exists and is not a folder");
+    if (below && !IsWithin(path, root))
+      throw FilePolicyError("the folder " + path + " lies outside the output folder " + root +
+                            " once its links are resolved: refused");
   }
 }
 
@@ -198,6 +212,7 @@ struct Job
   std::string kind;
   std::vector<std::string> patterns;
   std::string out, registry, key_file;
+  std::vector<std::string> key_files; // a trace job's: every key it may need (key_file first)
   std::vector<std::string> licensees;
   std::string method;
   json options = json::object(); // checked, canonical (values as text)
@@ -205,6 +220,7 @@ struct Job
   std::string format = "same";
   double false_accusation = kDefaultFalseAccusation;
   std::string key;
+  std::vector<std::string> keys; // of key_files
 
   // The catalogue (or the suspects): names relative to dir, sorted.
   std::vector<std::string> inputs;
@@ -256,12 +272,17 @@ std::vector<std::string> ExpandInputs(const Job& job)
       if (name.find("../") == 0 || name.find("/../") != std::string::npos)
         throw JobError("job file: " + pattern + " names a file outside the job file's folder");
       struct stat st;
-      if (::stat(m.c_str(), &st) == 0)
+      if (::stat(m.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+        continue; // a glob may match folders
+      // The input policy: a regular file whose real path is in the job's
+      // folder (a link out of it is refused, and nothing of it is read).
+      try
       {
-        if (S_ISDIR(st.st_mode))
-          continue; // a glob may match folders
-        if (!S_ISREG(st.st_mode))
-          throw JobError("job file: " + name + " is not a regular file (a device or a pipe?)");
+        CheckInputFile(m, job.dir, job.kind == "trace" ? "the suspect" : "the catalogue file");
+      }
+      catch (const FilePolicyError& e)
+      {
+        throw JobError(std::string("job file: ") + e.what());
       }
       if (MeshExtension(name).empty())
         throw JobError("job file: " + name +
@@ -336,6 +357,80 @@ json CheckOptions(const MethodDescription& m, const json& given)
   return out;
 }
 
+// The extension of a model's copies: the input's format ("format":
+// "same", .vtp for .js) or the one named.
+std::string CopyExtension(const Job& job, const std::string& input)
+{
+  if (job.format != "same")
+    return "." + job.format;
+  const std::string e = MeshExtension(input);
+  return e == ".js" ? ".vtp" : e;
+}
+
+// The files a job writes (its reports; an embed job's copies and records)
+// and the registry, the job file and the key files are pairwise distinct:
+// a registry named like a report or a copy would be overwritten by it.
+// Compared by path with the links of their folders resolved, and by
+// identity for the files there already (hard links).
+void CheckJobFiles(const Job& job)
+{
+  const std::string out = RealLocation(job.out);
+  const std::vector<std::string> reports =
+    job.kind == "embed"
+      ? std::vector<std::string>{ "batch-report.json", "batch-report.csv", "batch-report.md" }
+      : std::vector<std::string>{ "trace-report.json", "trace-report.csv", "trace-report.md" };
+  const std::set<std::string> models(job.inputs.begin(), job.inputs.end());
+  // What a path under the output tree would be overwritten as, or "".
+  auto writtenAs = [&](const std::string& path) -> std::string
+  {
+    const std::string c = RealLocation(path);
+    if (c.size() <= out.size() + 1 || c.compare(0, out.size() + 1, out + "/") != 0)
+      return "";
+    const std::string rel = c.substr(out.size() + 1);
+    for (const auto& r : reports)
+      if (rel == r)
+        return "the job's report " + Join(job.out, r);
+    if (job.kind != "embed")
+      return "";
+    const auto slash = rel.rfind('/');
+    if (slash == std::string::npos || !models.count(rel.substr(0, slash)))
+      return "";
+    const std::string name = rel.substr(slash + 1), model = rel.substr(0, slash);
+    for (const auto& l : job.licensees)
+      if (name == l + CopyExtension(job, model) || name == l + ".record.json")
+        return "the copy or record " + CopyPath(job.out, model, l, name.substr(l.size()));
+    return "";
+  };
+  std::vector<std::pair<std::string, std::string>> kept = { { job.file, "the job file" } };
+  for (const auto& k : job.key_files)
+    kept.push_back({ k, "the key file" });
+  if (job.kind == "embed" || !job.registry.empty())
+    kept.push_back({ job.registry, "the registry" });
+  for (const auto& [path, what] : kept)
+  {
+    const std::string as = writtenAs(path);
+    if (!as.empty())
+      throw JobError("job file: " + what + " " + path + " is " + as +
+                     ": the registry, the reports, the copies and the records of a job must be "
+                     "files of their own");
+    for (const auto& r : reports)
+      if (SameFile(path, Join(job.out, r)))
+        throw JobError("job file: " + what + " " + path + " is the job's report " +
+                       Join(job.out, r) + " (a link?)");
+  }
+  for (std::size_t a = 0; a < kept.size(); ++a)
+    for (std::size_t b = a + 1; b < kept.size(); ++b)
+      if (kept[a].second != kept[b].second &&
+          (RealLocation(kept[a].first) == RealLocation(kept[b].first) ||
+            SameFile(kept[a].first, kept[b].first)))
+        throw JobError("job file: " + kept[a].second + " " + kept[a].first + " and " +
+                       kept[b].second + " " + kept[b].first + " are the same file");
+  for (const auto& in : job.inputs)
+    if (RealLocation(Join(job.dir, in)) == RealLocation(job.registry) ||
+        SameFile(Join(job.dir, in), job.registry))
+      throw JobError("job file: the registry " + job.registry + " is the input " + in);
+}
+
 Job ParseJob(const std::string& file)
 {
   Job job;
@@ -350,9 +445,11 @@ Job ParseJob(const std::string& file)
   {
     throw JobError(e.what());
   }
-  json j = json::parse(text, nullptr, false);
+  std::string why;
+  json j = ParseJsonBounded(text, kMaxJsonDepth, &why);
   if (j.is_discarded() || !j.is_object())
-    throw JobError("job file " + file + " is not a JSON object");
+    throw JobError(
+      "job file " + file + " is not a JSON object" + (why.empty() ? "" : " (" + why + ")"));
   static const std::set<std::string> known = { "kind",
     "inputs",
     "out",
@@ -382,7 +479,27 @@ Job ParseJob(const std::string& file)
   job.out = Get<std::string>(j, "out", "a folder");
   if (job.out.empty())
     throw JobError("job file: \"out\" is empty");
-  job.key_file = Join(job.dir, Get<std::string>(j, "key_file", "a file name"));
+  {
+    std::stringstream parts(job.out);
+    for (std::string part; std::getline(parts, part, '/');)
+      if (part == "..")
+        throw JobError("job file: \"out\" must not go up a folder (\"..\"): " + Quoted(job.out));
+  }
+  if (j["key_file"].is_array() && job.kind == "trace")
+  {
+    for (const auto& k : Get<std::vector<std::string>>(j, "key_file", "a file name or a list"))
+      job.key_files.push_back(Join(job.dir, k));
+    if (job.key_files.empty())
+      throw JobError("job file: \"key_file\" is an empty list");
+    job.key_file = job.key_files.front();
+  }
+  else
+  {
+    job.key_file = Join(job.dir,
+      Get<std::string>(
+        j, "key_file", job.kind == "trace" ? "a file name or a list of them" : "a file name"));
+    job.key_files = { job.key_file };
+  }
   if (j.contains("registry"))
     job.registry = Join(job.dir, Get<std::string>(j, "registry", "a file name"));
   else if (job.kind == "embed")
@@ -398,13 +515,22 @@ Job ParseJob(const std::string& file)
     job.licensees = Get<std::vector<std::string>>(j, "licensees", "a list of names");
     if (job.licensees.empty())
       throw JobError("job file: \"licensees\" is empty");
-    std::set<std::string> names;
+    std::map<std::string, std::string> names; // folded -> as listed
     for (const auto& l : job.licensees)
     {
-      CheckLicenseeName(l);
-      if (!names.insert(Lower(l)).second)
-        throw JobError("job file: licensee " + Quoted(l) +
-                       " is listed twice (names are compared ignoring case)");
+      try
+      {
+        CheckLicenseeName(l);
+        auto [it, fresh] = names.emplace(FoldLicenseeName(l), l);
+        if (!fresh)
+          throw std::invalid_argument(
+            "licensee " + Quoted(l) + " is listed twice (as " + Quoted(it->second) +
+            "; names are compared after Unicode normalisation and case folding)");
+      }
+      catch (const std::invalid_argument& e)
+      {
+        throw JobError(std::string("job file: ") + e.what());
+      }
     }
     job.method = Get<std::string>(j, "method", "a method name");
     const MethodDescription* m = FindMethod(job.method);
@@ -429,7 +555,13 @@ Job ParseJob(const std::string& file)
       job.format = Lower(Get<std::string>(j, "format", "an output extension or \"same\""));
       if (!job.format.empty() && job.format[0] == '.')
         job.format = job.format.substr(1);
-      if (job.format != "same" && vtkMeshMarkWriter::FormatOf("x." + job.format).empty())
+      // An extension alone: letters and digits, one the writer knows.
+      const bool word = !job.format.empty() && job.format.size() <= 8 &&
+                        std::all_of(job.format.begin(),
+                          job.format.end(),
+                          [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; });
+      if (job.format != "same" &&
+          (!word || vtkMeshMarkWriter::FormatOf("x." + job.format) != job.format))
         throw JobError("job file: \"format\": unknown output format " + Quoted(job.format) +
                        " (accepted: same, " + vtkMeshMarkWriter::SupportedExtensions() + ")");
     }
@@ -464,7 +596,16 @@ Job ParseJob(const std::string& file)
     }
   }
   job.inputs = ExpandInputs(job);
-  job.key = ReadKeyFile(job.key_file); // InputError: exit 3
+  for (const auto& k : job.key_files)
+  {
+    // Only a regular file: a pipe without a writer would block for ever.
+    struct stat st;
+    if (::stat(k.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      throw InputError("key file " + k + " is not a regular file (a pipe or a device?)");
+    job.keys.push_back(ReadKeyFile(k)); // InputError: exit 3
+  }
+  job.key = job.keys.front();
+  CheckJobFiles(job);
   return job;
 }
 
@@ -612,13 +753,7 @@ struct EmbedWorker
   std::unique_ptr<Pipeline> pipeline;
   ModelRow row;
 
-  std::string OutputExt(const std::string& input) const
-  {
-    if (job.format != "same")
-      return "." + job.format;
-    const std::string e = MeshExtension(input);
-    return e == ".js" ? ".vtp" : e;
-  }
+  std::string OutputExt(const std::string& input) const { return CopyExtension(job, input); }
   std::string Codeword(std::size_t licensee) const
   {
     return BitsToHex(LicenseeCodeword(
@@ -695,6 +830,11 @@ struct EmbedWorker
       pipeline.reset();
       return ErrorResult("output", e.what());
     }
+    catch (const FilePolicyError& e)
+    {
+      pipeline.reset();
+      return ErrorResult("output", e.what());
+    }
     catch (const std::exception& e)
     {
       pipeline.reset();
@@ -752,7 +892,8 @@ struct EmbedWorker
     return Guarded(
       [&]
       {
-        MakeDirs(Dirname(output));
+        RunFiles task; // the model and the copy's files, checked and then forgotten
+        MakeDirs(Dirname(output), job.out);
         Prepare(m, record, output);
         pipeline->SetParameter("embed", "payload", Codeword(l));
         pipeline->SetParameter("writer", "file", output);
@@ -843,8 +984,9 @@ std::string TraceOne(const Job& job, const TraceCatalogue& catalogue, std::size_
 {
   try
   {
+    RunFiles task;
     TraceResult r =
-      TraceSuspect(Join(job.dir, job.inputs[t]), catalogue, job.key, job.false_accusation);
+      TraceSuspect(Join(job.dir, job.inputs[t]), catalogue, job.keys, job.false_accusation);
     json j = r.ToJson();
     j["ok"] = true;
     return JsonText(j);
@@ -859,29 +1001,82 @@ std::string TraceOne(const Job& job, const TraceCatalogue& catalogue, std::size_
   }
 }
 
+bool IsFolder(const std::string& p)
+{
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+// The registry of a job, opened (create: or made) for its key or, for a
+// trace, for whichever of its keys made it; then checked against
+// --expect-head. Its warnings go to stderr.
+std::unique_ptr<Registry> OpenJobRegistry(const Job& job, const BatchOptions& o, bool create)
+{
+  std::string key = job.key;
+  if (!create && job.keys.size() > 1)
+  {
+    const std::string stored = Registry::StoredKeyFingerprint(job.registry);
+    for (const auto& k : job.keys)
+      if (MacEqual(KeyFingerprint(k), stored))
+        key = k;
+  }
+  auto r = std::make_unique<Registry>(job.registry, key, create);
+  if (!o.expect_head.empty())
+    r->CheckDescendsFrom(RegistryHead::Parse(o.expect_head));
+  for (const auto& w : r->Warnings())
+    std::cerr << "meshmark: warning: registry " << job.registry << ": " << w << "\n";
+  return r;
+}
+
 // Rank 0's preparation of an embed job: the output tree checked, the
 // registry opened, the job's licensees registered (in the job's order).
+// A job refused here leaves nothing made but the registry's folder.
 json PrepareEmbed(const Job& job,
+  const BatchOptions& o,
   std::unique_ptr<Registry>& registryPtr,
   std::vector<LicenseeRow>& all)
 {
-  const std::string realOut = (MakeDirs(job.out), RealPath(job.out));
+  const std::string out = RealLocation(job.out);
   for (const auto& in : job.inputs)
   {
-    const std::string r = RealPath(Join(job.dir, in));
-    if (!realOut.empty() && r.compare(0, realOut.size() + 1, realOut + "/") == 0)
+    const std::string r = RealLocation(Join(job.dir, in));
+    if (r.compare(0, out.size() + 1, out + "/") == 0)
       throw JobError("job file: the output folder " + job.out + " holds the input " + in +
                      ": give \"out\" a folder of its own");
   }
-  registryPtr = std::make_unique<Registry>(job.registry, job.key, true);
-  all = registryPtr->AddLicensees(job.licensees);
+  if (!IsFolder(Dirname(job.registry)))
+    MakeDirs(Dirname(job.registry));
+  registryPtr = OpenJobRegistry(job, o, true);
+  // The codeword indices the job's new licensees would get, checked
+  // before any is registered.
+  const std::size_t payload = PayloadBits(job);
+  {
+    std::set<std::string> registered;
+    for (const auto& l : registryPtr->Licensees())
+      registered.insert(l.name);
+    std::size_t count = registered.size();
+    for (const auto& n : job.licensees)
+      count += registered.count(n) ? 0 : 1;
+    if (count > MaxLicensees(payload))
+      throw JobError("job file: the registry would hold " + std::to_string(count) + " licensees; " +
+                     std::to_string(payload) + " payload bits serve at most " +
+                     std::to_string(MaxLicensees(payload)));
+  }
+  try
+  {
+    all = registryPtr->AddLicensees(job.licensees);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw JobError(std::string("job file: ") + e.what());
+  }
+  MakeDirs(job.out);
   std::map<std::string, LicenseeRow> byName;
   for (const auto& l : all)
     byName[l.name] = l;
   std::vector<LicenseeRow> licensees;
   for (const auto& n : job.licensees)
     licensees.push_back(byName.at(n));
-  const std::size_t payload = PayloadBits(job);
   for (const auto& l : licensees)
     if (static_cast<std::size_t>(l.codeword_index) >= MaxLicensees(payload))
       throw JobError("job file: the registry already holds " + std::to_string(all.size()) +
@@ -893,10 +1088,17 @@ json PrepareEmbed(const Job& job,
 
 BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
 {
+  // The job's files: what it reads (the job file, the key, the registry)
+  // and, once the output tree is there, every output confined to it.
+  RunFiles files;
+  DeclareInputFile(job.file, "the job file");
+  DeclareInputFile(job.key_file, "the key file");
+  DeclareInputFile(job.registry, "the registry");
   std::unique_ptr<Registry> registryPtr;
   std::vector<LicenseeRow> all;
-  const json setup = ShareSetup(o.cluster, [&] { return PrepareEmbed(job, registryPtr, all); });
+  const json setup = ShareSetup(o.cluster, [&] { return PrepareEmbed(job, o, registryPtr, all); });
   Registry& registry = *registryPtr;
+  files.ConfineOutputsTo(job.out);
   const std::vector<LicenseeRow> licensees = LicenseesFromJson(setup["licensees"]);
   const std::size_t payload = PayloadBits(job);
   EmbedWorker worker{ job, licensees, payload };
@@ -952,7 +1154,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
     {
       const auto model = registry.FindModel(job.inputs[m]);
       bool done = false;
-      if (model && registry.FindReference(job.inputs[m], job.method, options))
+      if (model && registry.FindReference(job.inputs[m], job.method, options, ""))
       {
         try
         {
@@ -994,7 +1196,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
     },
     [&](std::size_t t, const std::string& line)
     {
-      json r = json::parse(line, nullptr, false);
+      json r = ParseJsonBounded(line);
       if (line.empty() || r.is_discarded() || !r.is_object())
         r = ErrorResult("processing", "the worker died on this copy");
       if (r.value("ok", false) && r.contains("seams_opened") && r["seams_opened"].is_object() &&
@@ -1124,7 +1326,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
         failedText += (failedText.empty() ? "" : "; ") + Md(job.inputs[m]) + ": " +
                       Md(f->second["error"].get<std::string>());
       }
-      else if (registry.FindReference(job.inputs[m], job.method, options))
+      else if (registry.FindReference(job.inputs[m], job.method, options, ""))
       {
         refRows.push_back({ { "model", job.inputs[m] }, { "status", "registered" } });
         ++registered;
@@ -1136,12 +1338,14 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
   }
   md += "\nCodewords: " + std::to_string(payload) + " payload bits, " + std::to_string(all.size()) +
         " licensees in the registry, minimum Hamming distance " + std::to_string(minDistance) +
-        ".\n";
+        ".\n\nRegistry head after the job: " + registry.Head().Text() +
+        " (publish it where nobody else can write: `--expect-head` refuses an older registry).\n";
   json report = { { "job", job.file },
     { "kind", "embed" },
     { "method", job.method },
     { "options", job.options },
     { "registry", job.registry },
+    { "registry_head", registry.Head().Text() },
     { "models", job.inputs.size() },
     { "licensees", licensees.size() },
     { "payload_bits", payload },
@@ -1161,6 +1365,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
   out.summary = { { "kind", "embed" },
     { "job", job.file },
     { "registry", job.registry },
+    { "registry_head", registry.Head().Text() },
     { "copies_total", job.inputs.size() * licensees.size() },
     { "copies_made", made },
     { "copies_already_done", skipped },
@@ -1189,29 +1394,42 @@ json CatalogueJson(const TraceCatalogue& c)
     { "licensees", LicenseesJson(c.licensees) },
     { "copies", c.copies },
     { "references", c.references },
-    { "root", c.root } };
+    { "root", c.root },
+    { "key_fingerprint", c.key_fingerprint },
+    { "registry", c.registry },
+    { "head", c.head } };
 }
 
 TraceCatalogue CatalogueFromJson(const json& j)
 {
-  return { j.at("models").get<std::vector<ModelRow>>(),
+  TraceCatalogue c{ j.at("models").get<std::vector<ModelRow>>(),
     LicenseesFromJson(j.at("licensees")),
     j.at("copies").get<std::vector<CopyRow>>(),
     j.at("references").get<std::vector<ReferenceRow>>(),
     j.at("root").get<std::string>() };
+  c.key_fingerprint = j.at("key_fingerprint").get<std::string>();
+  c.registry = j.at("registry").get<std::string>();
+  c.head = j.at("head").get<std::string>();
+  return c;
 }
 
 BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
 {
+  RunFiles files;
+  DeclareInputFile(job.file, "the job file");
+  for (const auto& k : job.key_files)
+    DeclareInputFile(k, "the key file");
+  DeclareInputFile(job.registry, "the registry");
   TraceCatalogue catalogue;
   ShareSetup(o.cluster,
     [&]
     {
+      const auto registry = OpenJobRegistry(job, o, false);
+      catalogue = TraceCatalogue::From(*registry);
       MakeDirs(job.out);
-      Registry registry(job.registry, job.key, false);
-      catalogue = TraceCatalogue::From(registry);
       return json{ { "catalogue", CatalogueJson(catalogue) } };
     });
+  files.ConfineOutputsTo(job.out);
   std::vector<std::size_t> tasks(job.inputs.size());
   for (std::size_t i = 0; i < tasks.size(); ++i)
     tasks[i] = i;
@@ -1229,7 +1447,7 @@ BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
     },
     [&](std::size_t t, const std::string& line)
     {
-      json r = json::parse(line, nullptr, false);
+      json r = ParseJsonBounded(line);
       if (line.empty() || r.is_discarded() || !r.is_object())
         r = ErrorResult("processing", "the worker died on this suspect");
       r["suspect"] = job.inputs[t];
@@ -1245,7 +1463,8 @@ BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
   std::string csv =
     "suspect,status,model,licensee,false_accusation,best_licensee,best_p_value,error\n";
   std::string md = "# Batch trace: " + job.file + "\n\nFalse-accusation threshold " +
-                   json(job.false_accusation).dump() + ", registry " + job.registry + ".\n\n" +
+                   json(job.false_accusation).dump() + ", registry " + job.registry + " at head " +
+                   catalogue.head + ".\n\n" +
                    "| suspect | model | accused | false-accusation probability | best licensee "
                    "|\n|---|---|---|---|---|\n";
   for (const auto& r : results)
@@ -1281,6 +1500,7 @@ BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
   json report = { { "job", job.file },
     { "kind", "trace" },
     { "registry", job.registry },
+    { "registry_head", catalogue.head },
     { "false_accusation_threshold", job.false_accusation },
     { "suspects", rows },
     { "expected_false_accusations_bound", expected } };
@@ -1291,6 +1511,7 @@ BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
   out.summary = { { "kind", "trace" },
     { "job", job.file },
     { "registry", job.registry },
+    { "registry_head", catalogue.head },
     { "suspects", job.inputs.size() },
     { "accused", accused },
     { "no_licensee", job.inputs.size() - accused - failed },
@@ -1303,27 +1524,6 @@ BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
   return out;
 }
 } // namespace
-
-void CheckLicenseeName(const std::string& name)
-{
-  if (name.empty())
-    throw JobError("a licensee name is empty");
-  if (name.size() > 128)
-    throw JobError(
-      "licensee name " + Quoted(name.substr(0, 40) + "...") + " is longer than 128 bytes");
-  for (unsigned char c : name)
-  {
-    if (c == '/' || c == '\\')
-      throw JobError("licensee name " + Quoted(name) + " holds a path separator");
-    if (c < 0x20 || c == 0x7f)
-      throw JobError("licensee name " + Quoted(name) + " holds a control character");
-  }
-  if (name == "." || name == "..")
-    throw JobError("licensee name " + Quoted(name) + " would escape the output tree");
-  if (name[0] == '.')
-    throw JobError(
-      "licensee name " + Quoted(name) + " starts with '.' (hidden and temporary " + "files do)");
-}
 
 std::string CopyPath(const std::string& out,
   const std::string& model,
@@ -1340,7 +1540,7 @@ BatchOutcome ServeRank(const std::string& job_file, const BatchOptions& o)
 {
   BatchOutcome out;
   out.summary = { { "rank", o.cluster->Rank() } };
-  const json setup = json::parse(o.cluster->Broadcast(""), nullptr, false);
+  const json setup = ParseJsonBounded(o.cluster->Broadcast(""));
   if (!setup.is_object() || !setup.value("ok", false))
     return out; // rank 0 failed before any work, and says why
   std::unique_ptr<Job> job;

@@ -29,6 +29,7 @@ struct BatchOptions
   int jobs = 0;               // worker processes; 0: one per core (1 on rank 0 of an MPI run)
   bool progress = true;       // a progress bar with the time left on stderr
   Cluster* cluster = nullptr; // an MPI run's ranks (cluster.h), or none
+  std::string expect_head;    // --expect-head SEQ:DIGEST: refuse an older registry
 };
 
 struct BatchOutcome
@@ -39,14 +40,11 @@ struct BatchOutcome
 
 /// Runs the job file (on every rank of an MPI run: rank 0 schedules,
 /// reports and writes the registry; the others serve it and return an
-/// empty outcome with "rank" in the summary). Throws JobError (the job file), InputError (the key
-/// file), RegistryError (the registry), OutputError (the output folder).
+/// empty outcome with "rank" in the summary). Throws JobError (the job
+/// file, a file the job must not read or write), InputError (the key
+/// file), RegistryError (the registry), OutputError (the output folder;
+/// RegistryWriteError when the registry cannot be written: the job stops).
 BatchOutcome RunBatchJob(const std::string& job_file, const BatchOptions& options);
-
-/// A licensee name usable as a file name in the output tree: 1 to 128
-/// bytes, no '/', '\\', control characters or leading '.', not "..".
-/// Throws JobError saying why not.
-void CheckLicenseeName(const std::string& name);
 
 /// path relative to the folder dir (both made absolute lexically: "." and
 /// ".." resolved, links kept), e.g. "cat/a/cow.off/ann.off" or "../x".

@@ -2,7 +2,10 @@
 #include "trace.h"
 
 #include "detection.h"
+#include "keyed_prf.h"
+#include "mesh_formats.h"
 #include "method_description.h"
+#include "owner_record.h"
 #include "payload_codec.h"
 #include "pipeline.h"
 #include "text.h"
@@ -19,6 +22,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <tuple>
 
 namespace meshmark
 {
@@ -134,7 +138,7 @@ std::vector<double> StandardizeReading(const std::vector<double>& soft,
 
 std::string ExtractionOptions(const MethodDescription& m, const std::string& copy_options)
 {
-  const nlohmann::json all = nlohmann::json::parse(copy_options, nullptr, false);
+  const nlohmann::json all = ParseJsonBounded(copy_options);
   nlohmann::json x = nlohmann::json::object();
   if (!all.is_object())
     return JsonText(x);
@@ -159,7 +163,9 @@ std::vector<std::vector<double>> ReadSoftValues(const MethodDescription& m,
   bool* ecc)
 {
   std::map<std::string, std::string> params = { { "key", key } };
-  nlohmann::json o = nlohmann::json::parse(extraction_options);
+  nlohmann::json o = ParseJsonBounded(extraction_options);
+  if (!o.is_object())
+    throw std::invalid_argument("the extraction options are not a JSON object");
   // Copies marked with "merge_points" are read as they were marked: with
   // their coincident vertices merged (the sanitizer's own merge).
   const bool merge = o.contains("merge_points") && o["merge_points"] == "true";
@@ -230,11 +236,15 @@ TraceCatalogue TraceCatalogue::From(const Registry& r)
 {
   const std::string path = r.Path();
   const auto slash = path.rfind('/');
-  return { r.Models(),
+  TraceCatalogue c{ r.Models(),
     r.Licensees(),
     r.Copies(),
     r.References(),
     slash == std::string::npos ? "." : path.substr(0, std::max<std::size_t>(slash, 1)) };
+  c.key_fingerprint = r.KeyFingerprint();
+  c.registry = path;
+  c.head = r.Head().Text();
+  return c;
 }
 
 nlohmann::json TraceResult::ToJson() const
@@ -245,13 +255,15 @@ nlohmann::json TraceResult::ToJson() const
     scoresJson.push_back({ { "licensee", s.licensee },
       { "model", s.model },
       { "method", s.method },
-      { "options", json::parse(s.options, nullptr, false) },
+      { "options", ParseJsonBounded(s.options) },
       { "p_value", s.p_value },
       { "agreeing_bits", s.agreeing_bits },
       { "readings", s.readings },
       { "thresholds", s.references ? "references" : "blind" },
       { "bits", s.bits } });
   json j = { { "suspect", suspect },
+    { "suspect_sha256", suspect_sha256 },
+    { "registry_head", registry_head },
     { "model", model ? json(*model) : json(nullptr) },
     { "licensee", licensee ? json(*licensee) : json(nullptr) },
     { "false_accusation", false_accusation },
@@ -272,40 +284,148 @@ namespace
 constexpr double kModelTolerance = 0.25;
 } // namespace
 
+nlohmann::json TraceResult::EvidenceJson(const TraceCatalogue& catalogue) const
+{
+  using nlohmann::json;
+  json j = ToJson();
+  j["scores"] = json::array();
+  // Every score, not the best five: each is a hypothesis of the bound.
+  for (const auto& s : all_scores)
+    j["scores"].push_back({ { "licensee", s.licensee },
+      { "model", s.model },
+      { "method", s.method },
+      { "options", ParseJsonBounded(s.options) },
+      { "p_value", s.p_value },
+      { "agreeing_bits", s.agreeing_bits },
+      { "bits", s.bits },
+      { "readings", s.readings },
+      { "thresholds", s.references ? "references" : "blind" } });
+  j["registry"] = catalogue.registry;
+  j["registry_head"] = catalogue.head;
+  j["registry_key_fingerprint"] = catalogue.key_fingerprint;
+  json readingsJson = json::array();
+  std::set<std::string> tested;
+  for (const auto& rd : readings)
+  {
+    readingsJson.push_back({ { "method", rd.method },
+      { "options", ParseJsonBounded(rd.options) },
+      { "key_fingerprint", rd.key_fingerprint },
+      { "model", rd.model },
+      { "record", rd.record },
+      { "record_sha256", rd.record_sha256 },
+      { "thresholds", rd.references ? "references" : "blind" },
+      { "soft", rd.soft },
+      { "licensees", rd.licensees },
+      { "hypotheses", rd.hypotheses } });
+    tested.insert(rd.licensees.begin(), rd.licensees.end());
+  }
+  j["readings"] = readingsJson;
+  // The registry's rows the scores used: the copies of the licensees
+  // tested (their codewords), the identified model's row and references.
+  json copies = json::array(), models = json::array(), references = json::array();
+  for (const auto& c : catalogue.copies)
+    if (tested.count(c.licensee))
+    {
+      json row = c;
+      copies.push_back(row);
+    }
+  for (const auto& m : catalogue.models)
+    if (model && m.name == *model)
+      models.push_back(m);
+  for (const auto& r : catalogue.references)
+    if (model && r.model == *model)
+      references.push_back(r);
+  j["registry_rows"] = {
+    { "copies", copies }, { "models", models }, { "reference_readings", references }
+  };
+  return j;
+}
+
+namespace
+{
+// A record's bytes, if they are what the registry registered.
+enum class RecordState
+{
+  Good,
+  Missing,
+  Altered
+};
+RecordState CheckRecord(const std::string& path, const std::string& sha256)
+{
+  try
+  {
+    return Sha256Hex(ReadFileBytes(path, kMaxRecordFileBytes)) == sha256 ? RecordState::Good
+                                                                         : RecordState::Altered;
+  }
+  catch (const InputError&)
+  {
+    return RecordState::Missing;
+  }
+}
+} // namespace
+
 TraceResult TraceSuspect(const std::string& path,
   const TraceCatalogue& catalogue,
-  const std::string& key,
+  const std::vector<std::string>& keys,
   double false_accusation)
 {
   if (!(false_accusation > 0 && false_accusation < 1))
     throw std::invalid_argument("the false-accusation probability must be in (0, 1)");
+  if (keys.empty())
+    throw std::invalid_argument("no key to trace with");
   TraceResult r;
   r.suspect = path;
   r.threshold = false_accusation;
-  // Configurations (method, extraction options): per model, each
-  // licensee's codeword and record.
+  r.registry_head = catalogue.head;
+  std::map<std::string, std::string> keyOf; // fingerprint -> key
+  for (const auto& k : keys)
+    keyOf.emplace(KeyFingerprint(k), k);
+  // Configurations (method, extraction options, issuing key): per model,
+  // each licensee's codeword, record and the record's sha256.
   struct Issued
   {
-    std::string codeword, record;
+    std::string codeword, record, record_sha256;
   };
   using Holders = std::map<std::string, Issued>; // by licensee
-  std::map<std::pair<std::string, std::string>, std::map<std::string, Holders>> configs;
+  using Config = std::tuple<std::string, std::string, std::string>;
+  std::map<Config, std::map<std::string, Holders>> configs;
+  std::map<std::string, std::size_t> keyless; // fingerprint -> copies without their key
   for (const auto& c : catalogue.copies)
   {
     const MethodDescription* m = FindMethod(c.method);
-    if (!m || !nlohmann::json::parse(c.options, nullptr, false).is_object())
+    if (!m || !ParseJsonBounded(c.options).is_object())
       continue;
-    configs[{ c.method, ExtractionOptions(*m, c.options) }][c.model][c.licensee] = { c.codeword,
-      c.record };
+    const std::string fp =
+      c.key_fingerprint.empty() ? catalogue.key_fingerprint : c.key_fingerprint;
+    if (!keyOf.count(fp))
+    {
+      keyless[fp]++;
+      continue;
+    }
+    configs[{ c.method, ExtractionOptions(*m, c.options), fp }][c.model][c.licensee] = {
+      c.codeword, c.record, c.record_sha256
+    };
   }
+  for (const auto& k : keyless)
+    r.skipped.push_back(std::to_string(k.second) +
+                        " copies issued under the key with fingerprint " + k.first +
+                        ": not read (give that key file too)");
 
   // The suspect, read once; its nearest registered shapes.
   const vtkSmartPointer<vtkPolyData> suspect = trials::Load(path);
+  try
+  {
+    r.suspect_sha256 = Sha256Hex(ReadFileBytes(path));
+  }
+  catch (const InputError& e)
+  {
+    throw RunError(RunError::Input, e.what());
+  }
   const ShapeSummary summary = SummarizeShape(suspect);
   std::vector<std::pair<double, std::string>> nearest;
   for (const auto& model : catalogue.models)
   {
-    const nlohmann::json d = nlohmann::json::parse(model.shape, nullptr, false);
+    const nlohmann::json d = ParseJsonBounded(model.shape);
     nearest.push_back(
       { d.is_array() ? ShapeDistance(summary.descriptor, d.get<std::vector<double>>())
                      : std::numeric_limits<double>::infinity(),
@@ -322,29 +442,36 @@ TraceResult TraceSuspect(const std::string& path,
   std::size_t hypotheses = 0;
   auto extract = [&](const MethodDescription& m,
                    const std::string& options,
+                   const std::string& fp,
                    const std::string& record,
+                   const std::string& recordSha,
                    const Holders& holders,
                    const std::string& model)
   {
     bool ecc = false;
-    const auto readings = ReadSoftValues(m, options, key, record, suspect, &ecc);
+    const auto readings = ReadSoftValues(m, options, keyOf.at(fp), record, suspect, &ecc);
     std::vector<std::pair<std::string, std::string>> codewords;
     for (const auto& h : holders)
       codewords.push_back({ h.first, h.second.codeword });
     // A blind configuration's reading is standardized with the identified
     // model's reference readings under it (the first registered, if
-    // several embeddings share the extraction's options).
+    // several embeddings share the extraction's options), made with the
+    // same key.
     ReferenceReadings refs;
     if (m.blind && r.model)
       for (const auto& ref : catalogue.references)
         if (ref.model == *r.model && ref.method == m.name &&
             ExtractionOptions(m, ref.options) == options &&
+            (ref.key_fingerprint.empty() ? catalogue.key_fingerprint : ref.key_fingerprint) == fp &&
             ref.pattern.size() == readings.front().size() &&
             ref.complement.size() == readings.front().size())
         {
           refs = { ref.pattern, ref.complement };
           break;
         }
+    TraceReading reading{
+      m.name, options, fp, model, record, recordSha, !refs.Empty(), readings, {}, 0
+    };
     for (auto& s : ScoreLicensees(readings, codewords, ecc, refs))
     {
       s.method = m.name;
@@ -352,12 +479,17 @@ TraceResult TraceSuspect(const std::string& path,
       s.model = model;
       s.references = !refs.Empty();
       hypotheses += s.readings;
+      reading.hypotheses += s.readings;
+      reading.licensees.push_back(s.licensee);
       r.scores.push_back(s);
     }
+    r.readings.push_back(reading);
   };
+  std::vector<std::string> unreadable; // candidate models with no record left
   for (const auto& cfg : configs)
   {
-    const MethodDescription& m = GetMethod(cfg.first.first);
+    const auto& [method, options, fp] = cfg.first;
+    const MethodDescription& m = GetMethod(method);
     if (m.blind)
     {
       // Blind: one reading, every licensee of the configuration.
@@ -365,7 +497,7 @@ TraceResult TraceSuspect(const std::string& path,
       for (const auto& model : cfg.second)
         for (const auto& h : model.second)
           all[h.first] = h.second;
-      extract(m, cfg.first.second, "", all, "");
+      extract(m, options, fp, "", "", all, "");
       continue;
     }
     // Private: read with the record of each candidate model (the nearest
@@ -379,17 +511,45 @@ TraceResult TraceSuspect(const std::string& path,
     for (const auto& model : candidates)
     {
       const Holders& holders = cfg.second.at(model);
-      const std::string record = holders.begin()->second.record;
+      // Every record of the model checked against the registry's sha256;
+      // the first that is the registered one reads the suspect.
+      std::string record, recordSha;
+      std::vector<std::string> bad;
+      for (const auto& h : holders)
+      {
+        if (h.second.record.empty())
+        {
+          bad.push_back(h.first + "'s copy has no record registered");
+          continue;
+        }
+        const std::string file = h.second.record[0] == '/' || catalogue.root.empty()
+                                   ? h.second.record
+                                   : catalogue.root + "/" + h.second.record;
+        const RecordState st = CheckRecord(file, h.second.record_sha256);
+        if (st == RecordState::Good)
+        {
+          if (record.empty())
+          {
+            record = file;
+            recordSha = h.second.record_sha256;
+          }
+          continue;
+        }
+        bad.push_back(file + " (" + h.first + "'s) " +
+                      (st == RecordState::Missing ? "is missing or unreadable"
+                                                  : "is not the registered record (its sha256 "
+                                                    "differs)"));
+      }
+      for (const auto& b : bad)
+        r.skipped.push_back(m.name + " " + model + ": record " + b);
       if (record.empty())
       {
-        r.skipped.push_back(m.name + " " + model + ": no record registered");
+        unreadable.push_back(model + " (" + m.name + ")");
         continue;
       }
-      const std::string path =
-        record[0] == '/' || catalogue.root.empty() ? record : catalogue.root + "/" + record;
       try
       {
-        extract(m, cfg.first.second, path, holders, model);
+        extract(m, options, fp, record, recordSha, holders, model);
       }
       catch (const std::exception& e)
       {
@@ -414,6 +574,20 @@ TraceResult TraceSuspect(const std::string& path,
     if (r.false_accusation <= false_accusation)
       r.licensee = r.scores.front().licensee;
   }
+  if (!r.licensee && !unreadable.empty())
+  {
+    std::string names, why;
+    for (const auto& u : unreadable)
+      names += (names.empty() ? "" : ", ") + u;
+    for (const auto& s : r.skipped)
+      why += "; " + s;
+    throw RunError(RunError::Input,
+      "no owner's record of " + names +
+        " could be authenticated against the registry, so the "
+        "suspect could not be read with it" +
+        why);
+  }
+  r.all_scores = r.scores;
   if (r.scores.size() > 5)
     r.scores.resize(5);
   return r;

@@ -71,6 +71,8 @@ struct TraceCatalogue
   std::vector<CopyRow> copies;
   std::vector<ReferenceRow> references;
   std::string root; // the registry's folder: copies' and records' paths are relative to it
+  std::string key_fingerprint; // the registry's key ("" rows name it)
+  std::string registry, head;  // the registry file and its head (SEQ:DIGEST), for reports
   static TraceCatalogue From(const Registry& r);
 };
 
@@ -139,24 +141,52 @@ std::vector<LicenseeScore> ScoreLicensees(const std::vector<std::vector<double>>
   bool ecc,
   const ReferenceReadings& references = {});
 
+/// One reading of the suspect a trace scored: what an accusation rests on
+/// (trace --evidence).
+struct TraceReading
+{
+  std::string method, options, key_fingerprint;
+  std::string model;                     // a private method's: whose record read it
+  std::string record, record_sha256;     // a private method's record, as authenticated
+  bool references = false;               // standardized with the model's reference readings
+  std::vector<std::vector<double>> soft; // the readings (chosen first), as read
+  std::vector<std::string> licensees;    // tested
+  std::size_t hypotheses = 0;
+};
+
 struct TraceResult
 {
   std::string suspect;
+  std::string suspect_sha256;
   std::optional<std::string> model; // the nearest registered model, if close
   double model_distance = -1;
   std::optional<std::string> licensee; // the accused, if any
   double false_accusation = 1;         // for the best licensee
   double threshold = kDefaultFalseAccusation;
   std::size_t hypotheses = 0;
-  std::vector<LicenseeScore> scores; // best first (at most 5)
-  std::vector<std::string> skipped;  // configurations not tried, and why
+  std::vector<LicenseeScore> scores;     // best first (at most 5)
+  std::vector<LicenseeScore> all_scores; // every one, best first
+  std::vector<std::string> skipped;      // configurations not tried, and why
+  std::vector<TraceReading> readings;
+  std::string registry_head;
   nlohmann::json ToJson() const;
+  /// Everything the accusation (or its absence) rests on, for a third party:
+  /// the suspect's sha256, the registry's head and the rows used, each
+  /// reading's soft values and record, every hypothesis counted.
+  nlohmann::json EvidenceJson(const TraceCatalogue& catalogue) const;
 };
 
-/// Traces one suspect file. Throws RunError (Input for an unreadable
+/// Traces one suspect file with the keys given (the registry's, and those
+/// that issued copies before a rotation: each copy is read with the key
+/// whose fingerprint it names; copies of a key not given are skipped and
+/// said so). A private method's copy is read with the first of its
+/// model's records whose sha256 is the registry's; a record missing or
+/// altered is skipped for the others and reported, and when a candidate
+/// model has no record left and nobody is accused, the trace fails
+/// (RunError, Input) naming them. Throws RunError (Input for an unreadable
 /// suspect), PipelineError, std::invalid_argument for a bad threshold.
 TraceResult TraceSuspect(const std::string& path,
   const TraceCatalogue& catalogue,
-  const std::string& key,
+  const std::vector<std::string>& keys,
   double false_accusation);
 } // namespace meshmark

@@ -4,6 +4,8 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+# Unicode normalisation and case folding of licensee names (libutf8proc-dev).
+pkg_check_modules(UTF8PROC REQUIRED IMPORTED_TARGET libutf8proc)
 find_package(ZLIB REQUIRED)
 find_path(FEC_INCLUDE_DIR fec.h REQUIRED)
 find_library(FEC_LIBRARY fec REQUIRED)

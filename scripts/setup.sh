@@ -17,6 +17,7 @@ packages=(
   build-essential cmake ccache pkg-config git ca-certificates jq gnuplot-nox
   libvtk9-dev libeigen3-dev libnlopt-cxx-dev libcgal-dev
   libcli11-dev nlohmann-json3-dev libsodium-dev libfec-dev zlib1g-dev libsqlite3-dev sqlite3
+  libutf8proc-dev time
   libjemalloc-dev
   openmpi-bin libopenmpi-dev
   libgtest-dev libgmock-dev libbenchmark-dev

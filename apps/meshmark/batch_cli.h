@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The catalogue commands: batch (embed for many licensees, trace many
-// suspects), trace (one suspect) and registry (list, show, export).
+// suspects), trace (one suspect) and registry (list, show, export, head,
+// upgrade, rotate).
 #pragma once
 
 #include "trace_trials.h"
@@ -19,6 +20,9 @@ struct CatalogueCommands
   CLI::App* list = nullptr;
   CLI::App* show = nullptr;
   CLI::App* exportCmd = nullptr;
+  CLI::App* head = nullptr;
+  CLI::App* upgrade = nullptr;
+  CLI::App* rotate = nullptr;
   CLI::App* traceTrials = nullptr;
   TraceTrialOptions trials;
 
@@ -26,6 +30,10 @@ struct CatalogueCommands
   int jobs = 0;
   bool json = false, quiet = false;
   std::string input, registryFile, keyFile, key;
+  std::vector<std::string> keyFiles; // trace: the registry's key and older ones
+  std::string newKeyFile;            // registry rotate
+  std::string expectHead;            // batch, trace: --expect-head SEQ:DIGEST
+  std::string evidence;              // trace --evidence DIR
   std::string falseAccusation;
   std::string name, out;
 
