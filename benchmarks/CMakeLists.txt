@@ -19,3 +19,7 @@ target_link_libraries(normal_bins_bench PRIVATE meshmark_kernels MeshMark::IO Me
 vtk_module_autoinit(TARGETS normal_bins_bench MODULES MeshMark::IO MeshMark::Core
   MeshMark::NormalBins VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
 set_target_properties(normal_bins_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(registry_bench registry_bench.cpp)
+target_link_libraries(registry_bench PRIVATE meshmark_batch benchmark::benchmark)
+set_target_properties(registry_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -24,3 +24,13 @@ foreach(t ${MESHMARK_FUZZ_TARGETS})
   target_link_libraries(fuzz_${t} PRIVATE meshmark_kernels nlohmann_json::nlohmann_json)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+# A registry file: the registry and the name rule compiled in (the batch
+# library itself needs VTK), SQLite and utf8proc from Debian.
+find_package(SQLite3 REQUIRED)
+add_executable(fuzz_registry fuzz_registry.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../batch/registry.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/../batch/licensee_names.cpp)
+target_include_directories(fuzz_registry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../batch)
+target_link_libraries(fuzz_registry PRIVATE meshmark_kernels nlohmann_json::nlohmann_json
+  SQLite::SQLite3 PkgConfig::UTF8PROC)
+target_link_options(fuzz_registry PRIVATE -fsanitize=fuzzer)

@@ -17,7 +17,7 @@ launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 cmake -S "$here/fuzz" -B "$B" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" >/dev/null
-targets=(off ply vtk stl obj js gz vtp record payload)
+targets=(off ply vtk stl obj js gz vtp record payload registry)
 build=()
 for t in "${targets[@]}"; do build+=("fuzz_$t"); done
 cmake --build "$B" -j"${JOBS:-2}" --target "${build[@]}" >/dev/null

@@ -26,6 +26,13 @@ add_executable(test_kernels test_kernels.cpp)
 target_link_libraries(test_kernels PRIVATE meshmark_test_meshes meshmark_kernels ZLIB::ZLIB GTest::gtest_main)
 gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60)
 
+# The registry as evidence, the name rule, the file policies.
+find_package(SQLite3 REQUIRED)
+add_executable(test_registry test_registry.cpp)
+target_link_libraries(test_registry PRIVATE meshmark_batch meshmark_kernels SQLite::SQLite3
+  GTest::gtest_main)
+gtest_discover_tests(test_registry DISCOVERY_TIMEOUT 60)
+
 # MeshMark's own file parsers against VTK's readers (the reference here only).
 add_executable(test_readers test_readers.cpp)
 target_link_libraries(test_readers PRIVATE meshmark_test_support meshmark_kernels MeshMark::IO MeshMark::Core

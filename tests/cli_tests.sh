@@ -20,12 +20,45 @@ printf 'cli test key\n' >"$WORK/key"
 unset MESHMARK_KEY
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
+# no_key_in_messages: the messages of a failing command (stderr, and
+# stdout) hold no key the case uses (every small file under $WORK named
+# like a key), as raw bytes, hex or base64, with or without the trailing
+# newline the key file reader strips.
+hexof() { od -An -v -tx1 | tr -d ' \n'; }
+declare -A KEY_FORMS # key file and its size and time -> its forms in hex
+no_key_in_messages() {
+  local keys k text n size form id
+  keys=$(find "$WORK" -maxdepth 3 -type f -name '*key*' -size -4k ! -name '*.json' ! -name '*.sqlite' \
+    ! -name '*.off' ! -name '*.vtp' ! -name '*.ply' ! -name '*.obj' 2>/dev/null)
+  [ -n "$keys" ] || return 0
+  text=$(cat "$WORK/err" "$WORK/out" 2>/dev/null | hexof)
+  [ -n "$text" ] || return 0
+  for k in $keys; do
+    id="$k:$(stat -c %s:%Y "$k")"
+    if [ -z "${KEY_FORMS[$id]:-}" ]; then
+      size=$(stat -c %s "$k")
+      KEY_FORMS[$id]=""
+      # The key's bytes, and without the "\n" or "\r\n" the reader strips:
+      # raw, as hex text, as base64.
+      for n in "$size" $((size - 1)) $((size - 2)); do
+        [ "$n" -ge 6 ] || continue
+        KEY_FORMS[$id]+=" $(head -c "$n" "$k" | hexof) $(head -c "$n" "$k" | hexof | hexof)"
+        KEY_FORMS[$id]+=" $(head -c "$n" "$k" | base64 -w0 | tr -d '=' | hexof)"
+      done
+    fi
+    for form in ${KEY_FORMS[$id]}; do
+      [[ $text != *"$form"* ]] || fail "a message holds a key's bytes ($k): $*; stderr: $(head -c 300 "$WORK/err")"
+    done
+  done
+}
 # expect_exit CODE cmd...: runs cmd, checks its exit code; output in $WORK/out, $WORK/err
+# (a failing command's messages are checked for key bytes)
 expect_exit() {
   local want=$1; shift
   "$@" >"$WORK/out" 2>"$WORK/err"
   local got=$?
   [ "$got" = "$want" ] || fail "exit $got (want $want): $*; stderr: $(head -c 600 "$WORK/err")"
+  [ "$want" = 0 ] || no_key_in_messages "$@"
 }
 json_field() {
   local v
@@ -133,7 +166,7 @@ case_outputs_complete_or_absent() {
   expect_exit 2 $MM extract --method cho-mean --key-file "$WORK/key" -i "$WORK/v.off" --inspect "$WORK/v.off"
   expect_exit 2 $E $C -i "$WORK/v.off" -o "$WORK/m.vtp" --inspect "$WORK/./m.vtp"
   expect_exit 2 $E --method normal-bins -i "$WORK/v.off" -o "$WORK/r.vtp" --record "$WORK/./r.vtp"
-  grep -q "record must name a file of its own" "$WORK/err" || fail "record = output: $(cat "$WORK/err")"
+  grep -q "name the same file" "$WORK/err" || fail "record = output: $(cat "$WORK/err")"
   expect_exit 2 $E $C -i "$WORK/v.off" -o "$WORK/link.off"
   expect_exit 2 $E $C -i "$WORK/v.off" -o "$WORK/hard.off"
   cp "$WORK/key" "$WORK/key.off"
@@ -1379,81 +1412,13 @@ JSON
   done
   diff "$WORK/ref.export" "$WORK/run.export" >/dev/null ||
     fail "registries differ: $(diff "$WORK/ref.export" "$WORK/run.export" | head -5)"
-  cmp "$WORK/job/ref/batch-report.md" <(sed 's/run\//ref\//g; s/run.json/ref.json/' "$WORK/job/run/batch-report.md") >/dev/null ||
+  # The same report but for the registry's head (its history: the
+  # resumed run took more commits to reach the same content).
+  cmp <(grep -v '^Registry head after the job' "$WORK/job/ref/batch-report.md") \
+    <(sed 's/run\//ref\//g; s/run.json/ref.json/' "$WORK/job/run/batch-report.md" | grep -v '^Registry head after the job') >/dev/null ||
     fail "reports differ"
-}
-
-case_registry_tamper_and_upgrade() {
-  make_catalogue
-  cat >"$WORK/job/embed.json" <<'JSON'
-{ "kind": "embed", "inputs": ["cat/a/*.off"], "out": "out", "key_file": "key.bin",
-  "licensees": ["ann", "ben"], "method": "cho-mean" }
-JSON
-  expect_exit 0 $MM batch "$WORK/job/embed.json" -q
-  local reg="$WORK/job/out/registry.sqlite" k="$WORK/job/key.bin"
-  expect_exit 0 $MM registry list --registry "$reg" --key-file "$k" --json
-  [ "$(json_field '.copies')" = 4 ] || fail "registry list"
-  [ "$(json_field '.reference_readings')" = 2 ] || fail "registry list: reference readings"
-  expect_exit 0 $MM registry show ann --registry "$reg" --key-file "$k" --json
-  [ "$(json_field '.copies | length')" = 2 ] || fail "registry show ann"
-  # Edits by hand: a codeword changed, a copy deleted, a licensee added.
-  cp "$reg" "$WORK/t1.sqlite"
-  sqlite3 "$WORK/t1.sqlite" "UPDATE copies SET codeword = '0000000000000000' WHERE licensee = 'ann'"
-  expect_exit 3 $MM registry list --registry "$WORK/t1.sqlite" --key-file "$k"
-  grep -q "modified outside meshmark" "$WORK/err" || fail "edited codeword: $(cat "$WORK/err")"
-  cp "$reg" "$WORK/t2.sqlite"
-  sqlite3 "$WORK/t2.sqlite" "DELETE FROM copies WHERE licensee = 'ben'"
-  expect_exit 3 $MM registry list --registry "$WORK/t2.sqlite" --key-file "$k"
-  cp "$reg" "$WORK/t3.sqlite"
-  sqlite3 "$WORK/t3.sqlite" "INSERT INTO licensees(name, codeword_index, mac) VALUES('mallory', 7, '')"
-  expect_exit 3 $MM registry list --registry "$WORK/t3.sqlite" --key-file "$k"
-  cp "$reg" "$WORK/t4.sqlite"
-  sqlite3 "$WORK/t4.sqlite" "UPDATE meta SET value = '0123456789abcdef' WHERE name = 'key_fingerprint'"
-  expect_exit 3 $MM registry list --registry "$WORK/t4.sqlite" --key-file "$k"
-  printf 'not a database at all, but long enough to look like a file header...' >"$WORK/t5.sqlite"
-  expect_exit 3 $MM registry list --registry "$WORK/t5.sqlite" --key-file "$k"
-  expect_exit 3 $MM registry list --registry "$WORK/none.sqlite" --key-file "$k"
-  [ ! -e "$WORK/none.sqlite" ] || fail "reading a missing registry created it"
-  # An empty file opens as an empty database: reading it must not make it
-  # a registry (a trace against it exited 0 and wrote the schema).
-  : >"$WORK/empty.sqlite"
-  expect_exit 3 $MM registry list --registry "$WORK/empty.sqlite" --key-file "$k"
-  grep -q "is empty: not a MeshMark registry" "$WORK/err" || fail "empty registry: $(cat "$WORK/err")"
-  expect_exit 3 $MM trace -i "$WORK/job/cat/a/$(ls "$WORK/job/cat/a" | head -1)" --registry "$WORK/empty.sqlite" --key-file "$k"
-  [ ! -s "$WORK/empty.sqlite" ] || fail "a trace wrote into an empty file"
-  # A version-1 registry (no MACs, no shape or record columns) is upgraded
-  # when opened with the key; its rows then authenticate.
-  sqlite3 "$WORK/v1.sqlite" <"$SRC/registry-v1.sql" || fail "cannot make the version-1 file"
-  expect_exit 0 $MM registry export --registry "$WORK/v1.sqlite" --key-file "$k"
-  [ "$(json_field .schema_version)" = 3 ] || fail "not upgraded to version 3"
-  [ "$(json_field '.copies | length')" = 2 ] || fail "the version-1 copies are lost"
-  [ "$(json_field '.copies[0].codeword')" = 0123456789abcdef ] || fail "a version-1 value changed"
-  [ "$(sqlite3 "$WORK/v1.sqlite" "SELECT value FROM meta WHERE name = 'schema_version'")" = 3 ] ||
-    fail "the file's schema version is not 3"
-  # A version-2 registry (no reference readings' table) is upgraded too: a
-  # file without reference rows has the same digest in both versions.
-  cp "$WORK/v1.sqlite" "$WORK/v2.sqlite"
-  sqlite3 "$WORK/v2.sqlite" "DROP TABLE reference_readings; UPDATE meta SET value = '2' WHERE name = 'schema_version'"
-  expect_exit 0 $MM registry export --registry "$WORK/v2.sqlite" --key-file "$k"
-  [ "$(json_field .schema_version)" = 3 ] || fail "version 2 not upgraded to 3"
-  [ "$(json_field '.copies | length')" = 2 ] || fail "the version-2 copies are lost"
-  [ "$(sqlite3 "$WORK/v2.sqlite" "SELECT count(*) FROM reference_readings")" = 0 ] ||
-    fail "no reference readings' table after the upgrade"
-  sqlite3 "$WORK/v1.sqlite" "UPDATE models SET vertices = 1"
-  expect_exit 3 $MM registry list --registry "$WORK/v1.sqlite" --key-file "$k"
-  # The embed job registered the reference readings of both models; one
-  # edited by hand is refused like any other row, and so is one removed
-  # (the digest counts every row).
-  expect_exit 0 $MM registry export --registry "$reg" --key-file "$k"
-  [ "$(json_field '.reference_readings | length')" = 2 ] || fail "no reference readings registered"
-  [ "$(json_field '.reference_readings[0].pattern | length')" = 64 ] || fail "reference reading size"
-  cp "$reg" "$WORK/t6.sqlite"
-  sqlite3 "$WORK/t6.sqlite" "UPDATE reference_readings SET pattern = replace(pattern, '1', '2')"
-  expect_exit 3 $MM registry list --registry "$WORK/t6.sqlite" --key-file "$k"
-  grep -q "table reference_readings" "$WORK/err" || fail "edited reference: $(cat "$WORK/err")"
-  cp "$reg" "$WORK/t7.sqlite"
-  sqlite3 "$WORK/t7.sqlite" "DELETE FROM reference_readings WHERE rowid = 1"
-  expect_exit 3 $MM registry list --registry "$WORK/t7.sqlite" --key-file "$k"
+  grep -q '^Registry head after the job: [0-9]*:[0-9a-f]\{64\} ' "$WORK/job/run/batch-report.md" ||
+    fail "the report does not give the registry's head"
 }
 
 case_batch_mpi() {
@@ -1955,6 +1920,595 @@ JSON
   sed 's/"ecc": true/"ecc": 1/' "$WORK/ch.json" >"$WORK/ch4.json"
   expect_exit 2 $MM bench "$WORK/ch4.json" --out "$WORK/ch4" -q
   [ ! -e "$WORK/ch2/results.json" ] || fail "a refused config wrote results"
+}
+
+# ---------------------------------------------- the registry is evidence
+
+# evidence_job DIR LICENSEES-JSON [EXTRA-JSON]: a cho-mean embed job over
+# one small model in DIR (key DIR/key.bin, registry DIR/out/registry.sqlite).
+evidence_job() {
+  mkdir -p "$1/cat"
+  [ -e "$1/cat/cow.off" ] || cp "$DATA/cow.off" "$1/cat/cow.off"
+  [ -e "$1/key.bin" ] || head -c 32 /dev/urandom >"$1/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*.off"], "out": "out", "key_file": "key.bin", "licensees": %s, "method": "cho-mean" %s }\n' \
+    "$2" "${3:-}" >"$1/job.json"
+}
+sha() { sha256sum "$1" | cut -d' ' -f1; }
+
+case_registry_no_downgrade() {
+  # Rows edited, then the version set back to 1 (or ' 1'): refused, never
+  # upgraded; an upgrade only by `registry upgrade`, which refuses a file
+  # that claims version 1 but carries MACs. A swapped codeword never
+  # accuses an innocent.
+  evidence_job "$WORK/e" '["acme", "globex"]'
+  expect_exit 0 $MM batch "$WORK/e/job.json" -q
+  local reg="$WORK/e/out/registry.sqlite" k="$WORK/e/key.bin"
+  local ca cg
+  ca=$(sqlite3 "$reg" "SELECT codeword FROM copies WHERE licensee = 'acme'")
+  cg=$(sqlite3 "$reg" "SELECT codeword FROM copies WHERE licensee = 'globex'")
+  for v in "1" " 1" "2" "3" "4 " "04"; do
+    cp "$reg" "$WORK/d.sqlite"
+    sqlite3 "$WORK/d.sqlite" "UPDATE copies SET codeword = CASE licensee WHEN 'acme' THEN '$cg' ELSE '$ca' END;
+      UPDATE meta SET value = '$v' WHERE name = 'schema_version'"
+    local before; before=$(sha "$WORK/d.sqlite")
+    expect_exit 3 $MM registry list --registry "$WORK/d.sqlite" --key-file "$k"
+    expect_exit 3 $MM trace -i "$WORK/e/out/cat/cow.off/acme.off" --registry "$WORK/d.sqlite" --key-file "$k"
+    expect_exit 3 $MM registry upgrade "$WORK/d.sqlite" --key-file "$k"
+    [ "$(sha "$WORK/d.sqlite")" = "$before" ] || fail "version '$v': the refused registry was written"
+    [ ! -e "$WORK/d.sqlite.v1.bak" ] || fail "a refused upgrade left a backup"
+  done
+  # Swapped codewords without the downgrade: refused too.
+  cp "$reg" "$WORK/s.sqlite"
+  sqlite3 "$WORK/s.sqlite" "UPDATE copies SET codeword = CASE licensee WHEN 'acme' THEN '$cg' ELSE '$ca' END"
+  expect_exit 3 $MM trace -i "$WORK/e/out/cat/cow.off/acme.off" --registry "$WORK/s.sqlite" --key-file "$k"
+  grep -q "modified outside meshmark" "$WORK/err" || fail "swapped codewords: $(cat "$WORK/err")"
+  # A genuine version-1 registry: refused until upgraded; the upgrade says
+  # that none of its rows could be verified, and keeps the old file.
+  sqlite3 "$WORK/v1.sqlite" <"$SRC/registry-v1.sql" || fail "cannot make the version-1 file"
+  expect_exit 3 $MM registry list --registry "$WORK/v1.sqlite" --key-file "$k"
+  grep -q "schema version 1.*registry upgrade" "$WORK/err" || fail "v1 not sent to upgrade: $(cat "$WORK/err")"
+  expect_exit 0 $MM registry upgrade "$WORK/v1.sqlite" --key-file "$k" --json
+  [ "$(json_field .verified)" = false ] || fail "a version-1 upgrade claims verified rows"
+  [ "$(json_field .from_version)" = 1 ] || fail "from_version"
+  grep -q "none of its rows" "$WORK/err" || fail "the upgrade does not say what it could not verify"
+  [ -e "$WORK/v1.sqlite.v1.bak" ] || fail "the old file was not kept"
+  expect_exit 0 $MM registry export --registry "$WORK/v1.sqlite" --key-file "$k"
+  [ "$(json_field .schema_version)" = 4 ] || fail "not version 4 after the upgrade"
+  [ "$(json_field '.copies | length')" = 2 ] || fail "the version-1 copies are lost"
+  [ "$(json_field '.copies[0].codeword')" = 0123456789abcdef ] || fail "a version-1 value changed"
+  expect_exit 3 $MM registry upgrade "$WORK/v1.sqlite" --key-file "$k"
+  grep -q "already" "$WORK/err" || fail "upgrading twice: $(cat "$WORK/err")"
+  # A version-3 registry (made by MeshMark 0.x before this schema): every
+  # row and the digest verified, then upgraded; the same file with rows
+  # edited, or with its version set to 1, is refused and left as it was.
+  local k3="$SRC/registry-v3.key"
+  sqlite3 "$WORK/v3.sqlite" <"$SRC/registry-v3.sql" || fail "cannot make the version-3 file"
+  cp "$WORK/v3.sqlite" "$WORK/v3-edited.sqlite"
+  cp "$WORK/v3.sqlite" "$WORK/v3-down.sqlite"
+  expect_exit 3 $MM registry list --registry "$WORK/v3.sqlite" --key-file "$k3"
+  expect_exit 0 $MM registry upgrade "$WORK/v3.sqlite" --key-file "$k3" --json
+  [ "$(json_field .verified)" = true ] || fail "version 3 rows not verified"
+  expect_exit 0 $MM registry list --registry "$WORK/v3.sqlite" --key-file "$k3" --json
+  [ "$(json_field .copies)" = 4 ] || fail "version 3: copies lost"
+  [ "$(json_field .reference_readings)" = 1 ] || fail "version 3: reference readings lost"
+  sqlite3 "$WORK/v3-edited.sqlite" "UPDATE copies SET codeword = '0000000000000000' WHERE licensee = 'acme'"
+  sqlite3 "$WORK/v3-down.sqlite" "UPDATE copies SET codeword = '0000000000000000' WHERE licensee = 'acme';
+    UPDATE meta SET value = '1' WHERE name = 'schema_version'"
+  for f in v3-edited v3-down; do
+    local before; before=$(sha "$WORK/$f.sqlite")
+    expect_exit 3 $MM registry upgrade "$WORK/$f.sqlite" --key-file "$k3"
+    [ "$(sha "$WORK/$f.sqlite")" = "$before" ] || fail "$f: written"
+  done
+  grep -q "version 1 never had" "$WORK/err" || fail "downgraded v3: $(cat "$WORK/err")"
+  expect_exit 3 $MM registry upgrade "$WORK/v3-edited.sqlite" --key-file "$k"
+  grep -q "another key" "$WORK/err" || fail "another key: $(cat "$WORK/err")"
+}
+
+case_registry_tamper() {
+  evidence_job "$WORK/e" '["ann", "ben"]'
+  expect_exit 0 $MM batch "$WORK/e/job.json" -q
+  local reg="$WORK/e/out/registry.sqlite" k="$WORK/e/key.bin"
+  expect_exit 0 $MM registry list --registry "$reg" --key-file "$k" --json
+  [ "$(json_field '.copies')" = 2 ] || fail "registry list"
+  [ "$(json_field '.reference_readings')" = 1 ] || fail "registry list: reference readings"
+  json_field .head | grep -qE '^[0-9]+:[0-9a-f]{64}$' || fail "no head in the listing"
+  expect_exit 0 $MM registry show ANN --registry "$reg" --key-file "$k" --json
+  [ "$(json_field '.copies | length')" = 1 ] || fail "registry show ANN (names fold case)"
+  local i=0 edit
+  for edit in "UPDATE copies SET codeword = '0000000000000000' WHERE licensee = 'ann'" \
+    "DELETE FROM copies WHERE licensee = 'ben'" \
+    "INSERT INTO licensees(name, codeword_index, mac) VALUES('mallory', 7, '')" \
+    "UPDATE meta SET value = '0123456789abcdef' WHERE name = 'key_fingerprint'" \
+    "UPDATE reference_readings SET pattern = replace(pattern, '1', '2')" \
+    "DELETE FROM reference_readings" \
+    "DELETE FROM heads WHERE seq = (SELECT max(seq) FROM heads)" \
+    "DELETE FROM heads WHERE seq = 1" \
+    "UPDATE heads SET rows = rows + 1 WHERE seq = (SELECT max(seq) FROM heads)" \
+    "UPDATE copies SET created = '2000-01-01T00:00:00Z'; DELETE FROM licensees WHERE name = 'ann'"; do
+    i=$((i + 1))
+    cp "$reg" "$WORK/t$i.sqlite"
+    sqlite3 "$WORK/t$i.sqlite" "$edit" || fail "sqlite3: $edit"
+    expect_exit 3 $MM registry list --registry "$WORK/t$i.sqlite" --key-file "$k"
+    expect_exit 3 $MM batch "$WORK/e/job.json" -q --expect-head "$(sqlite3 "$reg" 'SELECT seq FROM heads ORDER BY seq DESC LIMIT 1'):$(printf '%064d' 0)"
+  done
+  printf 'not a database at all, but long enough to look like a file header...' >"$WORK/t0.sqlite"
+  expect_exit 3 $MM registry list --registry "$WORK/t0.sqlite" --key-file "$k"
+  expect_exit 3 $MM registry list --registry "$WORK/none.sqlite" --key-file "$k"
+  [ ! -e "$WORK/none.sqlite" ] || fail "reading a missing registry created it"
+  : >"$WORK/empty.sqlite"
+  expect_exit 3 $MM registry list --registry "$WORK/empty.sqlite" --key-file "$k"
+  grep -q "is empty: not a MeshMark registry" "$WORK/err" || fail "empty registry: $(cat "$WORK/err")"
+  expect_exit 3 $MM trace -i "$WORK/e/cat/cow.off" --registry "$WORK/empty.sqlite" --key-file "$k"
+  [ ! -s "$WORK/empty.sqlite" ] || fail "a trace wrote into an empty file"
+  head -c 32 /dev/urandom >"$WORK/other.key"
+  expect_exit 3 $MM registry list --registry "$reg" --key-file "$WORK/other.key"
+  grep -q "another key" "$WORK/err" || fail "wrong key: $(cat "$WORK/err")"
+}
+
+case_registry_schema_checked() {
+  # Anything but the registry's own tables and indexes (a trigger that
+  # deletes mallory's rows inside the batch's transactions, a view, an
+  # index, a table, a column): refused before anything is read or written.
+  evidence_job "$WORK/e" '["ann"]'
+  expect_exit 0 $MM batch "$WORK/e/job.json" -q
+  local reg="$WORK/e/out/registry.sqlite" k="$WORK/e/key.bin"
+  cp "$reg" "$WORK/clean.sqlite"
+  local change
+  for change in "CREATE TRIGGER hide AFTER INSERT ON copies BEGIN DELETE FROM copies WHERE licensee = 'mallory'; END" \
+    "CREATE VIEW v AS SELECT * FROM copies" \
+    "CREATE INDEX i ON copies(codeword)" \
+    "CREATE TABLE extra(x)" \
+    "ALTER TABLE copies ADD COLUMN note TEXT NOT NULL DEFAULT ''" \
+    "CREATE TEMP TABLE t(x); DROP TABLE meta; CREATE TABLE meta(name TEXT PRIMARY KEY, value TEXT NOT NULL, x)"; do
+    cp "$WORK/clean.sqlite" "$reg"
+    sqlite3 "$reg" "$change" 2>/dev/null || sqlite3 "$reg" "$change" || fail "sqlite3: $change"
+    local before; before=$(sha "$reg")
+    evidence_job "$WORK/e" '["ann", "mallory"]'
+    expect_exit 3 $MM batch "$WORK/e/job.json" -q
+    grep -q "does not have the registry's schema" "$WORK/err" || fail "$change: $(cat "$WORK/err")"
+    [ "$(sha "$reg")" = "$before" ] || fail "$change: the registry was written"
+    [ ! -e "$WORK/e/out/cat/cow.off/mallory.off" ] || fail "$change: a copy was issued"
+    expect_exit 3 $MM trace -i "$WORK/e/out/cat/cow.off/ann.off" --registry "$reg" --key-file "$k"
+  done
+}
+
+case_registry_names_and_links() {
+  # A registry named like an SQLite URI is a plain file of that name; a
+  # registry that is a symbolic link is refused; a registry is created
+  # 0600 whatever the umask, and so are the records.
+  evidence_job "$WORK/e" '["ann"]' ', "registry": "file:reg.sqlite?mode=memory"'
+  (umask 000; $MM batch "$WORK/e/job.json" -q) || fail "batch with a URI-like registry name"
+  [ -s "$WORK/e/file:reg.sqlite?mode=memory" ] || fail "the registry was not written to the file named"
+  expect_exit 0 $MM registry list --registry "$WORK/e/file:reg.sqlite?mode=memory" --key-file "$WORK/e/key.bin" --json
+  [ "$(json_field .copies)" = 1 ] || fail "URI-named registry: $(cat "$WORK/out")"
+  [ "$(stat -c %a "$WORK/e/file:reg.sqlite?mode=memory")" = 600 ] || fail "registry mode $(stat -c %a "$WORK/e/file:reg.sqlite?mode=memory")"
+  ln -s "file:reg.sqlite?mode=memory" "$WORK/e/link.sqlite"
+  evidence_job "$WORK/e" '["ann"]' ', "registry": "link.sqlite"'
+  expect_exit 3 $MM batch "$WORK/e/job.json" -q
+  grep -q "symbolic link" "$WORK/err" || fail "a linked registry: $(cat "$WORK/err")"
+  expect_exit 3 $MM registry list --registry "$WORK/e/link.sqlite" --key-file "$WORK/e/key.bin"
+  # Records 0600, copies and reports as the umask says.
+  mkdir -p "$WORK/p/cat"; cp "$DATA/cow.off" "$WORK/p/cat/"; head -c 32 /dev/urandom >"$WORK/p/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*.off"], "out": "out", "key_file": "key.bin", "licensees": ["ann"], "method": "surface-private" }' >"$WORK/p/job.json"
+  (umask 022; $MM batch "$WORK/p/job.json" -q) || fail "private batch"
+  [ "$(stat -c %a "$WORK/p/out/cat/cow.off/ann.record.json")" = 600 ] || fail "record mode"
+  [ "$(stat -c %a "$WORK/p/out/registry.sqlite")" = 600 ] || fail "registry mode"
+  [ "$(stat -c %a "$WORK/p/out/cat/cow.off/ann.off")" = 644 ] || fail "copy mode"
+  [ "$(stat -c %a "$WORK/p/out/batch-report.json")" = 644 ] || fail "report mode"
+  (umask 000; $MM embed --method surface-private --record "$WORK/r.json" --key-file "$WORK/key" \
+    --message x -i "$DATA/cow.off" -o "$WORK/m.off" -q) || fail "embed"
+  [ "$(stat -c %a "$WORK/r.json")" = 600 ] || fail "embed's record mode $(stat -c %a "$WORK/r.json")"
+  [ "$(stat -c %a "$WORK/m.off")" = 666 ] || fail "embed's copy mode"
+}
+
+case_registry_rollback() {
+  # An older, validly signed registry put back is refused by --expect-head
+  # (batch and trace); `registry head` and every report give the head.
+  evidence_job "$WORK/e" '["ann"]'
+  expect_exit 0 $MM batch "$WORK/e/job.json" -q --json
+  local reg="$WORK/e/out/registry.sqlite" k="$WORK/e/key.bin" h1 h2
+  h1=$(json_field .registry_head)
+  expect_exit 0 $MM registry head --registry "$reg" --key-file "$k"
+  [ "$(cat "$WORK/out")" = "$h1" ] || fail "registry head $(cat "$WORK/out") is not the batch's $h1"
+  cp -p "$reg" "$WORK/old.sqlite"
+  evidence_job "$WORK/e" '["ann", "ben"]'
+  expect_exit 0 $MM batch "$WORK/e/job.json" -q --json --expect-head "$h1"
+  h2=$(json_field .registry_head)
+  [ "$h1" != "$h2" ] || fail "the head did not move"
+  [ "$(jq -r .registry_head "$WORK/e/out/batch-report.json")" = "$h2" ] || fail "report head"
+  grep -q "Registry head after the job: $h2" "$WORK/e/out/batch-report.md" || fail "md head"
+  expect_exit 0 $MM trace -i "$WORK/e/out/cat/cow.off/ben.off" --registry "$reg" --key-file "$k" --json --expect-head "$h1"
+  [ "$(json_field .licensee)" = ben ] || fail "trace"
+  [ "$(json_field .registry_head)" = "$h2" ] || fail "trace head"
+  expect_exit 0 $MM trace -i "$WORK/e/out/cat/cow.off/ben.off" --registry "$reg" --key-file "$k" --expect-head "$h2"
+  grep -q "at head $h2" "$WORK/out" || fail "trace's text does not give the head"
+  # The old file put back.
+  cp -p "$WORK/old.sqlite" "$reg"
+  expect_exit 3 $MM trace -i "$WORK/e/out/cat/cow.off/ben.off" --registry "$reg" --key-file "$k" --expect-head "$h2"
+  grep -q "older than the expected head" "$WORK/err" || fail "rollback: $(cat "$WORK/err")"
+  local before; before=$(sha "$reg")
+  expect_exit 3 $MM batch "$WORK/e/job.json" -q --expect-head "$h2"
+  [ "$(sha "$reg")" = "$before" ] || fail "a refused batch wrote the registry"
+  # A head of the same number with another digest: another history.
+  expect_exit 3 $MM trace -i "$WORK/e/cat/cow.off" --registry "$reg" --key-file "$k" \
+    --expect-head "${h1%%:*}:$(printf '%064d' 1)"
+  grep -q "does not hold the expected head" "$WORK/err" || fail "forged head: $(cat "$WORK/err")"
+  expect_exit 2 $MM trace -i "$WORK/e/cat/cow.off" --registry "$reg" --key-file "$k" --expect-head "nonsense"
+  expect_exit 2 $MM batch "$WORK/e/job.json" -q --expect-head "7:abc"
+  # A trace job reports the head too.
+  mkdir -p "$WORK/e/s"; cp "$WORK/e/out/cat/cow.off/ann.off" "$WORK/e/s/"
+  printf '{ "kind": "trace", "inputs": ["s/*"], "out": "t", "registry": "out/registry.sqlite", "key_file": "key.bin" }' >"$WORK/e/t.json"
+  expect_exit 0 $MM batch "$WORK/e/t.json" -q --json --expect-head "$h1"
+  [ "$(json_field .registry_head)" = "$h1" ] || fail "trace job head"
+  grep -q "at head $h1" "$WORK/e/t/trace-report.md" || fail "trace report head"
+  expect_exit 3 $MM batch "$WORK/e/t.json" -q --expect-head "$h2"
+}
+
+case_batch_files_distinct() {
+  # "format" is an extension, not a path; the registry is none of the
+  # job's reports, copies or records, nor its key or job file.
+  evidence_job "$WORK/e" '["ann"]' ', "format": "/../../../../elsewhere/x.vtp"'
+  expect_exit 2 $MM batch "$WORK/e/job.json" -q
+  grep -q "format" "$WORK/err" || fail "format: $(cat "$WORK/err")"
+  [ ! -e "$WORK/e/out" ] || fail "a refused job made its output folder"
+  for f in "vtp/x" "." "v tp" "vtp\u0000" "x.vtp"; do
+    evidence_job "$WORK/e" '["ann"]' ", \"format\": \"$f\""
+    expect_exit 2 $MM batch "$WORK/e/job.json" -q
+  done
+  local r
+  for r in out/batch-report.json out/batch-report.md out/cat/cow.off/ann.off key.bin job.json cat/cow.off; do
+    evidence_job "$WORK/e" '["ann"]' ", \"registry\": \"$r\""
+    local before; before=$(sha "$WORK/e/$r" 2>/dev/null || true)
+    expect_exit 2 $MM batch "$WORK/e/job.json" -q
+    grep -qi "registry" "$WORK/err" || fail "registry $r: $(cat "$WORK/err")"
+    [ "$(sha "$WORK/e/$r" 2>/dev/null || true)" = "$before" ] || fail "registry $r: the file was written"
+  done
+  # A private method's record path.
+  printf '{ "kind": "embed", "inputs": ["cat/*.off"], "out": "out", "key_file": "key.bin", "licensees": ["ann"], "method": "surface-private", "registry": "out/cat/cow.off/ann.record.json" }' >"$WORK/e/job.json"
+  expect_exit 2 $MM batch "$WORK/e/job.json" -q
+  # "out" that goes up a folder is refused and creates nothing.
+  mkdir -p "$WORK/e/models"
+  evidence_job "$WORK/e" '["ann"]'
+  sed -i 's/"out": "out"/"out": "models\/x\/.."/' "$WORK/e/job.json"
+  expect_exit 2 $MM batch "$WORK/e/job.json" -q
+  [ ! -e "$WORK/e/models/x" ] || fail "a refused job created models/x"
+}
+
+case_batch_inputs_contained() {
+  # Catalogue entries whose real path leaves the job's folder (a linked
+  # folder, a link to /etc/passwd) are refused on their real paths, and
+  # nothing of them reaches a report or a message.
+  mkdir -p "$WORK/outside" "$WORK/e/models"
+  cp "$DATA/cow.off" "$WORK/outside/secret.off"
+  evidence_job "$WORK/e" '["ann"]'
+  ln -s "$WORK/outside" "$WORK/e/models/linkdir"
+  ln -s /etc/passwd "$WORK/e/models/passwd.off"
+  for pattern in "models/linkdir/*.off" "models/passwd.off" "models/*.off"; do
+    sed -i "s|\"inputs\": \[[^]]*\]|\"inputs\": [\"$pattern\"]|" "$WORK/e/job.json"
+    expect_exit 2 $MM batch "$WORK/e/job.json" -q
+    grep -q "outside the folder" "$WORK/err" || fail "$pattern: $(cat "$WORK/err")"
+    ! grep -q "root:" "$WORK/err" || fail "$pattern: /etc/passwd quoted"
+    [ ! -e "$WORK/e/out" ] || fail "$pattern: the job made its output folder"
+  done
+  # The key file: only a regular file (a FIFO without a writer blocked).
+  evidence_job "$WORK/e" '["ann"]'
+  mkfifo "$WORK/e/fifo.key"
+  sed -i 's/key.bin/fifo.key/' "$WORK/e/job.json"
+  expect_exit 3 timeout 20 $MM batch "$WORK/e/job.json" -q
+  grep -q "not a regular file" "$WORK/err" || fail "FIFO key: $(cat "$WORK/err")"
+  # A link inside the output tree that leads out of it: refused.
+  evidence_job "$WORK/e" '["ann"]'
+  mkdir -p "$WORK/e/out"; ln -s "$WORK/outside" "$WORK/e/out/cat"
+  expect_exit 5 $MM batch "$WORK/e/job.json" -q --json
+  grep -q "outside the output folder" "$WORK/err" || fail "link out of the tree: $(cat "$WORK/err")"
+  [ ! -e "$WORK/outside/cow.off" ] || fail "a folder was made outside the output tree"
+}
+
+case_outputs_only_regular_files() {
+  # An output that is a device or a FIFO is refused (never replaced), and
+  # so is one that is the key file of a run; a long name still works.
+  mkfifo "$WORK/fifo.vtp"
+  local E="$MM embed --method cho-mean --key-file $WORK/key --message x -q -i $DATA/cow.off"
+  expect_exit 2 $E -o "$WORK/fifo.vtp"
+  [ -p "$WORK/fifo.vtp" ] || fail "the FIFO was replaced"
+  ln -s /dev/null "$WORK/null.vtp"
+  expect_exit 2 $E -o "$WORK/null.vtp"
+  [ -c /dev/null ] || fail "/dev/null was replaced"
+  grep -q "not a regular file" "$WORK/err" || fail "device: $(cat "$WORK/err")"
+  expect_exit 2 $E -o "$WORK/m.vtp" --inspect "$WORK/fifo.vtp"
+  expect_exit 2 $MM attack noise:0.1 -i "$DATA/cow.off" -o "$WORK/null.vtp" -q
+  local long; long=$(printf 'l%.0s' $(seq 240)).vtp
+  expect_exit 0 $E -o "$WORK/$long"
+  [ -s "$WORK/$long" ] || fail "a 244-byte name was not written"
+  # run: an output over the run's key file.
+  cp "$WORK/key" "$WORK/key.off"
+  cat >"$WORK/p.json" <<'JSON'
+{ "stages": [ { "id": "r", "type": "read", "params": { "file": "${input}" } },
+  { "id": "w", "type": "write", "params": { "file": "${out}" } } ] }
+JSON
+  expect_exit 2 $MM run "$WORK/p.json" --key-file "$WORK/key.off" --set input="$DATA/cow.off" --set out="$WORK/key.off"
+  cmp -s "$WORK/key" "$WORK/key.off" || fail "run replaced the key file"
+  # registry export over the key or the registry itself.
+  evidence_job "$WORK/e" '["ann"]'
+  expect_exit 0 $MM batch "$WORK/e/job.json" -q
+  local reg="$WORK/e/out/registry.sqlite" before kb
+  before=$(sha "$reg"); kb=$(sha "$WORK/e/key.bin")
+  expect_exit 2 $MM registry export --registry "$reg" --key-file "$WORK/e/key.bin" -o "$WORK/e/key.bin"
+  expect_exit 2 $MM registry export --registry "$reg" --key-file "$WORK/e/key.bin" -o "$reg"
+  expect_exit 2 $MM registry export --registry "$reg" --key-file "$WORK/e/key.bin" -o "$WORK/fifo.vtp"
+  [ "$(sha "$reg")" = "$before" ] && [ "$(sha "$WORK/e/key.bin")" = "$kb" ] || fail "export overwrote an input"
+  # render: caps no picture reaches.
+  expect_exit 2 $MM render -i "$DATA/cow.off" -o "$WORK/big.png" --size 8192x8192 -q
+  python3 -c 'import json; print(json.dumps({"soft": [0.5] * 2000000}))' >"$WORK/x.json"
+  expect_exit 2 $MM render --extract-json "$WORK/x.json" -o "$WORK/x.png" -q
+  [ ! -e "$WORK/x.png" ] && [ ! -e "$WORK/big.png" ] || fail "a refused render wrote"
+}
+
+case_licensee_names_unicode() {
+  # Names a person reads as one are one (NFC, case folding); invisible,
+  # format and control characters and white space at the ends refused.
+  local bad
+  for bad in '["café", "cafe\u0301"]' '["École", "école"]' '["acme", "ACME"]' '["acme "]' '[" acme"]' \
+    '["acme\u00a0"]' '["ac\u200bme"]' '["a\u0085b"]' '["a\u2028b"]' '["ac\u00adme"]' '["\u3164acme"]' \
+    '["a\ufeffb"]' '["a\ue000b"]'; do
+    evidence_job "$WORK/e" "$bad"
+    expect_exit 2 $MM batch "$WORK/e/job.json" -q
+    grep -qi "licensee" "$WORK/err" || fail "$bad: $(cat "$WORK/err")"
+  done
+  [ ! -e "$WORK/e/out" ] || fail "a refused job made its output folder"
+  evidence_job "$WORK/e" '["café", "Zoë Ltd", "東京"]'
+  expect_exit 0 $MM batch "$WORK/e/job.json" -q
+  # A new name equal to a registered one under the rule: refused.
+  evidence_job "$WORK/e" '["CAFÉ"]'
+  expect_exit 2 $MM batch "$WORK/e/job.json" -q
+  grep -q "registered already" "$WORK/err" || fail "colliding new name: $(cat "$WORK/err")"
+  # A registry an older MeshMark wrote with names that collide today:
+  # opens, names the collisions, and refuses another colliding name.
+  sqlite3 "$WORK/v1.sqlite" <"$SRC/registry-v1.sql"
+  sqlite3 "$WORK/v1.sqlite" "INSERT INTO licensees VALUES('café', 2); INSERT INTO licensees VALUES('cafe$(printf '\xcc\x81')', 3)"
+  expect_exit 0 $MM registry upgrade "$WORK/v1.sqlite" --key-file "$WORK/e/key.bin"
+  expect_exit 0 $MM registry list --registry "$WORK/v1.sqlite" --key-file "$WORK/e/key.bin"
+  grep -q "are one name" "$WORK/err" || fail "collisions not named: $(cat "$WORK/err")"
+}
+
+case_key_only_in_key_parameters() {
+  # ${key} expands only in a key parameter: never in a file name, a type,
+  # an input, a payload, options or another parameter; no message of any
+  # refusal holds the key (expect_exit checks every failing case).
+  printf 'kEyBytes-4f2a9c\n' >"$WORK/leak.key"
+  local where
+  for where in '"type": "${key}"' '"input": "${key}"' '"params": { "file": "leak_${key}.vtp" }' \
+    '"params": { "payload": "${key}" }' '"options": "${key}"' '"params": { "merge_points": "${key}" }'; do
+    cat >"$WORK/p.json" <<JSON
+{ "stages": [ { "id": "r", "type": "read", "params": { "file": "$DATA/cow.off" } },
+  { "id": "x", "type": "sanitize", $where },
+  { "id": "w", "type": "write", "params": { "file": "$WORK/o.vtp" } } ] }
+JSON
+    expect_exit 2 $MM run "$WORK/p.json" --key-file "$WORK/leak.key"
+    ! grep -q "kEyBytes" "$WORK/err" || fail "$where: the key is in the message"
+  done
+  ! ls "$WORK" | grep -q "kEyBytes" || fail "a file was named after the key"
+  # A key parameter still takes it.
+  cat >"$WORK/p.json" <<JSON
+{ "stages": [ { "id": "r", "type": "read", "params": { "file": "$DATA/cow.off" } },
+  { "id": "s", "type": "sanitize" },
+  { "id": "e", "type": "cho-mean-embed", "params": { "key": "\${key}", "payload": "00000000000000ff" } },
+  { "id": "w", "type": "write", "params": { "file": "$WORK/o.vtp" } } ] }
+JSON
+  expect_exit 0 $MM run "$WORK/p.json" --key-file "$WORK/leak.key"
+  expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/leak.key" -i "$WORK/o.vtp" --expect 00000000000000ff --json
+  jq -e '.ber < 0.1 and .detected == true' "$WORK/out" >/dev/null || fail "the key parameter did not get the key: $(cat "$WORK/out")"
+}
+
+case_bounded_json() {
+  # Pipelines, jobs and records nested too deep, or with too many stages:
+  # refused with a message, never a crash.
+  python3 -c 'print("{\"stages\": [{\"type\": \"read\", \"options\": " + "{\"a\": " * 150000 + "1" + "}" * 150000 + "}]}")' >"$WORK/deep.json"
+  expect_exit 2 $MM run "$WORK/deep.json"
+  grep -q "nested deeper" "$WORK/err" || fail "deep pipeline: $(cat "$WORK/err")"
+  python3 -c '
+import json
+print(json.dumps({"stages": [{"id": "s%d" % i, "type": "sanitize"} for i in range(10000)]}))' >"$WORK/many.json"
+  expect_exit 2 timeout 20 $MM run "$WORK/many.json"
+  grep -q "at most 256" "$WORK/err" || fail "many stages: $(cat "$WORK/err")"
+  evidence_job "$WORK/e" '["ann"]'
+  python3 -c 'print("[" * 100000 + "]" * 100000)' >"$WORK/e/job.json"
+  expect_exit 2 $MM batch "$WORK/e/job.json" -q
+  cat >"$WORK/p.json" <<JSON
+{ "stages": [ { "id": "r", "type": "read", "params": { "file": "$DATA/cow.off" } },
+  { "id": "s", "type": "sanitize", "options": "\${options}" } ] }
+JSON
+  expect_exit 2 $MM run "$WORK/p.json" --set "options=$(python3 -c 'print("{\"a\": " + "[" * 100 + "]" * 100 + "}")')"
+  grep -q "nested deeper" "$WORK/err" || fail "deep options: $(cat "$WORK/err")"
+  # Records: a deep one (180 KB), a large one with a bad MAC.
+  expect_exit 0 $MM embed --method normal-bins --record "$WORK/r.json" --key-file "$WORK/key" \
+    --payload 0123456789abcdef -i "$DATA/cow.off" -o "$WORK/n.vtp" -q
+  python3 -c 'print("{\"format\": " + "[" * 90000 + "]" * 90000 + "}")' >"$WORK/deep-record.json"
+  expect_exit 3 $MM extract --method normal-bins --record "$WORK/deep-record.json" --key-file "$WORK/key" -i "$WORK/n.vtp"
+  python3 - "$WORK/r.json" "$WORK/big-record.json" "$WORK/big-old-record.json" <<'PY'
+import sys
+text = open(sys.argv[1]).read()
+lead = ',\n "mac": "'
+signed = text[:text.rindex(lead)]
+pad = ' "padding": [' + ",".join(["0.125"] * 40000000) + '],\n'
+open(sys.argv[2], "w").write("{\n" + pad + signed[2:] + lead + "0" * 64 + '"\n}\n')
+# The same members in the earlier layout (the MAC not last): too large to
+# parse before its MAC is checked.
+open(sys.argv[3], "w").write("{\n" + pad + ' "mac": "' + "0" * 64 + '",\n' + signed[2:] + "\n}\n")
+PY
+  local t0 t1
+  t0=$(date +%s%N)
+  expect_exit 3 /usr/bin/env time -f '%M' -o "$WORK/rss" $MM extract --method normal-bins --record "$WORK/big-record.json" --key-file "$WORK/key" -i "$WORK/n.vtp"
+  t1=$(date +%s%N)
+  grep -q "does not authenticate" "$WORK/err" || fail "large record: $(cat "$WORK/err")"
+  [ "$(tail -1 "$WORK/rss")" -lt 600000 ] || fail "a large record with a bad MAC took $(tail -1 "$WORK/rss") KB"
+  echo "large record refused in $(( (t1 - t0) / 1000000 )) ms, $(tail -1 "$WORK/rss") KB" >&2
+  expect_exit 3 /usr/bin/env time -f '%M' -o "$WORK/rss" $MM extract --method normal-bins --record "$WORK/big-old-record.json" --key-file "$WORK/key" -i "$WORK/n.vtp"
+  grep -q "refused before parsing" "$WORK/err" || fail "large old record: $(cat "$WORK/err")"
+  [ "$(tail -1 "$WORK/rss")" -lt 600000 ] || fail "a large old-layout record took $(tail -1 "$WORK/rss") KB"
+  # Records of the earlier layout (MAC of the re-serialised members) stay
+  # readable.
+  python3 - "$WORK/r.json" <<'PY' || fail "the record's MAC is not its last member"
+import json, sys
+text = open(sys.argv[1]).read()
+assert text.endswith('"\n}\n') and list(json.loads(text).keys())[-1] == "mac", text[-100:]
+PY
+}
+
+case_trace_records_checked() {
+  # A private method's trace reads each model's records only when their
+  # sha256 is the registry's: a deleted, replaced or hostile first record
+  # is skipped for the next and reported; with none left, the trace fails
+  # naming them.
+  mkdir -p "$WORK/p/cat"; cp "$DATA/camel.off" "$WORK/p/cat/"; head -c 32 /dev/urandom >"$WORK/p/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*.off"], "out": "out", "key_file": "key.bin", "licensees": ["ann", "ben", "cat"], "method": "surface-private" }' >"$WORK/p/job.json"
+  expect_exit 0 $MM batch "$WORK/p/job.json" -q
+  local reg="$WORK/p/out/registry.sqlite" k="$WORK/p/key.bin" d="$WORK/p/out/cat/camel.off"
+  expect_exit 0 $MM attack noise:0.05 --seed 4 -i "$d/ben.off" -o "$WORK/s.off" -q
+  expect_exit 0 $MM trace -i "$WORK/s.off" --registry "$reg" --key-file "$k" --json
+  [ "$(json_field .licensee)" = ben ] || fail "trace: $(cat "$WORK/out")"
+  cp "$d/ann.record.json" "$WORK/ann.record.json"
+  # The first record deleted: the others read it.
+  rm "$d/ann.record.json"
+  expect_exit 0 $MM trace -i "$WORK/s.off" --registry "$reg" --key-file "$k" --json
+  [ "$(json_field .licensee)" = ben ] || fail "ann's record deleted: $(cat "$WORK/out")"
+  jq -e '.skipped | map(select(test("ann.record.json.*missing"))) | length == 1' "$WORK/out" >/dev/null ||
+    fail "the missing record is not reported: $(jq -c .skipped "$WORK/out")"
+  # Replaced by another licensee's record, by a hostile file.
+  cp "$d/cat.record.json" "$d/ann.record.json"
+  expect_exit 0 $MM trace -i "$WORK/s.off" --registry "$reg" --key-file "$k" --json
+  [ "$(json_field .licensee)" = ben ] || fail "ann's record replaced"
+  jq -e '.skipped | map(select(test("not the registered record"))) | length == 1' "$WORK/out" >/dev/null ||
+    fail "the replaced record is not reported: $(jq -c .skipped "$WORK/out")"
+  python3 -c 'print("[" * 100000 + "]" * 100000)' >"$d/ann.record.json"
+  expect_exit 0 $MM trace -i "$WORK/s.off" --registry "$reg" --key-file "$k" --json
+  [ "$(json_field .licensee)" = ben ] || fail "a hostile first record"
+  # None left: a failure that names them (the batch's trace job too).
+  rm "$d/ann.record.json" "$d/cat.record.json"; echo '{}' >"$d/ben.record.json"
+  expect_exit 3 $MM trace -i "$WORK/s.off" --registry "$reg" --key-file "$k" --json
+  grep -q "no owner's record of cat/camel.off" "$WORK/err" || fail "no record left: $(cat "$WORK/err")"
+  grep -q "ben.record.json" "$WORK/err" || fail "the records are not named: $(cat "$WORK/err")"
+  mkdir -p "$WORK/p/s"; cp "$WORK/s.off" "$WORK/p/s/"
+  printf '{ "kind": "trace", "inputs": ["s/*"], "out": "t", "registry": "out/registry.sqlite", "key_file": "key.bin" }' >"$WORK/p/t.json"
+  expect_exit 5 $MM batch "$WORK/p/t.json" -q --json
+  [ "$(json_field .failed)" = 1 ] || fail "trace job: $(cat "$WORK/out")"
+}
+
+case_registry_disk_full() {
+  # The registry's disk full (a file-size limit at its size) in the middle
+  # of a batch: exit 4, the registry intact at its last commit, and the
+  # job resumes.
+  mkdir -p "$WORK/f/cat"
+  python3 - "$WORK/f/cat/ball.off" <<'PY'
+import math, sys
+# A UV sphere of 40 x 20: about 800 vertices, a copy of a few tens of KB.
+n, m = 40, 20
+v = [(0.0, 0.0, 1.0)]
+for i in range(1, m):
+    t = math.pi * i / m
+    for j in range(n):
+        p = 2 * math.pi * j / n
+        v.append((math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), math.cos(t)))
+v.append((0.0, 0.0, -1.0))
+f = []
+for j in range(n):
+    f.append((0, 1 + j, 1 + (j + 1) % n))
+for i in range(m - 2):
+    for j in range(n):
+        a, b = 1 + i * n + j, 1 + i * n + (j + 1) % n
+        f += [(a, a + n, b), (b, a + n, b + n)]
+last = len(v) - 1
+for j in range(n):
+    f.append((last, 1 + (m - 2) * n + (j + 1) % n, 1 + (m - 2) * n + j))
+with open(sys.argv[1], "w") as out:
+    out.write("OFF\n%d %d 0\n" % (len(v), len(f)))
+    out.writelines("%.9f %.9f %.9f\n" % p for p in v)
+    out.writelines("3 %d %d %d\n" % t for t in f)
+PY
+  head -c 32 /dev/urandom >"$WORK/f/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*.off"], "out": "out", "key_file": "key.bin", "licensees": ["l0"], "method": "cho-mean" }' >"$WORK/f/job.json"
+  expect_exit 0 $MM batch "$WORK/f/job.json" -q
+  local reg="$WORK/f/out/registry.sqlite" k="$WORK/f/key.bin"
+  local size; size=$(stat -c %s "$reg")
+  printf '{ "kind": "embed", "inputs": ["cat/*.off"], "out": "out", "key_file": "key.bin", "licensees": %s, "method": "cho-mean" }' \
+    "$(jq -cn '[range(60) | "l\(.)"]')" >"$WORK/f/job.json"
+  ( ulimit -f $((size / 1024)); $MM batch "$WORK/f/job.json" -q --jobs 1 ) >"$WORK/out" 2>"$WORK/err"
+  local rc=$?
+  [ $rc = 4 ] || fail "exit $rc on a full registry disk (want 4): $(tail -c 400 "$WORK/err")"
+  grep -q "registry" "$WORK/err" || fail "the message does not name the registry: $(cat "$WORK/err")"
+  echo "full disk: $(grep -m1 error "$WORK/err")" >&2
+  expect_exit 0 $MM registry list --registry "$reg" --key-file "$k" --json
+  local done_before; done_before=$(json_field .copies)
+  expect_exit 0 $MM batch "$WORK/f/job.json" -q --json
+  [ "$(json_field .copies_already_done)" = "$done_before" ] || fail "resume after the full disk: $(cat "$WORK/out")"
+  [ "$(json_field '.copies_made + .copies_already_done')" = 60 ] || fail "not 60 copies after the resume"
+}
+
+case_trace_evidence() {
+  # trace --evidence DIR: what an accusation rests on, for a third party,
+  # and a command that reproduces it.
+  evidence_job "$WORK/e" '["ann", "ben", "cat"]'
+  expect_exit 0 $MM batch "$WORK/e/job.json" -q
+  local reg="$WORK/e/out/registry.sqlite" k="$WORK/e/key.bin" head
+  head=$($MM registry head --registry "$reg" --key-file "$k")
+  expect_exit 0 $MM attack noise:0.05 --seed 3 -i "$WORK/e/out/cat/cow.off/ben.off" -o "$WORK/s.off" -q
+  expect_exit 0 $MM trace -i "$WORK/s.off" --registry "$reg" --key-file "$k" --evidence "$WORK/ev" --json
+  [ "$(json_field .licensee)" = ben ] || fail "trace: $(cat "$WORK/out")"
+  local ev="$WORK/ev/evidence.json"
+  [ -s "$ev" ] && [ -s "$WORK/ev/README.md" ] || fail "no evidence written"
+  [ "$(jq -r .suspect_sha256 "$ev")" = "$(sha "$WORK/s.off")" ] || fail "evidence: suspect sha256"
+  [ "$(jq -r .registry_head "$ev")" = "$head" ] || fail "evidence: head"
+  jq -e '(.scores | length) == 3 and ([.readings[].hypotheses] | add) == .hypotheses and
+    (.readings[0].soft[0] | length) == 64 and (.registry_rows.copies | length) == 3 and
+    (.scores[0].licensee == "ben") and (.reproduce | test("--expect-head"))' "$ev" >/dev/null ||
+    fail "evidence: $(jq -c 'del(.readings)' "$ev")"
+  grep -q "Accused: \*\*ben\*\*" "$WORK/ev/README.md" || fail "README: $(cat "$WORK/ev/README.md")"
+  ! grep -qaF "$(od -An -tx1 "$k" | tr -d ' \n')" "$ev" || fail "the key's hex is in the evidence"
+  # The reproduction command gives the same accusation and p-value.
+  local cmd; cmd=$(jq -r .reproduce "$ev")
+  eval "${cmd/meshmark/$MM}" >"$WORK/again.json" || fail "the reproduction command failed: $cmd"
+  [ "$(jq -r .licensee "$WORK/again.json")" = ben ] || fail "reproduced: $(cat "$WORK/again.json")"
+  [ "$(jq .false_accusation "$WORK/again.json")" = "$(jq .false_accusation "$ev")" ] || fail "reproduced p differs"
+  # A private method's evidence names the record read and its sha256.
+  mkdir -p "$WORK/p/cat"; cp "$DATA/camel.off" "$WORK/p/cat/"; head -c 32 /dev/urandom >"$WORK/p/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*.off"], "out": "out", "key_file": "key.bin", "licensees": ["ann", "ben"], "method": "surface-private" }' >"$WORK/p/job.json"
+  expect_exit 0 $MM batch "$WORK/p/job.json" -q
+  expect_exit 0 $MM trace -i "$WORK/p/out/cat/camel.off/ann.off" --registry "$WORK/p/out/registry.sqlite" \
+    --key-file "$WORK/p/key.bin" --evidence "$WORK/pev" --json
+  local rec; rec=$(jq -r '.readings[0].record' "$WORK/pev/evidence.json")
+  [ "$(jq -r '.readings[0].record_sha256' "$WORK/pev/evidence.json")" = "$(sha "$rec")" ] || fail "record sha256"
+  expect_exit 2 $MM trace -i "$WORK/s.off" --registry "$reg" --key-file "$k" --evidence "$WORK/s.off"
+}
+
+case_key_rotation() {
+  # A new key for new copies; copies issued under the old one still trace
+  # with both key files; without the old key they are skipped and said so.
+  evidence_job "$WORK/e" '["ann"]'
+  expect_exit 0 $MM batch "$WORK/e/job.json" -q
+  local reg="$WORK/e/out/registry.sqlite" k1="$WORK/e/key.bin" k2="$WORK/e/new.key"
+  head -c 32 /dev/urandom >"$k2"
+  expect_exit 0 $MM registry rotate --registry "$reg" --key-file "$k1" --new-key-file "$k2" --json
+  json_field .head | grep -qE '^[0-9]+:[0-9a-f]{64}$' || fail "rotate: no head"
+  expect_exit 3 $MM registry list --registry "$reg" --key-file "$k1"
+  expect_exit 0 $MM registry export --registry "$reg" --key-file "$k2"
+  [ "$(json_field '.copies[0].key_fingerprint')" != "$(json_field .key_fingerprint)" ] ||
+    fail "the old copy does not name its key"
+  # New copies under the new key.
+  sed -i 's/key.bin/new.key/; s/\["ann"\]/["ann", "ben"]/' "$WORK/e/job.json"
+  expect_exit 0 $MM batch "$WORK/e/job.json" -q --json
+  [ "$(json_field .copies_made)" = 1 ] && [ "$(json_field .copies_already_done)" = 1 ] || fail "after rotation: $(cat "$WORK/out")"
+  expect_exit 0 $MM trace -i "$WORK/e/out/cat/cow.off/ann.off" --registry "$reg" --key-file "$k2" --key-file "$k1" --json
+  [ "$(json_field .licensee)" = ann ] || fail "the old key's copy: $(cat "$WORK/out")"
+  expect_exit 0 $MM trace -i "$WORK/e/out/cat/cow.off/ben.off" --registry "$reg" --key-file "$k1" --key-file "$k2" --json
+  [ "$(json_field .licensee)" = ben ] || fail "the new key's copy: $(cat "$WORK/out")"
+  expect_exit 0 $MM trace -i "$WORK/e/out/cat/cow.off/ann.off" --registry "$reg" --key-file "$k2" --json
+  [ "$(jq -r .licensee "$WORK/out")" = null ] || fail "read without its key"
+  jq -e '.skipped | map(select(test("give that key file too"))) | length == 1' "$WORK/out" >/dev/null ||
+    fail "the old key's copies are not said skipped: $(cat "$WORK/out")"
+  mkdir -p "$WORK/e/s"; cp "$WORK/e/out/cat/cow.off/ann.off" "$WORK/e/s/a.off"; cp "$WORK/e/out/cat/cow.off/ben.off" "$WORK/e/s/b.off"
+  printf '{ "kind": "trace", "inputs": ["s/*"], "out": "t", "registry": "out/registry.sqlite", "key_file": ["new.key", "key.bin"] }' >"$WORK/e/t.json"
+  expect_exit 0 $MM batch "$WORK/e/t.json" -q --json
+  [ "$(json_field .accused)" = 2 ] || fail "trace job with two keys: $(cat "$WORK/out")"
 }
 
 # Dispatch last, once every case is defined; an unknown case is a failure.
