@@ -125,16 +125,6 @@ std::string RelativePath(const std::string& path, const std::string& dir)
 
 namespace
 {
-std::string RealPath(const std::string& p)
-{
-  char* r = ::realpath(p.c_str(), nullptr);
-  if (!r)
-    return "";
-  std::string s = r;
-  std::free(r);
-  return s;
-}
-
 // Creates dir and the folders above it that are missing. With a root (an
 // existing folder above dir), every folder from the root down must stay
 // within the root's real path: a link in the output tree that leads out
@@ -294,7 +284,7 @@ std::vector<std::string> ExpandInputs(const Job& job)
       // The registry, the reports and the workers' messages are JSON text.
       if (!IsValidUtf8(name))
         throw JobError("job file: an input name is not UTF-8 text");
-      const std::string real = RealPath(m);
+      const std::string real = RealLocation(m);
       if (seen.insert(real.empty() ? m : real).second)
         out.push_back(name);
     }
@@ -1020,6 +1010,11 @@ std::unique_ptr<Registry> OpenJobRegistry(const Job& job, const BatchOptions& o,
       if (MacEqual(KeyFingerprint(k), stored))
         key = k;
   }
+  struct stat st;
+  if (!o.expect_head.empty() && ::lstat(job.registry.c_str(), &st) != 0)
+    throw RegistryError("registry " + job.registry +
+                        " does not exist, but --expect-head names a registry with " +
+                        std::to_string(RegistryHead::Parse(o.expect_head).seq) + " commits");
   auto r = std::make_unique<Registry>(job.registry, key, create);
   if (!o.expect_head.empty())
     r->CheckDescendsFrom(RegistryHead::Parse(o.expect_head));
@@ -1555,6 +1550,26 @@ BatchOutcome ServeRank(const std::string& job_file, const BatchOptions& o)
   }
   const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
   const int perMachine = local ? std::max(1, std::atoi(local)) : 1;
+  // The job's files on this rank too: its outputs confined to the output
+  // tree rank 0 made (a shared file system).
+  RunFiles files;
+  if (job)
+  {
+    try
+    {
+      DeclareInputFile(job->file, "the job file");
+      for (const auto& k : job->key_files)
+        DeclareInputFile(k, "the key file");
+      DeclareInputFile(job->registry, "the registry");
+      files.ConfineOutputsTo(job->out);
+    }
+    catch (const std::exception& e)
+    {
+      why = "rank " + std::to_string(o.cluster->Rank()) + ": " + e.what() +
+            " (the output tree must be on a file system every rank shares)";
+      job.reset();
+    }
+  }
   if (!job)
   {
     o.cluster->Serve([&](std::size_t) { return JsonText(ErrorResult("input", why)); });

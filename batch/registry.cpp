@@ -711,22 +711,34 @@ struct Registry::Impl
                           "new version another name");
   }
 
+  // The row an INSERT OR REPLACE is about to replace (found by its primary
+  // key): its term out of the sum.
+  void DropReplaced(const std::string& table,
+    const std::string& where,
+    const std::vector<std::string>& key,
+    std::int64_t& rows,
+    SetSum& sum)
+  {
+    Statement old(db, "SELECT mac FROM " + table + " WHERE " + where, Context());
+    for (std::size_t i = 0; i < key.size(); ++i)
+      old.Bind(static_cast<int>(i + 1), key[i]);
+    if (old.Step())
+    {
+      sum.Add(Term(table, old.Text(0)), true);
+      --rows;
+    }
+  }
+
   void InsertCopy(const CopyRow& given, std::int64_t& rows, SetSum& sum)
   {
     CopyRow copy = given;
     if (copy.key_fingerprint.empty())
       copy.key_fingerprint = fingerprint;
-    {
-      Statement old(db,
-        "SELECT mac FROM copies WHERE model = ? AND licensee = ? AND method = ? AND options = ?",
-        Context());
-      old.Bind(1, copy.model).Bind(2, copy.licensee).Bind(3, copy.method).Bind(4, copy.options);
-      if (old.Step())
-      {
-        sum.Add(Term("copies", old.Text(0)), true);
-        --rows;
-      }
-    }
+    DropReplaced("copies",
+      "model = ? AND licensee = ? AND method = ? AND options = ?",
+      { copy.model, copy.licensee, copy.method, copy.options },
+      rows,
+      sum);
     const std::string mac = Mac(RowText("copies", Fields(copy)));
     Statement s(db,
       "INSERT OR REPLACE INTO copies(model, licensee, method, options, strength, unreached_bits, "
@@ -766,18 +778,11 @@ struct Registry::Impl
     ReferenceRow r = given;
     if (r.key_fingerprint.empty())
       r.key_fingerprint = fingerprint;
-    {
-      Statement old(db,
-        "SELECT mac FROM reference_readings WHERE model = ? AND method = ? AND options = ? AND "
-        "key_fingerprint = ?",
-        Context());
-      old.Bind(1, r.model).Bind(2, r.method).Bind(3, r.options).Bind(4, r.key_fingerprint);
-      if (old.Step())
-      {
-        sum.Add(Term("reference_readings", old.Text(0)), true);
-        --rows;
-      }
-    }
+    DropReplaced("reference_readings",
+      "model = ? AND method = ? AND options = ? AND key_fingerprint = ?",
+      { r.model, r.method, r.options, r.key_fingerprint },
+      rows,
+      sum);
     const std::string mac = Mac(RowText("reference_readings", Fields(r)));
     Statement s(db,
       "INSERT OR REPLACE INTO reference_readings(model, method, options, key_fingerprint, "
