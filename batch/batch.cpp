@@ -416,9 +416,16 @@ void CheckJobFiles(const Job& job)
         throw JobError("job file: " + kept[a].second + " " + kept[a].first + " and " +
                        kept[b].second + " " + kept[b].first + " are the same file");
   for (const auto& in : job.inputs)
+  {
     if (RealLocation(Join(job.dir, in)) == RealLocation(job.registry) ||
         SameFile(Join(job.dir, in), job.registry))
       throw JobError("job file: the registry " + job.registry + " is the input " + in);
+    // A key file read as a mesh would have its bytes quoted in a message.
+    for (const auto& k : job.key_files)
+      if (SameFile(Join(job.dir, in), k))
+        throw JobError("job file: the key file " + k + " is the input " + in +
+                       ": a key file is read as the key and as nothing else");
+  }
 }
 
 Job ParseJob(const std::string& file)
@@ -1087,7 +1094,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
   // and, once the output tree is there, every output confined to it.
   RunFiles files;
   DeclareInputFile(job.file, "the job file");
-  DeclareInputFile(job.key_file, "the key file");
+  DeclareKeyFile(job.key_file);
   DeclareInputFile(job.registry, "the registry");
   std::unique_ptr<Registry> registryPtr;
   std::vector<LicenseeRow> all;
@@ -1413,7 +1420,7 @@ BatchOutcome RunTraceJob(const Job& job, const BatchOptions& o)
   RunFiles files;
   DeclareInputFile(job.file, "the job file");
   for (const auto& k : job.key_files)
-    DeclareInputFile(k, "the key file");
+    DeclareKeyFile(k);
   DeclareInputFile(job.registry, "the registry");
   TraceCatalogue catalogue;
   ShareSetup(o.cluster,
@@ -1559,7 +1566,7 @@ BatchOutcome ServeRank(const std::string& job_file, const BatchOptions& o)
     {
       DeclareInputFile(job->file, "the job file");
       for (const auto& k : job->key_files)
-        DeclareInputFile(k, "the key file");
+        DeclareKeyFile(k);
       DeclareInputFile(job->registry, "the registry");
       files.ConfineOutputsTo(job->out);
     }

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sys/stat.h>
 #include <tuple>
 
 namespace meshmark
@@ -352,6 +353,12 @@ enum class RecordState
 };
 RecordState CheckRecord(const std::string& path, const std::string& sha256)
 {
+  // A regular file of a record's size at most (a link to a device would
+  // be read to the cap).
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) ||
+      static_cast<std::uint64_t>(st.st_size) > kMaxRecordFileBytes)
+    return RecordState::Missing;
   try
   {
     return Sha256Hex(ReadFileBytes(path, kMaxRecordFileBytes)) == sha256 ? RecordState::Good

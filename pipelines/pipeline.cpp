@@ -62,6 +62,8 @@ void SetStageParam(const StageEntry& st,
 // is expanded only in a key parameter, so that its bytes can reach no file
 // name, message or other parameter.
 constexpr const char* kKeyVariable = "key";
+// A keyed stage's key file parameter: read as the key and as nothing else.
+constexpr const char* kKeyFileParam = "key_file";
 
 // ${var} and ${var:-default} substitution; `whole_unset` tells whether the
 // value was exactly one reference to an unset variable without default.
@@ -220,7 +222,9 @@ struct Pipeline::Impl
     try
     {
       for (const auto& f : files)
-        if (!f.written)
+        if (!f.written && f.param == kKeyFileParam)
+          DeclareKeyFile(f.path);
+        else if (!f.written)
           DeclareInputFile(f.path, f.at + " '" + f.param + "'");
       for (const auto& f : files)
         if (f.written)
@@ -360,11 +364,11 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
       if (d.type == ParamType::File && given.count(d.name) && !given[d.name].empty())
         P->files.push_back({ at, d.name, given[d.name], d.written });
     // An unreadable key file is bad input, said before anything runs.
-    if (given.count("key_file"))
+    if (given.count(kKeyFileParam))
     {
       try
       {
-        ReadKeyFile(given["key_file"]);
+        ReadKeyFile(given[kKeyFileParam]);
       }
       catch (const InputError& e)
       {
@@ -377,7 +381,7 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
       if (!d.required || given.count(d.name))
         continue;
       // A key may also come from a key file or MESHMARK_KEY.
-      if (d.type == ParamType::Secret && (given.count("key_file") || StageKeyAvailable("", "")))
+      if (d.type == ParamType::Secret && (given.count(kKeyFileParam) || StageKeyAvailable("", "")))
         continue;
       throw PipelineError(
         at + ": parameter '" + d.name + "' is required (" + d.help + ")" +

@@ -2163,6 +2163,13 @@ case_batch_files_distinct() {
     grep -qi "registry" "$WORK/err" || fail "registry $r: $(cat "$WORK/err")"
     [ "$(sha "$WORK/e/$r" 2>/dev/null || true)" = "$before" ] || fail "registry $r: the file was written"
   done
+  # The key file as a catalogue file (its bytes would be quoted).
+  cp "$WORK/e/key.bin" "$WORK/e/cat/key.off"
+  evidence_job "$WORK/e" '["ann"]'
+  sed -i 's/"key.bin"/"cat\/key.off"/' "$WORK/e/job.json"
+  expect_exit 2 $MM batch "$WORK/e/job.json" -q
+  grep -q "read as the key and as nothing else" "$WORK/err" || fail "key as input: $(cat "$WORK/err")"
+  rm "$WORK/e/cat/key.off"
   # A private method's record path.
   printf '{ "kind": "embed", "inputs": ["cat/*.off"], "out": "out", "key_file": "key.bin", "licensees": ["ann"], "method": "surface-private", "registry": "out/cat/cow.off/ann.record.json" }' >"$WORK/e/job.json"
   expect_exit 2 $MM batch "$WORK/e/job.json" -q
@@ -2288,6 +2295,14 @@ JSON
     ! grep -q "kEyBytes" "$WORK/err" || fail "$where: the key is in the message"
   done
   ! ls "$WORK" | grep -q "kEyBytes" || fail "a file was named after the key"
+  # A key file read as a mesh would have its first bytes quoted in the
+  # parser's message: a key file is read as the key and as nothing else.
+  cp "$WORK/leak.key" "$WORK/leak-key.ply"
+  expect_exit 2 $MM embed --method cho-mean --key-file "$WORK/leak-key.ply" --message x \
+    -i "$WORK/leak-key.ply" -o "$WORK/o.vtp"
+  grep -q "read as the key and as nothing else" "$WORK/err" || fail "key as mesh: $(cat "$WORK/err")"
+  expect_exit 2 $MM run "$SRC/../pipelines/embed.json" --key-file "$WORK/leak-key.ply" --set input="$WORK/leak-key.ply" \
+    --set output="$WORK/o.vtp" --set method=cho-mean --set payload=00000000000000ff
   # A key parameter still takes it.
   cat >"$WORK/p.json" <<JSON
 { "stages": [ { "id": "r", "type": "read", "params": { "file": "$DATA/cow.off" } },

@@ -217,7 +217,7 @@ int CmdTrace(const CatalogueCommands& c)
   const std::string expect = ExpectedHead(c.expectHead);
   DeclareInputFile(c.input, "the suspect");
   for (const auto& f : c.keyFiles)
-    DeclareInputFile(f, "the key file");
+    DeclareKeyFile(f);
   if (!c.evidence.empty())
   {
     CheckOutputFile(c.evidence + "/evidence.json", "the evidence");
@@ -344,7 +344,7 @@ int CmdRegistry(const CatalogueCommands& c)
     return kExitOk;
   }
   if (!c.keyFile.empty())
-    DeclareInputFile(c.keyFile, "the key file");
+    DeclareKeyFile(c.keyFile);
   const std::string key = ResolveKey(c.keyFile, c.key);
   const auto reg = OpenRegistry(c.registryFile, key);
   if (*c.head)

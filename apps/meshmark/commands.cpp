@@ -231,7 +231,7 @@ int CmdEmbed(const Common& o,
   Setup(o);
   CheckOutputExtension(o.output);
   DeclareInputFile(o.input, "the input mesh");
-  DeclareInputFile(o.keyFile, "the key file");
+  DeclareKeyFile(o.keyFile);
   CheckOutputFile(o.output, "the output");
   if (!o.inspect.empty())
   {
@@ -410,7 +410,7 @@ int CmdExtract(const Common& o,
   if (!falseAlarm.empty())
     v["false_alarm"] = falseAlarm;
   DeclareInputFile(o.input, "the input mesh");
-  DeclareInputFile(o.keyFile, "the key file");
+  DeclareKeyFile(o.keyFile);
   if (m.Given("record"))
     DeclareInputFile(m.Value("record"), "the owner's record");
   if (!o.inspect.empty())
@@ -626,7 +626,7 @@ int CmdRun(const Common& o, const std::string& file, const std::vector<std::stri
   if (desc.is_discarded())
     throw CliError(kExitUsage, file + ": not valid JSON (" + why + ")");
   DeclareInputFile(file, "the pipeline file");
-  DeclareInputFile(o.keyFile, "the key file");
+  DeclareKeyFile(o.keyFile);
   Variables v;
   for (const auto& s : sets)
   {

@@ -12,7 +12,7 @@ namespace meshmark
 std::string ReadKeyFile(const std::string& path)
 {
   std::string key;
-  DeclareInputFile(path, "the key file");
+  DeclareKeyFile(path);
   try
   {
     key = ReadFileBytes(path, kMaxKeyFileBytes);

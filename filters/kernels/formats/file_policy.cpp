@@ -20,6 +20,7 @@ struct Entry
   std::string path, role;
   bool output = false;
   std::size_t scope = 0;
+  bool secret = false; // a key file: read as a key and as nothing else
 };
 
 struct Ledger
@@ -149,7 +150,9 @@ bool IsWithin(const std::string& path, const std::string& dir)
   return real == root || real.compare(0, root.size() + 1, root + "/") == 0;
 }
 
-void DeclareInputFile(const std::string& path, const std::string& role)
+namespace
+{
+void Declare(const std::string& path, const std::string& role, bool secret)
 {
   if (path.empty())
     return;
@@ -157,12 +160,31 @@ void DeclareInputFile(const std::string& path, const std::string& role)
   std::lock_guard<std::mutex> lock(l.mutex);
   if (l.confine.empty())
     return;
+  // A key file is read as the key and as nothing else: a parser's message
+  // about a file that is not a mesh quotes its first bytes.
+  for (const auto& e : l.entries)
+    if (!e.output && e.secret != secret && SameFile(e.path, path))
+      throw FilePolicyError(secret ? "the key file " + path + " is " + e.role + " " + e.path +
+                                       ": a key file is read as the key and as nothing else"
+                                   : role + " " + path + " is the key file " + e.path +
+                                       ": a key file is read as the key and as nothing else");
   // Reading back a file the run wrote is harmless; writing over one it
   // read is what CheckOutputFile refuses.
   for (const auto& e : l.entries)
-    if (e.path == path || (e.output && SameFile(e.path, path)))
+    if ((e.path == path && e.secret == secret) || (e.output && SameFile(e.path, path)))
       return;
-  l.entries.push_back({ path, role, false, l.confine.size() });
+  l.entries.push_back({ path, role, false, l.confine.size(), secret });
+}
+} // namespace
+
+void DeclareInputFile(const std::string& path, const std::string& role)
+{
+  Declare(path, role, false);
+}
+
+void DeclareKeyFile(const std::string& path)
+{
+  Declare(path, "the key file", true);
 }
 
 void CheckOutputFile(const std::string& path, const std::string& role)

@@ -13,6 +13,8 @@
 //   - it is the same file, by identity after links (device and inode; for
 //     a new name, the resolved folder and the name), as anything else the
 //     run reads or writes;
+// and a key file is read as the key and as nothing else (a parser's message
+// about a file that is not a mesh quotes its first bytes).
 //   - the scope confines outputs to a folder (a batch's `out`) and its real
 //     path (its folder with every link resolved) lies outside it.
 // Outside any scope (a filter run from C++ or ParaView) only the first
@@ -48,8 +50,13 @@ public:
 };
 
 /// Declares a file the run reads (role names it in messages: "the input
-/// mesh", "the key file"). Refuses (FilePolicyError) a file the run writes.
+/// mesh", "the registry"). Refuses (FilePolicyError) a key file of the run:
+/// a parser's message about a file that is not a mesh quotes its bytes.
 void DeclareInputFile(const std::string& path, const std::string& role);
+
+/// Declares a key file of the run: read as the key and as nothing else
+/// (FilePolicyError when it is also another input of the run).
+void DeclareKeyFile(const std::string& path);
 
 /// The output policy (above): refuses with FilePolicyError, else records
 /// path as one of the run's outputs. Checking the same spelling again (a
