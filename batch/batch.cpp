@@ -1126,11 +1126,21 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
         {
           if (!inputSha.count(job.inputs[m]))
             inputSha[job.inputs[m]] = Sha256Hex(ReadFileBytes(Join(job.dir, job.inputs[m])));
-          done =
-            inputSha[job.inputs[m]] == model->sha256 &&
-            Sha256Hex(ReadFileBytes(Join(Dirname(job.registry), c->output))) == c->output_sha256 &&
-            (c->record.empty() ||
-              Sha256Hex(ReadFileBytes(Join(Dirname(job.registry), c->record))) == c->record_sha256);
+          // The registered files, read through the input policy: regular
+          // files in the output tree (a link put there is not followed).
+          auto registered = [&](const std::string& rel)
+          {
+            const std::string path = Join(Dirname(job.registry), rel);
+            CheckInputFile(path, job.out, "the registered copy", false);
+            return Sha256Hex(ReadFileBytes(path));
+          };
+          done = inputSha[job.inputs[m]] == model->sha256 &&
+                 registered(c->output) == c->output_sha256 &&
+                 (c->record.empty() || registered(c->record) == c->record_sha256);
+        }
+        catch (const FilePolicyError&)
+        {
+          done = false;
         }
         catch (const InputError&)
         {

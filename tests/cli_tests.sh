@@ -2209,6 +2209,21 @@ case_batch_inputs_contained() {
   expect_exit 5 $MM batch "$WORK/e/job.json" -q --json
   grep -q "outside the output folder" "$WORK/err" || fail "link out of the tree: $(cat "$WORK/err")"
   [ ! -e "$WORK/outside/cow.off" ] || fail "a folder was made outside the output tree"
+  # A registered copy replaced by a link (to a device, or out of the tree):
+  # not read for the resume check (no hang on /dev/zero), not counted as
+  # done, and not written through (each copy fails, naming why).
+  rm -rf "$WORK/e/out"
+  evidence_job "$WORK/e" '["ann", "ben", "cat"]'
+  expect_exit 0 $MM batch "$WORK/e/job.json" -q
+  rm "$WORK/e/out/cat/cow.off/ann.off" "$WORK/e/out/cat/cow.off/ben.off"
+  ln -s /dev/zero "$WORK/e/out/cat/cow.off/ann.off"
+  ln -s "$WORK/outside/secret.off" "$WORK/e/out/cat/cow.off/ben.off"
+  expect_exit 5 timeout 60 $MM batch "$WORK/e/job.json" -q --json
+  [ "$(json_field .copies_failed)" = 2 ] && [ "$(json_field .copies_already_done)" = 1 ] ||
+    fail "linked copies: $(cat "$WORK/out")"
+  grep -q "not a regular file" "$WORK/err" && grep -q "outside the output folder" "$WORK/err" ||
+    fail "linked copies: $(cat "$WORK/err")"
+  [ -c /dev/zero ] && cmp -s "$WORK/outside/secret.off" "$DATA/cow.off" || fail "a file behind a link was written"
 }
 
 case_outputs_only_regular_files() {

@@ -220,7 +220,10 @@ void CheckOutputFile(const std::string& path, const std::string& role)
   l.entries.push_back({ path, role, true, l.confine.size() });
 }
 
-void CheckInputFile(const std::string& path, const std::string& within, const std::string& role)
+void CheckInputFile(const std::string& path,
+  const std::string& within,
+  const std::string& role,
+  bool declare)
 {
   struct stat st;
   if (::stat(path.c_str(), &st) != 0)
@@ -231,6 +234,7 @@ void CheckInputFile(const std::string& path, const std::string& within, const st
   if (!within.empty() && !IsWithin(path, within))
     throw FilePolicyError(role + " " + path + " lies outside the folder " + within +
                           " once its links are resolved: refused");
-  DeclareInputFile(path, role);
+  if (declare)
+    DeclareInputFile(path, role);
 }
 } // namespace meshmark

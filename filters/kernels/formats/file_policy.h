@@ -66,8 +66,13 @@ void CheckOutputFile(const std::string& path, const std::string& role = "the out
 /// The input policy of a batch: path must be a regular file (after links)
 /// whose real path lies under within's real path. Throws FilePolicyError
 /// naming the role ("the catalogue file x"), never quoting its content.
-/// Declares it as an input of the run.
-void CheckInputFile(const std::string& path, const std::string& within, const std::string& role);
+/// Declares it as an input of the run (declare: a file read only to
+/// compare it, such as a registered copy a resumed job may make again, is
+/// not).
+void CheckInputFile(const std::string& path,
+  const std::string& within,
+  const std::string& role,
+  bool declare = true);
 
 /// path's real location: its longest existing prefix with every link
 /// resolved, followed by the rest as written (names of files and folders
