@@ -2371,7 +2371,7 @@ PY
   expect_exit 3 /usr/bin/env time -f '%M' -o "$WORK/rss" $MM extract --method normal-bins --record "$WORK/big-record.json" --key-file "$WORK/key" -i "$WORK/n.vtp"
   t1=$(date +%s%N)
   grep -q "does not authenticate" "$WORK/err" || fail "large record: $(cat "$WORK/err")"
-  [ "$(tail -1 "$WORK/rss")" -lt 600000 ] || fail "a large record with a bad MAC took $(tail -1 "$WORK/rss") KB"
+  [ "$(tail -1 "$WORK/rss")" -lt 400000 ] || fail "a large record with a bad MAC took $(tail -1 "$WORK/rss") KB"
   echo "large record refused in $(( (t1 - t0) / 1000000 )) ms, $(tail -1 "$WORK/rss") KB" >&2
   expect_exit 3 /usr/bin/env time -f '%M' -o "$WORK/rss" $MM extract --method normal-bins --record "$WORK/big-old-record.json" --key-file "$WORK/key" -i "$WORK/n.vtp"
   grep -q "refused before parsing" "$WORK/err" || fail "large old record: $(cat "$WORK/err")"
