@@ -68,7 +68,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   RenderingFreeType
 )
 
-add_subdirectory(filters/kernels)
+# The kernels: the shared areas, each method's, the list of methods.
+include(MeshMarkKernels)
 
 # The VTK modules as static (default) or shared libraries; the ParaView
 # plugin's own build makes them shared. An installed shared build finds its
@@ -94,10 +95,12 @@ vtk_module_build(
   LICENSE_DESTINATION ${CMAKE_INSTALL_DATADIR}/licenses/meshmark)
 
 # The installed package: find_package(MeshMark) gives MeshMark::IO, Core,
-# Attacks, Metrics, Geodesic and NormalBins (cmake/MeshMarkConfig.cmake.in).
+# Attacks, Metrics and every method's module (Cho, Geodesic, NormalBins,
+# SurfacePrivate; cmake/MeshMarkConfig.cmake.in).
 # The kernels are exported too, without their headers (no installed header
 # speaks their types): a static module needs them at link time.
-install(TARGETS meshmark_kernels meshmark_cgal EXPORT MeshMarkKernels
+install(TARGETS meshmark_kernels meshmark_cgal ${MESHMARK_METHOD_KERNELS} meshmark_methods
+  EXPORT MeshMarkKernels
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT MeshMarkKernels NAMESPACE MeshMark:: FILE MeshMarkKernels-targets.cmake

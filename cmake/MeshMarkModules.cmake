@@ -8,7 +8,16 @@ function(meshmark_module_classes out)
 endfunction()
 
 # Every filters/*/vtk.module, and the modules by name: the one list the
-# pipelines, the evaluation library and the command link.
+# pipelines, the evaluation library, the command and the ParaView plugin
+# link. The shared stages' modules, then each method's (its folder's
+# vtk.module, in the order of MESHMARK_METHODS: cmake/MeshMarkKernels.cmake).
 file(GLOB MESHMARK_MODULE_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/../filters/*/vtk.module)
-set(MESHMARK_VTK_MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics
-  MeshMark::Geodesic MeshMark::NormalBins)
+set(MESHMARK_VTK_MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Metrics)
+foreach(method IN LISTS MESHMARK_METHODS)
+  file(STRINGS ${CMAKE_CURRENT_LIST_DIR}/../filters/${method}/vtk.module module_lines)
+  list(FIND module_lines "NAME" at)
+  math(EXPR at "${at} + 1")
+  list(GET module_lines ${at} module_name)
+  string(STRIP "${module_name}" module_name)
+  list(APPEND MESHMARK_VTK_MODULES ${module_name})
+endforeach()

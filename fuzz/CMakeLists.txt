@@ -16,12 +16,12 @@ add_link_options(${sanitizers})
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/../cmake)
 include(MeshMarkDependencies)
 set(MESHMARK_BUILD_REFERENCE_GEODESICS OFF CACHE BOOL "" FORCE)
-add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../filters/kernels kernels EXCLUDE_FROM_ALL)
+include(MeshMarkKernels)
 
 set(MESHMARK_FUZZ_TARGETS off ply vtk stl obj js gz vtp record payload)
 foreach(t ${MESHMARK_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
-  target_link_libraries(fuzz_${t} PRIVATE meshmark_kernels nlohmann_json::nlohmann_json)
+  target_link_libraries(fuzz_${t} PRIVATE meshmark_methods nlohmann_json::nlohmann_json)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
 
@@ -31,6 +31,6 @@ find_package(SQLite3 REQUIRED)
 add_executable(fuzz_registry fuzz_registry.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../batch/registry.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../batch/licensee_names.cpp)
 target_include_directories(fuzz_registry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../batch)
-target_link_libraries(fuzz_registry PRIVATE meshmark_kernels nlohmann_json::nlohmann_json
+target_link_libraries(fuzz_registry PRIVATE meshmark_methods nlohmann_json::nlohmann_json
   SQLite::SQLite3 PkgConfig::UTF8PROC)
 target_link_options(fuzz_registry PRIVATE -fsanitize=fuzzer)

@@ -32,7 +32,7 @@ list(APPEND CMAKE_MODULE_PATH ${MESHMARK_SOURCE_DIR}/cmake)
 find_package(MPI COMPONENTS C)
 find_package(ParaView REQUIRED COMPONENTS RemotingServerManager)
 include(MeshMarkDependencies)
-add_subdirectory(${MESHMARK_SOURCE_DIR}/filters/kernels kernels)
+include(MeshMarkKernels)
 include(MeshMarkModules)
 
 # The XML, from the command of the main build.

@@ -5,20 +5,15 @@
 // and getter by name (MM_PARAM), so that a description and the property it
 // sets cannot drift apart. The `meshmark run` registry, `meshmark stages`
 // and the ParaView plugin's XML read these.
+#include "stage_bindings.h"
 #include "stage_registry.h"
 
 #include "method_description.h"
 #include "vtkAlgorithm.h"
 #include "vtkAverageAttack.h"
-#include "vtkChoEmbed.h"
-#include "vtkChoExtract.h"
 #include "vtkClusterAttack.h"
 #include "vtkCropAttack.h"
 #include "vtkFastMarchingGeodesic.h"
-#include "vtkGeodesicEmbed.h"
-#include "vtkGeodesicExtract.h"
-#include "vtkGeodesicPrivateEmbed.h"
-#include "vtkGeodesicPrivateExtract.h"
 #include "vtkGeodesicStrips.h"
 #include "vtkMSDM2.h"
 #include "vtkMeshMarkReader.h"
@@ -27,8 +22,6 @@
 #include "vtkMeshSanitize.h"
 #include "vtkMomentAlignment.h"
 #include "vtkNoiseAttack.h"
-#include "vtkNormalBinEmbed.h"
-#include "vtkNormalBinExtract.h"
 #include "vtkNormalBinning.h"
 #include "vtkNormalConsistency.h"
 #include "vtkQuantizeAttack.h"
@@ -41,8 +34,6 @@
 #include "vtkSmoothAttack.h"
 #include "vtkSubdivideAttack.h"
 #include "vtkSurfaceDistance.h"
-#include "vtkSurfacePrivateEmbed.h"
-#include "vtkSurfacePrivateExtract.h"
 
 #include <cctype>
 #include <limits>
@@ -61,117 +52,35 @@ ParamDescription WrittenFile(ParamDescription p)
 
 namespace detail
 {
+// The properties every method filter has.
+Bindings EmbedCommon()
+{
+  return { MM_BIND_SECRET(vtkMeshMarkEmbedFilter, KeyBytes),
+    MM_BIND(vtkMeshMarkEmbedFilter, KeyFile),
+    MM_BIND(vtkMeshMarkEmbedFilter, PayloadHex),
+    MM_BIND(vtkMeshMarkEmbedFilter, NumberOfBits),
+    MM_BIND(vtkMeshMarkEmbedFilter, ErrorCorrection),
+    MM_BIND(vtkMeshMarkEmbedFilter, Strength),
+    MM_BIND(vtkMeshMarkEmbedFilter, Diagnostics) };
+}
+Bindings ExtractCommon()
+{
+  return { MM_BIND_SECRET(vtkMeshMarkExtractFilter, KeyBytes),
+    MM_BIND(vtkMeshMarkExtractFilter, KeyFile),
+    MM_BIND(vtkMeshMarkExtractFilter, NumberOfBits),
+    MM_BIND(vtkMeshMarkExtractFilter, ErrorCorrection),
+    MM_BIND(vtkMeshMarkExtractFilter, Strength),
+    MM_BIND(vtkMeshMarkExtractFilter, ExpectedPayloadHex),
+    MM_BIND(vtkMeshMarkExtractFilter, FalseAlarm) };
+}
+Bindings With(Bindings a, const Bindings& b)
+{
+  a.insert(b.begin(), b.end());
+  return a;
+}
+
 namespace
 {
-// Setters and getters from member pointers, by the property's C++ type.
-template<class B>
-Setter SetterOf(void (B::*f)(bool))
-{
-  return [f](vtkAlgorithm* a, const ParamDescription&, const std::string& v)
-  { (static_cast<B*>(a)->*f)(ParseBoolean(v)); };
-}
-template<class B>
-Setter SetterOf(void (B::*f)(int))
-{
-  return [f](vtkAlgorithm* a, const ParamDescription& d, const std::string& v)
-  {
-    (static_cast<B*>(a)->*f)(
-      d.type == ParamType::Choice ? d.ChoiceIndex(v) : static_cast<int>(ParseInteger(v)));
-  };
-}
-template<class B>
-Setter SetterOf(void (B::*f)(double))
-{
-  return [f](vtkAlgorithm* a, const ParamDescription&, const std::string& v)
-  { (static_cast<B*>(a)->*f)(ParseNumber(v)); };
-}
-template<class B>
-Setter SetterOf(void (B::*f)(long long))
-{
-  return [f](vtkAlgorithm* a, const ParamDescription&, const std::string& v)
-  { (static_cast<B*>(a)->*f)(ParseInteger(v)); };
-}
-template<class B>
-Setter SetterOf(void (B::*f)(const char*))
-{
-  return [f](vtkAlgorithm* a, const ParamDescription&, const std::string& v)
-  { (static_cast<B*>(a)->*f)(v.c_str()); };
-}
-template<class B>
-Setter SetterOf(void (B::*f)(const std::string&))
-{
-  return [f](vtkAlgorithm* a, const ParamDescription&, const std::string& v)
-  { (static_cast<B*>(a)->*f)(v); };
-}
-
-template<class B>
-Getter GetterOf(bool (B::*f)())
-{
-  return [f](vtkAlgorithm* a, const ParamDescription&)
-  { return std::string((static_cast<B*>(a)->*f)() ? "true" : "false"); };
-}
-template<class B>
-Getter GetterOf(int (B::*f)())
-{
-  return [f](vtkAlgorithm* a, const ParamDescription& d)
-  {
-    const int v = (static_cast<B*>(a)->*f)();
-    if (d.type == ParamType::Choice)
-      return v >= 0 && static_cast<std::size_t>(v) < d.choices.size()
-               ? d.choices[static_cast<std::size_t>(v)]
-               : std::to_string(v);
-    return std::to_string(v);
-  };
-}
-template<class B>
-Getter GetterOf(double (B::*f)())
-{
-  return [f](vtkAlgorithm* a, const ParamDescription&)
-  { return NumberText((static_cast<B*>(a)->*f)()); };
-}
-template<class B>
-Getter GetterOf(long long (B::*f)())
-{
-  return [f](vtkAlgorithm* a, const ParamDescription&)
-  { return std::to_string((static_cast<B*>(a)->*f)()); };
-}
-template<class B>
-Getter GetterOf(const char* (B::*f)())
-{
-  return [f](vtkAlgorithm* a, const ParamDescription&)
-  {
-    const char* s = (static_cast<B*>(a)->*f)();
-    return std::string(s ? s : "");
-  };
-}
-template<class B>
-Getter GetterOf(char* (B::*f)())
-{
-  return [f](vtkAlgorithm* a, const ParamDescription&)
-  {
-    const char* s = (static_cast<B*>(a)->*f)();
-    return std::string(s ? s : "");
-  };
-}
-
-// Property name and accessors from one token, so that they cannot disagree.
-#define MM_BIND(Class, Prop)                                                                       \
-  {                                                                                                \
-#Prop, Binding                                                                                 \
-    {                                                                                              \
-      SetterOf(&Class::Set##Prop), GetterOf(&Class::Get##Prop)                                     \
-    }                                                                                              \
-  }
-#define MM_BIND_SECRET(Class, Prop)                                                                \
-  {                                                                                                \
-#Prop, Binding                                                                                 \
-    {                                                                                              \
-      SetterOf(&Class::Set##Prop), nullptr                                                         \
-    }                                                                                              \
-  }
-
-using Bindings = std::map<std::string, Binding>; // by property
-
 template<class T>
 std::function<vtkSmartPointer<vtkAlgorithm>()> Factory()
 {
@@ -280,126 +189,10 @@ std::vector<ParamDescription> Plus(std::vector<ParamDescription> a,
   return a;
 }
 
-// Common embedding and extraction properties, then each method class's.
-Bindings EmbedCommon()
-{
-  return { MM_BIND_SECRET(vtkMeshMarkEmbedFilter, KeyBytes),
-    MM_BIND(vtkMeshMarkEmbedFilter, KeyFile),
-    MM_BIND(vtkMeshMarkEmbedFilter, PayloadHex),
-    MM_BIND(vtkMeshMarkEmbedFilter, NumberOfBits),
-    MM_BIND(vtkMeshMarkEmbedFilter, ErrorCorrection),
-    MM_BIND(vtkMeshMarkEmbedFilter, Strength),
-    MM_BIND(vtkMeshMarkEmbedFilter, Diagnostics) };
-}
-Bindings ExtractCommon()
-{
-  return { MM_BIND_SECRET(vtkMeshMarkExtractFilter, KeyBytes),
-    MM_BIND(vtkMeshMarkExtractFilter, KeyFile),
-    MM_BIND(vtkMeshMarkExtractFilter, NumberOfBits),
-    MM_BIND(vtkMeshMarkExtractFilter, ErrorCorrection),
-    MM_BIND(vtkMeshMarkExtractFilter, Strength),
-    MM_BIND(vtkMeshMarkExtractFilter, ExpectedPayloadHex),
-    MM_BIND(vtkMeshMarkExtractFilter, FalseAlarm) };
-}
-Bindings With(Bindings a, const Bindings& b)
-{
-  a.insert(b.begin(), b.end());
-  return a;
-}
-
-struct MethodClass
-{
-  std::function<vtkSmartPointer<vtkAlgorithm>(int variant)> make;
-  Bindings props;
-};
-
-template<class T>
-MethodClass Method(Bindings props)
-{
-  return { [](int variant)
-    {
-      auto f = vtkSmartPointer<T>::New();
-      if constexpr (std::is_same_v<T, vtkChoEmbed> || std::is_same_v<T, vtkChoExtract> ||
-                    std::is_same_v<T, vtkGeodesicEmbed> || std::is_same_v<T, vtkGeodesicExtract>)
-        f->SetVariant(variant);
-      return vtkSmartPointer<vtkAlgorithm>(f);
-    },
-    std::move(props) };
-}
-
-// The filter classes of the methods, by the names their descriptions give.
-std::map<std::string, MethodClass> MethodClasses()
-{
-  return {
-    { "vtkChoEmbed",
-      Method<vtkChoEmbed>(With(
-        EmbedCommon(), { MM_BIND(vtkChoEmbed, AreaWeighted), MM_BIND(vtkChoEmbed, MaxPasses) })) },
-    { "vtkChoExtract",
-      Method<vtkChoExtract>(With(ExtractCommon(), { MM_BIND(vtkChoExtract, AreaWeighted) })) },
-    { "vtkGeodesicEmbed",
-      Method<vtkGeodesicEmbed>(With(EmbedCommon(),
-        { MM_BIND(vtkGeodesicEmbed, Trim),
-          MM_BIND(vtkGeodesicEmbed, EqualAreaStrips),
-          MM_BIND(vtkGeodesicEmbed, MaxPasses) })) },
-    { "vtkGeodesicExtract",
-      Method<vtkGeodesicExtract>(With(ExtractCommon(),
-        { MM_BIND(vtkGeodesicExtract, Trim),
-          MM_BIND(vtkGeodesicExtract, EqualAreaStrips),
-          MM_BIND(vtkGeodesicExtract, SignMargin),
-          MM_BIND(vtkGeodesicExtract, SourceSearch) })) },
-    { "vtkGeodesicPrivateEmbed",
-      Method<vtkGeodesicPrivateEmbed>(With(EmbedCommon(),
-        { MM_BIND(vtkGeodesicPrivateEmbed, RecordFile),
-          MM_BIND(vtkGeodesicPrivateEmbed, Regions),
-          MM_BIND(vtkGeodesicPrivateEmbed, Trim),
-          MM_BIND(vtkGeodesicPrivateEmbed, MaxPasses) })) },
-    { "vtkGeodesicPrivateExtract",
-      Method<vtkGeodesicPrivateExtract>(With(ExtractCommon(),
-        { MM_BIND(vtkGeodesicPrivateExtract, RecordFile),
-          MM_BIND(vtkGeodesicPrivateExtract, MaxSourceOffsetPercent),
-          MM_BIND(vtkGeodesicPrivateExtract, SourceSearch) })) },
-    { "vtkNormalBinEmbed",
-      Method<vtkNormalBinEmbed>(With(EmbedCommon(),
-        { MM_BIND(vtkNormalBinEmbed, RecordFile),
-          MM_BIND(vtkNormalBinEmbed, AvoidRecordFile),
-          MM_BIND(vtkNormalBinEmbed, Centres),
-          MM_BIND(vtkNormalBinEmbed, NumberOfBins),
-          MM_BIND(vtkNormalBinEmbed, Level),
-          MM_BIND(vtkNormalBinEmbed, RadiusDegrees),
-          MM_BIND(vtkNormalBinEmbed, AlphaDegrees),
-          MM_BIND(vtkNormalBinEmbed, BetaDegrees),
-          MM_BIND(vtkNormalBinEmbed, W1),
-          MM_BIND(vtkNormalBinEmbed, Iterations),
-          MM_BIND(vtkNormalBinEmbed, Refinements),
-          MM_BIND(vtkNormalBinEmbed, SearchRange),
-          MM_BIND(vtkNormalBinEmbed, ReduceRange),
-          MM_BIND(vtkNormalBinEmbed, Optimiser),
-          MM_BIND(vtkNormalBinEmbed, MaxEvaluations),
-          MM_BIND(vtkNormalBinEmbed, MeanCost),
-          MM_BIND(vtkNormalBinEmbed, AreaWeighted),
-          MM_BIND(vtkNormalBinEmbed, EqualRegions),
-          MM_BIND(vtkNormalBinEmbed, PreferStableBins) })) },
-    { "vtkNormalBinExtract",
-      Method<vtkNormalBinExtract>(With(ExtractCommon(),
-        { MM_BIND(vtkNormalBinExtract, RecordFile),
-          MM_BIND(vtkNormalBinExtract, MaxResidualPercent),
-          MM_BIND(vtkNormalBinExtract, MinInliers),
-          MM_BIND(vtkNormalBinExtract, SkipRegistration) })) },
-    { "vtkSurfacePrivateEmbed",
-      Method<vtkSurfacePrivateEmbed>(With(EmbedCommon(),
-        { MM_BIND(vtkSurfacePrivateEmbed, RecordFile),
-          MM_BIND(vtkSurfacePrivateEmbed, Replicas),
-          MM_BIND(vtkSurfacePrivateEmbed, Samples) })) },
-    { "vtkSurfacePrivateExtract",
-      Method<vtkSurfacePrivateExtract>(With(ExtractCommon(),
-        { MM_BIND(vtkSurfacePrivateExtract, RecordFile),
-          MM_BIND(vtkSurfacePrivateExtract, MaxOffsetPercent) })) },
-  };
-}
-
 void AddMethodStages(Registry& r)
 {
-  const auto classes = MethodClasses();
+  MethodClasses classes;
+  AddMethodClasses(classes);
   for (const MethodDescription& m : Methods())
     for (ParamUse use : { ParamUse::Embed, ParamUse::Extract })
     {
@@ -424,13 +217,11 @@ void AddMethodStages(Registry& r)
         d.outputs = { Port(
           "Output", "the input with the regions read and the results as field data") };
       d.params = m.StageParams(use);
-      if (cls != "vtkNormalBinEmbed" && cls != "vtkNormalBinExtract" &&
-          cls != "vtkGeodesicPrivateEmbed" && cls != "vtkGeodesicPrivateExtract" &&
-          cls != "vtkSurfacePrivateEmbed" && cls != "vtkSurfacePrivateExtract")
+      const MethodClass& mc = c->second;
+      if (mc.has_variant) // the class's Variant, set by the description
         d.fixed = { { "Variant", std::to_string(m.variant) } };
       if (!m.blind && !embed)
         d.failure = RunError::Input; // the record, or a mesh that does not match it
-      const MethodClass& mc = c->second;
       const int variant = m.variant;
       r.Add(
         d, [make = mc.make, variant] { return make(variant); }, mc.props);

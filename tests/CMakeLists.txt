@@ -13,29 +13,30 @@ set(test_env
 # The tests' shared helpers, each compiled once.
 add_library(meshmark_test_meshes STATIC test_meshes.cpp)
 target_include_directories(meshmark_test_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshmark_test_meshes PUBLIC meshmark_kernels)
+target_link_libraries(meshmark_test_meshes PUBLIC meshmark_methods)
 add_library(meshmark_test_support STATIC test_support.cpp)
 target_include_directories(meshmark_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshmark_test_support PUBLIC meshmark_test_meshes meshmark_kernels MeshMark::IO MeshMark::Core
+target_link_libraries(meshmark_test_support PUBLIC meshmark_test_meshes meshmark_methods MeshMark::IO MeshMark::Core
+  MeshMark::Cho
   VTK::CommonCore VTK::CommonDataModel GTest::gtest)
 add_library(meshmark_test_attack_helper STATIC test_attack_helper.cpp)
 target_link_libraries(meshmark_test_attack_helper PUBLIC meshmark_test_support meshmark_evaluation
   meshmark_pipelines VTK::CommonExecutionModel)
 
 add_executable(test_kernels test_kernels.cpp)
-target_link_libraries(test_kernels PRIVATE meshmark_test_meshes meshmark_kernels ZLIB::ZLIB GTest::gtest_main)
+target_link_libraries(test_kernels PRIVATE meshmark_test_meshes meshmark_methods ZLIB::ZLIB GTest::gtest_main)
 gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60)
 
 # The registry as evidence, the name rule, the file policies.
 find_package(SQLite3 REQUIRED)
 add_executable(test_registry test_registry.cpp)
-target_link_libraries(test_registry PRIVATE meshmark_batch meshmark_kernels SQLite::SQLite3
+target_link_libraries(test_registry PRIVATE meshmark_batch meshmark_methods SQLite::SQLite3
   GTest::gtest_main)
 gtest_discover_tests(test_registry DISCOVERY_TIMEOUT 60)
 
 # MeshMark's own file parsers against VTK's readers (the reference here only).
 add_executable(test_readers test_readers.cpp)
-target_link_libraries(test_readers PRIVATE meshmark_test_support meshmark_kernels MeshMark::IO MeshMark::Core
+target_link_libraries(test_readers PRIVATE meshmark_test_support meshmark_methods MeshMark::IO MeshMark::Core
   VTK::CommonCore VTK::CommonDataModel VTK::IOPLY VTK::IOLegacy VTK::IOGeometry VTK::IOXML GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_readers MODULES MeshMark::IO MeshMark::Core
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
@@ -43,7 +44,7 @@ gtest_discover_tests(test_readers DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
 add_executable(test_filters test_cho.cpp)
-target_link_libraries(test_filters PRIVATE meshmark_test_support meshmark_kernels MeshMark::IO MeshMark::Core
+target_link_libraries(test_filters PRIVATE meshmark_test_support meshmark_methods MeshMark::IO MeshMark::Core MeshMark::Cho
   MeshMark::Attacks VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_filters MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
@@ -51,7 +52,7 @@ gtest_discover_tests(test_filters DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
 add_executable(test_attacks_metrics test_attacks_metrics.cpp)
-target_link_libraries(test_attacks_metrics PRIVATE meshmark_test_support meshmark_kernels meshmark_cgal MeshMark::IO
+target_link_libraries(test_attacks_metrics PRIVATE meshmark_test_support meshmark_methods meshmark_cgal MeshMark::IO
   MeshMark::Core MeshMark::Attacks MeshMark::Metrics VTK::CommonCore VTK::CommonDataModel
   GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_attacks_metrics MODULES MeshMark::IO MeshMark::Core
@@ -71,7 +72,7 @@ foreach(c ${cli_cases})
 endforeach()
 
 add_executable(test_geodesic test_geodesic.cpp)
-target_link_libraries(test_geodesic PRIVATE meshmark_test_attack_helper meshmark_kernels meshmark_cgal_geodesics meshmark_cli
+target_link_libraries(test_geodesic PRIVATE meshmark_test_attack_helper meshmark_methods meshmark_cgal_geodesics meshmark_cli
   MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Geodesic MeshMark::Metrics
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersModeling GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_geodesic MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
@@ -81,7 +82,7 @@ gtest_discover_tests(test_geodesic DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
 add_executable(test_normal_bins_stages test_normal_bins_stages.cpp)
-target_link_libraries(test_normal_bins_stages PRIVATE meshmark_test_support meshmark_kernels MeshMark::IO MeshMark::Core
+target_link_libraries(test_normal_bins_stages PRIVATE meshmark_test_support meshmark_methods MeshMark::IO MeshMark::Core
   MeshMark::NormalBins VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_normal_bins_stages MODULES MeshMark::IO MeshMark::Core MeshMark::NormalBins
   VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
@@ -89,7 +90,7 @@ gtest_discover_tests(test_normal_bins_stages DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
 add_executable(test_normal_bins_method test_normal_bins_method.cpp)
-target_link_libraries(test_normal_bins_method PRIVATE meshmark_test_attack_helper nlohmann_json::nlohmann_json meshmark_kernels meshmark_cli
+target_link_libraries(test_normal_bins_method PRIVATE meshmark_test_attack_helper nlohmann_json::nlohmann_json meshmark_methods meshmark_cli
   MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::NormalBins MeshMark::Metrics
   VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_normal_bins_method MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
@@ -98,7 +99,7 @@ gtest_discover_tests(test_normal_bins_method DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
 add_executable(test_descriptions test_descriptions.cpp)
-target_link_libraries(test_descriptions PRIVATE meshmark_test_support meshmark_kernels meshmark_pipelines MeshMark::IO
+target_link_libraries(test_descriptions PRIVATE meshmark_test_support meshmark_methods meshmark_pipelines MeshMark::IO
   MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest_main)
 vtk_module_autoinit(TARGETS test_descriptions MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks

@@ -3,4 +3,4 @@ meshmark_module_classes(classes)
 vtk_module_add_module(MeshMark::Core
   CLASSES ${classes}
 )
-vtk_module_link(MeshMark::Core PRIVATE meshmark_kernels)
+vtk_module_link(MeshMark::Core PRIVATE meshmark_methods)

@@ -1,8 +1,9 @@
-# Pure C++/Eigen kernels: no VTK, testable on their own. One folder per
-# concern (README "Layout"): mesh and topology, geometry, formats, crypto and
-# payload, the descriptions, one folder per method, the attacks, and the
-# CGAL wrappers (their own libraries below). Every *.cpp of every folder but
-# cgal/ is in the library (a new kernel or method folder needs no edit).
+# Pure C++/Eigen kernels shared by the methods: no VTK, testable on their
+# own. One folder per concern (README "Layout"): mesh and topology,
+# geometry, formats, crypto and payload, the descriptions, the attacks, and
+# the CGAL wrappers (their own libraries below). Every *.cpp of every folder
+# but cgal/ is in the library. Each method's own kernel is in its folder,
+# filters/<method>/kernel (cmake/MeshMarkKernels.cmake).
 file(GLOB kernel_entries LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 set(MESHMARK_KERNEL_FOLDERS "")
 foreach(entry IN LISTS kernel_entries)
@@ -23,7 +24,7 @@ add_library(meshmark_kernels STATIC ${kernel_sources})
 target_include_directories(meshmark_kernels PUBLIC ${kernel_include_dirs})
 target_link_libraries(meshmark_kernels
   PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::SODIUM ZLIB::ZLIB ${FEC_LIBRARY} ${MESHMARK_NLOPT_TARGET} nlohmann_json::nlohmann_json)
+  PRIVATE PkgConfig::SODIUM ZLIB::ZLIB ${FEC_LIBRARY} nlohmann_json::nlohmann_json)
 target_include_directories(meshmark_kernels PRIVATE ${FEC_INCLUDE_DIR})
 set_target_properties(meshmark_kernels PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -6,10 +6,14 @@
 // (options, --help, `meshmark methods`), the pipelines, the bench and the
 // ParaView plugin read the same descriptions.
 //
-// Adding a method: its kernel and filter files, one entry in
-// method_description.cpp, and its stage bindings in pipelines/stages.cpp.
-// A private method (blind = false) names the owner's record "record" in
-// both stages, as the bench and the command expect.
+// Adding a method: a folder filters/<method>/ with its kernel (and its
+// description, <method>_description.h: method_list::<method>()), its VTK
+// classes and vtk.module, the folder in MESHMARK_METHODS
+// (cmake/MeshMarkKernels.cmake), and its stage bindings in
+// pipelines/stages.cpp. A private method (blind = false) names the owner's
+// record "record" in both stages, as the bench and the command expect.
+// The list itself (Methods() and the lookups below) is the target
+// meshmark_methods, which links every method's kernel.
 #pragma once
 
 #include "param_description.h"
@@ -71,7 +75,13 @@ struct MethodDescription
   double ResolveStrength(double strength) const;
 };
 
-/// Every method, in the order the command lists them.
+/// A choice whose property takes the text (SetOptimiser(const char*)).
+ParamDescription TextChoice(ParamDescription p);
+/// The owner's record of a private method: written by the embedding, read
+/// by the extraction.
+MethodParam RecordParam();
+
+/// Every method, in the order the command lists them (meshmark_methods).
 const std::vector<MethodDescription>& Methods();
 /// The method named so, or nullptr.
 const MethodDescription* FindMethod(const std::string& name);
