@@ -23,7 +23,6 @@
 #include "trial_support.h"
 
 #include "vtkAlgorithm.h"
-#include "vtkGeodesicPrivateExtract.h"
 #include "vtkMSDM2.h"
 #include "vtkMeshMarkEmbedFilter.h"
 #include "vtkMeshMarkExtractFilter.h"
@@ -31,12 +30,10 @@
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshSanitize.h"
 #include "vtkNew.h"
-#include "vtkNormalBinExtract.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 #include "vtkSurfaceDistance.h"
-#include "vtkSurfacePrivateExtract.h"
 
 #include <chrono>
 #include <cmath>
@@ -360,13 +357,9 @@ nlohmann::json ExtractResultJson(vtkMeshMarkExtractFilter* x)
       { "inlier_fraction", x->GetRegistrationInliers() },
       { "scale", x->GetRegistrationScale() },
       { "matrix", x->GetRegistrationMatrix() } };
-    if (auto* gp = vtkGeodesicPrivateExtract::SafeDownCast(x))
-      r["regions_read"] = gp->GetRegionsRead();
-    if (auto* sp = vtkSurfacePrivateExtract::SafeDownCast(x))
-    {
-      r["patches_read"] = sp->GetPatchesRead();
-      r["samples_met"] = sp->GetSamplesMet();
-    }
+    for (const auto& e : x->GetExtraResults())
+      r[e.json] =
+        e.integer ? nlohmann::json(static_cast<long long>(e.value)) : nlohmann::json(e.value);
   }
   return j;
 }

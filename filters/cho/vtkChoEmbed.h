@@ -11,10 +11,10 @@
  */
 #pragma once
 
-#include "MeshMarkCoreModule.h"
+#include "MeshMarkChoModule.h"
 #include "vtkMeshMarkEmbedFilter.h"
 
-class MESHMARKCORE_EXPORT vtkChoEmbed : public vtkMeshMarkEmbedFilter
+class MESHMARKCHO_EXPORT vtkChoEmbed : public vtkMeshMarkEmbedFilter
 {
 public:
   static vtkChoEmbed* New();

@@ -6,10 +6,10 @@
  */
 #pragma once
 
-#include "MeshMarkCoreModule.h"
+#include "MeshMarkChoModule.h"
 #include "vtkMeshMarkExtractFilter.h"
 
-class MESHMARKCORE_EXPORT vtkChoExtract : public vtkMeshMarkExtractFilter
+class MESHMARKCHO_EXPORT vtkChoExtract : public vtkMeshMarkExtractFilter
 {
 public:
   static vtkChoExtract* New();

@@ -201,7 +201,13 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
       this->RegistrationInliers,
       this->RegistrationScale,
       this->RegistrationMatrix);
-  this->AddResultFields(output->GetFieldData());
+  for (const ExtraResult& e : this->GetExtraResults())
+  {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(e.field.c_str());
+    a->InsertNextValue(e.value);
+    output->GetFieldData()->AddArray(a);
+  }
   if (this->Compared)
   {
     vtkNew<vtkDoubleArray> ber, corr;

@@ -110,6 +110,20 @@ public:
   {
     return this->SoftReadings;
   }
+  /// A method's further results of the last run (how much of the record
+  /// met the suspect: regions, patches, samples), each published as a
+  /// one-value field data array of the output (`field`) and in the
+  /// registration of `extract --json` (`json`; an integer when `integer`).
+  struct ExtraResult
+  {
+    std::string field, json;
+    double value = 0;
+    bool integer = false;
+  };
+  virtual std::vector<ExtraResult> GetExtraResults() const
+  {
+    return {};
+  }
 #endif
 
 protected:
@@ -131,8 +145,6 @@ protected:
     // Per-face diagnostic arrays (name, one value per face).
     std::vector<std::pair<std::string, std::vector<int>>> cell_arrays; // id arrays
   };
-  /// A method's further results as field data of the output (default: none).
-  virtual void AddResultFields(vtkFieldData*) {}
 #ifndef __VTK_WRAP__
   /// For a private method's ExtractBits: registers the suspect onto the
   /// owner's record's reference, keeps the result for the getters and the

@@ -23,7 +23,6 @@ void vtkGeodesicPrivateEmbed::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Regions: " << this->Regions << "\n";
   os << indent << "Trim: " << this->Trim << "\n";
   os << indent << "MaxPasses: " << this->MaxPasses << "\n";
-  os << indent << "RecordFile: " << this->RecordFile << "\n";
 }
 
 vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicPrivateEmbed::EmbedBits(
@@ -32,7 +31,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicPrivateEmbed::EmbedBits(
   const std::vector<unsigned char>& bits)
 {
   using namespace meshmark;
-  this->RecordText.clear();
+  this->ForgetRecord();
   GeodesicOptions o;
   o.statistic = HistogramStatistic::Variance;
   o.strength = this->StrengthUsed;
@@ -54,9 +53,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkGeodesicPrivateEmbed::EmbedBits(
   // The registration reference from the marked mesh (the copy handed out,
   // in the original's pose): an unattacked copy registers exactly.
   r.record.reference = MakeRegistrationReference(TriMeshView{ r.xyz.data(), nv, tri.data(), nf });
-  this->RecordText = WriteGeodesicRecord(r.record, this->Key);
-  if (!this->RecordFile.empty())
-    WriteFileAtomically(this->RecordFile, this->RecordText, meshmark::FileAccess::OwnerOnly);
+  this->KeepRecord(WriteGeodesicRecord(r.record, this->Key));
   EmbedOutput out;
   out.xyz = std::move(r.xyz);
   out.unreached_bits = static_cast<int>(r.bits_unreached);

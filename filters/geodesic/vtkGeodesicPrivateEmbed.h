@@ -15,15 +15,15 @@
 #pragma once
 
 #include "MeshMarkGeodesicModule.h"
-#include "vtkMeshMarkEmbedFilter.h"
+#include "vtkMeshMarkPrivateEmbedFilter.h"
 
 #include <string>
 
-class MESHMARKGEODESIC_EXPORT vtkGeodesicPrivateEmbed : public vtkMeshMarkEmbedFilter
+class MESHMARKGEODESIC_EXPORT vtkGeodesicPrivateEmbed : public vtkMeshMarkPrivateEmbedFilter
 {
 public:
   static vtkGeodesicPrivateEmbed* New();
-  vtkTypeMacro(vtkGeodesicPrivateEmbed, vtkMeshMarkEmbedFilter);
+  vtkTypeMacro(vtkGeodesicPrivateEmbed, vtkMeshMarkPrivateEmbedFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Regions K, each with its own source and the whole payload. Default: 2.
@@ -35,21 +35,8 @@ public:
   /// Embed-and-verify passes per region. Default: 4.
   vtkSetClampMacro(MaxPasses, int, 1, 20);
   vtkGetMacro(MaxPasses, int);
-  /// Write the owner's record here (atomically). Default: none.
-  vtkSetStdStringFromCharMacro(RecordFile);
-  vtkGetCharFromStdStringMacro(RecordFile);
-#ifndef __VTK_WRAP__
-  /// The record of the last run (JSON text, authenticated).
-  const std::string& GetRecordText() const
-  {
-    return this->RecordText;
-  }
-#endif
 
-  const char* GetMethodName() override
-  {
-    return "geodesic-private";
-  }
+  const char* GetMethodName() override { return "geodesic-private"; }
 
 protected:
   vtkGeodesicPrivateEmbed();
@@ -64,5 +51,4 @@ private:
   int Regions = 2;
   double Trim = 0.01;
   int MaxPasses = 4;
-  std::string RecordFile, RecordText;
 };

@@ -2,6 +2,7 @@
 #include "vtkGeodesicPrivateExtract.h"
 
 #include "MeshMarkArrayNames.h"
+#include "MeshMarkPrivateRecord.h"
 
 #include "geodesic_private.h"
 #include "mesh_geometry.h"
@@ -21,9 +22,16 @@ vtkGeodesicPrivateExtract::~vtkGeodesicPrivateExtract() = default;
 void vtkGeodesicPrivateExtract::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "RecordFile: " << this->RecordFile << "\n";
   os << indent << "MaxSourceOffsetPercent: " << this->MaxSourceOffsetPercent << "\n";
   os << indent << "SourceSearch: " << this->SourceSearch << "\n";
+}
+
+std::vector<vtkMeshMarkExtractFilter::ExtraResult> vtkGeodesicPrivateExtract::GetExtraResults()
+  const
+{
+  return {
+    { meshmark::names::GeodesicRegionsRead, "regions_read", double(this->RegionsRead), true }
+  };
 }
 
 vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicPrivateExtract::ExtractBits(
@@ -32,12 +40,10 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkGeodesicPrivateExtract::ExtractBits(
   std::size_t nbits)
 {
   using namespace meshmark;
-  const GeodesicPrivateRecord rec = ReadOwnerRecord(this->RecordFile,
-    "geodesic-private",
-    [&](const std::string& text) { return ReadGeodesicRecord(text, this->Key); });
-  nbits = RecordBits(nbits, rec.bits);
-  if (this->StrengthUsed == 0)
-    this->StrengthUsed = rec.strength;
+  const GeodesicPrivateRecord rec = this->ReadRecord(
+    nbits,
+    [&](const std::string& text) { return ReadGeodesicRecord(text, this->Key); },
+    [](const GeodesicPrivateRecord& r) { return r.strength; });
   const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
   const std::vector<double> p = this->RegisterSuspect(xyz, tri, rec.reference);
   GeodesicOptions o;

@@ -14,21 +14,18 @@
 #pragma once
 
 #include "MeshMarkGeodesicModule.h"
-#include "vtkMeshMarkExtractFilter.h"
+#include "vtkMeshMarkPrivateExtractFilter.h"
 
 #include <array>
 #include <string>
 
-class MESHMARKGEODESIC_EXPORT vtkGeodesicPrivateExtract : public vtkMeshMarkExtractFilter
+class MESHMARKGEODESIC_EXPORT vtkGeodesicPrivateExtract : public vtkMeshMarkPrivateExtractFilter
 {
 public:
   static vtkGeodesicPrivateExtract* New();
-  vtkTypeMacro(vtkGeodesicPrivateExtract, vtkMeshMarkExtractFilter);
+  vtkTypeMacro(vtkGeodesicPrivateExtract, vtkMeshMarkPrivateExtractFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// The owner's record written at embedding. Required.
-  vtkSetStdStringFromCharMacro(RecordFile);
-  vtkGetCharFromStdStringMacro(RecordFile);
   /// A recorded source farther than this from the registered suspect's
   /// surface (in % of the diagonal) was cropped away. Default: 1.
   vtkSetClampMacro(MaxSourceOffsetPercent, double, 0.0, 100.0);
@@ -42,8 +39,14 @@ public:
   /// Results of the last run (the registration: the base class's): the
   /// regions read.
   int GetRegionsRead() const { return this->RegionsRead; }
+#ifndef __VTK_WRAP__
+  std::vector<ExtraResult> GetExtraResults() const override;
+#endif
 
-  const char* GetMethodName() override { return "geodesic-private"; }
+  const char* GetMethodName() override
+  {
+    return "geodesic-private";
+  }
 
 protected:
   vtkGeodesicPrivateExtract();
@@ -55,7 +58,6 @@ protected:
 private:
   vtkGeodesicPrivateExtract(const vtkGeodesicPrivateExtract&) = delete;
   void operator=(const vtkGeodesicPrivateExtract&) = delete;
-  std::string RecordFile;
   double MaxSourceOffsetPercent = 1;
   int SourceSearch = 0;
   int RegionsRead = 0;

@@ -48,7 +48,6 @@ void vtkNormalBinEmbed::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AreaWeighted: " << this->AreaWeighted << "\n";
   os << indent << "EqualRegions: " << this->EqualRegions << "\n";
   os << indent << "PreferStableBins: " << this->PreferStableBins << "\n";
-  os << indent << "RecordFile: " << this->RecordFile << "\n";
   os << indent << "AvoidRecordFile: " << this->AvoidRecordFile << "\n";
 }
 
@@ -57,7 +56,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   const std::vector<unsigned char>& bits)
 {
   using namespace meshmark;
-  this->RecordText.clear();
+  this->ForgetRecord();
   const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
   const TriMeshView view{ xyz.data(), nv, tri.data(), nf };
   // E1: one consistent, outward orientation (the output keeps the input's);
@@ -140,9 +139,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vect
   rec.bits = bits.size();
   rec.vertices = nv;
   rec.faces = nf;
-  this->RecordText = WriteNormalBinRecord(rec, this->Key);
-  if (!this->RecordFile.empty())
-    WriteFileAtomically(this->RecordFile, this->RecordText, meshmark::FileAccess::OwnerOnly);
+  this->KeepRecord(WriteNormalBinRecord(rec, this->Key));
 
   EmbedOutput out;
   out.xyz = std::move(r.xyz);

@@ -20,15 +20,15 @@
 #pragma once
 
 #include "MeshMarkNormalBinsModule.h"
-#include "vtkMeshMarkEmbedFilter.h"
+#include "vtkMeshMarkPrivateEmbedFilter.h"
 
 #include <string>
 
-class MESHMARKNORMALBINS_EXPORT vtkNormalBinEmbed : public vtkMeshMarkEmbedFilter
+class MESHMARKNORMALBINS_EXPORT vtkNormalBinEmbed : public vtkMeshMarkPrivateEmbedFilter
 {
 public:
   static vtkNormalBinEmbed* New();
-  vtkTypeMacro(vtkNormalBinEmbed, vtkMeshMarkEmbedFilter);
+  vtkTypeMacro(vtkNormalBinEmbed, vtkMeshMarkPrivateEmbedFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum
@@ -95,21 +95,10 @@ public:
   vtkSetMacro(PreferStableBins, bool);
   vtkGetMacro(PreferStableBins, bool);
   vtkBooleanMacro(PreferStableBins, bool);
-  /// Write the owner's record here (atomically). Default: none.
-  vtkSetStdStringFromCharMacro(RecordFile);
-  vtkGetCharFromStdStringMacro(RecordFile);
   /// Another mark's record: bins overlapping its candidate bins are not
   /// used. Default: none.
   vtkSetStdStringFromCharMacro(AvoidRecordFile);
   vtkGetCharFromStdStringMacro(AvoidRecordFile);
-
-#ifndef __VTK_WRAP__
-  /// The record of the last run (JSON text, authenticated).
-  const std::string& GetRecordText() const
-  {
-    return this->RecordText;
-  }
-#endif
 
   const char* GetMethodName() override;
 
@@ -140,7 +129,5 @@ private:
   bool AreaWeighted = false;
   bool EqualRegions = false;
   bool PreferStableBins = false;
-  std::string RecordFile;
   std::string AvoidRecordFile;
-  std::string RecordText;
 };

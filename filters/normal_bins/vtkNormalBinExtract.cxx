@@ -2,6 +2,7 @@
 #include "vtkNormalBinExtract.h"
 
 #include "MeshMarkArrayNames.h"
+#include "MeshMarkPrivateRecord.h"
 #include "mesh_formats.h"
 #include "mesh_geometry.h"
 #include "normal_bins_record.h"
@@ -29,7 +30,6 @@ const char* vtkNormalBinExtract::GetMethodName()
 void vtkNormalBinExtract::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "RecordFile: " << this->RecordFile << "\n";
   os << indent << "MaxResidualPercent: " << this->MaxResidualPercent << "\n";
   os << indent << "MinInliers: " << this->MinInliers << "\n";
   os << indent << "SkipRegistration: " << this->SkipRegistration << "\n";
@@ -41,10 +41,10 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
   std::size_t nbits)
 {
   using namespace meshmark;
-  const NormalBinRecord rec = ReadOwnerRecord(this->RecordFile,
-    "normal-bins",
-    [&](const std::string& text) { return ReadNormalBinRecord(text, this->Key); });
-  nbits = RecordBits(nbits, rec.bits);
+  const NormalBinRecord rec = this->ReadRecord(
+    nbits,
+    [&](const std::string& text) { return ReadNormalBinRecord(text, this->Key); },
+    [](const NormalBinRecord& r) { return r.options.delta_max; });
   const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
   std::vector<double> p = xyz;
   if (!this->SkipRegistration)
@@ -67,8 +67,6 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
   const TriMeshView oriented{ p.data(), nv, orient.tri.data(), nf };
   const std::vector<std::size_t> selected =
     SelectEligibleBins(this->Key, rec.layout.eligible, nbits);
-  if (this->StrengthUsed == 0)
-    this->StrengthUsed = rec.options.delta_max;
   const double deltaMax = this->StrengthUsed;
   NormalBinReading r = NormalBinRead(oriented, rec.layout, selected, deltaMax);
   ExtractOutput out;

@@ -17,21 +17,18 @@
 #pragma once
 
 #include "MeshMarkNormalBinsModule.h"
-#include "vtkMeshMarkExtractFilter.h"
+#include "vtkMeshMarkPrivateExtractFilter.h"
 
 #include <array>
 #include <string>
 
-class MESHMARKNORMALBINS_EXPORT vtkNormalBinExtract : public vtkMeshMarkExtractFilter
+class MESHMARKNORMALBINS_EXPORT vtkNormalBinExtract : public vtkMeshMarkPrivateExtractFilter
 {
 public:
   static vtkNormalBinExtract* New();
-  vtkTypeMacro(vtkNormalBinExtract, vtkMeshMarkExtractFilter);
+  vtkTypeMacro(vtkNormalBinExtract, vtkMeshMarkPrivateExtractFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// The owner's record written at embedding. Required.
-  vtkSetStdStringFromCharMacro(RecordFile);
-  vtkGetCharFromStdStringMacro(RecordFile);
   /// Largest registration residual (RMS distance, in % of the diagonal) of
   /// a matching mesh; 100 reads any copy, whatever share of the reference
   /// points lies on its surface. Default: 1.
@@ -59,7 +56,6 @@ protected:
 private:
   vtkNormalBinExtract(const vtkNormalBinExtract&) = delete;
   void operator=(const vtkNormalBinExtract&) = delete;
-  std::string RecordFile;
   double MaxResidualPercent = 1;
   double MinInliers = 0.5;
   bool SkipRegistration = false;

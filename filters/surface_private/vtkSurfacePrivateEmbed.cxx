@@ -22,7 +22,6 @@ void vtkSurfacePrivateEmbed::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Replicas: " << this->Replicas << "\n";
   os << indent << "Samples: " << this->Samples << "\n";
-  os << indent << "RecordFile: " << this->RecordFile << "\n";
 }
 
 vtkMeshMarkEmbedFilter::EmbedOutput vtkSurfacePrivateEmbed::EmbedBits(
@@ -31,7 +30,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkSurfacePrivateEmbed::EmbedBits(
   const std::vector<unsigned char>& bits)
 {
   using namespace meshmark;
-  this->RecordText.clear();
+  this->ForgetRecord();
   SurfacePrivateOptions o;
   o.strength = this->StrengthUsed;
   o.replicas = static_cast<std::size_t>(this->Replicas);
@@ -43,9 +42,7 @@ vtkMeshMarkEmbedFilter::EmbedOutput vtkSurfacePrivateEmbed::EmbedBits(
   // The registration reference from the marked mesh (the copy handed out,
   // in the original's pose): an unattacked copy registers exactly.
   r.record.reference = MakeRegistrationReference(TriMeshView{ r.xyz.data(), nv, tri.data(), nf });
-  this->RecordText = WriteSurfaceRecord(r.record, this->Key);
-  if (!this->RecordFile.empty())
-    WriteFileAtomically(this->RecordFile, this->RecordText, meshmark::FileAccess::OwnerOnly);
+  this->KeepRecord(WriteSurfaceRecord(r.record, this->Key));
   EmbedOutput out;
   out.unreached_bits = static_cast<int>(r.unreadable_bits);
   out.xyz = std::move(r.xyz);

@@ -16,16 +16,16 @@
  */
 #pragma once
 
-#include "MeshMarkCoreModule.h"
-#include "vtkMeshMarkEmbedFilter.h"
+#include "MeshMarkSurfacePrivateModule.h"
+#include "vtkMeshMarkPrivateEmbedFilter.h"
 
 #include <string>
 
-class MESHMARKCORE_EXPORT vtkSurfacePrivateEmbed : public vtkMeshMarkEmbedFilter
+class MESHMARKSURFACEPRIVATE_EXPORT vtkSurfacePrivateEmbed : public vtkMeshMarkPrivateEmbedFilter
 {
 public:
   static vtkSurfacePrivateEmbed* New();
-  vtkTypeMacro(vtkSurfacePrivateEmbed, vtkMeshMarkEmbedFilter);
+  vtkTypeMacro(vtkSurfacePrivateEmbed, vtkMeshMarkPrivateEmbedFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Patches per bit (fewer on a small mesh: 32 vertices or more per
@@ -36,21 +36,8 @@ public:
   /// Default: 256.
   vtkSetClampMacro(Samples, int, 4, 100000);
   vtkGetMacro(Samples, int);
-  /// Write the owner's record here (atomically). Default: none.
-  vtkSetStdStringFromCharMacro(RecordFile);
-  vtkGetCharFromStdStringMacro(RecordFile);
-#ifndef __VTK_WRAP__
-  /// The record of the last run (JSON text, authenticated).
-  const std::string& GetRecordText() const
-  {
-    return this->RecordText;
-  }
-#endif
 
-  const char* GetMethodName() override
-  {
-    return "surface-private";
-  }
+  const char* GetMethodName() override { return "surface-private"; }
 
 protected:
   vtkSurfacePrivateEmbed();
@@ -64,5 +51,4 @@ private:
   void operator=(const vtkSurfacePrivateEmbed&) = delete;
   int Replicas = 3;
   int Samples = 256;
-  std::string RecordFile, RecordText;
 };

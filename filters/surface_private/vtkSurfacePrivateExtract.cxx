@@ -3,6 +3,7 @@
 
 #include "MeshMarkArrayNames.h"
 #include "MeshMarkParallel.h"
+#include "MeshMarkPrivateRecord.h"
 
 #include "mesh_geometry.h"
 #include "owner_record.h"
@@ -25,21 +26,13 @@ vtkSurfacePrivateExtract::~vtkSurfacePrivateExtract() = default;
 void vtkSurfacePrivateExtract::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "RecordFile: " << this->RecordFile << "\n";
   os << indent << "MaxOffsetPercent: " << this->MaxOffsetPercent << "\n";
 }
 
-void vtkSurfacePrivateExtract::AddResultFields(vtkFieldData* fd)
+std::vector<vtkMeshMarkExtractFilter::ExtraResult> vtkSurfacePrivateExtract::GetExtraResults() const
 {
-  for (const auto& [name, value] :
-    { std::pair<const char*, double>{ meshmark::names::SurfacePatchesRead, this->PatchesRead },
-      std::pair<const char*, double>{ meshmark::names::SurfaceSamplesMet, this->SamplesMet } })
-  {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
-    a->InsertNextValue(value);
-    fd->AddArray(a);
-  }
+  return { { meshmark::names::SurfacePatchesRead, "patches_read", double(this->PatchesRead), true },
+    { meshmark::names::SurfaceSamplesMet, "samples_met", this->SamplesMet, false } };
 }
 
 vtkMeshMarkExtractFilter::ExtractOutput vtkSurfacePrivateExtract::ExtractBits(
@@ -48,12 +41,10 @@ vtkMeshMarkExtractFilter::ExtractOutput vtkSurfacePrivateExtract::ExtractBits(
   std::size_t nbits)
 {
   using namespace meshmark;
-  const SurfacePrivateRecord rec = ReadOwnerRecord(this->RecordFile,
-    "surface-private",
-    [&](const std::string& text) { return ReadSurfaceRecord(text, this->Key); });
-  nbits = RecordBits(nbits, rec.bits);
-  if (this->StrengthUsed == 0)
-    this->StrengthUsed = rec.strength;
+  const SurfacePrivateRecord rec = this->ReadRecord(
+    nbits,
+    [&](const std::string& text) { return ReadSurfaceRecord(text, this->Key); },
+    [](const SurfacePrivateRecord& r) { return r.strength; });
   const std::size_t nv = xyz.size() / 3, nf = tri.size() / 3;
   std::vector<double> p = this->RegisterSuspect(xyz, tri, rec.reference);
   const SurfacePrivateReading r = SurfacePrivateRead(TriMeshView{ p.data(), nv, tri.data(), nf },

@@ -13,22 +13,20 @@
  */
 #pragma once
 
-#include "MeshMarkCoreModule.h"
-#include "vtkMeshMarkExtractFilter.h"
+#include "MeshMarkSurfacePrivateModule.h"
+#include "vtkMeshMarkPrivateExtractFilter.h"
 
 #include <array>
 #include <string>
 
-class MESHMARKCORE_EXPORT vtkSurfacePrivateExtract : public vtkMeshMarkExtractFilter
+class MESHMARKSURFACEPRIVATE_EXPORT vtkSurfacePrivateExtract
+  : public vtkMeshMarkPrivateExtractFilter
 {
 public:
   static vtkSurfacePrivateExtract* New();
-  vtkTypeMacro(vtkSurfacePrivateExtract, vtkMeshMarkExtractFilter);
+  vtkTypeMacro(vtkSurfacePrivateExtract, vtkMeshMarkPrivateExtractFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// The owner's record written at embedding. Required.
-  vtkSetStdStringFromCharMacro(RecordFile);
-  vtkGetCharFromStdStringMacro(RecordFile);
   /// The farthest crossing of a sample's line with the suspect that is
   /// taken (% of the diagonal). Default: 1.
   vtkSetClampMacro(MaxOffsetPercent, double, 0.0, 100.0);
@@ -37,13 +35,19 @@ public:
   /// samples met and the patches read.
   int GetPatchesRead() const { return this->PatchesRead; }
   double GetSamplesMet() const { return this->SamplesMet; }
+#ifndef __VTK_WRAP__
+  std::vector<ExtraResult> GetExtraResults() const override;
+#endif
 
-  const char* GetMethodName() override { return "surface-private"; }
+  const char* GetMethodName() override
+  {
+    return "surface-private";
+  }
 
 protected:
   vtkSurfacePrivateExtract();
   ~vtkSurfacePrivateExtract() override;
-  void AddResultFields(vtkFieldData* fd) override;
+
   ExtractOutput ExtractBits(const std::vector<double>& xyz,
     const std::vector<std::int64_t>& tri,
     std::size_t nbits) override;
@@ -51,7 +55,6 @@ protected:
 private:
   vtkSurfacePrivateExtract(const vtkSurfacePrivateExtract&) = delete;
   void operator=(const vtkSurfacePrivateExtract&) = delete;
-  std::string RecordFile;
   double MaxOffsetPercent = 1;
   int PatchesRead = 0;
   double SamplesMet = 0;

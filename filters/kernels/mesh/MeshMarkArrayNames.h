@@ -60,6 +60,7 @@ constexpr const char* SurfacePatch = "SurfacePatch"; // point data: the patch of
 constexpr const char* SurfaceBump = "SurfaceBump"; // point data: the displacement along the normal
 constexpr const char* SurfacePatchesRead = "SurfacePatchesRead"; // field data
 constexpr const char* SurfaceSamplesMet = "SurfaceSamplesMet";   // field data
+constexpr const char* GeodesicRegionsRead = "GeodesicRegionsRead"; // field data
 // Comparison metrics: point data of the distorted mesh.
 constexpr const char* SurfaceDistance = "SurfaceDistance";
 constexpr const char* MSDM2Local = "MSDM2Local";
