@@ -38,7 +38,9 @@ for mesh in "${meshes[@]}"; do
     for k in $(seq 1 "$KEYS"); do
       printf 'independent-%s-%s' "$mesh" "$k" >"$work/key"
       rec=()
-      case $method in normal-bins | geodesic-private | surface-private) rec=(--record "$work/rec.json") ;; esac
+      if [ "$("$MM" methods --json | jq -r --arg m "$method" '.methods[] | select(.name == $m) | .needs_record')" = true ]; then
+        rec=(--record "$work/rec.json")
+      fi
       "$MM" embed --method "$method" --key-file "$work/key" --payload $P -i "$DATA/$mesh" \
         -o "$work/marked.ply" --target-mrms 0.02 "${rec[@]}" -q >/dev/null
       for spec in $ATTACKS; do

@@ -78,19 +78,41 @@ const std::vector<AttackSpec>& AttackTable()
   return table;
 }
 
+const std::vector<AttackSpec>& CollusionAttacks()
+{
+  static const std::vector<AttackSpec> table = {
+    { "average", "average", "weight", "weight of a second licensee's copy", "0.5", nullptr },
+  };
+  return table;
+}
+
 const AttackSpec* FindAttack(const std::string& name)
 {
-  for (const auto& a : AttackTable())
-    if (name == a.name)
-      return &a;
-  // Collusion needs a second marked copy: not a protocol attack of one
-  // mesh (so not in the table), but the bench runs it (benchmark.cpp).
-  static const AttackSpec average = {
-    "average", "average", "weight", "weight of a second licensee's copy", "0.5", nullptr
-  };
-  if (name == average.name)
-    return &average;
+  for (const auto* table : { &AttackTable(), &CollusionAttacks() })
+    for (const auto& a : *table)
+      if (name == a.name)
+        return &a;
   return nullptr;
+}
+
+bool AttackTakesSecondCopy(const AttackSpec& a)
+{
+  return GetStageDescription(a.stage).inputs.size() > 1;
+}
+
+std::map<std::string, std::string> AttackParamsOrDefault(const AttackSpec& a,
+  const std::string& level,
+  std::uint64_t seed)
+{
+  if (level.empty() && AttackTakesSecondCopy(a))
+  {
+    // A collusion's level (the other copy's weight) defaults to the stage's.
+    std::map<std::string, std::string> p;
+    if (AttackTakesSeed(a))
+      p["seed"] = std::to_string(seed);
+    return p;
+  }
+  return AttackParams(a, level, seed);
 }
 
 bool AttackTakesSeed(const AttackSpec& a)

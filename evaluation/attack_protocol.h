@@ -21,9 +21,18 @@ struct AttackSpec
   const char* extra;  // a fixed parameter "k=v", or nullptr
 };
 const std::vector<AttackSpec>& AttackTable();
-/// A protocol attack by name, or "average" (collusion: not in the table,
-/// since it needs a second marked copy; the bench makes one).
+/// The attacks of two copies of one model (collusion: "average"): not
+/// protocol attacks of one mesh, so not in AttackTable; the bench makes the
+/// second copy, `meshmark attack` takes it with --with.
+const std::vector<AttackSpec>& CollusionAttacks();
+/// An attack of either table by name, or nullptr.
 const AttackSpec* FindAttack(const std::string& name);
+/// Whether the attack's stage takes a second copy (a second input).
+bool AttackTakesSecondCopy(const AttackSpec& a);
+/// AttackParams, but a collusion without a level takes its stage's default.
+std::map<std::string, std::string> AttackParamsOrDefault(const AttackSpec& a,
+  const std::string& level,
+  std::uint64_t seed);
 /// Whether the attack's stage takes a seed (its description has one).
 bool AttackTakesSeed(const AttackSpec& a);
 /// The protocol's levels of an attack ({""} for one that takes none).

@@ -106,7 +106,7 @@ std::vector<std::pair<std::string, std::string>> ChainSteps(const std::string& c
     const std::string name = step.substr(0, colon);
     const std::string level = colon == std::string::npos ? "" : step.substr(colon + 1);
     const AttackSpec* spec = FindAttack(name);
-    if (!spec || name == "average")
+    if (!spec || AttackTakesSecondCopy(*spec))
       throw EvaluationError(EvaluationError::Usage,
         "chain '" + chain + "': unknown attack '" + name + "' (see meshmark attack --list)");
     AttackParams(*spec, level, 0); // checks the level
@@ -602,7 +602,7 @@ nlohmann::json RunBenchCell(const BenchConfig& c,
         ae->Watch(atk);
         atk->SetInputDataObject(marked);
         vtkSmartPointer<vtkPolyData> other;
-        if (std::string(spec->name) == "average")
+        if (AttackTakesSecondCopy(*spec))
         {
           // Collusion: a second licensee's copy (another payload, the same
           // key and strength), averaged with this one; the BER is against

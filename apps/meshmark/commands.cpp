@@ -735,19 +735,19 @@ int CmdAttack(const Common& o,
   if (list)
   {
     nlohmann::json j = nlohmann::json::array();
-    for (const auto& a : AttackTable())
-      j.push_back({ { "name", a.name }, { "unit", a.unit }, { "levels", a.levels } });
-    j.push_back(
-      { { "name", "average" }, { "unit", "weight of --with's copy" }, { "levels", "0.5" } });
+    for (const auto* table : { &AttackTable(), &CollusionAttacks() })
+      for (const auto& a : *table)
+      {
+        const bool two = AttackTakesSecondCopy(a);
+        j.push_back({ { "name", a.name },
+          { "unit", std::string(a.unit) + (two ? " (the other copy: --with FILE)" : "") },
+          { "levels", a.levels } });
+        if (!o.json)
+          std::cout << a.name << "  unit: " << j.back()["unit"].get<std::string>()
+                    << "  levels: " << a.levels << "\n";
+      }
     if (o.json)
       PrintJson(j);
-    else
-    {
-      for (const auto& a : AttackTable())
-        std::cout << a.name << "  unit: " << a.unit << "  levels: " << a.levels << "\n";
-      std::cout << "average  unit: weight of the copy given by --with (collusion of two "
-                   "licensees)  levels: 0.5\n";
-    }
     return kExitOk;
   }
   if (o.input.empty() || o.output.empty() || specs.empty())
@@ -773,30 +773,23 @@ int CmdAttack(const Common& o,
     const auto colon = spec.find(':');
     const std::string name = spec.substr(0, colon);
     const std::string level = colon == std::string::npos ? "" : spec.substr(colon + 1);
-    if (name == "average")
-    {
-      // Collusion: the chain so far averaged with another copy (--with).
-      if (with.empty())
-        throw CliError(kExitUsage, "average needs the other copy: --with FILE");
-      const std::string previous = stages.back()["id"];
-      nlohmann::json params = nlohmann::json::object();
-      if (!level.empty())
-        params["weight"] = level;
-      stages.push_back({ { "id", "attack" + std::to_string(++n) + "-average" },
-        { "type", "average" },
-        { "input", { previous, "with-sanitize" } },
-        { "params", params } });
-      continue;
-    }
     const AttackSpec* a = FindAttack(name);
     if (!a)
       throw CliError(kExitUsage, "unknown attack '" + name + "' (see meshmark attack --list)");
     nlohmann::json params = nlohmann::json::object();
-    for (const auto& kv : AttackParams(*a, level, seed + static_cast<std::uint64_t>(n)))
+    for (const auto& kv : AttackParamsOrDefault(*a, level, seed + static_cast<std::uint64_t>(n)))
       params[kv.first] = kv.second;
-    stages.push_back({ { "id", "attack" + std::to_string(++n) + "-" + name },
+    nlohmann::json stage = { { "id", "attack" + std::to_string(++n) + "-" + name },
       { "type", a->stage },
-      { "params", params } });
+      { "params", params } };
+    if (AttackTakesSecondCopy(*a))
+    {
+      // Collusion: the chain so far with the other copy (--with).
+      if (with.empty())
+        throw CliError(kExitUsage, name + " needs the other copy: --with FILE");
+      stage["input"] = { stages.back()["id"], "with-sanitize" };
+    }
+    stages.push_back(stage);
   }
   stages.push_back(
     { { "id", "writer" }, { "type", "write" }, { "params", { { "file", o.output } } } });

@@ -251,7 +251,8 @@ int main(int argc, char** argv)
   std::string attackWith;
   attack->add_option("--with",
     attackWith,
-    "average: the other licensee's copy of the same model (collusion), e.g. average --with b.vtp");
+    "an attack of two copies (collusion: average): the other licensee's copy of the same model, "
+    "e.g. average --with b.vtp");
   attack->add_flag("--json", o.json, "print JSON on stdout");
   attack->add_flag("-q,--quiet", o.quiet, "no progress output");
 

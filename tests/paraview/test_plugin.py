@@ -104,24 +104,24 @@ def points(algo, time=None):
     return [pts.GetPoint(i) for i in range(pts.GetNumberOfPoints())]
 
 
-# 2. Every method: the plugin's embedding against the command's.
-methods = ["ChoMean", "ChoVar", "GeodesicMean", "GeodesicVar", "GeodesicRobust",
-           "GeodesicPrivate", "NormalBins", "SurfacePrivate"]
-for m in methods:
-    cli = {"ChoMean": "cho-mean", "ChoVar": "cho-var", "GeodesicMean": "geodesic-mean",
-           "GeodesicVar": "geodesic-var", "GeodesicRobust": "geodesic-robust",
-           "GeodesicPrivate": "geodesic-private", "NormalBins": "normal-bins",
-           "SurfacePrivate": "surface-private"}[m]
+# 2. Every method (as `meshmark methods --json` lists them): the plugin's
+# embedding against the command's.
+described = json.loads(subprocess.run([meshmark, "methods", "--json"], check=True,
+                                      capture_output=True, text=True).stdout)["methods"]
+for d in described:
+    cli = d["name"]
+    m = "".join(part.capitalize() for part in cli.split("-"))  # the proxy: MeshMark<M>Embed
+    private = d["needs_record"]
     out = os.path.join(work, cli + ".vtp")
     args = [meshmark, "embed", "--method", cli, "--key-file", key_file, "--payload",
             "0123456789abcdef", "-i", mesh, "-o", out, "-q"]
-    if cli in ("normal-bins", "geodesic-private", "surface-private"):
+    if private:
         args += ["--record", os.path.join(work, "cli-record.json")]
     subprocess.run(args, check=True)
     reader = MeshMarkReader(FileName=mesh)
     clean = MeshMarkSanitize(Input=reader)
     kw = {"Input": clean, "KeyFile": key_file, "PayloadHex": "0123456789abcdef"}
-    if cli in ("normal-bins", "geodesic-private", "surface-private"):
+    if private:
         kw["RecordFile"] = os.path.join(work, "pv-record.json")
     embed = globals()["MeshMark" + m + "Embed"](**kw)
     got = points(embed)
