@@ -1243,7 +1243,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
           }
           else if (r.value("ok", false))
           {
-            registry.RecordCopy(model, copy); // after the file's rename: see README "Batch"
+            registry.RecordCopy(model, copy); // after the file's rename: see docs/batch.md
             ++made;
           }
         }

@@ -2,7 +2,7 @@
 // `meshmark batch JOB.json`: a catalogue marked for many licensees
 // ("kind": "embed"), or a folder of suspects traced to their licensees
 // ("kind": "trace"), in parallel worker processes, resumable after a
-// crash. README "Batch" documents the job file, the naming rule and the
+// crash. docs/batch.md documents the job file, the naming rule and the
 // order of the file rename and the registry commit.
 #pragma once
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The licensee name rule (README "Batch"). A licensee's name is a file name
+// The licensee name rule (docs/batch.md). A licensee's name is a file name
 // in the output tree and the word an accusation names, so two names that a
 // person reads as one are one: names are compared after Unicode
 // normalisation (NFC) and case folding (utf8proc, Unicode's own tables),

@@ -6,7 +6,7 @@
 // Written by one process at a time (the batch's parent, or MPI rank 0),
 // every copy in a transaction of its own.
 //
-// Tables (schema version 4; README "The registry"):
+// Tables (schema version 4; docs/batch.md, "The registry"):
 //   meta(name PRIMARY KEY, value)       schema_version, key_fingerprint, created
 //   models(name PRIMARY KEY, sha256, bytes, vertices, faces, diagonal,
 //          area, shape, mac)            shape: the descriptor, JSON

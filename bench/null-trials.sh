@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
-# The detection p-value's validation (README "Detection decision"): null
+# The detection p-value's validation (docs/usage.md, "Detection decision"): null
 # trials on every fetched mesh, positives on three meshes no method was
 # tuned on. Writes bench/results/null-trials/<method>/.
 #   bench/null-trials.sh [METHOD...]   (default: all methods)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Speed and memory on the 437k-vertex dragon, and batch throughput: the
-# README's "Speed and memory" tables. Medians of REPS runs (default 5); run
+# tables of docs/speed.md. Medians of REPS runs (default 5); run
 # it on an otherwise idle machine. Writes bench/results/speed/ (the Google
 # Benchmark JSON, the CSVs and report.md).
 #   bench/speed.sh

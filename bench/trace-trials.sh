@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
-# Tracing's validation (README "Batch"): the false-accusation bound in both
+# Tracing's validation (docs/batch.md): the false-accusation bound in both
 # null cases and the accusations after every protocol attack, on fetched
 # meshes no method was tuned on (not armadillo, not bunny00). Writes
 # bench/results/trace-trials/<method>/.

@@ -61,7 +61,7 @@ struct BenchConfig
   std::string key;  // from "key_file": every cell's key (else one derived per cell)
 };
 
-/// Reads and checks a configuration (README, "The benchmark runner").
+/// Reads and checks a configuration (docs/benchmark.md, "The benchmark runner").
 /// Throws EvaluationError (Usage, or Input when it cannot be read).
 BenchConfig LoadBenchConfig(const std::string& file);
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The evaluation library's error: what went wrong, as the command's exit
-// codes name it (README: 1 failure, 2 usage, 3 input, 4 output).
+// codes name it (docs/usage.md, "Exit codes": 1 failure, 2 usage, 3 input, 4 output).
 #pragma once
 
 #include <stdexcept>

@@ -2,7 +2,7 @@
 # The ParaView 5.11 plugin: the same filter sources as the command (the
 # modules of filters/ and the kernels), built against ParaView's VTK as
 # shared libraries, with the server-manager XML that the command generates
-# from the stage descriptions. Built by scripts/paraview.sh (see README).
+# from the stage descriptions. Built by scripts/paraview.sh (see docs/paraview.md).
 cmake_minimum_required(VERSION 3.16)
 project(MeshMarkParaView VERSION 0.1.0 LANGUAGES C CXX)
 include(GNUInstallDirs)

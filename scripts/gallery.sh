@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
-# Renders the README's gallery (docs/gallery/) from fetched meshes with
-# `meshmark render`; each picture's command is in the README.
+# Renders the gallery of docs/paraview.md (docs/gallery/) from fetched meshes with
+# `meshmark render`; each picture's command is in docs/paraview.md.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 MM=build/bin/meshmark

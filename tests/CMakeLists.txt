@@ -109,7 +109,7 @@ gtest_discover_tests(test_descriptions DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
 # The ParaView plugin under pvpython (scripts/paraview.sh builds it; the
-# README's set-up does): proxies against the stage descriptions, every
+# set-up in the README does): proxies against the stage descriptions, every
 # method's embedding against the command's, keys in no state or trace.
 add_test(NAME paraview.plugin
   COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/pvpython.sh ${CMAKE_SOURCE_DIR}/tests/paraview/test_plugin.py

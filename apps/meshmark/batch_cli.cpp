@@ -171,7 +171,9 @@ void WriteEvidence(const CatalogueCommands& c,
   const TraceCatalogue& catalogue,
   double fa)
 {
-  const std::string dir = c.evidence;
+  std::string dir = c.evidence;
+  while (dir.size() > 1 && dir.back() == '/')
+    dir.pop_back();
   struct stat st;
   if (::stat(dir.c_str(), &st) != 0 && ::mkdir(dir.c_str(), 0777) != 0)
     throw OutputError("cannot create the evidence folder " + dir + ": " + std::strerror(errno));
@@ -283,7 +285,8 @@ int CmdTrace(const CatalogueCommands& c)
     std::cout << "  not tried: " << s << "\n";
   std::cout << "registry: " << c.registryFile << " at head " << catalogue.head << "\n";
   if (!c.evidence.empty())
-    std::cout << "evidence: " << c.evidence << "/evidence.json\n";
+    std::cout << "evidence: " << c.evidence << (c.evidence.back() == '/' ? "" : "/")
+              << "evidence.json\n";
   return kExitOk;
 }
 
@@ -441,7 +444,7 @@ void AddCatalogueCommands(CLI::App& app, CatalogueCommands& c)
   c.batch = app.add_subcommand("batch",
     "run a job file: mark a catalogue for many licensees (kind embed), or trace a folder of "
     "suspects (kind trace); resumable, in parallel workers; exit 5 when some files failed");
-  c.batch->add_option("job", c.job, "the job file (JSON; README \"Batch\")")->required();
+  c.batch->add_option("job", c.job, "the job file (JSON; docs/batch.md)")->required();
   c.batch->add_option("--jobs", c.jobs, "worker processes (default: one per core)")
     ->check(CLI::Range(0, 1024));
   c.batch->add_flag("--json", c.json, "print a JSON summary on stdout");

@@ -16,7 +16,7 @@ namespace meshmark
 {
 struct MeshReport;
 
-/// Exit codes (listed in the README).
+/// Exit codes (listed in docs/usage.md, "Exit codes").
 enum ExitCode
 {
   kExitOk = 0,
@@ -64,7 +64,7 @@ struct VertexDistortion
 VertexDistortion MeasureVertexDistortion(vtkPolyData* before, vtkPolyData* after);
 
 /// The version of the JSON the command prints (every object carries it as
-/// "schema_version"; README, "JSON output").
+/// "schema_version"; docs/usage.md, "JSON output").
 constexpr int kJsonSchemaVersion = 1;
 
 /// Prints a JSON document to stdout (pretty when not piped), with

@@ -1,5 +1,5 @@
 # Pure C++/Eigen kernels shared by the methods: no VTK, testable on their
-# own. One folder per concern (README "Layout"): mesh and topology,
+# own. One folder per concern (docs/layout.md): mesh and topology,
 # geometry, formats, crypto and payload, the descriptions, the attacks, and
 # the CGAL wrappers (their own libraries below). Every *.cpp of every folder
 # but cgal/ is in the library. Each method's own kernel is in its folder,

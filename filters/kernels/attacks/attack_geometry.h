@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The benchmark attacks whose definition MeshMark implements itself because
 // the protocol's rule differs from what a library does (see
-// docs in the README): Laplacian smoothing, quantization and plane cropping.
+// docs in docs/benchmark.md): Laplacian smoothing, quantization and plane cropping.
 #pragma once
 
 #include "mesh_types.h"

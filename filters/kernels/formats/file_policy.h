@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The one output policy and the one input policy (README "Untrusted
-// files"). Every file a command writes is checked by CheckOutputFile, at
+// The one output policy and the one input policy (docs/untrusted-files.md). Every file a command writes is checked by CheckOutputFile, at
 // planning time (so that a bad name fails before any work) and again by
 // WriteFileAtomically when it is written; every file a batch job reads
 // from its folders is checked by CheckInputFile.

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Every array and field-data name MeshMark writes or reads, in one place
-// (the README lists each with its association, type and meaning).
+// (docs/paraview.md, "Arrays", lists each with its association, type and meaning).
 #pragma once
 
 namespace meshmark
