@@ -9,9 +9,10 @@
 // Adding a method: a folder filters/<method>/ with its kernel (and its
 // description, <method>_description.h: method_list::<method>()), its VTK
 // classes and vtk.module, its stage bindings (<method>_stages.cpp), and
-// the folder in MESHMARK_METHODS (cmake/MeshMarkKernels.cmake). A private method (blind = false)
-// names the owner's record "record" in both stages, as the bench and the command expect. The list
-// itself (Methods() and the lookups below) is the target meshmark_methods, which links every
+// the folder in MESHMARK_METHODS (cmake/MeshMarkKernels.cmake). A private
+// method (blind = false) names the owner's record "record" in both stages,
+// as the bench and the command expect. The list itself (Methods() and the
+// lookups below) is the target meshmark_methods, which links every
 // method's kernel.
 #pragma once
 
