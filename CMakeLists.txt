@@ -99,7 +99,8 @@ vtk_module_build(
 # SurfacePrivate; cmake/MeshMarkConfig.cmake.in).
 # The kernels are exported too, without their headers (no installed header
 # speaks their types): a static module needs them at link time.
-install(TARGETS meshmark_kernels meshmark_cgal ${MESHMARK_METHOD_KERNELS} meshmark_methods
+install(TARGETS meshmark_kernels ${MESHMARK_KERNEL_AREAS} meshmark_cgal ${MESHMARK_METHOD_KERNELS}
+  meshmark_methods
   EXPORT MeshMarkKernels
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

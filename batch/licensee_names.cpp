@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "licensee_names.h"
 
-#include "text.h"
+#include "formats/text.h"
 
 #include <utf8proc.h>
 

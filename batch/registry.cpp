@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "registry.h"
 
-#include "file_policy.h"
-#include "keyed_prf.h"
+#include "crypto/keyed_prf.h"
+#include "formats/file_policy.h"
+#include "formats/text.h"
 #include "licensee_names.h"
-#include "text.h"
 
 #include <nlohmann/json.hpp>
 #include <sqlite3.h>

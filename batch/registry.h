@@ -44,7 +44,7 @@
 // Older versions (1 to 3) are refused until `meshmark registry upgrade`.
 #pragma once
 
-#include "safe_output.h"
+#include "formats/safe_output.h"
 
 #include <cstdint>
 #include <memory>

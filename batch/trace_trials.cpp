@@ -3,13 +3,13 @@
 
 #include "attack_protocol.h"
 #include "benchmark.h"
+#include "crypto/licensee_codes.h"
+#include "crypto/payload_codec.h"
+#include "description/method_description.h"
 #include "evaluation_error.h"
-#include "licensee_codes.h"
-#include "method_description.h"
-#include "payload_codec.h"
+#include "formats/safe_output.h"
+#include "formats/text.h"
 #include "pipeline.h"
-#include "safe_output.h"
-#include "text.h"
 #include "trace.h"
 #include "trial_support.h"
 

@@ -8,8 +8,8 @@
 //   geodesic_bench [--benchmark_filter=...]   (MESHMARK_DATA: fetched meshes)
 #include "MeshMarkPolyDataAccess.h"
 #include "bench_meshes.h"
-#include "cgal_geodesics.h"
-#include "fast_marching.h"
+#include "cgal/cgal_geodesics.h"
+#include "geometry/fast_marching.h"
 #include "vtkGeodesicEmbed.h"
 #include "vtkGeodesicExtract.h"
 #include "vtkGeodesicPrivateEmbed.h"

@@ -7,7 +7,7 @@
 // The extractions read a copy in another pose, so registration does its
 // full work.
 //   normal_bins_bench [--benchmark_filter=...]   (MESHMARK_DATA: fetched meshes)
-#include "attack_similarity.h"
+#include "attacks/attack_similarity.h"
 #include "bench_meshes.h"
 #include "vtkNew.h"
 #include "vtkNormalBinEmbed.h"

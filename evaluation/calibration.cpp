@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "calibration.h"
 
-#include "method_description.h"
-#include "param_description.h"
+#include "description/method_description.h"
+#include "description/param_description.h"
 #include "pipeline.h"
 #include "vtkAlgorithm.h"
 #include "vtkMSDM2.h"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "trial_support.h"
 
-#include "mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 
 #include "attack_protocol.h"
 #include "evaluation_error.h"

@@ -5,9 +5,9 @@
 // distribution, plots. Not installed.
 #pragma once
 
-#include "keyed_prf.h"
-#include "mesh_cleaning.h"
-#include "method_description.h"
+#include "crypto/keyed_prf.h"
+#include "description/method_description.h"
+#include "mesh/mesh_cleaning.h"
 #include "vtkSmartPointer.h"
 
 #include <cstdint>

@@ -4,8 +4,8 @@
 // may throw InputError (or std::invalid_argument for options), nothing else.
 #pragma once
 
-#include "mesh_readers.h"
-#include "mesh_types.h"
+#include "formats/mesh_readers.h"
+#include "mesh/mesh_types.h"
 
 #include <cstdint>
 #include <cstdlib>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // gzip input: the capped inflater, then the parser the expanded bytes go
 // to (the first byte chooses OFF or PLY, as .off.gz and .ply.gz do).
+#include "formats/mesh_formats.h"
 #include "fuzz_common.h"
-#include "mesh_formats.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

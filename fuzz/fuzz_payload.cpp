@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Payload and key parsing: hex and text payloads, the error-correcting
 // decoder on arbitrary soft values, and the detection decision.
-#include "detection.h"
+#include "crypto/detection.h"
+#include "crypto/payload_codec.h"
 #include "fuzz_common.h"
-#include "payload_codec.h"
 
 #include <cctype>
 #include <cstring>

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "pipeline.h"
 
-#include "file_policy.h"
-#include "safe_output.h"
-#include "text.h"
+#include "formats/file_policy.h"
+#include "formats/safe_output.h"
+#include "formats/text.h"
 
-#include "mesh_types.h"
-#include "stage_key.h"
+#include "crypto/stage_key.h"
+#include "mesh/mesh_types.h"
 #include "stage_registry.h"
 #include "vtkAlgorithm.h"
 #include "vtkAlgorithmOutput.h"

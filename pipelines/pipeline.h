@@ -32,7 +32,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "param_description.h"
+#include "description/param_description.h"
 #include "vtkSmartPointer.h"
 
 class vtkAlgorithm;

@@ -7,7 +7,7 @@
 // method_stages::<method>() is called for every folder of MESHMARK_METHODS).
 #pragma once
 
-#include "param_description.h"
+#include "description/param_description.h"
 #include "stage_registry.h"
 #include "vtkAlgorithm.h"
 #include "vtkMeshMarkEmbedFilter.h"

@@ -8,7 +8,7 @@
 #include "stage_bindings.h"
 #include "stage_registry.h"
 
-#include "method_description.h"
+#include "description/method_description.h"
 #include "vtkAlgorithm.h"
 #include "vtkAverageAttack.h"
 #include "vtkClusterAttack.h"

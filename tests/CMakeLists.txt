@@ -60,6 +60,12 @@ vtk_module_autoinit(TARGETS test_attacks_metrics MODULES MeshMark::IO MeshMark::
 gtest_discover_tests(test_attacks_metrics DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
+# The kernel areas' declared dependencies, against their includes: no
+# undeclared dependency, no cycle, no include without its area.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layout.kernel_includes
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-includes.py ${CMAKE_SOURCE_DIR})
+
 # The command as a user runs it: one CTest test per case of cli_tests.sh.
 execute_process(COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh --list
   OUTPUT_VARIABLE cli_cases OUTPUT_STRIP_TRAILING_WHITESPACE)

@@ -3,7 +3,7 @@
 // every default is what the VTK object holds right after construction,
 // every domain is enforced, and the filters resolve and report the
 // strength they used.
-#include "method_description.h"
+#include "description/method_description.h"
 #include "pipeline.h"
 #include "test_support.h"
 

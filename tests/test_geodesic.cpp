@@ -1,20 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Luo & Bors geodesic watermark: volume moments, fast marching against
 // CGAL's exact geodesics and heat method, strips, embedding and extraction.
-#include "attack_similarity.h"
+#include "attacks/attack_similarity.h"
 #include "calibration.h"
-#include "cgal_geodesics.h"
+#include "cgal/cgal_geodesics.h"
 #include "cli_support.h"
-#include "detection.h"
-#include "fast_marching.h"
+#include "crypto/detection.h"
+#include "crypto/licensee_codes.h"
+#include "crypto/payload_codec.h"
 #include "geodesic_watermark.h"
-#include "licensee_codes.h"
-#include "payload_codec.h"
+#include "geometry/fast_marching.h"
+#include "geometry/triangle_bvh.h"
+#include "geometry/volume_moments.h"
 #include "pipeline.h"
 #include "trace.h"
 #include "trial_support.h"
-#include "triangle_bvh.h"
-#include "volume_moments.h"
 
 #include "MeshMarkPolyDataAccess.h"
 #include "test_attack_helper.h"

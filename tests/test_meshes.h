@@ -2,7 +2,7 @@
 // Synthetic mesh edits shared by the kernel and filter tests (no VTK).
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 #include <vector>
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Benedens normal-bin watermark: embedding (E3), the owner's record (E4),
 // registration (R2) and extraction, on real meshes.
-#include "attack_similarity.h"
+#include "attacks/attack_similarity.h"
+#include "geometry/normal_orientation.h"
+#include "geometry/registration.h"
 #include "normal_bins_record.h"
 #include "normal_bins_watermark.h"
-#include "normal_orientation.h"
-#include "registration.h"
 
 #include "MeshMarkPolyDataAccess.h"
 #include "test_attack_helper.h"

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Benedens normal-bin method: consistent face orientation (E1).
+#include "geometry/normal_orientation.h"
 #include "normal_bins.h"
-#include "normal_orientation.h"
 
 #include "MeshMarkPolyDataAccess.h"
-#include "attack_noise.h"
-#include "keyed_prf.h"
+#include "attacks/attack_noise.h"
+#include "crypto/keyed_prf.h"
 #include "test_support.h"
 #include "vtkNormalBinning.h"
 #include "vtkNormalConsistency.h"

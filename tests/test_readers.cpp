@@ -4,8 +4,8 @@
 // so the reader no longer uses them): the same points, bit for bit
 // (float32 included), and the same cells, on every fetched PLY and on
 // files VTK's writers make in every layout.
-#include "mesh_formats.h"
-#include "mesh_readers.h"
+#include "formats/mesh_formats.h"
+#include "formats/mesh_readers.h"
 #include "test_support.h"
 
 #include "vtkCellArray.h"

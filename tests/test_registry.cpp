@@ -3,12 +3,12 @@
 // (batch/licensee_names.h), the output and input policies
 // (file_policy.h), bounded JSON and temporary names: what the CLI cases
 // registry_* and batch_* check through the command, here one piece at a time.
-#include "file_policy.h"
-#include "keyed_prf.h"
+#include "crypto/keyed_prf.h"
+#include "formats/file_policy.h"
+#include "formats/safe_output.h"
+#include "formats/text.h"
 #include "licensee_names.h"
 #include "registry.h"
-#include "safe_output.h"
-#include "text.h"
 
 #include <gtest/gtest.h>
 

@@ -3,9 +3,9 @@
 
 #include "normal_bins.h"
 
-#include "keyed_prf.h"
-#include "mesh_geometry.h"
-#include "payload_codec.h"
+#include "crypto/keyed_prf.h"
+#include "crypto/payload_codec.h"
+#include "geometry/mesh_geometry.h"
 #include "vtkCellArray.h"
 #include "vtkChoEmbed.h"
 #include "vtkChoExtract.h"

@@ -5,9 +5,9 @@
 
 #include "benchmark.h"
 #include "cli_support.h"
-#include "mesh_cleaning.h"
+#include "formats/text.h"
+#include "mesh/mesh_cleaning.h"
 #include "pipeline.h"
-#include "text.h"
 
 #include "vtkMeshSanitize.h"
 #include "vtkPolyData.h"

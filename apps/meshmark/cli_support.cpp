@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli_support.h"
 
-#include "safe_output.h"
-#include "text.h"
+#include "formats/safe_output.h"
+#include "formats/text.h"
 #include "trial_support.h"
 
-#include "mesh_cleaning.h"
-#include "mesh_formats.h"
-#include "mesh_geometry.h"
-#include "stage_key.h"
+#include "crypto/stage_key.h"
+#include "formats/mesh_formats.h"
+#include "geometry/mesh_geometry.h"
+#include "mesh/mesh_cleaning.h"
 #include "vtkMeshMarkWriter.h"
 
 #include "vtkPolyData.h"

@@ -4,7 +4,7 @@
 // one subcommand from its parsed options and returns the exit code.
 #pragma once
 
-#include "method_description.h"
+#include "description/method_description.h"
 
 #include <cstdint>
 #include <map>

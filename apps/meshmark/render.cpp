@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "render.h"
 
-#include "MeshMarkArrayNames.h"
 #include "cli_support.h"
-#include "file_policy.h"
-#include "mesh_formats.h"
-#include "param_description.h"
-#include "text.h"
+#include "description/param_description.h"
+#include "formats/file_policy.h"
+#include "formats/mesh_formats.h"
+#include "formats/text.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "vtkActor.h"
 #include "vtkActor2D.h"

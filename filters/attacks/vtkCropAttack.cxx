@@ -2,7 +2,7 @@
 #include "vtkCropAttack.h"
 
 #include "MeshMarkPolyDataAccess.h"
-#include "attack_geometry.h"
+#include "attacks/attack_geometry.h"
 
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNoiseAttack.h"
 
-#include "attack_noise.h"
+#include "attacks/attack_noise.h"
 
 #include "MeshMarkLevelSeries.h"
 #include "MeshMarkPolyDataAccess.h"

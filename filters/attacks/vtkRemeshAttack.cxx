@@ -2,7 +2,7 @@
 #include "vtkRemeshAttack.h"
 
 #include "MeshMarkPolyDataAccess.h"
-#include "cgal_mesh_ops.h"
+#include "cgal/cgal_mesh_ops.h"
 
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"

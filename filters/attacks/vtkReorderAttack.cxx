@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkReorderAttack.h"
 
-#include "attack_reorder.h"
+#include "attacks/attack_reorder.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"

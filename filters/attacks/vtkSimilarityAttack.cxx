@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSimilarityAttack.h"
 
-#include "attack_similarity.h"
-#include "mesh_geometry.h"
+#include "attacks/attack_similarity.h"
+#include "geometry/mesh_geometry.h"
 
 #include "MeshMarkPolyDataAccess.h"
 #include "vtkInformationVector.h"

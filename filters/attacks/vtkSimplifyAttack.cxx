@@ -2,7 +2,7 @@
 #include "vtkSimplifyAttack.h"
 
 #include "MeshMarkPolyDataAccess.h"
-#include "cgal_mesh_ops.h"
+#include "cgal/cgal_mesh_ops.h"
 #include "vtkNew.h"
 #include "vtkQuadricDecimation.h"
 

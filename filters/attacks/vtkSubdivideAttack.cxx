@@ -2,7 +2,7 @@
 #include "vtkSubdivideAttack.h"
 
 #include "MeshMarkPolyDataAccess.h"
-#include "cgal_mesh_ops.h"
+#include "cgal/cgal_mesh_ops.h"
 #include "vtkLinearSubdivisionFilter.h"
 #include "vtkLoopSubdivisionFilter.h"
 #include "vtkMeshMarkErrorObserver.h"

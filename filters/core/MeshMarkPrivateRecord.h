@@ -4,7 +4,7 @@
 // kernels' owner_record.h).
 #pragma once
 
-#include "owner_record.h"
+#include "records/owner_record.h"
 #include "vtkMeshMarkPrivateExtractFilter.h"
 
 template<class ParseFn, class StrengthFn>

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkEmbedFilter.h"
 
-#include "MeshMarkArrayNames.h"
 #include "MeshMarkPolyDataAccess.h"
-#include "method_description.h"
-#include "payload_codec.h"
+#include "crypto/payload_codec.h"
+#include "description/method_description.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"

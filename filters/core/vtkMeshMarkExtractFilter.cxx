@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkExtractFilter.h"
 
-#include "MeshMarkArrayNames.h"
 #include "MeshMarkPolyDataAccess.h"
-#include "detection.h"
-#include "mesh_geometry.h"
-#include "method_description.h"
-#include "payload_codec.h"
-#include "registration.h"
+#include "crypto/detection.h"
+#include "crypto/payload_codec.h"
+#include "description/method_description.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/registration.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"

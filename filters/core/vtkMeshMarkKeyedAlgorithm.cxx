@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkKeyedAlgorithm.h"
 
-#include "stage_key.h"
+#include "crypto/stage_key.h"
 
 vtkMeshMarkKeyedAlgorithm::vtkMeshMarkKeyedAlgorithm() = default;
 vtkMeshMarkKeyedAlgorithm::~vtkMeshMarkKeyedAlgorithm() = default;

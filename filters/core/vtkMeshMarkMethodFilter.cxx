@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkMethodFilter.h"
 
-#include "mesh_types.h"
-#include "safe_output.h"
+#include "formats/safe_output.h"
+#include "mesh/mesh_types.h"
 
-#include "method_description.h"
-#include "stage_key.h"
+#include "crypto/stage_key.h"
+#include "description/method_description.h"
 
 vtkMeshMarkMethodFilter::vtkMeshMarkMethodFilter() = default;
 vtkMeshMarkMethodFilter::~vtkMeshMarkMethodFilter() = default;

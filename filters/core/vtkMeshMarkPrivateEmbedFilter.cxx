@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkPrivateEmbedFilter.h"
 
-#include "safe_output.h"
+#include "formats/safe_output.h"
 
 vtkMeshMarkPrivateEmbedFilter::vtkMeshMarkPrivateEmbedFilter() = default;
 vtkMeshMarkPrivateEmbedFilter::~vtkMeshMarkPrivateEmbedFilter() = default;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshSanitize.h"
 
-#include "mesh_cleaning.h"
-#include "mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
+#include "mesh/mesh_cleaning.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "MeshMarkGeodesicSource.h"
 
-#include "keyed_prf.h"
-#include "triangle_bvh.h"
+#include "crypto/keyed_prf.h"
+#include "geometry/triangle_bvh.h"
 
 #include <cmath>
 

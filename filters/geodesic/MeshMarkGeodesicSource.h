@@ -8,9 +8,9 @@
 // Private to the module.
 #pragma once
 
-#include "fast_marching.h"
-#include "mesh_types.h"
-#include "volume_moments.h"
+#include "geometry/fast_marching.h"
+#include "geometry/volume_moments.h"
+#include "mesh/mesh_types.h"
 
 #include <array>
 #include <string>

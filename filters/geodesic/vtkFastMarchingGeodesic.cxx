@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkFastMarchingGeodesic.h"
 
-#include "stage_key.h"
+#include "crypto/stage_key.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "MeshMarkGeodesicSource.h"
 #include "MeshMarkPolyDataAccess.h"
-#include "fast_marching.h"
-#include "volume_moments.h"
+#include "geometry/fast_marching.h"
+#include "geometry/volume_moments.h"
 
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"

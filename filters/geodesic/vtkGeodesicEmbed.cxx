@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicEmbed.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "MeshMarkGeodesicSource.h"
 #include "MeshMarkParallel.h"
 #include "geodesic_watermark.h"
-#include "volume_moments.h"
+#include "geometry/volume_moments.h"
 
 #include "vtkObjectFactory.h"
 

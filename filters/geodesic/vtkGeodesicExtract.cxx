@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicExtract.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "MeshMarkGeodesicSource.h"
-#include "fast_marching.h"
 #include "geodesic_sync.h"
 #include "geodesic_watermark.h"
-#include "triangle_bvh.h"
-#include "volume_moments.h"
+#include "geometry/fast_marching.h"
+#include "geometry/triangle_bvh.h"
+#include "geometry/volume_moments.h"
 
 #include "vtkObjectFactory.h"
 

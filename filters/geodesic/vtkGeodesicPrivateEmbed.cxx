@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicPrivateEmbed.h"
 
-#include "MeshMarkArrayNames.h"
 #include "MeshMarkParallel.h"
+#include "mesh/MeshMarkArrayNames.h"
 
+#include "formats/safe_output.h"
 #include "geodesic_private.h"
-#include "safe_output.h"
 
 #include "vtkObjectFactory.h"
 

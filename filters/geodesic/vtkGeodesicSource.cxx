@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicSource.h"
 
-#include "stage_key.h"
+#include "crypto/stage_key.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "MeshMarkGeodesicSource.h"
 #include "MeshMarkPolyDataAccess.h"

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicStrips.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "MeshMarkPolyDataAccess.h"
 #include "geodesic_watermark.h"
-#include "mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMomentAlignment.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "MeshMarkPolyDataAccess.h"
-#include "mesh_geometry.h"
-#include "volume_moments.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/volume_moments.h"
 
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "MeshMarkIOModule.h"
-#include "parallel_for.h"
+#include "mesh/parallel_for.h"
 
 namespace meshmark
 {

@@ -5,7 +5,7 @@
 #pragma once
 
 #include "MeshMarkIOModule.h"
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 #include "vtkSmartPointer.h"
 
 #include <string>

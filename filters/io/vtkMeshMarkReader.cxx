@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkReader.h"
 
-#include "file_policy.h"
+#include "formats/file_policy.h"
 
-#include "mesh_formats.h"
-#include "mesh_readers.h"
+#include "formats/mesh_formats.h"
+#include "formats/mesh_readers.h"
 #include "vtkMeshMarkErrorObserver.h"
 
 #include "vtkCellArray.h"

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkWriter.h"
 
-#include "mesh_formats.h"
-#include "text.h"
+#include "formats/mesh_formats.h"
+#include "formats/text.h"
 #include "vtkMeshMarkErrorObserver.h"
 
 #include "vtkCellArray.h"

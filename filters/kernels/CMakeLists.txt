@@ -1,46 +1,66 @@
 # Pure C++/Eigen kernels shared by the methods: no VTK, testable on their
-# own. One folder per concern (docs/layout.md): mesh and topology,
-# geometry, formats, crypto and payload, the descriptions, the attacks, and
-# the CGAL wrappers (their own libraries below). Every *.cpp of every folder
-# but cgal/ is in the library. Each method's own kernel is in its folder,
-# filters/<method>/kernel (cmake/MeshMarkKernels.cmake).
-file(GLOB kernel_entries LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
-set(MESHMARK_KERNEL_FOLDERS "")
-foreach(entry IN LISTS kernel_entries)
-  get_filename_component(folder ${entry} NAME)
-  if(IS_DIRECTORY ${entry} AND NOT folder STREQUAL "cgal")
-    list(APPEND MESHMARK_KERNEL_FOLDERS ${folder})
-  endif()
-endforeach()
-set(kernel_sources "")
-set(kernel_include_dirs "")
-foreach(folder IN LISTS MESHMARK_KERNEL_FOLDERS)
-  file(GLOB folder_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
-  list(APPEND kernel_sources ${folder_sources})
-  list(APPEND kernel_include_dirs $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${folder}>)
-endforeach()
-add_library(meshmark_kernels STATIC ${kernel_sources})
-# Headers are included by name ("mesh_topology.h"): every folder is on the path.
-target_include_directories(meshmark_kernels PUBLIC ${kernel_include_dirs})
-target_link_libraries(meshmark_kernels
-  PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::SODIUM ZLIB::ZLIB ${FEC_LIBRARY} nlohmann_json::nlohmann_json)
-target_include_directories(meshmark_kernels PRIVATE ${FEC_INCLUDE_DIR})
-set_target_properties(meshmark_kernels PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# own. One folder per concern (docs/layout.md), each its own library
+# (meshmark_kernel_<area>) that links the areas it uses and no other, so
+# that a dependency between areas is declared here; headers are included
+# with their area ("geometry/registration.h"), and scripts/check-includes.py
+# (a test) refuses an include the declarations do not allow and any cycle.
+# Each method's own kernel is in its folder, filters/<method>/kernel
+# (cmake/MeshMarkKernels.cmake); meshmark_kernels links every area.
+#
+#   mesh         containers, topology, clean-up, parallel_for, vec3
+#   formats      parsers and writers, atomic output, file policies, text  -> mesh
+#   crypto       keyed randomness, payload coding, detection, codewords   -> formats
+#   geometry     normals, moments, BVH, sampling, registration, MSDM2     -> crypto mesh
+#   records      the owners' signed records                               -> geometry crypto formats mesh
+#   description  the method and parameter descriptions                    (none)
+#   attacks      the attacks' geometry                                    -> geometry crypto mesh
+#   cgal         the CGAL wrappers (below)                                -> geometry mesh
+function(meshmark_kernel_area area)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "DEPENDS;LIBS")
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
+  set(target meshmark_kernel_${area})
+  add_library(${target} STATIC ${sources})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+  set(deps "")
+  foreach(d IN LISTS arg_DEPENDS)
+    list(APPEND deps meshmark_kernel_${d})
+  endforeach()
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen ${deps} PRIVATE ${arg_LIBS})
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set(MESHMARK_KERNEL_AREAS ${MESHMARK_KERNEL_AREAS} ${target} PARENT_SCOPE)
+endfunction()
+
+set(MESHMARK_KERNEL_AREAS "")
+meshmark_kernel_area(mesh)
+meshmark_kernel_area(formats DEPENDS mesh LIBS ZLIB::ZLIB nlohmann_json::nlohmann_json)
+meshmark_kernel_area(crypto DEPENDS formats LIBS PkgConfig::SODIUM ${FEC_LIBRARY}
+  nlohmann_json::nlohmann_json)
+target_include_directories(meshmark_kernel_crypto PRIVATE ${FEC_INCLUDE_DIR})
+meshmark_kernel_area(geometry DEPENDS crypto mesh)
+meshmark_kernel_area(records DEPENDS geometry crypto formats mesh LIBS nlohmann_json::nlohmann_json)
+meshmark_kernel_area(description)
+meshmark_kernel_area(attacks DEPENDS geometry crypto mesh)
+# Every shared area, for what uses them all (the methods' kernels, the
+# command).
+add_library(meshmark_kernels INTERFACE)
+target_link_libraries(meshmark_kernels INTERFACE ${MESHMARK_KERNEL_AREAS})
+set(MESHMARK_KERNEL_AREAS ${MESHMARK_KERNEL_AREAS} PARENT_SCOPE)
 
 # CGAL is a heavy header library: one translation unit, its own library.
 find_package(CGAL REQUIRED)
 add_library(meshmark_cgal STATIC cgal/cgal_mesh_ops.cpp cgal/cgal_simplify.cpp cgal/cgal_remesh.cpp)
-target_include_directories(meshmark_cgal PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cgal>)
-target_link_libraries(meshmark_cgal PUBLIC meshmark_kernels PRIVATE CGAL::CGAL)
+target_include_directories(meshmark_cgal PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_link_libraries(meshmark_cgal PUBLIC meshmark_kernel_geometry meshmark_kernel_mesh
+  PRIVATE CGAL::CGAL)
 set_target_properties(meshmark_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Reference geodesics (exact and heat method) for tests and benchmarks only.
 option(MESHMARK_BUILD_REFERENCE_GEODESICS "Build CGAL's reference geodesics (tests, benchmarks)" ON)
 if(MESHMARK_BUILD_REFERENCE_GEODESICS)
   add_library(meshmark_cgal_geodesics STATIC cgal/cgal_geodesics.cpp)
-  target_include_directories(meshmark_cgal_geodesics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cgal>)
-  target_link_libraries(meshmark_cgal_geodesics PUBLIC meshmark_kernels PRIVATE CGAL::CGAL Eigen3::Eigen)
+  target_include_directories(meshmark_cgal_geodesics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+  target_link_libraries(meshmark_cgal_geodesics PUBLIC meshmark_kernel_geometry meshmark_kernel_mesh
+    PRIVATE CGAL::CGAL Eigen3::Eigen)
   target_compile_definitions(meshmark_cgal_geodesics PRIVATE CGAL_EIGEN3_ENABLED)
   # Under the sanitizers, UBSan's bool check stops the tests inside CGAL 5.5:
   # Eigen_sparse_matrix's default constructor leaves m_is_symmetric

@@ -6,8 +6,8 @@
 // Private to the module.
 #pragma once
 
-#include "mesh_types.h"
-#include "triangle_bvh.h"
+#include "geometry/triangle_bvh.h"
+#include "mesh/mesh_types.h"
 
 #include <vector>
 

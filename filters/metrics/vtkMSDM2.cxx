@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMSDM2.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "MeshMarkClosestPoints.h"
 #include "MeshMarkPolyDataAccess.h"
-#include "mesh_cleaning.h"
-#include "msdm2.h"
+#include "geometry/msdm2.h"
+#include "mesh/mesh_cleaning.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkInformation.h"

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSurfaceDistance.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "MeshMarkClosestPoints.h"
 #include "MeshMarkPolyDataAccess.h"
-#include "mesh_geometry.h"
-#include "surface_sampling.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/surface_sampling.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkInformation.h"

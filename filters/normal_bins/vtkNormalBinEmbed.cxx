@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinEmbed.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
-#include "mesh_formats.h"
+#include "formats/mesh_formats.h"
+#include "geometry/normal_orientation.h"
+#include "geometry/volume_moments.h"
 #include "normal_bins_record.h"
-#include "normal_orientation.h"
-#include "owner_record.h"
-#include "volume_moments.h"
+#include "records/owner_record.h"
 
 #include "MeshMarkParallel.h"
 #include "vtkObjectFactory.h"

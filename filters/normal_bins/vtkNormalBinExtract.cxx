@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinExtract.h"
 
-#include "MeshMarkArrayNames.h"
 #include "MeshMarkPrivateRecord.h"
-#include "mesh_formats.h"
-#include "mesh_geometry.h"
+#include "formats/mesh_formats.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/normal_orientation.h"
+#include "mesh/MeshMarkArrayNames.h"
 #include "normal_bins_record.h"
-#include "normal_orientation.h"
-#include "owner_record.h"
+#include "records/owner_record.h"
 
 #include "vtkObjectFactory.h"
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinning.h"
 
-#include "stage_key.h"
+#include "crypto/stage_key.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "MeshMarkPolyDataAccess.h"
-#include "mesh_geometry.h"
+#include "geometry/mesh_geometry.h"
 #include "normal_bins.h"
 #include "normal_bins_watermark.h"
 

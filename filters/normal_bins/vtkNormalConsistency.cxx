@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalConsistency.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
 #include "MeshMarkPolyDataAccess.h"
-#include "mesh_geometry.h"
-#include "normal_orientation.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/normal_orientation.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"

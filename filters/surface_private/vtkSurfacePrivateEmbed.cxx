@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSurfacePrivateEmbed.h"
 
-#include "MeshMarkArrayNames.h"
 #include "MeshMarkParallel.h"
+#include "mesh/MeshMarkArrayNames.h"
 
-#include "safe_output.h"
+#include "formats/safe_output.h"
 #include "surface_private.h"
 
 #include "vtkObjectFactory.h"

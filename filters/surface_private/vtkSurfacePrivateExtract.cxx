@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSurfacePrivateExtract.h"
 
-#include "MeshMarkArrayNames.h"
 #include "MeshMarkParallel.h"
 #include "MeshMarkPrivateRecord.h"
+#include "mesh/MeshMarkArrayNames.h"
 
-#include "mesh_geometry.h"
-#include "owner_record.h"
-#include "registration.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/registration.h"
+#include "records/owner_record.h"
 #include "surface_private.h"
 
 #include "vtkDoubleArray.h"

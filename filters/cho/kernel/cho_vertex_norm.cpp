@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cho_vertex_norm.h"
 
-#include "histogram_mapping.h"
-#include "keyed_prf.h"
-#include "mesh_geometry.h"
+#include "crypto/keyed_prf.h"
+#include "geometry/histogram_mapping.h"
+#include "geometry/mesh_geometry.h"
 
 #include <algorithm>
 #include <cmath>

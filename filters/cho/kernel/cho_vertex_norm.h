@@ -3,9 +3,9 @@
 // method I (bin means) and method II (bin variances).
 #pragma once
 
-#include "histogram_mapping.h"
-#include "mesh_types.h"
-#include "parallel_for.h"
+#include "geometry/histogram_mapping.h"
+#include "mesh/mesh_types.h"
+#include "mesh/parallel_for.h"
 
 #include <cstdint>
 #include <functional>

@@ -5,7 +5,7 @@
 // folder (cmake/MeshMarkKernels.cmake, MESHMARK_METHODS).
 #pragma once
 
-#include "method_description.h"
+#include "description/method_description.h"
 
 #include <vector>
 

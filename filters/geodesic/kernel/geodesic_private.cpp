@@ -2,9 +2,9 @@
 #include "geodesic_private.h"
 
 #include "geodesic_sync.h"
-#include "owner_record.h"
-#include "triangle_bvh.h"
-#include "volume_moments.h"
+#include "geometry/triangle_bvh.h"
+#include "geometry/volume_moments.h"
+#include "records/owner_record.h"
 
 #include <nlohmann/json.hpp>
 

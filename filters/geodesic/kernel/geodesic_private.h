@@ -21,11 +21,11 @@
 // crop, against 0.41-0.64 for the blind reading.
 #pragma once
 
-#include "fast_marching.h"
 #include "geodesic_sync.h"
 #include "geodesic_watermark.h"
-#include "mesh_types.h"
-#include "registration.h"
+#include "geometry/fast_marching.h"
+#include "geometry/registration.h"
+#include "mesh/mesh_types.h"
 
 #include <array>
 #include <string>

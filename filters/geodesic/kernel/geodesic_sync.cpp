@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "geodesic_sync.h"
 
-#include "vec3.h"
+#include "mesh/vec3.h"
 
 #include <cmath>
 #include <utility>

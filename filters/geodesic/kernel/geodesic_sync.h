@@ -11,10 +11,10 @@
 // magnitudes only, so that under the null the signs stay fair coins).
 #pragma once
 
-#include "fast_marching.h"
 #include "geodesic_watermark.h"
-#include "mesh_types.h"
-#include "triangle_bvh.h"
+#include "geometry/fast_marching.h"
+#include "geometry/triangle_bvh.h"
+#include "mesh/mesh_types.h"
 
 #include <functional>
 #include <vector>

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "geodesic_watermark.h"
 
-#include "vec3.h"
+#include "mesh/vec3.h"
 
-#include "keyed_prf.h"
-#include "mesh_geometry.h"
-#include "triangle_bvh.h"
+#include "crypto/keyed_prf.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/triangle_bvh.h"
 
 #include <algorithm>
 #include <array>

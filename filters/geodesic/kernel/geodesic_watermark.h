@@ -31,11 +31,11 @@
 // extraction are the ones used at embedding.
 #pragma once
 
-#include "fast_marching.h"
-#include "histogram_mapping.h"
-#include "mesh_types.h"
+#include "geometry/fast_marching.h"
+#include "geometry/histogram_mapping.h"
+#include "mesh/mesh_types.h"
 
-#include "parallel_for.h"
+#include "mesh/parallel_for.h"
 #include <cstdint>
 #include <functional>
 

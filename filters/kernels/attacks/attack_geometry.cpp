@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "attack_geometry.h"
+#include "attacks/attack_geometry.h"
 
-#include "keyed_prf.h"
-#include "mesh_topology.h"
+#include "crypto/keyed_prf.h"
+#include "mesh/mesh_topology.h"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 // docs in docs/benchmark.md): Laplacian smoothing, quantization and plane cropping.
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 #include <cstdint>
 

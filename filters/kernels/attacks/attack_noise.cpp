@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "attack_noise.h"
+#include "attacks/attack_noise.h"
 
-#include "keyed_prf.h"
-#include "mesh_geometry.h"
+#include "crypto/keyed_prf.h"
+#include "geometry/mesh_geometry.h"
 
 namespace meshmark
 {

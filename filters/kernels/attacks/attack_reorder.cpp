@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "attack_reorder.h"
+#include "attacks/attack_reorder.h"
 
-#include "keyed_prf.h"
+#include "crypto/keyed_prf.h"
 
 namespace meshmark
 {

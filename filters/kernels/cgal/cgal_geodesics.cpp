@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "cgal_geodesics.h"
+#include "cgal/cgal_geodesics.h"
 
-#include "triangle_bvh.h"
+#include "geometry/triangle_bvh.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Heat_method_3/Surface_mesh_geodesic_distances_3.h>

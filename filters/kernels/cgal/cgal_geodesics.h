@@ -5,8 +5,8 @@
 // heat method (Heat_method_3, Crane et al.).
 #pragma once
 
-#include "fast_marching.h"
-#include "mesh_types.h"
+#include "geometry/fast_marching.h"
+#include "mesh/mesh_types.h"
 
 #include <vector>
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "cgal_mesh_ops.h"
-#include "cgal_surface_mesh.h"
+#include "cgal/cgal_mesh_ops.h"
+#include "cgal/cgal_surface_mesh.h"
 
 #include <CGAL/Polygon_mesh_processing/distance.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>

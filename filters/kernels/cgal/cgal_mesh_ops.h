@@ -4,7 +4,7 @@
 // header library: it is included in cgal_mesh_ops.cpp only.
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 namespace meshmark
 {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "cgal_mesh_ops.h"
-#include "cgal_surface_mesh.h"
+#include "cgal/cgal_mesh_ops.h"
+#include "cgal/cgal_surface_mesh.h"
 
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_ratio_stop_predicate.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/LindstromTurk_cost.h>

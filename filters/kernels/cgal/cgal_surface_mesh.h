@@ -5,7 +5,7 @@
 // CGAL package (the build's slowest units).
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>

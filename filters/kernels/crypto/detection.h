@@ -31,7 +31,7 @@
 // it, hypotheses included).
 #pragma once
 
-#include "payload_codec.h"
+#include "crypto/payload_codec.h"
 
 #include <limits>
 #include <string>

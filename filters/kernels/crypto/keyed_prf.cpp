@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "keyed_prf.h"
+#include "crypto/keyed_prf.h"
 
 #include <cmath>
 #include <cstring>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "licensee_codes.h"
+#include "crypto/licensee_codes.h"
 
-#include "keyed_prf.h"
+#include "crypto/keyed_prf.h"
 
 #include <stdexcept>
 

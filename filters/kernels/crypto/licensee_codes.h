@@ -20,7 +20,7 @@
 // reports what is reached.
 #pragma once
 
-#include "payload_codec.h"
+#include "crypto/payload_codec.h"
 
 #include <cstddef>
 #include <string>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "payload_codec.h"
+#include "crypto/payload_codec.h"
 
-#include "keyed_prf.h"
-#include "text.h"
+#include "crypto/keyed_prf.h"
+#include "formats/text.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "stage_key.h"
+#include "crypto/stage_key.h"
 
-#include "file_policy.h"
-#include "mesh_formats.h"
+#include "formats/file_policy.h"
+#include "formats/mesh_formats.h"
 
 #include <cstdlib>
 #include <stdexcept>

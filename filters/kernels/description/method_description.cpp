@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "method_description.h"
+#include "description/method_description.h"
 
 #include <stdexcept>
 

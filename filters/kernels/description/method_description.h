@@ -16,7 +16,7 @@
 // method's kernel.
 #pragma once
 
-#include "param_description.h"
+#include "description/param_description.h"
 
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "param_description.h"
+#include "description/param_description.h"
 
 #include <cerrno>
 #include <cstdio>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "file_policy.h"
+#include "formats/file_policy.h"
 
-#include "safe_output.h"
+#include "formats/safe_output.h"
 
 #include <cerrno>
 #include <climits>

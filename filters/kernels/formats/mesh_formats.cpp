@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "mesh_formats.h"
+#include "formats/mesh_formats.h"
 
 #include <algorithm>
 #include <cerrno>

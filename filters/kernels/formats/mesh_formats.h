@@ -4,9 +4,9 @@
 // ("exports.positions=[[x,y,z],...]; exports.cells=[[i,j,k],...]").
 #pragma once
 
-#include "mesh_readers.h"
-#include "mesh_types.h"
-#include "safe_output.h"
+#include "formats/mesh_readers.h"
+#include "formats/safe_output.h"
+#include "mesh/mesh_types.h"
 
 #include <cstdint>
 #include <string>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "mesh_readers.h"
+#include "formats/mesh_readers.h"
 
-#include "text.h"
+#include "formats/text.h"
 
 #include <algorithm>
 #include <charconv>

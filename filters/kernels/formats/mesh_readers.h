@@ -12,7 +12,7 @@
 // (float32 coordinates stay float32: single_precision).
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 #include <cstdint>
 #include <string>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "fast_marching.h"
+#include "geometry/fast_marching.h"
 
-#include "vec3.h"
+#include "mesh/vec3.h"
 
 #include <algorithm>
 #include <cmath>

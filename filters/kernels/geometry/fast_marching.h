@@ -20,8 +20,8 @@
 // over the final mesh gives.
 #pragma once
 
-#include "mesh_topology.h"
-#include "mesh_types.h"
+#include "mesh/mesh_topology.h"
+#include "mesh/mesh_types.h"
 
 #include <array>
 #include <cstdint>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "histogram_mapping.h"
+#include "geometry/histogram_mapping.h"
 
 #include <algorithm>
 #include <cmath>

@@ -2,8 +2,8 @@
 // Basic geometric quantities of triangle meshes.
 #pragma once
 
-#include "mesh_types.h"
-#include "vec3.h"
+#include "mesh/mesh_types.h"
+#include "mesh/vec3.h"
 
 #include <array>
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "msdm2.h"
+#include "geometry/msdm2.h"
 
-#include "mesh_topology.h"
+#include "mesh/mesh_topology.h"
 
 #include <Eigen/Dense>
 

@@ -14,7 +14,7 @@
 //    vertex; Minkowski mean of exponent 3; both directions averaged.
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 namespace meshmark
 {

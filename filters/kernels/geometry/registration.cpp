@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "registration.h"
+#include "geometry/registration.h"
 
-#include "mesh_geometry.h"
-#include "surface_sampling.h"
-#include "triangle_bvh.h"
-#include "volume_moments.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/surface_sampling.h"
+#include "geometry/triangle_bvh.h"
+#include "geometry/volume_moments.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>

@@ -8,7 +8,7 @@
 // than 3 median distances trimmed).
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 #include <array>
 #include <vector>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "surface_sampling.h"
+#include "geometry/surface_sampling.h"
 
-#include "keyed_prf.h"
+#include "crypto/keyed_prf.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
 // tool's surface-to-surface distances), deterministic for a seed.
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 #include <cstdint>
 

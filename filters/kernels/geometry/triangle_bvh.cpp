@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "triangle_bvh.h"
+#include "geometry/triangle_bvh.h"
 
-#include "vec3.h"
+#include "mesh/vec3.h"
 
 #include <algorithm>
 #include <cmath>

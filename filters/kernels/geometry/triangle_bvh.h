@@ -5,7 +5,7 @@
 // never depend on traversal or thread order.
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 #include <array>
 #include <vector>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "volume_moments.h"
+#include "geometry/volume_moments.h"
 
 #include <Eigen/Dense>
 

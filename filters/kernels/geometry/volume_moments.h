@@ -24,7 +24,7 @@
 // forms with d! 2! / (d + 2)!) are an option.
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 #include <array>
 #include <utility>

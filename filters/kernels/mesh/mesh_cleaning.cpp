@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "mesh_cleaning.h"
+#include "mesh/mesh_cleaning.h"
 
 #include <algorithm>
 #include <array>

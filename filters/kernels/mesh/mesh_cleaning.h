@@ -2,7 +2,7 @@
 // Topology report and clean-up of polygon soups, on plain index arrays.
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 namespace meshmark
 {

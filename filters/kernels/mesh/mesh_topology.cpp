@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "mesh_topology.h"
+#include "mesh/mesh_topology.h"
 
-#include "vec3.h"
+#include "mesh/vec3.h"
 
 #include <algorithm>
 #include <cmath>

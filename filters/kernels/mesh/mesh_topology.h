@@ -8,7 +8,7 @@
 // Precondition of every builder: 0 <= tri[i] < num_vertices.
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 #include <cstdint>
 #include <vector>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "parallel_for.h"
+#include "mesh/parallel_for.h"
 
 #include <exception>
 

@@ -5,9 +5,9 @@
 // divided by the bin radius, so that the border is the unit circle).
 #pragma once
 
-#include "mesh_types.h"
-#include "parallel_for.h"
-#include "vec3.h"
+#include "mesh/mesh_types.h"
+#include "mesh/parallel_for.h"
+#include "mesh/vec3.h"
 
 #include <array>
 #include <cmath>

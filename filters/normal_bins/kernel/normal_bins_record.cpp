@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "keyed_prf.h"
-#include "owner_record.h"
+#include "crypto/keyed_prf.h"
+#include "records/owner_record.h"
 
 #include <nlohmann/json.hpp>
 

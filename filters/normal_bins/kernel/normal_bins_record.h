@@ -13,8 +13,8 @@
 // shortest round-trip form, so a parsed record dumps to the same bytes.
 #pragma once
 
+#include "geometry/registration.h"
 #include "normal_bins_watermark.h"
-#include "registration.h"
 
 #include <string>
 

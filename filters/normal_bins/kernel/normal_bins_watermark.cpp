@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "normal_bins_watermark.h"
 
-#include "MeshMarkArrayNames.h"
+#include "mesh/MeshMarkArrayNames.h"
 
-#include "keyed_prf.h"
-#include "mesh_geometry.h"
-#include "mesh_topology.h"
+#include "crypto/keyed_prf.h"
+#include "geometry/mesh_geometry.h"
+#include "mesh/mesh_topology.h"
 
 #include <nlopt.h>
 

@@ -25,9 +25,9 @@
 // soft value = (cx - cx_original) / Delta_max, positive for a 1.
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
+#include "mesh/parallel_for.h"
 #include "normal_bins.h"
-#include "parallel_for.h"
 
 #include <array>
 #include <cstdint>

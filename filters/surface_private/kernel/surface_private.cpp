@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "surface_private.h"
 
-#include "attack_geometry.h"
-#include "keyed_prf.h"
-#include "mesh_cleaning.h"
-#include "mesh_geometry.h"
-#include "normal_orientation.h"
-#include "owner_record.h"
-#include "text.h"
-#include "triangle_bvh.h"
+#include "attacks/attack_geometry.h"
+#include "crypto/keyed_prf.h"
+#include "formats/text.h"
+#include "geometry/mesh_geometry.h"
+#include "geometry/normal_orientation.h"
+#include "geometry/triangle_bvh.h"
+#include "mesh/mesh_cleaning.h"
+#include "records/owner_record.h"
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>

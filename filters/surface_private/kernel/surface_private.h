@@ -39,9 +39,9 @@
 // other layers' betas are shared unknowns (eliminated patch by patch).
 #pragma once
 
-#include "mesh_types.h"
-#include "parallel_for.h"
-#include "registration.h"
+#include "geometry/registration.h"
+#include "mesh/mesh_types.h"
+#include "mesh/parallel_for.h"
 
 #include <array>
 #include <cstdint>

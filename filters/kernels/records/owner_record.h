@@ -9,8 +9,8 @@
 // and reading the record file a filter names.
 #pragma once
 
-#include "mesh_types.h"
-#include "registration.h"
+#include "geometry/registration.h"
+#include "mesh/mesh_types.h"
 
 #include <nlohmann/json.hpp>
 

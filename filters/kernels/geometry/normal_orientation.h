@@ -14,7 +14,7 @@
 // tangent to the ray from the centre flips under small attacks.
 #pragma once
 
-#include "mesh_types.h"
+#include "mesh/mesh_types.h"
 
 #include <vector>
 

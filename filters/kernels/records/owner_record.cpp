@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "owner_record.h"
+#include "records/owner_record.h"
 
-#include "file_policy.h"
-#include "keyed_prf.h"
-#include "mesh_formats.h"
-#include "mesh_types.h"
-#include "text.h"
+#include "crypto/keyed_prf.h"
+#include "formats/file_policy.h"
+#include "formats/mesh_formats.h"
+#include "formats/text.h"
+#include "mesh/mesh_types.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "normal_orientation.h"
+#include "geometry/normal_orientation.h"
 
-#include "mesh_geometry.h"
-#include "mesh_topology.h"
+#include "geometry/mesh_geometry.h"
+#include "mesh/mesh_topology.h"
 
 #include <algorithm>
 #include <cmath>
