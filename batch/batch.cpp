@@ -22,6 +22,7 @@
 #include "worker_pool.h"
 
 #include "vtkMeshMarkEmbedFilter.h"
+#include "vtkMeshMarkReader.h"
 #include "vtkMeshMarkWriter.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
@@ -157,14 +158,6 @@ void MakeDirs(const std::string& dir, const std::string& root = "")
   }
 }
 
-const std::vector<std::string>& InputExtensions()
-{
-  static const std::vector<std::string> e = {
-    ".vtp", ".vtk", ".ply", ".obj", ".stl", ".off", ".js"
-  };
-  return e;
-}
-
 std::string Lower(std::string s)
 {
   for (char& c : s)
@@ -172,21 +165,13 @@ std::string Lower(std::string s)
   return s;
 }
 
-bool EndsWith(const std::string& s, const std::string& t)
-{
-  return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
-}
-
-// The mesh extension of a catalogue file (".off" for "x.off.gz"), or "".
+// The mesh extension of a catalogue file (".off" for "x.off.gz"), or ""
+// for a file the reader does not read (vtkMeshMarkReader::FormatOf, the one
+// rule: gzip for PLY and OFF only).
 std::string MeshExtension(const std::string& name)
 {
-  std::string l = Lower(name);
-  if (EndsWith(l, ".gz"))
-    l = l.substr(0, l.size() - 3);
-  for (const auto& e : InputExtensions())
-    if (EndsWith(l, e))
-      return e;
-  return "";
+  const std::string f = vtkMeshMarkReader::FormatOf(name);
+  return f.empty() ? "" : "." + f;
 }
 
 std::string Quoted(const std::string& s)
@@ -275,9 +260,8 @@ std::vector<std::string> ExpandInputs(const Job& job)
         throw JobError(std::string("job file: ") + e.what());
       }
       if (MeshExtension(name).empty())
-        throw JobError("job file: " + name +
-                       ": not a mesh file (accepted: .vtp .vtk .ply .obj "
-                       ".stl .off .js, and gzipped ones)");
+        throw JobError("job file: " + name + ": not a mesh file (accepted: " +
+                       vtkMeshMarkReader::SupportedExtensions() + ")");
       for (unsigned char c : name)
         if (c < 0x20 || c == 0x7f)
           throw JobError("job file: an input name holds a control character");

@@ -111,9 +111,7 @@ private:
 // Doubles in MACs and exports: exact (17 significant digits).
 std::string Num(double v)
 {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
+  return NumberWithDigits(v, 17);
 }
 
 // The authenticated text of a row: its table and fields, each

@@ -332,13 +332,6 @@ std::string CellId(const BenchConfig& c, const BenchCell& x)
   return id;
 }
 
-vtkSmartPointer<vtkPolyData> Copy(vtkDataObject* d)
-{
-  auto p = vtkSmartPointer<vtkPolyData>::New();
-  p->DeepCopy(vtkPolyData::SafeDownCast(d));
-  return p;
-}
-
 double Mrms(vtkPolyData* ref, vtkPolyData* dis, int samples, double* hausdorff = nullptr)
 {
   vtkNew<vtkSurfaceDistance> d;
@@ -386,7 +379,7 @@ nlohmann::json RunBenchCell(const BenchConfig& c,
   const BenchMethod& m = c.methods[x.method];
   const MethodDescription& method = GetMethod(m.method);
   const OperatingPoint& op = c.points[x.point];
-  auto mesh = Copy(original);
+  auto mesh = trials::Copy(original);
   // Key and payload from the config's seed and the cell's identity only, so
   // that a rerun, any job count and any cell order give the same numbers.
   KeyedStream ks(SeedKey(c.seed), "bench-cell:" + x.id);
@@ -456,7 +449,7 @@ nlohmann::json RunBenchCell(const BenchConfig& c,
   if (cal.calibrated_strength > 0)
     r["calibrated_strength"] = cal.calibrated_strength;
   e->Update();
-  auto marked = Copy(e->GetOutputDataObject(0));
+  auto marked = trials::Copy(e->GetOutputDataObject(0));
   double hausdorff = 0;
   const double mrms = Mrms(mesh, marked, c.samples, &hausdorff);
   r["strength"] = cal.strength;

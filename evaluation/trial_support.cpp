@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "trial_support.h"
 
+#include "formats/text.h"
 #include "geometry/mesh_geometry.h"
 
 #include "attack_protocol.h"
@@ -168,9 +169,7 @@ double KolmogorovQ(double x)
 
 std::string Num(double v)
 {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
+  return NumberWithDigits(v, 6);
 }
 
 void Plot(const std::string& script)

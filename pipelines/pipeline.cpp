@@ -503,12 +503,6 @@ vtkAlgorithm* Pipeline::Stage(const std::string& id) const
   return n ? n->algo.Get() : nullptr;
 }
 
-std::string Pipeline::StageType(const std::string& id) const
-{
-  auto* n = P->Find(id);
-  return n ? n->type : "";
-}
-
 std::vector<std::string> Pipeline::StageIds() const
 {
   std::vector<std::string> ids;

@@ -146,8 +146,6 @@ public:
   vtkAlgorithm* Stage(const std::string& id) const;
   /// Stage ids in description order.
   std::vector<std::string> StageIds() const;
-  /// The type of stage id ("" if none).
-  std::string StageType(const std::string& id) const;
   /// Warnings the stages emitted while running.
   const std::vector<std::string>& Warnings() const;
   /// Forgets the errors and warnings of earlier updates (a calibration's
@@ -161,5 +159,4 @@ private:
 
 /// The pipelines shipped with MeshMark (embed, extract, info, attack ...).
 const nlohmann::json& ShippedPipeline(const std::string& name);
-std::vector<std::string> ShippedPipelineNames();
 } // namespace meshmark

@@ -31,7 +31,7 @@ for mesh in cow.off elephant.off; do
       strip >"$base-extract.json"
     "$MM" attack noise:0.1 similarity --seed 5 -i "$base.vtp" -o "$base-attacked.vtp" -q
     "$MM" extract --method "$m" "${K[@]}" "${rec[@]}" --bits 64 -i "$base-attacked.vtp" --expect-message id \
-      --json -q | strip >"$base-attacked-extract.json"
+      --inspect "$base-attacked-extract-inspect.vtp" --json -q | strip >"$base-attacked-extract.json"
   done
 done
 "$MM" bench "$here/bench/quick.json" --out "$OUT/bench" --jobs 2 -q >/dev/null

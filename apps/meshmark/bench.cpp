@@ -2,6 +2,7 @@
 // `meshmark bench`: schedules the cells of the evaluation library's
 // benchmark over threads, resumes from cells/, shows progress and prints.
 #include "bench.h"
+#include "trial_support.h"
 
 #include "benchmark.h"
 #include "cli_support.h"
@@ -25,16 +26,6 @@
 
 namespace meshmark
 {
-namespace
-{
-vtkSmartPointer<vtkPolyData> Copy(vtkDataObject* d)
-{
-  auto p = vtkSmartPointer<vtkPolyData>::New();
-  p->DeepCopy(vtkPolyData::SafeDownCast(d));
-  return p;
-}
-} // namespace
-
 int RunBench(const BenchOptions& opt)
 {
   const BenchConfig c = LoadBenchConfig(opt.config);
@@ -78,7 +69,7 @@ int RunBench(const BenchOptions& opt)
     {
       throw CliError(kExitInput, e.what());
     }
-    meshes[m.name] = Copy(p.Stage("sanitize")->GetOutputDataObject(0));
+    meshes[m.name] = trials::Copy(p.Stage("sanitize")->GetOutputDataObject(0));
     const MeshReport& rep = vtkMeshSanitize::SafeDownCast(p.Stage("sanitize"))->GetOutputReport();
     meshInfo[m.name] = { { "file", m.path },
       { "vertices", rep.vertices },

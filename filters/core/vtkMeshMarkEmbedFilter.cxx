@@ -99,18 +99,9 @@ int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
     meshmark::AddPointArrays(diag, res.extra_arrays);
     meshmark::AddCellArrays(diag, res.cell_arrays);
     diag->GetPointData()->SetActiveScalars(meshmark::names::DisplacementMagnitude);
-    vtkNew<vtkStringArray> method;
-    method->SetName(meshmark::names::Method);
-    method->InsertNextValue(this->GetMethodName());
-    vtkNew<vtkIntArray> nbits;
-    nbits->SetName(meshmark::names::NumberOfBits);
-    nbits->InsertNextValue(this->NumberOfBits);
-    vtkNew<vtkDoubleArray> strength;
-    strength->SetName(meshmark::names::Strength);
-    strength->InsertNextValue(this->StrengthUsed);
-    diag->GetFieldData()->AddArray(method);
-    diag->GetFieldData()->AddArray(nbits);
-    diag->GetFieldData()->AddArray(strength);
+    meshmark::AddFieldText(diag->GetFieldData(), meshmark::names::Method, this->GetMethodName());
+    meshmark::AddFieldInt(diag->GetFieldData(), meshmark::names::NumberOfBits, this->NumberOfBits);
+    meshmark::AddFieldValue(diag->GetFieldData(), meshmark::names::Strength, this->StrengthUsed);
   }
   this->UpdateProgress(1.0);
   return 1;

@@ -46,16 +46,9 @@ void AddRegistrationFields(vtkFieldData* fd,
   double scale,
   const std::array<double, 16>& matrix)
 {
-  auto scalar = [&](const char* name, double v)
-  {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
-    a->InsertNextValue(v);
-    fd->AddArray(a);
-  };
-  scalar(meshmark::names::RegistrationResidualPercent, 100 * residual);
-  scalar(meshmark::names::RegistrationInlierFraction, inliers);
-  scalar(meshmark::names::RegistrationScale, scale);
+  meshmark::AddFieldValue(fd, meshmark::names::RegistrationResidualPercent, 100 * residual);
+  meshmark::AddFieldValue(fd, meshmark::names::RegistrationInlierFraction, inliers);
+  meshmark::AddFieldValue(fd, meshmark::names::RegistrationScale, scale);
   vtkNew<vtkDoubleArray> m;
   m->SetName(meshmark::names::RegistrationMatrix);
   m->SetNumberOfComponents(16);
@@ -161,66 +154,33 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   output->GetPointData()->AddArray(bin);
   meshmark::AddPointArrays(output, res.extra_arrays);
   meshmark::AddCellArrays(output, res.cell_arrays);
-  vtkNew<vtkStringArray> bits, payload;
-  bits->SetName(meshmark::names::ExtractedBits);
-  bits->InsertNextValue(this->Bits);
-  payload->SetName(meshmark::names::ExtractedPayload);
-  payload->InsertNextValue(this->Payload);
+  vtkFieldData* fd = output->GetFieldData();
+  meshmark::AddFieldText(fd, meshmark::names::ExtractedBits, this->Bits);
   vtkNew<vtkDoubleArray> soft;
   soft->SetName(meshmark::names::ExtractedSoft);
   for (double s : this->GetSoft())
     soft->InsertNextValue(s);
-  output->GetFieldData()->AddArray(bits);
-  output->GetFieldData()->AddArray(soft);
-  output->GetFieldData()->AddArray(payload);
+  fd->AddArray(soft);
+  meshmark::AddFieldText(fd, meshmark::names::ExtractedPayload, this->Payload);
   if (this->HasMessage)
-  {
-    vtkNew<vtkStringArray> message;
-    message->SetName(meshmark::names::ExtractedMessage);
-    message->InsertNextValue(this->Message);
-    output->GetFieldData()->AddArray(message);
-  }
+    meshmark::AddFieldText(fd, meshmark::names::ExtractedMessage, this->Message);
   if (this->ErrorCorrection)
-  {
-    vtkNew<vtkIntArray> ok;
-    ok->SetName(meshmark::names::ExtractedDecodedOk);
-    ok->InsertNextValue(this->DecodedOk ? 1 : 0);
-    output->GetFieldData()->AddArray(ok);
-  }
-  vtkNew<vtkDoubleArray> pv;
-  pv->SetName(meshmark::names::DetectionPValue);
-  pv->InsertNextValue(this->PValue);
-  vtkNew<vtkIntArray> detected;
-  detected->SetName(meshmark::names::Detected);
-  detected->InsertNextValue(this->Detected ? 1 : 0);
-  output->GetFieldData()->AddArray(pv);
-  output->GetFieldData()->AddArray(detected);
+    meshmark::AddFieldInt(fd, meshmark::names::ExtractedDecodedOk, this->DecodedOk ? 1 : 0);
+  meshmark::AddFieldValue(fd, meshmark::names::DetectionPValue, this->PValue);
+  meshmark::AddFieldInt(fd, meshmark::names::Detected, this->Detected ? 1 : 0);
   if (this->Registered)
-    AddRegistrationFields(output->GetFieldData(),
+    AddRegistrationFields(fd,
       this->RegistrationResidual,
       this->RegistrationInliers,
       this->RegistrationScale,
       this->RegistrationMatrix);
   for (const ExtraResult& e : this->GetExtraResults())
-  {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(e.field.c_str());
-    a->InsertNextValue(e.value);
-    output->GetFieldData()->AddArray(a);
-  }
+    meshmark::AddFieldValue(fd, e.field.c_str(), e.value);
   if (this->Compared)
   {
-    vtkNew<vtkDoubleArray> ber, corr;
-    ber->SetName(meshmark::names::ExtractedBer);
-    ber->InsertNextValue(this->Ber);
-    corr->SetName(meshmark::names::ExtractedCorrelation);
-    corr->InsertNextValue(this->Correlation);
-    vtkNew<vtkIntArray> ok;
-    ok->SetName(meshmark::names::ExtractedPayloadOk);
-    ok->InsertNextValue(this->PayloadOk ? 1 : 0);
-    output->GetFieldData()->AddArray(ber);
-    output->GetFieldData()->AddArray(corr);
-    output->GetFieldData()->AddArray(ok);
+    meshmark::AddFieldValue(fd, meshmark::names::ExtractedBer, this->Ber);
+    meshmark::AddFieldValue(fd, meshmark::names::ExtractedCorrelation, this->Correlation);
+    meshmark::AddFieldInt(fd, meshmark::names::ExtractedPayloadOk, this->PayloadOk ? 1 : 0);
   }
   return 1;
 }

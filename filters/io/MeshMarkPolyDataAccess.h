@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+class vtkFieldData;
 class vtkObject;
 class vtkPolyData;
 
@@ -31,6 +32,12 @@ MESHMARKIO_EXPORT bool InputTriangles(vtkObject* filter, vtkPolyData* input, Tri
 MESHMARKIO_EXPORT void CopyWithPoints(vtkPolyData* in,
   const std::vector<double>& xyz,
   vtkPolyData* out);
+
+/// Adds a field data array of one value to fd: a double (vtkDoubleArray),
+/// an int (vtkIntArray) or a text (vtkStringArray).
+MESHMARKIO_EXPORT void AddFieldValue(vtkFieldData* fd, const char* name, double value);
+MESHMARKIO_EXPORT void AddFieldInt(vtkFieldData* fd, const char* name, int value);
+MESHMARKIO_EXPORT void AddFieldText(vtkFieldData* fd, const char* name, const std::string& value);
 
 /// The points of pd as interleaved doubles.
 MESHMARKIO_EXPORT std::vector<double> PointsOf(vtkPolyData* pd);

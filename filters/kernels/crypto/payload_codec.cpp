@@ -194,16 +194,6 @@ std::size_t CodedLength(std::size_t payload_bits)
   return 2 * (payload_bits + kTail);
 }
 
-std::size_t PayloadLengthForCoded(std::size_t coded_bits)
-{
-  if (coded_bits < 2 * (kTail + 1))
-  {
-    throw std::invalid_argument(
-      "error correction needs at least " + std::to_string(2 * (kTail + 1)) + " embedded bits");
-  }
-  return coded_bits / 2 - kTail;
-}
-
 Bits ConvolutionalEncode(const Bits& payload)
 {
   Bits out;

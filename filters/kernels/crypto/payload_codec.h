@@ -48,8 +48,6 @@ double BitCorrelation(const Bits& a, const Bits& b);
 /// (polynomials 0x6d, 0x4f), terminated with 6 zero tail bits, decoded by a
 /// soft-decision Viterbi decoder (libfec). n payload bits -> 2(n+6) coded bits.
 std::size_t CodedLength(std::size_t payload_bits);
-/// Payload bits that fit in `coded_bits` embedded bits (throws if none fit).
-std::size_t PayloadLengthForCoded(std::size_t coded_bits);
 /// n payload bits -> CodedLength(n) = 2(n + 6) coded bits (any n >= 0).
 Bits ConvolutionalEncode(const Bits& payload);
 /// soft: one value per coded bit, > 0 means 1, |value| = confidence (1 is

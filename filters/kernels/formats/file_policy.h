@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The one output policy and the one input policy (docs/untrusted-files.md). Every file a command writes is checked by CheckOutputFile, at
-// planning time (so that a bad name fails before any work) and again by
-// WriteFileAtomically when it is written; every file a batch job reads
-// from its folders is checked by CheckInputFile.
+// The one output policy and the one input policy (docs/untrusted-files.md). Every file a command
+// writes is checked by CheckOutputFile, at planning time (so that a bad name fails before any work)
+// and again by WriteFileAtomically when it is written; every file a batch job reads from its
+// folders is checked by CheckInputFile.
 //
 // A run (a command, one batch task) declares what it reads and writes in
 // a RunFiles scope: the input meshes, key files, records, the registry,

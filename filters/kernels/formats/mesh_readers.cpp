@@ -28,9 +28,7 @@ std::string Quote(std::string_view s)
 
 std::string Num(double v)
 {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.15g", v);
-  return buf;
+  return NumberWithDigits(v, 15);
 }
 
 // --- Scalar types shared by PLY and legacy VTK -------------------------------

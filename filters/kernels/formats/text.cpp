@@ -2,6 +2,7 @@
 #include "formats/text.h"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace meshmark
 {
@@ -54,6 +55,13 @@ bool IsValidUtf8(const std::string& s)
     i += u.length;
   }
   return true;
+}
+
+std::string NumberWithDigits(double v, int digits)
+{
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
 }
 
 std::size_t JsonNestingDepth(const std::string& text, std::size_t max_depth)

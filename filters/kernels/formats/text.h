@@ -48,6 +48,10 @@ nlohmann::json ParseJsonBounded(const std::string& text,
   std::size_t max_depth = kMaxJsonDepth,
   std::string* why = nullptr);
 
+/// v as printf's "%.<digits>g" (the one place messages, reports and the
+/// registry's authenticated text format a number at a fixed precision).
+std::string NumberWithDigits(double v, int digits);
+
 /// The value of a base64 digit (RFC 4648: A-Z a-z 0-9 + /), -1 for any
 /// other character.
 int Base64Value(char c);

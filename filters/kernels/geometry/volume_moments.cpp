@@ -176,18 +176,6 @@ bool IsClosedOriented(const TriMeshView& m)
   return m.num_faces > 0 && UnmatchedEdges(m, duplicated).empty() && !duplicated;
 }
 
-double SignedVolume(const TriMeshView& m)
-{
-  double v = 0;
-  for (std::size_t f = 0; f < m.num_faces; ++f)
-  {
-    const Eigen::Vector3d a = Vertex(m, m.tri[3 * f]), b = Vertex(m, m.tri[3 * f + 1]),
-                          c = Vertex(m, m.tri[3 * f + 2]);
-    v += a.dot(b.cross(c)) / 6.0;
-  }
-  return v;
-}
-
 MomentFrame ComputeMomentFrame(const TriMeshView& m,
   MomentDomain domain,
   const MomentTopology* topology)

@@ -78,9 +78,6 @@ MomentTopology AnalyseMomentTopology(const TriMeshView& mesh);
 /// True when every directed edge has exactly one opposite directed edge.
 bool IsClosedOriented(const TriMeshView& mesh);
 
-/// Zeroth moment (signed volume) of a closed mesh: the divergence theorem.
-double SignedVolume(const TriMeshView& mesh);
-
 /// topology: AnalyseMomentTopology(mesh), when the caller has it (the
 /// coordinates may differ, the triangles not); computed otherwise.
 MomentFrame ComputeMomentFrame(const TriMeshView& mesh,
