@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /**
  * @class vtkMeshMarkExtractFilter
- * @brief Base of every blind watermark extraction stage.
+ * @brief Base of every watermark extraction stage (blind; the private
+ * methods' through vtkMeshMarkPrivateExtractFilter).
  *
  * Calls the method for one soft value per embedded bit, removes the key's
  * whitening stream, optionally decodes the error-correcting layer, and

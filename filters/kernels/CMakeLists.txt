@@ -46,7 +46,9 @@ add_library(meshmark_kernels INTERFACE)
 target_link_libraries(meshmark_kernels INTERFACE ${MESHMARK_KERNEL_AREAS})
 set(MESHMARK_KERNEL_AREAS ${MESHMARK_KERNEL_AREAS} PARENT_SCOPE)
 
-# CGAL is a heavy header library: one translation unit, its own library.
+# CGAL is a heavy header library: one package per translation unit
+# (simplification, subdivision, remeshing, the reference geodesics), in
+# libraries of their own.
 find_package(CGAL REQUIRED)
 add_library(meshmark_cgal STATIC cgal/cgal_mesh_ops.cpp cgal/cgal_simplify.cpp cgal/cgal_remesh.cpp)
 target_include_directories(meshmark_cgal PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
