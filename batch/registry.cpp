@@ -1150,64 +1150,6 @@ std::vector<CopyRow> Registry::Copies() const
 
 // ------------------------------------------------------------ JSON
 
-void to_json(nlohmann::json& j, const ModelRow& m)
-{
-  j = { { "name", m.name },
-    { "sha256", m.sha256 },
-    { "bytes", m.bytes },
-    { "vertices", m.vertices },
-    { "faces", m.faces },
-    { "diagonal", m.diagonal },
-    { "area", m.area },
-    { "shape", m.shape } };
-}
-
-void from_json(const nlohmann::json& j, ModelRow& m)
-{
-  j.at("name").get_to(m.name);
-  j.at("sha256").get_to(m.sha256);
-  j.at("bytes").get_to(m.bytes);
-  j.at("vertices").get_to(m.vertices);
-  j.at("faces").get_to(m.faces);
-  j.at("diagonal").get_to(m.diagonal);
-  j.at("area").get_to(m.area);
-  j.at("shape").get_to(m.shape);
-}
-
-void to_json(nlohmann::json& j, const CopyRow& c)
-{
-  j = { { "model", c.model },
-    { "licensee", c.licensee },
-    { "method", c.method },
-    { "options", c.options },
-    { "strength", c.strength },
-    { "unreached_bits", c.unreached_bits },
-    { "codeword", c.codeword },
-    { "output", c.output },
-    { "output_sha256", c.output_sha256 },
-    { "record", c.record },
-    { "record_sha256", c.record_sha256 },
-    { "key_fingerprint", c.key_fingerprint },
-    { "created", c.created } };
-}
-
-void from_json(const nlohmann::json& j, CopyRow& c)
-{
-  j.at("model").get_to(c.model);
-  j.at("licensee").get_to(c.licensee);
-  j.at("method").get_to(c.method);
-  j.at("options").get_to(c.options);
-  j.at("strength").get_to(c.strength);
-  j.at("unreached_bits").get_to(c.unreached_bits);
-  j.at("codeword").get_to(c.codeword);
-  j.at("output").get_to(c.output);
-  j.at("output_sha256").get_to(c.output_sha256);
-  j.at("record").get_to(c.record);
-  j.at("record_sha256").get_to(c.record_sha256);
-  c.key_fingerprint = j.value("key_fingerprint", "");
-  c.created = j.value("created", "");
-}
-
 void to_json(nlohmann::json& j, const ReferenceRow& r)
 {
   // Non-finite values as null (nlohmann writes NaN as null too).

@@ -53,7 +53,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
 namespace meshmark
 {
@@ -115,10 +115,30 @@ struct ReferenceRow
 /// The rows as JSON objects (field names as the columns'; shape and
 /// options as their JSON text), and back: what a worker sends its parent.
 /// from_json throws nlohmann::json::exception for a missing field.
-void to_json(nlohmann::json& j, const ModelRow& m);
-void from_json(const nlohmann::json& j, ModelRow& m);
-void to_json(nlohmann::json& j, const CopyRow& c);
-void from_json(const nlohmann::json& j, CopyRow& c);
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ModelRow,
+  name,
+  sha256,
+  bytes,
+  vertices,
+  faces,
+  diagonal,
+  area,
+  shape)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CopyRow,
+  model,
+  licensee,
+  method,
+  options,
+  strength,
+  unreached_bits,
+  codeword,
+  output,
+  output_sha256,
+  record,
+  record_sha256,
+  key_fingerprint,
+  created)
+/// A reading's non-finite values are null (and read back as NaN).
 void to_json(nlohmann::json& j, const ReferenceRow& r);
 void from_json(const nlohmann::json& j, ReferenceRow& r);
 
