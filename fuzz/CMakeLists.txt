@@ -29,6 +29,7 @@ endforeach()
 # library itself needs VTK), SQLite and utf8proc from Debian.
 find_package(SQLite3 REQUIRED)
 add_executable(fuzz_registry fuzz_registry.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../batch/registry.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/../batch/registry_store.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../batch/registry_upgrade.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../batch/licensee_names.cpp)
 target_include_directories(fuzz_registry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../batch)
 target_link_libraries(fuzz_registry PRIVATE meshmark_methods nlohmann_json::nlohmann_json
