@@ -1,5 +1,7 @@
-add_library(meshmark_cli STATIC cli_support.cpp commands.cpp bench.cpp paraview_xml.cpp render.cpp batch_cli.cpp
-  batch_mpi.cpp)
+# The subcommands, one file each (cmd_<name>.cpp: its options and its run).
+file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+add_library(meshmark_cli STATIC cli_support.cpp command.cpp ${command_sources} bench.cpp paraview_xml.cpp
+  render.cpp batch_mpi.cpp)
 target_include_directories(meshmark_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_cli PUBLIC meshmark_batch meshmark_evaluation meshmark_kernels meshmark_pipelines
   ${MESHMARK_VTK_MODULES} VTK::CommonCore VTK::CommonDataModel

@@ -1,30 +1,29 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The catalogue commands: batch (embed for many licensees, trace many
-// suspects), trace (one suspect) and registry (list, show, export, head,
-// upgrade, rotate).
+// What the catalogue commands (batch, trace, registry) share: their
+// options, and the registry opened for a command.
 #pragma once
 
-#include "trace_trials.h"
+#include "registry.h"
 
-#include <CLI/CLI.hpp>
-
+#include <memory>
 #include <string>
+#include <vector>
+
+namespace CLI
+{
+class App;
+}
 
 namespace meshmark
 {
-struct CatalogueCommands
+struct CatalogueOptions
 {
-  CLI::App* batch = nullptr;
-  CLI::App* trace = nullptr;
-  CLI::App* registry = nullptr;
   CLI::App* list = nullptr;
   CLI::App* show = nullptr;
   CLI::App* exportCmd = nullptr;
   CLI::App* head = nullptr;
   CLI::App* upgrade = nullptr;
   CLI::App* rotate = nullptr;
-  CLI::App* traceTrials = nullptr;
-  TraceTrialOptions trials;
 
   std::string job;
   int jobs = 0;
@@ -36,13 +35,10 @@ struct CatalogueCommands
   std::string evidence;              // trace --evidence DIR
   std::string falseAccusation;
   std::string name, out;
-
-  /// True if one of them was chosen.
-  bool Chosen() const;
-  /// Runs the chosen one; returns the exit code (throws CliError).
-  int Run() const;
 };
 
-/// Adds batch, trace, registry and trace-trials to the command line.
-void AddCatalogueCommands(CLI::App& app, CatalogueCommands& c);
+/// The registry for a command: RegistryError as exit 3, its warnings on stderr.
+std::unique_ptr<Registry> OpenRegistry(const std::string& file, const std::string& key);
+/// --expect-head's text, checked before any work ("" when not given).
+std::string ExpectedHead(const std::string& text);
 } // namespace meshmark
