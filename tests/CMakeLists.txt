@@ -104,6 +104,14 @@ vtk_module_autoinit(TARGETS test_normal_bins_method MODULES MeshMark::IO MeshMar
 gtest_discover_tests(test_normal_bins_method DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
+add_executable(test_pipeline test_pipeline.cpp)
+target_link_libraries(test_pipeline PRIVATE meshmark_pipelines ${MESHMARK_VTK_MODULES} VTK::CommonCore
+  VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest_main)
+vtk_module_autoinit(TARGETS test_pipeline MODULES ${MESHMARK_VTK_MODULES} VTK::IOXML VTK::IOPLY
+  VTK::IOGeometry VTK::IOLegacy)
+target_compile_definitions(test_pipeline PRIVATE MESHMARK_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+gtest_discover_tests(test_pipeline DISCOVERY_TIMEOUT 60)
+
 add_executable(test_descriptions test_descriptions.cpp)
 target_link_libraries(test_descriptions PRIVATE meshmark_test_support meshmark_methods meshmark_pipelines MeshMark::IO
   MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins
