@@ -23,42 +23,65 @@ add_library(meshmark_test_attack_helper STATIC test_attack_helper.cpp)
 target_link_libraries(meshmark_test_attack_helper PUBLIC meshmark_test_support meshmark_evaluation
   meshmark_pipelines VTK::CommonExecutionModel)
 
-add_executable(test_kernels test_kernels.cpp)
-target_link_libraries(test_kernels PRIVATE meshmark_test_meshes meshmark_methods ZLIB::ZLIB GTest::gtest_main)
-gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60)
+# A GoogleTest executable: meshmark_add_gtest(NAME SOURCES... LIBS ... [MESHES]):
+# linked with gtest_main and LIBS, every VTK module it links initialised,
+# each test discovered; MESHES: the tests read the fetched meshes
+# (MESHMARK_DATA, MESHMARK_SOURCE_DATA, after fetch_data).
+function(meshmark_add_gtest name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "MESHES" "" "SOURCES;LIBS")
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest_main)
+  set(modules "")
+  foreach(lib IN LISTS arg_LIBS)
+    if(lib MATCHES "^MeshMark::")
+      list(APPEND modules ${lib})
+    endif()
+  endforeach()
+  if(modules)
+    vtk_module_autoinit(TARGETS ${name} MODULES ${modules} VTK::IOXML VTK::IOPLY VTK::IOGeometry
+      VTK::IOLegacy)
+  endif()
+  target_compile_definitions(${name} PRIVATE MESHMARK_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+  if(arg_MESHES)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+      PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
 
-# The registry as evidence, the name rule, the file policies.
 find_package(SQLite3 REQUIRED)
-add_executable(test_registry test_registry.cpp)
-target_link_libraries(test_registry PRIVATE meshmark_batch meshmark_methods SQLite::SQLite3
-  GTest::gtest_main)
-gtest_discover_tests(test_registry DISCOVERY_TIMEOUT 60)
-
+set(vtk_data VTK::CommonCore VTK::CommonDataModel)
+# The kernels without VTK; the registry, the name rule, the file policies.
+meshmark_add_gtest(test_kernels SOURCES test_kernels.cpp
+  LIBS meshmark_test_meshes meshmark_methods ZLIB::ZLIB)
+meshmark_add_gtest(test_registry SOURCES test_registry.cpp
+  LIBS meshmark_batch meshmark_methods SQLite::SQLite3)
 # MeshMark's own file parsers against VTK's readers (the reference here only).
-add_executable(test_readers test_readers.cpp)
-target_link_libraries(test_readers PRIVATE meshmark_test_support meshmark_methods MeshMark::IO MeshMark::Core
-  VTK::CommonCore VTK::CommonDataModel VTK::IOPLY VTK::IOLegacy VTK::IOGeometry VTK::IOXML GTest::gtest_main)
-vtk_module_autoinit(TARGETS test_readers MODULES MeshMark::IO MeshMark::Core
-  VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
-gtest_discover_tests(test_readers DISCOVERY_TIMEOUT 60
-  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
-
-add_executable(test_filters test_cho.cpp)
-target_link_libraries(test_filters PRIVATE meshmark_test_support meshmark_methods MeshMark::IO MeshMark::Core MeshMark::Cho
-  MeshMark::Attacks VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
-vtk_module_autoinit(TARGETS test_filters MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
-  VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
-gtest_discover_tests(test_filters DISCOVERY_TIMEOUT 60
-  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
-
-add_executable(test_attacks_metrics test_attacks_metrics.cpp)
-target_link_libraries(test_attacks_metrics PRIVATE meshmark_test_support meshmark_methods meshmark_cgal MeshMark::IO
-  MeshMark::Core MeshMark::Attacks MeshMark::Metrics VTK::CommonCore VTK::CommonDataModel
-  GTest::gtest_main)
-vtk_module_autoinit(TARGETS test_attacks_metrics MODULES MeshMark::IO MeshMark::Core
-  MeshMark::Attacks MeshMark::Metrics VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
-gtest_discover_tests(test_attacks_metrics DISCOVERY_TIMEOUT 60
-  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
+meshmark_add_gtest(test_readers SOURCES test_readers.cpp MESHES
+  LIBS meshmark_test_support MeshMark::IO MeshMark::Core ${vtk_data} VTK::IOPLY VTK::IOLegacy
+    VTK::IOGeometry VTK::IOXML)
+# The filters, one method family or stage group each.
+meshmark_add_gtest(test_cho SOURCES test_cho.cpp MESHES
+  LIBS meshmark_test_support MeshMark::IO MeshMark::Core MeshMark::Cho MeshMark::Attacks ${vtk_data})
+meshmark_add_gtest(test_attacks_metrics SOURCES test_attacks_metrics.cpp MESHES
+  LIBS meshmark_test_support meshmark_cgal MeshMark::IO MeshMark::Core MeshMark::Attacks
+    MeshMark::Metrics ${vtk_data})
+meshmark_add_gtest(test_geodesic SOURCES test_geodesic.cpp MESHES
+  LIBS meshmark_test_attack_helper meshmark_cgal_geodesics meshmark_cli MeshMark::IO MeshMark::Core
+    MeshMark::Attacks MeshMark::Geodesic MeshMark::Metrics ${vtk_data} VTK::FiltersCore
+    VTK::FiltersModeling)
+meshmark_add_gtest(test_normal_bins_stages SOURCES test_normal_bins_stages.cpp MESHES
+  LIBS meshmark_test_support MeshMark::IO MeshMark::Core MeshMark::NormalBins ${vtk_data})
+meshmark_add_gtest(test_normal_bins_method SOURCES test_normal_bins_method.cpp MESHES
+  LIBS meshmark_test_attack_helper nlohmann_json::nlohmann_json meshmark_cli MeshMark::IO
+    MeshMark::Core MeshMark::Attacks MeshMark::NormalBins MeshMark::Metrics ${vtk_data})
+# The pipelines and the descriptions every front end reads.
+meshmark_add_gtest(test_pipeline SOURCES test_pipeline.cpp
+  LIBS meshmark_pipelines ${MESHMARK_VTK_MODULES} ${vtk_data} VTK::CommonExecutionModel)
+meshmark_add_gtest(test_descriptions SOURCES test_descriptions.cpp MESHES
+  LIBS meshmark_test_support meshmark_pipelines MeshMark::IO MeshMark::Core MeshMark::Attacks
+    MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins ${vtk_data} VTK::CommonExecutionModel)
 
 # The kernel areas' declared dependencies, against their includes: no
 # undeclared dependency, no cycle, no include without its area.
@@ -76,51 +99,6 @@ foreach(c ${cli_cases})
   set_tests_properties(cli.${c} PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}"
     TIMEOUT 300)
 endforeach()
-
-add_executable(test_geodesic test_geodesic.cpp)
-target_link_libraries(test_geodesic PRIVATE meshmark_test_attack_helper meshmark_methods meshmark_cgal_geodesics meshmark_cli
-  MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Geodesic MeshMark::Metrics
-  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersModeling GTest::gtest_main)
-vtk_module_autoinit(TARGETS test_geodesic MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
-  MeshMark::Geodesic MeshMark::Metrics
-  VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
-gtest_discover_tests(test_geodesic DISCOVERY_TIMEOUT 60
-  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
-
-add_executable(test_normal_bins_stages test_normal_bins_stages.cpp)
-target_link_libraries(test_normal_bins_stages PRIVATE meshmark_test_support meshmark_methods MeshMark::IO MeshMark::Core
-  MeshMark::NormalBins VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
-vtk_module_autoinit(TARGETS test_normal_bins_stages MODULES MeshMark::IO MeshMark::Core MeshMark::NormalBins
-  VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
-gtest_discover_tests(test_normal_bins_stages DISCOVERY_TIMEOUT 60
-  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
-
-add_executable(test_normal_bins_method test_normal_bins_method.cpp)
-target_link_libraries(test_normal_bins_method PRIVATE meshmark_test_attack_helper nlohmann_json::nlohmann_json meshmark_methods meshmark_cli
-  MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::NormalBins MeshMark::Metrics
-  VTK::CommonCore VTK::CommonDataModel GTest::gtest_main)
-vtk_module_autoinit(TARGETS test_normal_bins_method MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
-  MeshMark::NormalBins MeshMark::Metrics VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
-gtest_discover_tests(test_normal_bins_method DISCOVERY_TIMEOUT 60
-  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
-
-add_executable(test_pipeline test_pipeline.cpp)
-target_link_libraries(test_pipeline PRIVATE meshmark_pipelines ${MESHMARK_VTK_MODULES} VTK::CommonCore
-  VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest_main)
-vtk_module_autoinit(TARGETS test_pipeline MODULES ${MESHMARK_VTK_MODULES} VTK::IOXML VTK::IOPLY
-  VTK::IOGeometry VTK::IOLegacy)
-target_compile_definitions(test_pipeline PRIVATE MESHMARK_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
-gtest_discover_tests(test_pipeline DISCOVERY_TIMEOUT 60)
-
-add_executable(test_descriptions test_descriptions.cpp)
-target_link_libraries(test_descriptions PRIVATE meshmark_test_support meshmark_methods meshmark_pipelines MeshMark::IO
-  MeshMark::Core MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins
-  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest_main)
-vtk_module_autoinit(TARGETS test_descriptions MODULES MeshMark::IO MeshMark::Core MeshMark::Attacks
-  MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins
-  VTK::IOXML VTK::IOPLY VTK::IOGeometry VTK::IOLegacy)
-gtest_discover_tests(test_descriptions DISCOVERY_TIMEOUT 60
-  PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}")
 
 # The ParaView plugin under pvpython (scripts/paraview.sh builds it; the
 # set-up in the README does): proxies against the stage descriptions, every
