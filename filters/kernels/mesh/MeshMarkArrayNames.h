@@ -58,8 +58,8 @@ constexpr const char* BinEligible = "BinEligible";
 // surface-private stages.
 constexpr const char* SurfacePatch = "SurfacePatch"; // point data: the patch of a vertex
 constexpr const char* SurfaceBump = "SurfaceBump"; // point data: the displacement along the normal
-constexpr const char* SurfacePatchesRead = "SurfacePatchesRead"; // field data
-constexpr const char* SurfaceSamplesMet = "SurfaceSamplesMet";   // field data
+constexpr const char* SurfacePatchesRead = "SurfacePatchesRead";   // field data
+constexpr const char* SurfaceSamplesMet = "SurfaceSamplesMet";     // field data
 constexpr const char* GeodesicRegionsRead = "GeodesicRegionsRead"; // field data
 // Comparison metrics: point data of the distorted mesh.
 constexpr const char* SurfaceDistance = "SurfaceDistance";
