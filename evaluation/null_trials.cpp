@@ -26,7 +26,9 @@
 #include <cmath>
 #include <cstdio>
 #include <dirent.h>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
@@ -86,29 +88,70 @@ Extraction Extract(const MethodDescription& m,
   return { f->GetPValue(), f->GetAgreeingBits(), f->GetDetectionTest() };
 }
 
-} // namespace
-
-void RunNullTrials(const NullTrialOptions& o)
+// The suspects the null trials draw from, built once (deterministically
+// from the seed), and the private methods' records they are read with.
+struct SuspectPool
 {
-  const MethodDescription& method = GetMethod(o.method);
-  const MethodDescription& other =
-    GetMethod(o.method.rfind("cho", 0) == 0 ? "geodesic-var" : "cho-mean");
-  if (o.out.empty())
-    throw EvaluationError(EvaluationError::Usage, "null trials need an output folder");
-  MakeBenchDir(o.out);
-  const std::vector<std::string> names = MeshNames(o.mesh_dir, o.meshes);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto say = [&](const std::string& s)
-  {
-    if (!o.quiet)
-      std::cerr << "null-trials: " << s << "\n";
-  };
-
-  // The pool of suspects, built once (deterministically from the seed).
-  KeyedStream pool(SeedKey(o.seed), "null-trials-pool:" + o.method);
   std::vector<Suspect> suspects;
   std::vector<Record> records;
   std::vector<std::string> skipped;
+};
+
+// One mesh's suspects: unmarked, attacked, marked under another key (and,
+// private, our record's key with its own payload), marked by another method.
+std::vector<Suspect> SuspectsOf(const NullTrialOptions& o,
+  const MethodDescription& method,
+  const MethodDescription& other,
+  const std::string& name,
+  vtkPolyData* mesh,
+  std::size_t first,
+  KeyedStream& pool,
+  std::vector<Record>& records)
+{
+  std::vector<Suspect> mine;
+  mine.push_back({ name, "unmarked", mesh, first, -1 });
+  const std::pair<const char*, const char*> attacks[] = {
+    { "noise", "0.30" }, { "smooth", "10" }, { "quantize", "9" }, { "simplify", "50" }
+  };
+  for (const auto& [a, l] : attacks)
+    mine.push_back(
+      { name, std::string(a) + ":" + l, Attack(a, l, pool.NextU64() % 1000000, mesh), first, -1 });
+  const std::string k1 = RandomKey(pool);
+  const std::string p1 = BitsToHex(pool.Bits(o.bits));
+  int rec = -1;
+  if (!method.blind)
+  {
+    Record r{ RandomKey(pool), BitsToHex(pool.Bits(o.bits)), TempRecordPath() };
+    auto marked = Embed(method, mesh, r.key, r.payload, o.bits, r.path);
+    records.push_back(r);
+    rec = static_cast<int>(records.size() - 1);
+    mine.push_back({ name, "marked-same-key-other-payload", marked, first, rec });
+    const std::string tmp = TempRecordPath();
+    mine.push_back(
+      { name, "marked-other-key", Embed(method, mesh, k1, p1, o.bits, tmp), first, rec });
+    std::remove(tmp.c_str());
+    for (auto& s : mine)
+      s.record = rec;
+  }
+  else
+    mine.push_back(
+      { name, "marked-other-key", Embed(method, mesh, k1, p1, o.bits, ""), first, -1 });
+  mine.push_back({ name,
+    "marked-" + other.name,
+    Embed(other, mesh, RandomKey(pool), BitsToHex(pool.Bits(64)), 64, ""),
+    first,
+    rec });
+  return mine;
+}
+
+SuspectPool BuildSuspectPool(const NullTrialOptions& o,
+  const MethodDescription& method,
+  const MethodDescription& other,
+  const std::vector<std::string>& names,
+  const std::function<void(const std::string&)>& say)
+{
+  KeyedStream pool(SeedKey(o.seed), "null-trials-pool:" + o.method);
+  SuspectPool sp;
   for (const auto& name : names)
   {
     vtkSmartPointer<vtkPolyData> mesh;
@@ -118,125 +161,110 @@ void RunNullTrials(const NullTrialOptions& o)
     }
     catch (const std::exception& e)
     {
-      skipped.push_back(name + ": " + e.what());
+      sp.skipped.push_back(name + ": " + e.what());
       continue;
     }
-    const std::size_t first = suspects.size();
+    const std::size_t first = sp.suspects.size();
     try
     {
-      std::vector<Suspect> mine;
-      mine.push_back({ name, "unmarked", mesh, first, -1 });
-      const std::pair<const char*, const char*> attacks[] = {
-        { "noise", "0.30" }, { "smooth", "10" }, { "quantize", "9" }, { "simplify", "50" }
-      };
-      for (const auto& [a, l] : attacks)
-        mine.push_back({ name,
-          std::string(a) + ":" + l,
-          Attack(a, l, pool.NextU64() % 1000000, mesh),
-          first,
-          -1 });
-      // Marked copies: another key; (private) our record's key with its
-      // own payload; another method.
-      const std::string k1 = RandomKey(pool);
-      const std::string p1 = BitsToHex(pool.Bits(o.bits));
-      int rec = -1;
-      if (!method.blind)
-      {
-        Record r{ RandomKey(pool), BitsToHex(pool.Bits(o.bits)), TempRecordPath() };
-        auto marked = Embed(method, mesh, r.key, r.payload, o.bits, r.path);
-        records.push_back(r);
-        rec = static_cast<int>(records.size() - 1);
-        mine.push_back({ name, "marked-same-key-other-payload", marked, first, rec });
-        const std::string tmp = TempRecordPath();
-        mine.push_back(
-          { name, "marked-other-key", Embed(method, mesh, k1, p1, o.bits, tmp), first, rec });
-        std::remove(tmp.c_str());
-        for (auto& s : mine)
-          s.record = rec;
-      }
-      else
-        mine.push_back(
-          { name, "marked-other-key", Embed(method, mesh, k1, p1, o.bits, ""), first, -1 });
-      mine.push_back({ name,
-        "marked-" + other.name,
-        Embed(other, mesh, RandomKey(pool), BitsToHex(pool.Bits(64)), 64, ""),
-        first,
-        rec });
-      suspects.insert(suspects.end(), mine.begin(), mine.end());
+      const std::vector<Suspect> mine =
+        SuspectsOf(o, method, other, name, mesh, first, pool, sp.records);
+      sp.suspects.insert(sp.suspects.end(), mine.begin(), mine.end());
       say(name + ": " + std::to_string(mine.size()) + " suspects");
     }
     catch (const std::exception& e)
     {
-      suspects.resize(first);
-      skipped.push_back(name + ": " + e.what());
+      sp.suspects.resize(first);
+      sp.skipped.push_back(name + ": " + e.what());
     }
   }
-  if (suspects.empty())
+  if (sp.suspects.empty())
     throw EvaluationError(EvaluationError::Input, "no mesh could be used for null trials");
+  return sp;
+}
 
-  // The trials, in parallel; each result depends on its number only.
-  const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+// Trial t: a suspect, a key and a payload drawn from the trial's number
+// alone; `mine` is the worker's own copy of the suspects.
+TrialResult NullTrial(const NullTrialOptions& o,
+  const MethodDescription& method,
+  const SuspectPool& sp,
+  const std::vector<vtkSmartPointer<vtkPolyData>>& mine,
+  std::size_t t)
+{
+  TrialResult r;
+  r.trial = t;
+  KeyedStream ks(SeedKey(o.seed), "null-trial:" + o.method + ":" + std::to_string(t));
+  const std::size_t si = static_cast<std::size_t>(ks.NextBelow(sp.suspects.size()));
+  const Suspect& s = sp.suspects[si];
+  r.mesh = s.mesh;
+  r.variant = s.variant;
+  std::string key = RandomKey(ks);
+  const std::string expect = BitsToHex(ks.Bits(o.bits));
+  const bool sameKey = method.blind && ks.NextBelow(8) == 0;
+  const bool alsoEcc = method.blind && ks.NextBelow(4) == 0;
+  try
+  {
+    vtkPolyData* suspect = mine[si];
+    vtkSmartPointer<vtkPolyData> own;
+    std::string record;
+    if (!method.blind)
+    {
+      key = sp.records[static_cast<std::size_t>(s.record)].key;
+      record = sp.records[static_cast<std::size_t>(s.record)].path;
+    }
+    if (sameKey)
+    {
+      // Marked under this very key, with another payload.
+      own = Embed(method, mine[s.original], key, BitsToHex(ks.Bits(o.bits)), o.bits, "");
+      suspect = own;
+      r.variant = "marked-same-key-other-payload";
+    }
+    const Extraction x = Extract(method, suspect, key, expect, o.bits, false, record);
+    r.p = x.p;
+    r.agree = x.agree;
+    r.test = x.test;
+    if (alsoEcc)
+      r.p_ecc = Extract(method, suspect, key, "", 172, true, record).p;
+  }
+  catch (const std::exception& e)
+  {
+    r.error = e.what();
+  }
+  return r;
+}
+
+// The trials, in parallel; each result depends on its number only.
+std::vector<TrialResult> RunNullExtractions(const NullTrialOptions& o,
+  const MethodDescription& method,
+  const SuspectPool& sp,
+  int jobs)
+{
   vtkSMPTools::Initialize(1);
   std::vector<TrialResult> results(o.trials);
   auto makeWorker = [&]() -> std::function<void(std::size_t)>
   {
     // A thread reads its own copies: VTK's pipeline writes into its inputs.
     std::vector<vtkSmartPointer<vtkPolyData>> mine;
-    for (const auto& s : suspects)
+    for (const auto& s : sp.suspects)
       mine.push_back(Copy(s.pd));
-    return [&, mine](std::size_t t) mutable
-    {
-      TrialResult r;
-      r.trial = t;
-      KeyedStream ks(SeedKey(o.seed), "null-trial:" + o.method + ":" + std::to_string(t));
-      const std::size_t si = static_cast<std::size_t>(ks.NextBelow(suspects.size()));
-      const Suspect& s = suspects[si];
-      r.mesh = s.mesh;
-      r.variant = s.variant;
-      std::string key = RandomKey(ks);
-      const std::string expect = BitsToHex(ks.Bits(o.bits));
-      const bool sameKey = method.blind && ks.NextBelow(8) == 0;
-      const bool alsoEcc = method.blind && ks.NextBelow(4) == 0;
-      try
-      {
-        vtkPolyData* suspect = mine[si];
-        vtkSmartPointer<vtkPolyData> own;
-        std::string record;
-        if (!method.blind)
-        {
-          key = records[static_cast<std::size_t>(s.record)].key;
-          record = records[static_cast<std::size_t>(s.record)].path;
-        }
-        if (sameKey)
-        {
-          // Marked under this very key, with another payload.
-          own = Embed(method, mine[s.original], key, BitsToHex(ks.Bits(o.bits)), o.bits, "");
-          suspect = own;
-          r.variant = "marked-same-key-other-payload";
-        }
-        const Extraction x = Extract(method, suspect, key, expect, o.bits, false, record);
-        r.p = x.p;
-        r.agree = x.agree;
-        r.test = x.test;
-        if (alsoEcc)
-          r.p_ecc = Extract(method, suspect, key, "", 172, true, record).p;
-      }
-      catch (const std::exception& e)
-      {
-        r.error = e.what();
-      }
-      results[t] = r;
-    };
+    return [&, mine](std::size_t t) { results[t] = NullTrial(o, method, sp, mine, t); };
   };
   RunTrials(o.trials, jobs, makeWorker, "null-trials", 1000, o.quiet);
+  return results;
+}
 
-  // Positive trials: marked copies after each protocol attack.
-  struct Positive
-  {
-    std::string mesh, attack;
-    double p = 1;
-    std::string error;
-  };
+struct Positive
+{
+  std::string mesh, attack;
+  double p = 1;
+  std::string error;
+};
+
+// Positive trials: marked copies after each protocol attack.
+std::vector<Positive> RunPositiveTrials(const NullTrialOptions& o,
+  const MethodDescription& method,
+  const std::function<void(const std::string&)>& say)
+{
   std::vector<Positive> positives;
   for (const auto& name : o.positive_meshes)
   {
@@ -274,11 +302,15 @@ void RunNullTrials(const NullTrialOptions& o)
     if (!record.empty())
       std::remove(record.c_str());
   }
-  for (const auto& r : records)
-    std::remove(r.path.c_str());
+  return positives;
+}
 
-  // Statistics.
-  std::vector<double> ps, eccs;
+// null.csv; the sorted null p-values and error-correction p-values.
+std::size_t WriteNullCsv(const NullTrialOptions& o,
+  const std::vector<TrialResult>& results,
+  std::vector<double>& ps,
+  std::vector<double>& eccs)
+{
   std::size_t errors = 0;
   std::ostringstream csv;
   csv << "trial,mesh,variant,p_value,agreeing_bits,p_value_ecc,error\n";
@@ -297,34 +329,19 @@ void RunNullTrials(const NullTrialOptions& o)
   }
   WriteFileAtomically(o.out + "/null.csv", csv.str());
   std::sort(ps.begin(), ps.end());
+  std::sort(eccs.begin(), eccs.end());
+  return errors;
+}
+
+// The measured alarm rates against the nominal ones, with their binomial
+// intervals; and those of the error-correction test.
+void ReportRates(const std::vector<double>& ps,
+  const std::vector<double>& eccs,
+  nlohmann::json& summary,
+  std::ostringstream& md)
+{
   const std::size_t n = ps.size();
-  double D = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    D = std::max({ D,
-      std::fabs(static_cast<double>(i + 1) / n - ps[i]),
-      std::fabs(ps[i] - static_cast<double>(i) / n) });
-  const double ksP = n ? KolmogorovQ(std::sqrt(static_cast<double>(n)) * D) : 1;
-  nlohmann::json summary = { { "method", o.method },
-    { "bits", o.bits },
-    { "trials", o.trials },
-    { "errors", errors },
-    { "meshes", names },
-    { "skipped", skipped },
-    { "ks_statistic", D },
-    { "ks_p_value", ksP },
-    { "schema_version", 1 } };
   nlohmann::json rates = nlohmann::json::array();
-  std::ostringstream md;
-  md << "# Null trials: " << o.method << "\n\n"
-     << n << " null trials (" << errors << " failed), " << o.bits << " bits, seed " << o.seed
-     << "; suspects: every usable mesh of " << o.mesh_dir
-     << " unmarked, attacked (noise 0.3 %, 10 smoothing iterations, 9-bit quantization, QEM 50 %), "
-        "marked under another key, under the same key with another payload, and by "
-     << other.name << ". Each trial draws a suspect, a key and a payload.\n\n"
-     << "Kolmogorov-Smirnov against the uniform distribution: D = " << Num(D)
-     << ", p = " << Num(ksP)
-     << ".\n\n| nominal rate | measured alarms | measured rate | 95 % interval of the nominal "
-        "count | within |\n|---|---|---|---|---|\n";
   for (double a : { 1e-2, 1e-3, 1e-4 })
   {
     if (a * static_cast<double>(n) < 3)
@@ -342,25 +359,31 @@ void RunNullTrials(const NullTrialOptions& o)
        << ", " << hi << "] | " << (within ? "yes" : "**no**") << " |\n";
   }
   summary["rates"] = rates;
-  std::sort(eccs.begin(), eccs.end());
-  if (!eccs.empty())
+  if (eccs.empty())
+    return;
+  nlohmann::json er = nlohmann::json::array();
+  md << "\nError-correction test (no expected payload; 172 raw bits, 64-bit payload), "
+     << eccs.size()
+     << " of the trials: conservative by construction (a union bound over our "
+        "codewords), so at most the nominal rate.\n\n| nominal rate | alarms | "
+        "measured rate |\n|---|---|---|\n";
+  for (double a : { 1e-2, 1e-3, 1e-4 })
   {
-    nlohmann::json er = nlohmann::json::array();
-    md << "\nError-correction test (no expected payload; 172 raw bits, 64-bit payload), "
-       << eccs.size()
-       << " of the trials: conservative by construction (a union bound over our "
-          "codewords), so at most the nominal rate.\n\n| nominal rate | alarms | "
-          "measured rate |\n|---|---|---|\n";
-    for (double a : { 1e-2, 1e-3, 1e-4 })
-    {
-      const std::size_t c =
-        static_cast<std::size_t>(std::upper_bound(eccs.begin(), eccs.end(), a) - eccs.begin());
-      er.push_back({ { "nominal", a }, { "alarms", c }, { "rate", double(c) / eccs.size() } });
-      md << "| " << Num(a) << " | " << c << " | " << Num(double(c) / eccs.size()) << " |\n";
-    }
-    summary["error_correction_rates"] = er;
+    const std::size_t c =
+      static_cast<std::size_t>(std::upper_bound(eccs.begin(), eccs.end(), a) - eccs.begin());
+    er.push_back({ { "nominal", a }, { "alarms", c }, { "rate", double(c) / eccs.size() } });
+    md << "| " << Num(a) << " | " << c << " | " << Num(double(c) / eccs.size()) << " |\n";
   }
-  // Positives: detection at the default false alarm, per attack.
+  summary["error_correction_rates"] = er;
+}
+
+// Positives: detection at the default false alarm, per attack
+// (positive.csv and the report); their sorted p-values.
+std::vector<double> ReportPositives(const NullTrialOptions& o,
+  const std::vector<Positive>& positives,
+  nlohmann::json& summary,
+  std::ostringstream& md)
+{
   std::ostringstream pcsv;
   pcsv << "mesh,attack,p_value,detected,error\n";
   std::map<std::string, std::pair<int, int>> byAttack; // detected, trials
@@ -395,8 +418,18 @@ void RunNullTrials(const NullTrialOptions& o)
     }
     summary["positives"] = pj;
   }
-  // ROC: the false-alarm and detection rates at each threshold.
   std::sort(pp.begin(), pp.end());
+  return pp;
+}
+
+// ROC (the false-alarm and detection rates at each threshold) and the
+// tail QQ plot of the null p-values: data files and pictures.
+void WriteRocAndQq(const NullTrialOptions& o,
+  const std::vector<double>& ps,
+  const std::vector<double>& pp,
+  nlohmann::json& summary)
+{
+  const std::size_t n = ps.size();
   std::ostringstream roc;
   nlohmann::json rocj = nlohmann::json::array();
   for (double e = -12; e <= 0; e += 0.25)
@@ -429,6 +462,71 @@ void RunNullTrials(const NullTrialOptions& o)
        "bottom\nset title 'ROC, " +
        o.method + "'\nplot '" + o.out + "/roc.dat' using 2:3 with linespoints title 'measured', '" +
        o.out + "/roc.dat' using 1:1 with lines title 'chance (detection = false alarm)' \n");
+}
+
+// Kolmogorov-Smirnov distance of sorted p-values from the uniform.
+double KsStatistic(const std::vector<double>& ps)
+{
+  const std::size_t n = ps.size();
+  double D = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    D = std::max({ D,
+      std::fabs(static_cast<double>(i + 1) / n - ps[i]),
+      std::fabs(ps[i] - static_cast<double>(i) / n) });
+  return D;
+}
+} // namespace
+
+void RunNullTrials(const NullTrialOptions& o)
+{
+  const MethodDescription& method = GetMethod(o.method);
+  const MethodDescription& other =
+    GetMethod(o.method.rfind("cho", 0) == 0 ? "geodesic-var" : "cho-mean");
+  if (o.out.empty())
+    throw EvaluationError(EvaluationError::Usage, "null trials need an output folder");
+  MakeBenchDir(o.out);
+  const std::vector<std::string> names = MeshNames(o.mesh_dir, o.meshes);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::function<void(const std::string&)> say = [&](const std::string& s)
+  {
+    if (!o.quiet)
+      std::cerr << "null-trials: " << s << "\n";
+  };
+  SuspectPool sp = BuildSuspectPool(o, method, other, names, say);
+  const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const std::vector<TrialResult> results = RunNullExtractions(o, method, sp, jobs);
+  const std::vector<Positive> positives = RunPositiveTrials(o, method, say);
+  for (const auto& r : sp.records)
+    std::remove(r.path.c_str());
+
+  std::vector<double> ps, eccs;
+  const std::size_t errors = WriteNullCsv(o, results, ps, eccs);
+  const std::size_t n = ps.size();
+  const double D = KsStatistic(ps);
+  const double ksP = n ? KolmogorovQ(std::sqrt(static_cast<double>(n)) * D) : 1;
+  nlohmann::json summary = { { "method", o.method },
+    { "bits", o.bits },
+    { "trials", o.trials },
+    { "errors", errors },
+    { "meshes", names },
+    { "skipped", sp.skipped },
+    { "ks_statistic", D },
+    { "ks_p_value", ksP },
+    { "schema_version", 1 } };
+  std::ostringstream md;
+  md << "# Null trials: " << o.method << "\n\n"
+     << n << " null trials (" << errors << " failed), " << o.bits << " bits, seed " << o.seed
+     << "; suspects: every usable mesh of " << o.mesh_dir
+     << " unmarked, attacked (noise 0.3 %, 10 smoothing iterations, 9-bit quantization, QEM 50 %), "
+        "marked under another key, under the same key with another payload, and by "
+     << other.name << ". Each trial draws a suspect, a key and a payload.\n\n"
+     << "Kolmogorov-Smirnov against the uniform distribution: D = " << Num(D)
+     << ", p = " << Num(ksP)
+     << ".\n\n| nominal rate | measured alarms | measured rate | 95 % interval of the nominal "
+        "count | within |\n|---|---|---|---|---|\n";
+  ReportRates(ps, eccs, summary, md);
+  const std::vector<double> pp = ReportPositives(o, positives, summary, md);
+  WriteRocAndQq(o, ps, pp, summary);
   md << "\nPictures: qq.png (tail QQ plot), roc.png. Data: null.csv, positive.csv, summary.json.\n";
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary["seconds"] = secs;
