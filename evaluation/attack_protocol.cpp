@@ -8,81 +8,28 @@
 
 namespace meshmark
 {
+namespace
+{
+// The attacks of the stages with one input (collusion: false) or two.
+std::vector<AttackSpec> AttacksOfStages(bool collusion)
+{
+  std::vector<AttackSpec> table;
+  for (const StageDescription& d : StageDescriptions())
+    if ((d.inputs.size() > 1) == collusion)
+      table.insert(table.end(), d.attacks.begin(), d.attacks.end());
+  return table;
+}
+} // namespace
+
 const std::vector<AttackSpec>& AttackTable()
 {
-  static const std::vector<AttackSpec> table = {
-    { "noise",
-      "noise",
-      "amplitude",
-      "% of the mean vertex-centroid distance (uniform)",
-      "0.05 0.10 0.30 0.50",
-      "distribution=uniform" },
-    { "gnoise",
-      "noise",
-      "amplitude",
-      "% of the mean vertex-centroid distance (Gaussian sigma)",
-      "0.05 0.10 0.30 0.50",
-      "distribution=gaussian" },
-    { "smooth",
-      "smooth",
-      "iterations",
-      "iterations of Laplacian smoothing, lambda 0.1",
-      "5 10 30 50",
-      nullptr },
-    { "sinc",
-      "sinc-smooth",
-      "iterations",
-      "iterations of windowed-sinc smoothing (extra)",
-      "10 20 50",
-      nullptr },
-    { "quantize", "quantize", "bits", "bits per axis", "11 10 9 8 7", nullptr },
-    { "simplify",
-      "simplify",
-      "percent",
-      "% of the faces removed (QEM, VTK)",
-      "10 30 50 70 90",
-      "method=qem" },
-    { "simplify-lt",
-      "simplify",
-      "percent",
-      "% of the faces removed (Lindstrom-Turk, CGAL)",
-      "10 30 50 70 90",
-      "method=lindstrom-turk" },
-    { "cluster",
-      "cluster",
-      "percent",
-      "target % of the faces removed (grid vertex clustering)",
-      "15 30 50",
-      nullptr },
-    { "subdivide",
-      "subdivide",
-      "scheme",
-      "scheme: midpoint, loop or sqrt3",
-      "midpoint sqrt3 loop",
-      nullptr },
-    { "remesh",
-      "remesh",
-      "edge_factor",
-      "target edge length in mean edge lengths (CGAL isotropic)",
-      "1 2",
-      nullptr },
-    { "crop",
-      "crop",
-      "percent",
-      "% of the vertices removed by a random plane",
-      "10 30 50",
-      nullptr },
-    { "similarity", "similarity", nullptr, "none (one random draw per seed)", "-", nullptr },
-    { "reorder", "reorder", nullptr, "none (one random draw per seed)", "-", nullptr },
-  };
+  static const std::vector<AttackSpec> table = AttacksOfStages(false);
   return table;
 }
 
 const std::vector<AttackSpec>& CollusionAttacks()
 {
-  static const std::vector<AttackSpec> table = {
-    { "average", "average", "weight", "weight of a second licensee's copy", "0.5", nullptr },
-  };
+  static const std::vector<AttackSpec> table = AttacksOfStages(true);
   return table;
 }
 

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The benchmark's attacks by their command-line names: the protocol's units
 // and levels, and the pipeline stage each maps to (`meshmark attack`, the
-// bench and the ParaView time series read this one table).
+// bench and the ParaView time series read this one table, gathered from the
+// stages' descriptions: StageDescription::attacks).
 #pragma once
+
+#include "pipeline.h"
 
 #include <cstdint>
 #include <map>
@@ -11,15 +14,8 @@
 
 namespace meshmark
 {
-struct AttackSpec
-{
-  const char* name;
-  const char* stage;
-  const char* levelParam; // nullptr: takes no level
-  const char* unit;
-  const char* levels; // the protocol's levels, space-separated ("-": none)
-  const char* extra;  // a fixed parameter "k=v", or nullptr
-};
+/// The protocol attacks of one mesh, in the order the stages describe them
+/// (filters/attacks/attacks_stages.cpp).
 const std::vector<AttackSpec>& AttackTable();
 /// The attacks of two copies of one model (collusion: "average"): not
 /// protocol attacks of one mesh, so not in AttackTable; the bench makes the

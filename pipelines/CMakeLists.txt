@@ -8,22 +8,25 @@ foreach(json ${pipeline_jsons})
 endforeach()
 configure_file(shipped_pipelines.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shipped_pipelines.cpp @ONLY)
 
-# Each method folder's stage bindings (filters/<method>/<method>_stages.cpp).
-set(method_stage_sources "")
-set(MESHMARK_METHOD_STAGE_DECLARATIONS "")
-set(MESHMARK_METHOD_STAGE_CALLS "")
-foreach(method IN LISTS MESHMARK_METHODS)
-  list(APPEND method_stage_sources ${MESHMARK_ROOT}/filters/${method}/${method}_stages.cpp)
-  string(APPEND MESHMARK_METHOD_STAGE_DECLARATIONS "void ${method}(MethodClasses& classes);\n")
-  string(APPEND MESHMARK_METHOD_STAGE_CALLS "  method_stages::${method}(classes);\n")
+# The folders of filters that describe stages, each in its
+# filters/<folder>/<folder>_stages.cpp; the registry takes them in this order
+# (and so do `meshmark stages` and the ParaView plugin's menus).
+set(MESHMARK_STAGE_FOLDERS io core ${MESHMARK_METHODS} attacks metrics)
+set(stage_folder_sources "")
+set(MESHMARK_STAGE_FOLDER_DECLARATIONS "")
+set(MESHMARK_STAGE_FOLDER_ENTRIES "")
+foreach(folder IN LISTS MESHMARK_STAGE_FOLDERS)
+  list(APPEND stage_folder_sources ${MESHMARK_ROOT}/filters/${folder}/${folder}_stages.cpp)
+  string(APPEND MESHMARK_STAGE_FOLDER_DECLARATIONS "void ${folder}(StageFolder& folder);\n")
+  string(APPEND MESHMARK_STAGE_FOLDER_ENTRIES "    &stage_folders::${folder},\n")
 endforeach()
-configure_file(method_stages.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/method_stages.cpp @ONLY)
+configure_file(stage_folders.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/stage_folders.cpp @ONLY)
 
 add_library(meshmark_pipelines STATIC
   pipeline.cpp
   stages.cpp
-  ${method_stage_sources}
-  ${CMAKE_CURRENT_BINARY_DIR}/method_stages.cpp
+  ${stage_folder_sources}
+  ${CMAKE_CURRENT_BINARY_DIR}/stage_folders.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shipped_pipelines.cpp)
 target_include_directories(meshmark_pipelines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_pipelines

@@ -78,6 +78,19 @@ struct PortDescription
   bool optional = false;
 };
 
+/// An attack of the benchmark's protocol, by its command-line name, made by
+/// the stage that describes it (`meshmark attack`, the bench and the
+/// ParaView time series read these: evaluation/attack_protocol.h).
+struct AttackSpec
+{
+  const char* name;
+  const char* levelParam; // nullptr: takes no level
+  const char* unit;
+  const char* levels; // the protocol's levels, space-separated ("-": none)
+  const char* extra;  // a fixed parameter "k=v", or nullptr
+  std::string stage;  // the stage's type (set by the registry)
+};
+
 /// One pipeline stage, described once: what `meshmark run` builds, what
 /// `meshmark stages` prints and what the ParaView plugin's XML is made of.
 struct StageDescription
@@ -94,6 +107,9 @@ struct StageDescription
   std::string method;
   /// What its failures are about (its input, an output, or processing).
   RunError::Kind failure = RunError::Processing;
+  /// The protocol attacks this stage makes (a stage of two inputs: the
+  /// collusion attacks), in the protocol's order.
+  std::vector<AttackSpec> attacks;
 
   const ParamDescription* FindParam(const std::string& name) const;
 };

@@ -2,9 +2,10 @@
 // How a stage's parameters reach its VTK class (not installed): each
 // parameter bound to its property's setter and getter by name (MM_BIND),
 // so that a description and the property it sets cannot drift apart; and
-// the method classes each method folder binds (filters/<method>/
-// <method>_stages.cpp, compiled into the pipelines library: its
-// method_stages::<method>() is called for every folder of MESHMARK_METHODS).
+// the stages each folder of filters describes (filters/<folder>/
+// <folder>_stages.cpp, compiled into the pipelines library: its
+// stage_folders::<folder>() is called for every folder of
+// MESHMARK_STAGE_FOLDERS, pipelines/CMakeLists.txt).
 #pragma once
 
 #include "description/param_description.h"
@@ -15,10 +16,12 @@
 #include "vtkSmartPointer.h"
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace meshmark
 {
@@ -177,7 +180,48 @@ MethodClass Method(Bindings props)
 
 /// The method classes, by the names the methods' descriptions give them.
 using MethodClasses = std::map<std::string, MethodClass>;
-/// Every method folder's classes (generated: method_stages::<folder>()).
-void AddMethodClasses(MethodClasses& classes);
+
+/// What one folder of filters contributes to the registry: the method
+/// classes its methods' descriptions name (their embed and extract stages
+/// come from the descriptions) and its other stages, in order.
+struct StageFolder
+{
+  MethodClasses classes;
+  std::vector<StageEntry> stages;
+  /// A stage from its description, each parameter bound through `props`
+  /// (a parameter whose property has no binding is a logic_error).
+  void Add(StageDescription d,
+    std::function<vtkSmartPointer<vtkAlgorithm>()> make,
+    const Bindings& props);
+};
+/// The folders' functions, in the order of MESHMARK_STAGE_FOLDERS
+/// (generated: stage_folders::<folder>() from filters/<folder>/<folder>_stages.cpp).
+using StageFolderFunction = void (*)(StageFolder&);
+std::vector<StageFolderFunction> StageFolderFunctions();
+
+// Helpers of the folders' descriptions.
+template<class T>
+std::function<vtkSmartPointer<vtkAlgorithm>()> Factory()
+{
+  return [] { return vtkSmartPointer<T>::New(); };
+}
+PortDescription Port(const char* name, const char* help, bool optional = false);
+/// A stage of one mesh in, one mesh out, labelled "MeshMark <label>".
+StageDescription Stage(const char* type,
+  const char* vtk_class,
+  const char* label,
+  const char* help,
+  std::vector<ParamDescription> params = {});
+/// The parameter, marked as a file the stage writes.
+ParamDescription WrittenFile(ParamDescription p);
+/// Seeds are non-negative 64-bit integers below 2^63 (as pipelines write them).
+constexpr double kMaxSeed = static_cast<double>(std::numeric_limits<long long>::max());
+/// An attack's seed parameter.
+ParamDescription SeedParam();
+/// A level series (time steps) on an attack with a numeric level.
+std::vector<ParamDescription> SeriesParams(const char* example);
+/// a's parameters, then b's.
+std::vector<ParamDescription> Plus(std::vector<ParamDescription> a,
+  const std::vector<ParamDescription>& b);
 } // namespace detail
 } // namespace meshmark

@@ -7,13 +7,13 @@
 #include "vtkChoEmbed.h"
 #include "vtkChoExtract.h"
 
-namespace meshmark::detail::method_stages
+namespace meshmark::detail::stage_folders
 {
-void cho(MethodClasses& classes)
+void cho(StageFolder& folder)
 {
-  classes["vtkChoEmbed"] = Method<vtkChoEmbed>(
+  folder.classes["vtkChoEmbed"] = Method<vtkChoEmbed>(
     With(EmbedCommon(), { MM_BIND(vtkChoEmbed, AreaWeighted), MM_BIND(vtkChoEmbed, MaxPasses) }));
-  classes["vtkChoExtract"] =
+  folder.classes["vtkChoExtract"] =
     Method<vtkChoExtract>(With(ExtractCommon(), { MM_BIND(vtkChoExtract, AreaWeighted) }));
 }
-} // namespace meshmark::detail::method_stages
+} // namespace meshmark::detail::stage_folders

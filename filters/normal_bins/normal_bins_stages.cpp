@@ -1,17 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The normal_bins stages' filter classes and their properties, each bound to the
-// parameter the method's description names (pipelines/stage_bindings.h;
-// compiled into the pipelines library).
+// The normal_bins stages: the method classes, their properties each bound to the
+// parameter the method's description names, and the stages of its steps
+// (pipelines/stage_bindings.h; compiled into the pipelines library).
 #include "stage_bindings.h"
 
+#include "description/method_description.h"
 #include "vtkNormalBinEmbed.h"
 #include "vtkNormalBinExtract.h"
+#include "vtkNormalBinning.h"
+#include "vtkNormalConsistency.h"
 
-namespace meshmark::detail::method_stages
+namespace meshmark::detail::stage_folders
 {
-void normal_bins(MethodClasses& classes)
+void normal_bins(StageFolder& folder)
 {
-  classes["vtkNormalBinEmbed"] = Method<vtkNormalBinEmbed>(With(EmbedCommon(),
+  folder.classes["vtkNormalBinEmbed"] = Method<vtkNormalBinEmbed>(With(EmbedCommon(),
     { MM_BIND(vtkNormalBinEmbed, RecordFile),
       MM_BIND(vtkNormalBinEmbed, AvoidRecordFile),
       MM_BIND(vtkNormalBinEmbed, Centres),
@@ -31,10 +34,60 @@ void normal_bins(MethodClasses& classes)
       MM_BIND(vtkNormalBinEmbed, AreaWeighted),
       MM_BIND(vtkNormalBinEmbed, EqualRegions),
       MM_BIND(vtkNormalBinEmbed, PreferStableBins) }));
-  classes["vtkNormalBinExtract"] = Method<vtkNormalBinExtract>(With(ExtractCommon(),
+  folder.classes["vtkNormalBinExtract"] = Method<vtkNormalBinExtract>(With(ExtractCommon(),
     { MM_BIND(vtkNormalBinExtract, RecordFile),
       MM_BIND(vtkNormalBinExtract, MaxResidualPercent),
       MM_BIND(vtkNormalBinExtract, MinInliers),
       MM_BIND(vtkNormalBinExtract, SkipRegistration) }));
+
+  // The stages of the method's steps, for pipelines and ParaView.
+  folder.Add(Stage("normal-consistency",
+               "vtkNormalConsistency",
+               "Normal Consistency",
+               "consistent outward face orientation (Benedens E1); cell array Normals",
+               { ChoiceParam("rule",
+                 "Rule",
+                 { "connectivity", "centre" },
+                 "connectivity",
+                 "by propagation over the connectivity, or the paper's centre-of-mass rule") }),
+    Factory<vtkNormalConsistency>(),
+    { MM_BIND(vtkNormalConsistency, Rule) });
+  {
+    auto d = Stage("normal-binning",
+      "vtkNormalBinning",
+      "Normal Binning",
+      "bins of face normals (Benedens E2; input oriented by normal-consistency): cell array "
+      "BinId; port 1 the orientation histogram (BinArea, BinSelectedOrder, BinEligible)",
+      { ChoiceParam("centres",
+          "Centres",
+          { "icosahedron", "spread", "key" },
+          "spread",
+          "bin centres: a subdivided icosahedron, n evenly spread, or drawn from the key"),
+        IntegerParam("bins", "NumberOfBins", 100, 1, 10000, "candidate bins (spread, key)"),
+        IntegerParam("level", "Level", 2, 0, 5, "icosahedron subdivisions (2: 162 bins)"),
+        NumberParam("radius", "RadiusDegrees", 10, 0.01, 90, "bin radius in degrees"),
+        IntegerParam("selected",
+          "SelectedBins",
+          0,
+          0,
+          10000,
+          "bits whose bins to show in BinSelectedOrder (needs the key)"),
+        BooleanParam("stable_bins", "PreferStableBins", "only bins likely to survive are eligible"),
+        CommonStageParams(ParamUse::Extract)[0],
+        CommonStageParams(ParamUse::Extract)[1] });
+    d.params[d.params.size() - 2].required = false;
+    d.params[d.params.size() - 2].help = "the key that orders the bins (bytes; else key_file)";
+    d.outputs.push_back(Port("Histogram", "the orientation histogram: one point per bin"));
+    folder.Add(d,
+      Factory<vtkNormalBinning>(),
+      { MM_BIND(vtkNormalBinning, Centres),
+        MM_BIND(vtkNormalBinning, NumberOfBins),
+        MM_BIND(vtkNormalBinning, Level),
+        MM_BIND(vtkNormalBinning, RadiusDegrees),
+        MM_BIND(vtkNormalBinning, SelectedBins),
+        MM_BIND(vtkNormalBinning, PreferStableBins),
+        MM_BIND_SECRET(vtkNormalBinning, KeyBytes),
+        MM_BIND(vtkNormalBinning, KeyFile) });
+  }
 }
-} // namespace meshmark::detail::method_stages
+} // namespace meshmark::detail::stage_folders

@@ -7,16 +7,17 @@
 #include "vtkSurfacePrivateEmbed.h"
 #include "vtkSurfacePrivateExtract.h"
 
-namespace meshmark::detail::method_stages
+namespace meshmark::detail::stage_folders
 {
-void surface_private(MethodClasses& classes)
+void surface_private(StageFolder& folder)
 {
-  classes["vtkSurfacePrivateEmbed"] = Method<vtkSurfacePrivateEmbed>(With(EmbedCommon(),
+  folder.classes["vtkSurfacePrivateEmbed"] = Method<vtkSurfacePrivateEmbed>(With(EmbedCommon(),
     { MM_BIND(vtkSurfacePrivateEmbed, RecordFile),
       MM_BIND(vtkSurfacePrivateEmbed, Replicas),
       MM_BIND(vtkSurfacePrivateEmbed, Samples) }));
-  classes["vtkSurfacePrivateExtract"] = Method<vtkSurfacePrivateExtract>(With(ExtractCommon(),
-    { MM_BIND(vtkSurfacePrivateExtract, RecordFile),
-      MM_BIND(vtkSurfacePrivateExtract, MaxOffsetPercent) }));
+  folder.classes["vtkSurfacePrivateExtract"] =
+    Method<vtkSurfacePrivateExtract>(With(ExtractCommon(),
+      { MM_BIND(vtkSurfacePrivateExtract, RecordFile),
+        MM_BIND(vtkSurfacePrivateExtract, MaxOffsetPercent) }));
 }
-} // namespace meshmark::detail::method_stages
+} // namespace meshmark::detail::stage_folders
