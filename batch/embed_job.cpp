@@ -301,6 +301,331 @@ json PrepareEmbed(const Job& job,
 }
 } // namespace
 
+namespace
+{
+// What an embed job reads once its setup is shared: the registry, the
+// licensees in the job's order, the payload bits and the options' text.
+struct EmbedContext
+{
+  const Job& job;
+  Registry& registry;
+  const std::vector<LicenseeRow>& licensees;
+  std::size_t payload;
+  std::string options;
+  std::size_t CopyTasks() const { return job.inputs.size() * licensees.size(); }
+  // The sha256 of a model's input file, read once.
+  std::map<std::string, std::string> input_sha;
+  const std::string& InputSha(const std::string& input)
+  {
+    if (!input_sha.count(input))
+      input_sha[input] = Sha256Hex(ReadFileBytes(Join(job.dir, input)));
+    return input_sha[input];
+  }
+};
+
+// The tasks still to do: copies (t < CopyTasks(): model t / licensees,
+// licensee t % licensees) and reference readings (CopyTasks() + model).
+struct EmbedPlan
+{
+  std::vector<std::size_t> tasks;
+  std::size_t copies_done = 0, references_done = 0;
+};
+
+// Resume: a copy is done when the registry has it, the model is unchanged
+// and the file on disk is the one registered.
+bool CopyDone(EmbedContext& c, const ModelRow& model, const CopyRow& copy, const std::string& input)
+{
+  try
+  {
+    // The registered files, read through the input policy: regular files in
+    // the output tree (a link put there is not followed).
+    auto registered = [&](const std::string& rel)
+    {
+      const std::string path = Join(Dirname(c.job.registry), rel);
+      CheckInputFile(path, c.job.out, "the registered copy", false);
+      return Sha256Hex(ReadFileBytes(path));
+    };
+    return c.InputSha(input) == model.sha256 && registered(copy.output) == copy.output_sha256 &&
+           (copy.record.empty() || registered(copy.record) == copy.record_sha256);
+  }
+  catch (const FilePolicyError&)
+  {
+    return false;
+  }
+  catch (const InputError&)
+  {
+    return false;
+  }
+}
+
+// A model's reference readings are done when registered for this model,
+// method and options and the model is unchanged.
+bool ReferenceDone(EmbedContext& c, const std::string& input)
+{
+  const auto model = c.registry.FindModel(input);
+  if (!model || !c.registry.FindReference(input, c.job.method, c.options, ""))
+    return false;
+  try
+  {
+    return c.InputSha(input) == model->sha256;
+  }
+  catch (const InputError&)
+  {
+    return false;
+  }
+}
+
+EmbedPlan PlanEmbed(EmbedContext& c)
+{
+  const Job& job = c.job;
+  const std::size_t n = c.licensees.size();
+  EmbedPlan plan;
+  for (std::size_t m = 0; m < job.inputs.size(); ++m)
+  {
+    const auto model = c.registry.FindModel(job.inputs[m]);
+    for (std::size_t l = 0; l < n; ++l)
+    {
+      std::optional<CopyRow> copy;
+      if (model)
+        copy = c.registry.FindCopy(job.inputs[m], c.licensees[l].name, job.method, c.options);
+      if (copy && CopyDone(c, *model, *copy, job.inputs[m]))
+        ++plan.copies_done;
+      else
+        plan.tasks.push_back(m * n + l);
+    }
+  }
+  // The owner's reference readings, one task per model (blind methods).
+  // Each goes before its model's copies, so that the worker that takes it
+  // goes on with the same pipeline.
+  if (GetMethod(job.method).blind && n > 0)
+  {
+    std::vector<std::size_t> ordered;
+    std::size_t next = 0;
+    for (std::size_t m = 0; m < job.inputs.size(); ++m)
+    {
+      if (ReferenceDone(c, job.inputs[m]))
+        ++plan.references_done;
+      else
+        ordered.push_back(c.CopyTasks() + m);
+      while (next < plan.tasks.size() && plan.tasks[next] < (m + 1) * n)
+        ordered.push_back(plan.tasks[next++]);
+    }
+    plan.tasks = ordered;
+  }
+  return plan;
+}
+
+// The workers' results, recorded in the registry as they come.
+class EmbedResults
+{
+public:
+  explicit EmbedResults(EmbedContext& c)
+    : C(c)
+  {
+  }
+
+  void Take(std::size_t t, const std::string& line)
+  {
+    json r = ParseJsonBounded(line);
+    if (line.empty() || r.is_discarded() || !r.is_object())
+      r = ErrorResult("processing", "the worker died on this copy");
+    const std::size_t n = C.licensees.size();
+    if (r.value("ok", false) && r.contains("seams_opened") && r["seams_opened"].is_object() &&
+        WarnedSeams.insert(t / std::max<std::size_t>(1, n)).second)
+      std::cerr << "meshmark: warning: " << C.job.inputs[t / n] << ": "
+                << trials::OpenedSeamsText(r["seams_opened"].value("vertices", std::size_t{ 0 }),
+                     r["seams_opened"].value("widest_percent", 0.0))
+                << "; \"merge_points\": true in the job closes them\n";
+    if (r.value("ok", false))
+      Record(t, r);
+    if (!r.value("ok", false))
+    {
+      if (t >= C.CopyTasks())
+      {
+        r["model"] = C.job.inputs[t - C.CopyTasks()];
+        r["reference_readings"] = true;
+      }
+      else
+      {
+        r["model"] = C.job.inputs[t / n];
+        r["licensee"] = C.licensees[t % n].name;
+      }
+      Failures[t] = r;
+    }
+  }
+
+  std::map<std::size_t, json> Failures;
+  std::size_t Made = 0, ReferencesMade = 0;
+
+private:
+  // A worker's copy or reference readings into the registry (r becomes an
+  // error result if that fails).
+  void Record(std::size_t t, json& r)
+  {
+    ModelRow model;
+    CopyRow copy;
+    ReferenceRow reference;
+    try
+    {
+      model = r.at("model").get<ModelRow>();
+      if (t < C.CopyTasks())
+        copy = r.at("copy").get<CopyRow>();
+      else
+        reference = r.at("reference").get<ReferenceRow>();
+    }
+    catch (const json::exception&)
+    {
+      r = ErrorResult("processing", "a worker's result is malformed");
+    }
+    try
+    {
+      if (r.value("ok", false) && t >= C.CopyTasks())
+      {
+        C.registry.RecordReference(model, reference);
+        ++ReferencesMade;
+      }
+      else if (r.value("ok", false))
+      {
+        C.registry.RecordCopy(model, copy); // after the file's rename: see docs/batch.md
+        ++Made;
+      }
+    }
+    catch (const RegistryError& e)
+    {
+      r = ErrorResult("input", e.what());
+    }
+  }
+
+  EmbedContext& C;
+  std::set<std::size_t> WarnedSeams; // models whose opened seams were reported
+};
+
+// The report's rows of the job's copies: the registry's state of them (the
+// same after a resumed run as after an uninterrupted one) and the failures.
+struct ReportRows
+{
+  json rows = json::array();
+  std::string csv, md;
+};
+
+ReportRows CopyReportRows(EmbedContext& c, const std::map<std::size_t, json>& failures)
+{
+  const Job& job = c.job;
+  ReportRows out;
+  out.csv = "model,licensee,status,output,output_sha256,strength,unreached_bits,error\n";
+  out.md = "| model | licensee | status | output | strength | unreached bits "
+           "|\n|---|---|---|---|---|---|\n";
+  for (std::size_t m = 0; m < job.inputs.size(); ++m)
+    for (std::size_t l = 0; l < c.licensees.size(); ++l)
+    {
+      const std::string& licensee = c.licensees[l].name;
+      auto f = failures.find(m * c.licensees.size() + l);
+      if (f != failures.end())
+      {
+        const std::string error = f->second["error"].get<std::string>();
+        out.rows.push_back({ { "model", job.inputs[m] },
+          { "licensee", licensee },
+          { "status", "failed" },
+          { "error", f->second["error"] },
+          { "error_kind", f->second["kind"] } });
+        out.csv += Csv(job.inputs[m]) + "," + Csv(licensee) + ",failed,,,,," + Csv(error) + "\n";
+        out.md += "| " + Md(job.inputs[m]) + " | " + Md(licensee) + " | failed: " + Md(error) +
+                  " | | | |\n";
+        continue;
+      }
+      const auto r = c.registry.FindCopy(job.inputs[m], licensee, job.method, c.options);
+      if (!r)
+        continue;
+      out.rows.push_back({ { "model", r->model },
+        { "licensee", r->licensee },
+        { "status", "issued" },
+        { "output", r->output },
+        { "output_sha256", r->output_sha256 },
+        { "strength", r->strength },
+        { "unreached_bits", r->unreached_bits },
+        { "codeword", r->codeword } });
+      out.csv += Csv(r->model) + "," + Csv(r->licensee) + ",issued," + Csv(r->output) + "," +
+                 r->output_sha256 + "," + json(r->strength).dump() + "," +
+                 std::to_string(r->unreached_bits) + ",\n";
+      out.md += "| " + Md(r->model) + " | " + Md(r->licensee) + " | issued | " + Md(r->output) +
+                " | " + json(r->strength).dump() + " | " + std::to_string(r->unreached_bits) +
+                " |\n";
+    }
+  return out;
+}
+
+// The owner's reference readings (blind methods), from the registry: the
+// rows, and the report's line about them.
+json ReferenceReportRows(EmbedContext& c,
+  const std::map<std::size_t, json>& failures,
+  std::string& md)
+{
+  json rows = json::array();
+  if (!GetMethod(c.job.method).blind)
+    return rows;
+  std::size_t registered = 0;
+  std::string failedText;
+  for (std::size_t m = 0; m < c.job.inputs.size(); ++m)
+  {
+    auto f = failures.find(c.CopyTasks() + m);
+    if (f != failures.end())
+    {
+      rows.push_back(
+        { { "model", c.job.inputs[m] }, { "status", "failed" }, { "error", f->second["error"] } });
+      failedText += (failedText.empty() ? "" : "; ") + Md(c.job.inputs[m]) + ": " +
+                    Md(f->second["error"].get<std::string>());
+    }
+    else if (c.registry.FindReference(c.job.inputs[m], c.job.method, c.options, ""))
+    {
+      rows.push_back({ { "model", c.job.inputs[m] }, { "status", "registered" } });
+      ++registered;
+    }
+  }
+  md += "\nReference readings (tracing's thresholds): " + std::to_string(registered) + " of " +
+        std::to_string(c.job.inputs.size()) + " models registered" +
+        (failedText.empty() ? "" : "; failed: " + failedText) + ".\n";
+  return rows;
+}
+
+// batch-report.{json,csv,md}; returns its base path.
+std::string WriteEmbedReport(EmbedContext& c,
+  const std::map<std::size_t, json>& failures,
+  std::size_t registered_licensees,
+  std::size_t min_distance)
+{
+  const Job& job = c.job;
+  ReportRows copies = CopyReportRows(c, failures);
+  std::string md =
+    "# Batch embed: " + job.file + "\n\nMethod " + job.method + ", options " + c.options +
+    (job.target_mrms > 0 ? ", target MRMS " + std::to_string(job.target_mrms) + " %" : "") + "; " +
+    std::to_string(job.inputs.size()) + " models x " + std::to_string(c.licensees.size()) +
+    " licensees.\n\n" + copies.md;
+  const json references = ReferenceReportRows(c, failures, md);
+  md += "\nCodewords: " + std::to_string(c.payload) + " payload bits, " +
+        std::to_string(registered_licensees) +
+        " licensees in the registry, minimum Hamming distance " + std::to_string(min_distance) +
+        ".\n\nRegistry head after the job: " + c.registry.Head().Text() +
+        " (publish it where nobody else can write: `--expect-head` refuses an older registry).\n";
+  json report = { { "job", job.file },
+    { "kind", "embed" },
+    { "method", job.method },
+    { "options", job.options },
+    { "registry", job.registry },
+    { "registry_head", c.registry.Head().Text() },
+    { "models", job.inputs.size() },
+    { "licensees", c.licensees.size() },
+    { "payload_bits", c.payload },
+    { "codeword_min_distance", min_distance },
+    { "copies", copies.rows },
+    { "reference_readings", references } };
+  if (job.target_mrms > 0)
+    report["target_mrms_percent"] = job.target_mrms;
+  const std::string base = Join(job.out, "batch-report");
+  WriteReports(base, report, copies.csv, md);
+  return base;
+}
+} // namespace
+
 BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
 {
   // The job's files: what it reads (the job file, the key, the registry)
@@ -312,107 +637,22 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
   std::unique_ptr<Registry> registryPtr;
   std::vector<LicenseeRow> all;
   const json setup = ShareSetup(o.cluster, [&] { return PrepareEmbed(job, o, registryPtr, all); });
-  Registry& registry = *registryPtr;
   files.ConfineOutputsTo(job.out);
   const std::vector<LicenseeRow> licensees = LicenseesFromJson(setup["licensees"]);
-  const std::size_t payload = PayloadBits(job);
-  EmbedWorker worker{ job, licensees, payload };
-  const std::string options = JsonText(job.options);
-  // Resume: a copy is done when the registry has it, the model is
-  // unchanged and the file on disk is the one registered.
-  std::vector<std::size_t> tasks;
-  std::size_t skipped = 0;
-  std::map<std::string, std::string> inputSha;
-  for (std::size_t m = 0; m < job.inputs.size(); ++m)
-  {
-    const auto model = registry.FindModel(job.inputs[m]);
-    for (std::size_t l = 0; l < licensees.size(); ++l)
-    {
-      const std::size_t t = m * licensees.size() + l;
-      std::optional<CopyRow> c;
-      if (model)
-        c = registry.FindCopy(job.inputs[m], licensees[l].name, job.method, options);
-      bool done = false;
-      if (c)
-      {
-        try
-        {
-          if (!inputSha.count(job.inputs[m]))
-            inputSha[job.inputs[m]] = Sha256Hex(ReadFileBytes(Join(job.dir, job.inputs[m])));
-          // The registered files, read through the input policy: regular
-          // files in the output tree (a link put there is not followed).
-          auto registered = [&](const std::string& rel)
-          {
-            const std::string path = Join(Dirname(job.registry), rel);
-            CheckInputFile(path, job.out, "the registered copy", false);
-            return Sha256Hex(ReadFileBytes(path));
-          };
-          done = inputSha[job.inputs[m]] == model->sha256 &&
-                 registered(c->output) == c->output_sha256 &&
-                 (c->record.empty() || registered(c->record) == c->record_sha256);
-        }
-        catch (const FilePolicyError&)
-        {
-          done = false;
-        }
-        catch (const InputError&)
-        {
-          done = false;
-        }
-      }
-      if (done)
-        ++skipped;
-      else
-        tasks.push_back(t);
-    }
-  }
-  // The owner's reference readings, one task per model (blind methods):
-  // done when registered for this model, method and options and the
-  // model is unchanged. Each goes before its model's copies, so that the
-  // worker that takes it goes on with the same pipeline.
-  std::size_t referencesMade = 0, referencesDone = 0;
-  if (GetMethod(job.method).blind && !licensees.empty())
-  {
-    std::vector<std::size_t> ordered;
-    std::size_t next = 0;
-    for (std::size_t m = 0; m < job.inputs.size(); ++m)
-    {
-      const auto model = registry.FindModel(job.inputs[m]);
-      bool done = false;
-      if (model && registry.FindReference(job.inputs[m], job.method, options, ""))
-      {
-        try
-        {
-          if (!inputSha.count(job.inputs[m]))
-            inputSha[job.inputs[m]] = Sha256Hex(ReadFileBytes(Join(job.dir, job.inputs[m])));
-          done = inputSha[job.inputs[m]] == model->sha256;
-        }
-        catch (const InputError&)
-        {
-        }
-      }
-      if (done)
-        ++referencesDone;
-      else
-        ordered.push_back(job.inputs.size() * licensees.size() + m);
-      while (next < tasks.size() && tasks[next] < (m + 1) * licensees.size())
-        ordered.push_back(tasks[next++]);
-    }
-    tasks = ordered;
-  }
-  const std::size_t copyTasks = job.inputs.size() * licensees.size();
+  EmbedContext c{ job, *registryPtr, licensees, PayloadBits(job), JsonText(job.options), {} };
+  const EmbedPlan plan = PlanEmbed(c);
+  const std::size_t copyTasks = c.CopyTasks();
 
-  const int workers = LocalWorkers(o, tasks.size());
+  EmbedWorker worker{ job, licensees, c.payload };
+  const int workers = LocalWorkers(o, plan.tasks.size());
   const int ranks = o.cluster ? o.cluster->Size() : 1;
   Progress progress(o.progress,
-    static_cast<std::size_t>(
-      std::count_if(tasks.begin(), tasks.end(), [&](std::size_t t) { return t < copyTasks; })),
+    static_cast<std::size_t>(std::count_if(
+      plan.tasks.begin(), plan.tasks.end(), [&](std::size_t t) { return t < copyTasks; })),
     "copies");
-  std::map<std::size_t, json> failures;
-  std::set<std::size_t> warnedSeams; // models whose opened seams were reported
-  std::size_t made = 0;
+  EmbedResults results(c);
   RunInWorkers(
-    tasks,
+    plan.tasks,
     workers,
     [&](std::size_t t)
     {
@@ -421,190 +661,43 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
     },
     [&](std::size_t t, const std::string& line)
     {
-      json r = ParseJsonBounded(line);
-      if (line.empty() || r.is_discarded() || !r.is_object())
-        r = ErrorResult("processing", "the worker died on this copy");
-      if (r.value("ok", false) && r.contains("seams_opened") && r["seams_opened"].is_object() &&
-          warnedSeams.insert(t / std::max<std::size_t>(1, licensees.size())).second)
-        std::cerr << "meshmark: warning: " << job.inputs[t / licensees.size()] << ": "
-                  << trials::OpenedSeamsText(r["seams_opened"].value("vertices", std::size_t{ 0 }),
-                       r["seams_opened"].value("widest_percent", 0.0))
-                  << "; \"merge_points\": true in the job closes them\n";
-      if (r.value("ok", false))
-      {
-        ModelRow model;
-        CopyRow copy;
-        ReferenceRow reference;
-        try
-        {
-          model = r.at("model").get<ModelRow>();
-          if (t < copyTasks)
-            copy = r.at("copy").get<CopyRow>();
-          else
-            reference = r.at("reference").get<ReferenceRow>();
-        }
-        catch (const json::exception&)
-        {
-          r = ErrorResult("processing", "a worker's result is malformed");
-        }
-        try
-        {
-          if (r.value("ok", false) && t >= copyTasks)
-          {
-            registry.RecordReference(model, reference);
-            ++referencesMade;
-          }
-          else if (r.value("ok", false))
-          {
-            registry.RecordCopy(model, copy); // after the file's rename: see docs/batch.md
-            ++made;
-          }
-        }
-        catch (const RegistryError& e)
-        {
-          r = ErrorResult("input", e.what());
-        }
-      }
-      if (!r.value("ok", false))
-      {
-        if (t >= copyTasks)
-        {
-          r["model"] = job.inputs[t - copyTasks];
-          r["reference_readings"] = true;
-        }
-        else
-        {
-          r["model"] = job.inputs[t / licensees.size()];
-          r["licensee"] = licensees[t % licensees.size()].name;
-        }
-        failures[t] = r;
-      }
+      results.Take(t, line);
       if (t < copyTasks)
-        progress.Step(!r.value("ok", false));
+        progress.Step(results.Failures.count(t) > 0);
     },
     o.cluster);
   progress.Finish();
 
-  // The report: the registry's state of this job's copies (the same after
-  // a resumed run as after an uninterrupted one) and the failures.
-  json rows = json::array();
-  std::string csv = "model,licensee,status,output,output_sha256,strength,unreached_bits,error\n";
-  std::string md =
-    "# Batch embed: " + job.file + "\n\nMethod " + job.method + ", options " + options +
-    (job.target_mrms > 0 ? ", target MRMS " + std::to_string(job.target_mrms) + " %" : "") + "; " +
-    std::to_string(job.inputs.size()) + " models x " + std::to_string(licensees.size()) +
-    " licensees.\n\n" +
-    "| model | licensee | status | output | strength | unreached bits "
-    "|\n|---|---|---|---|---|---|\n";
-  std::map<std::string, std::size_t> failedModels;
-  for (std::size_t m = 0; m < job.inputs.size(); ++m)
-    for (std::size_t l = 0; l < licensees.size(); ++l)
-    {
-      const std::size_t t = m * licensees.size() + l;
-      auto f = failures.find(t);
-      if (f != failures.end())
-      {
-        failedModels[job.inputs[m]]++;
-        rows.push_back({ { "model", job.inputs[m] },
-          { "licensee", licensees[l].name },
-          { "status", "failed" },
-          { "error", f->second["error"] },
-          { "error_kind", f->second["kind"] } });
-        csv += Csv(job.inputs[m]) + "," + Csv(licensees[l].name) + ",failed,,,,," +
-               Csv(f->second["error"].get<std::string>()) + "\n";
-        md += "| " + Md(job.inputs[m]) + " | " + Md(licensees[l].name) +
-              " | failed: " + Md(f->second["error"].get<std::string>()) + " | | | |\n";
-        continue;
-      }
-      const auto c = registry.FindCopy(job.inputs[m], licensees[l].name, job.method, options);
-      if (!c)
-        continue;
-      rows.push_back({ { "model", c->model },
-        { "licensee", c->licensee },
-        { "status", "issued" },
-        { "output", c->output },
-        { "output_sha256", c->output_sha256 },
-        { "strength", c->strength },
-        { "unreached_bits", c->unreached_bits },
-        { "codeword", c->codeword } });
-      csv += Csv(c->model) + "," + Csv(c->licensee) + ",issued," + Csv(c->output) + "," +
-             c->output_sha256 + "," + json(c->strength).dump() + "," +
-             std::to_string(c->unreached_bits) + ",\n";
-      md += "| " + Md(c->model) + " | " + Md(c->licensee) + " | issued | " + Md(c->output) + " | " +
-            json(c->strength).dump() + " | " + std::to_string(c->unreached_bits) + " |\n";
-    }
-  std::size_t minDistance =
-    MinimumDistance(job.key, licensees.size() > 0 ? all.size() : 0, payload);
-  // The owner's reference readings (blind methods), from the registry.
-  json refRows = json::array();
-  if (GetMethod(job.method).blind)
-  {
-    std::size_t registered = 0;
-    std::string failedText;
-    for (std::size_t m = 0; m < job.inputs.size(); ++m)
-    {
-      auto f = failures.find(copyTasks + m);
-      if (f != failures.end())
-      {
-        refRows.push_back(
-          { { "model", job.inputs[m] }, { "status", "failed" }, { "error", f->second["error"] } });
-        failedText += (failedText.empty() ? "" : "; ") + Md(job.inputs[m]) + ": " +
-                      Md(f->second["error"].get<std::string>());
-      }
-      else if (registry.FindReference(job.inputs[m], job.method, options, ""))
-      {
-        refRows.push_back({ { "model", job.inputs[m] }, { "status", "registered" } });
-        ++registered;
-      }
-    }
-    md += "\nReference readings (tracing's thresholds): " + std::to_string(registered) + " of " +
-          std::to_string(job.inputs.size()) + " models registered" +
-          (failedText.empty() ? "" : "; failed: " + failedText) + ".\n";
-  }
-  md += "\nCodewords: " + std::to_string(payload) + " payload bits, " + std::to_string(all.size()) +
-        " licensees in the registry, minimum Hamming distance " + std::to_string(minDistance) +
-        ".\n\nRegistry head after the job: " + registry.Head().Text() +
-        " (publish it where nobody else can write: `--expect-head` refuses an older registry).\n";
-  json report = { { "job", job.file },
-    { "kind", "embed" },
-    { "method", job.method },
-    { "options", job.options },
-    { "registry", job.registry },
-    { "registry_head", registry.Head().Text() },
-    { "models", job.inputs.size() },
-    { "licensees", licensees.size() },
-    { "payload_bits", payload },
-    { "codeword_min_distance", minDistance },
-    { "copies", rows },
-    { "reference_readings", refRows } };
-  if (job.target_mrms > 0)
-    report["target_mrms_percent"] = job.target_mrms;
-  const std::string base = Join(job.out, "batch-report");
-  WriteReports(base, report, csv, md);
+  const std::map<std::size_t, json>& failures = results.Failures;
+  const std::size_t minDistance =
+    MinimumDistance(job.key, licensees.size() > 0 ? all.size() : 0, c.payload);
+  const std::string base = WriteEmbedReport(c, failures, all.size(), minDistance);
 
   BatchOutcome out;
   out.failed = failures.size();
   json failedJson = json::array();
   for (const auto& f : failures)
     failedJson.push_back(f.second);
+  auto failedOf = [&](bool references)
+  {
+    return static_cast<std::size_t>(std::count_if(failures.begin(),
+      failures.end(),
+      [&](const auto& f) { return (f.first >= copyTasks) == references; }));
+  };
   out.summary = { { "kind", "embed" },
     { "job", job.file },
     { "registry", job.registry },
-    { "registry_head", registry.Head().Text() },
-    { "copies_total", job.inputs.size() * licensees.size() },
-    { "copies_made", made },
-    { "copies_already_done", skipped },
-    { "copies_failed",
-      static_cast<std::size_t>(std::count_if(
-        failures.begin(), failures.end(), [&](const auto& f) { return f.first < copyTasks; })) },
-    { "reference_readings_made", referencesMade },
-    { "reference_readings_already_done", referencesDone },
-    { "reference_readings_failed",
-      static_cast<std::size_t>(std::count_if(
-        failures.begin(), failures.end(), [&](const auto& f) { return f.first >= copyTasks; })) },
+    { "registry_head", c.registry.Head().Text() },
+    { "copies_total", copyTasks },
+    { "copies_made", results.Made },
+    { "copies_already_done", plan.copies_done },
+    { "copies_failed", failedOf(false) },
+    { "reference_readings_made", results.ReferencesMade },
+    { "reference_readings_already_done", plan.references_done },
+    { "reference_readings_failed", failedOf(true) },
     { "workers", workers + ranks - 1 },
     { "ranks", ranks },
-    { "payload_bits", payload },
+    { "payload_bits", c.payload },
     { "codeword_min_distance", minDistance },
     { "report", base + ".json" },
     { "failures", failedJson } };
