@@ -38,9 +38,8 @@ StageDescription WithAttacks(StageDescription d, std::vector<AttackSpec> attacks
   d.attacks = std::move(attacks);
   return d;
 }
-} // namespace
-
-void attacks(StageFolder& folder)
+// Noise, smoothing and quantization: the points move, the connectivity stays.
+void NoiseAndSmoothing(StageFolder& folder)
 {
   folder.Add(
     WithAttacks(Stage("noise",
@@ -111,6 +110,11 @@ void attacks(StageFolder& folder)
                { Attack("quantize", "bits", "bits per axis", "11 10 9 8 7") }),
     Factory<vtkQuantizeAttack>(),
     { MM_BIND(vtkQuantizeAttack, Bits) });
+}
+
+// Resampling: the connectivity changes.
+void Resampling(StageFolder& folder)
+{
   folder.Add(
     WithAttacks(
       Stage("simplify",
@@ -189,6 +193,11 @@ void attacks(StageFolder& folder)
     { MM_BIND(vtkRemeshAttack, EdgeFactor),
       MM_BIND(vtkRemeshAttack, LevelSeries),
       MM_BIND(vtkRemeshAttack, SeedSeries) });
+}
+
+// A cut, and the transforms that change nothing of the shape.
+void CutsAndMotions(StageFolder& folder)
+{
   folder.Add(
     WithAttacks(
       Stage("crop",
@@ -221,7 +230,11 @@ void attacks(StageFolder& folder)
                { Attack("reorder", nullptr, "none (one random draw per seed)", "-") }),
     Factory<vtkReorderAttack>(),
     { MM_BIND(vtkReorderAttack, Seed) });
-  // Collusion: two copies averaged (two inputs).
+}
+
+// Collusion: two copies averaged (two inputs).
+void Collusion(StageFolder& folder)
+{
   {
     auto d = Stage("average",
       "vtkAverageAttack",
@@ -234,5 +247,15 @@ void attacks(StageFolder& folder)
     d.attacks = { Attack("average", "weight", "weight of a second licensee's copy", "0.5") };
     folder.Add(d, Factory<vtkAverageAttack>(), { MM_BIND(vtkAverageAttack, Weight) });
   }
+}
+
+} // namespace
+
+void attacks(StageFolder& folder)
+{
+  NoiseAndSmoothing(folder);
+  Resampling(folder);
+  CutsAndMotions(folder);
+  Collusion(folder);
 }
 } // namespace meshmark::detail::stage_folders
