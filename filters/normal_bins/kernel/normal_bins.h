@@ -61,7 +61,7 @@ BinFrame MakeBinFrame(const Direction& centre);
 /// 2D map of direction n in the bin of `centre` and `radius`: angle to the
 /// centre over the radius, along the tangent direction of n. The
 /// normal-bin search computes the same arithmetic two faces at a time
-/// (Cost in normal_bins_watermark.cpp): a change here belongs there too,
+/// (Cost in normal_bins_search.cpp): a change here belongs there too,
 /// and the pinned outputs (tests/pinned_outputs.txt) show a difference.
 inline std::array<double, 2> BinMap2D(const Direction& n,
   const Direction& c,
