@@ -3,7 +3,10 @@
 # the command (the bench, the ParaView plugin, batch ranks).
 add_library(meshmark_evaluation STATIC
   attack_protocol.cpp
-  benchmark.cpp
+  bench_cell.cpp
+  bench_config.cpp
+  bench_plots.cpp
+  bench_report.cpp
   calibration.cpp
   null_trials.cpp
   trial_support.cpp)
