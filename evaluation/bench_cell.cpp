@@ -87,9 +87,7 @@ public:
       ch = static_cast<char>(ks.NextBelow(256));
     if (!c.key.empty())
       Key = c.key; // the payload still comes from the same stream
-    const std::size_t payloadSize =
-      c.ecc ? EccPayloadBits(static_cast<std::size_t>(c.bits)) : static_cast<std::size_t>(c.bits);
-    Payload = BitsToHex(ks.Bits(payloadSize));
+    Payload = BitsToHex(ks.Bits(PayloadBits()));
     EmbedParams = { { "key", Key }, { "payload", Payload }, { "bits", std::to_string(c.bits) } };
     if (c.ecc)
       EmbedParams["ecc"] = "true";
@@ -158,6 +156,13 @@ public:
   }
 
 private:
+  // The payload's length: with ecc, what the coded raw bits carry.
+  std::size_t PayloadBits() const
+  {
+    return C.ecc ? EccPayloadBits(static_cast<std::size_t>(C.bits))
+                 : static_cast<std::size_t>(C.bits);
+  }
+
   // Calibrated to the operating point, then the distortion measured; false
   // (with the error in r) when the calibration fails.
   bool Embed(nlohmann::json& r)
@@ -312,8 +317,8 @@ private:
       // and strength), averaged with this one; the BER is against this
       // cell's payload (the other colluder's is symmetric).
       std::map<std::string, std::string> ep2 = EmbedParams;
-      ep2["payload"] = BitsToHex(KeyedStream(SeedKey(C.seed), "bench-collusion:" + X.id)
-                                   .Bits(static_cast<std::size_t>(C.bits)));
+      ep2["payload"] =
+        BitsToHex(KeyedStream(SeedKey(C.seed), "bench-collusion:" + X.id).Bits(PayloadBits()));
       ep2["strength"] = NumberText(Cal.strength);
       if (!Method.blind)
       {

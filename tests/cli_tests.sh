@@ -1654,6 +1654,12 @@ JSON
   jq -e '.cells[0].attacks[] | select(.attack == "average") | .ber > 0.1 and .ber < 0.45' \
     "$WORK/avg/results.json" >/dev/null || fail "average: $(jq -c '.cells[0].attacks' "$WORK/avg/results.json")"
   grep -q "average 0.5" "$WORK/avg/report.md" || fail "the report has no average row"
+  # With error correction the second copy's payload is as short as the
+  # first's (it used to have the raw length, and every such row failed).
+  jq '.ecc = true | .bits = 64' "$WORK/avg.json" >"$WORK/avg-ecc.json"
+  expect_exit 0 $MM bench "$WORK/avg-ecc.json" --out "$WORK/avg-ecc" -q
+  jq -e '.cells[0].attacks[] | select(.attack == "average") | (.error | not) and .ber > 0.1 and .ber < 0.45' \
+    "$WORK/avg-ecc/results.json" >/dev/null || fail "average with ecc: $(jq -c '.cells[0].attacks' "$WORK/avg-ecc/results.json")"
 }
 
 case_geodesic_private() {
