@@ -371,6 +371,285 @@ RecordState CheckRecord(const std::string& path, const std::string& sha256)
 }
 } // namespace
 
+namespace
+{
+// Each licensee's codeword, record and the record's sha256, by licensee.
+struct Issued
+{
+  std::string codeword, record, record_sha256;
+};
+using Holders = std::map<std::string, Issued>;
+// A configuration: method, extraction options, issuing key's fingerprint.
+using Config = std::tuple<std::string, std::string, std::string>;
+
+class Tracer
+{
+public:
+  Tracer(const TraceCatalogue& catalogue, const std::vector<std::string>& keys, TraceResult& r)
+    : Catalogue(catalogue)
+    , R(r)
+  {
+    for (const auto& k : keys)
+      KeyOf.emplace(KeyFingerprint(k), k);
+  }
+
+  // Per configuration and model, each licensee's codeword and record; the
+  // copies issued under a key not given are skipped (and said so).
+  void GroupCopies()
+  {
+    std::map<std::string, std::size_t> keyless; // fingerprint -> copies without their key
+    for (const auto& c : Catalogue.copies)
+    {
+      const MethodDescription* m = FindMethod(c.method);
+      if (!m || !ParseJsonBounded(c.options).is_object())
+        continue;
+      const std::string fp = FingerprintOf(c.key_fingerprint);
+      if (!KeyOf.count(fp))
+      {
+        keyless[fp]++;
+        continue;
+      }
+      Configs[{ c.method, ExtractionOptions(*m, c.options), fp }][c.model][c.licensee] = {
+        c.codeword, c.record, c.record_sha256
+      };
+    }
+    for (const auto& k : keyless)
+      R.skipped.push_back(std::to_string(k.second) +
+                          " copies issued under the key with fingerprint " + k.first +
+                          ": not read (give that key file too)");
+  }
+
+  // The suspect, read once; its nearest registered shapes.
+  void ReadSuspect(const std::string& path)
+  {
+    Suspect = trials::Load(path);
+    try
+    {
+      R.suspect_sha256 = Sha256Hex(ReadFileBytes(path));
+    }
+    catch (const InputError& e)
+    {
+      throw RunError(RunError::Input, e.what());
+    }
+    const ShapeSummary summary = SummarizeShape(Suspect);
+    for (const auto& model : Catalogue.models)
+    {
+      const nlohmann::json d = ParseJsonBounded(model.shape);
+      Nearest.push_back(
+        { d.is_array() ? ShapeDistance(summary.descriptor, d.get<std::vector<double>>())
+                       : std::numeric_limits<double>::infinity(),
+          model.name });
+    }
+    std::sort(Nearest.begin(), Nearest.end());
+    if (!Nearest.empty() && std::isfinite(Nearest.front().first))
+    {
+      R.model_distance = Nearest.front().first;
+      if (Nearest.front().first <= kModelTolerance)
+        R.model = Nearest.front().second;
+    }
+  }
+
+  // Every configuration read: a blind one once, a private one with the
+  // record of each candidate model.
+  void ReadAll()
+  {
+    for (const auto& cfg : Configs)
+    {
+      const auto& [method, options, fp] = cfg.first;
+      const MethodDescription& m = GetMethod(method);
+      if (m.blind)
+      {
+        // Blind: one reading, every licensee of the configuration.
+        Holders all;
+        for (const auto& model : cfg.second)
+          for (const auto& h : model.second)
+            all[h.first] = h.second;
+        Extract(m, options, fp, "", "", all, "");
+        continue;
+      }
+      ReadPrivate(m, options, fp, cfg.second);
+    }
+  }
+
+  // The scores in order, the false-accusation probability of the best and
+  // the accusation; no accusation while a candidate's records all failed
+  // their check is an input error (the reading it needed was not made).
+  void Conclude(double false_accusation)
+  {
+    R.hypotheses = Hypotheses;
+    std::sort(R.scores.begin(),
+      R.scores.end(),
+      [](const LicenseeScore& a, const LicenseeScore& b)
+      {
+        if (a.p_value != b.p_value)
+          return a.p_value < b.p_value;
+        return a.licensee < b.licensee;
+      });
+    if (!R.scores.empty())
+    {
+      R.false_accusation =
+        std::min(1.0, static_cast<double>(Hypotheses) * R.scores.front().p_value);
+      if (R.false_accusation <= false_accusation)
+        R.licensee = R.scores.front().licensee;
+    }
+    if (!R.licensee && !Unreadable.empty())
+    {
+      std::string names, why;
+      for (const auto& u : Unreadable)
+        names += (names.empty() ? "" : ", ") + u;
+      for (const auto& s : R.skipped)
+        why += "; " + s;
+      throw RunError(RunError::Input,
+        "no owner's record of " + names +
+          " could be authenticated against the registry, so the "
+          "suspect could not be read with it" +
+          why);
+    }
+  }
+
+private:
+  std::string FingerprintOf(const std::string& fp) const
+  {
+    return fp.empty() ? Catalogue.key_fingerprint : fp;
+  }
+
+  // One reading of the suspect, scored against the holders' codewords.
+  void Extract(const MethodDescription& m,
+    const std::string& options,
+    const std::string& fp,
+    const std::string& record,
+    const std::string& recordSha,
+    const Holders& holders,
+    const std::string& model)
+  {
+    bool ecc = false;
+    const auto readings = ReadSoftValues(m, options, KeyOf.at(fp), record, Suspect, &ecc);
+    std::vector<std::pair<std::string, std::string>> codewords;
+    for (const auto& h : holders)
+      codewords.push_back({ h.first, h.second.codeword });
+    const ReferenceReadings refs = m.blind && R.model
+                                     ? References(m, options, fp, readings.front().size())
+                                     : ReferenceReadings{};
+    TraceReading reading{
+      m.name, options, fp, model, record, recordSha, !refs.Empty(), readings, {}, 0
+    };
+    for (auto& s : ScoreLicensees(readings, codewords, ecc, refs))
+    {
+      s.method = m.name;
+      s.options = options;
+      s.model = model;
+      s.references = !refs.Empty();
+      Hypotheses += s.readings;
+      reading.hypotheses += s.readings;
+      reading.licensees.push_back(s.licensee);
+      R.scores.push_back(s);
+    }
+    R.readings.push_back(reading);
+  }
+
+  // A blind configuration's reading is standardized with the identified
+  // model's reference readings under it (the first registered, if several
+  // embeddings share the extraction's options), made with the same key.
+  ReferenceReadings References(const MethodDescription& m,
+    const std::string& options,
+    const std::string& fp,
+    std::size_t bits) const
+  {
+    for (const auto& ref : Catalogue.references)
+      if (ref.model == *R.model && ref.method == m.name &&
+          ExtractionOptions(m, ref.options) == options &&
+          FingerprintOf(ref.key_fingerprint) == fp && ref.pattern.size() == bits &&
+          ref.complement.size() == bits)
+        return { ref.pattern, ref.complement };
+    return {};
+  }
+
+  // Private: read with the record of each candidate model (the nearest
+  // shapes within the tolerance, at most three, or else the nearest), each
+  // a hypothesis per licensee of that model.
+  void ReadPrivate(const MethodDescription& m,
+    const std::string& options,
+    const std::string& fp,
+    const std::map<std::string, Holders>& models)
+  {
+    std::vector<std::string> candidates;
+    for (const auto& n : Nearest)
+      if (models.count(n.second) && (n.first <= kModelTolerance || candidates.empty()) &&
+          candidates.size() < 3)
+        candidates.push_back(n.second);
+    for (const auto& model : candidates)
+    {
+      const Holders& holders = models.at(model);
+      std::string recordSha;
+      const std::string record = AuthenticRecord(m, model, holders, recordSha);
+      if (record.empty())
+      {
+        Unreadable.push_back(model + " (" + m.name + ")");
+        continue;
+      }
+      try
+      {
+        Extract(m, options, fp, record, recordSha, holders, model);
+      }
+      catch (const std::exception& e)
+      {
+        // Registration against the wrong model's record may fail: that
+        // candidate is out, the others stand.
+        R.skipped.push_back(m.name + " with the record of " + model + ": " + e.what());
+      }
+    }
+  }
+
+  // Every record of the model checked against the registry's sha256; the
+  // first that is the registered one reads the suspect ("" if none is).
+  std::string AuthenticRecord(const MethodDescription& m,
+    const std::string& model,
+    const Holders& holders,
+    std::string& recordSha)
+  {
+    std::string record;
+    std::vector<std::string> bad;
+    for (const auto& h : holders)
+    {
+      if (h.second.record.empty())
+      {
+        bad.push_back(h.first + "'s copy has no record registered");
+        continue;
+      }
+      const std::string file = h.second.record[0] == '/' || Catalogue.root.empty()
+                                 ? h.second.record
+                                 : Catalogue.root + "/" + h.second.record;
+      const RecordState st = CheckRecord(file, h.second.record_sha256);
+      if (st == RecordState::Good)
+      {
+        if (record.empty())
+        {
+          record = file;
+          recordSha = h.second.record_sha256;
+        }
+        continue;
+      }
+      bad.push_back(file + " (" + h.first + "'s) " +
+                    (st == RecordState::Missing ? "is missing or unreadable"
+                                                : "is not the registered record (its sha256 "
+                                                  "differs)"));
+    }
+    for (const auto& b : bad)
+      R.skipped.push_back(m.name + " " + model + ": record " + b);
+    return record;
+  }
+
+  const TraceCatalogue& Catalogue;
+  TraceResult& R;
+  std::map<std::string, std::string> KeyOf; // fingerprint -> key
+  std::map<Config, std::map<std::string, Holders>> Configs;
+  vtkSmartPointer<vtkPolyData> Suspect;
+  std::vector<std::pair<double, std::string>> Nearest; // registered shapes, nearest first
+  std::size_t Hypotheses = 0;
+  std::vector<std::string> Unreadable; // candidate models with no record left
+};
+} // namespace
+
 TraceResult TraceSuspect(const std::string& path,
   const TraceCatalogue& catalogue,
   const std::vector<std::string>& keys,
@@ -384,216 +663,11 @@ TraceResult TraceSuspect(const std::string& path,
   r.suspect = path;
   r.threshold = false_accusation;
   r.registry_head = catalogue.head;
-  std::map<std::string, std::string> keyOf; // fingerprint -> key
-  for (const auto& k : keys)
-    keyOf.emplace(KeyFingerprint(k), k);
-  // Configurations (method, extraction options, issuing key): per model,
-  // each licensee's codeword, record and the record's sha256.
-  struct Issued
-  {
-    std::string codeword, record, record_sha256;
-  };
-  using Holders = std::map<std::string, Issued>; // by licensee
-  using Config = std::tuple<std::string, std::string, std::string>;
-  std::map<Config, std::map<std::string, Holders>> configs;
-  std::map<std::string, std::size_t> keyless; // fingerprint -> copies without their key
-  for (const auto& c : catalogue.copies)
-  {
-    const MethodDescription* m = FindMethod(c.method);
-    if (!m || !ParseJsonBounded(c.options).is_object())
-      continue;
-    const std::string fp =
-      c.key_fingerprint.empty() ? catalogue.key_fingerprint : c.key_fingerprint;
-    if (!keyOf.count(fp))
-    {
-      keyless[fp]++;
-      continue;
-    }
-    configs[{ c.method, ExtractionOptions(*m, c.options), fp }][c.model][c.licensee] = {
-      c.codeword, c.record, c.record_sha256
-    };
-  }
-  for (const auto& k : keyless)
-    r.skipped.push_back(std::to_string(k.second) +
-                        " copies issued under the key with fingerprint " + k.first +
-                        ": not read (give that key file too)");
-
-  // The suspect, read once; its nearest registered shapes.
-  const vtkSmartPointer<vtkPolyData> suspect = trials::Load(path);
-  try
-  {
-    r.suspect_sha256 = Sha256Hex(ReadFileBytes(path));
-  }
-  catch (const InputError& e)
-  {
-    throw RunError(RunError::Input, e.what());
-  }
-  const ShapeSummary summary = SummarizeShape(suspect);
-  std::vector<std::pair<double, std::string>> nearest;
-  for (const auto& model : catalogue.models)
-  {
-    const nlohmann::json d = ParseJsonBounded(model.shape);
-    nearest.push_back(
-      { d.is_array() ? ShapeDistance(summary.descriptor, d.get<std::vector<double>>())
-                     : std::numeric_limits<double>::infinity(),
-        model.name });
-  }
-  std::sort(nearest.begin(), nearest.end());
-  if (!nearest.empty() && std::isfinite(nearest.front().first))
-  {
-    r.model_distance = nearest.front().first;
-    if (nearest.front().first <= kModelTolerance)
-      r.model = nearest.front().second;
-  }
-
-  std::size_t hypotheses = 0;
-  auto extract = [&](const MethodDescription& m,
-                   const std::string& options,
-                   const std::string& fp,
-                   const std::string& record,
-                   const std::string& recordSha,
-                   const Holders& holders,
-                   const std::string& model)
-  {
-    bool ecc = false;
-    const auto readings = ReadSoftValues(m, options, keyOf.at(fp), record, suspect, &ecc);
-    std::vector<std::pair<std::string, std::string>> codewords;
-    for (const auto& h : holders)
-      codewords.push_back({ h.first, h.second.codeword });
-    // A blind configuration's reading is standardized with the identified
-    // model's reference readings under it (the first registered, if
-    // several embeddings share the extraction's options), made with the
-    // same key.
-    ReferenceReadings refs;
-    if (m.blind && r.model)
-      for (const auto& ref : catalogue.references)
-        if (ref.model == *r.model && ref.method == m.name &&
-            ExtractionOptions(m, ref.options) == options &&
-            (ref.key_fingerprint.empty() ? catalogue.key_fingerprint : ref.key_fingerprint) == fp &&
-            ref.pattern.size() == readings.front().size() &&
-            ref.complement.size() == readings.front().size())
-        {
-          refs = { ref.pattern, ref.complement };
-          break;
-        }
-    TraceReading reading{
-      m.name, options, fp, model, record, recordSha, !refs.Empty(), readings, {}, 0
-    };
-    for (auto& s : ScoreLicensees(readings, codewords, ecc, refs))
-    {
-      s.method = m.name;
-      s.options = options;
-      s.model = model;
-      s.references = !refs.Empty();
-      hypotheses += s.readings;
-      reading.hypotheses += s.readings;
-      reading.licensees.push_back(s.licensee);
-      r.scores.push_back(s);
-    }
-    r.readings.push_back(reading);
-  };
-  std::vector<std::string> unreadable; // candidate models with no record left
-  for (const auto& cfg : configs)
-  {
-    const auto& [method, options, fp] = cfg.first;
-    const MethodDescription& m = GetMethod(method);
-    if (m.blind)
-    {
-      // Blind: one reading, every licensee of the configuration.
-      Holders all;
-      for (const auto& model : cfg.second)
-        for (const auto& h : model.second)
-          all[h.first] = h.second;
-      extract(m, options, fp, "", "", all, "");
-      continue;
-    }
-    // Private: read with the record of each candidate model (the nearest
-    // shapes within the tolerance, at most three, or else the nearest),
-    // each a hypothesis per licensee of that model.
-    std::vector<std::string> candidates;
-    for (const auto& n : nearest)
-      if (cfg.second.count(n.second) && (n.first <= kModelTolerance || candidates.empty()) &&
-          candidates.size() < 3)
-        candidates.push_back(n.second);
-    for (const auto& model : candidates)
-    {
-      const Holders& holders = cfg.second.at(model);
-      // Every record of the model checked against the registry's sha256;
-      // the first that is the registered one reads the suspect.
-      std::string record, recordSha;
-      std::vector<std::string> bad;
-      for (const auto& h : holders)
-      {
-        if (h.second.record.empty())
-        {
-          bad.push_back(h.first + "'s copy has no record registered");
-          continue;
-        }
-        const std::string file = h.second.record[0] == '/' || catalogue.root.empty()
-                                   ? h.second.record
-                                   : catalogue.root + "/" + h.second.record;
-        const RecordState st = CheckRecord(file, h.second.record_sha256);
-        if (st == RecordState::Good)
-        {
-          if (record.empty())
-          {
-            record = file;
-            recordSha = h.second.record_sha256;
-          }
-          continue;
-        }
-        bad.push_back(file + " (" + h.first + "'s) " +
-                      (st == RecordState::Missing ? "is missing or unreadable"
-                                                  : "is not the registered record (its sha256 "
-                                                    "differs)"));
-      }
-      for (const auto& b : bad)
-        r.skipped.push_back(m.name + " " + model + ": record " + b);
-      if (record.empty())
-      {
-        unreadable.push_back(model + " (" + m.name + ")");
-        continue;
-      }
-      try
-      {
-        extract(m, options, fp, record, recordSha, holders, model);
-      }
-      catch (const std::exception& e)
-      {
-        // Registration against the wrong model's record may fail: that
-        // candidate is out, the others stand.
-        r.skipped.push_back(m.name + " with the record of " + model + ": " + e.what());
-      }
-    }
-  }
-  r.hypotheses = hypotheses;
-  std::sort(r.scores.begin(),
-    r.scores.end(),
-    [](const LicenseeScore& a, const LicenseeScore& b)
-    {
-      if (a.p_value != b.p_value)
-        return a.p_value < b.p_value;
-      return a.licensee < b.licensee;
-    });
-  if (!r.scores.empty())
-  {
-    r.false_accusation = std::min(1.0, static_cast<double>(hypotheses) * r.scores.front().p_value);
-    if (r.false_accusation <= false_accusation)
-      r.licensee = r.scores.front().licensee;
-  }
-  if (!r.licensee && !unreadable.empty())
-  {
-    std::string names, why;
-    for (const auto& u : unreadable)
-      names += (names.empty() ? "" : ", ") + u;
-    for (const auto& s : r.skipped)
-      why += "; " + s;
-    throw RunError(RunError::Input,
-      "no owner's record of " + names +
-        " could be authenticated against the registry, so the "
-        "suspect could not be read with it" +
-        why);
-  }
+  Tracer t(catalogue, keys, r);
+  t.GroupCopies();
+  t.ReadSuspect(path);
+  t.ReadAll();
+  t.Conclude(false_accusation);
   r.all_scores = r.scores;
   if (r.scores.size() > 5)
     r.scores.resize(5);
