@@ -235,6 +235,11 @@ struct Pipeline::Impl
       throw PipelineError(e.what());
     }
   }
+  void AddStage(const nlohmann::json& s,
+    std::size_t index,
+    const Variables& vars,
+    std::string& previous);
+  void Connect(Node& node, const std::vector<std::string>& inputs, const std::string& at);
   Node* Find(const std::string& id)
   {
     for (auto& n : nodes)
@@ -244,8 +249,9 @@ struct Pipeline::Impl
   }
 };
 
-Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
-  : P(new Impl)
+namespace
+{
+void CheckPipelineShape(const nlohmann::json& d)
 {
   if (!d.is_object() || !d.contains("stages") || !d["stages"].is_array())
     throw PipelineError("a pipeline is a JSON object with a \"stages\" array");
@@ -257,209 +263,263 @@ Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
   if (d["stages"].size() > kMaxStages)
     throw PipelineError("the pipeline has " + std::to_string(d["stages"].size()) +
                         " stages; at most " + std::to_string(kMaxStages) + " are accepted");
+}
+
+void CheckStageShape(const nlohmann::json& s, std::size_t index)
+{
+  if (!s.is_object())
+    throw PipelineError("stage " + std::to_string(index) + " is not a JSON object");
+  for (auto it = s.begin(); it != s.end(); ++it)
+    if (it.key() != "id" && it.key() != "type" && it.key() != "input" && it.key() != "params" &&
+        it.key() != "when" && it.key() != "options")
+      throw PipelineError("stage " + std::to_string(index) + ": unknown key '" + it.key() + "'");
+  if (!s.contains("type") || !s["type"].is_string())
+    throw PipelineError("stage " + std::to_string(index) + " has no \"type\"");
+}
+
+// A stage's parameters: "params", then "options" (an object, or a variable
+// that holds one as JSON text); a parameter given in both is an error.
+std::map<std::string, std::string> GivenParams(const nlohmann::json& s,
+  const StageEntry& st,
+  const Variables& vars,
+  const std::string& at)
+{
+  std::map<std::string, std::string> given;
+  bool unset;
+  auto take = [&](const nlohmann::json& obj, const std::string& from)
+  {
+    for (auto it = obj.begin(); it != obj.end(); ++it)
+    {
+      std::string value;
+      if (it->is_string())
+      {
+        const ParamDescription* pd = st.description.FindParam(it.key());
+        value = Substitute(it->get<std::string>(),
+          vars,
+          unset,
+          at + " parameter '" + it.key() + "'",
+          pd && pd->type == ParamType::Secret);
+        if (unset)
+          continue; // left at the stage's default (shipped pipelines rely on it)
+      }
+      else if (it->is_boolean())
+        value = it->get<bool>() ? "true" : "false";
+      else if (it->is_number_integer())
+        value = it->dump();
+      else if (it->is_number())
+        value = NumberText(it->get<double>());
+      else
+        throw PipelineError(
+          at + ": parameter '" + it.key() + "' must be a string, number or boolean");
+      if (!given.emplace(it.key(), value).second)
+        throw PipelineError(
+          at + ": parameter '" + it.key() + "' is given twice (in " + from + " and before)");
+    }
+  };
+  if (s.contains("params"))
+  {
+    if (!s["params"].is_object())
+      throw PipelineError(at + ": \"params\" must be an object");
+    take(s["params"], "\"params\"");
+  }
+  if (s.contains("options"))
+  {
+    nlohmann::json opts = s["options"];
+    if (opts.is_string())
+    {
+      const std::string text = Substitute(opts.get<std::string>(), vars, unset, at + " options");
+      if (unset || text.empty())
+        opts = nlohmann::json::object();
+      else
+      {
+        std::string why;
+        opts = ParseJsonBounded(text, kMaxJsonDepth, &why);
+        if (opts.is_discarded())
+          throw PipelineError(at + ": \"options\" must hold a JSON object (" + why + ")");
+      }
+    }
+    if (!opts.is_object())
+      throw PipelineError(at + ": \"options\" must be a JSON object");
+    take(opts, "\"options\"");
+  }
+  return given;
+}
+
+// An unreadable key file is bad input, said before anything runs; required
+// parameters (a key, a payload, a record) must be given.
+void CheckGivenParams(const StageEntry& st,
+  const std::map<std::string, std::string>& given,
+  const std::string& at)
+{
+  if (given.count(kKeyFileParam))
+  {
+    try
+    {
+      ReadKeyFile(given.at(kKeyFileParam));
+    }
+    catch (const InputError& e)
+    {
+      throw RunError(RunError::Input, at + ": " + e.what());
+    }
+  }
+  for (const auto& d : st.description.params)
+  {
+    if (!d.required || given.count(d.name))
+      continue;
+    // A key may also come from a key file or MESHMARK_KEY.
+    if (d.type == ParamType::Secret && (given.count(kKeyFileParam) || StageKeyAvailable("", "")))
+      continue;
+    throw PipelineError(
+      at + ": parameter '" + d.name + "' is required (" + d.help + ")" +
+      (d.type == ParamType::Secret ? ": give the key (meshmark run --key-file FILE sets ${key}), "
+                                     "key_file, or MESHMARK_KEY"
+                                   : ""));
+  }
+}
+
+// A stage's inputs: "input": "id" or "id:port" (default: the previous
+// stage), or a list for a stage with several inputs; their number checked
+// against the stage's ports.
+std::vector<std::string> StageInputs(const nlohmann::json& s,
+  const StageEntry& st,
+  const Variables& vars,
+  const std::string& previous,
+  const std::string& type,
+  const std::string& at)
+{
+  const auto& ports = st.description.inputs;
+  std::vector<std::string> inputs;
+  bool unset;
+  if (s.contains("input"))
+  {
+    const auto& in = s["input"];
+    if (in.is_null())
+      ;
+    else if (in.is_string())
+      inputs.push_back(Substitute(in.get<std::string>(), vars, unset, at));
+    else if (in.is_array())
+    {
+      for (const auto& e : in)
+      {
+        if (!e.is_string())
+          throw PipelineError(at + ": \"input\" must list stage ids");
+        inputs.push_back(Substitute(e.get<std::string>(), vars, unset, at));
+      }
+    }
+    else
+      throw PipelineError(at + ": \"input\" must be a stage id or a list of them");
+  }
+  else if (!ports.empty() && !previous.empty())
+    inputs.push_back(previous);
+  if (ports.empty() && !inputs.empty())
+    throw PipelineError(at + ": a " + type + " stage takes no input");
+  std::size_t needed = 0;
+  for (const auto& port : ports)
+    needed += port.optional ? 0 : 1;
+  if (inputs.size() < needed || inputs.size() > ports.size())
+  {
+    std::string names;
+    for (const auto& port : ports)
+      names += (names.empty() ? "" : ", ") + port.name + (port.optional ? " (optional)" : "");
+    throw PipelineError(at + (inputs.empty() ? ": needs an input stage" : ": takes ") +
+                        (inputs.empty() ? "" : std::to_string(ports.size()) + " input(s)") + " (" +
+                        names + ")" + (needed > 1 ? ": give \"input\": [\"stage\", ...]" : ""));
+  }
+  return inputs;
+}
+} // namespace
+
+// Stage `index` of the description (its id into `previous`), unless its
+// "when" variable is unset.
+void Pipeline::Impl::AddStage(const nlohmann::json& s,
+  std::size_t index,
+  const Variables& vars,
+  std::string& previous)
+{
+  CheckStageShape(s, index);
+  bool unset;
+  const std::string where = "stage " + std::to_string(index);
+  const std::string type = Substitute(s["type"].get<std::string>(), vars, unset, where);
+  if (s.contains("id") && !s["id"].is_string())
+    throw PipelineError(where + ": \"id\" must be a string");
+  const std::string id = s.value("id", type + std::to_string(index));
+  const std::string at = "stage '" + id + "' (" + type + ")";
+  if (s.contains("when"))
+  {
+    if (!s["when"].is_string())
+      throw PipelineError(at + ": \"when\" must name a variable");
+    if (!vars.count(s["when"].get<std::string>()))
+      return;
+  }
+  const StageEntry& st = detail::FindStageEntry(type, at);
+  if (Find(id))
+    throw PipelineError(at + ": duplicate stage id '" + id + "'");
+  Node node;
+  node.id = id;
+  node.type = type;
+  node.algo = st.make();
+  node.failure = st.description.failure;
+  node.errors = vtkSmartPointer<vtkMeshMarkErrorObserver>::New();
+  node.errors->Watch(node.algo);
+  node.timer = vtkSmartPointer<StageTimer>::New();
+  node.algo->AddObserver(vtkCommand::StartEvent, node.timer);
+  node.algo->AddObserver(vtkCommand::EndEvent, node.timer);
+
+  const std::map<std::string, std::string> given = GivenParams(s, st, vars, at);
+  for (const auto& kv : given)
+    SetStageParam(st, node.algo, kv.first, kv.second, at);
+  for (const auto& d : st.description.params)
+    if (d.type == ParamType::File && given.count(d.name) && !given.at(d.name).empty())
+      files.push_back({ at, d.name, given.at(d.name), d.written });
+  CheckGivenParams(st, given, at);
+  Connect(node, StageInputs(s, st, vars, previous, type, at), at);
+  previous = id;
+  nodes.push_back(std::move(node));
+}
+
+// The node's inputs, each "id" or "id:port" of an earlier stage.
+void Pipeline::Impl::Connect(Node& node,
+  const std::vector<std::string>& inputs,
+  const std::string& at)
+{
+  for (std::size_t k = 0; k < inputs.size(); ++k)
+  {
+    const std::string& input = inputs[k];
+    int port = 0;
+    std::string srcId = input;
+    const auto colon = input.rfind(':');
+    if (colon != std::string::npos)
+    {
+      srcId = input.substr(0, colon);
+      try
+      {
+        port = std::stoi(input.substr(colon + 1));
+      }
+      catch (...)
+      {
+        throw PipelineError(at + ": bad input port in '" + input + "'");
+      }
+    }
+    Node* src = Find(srcId);
+    if (!src)
+      throw PipelineError(at + ": input '" + srcId + "' is not an earlier stage");
+    if (port < 0 || port >= src->algo->GetNumberOfOutputPorts())
+      throw PipelineError(
+        at + ": stage '" + srcId + "' has no output port " + std::to_string(port));
+    node.algo->SetInputConnection(static_cast<int>(k), src->algo->GetOutputPort(port));
+    src->consumed = true;
+  }
+}
+
+Pipeline::Pipeline(const nlohmann::json& d, const Variables& vars)
+  : P(new Impl)
+{
+  CheckPipelineShape(d);
   P->name = d.value("name", std::string("pipeline"));
   std::string previous;
   std::size_t index = 0;
   for (const auto& s : d["stages"])
-  {
-    ++index;
-    if (!s.is_object())
-      throw PipelineError("stage " + std::to_string(index) + " is not a JSON object");
-    for (auto it = s.begin(); it != s.end(); ++it)
-      if (it.key() != "id" && it.key() != "type" && it.key() != "input" && it.key() != "params" &&
-          it.key() != "when" && it.key() != "options")
-        throw PipelineError("stage " + std::to_string(index) + ": unknown key '" + it.key() + "'");
-    if (!s.contains("type") || !s["type"].is_string())
-      throw PipelineError("stage " + std::to_string(index) + " has no \"type\"");
-    bool unset;
-    const std::string where = "stage " + std::to_string(index);
-    const std::string type = Substitute(s["type"].get<std::string>(), vars, unset, where);
-    if (s.contains("id") && !s["id"].is_string())
-      throw PipelineError(where + ": \"id\" must be a string");
-    const std::string id = s.value("id", type + std::to_string(index));
-    const std::string at = "stage '" + id + "' (" + type + ")";
-    if (s.contains("when"))
-    {
-      if (!s["when"].is_string())
-        throw PipelineError(at + ": \"when\" must name a variable");
-      if (!vars.count(s["when"].get<std::string>()))
-        continue;
-    }
-    const StageEntry& st = detail::FindStageEntry(type, at);
-    if (P->Find(id))
-      throw PipelineError(at + ": duplicate stage id '" + id + "'");
-    Impl::Node node;
-    node.id = id;
-    node.type = type;
-    node.algo = st.make();
-    node.failure = st.description.failure;
-    node.errors = vtkSmartPointer<vtkMeshMarkErrorObserver>::New();
-    node.errors->Watch(node.algo);
-    node.timer = vtkSmartPointer<StageTimer>::New();
-    node.algo->AddObserver(vtkCommand::StartEvent, node.timer);
-    node.algo->AddObserver(vtkCommand::EndEvent, node.timer);
-
-    // Parameters: "params", then "options" (an object, or a variable that
-    // holds one as JSON text); a parameter given in both is an error.
-    std::map<std::string, std::string> given;
-    auto take = [&](const nlohmann::json& obj, const std::string& from)
-    {
-      for (auto it = obj.begin(); it != obj.end(); ++it)
-      {
-        std::string value;
-        if (it->is_string())
-        {
-          const ParamDescription* pd = st.description.FindParam(it.key());
-          value = Substitute(it->get<std::string>(),
-            vars,
-            unset,
-            at + " parameter '" + it.key() + "'",
-            pd && pd->type == ParamType::Secret);
-          if (unset)
-            continue; // left at the stage's default (shipped pipelines rely on it)
-        }
-        else if (it->is_boolean())
-          value = it->get<bool>() ? "true" : "false";
-        else if (it->is_number_integer())
-          value = it->dump();
-        else if (it->is_number())
-          value = NumberText(it->get<double>());
-        else
-          throw PipelineError(
-            at + ": parameter '" + it.key() + "' must be a string, number or boolean");
-        if (!given.emplace(it.key(), value).second)
-          throw PipelineError(
-            at + ": parameter '" + it.key() + "' is given twice (in " + from + " and before)");
-      }
-    };
-    if (s.contains("params"))
-    {
-      if (!s["params"].is_object())
-        throw PipelineError(at + ": \"params\" must be an object");
-      take(s["params"], "\"params\"");
-    }
-    if (s.contains("options"))
-    {
-      nlohmann::json opts = s["options"];
-      if (opts.is_string())
-      {
-        const std::string text = Substitute(opts.get<std::string>(), vars, unset, at + " options");
-        if (unset || text.empty())
-          opts = nlohmann::json::object();
-        else
-        {
-          std::string why;
-          opts = ParseJsonBounded(text, kMaxJsonDepth, &why);
-          if (opts.is_discarded())
-            throw PipelineError(at + ": \"options\" must hold a JSON object (" + why + ")");
-        }
-      }
-      if (!opts.is_object())
-        throw PipelineError(at + ": \"options\" must be a JSON object");
-      take(opts, "\"options\"");
-    }
-    for (const auto& kv : given)
-      SetStageParam(st, node.algo, kv.first, kv.second, at);
-    for (const auto& d : st.description.params)
-      if (d.type == ParamType::File && given.count(d.name) && !given[d.name].empty())
-        P->files.push_back({ at, d.name, given[d.name], d.written });
-    // An unreadable key file is bad input, said before anything runs.
-    if (given.count(kKeyFileParam))
-    {
-      try
-      {
-        ReadKeyFile(given[kKeyFileParam]);
-      }
-      catch (const InputError& e)
-      {
-        throw RunError(RunError::Input, at + ": " + e.what());
-      }
-    }
-    // Required parameters (a key, a payload, a record) must be given.
-    for (const auto& d : st.description.params)
-    {
-      if (!d.required || given.count(d.name))
-        continue;
-      // A key may also come from a key file or MESHMARK_KEY.
-      if (d.type == ParamType::Secret && (given.count(kKeyFileParam) || StageKeyAvailable("", "")))
-        continue;
-      throw PipelineError(
-        at + ": parameter '" + d.name + "' is required (" + d.help + ")" +
-        (d.type == ParamType::Secret ? ": give the key (meshmark run --key-file FILE sets ${key}), "
-                                       "key_file, or MESHMARK_KEY"
-                                     : ""));
-    }
-
-    // Connections: "input": "id" or "id:port" (default: the previous
-    // stage), or a list for a stage with several inputs.
-    const auto& ports = st.description.inputs;
-    std::vector<std::string> inputs;
-    if (s.contains("input"))
-    {
-      const auto& in = s["input"];
-      if (in.is_null())
-        ;
-      else if (in.is_string())
-        inputs.push_back(Substitute(in.get<std::string>(), vars, unset, at));
-      else if (in.is_array())
-      {
-        for (const auto& e : in)
-        {
-          if (!e.is_string())
-            throw PipelineError(at + ": \"input\" must list stage ids");
-          inputs.push_back(Substitute(e.get<std::string>(), vars, unset, at));
-        }
-      }
-      else
-        throw PipelineError(at + ": \"input\" must be a stage id or a list of them");
-    }
-    else if (!ports.empty() && !previous.empty())
-      inputs.push_back(previous);
-    if (ports.empty() && !inputs.empty())
-      throw PipelineError(at + ": a " + type + " stage takes no input");
-    std::size_t needed = 0;
-    for (const auto& port : ports)
-      needed += port.optional ? 0 : 1;
-    if (inputs.size() < needed || inputs.size() > ports.size())
-    {
-      std::string names;
-      for (const auto& port : ports)
-        names += (names.empty() ? "" : ", ") + port.name + (port.optional ? " (optional)" : "");
-      throw PipelineError(at + (inputs.empty() ? ": needs an input stage" : ": takes ") +
-                          (inputs.empty() ? "" : std::to_string(ports.size()) + " input(s)") +
-                          " (" + names + ")" +
-                          (needed > 1 ? ": give \"input\": [\"stage\", ...]" : ""));
-    }
-    for (std::size_t k = 0; k < inputs.size(); ++k)
-    {
-      const std::string& input = inputs[k];
-      int port = 0;
-      std::string srcId = input;
-      const auto colon = input.rfind(':');
-      if (colon != std::string::npos)
-      {
-        srcId = input.substr(0, colon);
-        try
-        {
-          port = std::stoi(input.substr(colon + 1));
-        }
-        catch (...)
-        {
-          throw PipelineError(at + ": bad input port in '" + input + "'");
-        }
-      }
-      Impl::Node* src = P->Find(srcId);
-      if (!src)
-        throw PipelineError(at + ": input '" + srcId + "' is not an earlier stage");
-      if (port < 0 || port >= src->algo->GetNumberOfOutputPorts())
-        throw PipelineError(
-          at + ": stage '" + srcId + "' has no output port " + std::to_string(port));
-      node.algo->SetInputConnection(static_cast<int>(k), src->algo->GetOutputPort(port));
-      src->consumed = true;
-    }
-    previous = id;
-    P->nodes.push_back(std::move(node));
-  }
+    P->AddStage(s, ++index, vars, previous);
   if (P->nodes.empty())
     throw PipelineError("the pipeline has no stages");
   P->CheckAliasing();
