@@ -223,79 +223,100 @@ GeodesicPrivateEmbedResult GeodesicPrivateEmbed(const TriMeshView& mesh,
   return res;
 }
 
-GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
-  const GeodesicPrivateRecord& rec,
-  const std::vector<std::size_t>& assignment,
-  const GeodesicOptions& o,
-  double max_offset,
-  const SourceSearchOptions& search)
+namespace
 {
-  const std::size_t n = assignment.size(), nv = posed.num_vertices;
-  GeodesicPrivateReading out;
-  out.soft.assign(n, 0.0);
-  out.region_of.assign(nv, -1);
-  out.strip_of.assign(nv, -1);
-  const TriangleBvh bvh(posed);
-  FastMarching fm(posed, o.unfold_obtuse);
-  std::vector<std::vector<double>> d;
-  std::vector<std::size_t> found;
-  std::vector<SurfacePoint> at; // the sources on the copy
-  for (std::size_t k = 0; k < rec.sources.size(); ++k)
+// A region's strips between its recorded bounds, the copy's distances
+// divided by lambda: noise, quantization or a coarser mesh lengthen the
+// marching's distances by a few per cent, which moves the far strips by
+// whole widths (bunny00 after noise 0.3 %: BER 0.54 at lambda = 1).
+struct RegionRead
+{
+  std::vector<double> soft;      // per strip
+  std::vector<std::size_t> size; // vertices per strip
+  std::vector<int> strip_of;
+  double score = 0;
+};
+struct Choice
+{
+  RegionRead read;
+  double lambda = 1, dmin = 0, dmax = 0; // lambda 0: the region's own range
+};
+
+// lambda from 0.9 to 1.1 by 0.005, then by 0.001 around the best; a lambda
+// must beat the best so far by kMinGain per bit (a weak mark, after
+// remeshing, otherwise follows a chance peak: bunny00 remesh x1, BER 0.10
+// at lambda = 1 against 0.49 chosen freely).
+constexpr double kMinGain = 0.05;
+
+// The regions of the record's sources found on the copy, each read.
+class RegionReader
+{
+public:
+  RegionReader(const TriMeshView& posed,
+    const GeodesicPrivateRecord& rec,
+    const GeodesicOptions& o,
+    std::size_t strips)
+    : Posed(posed)
+    , Rec(rec)
+    , O(o)
+    , N(strips)
+    , Nv(posed.num_vertices)
+    , Bvh(posed)
+    , Fm(posed, o.unfold_obtuse)
   {
-    const ClosestHit h = bvh.Closest(rec.sources[k].data());
-    if (h.face < 0 || !(h.distance <= max_offset))
-      continue; // cropped away
-    SurfacePoint s;
-    s.face = h.face;
-    s.point = h.point;
-    d.push_back(fm.Distances(s));
-    found.push_back(k);
-    at.push_back(s);
   }
-  out.regions_read = found.size();
-  if (found.empty())
-    return out;
-  std::vector<int> nearest = NearestSourceRegions(d);
-  std::vector<double> sum(n, 0.0);
-  std::vector<int> count(n, 0);
-  // A region's strips between its recorded bounds, the copy's distances
-  // divided by lambda: noise, quantization or a coarser mesh lengthen the
-  // marching's distances by a few per cent, which moves the far strips by
-  // whole widths (bunny00 after noise 0.3 %: BER 0.54 at lambda = 1).
-  struct RegionRead
+
+  // The recorded sources on the copy (those cropped away are not) and each
+  // one's distances; returns how many were found.
+  std::size_t FindSources(double max_offset)
   {
-    std::vector<double> soft;      // per strip
-    std::vector<std::size_t> size; // vertices per strip
-    std::vector<int> strip_of;
-    double score = 0;
-  };
-  auto readRegion = [&](std::size_t j, double lambda, double dmin, double dmax)
+    for (std::size_t k = 0; k < Rec.sources.size(); ++k)
+    {
+      const ClosestHit h = Bvh.Closest(Rec.sources[k].data());
+      if (h.face < 0 || !(h.distance <= max_offset))
+        continue; // cropped away
+      SurfacePoint s;
+      s.face = h.face;
+      s.point = h.point;
+      D.push_back(Fm.Distances(s));
+      Found.push_back(k);
+      At.push_back(s);
+    }
+    if (!Found.empty())
+      Nearest = NearestSourceRegions(D);
+    return Found.size();
+  }
+
+  /// The record's index of the j-th source found.
+  std::size_t Source(std::size_t j) const { return Found[j]; }
+
+  RegionRead ReadRegion(std::size_t j, double lambda, double dmin, double dmax) const
   {
     GeodesicStrips s;
-    s.num_strips = n;
+    s.num_strips = N;
     s.dmin = dmin;
     s.dmax = dmax;
-    s.bounds.resize(n + 1);
-    for (std::size_t b = 0; b <= n; ++b)
-      s.bounds[b] = s.dmin + (s.dmax - s.dmin) * static_cast<double>(b) / static_cast<double>(n);
-    s.strip_of.assign(nv, -1);
+    s.bounds.resize(N + 1);
+    for (std::size_t b = 0; b <= N; ++b)
+      s.bounds[b] = s.dmin + (s.dmax - s.dmin) * static_cast<double>(b) / static_cast<double>(N);
+    s.strip_of.assign(Nv, -1);
     RegionRead rr;
-    rr.size.assign(n, 0);
-    std::vector<double> dk(nv, std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < nv; ++i)
+    rr.size.assign(N, 0);
+    std::vector<double> dk(Nv, std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < Nv; ++i)
     {
-      const double di = d[j][i] / lambda;
-      if (nearest[i] != static_cast<int>(j) || !(di > s.dmin && di < s.dmax))
+      const double di = D[j][i] / lambda;
+      if (Nearest[i] != static_cast<int>(j) || !(di > s.dmin && di < s.dmax))
         continue;
       const auto it = std::upper_bound(s.bounds.begin(), s.bounds.end(), di);
       const long b =
-        std::clamp(static_cast<long>(it - s.bounds.begin()) - 1, 0L, static_cast<long>(n) - 1);
+        std::clamp(static_cast<long>(it - s.bounds.begin()) - 1, 0L, static_cast<long>(N) - 1);
       s.strip_of[i] = static_cast<int>(b);
       dk[i] = di;
       ++rr.size[static_cast<std::size_t>(b)];
     }
-    rr.soft = StripSoftValues(dk, s, o);
-    for (std::size_t b = 0; b < n; ++b)
+    rr.soft = StripSoftValues(dk, s, O);
+    for (std::size_t b = 0; b < N; ++b)
     {
       if (rr.size[b] < 4 || !std::isfinite(rr.soft[b]))
         rr.soft[b] = 0;
@@ -303,28 +324,21 @@ GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
     }
     rr.strip_of = std::move(s.strip_of);
     return rr;
-  };
-  struct Choice
+  }
+
+  // Region j's range: the recorded one scaled by the best lambda, or the
+  // region's own.
+  Choice ChooseRange(std::size_t j) const
   {
-    RegionRead read;
-    double lambda = 1, dmin = 0, dmax = 0; // lambda 0: the region's own range
-  };
-  // lambda from 0.9 to 1.1 by 0.005, then by 0.001 around the best; a
-  // lambda must beat the best so far by kMinGain per bit (a weak mark,
-  // after remeshing, otherwise follows a chance peak: bunny00 remesh x1,
-  // BER 0.10 at lambda = 1 against 0.49 chosen freely).
-  constexpr double kMinGain = 0.05;
-  const double gain = kMinGain * static_cast<double>(n);
-  auto chooseRange = [&](std::size_t j)
-  {
-    const std::size_t k = found[j];
+    const double gain = kMinGain * static_cast<double>(N);
+    const std::size_t k = Found[j];
     Choice c;
-    c.dmin = rec.ranges[k][0];
-    c.dmax = rec.ranges[k][1];
-    c.read = readRegion(j, 1.0, c.dmin, c.dmax);
+    c.dmin = Rec.ranges[k][0];
+    c.dmax = Rec.ranges[k][1];
+    c.read = ReadRegion(j, 1.0, c.dmin, c.dmax);
     auto consider = [&](double lambda)
     {
-      RegionRead rr = readRegion(j, lambda, rec.ranges[k][0], rec.ranges[k][1]);
+      RegionRead rr = ReadRegion(j, lambda, Rec.ranges[k][0], Rec.ranges[k][1]);
       if (rr.score > c.read.score + gain)
       {
         c.read = std::move(rr);
@@ -343,14 +357,14 @@ GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
     // follows what smoothing or subdivision do to the distances better
     // than a scale of the recorded range (armadillo after 10 smoothing
     // iterations: BER 0.55 with the recorded range, 0.18 with its own).
-    std::vector<double> dj(nv, std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < nv; ++i)
-      if (nearest[i] == static_cast<int>(j))
-        dj[i] = d[j][i];
-    const GeodesicStrips own = BuildGeodesicStrips(dj, n, rec.trim, &posed, false);
+    std::vector<double> dj(Nv, std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < Nv; ++i)
+      if (Nearest[i] == static_cast<int>(j))
+        dj[i] = D[j][i];
+    const GeodesicStrips own = BuildGeodesicStrips(dj, N, Rec.trim, &Posed, false);
     if (own.dmax > own.dmin)
     {
-      RegionRead rr = readRegion(j, 1.0, own.dmin, own.dmax);
+      RegionRead rr = ReadRegion(j, 1.0, own.dmin, own.dmax);
       if (rr.score > c.read.score + gain)
       {
         c.read = std::move(rr);
@@ -360,49 +374,84 @@ GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
       }
     }
     return c;
-  };
-  for (std::size_t j = 0; j < found.size(); ++j)
+  }
+
+  // The recorded source, projected onto a smoothed or subdivided copy, lies
+  // off the embedded one by a fraction of a strip: the compass search of
+  // geodesic_sync.h, reading this region with the range chosen, then the
+  // range chosen again from where it ends. Returns the source's moves.
+  std::size_t RefineSource(std::size_t j, Choice& c, const SourceSearchOptions& search)
   {
-    const std::size_t k = found[j];
-    Choice c = chooseRange(j);
-    if (search.max_reads > 0)
+    const double lambda = c.lambda > 0 ? c.lambda : 1.0;
+    const double dmin = c.dmin, dmax = c.dmax;
+    auto read = [&](const SurfacePoint& sp)
     {
-      // The recorded source, projected onto a smoothed or subdivided copy,
-      // lies off the embedded one by a fraction of a strip: the compass
-      // search of geodesic_sync.h, reading this region with the range
-      // chosen, then the range chosen again from where it ends.
-      const double lambda = c.lambda > 0 ? c.lambda : 1.0;
-      const double dmin = c.dmin, dmax = c.dmax;
-      auto read = [&](const SurfacePoint& sp)
-      {
-        d[j] = fm.Distances(sp);
-        nearest = NearestSourceRegions(d);
-        GeodesicExtractResult r;
-        r.soft = readRegion(j, lambda, dmin, dmax).soft;
-        r.strip_width = lambda * (dmax - dmin) / static_cast<double>(n);
-        return r;
-      };
-      GeodesicExtractResult first;
-      first.soft = c.read.soft;
-      first.strip_width = lambda * (dmax - dmin) / static_cast<double>(n);
-      auto score = [](const std::vector<double>& soft)
-      {
-        double sc = 0;
-        for (double v : soft)
-          sc += std::min(std::fabs(v), 1.0);
-        return sc;
-      };
-      const RefinedReading r =
-        RefineSource(posed, bvh, at[j], std::move(first), read, score, search);
-      at[j] = r.source;
-      d[j] = fm.Distances(at[j]);
-      nearest = NearestSourceRegions(d);
-      out.source_moves += r.moves;
-      c = chooseRange(j);
-    }
-    const double bestLambda = c.lambda;
-    RegionRead& best = c.read;
-    out.lambda.push_back(bestLambda);
+      D[j] = Fm.Distances(sp);
+      Nearest = NearestSourceRegions(D);
+      GeodesicExtractResult r;
+      r.soft = ReadRegion(j, lambda, dmin, dmax).soft;
+      r.strip_width = lambda * (dmax - dmin) / static_cast<double>(N);
+      return r;
+    };
+    GeodesicExtractResult first;
+    first.soft = c.read.soft;
+    first.strip_width = lambda * (dmax - dmin) / static_cast<double>(N);
+    auto score = [](const std::vector<double>& soft)
+    {
+      double sc = 0;
+      for (double v : soft)
+        sc += std::min(std::fabs(v), 1.0);
+      return sc;
+    };
+    const RefinedReading r =
+      meshmark::RefineSource(Posed, Bvh, At[j], std::move(first), read, score, search);
+    At[j] = r.source;
+    D[j] = Fm.Distances(At[j]);
+    Nearest = NearestSourceRegions(D);
+    c = ChooseRange(j);
+    return r.moves;
+  }
+
+private:
+  const TriMeshView& Posed;
+  const GeodesicPrivateRecord& Rec;
+  const GeodesicOptions& O;
+  const std::size_t N, Nv; // strips, vertices
+  const TriangleBvh Bvh;
+  FastMarching Fm;
+  std::vector<std::vector<double>> D; // per source found: the distances
+  std::vector<std::size_t> Found;     // the record's index of each
+  std::vector<SurfacePoint> At;       // the sources on the copy
+  std::vector<int> Nearest;           // per vertex: the region it is in
+};
+} // namespace
+
+GeodesicPrivateReading GeodesicPrivateRead(const TriMeshView& posed,
+  const GeodesicPrivateRecord& rec,
+  const std::vector<std::size_t>& assignment,
+  const GeodesicOptions& o,
+  double max_offset,
+  const SourceSearchOptions& search)
+{
+  const std::size_t n = assignment.size(), nv = posed.num_vertices;
+  GeodesicPrivateReading out;
+  out.soft.assign(n, 0.0);
+  out.region_of.assign(nv, -1);
+  out.strip_of.assign(nv, -1);
+  RegionReader reader(posed, rec, o, n);
+  out.regions_read = reader.FindSources(max_offset);
+  if (out.regions_read == 0)
+    return out;
+  std::vector<double> sum(n, 0.0);
+  std::vector<int> count(n, 0);
+  for (std::size_t j = 0; j < out.regions_read; ++j)
+  {
+    const std::size_t k = reader.Source(j);
+    Choice c = reader.ChooseRange(j);
+    if (search.max_reads > 0)
+      out.source_moves += reader.RefineSource(j, c, search);
+    const RegionRead& best = c.read;
+    out.lambda.push_back(c.lambda);
     for (std::size_t i = 0; i < nv; ++i)
       if (best.strip_of[i] >= 0)
       {
