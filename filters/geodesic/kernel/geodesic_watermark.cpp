@@ -454,6 +454,124 @@ void UpdateCorrection(const std::vector<double>& target,
     }
 }
 
+namespace
+{
+// The placement of one pass, in front order: each vertex the front reaches
+// moved along the front's direction until the marching's distance to it
+// meets its goal (a secant search, within max_step shortest edges of its
+// original place and without flipping a face).
+class FrontPlacement
+{
+public:
+  FrontPlacement(const Placement& place,
+    FastMarching& fm,
+    std::vector<double>& cur,
+    const std::vector<double>& target,
+    const std::vector<double>& d0,
+    const std::vector<double>& correction,
+    const std::vector<char>& pinned,
+    const GeodesicOptions& o,
+    double range,
+    std::size_t strips)
+    : Place(place)
+    , Fm(fm)
+    , Cur(cur)
+    , Target(target)
+    , D0(d0)
+    , Correction(correction)
+    , Pinned(pinned)
+    , O(o)
+    , Tol(1e-3 * range / static_cast<double>(strips))
+    , ShortTol(0.01 * range / static_cast<double>(strips))
+  {
+  }
+
+  double operator()(const FastMarching::Front& f)
+  {
+    const auto vi = static_cast<std::size_t>(f.vertex);
+    // The mark is an offset from the distance the front brings (the
+    // vertex still at its original place): the moves upstream shorten the
+    // marching's distances a little, more and more with the distance (on
+    // armadillo up to 0.24 strip widths at the far end). Chasing the
+    // original distances instead would spend the moves on that drift,
+    // which the blind reading does not see (its strips come from the
+    // result's own distances): twice the displacement, and strips left
+    // unreached where the moves hit their bound.
+    const double goal = f.distance + (Target[vi] - D0[vi]) + Correction[vi];
+    // A reopened vertex stays where it is: the vertices accepted since
+    // its move used that position.
+    if (Pinned[vi] || f.revisit || std::isnan(goal) || std::fabs(goal - f.distance) <= Tol)
+      return f.distance;
+    // At most max_step shortest edges from its original place.
+    const double x0[3] = { Cur[3 * vi], Cur[3 * vi + 1], Cur[3 * vi + 2] };
+    const double bound = O.max_step * Place.min_edge[vi];
+    double step = goal - f.distance, p[3], q[3], best[3] = { x0[0], x0[1], x0[2] };
+    double bestErr = std::fabs(goal - f.distance), dBest = f.distance;
+    double prevStep = 0, prevD = f.distance;
+    for (int it = 0; it < O.max_iterations; ++it)
+    {
+      // Held at the bound twice in a row: the same point again, so the
+      // remaining iterations would only repeat it.
+      const double clamped = std::clamp(step, -bound, bound);
+      if (clamped != step && it > 0 && clamped == prevStep)
+        break;
+      step = clamped;
+      for (int k = 0; k < 3; ++k)
+        q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
+      Place.Project(f.vertex, q, p);
+      int halvings = 0;
+      while ((Dist(p, x0) > bound || !Place.NoFlip(f.vertex, p, Cur)) && halvings < 8)
+      {
+        step *= 0.5;
+        for (int k = 0; k < 3; ++k)
+          q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
+        Place.Project(f.vertex, q, p);
+        ++halvings;
+      }
+      if (halvings == 8)
+        break;
+      const double d = Fm.Evaluate(f.vertex, p, nullptr);
+      const double err = goal - d;
+      if (std::fabs(err) < bestErr)
+      {
+        bestErr = std::fabs(err);
+        dBest = d;
+        std::copy(p, p + 3, best);
+      }
+      // Done when on target, or when the bound or a flip cut the step:
+      // the vertex is as far as it may go this pass.
+      if (std::fabs(err) <= Tol || halvings > 0)
+        break;
+      // Secant step on the distance along the front (about one for one;
+      // the projection onto the surface and the neighbours bend it).
+      double slope = 1.0;
+      if (it > 0 && step != prevStep)
+        slope = std::clamp((d - prevD) / (step - prevStep), 0.2, 5.0);
+      prevStep = step;
+      prevD = d;
+      step += err / slope;
+    }
+    std::copy(best, best + 3, Cur.begin() + static_cast<std::ptrdiff_t>(3 * vi));
+    ShortOf += bestErr > ShortTol;
+    return dBest;
+  }
+
+  /// The vertices left more than 1 % of a strip short of their goal.
+  std::size_t ShortOf = 0;
+
+private:
+  const Placement& Place;
+  FastMarching& Fm;
+  std::vector<double>& Cur;
+  const std::vector<double>& Target;
+  const std::vector<double>& D0;
+  const std::vector<double>& Correction;
+  const std::vector<char>& Pinned;
+  const GeodesicOptions& O;
+  const double Tol, ShortTol;
+};
+} // namespace
+
 GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
   const std::vector<std::uint8_t>& bits,
   const std::vector<std::size_t>& assignment,
@@ -535,79 +653,10 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
       pinned[static_cast<std::size_t>(mesh.tri[3 * source.face + k])] = 1;
 
     // Placement, in front order.
-    const double tol = 1e-3 * (s.dmax - s.dmin) / static_cast<double>(nstrips);
-    std::size_t short_of = 0;
-    auto visit = [&](const FastMarching::Front& f) -> double
-    {
-      const auto vi = static_cast<std::size_t>(f.vertex);
-      // The mark is an offset from the distance the front brings (the
-      // vertex still at its original place): the moves upstream shorten the
-      // marching's distances a little, more and more with the distance (on
-      // armadillo up to 0.24 strip widths at the far end). Chasing the
-      // original distances instead would spend the moves on that drift,
-      // which the blind reading does not see (its strips come from the
-      // result's own distances): twice the displacement, and strips left
-      // unreached where the moves hit their bound.
-      const double goal = f.distance + (target[vi] - d0[vi]) + correction[vi];
-      // A reopened vertex stays where it is: the vertices accepted since
-      // its move used that position.
-      if (pinned[vi] || f.revisit || std::isnan(goal) || std::fabs(goal - f.distance) <= tol)
-        return f.distance;
-      // At most max_step shortest edges from its original place.
-      const double x0[3] = { cur[3 * vi], cur[3 * vi + 1], cur[3 * vi + 2] };
-      const double bound = o.max_step * place.min_edge[vi];
-      double step = goal - f.distance, p[3], q[3], best[3] = { x0[0], x0[1], x0[2] };
-      double bestErr = std::fabs(goal - f.distance), dBest = f.distance;
-      double prevStep = 0, prevD = f.distance;
-      for (int it = 0; it < o.max_iterations; ++it)
-      {
-        // Held at the bound twice in a row: the same point again, so the
-        // remaining iterations would only repeat it.
-        const double clamped = std::clamp(step, -bound, bound);
-        if (clamped != step && it > 0 && clamped == prevStep)
-          break;
-        step = clamped;
-        for (int k = 0; k < 3; ++k)
-          q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
-        place.Project(f.vertex, q, p);
-        int halvings = 0;
-        while ((Dist(p, x0) > bound || !place.NoFlip(f.vertex, p, cur)) && halvings < 8)
-        {
-          step *= 0.5;
-          for (int k = 0; k < 3; ++k)
-            q[k] = x0[k] + step * f.direction[static_cast<std::size_t>(k)];
-          place.Project(f.vertex, q, p);
-          ++halvings;
-        }
-        if (halvings == 8)
-          break;
-        const double d = fm.Evaluate(f.vertex, p, nullptr);
-        const double err = goal - d;
-        if (std::fabs(err) < bestErr)
-        {
-          bestErr = std::fabs(err);
-          dBest = d;
-          std::copy(p, p + 3, best);
-        }
-        // Done when on target, or when the bound or a flip cut the step:
-        // the vertex is as far as it may go this pass.
-        if (std::fabs(err) <= tol || halvings > 0)
-          break;
-        // Secant step on the distance along the front (about one for one;
-        // the projection onto the surface and the neighbours bend it).
-        double slope = 1.0;
-        if (it > 0 && step != prevStep)
-          slope = std::clamp((d - prevD) / (step - prevStep), 0.2, 5.0);
-        prevStep = step;
-        prevD = d;
-        step += err / slope;
-      }
-      std::copy(best, best + 3, cur.begin() + static_cast<std::ptrdiff_t>(3 * vi));
-      short_of += bestErr > 0.01 * (s.dmax - s.dmin) / static_cast<double>(nstrips);
-      return dBest;
-    };
+    FrontPlacement visit(
+      place, fm, cur, target, d0, correction, pinned, o, s.dmax - s.dmin, nstrips);
     fm.SetGeometry(cur.data());
-    fm.March(source, cur.data(), visit);
+    fm.March(source, cur.data(), std::ref(visit));
     // Blind verification on the result: its own source, marching, strips.
     const SurfacePoint found = find_source(cur);
     fm.SetGeometry(cur.data());
@@ -626,7 +675,7 @@ GeodesicEmbedResult GeodesicEmbed(const TriMeshView& mesh,
       res.distance = dW;
       res.strip_soft = soft;
       res.strips_unreached = failing;
-      res.vertices_unreached = short_of;
+      res.vertices_unreached = visit.ShortOf;
       res.source = found;
       res.dmin = sW.dmin;
       res.dmax = sW.dmax;
