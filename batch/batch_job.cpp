@@ -363,11 +363,12 @@ void CheckJobFiles(const Job& job)
 
 } // namespace
 
-Job ParseJob(const std::string& file)
+namespace
 {
-  Job job;
-  job.file = file;
-  job.dir = Dirname(file);
+// The job file's JSON object, its keys checked against the known ones and
+// the required ones there.
+json ReadJobJson(const std::string& file)
+{
   std::string text;
   try
   {
@@ -401,6 +402,12 @@ Job ParseJob(const std::string& file)
   for (const char* k : { "kind", "inputs", "out", "key_file" })
     if (!j.contains(k))
       throw JobError(std::string("job file: \"") + k + "\" is required");
+  return j;
+}
+
+// What both kinds of job have: kind, inputs, out, key files, registry.
+void ReadCommon(const json& j, Job& job)
+{
   job.kind = Get<std::string>(j, "kind", "\"embed\" or \"trace\"");
   if (job.kind != "embed" && job.kind != "trace")
     throw JobError("job file: \"kind\" must be \"embed\" or \"trace\", not " + Quoted(job.kind));
@@ -439,94 +446,132 @@ Job ParseJob(const std::string& file)
   else
     throw JobError("job file: a trace job needs \"registry\" (the embed job's)");
   job.out = Join(job.dir, job.out);
-  if (job.kind == "embed")
+}
+
+// An embed job's licensees: each name checked, none twice.
+void ReadLicensees(const json& j, Job& job)
+{
+  for (const char* k : { "licensees", "method" })
+    if (!j.contains(k))
+      throw JobError(std::string("job file: an embed job needs \"") + k + "\"");
+  job.licensees = Get<std::vector<std::string>>(j, "licensees", "a list of names");
+  if (job.licensees.empty())
+    throw JobError("job file: \"licensees\" is empty");
+  std::map<std::string, std::string> names; // folded -> as listed
+  for (const auto& l : job.licensees)
   {
-    for (const char* k : { "licensees", "method" })
-      if (!j.contains(k))
-        throw JobError(std::string("job file: an embed job needs \"") + k + "\"");
-    job.licensees = Get<std::vector<std::string>>(j, "licensees", "a list of names");
-    if (job.licensees.empty())
-      throw JobError("job file: \"licensees\" is empty");
-    std::map<std::string, std::string> names; // folded -> as listed
-    for (const auto& l : job.licensees)
-    {
-      try
-      {
-        CheckLicenseeName(l);
-        auto [it, fresh] = names.emplace(FoldLicenseeName(l), l);
-        if (!fresh)
-          throw std::invalid_argument(
-            "licensee " + Quoted(l) + " is listed twice (as " + Quoted(it->second) +
-            "; names are compared after Unicode normalisation and case folding)");
-      }
-      catch (const std::invalid_argument& e)
-      {
-        throw JobError(std::string("job file: ") + e.what());
-      }
-    }
-    job.method = Get<std::string>(j, "method", "a method name");
-    const MethodDescription* m = FindMethod(job.method);
-    if (!m)
-      throw JobError(
-        "job file: unknown method " + Quoted(job.method) + " (methods: " + MethodNames() + ")");
-    job.options = CheckOptions(*m, j.value("options", json::object()));
-    // Marking on the welded surface (split seams stay closed in the
-    // copies): kept with the options, so that a trace reads the same way.
-    if (j.contains("merge_points") && Get<bool>(j, "merge_points", "true or false"))
-      job.options["merge_points"] = "true";
-    if (j.contains("target_mrms"))
-    {
-      job.target_mrms = Get<double>(j, "target_mrms", "a number (MRMS in %)");
-      if (!(job.target_mrms >= 1e-6 && job.target_mrms <= 10))
-        throw JobError("job file: \"target_mrms\" must be in [1e-06, 10] (%)");
-      if (job.options.contains("strength"))
-        throw JobError("job file: give \"target_mrms\" or the option \"strength\", not both");
-    }
-    if (j.contains("format"))
-    {
-      job.format = Lower(Get<std::string>(j, "format", "an output extension or \"same\""));
-      if (!job.format.empty() && job.format[0] == '.')
-        job.format = job.format.substr(1);
-      // An extension alone: letters and digits, one the writer knows.
-      const bool word = !job.format.empty() && job.format.size() <= 8 &&
-                        std::all_of(job.format.begin(),
-                          job.format.end(),
-                          [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; });
-      if (job.format != "same" &&
-          (!word || vtkMeshMarkWriter::FormatOf("x." + job.format) != job.format))
-        throw JobError("job file: \"format\": unknown output format " + Quoted(job.format) +
-                       " (accepted: same, " + vtkMeshMarkWriter::SupportedExtensions() + ")");
-    }
-    const std::size_t bits = std::stoul(job.options["bits"].get<std::string>());
-    const bool ecc = job.options["ecc"] == "true";
-    std::size_t payload = bits;
     try
     {
-      if (ecc)
-        payload = EccPayloadBits(bits);
+      CheckLicenseeName(l);
+      auto [it, fresh] = names.emplace(FoldLicenseeName(l), l);
+      if (!fresh)
+        throw std::invalid_argument(
+          "licensee " + Quoted(l) + " is listed twice (as " + Quoted(it->second) +
+          "; names are compared after Unicode normalisation and case folding)");
     }
     catch (const std::invalid_argument& e)
     {
       throw JobError(std::string("job file: ") + e.what());
     }
-    if (job.licensees.size() > MaxLicensees(payload))
-      throw JobError("job file: " + std::to_string(job.licensees.size()) + " licensees need more " +
-                     "than " + std::to_string(payload) + " payload bits (at most " +
-                     std::to_string(MaxLicensees(payload)) + " licensees): raise \"bits\"");
+  }
+}
+
+// An embed job's method and options (merge_points and target_mrms with them).
+void ReadMethod(const json& j, Job& job)
+{
+  job.method = Get<std::string>(j, "method", "a method name");
+  const MethodDescription* m = FindMethod(job.method);
+  if (!m)
+    throw JobError(
+      "job file: unknown method " + Quoted(job.method) + " (methods: " + MethodNames() + ")");
+  job.options = CheckOptions(*m, j.value("options", json::object()));
+  // Marking on the welded surface (split seams stay closed in the
+  // copies): kept with the options, so that a trace reads the same way.
+  if (j.contains("merge_points") && Get<bool>(j, "merge_points", "true or false"))
+    job.options["merge_points"] = "true";
+  if (j.contains("target_mrms"))
+  {
+    job.target_mrms = Get<double>(j, "target_mrms", "a number (MRMS in %)");
+    if (!(job.target_mrms >= 1e-6 && job.target_mrms <= 10))
+      throw JobError("job file: \"target_mrms\" must be in [1e-06, 10] (%)");
+    if (job.options.contains("strength"))
+      throw JobError("job file: give \"target_mrms\" or the option \"strength\", not both");
+  }
+}
+
+// An embed job's output format: "same" or an extension the writer knows.
+void ReadFormat(const json& j, Job& job)
+{
+  if (j.contains("format"))
+  {
+    job.format = Lower(Get<std::string>(j, "format", "an output extension or \"same\""));
+    if (!job.format.empty() && job.format[0] == '.')
+      job.format = job.format.substr(1);
+    // An extension alone: letters and digits, one the writer knows.
+    const bool word = !job.format.empty() && job.format.size() <= 8 &&
+                      std::all_of(job.format.begin(),
+                        job.format.end(),
+                        [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; });
+    if (job.format != "same" &&
+        (!word || vtkMeshMarkWriter::FormatOf("x." + job.format) != job.format))
+      throw JobError("job file: \"format\": unknown output format " + Quoted(job.format) +
+                     " (accepted: same, " + vtkMeshMarkWriter::SupportedExtensions() + ")");
+  }
+}
+
+// Enough payload bits for the licensees' codewords.
+void CheckCapacity(Job& job)
+{
+  const std::size_t bits = std::stoul(job.options["bits"].get<std::string>());
+  const bool ecc = job.options["ecc"] == "true";
+  std::size_t payload = bits;
+  try
+  {
+    if (ecc)
+      payload = EccPayloadBits(bits);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw JobError(std::string("job file: ") + e.what());
+  }
+  if (job.licensees.size() > MaxLicensees(payload))
+    throw JobError("job file: " + std::to_string(job.licensees.size()) + " licensees need more " +
+                   "than " + std::to_string(payload) + " payload bits (at most " +
+                   std::to_string(MaxLicensees(payload)) + " licensees): raise \"bits\"");
+}
+
+// A trace job: nothing of an embed job's, and its false-accusation bound.
+void ReadTrace(const json& j, Job& job)
+{
+  for (const char* k :
+    { "licensees", "method", "options", "target_mrms", "format", "merge_points" })
+    if (j.contains(k))
+      throw JobError(std::string("job file: \"") + k + "\" belongs to an embed job");
+  if (j.contains("false_accusation"))
+  {
+    job.false_accusation = Get<double>(j, "false_accusation", "a probability");
+    if (!(job.false_accusation > 0 && job.false_accusation < 1))
+      throw JobError("job file: \"false_accusation\" must be in (0, 1)");
+  }
+}
+} // namespace
+
+Job ParseJob(const std::string& file)
+{
+  Job job;
+  job.file = file;
+  job.dir = Dirname(file);
+  const json j = ReadJobJson(file);
+  ReadCommon(j, job);
+  if (job.kind == "embed")
+  {
+    ReadLicensees(j, job);
+    ReadMethod(j, job);
+    ReadFormat(j, job);
+    CheckCapacity(job);
   }
   else
-  {
-    for (const char* k :
-      { "licensees", "method", "options", "target_mrms", "format", "merge_points" })
-      if (j.contains(k))
-        throw JobError(std::string("job file: \"") + k + "\" belongs to an embed job");
-    if (j.contains("false_accusation"))
-    {
-      job.false_accusation = Get<double>(j, "false_accusation", "a probability");
-      if (!(job.false_accusation > 0 && job.false_accusation < 1))
-        throw JobError("job file: \"false_accusation\" must be in (0, 1)");
-    }
-  }
+    ReadTrace(j, job);
   job.inputs = ExpandInputs(job);
   for (const auto& k : job.key_files)
   {
