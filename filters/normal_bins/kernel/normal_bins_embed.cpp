@@ -199,6 +199,146 @@ void MeasureShifts(const TriMeshView& m,
 }
 } // namespace
 
+namespace
+{
+// The constraints and what the cost needs of them.
+SearchContext MakeSearchContext(const NormalBinLayout& L,
+  const std::vector<std::uint16_t>& allMarked,
+  const NormalBinOptions& o,
+  double alpha,
+  double beta)
+{
+  SearchContext s;
+  s.layout = &L;
+  s.all_marked = &allMarked;
+  s.options = &o;
+  s.cos_alpha = std::cos(alpha);
+  s.cos_beta = std::cos(beta);
+  s.cos_radius.resize(L.centres.size());
+  for (std::size_t b = 0; b < L.centres.size(); ++b)
+    s.cos_radius[b] = std::cos(L.radii[b]);
+  return s;
+}
+
+// Step 4's search of one vertex: the faces around it, then `refinements`
+// bounded simplex searches (nlopt) from where it is, each kept only if it
+// lowers the cost. Delta: the search range of this iteration.
+class VertexSearch
+{
+public:
+  VertexSearch(const TriMeshView& m,
+    const VertexCorners& vc,
+    const FaceNormals& n0,
+    const FaceClasses& fc,
+    const std::vector<int>& bin0,
+    const std::vector<unsigned char>& bits,
+    const NormalBinOptions& o,
+    std::vector<double>& xyz)
+    : M(m)
+    , Vc(vc)
+    , N0(n0)
+    , Fc(fc)
+    , Bin0(bin0)
+    , Bits(bits)
+    , O(o)
+    , Xyz(xyz)
+  {
+  }
+
+  void Optimise(std::size_t v, SearchContext& c, nlopt_opt opt) const
+  {
+    double* P = &Xyz[3 * v];
+    // The faces around P, with the other corners in cyclic order after P.
+    c.faces.clear();
+    bool selfFace = false;
+    for (Index k = Vc.Begin(v); k < Vc.End(v); ++k)
+    {
+      const auto f = static_cast<std::size_t>(Vc.FaceAt(k));
+      const auto at = static_cast<std::size_t>(Vc.corner[static_cast<std::size_t>(k)]) % 3;
+      FaceTerm t;
+      t.q1 = &Xyz[3 * M.tri[3 * f + (at + 1) % 3]];
+      t.q2 = &Xyz[3 * M.tri[3 * f + (at + 2) % 3]];
+      std::copy(&N0.normal[3 * f], &N0.normal[3 * f] + 3, t.original);
+      if (Fc.bit[f] >= 0)
+      {
+        t.bin = Bin0[f];
+        t.sign = Bits[static_cast<std::size_t>(Fc.bit[f])] ? 1.0 : -1.0;
+        t.x0 = Fc.p0[f][0];
+        t.r0 = Fc.r0[f];
+      }
+      t.near_begin = Fc.near_bins.data() + Fc.near_start[f];
+      t.near_end = Fc.near_bins.data() + Fc.near_start[f + 1];
+      c.faces.push_back(t);
+      if (t.q1 == P || t.q2 == P)
+        selfFace = true;
+    }
+    c.Prepare();
+    // The cost depends on P only (the other corners do not move while P
+    // is optimised): a refinement starts from the cost the last one
+    // reached, unless a face has P twice (then its corners move with P).
+    double start_cost = Cost(P, c);
+    for (int ref = 0; ref < O.refinements; ++ref)
+    {
+      if (ref > 0 && selfFace)
+      {
+        c.LoadCorners();
+        start_cost = Cost(P, c);
+      }
+      std::copy(P, P + 3, c.start);
+      c.start_cost = start_cost;
+      double x[3] = { P[0], P[1], P[2] };
+      double lo[3], hi[3], step[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = P[k] - Delta;
+        hi[k] = P[k] + Delta;
+        step[k] = 0.5 * Delta;
+      }
+      nlopt_set_lower_bounds(opt, lo);
+      nlopt_set_upper_bounds(opt, hi);
+      nlopt_set_initial_step(opt, step);
+      nlopt_set_xtol_abs1(opt, 1e-3 * Delta);
+      double best = start_cost;
+      const nlopt_result res = nlopt_optimize(opt, x, &best);
+      if (res < 0 || !(best < start_cost))
+        break; // no improvement: keep P
+      P[0] = x[0];
+      P[1] = x[1];
+      P[2] = x[2];
+      start_cost = best;
+    }
+  }
+
+  // What the next vertex's search reads of its faces, requested while the
+  // current one is searched (the faces around a vertex lie anywhere in
+  // memory; only the speed changes).
+  void Prefetch(std::size_t v) const
+  {
+    for (Index k = Vc.Begin(v); k < Vc.End(v); ++k)
+    {
+      const auto f = static_cast<std::size_t>(Vc.FaceAt(k));
+      __builtin_prefetch(&M.tri[3 * f]);
+      __builtin_prefetch(&N0.normal[3 * f]);
+      __builtin_prefetch(&Fc.bit[f]);
+      __builtin_prefetch(&Fc.p0[f]);
+      __builtin_prefetch(&Fc.near_start[f]);
+    }
+  }
+
+  double Delta = 0;
+
+private:
+  const TriMeshView& M;
+  const VertexCorners& Vc;
+  const FaceNormals& N0;
+  const FaceClasses& Fc;
+  const std::vector<int>& Bin0;
+  const std::vector<unsigned char>& Bits;
+  const NormalBinOptions& O;
+  std::vector<double>& Xyz;
+};
+} // namespace
+
 NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
   const NormalBinLayout& L,
   const std::vector<std::size_t>& selected,
@@ -225,19 +365,10 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
     if (marked[b] >= 0)
       allMarked.push_back(static_cast<std::uint16_t>(b));
 
-  // The constraints and what the cost needs of them.
-  SearchContext s;
-  s.layout = &L;
-  s.all_marked = &allMarked;
-  s.options = &o;
   const double scale = o.scale_constraints ? o.delta_max / 0.3 : 1.0;
   const double alpha = std::min(o.alpha_deg * scale, 89.0) * kDeg;
   const double beta = std::min(o.beta_deg * scale, 89.0) * kDeg;
-  s.cos_alpha = std::cos(alpha);
-  s.cos_beta = std::cos(beta);
-  s.cos_radius.resize(nb);
-  for (std::size_t b = 0; b < nb; ++b)
-    s.cos_radius[b] = std::cos(L.radii[b]);
+  const SearchContext s = MakeSearchContext(L, allMarked, o, alpha, beta);
 
   // Steps 1-3: the faces, the vertices to move, their independent groups.
   const FaceNormals n0 = ComputeFaceNormals(m);
@@ -250,86 +381,10 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
 
   // Step 4: `iterations` passes over the groups; per vertex `refinements`
   // searches from where it is.
-  double delta = o.search_range * scale * MeanEdgeLength(m);
+  VertexSearch search(m, vc, n0, fc, bin0, bits, o, r.xyz);
+  search.Delta = o.search_range * scale * MeanEdgeLength(m);
   std::atomic<std::size_t> evaluations{ 0 };
-  auto optimise = [&](std::size_t v, SearchContext& c, nlopt_opt opt)
-  {
-    double* P = &r.xyz[3 * v];
-    // The faces around P, with the other corners in cyclic order after P.
-    c.faces.clear();
-    bool selfFace = false;
-    for (Index k = vc.Begin(v); k < vc.End(v); ++k)
-    {
-      const auto f = static_cast<std::size_t>(vc.FaceAt(k));
-      const auto at = static_cast<std::size_t>(vc.corner[static_cast<std::size_t>(k)]) % 3;
-      FaceTerm t;
-      t.q1 = &r.xyz[3 * m.tri[3 * f + (at + 1) % 3]];
-      t.q2 = &r.xyz[3 * m.tri[3 * f + (at + 2) % 3]];
-      std::copy(&n0.normal[3 * f], &n0.normal[3 * f] + 3, t.original);
-      if (fc.bit[f] >= 0)
-      {
-        t.bin = bin0[f];
-        t.sign = bits[static_cast<std::size_t>(fc.bit[f])] ? 1.0 : -1.0;
-        t.x0 = fc.p0[f][0];
-        t.r0 = fc.r0[f];
-      }
-      t.near_begin = fc.near_bins.data() + fc.near_start[f];
-      t.near_end = fc.near_bins.data() + fc.near_start[f + 1];
-      c.faces.push_back(t);
-      if (t.q1 == P || t.q2 == P)
-        selfFace = true;
-    }
-    c.Prepare();
-    // The cost depends on P only (the other corners do not move while P
-    // is optimised): a refinement starts from the cost the last one
-    // reached, unless a face has P twice (then its corners move with P).
-    double start_cost = Cost(P, c);
-    for (int ref = 0; ref < o.refinements; ++ref)
-    {
-      if (ref > 0 && selfFace)
-      {
-        c.LoadCorners();
-        start_cost = Cost(P, c);
-      }
-      std::copy(P, P + 3, c.start);
-      c.start_cost = start_cost;
-      double x[3] = { P[0], P[1], P[2] };
-      double lo[3], hi[3], step[3];
-      for (int k = 0; k < 3; ++k)
-      {
-        lo[k] = P[k] - delta;
-        hi[k] = P[k] + delta;
-        step[k] = 0.5 * delta;
-      }
-      nlopt_set_lower_bounds(opt, lo);
-      nlopt_set_upper_bounds(opt, hi);
-      nlopt_set_initial_step(opt, step);
-      nlopt_set_xtol_abs1(opt, 1e-3 * delta);
-      double best = start_cost;
-      const nlopt_result res = nlopt_optimize(opt, x, &best);
-      if (res < 0 || !(best < start_cost))
-        break; // no improvement: keep P
-      P[0] = x[0];
-      P[1] = x[1];
-      P[2] = x[2];
-      start_cost = best;
-    }
-  };
-  // What the next vertex's search reads of its faces, requested while the
-  // current one is searched (the faces around a vertex lie anywhere in
-  // memory; only the speed changes).
-  auto prefetch = [&](std::size_t v)
-  {
-    for (Index k = vc.Begin(v); k < vc.End(v); ++k)
-    {
-      const auto f = static_cast<std::size_t>(vc.FaceAt(k));
-      __builtin_prefetch(&m.tri[3 * f]);
-      __builtin_prefetch(&n0.normal[3 * f]);
-      __builtin_prefetch(&fc.bit[f]);
-      __builtin_prefetch(&fc.p0[f]);
-      __builtin_prefetch(&fc.near_start[f]);
-    }
-  };
+
   std::atomic<bool> noOptimiser{ false };
   for (int it = 0; it < o.iterations; ++it)
   {
@@ -351,8 +406,8 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
           for (std::size_t i = b; i < e; ++i)
           {
             if (i + 1 < e)
-              prefetch(group[i + 1]);
-            optimise(group[i], c, opt);
+              search.Prefetch(group[i + 1]);
+            search.Optimise(group[i], c, opt);
           }
           nlopt_destroy(opt);
           evaluations += c.evaluations;
@@ -360,7 +415,7 @@ NormalBinEmbedResult NormalBinEmbed(const TriMeshView& m,
     if (noOptimiser)
       throw std::runtime_error("nlopt could not create an optimiser (out of memory)");
     if (o.reduce_range)
-      delta *= 0.5;
+      search.Delta *= 0.5;
   }
   r.evaluations = evaluations.load();
   r.colours = groups.size();
