@@ -271,24 +271,30 @@ RegistrationReference MakeRegistrationReference(const TriMeshView& m,
   return ref;
 }
 
-RegistrationResult RegisterToReference(const TriMeshView& m,
-  const RegistrationReference& ref,
-  const RegistrationOptions& o)
+namespace
 {
-  if (m.num_faces == 0)
-    throw std::invalid_argument("the suspect mesh has no faces");
-  if (ref.points.size() < 12)
-    throw std::invalid_argument("the registration reference has too few points");
-  const MomentFrame f = ComputeMomentFrame(m);
-  if (!(std::fabs(f.mass) > 0))
-    throw std::invalid_argument("the suspect mesh encloses no volume: no moment frame");
-  const TriangleBvh bvh(m);
-  const Mat3 As = Rows(f.axes), Ao = Rows(ref.axes);
-  const Vec cs(f.centre[0], f.centre[1], f.centre[2]);
-  const Vec co(ref.centre[0], ref.centre[1], ref.centre[2]);
-  const double s = ref.scale / std::cbrt(std::fabs(f.mass));
-  // Close principal moments (relative gap under 15 %) make the axis order
-  // unstable: then every axis order is tried.
+// Prefer many inliers, then a small residual.
+double PoseScore(const IcpState& st)
+{
+  return st.quartile_residual / std::max(st.quartile_inliers, 1e-3);
+}
+
+// Indices of the states, best score first (ties in their order).
+std::vector<std::size_t> ByScore(const std::vector<IcpState>& states)
+{
+  std::vector<std::size_t> order(states.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
+  std::stable_sort(order.begin(),
+    order.end(),
+    [&](std::size_t a, std::size_t b) { return PoseScore(states[a]) < PoseScore(states[b]); });
+  return order;
+}
+
+// Close principal moments (relative gap under 15 %) make the axis order
+// unstable: then every axis order is tried.
+bool MomentsClose(const RegistrationReference& ref)
+{
   bool close = false;
   for (int k = 0; k < 2; ++k)
   {
@@ -297,120 +303,83 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
     if (std::fabs(a - b) < 0.15 * std::max(std::fabs(a), std::fabs(b)))
       close = true;
   }
-  const auto hyps = AxisHypotheses(close);
-  // The moment frames' poses, and the copy's own pose: a copy handed out
-  // and then cropped keeps the original's pose, while its moments (and the
-  // scale from its volume) move with the crop (bunny00 cropped by 30 %:
-  // the moment poses converged 1.6 % of the diagonal off).
-  std::vector<IcpState> coarse;
-  for (std::size_t h = 0; h <= hyps.size(); ++h)
+  return close;
+}
+
+// The suspect's and the reference's moment frames, and the scale between.
+struct Frames
+{
+  Mat3 As, Ao;
+  Vec cs, co;
+  double s;
+  // The pose taking the suspect's frame to the reference's, with the
+  // reference's axes turned by W and the suspect's permuted by Q.
+  Sim3 Pose(const Mat3& W, const Mat3& Q) const
   {
     Sim3 T;
-    if (h < hyps.size())
-    {
-      T.s = s;
-      T.R = Ao.transpose() * hyps[h] * As;
-      T.t = co - s * (T.R * cs);
-    }
-    else
-    {
-      T.s = 1;
-      T.R = Mat3::Identity();
-      T.t = Vec::Zero();
-    }
-    // The copy's own pose is searched with the quartile trimming: a copy
-    // cropped by half keeps its pose, but the median pairs of the other
-    // trimming lie in the missing half and pull it away.
-    coarse.push_back(
-      Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride, h == hyps.size()));
+    T.s = s;
+    T.R = Ao.transpose() * W * Q * As;
+    T.t = co - T.s * (T.R * cs);
+    return T;
   }
-  const auto own = [&](std::size_t i) { return i == hyps.size(); };
-  // Prefer many inliers, then a small residual; the best few coarse poses
-  // are refined in full and the best refined one is kept (after a crop
-  // the right pose can score second after the coarse iterations).
-  auto score = [](const IcpState& st)
-  { return st.quartile_residual / std::max(st.quartile_inliers, 1e-3); };
-  std::vector<std::size_t> order(coarse.size());
-  for (std::size_t i = 0; i < order.size(); ++i)
-    order[i] = i;
-  std::stable_sort(order.begin(),
-    order.end(),
-    [&](std::size_t a, std::size_t b) { return score(coarse[a]) < score(coarse[b]); });
-  // The best coarse pose refined; the next ones only when it does not fit
-  // (each full refinement costs as much as the rest: the dragon's
-  // extraction took 3.7 s against 1.6 s when three were always refined).
-  const double fits = o.retry_residual * ref.diagonal;
-  IcpState fine = Icp(bvh, ref, coarse[order[0]].T, o.max_iterations, o.trim, 1, own(order[0]));
-  for (std::size_t i = 1; i < std::min<std::size_t>(order.size(), o.refined_poses); ++i)
+};
+
+// No pose fits: the moments moved too far (a large crop turns the principal
+// axes). Every axis order and sign, each also turned by 45 degrees about
+// one of the axes, from the centres; the best few refined in full, and
+// `fine` replaced by the best of them if it scores better. Returns the
+// number of poses tried.
+std::size_t WideSearch(const TriMeshView& m,
+  const TriangleBvh& bvh,
+  const RegistrationReference& ref,
+  const RegistrationOptions& o,
+  const Frames& fr,
+  IcpState& fine)
+{
+  const auto all = AxisHypotheses(true);
+  std::vector<Mat3> tilts{ Mat3::Identity() };
+  for (int axis = 0; axis < 3; ++axis)
+    for (double a : { -M_PI / 4, M_PI / 4 })
+      tilts.push_back(Eigen::AngleAxisd(a, Vec::Unit(axis)).toRotationMatrix());
+  std::vector<IcpState> wide;
+  std::vector<Vec> xs, refSide;
   {
-    if (fine.residual <= fits)
-      break;
-    IcpState st = Icp(bvh, ref, coarse[order[i]].T, o.max_iterations, o.trim, 1, own(order[i]));
-    if (score(st) < score(fine))
+    const std::vector<double> sx = SampleSurface(m, kSuspectSamples, 0x5eed);
+    for (std::size_t i = 0; i + 2 < sx.size(); i += 3)
+      xs.emplace_back(sx[i], sx[i + 1], sx[i + 2]);
+    const std::size_t stride = std::max<std::size_t>(1, ref.points.size() / 3 / kReferenceSide);
+    for (std::size_t i = 0; 3 * i * stride + 2 < ref.points.size(); ++i)
+      refSide.emplace_back(
+        ref.points[3 * i * stride], ref.points[3 * i * stride + 1], ref.points[3 * i * stride + 2]);
+  }
+  for (const Mat3& Q : all)
+    for (const Mat3& W : tilts)
+    {
+      const Sim3 T = fr.Pose(W, Q);
+      wide.push_back(Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride));
+      if (!xs.empty())
+        wide.push_back(Icp(bvh,
+          ref,
+          SuspectSideIcp(xs, refSide, T, kSuspectSideIterations, o.trim),
+          o.coarse_iterations,
+          o.trim,
+          o.coarse_stride,
+          true));
+    }
+  const std::vector<std::size_t> w = ByScore(wide);
+  for (std::size_t i = 0; i < std::min<std::size_t>(w.size(), o.refined_poses); ++i)
+  {
+    IcpState st = Icp(bvh, ref, wide[w[i]].T, o.max_iterations, o.trim, 1, true);
+    if (PoseScore(st) < PoseScore(fine))
       fine = st;
   }
-  std::size_t tried = coarse.size();
-  if (fine.residual > fits)
-  {
-    // No pose fits: the moments moved too far (a large crop turns the
-    // principal axes). Every axis order and sign, each also turned by
-    // 45 degrees about one of the axes, from the centres; the best few
-    // refined in full.
-    const auto all = AxisHypotheses(true);
-    std::vector<Mat3> tilts{ Mat3::Identity() };
-    for (int axis = 0; axis < 3; ++axis)
-      for (double a : { -M_PI / 4, M_PI / 4 })
-        tilts.push_back(Eigen::AngleAxisd(a, Vec::Unit(axis)).toRotationMatrix());
-    std::vector<IcpState> wide;
-    std::vector<Vec> xs, refSide;
-    {
-      const std::vector<double> sx = SampleSurface(m, kSuspectSamples, 0x5eed);
-      for (std::size_t i = 0; i + 2 < sx.size(); i += 3)
-        xs.emplace_back(sx[i], sx[i + 1], sx[i + 2]);
-      const std::size_t stride = std::max<std::size_t>(1, ref.points.size() / 3 / kReferenceSide);
-      for (std::size_t i = 0; 3 * i * stride + 2 < ref.points.size(); ++i)
-        refSide.emplace_back(ref.points[3 * i * stride],
-          ref.points[3 * i * stride + 1],
-          ref.points[3 * i * stride + 2]);
-    }
-    for (const Mat3& Q : all)
-      for (const Mat3& W : tilts)
-      {
-        Sim3 T;
-        T.s = s;
-        T.R = Ao.transpose() * W * Q * As;
-        T.t = co - T.s * (T.R * cs);
-        wide.push_back(Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride));
-        if (!xs.empty())
-          wide.push_back(Icp(bvh,
-            ref,
-            SuspectSideIcp(xs, refSide, T, kSuspectSideIterations, o.trim),
-            o.coarse_iterations,
-            o.trim,
-            o.coarse_stride,
-            true));
-      }
-    tried += wide.size();
-    std::vector<std::size_t> w(wide.size());
-    for (std::size_t i = 0; i < w.size(); ++i)
-      w[i] = i;
-    std::stable_sort(w.begin(),
-      w.end(),
-      [&](std::size_t a, std::size_t b) { return score(wide[a]) < score(wide[b]); });
-    for (std::size_t i = 0; i < std::min<std::size_t>(w.size(), o.refined_poses); ++i)
-    {
-      IcpState st = Icp(bvh, ref, wide[w[i]].T, o.max_iterations, o.trim, 1, true);
-      if (score(st) < score(fine))
-        fine = st;
-    }
-  }
-  // The polish: the chosen pose refined with the quartile trimming, then
-  // measured with the median one (residual and inliers decide whether the
-  // copy matches the record: the quartile's would pass another model).
-  const int fineIterations = fine.iterations;
-  const IcpState polished = Icp(bvh, ref, fine.T, o.max_iterations, o.trim, 1, true);
-  fine = Icp(bvh, ref, polished.T, 0, o.trim, 1);
-  fine.iterations = fineIterations + polished.iterations;
+  return wide.size();
+}
+
+RegistrationResult ResultOf(const IcpState& fine,
+  const RegistrationReference& ref,
+  std::size_t tried)
+{
   RegistrationResult r;
   r.hypotheses = static_cast<int>(tried);
   r.iterations = fine.iterations;
@@ -425,6 +394,81 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
   }
   r.matrix[15] = 1;
   return r;
+}
+} // namespace
+
+RegistrationResult RegisterToReference(const TriMeshView& m,
+  const RegistrationReference& ref,
+  const RegistrationOptions& o)
+{
+  if (m.num_faces == 0)
+    throw std::invalid_argument("the suspect mesh has no faces");
+  if (ref.points.size() < 12)
+    throw std::invalid_argument("the registration reference has too few points");
+  const MomentFrame f = ComputeMomentFrame(m);
+  if (!(std::fabs(f.mass) > 0))
+    throw std::invalid_argument("the suspect mesh encloses no volume: no moment frame");
+  const TriangleBvh bvh(m);
+  const Frames fr{ Rows(f.axes),
+    Rows(ref.axes),
+    Vec(f.centre[0], f.centre[1], f.centre[2]),
+    Vec(ref.centre[0], ref.centre[1], ref.centre[2]),
+    ref.scale / std::cbrt(std::fabs(f.mass)) };
+  const auto hyps = AxisHypotheses(MomentsClose(ref));
+  // The moment frames' poses, and the copy's own pose: a copy handed out
+  // and then cropped keeps the original's pose, while its moments (and the
+  // scale from its volume) move with the crop (bunny00 cropped by 30 %:
+  // the moment poses converged 1.6 % of the diagonal off).
+  std::vector<IcpState> coarse;
+  for (std::size_t h = 0; h <= hyps.size(); ++h)
+  {
+    Sim3 T;
+    if (h < hyps.size())
+    {
+      T.s = fr.s;
+      T.R = fr.Ao.transpose() * hyps[h] * fr.As;
+      T.t = fr.co - fr.s * (T.R * fr.cs);
+    }
+    else
+    {
+      T.s = 1;
+      T.R = Mat3::Identity();
+      T.t = Vec::Zero();
+    }
+    // The copy's own pose is searched with the quartile trimming: a copy
+    // cropped by half keeps its pose, but the median pairs of the other
+    // trimming lie in the missing half and pull it away.
+    coarse.push_back(
+      Icp(bvh, ref, T, o.coarse_iterations, o.trim, o.coarse_stride, h == hyps.size()));
+  }
+  const auto own = [&](std::size_t i) { return i == hyps.size(); };
+  // The best few coarse poses are refined in full and the best refined one
+  // is kept (after a crop the right pose can score second after the coarse
+  // iterations): the best refined; the next ones only when it does not fit
+  // (each full refinement costs as much as the rest: the dragon's
+  // extraction took 3.7 s against 1.6 s when three were always refined).
+  const std::vector<std::size_t> order = ByScore(coarse);
+  const double fits = o.retry_residual * ref.diagonal;
+  IcpState fine = Icp(bvh, ref, coarse[order[0]].T, o.max_iterations, o.trim, 1, own(order[0]));
+  for (std::size_t i = 1; i < std::min<std::size_t>(order.size(), o.refined_poses); ++i)
+  {
+    if (fine.residual <= fits)
+      break;
+    IcpState st = Icp(bvh, ref, coarse[order[i]].T, o.max_iterations, o.trim, 1, own(order[i]));
+    if (PoseScore(st) < PoseScore(fine))
+      fine = st;
+  }
+  std::size_t tried = coarse.size();
+  if (fine.residual > fits)
+    tried += WideSearch(m, bvh, ref, o, fr, fine);
+  // The polish: the chosen pose refined with the quartile trimming, then
+  // measured with the median one (residual and inliers decide whether the
+  // copy matches the record: the quartile's would pass another model).
+  const int fineIterations = fine.iterations;
+  const IcpState polished = Icp(bvh, ref, fine.T, o.max_iterations, o.trim, 1, true);
+  fine = Icp(bvh, ref, polished.T, 0, o.trim, 1);
+  fine.iterations = fineIterations + polished.iterations;
+  return ResultOf(fine, ref, tried);
 }
 
 } // namespace meshmark
