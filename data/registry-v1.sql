@@ -1,6 +1,6 @@
 -- A MeshMark registry of schema version 1 (before row MACs, shape
 -- descriptors and record columns), for the upgrade test
--- (tests/cli_tests.sh registry_no_downgrade).
+-- (tests/cli/registry.sh, case registry_no_downgrade).
 CREATE TABLE meta(name TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE models(name TEXT PRIMARY KEY, sha256 TEXT NOT NULL,
   bytes INTEGER NOT NULL, vertices INTEGER NOT NULL, faces INTEGER NOT NULL);

@@ -1,6 +1,6 @@
 -- A MeshMark registry of schema version 3 (row MACs and a digest over every
 -- row; no head history), made by MeshMark before version 4 with the key in
--- registry-v3.key, for the upgrade test (tests/cli_tests.sh registry_no_downgrade).
+-- registry-v3.key, for the upgrade test (tests/cli/registry.sh, case registry_no_downgrade).
 PRAGMA foreign_keys=OFF;
 BEGIN TRANSACTION;
 CREATE TABLE meta(name TEXT PRIMARY KEY, value TEXT NOT NULL);

@@ -10,26 +10,36 @@ set(test_env
   MESHMARK_SOURCE_DATA=${CMAKE_SOURCE_DIR}/data
   MESHMARK=$<TARGET_FILE:meshmark>)
 
-# The tests' shared helpers, each compiled once.
-add_library(meshmark_test_meshes STATIC test_meshes.cpp)
-target_include_directories(meshmark_test_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The tests mirror the source tree (tests/filters/geodesic/... tests
+# filters/geodesic/...): one GoogleTest executable per source folder, made of
+# that folder's test_*.cpp. The helpers they share live in tests/support.
+add_library(meshmark_test_meshes STATIC support/test_meshes.cpp)
+target_include_directories(meshmark_test_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(meshmark_test_meshes PUBLIC meshmark_methods)
-add_library(meshmark_test_support STATIC test_support.cpp)
-target_include_directories(meshmark_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(meshmark_test_support STATIC support/test_support.cpp)
 target_link_libraries(meshmark_test_support PUBLIC meshmark_test_meshes meshmark_methods MeshMark::IO MeshMark::Core
   MeshMark::Cho
   VTK::CommonCore VTK::CommonDataModel GTest::gtest)
-add_library(meshmark_test_attack_helper STATIC test_attack_helper.cpp)
+add_library(meshmark_test_attack_helper STATIC support/test_attack_helper.cpp)
 target_link_libraries(meshmark_test_attack_helper PUBLIC meshmark_test_support meshmark_evaluation
   meshmark_pipelines VTK::CommonExecutionModel)
 
-# A GoogleTest executable: meshmark_add_gtest(NAME SOURCES... LIBS ... [MESHES]):
-# linked with gtest_main and LIBS, every VTK module it links initialised,
-# each test discovered; MESHES: the tests read the fetched meshes
-# (MESHMARK_DATA, MESHMARK_SOURCE_DATA, after fetch_data).
+# A GoogleTest executable: meshmark_add_gtest(NAME FOLDERS... LIBS ... [MESHES]):
+# the test_*.cpp of each folder (under tests/), linked with gtest_main and
+# LIBS, every VTK module it links initialised, each test discovered;
+# MESHES: the tests read the fetched meshes (MESHMARK_DATA,
+# MESHMARK_SOURCE_DATA, after fetch_data).
 function(meshmark_add_gtest name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "MESHES" "" "SOURCES;LIBS")
-  add_executable(${name} ${arg_SOURCES})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "MESHES" "" "FOLDERS;LIBS")
+  set(sources "")
+  foreach(folder IN LISTS arg_FOLDERS)
+    file(GLOB found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
+    if(NOT found)
+      message(FATAL_ERROR "tests/${folder}: no test_*.cpp")
+    endif()
+    list(APPEND sources ${found})
+  endforeach()
+  add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest_main)
   set(modules "")
   foreach(lib IN LISTS arg_LIBS)
@@ -52,36 +62,41 @@ endfunction()
 
 find_package(SQLite3 REQUIRED)
 set(vtk_data VTK::CommonCore VTK::CommonDataModel)
-# The kernels without VTK; the registry, the name rule, the file policies.
-meshmark_add_gtest(test_kernels SOURCES test_kernels.cpp
+# The plain-C++ kernels without VTK: the shared areas and each method's.
+set(kernel_folders "")
+foreach(area mesh geometry formats crypto attacks)
+  list(APPEND kernel_folders filters/kernels/${area})
+endforeach()
+foreach(method IN LISTS MESHMARK_METHODS)
+  list(APPEND kernel_folders filters/${method}/kernel)
+endforeach()
+meshmark_add_gtest(test_kernels FOLDERS ${kernel_folders}
   LIBS meshmark_test_meshes meshmark_methods ZLIB::ZLIB)
-meshmark_add_gtest(test_registry SOURCES test_registry.cpp
-  LIBS meshmark_batch meshmark_methods SQLite::SQLite3)
 # MeshMark's own file parsers against VTK's readers (the reference here only).
-meshmark_add_gtest(test_readers SOURCES test_readers.cpp MESHES
+meshmark_add_gtest(test_io FOLDERS filters/io MESHES
   LIBS meshmark_test_support MeshMark::IO MeshMark::Core ${vtk_data} VTK::IOPLY VTK::IOLegacy
     VTK::IOGeometry VTK::IOXML)
-# The filters, one method family or stage group each.
-meshmark_add_gtest(test_cho SOURCES test_cho.cpp MESHES
+# The filters, one folder each.
+meshmark_add_gtest(test_cho FOLDERS filters/cho MESHES
   LIBS meshmark_test_support MeshMark::IO MeshMark::Core MeshMark::Cho MeshMark::Attacks ${vtk_data})
-meshmark_add_gtest(test_attacks_metrics SOURCES test_attacks_metrics.cpp MESHES
-  LIBS meshmark_test_support meshmark_cgal MeshMark::IO MeshMark::Core MeshMark::Attacks
-    MeshMark::Metrics ${vtk_data})
-meshmark_add_gtest(test_geodesic SOURCES test_geodesic.cpp MESHES
-  LIBS meshmark_test_attack_helper meshmark_cgal_geodesics meshmark_cli MeshMark::IO MeshMark::Core
-    MeshMark::Attacks MeshMark::Geodesic MeshMark::Metrics ${vtk_data} VTK::FiltersCore
-    VTK::FiltersModeling)
-meshmark_add_gtest(test_normal_bins_stages SOURCES test_normal_bins_stages.cpp MESHES
-  LIBS meshmark_test_support MeshMark::IO MeshMark::Core MeshMark::NormalBins ${vtk_data})
-meshmark_add_gtest(test_normal_bins_method SOURCES test_normal_bins_method.cpp MESHES
-  LIBS meshmark_test_attack_helper nlohmann_json::nlohmann_json meshmark_cli MeshMark::IO
-    MeshMark::Core MeshMark::Attacks MeshMark::NormalBins MeshMark::Metrics ${vtk_data})
+set(attack_metric_libs meshmark_test_support meshmark_cgal MeshMark::IO MeshMark::Core
+  MeshMark::Attacks MeshMark::Metrics ${vtk_data})
+meshmark_add_gtest(test_attacks FOLDERS filters/attacks MESHES LIBS ${attack_metric_libs})
+meshmark_add_gtest(test_metrics FOLDERS filters/metrics MESHES LIBS ${attack_metric_libs})
+set(method_test_libs meshmark_test_attack_helper meshmark_cgal_geodesics meshmark_cli
+  nlohmann_json::nlohmann_json MeshMark::IO MeshMark::Core MeshMark::Attacks MeshMark::Geodesic
+  MeshMark::NormalBins MeshMark::Metrics ${vtk_data} VTK::FiltersCore VTK::FiltersModeling)
+meshmark_add_gtest(test_geodesic FOLDERS filters/geodesic MESHES LIBS ${method_test_libs})
+meshmark_add_gtest(test_normal_bins FOLDERS filters/normal_bins MESHES LIBS ${method_test_libs})
 # The pipelines and the descriptions every front end reads.
-meshmark_add_gtest(test_pipeline SOURCES test_pipeline.cpp
-  LIBS meshmark_pipelines ${MESHMARK_VTK_MODULES} ${vtk_data} VTK::CommonExecutionModel)
-meshmark_add_gtest(test_descriptions SOURCES test_descriptions.cpp MESHES
-  LIBS meshmark_test_support meshmark_pipelines MeshMark::IO MeshMark::Core MeshMark::Attacks
-    MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins ${vtk_data} VTK::CommonExecutionModel)
+meshmark_add_gtest(test_pipelines FOLDERS pipelines MESHES
+  LIBS meshmark_test_support meshmark_pipelines ${MESHMARK_VTK_MODULES} MeshMark::IO MeshMark::Core
+    MeshMark::Attacks MeshMark::Metrics MeshMark::Geodesic MeshMark::NormalBins ${vtk_data}
+    VTK::CommonExecutionModel)
+# Calibration; the registry and tracing.
+meshmark_add_gtest(test_evaluation FOLDERS evaluation MESHES LIBS ${method_test_libs})
+meshmark_add_gtest(test_batch FOLDERS batch MESHES
+  LIBS meshmark_batch SQLite::SQLite3 ${method_test_libs})
 
 # The kernel areas' declared dependencies, against their includes: no
 # undeclared dependency, no cycle, no include without its area.
@@ -89,15 +104,21 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME layout.kernel_includes
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-includes.py ${CMAKE_SOURCE_DIR})
 
-# The command as a user runs it: one CTest test per case of cli_tests.sh.
-execute_process(COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh --list
+# The command as a user runs it: one CTest test per case of tests/cli/
+# (cli/cli.sh --list: "FILE CASE" per line; FILE, the command or concern,
+# becomes the test's label: ctest -L batch).
+execute_process(COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.sh --list
   OUTPUT_VARIABLE cli_cases OUTPUT_STRIP_TRAILING_WHITESPACE)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh)
+file(GLOB cli_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${cli_files})
 string(REPLACE "\n" ";" cli_cases "${cli_cases}")
-foreach(c ${cli_cases})
-  add_test(NAME cli.${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh ${c})
+foreach(line ${cli_cases})
+  string(REPLACE " " ";" parts "${line}")
+  list(GET parts 0 file)
+  list(GET parts 1 c)
+  add_test(NAME cli.${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.sh ${c})
   set_tests_properties(cli.${c} PROPERTIES FIXTURES_REQUIRED meshes ENVIRONMENT "${test_env}"
-    TIMEOUT 300)
+    TIMEOUT 300 LABELS "cli;${file}")
 endforeach()
 
 # The ParaView plugin under pvpython (scripts/paraview.sh builds it; the

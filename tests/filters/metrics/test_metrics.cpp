@@ -1,187 +1,27 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The benchmark's attacks against their definitions, and the Metro-style
-// distances against analytic cases and CGAL's independent computation.
+// The Metro-style distances and MSDM2 (filters/metrics) against analytic cases
+// and CGAL's independent computation.
+#include "MeshMarkPolyDataAccess.h"
+#include "cgal/cgal_mesh_ops.h"
+#include "geometry/surface_sampling.h"
 #include "test_meshes.h"
 #include "test_support.h"
-
-#include "MeshMarkPolyDataAccess.h"
-#include "attacks/attack_geometry.h"
-#include "cgal/cgal_mesh_ops.h"
-#include "geometry/mesh_geometry.h"
-#include "geometry/surface_sampling.h"
-#include "vtkClusterAttack.h"
-#include "vtkCropAttack.h"
 #include "vtkMSDM2.h"
 #include "vtkNew.h"
 #include "vtkNoiseAttack.h"
-#include "vtkQuantizeAttack.h"
-#include "vtkRemeshAttack.h"
 #include "vtkSimilarityAttack.h"
-#include "vtkSimplifyAttack.h"
 #include "vtkSmoothAttack.h"
-#include "vtkSubdivideAttack.h"
 #include "vtkSurfaceDistance.h"
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <iostream>
 
 using namespace meshmark_test;
 
-namespace
-{
-template<typename A, typename Setup>
-vtkSmartPointer<vtkPolyData> ApplyAttack(vtkPolyData* in, Setup setup)
-{
-  vtkNew<A> a;
-  setup(a.Get());
-  a->SetInputData(in);
-  a->Update();
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->DeepCopy(a->GetOutput());
-  return out;
-}
-
-meshmark::TriMesh Tri(vtkPolyData* pd)
-{
-  meshmark::TriMesh m;
-  EXPECT_EQ(meshmark::TrianglesFromPolyData(pd, m), "");
-  return m;
-}
-
-// A flat n x n grid of unit size in z = z0.
-vtkSmartPointer<vtkPolyData> Grid(int n, double z0)
-{
-  meshmark::TriMesh m;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i)
-      m.xyz.insert(m.xyz.end(), { double(i) / n, double(j) / n, z0 });
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-    {
-      const meshmark::Index a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
-      m.tri.insert(m.tri.end(), { a, b, d, a, d, c });
-    }
-  return meshmark::PolyDataFromTriangles(m);
-}
-} // namespace
-
-TEST(Attacks, SimplifyRemovesThePercentageOfFaces)
-{
-  auto mesh = LoadMesh(DataPath("armadillo.off"));
-  for (int method : { 0, 1 })
-    for (double r : { 30.0, 70.0 })
-    {
-      auto out = ApplyAttack<vtkSimplifyAttack>(mesh,
-        [&](vtkSimplifyAttack* a)
-        {
-          a->SetPercent(r);
-          a->SetMethod(method);
-        });
-      const double removed =
-        100.0 * (1.0 - double(out->GetNumberOfPolys()) / double(mesh->GetNumberOfPolys()));
-      EXPECT_NEAR(removed, r, 1.0) << "method " << method;
-    }
-}
-
-TEST(Attacks, ClusteringRemovesAboutThePercentage)
-{
-  auto mesh = LoadMesh(DataPath("bunny00.off"));
-  auto out = ApplyAttack<vtkClusterAttack>(mesh, [](vtkClusterAttack* a) { a->SetPercent(30); });
-  const double removed =
-    100.0 * (1.0 - double(out->GetNumberOfPolys()) / double(mesh->GetNumberOfPolys()));
-  EXPECT_NEAR(removed, 30.0, 3.0);
-}
-
-TEST(Attacks, CropRemovesThePercentageOfVertices)
-{
-  auto mesh = LoadMesh(DataPath("bunny00.off"));
-  for (double x : { 10.0, 30.0, 50.0 })
-  {
-    auto out = ApplyAttack<vtkCropAttack>(mesh,
-      [&](vtkCropAttack* a)
-      {
-        a->SetPercent(x);
-        a->SetSeed(2);
-      });
-    const double removed =
-      100.0 * (1.0 - double(out->GetNumberOfPoints()) / double(mesh->GetNumberOfPoints()));
-    // The plane removes exactly x %; a few more go when no face keeps them.
-    EXPECT_GE(removed, x - 0.01);
-    EXPECT_LE(removed, x + 0.5);
-  }
-}
-
-TEST(Attacks, QuantizationSnapsToTheGrid)
-{
-  auto mesh = LoadMesh(DataPath("cow.off"));
-  auto out = ApplyAttack<vtkQuantizeAttack>(mesh, [](vtkQuantizeAttack* a) { a->SetBits(7); });
-  double b[6];
-  mesh->GetBounds(b);
-  for (vtkIdType i = 0; i < out->GetNumberOfPoints(); i += 37)
-  {
-    double p[3];
-    out->GetPoint(i, p);
-    for (int k = 0; k < 3; ++k)
-    {
-      const double cells = (p[k] - b[2 * k]) / ((b[2 * k + 1] - b[2 * k]) / 128.0);
-      EXPECT_NEAR(cells, std::round(cells), 1e-6);
-    }
-  }
-}
-
-TEST(Attacks, LaplacianSmoothingFollowsTheProtocolRule)
-{
-  // One iteration by hand on a vertex of the grid: p + 0.1 (mean - p).
-  auto grid = Grid(4, 0.0);
-  meshmark::TriMesh m = Tri(grid);
-  m.xyz[3 * 12 + 2] = 1.0; // lift the centre vertex
-  std::vector<double> xyz = m.xyz;
-  meshmark::LaplacianSmooth(xyz.data(), m.view(), 0.1, 1);
-  // The centre vertex of a 4x4 grid has 6 edge neighbours, all at z = 0.
-  EXPECT_NEAR(xyz[3 * 12 + 2], 1.0 + 0.1 * (0.0 - 1.0), 1e-12);
-  auto pd = meshmark::PolyDataFromTriangles(m);
-  auto out = ApplyAttack<vtkSmoothAttack>(pd, [](vtkSmoothAttack* a) { a->SetIterations(1); });
-  double p[3];
-  out->GetPoint(12, p);
-  EXPECT_NEAR(p[2], 0.9, 1e-12);
-}
-
-TEST(Attacks, SubdivisionSchemes)
-{
-  auto mesh = LoadMesh(DataPath("cow.off"));
-  const vtkIdType f = mesh->GetNumberOfPolys();
-  for (int scheme : { 0, 1, 2 })
-  {
-    auto out =
-      ApplyAttack<vtkSubdivideAttack>(mesh, [&](vtkSubdivideAttack* a) { a->SetScheme(scheme); });
-    EXPECT_EQ(out->GetNumberOfPolys(), scheme == 2 ? 3 * f : 4 * f) << "scheme " << scheme;
-  }
-  // Midpoint subdivision does not change the surface (VTK writes its new
-  // points in single precision: 1e-5 % of the diagonal is float rounding).
-  auto mid = ApplyAttack<vtkSubdivideAttack>(mesh, [](vtkSubdivideAttack* a) { a->SetScheme(0); });
-  vtkNew<vtkSurfaceDistance> d;
-  d->SetReferenceData(mesh);
-  d->SetDistortedData(mid);
-  d->SetNumberOfSamples(20000);
-  d->Update();
-  EXPECT_LT(d->GetHausdorff(), 1e-5);
-}
-
-TEST(Attacks, RemeshingHitsTheTargetEdgeLength)
-{
-  auto mesh = LoadMesh(DataPath("cow.off"));
-  auto out = ApplyAttack<vtkRemeshAttack>(mesh, [](vtkRemeshAttack* a) { a->SetEdgeFactor(2.0); });
-  // Twice the edge length: about a quarter of the faces.
-  const double ratio = double(out->GetNumberOfPolys()) / double(mesh->GetNumberOfPolys());
-  EXPECT_GT(ratio, 0.15);
-  EXPECT_LT(ratio, 0.4);
-}
-
 TEST(Metrics, ParallelPlanesAtKnownDistance)
 {
-  auto a = Grid(10, 0.0), b = Grid(7, 0.01);
+  auto a = FlatGrid(10, 0.0), b = FlatGrid(7, 0.01);
   vtkNew<vtkSurfaceDistance> d;
   d->SetReferenceData(a);
   d->SetDistortedData(b);
@@ -224,7 +64,7 @@ TEST(Metrics, HausdorffAgreesWithCgalWithinFivePercent)
     d->SetDistortedData(smooth);
     d->SetNumberOfSamples(400000);
     d->Update();
-    const meshmark::TriMesh a = Tri(mesh), b = Tri(smooth);
+    const meshmark::TriMesh a = TriMeshOf(mesh), b = TriMeshOf(smooth);
     const double area = meshmark::SurfaceArea(a.view());
     const double cgal = meshmark::CgalApproximateHausdorff(a.view(), b.view(), 400000.0 / area);
     const double ours = d->GetMaxReferenceToDistorted() * d->GetDiagonal() / 100.0;
@@ -247,7 +87,7 @@ TEST(Metrics, SameSimilarityOnBothMeshesKeepsThePercentages)
   // Scale both by 7 and shift: percentages of the diagonal stay.
   auto scaled = [](vtkPolyData* in)
   {
-    meshmark::TriMesh m = Tri(in);
+    meshmark::TriMesh m = TriMeshOf(in);
     for (std::size_t i = 0; i < m.xyz.size(); ++i)
       m.xyz[i] = 7.0 * m.xyz[i] + (i % 3 == 0 ? 3.0 : -1.0);
     return meshmark::PolyDataFromTriangles(m);
@@ -300,10 +140,10 @@ TEST(Msdm2, ZeroForIdenticalGrowsWithNoiseInvariantToSimilarity)
   };
   // The attack draws its translation from each mesh's own scale: use the
   // transform of the reference for both by applying it to the pair at once.
-  meshmark::TriMesh r = Tri(mesh), d = Tri(noisy[1]);
+  meshmark::TriMesh r = TriMeshOf(mesh), d = TriMeshOf(noisy[1]);
   meshmark::TriMesh both = r;
   both.xyz.insert(both.xyz.end(), d.xyz.begin(), d.xyz.end());
-  auto moved = Tri(transformed(meshmark::PolyDataFromTriangles(both)));
+  auto moved = TriMeshOf(transformed(meshmark::PolyDataFromTriangles(both)));
   meshmark::TriMesh r2 = r, d2 = d;
   std::copy(moved.xyz.begin(), moved.xyz.begin() + static_cast<long>(r.xyz.size()), r2.xyz.begin());
   std::copy(moved.xyz.begin() + static_cast<long>(r.xyz.size()), moved.xyz.end(), d2.xyz.begin());
@@ -320,7 +160,7 @@ TEST(Msdm2, SplitSeamsAreMeasuredAsTheWeldedSurface)
   // a reordering of it measures 0, and a displacement that moves each copy
   // with its original measures what it measures on the unsplit mesh.
   auto mesh = LoadMesh(DataPath("elephant.off"));
-  const meshmark::TriMesh whole = Tri(mesh);
+  const meshmark::TriMesh whole = TriMeshOf(mesh);
   std::vector<meshmark::Index> copies;
   const meshmark::TriMesh split = SplitAtSeam(whole, &copies);
   ASSERT_GT(copies.size(), 20u);
@@ -345,7 +185,7 @@ TEST(Msdm2, SplitSeamsAreMeasuredAsTheWeldedSurface)
   EXPECT_LT(msdm2(split, reversed), 1e-9);
 
   const meshmark::TriMesh noisy =
-    Tri(ApplyAttack<vtkNoiseAttack>(mesh, [&](vtkNoiseAttack* n) { n->SetAmplitude(0.2); }));
+    TriMeshOf(ApplyAttack<vtkNoiseAttack>(mesh, [&](vtkNoiseAttack* n) { n->SetAmplitude(0.2); }));
   meshmark::TriMesh noisySplit = split;
   std::copy(noisy.xyz.begin(), noisy.xyz.end(), noisySplit.xyz.begin());
   for (std::size_t c = 0; c < copies.size(); ++c)

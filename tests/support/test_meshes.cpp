@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "test_meshes.h"
 
+#include "normal_bins.h"
+
+#include <cmath>
+#include <random>
+
 namespace meshmark_test
 {
 meshmark::TriMesh SplitAtSeam(const meshmark::TriMesh& m, std::vector<meshmark::Index>* copies)
@@ -41,5 +46,28 @@ meshmark::TriMesh SplitAtSeam(const meshmark::TriMesh& m, std::vector<meshmark::
           i = copyOf[static_cast<std::size_t>(i)];
       }
   return out;
+}
+meshmark::TriMesh BumpyEllipsoid(int levels)
+{
+  meshmark::TriMesh m = meshmark::UnitIcosphere(levels);
+  for (std::size_t i = 0; i < m.xyz.size() / 3; ++i)
+  {
+    double* p = &m.xyz[3 * i];
+    const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    const double bump = 1 + 0.08 * std::sin(3 * p[0] / r) * std::cos(2 * p[1] / r);
+    p[0] = bump * p[0] / r;
+    p[1] = 0.8 * bump * p[1] / r;
+    p[2] = 0.6 * bump * p[2] / r;
+  }
+  return m;
+}
+
+std::vector<std::uint8_t> KeyBits(std::size_t n, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::vector<std::uint8_t> b(n);
+  for (auto& x : b)
+    x = static_cast<std::uint8_t>(rng() & 1);
+  return b;
 }
 } // namespace meshmark_test

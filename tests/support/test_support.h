@@ -3,6 +3,8 @@
 // synthetic shapes, and one-call embed/extract.
 #pragma once
 
+#include "mesh/mesh_types.h"
+#include "vtkNew.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 
@@ -51,6 +53,25 @@ double Ber(const std::string& a, const std::string& b);
 std::string HexToBitString(const std::string& hex, int bits);
 /// A random hex payload of `bits` bits from a seed.
 std::string RandomPayload(std::uint64_t seed, int bits);
+
+/// The output of a filter of type A on `in` (deep-copied), after setup(a).
+template<typename A, typename Setup>
+vtkSmartPointer<vtkPolyData> ApplyAttack(vtkPolyData* in, Setup setup)
+{
+  vtkNew<A> a;
+  setup(a.Get());
+  a->SetInputData(in);
+  a->Update();
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->DeepCopy(a->GetOutput());
+  return out;
+}
+
+/// The triangles of a polydata (fails the test if it has others).
+meshmark::TriMesh TriMeshOf(vtkPolyData* pd);
+
+/// A flat n x n grid of unit size in z = z0.
+vtkSmartPointer<vtkPolyData> FlatGrid(int n, double z0);
 
 /// RMS vertex displacement (percent of the bounding-box diagonal of a)
 /// between two meshes with equal vertex order.

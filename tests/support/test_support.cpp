@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "test_support.h"
 
+#include "MeshMarkPolyDataAccess.h"
+
 #include "normal_bins.h"
 
 #include "crypto/keyed_prf.h"
@@ -159,5 +161,26 @@ double RmsVertexDisplacementPercent(vtkPolyData* a, vtkPolyData* b)
   }
   return 100.0 * std::sqrt(s / static_cast<double>(n)) /
          meshmark::BoundingBoxDiagonal(xyz.data(), static_cast<std::size_t>(n));
+}
+meshmark::TriMesh TriMeshOf(vtkPolyData* pd)
+{
+  meshmark::TriMesh m;
+  EXPECT_EQ(meshmark::TrianglesFromPolyData(pd, m), "");
+  return m;
+}
+
+vtkSmartPointer<vtkPolyData> FlatGrid(int n, double z0)
+{
+  meshmark::TriMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      m.xyz.insert(m.xyz.end(), { double(i) / n, double(j) / n, z0 });
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+    {
+      const meshmark::Index a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+      m.tri.insert(m.tri.end(), { a, b, d, a, d, c });
+    }
+  return meshmark::PolyDataFromTriangles(m);
 }
 } // namespace meshmark_test

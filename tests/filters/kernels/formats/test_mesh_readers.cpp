@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// MeshMark's own parsers (formats/mesh_readers.h, mesh_formats.h) on hostile and exact input.
+#include "formats/mesh_formats.h"
+#include "formats/mesh_readers.h"
+
+#include <gtest/gtest.h>
+
+#include <zlib.h>
+
+using namespace meshmark;
+
+TEST(Formats, OffRoundTripIsExact)
+{
+  PolygonMesh m;
+  m.xyz = { 0.1, 0.2, 0.3, 1.0 / 3.0, 2e-300, -5, 7, 8, 9, 1, 1, 1 };
+  m.conn = { 0, 1, 2, 0, 2, 3, 1 };
+  m.offsets = { 0, 3, 7 };
+  const PolygonMesh r = ParseOff(FormatOff(m), "x.off");
+  EXPECT_EQ(r.xyz, m.xyz);
+  EXPECT_EQ(r.conn, m.conn);
+  EXPECT_EQ(r.offsets, m.offsets);
+}
+
+TEST(Formats, OffErrorsNameTheFile)
+{
+  try
+  {
+    ParseOff("OFF\n3 1 0\n0 0 0\n1 0 0\n", "broken.off");
+    FAIL() << "no error for a truncated OFF";
+  }
+  catch (const InputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("broken.off"), std::string::npos);
+  }
+  EXPECT_THROW(ParseOff("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n", "x"), InputError);
+  EXPECT_THROW(ParseOff("hello world", "x"), InputError);
+}
+
+TEST(Formats, JsModule)
+{
+  const PolygonMesh m =
+    ParseJsMesh("exports.positions=[[0,0,0],[1,0,0],[0,1,0.5]];\nexports.cells=[[0,1,2]];", "m.js");
+  EXPECT_EQ(m.num_vertices(), 3u);
+  EXPECT_EQ(m.num_faces(), 1u);
+  EXPECT_DOUBLE_EQ(m.xyz[8], 0.5);
+  EXPECT_THROW(
+    ParseJsMesh("exports.positions=[[0,0,0]];exports.cells=[[0,1,2]];", "m"), InputError);
+}
+
+TEST(Formats, GzipCorruptionIsAnError)
+{
+  EXPECT_THROW(Gunzip("not gzip at all", "x.gz"), InputError);
+}
+
+TEST(Readers, PlyTruncationDetectedInAllLayouts)
+{
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                           "property float y\nproperty float z\nelement face 1\n"
+                           "property list uchar int vertex_indices\nend_header\n";
+  const MeshData a = ParsePly(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "a.ply", {});
+  EXPECT_EQ(a.num_points(), 3u);
+  EXPECT_EQ(a.polys.size(), 1u);
+  EXPECT_THROW(ParsePly(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n", "a.ply", {}), InputError);
+  std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+                    "property float y\nproperty float z\nelement face 1\n"
+                    "property list uchar int vertex_indices\nend_header\n";
+  std::string body(12, '\0');
+  body.push_back(3);
+  body.append(12, '\0');
+  EXPECT_NO_THROW(ParsePly(bin + body, "b.ply", {}));
+  EXPECT_THROW(ParsePly(bin + body.substr(0, body.size() - 1), "b.ply", {}), InputError);
+  EXPECT_THROW(ParsePly("garbage", "c.ply", {}), InputError);
+}
+
+TEST(Readers, CountsAreCheckedBeforeAllocating)
+{
+  // 3 * nv wraps around for this count (the crash the OFF reader had).
+  EXPECT_THROW(ParseOff("OFF\n6148914691236517206 1 0\n0 0 0\n", "w.off"), InputError);
+  EXPECT_THROW(ParseOff("OFF\n50000000 0 0\n0 0 0\n", "big.off"), InputError);
+  ReadLimits small;
+  small.max_vertices = 2;
+  EXPECT_THROW(ParseOff("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", "x.off", small), InputError);
+  EXPECT_THROW(ParsePly("ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\n"
+                        "property float y\nproperty float z\nend_header\n0 0 0\n",
+                 "p.ply",
+                 {}),
+    InputError);
+}
+
+TEST(Readers, ObjNonFiniteCoordinatesAndBadIndices)
+{
+  EXPECT_NO_THROW(CheckObj("v 0 0 0\nv 1 2 3\nv 0 1 0\nf 1 2 3\n", "a.obj", {}));
+  EXPECT_NO_THROW(CheckObj("v 0 0 0\nv 1 2 3\nv 0 1 0\nf -3/1 -2/2 -1/3\n", "a.obj", {}));
+  EXPECT_THROW(CheckObj("v 0 0 0\nv inf 2 3\n", "a.obj", {}), InputError);
+  EXPECT_THROW(CheckObj("  v inf inf inf\n", "a.obj", {}), InputError);
+  EXPECT_THROW(CheckObj("v 0 nan 0\n", "a.obj", {}), InputError);
+  EXPECT_THROW(CheckObj("v 0 x 0\n", "a.obj", {}), InputError);
+  EXPECT_THROW(CheckObj("v 0 0 0\nf 1 2 99999999999999999999\n", "a.obj", {}), InputError);
+  EXPECT_THROW(CheckObj("v 0 0 0\nf 0 1 1\n", "a.obj", {}), InputError);
+}
+
+TEST(Readers, GzipBombIsCapped)
+{
+  const std::string plain(1 << 20, 'a');
+  std::string packed(compressBound(plain.size()), '\0');
+  uLongf packedSize = packed.size();
+  ASSERT_EQ(compress2(reinterpret_cast<Bytef*>(packed.data()),
+              &packedSize,
+              reinterpret_cast<const Bytef*>(plain.data()),
+              plain.size(),
+              9),
+    Z_OK);
+  packed.resize(packedSize);
+  EXPECT_EQ(Gunzip(packed, "a.gz", 1 << 20), plain);
+  EXPECT_THROW(Gunzip(packed, "a.gz", (1 << 20) - 1), InputError);
+}
