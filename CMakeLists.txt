@@ -127,7 +127,7 @@ if(MESHMARK_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(MESHMARK_BUILD_BENCHMARKS)
-  add_subdirectory(benchmarks)
+  add_subdirectory(perf)
 endif()
 if(MESHMARK_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   # The pipeline description, fuzzed through the same builder the command uses.

@@ -44,7 +44,7 @@ LIST
 )
 
 # The unseen evaluation set (DATA.md "Unseen evaluation set"), frozen with
-# bench/robustness-params.json: other meshes of the same package, which no
+# experiments/robustness-params.json: other meshes of the same package, which no
 # test, default or tuning used. Kept in a folder of its own so that nothing
 # iterating the test meshes reaches them.
 unseen_manifest=$(cat <<'LIST'
@@ -63,7 +63,7 @@ if [ "${1:-}" = "--unseen" ]; then
 fi
 
 # The second unseen set (DATA.md "Second unseen evaluation set"), frozen
-# with bench/robustness-params-surface.json: meshes of other Debian
+# with experiments/robustness-params-surface.json: meshes of other Debian
 # packages and of npm snowden, which nothing in the project had used.
 # Source deb:PACKAGE=VERSION:MEMBER (gunzipped when the member ends in
 # .gz; an OBJ member is written as OFF, its v lines and each f corner's
@@ -85,7 +85,7 @@ if [ "${1:-}" = "--unseen2" ]; then
 fi
 
 # The third unseen set (DATA.md "Third unseen evaluation set"), frozen with
-# bench/robustness-params-surface-v2.json (surface-private's record version
+# experiments/robustness-params-surface-v2.json (surface-private's record version
 # 2): the real models assimp-testmodels' third-party files leave out, two
 # libcgal-demo meshes nothing had used, and meshes of two more packages.
 unseen3_manifest=$(cat <<'LIST'

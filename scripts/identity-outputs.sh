@@ -34,7 +34,7 @@ for mesh in cow.off elephant.off; do
       --inspect "$base-attacked-extract-inspect.vtp" --json -q | strip >"$base-attacked-extract.json"
   done
 done
-"$MM" bench "$here/bench/quick.json" --out "$OUT/bench" --jobs 2 -q >/dev/null
+"$MM" bench "$here/experiments/quick.json" --out "$OUT/bench" --jobs 2 -q >/dev/null
 jq -S 'del(.. | .seconds?, .embed_seconds?, .extract_seconds?, .calibration_seconds?,
   .embed_and_calibrate_seconds?, .attack_seconds?, .extract_seconds?) | del(.out?, .config?)' \
   "$OUT/bench/results.json" >"$OUT/bench-results.json"

@@ -3,7 +3,7 @@
 # Cases of tests/cli/cli.sh (one function case_<name> each; lib.sh's helpers).
 
 case_bench_quick() {
-  local cfg="$SRC/../bench/quick.json"
+  local cfg="$SRC/../experiments/quick.json"
   expect_exit 0 $MM bench "$cfg" --out "$WORK/b" --json
   [ "$(json_field .computed)" = 12 ] || fail "quick bench did not compute its 12 cells"
   for f in report.md results.json results.csv; do [ -s "$WORK/b/$f" ] || fail "no $f"; done
@@ -144,7 +144,7 @@ cells.append({"id": "new_f", "method": "new", "mesh": "y.off", "operating_point"
 json.dump({"config": "synthetic", "cells": cells, "cells_in_config": 12, "partial": True},
           open(sys.argv[1], "w"))
 PY
-  python3 "$SRC/../bench/robustness-analysis.py" "$WORK/r.json" --new new >"$WORK/a.md" 2>"$WORK/err" ||
+  python3 "$SRC/../experiments/robustness-analysis.py" "$WORK/r.json" --new new >"$WORK/a.md" 2>"$WORK/err" ||
     fail "analysis failed: $(cat "$WORK/err")"
   # new: 0.02, 0.03, 0.04: mean 0.030, upper 0.03 + 2.920 * 0.01 / sqrt(3) = 0.047.
   grep -q "^| isotropic remeshing x1, x2 | 0.05 | 0.310 (0.327, n=3) | 0.110 (0.127, n=3) | 0.030 (0.047, n=3) ✓ |" "$WORK/a.md" ||
@@ -172,7 +172,7 @@ r["cells"][6]["attacks"][1].update(ber=0.04, decoded_ok=False)
 r["cells"][0]["attacks"][1].update(ber=0.20, decoded_ok=False)
 json.dump(r, open(sys.argv[2], "w"))
 PY
-  python3 "$SRC/../bench/robustness-analysis.py" "$WORK/e.json" --new new >"$WORK/e.md" 2>"$WORK/err" ||
+  python3 "$SRC/../experiments/robustness-analysis.py" "$WORK/e.json" --new new >"$WORK/e.md" 2>"$WORK/err" ||
     fail "ecc analysis failed: $(cat "$WORK/err")"
   # new: 3 cells x 5 readings, all at BER <= 0.05, one not decoded.
   grep -q "^| new | geometric | 15 | 15 | 14 | 1 | 14 |" "$WORK/e.md" ||

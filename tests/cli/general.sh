@@ -327,16 +327,16 @@ case_pinned_outputs() {
 
 case_frozen_parameters() {
   # The robustness methods' defaults are their frozen parameter files'
-  # (bench/robustness-params.json: geodesic-robust and geodesic-private;
-  # bench/robustness-params-surface.json and -v2.json: surface-private's
+  # (experiments/robustness-params.json: geodesic-robust and geodesic-private;
+  # experiments/robustness-params-surface.json and -v2.json: surface-private's
   # record versions 1 and 2): a change to one needs a new freeze. Each
   # unseen set is fetched into a folder of its own, never the test meshes',
   # and no two sets share a mesh.
   expect_exit 0 $MM methods --json
   cp "$WORK/out" "$WORK/methods.json"
   local frozen names m
-  local params=("$SRC/../bench/robustness-params.json" "$SRC/../bench/robustness-params-surface.json"
-    "$SRC/../bench/robustness-params-surface-v2.json")
+  local params=("$SRC/../experiments/robustness-params.json" "$SRC/../experiments/robustness-params-surface.json"
+    "$SRC/../experiments/robustness-params-surface-v2.json")
   for frozen in "${params[@]}"; do
     names=$(jq -c '.methods | keys' "$frozen") || fail "$frozen is not JSON"
     jq -S --argjson names "$names" '[.methods[]? // .[] | select(.name as $n | $names | index($n))
@@ -352,7 +352,7 @@ case_frozen_parameters() {
       grep -q "^$m " "$SRC/../data/fetch.sh" || fail "$m is not in data/fetch.sh"
     done
   done
-  [ "$(jq -c '.methods | keys' "$SRC/../bench/robustness-params.json")" = '["geodesic-private","geodesic-robust"]' ] ||
+  [ "$(jq -c '.methods | keys' "$SRC/../experiments/robustness-params.json")" = '["geodesic-private","geodesic-robust"]' ] ||
     fail "the first freeze's methods changed"
   local shared
   shared=$(jq -r '.unseen_set.meshes[]' "${params[@]}" | sort | uniq -d)

@@ -27,7 +27,7 @@
 // The frame and pose searches of the geodesic and normal-bin extractions
 // choose by the soft values' magnitudes or by geometry, never by the signs
 // the test counts; under the null those signs stay fair coins, so the
-// search needs no correction (the null trials of bench/null-trials check
+// search needs no correction (the null trials of experiments/null-trials check
 // it, hypotheses included).
 #pragma once
 

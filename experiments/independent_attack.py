@@ -3,7 +3,7 @@
 """Attacks made by another tool (Open3D, Debian's python3-open3d), not by
 MeshMark's own attack code: an independent check of the marks' robustness.
 
-    bench/independent_attack.py IN OUT ATTACK[:LEVEL] [--seed S]
+    experiments/independent_attack.py IN OUT ATTACK[:LEVEL] [--seed S]
 
 IN and OUT: PLY, OFF, OBJ or STL (OUT's extension decides). ATTACK:
   qem:P        Open3D's quadric decimation, P % of the triangles removed

@@ -2,11 +2,11 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Writes the committed form of a robustness run: the bench's reports of
 # the cells done so far (report.md, results.csv, plots/), results.json
-# gzipped (the cells, for bench/restore-cells.sh), and the analysis tables
-# (bench/robustness-analysis.py) as TABLES.md; the plots once the run is
+# gzipped (the cells, for experiments/restore-cells.sh), and the analysis tables
+# (experiments/robustness-analysis.py) as TABLES.md; the plots once the run is
 # complete.
-#   bench/robustness-report.sh CONFIG RUN_DIR RESULTS_DIR
-# e.g. bench/robustness-report.sh bench/robustness-unseen.json out/robustness-unseen bench/results/robustness-unseen
+#   experiments/robustness-report.sh CONFIG RUN_DIR RESULTS_DIR
+# e.g. experiments/robustness-report.sh experiments/robustness-unseen.json out/robustness-unseen experiments/results/robustness-unseen
 # NEW=M1,M2 names the new methods of the analysis (its --new; default the
 # script's: geodesic-robust,geodesic-private).
 set -euo pipefail
@@ -31,6 +31,6 @@ fi
 cp "$work/report.md" "$work/results.csv" "$dest/"
 gzip -9 -c "$work/results.json" >"$dest/.results.json.gz.part"
 mv "$dest/.results.json.gz.part" "$dest/results.json.gz"
-python3 "$here/bench/robustness-analysis.py" "$work/results.json" ${NEW:+--new "$NEW"} >"$dest/.TABLES.md.part"
+python3 "$here/experiments/robustness-analysis.py" "$work/results.json" ${NEW:+--new "$NEW"} >"$dest/.TABLES.md.part"
 mv "$dest/.TABLES.md.part" "$dest/TABLES.md"
 echo "robustness-report: wrote $dest ($(jq -r '"\(.cells | length) of \(.cells_in_config) cells"' "$work/results.json"))" >&2

@@ -2,16 +2,16 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Speed and memory on the 437k-vertex dragon, and batch throughput: the
 # tables of docs/speed.md. Medians of REPS runs (default 5); run
-# it on an otherwise idle machine. Writes bench/results/speed/ (the Google
+# it on an otherwise idle machine. Writes experiments/results/speed/ (the Google
 # Benchmark JSON, the CSVs and report.md).
-#   bench/speed.sh
+#   experiments/speed.sh
 # Needs a Release build with the benchmarks (the default) and data/fetch.sh.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 B=${MESHMARK_BIN:-$here/build/bin}
 MM=$B/meshmark
 DATA=${MESHMARK_DATA:-$here/data/cache/meshes}
-OUT=${SPEED_OUT:-$here/bench/results/speed}
+OUT=${SPEED_OUT:-$here/experiments/results/speed}
 REPS=${REPS:-5}
 # A quick try of the script itself: SPEED_MESH=1 SPEED_INPUT=bunny00.off
 # REPS=1 SPEED_CATALOGUE="$DATA/cow.off $DATA/fandisk.off" (mesh 1 of the
@@ -39,13 +39,15 @@ gb() { # gb BINARY THREADS FILTER
     --benchmark_out="$OUT/$1-t$2.json" --benchmark_out_format=json >/dev/null
 }
 if part stages1; then
-gb speed_bench 1 "(ReadVtp|ReadFetched|Sanitize|WriteVtp|Embed/cho_mean|Extract/cho_mean)/$M\$"
+gb speed_bench 1 "(ReadVtp|ReadFetched|Sanitize|WriteVtp)/$M\$"
+gb cho_bench 1 "(Embed/cho_mean|Extract/cho_mean)/$M\$"
 gb geodesic_bench 1 "(FastMarching/direct|GeodesicEmbed/var|GeodesicEmbed/mean|GeodesicExtract/var|GeodesicExtract/mean)/$M\$"
 gb normal_bins_bench 1 "NormalBin(Embed|Extract)/$M\$"
 fi
 if part stages2; then
   gb geodesic_bench 2 "(GeodesicEmbed/var|GeodesicEmbed/mean)/$M\$"
-  gb normal_bins_bench 2 "(NormalBinEmbed|SurfacePrivateEmbed|SurfacePrivateExtract)/$M\$"
+  gb normal_bins_bench 2 "NormalBinEmbed/$M\$"
+  gb surface_private_bench 2 "SurfacePrivate(Embed|Extract)/$M\$"
 fi
 ms() { # ms BINARY THREADS NAME: the median in ms
   [ -f "$OUT/$1-t$2.json" ] || return 0
@@ -146,7 +148,7 @@ fi
 {
   echo "# Speed and memory"
   echo
-  echo "\`bench/speed.sh\` on $(nproc) cores ($(date -u +%Y-%m-%d)), medians of $REPS runs."
+  echo "\`experiments/speed.sh\` on $(nproc) cores ($(date -u +%Y-%m-%d)), medians of $REPS runs."
   echo "The dragon: \`dragon_vrip.ply.gz\`, 437,645 vertices, sanitized."
   echo
   echo "## The stages on the dragon (Google Benchmark)"
@@ -161,8 +163,8 @@ fi
   row "read the .vtp meshmark writes" 1 "$(ms speed_bench 1 BM_ReadVtp/$M)"
   row "sanitize" 1 "$(ms speed_bench 1 BM_Sanitize/$M)"
   row "write the .vtp" 1 "$(ms speed_bench 1 BM_WriteVtp/$M)"
-  row "cho-mean embed" 1 "$(ms speed_bench 1 BM_Embed/cho_mean/$M)"
-  row "cho-mean extract" 1 "$(ms speed_bench 1 BM_Extract/cho_mean/$M)"
+  row "cho-mean embed" 1 "$(ms cho_bench 1 BM_Embed/cho_mean/$M)"
+  row "cho-mean extract" 1 "$(ms cho_bench 1 BM_Extract/cho_mean/$M)"
   row "fast marching, one source (set-up included)" 1 "$(ms geodesic_bench 1 BM_FastMarching/direct/$M)"
   row "geodesic-mean embed" 1 "$(ms geodesic_bench 1 BM_GeodesicEmbed/mean/$M)"
   row "geodesic-mean embed" 2 "$(ms geodesic_bench 2 BM_GeodesicEmbed/mean/$M)"
@@ -173,8 +175,8 @@ fi
   row "normal-bins embed" 1 "$(ms normal_bins_bench 1 BM_NormalBinEmbed/$M)"
   row "normal-bins embed" 2 "$(ms normal_bins_bench 2 BM_NormalBinEmbed/$M)"
   row "normal-bins extract (registration included)" 1 "$(ms normal_bins_bench 1 BM_NormalBinExtract/$M)"
-  row "surface-private embed" 2 "$(ms normal_bins_bench 2 BM_SurfacePrivateEmbed/$M)"
-  row "surface-private extract (registration included)" 2 "$(ms normal_bins_bench 2 BM_SurfacePrivateExtract/$M)"
+  row "surface-private embed" 2 "$(ms surface_private_bench 2 BM_SurfacePrivateEmbed/$M)"
+  row "surface-private extract (registration included)" 2 "$(ms surface_private_bench 2 BM_SurfacePrivateExtract/$M)"
   echo
   echo "## The whole path of a Cho embed, .vtp in and out"
   echo

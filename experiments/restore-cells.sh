@@ -4,7 +4,7 @@
 # folder, so that `meshmark bench CONFIG --out OUT` resumes where that run
 # stopped (a cell is done when OUT/cells/ID.json holds the configuration's
 # hash; nothing else of it is checked).
-#   bench/restore-cells.sh bench/results/robustness-unseen/results.json.gz out/robustness-unseen
+#   experiments/restore-cells.sh experiments/results/robustness-unseen/results.json.gz out/robustness-unseen
 set -euo pipefail
 in=${1:?usage: restore-cells.sh RESULTS.json[.gz] OUT}
 out=${2:?usage: restore-cells.sh RESULTS.json[.gz] OUT}

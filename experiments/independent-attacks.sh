@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The marks against attacks made by another tool (Open3D, through
-# bench/independent_attack.py; Debian's python3-open3d): each method
+# experiments/independent_attack.py; Debian's python3-open3d): each method
 # embedded at the geometric operating point (--target-mrms 0.02), the copy
 # written as PLY, attacked by Open3D, read back by `meshmark extract`.
 # Writes OUT/results.csv (method, mesh, key, attack, ber) and OUT/report.md
 # (mean BER per method and attack).
-#   bench/independent-attacks.sh OUT [MESH ...]   (default: the tuning
+#   experiments/independent-attacks.sh OUT [MESH ...]   (default: the tuning
 #   meshes bunny00.off armadillo.off)
 # KEYS (default 3) keys per mesh; METHODS, ATTACKS (defaults below; the
 # MeshLab remeshing, ATTACKS="mlremesh:1 mlremesh:2", also needs Debian's
@@ -49,7 +49,7 @@ for mesh in "${meshes[@]}"; do
         IFS=+ read -r -a chain <<<"$spec"
         for a in "${chain[@]}"; do
           step=$((step + 1))
-          "$PY" "$here/bench/independent_attack.py" "$work/a$((step - 1)).ply" "$work/a$step.ply" "$a" \
+          "$PY" "$here/experiments/independent_attack.py" "$work/a$((step - 1)).ply" "$work/a$step.ply" "$a" \
             --seed "$k" 2>"$work/err" || { ok=0; break; }
         done
         ber=err
@@ -90,8 +90,8 @@ awk -F, 'NR > 1 {
   echo "# Attacks by other tools (Open3D $("$PY" -c 'import open3d; print(open3d.__version__)')$ml)"
   echo
   echo "Meshes: ${meshes[*]}; $KEYS key(s) each; 64 bits at the geometric operating point"
-  echo "(--target-mrms 0.02); mean raw BER. bench/independent-attacks.sh; attack definitions in"
-  echo "bench/independent_attack.py."
+  echo "(--target-mrms 0.02); mean raw BER. experiments/independent-attacks.sh; attack definitions in"
+  echo "experiments/independent_attack.py."
   echo
   cat "$out/table.md"
 } >"$out/report.md"

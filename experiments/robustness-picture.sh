@@ -4,7 +4,7 @@
 # largest MSDM2 (every method and operating point of the run), embedded
 # again exactly (`meshmark bench --rebuild-cell`), rendered coloured by the
 # displacement from the original (`meshmark render --reference`).
-#   bench/robustness-picture.sh CONFIG RESULTS.json[.gz] OUT.png
+#   experiments/robustness-picture.sh CONFIG RESULTS.json[.gz] OUT.png
 # METHOD=NAME limits the choice to one method's cells.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)

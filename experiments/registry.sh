@@ -2,15 +2,15 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The registry's part of each copy a batch issues (Registry::RecordCopy, the
 # batch's own commit path) on registries of 10^3, 10^5 and 10^6 copies, and
-# opening and verifying them (benchmarks/registry_bench.cpp). Writes
-# bench/results/registry/ (the Google Benchmark JSON and report.md). The
+# opening and verifying them (perf/registry_bench.cpp). Writes
+# experiments/results/registry/ (the Google Benchmark JSON and report.md). The
 # registries (10^6 copies: 0.56 GB) are made once in REGISTRY_BENCH_DIR
 # (default /tmp/meshmark-registry-bench) and kept for the next run.
-#   bash bench/registry.sh
+#   bash experiments/registry.sh
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 B=${MESHMARK_BIN:-$here/build/bin}
-OUT=${REGISTRY_OUT:-$here/bench/results/registry}
+OUT=${REGISTRY_OUT:-$here/experiments/results/registry}
 DIR=${REGISTRY_BENCH_DIR:-/tmp/meshmark-registry-bench}
 mkdir -p "$OUT" "$DIR"
 # REGISTRY_REPORT_ONLY=1: the report from the JSON already there.
@@ -28,7 +28,7 @@ o6=$(ms RegistryOpen/1000000/iterations:3)
 {
   echo "# The registry's part of a copy"
   echo
-  echo "\`bash bench/registry.sh\` on $(nproc) cores, $(date -u +%Y-%m-%d). Commit: one"
+  echo "\`bash experiments/registry.sh\` on $(nproc) cores, $(date -u +%Y-%m-%d). Commit: one"
   echo "\`Registry::RecordCopy\` (the batch's call after each copy's rename: its"
   echo "transaction, the row's MAC, one term of the multiset sum, one head), on a"
   echo "registry already holding N copies (100 licensees, N/100 models). Open: the"

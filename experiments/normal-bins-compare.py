@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: GPL-3.0-or-later
-#   bench/normal-bins-compare.py BASE/results.json OTHER/results.json
+#   experiments/normal-bins-compare.py BASE/results.json OTHER/results.json
 # Compare two normal-bins protocol runs (same config but max_evaluations):
 # per (method label, mesh): strength, MRMS, unreached bits, mean BER over the
 # five families, resampling, all; and per attack level the largest paired rise.

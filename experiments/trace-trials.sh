@@ -3,8 +3,8 @@
 # Tracing's validation (docs/batch.md): the false-accusation bound in both
 # null cases and the accusations after every protocol attack, on fetched
 # meshes no method was tuned on (not armadillo, not bunny00). Writes
-# bench/results/trace-trials/<method>/.
-#   bench/trace-trials.sh [METHOD...]   (default: cho-mean cho-var geodesic-var)
+# experiments/results/trace-trials/<method>/.
+#   experiments/trace-trials.sh [METHOD...]   (default: cho-mean cho-var geodesic-var)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 MM=${MESHMARK:-$here/build/bin/meshmark}
@@ -15,6 +15,6 @@ for m in "${methods[@]}"; do
   "$MM" trace-trials --method "$m" --trials "${TRIALS:-3000}" --mesh-dir "$DATA" \
     --meshes camel.off cow.off elephant.off elephant-with-holes.off fandisk.off man.off \
     mushroom.off bunny.js dragon_vrip_res3.ply.gz --licensees 50 --jobs "${JOBS:-0}" \
-    --out "$here/bench/results/trace-trials/$m"
-  gzip -9f "$here/bench/results/trace-trials/$m/trials.csv"
+    --out "$here/experiments/results/trace-trials/$m"
+  gzip -9f "$here/experiments/results/trace-trials/$m/trials.csv"
 done

@@ -2,8 +2,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The detection p-value's validation (docs/usage.md, "Detection decision"): null
 # trials on every fetched mesh, positives on three meshes no method was
-# tuned on. Writes bench/results/null-trials/<method>/.
-#   bench/null-trials.sh [METHOD...]   (default: all methods)
+# tuned on. Writes experiments/results/null-trials/<method>/.
+#   experiments/null-trials.sh [METHOD...]   (default: all methods)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 MM=${MESHMARK:-$here/build/bin/meshmark}
@@ -15,6 +15,6 @@ for m in "${methods[@]}"; do
   [ $m = cho-mean ] && trials=${TRIALS:-100000}
   "$MM" null-trials --method "$m" --trials "$trials" --mesh-dir "$DATA" \
     --positive-meshes mushroom.off camel.off elephant.off \
-    --out "$here/bench/results/null-trials/$m"
-  gzip -9f "$here/bench/results/null-trials/$m/null.csv" # every trial's p-value, compressed
+    --out "$here/experiments/results/null-trials/$m"
+  gzip -9f "$here/experiments/results/null-trials/$m/null.csv" # every trial's p-value, compressed
 done

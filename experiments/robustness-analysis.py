@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The tables of issue 16's analysis, from a robustness bench's results.json.
 
-    bench/robustness-analysis.py OUT/results.json [--new geodesic-robust,geodesic-private]
+    experiments/robustness-analysis.py OUT/results.json [--new geodesic-robust,geodesic-private]
 
 Per attack family of the goal table (the levels as the bench ran them),
 per method and operating point: the mean BER over every level and trial,

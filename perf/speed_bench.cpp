@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Read, embed and extract times on small, medium and large real meshes.
-// The reference is reading the mesh back from the .vtp that meshmark writes
-// by default (VTK XML, appended raw binary, zlib-compressed).
+// Read, sanitize and write times on small, medium and large real meshes:
+// the reference every method's embedding and extraction is measured
+// against (filters/<method>/<method>_bench.cpp), reading the mesh back
+// from the .vtp that meshmark writes by default (VTK XML, appended raw
+// binary, zlib-compressed).
 //   speed_bench [--benchmark_filter=...]   (MESHMARK_DATA: fetched meshes)
 #include "bench_meshes.h"
-#include "vtkChoEmbed.h"
-#include "vtkChoExtract.h"
 #include "vtkMeshMarkOutputWindow.h"
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshMarkWriter.h"
@@ -28,10 +28,9 @@ using meshmark_bench::kMeshes;
 
 struct Loaded
 {
-  vtkSmartPointer<vtkPolyData> read;   // as read, not sanitized
-  vtkSmartPointer<vtkPolyData> mesh;   // sanitized
-  vtkSmartPointer<vtkPolyData> marked; // cho-mean watermarked
-  std::string vtp;                     // the mesh as meshmark writes it
+  vtkSmartPointer<vtkPolyData> read; // as read, not sanitized
+  vtkSmartPointer<vtkPolyData> mesh; // sanitized
+  std::string vtp;                   // the mesh as meshmark writes it
 };
 
 Loaded Make(int i)
@@ -47,13 +46,6 @@ Loaded Make(int i)
   }
   l.vtp = "/tmp/meshmark-bench-" + std::to_string(getpid()) + "-" + std::to_string(i) + ".vtp";
   vtkMeshMarkWriter::WritePolyData(l.mesh, l.vtp);
-  vtkNew<vtkChoEmbed> e;
-  e->SetKeyBytes("bench");
-  e->SetPayloadHex("0123456789abcdef");
-  e->SetInputData(l.mesh);
-  e->Update();
-  l.marked = vtkSmartPointer<vtkPolyData>::New();
-  l.marked->DeepCopy(e->GetOutput());
   return l;
 }
 
@@ -114,7 +106,7 @@ void BM_Sanitize(benchmark::State& state)
 void BM_WriteVtp(benchmark::State& state)
 {
   const int i = static_cast<int>(state.range(0));
-  vtkPolyData* mesh = Get(i).marked;
+  vtkPolyData* mesh = Get(i).mesh;
   const std::string file = Get(i).vtp + ".out.vtp";
   for (auto _ : state)
     vtkMeshMarkWriter::WritePolyData(mesh, file);
@@ -122,56 +114,12 @@ void BM_WriteVtp(benchmark::State& state)
   Label(state, i);
 }
 
-void BM_Embed(benchmark::State& state, int variant, bool area)
-{
-  const int i = static_cast<int>(state.range(0));
-  vtkPolyData* mesh = Get(i).mesh;
-  for (auto _ : state)
-  {
-    vtkNew<vtkChoEmbed> e;
-    e->SetVariant(variant);
-    e->SetAreaWeighted(area);
-    e->SetKeyBytes("bench");
-    e->SetPayloadHex("0123456789abcdef");
-    e->SetInputData(mesh);
-    e->Update();
-    benchmark::DoNotOptimize(e->GetOutput()->GetNumberOfPoints());
-  }
-  Label(state, i);
-}
-
-void BM_Extract(benchmark::State& state, int variant, bool area)
-{
-  const int i = static_cast<int>(state.range(0));
-  vtkPolyData* mesh = Get(i).marked;
-  for (auto _ : state)
-  {
-    vtkNew<vtkChoExtract> x;
-    x->SetVariant(variant);
-    x->SetAreaWeighted(area);
-    x->SetKeyBytes("bench");
-    x->SetInputData(mesh);
-    x->Update();
-    benchmark::DoNotOptimize(x->GetBitsString());
-  }
-  Label(state, i);
-}
 } // namespace
 
 BENCHMARK(BM_ReadVtp)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadFetched)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sanitize)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WriteVtp)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Embed, cho_mean, 0, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Embed, cho_var, 1, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Embed, cho_mean_area, 0, true)
-  ->DenseRange(0, 2)
-  ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Extract, cho_mean, 0, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Extract, cho_var, 1, false)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Extract, cho_mean_area, 0, true)
-  ->DenseRange(0, 2)
-  ->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv)
 {

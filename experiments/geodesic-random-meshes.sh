@@ -3,7 +3,7 @@
 # The geodesic methods through the command on meshes issue 4 does not name:
 # a random key and payload per run, strength calibrated to MRMS 0.02 %, then
 # extraction from the file and from a copy in a random pose and vertex order.
-#   bash bench/geodesic-random-meshes.sh [MESH ...]   (names in the fetched-mesh folder)
+#   bash experiments/geodesic-random-meshes.sh [MESH ...]   (names in the fetched-mesh folder)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 MM=${MESHMARK:-build/bin/meshmark}

@@ -1,0 +1,38 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The speed benchmarks (Google Benchmark; experiments/speed.sh runs them and
+# writes experiments/results/speed/). Here the reference every method is measured
+# against (reading, sanitizing and writing a mesh: speed_bench) and the
+# registry's part of a copy (registry_bench); each method's own benchmark
+# lives in its folder, filters/<method>/<method>_bench.cpp, and is built
+# here as <method>_bench.
+find_package(benchmark REQUIRED)
+
+# meshmark_add_benchmark(NAME SOURCE LIBS...): a benchmark executable in bin/,
+# with perf/bench_meshes.h, every MeshMark VTK module it links initialised.
+function(meshmark_add_benchmark name source)
+  add_executable(${name} ${source})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARGN} benchmark::benchmark meshmark_allocator)
+  set(modules "")
+  foreach(lib IN LISTS ARGN)
+    if(lib MATCHES "^MeshMark::")
+      list(APPEND modules ${lib})
+    endif()
+  endforeach()
+  if(modules)
+    vtk_module_autoinit(TARGETS ${name} MODULES ${modules} VTK::IOXML VTK::IOPLY VTK::IOGeometry
+      VTK::IOLegacy)
+  endif()
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endfunction()
+
+meshmark_add_benchmark(speed_bench speed_bench.cpp MeshMark::IO MeshMark::Core VTK::CommonCore
+  VTK::CommonDataModel)
+meshmark_add_benchmark(registry_bench registry_bench.cpp meshmark_batch)
+foreach(method IN LISTS MESHMARK_METHODS)
+  set(source ${MESHMARK_ROOT}/filters/${method}/${method}_bench.cpp)
+  if(EXISTS ${source})
+    meshmark_add_benchmark(${method}_bench ${source} meshmark_methods meshmark_cgal_geodesics
+      ${MESHMARK_VTK_MODULES} VTK::CommonCore VTK::CommonDataModel)
+  endif()
+endforeach()
