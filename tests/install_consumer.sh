@@ -16,7 +16,7 @@ cmake --install "$build" --prefix "$work/prefix" >"$work/install.log"
 test -x "$work/prefix/bin/meshmark"
 test -f "$work/prefix/lib/cmake/MeshMark/MeshMarkConfig.cmake"
 test -f "$work/prefix/include/meshmark/vtkGeodesicEmbed.h"
-for h in mesh_types.h MeshMarkPolyDataAccess.h MeshMarkParallel.h pipeline.h; do
+for h in mesh_types.h polydata_access.h smp_parallel.h pipeline.h; do
   if find "$work/prefix/include" -name "$h" | grep -q .; then
     echo "FAIL: $h is installed" >&2
     exit 1

@@ -6,7 +6,7 @@
 #include "formats/file_policy.h"
 #include "formats/mesh_formats.h"
 #include "formats/text.h"
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 
 #include "vtkActor.h"
 #include "vtkActor2D.h"

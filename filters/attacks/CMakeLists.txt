@@ -2,6 +2,6 @@
 meshmark_module_classes(classes)
 vtk_module_add_module(MeshMark::Attacks
   CLASSES ${classes}
-  PRIVATE_HEADERS MeshMarkLevelSeries.h
-  SOURCES MeshMarkLevelSeries.cxx)
+  PRIVATE_HEADERS level_series.h
+  SOURCES level_series.cxx)
 vtk_module_link(MeshMark::Attacks PRIVATE meshmark_kernels meshmark_cgal)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkClusterAttack.h"
 
-#include "MeshMarkPolyDataAccess.h"
+#include "polydata_access.h"
 #include "vtkNew.h"
 #include "vtkQuadricClustering.h"
 

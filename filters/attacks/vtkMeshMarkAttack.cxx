@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkAttack.h"
 
-#include "MeshMarkLevelSeries.h"
-#include "MeshMarkPolyDataAccess.h"
+#include "level_series.h"
+#include "polydata_access.h"
 
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"

@@ -3,8 +3,8 @@
 
 #include "attacks/attack_noise.h"
 
-#include "MeshMarkLevelSeries.h"
-#include "MeshMarkPolyDataAccess.h"
+#include "level_series.h"
+#include "polydata_access.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkQuantizeAttack.h"
 
-#include "MeshMarkPolyDataAccess.h"
 #include "attacks/attack_geometry.h"
+#include "polydata_access.h"
 
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"

@@ -4,7 +4,7 @@
 #include "attacks/attack_similarity.h"
 #include "geometry/mesh_geometry.h"
 
-#include "MeshMarkPolyDataAccess.h"
+#include "polydata_access.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"

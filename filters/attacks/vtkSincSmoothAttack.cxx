@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSincSmoothAttack.h"
 
-#include "MeshMarkPolyDataAccess.h"
+#include "polydata_access.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
 #include "vtkWindowedSincPolyDataFilter.h"

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSubdivideAttack.h"
 
-#include "MeshMarkPolyDataAccess.h"
 #include "cgal/cgal_mesh_ops.h"
+#include "polydata_access.h"
 #include "vtkLinearSubdivisionFilter.h"
 #include "vtkLoopSubdivisionFilter.h"
 #include "vtkMeshMarkErrorObserver.h"

@@ -5,7 +5,7 @@
 
 #include "vtkObjectFactory.h"
 
-#include "MeshMarkParallel.h"
+#include "smp_parallel.h"
 #include <string>
 
 vtkStandardNewMacro(vtkChoEmbed);

@@ -2,5 +2,5 @@
 meshmark_module_classes(classes)
 vtk_module_add_module(MeshMark::Core
   CLASSES ${classes}
-  PRIVATE_HEADERS MeshMarkPrivateRecord.h)
+  PRIVATE_HEADERS private_record.h)
 vtk_module_link(MeshMark::Core PRIVATE meshmark_methods)

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkEmbedFilter.h"
 
-#include "MeshMarkPolyDataAccess.h"
 #include "crypto/payload_codec.h"
 #include "description/method_description.h"
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
+#include "polydata_access.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkExtractFilter.h"
 
-#include "MeshMarkPolyDataAccess.h"
 #include "crypto/detection.h"
 #include "crypto/payload_codec.h"
 #include "description/method_description.h"
 #include "geometry/mesh_geometry.h"
 #include "geometry/registration.h"
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
+#include "polydata_access.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"

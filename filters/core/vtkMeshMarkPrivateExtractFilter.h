@@ -34,7 +34,7 @@ protected:
   /// For ExtractBits: the record at RecordFile parsed and authenticated by
   /// parse(text) (its InputError names the file), nbits made the record's
   /// (RecordBits), and the strength the record's when none was given
-  /// (strength(record) gives it). Defined in MeshMarkPrivateRecord.h.
+  /// (strength(record) gives it). Defined in private_record.h.
   template<class ParseFn, class StrengthFn>
   auto ReadRecord(std::size_t& nbits, ParseFn parse, StrengthFn strength);
 #endif

@@ -6,10 +6,10 @@
 // copy (geodesic-robust's source search spends its readings all the same:
 // no step gains, so it halves the step until its budget of 16 is used).
 //   geodesic_bench [--benchmark_filter=...]   (MESHMARK_DATA: fetched meshes)
-#include "MeshMarkPolyDataAccess.h"
 #include "bench_meshes.h"
 #include "cgal/cgal_geodesics.h"
 #include "geometry/fast_marching.h"
+#include "polydata_access.h"
 #include "vtkGeodesicEmbed.h"
 #include "vtkGeodesicExtract.h"
 #include "vtkGeodesicPrivateEmbed.h"

@@ -3,12 +3,12 @@
 
 #include "crypto/stage_key.h"
 
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 
-#include "MeshMarkGeodesicSource.h"
-#include "MeshMarkPolyDataAccess.h"
+#include "geodesic_source.h"
 #include "geometry/fast_marching.h"
 #include "geometry/volume_moments.h"
+#include "polydata_access.h"
 
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"

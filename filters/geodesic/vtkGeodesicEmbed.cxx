@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicEmbed.h"
 
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 
-#include "MeshMarkGeodesicSource.h"
-#include "MeshMarkParallel.h"
+#include "geodesic_source.h"
 #include "geodesic_watermark.h"
 #include "geometry/volume_moments.h"
+#include "smp_parallel.h"
 
 #include "vtkObjectFactory.h"
 

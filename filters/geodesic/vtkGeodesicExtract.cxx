@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicExtract.h"
 
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 
-#include "MeshMarkGeodesicSource.h"
+#include "geodesic_source.h"
 #include "geodesic_sync.h"
 #include "geodesic_watermark.h"
 #include "geometry/fast_marching.h"

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicPrivateExtract.h"
 
-#include "MeshMarkPrivateRecord.h"
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
+#include "private_record.h"
 
 #include "geodesic_private.h"
 #include "geometry/mesh_geometry.h"

@@ -3,10 +3,10 @@
 
 #include "crypto/stage_key.h"
 
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 
-#include "MeshMarkGeodesicSource.h"
-#include "MeshMarkPolyDataAccess.h"
+#include "geodesic_source.h"
+#include "polydata_access.h"
 
 #include "vtkCellArray.h"
 #include "vtkDoubleArray.h"

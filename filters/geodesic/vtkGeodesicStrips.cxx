@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicStrips.h"
 
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 
-#include "MeshMarkPolyDataAccess.h"
 #include "geodesic_watermark.h"
 #include "geometry/mesh_geometry.h"
+#include "polydata_access.h"
 
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"

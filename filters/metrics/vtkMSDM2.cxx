@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMSDM2.h"
 
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 
-#include "MeshMarkClosestPoints.h"
-#include "MeshMarkPolyDataAccess.h"
+#include "closest_points.h"
 #include "geometry/msdm2.h"
 #include "mesh/mesh_cleaning.h"
+#include "polydata_access.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkInformation.h"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshComparisonFilter.h"
 
-#include "MeshMarkPolyDataAccess.h"
+#include "polydata_access.h"
 
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSurfaceDistance.h"
 
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 
-#include "MeshMarkClosestPoints.h"
-#include "MeshMarkPolyDataAccess.h"
+#include "closest_points.h"
 #include "geometry/mesh_geometry.h"
 #include "geometry/surface_sampling.h"
+#include "polydata_access.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkInformation.h"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinEmbed.h"
 
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 
 #include "formats/mesh_formats.h"
 #include "geometry/normal_orientation.h"
@@ -9,7 +9,7 @@
 #include "normal_bins_record.h"
 #include "records/owner_record.h"
 
-#include "MeshMarkParallel.h"
+#include "smp_parallel.h"
 #include "vtkObjectFactory.h"
 
 #include <cmath>

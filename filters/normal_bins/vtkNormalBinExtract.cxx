@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinExtract.h"
 
-#include "MeshMarkPrivateRecord.h"
 #include "formats/mesh_formats.h"
 #include "geometry/mesh_geometry.h"
 #include "geometry/normal_orientation.h"
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 #include "normal_bins_record.h"
+#include "private_record.h"
 #include "records/owner_record.h"
 
 #include "vtkObjectFactory.h"

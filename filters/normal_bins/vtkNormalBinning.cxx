@@ -3,12 +3,12 @@
 
 #include "crypto/stage_key.h"
 
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 
-#include "MeshMarkPolyDataAccess.h"
 #include "geometry/mesh_geometry.h"
 #include "normal_bins.h"
 #include "normal_bins_watermark.h"
+#include "polydata_access.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSurfacePrivateEmbed.h"
 
-#include "MeshMarkParallel.h"
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
+#include "smp_parallel.h"
 
 #include "formats/safe_output.h"
 #include "surface_private.h"

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSurfacePrivateExtract.h"
 
-#include "MeshMarkParallel.h"
-#include "MeshMarkPrivateRecord.h"
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
+#include "private_record.h"
+#include "smp_parallel.h"
 
 #include "geometry/mesh_geometry.h"
 #include "geometry/registration.h"

@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Tracing (batch/trace.h): hypotheses, averaged copies, reference readings.
-#include "MeshMarkPolyDataAccess.h"
 #include "calibration.h"
 #include "cli_support.h"
 #include "crypto/detection.h"
@@ -8,6 +7,7 @@
 #include "crypto/payload_codec.h"
 #include "description/method_description.h"
 #include "pipeline.h"
+#include "polydata_access.h"
 #include "test_support.h"
 #include "trace.h"
 #include "trial_support.h"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // How a kernel runs independent work in parallel without knowing the
 // threading library: the caller passes a ParallelFor (the filters pass the
-// vtkSMPTools one, MeshMarkParallel.h); results must not depend on it.
+// vtkSMPTools one, smp_parallel.h); results must not depend on it.
 #pragma once
 
 #include <cstddef>

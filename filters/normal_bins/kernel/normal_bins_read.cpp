@@ -3,7 +3,7 @@
 // the faces' bins and bits as arrays.
 #include "normal_bins_detail.h"
 
-#include "mesh/MeshMarkArrayNames.h"
+#include "mesh/array_names.h"
 
 namespace meshmark
 {

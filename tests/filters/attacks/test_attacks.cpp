@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The benchmark's attacks (filters/attacks) against their definitions.
-#include "MeshMarkPolyDataAccess.h"
 #include "attacks/attack_geometry.h"
+#include "polydata_access.h"
 #include "test_support.h"
 #include "vtkClusterAttack.h"
 #include "vtkCropAttack.h"

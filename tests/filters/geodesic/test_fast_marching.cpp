@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Fast marching (geometry/fast_marching.h) on real meshes: planar grids, exact
 // geodesics (CGAL), refinement.
-#include "MeshMarkPolyDataAccess.h"
 #include "calibration.h"
 #include "cgal/cgal_geodesics.h"
 #include "cli_support.h"
 #include "geometry/fast_marching.h"
 #include "geometry/triangle_bvh.h"
+#include "polydata_access.h"
 #include "test_support.h"
 #include "trace.h"
 #include "trial_support.h"

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The geodesic filters (vtkGeodesicSource, vtkGeodesicEmbed, vtkGeodesicExtract):
 // the source's stability, round trips, the sign hypothesis, surface preservation.
-#include "MeshMarkPolyDataAccess.h"
 #include "calibration.h"
 #include "cli_support.h"
 #include "geodesic_watermark.h"
 #include "geometry/fast_marching.h"
 #include "geometry/volume_moments.h"
+#include "polydata_access.h"
 #include "test_attack_helper.h"
 #include "test_support.h"
 #include "trace.h"

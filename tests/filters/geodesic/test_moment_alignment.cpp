@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Volume-moment alignment (vtkMomentAlignment, geometry/volume_moments.h):
 // poses recovered, volumes and holes.
-#include "MeshMarkPolyDataAccess.h"
 #include "attacks/attack_similarity.h"
 #include "geometry/volume_moments.h"
+#include "polydata_access.h"
 #include "test_attack_helper.h"
 #include "test_support.h"
 #include "trial_support.h"

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The Metro-style distances and MSDM2 (filters/metrics) against analytic cases
 // and CGAL's independent computation.
-#include "MeshMarkPolyDataAccess.h"
 #include "cgal/cgal_mesh_ops.h"
 #include "geometry/surface_sampling.h"
+#include "polydata_access.h"
 #include "test_meshes.h"
 #include "test_support.h"
 #include "vtkMSDM2.h"

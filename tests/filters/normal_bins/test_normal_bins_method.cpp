@@ -7,7 +7,7 @@
 #include "normal_bins_record.h"
 #include "normal_bins_watermark.h"
 
-#include "MeshMarkPolyDataAccess.h"
+#include "polydata_access.h"
 #include "test_attack_helper.h"
 #include "test_support.h"
 #include "vtkMeshMarkErrorObserver.h"

@@ -3,9 +3,9 @@
 #include "geometry/normal_orientation.h"
 #include "normal_bins.h"
 
-#include "MeshMarkPolyDataAccess.h"
 #include "attacks/attack_noise.h"
 #include "crypto/keyed_prf.h"
+#include "polydata_access.h"
 #include "test_support.h"
 #include "vtkNormalBinning.h"
 #include "vtkNormalConsistency.h"

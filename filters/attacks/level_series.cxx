@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "MeshMarkLevelSeries.h"
+#include "level_series.h"
 
 #include "description/param_description.h"
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "MeshMarkPolyDataAccess.h"
+#include "polydata_access.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"

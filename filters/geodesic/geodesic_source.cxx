@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "MeshMarkGeodesicSource.h"
+#include "geodesic_source.h"
 
 #include "crypto/keyed_prf.h"
 #include "geometry/triangle_bvh.h"

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "MeshMarkParallel.h"
+#include "smp_parallel.h"
 
 #include "vtkSMPTools.h"
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "MeshMarkClosestPoints.h"
+#include "closest_points.h"
 
 #include "vtkSMPTools.h"
 #include "vtkType.h"
