@@ -241,7 +241,11 @@ case_method_descriptions() {
   # given explicitly writes.
   expect_exit 0 $MM methods --json
   cp "$WORK/out" "$WORK/methods.json"
-  [ "$(jq '.methods | length' "$WORK/methods.json")" = 8 ] || fail "not 8 methods"
+  # Each method once, the shipped ones among them (a new folder adds to them).
+  jq -e '[.methods[].name] | (length == (unique | length)) and
+    (["cho-mean", "cho-var", "geodesic-mean", "geodesic-var", "geodesic-robust",
+      "geodesic-private", "normal-bins", "surface-private"] - . == [])' "$WORK/methods.json" \
+    >/dev/null || fail "the methods: $(jq -c '[.methods[].name]' "$WORK/methods.json")"
   [ "$(jq -r '.schema_version' "$WORK/methods.json")" = 1 ] || fail "no schema_version"
   for m in cho-mean cho-var geodesic-mean geodesic-var geodesic-robust; do
     local def; def=$(jq -r ".methods[] | select(.name == \"$m\") | .strength.default" "$WORK/methods.json")

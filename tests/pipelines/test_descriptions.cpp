@@ -112,8 +112,19 @@ TEST(MethodDescriptions, EveryMethodHasItsStagesAndSaneStrengths)
         EXPECT_NE(x.FindParam(p.param.name), nullptr) << m.name << " " << p.param.name;
       }
   }
-  EXPECT_EQ(
-    names.size(), 8u); // the papers' five, geodesic-robust, geodesic-private, surface-private
+  // Every method named once, and the shipped ones (the papers' five,
+  // geodesic-robust, geodesic-private, surface-private) among them: a new
+  // method folder adds to the list without an edit here.
+  EXPECT_EQ(names.size(), Methods().size());
+  for (const char* shipped : { "cho-mean",
+         "cho-var",
+         "geodesic-mean",
+         "geodesic-var",
+         "geodesic-robust",
+         "geodesic-private",
+         "normal-bins",
+         "surface-private" })
+    EXPECT_EQ(names.count(shipped), 1u) << shipped;
   EXPECT_THROW(GetMethod("benedens"), std::invalid_argument);
 }
 
