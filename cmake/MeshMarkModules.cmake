@@ -21,3 +21,19 @@ foreach(method IN LISTS MESHMARK_METHODS)
   string(STRIP "${module_name}" module_name)
   list(APPEND MESHMARK_VTK_MODULES ${module_name})
 endforeach()
+
+# meshmark_autoinit(TARGET LIBS...): the MeshMark modules among LIBS, with the
+# VTK readers and writers they use, initialised in TARGET (an executable
+# linking them: tests, benchmarks).
+function(meshmark_autoinit target)
+  set(modules "")
+  foreach(lib IN LISTS ARGN)
+    if(lib MATCHES "^MeshMark::")
+      list(APPEND modules ${lib})
+    endif()
+  endforeach()
+  if(modules)
+    vtk_module_autoinit(TARGETS ${target} MODULES ${modules} VTK::IOXML VTK::IOPLY VTK::IOGeometry
+      VTK::IOLegacy)
+  endif()
+endfunction()

@@ -7,17 +7,20 @@
 #pragma once
 
 #include "attacks/attack_similarity.h"
+#include "vtkMeshMarkOutputWindow.h"
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshSanitize.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <string>
 #include <unistd.h>
@@ -158,5 +161,66 @@ void ExtractWithRecord(benchmark::State& state,
     }
   }
   Label(state, static_cast<int>(state.range(0)), mesh);
+}
+
+/// A benchmark executable's main: VTK's messages through MeshMark's output
+/// window, MESHMARK_BENCH_THREADS threads, the benchmarks asked for, then
+/// cleanup (the fixtures' files).
+inline int Main(int argc, char** argv, const std::function<void()>& cleanup = {})
+{
+  vtkMeshMarkOutputWindow::Install();
+  vtkSMPTools::Initialize(BenchThreads());
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  if (cleanup)
+    cleanup();
+  return 0;
+}
+
+/// A private method's benchmarks, BM_<name>Embed and BM_<name>Extract on
+/// each mesh: the embedding writing its record, the extraction reading the
+/// fixture's copy in another pose with the fixture's record.
+template<class Embed, class Extract>
+int PrivateMethodMain(int argc, char** argv, const std::string& method, const std::string& name)
+{
+  struct Loaded
+  {
+    vtkSmartPointer<vtkPolyData> mesh, moved;
+  };
+  static std::string m;
+  m = method;
+  static auto make = [](int i)
+  {
+    Loaded l;
+    l.mesh = LoadMesh(i);
+    l.moved = Moved(EmbedOnce<Embed>(l.mesh, RecordPath(m, i)));
+    return l;
+  };
+  static Loaded (*makeFn)(int) = [](int i) { return make(i); };
+  benchmark::RegisterBenchmark(("BM_" + name + "Embed").c_str(),
+    [](benchmark::State& state)
+    {
+      const int i = static_cast<int>(state.range(0));
+      EmbedWithRecord<Embed>(state, Cached(i, makeFn).mesh, RecordPath(m, i) + ".embed");
+    })
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("BM_" + name + "Extract").c_str(),
+    [](benchmark::State& state)
+    {
+      const int i = static_cast<int>(state.range(0));
+      const Loaded& l = Cached(i, makeFn);
+      ExtractWithRecord<Extract>(state, l.mesh, l.moved, RecordPath(m, i));
+    })
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMillisecond);
+  return Main(argc,
+    argv,
+    []
+    {
+      for (int i = 0; i < 3; ++i)
+        std::remove(RecordPath(m, i).c_str());
+    });
 }
 } // namespace meshmark_bench

@@ -123,12 +123,11 @@ BENCHMARK(BM_WriteVtp)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv)
 {
-  vtkMeshMarkOutputWindow::Install();
-  vtkSMPTools::Initialize(meshmark_bench::BenchThreads());
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  for (int i = 0; i < 3; ++i)
-    std::remove(Get(i).vtp.c_str());
-  return 0;
+  return meshmark_bench::Main(argc,
+    argv,
+    []
+    {
+      for (int i = 0; i < 3; ++i)
+        std::remove(Get(i).vtp.c_str());
+    });
 }

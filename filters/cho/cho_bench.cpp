@@ -93,9 +93,5 @@ BENCHMARK_CAPTURE(BM_Extract, cho_mean_area, 0, true)
 
 int main(int argc, char** argv)
 {
-  vtkSMPTools::Initialize(meshmark_bench::BenchThreads());
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return meshmark_bench::Main(argc, argv);
 }

@@ -226,12 +226,11 @@ BENCHMARK(BM_GeodesicPrivateExtract)->DenseRange(0, 2)->Unit(benchmark::kMillise
 
 int main(int argc, char** argv)
 {
-  vtkMeshMarkOutputWindow::Install();
-  vtkSMPTools::Initialize(meshmark_bench::BenchThreads());
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  for (const auto& f : RecordFiles())
-    std::remove(f.c_str());
-  return 0;
+  return meshmark_bench::Main(argc,
+    argv,
+    []
+    {
+      for (const auto& f : RecordFiles())
+        std::remove(f.c_str());
+    });
 }

@@ -7,61 +7,9 @@
 #include "bench_meshes.h"
 #include "vtkNormalBinEmbed.h"
 #include "vtkNormalBinExtract.h"
-#include "vtkPolyData.h"
-#include "vtkSMPTools.h"
-#include "vtkSmartPointer.h"
-
-#include <benchmark/benchmark.h>
-
-#include <cstdio>
-#include <string>
-
-namespace
-{
-using namespace meshmark_bench;
-
-const char* kMethod = "normal_bins";
-
-struct Loaded
-{
-  vtkSmartPointer<vtkPolyData> mesh, moved;
-};
-
-Loaded Make(int i)
-{
-  Loaded l;
-  l.mesh = LoadMesh(i);
-  l.moved = Moved(EmbedOnce<vtkNormalBinEmbed>(l.mesh, RecordPath(kMethod, i)));
-  return l;
-}
-
-Loaded& Get(int i)
-{
-  return Cached(i, Make);
-}
-
-void BM_NormalBinEmbed(benchmark::State& state)
-{
-  const int i = static_cast<int>(state.range(0));
-  EmbedWithRecord<vtkNormalBinEmbed>(state, Get(i).mesh, RecordPath(kMethod, i) + ".embed");
-}
-
-void BM_NormalBinExtract(benchmark::State& state)
-{
-  const int i = static_cast<int>(state.range(0));
-  ExtractWithRecord<vtkNormalBinExtract>(state, Get(i).mesh, Get(i).moved, RecordPath(kMethod, i));
-}
-} // namespace
-
-BENCHMARK(BM_NormalBinEmbed)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NormalBinExtract)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv)
 {
-  vtkSMPTools::Initialize(BenchThreads());
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  for (int i = 0; i < 3; ++i)
-    std::remove(RecordPath(kMethod, i).c_str());
-  return 0;
+  return meshmark_bench::PrivateMethodMain<vtkNormalBinEmbed, vtkNormalBinExtract>(
+    argc, argv, "normal_bins", "NormalBin");
 }
