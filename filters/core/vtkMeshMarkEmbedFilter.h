@@ -56,7 +56,8 @@ protected:
     std::vector<double> xyz;     // new coordinates
     std::vector<int> vertex_bin; // bin/strip/region of each vertex, -1 none
     int unreached_bits = 0;      // bits whose target the method could not reach
-                            // Name of the vertex_bin array ("BinId" unless the method says), and
+
+    // Name of the vertex_bin array ("BinId" unless the method says), and
     // further per-vertex diagnostic arrays (name, one value per vertex).
     std::string region_array;
     std::vector<std::pair<std::string, std::vector<double>>> extra_arrays;
