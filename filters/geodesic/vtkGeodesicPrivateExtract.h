@@ -4,7 +4,7 @@
  * @brief Reads a geodesic-private mark with the owner's record and the key.
  *
  * The record is read and authenticated; the suspect is registered to the
- * original's pose (registration.h, as vtkNormalBinExtract does), each
+ * original's pose (registration.h, as vtkNormalBinsExtract does), each
  * recorded source still on its surface (within MaxSourceOffsetPercent of
  * the diagonal) is marched from, every vertex goes to its nearest source,
  * and each region's strips are read between their recorded bounds; the

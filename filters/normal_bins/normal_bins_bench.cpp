@@ -5,11 +5,11 @@
 // in another pose, so registration does its full work.
 //   normal_bins_bench [--benchmark_filter=...]   (MESHMARK_DATA: fetched meshes)
 #include "bench_meshes.h"
-#include "vtkNormalBinEmbed.h"
-#include "vtkNormalBinExtract.h"
+#include "vtkNormalBinsEmbed.h"
+#include "vtkNormalBinsExtract.h"
 
 int main(int argc, char** argv)
 {
-  return meshmark_bench::PrivateMethodMain<vtkNormalBinEmbed, vtkNormalBinExtract>(
+  return meshmark_bench::PrivateMethodMain<vtkNormalBinsEmbed, vtkNormalBinsExtract>(
     argc, argv, "normal_bins", "NormalBin");
 }

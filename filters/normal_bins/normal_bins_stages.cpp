@@ -5,40 +5,40 @@
 #include "stage_bindings.h"
 
 #include "description/method_description.h"
-#include "vtkNormalBinEmbed.h"
-#include "vtkNormalBinExtract.h"
 #include "vtkNormalBinning.h"
+#include "vtkNormalBinsEmbed.h"
+#include "vtkNormalBinsExtract.h"
 #include "vtkNormalConsistency.h"
 
 namespace meshmark::detail::stage_folders
 {
 void normal_bins(StageFolder& folder)
 {
-  folder.classes["vtkNormalBinEmbed"] = Method<vtkNormalBinEmbed>(With(EmbedCommon(),
-    { MM_BIND(vtkNormalBinEmbed, RecordFile),
-      MM_BIND(vtkNormalBinEmbed, AvoidRecordFile),
-      MM_BIND(vtkNormalBinEmbed, Centres),
-      MM_BIND(vtkNormalBinEmbed, NumberOfBins),
-      MM_BIND(vtkNormalBinEmbed, Level),
-      MM_BIND(vtkNormalBinEmbed, RadiusDegrees),
-      MM_BIND(vtkNormalBinEmbed, AlphaDegrees),
-      MM_BIND(vtkNormalBinEmbed, BetaDegrees),
-      MM_BIND(vtkNormalBinEmbed, W1),
-      MM_BIND(vtkNormalBinEmbed, Iterations),
-      MM_BIND(vtkNormalBinEmbed, Refinements),
-      MM_BIND(vtkNormalBinEmbed, SearchRange),
-      MM_BIND(vtkNormalBinEmbed, ReduceRange),
-      MM_BIND(vtkNormalBinEmbed, Optimiser),
-      MM_BIND(vtkNormalBinEmbed, MaxEvaluations),
-      MM_BIND(vtkNormalBinEmbed, MeanCost),
-      MM_BIND(vtkNormalBinEmbed, AreaWeighted),
-      MM_BIND(vtkNormalBinEmbed, EqualRegions),
-      MM_BIND(vtkNormalBinEmbed, PreferStableBins) }));
-  folder.classes["vtkNormalBinExtract"] = Method<vtkNormalBinExtract>(With(ExtractCommon(),
-    { MM_BIND(vtkNormalBinExtract, RecordFile),
-      MM_BIND(vtkNormalBinExtract, MaxResidualPercent),
-      MM_BIND(vtkNormalBinExtract, MinInliers),
-      MM_BIND(vtkNormalBinExtract, SkipRegistration) }));
+  folder.classes["vtkNormalBinsEmbed"] = Method<vtkNormalBinsEmbed>(With(EmbedCommon(),
+    { MM_BIND(vtkNormalBinsEmbed, RecordFile),
+      MM_BIND(vtkNormalBinsEmbed, AvoidRecordFile),
+      MM_BIND(vtkNormalBinsEmbed, Centres),
+      MM_BIND(vtkNormalBinsEmbed, NumberOfBins),
+      MM_BIND(vtkNormalBinsEmbed, Level),
+      MM_BIND(vtkNormalBinsEmbed, RadiusDegrees),
+      MM_BIND(vtkNormalBinsEmbed, AlphaDegrees),
+      MM_BIND(vtkNormalBinsEmbed, BetaDegrees),
+      MM_BIND(vtkNormalBinsEmbed, W1),
+      MM_BIND(vtkNormalBinsEmbed, Iterations),
+      MM_BIND(vtkNormalBinsEmbed, Refinements),
+      MM_BIND(vtkNormalBinsEmbed, SearchRange),
+      MM_BIND(vtkNormalBinsEmbed, ReduceRange),
+      MM_BIND(vtkNormalBinsEmbed, Optimiser),
+      MM_BIND(vtkNormalBinsEmbed, MaxEvaluations),
+      MM_BIND(vtkNormalBinsEmbed, MeanCost),
+      MM_BIND(vtkNormalBinsEmbed, AreaWeighted),
+      MM_BIND(vtkNormalBinsEmbed, EqualRegions),
+      MM_BIND(vtkNormalBinsEmbed, PreferStableBins) }));
+  folder.classes["vtkNormalBinsExtract"] = Method<vtkNormalBinsExtract>(With(ExtractCommon(),
+    { MM_BIND(vtkNormalBinsExtract, RecordFile),
+      MM_BIND(vtkNormalBinsExtract, MaxResidualPercent),
+      MM_BIND(vtkNormalBinsExtract, MinInliers),
+      MM_BIND(vtkNormalBinsExtract, SkipRegistration) }));
 
   // The stages of the method's steps, for pipelines and ParaView.
   folder.Add(Stage("normal-consistency",

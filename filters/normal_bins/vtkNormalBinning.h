@@ -16,7 +16,7 @@
  * Port 1: one vertex per bin centre with point vectors BinArea (the centre
  * times the area of the bin's faces) and scalars BinSelectedOrder (the
  * bit the bin carries when SelectedBins > 0 and a key is set, else -1:
- * the bins vtkNormalBinEmbed marks, by the same eligibility, see
+ * the bins vtkNormalBinsEmbed marks, by the same eligibility, see
  * normal_bins_watermark.h) and BinEligible.
  */
 #pragma once
@@ -43,7 +43,7 @@ public:
   vtkSetClampMacro(Centres, int, ICOSAHEDRON, KEY);
   vtkGetMacro(Centres, int);
   /// Icosahedron subdivisions (ICOSAHEDRON). Default: 2 (162 bins).
-  /// The defaults are vtkNormalBinEmbed's, so the two show the same bins.
+  /// The defaults are vtkNormalBinsEmbed's, so the two show the same bins.
   vtkSetClampMacro(Level, int, 0, 5);
   vtkGetMacro(Level, int);
   /// Number of candidate bins (SPREAD, KEY). Default: 100.
@@ -55,7 +55,7 @@ public:
   /// Bins chosen by the key to carry bits (0: none marked). Default: 0.
   vtkSetClampMacro(SelectedBins, int, 0, 10000);
   vtkGetMacro(SelectedBins, int);
-  /// Only bins likely to survive are eligible (as vtkNormalBinEmbed's
+  /// Only bins likely to survive are eligible (as vtkNormalBinsEmbed's
   /// PreferStableBins). Default: off.
   vtkSetMacro(PreferStableBins, bool);
   vtkGetMacro(PreferStableBins, bool);

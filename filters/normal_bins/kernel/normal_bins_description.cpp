@@ -18,8 +18,8 @@ MethodDescription NormalBins()
   m.default_strength = kNormalBinDefaultDeltaMax;
   m.max_strength = kNormalBinMaxDeltaMax;
   m.calibration_ceiling = kNormalBinCalibrationCeiling;
-  m.embed_class = "vtkNormalBinEmbed";
-  m.extract_class = "vtkNormalBinExtract";
+  m.embed_class = "vtkNormalBinsEmbed";
+  m.extract_class = "vtkNormalBinsExtract";
   m.params = {
     RecordParam(),
     { FileParam("avoid_record",

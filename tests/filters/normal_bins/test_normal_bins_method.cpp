@@ -11,9 +11,9 @@
 #include "test_attack_helper.h"
 #include "test_support.h"
 #include "vtkMeshMarkErrorObserver.h"
-#include "vtkNormalBinEmbed.h"
-#include "vtkNormalBinExtract.h"
 #include "vtkNormalBinning.h"
+#include "vtkNormalBinsEmbed.h"
+#include "vtkNormalBinsExtract.h"
 #include "vtkNormalConsistency.h"
 
 #include "vtkDataArray.h"
@@ -70,7 +70,7 @@ Marked EmbedNb(vtkPolyData* in,
   const std::string& avoid = "",
   int bins = 100)
 {
-  vtkNew<vtkNormalBinEmbed> e;
+  vtkNew<vtkNormalBinsEmbed> e;
   e->SetNumberOfBins(bins);
   e->SetKeyBytes(key);
   e->SetPayloadHex(payload.c_str());
@@ -101,7 +101,7 @@ struct Read
 
 Read ExtractNb(vtkPolyData* in, const std::string& key, const std::string& record, int bits = 64)
 {
-  vtkNew<vtkNormalBinExtract> x;
+  vtkNew<vtkNormalBinsExtract> x;
   x->SetKeyBytes(key);
   x->SetNumberOfBits(bits);
   x->SetRecordFile(record.c_str());

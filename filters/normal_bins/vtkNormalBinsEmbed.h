@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /**
- * @class vtkNormalBinEmbed
+ * @class vtkNormalBinsEmbed
  * @brief Embeds a private watermark in the distribution of face normals
  * (Benedens 1999, E1-E3) and writes the owner's record.
  *
@@ -24,11 +24,11 @@
 
 #include <string>
 
-class MESHMARKNORMALBINS_EXPORT vtkNormalBinEmbed : public vtkMeshMarkPrivateEmbedFilter
+class MESHMARKNORMALBINS_EXPORT vtkNormalBinsEmbed : public vtkMeshMarkPrivateEmbedFilter
 {
 public:
-  static vtkNormalBinEmbed* New();
-  vtkTypeMacro(vtkNormalBinEmbed, vtkMeshMarkPrivateEmbedFilter);
+  static vtkNormalBinsEmbed* New();
+  vtkTypeMacro(vtkNormalBinsEmbed, vtkMeshMarkPrivateEmbedFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum
@@ -103,15 +103,15 @@ public:
   const char* GetMethodName() override;
 
 protected:
-  vtkNormalBinEmbed();
-  ~vtkNormalBinEmbed() override;
+  vtkNormalBinsEmbed();
+  ~vtkNormalBinsEmbed() override;
   EmbedOutput EmbedBits(const std::vector<double>& xyz,
     const std::vector<std::int64_t>& tri,
     const std::vector<unsigned char>& bits) override;
 
 private:
-  vtkNormalBinEmbed(const vtkNormalBinEmbed&) = delete;
-  void operator=(const vtkNormalBinEmbed&) = delete;
+  vtkNormalBinsEmbed(const vtkNormalBinsEmbed&) = delete;
+  void operator=(const vtkNormalBinsEmbed&) = delete;
   int Centres = SPREAD;
   int Level = 2;
   int NumberOfBins = 100;

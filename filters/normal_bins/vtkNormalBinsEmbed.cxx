@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "vtkNormalBinEmbed.h"
+#include "vtkNormalBinsEmbed.h"
 
 #include "mesh/array_names.h"
 
@@ -15,20 +15,20 @@
 #include <cmath>
 #include <functional>
 
-vtkStandardNewMacro(vtkNormalBinEmbed);
+vtkStandardNewMacro(vtkNormalBinsEmbed);
 
-vtkNormalBinEmbed::vtkNormalBinEmbed()
+vtkNormalBinsEmbed::vtkNormalBinsEmbed()
 {
   this->FollowDefaultStrength(nullptr);
 }
-vtkNormalBinEmbed::~vtkNormalBinEmbed() = default;
+vtkNormalBinsEmbed::~vtkNormalBinsEmbed() = default;
 
-const char* vtkNormalBinEmbed::GetMethodName()
+const char* vtkNormalBinsEmbed::GetMethodName()
 {
   return "normal-bins";
 }
 
-void vtkNormalBinEmbed::PrintSelf(ostream& os, vtkIndent indent)
+void vtkNormalBinsEmbed::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Centres: " << this->Centres << "\n";
@@ -51,7 +51,7 @@ void vtkNormalBinEmbed::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AvoidRecordFile: " << this->AvoidRecordFile << "\n";
 }
 
-vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinEmbed::EmbedBits(const std::vector<double>& xyz,
+vtkMeshMarkEmbedFilter::EmbedOutput vtkNormalBinsEmbed::EmbedBits(const std::vector<double>& xyz,
   const std::vector<std::int64_t>& tri,
   const std::vector<unsigned char>& bits)
 {

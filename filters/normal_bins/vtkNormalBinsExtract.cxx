@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "vtkNormalBinExtract.h"
+#include "vtkNormalBinsExtract.h"
 
 #include "formats/mesh_formats.h"
 #include "geometry/mesh_geometry.h"
@@ -14,20 +14,20 @@
 #include <sstream>
 #include <stdexcept>
 
-vtkStandardNewMacro(vtkNormalBinExtract);
+vtkStandardNewMacro(vtkNormalBinsExtract);
 
-vtkNormalBinExtract::vtkNormalBinExtract()
+vtkNormalBinsExtract::vtkNormalBinsExtract()
 {
   this->NumberOfBits = 0; // the record's
 }
-vtkNormalBinExtract::~vtkNormalBinExtract() = default;
+vtkNormalBinsExtract::~vtkNormalBinsExtract() = default;
 
-const char* vtkNormalBinExtract::GetMethodName()
+const char* vtkNormalBinsExtract::GetMethodName()
 {
   return "normal-bins";
 }
 
-void vtkNormalBinExtract::PrintSelf(ostream& os, vtkIndent indent)
+void vtkNormalBinsExtract::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "MaxResidualPercent: " << this->MaxResidualPercent << "\n";
@@ -35,7 +35,7 @@ void vtkNormalBinExtract::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SkipRegistration: " << this->SkipRegistration << "\n";
 }
 
-vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinExtract::ExtractBits(
+vtkMeshMarkExtractFilter::ExtractOutput vtkNormalBinsExtract::ExtractBits(
   const std::vector<double>& xyz,
   const std::vector<std::int64_t>& tri,
   std::size_t nbits)

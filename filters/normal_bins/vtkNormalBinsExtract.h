@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 /**
- * @class vtkNormalBinExtract
+ * @class vtkNormalBinsExtract
  * @brief Reads a Benedens normal-bin mark (R1-R4) with the owner's record
  * and the key.
  *
@@ -22,11 +22,11 @@
 #include <array>
 #include <string>
 
-class MESHMARKNORMALBINS_EXPORT vtkNormalBinExtract : public vtkMeshMarkPrivateExtractFilter
+class MESHMARKNORMALBINS_EXPORT vtkNormalBinsExtract : public vtkMeshMarkPrivateExtractFilter
 {
 public:
-  static vtkNormalBinExtract* New();
-  vtkTypeMacro(vtkNormalBinExtract, vtkMeshMarkPrivateExtractFilter);
+  static vtkNormalBinsExtract* New();
+  vtkTypeMacro(vtkNormalBinsExtract, vtkMeshMarkPrivateExtractFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Largest registration residual (RMS distance, in % of the diagonal) of
@@ -47,15 +47,15 @@ public:
   const char* GetMethodName() override;
 
 protected:
-  vtkNormalBinExtract();
-  ~vtkNormalBinExtract() override;
+  vtkNormalBinsExtract();
+  ~vtkNormalBinsExtract() override;
   ExtractOutput ExtractBits(const std::vector<double>& xyz,
     const std::vector<std::int64_t>& tri,
     std::size_t nbits) override;
 
 private:
-  vtkNormalBinExtract(const vtkNormalBinExtract&) = delete;
-  void operator=(const vtkNormalBinExtract&) = delete;
+  vtkNormalBinsExtract(const vtkNormalBinsExtract&) = delete;
+  void operator=(const vtkNormalBinsExtract&) = delete;
   double MaxResidualPercent = 1;
   double MinInliers = 0.5;
   bool SkipRegistration = false;
