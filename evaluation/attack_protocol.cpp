@@ -10,32 +10,41 @@ namespace meshmark
 {
 namespace
 {
-// The attacks of the stages with one input (collusion: false) or two.
-std::vector<AttackSpec> AttacksOfStages(bool collusion)
+// The attacks of the stages with one input (collusion: false) or two, of
+// the benchmark's protocol or the deployment ones.
+std::vector<AttackSpec> AttacksOfStages(bool collusion, bool deployment)
 {
   std::vector<AttackSpec> table;
   for (const StageDescription& d : StageDescriptions())
     if ((d.inputs.size() > 1) == collusion)
-      table.insert(table.end(), d.attacks.begin(), d.attacks.end());
+      for (const AttackSpec& a : d.attacks)
+        if (a.deployment == deployment)
+          table.push_back(a);
   return table;
 }
 } // namespace
 
 const std::vector<AttackSpec>& AttackTable()
 {
-  static const std::vector<AttackSpec> table = AttacksOfStages(false);
+  static const std::vector<AttackSpec> table = AttacksOfStages(false, false);
   return table;
 }
 
 const std::vector<AttackSpec>& CollusionAttacks()
 {
-  static const std::vector<AttackSpec> table = AttacksOfStages(true);
+  static const std::vector<AttackSpec> table = AttacksOfStages(true, false);
+  return table;
+}
+
+const std::vector<AttackSpec>& DeploymentAttacks()
+{
+  static const std::vector<AttackSpec> table = AttacksOfStages(false, true);
   return table;
 }
 
 const AttackSpec* FindAttack(const std::string& name)
 {
-  for (const auto* table : { &AttackTable(), &CollusionAttacks() })
+  for (const auto* table : { &AttackTable(), &DeploymentAttacks(), &CollusionAttacks() })
     for (const auto& a : *table)
       if (name == a.name)
         return &a;

@@ -21,7 +21,12 @@ const std::vector<AttackSpec>& AttackTable();
 /// protocol attacks of one mesh, so not in AttackTable; the bench makes the
 /// second copy, `meshmark attack` takes it with --with.
 const std::vector<AttackSpec>& CollusionAttacks();
-/// An attack of either table by name, or nullptr.
+/// The deployment attacks (what publishing a copy does to it: Draco
+/// compression, meshoptimizer's simplifier): not the published protocol's,
+/// so not in AttackTable either; `meshmark attack` and the bench take them
+/// by name.
+const std::vector<AttackSpec>& DeploymentAttacks();
+/// An attack of any of the tables by name, or nullptr.
 const AttackSpec* FindAttack(const std::string& name);
 /// Whether the attack's stage takes a second copy (a second input).
 bool AttackTakesSecondCopy(const AttackSpec& a);

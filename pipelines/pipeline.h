@@ -89,6 +89,9 @@ struct AttackSpec
   const char* levels; // the protocol's levels, space-separated ("-": none)
   const char* extra;  // a fixed parameter "k=v", or nullptr
   std::string stage;  // the stage's type (set by the registry)
+  /// A deployment attack (what publishing a copy does: compression, level
+  /// of detail), not one of the published benchmark protocol's.
+  bool deployment = false;
 };
 
 /// One pipeline stage, described once: what `meshmark run` builds, what

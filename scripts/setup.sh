@@ -19,6 +19,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libsodium-dev libfec-dev zlib1g-dev libsqlite3-dev sqlite3
   libutf8proc-dev time
   libjemalloc-dev
+  libdraco-dev draco libmeshoptimizer-dev
   openmpi-bin libopenmpi-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev

@@ -24,7 +24,7 @@ int CmdAttack(const Common& o,
   if (list)
   {
     nlohmann::json j = nlohmann::json::array();
-    for (const auto* table : { &AttackTable(), &CollusionAttacks() })
+    for (const auto* table : { &AttackTable(), &DeploymentAttacks(), &CollusionAttacks() })
       for (const auto& a : *table)
       {
         const bool two = AttackTakesSecondCopy(a);

@@ -9,6 +9,8 @@
 #include "vtkAverageAttack.h"
 #include "vtkClusterAttack.h"
 #include "vtkCropAttack.h"
+#include "vtkDracoAttack.h"
+#include "vtkMeshoptSimplifyAttack.h"
 #include "vtkNoiseAttack.h"
 #include "vtkQuantizeAttack.h"
 #include "vtkRemeshAttack.h"
@@ -32,6 +34,12 @@ AttackSpec Attack(const char* name,
   const char* extra = nullptr)
 {
   return { name, level_param, unit, levels, extra, "" };
+}
+// A deployment attack (not the benchmark protocol's).
+AttackSpec AsDeployment(AttackSpec a)
+{
+  a.deployment = true;
+  return a;
 }
 StageDescription WithAttacks(StageDescription d, std::vector<AttackSpec> attacks)
 {
@@ -232,6 +240,40 @@ void CutsAndMotions(StageFolder& folder)
     { MM_BIND(vtkReorderAttack, Seed) });
 }
 
+// What publishing a copy does to it: compression and level of detail.
+void Deployment(StageFolder& folder)
+{
+  folder.Add(
+    WithAttacks(
+      Stage("draco",
+        "vtkDracoAttack",
+        "Draco Attack",
+        "Draco compression and decompression, positions quantized to a number of "
+        "bits (draco_encoder -qp BITS, then draco_decoder)",
+        { IntegerParam(
+          "bits", "Bits", 11, 8, 14, "position quantization bits (Draco's default: 11)") }),
+      { AsDeployment(Attack("draco",
+        "bits",
+        "position quantization bits of Draco (encode and decode)",
+        "14 12 11 10 8")) }),
+    Factory<vtkDracoAttack>(),
+    { MM_BIND(vtkDracoAttack, Bits) });
+  folder.Add(
+    WithAttacks(
+      Stage("meshopt-simplify",
+        "vtkMeshoptSimplifyAttack",
+        "Meshopt Simplify Attack",
+        "meshoptimizer's simplifier (the library behind gltfpack) keeping a "
+        "percentage of the triangles",
+        { NumberParam("percent", "Percent", 50, 0.1, 100, "percentage of triangles kept") }),
+      { AsDeployment(Attack("meshopt-simplify",
+        "percent",
+        "% of the triangles kept (meshoptimizer)",
+        "90 70 50 30 10")) }),
+    Factory<vtkMeshoptSimplifyAttack>(),
+    { MM_BIND(vtkMeshoptSimplifyAttack, Percent) });
+}
+
 // Collusion: two copies averaged (two inputs).
 void Collusion(StageFolder& folder)
 {
@@ -256,6 +298,7 @@ void attacks(StageFolder& folder)
   NoiseAndSmoothing(folder);
   Resampling(folder);
   CutsAndMotions(folder);
+  Deployment(folder);
   Collusion(folder);
 }
 } // namespace meshmark::detail::stage_folders

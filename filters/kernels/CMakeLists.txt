@@ -39,7 +39,8 @@ target_include_directories(meshmark_kernel_crypto PRIVATE ${FEC_INCLUDE_DIR})
 meshmark_kernel_area(geometry DEPENDS crypto mesh)
 meshmark_kernel_area(records DEPENDS geometry crypto formats mesh LIBS nlohmann_json::nlohmann_json)
 meshmark_kernel_area(description)
-meshmark_kernel_area(attacks DEPENDS geometry crypto mesh)
+meshmark_kernel_area(attacks DEPENDS geometry crypto mesh LIBS draco::draco
+  meshoptimizer::meshoptimizer)
 # Every shared area, for what uses them all (the methods' kernels, the
 # command).
 add_library(meshmark_kernels INTERFACE)

@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vtkMeshoptSimplifyAttack.h"
+
+#include "attacks/attack_deployment.h"
+#include "polydata_access.h"
+
+#include "vtkObjectFactory.h"
+#include "vtkPolyData.h"
+
+vtkStandardNewMacro(vtkMeshoptSimplifyAttack);
+
+void vtkMeshoptSimplifyAttack::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Percent: " << this->Percent << "\n";
+}
+
+void vtkMeshoptSimplifyAttack::Attack(vtkPolyData*,
+  const meshmark::TriMesh& mesh,
+  vtkPolyData* output)
+{
+  output->ShallowCopy(
+    meshmark::PolyDataFromTriangles(meshmark::MeshoptSimplify(mesh, this->Percent)));
+}
