@@ -127,8 +127,9 @@ std::string Lower(std::string s)
 // rule: gzip for PLY and OFF only).
 std::string MeshExtension(const std::string& name)
 {
-  const std::string f = vtkMeshMarkReader::FormatOf(name);
-  return f.empty() ? "" : "." + f;
+  bool gz = false;
+  const std::string f = vtkMeshMarkReader::FormatOf(name, &gz);
+  return f.empty() ? "" : "." + f + (gz ? ".gz" : "");
 }
 
 std::string Quoted(const std::string& s)

@@ -48,22 +48,26 @@ int vtkMeshMarkWriter::FillInputPortInformation(int, vtkInformation* info)
 
 const char* vtkMeshMarkWriter::SupportedExtensions()
 {
-  return ".vtp .vtk .ply .obj .stl .off";
+  return ".vtp .vtk .ply .ply.gz .obj .stl .off .off.gz";
 }
 
-std::string vtkMeshMarkWriter::FormatOf(const std::string& name)
+std::string vtkMeshMarkWriter::FormatOf(const std::string& name, bool* gzipped)
 {
   std::string lower = name;
   std::transform(lower.begin(),
     lower.end(),
     lower.begin(),
     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  auto ends = [&](const std::string& e)
+  { return lower.size() > e.size() && lower.compare(lower.size() - e.size(), e.size(), e) == 0; };
+  const bool gz = ends(".gz");
+  if (gzipped)
+    *gzipped = gz;
+  if (gz)
+    lower.resize(lower.size() - 3);
   for (const char* f : { "vtp", "vtk", "ply", "obj", "stl", "off" })
-  {
-    const std::string ext = std::string(".") + f;
-    if (lower.size() > ext.size() && lower.compare(lower.size() - ext.size(), ext.size(), ext) == 0)
-      return f;
-  }
+    if (ends(std::string(".") + f))
+      return !gz || std::string(f) == "ply" || std::string(f) == "off" ? f : "";
   return "";
 }
 
@@ -232,7 +236,8 @@ std::string VtkBytes(vtkPolyData* input, const std::string& fmt, std::string& er
 
 std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd, const std::string& name)
 {
-  const std::string fmt = FormatOf(name);
+  bool gz = false;
+  const std::string fmt = FormatOf(name, &gz);
   if (!pd || pd->GetNumberOfPoints() == 0)
     return name + ": nothing to write (the mesh is empty)";
   if (fmt.empty())
@@ -260,7 +265,7 @@ std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd, const std::string&
     else
       bytes = meshmark::FormatOff(ToPolygonMesh(pd));
     if (err.empty())
-      meshmark::WriteFileAtomically(name, bytes);
+      meshmark::WriteFileAtomically(name, gz ? meshmark::Gzip(bytes) : bytes);
   }
   catch (const meshmark::OutputError& e)
   {

@@ -30,7 +30,9 @@ public:
   vtkGetStringMacro(FileName);
 
   /// Format for a file name ("vtp", "vtk", "ply", "obj", "stl", "off"), or "".
-  static std::string FormatOf(const std::string& fileName);
+  /// A ".ply.gz" or ".off.gz" name is written gzip-compressed (gzipped, if
+  /// given, says so); another ".gz" is no format.
+  static std::string FormatOf(const std::string& fileName, bool* gzipped = nullptr);
   static const char* SupportedExtensions();
 
   /// Writes pd to fileName atomically; returns "" or an error message.

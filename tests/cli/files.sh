@@ -365,3 +365,31 @@ JSON
   expect_exit 2 $MM render --extract-json "$WORK/x.json" -o "$WORK/x.png" -q
   [ ! -e "$WORK/x.png" ] && [ ! -e "$WORK/big.png" ] || fail "a refused render wrote"
 }
+
+case_gzip_outputs() {
+  # A .off.gz or .ply.gz output is written gzip-compressed (and reads back
+  # as the same mesh); a batch with "format": "same" keeps a compressed
+  # model compressed; another compressed output is refused.
+  gzip -c "$DATA/cow.off" >"$WORK/cow.off.gz"
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$WORK/cow.off.gz" -o "$WORK/m.off.gz" -q
+  [ "$(head -c 2 "$WORK/m.off.gz" | od -An -tx1 | tr -d ' ')" = 1f8b ] || fail "m.off.gz is not gzip"
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+    -i "$WORK/cow.off.gz" -o "$WORK/m.off" -q
+  cmp -s <(gunzip -c "$WORK/m.off.gz") "$WORK/m.off" || fail "the .off.gz copy is not the .off copy compressed"
+  expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/key" -i "$WORK/m.off.gz" --json
+  [ "$(json_field .payload)" = 0123456789abcdef ] || fail "the .off.gz copy does not read back"
+  expect_exit 0 $MM attack reorder -i "$DATA/cow.off" -o "$WORK/r.ply.gz" -q
+  expect_exit 0 $MM info -i "$WORK/r.ply.gz" --json
+  expect_exit 2 $MM attack reorder -i "$DATA/cow.off" -o "$WORK/r.obj.gz"
+  [ ! -e "$WORK/r.obj.gz" ] || fail "an .obj.gz was written"
+  mkdir -p "$WORK/g/cat"
+  cp "$WORK/cow.off.gz" "$WORK/g/cat/"
+  cp "$DATA/camel.off" "$WORK/g/cat/"
+  head -c 32 /dev/urandom >"$WORK/g/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*"], "out": "out", "key_file": "key.bin", "licensees": ["ann"], "method": "cho-mean", "format": "same" }' >"$WORK/g/job.json"
+  expect_exit 0 $MM batch "$WORK/g/job.json" -q
+  [ -f "$WORK/g/out/cat/cow.off.gz/ann.off.gz" ] || fail "the copy of cow.off.gz: $(find "$WORK/g/out" -type f | sort)"
+  [ -f "$WORK/g/out/cat/camel.off/ann.off" ] || fail "the copy of camel.off: $(find "$WORK/g/out" -type f | sort)"
+  gunzip -t "$WORK/g/out/cat/cow.off.gz/ann.off.gz" || fail "the batch copy is not gzip"
+}

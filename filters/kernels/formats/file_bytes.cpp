@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
 #include <zlib.h>
 
 namespace meshmark
@@ -75,6 +76,26 @@ std::string Gunzip(const std::string& compressed, const std::string& name, std::
   {
     throw InputError(name + ": truncated gzip data");
   }
+  return out;
+}
+
+std::string Gzip(const std::string& bytes)
+{
+  z_stream zs{};
+  // 15 + 16: a gzip header (zlib writes it with no name and time 0).
+  if (deflateInit2(&zs, 9, Z_DEFLATED, 15 + 16, 9, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw std::runtime_error("gzip: cannot initialise zlib");
+  std::string out(deflateBound(&zs, static_cast<uLong>(bytes.size())) + 32, '\0');
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
+  zs.avail_in = static_cast<uInt>(bytes.size());
+  zs.next_out = reinterpret_cast<Bytef*>(out.data());
+  zs.avail_out = static_cast<uInt>(out.size());
+  const int rc = deflate(&zs, Z_FINISH);
+  const std::size_t n = out.size() - zs.avail_out;
+  deflateEnd(&zs);
+  if (rc != Z_STREAM_END)
+    throw std::runtime_error("gzip: compression failed");
+  out.resize(n);
   return out;
 }
 } // namespace meshmark

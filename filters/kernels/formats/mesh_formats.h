@@ -28,6 +28,10 @@ std::string Gunzip(const std::string& compressed,
   const std::string& name_for_errors,
   std::uint64_t max_bytes = ReadLimits().max_expanded_bytes);
 
+/// The bytes as a gzip stream (deflate at level 9, no name and no time in
+/// the header: the same bytes give the same file).
+std::string Gzip(const std::string& bytes);
+
 /// OFF (also COFF/NOFF headers; colours and normals are ignored).
 /// Counts are checked against the limits and the file size before any
 /// allocation; non-finite coordinates are refused.

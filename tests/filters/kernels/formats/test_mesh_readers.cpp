@@ -114,3 +114,19 @@ TEST(Readers, GzipBombIsCapped)
   EXPECT_EQ(Gunzip(packed, "a.gz", 1 << 20), plain);
   EXPECT_THROW(Gunzip(packed, "a.gz", (1 << 20) - 1), InputError);
 }
+
+TEST(Formats, GzipIsAGzipStreamGunzipReadsAndTheSameBytesGiveTheSameFile)
+{
+  std::string plain;
+  for (int i = 0; i < 5000; ++i)
+    plain += std::to_string(i * 7919 % 10007) + " ";
+  const std::string packed = Gzip(plain);
+  ASSERT_GE(packed.size(), 18u);
+  EXPECT_EQ(static_cast<unsigned char>(packed[0]), 0x1f); // the gzip magic
+  EXPECT_EQ(static_cast<unsigned char>(packed[1]), 0x8b);
+  EXPECT_EQ(packed.substr(4, 4), std::string(4, '\0')); // no time in the header
+  EXPECT_LT(packed.size(), plain.size());
+  EXPECT_EQ(Gunzip(packed, "a.gz"), plain);
+  EXPECT_EQ(Gzip(plain), packed);
+  EXPECT_EQ(Gunzip(Gzip(""), "empty.gz"), "");
+}
