@@ -62,6 +62,9 @@ struct Job
 
   // The catalogue (or the suspects): names relative to dir, sorted.
   std::vector<std::string> inputs;
+  /// Files a glob of "inputs" matched that are not meshes (an OBJ's .mtl,
+  /// textures): not models, left out and reported.
+  std::vector<std::string> not_models;
 };
 
 /// Reads and checks a job file. Throws JobError (exit 2), InputError (a

@@ -174,7 +174,7 @@ T Get(const json& j, const std::string& name, const std::string& what)
   }
 }
 
-std::vector<std::string> ExpandInputs(const Job& job)
+std::vector<std::string> ExpandInputs(const Job& job, std::vector<std::string>& not_models)
 {
   std::set<std::string> seen;
   std::vector<std::string> out;
@@ -220,8 +220,18 @@ std::vector<std::string> ExpandInputs(const Job& job)
         throw JobError(std::string("job file: ") + e.what());
       }
       if (MeshExtension(name).empty())
+      {
+        // A glob of a catalogue folder also matches the models' companions
+        // (an OBJ's .mtl, its textures): they are not models. A file named
+        // as such must be one.
+        if (rel.find_first_of("*?[") != std::string::npos)
+        {
+          not_models.push_back(name);
+          continue;
+        }
         throw JobError("job file: " + name + ": not a mesh file (accepted: " +
                        vtkMeshMarkReader::SupportedExtensions() + ")");
+      }
       for (unsigned char c : name)
         if (c < 0x20 || c == 0x7f)
           throw JobError("job file: an input name holds a control character");
@@ -573,7 +583,7 @@ Job ParseJob(const std::string& file)
   }
   else
     ReadTrace(j, job);
-  job.inputs = ExpandInputs(job);
+  job.inputs = ExpandInputs(job, job.not_models);
   for (const auto& k : job.key_files)
   {
     // Only a regular file: a pipe without a writer would block for ever.

@@ -587,6 +587,17 @@ json ReferenceReportRows(EmbedContext& c,
   return rows;
 }
 
+// The files a glob matched that are not models, as a line of the report.
+std::string NotModelsText(const Job& job)
+{
+  if (job.not_models.empty())
+    return "";
+  std::string t = "Not models (matched by a glob of \"inputs\", left out): ";
+  for (std::size_t i = 0; i < job.not_models.size(); ++i)
+    t += (i ? ", " : "") + Md(job.not_models[i]);
+  return t + ".\n\n";
+}
+
 // batch-report.{json,csv,md}; returns its base path.
 std::string WriteEmbedReport(EmbedContext& c,
   const std::map<std::size_t, json>& failures,
@@ -599,7 +610,7 @@ std::string WriteEmbedReport(EmbedContext& c,
     "# Batch embed: " + job.file + "\n\nMethod " + job.method + ", options " + c.options +
     (job.target_mrms > 0 ? ", target MRMS " + std::to_string(job.target_mrms) + " %" : "") + "; " +
     std::to_string(job.inputs.size()) + " models x " + std::to_string(c.licensees.size()) +
-    " licensees.\n\n" + copies.md;
+    " licensees.\n\n" + NotModelsText(job) + copies.md;
   const json references = ReferenceReportRows(c, failures, md);
   md += "\nCodewords: " + std::to_string(c.payload) + " payload bits, " +
         std::to_string(registered_licensees) +
@@ -620,6 +631,8 @@ std::string WriteEmbedReport(EmbedContext& c,
     { "reference_readings", references } };
   if (job.target_mrms > 0)
     report["target_mrms_percent"] = job.target_mrms;
+  if (!job.not_models.empty())
+    report["not_models"] = job.not_models;
   const std::string base = Join(job.out, "batch-report");
   WriteReports(base, report, copies.csv, md);
   return base;
@@ -701,6 +714,8 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
     { "codeword_min_distance", minDistance },
     { "report", base + ".json" },
     { "failures", failedJson } };
+  if (!job.not_models.empty())
+    out.summary["not_models"] = job.not_models;
   return out;
 }
 } // namespace meshmark::batch_detail

@@ -456,3 +456,23 @@ case_licensee_names_unicode() {
   expect_exit 0 $MM registry list --registry "$WORK/v1.sqlite" --key-file "$WORK/e/key.bin"
   grep -q "are one name" "$WORK/err" || fail "collisions not named: $(cat "$WORK/err")"
 }
+
+case_batch_glob_skips_companions() {
+  # A glob over a catalogue folder also matches an OBJ's .mtl and its
+  # texture: they are left out (and said so), not a reason to refuse the
+  # job; a companion named on its own is still refused.
+  mkdir -p "$WORK/c/models"
+  $MM attack reorder -i "$DATA/cow.off" -o "$WORK/c/models/cow.obj" -q || fail "cow.obj"
+  printf 'newmtl skin\nKd 0.8 0.7 0.6\nmap_Kd skin.png\n' >"$WORK/c/models/cow.mtl"
+  printf '\x89PNG\r\n' >"$WORK/c/models/skin.png"
+  head -c 32 /dev/urandom >"$WORK/c/key.bin"
+  printf '{ "kind": "embed", "inputs": ["models/*"], "out": "out", "key_file": "key.bin", "licensees": ["ann"], "method": "cho-mean" }' >"$WORK/c/job.json"
+  expect_exit 0 $MM batch "$WORK/c/job.json" -q --json
+  [ "$(json_field .copies_made)" = 1 ] || fail "copies: $(cat "$WORK/out")"
+  jq -e '.not_models == ["models/cow.mtl", "models/skin.png"]' "$WORK/out" >/dev/null ||
+    fail "not reported as not models: $(cat "$WORK/out")"
+  grep -q "Not models" "$WORK/c/out/batch-report.md" || fail "the report does not list them"
+  printf '{ "kind": "embed", "inputs": ["models/cow.mtl"], "out": "out2", "key_file": "key.bin", "licensees": ["ann"], "method": "cho-mean" }' >"$WORK/c/job2.json"
+  expect_exit 2 $MM batch "$WORK/c/job2.json" -q
+  grep -q "not a mesh file" "$WORK/err" || fail "$(cat "$WORK/err")"
+}
