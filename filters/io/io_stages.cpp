@@ -33,12 +33,19 @@ void io(StageFolder& folder)
       "vtkMeshMarkWriter",
       "Writer",
       "write a mesh file",
-      { WrittenFile(FileParam("file", "FileName", true, "the file to write (atomically)")) });
+      { WrittenFile(FileParam("file", "FileName", true, "the file to write (atomically)")),
+        FileParam("like",
+          "LikeFile",
+          false,
+          "the file the mesh was read from: a PLY copy of a PLY keeps its every property, "
+          "element and header line, only the vertices' positions and normals replaced") });
     d.help = std::string("write a mesh file atomically (") +
              vtkMeshMarkWriter::SupportedExtensions() + ")";
     d.outputs.clear();
     d.failure = RunError::Output;
-    folder.Add(d, Factory<vtkMeshMarkWriter>(), { MM_BIND(vtkMeshMarkWriter, FileName) });
+    folder.Add(d,
+      Factory<vtkMeshMarkWriter>(),
+      { MM_BIND(vtkMeshMarkWriter, FileName), MM_BIND(vtkMeshMarkWriter, LikeFile) });
   }
 }
 } // namespace meshmark::detail::stage_folders

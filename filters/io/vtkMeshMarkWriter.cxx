@@ -7,6 +7,7 @@
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
+#include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkInformation.h"
 #include "vtkNew.h"
@@ -23,6 +24,7 @@
 #include <cstdio>
 #include <cstring>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 vtkStandardNewMacro(vtkMeshMarkWriter);
@@ -32,12 +34,14 @@ vtkMeshMarkWriter::vtkMeshMarkWriter() = default;
 vtkMeshMarkWriter::~vtkMeshMarkWriter()
 {
   this->SetFileName(nullptr);
+  this->SetLikeFile(nullptr);
 }
 
 void vtkMeshMarkWriter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "LikeFile: " << (this->LikeFile ? this->LikeFile : "(none)") << "\n";
 }
 
 int vtkMeshMarkWriter::FillInputPortInformation(int, vtkInformation* info)
@@ -234,7 +238,44 @@ std::string VtkBytes(vtkPolyData* input, const std::string& fmt, std::string& er
 }
 } // namespace
 
-std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd, const std::string& name)
+namespace
+{
+// The bytes of `like` (a PLY file the mesh was read from) with the mesh's
+// points and normals in place of its vertices'; "" when it does not apply
+// (another format, another vertex count, integer coordinates).
+std::string PatchedLike(vtkPolyData* pd, const std::string& name, bool gz, const std::string& like)
+{
+  bool likeGz = false;
+  if (like.empty() || vtkMeshMarkWriter::FormatOf(like, &likeGz) != "ply" || likeGz != gz)
+    return "";
+  std::string bytes = meshmark::ReadFileBytes(like);
+  if (likeGz)
+    bytes = meshmark::Gunzip(bytes, like);
+  std::vector<double> xyz(3 * static_cast<std::size_t>(pd->GetNumberOfPoints()));
+  for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i)
+    pd->GetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
+  std::vector<double> normals;
+  if (vtkDataArray* n = pd->GetPointData()->GetNormals())
+    if (n->GetNumberOfComponents() == 3 && n->GetNumberOfTuples() == pd->GetNumberOfPoints())
+    {
+      normals.resize(xyz.size());
+      for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i)
+        n->GetTuple(i, &normals[3 * static_cast<std::size_t>(i)]);
+    }
+  try
+  {
+    return meshmark::PatchPly(bytes, name, xyz, normals);
+  }
+  catch (const std::invalid_argument&)
+  {
+    return "";
+  }
+}
+} // namespace
+
+std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd,
+  const std::string& name,
+  const std::string& like)
 {
   bool gz = false;
   const std::string fmt = FormatOf(name, &gz);
@@ -254,6 +295,12 @@ std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd, const std::string&
   std::string err, bytes;
   try
   {
+    const std::string patched = PatchedLike(pd, name, gz, like);
+    if (!patched.empty())
+    {
+      meshmark::WriteFileAtomically(name, gz ? meshmark::Gzip(patched) : patched);
+      return "";
+    }
     if (fmt == "vtp" || fmt == "vtk")
       bytes = VtkBytes(pd, fmt, err);
     else if (fmt == "ply")
@@ -286,7 +333,8 @@ void vtkMeshMarkWriter::WriteData()
     vtkErrorMacro(<< "no input or no file name");
     return;
   }
-  const std::string err = WritePolyData(input, this->FileName);
+  const std::string err =
+    WritePolyData(input, this->FileName, this->LikeFile ? this->LikeFile : "");
   if (!err.empty())
   {
     vtkErrorMacro(<< err);

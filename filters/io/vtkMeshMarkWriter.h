@@ -29,14 +29,25 @@ public:
   vtkSetStringMacro(FileName);
   vtkGetStringMacro(FileName);
 
+  /// The file the output is a copy of (the mesh as read), or none. When
+  /// both are PLY (or both .ply.gz) and the mesh has the file's vertices,
+  /// the output is that file's bytes with only the vertices' positions
+  /// (and normals, where it has them) replaced: every property, element
+  /// and header line kept. Otherwise the mesh is written as usual.
+  vtkSetStringMacro(LikeFile);
+  vtkGetStringMacro(LikeFile);
+
   /// Format for a file name ("vtp", "vtk", "ply", "obj", "stl", "off"), or "".
   /// A ".ply.gz" or ".off.gz" name is written gzip-compressed (gzipped, if
   /// given, says so); another ".gz" is no format.
   static std::string FormatOf(const std::string& fileName, bool* gzipped = nullptr);
   static const char* SupportedExtensions();
 
-  /// Writes pd to fileName atomically; returns "" or an error message.
-  static std::string WritePolyData(vtkPolyData* pd, const std::string& fileName);
+  /// Writes pd to fileName atomically (a copy of likeFile, if given, as
+  /// LikeFile says); returns "" or an error message.
+  static std::string WritePolyData(vtkPolyData* pd,
+    const std::string& fileName,
+    const std::string& likeFile = "");
 
 protected:
   vtkMeshMarkWriter();
@@ -48,4 +59,5 @@ private:
   vtkMeshMarkWriter(const vtkMeshMarkWriter&) = delete;
   void operator=(const vtkMeshMarkWriter&) = delete;
   char* FileName = nullptr;
+  char* LikeFile = nullptr;
 };

@@ -393,3 +393,49 @@ case_gzip_outputs() {
   [ -f "$WORK/g/out/cat/camel.off/ann.off" ] || fail "the copy of camel.off: $(find "$WORK/g/out" -type f | sort)"
   gunzip -t "$WORK/g/out/cat/cow.off.gz/ann.off.gz" || fail "the batch copy is not gzip"
 }
+
+case_ply_copies_keep_the_file() {
+  # A PLY scan with colours, a custom property, comment and obj_info lines:
+  # its copy (embed --keep-structure, and batch with "format": "same") is
+  # the file's bytes with only the vertex positions changed, and reads back.
+  python3 - "$DATA/cow.off" "$WORK/scan.ply" <<'PY' || fail "scan.ply"
+import struct, sys
+w = open(sys.argv[1]).read().split()
+nv, nf = int(w[1]), int(w[2])
+v = [tuple(float(x) for x in w[4 + 3 * i:7 + 3 * i]) for i in range(nv)]
+p, f = 4 + 3 * nv, []
+for _ in range(nf):
+    k = int(w[p]); f.append([int(x) for x in w[p + 1:p + 1 + k]]); p += 1 + k
+out = bytearray(("ply\nformat binary_little_endian 1.0\ncomment a scanner's\nobj_info take 42\n"
+    f"element vertex {nv}\nproperty float x\nproperty float y\nproperty float z\n"
+    "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float quality\n"
+    f"element face {nf}\nproperty list uchar int vertex_indices\nend_header\n").encode())
+for i, q in enumerate(v):
+    out += struct.pack('<3f3Bf', *q, i % 256, 20, 30, 0.5 * i)
+for t in f:
+    out += struct.pack('<B3i', 3, *t)
+open(sys.argv[2], 'wb').write(bytes(out))
+PY
+  cat >"$WORK/same.py" <<'PY'
+import sys
+a, b = open(sys.argv[1], 'rb').read(), open(sys.argv[2], 'rb').read()
+h = a.index(b'end_header\n') + 11
+nv, rec = 2904, 19
+assert len(a) == len(b) and a[:h] == b[:h], "the header or the size differs"
+assert a[h + nv * rec:] == b[h + nv * rec:], "the faces differ"
+other = sum(a[h + i * rec + 12:h + (i + 1) * rec] != b[h + i * rec + 12:h + (i + 1) * rec] for i in range(nv))
+moved = sum(a[h + i * rec:h + i * rec + 12] != b[h + i * rec:h + i * rec + 12] for i in range(nv))
+assert other == 0 and moved > nv // 2, f"other bytes changed in {other} vertices, {moved} moved"
+PY
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef \
+    --keep-structure -i "$WORK/scan.ply" -o "$WORK/copy.ply" -q
+  python3 "$WORK/same.py" "$WORK/scan.ply" "$WORK/copy.ply" || fail "embed --keep-structure"
+  expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/key" -i "$WORK/copy.ply" --json
+  [ "$(json_field .payload)" = 0123456789abcdef ] || fail "the copy does not read back"
+  mkdir -p "$WORK/p/cat"
+  cp "$WORK/scan.ply" "$WORK/p/cat/"
+  head -c 32 /dev/urandom >"$WORK/p/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*"], "out": "out", "key_file": "key.bin", "licensees": ["ann"], "method": "cho-mean", "format": "same" }' >"$WORK/p/job.json"
+  expect_exit 0 $MM batch "$WORK/p/job.json" -q
+  python3 "$WORK/same.py" "$WORK/scan.ply" "$WORK/p/out/cat/scan.ply/ann.ply" || fail "batch copy"
+}

@@ -62,6 +62,18 @@ struct MeshData
 /// "vertex_index") list; other elements and properties are checked and skipped. A file without a
 /// face element is a point cloud (no polys).
 MeshData ParsePly(const std::string& bytes, const std::string& name, const ReadLimits& limits);
+/// The PLY file's bytes with only its vertices' x, y, z (and nx, ny, nz,
+/// when it has them and `normals` holds 3 per vertex) replaced: every other
+/// element, property, header line (comment, obj_info) and byte kept, ASCII
+/// or binary in its byte order. The values are written in their property's
+/// type (float32 or float64). Throws std::invalid_argument when xyz does not
+/// hold 3 values per vertex or a patched property is an integer; InputError
+/// for a malformed file (as ParsePly).
+std::string PatchPly(const std::string& bytes,
+  const std::string& name,
+  const std::vector<double>& xyz,
+  const std::vector<double>& normals,
+  const ReadLimits& limits = ReadLimits());
 
 /// Legacy VTK `# vtk DataFile Version` files holding POLYDATA: POINTS,
 /// VERTICES, LINES, POLYGONS, TRIANGLE_STRIPS (the old "n size" layout and

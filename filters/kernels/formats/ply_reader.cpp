@@ -5,10 +5,15 @@
 #include "formats/byte_cursor.h"
 #include "formats/text.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace meshmark
@@ -276,7 +281,16 @@ public:
       const PlyProperty& p = e.props[k];
       if (p.count_type == Scalar::None)
       {
+        if (Spans)
+        {
+          spans.resize(e.props.size());
+          if (Format == PlyFormat::Ascii)
+            C.SkipSpace();
+          spans[k].first = C.Position();
+        }
         values[k] = Value("value", p.type);
+        if (Spans)
+          spans[k].second = C.Position();
         continue;
       }
       const double n = Value("list length", p.count_type);
@@ -294,6 +308,13 @@ public:
     }
   }
   double Scalar(int property) const { return values[static_cast<std::size_t>(property)]; }
+  /// With spans kept: where a scalar property's value of the last record
+  /// lies in the file, [first, second).
+  void KeepSpans() { Spans = true; }
+  std::pair<std::size_t, std::size_t> Span(int property) const
+  {
+    return spans[static_cast<std::size_t>(property)];
+  }
   const std::vector<double>& List(int property) const
   {
     return lists[static_cast<std::size_t>(property)];
@@ -310,6 +331,8 @@ private:
   bool Little;
   std::vector<double> values;
   std::vector<std::vector<double>> lists;
+  bool Spans = false;
+  std::vector<std::pair<std::size_t, std::size_t>> spans;
 };
 
 void ReadPlyVertices(PlyRecords& r, const ByteCursor& c, const PlyLayout& l, MeshData& m)
@@ -387,5 +410,89 @@ MeshData ParsePly(const std::string& bytes, const std::string& name, const ReadL
         records.Read(e);
   }
   return m;
+}
+
+namespace
+{
+// A value as the property's type writes it: binary in the file's byte
+// order, or ASCII text that reads back to the same value of that type.
+std::string EncodePlyValue(double v, parse::Scalar t, PlyFormat f)
+{
+  char buf[40];
+  if (f == PlyFormat::Ascii)
+  {
+    const int n =
+      t == parse::Scalar::F32
+        ? std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(v)))
+        : std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf, static_cast<std::size_t>(n));
+  }
+  std::size_t n = 0;
+  if (t == parse::Scalar::F32)
+  {
+    const float x = static_cast<float>(v);
+    std::memcpy(buf, &x, n = sizeof x);
+  }
+  else
+    std::memcpy(buf, &v, n = sizeof v);
+  const bool little = f == PlyFormat::Little;
+  const std::uint16_t probe = 1;
+  const bool hostLittle = *reinterpret_cast<const unsigned char*>(&probe) == 1;
+  if (little != hostLittle)
+    std::reverse(buf, buf + n);
+  return std::string(buf, n);
+}
+} // namespace
+
+std::string PatchPly(const std::string& bytes,
+  const std::string& name,
+  const std::vector<double>& xyz,
+  const std::vector<double>& normals,
+  const ReadLimits& limits)
+{
+  ByteCursor c(bytes, name, "PLY");
+  const PlyHeader h = ReadPlyHeader(c, name);
+  const PlyLayout l = FindPlyLayout(c, h, limits);
+  const std::size_t nv = static_cast<std::size_t>(l.vertex->count);
+  if (xyz.size() != 3 * nv)
+    throw std::invalid_argument(name + ": " + std::to_string(xyz.size() / 3) +
+                                " points for a PLY file of " + std::to_string(nv) + " vertices");
+  const bool patchNormals = l.HaveNormals() && normals.size() == 3 * nv;
+  std::vector<int> props = { l.px, l.py, l.pz };
+  if (patchNormals)
+    props.insert(props.end(), { l.pn[0], l.pn[1], l.pn[2] });
+  for (int p : props)
+  {
+    const parse::Scalar t = l.vertex->props[static_cast<std::size_t>(p)].type;
+    if (t != parse::Scalar::F32 && t != parse::Scalar::F64)
+      throw std::invalid_argument(name + ": integer vertex coordinates or normals: not patched");
+  }
+  PlyRecords records(c, h.format);
+  records.KeepSpans();
+  std::string out;
+  out.reserve(bytes.size());
+  std::size_t copied = 0;
+  for (const auto& e : h.elements)
+  {
+    if (&e == l.vertex)
+      for (std::size_t i = 0; i < nv; ++i)
+      {
+        records.Read(e);
+        for (std::size_t k = 0; k < props.size(); ++k)
+        {
+          const auto span = records.Span(props[k]);
+          const double v = k < 3 ? xyz[3 * i + k] : normals[3 * i + k - 3];
+          out.append(bytes, copied, span.first - copied);
+          out +=
+            EncodePlyValue(v, l.vertex->props[static_cast<std::size_t>(props[k])].type, h.format);
+          copied = span.second;
+        }
+      }
+    else if (!e.props.empty())
+      for (std::uint64_t i = 0; i < e.count; ++i)
+        records.Read(e);
+  }
+  out.append(bytes, copied, std::string::npos);
+  return out;
 }
 } // namespace meshmark

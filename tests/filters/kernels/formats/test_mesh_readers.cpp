@@ -130,3 +130,35 @@ TEST(Formats, GzipIsAGzipStreamGunzipReadsAndTheSameBytesGiveTheSameFile)
   EXPECT_EQ(Gzip(plain), packed);
   EXPECT_EQ(Gunzip(Gzip(""), "empty.gz"), "");
 }
+
+TEST(Readers, PatchPlyReplacesOnlyThePositionsAndNormals)
+{
+  const std::string header = "ply\nformat ascii 1.0\ncomment kept\nobj_info kept too\n"
+                             "element vertex 3\nproperty float x\nproperty float y\n"
+                             "property float z\nproperty float nx\nproperty float ny\n"
+                             "property float nz\nproperty float quality\nelement face 1\n"
+                             "property list uchar int vertex_indices\nend_header\n";
+  const std::string ascii = header + "0 0 0 0 0 1 7.5\n1 0 0 0 0 1 8.5\n0 1 0 0 0 1 9.5\n3 0 1 2\n";
+  const std::vector<double> xyz = { 0.25, 0, 0, 1, 0.5, 0, 0, 1, 0.125 };
+  const std::vector<double> n = { 0, 1, 0, 0, 1, 0, 0, 1, 0 };
+  EXPECT_EQ(PatchPly(ascii, "a.ply", xyz, n),
+    header + "0.25 0 0 0 1 0 7.5\n1 0.5 0 0 1 0 8.5\n0 1 0.125 0 1 0 9.5\n3 0 1 2\n");
+  // Without normals given, the file's stay.
+  EXPECT_EQ(PatchPly(ascii, "a.ply", xyz, {}),
+    header + "0.25 0 0 0 0 1 7.5\n1 0.5 0 0 0 1 8.5\n0 1 0.125 0 0 1 9.5\n3 0 1 2\n");
+  // The patched file reads back as the new positions.
+  const MeshData m = ParsePly(PatchPly(ascii, "a.ply", xyz, n), "a.ply", ReadLimits());
+  EXPECT_EQ(m.xyz, xyz);
+  EXPECT_THROW(PatchPly(ascii, "a.ply", { 0, 0, 0 }, {}), std::invalid_argument);
+  // Binary, big-endian: the same bytes but the positions'.
+  std::string be = "ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty float x\n"
+                   "property float y\nproperty float z\nproperty uchar tag\nend_header\n";
+  const std::string be_header = be;
+  be += std::string("\x3f\x80\x00\x00\x40\x00\x00\x00\x40\x40\x00\x00\x2a", 13); // 1 2 3, tag 42
+  const std::string patched = PatchPly(be, "b.ply", { 0.5, 2, 3 }, {});
+  EXPECT_EQ(patched, be_header + std::string("\x3f\x00\x00\x00\x40\x00\x00\x00\x40\x40\x00\x00\x2a", 13));
+  // Integer coordinates are not patched.
+  const std::string ints = "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\n"
+                           "property int y\nproperty int z\nend_header\n1 2 3\n";
+  EXPECT_THROW(PatchPly(ints, "c.ply", { 1, 2, 3 }, {}), std::invalid_argument);
+}
