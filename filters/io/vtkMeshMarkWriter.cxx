@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkWriter.h"
 
+#include "formats/file_policy.h"
 #include "formats/mesh_formats.h"
 #include "formats/text.h"
 #include "vtkMeshMarkErrorObserver.h"
@@ -248,6 +249,9 @@ std::string PatchedLike(vtkPolyData* pd, const std::string& name, bool gz, const
   bool likeGz = false;
   if (like.empty() || vtkMeshMarkWriter::FormatOf(like, &likeGz) != "ply" || likeGz != gz)
     return "";
+  // The input policy: a regular file only (a link named .ply to a device
+  // would otherwise be read to the size cap).
+  meshmark::CheckInputFile(like, "", "the file the copy is like", false);
   std::string bytes = meshmark::ReadFileBytes(like);
   if (likeGz)
     bytes = meshmark::Gunzip(bytes, like);

@@ -438,4 +438,12 @@ PY
   printf '{ "kind": "embed", "inputs": ["cat/*"], "out": "out", "key_file": "key.bin", "licensees": ["ann"], "method": "cho-mean", "format": "same" }' >"$WORK/p/job.json"
   expect_exit 0 $MM batch "$WORK/p/job.json" -q
   python3 "$WORK/same.py" "$WORK/scan.ply" "$WORK/p/out/cat/scan.ply/ann.ply" || fail "batch copy"
+  # A pipeline whose "like" is a link named .ply to a device: refused at
+  # once, nothing written (it was read to the 2 GiB cap).
+  ln -s /dev/zero "$WORK/dev.ply"
+  printf '{ "name": "p", "stages": [ { "id": "r", "type": "read", "params": { "file": "%s" } }, { "id": "w", "type": "write", "input": "r", "params": { "file": "%s", "like": "%s" } } ] }' \
+    "$WORK/scan.ply" "$WORK/w.ply" "$WORK/dev.ply" >"$WORK/like.json"
+  expect_exit 4 timeout 20 $MM run "$WORK/like.json"
+  grep -q "not a regular file" "$WORK/err" || fail "$(cat "$WORK/err")"
+  [ ! -e "$WORK/w.ply" ] || fail "written although its like file is a device"
 }

@@ -3,6 +3,7 @@
 // round trip within its quantization step, meshoptimizer's simplifier at
 // the triangle count asked for.
 #include "attacks/attack_deployment.h"
+#include "geometry/mesh_geometry.h"
 #include "test_meshes.h"
 
 #include <gtest/gtest.h>
@@ -16,19 +17,6 @@ using namespace meshmark;
 
 namespace
 {
-double Diagonal(const TriMesh& m)
-{
-  double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
-  for (std::size_t v = 0; v < m.num_vertices(); ++v)
-    for (int k = 0; k < 3; ++k)
-    {
-      lo[k] = std::min(lo[k], m.xyz[3 * v + k]);
-      hi[k] = std::max(hi[k], m.xyz[3 * v + k]);
-    }
-  return std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                   (hi[2] - lo[2]) * (hi[2] - lo[2]));
-}
-
 // The largest distance from a vertex of b to the nearest vertex of a
 // (brute force: the meshes are small).
 double MaxNearest(const TriMesh& a, const TriMesh& b)
@@ -53,7 +41,7 @@ double MaxNearest(const TriMesh& a, const TriMesh& b)
 TEST(DracoAttack, RoundTripKeepsTheFacesAndMovesVerticesByAtMostTheQuantizationStep)
 {
   const TriMesh m = meshmark_test::BumpyEllipsoid(3);
-  const double diag = Diagonal(m);
+  const double diag = BoundingBoxDiagonal(m.xyz.data(), m.num_vertices());
   double previous = 1e300;
   for (int bits : { 8, 11, 14 })
   {
