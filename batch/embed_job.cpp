@@ -9,6 +9,7 @@
 #include "crypto/licensee_codes.h"
 #include "crypto/payload_codec.h"
 #include "description/method_description.h"
+#include "formats/companions.h"
 #include "formats/file_policy.h"
 #include "formats/mesh_formats.h"
 #include "formats/safe_output.h"
@@ -200,6 +201,13 @@ struct EmbedWorker
           pipeline->Run(false);
           group.Commit();
         }
+        // An OBJ copy gets its model's .mtl and textures beside it.
+        json companionProblems = json::array();
+        const std::string lower = Lower(output);
+        if (lower.size() > 4 && lower.compare(lower.size() - 4, 4, ".obj") == 0)
+          for (const Companion& c : CopyCompanions(input, output))
+            if (!c.problem.empty())
+              companionProblems.push_back({ { "name", c.name }, { "problem", c.problem } });
         auto* e = vtkMeshMarkEmbedFilter::SafeDownCast(pipeline->Stage("embed"));
         CopyRow copy;
         copy.model = name;
@@ -220,6 +228,8 @@ struct EmbedWorker
         if (seams.opened > 0)
           result["seams_opened"] = { { "vertices", seams.opened },
             { "widest_percent", seams.widest } };
+        if (!companionProblems.empty())
+          result["companion_problems"] = companionProblems;
         return result;
       });
   }
@@ -436,6 +446,14 @@ public:
                 << trials::OpenedSeamsText(r["seams_opened"].value("vertices", std::size_t{ 0 }),
                      r["seams_opened"].value("widest_percent", 0.0))
                 << "; \"merge_points\": true in the job closes them\n";
+    if (r.value("ok", false) && r.contains("companion_problems") &&
+        r["companion_problems"].is_array() &&
+        WarnedCompanions.insert(t / std::max<std::size_t>(1, n)).second)
+      for (const auto& c : r["companion_problems"])
+        if (c.is_object())
+          std::cerr << "meshmark: warning: " << C.job.inputs[t / n] << ": "
+                    << c.value("name", std::string())
+                    << " not beside its copies: " << c.value("problem", std::string()) << "\n";
     if (r.value("ok", false))
       Record(t, r);
     if (!r.value("ok", false))
@@ -497,7 +515,8 @@ private:
   }
 
   EmbedContext& C;
-  std::set<std::size_t> WarnedSeams; // models whose opened seams were reported
+  std::set<std::size_t> WarnedSeams;      // models whose opened seams were reported
+  std::set<std::size_t> WarnedCompanions; // models whose missing companions were reported
 };
 
 // The report's rows of the job's copies: the registry's state of them (the

@@ -264,6 +264,38 @@ if [ "${1:-}" != "--unseen" ] && [ "${1:-}" != "--unseen2" ] && [ "${1:-}" != "-
   mv "$third.part" "$third"
 fi
 
+# Real assets (issue "Real assets, faithfully", DATA.md "Assets"): the
+# textured, multi-material spider OBJ with its library and textures, the
+# glTF 2.0 folder (2CylinderEngine.glb and its Draco-compressed .gltf among
+# the samples, the malformed ones too) and box.3mf, from the same checked
+# package, in data/cache/assets/{OBJ,glTF2,3MF} as they are laid out there.
+assets="$cache/assets"
+if [ "${1:-}" != "--unseen" ] && [ "${1:-}" != "--unseen2" ] && [ "${1:-}" != "--unseen3" ] &&
+  [ ! -f "$assets/.complete" ]; then
+  say "assimp-testmodels: assets (textured OBJ, glTF 2.0, 3MF)"
+  [ -f "$cache/download/$third_deb" ] ||
+    (cd "$cache/download" && apt-get download assimp-testmodels=5.2.5~ds0-1 >/dev/null 2>&1) || {
+    echo "fetch: error: 'apt-get download assimp-testmodels=5.2.5~ds0-1' failed (run 'apt-get update' first?)" >&2
+    exit 1
+  }
+  echo "$third_sha  $cache/download/$third_deb" | sha256sum --check --status || {
+    echo "fetch: error: $third_deb: checksum mismatch (expected sha256 $third_sha)" >&2
+    rm -f "$cache/download/$third_deb"
+    exit 1
+  }
+  rm -rf "$assets.part" "$assets"
+  mkdir -p "$assets.part"
+  atmp=$(mktemp -d)
+  dpkg-deb --fsys-tarfile "$cache/download/$third_deb" |
+    tar x -C "$atmp" --wildcards './usr/share/assimp/models/OBJ/spider*' './usr/share/assimp/models/OBJ/*.jpg' \
+      './usr/share/assimp/models/glTF2/*' './usr/share/assimp/models/3MF/*'
+  mv "$atmp/usr/share/assimp/models/OBJ" "$atmp/usr/share/assimp/models/glTF2" \
+    "$atmp/usr/share/assimp/models/3MF" "$assets.part/"
+  rm -rf "$atmp"
+  touch "$assets.part/.complete"
+  mv "$assets.part" "$assets"
+fi
+
 bad=0
 while read -r file sum src; do
   if ! ok "$file" "$sum"; then

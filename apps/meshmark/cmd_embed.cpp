@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // meshmark embed: embed a payload into a mesh (the shipped pipeline embed, or embed-copy with
-// --keep-structure).
+// --keep-structure and whenever a PLY or OBJ is written in its own format).
 #include "cmd_support.h"
 #include "command.h"
 
 #include "crypto/payload_codec.h"
+#include "formats/companions.h"
 #include "formats/file_policy.h"
 #include "formats/text.h"
 #include "trial_support.h"
 
 #include "vtkMeshMarkEmbedFilter.h"
+#include "vtkMeshMarkReader.h"
+#include "vtkMeshMarkWriter.h"
 #include "vtkPolyData.h"
 
 #include <CLI/CLI.hpp>
@@ -21,6 +24,32 @@ namespace meshmark::cli
 {
 namespace
 {
+// Whether a copy keeps its asset's structure without being asked: an asset
+// format (PLY, OBJ) written as itself, compressed or not as it was read.
+bool SameAssetFormat(const std::string& input, const std::string& output)
+{
+  bool inGz = false, outGz = false;
+  const std::string in = vtkMeshMarkReader::FormatOf(input, &inGz);
+  const std::string out = vtkMeshMarkWriter::FormatOf(output, &outGz);
+  return (in == "ply" || in == "obj") && in == out && inGz == outGz;
+}
+
+// The companions (an OBJ's material libraries and textures) beside the
+// copy; a problem is a warning (the copy is written and marked).
+nlohmann::json CompanionsBeside(const std::string& input, const std::string& output)
+{
+  nlohmann::json list = nlohmann::json::array();
+  for (const Companion& c : CopyCompanions(input, output))
+  {
+    list.push_back({ { "name", c.name },
+      { c.problem.empty() ? "status" : "problem", c.problem.empty() ? c.status : c.problem } });
+    if (!c.problem.empty())
+      std::cerr << "meshmark: warning: " << c.name << " (named by " << input
+                << "): not beside the copy: " << c.problem << "\n";
+  }
+  return list;
+}
+
 int CmdEmbed(const Common& o,
   const MarkOptions& m,
   std::string payloadHex,
@@ -65,12 +94,15 @@ int CmdEmbed(const Common& o,
     v["inspect"] = o.inspect;
     v["diagnostics"] = "true";
   }
-  Pipeline p = Build(m.keepStructure ? "embed-copy" : "embed", v);
+  const bool keep = m.keepStructure || (!m.sanitized && SameAssetFormat(o.input, o.output));
+  Pipeline p = Build(keep ? "embed-copy" : "embed", v);
   const auto t0 = std::chrono::steady_clock::now();
   Calibration cal;
   if (m.targetMrms > 0)
     cal = CalibrateToMrms(p, o, m.targetMrms);
   RunPipeline(p, o);
+  const nlohmann::json companions =
+    keep ? CompanionsBeside(o.input, o.output) : nlohmann::json::array();
   const double secs = Seconds(t0);
   auto* clean = vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0));
   auto* e = vtkMeshMarkEmbedFilter::SafeDownCast(p.Stage("embed"));
@@ -93,7 +125,8 @@ int CmdEmbed(const Common& o,
     { "coincident_vertices", d.coincident_vertices },
     { "seams_opened", d.seams_opened },
     { "seam_gap_max_percent", d.seam_gap_max_percent },
-    { "keep_structure", m.keepStructure },
+    { "keep_structure", keep },
+    { "companions", companions },
     { "version", MESHMARK_VERSION } };
   if (m.targetMrms > 0)
   {
@@ -149,11 +182,17 @@ public:
         "calibrate the strength so that the MRMS (Metro-style, % of the bbox diagonal) is just "
         "under this budget, e.g. 0.02 (the benchmark's geometric operating point)")
       ->check(CLI::Range(1e-6, 10.0));
-    Sub->add_flag("--keep-structure",
+    auto* keep = Sub->add_flag("--keep-structure",
       m.keepStructure,
       "the copy keeps the input's structure: only points move; polygons stay polygons, point and "
       "cell arrays (texture coordinates, colours) are carried over, normals recomputed (the "
-      "pipeline embed-copy, as batch jobs write; default: the sanitized triangle mesh)");
+      "pipeline embed-copy, as batch jobs write; the default when a PLY or OBJ is written as "
+      "itself, which also puts an OBJ's .mtl and textures beside the copy)");
+    Sub
+      ->add_flag("--sanitized",
+        m.sanitized,
+        "write the sanitized triangle mesh even when the output has the input's format")
+      ->excludes(keep);
     Sub->add_option("--inspect",
       o.inspect,
       "also write a diagnostics mesh (BinId, Displacement, DisplacementMagnitude; never the key)");

@@ -48,8 +48,9 @@ struct MarkOptions
   bool ecc = false;
   std::string strength;
   bool mergePoints = false;
-  double targetMrms = 0;                      // embed: calibrate the strength to this MRMS (%)
-  bool keepStructure = false;                 // embed: the copy keeps the input's cells and arrays
+  double targetMrms = 0;      // embed: calibrate the strength to this MRMS (%)
+  bool keepStructure = false; // embed: the copy keeps the input's cells and arrays
+  bool sanitized = false;     // embed: the sanitized triangle mesh even in the input's own format
   std::map<std::string, CLI::Option*> option; // by parameter name
   std::map<std::string, std::string> text;
   std::map<std::string, bool> flag;

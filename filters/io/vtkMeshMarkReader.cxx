@@ -8,17 +8,20 @@
 #include "vtkMeshMarkErrorObserver.h"
 
 #include "vtkCellArray.h"
+#include "vtkCellData.h"
 #include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkIntArray.h"
 #include "vtkNew.h"
-#include "vtkOBJReader.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkStringArray.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkXMLPolyDataReader.h"
 
@@ -183,6 +186,21 @@ vtkSmartPointer<vtkPolyData> ToPolyData(const meshmark::MeshData& m)
     std::copy(m.colors.begin(), m.colors.end(), c->GetPointer(0));
     pd->GetPointData()->SetScalars(c);
   }
+  if (!m.material_ids.empty())
+  {
+    // As VTK's OBJ reader names them: a cell array of material indices and
+    // the names they index, in the field data.
+    vtkNew<vtkIntArray> ids;
+    ids->SetName("MaterialIds");
+    ids->SetNumberOfValues(static_cast<vtkIdType>(m.material_ids.size()));
+    std::copy(m.material_ids.begin(), m.material_ids.end(), ids->GetPointer(0));
+    pd->GetCellData()->AddArray(ids);
+    vtkNew<vtkStringArray> names;
+    names->SetName("MaterialNames");
+    for (const auto& n : m.material_names)
+      names->InsertNextValue(n);
+    pd->GetFieldData()->AddArray(names);
+  }
   return pd;
 }
 
@@ -328,14 +346,7 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
       pd = RunVtkReader(r.Get(), error);
     }
     else if (fmt == "obj")
-    {
-      // VTK's OBJ reader takes unparseable coordinates ("inf") as numbers
-      // and does not check face indices.
-      meshmark::CheckObj(bytes, name, limits);
-      vtkNew<vtkOBJReader> r;
-      r->SetFileName(name.c_str());
-      pd = RunVtkReader(r.Get(), error);
-    }
+      pd = ToPolyData(meshmark::ParseObj(bytes, name, limits));
   }
   catch (const std::bad_alloc&)
   {

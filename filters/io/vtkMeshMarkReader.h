@@ -6,16 +6,19 @@
  * binary), .ply.gz, .obj, .stl, .off, .off.gz and .js (the JavaScript mesh
  * modules of npm packages).
  *
- * Every file is untrusted input. PLY, legacy VTK, STL, OFF, gzip and .js are
- * read by MeshMark's own parsers (filters/kernels/formats/mesh_readers.h), which
- * check every count against the file size and the limits below before
- * allocating; OBJ and VTP go to VTK's readers after a validating pre-pass
- * (finite coordinates and face indices in range; XML nesting depth). Bad
+ * Every file is untrusted input. PLY, legacy VTK, STL, OFF, OBJ, gzip and .js
+ * are read by MeshMark's own parsers (filters/kernels/formats/mesh_readers.h),
+ * which check every count against the file size and the limits below before
+ * allocating; VTP goes to VTK's reader after a validating pre-pass (counts,
+ * data headers, XML nesting depth). An OBJ gives one point per "v" line
+ * (VTK's reader splits them at texture seams), "MaterialIds" per face and
+ * "MaterialNames" in the field data. Bad
  * input (missing, empty, truncated or garbage file, counts over the limits,
  * non-finite coordinates, no polygonal faces, unknown extension) raises
  * vtkErrorMacro with a message naming the file and the problem, and leaves
  * the output empty. Point and cell attributes of legacy VTK files are
- * checked and not kept; PLY normals and colours are kept ("Normals", "RGB").
+ * checked and not kept; PLY normals and colours are kept ("Normals", "RGB"),
+ * and texture coordinates ("TCoords") of PLY and OBJ.
  */
 #pragma once
 

@@ -241,13 +241,16 @@ std::string VtkBytes(vtkPolyData* input, const std::string& fmt, std::string& er
 
 namespace
 {
-// The bytes of `like` (a PLY file the mesh was read from) with the mesh's
-// points and normals in place of its vertices'; "" when it does not apply
-// (another format, another vertex count, integer coordinates).
+// The bytes of `like` (a PLY or OBJ file the mesh was read from) with the
+// mesh's points (and for a PLY its normals) in place of its vertices'; ""
+// when it does not apply (another format, another vertex count, integer
+// coordinates).
 std::string PatchedLike(vtkPolyData* pd, const std::string& name, bool gz, const std::string& like)
 {
   bool likeGz = false;
-  if (like.empty() || vtkMeshMarkWriter::FormatOf(like, &likeGz) != "ply" || likeGz != gz)
+  const std::string fmt = vtkMeshMarkWriter::FormatOf(name, nullptr);
+  if (like.empty() || (fmt != "ply" && fmt != "obj") ||
+      vtkMeshMarkWriter::FormatOf(like, &likeGz) != fmt || likeGz != gz)
     return "";
   // The input policy: a regular file only (a link named .ply to a device
   // would otherwise be read to the size cap).
@@ -268,7 +271,8 @@ std::string PatchedLike(vtkPolyData* pd, const std::string& name, bool gz, const
     }
   try
   {
-    return meshmark::PatchPly(bytes, name, xyz, normals);
+    return fmt == "obj" ? meshmark::PatchObj(bytes, name, xyz)
+                        : meshmark::PatchPly(bytes, name, xyz, normals);
   }
   catch (const std::invalid_argument&)
   {

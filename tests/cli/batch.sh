@@ -301,8 +301,9 @@ case_batch_copies_keep_structure() {
   head -c 600 "$WORK/job/out/cat/blob.ply/ann.ply" | grep -aq "property float u" || fail "PLY copy lost its texture coordinates"
   expect_exit 0 $MM trace -i "$out" --registry "$WORK/job/out/registry.sqlite" --key-file "$WORK/job/key.bin" --json
   [ "$(json_field .licensee)" = ben ] || fail "the quad copy is not traced to ben: $(cat "$WORK/out")"
-  # meshmark embed --keep-structure writes the same kind of copy; without it
-  # the sanitized triangle mesh. Both read back.
+  # meshmark embed --keep-structure writes the same kind of copy (as it does
+  # unasked for an OBJ written as OBJ); --sanitized the sanitized triangle
+  # mesh. Both read back.
   local one="$WORK/one.obj" tri="$WORK/tri.obj"
   printf 'keep structure key' >"$WORK/job/key.bin"
   expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/job/key.bin" --payload 0123456789abcdef \
@@ -312,8 +313,11 @@ case_batch_copies_keep_structure() {
   cmp <(grep '^vt' "$in" | awk '{ printf "%.6f %.6f\n", $2, $3 }') \
     <(grep '^vt' "$one" | awk '{ printf "%.6f %.6f\n", $2, $3 }') >/dev/null || fail "embed --keep-structure: texture coordinates changed"
   expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/job/key.bin" --payload 0123456789abcdef \
-    -i "$in" -o "$tri" -q
-  [ "$(grep -Ec '^f [^ ]+ [^ ]+ [^ ]+ [^ ]+$' "$tri")" = 0 ] || fail "embed: the sanitized copy has quads"
+    -i "$in" -o "$WORK/unasked.obj" -q
+  cmp -s "$one" "$WORK/unasked.obj" || fail "embed OBJ to OBJ does not keep the structure unasked"
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/job/key.bin" --payload 0123456789abcdef \
+    -i "$in" -o "$tri" --sanitized -q
+  [ "$(grep -Ec '^f [^ ]+ [^ ]+ [^ ]+ [^ ]+$' "$tri")" = 0 ] || fail "embed --sanitized: the copy has quads"
   # The same marked points in both (Cho's own misses on this small blob, a
   # bit for some keys, are the same): the same bits read, and detected.
   local bitsOne

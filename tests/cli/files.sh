@@ -105,10 +105,10 @@ case_unwritable_output() {
 }
 
 case_hostile_array_names() {
-  # Array names come from the input (an OBJ's materials name its texture
-  # coordinate arrays): XML specials and a byte that is not UTF-8 must not
-  # make a .vtp that no parser reads (VTK writes names as they are). Two
-  # names equal once made safe stay distinct.
+  # Names come from the input. An OBJ's material names (XML specials, a
+  # byte that is not UTF-8, a surrogate) are values of its MaterialNames
+  # array, never array names (VTK's OBJ reader named texture coordinate
+  # arrays after them): the .vtp and .vtk made of it read back with them.
   local o="$WORK/h.obj"
   {
     printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 1 1 1\nvt 0 0\nvt 1 0\nvt 0 1\n'
@@ -120,10 +120,9 @@ case_hostile_array_names() {
     expect_exit 0 $MM attack -q reorder --seed 1 -i "$o" -o "$WORK/$f"
     expect_exit 0 $MM info -i "$WORK/$f" --json
   done
-  grep -aq 'Name="a___"' "$WORK/h.vtp" || fail "names: $(grep -ao 'Name="[^"]*"' "$WORK/h.vtp" | head -5)"
-  grep -aq 'Name="a____2"' "$WORK/h.vtp" || fail "the second name is not kept apart"
-  grep -aq 'Name="b"' "$WORK/h.vtp" || fail "a safe name was changed"
-  grep -aq "Name=\"c___$(printf '\xc3\xa9')\"" "$WORK/h.vtp" || fail "a surrogate is kept, or valid UTF-8 is not"
+  grep -aq 'Name="MaterialIds"' "$WORK/h.vtp" || fail "no MaterialIds: $(grep -ao 'Name="[^"]*"' "$WORK/h.vtp" | head -5)"
+  grep -aq 'Name="MaterialNames"' "$WORK/h.vtp" || fail "no MaterialNames"
+  [ "$(grep -aoc 'Name="a' "$WORK/h.vtp")" = 0 ] || fail "a material names an array"
   # A VTP's escaped names read unescaped: array and component names alike.
   cat >"$WORK/c.vtp" <<'VTP'
 <?xml version="1.0"?>

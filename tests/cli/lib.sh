@@ -81,6 +81,44 @@ make_catalogue() {
 
 # A bumpy sphere of quads (triangles at the poles) with texture
 # coordinates and rough radial normals, as an OBJ: 4,514 vertices, 4,608 faces.
+# make_textured_obj OFF DIR: DIR/part.obj made of the OFF mesh as a textured
+# asset: mtllib, two materials (x < mean x, and the rest), groups, texture
+# coordinates by planar projection with a seam where the materials meet
+# (a vertex there has two), smooth normals indexed apart; DIR/part.mtl
+# naming DIR/tex/a.png and DIR/tex/b.png (a few bytes each).
+make_textured_obj() {
+  mkdir -p "$2/tex"
+  printf 'newmtl a\nKd 0.8 0.2 0.2\nmap_Kd tex/a.png\nnewmtl b\nKd 0.2 0.2 0.8\nmap_Kd -s 2 2 1 tex/b.png\n' >"$2/part.mtl"
+  printf 'not really a PNG: a' >"$2/tex/a.png"
+  printf 'not really a PNG: b' >"$2/tex/b.png"
+  awk 'NR == 1 { next } NR == 2 { nv = $1; nf = $2; next }
+    n < nv { x[n] = $1; y[n] = $2; z[n] = $3; sx += $1; n++; next }
+    f < nf { a[f] = $2; b[f] = $3; c[f] = $4; f++ }
+    END {
+      mx = sx / nv
+      print "# a textured part\nmtllib part.mtl\no part"
+      for (i = 0; i < nv; i++) printf "v %.9g %.9g %.9g\n", x[i], y[i], z[i]
+      for (i = 0; i < nv; i++) printf "vt %.6f %.6f\n", x[i], y[i]
+      for (i = 0; i < nv; i++) printf "vt %.6f %.6f\n", y[i], z[i]
+      for (i = 0; i < nf; i++) {
+        ux = x[b[i]] - x[a[i]]; uy = y[b[i]] - y[a[i]]; uz = z[b[i]] - z[a[i]]
+        wx = x[c[i]] - x[a[i]]; wy = y[c[i]] - y[a[i]]; wz = z[c[i]] - z[a[i]]
+        nx = uy * wz - uz * wy; ny = uz * wx - ux * wz; nz = ux * wy - uy * wx
+        for (k = 0; k < 3; k++) { v = k == 0 ? a[i] : k == 1 ? b[i] : c[i]; Nx[v] += nx; Ny[v] += ny; Nz[v] += nz }
+      }
+      for (i = 0; i < nv; i++) { l = sqrt(Nx[i]^2 + Ny[i]^2 + Nz[i]^2); if (l == 0) l = 1; printf "vn %.6f %.6f %.6f\n", Nx[i] / l, Ny[i] / l, Nz[i] / l }
+      for (m = 0; m < 2; m++) {
+        printf "g side%d\nusemtl %s\ns 1\n", m, m ? "b" : "a"
+        for (i = 0; i < nf; i++) {
+          side = (x[a[i]] + x[b[i]] + x[c[i]]) / 3 < mx ? 0 : 1
+          if (side != m) continue
+          t = m * nv + 1
+          printf "f %d/%d/%d %d/%d/%d %d/%d/%d\n", a[i] + 1, a[i] + t, a[i] + 1, b[i] + 1, b[i] + t, b[i] + 1, c[i] + 1, c[i] + t, c[i] + 1
+        }
+      }
+    }' "$1" >"$2/part.obj"
+}
+
 make_blob_obj() {
   awk 'BEGIN {
     pi = atan2(0, -1); nu = 96; nv = 48

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // MeshMark's own parsers for the mesh files it reads from untrusted sources:
 // PLY (ASCII and both binary byte orders), legacy VTK polydata (ASCII and
-// binary, file versions up to 5.1), STL (ASCII and binary), and a
-// validating pre-pass for OBJ. VTK 9.1's PLY and legacy readers crash on
-// malformed files, so they are not used on input at all.
+// binary, file versions up to 5.1), STL (ASCII and binary) and OBJ. VTK
+// 9.1's PLY and legacy readers crash on malformed files, and its OBJ reader
+// takes "inf" for a number and splits points at seams, so none is used on
+// input.
 //
 // Every parser checks each count against the bytes left in the file before
 // it allocates anything, with overflow-safe arithmetic, and against the
@@ -49,10 +50,12 @@ struct MeshData
   std::vector<double> xyz;       ///< 3 per point
   bool single_precision = false; ///< the file stores float32 coordinates
   CellList verts, lines, polys, strips;
-  std::vector<float> normals;       ///< empty or 3 per point
-  std::vector<float> uv;            ///< empty or 2 per point (texture coordinates)
-  std::vector<std::uint8_t> colors; ///< empty or color_components per point
-  int color_components = 0;         ///< 0, 3 or 4
+  std::vector<float> normals;              ///< empty or 3 per point
+  std::vector<float> uv;                   ///< empty or 2 per point (texture coordinates)
+  std::vector<std::uint8_t> colors;        ///< empty or color_components per point
+  int color_components = 0;                ///< 0, 3 or 4
+  std::vector<int> material_ids;           ///< empty or one per poly (OBJ usemtl; -1: none)
+  std::vector<std::string> material_names; ///< the names material_ids index
   std::size_t num_points() const { return xyz.size() / 3; }
 };
 
@@ -89,11 +92,35 @@ MeshData ParseLegacyVtk(const std::string& bytes,
 /// merge dropped, as VTK's STL reader does; points are float32.
 MeshData ParseStl(const std::string& bytes, const std::string& name, const ReadLimits& limits);
 
-/// Checks an OBJ file before VTK's OBJ reader sees it: every "v" line has
-/// three finite numbers, every face index is a nonzero integer within the
-/// vertex count (negative ones count back), and the counts are within the
-/// limits.
-void CheckObj(const std::string& bytes, const std::string& name, const ReadLimits& limits);
+/// OBJ: one point per "v" line (in order; a vertex's w or colour values
+/// are ignored), "f" faces, "l" lines and "p" points with their v, v/vt,
+/// v//vn or v/vt/vn corners (negative indices count back from the last
+/// defined so far), and "usemtl" materials (material_names in order of
+/// first use; material_ids per face, -1 before any usemtl). Texture
+/// coordinates and normals come as one value per point only when every
+/// face corner of each point names the same values (an OBJ with seams
+/// keeps them in its own lines, which PatchObj copies). Every number must be
+/// finite and every index in range; counts are checked against the limits.
+MeshData ParseObj(const std::string& bytes, const std::string& name, const ReadLimits& limits);
+/// The OBJ file's bytes with only the three numbers of its "v" lines
+/// replaced by xyz (3 per vertex, in the shortest text that reads back
+/// exactly; a vertex whose position did not change keeps its text) and
+/// each "vn" line turned with the surface it stands for: by the rotation
+/// that takes the area-weighted normal of the faces whose corners name it,
+/// before, to that normal after (a normal that did not change, at float
+/// precision, keeps its text). Every other line and byte is kept (mtllib, usemtl, g, o, s,
+/// comments, vt, faces as written, a vertex's w or colours). Throws
+/// std::invalid_argument when xyz does not hold 3 values per vertex;
+/// InputError for a malformed file (as ParseObj).
+std::string PatchObj(const std::string& bytes,
+  const std::string& name,
+  const std::vector<double>& xyz,
+  const ReadLimits& limits = ReadLimits());
+/// The file names an OBJ's "mtllib" lines give, as written.
+std::vector<std::string> ObjMaterialLibraries(const std::string& bytes);
+/// The texture files a material library names (map_Kd, map_Bump, bump,
+/// disp, decal, refl, norm...: the last word of each such line), as written.
+std::vector<std::string> MtlTextureFiles(const std::string& bytes);
 
 /// Checks that the XML part of a .vtp file (before its appended data) nests
 /// elements at most max_depth deep; VTK's XML parser recurses per level.

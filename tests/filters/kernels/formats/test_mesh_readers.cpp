@@ -89,14 +89,108 @@ TEST(Readers, CountsAreCheckedBeforeAllocating)
 
 TEST(Readers, ObjNonFiniteCoordinatesAndBadIndices)
 {
-  EXPECT_NO_THROW(CheckObj("v 0 0 0\nv 1 2 3\nv 0 1 0\nf 1 2 3\n", "a.obj", {}));
-  EXPECT_NO_THROW(CheckObj("v 0 0 0\nv 1 2 3\nv 0 1 0\nf -3/1 -2/2 -1/3\n", "a.obj", {}));
-  EXPECT_THROW(CheckObj("v 0 0 0\nv inf 2 3\n", "a.obj", {}), InputError);
-  EXPECT_THROW(CheckObj("  v inf inf inf\n", "a.obj", {}), InputError);
-  EXPECT_THROW(CheckObj("v 0 nan 0\n", "a.obj", {}), InputError);
-  EXPECT_THROW(CheckObj("v 0 x 0\n", "a.obj", {}), InputError);
-  EXPECT_THROW(CheckObj("v 0 0 0\nf 1 2 99999999999999999999\n", "a.obj", {}), InputError);
-  EXPECT_THROW(CheckObj("v 0 0 0\nf 0 1 1\n", "a.obj", {}), InputError);
+  auto parse = [](const std::string& text) { return ParseObj(text, "a.obj", {}); };
+  EXPECT_NO_THROW(parse("v 0 0 0\nv 1 2 3\nv 0 1 0\nf 1 2 3\n"));
+  EXPECT_NO_THROW(parse("v 0 0 0\nv 1 2 3\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf -3/1 -2/2 -1/3\n"));
+  EXPECT_THROW(parse("v 0 0 0\nv inf 2 3\n"), InputError);
+  EXPECT_THROW(parse("  v inf inf inf\n"), InputError);
+  EXPECT_THROW(parse("v 0 nan 0\n"), InputError);
+  EXPECT_THROW(parse("v 0 x 0\n"), InputError);
+  EXPECT_THROW(parse("v 0 0\n"), InputError);
+  EXPECT_THROW(parse("v 0 0 0\nf 1 2 99999999999999999999\n"), InputError);
+  EXPECT_THROW(parse("v 0 0 0\nf 0 1 1\n"), InputError);
+  // A negative index counts back from the vertices defined before it.
+  EXPECT_THROW(parse("v 0 0 0\nv 1 0 0\nf -1 -2 -3\nv 0 1 0\n"), InputError);
+  EXPECT_THROW(parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/4 2/1 3/1\nvt 0 0\n"), InputError);
+  EXPECT_THROW(parse("v 0 0 0\nv 1 0 0\nf 1 2\n"), InputError);
+  EXPECT_THROW(parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3x\n"), InputError);
+  ReadLimits two;
+  two.max_vertices = 2;
+  EXPECT_THROW(ParseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\n", "a.obj", two), InputError);
+}
+
+// Two materials, a texture seam (vertex 2 has two texture coordinates),
+// quads, a polyline, a point, comments and groups.
+const char* const kTexturedObj = "# made by hand\r\nmtllib a.mtl\r\no thing\r\n"
+                                 "v 0 0 0\r\nv 1 0 0 1.0\r\nv 1 1 0 0.5 0.5 0.5\r\nv 0 1 0\r\n"
+                                 "v 0.5 0.5 1.000000\r\n"
+                                 "vt 0 0\r\nvt 1 0\r\nvt 1 1\r\nvt 0 1\r\nvt 0.25 0.75\r\n"
+                                 "vn 0 0 -1\r\nvn 0 0 1\r\n"
+                                 "g bottom\r\nusemtl red\r\ns 1\r\nf 1/1/1 4/4/1 3/3/1 2/2/1\r\n"
+                                 "g top\r\nusemtl blue\r\nf 1/1/2 2/2/2 5/5/2\r\n"
+                                 "f 2/2/2 3/5/2 5/5/2 # a seam at 3\r\nusemtl red\r\n"
+                                 "f 3/3/2 4/4/2 5/5/2\r\nl 1 5\r\np 4\r\n";
+
+TEST(Readers, ObjOnePointPerVertexLineWithMaterials)
+{
+  const MeshData m = ParseObj(kTexturedObj, "t.obj", {});
+  ASSERT_EQ(m.num_points(), 5u);
+  EXPECT_EQ(m.xyz[7], 1.0);
+  EXPECT_EQ(m.polys.size(), 4u);
+  EXPECT_EQ(m.polys.offsets[1], 4);
+  EXPECT_EQ(m.lines.size(), 1u);
+  EXPECT_EQ(m.verts.size(), 1u);
+  EXPECT_EQ(m.material_names, (std::vector<std::string>{ "red", "blue" }));
+  EXPECT_EQ(m.material_ids, (std::vector<int>{ 0, 1, 1, 0 }));
+  // Point 3 has two texture coordinates and two normals are used by point
+  // 1: neither comes as one value per point.
+  EXPECT_TRUE(m.uv.empty());
+  EXPECT_TRUE(m.normals.empty());
+  const MeshData plain = ParseObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                                  "f 1/1 2/2 3/3\n",
+    "p.obj",
+    {});
+  EXPECT_EQ(plain.uv, (std::vector<float>{ 0, 0, 1, 0, 0, 1 }));
+  EXPECT_TRUE(plain.material_ids.empty());
+}
+
+TEST(Readers, PatchObjReplacesOnlyVertexAndNormalValues)
+{
+  const std::string in = kTexturedObj;
+  std::vector<double> xyz = ParseObj(in, "t.obj", {}).xyz;
+  // Unmoved: the same bytes.
+  EXPECT_EQ(PatchObj(in, "t.obj", xyz), in);
+  // Lift the apex and shift the first vertex.
+  xyz[0] = 0.125;
+  xyz[14] = 2.0;
+  const std::string out = PatchObj(in, "t.obj", xyz);
+  EXPECT_EQ(ParseObj(out, "t.obj", {}).xyz, xyz);
+  // Line by line: only v lines 1 and 5 and the normal of the top changed;
+  // the w and colour values and every other line kept.
+  auto lines = [](const std::string& s)
+  {
+    std::vector<std::string> l;
+    std::size_t b = 0;
+    for (std::size_t e; (e = s.find('\n', b)) != std::string::npos; b = e + 1)
+      l.push_back(s.substr(b, e - b));
+    return l;
+  };
+  const auto a = lines(in), b = lines(out);
+  ASSERT_EQ(a.size(), b.size());
+  std::vector<std::string> changed;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i])
+      changed.push_back(b[i]);
+  // The bottom (vn 1) stays flat when its vertex 1 moves in its plane: only
+  // the top's normal (vn 2) turns.
+  ASSERT_EQ(changed.size(), 3u) << out;
+  EXPECT_EQ(changed[0], "v 0.125 0 0\r");
+  EXPECT_EQ(changed[1], "v 0.5 0.5 2\r");
+  EXPECT_EQ(changed[2].rfind("vn ", 0), 0u);
+  EXPECT_EQ(b[12], a[12]); // vn 0 0 -1
+  const MeshData back = ParseObj(out, "t.obj", {});
+  EXPECT_EQ(back.material_ids, ParseObj(in, "t.obj", {}).material_ids);
+  EXPECT_THROW(PatchObj(in, "t.obj", { 1, 2, 3 }), std::invalid_argument);
+}
+
+TEST(Readers, ObjCompanionNames)
+{
+  EXPECT_EQ(ObjMaterialLibraries("mtllib a.mtl  sub/b.mtl\r\nv 0 0 0\n  mtllib c.mtl\n"),
+    (std::vector<std::string>{ "a.mtl", "sub/b.mtl", "c.mtl" }));
+  EXPECT_EQ(MtlTextureFiles("newmtl x\nKd 1 1 1\nmap_Kd wood.png\r\nmap_Bump -bm 0.5 n.png\n"
+                            "bump b.png\nmap_Ks -s 1 1 1\nmap_d -clamp on -imfchan r my alpha.png\n"
+                            "# map_Kd no.png\n"),
+    (std::vector<std::string>{ "wood.png", "n.png", "b.png", "my alpha.png" }));
 }
 
 TEST(Readers, GzipBombIsCapped)
@@ -156,7 +250,8 @@ TEST(Readers, PatchPlyReplacesOnlyThePositionsAndNormals)
   const std::string be_header = be;
   be += std::string("\x3f\x80\x00\x00\x40\x00\x00\x00\x40\x40\x00\x00\x2a", 13); // 1 2 3, tag 42
   const std::string patched = PatchPly(be, "b.ply", { 0.5, 2, 3 }, {});
-  EXPECT_EQ(patched, be_header + std::string("\x3f\x00\x00\x00\x40\x00\x00\x00\x40\x40\x00\x00\x2a", 13));
+  EXPECT_EQ(
+    patched, be_header + std::string("\x3f\x00\x00\x00\x40\x00\x00\x00\x40\x40\x00\x00\x2a", 13));
   // Integer coordinates are not patched.
   const std::string ints = "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\n"
                            "property int y\nproperty int z\nend_header\n1 2 3\n";
