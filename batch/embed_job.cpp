@@ -201,10 +201,10 @@ struct EmbedWorker
           pipeline->Run(false);
           group.Commit();
         }
-        // An OBJ copy gets its model's .mtl and textures beside it.
+        // An OBJ copy gets its model's .mtl and textures beside it, a glTF
+        // copy its images and the buffers it does not rewrite.
         json companionProblems = json::array();
-        const std::string lower = Lower(output);
-        if (lower.size() > 4 && lower.compare(lower.size() - 4, 4, ".obj") == 0)
+        if (MeshExtension(output) == MeshExtension(name))
           for (const Companion& c : CopyCompanions(input, output))
             if (!c.problem.empty())
               companionProblems.push_back({ { "name", c.name }, { "problem", c.problem } });

@@ -296,6 +296,32 @@ if [ "${1:-}" != "--unseen" ] && [ "${1:-}" != "--unseen2" ] && [ "${1:-}" != "-
   mv "$assets.part" "$assets"
 fi
 
+# The Khronos glTF validator (npm gltf-validator, run by node), an
+# independent reader of the glTF copies (scripts/gltf-validate.js), in
+# data/cache/tools/gltf-validator.
+validator="$cache/tools/gltf-validator"
+validator_tgz="gltf-validator-2.0.0-dev.3.9.tgz"
+validator_sha=0b8b617d7c9eb0cd931c0ec6563cd937f8ed98713d817324a3cd8987c374c7a6
+if [ "${1:-}" != "--unseen" ] && [ "${1:-}" != "--unseen2" ] && [ "${1:-}" != "--unseen3" ] &&
+  [ ! -f "$validator/.complete" ]; then
+  say "npm: gltf-validator"
+  [ -f "$cache/download/$validator_tgz" ] ||
+    (cd "$cache/download" && npm pack --silent gltf-validator@2.0.0-dev.3.9 >/dev/null 2>&1) || {
+    echo "fetch: error: 'npm pack gltf-validator@2.0.0-dev.3.9' failed" >&2
+    exit 1
+  }
+  echo "$validator_sha  $cache/download/$validator_tgz" | sha256sum --check --status || {
+    echo "fetch: error: $validator_tgz: checksum mismatch (expected sha256 $validator_sha)" >&2
+    rm -f "$cache/download/$validator_tgz"
+    exit 1
+  }
+  rm -rf "$validator" "$validator.part"
+  mkdir -p "$validator.part"
+  tar xzf "$cache/download/$validator_tgz" -C "$validator.part" --strip-components=1
+  touch "$validator.part/.complete"
+  mv "$validator.part" "$validator"
+fi
+
 bad=0
 while read -r file sum src; do
   if ! ok "$file" "$sum"; then

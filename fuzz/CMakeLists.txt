@@ -18,7 +18,7 @@ include(MeshMarkDependencies)
 set(MESHMARK_BUILD_REFERENCE_GEODESICS OFF CACHE BOOL "" FORCE)
 include(MeshMarkKernels)
 
-set(MESHMARK_FUZZ_TARGETS off ply vtk stl obj js gz vtp record payload)
+set(MESHMARK_FUZZ_TARGETS off ply vtk stl obj js gz vtp record payload gltf drc 3mf)
 foreach(t ${MESHMARK_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE meshmark_methods nlohmann_json::nlohmann_json)

@@ -17,12 +17,13 @@ launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 cmake -S "$here/fuzz" -B "$B" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" >/dev/null
-targets=(off ply vtk stl obj js gz vtp record payload registry)
+targets=(off ply vtk stl obj js gz vtp record payload registry gltf drc 3mf)
 build=()
 for t in "${targets[@]}"; do build+=("fuzz_$t"); done
 cmake --build "$B" -j"${JOBS:-2}" --target "${build[@]}" >/dev/null
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS=suppressions=$here/fuzz/lsan.supp:print_suppressions=0
 case $cmd in
   replay)
     for t in "${targets[@]}"; do

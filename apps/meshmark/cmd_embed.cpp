@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // meshmark embed: embed a payload into a mesh (the shipped pipeline embed, or embed-copy with
-// --keep-structure and whenever a PLY or OBJ is written in its own format).
+// --keep-structure and whenever a PLY, OBJ, glTF or 3MF is written in its own format).
 #include "cmd_support.h"
 #include "command.h"
 
@@ -25,13 +25,14 @@ namespace meshmark::cli
 namespace
 {
 // Whether a copy keeps its asset's structure without being asked: an asset
-// format (PLY, OBJ) written as itself, compressed or not as it was read.
+// format (PLY, OBJ, glTF, 3MF) written as itself, compressed or not as it was read.
 bool SameAssetFormat(const std::string& input, const std::string& output)
 {
   bool inGz = false, outGz = false;
   const std::string in = vtkMeshMarkReader::FormatOf(input, &inGz);
   const std::string out = vtkMeshMarkWriter::FormatOf(output, &outGz);
-  return (in == "ply" || in == "obj") && in == out && inGz == outGz;
+  return (in == "ply" || in == "obj" || in == "gltf" || in == "glb" || in == "3mf") && in == out &&
+         inGz == outGz;
 }
 
 // The companions (an OBJ's material libraries and textures) beside the
@@ -186,8 +187,9 @@ public:
       m.keepStructure,
       "the copy keeps the input's structure: only points move; polygons stay polygons, point and "
       "cell arrays (texture coordinates, colours) are carried over, normals recomputed (the "
-      "pipeline embed-copy, as batch jobs write; the default when a PLY or OBJ is written as "
-      "itself, which also puts an OBJ's .mtl and textures beside the copy)");
+      "pipeline embed-copy, as batch jobs write; the default when a PLY, OBJ, glTF or 3MF is "
+      "written as "
+      "itself, which also puts an OBJ's .mtl and textures, or a glTF's images, beside the copy)");
     Sub
       ->add_flag("--sanitized",
         m.sanitized,

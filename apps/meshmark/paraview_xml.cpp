@@ -195,8 +195,10 @@ std::string ParaViewServerManagerXml()
         x << "      <OutputPort name=\"" << s.outputs[i].name << "\" index=\"" << i << "\"/>\n";
       x << "      <Hints>\n";
       if (source)
-        x << "        <ReaderFactory extensions=\"off off.gz ply.gz js\" file_description=\"Meshes "
-             "MeshMark reads (OFF, gzipped OFF and PLY, npm mesh modules)\"/>\n";
+        x << "        <ReaderFactory extensions=\"off off.gz ply.gz js glb gltf drc\" "
+             "file_description=\"Meshes MeshMark reads (OFF, gzipped OFF and PLY, npm mesh "
+             "modules, "
+             "glTF scenes flattened as MeshMark marks them, Draco)\"/>\n";
       else
         x << "        <ShowInMenu category=\"MeshMark\"/>\n";
       x << "      </Hints>\n    </SourceProxy>\n";

@@ -2,6 +2,8 @@
 #include "vtkMeshMarkReader.h"
 
 #include "formats/file_policy.h"
+#include "formats/gltf.h"
+#include "formats/threemf.h"
 
 #include "formats/mesh_formats.h"
 #include "formats/mesh_readers.h"
@@ -67,7 +69,7 @@ void vtkMeshMarkReader::PrintSelf(ostream& os, vtkIndent indent)
 
 const char* vtkMeshMarkReader::SupportedExtensions()
 {
-  return ".vtp .vtk .ply .ply.gz .obj .stl .off .off.gz .js";
+  return ".vtp .vtk .ply .ply.gz .obj .stl .off .off.gz .js .gltf .glb .drc .3mf";
 }
 
 std::string vtkMeshMarkReader::FormatOf(const std::string& name, bool* gzipped)
@@ -84,7 +86,8 @@ std::string vtkMeshMarkReader::FormatOf(const std::string& name, bool* gzipped)
     *gzipped = gz;
   if (gz)
     lower.resize(lower.size() - 3);
-  for (const char* f : { "vtp", "vtk", "ply", "obj", "stl", "off", "js" })
+  for (const char* f :
+    { "vtp", "vtk", "ply", "obj", "stl", "off", "js", "gltf", "glb", "drc", "3mf" })
   {
     if (ends(std::string(".") + f))
     {
@@ -347,6 +350,12 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
     }
     else if (fmt == "obj")
       pd = ToPolyData(meshmark::ParseObj(bytes, name, limits));
+    else if (fmt == "gltf" || fmt == "glb")
+      pd = ToPolyData(meshmark::ParseGltf(bytes, name, limits));
+    else if (fmt == "drc")
+      pd = ToPolyData(meshmark::ParseDraco(bytes, name, limits));
+    else if (fmt == "3mf")
+      pd = ToPolyData(meshmark::ParseThreeMf(bytes, name, limits));
   }
   catch (const std::bad_alloc&)
   {

@@ -3,8 +3,10 @@
  * @class vtkMeshMarkReader
  * @brief Reads a surface mesh from any format MeshMark accepts, chosen by the
  * file name's extension: .vtp, .vtk (legacy polydata), .ply (ASCII or
- * binary), .ply.gz, .obj, .stl, .off, .off.gz and .js (the JavaScript mesh
- * modules of npm packages).
+ * binary), .ply.gz, .obj, .stl, .off, .off.gz, .js (the JavaScript mesh
+ * modules of npm packages), and glTF 2.0 (.gltf, .glb: the default scene's
+ * triangle primitives in world coordinates, filters/kernels/formats/gltf.h)
+ * Draco (.drc) and 3MF (.3mf: the build flattened, formats/threemf.h).
  *
  * Every file is untrusted input. PLY, legacy VTK, STL, OFF, OBJ, gzip and .js
  * are read by MeshMark's own parsers (filters/kernels/formats/mesh_readers.h),

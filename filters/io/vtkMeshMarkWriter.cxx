@@ -2,8 +2,10 @@
 #include "vtkMeshMarkWriter.h"
 
 #include "formats/file_policy.h"
+#include "formats/gltf.h"
 #include "formats/mesh_formats.h"
 #include "formats/text.h"
+#include "formats/threemf.h"
 #include "vtkMeshMarkErrorObserver.h"
 
 #include "vtkCellArray.h"
@@ -53,7 +55,7 @@ int vtkMeshMarkWriter::FillInputPortInformation(int, vtkInformation* info)
 
 const char* vtkMeshMarkWriter::SupportedExtensions()
 {
-  return ".vtp .vtk .ply .ply.gz .obj .stl .off .off.gz";
+  return ".vtp .vtk .ply .ply.gz .obj .stl .off .off.gz .gltf .glb .3mf";
 }
 
 std::string vtkMeshMarkWriter::FormatOf(const std::string& name, bool* gzipped)
@@ -70,7 +72,7 @@ std::string vtkMeshMarkWriter::FormatOf(const std::string& name, bool* gzipped)
     *gzipped = gz;
   if (gz)
     lower.resize(lower.size() - 3);
-  for (const char* f : { "vtp", "vtk", "ply", "obj", "stl", "off" })
+  for (const char* f : { "vtp", "vtk", "ply", "obj", "stl", "off", "gltf", "glb", "3mf" })
     if (ends(std::string(".") + f))
       return !gz || std::string(f) == "ply" || std::string(f) == "off" ? f : "";
   return "";
@@ -241,26 +243,43 @@ std::string VtkBytes(vtkPolyData* input, const std::string& fmt, std::string& er
 
 namespace
 {
-// The bytes of `like` (a PLY or OBJ file the mesh was read from) with the
-// mesh's points (and for a PLY its normals) in place of its vertices'; ""
-// when it does not apply (another format, another vertex count, integer
-// coordinates).
-std::string PatchedLike(vtkPolyData* pd, const std::string& name, bool gz, const std::string& like)
+// The mesh's points, 3 per point.
+std::vector<double> Points(vtkPolyData* pd)
+{
+  std::vector<double> xyz(3 * static_cast<std::size_t>(pd->GetNumberOfPoints()));
+  for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i)
+    pd->GetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
+  return xyz;
+}
+
+// The files of a copy of `like` (the PLY, OBJ, glTF or 3MF file the mesh was
+// read from) with the mesh's points (and for a PLY its normals) in place of
+// its vertices'; none when it does not apply (another format; for PLY and
+// OBJ another vertex count or integer coordinates, and the mesh is written
+// as such). A glTF or 3MF copy that cannot be made is an error: writing a
+// bare mesh instead would drop the scene.
+std::vector<meshmark::GltfOutput> PatchedLike(vtkPolyData* pd,
+  const std::string& name,
+  bool gz,
+  const std::string& like)
 {
   bool likeGz = false;
   const std::string fmt = vtkMeshMarkWriter::FormatOf(name, nullptr);
-  if (like.empty() || (fmt != "ply" && fmt != "obj") ||
+  if (like.empty() ||
+      (fmt != "ply" && fmt != "obj" && fmt != "gltf" && fmt != "glb" && fmt != "3mf") ||
       vtkMeshMarkWriter::FormatOf(like, &likeGz) != fmt || likeGz != gz)
-    return "";
+    return {};
   // The input policy: a regular file only (a link named .ply to a device
   // would otherwise be read to the size cap).
   meshmark::CheckInputFile(like, "", "the file the copy is like", false);
   std::string bytes = meshmark::ReadFileBytes(like);
   if (likeGz)
     bytes = meshmark::Gunzip(bytes, like);
-  std::vector<double> xyz(3 * static_cast<std::size_t>(pd->GetNumberOfPoints()));
-  for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i)
-    pd->GetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
+  const std::vector<double> xyz = Points(pd);
+  if (fmt == "gltf" || fmt == "glb")
+    return meshmark::PatchGltf(bytes, like, name, xyz);
+  if (fmt == "3mf")
+    return { { name, meshmark::PatchThreeMf(bytes, like, xyz) } };
   std::vector<double> normals;
   if (vtkDataArray* n = pd->GetPointData()->GetNormals())
     if (n->GetNumberOfComponents() == 3 && n->GetNumberOfTuples() == pd->GetNumberOfPoints())
@@ -271,12 +290,13 @@ std::string PatchedLike(vtkPolyData* pd, const std::string& name, bool gz, const
     }
   try
   {
-    return fmt == "obj" ? meshmark::PatchObj(bytes, name, xyz)
-                        : meshmark::PatchPly(bytes, name, xyz, normals);
+    return { { name,
+      fmt == "obj" ? meshmark::PatchObj(bytes, name, xyz)
+                   : meshmark::PatchPly(bytes, name, xyz, normals) } };
   }
   catch (const std::invalid_argument&)
   {
-    return "";
+    return {};
   }
 }
 } // namespace
@@ -303,10 +323,11 @@ std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd,
   std::string err, bytes;
   try
   {
-    const std::string patched = PatchedLike(pd, name, gz, like);
+    const std::vector<meshmark::GltfOutput> patched = PatchedLike(pd, name, gz, like);
     if (!patched.empty())
     {
-      meshmark::WriteFileAtomically(name, gz ? meshmark::Gzip(patched) : patched);
+      for (const auto& f : patched)
+        meshmark::WriteFileAtomically(f.path, gz ? meshmark::Gzip(f.bytes) : f.bytes);
       return "";
     }
     if (fmt == "vtp" || fmt == "vtk")
@@ -317,6 +338,12 @@ std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd,
       bytes = meshmark::FormatObj(ToPolygonMesh(pd), ToAttributes(pd));
     else if (fmt == "stl")
       bytes = meshmark::FormatStl(ToPolygonMesh(pd));
+    else if (fmt == "glb")
+      bytes = meshmark::FormatGlb(ToPolygonMesh(pd));
+    else if (fmt == "gltf")
+      bytes = meshmark::FormatGltf(ToPolygonMesh(pd));
+    else if (fmt == "3mf")
+      bytes = meshmark::FormatThreeMf(ToPolygonMesh(pd));
     else
       bytes = meshmark::FormatOff(ToPolygonMesh(pd));
     if (err.empty())

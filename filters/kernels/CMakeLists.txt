@@ -8,7 +8,8 @@
 # (cmake/MeshMarkKernels.cmake); meshmark_kernels links every area.
 #
 #   mesh         containers, topology, clean-up, parallel_for, vec3
-#   formats      parsers and writers, atomic output, file policies, text  -> mesh
+#   formats      parsers and writers, atomic output, file policies, text  -> mesh (and Draco,
+#                for .drc and glTF's KHR_draco_mesh_compression; lib3mf for 3MF)
 #   crypto       keyed randomness, payload coding, detection, codewords   -> formats
 #   geometry     normals, moments, BVH, sampling, registration, MSDM2     -> crypto mesh
 #   records      the owners' signed records                               -> geometry crypto formats mesh
@@ -32,7 +33,8 @@ endfunction()
 
 set(MESHMARK_KERNEL_AREAS "")
 meshmark_kernel_area(mesh)
-meshmark_kernel_area(formats DEPENDS mesh LIBS ZLIB::ZLIB nlohmann_json::nlohmann_json)
+meshmark_kernel_area(formats DEPENDS mesh LIBS ZLIB::ZLIB nlohmann_json::nlohmann_json draco::draco
+  MeshMark::lib3mf)
 meshmark_kernel_area(crypto DEPENDS formats LIBS PkgConfig::SODIUM ${FEC_LIBRARY}
   nlohmann_json::nlohmann_json)
 target_include_directories(meshmark_kernel_crypto PRIVATE ${FEC_INCLUDE_DIR})

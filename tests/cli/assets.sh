@@ -97,3 +97,122 @@ case_obj_companions_stay_inside() {
   [ "$(ls "$WORK/c" | sort | tr '\n' ' ')" = "h.obj lib.mtl ok.png " ] || fail "written: $(ls "$WORK/c")"
   [ "$(jq '[.companions[] | select(.problem)] | length' "$WORK/out")" = 7 ] || fail "refused: $(jq -c .companions "$WORK/out")"
 }
+
+# Whether the independent glTF readers are at hand (data/fetch.sh fetches
+# the validator; setup installs node and assimp).
+gltf_validate() { node "$here/../../scripts/gltf-validate.js" "$1" "$(dirname "$DATA")/tools/gltf-validator" >"$WORK/validator" || fail "the glTF validator on $1: $(cat "$WORK/validator")"; }
+asset_diff() { python3 "$here/../../scripts/asset-diff.py" "$1" "$2" >"$WORK/diff" || fail "$2 differs from $1 outside the mark: $(cat "$WORK/diff")"; }
+
+case_gltf_assets_keep_the_scene() {
+  # Two assets of two fetched meshes (a node hierarchy with rotations,
+  # scales and a matrix, an instanced mesh, interleaved positions and
+  # normals, two primitives sharing one accessor, a textured PBR material,
+  # a camera, an animation, extras, an extension), as .glb and as .gltf
+  # with an external buffer and image, marked in batch for two licensees:
+  # each copy is the same asset but for positions and normals (the
+  # structural diff, the Khronos validator), its image beside it, and is
+  # traced to its licensee, also once flattened into one PLY by assimp.
+  command -v assimp >/dev/null || fail "no assimp (setup installs assimp-utils)"
+  mkdir -p "$WORK/job/cat/scene"
+  python3 "$here/make_gltf.py" "$DATA/fandisk.off" "$DATA/mushroom.off" "$WORK/job/cat/asset.glb" || fail "asset.glb"
+  python3 "$here/make_gltf.py" "$DATA/camel.off" "$DATA/elephant.off" "$WORK/job/cat/scene/scene.gltf" || fail "scene.gltf"
+  head -c 32 /dev/urandom >"$WORK/job/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*.glb", "cat/scene/*"], "out": "out", "key_file": "key.bin", "licensees": ["ann", "ben"], "method": "surface-private" }' >"$WORK/job/j.json"
+  expect_exit 0 $MM batch "$WORK/job/j.json" -q --json
+  [ "$(json_field .copies_made)" = 4 ] || fail "not 4 copies: $(cat "$WORK/out")"
+  local R=(--registry "$WORK/job/out/registry.sqlite" --key-file "$WORK/job/key.bin")
+  for who in ann ben; do
+    local glb="$WORK/job/out/cat/asset.glb/$who.glb" gltf="$WORK/job/out/cat/scene/scene.gltf/$who.gltf"
+    asset_diff "$WORK/job/cat/asset.glb" "$glb"
+    asset_diff "$WORK/job/cat/scene/scene.gltf" "$gltf"
+    grep -q "\"uri\": \"$who.bin\"" "$gltf" || fail "the rewritten buffer is not named after the copy"
+    cmp "$WORK/job/cat/scene/tex.png" "$(dirname "$gltf")/tex.png" || fail "the image is not beside the copy"
+    gltf_validate "$glb"
+    gltf_validate "$gltf"
+    for f in "$glb" "$gltf"; do
+      expect_exit 0 $MM trace -i "$f" "${R[@]}" --json
+      [ "$(json_field .licensee)" = $who ] || fail "$f traced to $(jq -r .licensee "$WORK/out")"
+    done
+    assimp export "$glb" "$WORK/flat-$who.ply" >/dev/null 2>&1 || fail "assimp export"
+    expect_exit 0 $MM trace -i "$WORK/flat-$who.ply" "${R[@]}" --json
+    [ "$(json_field .licensee)" = $who ] || fail "the flattened copy traced to $(jq -r .licensee "$WORK/out")"
+  done
+  expect_exit 0 $MM trace -i "$WORK/job/cat/asset.glb" "${R[@]}" --json
+  [ "$(jq -r .licensee "$WORK/out")" = null ] || fail "the original accuses someone"
+}
+
+case_gltf_real_assets() {
+  # assimp-testmodels' 2CylinderEngine (29 meshes, 14 instanced by several
+  # nodes): its copy is the same asset, valid, and reads back; its Draco
+  # version reads, and its copy as glTF is refused (exit 4, nothing
+  # written) while a PLY copy reads back.
+  [ -f "$ASSETS/.complete" ] || fail "no assets in $ASSETS (data/fetch.sh fetches them)"
+  local in="$ASSETS/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"
+  printf 'engine key' >"$WORK/key"
+  expect_exit 0 $MM embed --method surface-private --merge-points --key-file "$WORK/key" --record "$WORK/r.json" \
+    --message engine -i "$in" -o "$WORK/engine.glb" --json -q
+  [ "$(json_field .keep_structure)" = true ] || fail "not kept"
+  asset_diff "$in" "$WORK/engine.glb"
+  gltf_validate "$WORK/engine.glb"
+  expect_exit 0 $MM extract --method surface-private --key-file "$WORK/key" --record "$WORK/r.json" --bits 64 \
+    --expect-message engine -i "$WORK/engine.glb" --json -q
+  [ "$(json_field .detected)" = true ] || fail "not detected: $(cat "$WORK/out")"
+  local draco="$ASSETS/glTF2/draco/2CylinderEngine.gltf"
+  expect_exit 0 $MM info -i "$draco" --json
+  [ "$(json_field .as_read.vertices)" -gt 80000 ] || fail "the Draco asset read $(json_field .as_read.vertices) vertices"
+  expect_exit 4 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef -i "$draco" -o "$WORK/d.gltf"
+  grep -q "Draco" "$WORK/err" || fail "no reason given: $(cat "$WORK/err")"
+  [ ! -e "$WORK/d.gltf" ] || fail "a copy was written"
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef -i "$draco" -o "$WORK/d.ply" -q
+  expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/key" --expect 0123456789abcdef -i "$WORK/d.ply" --json -q
+  [ "$(json_field .detected)" = true ] || fail "the Draco asset's PLY copy: $(cat "$WORK/out")"
+}
+
+case_3mf_assets_keep_the_build() {
+  # A 3MF model of two fetched meshes (names, part numbers, base materials
+  # per triangle, a components object placing one mesh twice, three build
+  # items with transforms, metadata), marked in batch for two licensees:
+  # each copy is the same model but for vertex positions (the structural
+  # diff: numbers within lib3mf's six significant digits), and is traced
+  # to its licensee; box.3mf (assimp-testmodels) reads.
+  mkdir -p "$WORK/job/cat"
+  python3 "$here/make_3mf.py" "$DATA/man.off" "$DATA/mushroom.off" "$WORK/job/cat/parts.3mf" || fail "parts.3mf"
+  head -c 32 /dev/urandom >"$WORK/job/key.bin"
+  printf '{ "kind": "embed", "inputs": ["cat/*"], "out": "out", "key_file": "key.bin", "licensees": ["ann", "ben"], "method": "surface-private" }' >"$WORK/job/j.json"
+  expect_exit 0 $MM batch "$WORK/job/j.json" -q --json
+  [ "$(json_field .copies_made)" = 2 ] || fail "not 2 copies: $(cat "$WORK/out")"
+  local R=(--registry "$WORK/job/out/registry.sqlite" --key-file "$WORK/job/key.bin")
+  for who in ann ben; do
+    local copy="$WORK/job/out/cat/parts.3mf/$who.3mf"
+    asset_diff "$WORK/job/cat/parts.3mf" "$copy"
+    expect_exit 0 $MM trace -i "$copy" "${R[@]}" --json
+    [ "$(json_field .licensee)" = $who ] || fail "$who's copy traced to $(jq -r .licensee "$WORK/out")"
+  done
+  # An independent reader: assimp, once the production extension's UUIDs
+  # lib3mf writes are taken out (assimp 5.2.5 fails on any p:UUID; the
+  # original has none), flattens ann's copy into a PLY traced to ann.
+  python3 - "$WORK/job/out/cat/parts.3mf/ann.3mf" "$WORK/nouuid.3mf" <<'PY' || fail "strip UUIDs"
+import re, sys, zipfile
+src = zipfile.ZipFile(sys.argv[1])
+with zipfile.ZipFile(sys.argv[2], 'w', zipfile.ZIP_DEFLATED) as z:
+    for n in src.namelist():
+        data = src.read(n)
+        z.writestr(n, re.sub(rb' p:UUID="[^"]*"', b'', data) if n.endswith('.model') else data)
+PY
+  assimp export "$WORK/nouuid.3mf" "$WORK/flat.ply" >/dev/null 2>&1 || fail "assimp export"
+  expect_exit 0 $MM trace -i "$WORK/flat.ply" "${R[@]}" --json
+  [ "$(json_field .licensee)" = ann ] || fail "assimp's flattened copy traced to $(jq -r .licensee "$WORK/out")"
+  expect_exit 0 $MM trace -i "$WORK/job/cat/parts.3mf" "${R[@]}" --json
+  [ "$(jq -r .licensee "$WORK/out")" = null ] || fail "the original accuses someone"
+  # The same input gives the same bytes (lib3mf's made-up UUIDs derived).
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/job/key.bin" --payload 0123456789abcdef \
+    -i "$WORK/job/cat/parts.3mf" -o "$WORK/a.3mf" -q
+  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/job/key.bin" --payload 0123456789abcdef \
+    -i "$WORK/job/cat/parts.3mf" -o "$WORK/b.3mf" -q
+  cmp "$WORK/a.3mf" "$WORK/b.3mf" || fail "two runs gave two files"
+  [ -f "$ASSETS/.complete" ] || fail "no assets in $ASSETS (data/fetch.sh fetches them)"
+  expect_exit 0 $MM info -i "$ASSETS/3MF/box.3mf" --json
+  [ "$(json_field .as_read.vertices)" = 8 ] || fail "box.3mf: $(json_field .as_read.vertices) vertices"
+  printf 'not a zip' >"$WORK/bad.3mf"
+  expect_exit 3 $MM info -i "$WORK/bad.3mf"
+}

@@ -3,6 +3,7 @@
 #include "formats/companions.h"
 
 #include "formats/file_policy.h"
+#include "formats/gltf.h"
 #include "formats/mesh_formats.h"
 #include "formats/mesh_readers.h"
 #include "formats/safe_output.h"
@@ -28,11 +29,11 @@ bool EndsWith(const std::string& s, const std::string& suffix)
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// A name a model gives for a file beside it, as a relative path: '\\' read
-// as '/' (OBJ files from Windows write ".\\wood.jpg", and viewers follow it),
-// "." and empty parts dropped; "" for a name that leaves the model's folder
-// (absolute, a drive letter, a ".." part) or holds a NUL.
-std::string RelativeName(std::string n)
+} // namespace
+
+// '\\' is read as '/': OBJ files from Windows write ".\\wood.jpg", and
+// viewers follow it.
+std::string CompanionRelativeName(std::string n)
 {
   for (char& c : n)
     if (c == '\\')
@@ -55,6 +56,8 @@ std::string RelativeName(std::string n)
   return out;
 }
 
+namespace
+{
 // The bytes of the companion `rel` of a model in `dir`, through the input
 // policy (a regular file inside the model's folder); false, with why, when
 // it is missing or refused.
@@ -101,7 +104,9 @@ std::vector<Companion> ModelCompanions(const std::string& model)
     gz = true;
     lower.resize(lower.size() - 3);
   }
-  if (!EndsWith(lower, ".obj"))
+  const bool obj = EndsWith(lower, ".obj"),
+             gltf = EndsWith(lower, ".gltf") || EndsWith(lower, ".glb");
+  if (!obj && !gltf)
     return out;
   const std::string dir = FolderOf(model);
   std::string bytes = ReadFileBytes(model);
@@ -109,7 +114,7 @@ std::vector<Companion> ModelCompanions(const std::string& model)
     bytes = Gunzip(bytes, model);
   auto add = [&](const std::string& written)
   {
-    const std::string rel = RelativeName(written);
+    const std::string rel = CompanionRelativeName(written);
     for (const auto& c : out)
       if (c.name == (rel.empty() ? written : rel))
         return static_cast<Companion*>(nullptr);
@@ -119,6 +124,12 @@ std::vector<Companion> ModelCompanions(const std::string& model)
       c.bytes.clear();
     return &c;
   };
+  if (gltf)
+  {
+    for (const std::string& name : GltfCompanionNames(bytes, model))
+      add(name);
+    return out;
+  }
   for (const std::string& lib : ObjMaterialLibraries(bytes))
   {
     Companion* c = add(lib);

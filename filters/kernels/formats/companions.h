@@ -29,11 +29,17 @@ struct Companion
   std::string status;  ///< after CopyCompanions: "copied" or "in place"
 };
 
-/// The companions a model names (for an OBJ, .obj.gz included: its mtllib
-/// files, then the textures each library names, relative to the library's
-/// folder), each read or with its problem ("missing", refused by the input
-/// policy). Other formats have none. Throws InputError when the model
-/// itself cannot be read.
+/// A name a model gives for a file beside it as a path relative to the
+/// model's folder ('\\' read as '/', "." and empty parts dropped), or "" when
+/// it would leave the folder (absolute, a drive letter, a ".." part, a NUL).
+std::string CompanionRelativeName(std::string name);
+
+/// The companions a model names (for an OBJ: its mtllib files, then the
+/// textures each library names, relative to the library's folder; for a
+/// glTF: its external images, and its external buffers that hold no
+/// marked positions, which each copy writes anew), each read or with its
+/// problem ("missing", refused by the input policy). Other formats have none. Throws InputError
+/// when the model itself cannot be read.
 std::vector<Companion> ModelCompanions(const std::string& model);
 
 /// Copies the companions of model beside copy (the same relative names

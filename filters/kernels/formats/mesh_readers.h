@@ -122,6 +122,12 @@ std::vector<std::string> ObjMaterialLibraries(const std::string& bytes);
 /// disp, decal, refl, norm...: the last word of each such line), as written.
 std::vector<std::string> MtlTextureFiles(const std::string& bytes);
 
+/// Draco (.drc, as draco_encoder writes): a triangle mesh's POSITION
+/// attribute (float32 points, one per Draco point) and faces. Point clouds
+/// are refused. Draco's decoder allocates as the stream says: the counts
+/// are checked against the limits after decoding.
+MeshData ParseDraco(const std::string& bytes, const std::string& name, const ReadLimits& limits);
+
 /// Checks that the XML part of a .vtp file (before its appended data) nests
 /// elements at most max_depth deep; VTK's XML parser recurses per level.
 void CheckXmlDepth(const std::string& bytes, const std::string& name, int max_depth = 64);
