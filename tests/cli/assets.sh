@@ -143,9 +143,8 @@ case_gltf_assets_keep_the_scene() {
 
 case_gltf_real_assets() {
   # assimp-testmodels' 2CylinderEngine (29 meshes, 14 instanced by several
-  # nodes): its copy is the same asset, valid, and reads back; its Draco
-  # version reads, and its copy as glTF is refused (exit 4, nothing
-  # written) while a PLY copy reads back.
+  # nodes): its copy is the same asset, valid, and reads back; so is the
+  # copy of its Draco-compressed version.
   [ -f "$ASSETS/.complete" ] || fail "no assets in $ASSETS (data/fetch.sh fetches them)"
   local in="$ASSETS/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"
   printf 'engine key' >"$WORK/key"
@@ -160,12 +159,20 @@ case_gltf_real_assets() {
   local draco="$ASSETS/glTF2/draco/2CylinderEngine.gltf"
   expect_exit 0 $MM info -i "$draco" --json
   [ "$(json_field .as_read.vertices)" -gt 80000 ] || fail "the Draco asset read $(json_field .as_read.vertices) vertices"
-  expect_exit 4 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef -i "$draco" -o "$WORK/d.gltf"
-  grep -q "Draco" "$WORK/err" || fail "no reason given: $(cat "$WORK/err")"
-  [ ! -e "$WORK/d.gltf" ] || fail "a copy was written"
-  expect_exit 0 $MM embed --method cho-mean --key-file "$WORK/key" --payload 0123456789abcdef -i "$draco" -o "$WORK/d.ply" -q
-  expect_exit 0 $MM extract --method cho-mean --key-file "$WORK/key" --expect 0123456789abcdef -i "$WORK/d.ply" --json -q
-  [ "$(json_field .detected)" = true ] || fail "the Draco asset's PLY copy: $(cat "$WORK/out")"
+  # Its copy as glTF is written decompressed: the Draco data decoded into
+  # plain accessors (in copy.bin), the extension gone, the original buffer
+  # (which still holds the compressed bufferViews) beside it; valid, read.
+  mkdir -p "$WORK/d"
+  expect_exit 0 $MM embed --method surface-private --merge-points --key-file "$WORK/key" --record "$WORK/rd.json" \
+    --message engine -i "$draco" -o "$WORK/d/copy.gltf" --json -q
+  [ "$(jq -r '[.companions[].name] | join(" ")' "$WORK/out")" = 2CylinderEngine.bin ] || fail "companions: $(jq -c .companions "$WORK/out")"
+  [ "$(jq -r '.extensionsRequired // [] | length' "$WORK/d/copy.gltf")" = 0 ] || fail "the copy still requires Draco"
+  [ "$(jq -c '[.materials, .nodes, .scenes]' "$WORK/d/copy.gltf")" = "$(jq -c '[.materials, .nodes, .scenes]' "$draco")" ] ||
+    fail "materials, nodes or scenes changed"
+  gltf_validate "$WORK/d/copy.gltf"
+  expect_exit 0 $MM extract --method surface-private --key-file "$WORK/key" --record "$WORK/rd.json" --bits 64 \
+    --expect-message engine -i "$WORK/d/copy.gltf" --json -q
+  [ "$(json_field .detected)" = true ] || fail "the Draco asset's copy: $(cat "$WORK/out")"
 }
 
 case_3mf_assets_keep_the_build() {

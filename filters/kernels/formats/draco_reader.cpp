@@ -6,13 +6,14 @@
 #include <draco/compression/decode.h>
 #include <draco/mesh/mesh.h>
 
+#include <memory>
 #include <string>
+#include <utility>
 
 namespace meshmark
 {
-DracoMesh DecodeDracoMesh(const char* data,
+std::unique_ptr<draco::Mesh> DecodeDraco(const char* data,
   std::size_t size,
-  int position_id,
   const std::string& what,
   const ReadLimits& limits)
 {
@@ -27,15 +28,26 @@ DracoMesh DecodeDracoMesh(const char* data,
   if (!decoded.ok() || !decoded.value())
     throw InputError(
       what + ": Draco data that does not decode (" + decoded.status().error_msg_string() + ")");
-  const draco::Mesh& m = *decoded.value();
+  std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
+  if (mesh->num_points() > limits.max_vertices || mesh->num_faces() > limits.MaxFaces())
+    throw InputError(what + ": more Draco points or faces than the limits");
+  return mesh;
+}
+
+DracoMesh DecodeDracoMesh(const char* data,
+  std::size_t size,
+  int position_id,
+  const std::string& what,
+  const ReadLimits& limits)
+{
+  const std::unique_ptr<draco::Mesh> mesh = DecodeDraco(data, size, what, limits);
+  const draco::Mesh& m = *mesh;
   const draco::PointAttribute* p =
     position_id >= 0 ? m.GetAttributeByUniqueId(static_cast<std::uint32_t>(position_id))
                      : m.GetNamedAttribute(draco::GeometryAttribute::POSITION);
   if (!p || p->num_components() != 3)
     throw InputError(what + ": the Draco data has no 3-component POSITION attribute" +
                      (position_id >= 0 ? " of id " + std::to_string(position_id) : std::string()));
-  if (m.num_points() > limits.max_vertices || m.num_faces() > limits.MaxFaces())
-    throw InputError(what + ": more Draco points or faces than the limits");
   DracoMesh out;
   out.xyz.resize(3 * static_cast<std::size_t>(m.num_points()));
   for (std::uint32_t i = 0; i < m.num_points(); ++i)

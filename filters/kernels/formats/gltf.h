@@ -48,10 +48,12 @@ struct GltfOutput
 /// normals is written anew beside the copy, named after it (copy stem
 /// ".bin", or stem "-<buffer>.bin" when several), and its uri renamed; a
 /// data: URI is rewritten in place. Values keep their component type
-/// (quantized ones rounded, KHR_mesh_quantization). The first output is the
-/// copy itself. Throws std::invalid_argument when xyz does not fit the
-/// surface or a Draco-compressed primitive holds positions (not written
-/// back), InputError for a malformed file.
+/// (quantized ones rounded, KHR_mesh_quantization). Draco-compressed
+/// primitives are written decompressed (their attributes and indices
+/// decoded into the accessors the file declares, in the GLB's chunk or a new
+/// buffer; the extension taken off). The first output is the copy itself.
+/// Throws std::invalid_argument when xyz does not fit the surface,
+/// InputError for a malformed file.
 std::vector<GltfOutput> PatchGltf(const std::string& bytes,
   const std::string& name,
   const std::string& copy,

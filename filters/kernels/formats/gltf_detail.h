@@ -101,6 +101,12 @@ struct Scene
 };
 Scene Flatten(const Asset& a, const ReadLimits& limits);
 
+/// The bytes of a KHR_draco_mesh_compression extension's bufferView (ext
+/// checked: a bufferView inside its buffer, a POSITION attribute id).
+std::pair<const char*, std::size_t> DracoBytes(const Asset& a,
+  const ojson& ext,
+  const std::string& what);
+
 /// A URI's %XX escapes decoded.
 std::string PercentDecoded(const std::string& uri);
 

@@ -9,6 +9,7 @@
 #include "formats/gltf_detail.h"
 #include "formats/mesh_formats.h"
 #include "formats/text.h"
+#include "mesh/vec3.h"
 
 #include <cmath>
 #include <cstring>
@@ -367,21 +368,34 @@ std::uint64_t GetIndex(const Asset& a, const Accessor& acc, std::uint64_t i)
 bool InverseLinear(const Mat4& m, std::array<double, 9>& inv)
 {
   // Column-major 4x4: the linear part's (row r, column c) is m[4c + r].
-  auto e = [&](int r, int c) { return m[static_cast<std::size_t>(4 * c + r)]; };
-  const double det = e(0, 0) * (e(1, 1) * e(2, 2) - e(1, 2) * e(2, 1)) -
-                     e(0, 1) * (e(1, 0) * e(2, 2) - e(1, 2) * e(2, 0)) +
-                     e(0, 2) * (e(1, 0) * e(2, 1) - e(1, 1) * e(2, 0));
-  if (!std::isfinite(det) || std::fabs(det) < 1e-300)
-    return false;
-  // inv (row-major) = adjugate / det.
+  std::array<double, 9> l;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
-    {
-      const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
-      inv[static_cast<std::size_t>(3 * r + c)] =
-        (e(r1, c1) * e(r2, c2) - e(r1, c2) * e(r2, c1)) / det;
-    }
-  return true;
+      l[static_cast<std::size_t>(3 * r + c)] = m[static_cast<std::size_t>(4 * c + r)];
+  return Inverse3x3(l, inv);
+}
+
+std::pair<const char*, std::size_t> DracoBytes(const Asset& a,
+  const ojson& ext,
+  const std::string& what)
+{
+  if (!ext.is_object() || !ext.contains("bufferView") || !ext.contains("attributes") ||
+      !ext["attributes"].is_object() || !ext["attributes"].contains("POSITION") ||
+      !ext["attributes"]["POSITION"].is_number_unsigned())
+    Fail(
+      a.name, what + ": KHR_draco_mesh_compression without a bufferView and a POSITION attribute");
+  const ojson& v = Item(a, "bufferViews", ext["bufferView"], what);
+  const std::uint64_t buffer = v.contains("buffer") && v["buffer"].is_number_unsigned()
+                                 ? v["buffer"].get<std::uint64_t>()
+                                 : ~std::uint64_t(0);
+  if (buffer >= a.buffers.size())
+    Fail(a.name, what + ": its Draco bufferView names no buffer");
+  const std::uint64_t off = Count(a, v, "byteOffset", 0, what),
+                      len = Count(a, v, "byteLength", 0, what);
+  const std::string& b = a.buffers[buffer].bytes;
+  if (off > b.size() || len > b.size() - off)
+    Fail(a.name, what + ": its Draco bufferView runs past its buffer");
+  return { b.data() + off, static_cast<std::size_t>(len) };
 }
 
 namespace
@@ -505,24 +519,9 @@ void DecodeDraco(const Asset& a,
   const ReadLimits& limits,
   const std::string& what)
 {
-  if (!ext.is_object() || !ext.contains("bufferView") || !ext.contains("attributes") ||
-      !ext["attributes"].is_object() || !ext["attributes"].contains("POSITION") ||
-      !ext["attributes"]["POSITION"].is_number_unsigned())
-    Fail(
-      a.name, what + ": KHR_draco_mesh_compression without a bufferView and a POSITION attribute");
-  const ojson& v = Item(a, "bufferViews", ext["bufferView"], what);
-  const std::uint64_t buffer = v.contains("buffer") && v["buffer"].is_number_unsigned()
-                                 ? v["buffer"].get<std::uint64_t>()
-                                 : ~std::uint64_t(0);
-  if (buffer >= a.buffers.size())
-    Fail(a.name, what + ": its Draco bufferView names no buffer");
-  const std::uint64_t off = Count(a, v, "byteOffset", 0, what),
-                      len = Count(a, v, "byteLength", 0, what);
-  const std::string& b = a.buffers[buffer].bytes;
-  if (off > b.size() || len > b.size() - off)
-    Fail(a.name, what + ": its Draco bufferView runs past its buffer");
-  const DracoMesh m = DecodeDracoMesh(b.data() + off,
-    len,
+  const std::pair<const char*, std::size_t> bytes = DracoBytes(a, ext, what);
+  const DracoMesh m = DecodeDracoMesh(bytes.first,
+    bytes.second,
     static_cast<int>(ext["attributes"]["POSITION"].get<std::uint32_t>()),
     a.name + ": " + what,
     limits);

@@ -4,13 +4,16 @@
 #include "formats/gltf.h"
 
 #include "formats/companions.h"
+#include "formats/draco_detail.h"
 #include "formats/gltf_detail.h"
 #include "formats/text.h"
+#include "mesh/vec3.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -22,12 +25,7 @@ using namespace gltf_detail;
 
 namespace
 {
-using Vec = std::array<double, 3>;
-
-Vec Cross(const Vec& a, const Vec& b)
-{
-  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
-}
+using Vec = Vec3;
 
 // Component c of element i stored as v, in the accessor's type (integers
 // rounded and clamped; normalized ones scaled as the specification says).
@@ -131,30 +129,6 @@ std::vector<Vec> VertexNormals(const std::vector<std::uint64_t>& tri,
         out[tri[t + static_cast<std::size_t>(k)]][d] += f[d];
   }
   return out;
-}
-
-// v turned by the shortest rotation taking a's direction to b's (v kept
-// when either is zero or they are opposite).
-Vec Rotate(const Vec& v, Vec a, Vec b)
-{
-  auto unit = [](Vec& x)
-  {
-    const double l = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-    if (!(l > 0))
-      return false;
-    for (double& c : x)
-      c /= l;
-    return true;
-  };
-  if (!unit(a) || !unit(b))
-    return v;
-  const double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-  if (d <= -1 + 1e-12)
-    return v;
-  const Vec c = Cross(a, b), cv = Cross(c, v), ccv = Cross(c, cv);
-  return { v[0] + cv[0] + ccv[0] / (1 + d),
-    v[1] + cv[1] + ccv[1] / (1 + d),
-    v[2] + cv[2] + ccv[2] / (1 + d) };
 }
 
 // What one POSITION accessor gets: the mean displacement of its elements
@@ -263,7 +237,7 @@ void TurnNormals(Asset& a,
       for (std::uint64_t i = 0; i < n.count; ++i)
       {
         const Vec v{ Get(a, n, i, 0), Get(a, n, i, 1), Get(a, n, i, 2) };
-        const Vec r = Rotate(v, nb[i], na[i]);
+        const Vec r = TurnedWith(v, nb[i], na[i]);
         if (r != v)
           for (int c = 0; c < 3; ++c)
             Set(a, n, i, c, r[static_cast<std::size_t>(c)]);
@@ -336,6 +310,153 @@ std::string Dump(const ojson& doc, int indent)
 {
   return doc.dump(indent, ' ', false, ojson::error_handler_t::replace);
 }
+// Appends bytes to buffer b (4-byte aligned) as a new bufferView; its index.
+int AppendView(Asset& a, std::size_t b, const std::string& bytes, int target)
+{
+  Buffer& buf = a.buffers[b];
+  while (buf.bytes.size() % 4)
+    buf.bytes += '\0';
+  ojson view = {
+    { "buffer", b }, { "byteOffset", buf.bytes.size() }, { "byteLength", bytes.size() }
+  };
+  if (target)
+    view["target"] = target;
+  buf.bytes += bytes;
+  a.doc["buffers"][b]["byteLength"] = buf.bytes.size();
+  if (!a.doc.contains("bufferViews") || !a.doc["bufferViews"].is_array())
+    a.doc["bufferViews"] = ojson::array();
+  a.doc["bufferViews"].push_back(view);
+  return static_cast<int>(a.doc["bufferViews"].size() - 1);
+}
+
+// Accessor `index` given a new bufferView of count elements in buffer b,
+// filled by value(i, c); its min/max recomputed where it has them (always
+// for POSITION).
+template<class Fn>
+void Refill(Asset& a,
+  const ojson& index,
+  std::size_t b,
+  std::uint64_t count,
+  int target,
+  const char* role,
+  Fn&& value)
+{
+  ojson& acc = a.doc["accessors"][index.get<std::size_t>()];
+  Accessor shape = View(a, index, "", role); // its type, before it has data
+  const std::uint64_t elem = static_cast<std::uint64_t>(shape.components * shape.component_size);
+  acc["bufferView"] = AppendView(a, b, std::string(count * elem, '\0'), target);
+  acc.erase("byteOffset");
+  acc["count"] = count;
+  const Accessor filled = View(a, index, "", role);
+  for (std::uint64_t i = 0; i < count; ++i)
+    for (int c = 0; c < filled.components; ++c)
+      Set(a, filled, i, c, value(i, c));
+  Bounds(a, filled, std::string(role) == "POSITION");
+}
+
+// Every Draco-compressed primitive decoded into plain accessors (its
+// attributes and indices in a new bufferView each, in the GLB's chunk or
+// in a new buffer), the extension taken off it, and off the asset when no
+// primitive uses it any more. The points keep Draco's order, so the
+// surface read is the same before and after.
+void Decompress(Asset& a, const ReadLimits& limits)
+{
+  const char* kExt = "KHR_draco_mesh_compression";
+  if (!a.doc.contains("meshes") || !a.doc["meshes"].is_array())
+    return;
+  std::size_t target = ~std::size_t(0);
+  bool left = false;
+  for (std::size_t m = 0; m < a.doc["meshes"].size(); ++m)
+  {
+    ojson& mesh = a.doc["meshes"][m];
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array())
+      continue;
+    for (std::size_t p = 0; p < mesh["primitives"].size(); ++p)
+    {
+      ojson& prim = mesh["primitives"][p];
+      if (!prim.is_object() || !prim.contains("extensions") || !prim["extensions"].is_object() ||
+          !prim["extensions"].contains(kExt) || !prim.contains("attributes") ||
+          !prim["attributes"].is_object())
+        continue;
+      const std::string what =
+        a.name + ": mesh " + std::to_string(m) + " primitive " + std::to_string(p);
+      const ojson ext = prim["extensions"][kExt];
+      const auto bytes = DracoBytes(a, ext, what);
+      const std::unique_ptr<draco::Mesh> d = DecodeDraco(bytes.first, bytes.second, what, limits);
+      if (target == ~std::size_t(0))
+      {
+        if (a.glb && !a.buffers.empty() && a.buffers[0].source == Source::GlbChunk)
+          target = 0;
+        else
+        {
+          a.buffers.push_back({ Source::File, "", "" });
+          if (!a.doc.contains("buffers") || !a.doc["buffers"].is_array())
+            a.doc["buffers"] = ojson::array();
+          a.doc["buffers"].push_back({ { "byteLength", 0 } });
+          target = a.buffers.size() - 1;
+        }
+      }
+      for (const auto& [name, id] : ext["attributes"].items())
+      {
+        if (!prim["attributes"].contains(name) || !id.is_number_unsigned())
+          continue;
+        const draco::PointAttribute* att = d->GetAttributeByUniqueId(id.get<std::uint32_t>());
+        if (!att || att->num_components() < 1 || att->num_components() > 4)
+          throw InputError(
+            what + ": the Draco data has no attribute " + id.dump() + " for " + name);
+        std::vector<float> values(4 * d->num_points(), 0.0F);
+        for (std::uint32_t i = 0; i < d->num_points(); ++i)
+          att->ConvertValue<float>(
+            att->mapped_index(draco::PointIndex(i)), att->num_components(), &values[4 * i]);
+        Refill(a,
+          prim["attributes"][name],
+          target,
+          d->num_points(),
+          34962,
+          name.c_str(),
+          [&](std::uint64_t i, int c)
+          { return static_cast<double>(values[4 * i + static_cast<std::size_t>(c)]); });
+      }
+      if (!prim.contains("indices"))
+      {
+        a.doc["accessors"].push_back(
+          { { "componentType", 5125 }, { "count", 0 }, { "type", "SCALAR" } });
+        prim["indices"] = a.doc["accessors"].size() - 1;
+      }
+      Refill(a,
+        prim["indices"],
+        target,
+        3 * static_cast<std::uint64_t>(d->num_faces()),
+        34963,
+        "indices",
+        [&](std::uint64_t i, int)
+        {
+          return static_cast<double>(
+            d->face(draco::FaceIndex(static_cast<std::uint32_t>(i / 3)))[i % 3].value());
+        });
+      prim["extensions"].erase(kExt);
+      if (prim["extensions"].empty())
+        prim.erase("extensions");
+    }
+    for (const auto& prim : mesh["primitives"])
+      left = left || (prim.is_object() && prim.contains("extensions") &&
+                       prim["extensions"].is_object() && prim["extensions"].contains(kExt));
+  }
+  if (target == ~std::size_t(0) || left)
+    return;
+  for (const char* list : { "extensionsUsed", "extensionsRequired" })
+    if (a.doc.contains(list) && a.doc[list].is_array())
+    {
+      ojson kept = ojson::array();
+      for (const auto& e : a.doc[list])
+        if (e != kExt)
+          kept.push_back(e);
+      if (kept.empty())
+        a.doc.erase(list);
+      else
+        a.doc[list] = kept;
+    }
+}
 } // namespace
 
 std::vector<GltfOutput> PatchGltf(const std::string& bytes,
@@ -345,6 +466,7 @@ std::vector<GltfOutput> PatchGltf(const std::string& bytes,
   const ReadLimits& limits)
 {
   Asset a = Load(bytes, name, limits);
+  Decompress(a, limits);
   const Scene s = Flatten(a, limits);
   if (xyz.size() != s.mesh.xyz.size())
     throw std::invalid_argument(name + ": " + std::to_string(xyz.size() / 3) +
@@ -404,17 +526,10 @@ std::vector<GltfOutput> PatchGltf(const std::string& bytes,
 
 std::vector<std::string> GltfCompanionNames(const std::string& bytes, const std::string& name)
 {
-  const Asset a = Load(bytes, name, ReadLimits());
+  Asset a = Load(bytes, name, ReadLimits());
+  Decompress(a, ReadLimits());
   const Scene s = Flatten(a, ReadLimits());
-  std::set<int> rewritten;
-  try
-  {
-    rewritten = RewrittenBuffers(a, Targets(a, s, nullptr));
-  }
-  catch (const std::invalid_argument&)
-  {
-    // A Draco asset: its copies are written in another format.
-  }
+  const std::set<int> rewritten = RewrittenBuffers(a, Targets(a, s, nullptr));
   std::vector<std::string> out;
   auto add = [&](const ojson& uri)
   {

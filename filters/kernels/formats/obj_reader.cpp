@@ -5,6 +5,7 @@
 #include "formats/mesh_readers.h"
 
 #include "formats/byte_cursor.h"
+#include "mesh/vec3.h"
 
 #include <algorithm>
 #include <array>
@@ -282,12 +283,7 @@ std::vector<float> PerPoint(const ObjScan& s, std::int64_t Corner::*which, int w
         static_cast<float>(values[static_cast<std::size_t>(width * first[i] + d)]);
   return out;
 }
-using Vec = std::array<double, 3>;
-
-Vec Cross(const Vec& a, const Vec& b)
-{
-  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
-}
+using Vec = Vec3;
 
 // For each normal (vn) the faces use: the sum of the area-weighted normals
 // of the faces with a corner that names it (the surface that normal stands
@@ -322,33 +318,6 @@ std::vector<Vec> SurfaceOfNormals(const Elements& faces,
           n[static_cast<std::size_t>(c[i].vn)][d] += sum[d];
   }
   return n;
-}
-
-// v turned by the rotation that takes the direction of a to that of b (the
-// shortest one); v unchanged when either is zero or they are opposite.
-Vec Rotate(const Vec& v, Vec a, Vec b)
-{
-  auto unit = [](Vec& x)
-  {
-    const double l = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-    if (!(l > 0))
-      return false;
-    for (double& c : x)
-      c /= l;
-    return true;
-  };
-  if (!unit(a) || !unit(b))
-    return v;
-  const double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-  if (d <= -1 + 1e-12)
-    return v;
-  // R v = v + c x v + c x (c x v) / (1 + d), c = a x b.
-  const Vec c = Cross(a, b);
-  const Vec cv = Cross(c, v);
-  const Vec ccv = Cross(c, cv);
-  return { v[0] + cv[0] + ccv[0] / (1 + d),
-    v[1] + cv[1] + ccv[1] / (1 + d),
-    v[2] + cv[2] + ccv[2] / (1 + d) };
 }
 
 template<typename T>
@@ -414,7 +383,7 @@ std::string PatchObj(const std::string& bytes,
   for (std::size_t j = 0; j < nvn; ++j)
   {
     const Vec v{ s.vn[3 * j], s.vn[3 * j + 1], s.vn[3 * j + 2] };
-    const Vec r = Rotate(v, before[j], after[j]);
+    const Vec r = TurnedWith(v, before[j], after[j]);
     const std::array<float, 3> f{
       static_cast<float>(r[0]), static_cast<float>(r[1]), static_cast<float>(r[2])
     };

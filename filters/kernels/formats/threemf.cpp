@@ -2,6 +2,8 @@
 // 3MF through lib3mf 1.8's C interface (threemf.h).
 #include "formats/threemf.h"
 
+#include "mesh/vec3.h"
+
 #include <Model/COM/NMR_DLLInterfaces.h>
 
 #include <array>
@@ -104,20 +106,8 @@ Affine Compose(const Affine& a, const Affine& b)
 
 bool InverseLinear(const Affine& a, std::array<double, 9>& inv)
 {
-  auto e = [&](int r, int c) { return a[static_cast<std::size_t>(4 * r + c)]; };
-  const double det = e(0, 0) * (e(1, 1) * e(2, 2) - e(1, 2) * e(2, 1)) -
-                     e(0, 1) * (e(1, 0) * e(2, 2) - e(1, 2) * e(2, 0)) +
-                     e(0, 2) * (e(1, 0) * e(2, 1) - e(1, 1) * e(2, 0));
-  if (!std::isfinite(det) || std::fabs(det) < 1e-300)
-    return false;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-    {
-      const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
-      inv[static_cast<std::size_t>(3 * r + c)] =
-        (e(r1, c1) * e(r2, c2) - e(r1, c2) * e(r2, c1)) / det;
-    }
-  return true;
+  const std::array<double, 9> l{ a[0], a[1], a[2], a[4], a[5], a[6], a[8], a[9], a[10] };
+  return Inverse3x3(l, inv);
 }
 
 // One mesh object reached by one path of the build.

@@ -53,6 +53,43 @@ inline double Norm(const Vec3& a)
 {
   return std::sqrt(Dot(a, a));
 }
+/// v turned by the shortest rotation that takes the direction of `from` to
+/// that of `to`; v itself when either is zero or they are opposite (no
+/// shortest rotation). A normal turned with the surface it stands for.
+inline Vec3 TurnedWith(const Vec3& v, const Vec3& from, const Vec3& to)
+{
+  const double la = Norm(from), lb = Norm(to);
+  if (!(la > 0) || !(lb > 0))
+    return v;
+  const Vec3 a = from * (1 / la), b = to * (1 / lb);
+  const double d = Dot(a, b);
+  if (d <= -1 + 1e-12)
+    return v;
+  // R v = v + c x v + c x (c x v) / (1 + d), c = a x b.
+  const Vec3 c = Cross(a, b), cv = Cross(c, v);
+  return v + cv + Cross(c, cv) * (1 / (1 + d));
+}
+
+/// The inverse of the 3 x 3 matrix m (row-major) into inv; false when m
+/// is singular or not finite.
+inline bool Inverse3x3(const std::array<double, 9>& m, std::array<double, 9>& inv)
+{
+  auto e = [&](int r, int c) { return m[static_cast<std::size_t>(3 * r + c)]; };
+  const double det = e(0, 0) * (e(1, 1) * e(2, 2) - e(1, 2) * e(2, 1)) -
+                     e(0, 1) * (e(1, 0) * e(2, 2) - e(1, 2) * e(2, 0)) +
+                     e(0, 2) * (e(1, 0) * e(2, 1) - e(1, 1) * e(2, 0));
+  if (!std::isfinite(det) || std::fabs(det) < 1e-300)
+    return false;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+    {
+      const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+      inv[static_cast<std::size_t>(3 * r + c)] =
+        (e(r1, c1) * e(r2, c2) - e(r1, c2) * e(r2, c1)) / det;
+    }
+  return true;
+}
+
 /// |a - b|^2 for three doubles at a and b.
 inline double Dist2(const double* a, const double* b)
 {
