@@ -55,7 +55,7 @@ int vtkMeshMarkWriter::FillInputPortInformation(int, vtkInformation* info)
 
 const char* vtkMeshMarkWriter::SupportedExtensions()
 {
-  return ".vtp .vtk .ply .ply.gz .obj .stl .off .off.gz .gltf .glb .3mf";
+  return ".vtp .vtk .ply .ply.gz .obj .stl .off .off.gz .gltf .glb .3mf .drc";
 }
 
 std::string vtkMeshMarkWriter::FormatOf(const std::string& name, bool* gzipped)
@@ -72,7 +72,7 @@ std::string vtkMeshMarkWriter::FormatOf(const std::string& name, bool* gzipped)
     *gzipped = gz;
   if (gz)
     lower.resize(lower.size() - 3);
-  for (const char* f : { "vtp", "vtk", "ply", "obj", "stl", "off", "gltf", "glb", "3mf" })
+  for (const char* f : { "vtp", "vtk", "ply", "obj", "stl", "off", "gltf", "glb", "3mf", "drc" })
     if (ends(std::string(".") + f))
       return !gz || std::string(f) == "ply" || std::string(f) == "off" ? f : "";
   return "";
@@ -344,6 +344,8 @@ std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd,
       bytes = meshmark::FormatGltf(ToPolygonMesh(pd));
     else if (fmt == "3mf")
       bytes = meshmark::FormatThreeMf(ToPolygonMesh(pd));
+    else if (fmt == "drc")
+      bytes = meshmark::FormatDraco(ToPolygonMesh(pd));
     else
       bytes = meshmark::FormatOff(ToPolygonMesh(pd));
     if (err.empty())

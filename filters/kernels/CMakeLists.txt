@@ -14,7 +14,7 @@
 #   geometry     normals, moments, BVH, sampling, registration, MSDM2     -> crypto mesh
 #   records      the owners' signed records                               -> geometry crypto formats mesh
 #   description  the method and parameter descriptions                    (none)
-#   attacks      the attacks' geometry                                    -> geometry crypto mesh
+#   attacks      the attacks' geometry                                    -> geometry crypto formats mesh
 #   cgal         the CGAL wrappers (below)                                -> geometry mesh
 function(meshmark_kernel_area area)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "DEPENDS;LIBS")
@@ -41,8 +41,7 @@ target_include_directories(meshmark_kernel_crypto PRIVATE ${FEC_INCLUDE_DIR})
 meshmark_kernel_area(geometry DEPENDS crypto mesh)
 meshmark_kernel_area(records DEPENDS geometry crypto formats mesh LIBS nlohmann_json::nlohmann_json)
 meshmark_kernel_area(description)
-meshmark_kernel_area(attacks DEPENDS geometry crypto mesh LIBS draco::draco
-  meshoptimizer::meshoptimizer)
+meshmark_kernel_area(attacks DEPENDS geometry crypto formats mesh LIBS meshoptimizer::meshoptimizer)
 # Every shared area, for what uses them all (the methods' kernels, the
 # command).
 add_library(meshmark_kernels INTERFACE)

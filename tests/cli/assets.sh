@@ -223,3 +223,21 @@ PY
   printf 'not a zip' >"$WORK/bad.3mf"
   expect_exit 3 $MM info -i "$WORK/bad.3mf"
 }
+
+case_drc_files_read_and_written() {
+  # Draco files: written with positions not quantized (Debian's
+  # draco_decoder reads them back to the float32 positions), read, and a
+  # .drc copy of a .drc model reads its mark back.
+  expect_exit 0 $MM attack reorder --seed 0 -i "$DATA/camel.off" -o "$WORK/camel.drc" -q
+  draco_decoder -i "$WORK/camel.drc" -o "$WORK/theirs.ply" >/dev/null || fail "draco_decoder"
+  expect_exit 0 $MM compare "$DATA/camel.off" "$WORK/theirs.ply" --json
+  [ "$(jq '.mrms_percent < 1e-5' "$WORK/out")" = true ] || fail "draco_decoder reads other positions: $(cat "$WORK/out")"
+  printf 'drc key' >"$WORK/key"
+  expect_exit 0 $MM embed --method surface-private --key-file "$WORK/key" --record "$WORK/r.json" --message drc \
+    -i "$WORK/camel.drc" -o "$WORK/copy.drc" -q
+  expect_exit 0 $MM extract --method surface-private --key-file "$WORK/key" --record "$WORK/r.json" --bits 64 \
+    --expect-message drc -i "$WORK/copy.drc" --json -q
+  [ "$(json_field .ber)" = 0 ] || fail "the .drc copy reads $(json_field .ber)"
+  head -c 100 "$WORK/camel.drc" >"$WORK/cut.drc"
+  expect_exit 3 $MM info -i "$WORK/cut.drc"
+}

@@ -65,6 +65,15 @@ std::string FormatObj(const PolygonMesh& mesh, const PointAttributes& attributes
 /// Binary STL (float32); polygons are split into fans of triangles.
 std::string FormatStl(const PolygonMesh& mesh);
 
+/// The triangle mesh as Draco bytes, with draco_encoder's default options
+/// (compression level 7): its positions quantized to `bits` bits, or, with
+/// bits 0, kept as they are (32-bit floats). Draco may reorder the points.
+/// Throws std::invalid_argument for a mesh without faces or too large,
+/// std::runtime_error when Draco fails.
+std::string EncodeDraco(const TriMesh& mesh, int bits);
+/// A .drc file of the mesh (polygons as fans), positions not quantized.
+std::string FormatDraco(const PolygonMesh& mesh);
+
 /// JavaScript module with `positions` and `cells` JSON arrays.
 PolygonMesh ParseJsMesh(const std::string& text,
   const std::string& name_for_errors,
