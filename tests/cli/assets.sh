@@ -139,6 +139,16 @@ case_gltf_assets_keep_the_scene() {
   done
   expect_exit 0 $MM trace -i "$WORK/job/cat/asset.glb" "${R[@]}" --json
   [ "$(jq -r .licensee "$WORK/out")" = null ] || fail "the original accuses someone"
+  # A trace job over a folder of suspects: a .glb, and a .gltf with its
+  # buffer and image beside it (not models: left out).
+  mkdir -p "$WORK/job/suspects"
+  cp "$WORK/job/out/cat/asset.glb/ben.glb" "$WORK/job/suspects/found.glb"
+  cp "$WORK/job/out/cat/scene/scene.gltf/ann.gltf" "$WORK/job/out/cat/scene/scene.gltf/ann.bin" \
+    "$WORK/job/out/cat/scene/scene.gltf/tex.png" "$WORK/job/suspects/"
+  printf '{ "kind": "trace", "inputs": ["suspects/*"], "out": "traced", "registry": "out/registry.sqlite", "key_file": "key.bin" }' >"$WORK/job/t.json"
+  expect_exit 0 $MM batch "$WORK/job/t.json" -q
+  [ "$(jq -r '[.suspects[] | "\(.suspect | split("/") | last)=\(.licensee)"] | sort | join(" ")' "$WORK/job/traced/trace-report.json")" = "ann.gltf=ann found.glb=ben" ] ||
+    fail "the trace job: $(jq -c '[.suspects[] | {suspect, licensee}]' "$WORK/job/traced/trace-report.json")"
 }
 
 case_gltf_real_assets() {
