@@ -250,6 +250,23 @@ for form, needle in (("raw", key), ("hex", key.hex().encode()), ("base64", base6
         fail("the key (%s) is in the trace" % form)
 print("state and trace checked: %d and %d bytes" % (len(text), len(trace)))
 
+# 7. A glTF scene (an instanced mesh under a node hierarchy) and a 3MF
+# build through the MeshMark Reader: the points the command reads.
+here = os.path.dirname(os.path.abspath(__file__))
+for ext, maker in (("glb", "make_gltf.py"), ("3mf", "make_3mf.py")):
+    asset = os.path.join(work, "asset." + ext)
+    subprocess.run(["python3", os.path.join(here, "..", "cli", maker), mesh, mesh, asset], check=True)
+    flat = os.path.join(work, "asset-%s.vtp" % ext)
+    pipe = os.path.join(work, "flatten.json")
+    with open(pipe, "w") as f:
+        json.dump({"name": "flatten", "stages": [{"id": "r", "type": "read", "params": {"file": asset}},
+                                                  {"id": "w", "type": "write", "input": "r", "params": {"file": flat}}]}, f)
+    subprocess.run([meshmark, "run", pipe, "-q"], check=True)
+    got, want = points(MeshMarkReader(FileName=asset)), points(MeshMarkReader(FileName=flat))
+    if got != want or not got:
+        fail("%s: the reader gives %d points, the command %d" % (ext, len(got), len(want)))
+print("glTF and 3MF read as the command reads them")
+
 if failures:
     print("%d failed" % len(failures))
     sys.exit(1)

@@ -158,3 +158,55 @@ TEST(Gltf, HostileFilesAreRefused)
   refused(std::string(10000, '['), "nests deeper");
   refused("glTF\x02\0\0\0\xff\xff\0\0", "truncated GLB");
 }
+
+TEST(Gltf, QuantizedPositionsAreReadAndWrittenInTheirType)
+{
+  // KHR_mesh_quantization: the pyramid's positions as 16-bit integers
+  // (x 1000), the node scaling them back by 0.001.
+  const PolygonMesh p = Pyramid();
+  std::string bin;
+  for (double v : p.xyz)
+  {
+    const auto q = static_cast<std::int16_t>(std::lround(v * 1000));
+    bin.append(reinterpret_cast<const char*>(&q), 2);
+  }
+  while (bin.size() % 4)
+    bin += '\0';
+  const std::size_t positions = bin.size();
+  for (Index v : p.conn)
+  {
+    const auto u = static_cast<std::uint16_t>(v);
+    bin.append(reinterpret_cast<const char*>(&u), 2);
+  }
+  const std::string gltf = Edited(FormatGltf(p),
+    [&](ojson& j)
+    {
+      j["extensionsUsed"] = { "KHR_mesh_quantization" };
+      j["extensionsRequired"] = { "KHR_mesh_quantization" };
+      j["nodes"][0]["scale"] = { 0.001, 0.001, 0.001 };
+      j["accessors"][0]["componentType"] = 5122;
+      j["accessors"][0]["min"] = { 0, 0, 0 };
+      j["accessors"][0]["max"] = { 1000, 1000, 1000 };
+      j["accessors"][1]["componentType"] = 5123;
+      j["bufferViews"][0]["byteLength"] = 30;
+      j["bufferViews"][1]["byteOffset"] = positions;
+      j["bufferViews"][1]["byteLength"] = 2 * p.conn.size();
+      j["buffers"][0]["byteLength"] = bin.size();
+      j["buffers"][0]["uri"] = "data:application/octet-stream;base64," + Base64Encode(bin);
+    });
+  const MeshData m = ParseGltf(gltf, "q.gltf", {});
+  ASSERT_EQ(m.num_points(), 5u);
+  for (std::size_t i = 0; i < m.xyz.size(); ++i)
+    EXPECT_NEAR(m.xyz[i], p.xyz[i], 1e-12);
+  std::vector<double> xyz = m.xyz;
+  xyz[14] = 1.25;   // the apex up: 1250 in the file
+  xyz[0] = 0.0004;  // 0.4 in the file: rounds to 0
+  const auto out = PatchGltf(gltf, "q.gltf", "c.gltf", xyz);
+  const MeshData back = ParseGltf(out[0].bytes, "c.gltf", {});
+  EXPECT_NEAR(back.xyz[14], 1.25, 1e-12);
+  EXPECT_EQ(back.xyz[0], 0.0);
+  const ojson j = ojson::parse(out[0].bytes);
+  EXPECT_EQ(j["accessors"][0]["componentType"], 5122);
+  EXPECT_EQ(j["accessors"][0]["max"][2], 1250);
+  EXPECT_TRUE(j["accessors"][0]["max"][2].is_number_integer());
+}
