@@ -27,6 +27,19 @@ double Mean(const std::vector<double>& v)
 
 namespace
 {
+// A mesh's name as part of a plot's file name: a name with folders
+// ("unseen/bear.off") or quotes (which gnuplot's commands hold) made flat.
+std::string PlotName(std::string name)
+{
+  for (char& c : name)
+    if (c == '/' || c == '\\' || c == '\'' || c == '"' || c == ' ')
+      c = '_';
+  return name;
+}
+} // namespace
+
+namespace
+{
 // Distortion against strength, from every calibration step of every trial:
 // one plot per mesh and operating point, one series per method.
 void WriteDistortionPlots(const BenchConfig& c,
@@ -37,7 +50,7 @@ void WriteDistortionPlots(const BenchConfig& c,
   for (const auto& mesh : c.meshes)
     for (const auto& p : c.points)
     {
-      const std::string stem = mesh.name + "_" + p.name + "_distortion";
+      const std::string stem = PlotName(mesh.name) + "_" + p.name + "_distortion";
       const std::string base = dir + "/plots/" + stem;
       std::ostringstream dat;
       std::string plotCmd;
@@ -93,7 +106,7 @@ void WriteBerPlot(const BenchConfig& c,
   bool numeric = true;
   for (const auto& l : a.levels)
     numeric = numeric && l.find_first_not_of("0123456789.-") == std::string::npos;
-  const std::string base = dir + "/plots/" + mesh.name + "_" + a.name;
+  const std::string base = dir + "/plots/" + PlotName(mesh.name) + "_" + a.name;
   std::ostringstream dat;
   std::string plotCmd;
   int col = 0;
@@ -135,7 +148,7 @@ void WriteBerPlot(const BenchConfig& c,
   WriteFileAtomically(base + ".gp", gp.str());
   CheckOutputFile(base + ".png", "a plot"); // gnuplot writes it
   if (std::system(("gnuplot '" + base + ".gp' 2>/dev/null").c_str()) == 0)
-    plots.push_back("plots/" + mesh.name + "_" + a.name + ".png");
+    plots.push_back("plots/" + PlotName(mesh.name) + "_" + a.name + ".png");
 }
 } // namespace
 

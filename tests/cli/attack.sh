@@ -96,12 +96,16 @@ PY
   expect_exit 0 $MM attack --list --json
   jq -e '[.[].name] | index("draco") and index("meshopt-simplify")' "$WORK/out" >/dev/null ||
     fail "not in --list: $(cat "$WORK/out")"
+  # The mesh named with its folder, as the deployment run names the unseen
+  # sets' meshes: its plots are named flat (the run once ended in exit 4,
+  # "plots/unseen/lion-head.off_draco.dat: cannot write").
   cat >"$WORK/dep.json" <<JSON
-{ "name": "deployment", "trials": 1, "samples": 2000, "mesh_dir": "$DATA", "meshes": ["cow.off"],
+{ "name": "deployment", "trials": 1, "samples": 2000, "mesh_dir": "$(dirname "$DATA")", "meshes": ["$(basename "$DATA")/cow.off"],
   "methods": ["cho-mean"], "attacks": [{ "name": "draco", "levels": [11] }, { "name": "meshopt-simplify", "levels": [90] }],
   "operating_points": [ { "name": "geometric", "metric": "mrms", "target": 0.02 } ] }
 JSON
   expect_exit 0 $MM bench "$WORK/dep.json" --out "$WORK/dep" -q
   jq -e '[.cells[0].attacks[] | select(.attack == "draco" or .attack == "meshopt-simplify") | .ber] | length == 2' \
     "$WORK/dep/results.json" >/dev/null || fail "bench: $(jq -c '.cells[0].attacks' "$WORK/dep/results.json")"
+  [ -f "$WORK/dep/plots/$(basename "$DATA")_cow.off_geometric_distortion.dat" ] || fail "plots: $(ls "$WORK/dep/plots" | head -3)"
 }

@@ -199,8 +199,8 @@ TEST(Gltf, QuantizedPositionsAreReadAndWrittenInTheirType)
   for (std::size_t i = 0; i < m.xyz.size(); ++i)
     EXPECT_NEAR(m.xyz[i], p.xyz[i], 1e-12);
   std::vector<double> xyz = m.xyz;
-  xyz[14] = 1.25;   // the apex up: 1250 in the file
-  xyz[0] = 0.0004;  // 0.4 in the file: rounds to 0
+  xyz[14] = 1.25;  // the apex up: 1250 in the file
+  xyz[0] = 0.0004; // 0.4 in the file: rounds to 0
   const auto out = PatchGltf(gltf, "q.gltf", "c.gltf", xyz);
   const MeshData back = ParseGltf(out[0].bytes, "c.gltf", {});
   EXPECT_NEAR(back.xyz[14], 1.25, 1e-12);
