@@ -175,6 +175,34 @@ public:
 };
 } // namespace
 
+std::set<std::string> VariablesUsed(const nlohmann::json& description)
+{
+  std::set<std::string> names;
+  // Iteratively (a description is depth-bounded, but no recursion is needed).
+  std::vector<const nlohmann::json*> todo{ &description };
+  while (!todo.empty())
+  {
+    const nlohmann::json* j = todo.back();
+    todo.pop_back();
+    if (j->is_string())
+    {
+      const std::string& t = j->get_ref<const std::string&>();
+      for (std::size_t at = t.find("${"); at != std::string::npos; at = t.find("${", at + 2))
+      {
+        const std::size_t close = t.find('}', at);
+        if (close == std::string::npos)
+          break;
+        const std::string ref = t.substr(at + 2, close - at - 2);
+        names.insert(ref.substr(0, ref.find(":-")));
+      }
+    }
+    else if (j->is_structured())
+      for (const auto& child : *j)
+        todo.push_back(&child);
+  }
+  return names;
+}
+
 vtkSmartPointer<vtkAlgorithm> MakeStage(const std::string& type,
   const std::map<std::string, std::string>& params)
 {

@@ -25,6 +25,7 @@
 
 #include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -132,6 +133,11 @@ std::string StageParameterValue(vtkAlgorithm* stage,
 /// PipelineError for an unknown type, parameter or a value out of domain.
 vtkSmartPointer<vtkAlgorithm> MakeStage(const std::string& type,
   const std::map<std::string, std::string>& params);
+
+/// The names of the variables a pipeline description refers to (${name}
+/// and ${name:-default} in any string of it), for refusing a variable set
+/// that it never uses.
+std::set<std::string> VariablesUsed(const nlohmann::json& description);
 
 class Pipeline
 {

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <iostream>
+#include <set>
 
 namespace meshmark::cli
 {
@@ -41,12 +42,28 @@ int CmdRun(const Common& o, const std::string& file, const std::vector<std::stri
   DeclareInputFile(file, "the pipeline file");
   DeclareKeyFile(o.keyFile);
   Variables v;
+  const std::set<std::string> used = VariablesUsed(desc);
   for (const auto& s : sets)
   {
     const auto eq = s.find('=');
     if (eq == std::string::npos || eq == 0)
       throw CliError(kExitUsage, "--set expects NAME=VALUE, got '" + s + "'");
-    v[s.substr(0, eq)] = s.substr(eq + 1);
+    const std::string name = s.substr(0, eq);
+    // A variable the pipeline never uses is a mistake (a parameter meant to
+    // go elsewhere, as strength in embed.json's options): it would be
+    // ignored and the run would succeed with the default.
+    if (!used.count(name) || name == "key")
+    {
+      std::string list;
+      for (const auto& u : used)
+        if (u != "key")
+          list += (list.empty() ? "" : ", ") + u;
+      throw CliError(kExitUsage,
+        "--set " + name + ": " + file + " uses no variable '" + name + "'" +
+          (name == "key" ? " settable with --set (give --key-file)" : "") +
+          " (it uses: " + (list.empty() ? "none" : list) + ")");
+    }
+    v[name] = s.substr(eq + 1);
   }
   if (!o.keyFile.empty() || !o.key.empty() || std::getenv("MESHMARK_KEY"))
     v["key"] = ResolveKey(o.keyFile, o.key);

@@ -112,3 +112,19 @@ case_stage_seconds_reported() {
   expect_exit 0 $MM extract -i "$WORK/m.vtp" --method geodesic-var --key-file "$WORK/k" -q --json
   jq -e '.stage_seconds.extract > 0' "$WORK/out" >/dev/null || fail "extract: no stage time"
 }
+
+case_run_refuses_unused_variables() {
+  # A --set the pipeline never uses (strength, which embed.json takes in
+  # its options) was ignored and the run embedded at the default, exit 0:
+  # now it is refused, naming the variables the pipeline does use.
+  printf 'run key' >"$WORK/key"
+  expect_exit 2 $MM run "$SRC/../pipelines/embed.json" --key-file "$WORK/key" --set input="$DATA/cow.off" \
+    --set output="$WORK/o.vtp" --set method=cho-mean --set payload=00000000000000ff --set strength=-1
+  grep -q "uses no variable 'strength'" "$WORK/err" || fail "no reason: $(cat "$WORK/err")"
+  grep -q "options" "$WORK/err" || fail "the variables used are not named: $(cat "$WORK/err")"
+  [ ! -e "$WORK/o.vtp" ] || fail "written"
+  expect_exit 2 $MM run "$SRC/../pipelines/embed.json" --set key=secret --set input="$DATA/cow.off"
+  grep -q -- "--key-file" "$WORK/err" || fail "--set key: $(cat "$WORK/err")"
+  expect_exit 0 $MM run "$SRC/../pipelines/embed.json" --key-file "$WORK/key" --set input="$DATA/cow.off" \
+    --set output="$WORK/o.vtp" --set method=cho-mean --set payload=00000000000000ff -q
+}
