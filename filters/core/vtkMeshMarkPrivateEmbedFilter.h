@@ -6,8 +6,11 @@
  *
  * What the private methods (geodesic-private, normal-bins,
  * surface-private) share: the record of the last run, kept as text
- * (GetRecordText: authenticated, never the key) and, when RecordFile is
- * set, written atomically, readable by its owner alone (0600).
+ * (GetRecordText: authenticated, never the key) and written atomically to
+ * RecordFile, readable by its owner alone (0600). An embedding without a
+ * RecordFile fails (the record, which every later extraction needs, would
+ * be lost), unless a C++ caller that takes GetRecordText says so with
+ * RecordInMemory.
  */
 #pragma once
 
@@ -22,9 +25,15 @@ public:
   vtkTypeMacro(vtkMeshMarkPrivateEmbedFilter, vtkMeshMarkEmbedFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Write the owner's record here (atomically, 0600). Default: none.
+  /// Write the owner's record here (atomically, 0600). Required, unless
+  /// RecordInMemory.
   vtkSetStdStringFromCharMacro(RecordFile);
   vtkGetCharFromStdStringMacro(RecordFile);
+  /// Keep the record in memory only (GetRecordText), for a C++ caller
+  /// that stores it itself: no RecordFile needed. Default: off.
+  vtkSetMacro(RecordInMemory, bool);
+  vtkGetMacro(RecordInMemory, bool);
+  vtkBooleanMacro(RecordInMemory, bool);
 #ifndef __VTK_WRAP__
   /// The record of the last run (JSON text, authenticated).
   const std::string& GetRecordText() const
@@ -36,6 +45,8 @@ public:
 protected:
   vtkMeshMarkPrivateEmbedFilter();
   ~vtkMeshMarkPrivateEmbedFilter() override;
+  /// Refuses to run without a place for the record (above).
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 #ifndef __VTK_WRAP__
   /// For EmbedBits: no record until this run makes one.
   void ForgetRecord()
@@ -51,4 +62,5 @@ private:
   vtkMeshMarkPrivateEmbedFilter(const vtkMeshMarkPrivateEmbedFilter&) = delete;
   void operator=(const vtkMeshMarkPrivateEmbedFilter&) = delete;
   std::string RecordFile, RecordText;
+  bool RecordInMemory = false;
 };

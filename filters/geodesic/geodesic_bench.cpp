@@ -170,6 +170,7 @@ void BM_GeodesicPrivateEmbed(benchmark::State& state)
     vtkNew<vtkGeodesicPrivateEmbed> e;
     e->SetKeyBytes("bench");
     e->SetPayloadHex("0123456789abcdef");
+    e->RecordInMemoryOn(); // the record's size is what is measured
     e->SetInputData(mesh);
     e->Update();
     benchmark::DoNotOptimize(e->GetRecordText().size());

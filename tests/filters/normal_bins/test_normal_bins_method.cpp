@@ -524,3 +524,30 @@ TEST(NormalBinLayout, TheBinningStageShowsTheBinsTheEmbeddingMarks)
     std::remove(record.c_str());
   }
 }
+
+TEST(PrivateEmbed, WithoutARecordFileFailsUnlessTheRecordIsKeptInMemory)
+{
+  // The ParaView user's case: an embedding that would lose the owner's
+  // record (and with it every later extraction) fails, with an error
+  // naming the property, and gives no mesh.
+  vtkSmartPointer<vtkPolyData> in = meshmark_test::LoadMesh(meshmark_test::DataPath("cow.off"));
+  vtkNew<vtkNormalBinsEmbed> e;
+  e->SetKeyBytes("no record key");
+  e->SetPayloadHex("0123456789abcdef");
+  e->SetInputData(in);
+  vtkNew<vtkMeshMarkErrorObserver> obs;
+  obs->Watch(e);
+  e->Update();
+  ASSERT_TRUE(obs->HasError());
+  EXPECT_NE(obs->GetErrors()[0].find("RecordFile"), std::string::npos) << obs->GetErrors()[0];
+  EXPECT_EQ(e->GetOutput()->GetNumberOfPoints(), 0);
+  EXPECT_TRUE(e->GetRecordText().empty());
+  // A C++ caller that keeps the record itself.
+  vtkNew<vtkMeshMarkErrorObserver> ok;
+  e->RecordInMemoryOn();
+  ok->Watch(e);
+  e->Update();
+  EXPECT_FALSE(ok->HasError()) << (ok->HasError() ? ok->GetErrors()[0] : "");
+  EXPECT_EQ(e->GetOutput()->GetNumberOfPoints(), in->GetNumberOfPoints());
+  EXPECT_FALSE(e->GetRecordText().empty());
+}
