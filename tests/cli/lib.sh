@@ -91,7 +91,10 @@ make_textured_obj() {
   printf 'newmtl a\nKd 0.8 0.2 0.2\nmap_Kd tex/a.png\nnewmtl b\nKd 0.2 0.2 0.8\nmap_Kd -s 2 2 1 tex/b.png\n' >"$2/part.mtl"
   printf 'not really a PNG: a' >"$2/tex/a.png"
   printf 'not really a PNG: b' >"$2/tex/b.png"
-  awk 'NR == 1 { next } NR == 2 { nv = $1; nf = $2; next }
+  # (n and f start at 0: an unset awk variable indexes an array as "".)
+  awk 'BEGIN { n = 0; f = 0; line = 0 }
+    NF == 0 || $1 ~ /^#/ { next }
+    ++line == 1 { next } line == 2 { nv = $1; nf = $2; next }
     n < nv { x[n] = $1; y[n] = $2; z[n] = $3; sx += $1; n++; next }
     f < nf { a[f] = $2; b[f] = $3; c[f] = $4; f++ }
     END {
