@@ -196,18 +196,20 @@ struct EmbedWorker
         pipeline->SetParameter("writer", "file", output);
         if (!record.empty())
           pipeline->SetParameter("embed", "record", record);
+        // An OBJ copy gets its model's .mtl and textures beside it, a glTF
+        // copy its images and the buffers it does not rewrite. They are
+        // staged first, in the copy's group (the pipeline's run puts them in
+        // place with the copy): a companion refused leaves no copy.
+        json companionProblems = json::array();
         {
           OutputGroup group;
+          if (MeshExtension(output) == MeshExtension(name))
+            for (const Companion& c : CopyCompanions(input, output))
+              if (!c.problem.empty())
+                companionProblems.push_back({ { "name", c.name }, { "problem", c.problem } });
           pipeline->Run(false);
           group.Commit();
         }
-        // An OBJ copy gets its model's .mtl and textures beside it, a glTF
-        // copy its images and the buffers it does not rewrite.
-        json companionProblems = json::array();
-        if (MeshExtension(output) == MeshExtension(name))
-          for (const Companion& c : CopyCompanions(input, output))
-            if (!c.problem.empty())
-              companionProblems.push_back({ { "name", c.name }, { "problem", c.problem } });
         auto* e = vtkMeshMarkEmbedFilter::SafeDownCast(pipeline->Stage("embed"));
         CopyRow copy;
         copy.model = name;

@@ -101,9 +101,11 @@ int CmdEmbed(const Common& o,
   Calibration cal;
   if (m.targetMrms > 0)
     cal = CalibrateToMrms(p, o, m.targetMrms);
-  RunPipeline(p, o);
+  // The companions are staged before the run, which puts them in place with
+  // the copy (the command's outputs go together): one refused, no copy.
   const nlohmann::json companions =
     keep ? CompanionsBeside(o.input, o.output) : nlohmann::json::array();
+  RunPipeline(p, o);
   const double secs = Seconds(t0);
   auto* clean = vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0));
   auto* e = vtkMeshMarkEmbedFilter::SafeDownCast(p.Stage("embed"));

@@ -96,6 +96,19 @@ case_obj_companions_stay_inside() {
     fail "copied: $(jq -c .companions "$WORK/out")"
   [ "$(ls "$WORK/c" | sort | tr '\n' ' ')" = "h.obj lib.mtl ok.png " ] || fail "written: $(ls "$WORK/c")"
   [ "$(jq '[.companions[] | select(.problem)] | length' "$WORK/out")" = 7 ] || fail "refused: $(jq -c .companions "$WORK/out")"
+  # In batch, a companion's folder beside the copy that links out of the
+  # output folder: the task fails and leaves nothing, neither the copy nor
+  # any companion, inside or outside.
+  mkdir -p "$WORK/b/cat" "$WORK/b/away"
+  make_textured_obj "$DATA/camel.off" "$WORK/b/cat/m"
+  head -c 32 /dev/urandom >"$WORK/b/key.bin"
+  mkdir -p "$WORK/b/out/cat/m/part.obj"
+  ln -s "$WORK/b/away" "$WORK/b/out/cat/m/part.obj/tex"
+  printf '{ "kind": "embed", "inputs": ["cat/m/*.obj"], "out": "out", "key_file": "key.bin", "licensees": ["ann"], "method": "cho-mean" }' >"$WORK/b/j.json"
+  expect_exit 5 $MM batch "$WORK/b/j.json" -q
+  grep -q "outside the output folder" "$WORK/err" || fail "no reason: $(cat "$WORK/err")"
+  [ -z "$(ls -A "$WORK/b/away")" ] || fail "written through the link: $(ls "$WORK/b/away")"
+  [ "$(ls -A "$WORK/b/out/cat/m/part.obj")" = tex ] || fail "left behind: $(ls "$WORK/b/out/cat/m/part.obj")"
 }
 
 # Whether the independent glTF readers are at hand (data/fetch.sh fetches

@@ -17,12 +17,6 @@ namespace meshmark
 {
 namespace
 {
-std::string FolderOf(const std::string& p)
-{
-  const auto s = p.find_last_of('/');
-  return s == std::string::npos ? "." : s == 0 ? "/" : p.substr(0, s);
-}
-
 bool EndsWith(const std::string& s, const std::string& suffix)
 {
   return s.size() >= suffix.size() &&
@@ -108,7 +102,7 @@ std::vector<Companion> ModelCompanions(const std::string& model)
              gltf = EndsWith(lower, ".gltf") || EndsWith(lower, ".glb");
   if (!obj && !gltf)
     return out;
-  const std::string dir = FolderOf(model);
+  const std::string dir = ParentFolder(model);
   std::string bytes = ReadFileBytes(model);
   if (gz)
     bytes = Gunzip(bytes, model);
@@ -136,7 +130,7 @@ std::vector<Companion> ModelCompanions(const std::string& model)
     if (!c || !c->problem.empty())
       continue;
     // A texture is named relative to the library's own folder.
-    const std::string libDir = FolderOf(lib);
+    const std::string libDir = ParentFolder(lib);
     const std::string mtl = c->bytes;
     for (const std::string& tex : MtlTextureFiles(mtl))
       add(libDir == "." ? tex : libDir + "/" + tex);
@@ -147,13 +141,13 @@ std::vector<Companion> ModelCompanions(const std::string& model)
 std::vector<Companion> CopyCompanions(const std::string& model, const std::string& copy)
 {
   std::vector<Companion> found = ModelCompanions(model);
-  const std::string dir = FolderOf(copy);
+  const std::string dir = ParentFolder(copy);
   for (Companion& c : found)
   {
     if (!c.problem.empty())
       continue;
     const std::string dest = dir + "/" + c.name;
-    if (SameFile(dest, FolderOf(model) + "/" + c.name))
+    if (SameFile(dest, ParentFolder(model) + "/" + c.name))
     {
       c.status = "in place";
       continue;

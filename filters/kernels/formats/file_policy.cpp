@@ -36,14 +36,6 @@ Ledger& TheLedger()
   return l;
 }
 
-std::string Parent(const std::string& p)
-{
-  const auto s = p.find_last_of('/');
-  if (s == std::string::npos)
-    return ".";
-  return s == 0 ? "/" : p.substr(0, s);
-}
-
 std::string Base(const std::string& p)
 {
   const auto s = p.find_last_of('/');
@@ -236,5 +228,12 @@ void CheckInputFile(const std::string& path,
                           " once its links are resolved: refused");
   if (declare)
     DeclareInputFile(path, role);
+}
+std::string ParentFolder(const std::string& p)
+{
+  const auto s = p.find_last_of('/');
+  if (s == std::string::npos)
+    return ".";
+  return s == 0 ? "/" : p.substr(0, s);
 }
 } // namespace meshmark

@@ -73,6 +73,10 @@ void CheckInputFile(const std::string& path,
   const std::string& role,
   bool declare = true);
 
+/// The folder of path as written: "." for a bare name, "/" for a file at
+/// the root.
+std::string ParentFolder(const std::string& path);
+
 /// path's real location: its longest existing prefix with every link
 /// resolved, followed by the rest as written (names of files and folders
 /// not made yet); "" when that rest holds "." or "..".

@@ -170,8 +170,7 @@ Asset Load(const std::string& bytes, const std::string& name, const ReadLimits& 
 {
   Asset a;
   a.name = name;
-  const auto slash = name.find_last_of('/');
-  a.folder = slash == std::string::npos ? "." : slash == 0 ? "/" : name.substr(0, slash);
+  a.folder = ParentFolder(name);
   std::string json, bin;
   bool haveBin = false;
   if (bytes.size() >= 4 && U32(bytes, 0) == kGlbMagic)

@@ -143,15 +143,13 @@ struct Target
   std::vector<std::pair<int, int>> primitives; // (mesh, primitive)
 };
 
+// The targets of a scene flattened after Decompress (no Draco primitive
+// left), each with the mean displacement xyz asks for (none without xyz).
 std::map<int, Target> Targets(const Asset& a, const Scene& s, const std::vector<double>* xyz)
 {
   std::map<int, Target> targets;
   for (const Instance& in : s.instances)
   {
-    if (in.draco)
-      throw std::invalid_argument(
-        a.name + ": a Draco-compressed primitive (KHR_draco_mesh_compression) is not "
-                 "written back: write the copy in another format (.ply, .obj, .vtp)");
     Target& t = targets[in.position];
     if (t.first_node < 0)
     {
