@@ -49,6 +49,7 @@ struct EmbedWorker
   std::size_t model = static_cast<std::size_t>(-1);
   std::unique_ptr<Pipeline> pipeline;
   ModelRow row;
+  Calibration calibration; // the model's, with "target_mrms"
 
   std::string OutputExt(const std::string& input) const { return CopyExtension(job, input); }
   std::string Codeword(std::size_t licensee) const
@@ -86,7 +87,7 @@ struct EmbedWorker
       // One strength per model, calibrated with the first codeword,
       // whoever the worker serves first: the same in every run.
       pipeline->SetParameter("embed", "payload", Codeword(0));
-      CalibratePipelineToMrms(*pipeline, job.target_mrms);
+      calibration = CalibratePipelineToMrms(*pipeline, job.target_mrms);
     }
     pipeline->UpdateChecked("sanitize");
     const ShapeSummary s = SummarizeShape(
@@ -232,6 +233,13 @@ struct EmbedWorker
             { "widest_percent", seams.widest } };
         if (!companionProblems.empty())
           result["companion_problems"] = companionProblems;
+        if (job.target_mrms > 0)
+        {
+          result["mrms_percent"] = calibration.distortion;
+          const std::string shortfall = CalibrationShortfall(calibration, job.target_mrms);
+          if (!shortfall.empty())
+            result["calibration_shortfall"] = shortfall;
+        }
         return result;
       });
   }
@@ -325,6 +333,8 @@ struct EmbedContext
   std::size_t payload;
   std::string options;
   std::size_t CopyTasks() const { return job.inputs.size() * licensees.size(); }
+  // With "target_mrms": the MRMS (%) each model's calibration reached.
+  std::map<std::string, double> mrms_reached;
   // The sha256 of a model's input file, read once.
   std::map<std::string, std::string> input_sha;
   const std::string& InputSha(const std::string& input)
@@ -456,6 +466,14 @@ public:
           std::cerr << "meshmark: warning: " << C.job.inputs[t / n] << ": "
                     << c.value("name", std::string())
                     << " not beside its copies: " << c.value("problem", std::string()) << "\n";
+    if (r.value("ok", false) && t < C.CopyTasks() && r.contains("mrms_percent") &&
+        r["mrms_percent"].is_number())
+      C.mrms_reached[C.job.inputs[t / n]] = r["mrms_percent"].get<double>();
+    if (r.value("ok", false) && r.contains("calibration_shortfall") &&
+        r["calibration_shortfall"].is_string() &&
+        WarnedShortfall.insert(t / std::max<std::size_t>(1, n)).second)
+      std::cerr << "meshmark: warning: " << C.job.inputs[t / n] << ": "
+                << r["calibration_shortfall"].get<std::string>() << "\n";
     if (r.value("ok", false))
       Record(t, r);
     if (!r.value("ok", false))
@@ -519,6 +537,7 @@ private:
   EmbedContext& C;
   std::set<std::size_t> WarnedSeams;      // models whose opened seams were reported
   std::set<std::size_t> WarnedCompanions; // models whose missing companions were reported
+  std::set<std::size_t> WarnedShortfall;  // models calibrated below their target reported
 };
 
 // The report's rows of the job's copies: the registry's state of them (the
@@ -532,10 +551,13 @@ struct ReportRows
 ReportRows CopyReportRows(EmbedContext& c, const std::map<std::size_t, json>& failures)
 {
   const Job& job = c.job;
+  const bool calibrated = job.target_mrms > 0;
   ReportRows out;
-  out.csv = "model,licensee,status,output,output_sha256,strength,unreached_bits,error\n";
-  out.md = "| model | licensee | status | output | strength | unreached bits "
-           "|\n|---|---|---|---|---|---|\n";
+  out.csv =
+    "model,licensee,status,output,output_sha256,strength,unreached_bits,mrms_percent,error\n";
+  out.md = std::string("| model | licensee | status | output | strength | unreached bits ") +
+           (calibrated ? "| MRMS % (target " + NumberText(job.target_mrms) + ") " : "") + "|\n" +
+           (calibrated ? "|---|---|---|---|---|---|---|\n" : "|---|---|---|---|---|---|\n");
   for (std::size_t m = 0; m < job.inputs.size(); ++m)
     for (std::size_t l = 0; l < c.licensees.size(); ++l)
     {
@@ -549,28 +571,37 @@ ReportRows CopyReportRows(EmbedContext& c, const std::map<std::size_t, json>& fa
           { "status", "failed" },
           { "error", f->second["error"] },
           { "error_kind", f->second["kind"] } });
-        out.csv += Csv(job.inputs[m]) + "," + Csv(licensee) + ",failed,,,,," + Csv(error) + "\n";
+        out.csv += Csv(job.inputs[m]) + "," + Csv(licensee) + ",failed,,,,,," + Csv(error) + "\n";
         out.md += "| " + Md(job.inputs[m]) + " | " + Md(licensee) + " | failed: " + Md(error) +
-                  " | | | |\n";
+                  (calibrated ? " | | | | |\n" : " | | | |\n");
         continue;
       }
       const auto r = c.registry.FindCopy(job.inputs[m], licensee, job.method, c.options);
       if (!r)
         continue;
-      out.rows.push_back({ { "model", r->model },
+      // The MRMS the model's calibration reached (copies made by this run).
+      const auto reached = c.mrms_reached.find(r->model);
+      const std::string mrms =
+        reached != c.mrms_reached.end() ? NumberText(reached->second) : std::string();
+      json row = { { "model", r->model },
         { "licensee", r->licensee },
         { "status", "issued" },
         { "output", r->output },
         { "output_sha256", r->output_sha256 },
         { "strength", r->strength },
         { "unreached_bits", r->unreached_bits },
-        { "codeword", r->codeword } });
+        { "codeword", r->codeword } };
+      if (reached != c.mrms_reached.end())
+        row["mrms_percent"] = reached->second;
+      out.rows.push_back(row);
       out.csv += Csv(r->model) + "," + Csv(r->licensee) + ",issued," + Csv(r->output) + "," +
                  r->output_sha256 + "," + json(r->strength).dump() + "," +
-                 std::to_string(r->unreached_bits) + ",\n";
-      out.md += "| " + Md(r->model) + " | " + Md(r->licensee) + " | issued | " + Md(r->output) +
-                " | " + json(r->strength).dump() + " | " + std::to_string(r->unreached_bits) +
-                " |\n";
+                 std::to_string(r->unreached_bits) + "," + mrms + ",\n";
+      out.md +=
+        "| " + Md(r->model) + " | " + Md(r->licensee) + " | issued | " + Md(r->output) + " | " +
+        json(r->strength).dump() + " | " + std::to_string(r->unreached_bits) +
+        (calibrated ? " | " + (mrms.empty() ? std::string("(an earlier run)") : mrms) : "") +
+        " |\n";
     }
   return out;
 }
@@ -633,8 +664,8 @@ std::string WriteEmbedReport(EmbedContext& c,
     std::to_string(job.inputs.size()) + " models x " + std::to_string(c.licensees.size()) +
     " licensees.\n\n" + NotModelsText(job) + copies.md;
   const json references = ReferenceReportRows(c, failures, md);
-  md += "\nCodewords: " + std::to_string(c.payload) + " payload bits, " +
-        std::to_string(registered_licensees) +
+  md += "\nCodewords: " + std::to_string(c.payload) + " payload bits (code " + kLicenseeCodeName +
+        "), " + std::to_string(registered_licensees) +
         " licensees in the registry, minimum Hamming distance " + std::to_string(min_distance) +
         ".\n\nRegistry head after the job: " + c.registry.Head().Text() +
         " (publish it where nobody else can write: `--expect-head` refuses an older registry).\n";
@@ -648,6 +679,7 @@ std::string WriteEmbedReport(EmbedContext& c,
     { "licensees", c.licensees.size() },
     { "payload_bits", c.payload },
     { "codeword_min_distance", min_distance },
+    { "licensee_code", kLicenseeCodeName },
     { "copies", copies.rows },
     { "reference_readings", references } };
   if (job.target_mrms > 0)

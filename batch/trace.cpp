@@ -3,6 +3,7 @@
 
 #include "crypto/detection.h"
 #include "crypto/keyed_prf.h"
+#include "crypto/licensee_codes.h"
 #include "crypto/payload_codec.h"
 #include "description/method_description.h"
 #include "formats/mesh_formats.h"
@@ -231,6 +232,48 @@ std::vector<LicenseeScore> ScoreLicensees(const std::vector<std::vector<double>>
     scores.push_back(sc);
   }
   return scores;
+}
+
+std::shared_ptr<const std::vector<double>> NeighbourCounts(const std::string& key,
+  std::size_t licensees,
+  std::size_t raw_bits,
+  bool ecc)
+{
+  const std::size_t payload = ecc ? EccPayloadBits(raw_bits) : raw_bits;
+  if (!BeyondReedMuller(licensees, payload))
+    return nullptr;
+  if (!ecc)
+    return std::make_shared<const std::vector<double>>(DistanceCounts(licensees, payload));
+  // Coded: the code and the error correction are linear (the CRC affine),
+  // so codewords i and j's coded bits differ as those of c_(i^j) ^ c_0 and
+  // of zero do; every such XOR below the next power of two occurs.
+  std::size_t span = 1;
+  while (span < licensees)
+    span *= 2;
+  const auto codes = LicenseeCodewords(key, span, payload);
+  const Bits zero = ExpectedRawBits(BitsToHex(Bits(payload, 0)), raw_bits, true);
+  auto counts = std::make_shared<std::vector<double>>(raw_bits + 1, 0.0);
+  for (std::size_t d = 1; d < span; ++d)
+  {
+    Bits diff(payload);
+    for (std::size_t t = 0; t < payload; ++t)
+      diff[t] = codes[d][t] ^ codes[0][t];
+    const Bits coded = ExpectedRawBits(BitsToHex(diff), raw_bits, true);
+    std::size_t w = 0;
+    for (std::size_t t = 0; t < raw_bits; ++t)
+      w += coded[t] != zero[t];
+    (*counts)[w] += 1;
+  }
+  return counts;
+}
+
+double AccusationProbability(const LicenseeScore& s, double hypotheses, double readings)
+{
+  double f = std::min(1.0, hypotheses * s.p_value);
+  if (s.neighbours)
+    f = std::max(
+      f, HardAccusationBound(s.neighbours.get(), s.bits, s.agreeing_bits, hypotheses, readings));
+  return f;
 }
 
 TraceCatalogue TraceCatalogue::From(const Registry& r)
@@ -487,8 +530,11 @@ public:
       });
     if (!R.scores.empty())
     {
+      double soft = 0; // every soft reading made: each may read a guilty copy
+      for (const auto& rd : R.readings)
+        soft += static_cast<double>(rd.soft.size());
       R.false_accusation =
-        std::min(1.0, static_cast<double>(Hypotheses) * R.scores.front().p_value);
+        AccusationProbability(R.scores.front(), static_cast<double>(Hypotheses), soft);
       if (R.false_accusation <= false_accusation)
         R.licensee = R.scores.front().licensee;
     }
@@ -533,8 +579,10 @@ private:
     TraceReading reading{
       m.name, options, fp, model, record, recordSha, !refs.Empty(), readings, {}, 0
     };
+    const auto near = Neighbours(fp, readings.front().size(), ecc);
     for (auto& s : ScoreLicensees(readings, codewords, ecc, refs))
     {
+      s.neighbours = near;
       s.method = m.name;
       s.options = options;
       s.model = model;
@@ -545,6 +593,21 @@ private:
       R.scores.push_back(s);
     }
     R.readings.push_back(reading);
+  }
+
+  // The configuration's distance counts (null within Reed-Muller), for
+  // every licensee the registry numbers.
+  std::shared_ptr<const std::vector<double>> Neighbours(const std::string& fp,
+    std::size_t raw_bits,
+    bool ecc)
+  {
+    std::size_t licensees = 0;
+    for (const auto& l : Catalogue.licensees)
+      licensees = std::max(licensees, static_cast<std::size_t>(l.codeword_index) + 1);
+    auto& c = NeighbourCache[{ fp, raw_bits, ecc }];
+    if (!c)
+      c = NeighbourCounts(KeyOf.at(fp), licensees, raw_bits, ecc);
+    return c;
   }
 
   // A blind configuration's reading is standardized with the identified
@@ -647,6 +710,8 @@ private:
   std::vector<std::pair<double, std::string>> Nearest; // registered shapes, nearest first
   std::size_t Hypotheses = 0;
   std::vector<std::string> Unreadable; // candidate models with no record left
+  std::map<std::tuple<std::string, std::size_t, bool>, std::shared_ptr<const std::vector<double>>>
+    NeighbourCache;
 };
 } // namespace
 

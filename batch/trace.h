@@ -28,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -98,7 +99,24 @@ struct LicenseeScore
   std::size_t agreeing_bits = 0, bits = 0; // of the reading with that p_value
   std::size_t readings = 1;                // readings tested: hypotheses for the union bound
   bool references = false;                 // standardized with the model's reference readings
+  // Beyond Reed-Muller (more licensees than the largest block of the
+  // payload has bits): the raw-bit distance counts of the issued codewords.
+  std::shared_ptr<const std::vector<double>> neighbours;
 };
+
+/// The raw-bit distance counts of licensees 0..licensees-1's codewords
+/// under `key` (DistanceCounts; with ecc, of their coded bits), or null
+/// when the code stays within Reed-Muller (orthogonal codewords).
+std::shared_ptr<const std::vector<double>> NeighbourCounts(const std::string& key,
+  std::size_t licensees,
+  std::size_t raw_bits,
+  bool ecc);
+
+/// The probability of accusing an innocent by accusing score s's licensee:
+/// hypotheses x its p-value, and, beyond Reed-Muller, at least the bound
+/// on its hard agreement (HardAccusationBound: a guilty licensee's near
+/// codewords), with `readings` readings made. At most 1.
+double AccusationProbability(const LicenseeScore& s, double hypotheses, double readings);
 
 /// The owner's two reference readings of a model under one configuration:
 /// the original marked with the reference pattern (bit i = 1 for even i)

@@ -177,27 +177,28 @@ void Score(const TrialSetup& s,
     refs.pattern = read(false);
     refs.complement = read(true);
   }
-  const std::vector<LicenseeScore> scores = ScoreLicensees(
+  std::vector<LicenseeScore> scores = ScoreLicensees(
     ReadSoftValues(s.method, s.read_options, key, "", suspect), codewords, false, refs);
   double h = 0;
   for (const auto& sc : scores)
     h += static_cast<double>(sc.readings);
-  double best = 1, innocent = 1;
-  std::string bestName;
-  for (const auto& sc : scores)
+  const auto near = NeighbourCounts(key, o.licensees, o.bits, false);
+  // As the trace accuses: the best by p-value, its probability with the
+  // code's neighbours counted; and the best innocent's the same way.
+  const LicenseeScore* best = nullptr;
+  double innocent = 1;
+  for (auto& sc : scores)
   {
-    if (sc.p_value < best)
-    {
-      best = sc.p_value;
-      bestName = sc.licensee;
-    }
+    sc.neighbours = near;
+    if (!best || sc.p_value < best->p_value)
+      best = &sc;
     if (std::find(r.guilty.begin(), r.guilty.end(), sc.licensee) == r.guilty.end())
-      innocent = std::min(innocent, sc.p_value);
+      innocent = std::min(innocent, AccusationProbability(sc, h, static_cast<double>(sc.readings)));
   }
-  r.fa_best = std::min(1.0, h * best);
-  r.fa_innocent = std::min(1.0, h * innocent);
-  if (r.fa_best <= kDefaultFalseAccusation)
-    r.accused = bestName;
+  r.fa_best = best ? AccusationProbability(*best, h, static_cast<double>(best->readings)) : 1.0;
+  r.fa_innocent = innocent;
+  if (best && r.fa_best <= kDefaultFalseAccusation)
+    r.accused = best->licensee;
 }
 
 // Trial t, with the worker's own copies of the meshes' variants.
@@ -213,8 +214,11 @@ Trial RunTrial(const TrialSetup& s,
   r.mesh = s.meshes[mi].name;
   const std::string key = RandomKey(ks);
   std::vector<std::pair<std::string, std::string>> codewords;
-  for (std::size_t i = 0; i < o.licensees; ++i)
-    codewords.push_back({ "L" + std::to_string(i), BitsToHex(LicenseeCodeword(key, i, o.bits)) });
+  {
+    std::size_t i = 0;
+    for (const auto& c : LicenseeCodewords(key, o.licensees, o.bits))
+      codewords.push_back({ "L" + std::to_string(i++), BitsToHex(c) });
+  }
   const std::size_t draw = static_cast<std::size_t>(ks.NextBelow(10));
   r.kind = draw < 5 ? "nobody" : draw < 8 ? "guilty" : "collusion";
   try
@@ -395,7 +399,7 @@ void RunTraceTrials(const TraceTrialOptions& o)
   std::ostringstream md;
   md << "# Trace trials: " << o.method << "\n\n"
      << o.trials << " trials (" << tally.errors << " failed), " << o.licensees
-     << " licensees with key-derived Reed-Muller codewords of " << o.bits
+     << " licensees with key-derived codewords (" << kLicenseeCodeName << ") of " << o.bits
      << " bits, a fresh key per trial, meshes of " << o.mesh_dir << " (" << meshes.size()
      << " usable). Every suspect is scored against all " << o.licensees
      << " codewords as `meshmark trace` does (soft-weighted agreement test on every reading the "

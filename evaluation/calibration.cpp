@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -43,7 +44,7 @@ Calibration CalibrateStrength(const std::function<double(double)>& distortion_at
         best.distortion = d;
       }
       lo = std::max(lo, a);
-      if (d >= 0.97 * target || a >= max_strength)
+      if (d >= kCalibrationBand * target || a >= max_strength)
         break;
     }
     else
@@ -164,6 +165,7 @@ Calibration CalibrateEmbedding(vtkMeshMarkEmbedFilter* embed,
       return u;
     },
     c.strength);
+  c.ceiling = method.calibration_ceiling;
   c.unreached_bits = reduced.second;
   if (reduced.first != c.strength)
   {
@@ -200,5 +202,31 @@ Calibration CalibratePipelineToMrms(Pipeline& p,
   p.ClearMessages();
   embed->Modified();
   return c;
+}
+
+std::string CalibrationShortfall(const Calibration& c,
+  double target,
+  const std::string& metric,
+  const std::string& unit)
+{
+  if (!(c.distortion < kCalibrationBand * target))
+    return "";
+  auto g3 = [](double v)
+  {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  std::string why;
+  if (c.calibrated_strength > 0)
+    why = "the strength was lowered from " + g3(c.calibrated_strength) + " to " + g3(c.strength) +
+          " so that every bit is reached";
+  else if (c.ceiling > 0 && c.strength >= c.ceiling)
+    why = "the strength stopped at the method's calibration ceiling " + g3(c.ceiling);
+  else
+    why = "the search stopped at strength " + g3(c.strength) + " after " +
+          std::to_string(c.evaluations.size()) + " evaluations";
+  return metric + " " + g3(c.distortion) + unit + " reached, below the target " + g3(target) +
+         unit + ": " + why;
 }
 } // namespace meshmark

@@ -26,6 +26,7 @@ struct Calibration
   /// distortion search found (else 0).
   double calibrated_strength = 0;
   int unreached_bits = 0; // at the strength kept
+  double ceiling = 0;     // the method's calibration ceiling (CalibrateEmbedding)
 };
 
 /// An operating point: a distortion metric ("mrms": MRMS in % of the
@@ -69,6 +70,19 @@ Calibration CalibrateEmbedding(vtkMeshMarkEmbedFilter* embed,
 Calibration CalibratePipelineToMrms(Pipeline& pipeline,
   double target_percent,
   const std::function<void(const std::string&)>& report = nullptr);
+
+/// The search's band: a strength is kept once its distortion is in
+/// [kCalibrationBand x target, target].
+inline constexpr double kCalibrationBand = 0.97;
+
+/// Empty when the calibration reached its band; else why the copies fall
+/// short of the target, for a person ("MRMS 0.0081 % reached, below the
+/// target 0.02 %: the strength stopped at the calibration ceiling 0.9").
+/// `unit`: the distortion's unit as printed (" %" for MRMS).
+std::string CalibrationShortfall(const Calibration& c,
+  double target,
+  const std::string& metric = "MRMS",
+  const std::string& unit = " %");
 
 /// Search on log(strength): proportional steps (distortion grows roughly in
 /// proportion to the strength) kept inside the bracket found so far; stops

@@ -136,6 +136,12 @@ int CmdEmbed(const Common& o,
     j["target_mrms_percent"] = m.targetMrms;
     j["mrms_percent"] = cal.distortion;
     j["calibration_evaluations"] = cal.evaluations.size();
+    const std::string shortfall = CalibrationShortfall(cal, m.targetMrms);
+    if (!shortfall.empty())
+    {
+      j["calibration_shortfall"] = shortfall;
+      std::cerr << "meshmark: warning: " << shortfall << "\n";
+    }
   }
   if (!o.inspect.empty())
     j["inspect"] = o.inspect;

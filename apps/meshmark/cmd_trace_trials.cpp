@@ -47,7 +47,7 @@ public:
     Sub->add_option("--mesh-dir", trials.mesh_dir, "folder of meshes")->required();
     Sub->add_option("--meshes", trials.meshes, "only these meshes of --mesh-dir");
     Sub->add_option("--licensees", trials.licensees, "licensees (default 50)")
-      ->check(CLI::Range(3, 4096));
+      ->check(CLI::Range(3, 1 << 20));
     Sub->add_option("--bits", trials.bits, "payload bits (default 64)")->check(CLI::Range(8, 4096));
     Sub->add_option("--seed", trials.seed, "seed of the trials (default 1)");
     Sub->add_option("--jobs", trials.jobs, "parallel jobs (default: one per core)")

@@ -46,6 +46,7 @@ std::vector<std::unique_ptr<Command>> AllCommands()
   c.push_back(MakeTraceCommand());
   c.push_back(MakeTraceTrialsCommand());
   c.push_back(MakeRegistryCommand());
+  c.push_back(MakeCodesCommand());
   c.push_back(MakeBenchCommand());
   return c;
 }

@@ -67,4 +67,5 @@ std::unique_ptr<Command> MakeTraceCommand();
 std::unique_ptr<Command> MakeTraceTrialsCommand();
 std::unique_ptr<Command> MakeRegistryCommand();
 std::unique_ptr<Command> MakeBenchCommand();
+std::unique_ptr<Command> MakeCodesCommand();
 } // namespace meshmark::cli

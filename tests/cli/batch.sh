@@ -115,10 +115,11 @@ case_batch_job_errors() {
   job '["ann"]'
   sed -i 's/key.bin/missing.key/' "$j"
   expect_exit 3 $MM batch "$j" -q
-  # 65 licensees need more than 64 bits.
-  job "$(jq -cn '[range(65) | "l\(.)"]')"
+  # 16 bits number 64 licensees ([16, 6, 6] extended BCH): 65 need more.
+  job "$(jq -cn '[range(65) | "l\(.)"]')" ', "options": { "bits": 16 }'
   expect_exit 2 $MM batch "$j" -q
   grep -q "raise \"bits\"" "$WORK/err" || fail "too many licensees: $(cat "$WORK/err")"
+  grep -q "at most 64 licensees" "$WORK/err" || fail "the limit is not named: $(cat "$WORK/err")"
   # A bad file in the catalogue: reported, the others done, exit 5.
   cp "$SRC/bad/truncated.ply" "$WORK/job/cat/a/broken.ply"
   printf '{ "kind": "embed", "inputs": ["cat/a/*"], "out": "out", "key_file": "key.bin", "licensees": ["ann", "ben"], "method": "cho-mean" }' >"$j"
@@ -139,7 +140,7 @@ case_batch_job_errors() {
   grep -q 'x\\|y.ply' "$md" || fail "markdown cell: $(grep -n 'ply' "$md")"
   [ "$(grep -c '^| ' "$md")" = "$(($(jq '.copies | length' "$WORK/job/out/batch-report.json") + 1))" ] ||
     fail "markdown rows: $(cat "$md")"
-  python3 -c 'import csv,sys; r=list(csv.reader(open(sys.argv[1]))); assert len(r) == 7 and all(len(x) == 8 for x in r), r' \
+  python3 -c 'import csv,sys; r=list(csv.reader(open(sys.argv[1]))); assert len(r) == 7 and all(len(x) == 9 for x in r), r' \
     "$WORK/job/out/batch-report.csv" || fail "csv: $(cat "$WORK/job/out/batch-report.csv")"
 }
 
@@ -479,4 +480,50 @@ case_batch_glob_skips_companions() {
   printf '{ "kind": "embed", "inputs": ["models/cow.mtl"], "out": "out2", "key_file": "key.bin", "licensees": ["ann"], "method": "cho-mean" }' >"$WORK/c/job2.json"
   expect_exit 2 $MM batch "$WORK/c/job2.json" -q
   grep -q "not a mesh file" "$WORK/err" || fail "$(cat "$WORK/err")"
+}
+
+case_batch_many_licensees() {
+  # Beyond the 64 Reed-Muller codewords of 64 bits: 300 licensees of one
+  # model, extended BCH codewords ([64, 9, 28] for up to 512); the first 64 are
+  # the codewords the Reed-Muller code gave them (a registry keeps its
+  # codewords), and a noisy copy of licensee 250 is traced to it.
+  mkdir -p "$WORK/job"
+  cp "$DATA/cow.off" "$WORK/job/cow.off"
+  head -c 32 /dev/urandom >"$WORK/job/key.bin"
+  jq -n '{ kind: "embed", inputs: ["cow.off"], out: "out", key_file: "key.bin",
+    licensees: [range(300) | "l\(.)"], method: "cho-mean" }' >"$WORK/job/j.json"
+  expect_exit 0 $MM batch "$WORK/job/j.json" --json -q
+  [ "$(json_field .copies_made)" = 300 ] || fail "not 300 copies"
+  jq -e '.codeword_min_distance == 28 and .licensee_code == "nested-ebch-1"' \
+    "$WORK/job/out/batch-report.json" >/dev/null || fail "report: $(jq -c '{codeword_min_distance, licensee_code}' "$WORK/job/out/batch-report.json")"
+  expect_exit 0 $MM attack -i "$WORK/job/out/cow.off/l250.off" -o "$WORK/s.ply" noise:0.05 similarity --seed 5 -q
+  expect_exit 0 $MM trace -i "$WORK/s.ply" --registry "$WORK/job/out/registry.sqlite" \
+    --key-file "$WORK/job/key.bin" --json -q
+  [ "$(json_field .licensee)" = l250 ] || fail "not traced to l250: $(jq -c '{licensee, false_accusation, s: .scores[0:2]}' "$WORK/out")"
+  jq -e '.hypotheses == 300 and .false_accusation <= 1e-6' "$WORK/out" >/dev/null ||
+    fail "hypotheses or bound: $(jq -c '{hypotheses, false_accusation}' "$WORK/out")"
+}
+
+case_batch_calibration_shortfall() {
+  # geodesic-var on the mushroom stops short of 0.05 % (at its calibration
+  # ceiling, or lower where bits stay unreached, as the key falls): warned
+  # once for the model (not once per copy), with the reason, and the report
+  # carries the MRMS reached beside the target; so does `embed --json`.
+  mkdir -p "$WORK/job"
+  cp "$DATA/mushroom.off" "$WORK/job/mushroom.off"
+  head -c 32 /dev/urandom >"$WORK/job/key.bin"
+  jq -n '{ kind: "embed", inputs: ["mushroom.off"], out: "out", key_file: "key.bin",
+    licensees: ["ann", "ben", "cid"], method: "geodesic-var", target_mrms: 0.05 }' >"$WORK/job/j.json"
+  expect_exit 0 $MM batch "$WORK/job/j.json" -q
+  [ "$(grep -c "below the target 0.05 %" "$WORK/err")" = 1 ] || fail "not warned once: $(cat "$WORK/err")"
+  grep -Eq "mushroom.off: MRMS 0.0[0-9]* % reached, below the target 0.05 %: the strength (stopped at the method's calibration ceiling 0.9|was lowered from 0.9 to)" "$WORK/err" ||
+    fail "the warning does not say why: $(cat "$WORK/err")"
+  jq -e '[.copies[] | .mrms_percent] | length == 3 and all(. < 0.97 * 0.05 and . > 0)' \
+    "$WORK/job/out/batch-report.json" >/dev/null || fail "report: $(jq -c '.copies' "$WORK/job/out/batch-report.json")"
+  grep -q "MRMS % (target 0.05)" "$WORK/job/out/batch-report.md" || fail "markdown report: no MRMS column"
+  expect_exit 0 $MM embed --method geodesic-var --key-file "$WORK/job/key.bin" --payload 0123456789abcdef \
+    -i "$DATA/mushroom.off" -o "$WORK/m.vtp" --target-mrms 0.05 --json -q
+  jq -e '.mrms_percent < 0.0485 and (.calibration_shortfall | test("below the target 0.05 %: "))' "$WORK/out" >/dev/null ||
+    fail "embed --json: $(jq -c '{mrms_percent, calibration_shortfall}' "$WORK/out")"
+  grep -q "warning: MRMS" "$WORK/err" || fail "embed: no warning"
 }
