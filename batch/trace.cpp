@@ -10,6 +10,7 @@
 #include "formats/text.h"
 #include "pipeline.h"
 #include "records/owner_record.h"
+#include "trace_index.h"
 #include "trial_support.h"
 #include "vtkCellArray.h"
 #include "vtkIdList.h"
@@ -288,6 +289,7 @@ TraceCatalogue TraceCatalogue::From(const Registry& r)
   c.key_fingerprint = r.KeyFingerprint();
   c.registry = path;
   c.head = r.Head().Text();
+  c.index = TraceIndex::Build(c);
   return c;
 }
 
@@ -416,45 +418,41 @@ RecordState CheckRecord(const std::string& path, const std::string& sha256)
 
 namespace
 {
-// Each licensee's codeword, record and the record's sha256, by licensee.
-struct Issued
-{
-  std::string codeword, record, record_sha256;
-};
-using Holders = std::map<std::string, Issued>;
-// A configuration: method, extraction options, issuing key's fingerprint.
-using Config = std::tuple<std::string, std::string, std::string>;
+using trace_detail::Config;
+using trace_detail::ConfigCopies;
+using trace_detail::Holders;
 
 class Tracer
 {
 public:
-  Tracer(const TraceCatalogue& catalogue, const std::vector<std::string>& keys, TraceResult& r)
+  Tracer(const TraceCatalogue& catalogue,
+    const std::vector<std::string>& keys,
+    TraceResult& r,
+    std::size_t candidates)
     : Catalogue(catalogue)
     , R(r)
+    , Candidates(candidates)
   {
     for (const auto& k : keys)
       KeyOf.emplace(KeyFingerprint(k), k);
   }
 
-  // Per configuration and model, each licensee's codeword and record; the
-  // copies issued under a key not given are skipped (and said so).
+  // The configurations whose key was given; the copies issued under a key
+  // not given are skipped (and said so).
   void GroupCopies()
   {
+    if (!Catalogue.index)
+      OwnIndex = TraceIndex::Build(Catalogue);
+    Index = Catalogue.index ? Catalogue.index.get() : OwnIndex.get();
     std::map<std::string, std::size_t> keyless; // fingerprint -> copies without their key
-    for (const auto& c : Catalogue.copies)
+    for (const auto& [config, copies] : Index->configs)
     {
-      const MethodDescription* m = FindMethod(c.method);
-      if (!m || !ParseJsonBounded(c.options).is_object())
-        continue;
-      const std::string fp = FingerprintOf(c.key_fingerprint);
-      if (!KeyOf.count(fp))
+      if (!KeyOf.count(std::get<2>(config)))
       {
-        keyless[fp]++;
+        keyless[std::get<2>(config)] += copies.copies;
         continue;
       }
-      Configs[{ c.method, ExtractionOptions(*m, c.options), fp }][c.model][c.licensee] = {
-        c.codeword, c.record, c.record_sha256
-      };
+      Configs[config] = &copies;
     }
     for (const auto& k : keyless)
       R.skipped.push_back(std::to_string(k.second) +
@@ -462,7 +460,7 @@ public:
                           ": not read (give that key file too)");
   }
 
-  // The suspect, read once; its nearest registered shapes.
+  // The suspect, read once; its nearest registered shape (the index).
   void ReadSuspect(const std::string& path)
   {
     Suspect = trials::Load(path);
@@ -474,21 +472,13 @@ public:
     {
       throw RunError(RunError::Input, e.what());
     }
-    const ShapeSummary summary = SummarizeShape(Suspect);
-    for (const auto& model : Catalogue.models)
+    Descriptor = SummarizeShape(Suspect).descriptor;
+    const auto nearest = Index->shapes.Nearest(Descriptor, 1);
+    if (!nearest.empty() && std::isfinite(nearest.front().first))
     {
-      const nlohmann::json d = ParseJsonBounded(model.shape);
-      Nearest.push_back(
-        { d.is_array() ? ShapeDistance(summary.descriptor, d.get<std::vector<double>>())
-                       : std::numeric_limits<double>::infinity(),
-          model.name });
-    }
-    std::sort(Nearest.begin(), Nearest.end());
-    if (!Nearest.empty() && std::isfinite(Nearest.front().first))
-    {
-      R.model_distance = Nearest.front().first;
-      if (Nearest.front().first <= kModelTolerance)
-        R.model = Nearest.front().second;
+      R.model_distance = nearest.front().first;
+      if (nearest.front().first <= kModelTolerance)
+        R.model = nearest.front().second;
     }
   }
 
@@ -496,21 +486,14 @@ public:
   // record of each candidate model.
   void ReadAll()
   {
-    for (const auto& cfg : Configs)
+    for (const auto& [config, copies] : Configs)
     {
-      const auto& [method, options, fp] = cfg.first;
+      const auto& [method, options, fp] = config;
       const MethodDescription& m = GetMethod(method);
       if (m.blind)
-      {
-        // Blind: one reading, every licensee of the configuration.
-        Holders all;
-        for (const auto& model : cfg.second)
-          for (const auto& h : model.second)
-            all[h.first] = h.second;
-        Extract(m, options, fp, "", "", all, "");
-        continue;
-      }
-      ReadPrivate(m, options, fp, cfg.second);
+        Extract(m, options, fp, "", "", copies->all, ""); // every licensee of the configuration
+      else
+        ReadPrivate(m, options, fp, *copies);
     }
   }
 
@@ -519,7 +502,7 @@ public:
   // their check is an input error (the reading it needed was not made).
   void Conclude(double false_accusation)
   {
-    R.hypotheses = Hypotheses;
+    R.hypotheses = Hypotheses + Planned;
     std::sort(R.scores.begin(),
       R.scores.end(),
       [](const LicenseeScore& a, const LicenseeScore& b)
@@ -534,9 +517,18 @@ public:
       for (const auto& rd : R.readings)
         soft += static_cast<double>(rd.soft.size());
       R.false_accusation =
-        AccusationProbability(R.scores.front(), static_cast<double>(Hypotheses), soft);
+        AccusationProbability(R.scores.front(), static_cast<double>(R.hypotheses), soft);
       if (R.false_accusation <= false_accusation)
+      {
         R.licensee = R.scores.front().licensee;
+        // A private method's accusation names the model whose record read it.
+        const std::string& model = R.scores.front().model;
+        if (!model.empty())
+        {
+          R.model = model;
+          R.model_distance = ModelDistance.count(model) ? ModelDistance.at(model) : -1;
+        }
+      }
     }
     if (!R.licensee && !Unreadable.empty())
     {
@@ -601,12 +593,9 @@ private:
     std::size_t raw_bits,
     bool ecc)
   {
-    std::size_t licensees = 0;
-    for (const auto& l : Catalogue.licensees)
-      licensees = std::max(licensees, static_cast<std::size_t>(l.codeword_index) + 1);
     auto& c = NeighbourCache[{ fp, raw_bits, ecc }];
     if (!c)
-      c = NeighbourCounts(KeyOf.at(fp), licensees, raw_bits, ecc);
+      c = NeighbourCounts(KeyOf.at(fp), Index->licensees, raw_bits, ecc);
     return c;
   }
 
@@ -627,44 +616,83 @@ private:
     return {};
   }
 
-  // Private: read with the record of each candidate model (the nearest
-  // shapes within the tolerance, at most three, or else the nearest), each
-  // a hypothesis per licensee of that model.
+  // Private: the candidate models, nearest shapes first (the index), read
+  // with their records one after the other until the best score so far
+  // accuses; every candidate planned counts its licensees as hypotheses,
+  // read or not (the readings per extraction as the first one made).
   void ReadPrivate(const MethodDescription& m,
     const std::string& options,
     const std::string& fp,
-    const std::map<std::string, Holders>& models)
+    const ConfigCopies& copies)
   {
-    std::vector<std::string> candidates;
-    for (const auto& n : Nearest)
-      if (models.count(n.second) && (n.first <= kModelTolerance || candidates.empty()) &&
-          candidates.size() < 3)
-        candidates.push_back(n.second);
-    for (const auto& model : candidates)
+    const auto planned = copies.shapes.Nearest(Descriptor, Candidates);
+    std::size_t perReading = 0; // soft readings per extraction, once known
+    std::size_t left = 0;       // licensees of the candidates not yet read
+    for (const auto& c : planned)
+      left += copies.models.at(c.second).size();
+    std::vector<std::string> unreadable;
+    bool read = false;
+    for (std::size_t i = 0; i < planned.size(); ++i)
     {
-      const Holders& holders = models.at(model);
+      const std::string& model = planned[i].second;
+      const Holders& holders = copies.models.at(model);
+      ModelDistance[model] = planned[i].first;
+      left -= holders.size();
+      Planned = left * std::max<std::size_t>(perReading, 1) + PlannedBefore;
       std::string recordSha;
       const std::string record = AuthenticRecord(m, model, holders, recordSha);
       if (record.empty())
       {
-        Unreadable.push_back(model + " (" + m.name + ")");
+        unreadable.push_back(model + " (" + m.name + ")");
         continue;
       }
       try
       {
+        const std::size_t before = R.readings.size();
         Extract(m, options, fp, record, recordSha, holders, model);
+        if (R.readings.size() > before)
+          perReading = std::max(perReading, R.readings.back().soft.size());
+        read = true;
       }
       catch (const std::exception& e)
       {
         // Registration against the wrong model's record may fail: that
         // candidate is out, the others stand.
         R.skipped.push_back(m.name + " with the record of " + model + ": " + e.what());
+        continue;
       }
+      Planned = left * std::max<std::size_t>(perReading, 1) + PlannedBefore;
+      if (Accuses())
+        break;
     }
+    PlannedBefore = Planned;
+    // Candidates whose records all failed their check: fatal only when no
+    // candidate of the configuration could be read.
+    for (const auto& u : unreadable)
+      if (read)
+        R.skipped.push_back(u + ": no record authenticated, not read");
+      else
+        Unreadable.push_back(u);
   }
 
-  // Every record of the model checked against the registry's sha256; the
-  // first that is the registered one reads the suspect ("" if none is).
+  // Whether the best score so far accuses, with every hypothesis so far
+  // and the planned ones counted.
+  bool Accuses() const
+  {
+    const LicenseeScore* best = nullptr;
+    double soft = 0;
+    for (const auto& rd : R.readings)
+      soft += static_cast<double>(rd.soft.size());
+    for (const auto& s : R.scores)
+      if (!best || s.p_value < best->p_value)
+        best = &s;
+    return best && AccusationProbability(*best, static_cast<double>(Hypotheses + Planned), soft) <=
+                     R.threshold;
+  }
+
+  // The model's records checked against the registry's sha256 in
+  // licensee order until one is the registered one, which reads the
+  // suspect ("" if none is); those found bad on the way are reported.
   std::string AuthenticRecord(const MethodDescription& m,
     const std::string& model,
     const Holders& holders,
@@ -685,12 +713,9 @@ private:
       const RecordState st = CheckRecord(file, h.second.record_sha256);
       if (st == RecordState::Good)
       {
-        if (record.empty())
-        {
-          record = file;
-          recordSha = h.second.record_sha256;
-        }
-        continue;
+        record = file;
+        recordSha = h.second.record_sha256;
+        break; // one authentic record reads the suspect
       }
       bad.push_back(file + " (" + h.first + "'s) " +
                     (st == RecordState::Missing ? "is missing or unreadable"
@@ -704,12 +729,17 @@ private:
 
   const TraceCatalogue& Catalogue;
   TraceResult& R;
+  std::size_t Candidates;                   // models a private configuration may read
   std::map<std::string, std::string> KeyOf; // fingerprint -> key
-  std::map<Config, std::map<std::string, Holders>> Configs;
+  std::shared_ptr<const TraceIndex> OwnIndex;
+  const TraceIndex* Index = nullptr;
+  std::map<Config, const ConfigCopies*> Configs; // those whose key was given
   vtkSmartPointer<vtkPolyData> Suspect;
-  std::vector<std::pair<double, std::string>> Nearest; // registered shapes, nearest first
-  std::size_t Hypotheses = 0;
-  std::vector<std::string> Unreadable; // candidate models with no record left
+  std::vector<double> Descriptor;              // the suspect's shape
+  std::map<std::string, double> ModelDistance; // of the candidates read
+  std::size_t Hypotheses = 0;                  // of the readings made
+  std::size_t Planned = 0, PlannedBefore = 0;  // of the candidates planned, not read
+  std::vector<std::string> Unreadable;         // candidate models with no record left
   std::map<std::tuple<std::string, std::size_t, bool>, std::shared_ptr<const std::vector<double>>>
     NeighbourCache;
 };
@@ -718,17 +748,20 @@ private:
 TraceResult TraceSuspect(const std::string& path,
   const TraceCatalogue& catalogue,
   const std::vector<std::string>& keys,
-  double false_accusation)
+  double false_accusation,
+  std::size_t candidates)
 {
   if (!(false_accusation > 0 && false_accusation < 1))
     throw std::invalid_argument("the false-accusation probability must be in (0, 1)");
   if (keys.empty())
     throw std::invalid_argument("no key to trace with");
+  if (candidates == 0)
+    throw std::invalid_argument("a trace reads at least one candidate model");
   TraceResult r;
   r.suspect = path;
   r.threshold = false_accusation;
   r.registry_head = catalogue.head;
-  Tracer t(catalogue, keys, r);
+  Tracer t(catalogue, keys, r, candidates);
   t.GroupCopies();
   t.ReadSuspect(path);
   t.ReadAll();

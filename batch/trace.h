@@ -64,6 +64,7 @@ double ShapeDistance(const std::vector<double>& a, const std::vector<double>& b)
 
 /// What the registry holds that tracing needs (loaded once, shared by workers).
 struct MethodDescription;
+struct TraceIndex;
 
 struct TraceCatalogue
 {
@@ -74,6 +75,9 @@ struct TraceCatalogue
   std::string root; // the registry's folder: copies' and records' paths are relative to it
   std::string key_fingerprint; // the registry's key ("" rows name it)
   std::string registry, head;  // the registry file and its head (SEQ:DIGEST), for reports
+  /// The copies grouped and the shapes indexed (TraceIndex::Build): From
+  /// builds it; a catalogue without it is indexed by each trace.
+  std::shared_ptr<const TraceIndex> index;
   static TraceCatalogue From(const Registry& r);
 };
 
@@ -194,17 +198,29 @@ struct TraceResult
   nlohmann::json EvidenceJson(const TraceCatalogue& catalogue) const;
 };
 
+/// Models a trace reads for a private configuration at most (the nearest
+/// shapes first), unless told otherwise.
+inline constexpr std::size_t kTraceCandidates = 8;
+
 /// Traces one suspect file with the keys given (the registry's, and those
 /// that issued copies before a rotation: each copy is read with the key
 /// whose fingerprint it names; copies of a key not given are skipped and
-/// said so). A private method's copy is read with the first of its
-/// model's records whose sha256 is the registry's; a record missing or
-/// altered is skipped for the others and reported, and when a candidate
-/// model has no record left and nobody is accused, the trace fails
-/// (RunError, Input) naming them. Throws RunError (Input for an unreadable
-/// suspect), PipelineError, std::invalid_argument for a bad threshold.
+/// said so). A private method's copy is read with the records of the
+/// `candidates` registered models whose shapes are nearest the suspect's
+/// (the index), nearest first, until the best score accuses; every
+/// planned candidate's licensees count as hypotheses, read or not (so a
+/// cropped copy, whose shape summary moved, is still read with its
+/// model's record, at a price the bound says). Each model is read with the
+/// first of its records whose sha256 is the registry's; a record missing or
+/// altered is reported, and when no candidate of a configuration had a
+/// record left and nobody is accused, the trace fails (RunError, Input)
+/// naming them. An accusation by a private method names, as `model`, the
+/// model whose record read it. Throws RunError (Input for an unreadable
+/// suspect), PipelineError, std::invalid_argument for a bad threshold or
+/// no candidate.
 TraceResult TraceSuspect(const std::string& path,
   const TraceCatalogue& catalogue,
   const std::vector<std::string>& keys,
-  double false_accusation);
+  double false_accusation,
+  std::size_t candidates = kTraceCandidates);
 } // namespace meshmark

@@ -12,6 +12,7 @@
 #include "formats/safe_output.h"
 #include "formats/text.h"
 #include "pipeline.h"
+#include "trace_index.h"
 #include "worker_pool.h"
 
 #include <algorithm>
@@ -73,6 +74,7 @@ TraceCatalogue CatalogueFromJson(const json& j)
   c.key_fingerprint = j.at("key_fingerprint").get<std::string>();
   c.registry = j.at("registry").get<std::string>();
   c.head = j.at("head").get<std::string>();
+  c.index = TraceIndex::Build(c);
   return c;
 }
 

@@ -20,6 +20,7 @@ endfunction()
 meshmark_add_benchmark(speed_bench speed_bench.cpp MeshMark::IO MeshMark::Core VTK::CommonCore
   VTK::CommonDataModel)
 meshmark_add_benchmark(registry_bench registry_bench.cpp meshmark_batch)
+meshmark_add_benchmark(trace_bench trace_bench.cpp meshmark_batch ${MESHMARK_VTK_MODULES} VTK::IOXML)
 foreach(method IN LISTS MESHMARK_METHODS)
   set(source ${MESHMARK_ROOT}/filters/${method}/${method}_bench.cpp)
   if(EXISTS ${source})
