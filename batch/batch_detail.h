@@ -57,6 +57,7 @@ struct Job
   double target_mrms = 0;
   std::string format = "same";
   double false_accusation = kDefaultFalseAccusation;
+  std::size_t candidates = kTraceCandidates; // a trace job's: models read per private configuration
   std::string key;
   std::vector<std::string> keys; // of key_files
 

@@ -406,6 +406,7 @@ json ReadJobJson(const std::string& file)
     "format",
     "merge_points",
     "false_accusation",
+    "candidates",
     "description" };
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!known.count(it.key()))
@@ -558,6 +559,13 @@ void ReadTrace(const json& j, Job& job)
     { "licensees", "method", "options", "target_mrms", "format", "merge_points" })
     if (j.contains(k))
       throw JobError(std::string("job file: \"") + k + "\" belongs to an embed job");
+  if (j.contains("candidates"))
+  {
+    const double c = Get<double>(j, "candidates", "a number of models");
+    if (!(c >= 1 && c <= 1000000) || c != std::floor(c))
+      throw JobError("job file: \"candidates\" must be a whole number in [1, 1000000]");
+    job.candidates = static_cast<std::size_t>(c);
+  }
   if (j.contains("false_accusation"))
   {
     job.false_accusation = Get<double>(j, "false_accusation", "a probability");

@@ -36,8 +36,8 @@ std::string TraceOne(const Job& job, const TraceCatalogue& catalogue, std::size_
   try
   {
     RunFiles task;
-    TraceResult r =
-      TraceSuspect(Join(job.dir, job.inputs[t]), catalogue, job.keys, job.false_accusation);
+    TraceResult r = TraceSuspect(
+      Join(job.dir, job.inputs[t]), catalogue, job.keys, job.false_accusation, job.candidates);
     json j = r.ToJson();
     j["ok"] = true;
     return JsonText(j);

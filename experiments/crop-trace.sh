@@ -17,6 +17,7 @@ MM=${MM:-$ROOT/build/bin/meshmark}
 TRIALS=${TRIALS:-240}
 NOBODY=${NOBODY:-40}
 WORK=${WORK:-/tmp/crop-trace}
+if [ -z "${REPORT_ONLY:-}" ]; then
 bash data/fetch.sh --unseen4 >/dev/null
 rm -rf "$WORK"
 mkdir -p "$WORK/cat" "$WORK/suspects" "$OUT"
@@ -39,7 +40,7 @@ for ((t = 0; t < TRIALS + NOBODY; ++t)); do
   m=${mlist[$((t * 7919 % ${#mlist[@]}))]}
   if [ $t -lt $TRIALS ]; then
     l=${names[$((t * 104729 / 7 % 5))]}
-    in=$(ls "$WORK/out/cat/$m/$l".*)
+    in="$WORK/out/cat/$m/$l.${m##*.}"
   else
     l=nobody
     in="$WORK/cat/$m"
@@ -53,6 +54,9 @@ JSON
 start=$(date +%s)
 $MM batch "$WORK/trace.json" -q --jobs 2 || true # exit 5 when a suspect could not be read
 trace_s=$(($(date +%s) - start))
+echo "$embed_s $trace_s" >"$OUT/seconds.txt"
+fi
+read -r embed_s trace_s <"$OUT/seconds.txt"
 cp "$WORK/trace/trace-report.json" "$OUT/trace-report.json"
 cp "$WORK/trace/trace-report.csv" "$OUT/trace-report.csv"
 cp "$WORK/out/batch-report.json" "$OUT/embed-report.json"
@@ -84,7 +88,7 @@ for r in rows:
         traced += 1
         pm[0] += 1
         model_named += 1
-        model_ok += r.get("model") == model
+        model_ok += (r.get("model") or "").split("/")[-1] == model
     elif acc is None:
         missed += 1
     else:

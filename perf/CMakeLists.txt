@@ -28,3 +28,8 @@ foreach(method IN LISTS MESHMARK_METHODS)
       ${MESHMARK_VTK_MODULES} VTK::CommonCore VTK::CommonDataModel)
   endif()
 endforeach()
+# Not a benchmark: grows a real registry with synthetic models for the
+# tracing experiments (experiments/trace-large.sh).
+add_executable(synthetic_registry synthetic_registry.cpp)
+target_link_libraries(synthetic_registry PRIVATE meshmark_batch)
+set_target_properties(synthetic_registry PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

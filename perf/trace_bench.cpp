@@ -108,7 +108,8 @@ const TraceCatalogue& Catalogue(long rows)
   for (int l = 0; l < kLicensees; ++l)
     c->licensees.push_back({ "licensee" + std::to_string(l), l });
   KeyedStream ks("seed:trace-bench", "descriptors");
-  const std::vector<double> base = nlohmann::json::parse(real.model.shape).get<std::vector<double>>();
+  const std::vector<double> base =
+    nlohmann::json::parse(real.model.shape).get<std::vector<double>>();
   for (long m = 0; m * kLicensees < rows; ++m)
   {
     ModelRow model = real.model;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "registry.h"
+#include "trace.h"
 
 #include <memory>
 #include <string>
@@ -34,6 +35,7 @@ struct CatalogueOptions
   std::string expectHead;            // batch, trace: --expect-head SEQ:DIGEST
   std::string evidence;              // trace --evidence DIR
   std::string falseAccusation;
+  std::size_t candidates = kTraceCandidates; // trace: models read per private configuration
   std::string name, out;
 };
 

@@ -155,7 +155,7 @@ int CmdTrace(const CatalogueOptions& c)
   TraceResult r;
   try
   {
-    r = TraceSuspect(c.input, catalogue, keys, fa);
+    r = TraceSuspect(c.input, catalogue, keys, fa, c.candidates);
   }
   catch (const RunError& e)
   {
@@ -223,6 +223,12 @@ public:
       c.evidence,
       "write what the accusation rests on to this folder: evidence.json (the suspect's sha256, the "
       "registry's head and rows used, the readings, every hypothesis) and README.md");
+    Sub
+      ->add_option("--candidates",
+        c.candidates,
+        "models whose records a private method's trace may read, nearest shapes first, until "
+        "one accuses (default 8; each one's licensees count as hypotheses)")
+      ->check(CLI::Range(std::size_t{ 1 }, std::size_t{ 1000000 }));
     Sub->add_flag("--json", c.json, "print one JSON object on stdout");
     Sub->add_flag("-q,--quiet", c.quiet, "no progress output");
   }

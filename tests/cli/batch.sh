@@ -527,3 +527,43 @@ case_batch_calibration_shortfall() {
     fail "embed --json: $(jq -c '{mrms_percent, calibration_shortfall}' "$WORK/out")"
   grep -q "warning: MRMS" "$WORK/err" || fail "embed: no warning"
 }
+
+case_trace_candidates_checked() {
+  # The number of candidate models a trace may read: a whole number >= 1,
+  # on the command line and in a trace job.
+  mkdir -p "$WORK/job"
+  head -c 32 /dev/urandom >"$WORK/job/key.bin"
+  cp "$DATA/cow.off" "$WORK/job/s.off"
+  local c
+  for c in 0 2.5 '"8"' -1; do
+    printf '{ "kind": "trace", "inputs": ["s.off"], "out": "t", "registry": "r.sqlite", "key_file": "key.bin", "candidates": %s }' "$c" >"$WORK/job/j.json"
+    expect_exit 2 $MM batch "$WORK/job/j.json" -q
+    grep -q '"candidates"' "$WORK/err" || fail "candidates $c: $(cat "$WORK/err")"
+  done
+  expect_exit 2 $MM trace -i "$WORK/job/s.off" --registry "$WORK/job/r.sqlite" --key-file "$WORK/job/key.bin" --candidates 0
+  ! [ -e "$WORK/job/t" ] || fail "a refused job wrote its folder"
+}
+
+case_trace_cropped_private() {
+  # A cropped copy's shape summary moves away from its model's: the trace
+  # reads the nearest models' records in turn (up to --candidates), names
+  # the model whose record accused, and counts every planned candidate's
+  # licensees as hypotheses.
+  mkdir -p "$WORK/job/cat"
+  cp "$DATA/armadillo.off" "$DATA/camel.off" "$DATA/cow.off" "$WORK/job/cat/"
+  printf 'crop trace test key' >"$WORK/job/key.bin"
+  cat >"$WORK/job/embed.json" <<'JSON'
+{ "kind": "embed", "inputs": ["cat/*"], "out": "out", "key_file": "key.bin",
+  "licensees": ["ann", "ben"], "method": "surface-private", "target_mrms": 0.02 }
+JSON
+  expect_exit 0 $MM batch "$WORK/job/embed.json" -q
+  expect_exit 0 $MM attack crop:30 --seed 3 -i "$WORK/job/out/cat/armadillo.off/ben.off" -o "$WORK/s.ply" -q
+  expect_exit 0 $MM trace -i "$WORK/s.ply" --registry "$WORK/job/out/registry.sqlite" \
+    --key-file "$WORK/job/key.bin" --json -q
+  jq -e '.licensee == "ben" and .model == "cat/armadillo.off" and .hypotheses == 6' "$WORK/out" >/dev/null ||
+    fail "cropped copy: $(jq -c '{licensee, model, hypotheses, model_distance, skipped}' "$WORK/out")"
+  # One candidate: the nearest shape's record alone, 2 hypotheses.
+  expect_exit 0 $MM trace -i "$WORK/s.ply" --registry "$WORK/job/out/registry.sqlite" \
+    --key-file "$WORK/job/key.bin" --json -q --candidates 1
+  [ "$(json_field .hypotheses)" = 2 ] || fail "--candidates 1: $(jq -c '{licensee, model, hypotheses}' "$WORK/out")"
+}

@@ -247,6 +247,25 @@ Bits PlainCodeword(std::size_t index, std::size_t nbits)
   return plain;
 }
 
+// The key's permutation and mask of the codewords.
+struct KeyMask
+{
+  KeyMask(const std::string& key, std::size_t nbits)
+    : Perm(KeyedStream(key, "licensee-codeword-permutation").Permutation(nbits))
+    , Mask(KeyedStream(key, "licensee-codeword-mask").Bits(nbits))
+  {
+  }
+  Bits Apply(const Bits& plain) const
+  {
+    Bits code(plain.size());
+    for (std::size_t t = 0; t < plain.size(); ++t)
+      code[Perm[t]] = static_cast<std::uint8_t>(plain[t] ^ Mask[Perm[t]]);
+    return code;
+  }
+  std::vector<std::size_t> Perm;
+  Bits Mask;
+};
+
 // Index bits needed to number `licensees` licensees.
 unsigned IndexBits(std::size_t licensees)
 {
@@ -272,19 +291,11 @@ std::vector<Bits> LicenseeCodewords(const std::string& key,
     throw std::invalid_argument(std::to_string(nbits) + " payload bits give codewords to at most " +
                                 std::to_string(MaxLicensees(nbits)) + " licensees, not " +
                                 std::to_string(licensees) + " (use more bits)");
-  const std::vector<std::size_t> perm =
-    KeyedStream(key, "licensee-codeword-permutation").Permutation(nbits);
-  const Bits mask = KeyedStream(key, "licensee-codeword-mask").Bits(nbits);
+  const KeyMask km(key, nbits);
   std::vector<Bits> codes;
   codes.reserve(licensees);
   for (std::size_t i = 0; i < licensees; ++i)
-  {
-    const Bits plain = PlainCodeword(i, nbits);
-    Bits code(nbits);
-    for (std::size_t t = 0; t < nbits; ++t)
-      code[perm[t]] = static_cast<std::uint8_t>(plain[t] ^ mask[perm[t]]);
-    codes.push_back(std::move(code));
-  }
+    codes.push_back(km.Apply(PlainCodeword(i, nbits)));
   return codes;
 }
 
@@ -294,14 +305,7 @@ Bits LicenseeCodeword(const std::string& key, std::size_t index, std::size_t nbi
     throw std::invalid_argument(std::to_string(nbits) + " payload bits give codewords to at most " +
                                 std::to_string(MaxLicensees(nbits)) + " licensees, not " +
                                 std::to_string(index + 1) + " (use more bits)");
-  const Bits plain = PlainCodeword(index, nbits);
-  const std::vector<std::size_t> perm =
-    KeyedStream(key, "licensee-codeword-permutation").Permutation(nbits);
-  const Bits mask = KeyedStream(key, "licensee-codeword-mask").Bits(nbits);
-  Bits code(nbits);
-  for (std::size_t t = 0; t < nbits; ++t)
-    code[perm[t]] = static_cast<std::uint8_t>(plain[t] ^ mask[perm[t]]);
-  return code;
+  return KeyMask(key, nbits).Apply(PlainCodeword(index, nbits));
 }
 
 std::size_t GuaranteedDistance(std::size_t licensees, std::size_t nbits)
@@ -328,30 +332,13 @@ std::size_t MinimumDistance(const std::string& key, std::size_t licensees, std::
     throw std::invalid_argument("more licensees than the code numbers");
   if (licensees < 2)
     return nbits;
-  const unsigned b = IndexBits(licensees);
-  if (b > kMaxEnumerated)
+  if (IndexBits(licensees) > kMaxEnumerated)
     return GuaranteedDistance(licensees, nbits);
-  // Every nonzero XOR d < 2^b of two indices below `licensees` occurs
-  // (2^(b-1) < licensees: d = i XOR j with i = 0 or i = 2^(b-1)); walk them
-  // in Gray-code order, one row per step.
-  const auto blocks = Blocks(nbits);
-  const BlockCode& code = CodeOfLength(blocks.front());
-  Row word(code.rows.front().size(), 0);
-  std::size_t best = nbits;
-  for (std::size_t g = 1; g < (std::size_t{ 1 } << b); ++g)
-  {
-    const unsigned r = static_cast<unsigned>(__builtin_ctzll(g));
-    for (std::size_t w = 0; w < word.size(); ++w)
-      word[w] ^= code.rows[r][w];
-    const std::size_t d = g ^ (g >> 1);
-    std::size_t weight = 0;
-    for (const auto w : word)
-      weight += static_cast<std::size_t>(__builtin_popcountll(w));
-    for (std::size_t k = 1; k < blocks.size(); ++k)
-      weight += (d % blocks[k]) != 0 ? blocks[k] / 2 : 0;
-    best = std::min(best, weight);
-  }
-  return best;
+  const std::vector<double> counts = DistanceCounts(licensees, nbits);
+  for (std::size_t w = 1; w <= nbits; ++w)
+    if (counts[w] > 0)
+      return w;
+  return nbits;
 }
 
 bool BeyondReedMuller(std::size_t licensees, std::size_t nbits)
@@ -369,6 +356,9 @@ std::vector<double> DistanceCounts(std::size_t licensees, std::size_t nbits)
   const unsigned b = IndexBits(licensees);
   if (b > kMaxEnumerated)
     throw std::invalid_argument("distance counts of more than 2^24 licensees are not enumerated");
+  // Every nonzero XOR d < 2^b of two indices below `licensees` occurs
+  // (2^(b-1) < licensees: d = i XOR j with i = 0 or i = 2^(b-1)); walk them
+  // in Gray-code order, one row per step.
   const auto blocks = Blocks(nbits);
   const BlockCode& code = CodeOfLength(blocks.front());
   Row word(code.rows.front().size(), 0);
