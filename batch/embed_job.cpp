@@ -731,7 +731,9 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
       if (t < copyTasks)
         progress.Step(results.Failures.count(t) > 0);
     },
-    o.cluster);
+    o.cluster,
+    // A worker stays on one model (its pipeline and calibration kept).
+    [&](std::size_t t) { return t < copyTasks ? t / licensees.size() : t - copyTasks; });
   progress.Finish();
 
   const std::map<std::size_t, json>& failures = results.Failures;

@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cstring>
 #include <deque>
+#include <map>
 #include <poll.h>
 #include <stdexcept>
 #include <sys/prctl.h>
@@ -56,13 +57,84 @@ bool ReadLine(int fd, std::string& buffer, std::string& line)
   }
 }
 
+constexpr std::size_t kNoGroup = static_cast<std::size_t>(-1);
+
 struct Worker
 {
   pid_t pid = -1;
   int to = -1, from = -1; // task pipe (parent writes), result pipe (parent reads)
   bool busy = false;
   std::size_t task = 0;
+  std::size_t group = kNoGroup; // the group of its last task
   std::string buffer;
+};
+
+// The tasks by group, each group in the tasks' order: a worker keeps to its
+// group while that has tasks, then takes a group nobody works on, and only
+// then helps with the group that has the most left (so that two workers
+// do not both set up the same model while another waits).
+class TaskQueue
+{
+public:
+  TaskQueue(const std::vector<std::size_t>& tasks,
+    const std::function<std::size_t(std::size_t)>& group)
+  {
+    std::map<std::size_t, std::size_t> slot; // group -> its place
+    for (const std::size_t t : tasks)
+    {
+      const std::size_t g = group ? group(t) : 0;
+      auto it = slot.emplace(g, Groups.size()).first;
+      if (it->second == Groups.size())
+      {
+        Groups.emplace_back();
+        On.push_back(0);
+      }
+      Groups[it->second].push_back(t);
+      ++Left;
+    }
+  }
+  bool Empty() const { return Left == 0; }
+  std::size_t Front(std::size_t current) const { return Groups[Choose(current)].front(); }
+  // Takes the task Front(current) named; `current` becomes its group.
+  void Pop(std::size_t& current)
+  {
+    const std::size_t g = Choose(current);
+    if (g != current)
+    {
+      Leave(current);
+      ++On[g];
+      current = g;
+    }
+    Groups[g].pop_front();
+    --Left;
+  }
+  void Leave(std::size_t& current)
+  {
+    if (current != kNoGroup)
+      --On[current];
+    current = kNoGroup;
+  }
+
+private:
+  std::size_t Choose(std::size_t current) const
+  {
+    if (current != kNoGroup && !Groups[current].empty())
+      return current;
+    std::size_t best = kNoGroup;
+    for (std::size_t g = 0; g < Groups.size(); ++g)
+    {
+      if (Groups[g].empty())
+        continue;
+      if (On[g] == 0)
+        return g;
+      if (best == kNoGroup || Groups[g].size() > Groups[best].size())
+        best = g;
+    }
+    return best;
+  }
+  std::vector<std::deque<std::size_t>> Groups;
+  std::vector<std::size_t> On; // workers whose last task was of the group
+  std::size_t Left = 0;
 };
 
 [[noreturn]] void ChildLoop(int in, int out, const std::function<std::string(std::size_t)>& work)
@@ -143,7 +215,8 @@ void RunInWorkers(const std::vector<std::size_t>& tasks,
   int jobs,
   const std::function<std::string(std::size_t)>& work,
   const std::function<void(std::size_t, const std::string&)>& done,
-  Cluster* cluster)
+  Cluster* cluster,
+  const std::function<std::size_t(std::size_t)>& group)
 {
   const int remotes = cluster ? cluster->Size() - 1 : 0;
   if (tasks.empty())
@@ -161,7 +234,7 @@ void RunInWorkers(const std::vector<std::size_t>& tasks,
   ignore.sa_handler = SIG_IGN;
   sigemptyset(&ignore.sa_mask);
   sigaction(SIGPIPE, &ignore, &old);
-  std::deque<std::size_t> queue(tasks.begin(), tasks.end());
+  TaskQueue queue(tasks, group);
   std::vector<Worker> workers;
   std::vector<Worker> ranks(static_cast<std::size_t>(std::max(remotes, 0))); // busy, task
   const std::size_t n =
@@ -181,12 +254,12 @@ void RunInWorkers(const std::vector<std::size_t>& tasks,
       workers.push_back(Spawn(work, workers));
     auto hand = [&](Worker& w)
     {
-      if (queue.empty() || w.busy)
+      if (queue.Empty() || w.busy)
         return true;
-      const std::size_t t = queue.front();
+      const std::size_t t = queue.Front(w.group);
       if (!WriteAll(w.to, std::to_string(t) + "\n"))
         return false; // dead: the caller replaces it
-      queue.pop_front();
+      queue.Pop(w.group);
       w.busy = true;
       w.task = t;
       ++outstanding;
@@ -195,10 +268,10 @@ void RunInWorkers(const std::vector<std::size_t>& tasks,
     auto handRemote = [&](int r)
     {
       Worker& w = ranks[static_cast<std::size_t>(r - 1)];
-      if (queue.empty() || w.busy)
+      if (queue.Empty() || w.busy)
         return;
-      w.task = queue.front();
-      queue.pop_front();
+      w.task = queue.Front(w.group);
+      queue.Pop(w.group);
       w.busy = true;
       ++outstanding;
       cluster->SendTask(r, w.task);
@@ -236,12 +309,14 @@ void RunInWorkers(const std::vector<std::size_t>& tasks,
         {
           finish(w, "");
           Stop(w);
-          if (!queue.empty())
+          queue.Leave(w.group);
+          if (!queue.Empty())
             w = Spawn(work, workers);
         }
         if (w.pid > 0 && !hand(w))
         {
           Stop(w);
+          queue.Leave(w.group);
           w = Spawn(work, workers);
           hand(w);
         }

@@ -22,9 +22,15 @@ class Cluster;
 /// parent (SIGTERM, which removes their temporary files). jobs >= 0 (0:
 /// none local, then cluster must have other ranks). With a cluster (rank
 /// 0 of an MPI run), each other rank is one more worker, served the same way.
+/// group(i), when given, names task i's group (a batch's model): a worker
+/// keeps to its group's tasks, in order, while there are any, then takes a
+/// group nobody works on, and only then helps with the largest left; so
+/// that workers do not set up the same model twice. Without it, the tasks
+/// go in their order.
 void RunInWorkers(const std::vector<std::size_t>& tasks,
   int jobs,
   const std::function<std::string(std::size_t)>& work,
   const std::function<void(std::size_t, const std::string&)>& done,
-  Cluster* cluster = nullptr);
+  Cluster* cluster = nullptr,
+  const std::function<std::size_t(std::size_t)>& group = nullptr);
 } // namespace meshmark

@@ -19,8 +19,11 @@ SUSPECTS=${SUSPECTS:-1000}
 MODELS=${MODELS:-9991}
 WORK=${WORK:-/tmp/trace-large}
 bash data/fetch.sh --unseen4 >/dev/null
+mkdir -p "$OUT"
+# REUSE=1: keep WORK's registry and suspects (an interrupted run goes on).
+if [ -z "${REUSE:-}" ] || [ ! -f "$WORK/grow_s" ]; then
 rm -rf "$WORK"
-mkdir -p "$WORK/cat" "$WORK/suspects" "$OUT"
+mkdir -p "$WORK/cat" "$WORK/suspects"
 cp data/cache/unseen4/* "$WORK/cat/"
 printf 'trace-large experiment key' >"$WORK/key.bin"
 cat >"$WORK/embed.json" <<JSON
@@ -31,16 +34,19 @@ JSON
 $MM batch "$WORK/embed.json" -q --jobs 2
 start=$(date +%s)
 $SYN "$WORK/out/registry.sqlite" "$WORK/key.bin" "$MODELS" 100 >"$WORK/head.txt"
-grow_s=$(($(date +%s) - start))
+echo $(($(date +%s) - start)) >"$WORK/grow_s"
+fi
+grow_s=$(cat "$WORK/grow_s")
 mapfile -t mlist < <(cd "$WORK/cat" && ls)
 attacks=("crop:30" "noise:0.1 similarity" "simplify:50" "quantize:10 similarity")
 for ((t = 0; t < SUSPECTS; ++t)); do
   m=${mlist[$((t % ${#mlist[@]}))]}
   l=l$(((t / ${#mlist[@]}) % 10))
   a=${attacks[$((t / 3 % 4))]}
+  s="$WORK/suspects/$t-$m-$l-${a%%[: ]*}.ply"
+  [ -f "$s" ] && continue
   # shellcheck disable=SC2086
-  $MM attack $a --seed $((t + 1)) -i "$WORK/out/cat/$m/$l.${m##*.}" \
-    -o "$WORK/suspects/$t-$m-$l-${a%%[: ]*}.ply" -q
+  $MM attack $a --seed $((t + 1)) -i "$WORK/out/cat/$m/$l.${m##*.}" -o "$s" -q
 done
 cat >"$WORK/trace.json" <<JSON
 { "kind": "trace", "inputs": ["suspects/*"], "out": "trace", "registry": "out/registry.sqlite",
@@ -67,7 +73,7 @@ for r in rep["suspects"]:
     if acc == licensee: row[1] += 1
     elif acc is not None: row[2] += 1
 lines = ["# A trace job over %d suspects against %d models x %d licensees (%d copies)" % (n, models, lic, copies), "",
-    "`bash experiments/trace-large.sh`: 9 real models (data/cache/unseen4, surface-private, 64 bits, MRMS 0.02 %%, licensees l0..l9), the rest synthetic (perf/synthetic_registry.cpp, %s s to add); one trace job, 2 workers." % grow_s, "",
+    "`bash experiments/trace-large.sh`: 9 real models (data/cache/unseen4, surface-private, 64 bits, MRMS 0.02 %%, licensees l0..l9), the rest synthetic (perf/synthetic_registry.cpp; adding them: %s s); one trace job, 2 workers." % grow_s, "",
     "Wall time of the trace job: %.0f s (%.2f s per suspect per worker), opening and verifying the registry included." % (trace_s, 2 * trace_s / n), "",
     "| attack | suspects | traced to their licensee | another licensee accused | failed |", "|---|---|---|---|---|"]
 for a in sorted(by):
