@@ -706,8 +706,29 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
   files.ConfineOutputsTo(job.out);
   const std::vector<LicenseeRow> licensees = LicenseesFromJson(setup["licensees"]);
   EmbedContext c{ job, *registryPtr, licensees, PayloadBits(job), JsonText(job.options), {} };
-  const EmbedPlan plan = PlanEmbed(c);
+  EmbedPlan plan = PlanEmbed(c);
   const std::size_t copyTasks = c.CopyTasks();
+  // The largest models first (by file size), each model's tasks in their
+  // order: a worker keeps to one model, so the last model to start is a
+  // small one and the workers finish together.
+  {
+    auto modelOf = [&](std::size_t t)
+    { return t < copyTasks ? t / licensees.size() : t - copyTasks; };
+    std::vector<std::uint64_t> bytes(job.inputs.size(), 0);
+    for (std::size_t m = 0; m < job.inputs.size(); ++m)
+    {
+      struct stat st;
+      if (::stat(Join(job.dir, job.inputs[m]).c_str(), &st) == 0)
+        bytes[m] = static_cast<std::uint64_t>(st.st_size);
+    }
+    std::stable_sort(plan.tasks.begin(),
+      plan.tasks.end(),
+      [&](std::size_t a, std::size_t b)
+      {
+        const std::size_t ma = modelOf(a), mb = modelOf(b);
+        return bytes[ma] != bytes[mb] ? bytes[ma] > bytes[mb] : ma < mb;
+      });
+  }
 
   EmbedWorker worker{ job, licensees, c.payload };
   const int workers = LocalWorkers(o, plan.tasks.size());

@@ -722,8 +722,14 @@ private:
                                                 : "is not the registered record (its sha256 "
                                                   "differs)"));
     }
-    for (const auto& b : bad)
-      R.skipped.push_back(m.name + " " + model + ": record " + b);
+    // A few named, the rest counted (a model of many licensees whose
+    // records are all gone would otherwise fill the report).
+    constexpr std::size_t kNamed = 3;
+    for (std::size_t i = 0; i < bad.size() && i < kNamed; ++i)
+      R.skipped.push_back(m.name + " " + model + ": record " + bad[i]);
+    if (bad.size() > kNamed)
+      R.skipped.push_back(m.name + " " + model + ": " + std::to_string(bad.size() - kNamed) +
+                          " more records missing, altered or not registered");
     return record;
   }
 

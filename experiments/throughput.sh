@@ -16,6 +16,7 @@ BEFORE=${BEFORE:-}
 RUNS=${RUNS:-3}
 LICENSEES=${LICENSEES:-10}
 METHODS=${METHODS:-"cho-mean geodesic-var surface-private"}
+TARGET=${TARGET:-} # a target_mrms for every job (each model calibrated), or none
 WORK=${WORK:-/tmp/throughput}
 rm -rf "$WORK"
 mkdir -p "$WORK/cat" "$OUT"
@@ -30,6 +31,8 @@ printf 'throughput key' >"$WORK/key.bin"
 lic=$(seq 0 $((LICENSEES - 1)) | sed 's/^/"l/; s/$/"/' | paste -sd,)
 inputs=$(sed 's#^#"cat/#; s#$#"#' "$WORK/models" | paste -sd,)
 echo "binary,method,jobs,run,copies,seconds,copies_per_s" >"$OUT/runs.csv"
+extra=""
+[ -n "$TARGET" ] && extra=", \"target_mrms\": $TARGET"
 bins=(now)
 [ -n "$BEFORE" ] && bins+=(before)
 for run in $(seq 1 "$RUNS"); do
@@ -41,7 +44,7 @@ for run in $(seq 1 "$RUNS"); do
         rm -rf "$WORK/out"
         cat >"$WORK/job.json" <<JSON
 { "kind": "embed", "inputs": [$inputs], "out": "out", "key_file": "key.bin",
-  "licensees": [$lic], "method": "$m" }
+  "licensees": [$lic], "method": "$m"$extra }
 JSON
         s=$(date +%s.%N)
         "$bin" batch "$WORK/job.json" --jobs $j -q >/dev/null
@@ -52,14 +55,14 @@ JSON
     done
   done
 done
-python3 - "$OUT" <<'PY'
+python3 - "$OUT" "$TARGET" <<'PY'
 import csv, collections, statistics, sys
 out = sys.argv[1]
 rows = list(csv.DictReader(open(out + "/runs.csv")))
 med = collections.defaultdict(list)
 for r in rows:
     med[(r["binary"], r["method"], int(r["jobs"]))].append(float(r["copies_per_s"]))
-lines = ["# Batch throughput against --jobs", "", "`bash experiments/throughput.sh`: 20 models (0.8k-38k vertices) x %d licensees, medians of %d interleaved runs, copies per second." % (int(rows[0]["copies"]) // 20, max(int(r["run"]) for r in rows)), "",
+lines = ["# Batch throughput against --jobs", "", "`bash experiments/throughput.sh`: 20 models (0.8k-38k vertices) x %d licensees, medians of %d interleaved runs, copies per second%s." % (int(rows[0]["copies"]) // 20, max(int(r["run"]) for r in rows), (", target_mrms " + sys.argv[2]) if len(sys.argv) > 2 and sys.argv[2] else ""), "",
          "| binary | method | --jobs 1 | --jobs 2 | speed-up |", "|---|---|---|---|---|"]
 for (b, m, j) in sorted(k for k in med if k[2] == 1):
     one = statistics.median(med[(b, m, 1)]); two = statistics.median(med[(b, m, 2)])

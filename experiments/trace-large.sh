@@ -55,7 +55,7 @@ JSON
 start=$(date +%s.%N)
 $MM batch "$WORK/trace.json" -q --jobs 2 || true
 trace_s=$(echo "$(date +%s.%N) - $start" | bc -l)
-cp "$WORK/trace/trace-report.csv" "$OUT/trace-report.csv"
+jq -c '.suspects[] | {suspect, ok, licensee, model, hypotheses, error: (.error // "" | .[0:200])}' "$WORK/trace/trace-report.json" >"$OUT/suspects.jsonl"
 python3 - "$WORK" "$OUT" "$trace_s" "$grow_s" "$SUSPECTS" <<'PY'
 import collections, json, re, sqlite3, sys
 work, out, trace_s, grow_s, n = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4], int(sys.argv[5])
