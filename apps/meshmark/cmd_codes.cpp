@@ -35,10 +35,21 @@ std::size_t BitsNeeded(std::size_t n, std::size_t licensees, double hypotheses, 
   const bool near = BeyondReedMuller(licensees, n);
   if (near)
     counts = DistanceCounts(licensees, n);
-  for (std::size_t k = 0; k <= n; ++k)
-    if (HardAccusationBound(near ? &counts : nullptr, n, k, hypotheses, 1.0) <= fa)
-      return k;
-  return n + 1;
+  // The bound falls as k grows: the smallest k under fa by bisection.
+  auto under = [&](std::size_t k)
+  { return HardAccusationBound(near ? &counts : nullptr, n, k, hypotheses, 1.0) <= fa; };
+  if (!under(n))
+    return n + 1;
+  std::size_t lo = 0, hi = n; // under(hi)
+  while (lo < hi)
+  {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (under(mid))
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  return hi;
 }
 
 int CmdCodes(const CodesOptions& o)
@@ -66,8 +77,9 @@ int CmdCodes(const CodesOptions& o)
     const std::size_t max = MaxLicensees(n);
     for (const std::size_t l : o.licensees)
     {
-      if (l == 0)
-        throw CliError(kExitUsage, "--licensees: 0 licensees");
+      if (l == 0 || l > (std::size_t{ 1 } << 40))
+        throw CliError(
+          kExitUsage, "--licensees: " + std::to_string(l) + " is out of range [1, 2^40]");
       nlohmann::json row = { { "bits", n }, { "licensees", l }, { "max_licensees", max } };
       if (l > max)
       {

@@ -16,8 +16,10 @@ namespace meshmark
 {
 namespace
 {
-constexpr unsigned kMaxIndexBits = 40;  // at most 2^40 licensees
-constexpr unsigned kMaxEnumerated = 24; // MinimumDistance enumerates up to 2^24
+// At most 2^24 licensees per registry: a trace enumerates the distances
+// between the issued codewords (NeighbourAccusationBound).
+constexpr unsigned kMaxIndexBits = 24;
+constexpr unsigned kMaxEnumerated = kMaxIndexBits;
 
 std::size_t LargestPowerOfTwoAtMost(std::size_t n)
 {
@@ -332,8 +334,6 @@ std::size_t MinimumDistance(const std::string& key, std::size_t licensees, std::
     throw std::invalid_argument("more licensees than the code numbers");
   if (licensees < 2)
     return nbits;
-  if (IndexBits(licensees) > kMaxEnumerated)
-    return GuaranteedDistance(licensees, nbits);
   const std::vector<double> counts = DistanceCounts(licensees, nbits);
   for (std::size_t w = 1; w <= nbits; ++w)
     if (counts[w] > 0)

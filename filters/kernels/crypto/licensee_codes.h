@@ -41,7 +41,8 @@ namespace meshmark
 inline constexpr const char* kLicenseeCodeName = "nested-ebch-1";
 
 /// The largest number of licensees N payload bits serve: 2^k for the
-/// dimension k of the largest block's code (capped at 2^40). N >= 1.
+/// dimension k of the largest block's code, at most 2^24 (a trace
+/// enumerates the issued codewords' distances). N >= 1.
 std::size_t MaxLicensees(std::size_t nbits);
 
 /// Licensee `index`'s codeword of `nbits` bits under `key`. Throws
@@ -58,8 +59,7 @@ std::vector<Bits> LicenseeCodewords(const std::string& key,
 /// 0..licensees-1 (nbits when licensees < 2), measured: by the code's
 /// linearity, codewords i and j differ as codewords i XOR j and 0 do, and
 /// every such XOR below the next power of two occurs, so the minimum over
-/// those is exact. Enumerates up to 2^24 indices; for more licensees it
-/// returns GuaranteedDistance. `key` does not change distances.
+/// those is exact. `key` does not change distances.
 std::size_t MinimumDistance(const std::string& key, std::size_t licensees, std::size_t nbits);
 
 /// The distance the construction guarantees for that many licensees

@@ -180,6 +180,9 @@ TEST(LicenseeCodes, KeyedAndBounded)
   EXPECT_THROW(MinimumDistance("k", 131073, 64), std::invalid_argument);
   EXPECT_EQ(MaxLicensees(100), 131072u);
   EXPECT_EQ(MaxLicensees(1), 1u);
+  // At most 2^24 licensees (a trace enumerates their distances).
+  EXPECT_EQ(MaxLicensees(4096), std::size_t{ 1 } << 24);
+  EXPECT_EQ(MaxLicensees(256), std::size_t{ 1 } << 24);
   EXPECT_EQ(MaxLicensees(EccPayloadBits(172)), 131072u);
   // Not a power of two: 48 = 32 + 16 bits; up to 16 licensees both blocks
   // separate them (distance 24 = N/2), beyond that the 32-bit block alone.
