@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <set>
 #include <sys/stat.h>
 #include <tuple>
@@ -235,6 +236,11 @@ std::vector<LicenseeScore> ScoreLicensees(const std::vector<std::vector<double>>
   return scores;
 }
 
+static std::shared_ptr<const std::vector<double>> CodedDistanceCounts(const std::string& key,
+  std::size_t licensees,
+  std::size_t raw_bits,
+  std::size_t payload);
+
 std::shared_ptr<const std::vector<double>> NeighbourCounts(const std::string& key,
   std::size_t licensees,
   std::size_t raw_bits,
@@ -245,6 +251,24 @@ std::shared_ptr<const std::vector<double>> NeighbourCounts(const std::string& ke
     return nullptr;
   if (!ecc)
     return std::make_shared<const std::vector<double>>(DistanceCounts(licensees, payload));
+  // The coded counts cost an encoding per index: kept for the process (a
+  // trace job's worker traces many suspects with the same key).
+  static std::mutex lock;
+  static std::map<std::tuple<std::string, std::size_t, std::size_t>,
+    std::shared_ptr<const std::vector<double>>>
+    cache;
+  std::lock_guard<std::mutex> hold(lock);
+  auto& kept = cache[{ KeyFingerprint(key), licensees, raw_bits }];
+  if (!kept)
+    kept = CodedDistanceCounts(key, licensees, raw_bits, payload);
+  return kept;
+}
+
+static std::shared_ptr<const std::vector<double>> CodedDistanceCounts(const std::string& key,
+  std::size_t licensees,
+  std::size_t raw_bits,
+  std::size_t payload)
+{
   // Coded: the code and the error correction are linear (the CRC affine),
   // so codewords i and j's coded bits differ as those of c_(i^j) ^ c_0 and
   // of zero do; every such XOR below the next power of two occurs.
