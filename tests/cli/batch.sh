@@ -163,14 +163,24 @@ JSON
   total=$(( ($(date +%s%N) - t0) / 1000000 )) # ms
   RANDOM=${MESHMARK_TEST_SEED:-7}
   local kills=0
+  copies() { find "$WORK/job/run/cat" -type f -name 'l*.off' 2>/dev/null | wc -l; }
   for attempt in 1 2 3 4; do
-    # Within 5-30 % of the uninterrupted time: each attempt does at most
-    # that much of what is left, so that the later ones are still killed.
-    local at
-    at=$(awk -v t=$total -v r=$((RANDOM % 250 + 50)) 'BEGIN { printf "%.3f", t * r / 1e6 }')
-    echo "kill after ${at} s of ${total} ms" >&2
+    # Once the attempt has written a copy of its own (a worker sets up a
+    # model, its reference readings and then its copies, so the first one
+    # may take a while), then within 0-15 % of the uninterrupted time: each
+    # attempt does some of what is left, and the later ones are still
+    # killed.
+    local at before
+    at=$(awk -v t=$total -v r=$((RANDOM % 150)) 'BEGIN { printf "%.3f", t * r / 1e6 }')
+    echo "kill ${at} s after a new copy (the whole job: ${total} ms)" >&2
+    before=$(copies)
     $MM batch "$WORK/job/run.json" -q --jobs 2 >/dev/null 2>&1 &
     local pid=$!
+    for _ in $(seq 1 500); do
+      [ "$(copies)" -gt "$before" ] && break
+      kill -0 $pid 2>/dev/null || break
+      sleep 0.02
+    done
     sleep "$at"
     kill -9 $pid 2>/dev/null && kills=$((kills + 1))
     wait $pid 2>/dev/null
