@@ -711,9 +711,9 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
   // The largest models first (by file size), each model's tasks in their
   // order: a worker keeps to one model, so the last model to start is a
   // small one and the workers finish together.
+  auto modelOf = [&](std::size_t t)
+  { return t < copyTasks ? t / licensees.size() : t - copyTasks; };
   {
-    auto modelOf = [&](std::size_t t)
-    { return t < copyTasks ? t / licensees.size() : t - copyTasks; };
     std::vector<std::uint64_t> bytes(job.inputs.size(), 0);
     for (std::size_t m = 0; m < job.inputs.size(); ++m)
     {
@@ -753,8 +753,7 @@ BatchOutcome RunEmbedJob(const Job& job, const BatchOptions& o)
         progress.Step(results.Failures.count(t) > 0);
     },
     o.cluster,
-    // A worker stays on one model (its pipeline and calibration kept).
-    [&](std::size_t t) { return t < copyTasks ? t / licensees.size() : t - copyTasks; });
+    modelOf); // a worker stays on one model (its pipeline and calibration kept)
   progress.Finish();
 
   const std::map<std::size_t, json>& failures = results.Failures;

@@ -537,11 +537,7 @@ public:
       });
     if (!R.scores.empty())
     {
-      double soft = 0; // every soft reading made: each may read a guilty copy
-      for (const auto& rd : R.readings)
-        soft += static_cast<double>(rd.soft.size());
-      R.false_accusation =
-        AccusationProbability(R.scores.front(), static_cast<double>(R.hypotheses), soft);
+      R.false_accusation = FalseAccusation(R.scores.front());
       if (R.false_accusation <= false_accusation)
       {
         R.licensee = R.scores.front().licensee;
@@ -654,6 +650,9 @@ private:
     std::size_t left = 0;       // licensees of the candidates not yet read
     for (const auto& c : planned)
       left += copies.models.at(c.second).size();
+    // The hypotheses of the candidates not read yet, and of earlier
+    // configurations' candidates left unread.
+    auto plan = [&] { Planned = left * std::max<std::size_t>(perReading, 1) + PlannedBefore; };
     std::vector<std::string> unreadable;
     bool read = false;
     for (std::size_t i = 0; i < planned.size(); ++i)
@@ -662,7 +661,7 @@ private:
       const Holders& holders = copies.models.at(model);
       ModelDistance[model] = planned[i].first;
       left -= holders.size();
-      Planned = left * std::max<std::size_t>(perReading, 1) + PlannedBefore;
+      plan();
       std::string recordSha;
       const std::string record = AuthenticRecord(m, model, holders, recordSha);
       if (record.empty())
@@ -685,7 +684,7 @@ private:
         R.skipped.push_back(m.name + " with the record of " + model + ": " + e.what());
         continue;
       }
-      Planned = left * std::max<std::size_t>(perReading, 1) + PlannedBefore;
+      plan();
       if (Accuses())
         break;
     }
@@ -699,19 +698,25 @@ private:
         Unreadable.push_back(u);
   }
 
-  // Whether the best score so far accuses, with every hypothesis so far
-  // and the planned ones counted.
-  bool Accuses() const
+  // The probability of accusing an innocent by accusing s's licensee, with
+  // every hypothesis so far and the planned ones counted, and every soft
+  // reading made (each may have read a guilty copy).
+  double FalseAccusation(const LicenseeScore& s) const
   {
-    const LicenseeScore* best = nullptr;
     double soft = 0;
     for (const auto& rd : R.readings)
       soft += static_cast<double>(rd.soft.size());
+    return AccusationProbability(s, static_cast<double>(Hypotheses + Planned), soft);
+  }
+
+  // Whether the best score so far accuses.
+  bool Accuses() const
+  {
+    const LicenseeScore* best = nullptr;
     for (const auto& s : R.scores)
       if (!best || s.p_value < best->p_value)
         best = &s;
-    return best && AccusationProbability(*best, static_cast<double>(Hypotheses + Planned), soft) <=
-                     R.threshold;
+    return best && FalseAccusation(*best) <= R.threshold;
   }
 
   // The model's records checked against the registry's sha256 in

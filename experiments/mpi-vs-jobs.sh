@@ -14,14 +14,10 @@ METHODS=${METHODS:-"cho-mean geodesic-var"}
 WORK=${WORK:-/tmp/mpi-vs-jobs}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 rm -rf "$WORK"
-mkdir -p "$WORK/cat" "$OUT"
-M=data/cache
-for d in meshes unseen unseen2 unseen3; do bash data/fetch.sh $([ $d = meshes ] || echo --$d) >/dev/null; done
-cp $M/meshes/{armadillo,bunny00,camel,cow,elephant,fandisk,man,mushroom}.off "$WORK/cat/"
-cp $M/unseen/*.off $M/unseen2/{gaspra,phobos,trefoil}.off $M/unseen3/{triceratops,wuson}.off \
-  $M/unseen3/heart-5ch.stl $M/unseen3/pig.stl "$WORK/cat/"
+mkdir -p "$OUT"
+. experiments/catalogue-20.sh
+inputs=$(catalogue_20 "$WORK")
 printf 'mpi key' >"$WORK/key.bin"
-inputs=$(ls "$WORK/cat" | head -n 20 | sed 's#^#"cat/#; s#$#"#' | paste -sd,)
 lic=$(seq 0 49 | sed 's/^/"l/; s/$/"/' | paste -sd,)
 echo "method,runner,run,copies,seconds,copies_per_s" >"$OUT/mpi-vs-jobs.csv"
 for run in $(seq 1 "$RUNS"); do

@@ -19,17 +19,11 @@ METHODS=${METHODS:-"cho-mean geodesic-var surface-private"}
 TARGET=${TARGET:-} # a target_mrms for every job (each model calibrated), or none
 WORK=${WORK:-/tmp/throughput}
 rm -rf "$WORK"
-mkdir -p "$WORK/cat" "$OUT"
-for d in meshes unseen unseen2 unseen3; do bash data/fetch.sh $([ $d = meshes ] || echo --$d) >/dev/null; done
-M=data/cache
-cp $M/meshes/{armadillo,bunny00,camel,cow,elephant,fandisk,man,mushroom}.off "$WORK/cat/"
-cp $M/unseen/*.off $M/unseen2/{gaspra,phobos,trefoil}.off $M/unseen3/{triceratops,wuson}.off \
-  $M/unseen3/heart-5ch.stl $M/unseen3/pig.stl "$WORK/cat/"
-ls "$WORK/cat" | head -n 20 >"$WORK/models"
-[ "$(wc -l <"$WORK/models")" -ge 20 ] || { echo "throughput: fewer than 20 models" >&2; exit 1; }
+mkdir -p "$OUT"
+. experiments/catalogue-20.sh
+inputs=$(catalogue_20 "$WORK")
 printf 'throughput key' >"$WORK/key.bin"
 lic=$(seq 0 $((LICENSEES - 1)) | sed 's/^/"l/; s/$/"/' | paste -sd,)
-inputs=$(sed 's#^#"cat/#; s#$#"#' "$WORK/models" | paste -sd,)
 echo "binary,method,jobs,run,copies,seconds,copies_per_s" >"$OUT/runs.csv"
 extra=""
 [ -n "$TARGET" ] && extra=", \"target_mrms\": $TARGET"
