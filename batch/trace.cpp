@@ -8,7 +8,11 @@
 #include "description/method_description.h"
 #include "formats/mesh_formats.h"
 #include "formats/text.h"
+#include "geometry/registration.h"
+#include "geometry/surface_sampling.h"
+#include "geometry/triangle_bvh.h"
 #include "pipeline.h"
+#include "polydata_access.h"
 #include "records/owner_record.h"
 #include "trace_index.h"
 #include "trial_support.h"
@@ -22,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <set>
@@ -32,7 +37,56 @@ namespace meshmark
 {
 std::string ShapeSummary::DescriptorJson() const
 {
-  return nlohmann::json(descriptor).dump();
+  // Six significant digits: the samples and the box locate the surface to
+  // 1e-6 of its size, far finer than the pose check needs.
+  const auto rounded = [](const std::vector<double>& v)
+  {
+    nlohmann::json a = nlohmann::json::array();
+    for (double x : v)
+      a.push_back(std::strtod(NumberWithDigits(std::isfinite(x) ? x : 0.0, 6).c_str(), nullptr));
+    return a;
+  };
+  return nlohmann::json{
+    { "moments", descriptor }, { "box", rounded(box) }, { "samples", rounded(samples) }
+  }.dump();
+}
+
+ShapeSummary ShapeSummary::FromJson(const std::string& text)
+{
+  ShapeSummary s;
+  const nlohmann::json j = ParseJsonBounded(text);
+  const auto numbers = [](const nlohmann::json& a, bool nan)
+  {
+    std::vector<double> v;
+    if (!a.is_array())
+      return v;
+    for (const auto& x : a)
+    {
+      if (x.is_number() && std::isfinite(x.get<double>()))
+        v.push_back(x.get<double>());
+      else if (nan)
+        v.push_back(std::numeric_limits<double>::quiet_NaN());
+      else
+        return std::vector<double>{};
+    }
+    return v;
+  };
+  if (j.is_array())
+    s.descriptor = numbers(j, true);
+  else if (j.is_object())
+  {
+    if (j.contains("moments"))
+      s.descriptor = numbers(j["moments"], true);
+    if (j.contains("box"))
+      s.box = numbers(j["box"], false);
+    if (j.contains("samples"))
+      s.samples = numbers(j["samples"], false);
+    if (s.box.size() != 6)
+      s.box.clear();
+    if (s.samples.size() % 3 != 0 || s.samples.size() > 3 * kPoseSamples)
+      s.samples.clear();
+  }
+  return s;
 }
 
 ShapeSummary SummarizeShape(vtkPolyData* mesh)
@@ -77,6 +131,11 @@ ShapeSummary SummarizeShape(vtkPolyData* mesh)
     }
   }
   s.area = area;
+  if (s.vertices > 0)
+    s.box = { b[0], b[2], b[4], b[1], b[3], b[5] };
+  TriMesh tri;
+  if (area > 0 && TrianglesFromPolyData(mesh, tri).empty())
+    s.samples = SampleSurface(tri.view(), kPoseSamples, 0x9057);
   if (area > 0 && s.diagonal > 0)
   {
     const Eigen::Vector3d mean = first / area;
@@ -89,6 +148,11 @@ ShapeSummary SummarizeShape(vtkPolyData* mesh)
     s.descriptor.push_back(area / (s.diagonal * s.diagonal));
   }
   return s;
+}
+
+std::vector<double> MomentShares(const std::vector<double>& d)
+{
+  return d.size() == 4 ? std::vector<double>(d.begin(), d.begin() + 3) : std::vector<double>{};
 }
 
 double ShapeDistance(const std::vector<double>& a, const std::vector<double>& b)
@@ -342,6 +406,8 @@ nlohmann::json TraceResult::ToJson() const
     { "scores", scoresJson } };
   if (model_distance >= 0)
     j["model_distance"] = model_distance;
+  if (ranked > 0)
+    j["ranked_by_registration"] = ranked;
   if (!skipped.empty())
     j["skipped"] = skipped;
   return j;
@@ -387,6 +453,10 @@ nlohmann::json TraceResult::EvidenceJson(const TraceCatalogue& catalogue) const
       { "soft", rd.soft },
       { "licensees", rd.licensees },
       { "hypotheses", rd.hypotheses } });
+    if (rd.registration_fit >= 0)
+      readingsJson.back()["registration_fit"] = std::isfinite(rd.registration_fit)
+                                                  ? nlohmann::json(rd.registration_fit)
+                                                  : nlohmann::json("none");
     tested.insert(rd.licensees.begin(), rd.licensees.end());
   }
   j["readings"] = readingsJson;
@@ -446,6 +516,113 @@ using trace_detail::Config;
 using trace_detail::ConfigCopies;
 using trace_detail::Holders;
 
+// The ranking registers onto every 4th reference point (256 of the 1,024 a
+// record keeps), with fewer iterations and no wide search of poses; first
+// coarsely onto every 32nd (32 points, the pose hypotheses and a few
+// iterations), then the kRefinedRanks best in full.
+constexpr std::size_t kRankingStride = 4, kCoarseStride = 32, kRefinedRanks = 8;
+// Candidates after the best are read only while their fit is within
+// kFitRange of the best's and under kUnfit (RMS residual over the inlier
+// fraction, of the diagonal: a copy noised by 0.1 % of it fits its model
+// to about 1e-3, a crop's inlier fraction doubles it at most at 50 %).
+constexpr double kFitRange = 10, kUnfit = 1e-2;
+
+RegistrationOptions CoarseRankingOptions()
+{
+  RegistrationOptions o;
+  o.coarse_iterations = 2;
+  o.coarse_stride = 1;
+  o.max_iterations = 3;
+  o.refined_poses = 1;
+  o.retry_residual = std::numeric_limits<double>::infinity();
+  return o;
+}
+
+struct RankingReference
+{
+  RegistrationReference reference, coarse; // every kRankingStride-th / kCoarseStride-th point
+};
+
+RegistrationOptions RankingOptions()
+{
+  RegistrationOptions o;
+  o.max_iterations = 15;
+  o.refined_poses = 1;
+  o.retry_residual = std::numeric_limits<double>::infinity();
+  o.coarse_stride = 2;
+  return o;
+}
+
+// The reduced registration references of the records read for ranking, by
+// the record's sha256 (authenticated when first read: its bytes hashed to
+// the registry's), shared by a process's traces. Null: the record holds
+// none that could be used.
+class RankingReferences
+{
+public:
+  std::shared_ptr<const RankingReference> Get(const std::string& file, const std::string& sha256)
+  {
+    {
+      std::lock_guard<std::mutex> lock(Mutex);
+      const auto it = Cache.find(sha256);
+      if (it != Cache.end())
+        return it->second;
+    }
+    std::shared_ptr<const RankingReference> ref = Read(file, sha256);
+    if (!ref)
+      return ref; // not cached: the file may be mended
+    std::lock_guard<std::mutex> lock(Mutex);
+    if (Cache.size() >= kMaxCached)
+      Cache.clear();
+    Cache.emplace(sha256, ref);
+    return ref;
+  }
+
+private:
+  static std::shared_ptr<const RankingReference> Read(const std::string& file,
+    const std::string& sha256)
+  {
+    try
+    {
+      const std::string text = ReadFileBytes(file, kMaxRecordFileBytes);
+      if (Sha256Hex(text) != sha256)
+        return nullptr;
+      const nlohmann::json j = nlohmann::json::parse(text);
+      RegistrationReference full = ParseRegistrationReference(j.at("registration"));
+      CheckRegistrationReference(full);
+      const auto reduced = [&](std::size_t stride)
+      {
+        RegistrationReference r = full;
+        r.points.clear();
+        for (std::size_t i = 0; 3 * i + 2 < full.points.size(); i += stride)
+          r.points.insert(r.points.end(),
+            full.points.begin() + static_cast<std::ptrdiff_t>(3 * i),
+            full.points.begin() + static_cast<std::ptrdiff_t>(3 * i + 3));
+        return r;
+      };
+      auto ref = std::make_shared<RankingReference>();
+      ref->reference = reduced(kRankingStride);
+      ref->coarse = reduced(kCoarseStride);
+      if (ref->coarse.points.size() < 12)
+        return nullptr;
+      return ref;
+    }
+    catch (const std::exception&)
+    {
+      return nullptr; // not JSON, no reference, impossible values: not ranked
+    }
+  }
+  static constexpr std::size_t kMaxCached = 1 << 16; // ~7 KB each
+  std::mutex Mutex;
+  std::map<std::string, std::shared_ptr<const RankingReference>> Cache;
+};
+
+RankingReferences& SharedRankingReferences()
+{
+  static RankingReferences r;
+  return r;
+}
+
 class Tracer
 {
 public:
@@ -496,7 +673,8 @@ public:
     {
       throw RunError(RunError::Input, e.what());
     }
-    Descriptor = SummarizeShape(Suspect).descriptor;
+    SuspectShape = SummarizeShape(Suspect);
+    Descriptor = SuspectShape.descriptor;
     const auto nearest = Index->shapes.Nearest(Descriptor, 1);
     if (!nearest.empty() && std::isfinite(nearest.front().first))
     {
@@ -591,6 +769,8 @@ private:
     TraceReading reading{
       m.name, options, fp, model, record, recordSha, !refs.Empty(), readings, {}, 0
     };
+    if (RegistrationFit.count(model))
+      reading.registration_fit = RegistrationFit.at(model);
     const auto near = Neighbours(fp, readings.front().size(), ecc);
     for (auto& s : ScoreLicensees(readings, codewords, ecc, refs))
     {
@@ -645,22 +825,50 @@ private:
     const std::string& fp,
     const ConfigCopies& copies)
   {
-    const auto planned = copies.shapes.Nearest(Descriptor, Candidates);
+    auto planned = copies.shapes.Nearest(Descriptor, std::max(Candidates, kRankedCandidates));
+    const auto add = [&](const std::string& model)
+    {
+      if (std::none_of(
+            planned.begin(), planned.end(), [&](const auto& c) { return c.second == model; }))
+        planned.push_back({ ShapeDistance(Descriptor, DescriptorOf(copies, model)), model });
+    };
+    // Candidates [0, within) are read in turn; those after them only while
+    // none could be read (a registration that failed on the way).
+    std::size_t within = planned.size();
+    if (planned.size() > Candidates) // more models than are read: rank them
+    {
+      for (const auto& c : copies.shares.Nearest(MomentShares(Descriptor), kRankedCandidates / 2))
+        add(c.second);
+      const auto poses = PoseCandidates(copies);
+      for (const auto& p : poses)
+        add(p.first);
+      within = RankByRegistration(planned, copies, poses);
+    }
     std::size_t perReading = 0; // soft readings per extraction, once known
-    std::size_t left = 0;       // licensees of the candidates not yet read
-    for (const auto& c : planned)
-      left += copies.models.at(c.second).size();
+    bool read = false;
+    // The licensees of the candidates from `next` on that may still be read.
+    const auto left = [&](std::size_t next)
+    {
+      std::size_t n = 0;
+      for (std::size_t j = next; j < planned.size(); ++j)
+        if (j < within || !read)
+          n += copies.models.at(planned[j].second).size();
+      return n;
+    };
     // The hypotheses of the candidates not read yet, and of earlier
     // configurations' candidates left unread.
-    auto plan = [&] { Planned = left * std::max<std::size_t>(perReading, 1) + PlannedBefore; };
+    std::size_t next = 0;
+    auto plan = [&]
+    { Planned = left(next) * std::max<std::size_t>(perReading, 1) + PlannedBefore; };
     std::vector<std::string> unreadable;
-    bool read = false;
     for (std::size_t i = 0; i < planned.size(); ++i)
     {
+      if (i >= within && read)
+        break;
       const std::string& model = planned[i].second;
       const Holders& holders = copies.models.at(model);
       ModelDistance[model] = planned[i].first;
-      left -= holders.size();
+      next = i + 1;
       plan();
       std::string recordSha;
       const std::string record = AuthenticRecord(m, model, holders, recordSha);
@@ -696,6 +904,187 @@ private:
         R.skipped.push_back(u + ": no record authenticated, not read");
       else
         Unreadable.push_back(u);
+  }
+
+  // The suspect's triangles and registration target, made once (null
+  // when it has no faces or volume).
+  const RegistrationTarget* Prepared()
+  {
+    if (!Target)
+    {
+      Target = std::make_unique<TriMesh>();
+      if (TrianglesFromPolyData(Suspect, *Target).empty())
+        try
+        {
+          Registration = std::make_unique<RegistrationTarget>(Target->view());
+        }
+        catch (const std::exception&)
+        {
+          // No faces or no volume: no ranking (shape order).
+        }
+    }
+    return Registration.get();
+  }
+
+  static std::vector<double> DescriptorOf(const ConfigCopies& copies, const std::string& model)
+  {
+    const auto it = copies.descriptors.find(model);
+    return it != copies.descriptors.end() ? it->second : std::vector<double>{};
+  }
+
+  // The models a copy that kept its original's pose would be cut from: the
+  // suspect's box within theirs (widened by kPoseTolerance of their
+  // diagonal), and at least kPoseOnSurface of their pose samples on the
+  // suspect's surface (within that tolerance), at most kPoseCandidates,
+  // best first by their pose fit: the RMS distance of the samples on the
+  // surface over their fraction, of the diagonal (as RankByRegistration's
+  // fit). A crop moves the moments, not the surface left: its model is
+  // found however many shapes lie nearer in moments.
+  std::map<std::string, double> PoseCandidates(const ConfigCopies& copies)
+  {
+    constexpr double kPoseTolerance = 5e-3, kPoseOnSurface = 0.25;
+    constexpr std::size_t kPoseCandidates = 8;
+    const std::vector<double>& sb = SuspectShape.box;
+    if (sb.size() != 6 || copies.poses.empty() || !Prepared())
+      return {};
+    const TriangleBvh& bvh = Registration->Search();
+    std::vector<std::pair<double, std::string>> found;
+    std::size_t tried = 0, queries = 0;
+    for (const auto& p : copies.poses)
+    {
+      const double diag = std::sqrt((p.box[3] - p.box[0]) * (p.box[3] - p.box[0]) +
+                                    (p.box[4] - p.box[1]) * (p.box[4] - p.box[1]) +
+                                    (p.box[5] - p.box[2]) * (p.box[5] - p.box[2]));
+      const double tol = kPoseTolerance * diag;
+      bool inside = diag > 0;
+      for (int k = 0; k < 3 && inside; ++k)
+        inside = sb[k] >= p.box[k] - tol && sb[k + 3] <= p.box[k + 3] + tol;
+      if (!inside)
+        continue;
+      std::size_t on = 0;
+      double ss = 0;
+      const std::size_t n = p.samples.size() / 3;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        const ClosestHit h = bvh.Closest(&p.samples[3 * i], nullptr, 0, &tried);
+        // A hostile suspect (a fan of faces around one point) makes every
+        // query test most faces: then no pose candidates.
+        if (tried > 2000 * ++queries + 100000)
+          return {};
+        const double dx = h.point[0] - p.samples[3 * i], dy = h.point[1] - p.samples[3 * i + 1],
+                     dz = h.point[2] - p.samples[3 * i + 2];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 <= tol * tol)
+        {
+          ++on;
+          ss += d2;
+        }
+      }
+      const double fraction = n ? static_cast<double>(on) / static_cast<double>(n) : 0;
+      if (fraction >= kPoseOnSurface)
+        found.push_back({ std::sqrt(ss / static_cast<double>(on)) / diag / fraction, p.model });
+    }
+    std::sort(found.begin(), found.end());
+    std::map<std::string, double> out;
+    for (std::size_t i = 0; i < found.size() && i < kPoseCandidates; ++i)
+      out[found[i].second] = found[i].first;
+    return out;
+  }
+
+  // The candidates ordered by how well the suspect registers onto each
+  // one's record reference (RMS residual over the inlier fraction, of the
+  // diagonal, or the pose fit if better; those without a usable record, or
+  // onto which it does not register, last, in shape order), cut to the
+  // candidates read. The ranking reads no mark: the models read are chosen
+  // from the geometry alone, and each one's licensees are hypotheses as
+  // before.
+  std::size_t RankByRegistration(std::vector<std::pair<double, std::string>>& planned,
+    const ConfigCopies& copies,
+    const std::map<std::string, double>& poseFit)
+  {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    std::vector<std::shared_ptr<const RankingReference>> refs(planned.size());
+    std::vector<double> coarse(planned.size(), kInf), fit(planned.size(), kInf);
+    const auto fitOf = [&](const RegistrationReference& ref, const RegistrationOptions& o)
+    {
+      try
+      {
+        const RegistrationResult r = RegisterToReference(*Registration, ref, o);
+        if (std::isfinite(r.residual) && r.inlier_fraction > 0)
+          return r.residual / std::max(r.inlier_fraction, 0.05);
+      }
+      catch (const std::exception&)
+      {
+        // Does not register (a degenerate pairing): not ranked.
+      }
+      return kInf;
+    };
+    if (Prepared())
+      for (std::size_t i = 0; i < planned.size(); ++i)
+        for (const auto& h : copies.models.at(planned[i].second))
+        {
+          if (h.second.record.empty())
+            continue;
+          const std::string file = h.second.record[0] == '/' || Catalogue.root.empty()
+                                     ? h.second.record
+                                     : Catalogue.root + "/" + h.second.record;
+          refs[i] = SharedRankingReferences().Get(file, h.second.record_sha256);
+          if (refs[i])
+            coarse[i] = fitOf(refs[i]->coarse, CoarseRankingOptions());
+          break; // one record per model
+        }
+    const auto byFit = [&](const std::vector<double>& f)
+    {
+      std::vector<std::size_t> order(planned.size());
+      for (std::size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+      std::stable_sort(
+        order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return f[a] < f[b]; });
+      return order;
+    };
+    // The best by the coarse fit are registered in full (reduced), and
+    // ordered by that fit; the rest keep the coarse order after them.
+    // A model the copy lies on in its own pose fits at least as its pose
+    // fit says (a crop that left little of the median pairing).
+    for (std::size_t i = 0; i < planned.size(); ++i)
+    {
+      const auto p = poseFit.find(planned[i].second);
+      if (p != poseFit.end())
+        coarse[i] = std::min(coarse[i], p->second);
+    }
+    const std::vector<std::size_t> first = byFit(coarse);
+    for (std::size_t k = 0; k < first.size() && k < kRefinedRanks; ++k)
+    {
+      const std::size_t i = first[k];
+      if (refs[i] && std::isfinite(coarse[i]))
+        fit[i] = fitOf(refs[i]->reference, RankingOptions());
+      const auto p = poseFit.find(planned[i].second);
+      if (p != poseFit.end())
+        fit[i] = std::min(fit[i], p->second);
+    }
+    const std::vector<std::size_t> order = byFit(fit);
+    const double best = fit[order.front()];
+    if (!std::isfinite(best))
+    {
+      planned.resize(Candidates); // nothing registered: the shape order
+      return Candidates;
+    }
+    // The best, then those that fit within kFitRange of it and under kUnfit
+    // (a model the suspect does not lie on reads nothing of its mark, at
+    // the price of a full extraction); the next ones by fit after them.
+    std::vector<std::pair<double, std::string>> ranked;
+    std::size_t within = 0;
+    for (std::size_t k = 0; k < order.size() && ranked.size() < Candidates; ++k)
+    {
+      const std::size_t i = order[k];
+      if (within == k && (k == 0 || fit[i] <= std::min(kFitRange * best, kUnfit)))
+        ++within;
+      ranked.push_back(planned[i]);
+      RegistrationFit[planned[i].second] = fit[i];
+    }
+    R.ranked = std::max(R.ranked, planned.size());
+    planned = std::move(ranked);
+    return within;
   }
 
   // The probability of accusing an innocent by accusing s's licensee, with
@@ -770,11 +1159,15 @@ private:
   const TraceIndex* Index = nullptr;
   std::map<Config, const ConfigCopies*> Configs; // those whose key was given
   vtkSmartPointer<vtkPolyData> Suspect;
-  std::vector<double> Descriptor;              // the suspect's shape
-  std::map<std::string, double> ModelDistance; // of the candidates read
-  std::size_t Hypotheses = 0;                  // of the readings made
-  std::size_t Planned = 0, PlannedBefore = 0;  // of the candidates planned, not read
-  std::vector<std::string> Unreadable;         // candidate models with no record left
+  ShapeSummary SuspectShape;
+  std::vector<double> Descriptor;                // the suspect's shape
+  std::map<std::string, double> ModelDistance;   // of the candidates read
+  std::map<std::string, double> RegistrationFit; // of the candidates ranked and read
+  std::unique_ptr<TriMesh> Target;               // the suspect's triangles, once ranked
+  std::unique_ptr<RegistrationTarget> Registration;
+  std::size_t Hypotheses = 0;                 // of the readings made
+  std::size_t Planned = 0, PlannedBefore = 0; // of the candidates planned, not read
+  std::vector<std::string> Unreadable;        // candidate models with no record left
   std::map<std::tuple<std::string, std::size_t, bool>, std::shared_ptr<const std::vector<double>>>
     NeighbourCache;
 };

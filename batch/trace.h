@@ -17,11 +17,11 @@
 // --false-accusation.
 //
 // A private method's copy is read with the record of each candidate model
-// (the registered shapes nearest the suspect's, at most three), and each
-// (model, licensee) is a hypothesis. For the blind methods the model is
-// identified to standardize the reading with its reference readings (the
-// owner's, registered by the embed job): a suspect that matches no
-// registered shape is read with the blind threshold 0.
+// (the registered shapes nearest the suspect's; in a catalogue larger than
+// the candidates read, those the suspect registers onto best, see
+// TraceSuspect), and each (model, licensee) read is a hypothesis. For the blind methods the model
+// is identified to standardize the reading with its reference readings (the owner's, registered by
+// the embed job): a suspect that matches no registered shape is read with the blind threshold 0.
 #pragma once
 
 #include "registry.h"
@@ -50,15 +50,31 @@ constexpr double kWeightCap = 1.0;
 /// A mesh's size and shape summary, from its sanitized form. The
 /// descriptor (scale, rotation and translation invariant): the area-weighted
 /// second moments' eigenvalues over their sum, smallest first, and
-/// area / diagonal^2.
+/// area / diagonal^2. The pose: the bounding box and kPoseSamples
+/// area-uniform surface samples where the mesh lies (a copy keeps its
+/// original's pose, and a crop of it lies within the original's box, on
+/// its surface, however far its moments moved).
 struct ShapeSummary
 {
   std::int64_t vertices = 0, faces = 0;
   double diagonal = 0, area = 0;
   std::vector<double> descriptor;
+  std::vector<double> box;     // xmin, ymin, zmin, xmax, ymax, zmax (empty: none)
+  std::vector<double> samples; // xyz interleaved (empty: none)
+  /// The registry's "shape" member: {"moments": descriptor, "box", "samples"}.
   std::string DescriptorJson() const;
+  /// A registry's "shape" text: that object, or the descriptor array alone
+  /// of registries written before the pose (box and samples then empty).
+  /// Members missing or not numbers leave their part empty (a descriptor
+  /// value that is not a number becomes NaN).
+  static ShapeSummary FromJson(const std::string& text);
 };
+inline constexpr std::size_t kPoseSamples = 64;
 ShapeSummary SummarizeShape(vtkPolyData* mesh);
+/// A descriptor's moment shares (its first three values; empty for one of
+/// another length): what noise and quantization leave of it, where they
+/// move the area ratio (a noised surface has more area).
+std::vector<double> MomentShares(const std::vector<double>& descriptor);
 /// Distance between two descriptors (the largest relative difference).
 double ShapeDistance(const std::vector<double>& a, const std::vector<double>& b);
 
@@ -174,6 +190,7 @@ struct TraceReading
   std::vector<std::vector<double>> soft; // the readings (chosen first), as read
   std::vector<std::string> licensees;    // tested
   std::size_t hypotheses = 0;
+  double registration_fit = -1; // the ranking's fit of its model (-1: not ranked)
 };
 
 struct TraceResult
@@ -191,6 +208,9 @@ struct TraceResult
   std::vector<std::string> skipped;      // configurations not tried, and why
   std::vector<TraceReading> readings;
   std::string registry_head;
+  // Candidate models ranked by how well the suspect registers onto their
+  // records' references (when more were registered than a trace reads).
+  std::size_t ranked = 0;
   nlohmann::json ToJson() const;
   /// Everything the accusation (or its absence) rests on, for a third party:
   /// the suspect's sha256, the registry's head and the rows used, each
@@ -201,13 +221,27 @@ struct TraceResult
 /// Models a trace reads for a private configuration at most (the nearest
 /// shapes first), unless told otherwise.
 inline constexpr std::size_t kTraceCandidates = 8;
+/// When a configuration has more models than a trace reads, its this many
+/// nearest shapes are ranked by registration: the suspect registered onto
+/// each one's record reference (a reduced one, coarse), best fit first.
+/// A crop or noise moves the shape summary (four numbers) past many
+/// models of a large catalogue; the surface itself does not move.
+inline constexpr std::size_t kRankedCandidates = 64;
 
 /// Traces one suspect file with the keys given (the registry's, and those
 /// that issued copies before a rotation: each copy is read with the key
 /// whose fingerprint it names; copies of a key not given are skipped and
 /// said so). A private method's copy is read with the records of the
 /// `candidates` registered models whose shapes are nearest the suspect's
-/// (the index), nearest first, until the best score accuses; every
+/// (the index), nearest first, until the best score accuses. When a
+/// configuration has more models than that, the candidates are drawn
+/// wider: the kRankedCandidates nearest shapes, the kRankedCandidates / 2
+/// nearest in moment shares (MomentShares), and the models the suspect
+/// lies on in its own pose (their box holds it, their pose samples lie on
+/// its surface); they are ranked by how well the suspect registers onto
+/// each one's record reference, and read best first while they fit (within
+/// 10x the best fit and under 1 % of the diagonal), up to `candidates`;
+/// the ranking reads no mark, only geometry. Every
 /// planned candidate's licensees count as hypotheses, read or not (so a
 /// cropped copy, whose shape summary moved, is still read with its
 /// model's record, at a price the bound says). Each model is read with the

@@ -168,15 +168,15 @@ std::shared_ptr<const TraceIndex> TraceIndex::Build(const TraceCatalogue& c)
     if (l.codeword_index >= 0)
       index->licensees = std::max(index->licensees, static_cast<std::size_t>(l.codeword_index) + 1);
   std::map<std::string, std::vector<double>> descriptors;
+  std::map<std::string, trace_detail::Pose> poses;
   std::vector<std::pair<std::string, std::vector<double>>> all;
   for (const auto& model : c.models)
   {
-    const nlohmann::json d = ParseJsonBounded(model.shape);
-    std::vector<double> v;
-    if (d.is_array())
-      for (const auto& x : d)
-        v.push_back(x.is_number() ? x.get<double>() : std::numeric_limits<double>::quiet_NaN());
+    const ShapeSummary shape = ShapeSummary::FromJson(model.shape);
+    const std::vector<double>& v = shape.descriptor;
     descriptors[model.name] = v;
+    if (!shape.box.empty() && !shape.samples.empty())
+      poses[model.name] = { shape.box, shape.samples, model.name };
     all.push_back({ model.name, v });
   }
   index->shapes = ShapeIndex(std::move(all));
@@ -192,15 +192,23 @@ std::shared_ptr<const TraceIndex> TraceIndex::Build(const TraceCatalogue& c)
   }
   for (auto& [key, config] : index->configs)
   {
-    std::vector<std::pair<std::string, std::vector<double>>> shapes;
+    std::vector<std::pair<std::string, std::vector<double>>> shapes, shares;
     for (const auto& [model, holders] : config.models)
     {
       for (const auto& h : holders)
         config.all[h.first] = h.second;
       auto d = descriptors.find(model);
       shapes.push_back({ model, d != descriptors.end() ? d->second : std::vector<double>{} });
+      shares.push_back({ model, MomentShares(shapes.back().second) });
+      config.descriptors[model] = shapes.back().second;
+      auto p = poses.find(model);
+      if (p != poses.end())
+      {
+        config.poses.push_back(p->second);
+      }
     }
     config.shapes = ShapeIndex(std::move(shapes));
+    config.shares = ShapeIndex(std::move(shares));
   }
   return index;
 }

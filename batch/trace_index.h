@@ -63,11 +63,21 @@ using Holders = std::map<std::string, Issued>; // by licensee
 /// A configuration: method, extraction options, issuing key's fingerprint.
 using Config = std::tuple<std::string, std::string, std::string>;
 
+/// A model's pose as registered (ShapeSummary's box and samples).
+struct Pose
+{
+  std::vector<double> box, samples;
+  std::string model;
+};
+
 struct ConfigCopies
 {
   std::map<std::string, Holders> models; // by model
   Holders all;                           // every licensee's (a blind reading scores them all)
   ShapeIndex shapes;                     // the models of this configuration
+  ShapeIndex shares;                     // by their descriptors' moment shares alone
+  std::map<std::string, std::vector<double>> descriptors; // by model
+  std::vector<Pose> poses; // of its models registered with one, by name
   std::size_t copies = 0;
 };
 } // namespace trace_detail

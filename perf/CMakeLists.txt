@@ -31,5 +31,5 @@ endforeach()
 # Not a benchmark: grows a real registry with synthetic models for the
 # tracing experiments (experiments/trace-large.sh).
 add_executable(synthetic_registry synthetic_registry.cpp)
-target_link_libraries(synthetic_registry PRIVATE meshmark_batch)
+target_link_libraries(synthetic_registry PRIVATE meshmark_batch meshmark_surface_private_kernel MeshMark::IO Eigen3::Eigen VTK::CommonDataModel)
 set_target_properties(synthetic_registry PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

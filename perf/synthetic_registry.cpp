@@ -12,21 +12,87 @@
 #include "crypto/licensee_codes.h"
 #include "crypto/payload_codec.h"
 #include "formats/mesh_formats.h"
+#include "geometry/registration.h"
+#include "polydata_access.h"
+#include "records/owner_record.h"
 #include "registry.h"
+#include "surface_private.h"
+#include "trace.h"
+#include "trial_support.h"
+#include "vtkPolyData.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
+
+namespace
+{
+using namespace meshmark;
+// A real model's original and its first record, for the decoys.
+struct Real
+{
+  TriMesh mesh;
+  nlohmann::json record; // without its mac
+};
+
+// The original stretched by s in frame Q about its centroid.
+TriMesh Stretched(const TriMesh& m, KeyedStream& ks)
+{
+  Eigen::Vector3d s;
+  do
+  {
+    for (int k = 0; k < 3; ++k)
+      s[k] = 0.5 + ks.NextDouble();
+  } while (s.maxCoeff() < 1.05 * s.minCoeff());
+  Eigen::Quaterniond q(
+    ks.NextDouble() - 0.5, ks.NextDouble() - 0.5, ks.NextDouble() - 0.5, ks.NextDouble() - 0.5);
+  if (q.norm() < 1e-6)
+    q = Eigen::Quaterniond::Identity();
+  q.normalize();
+  const Eigen::Matrix3d Q = q.toRotationMatrix();
+  const Eigen::Matrix3d A = Q.transpose() * s.asDiagonal() * Q;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  const std::size_t n = m.num_vertices();
+  for (std::size_t i = 0; i < n; ++i)
+    c += Eigen::Vector3d(m.xyz[3 * i], m.xyz[3 * i + 1], m.xyz[3 * i + 2]);
+  c /= static_cast<double>(std::max<std::size_t>(n, 1));
+  TriMesh out = m;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Eigen::Vector3d y =
+      c + A * (Eigen::Vector3d(m.xyz[3 * i], m.xyz[3 * i + 1], m.xyz[3 * i + 2]) - c);
+    for (int k = 0; k < 3; ++k)
+      out.xyz[3 * i + static_cast<std::size_t>(k)] = y[k];
+  }
+  return out;
+}
+
+void WriteFile(const std::string& path, const std::string& text)
+{
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f << text;
+  if (!f.flush())
+    throw std::runtime_error("cannot write " + path);
+}
+} // namespace
 
 int main(int argc, char** argv)
 {
   using namespace meshmark;
-  if (argc != 5)
+  const bool records = argc == 7 && std::string(argv[5]) == "--records";
+  if (argc != 5 && !records)
   {
-    std::cerr << "usage: synthetic_registry REGISTRY KEY_FILE MODELS LICENSEES\n";
+    std::cerr << "usage: synthetic_registry REGISTRY KEY_FILE MODELS LICENSEES [--records "
+                 "ORIGINALS]\n";
     return 2;
   }
   try
@@ -52,6 +118,30 @@ int main(int argc, char** argv)
     const bool ecc = opts.value("ecc", std::string("false")) == "true";
     const std::size_t payload = ecc ? EccPayloadBits(bits) : bits;
     KeyedStream ks("seed:synthetic-registry", "descriptors");
+    const std::string root = std::filesystem::path(argv[1]).parent_path().string();
+    std::vector<Real> reals;
+    if (records)
+    {
+      if (base.method != "surface-private")
+        throw std::runtime_error("--records: the registry's first copy is not surface-private");
+      for (const ModelRow& like : real)
+      {
+        Real x;
+        if (!TrianglesFromPolyData(trials::Load(std::string(argv[6]) + "/" + like.name), x.mesh)
+               .empty())
+          throw std::runtime_error(like.name + ": not a triangle mesh");
+        for (const CopyRow& c : copies)
+          if (c.model == like.name && !c.record.empty())
+          {
+            x.record = nlohmann::json::parse(ReadFileBytes(root + "/" + c.record));
+            x.record.erase("mac");
+            break;
+          }
+        if (x.record.is_null())
+          throw std::runtime_error(like.name + " has no record");
+        reals.push_back(std::move(x));
+      }
+    }
     for (long m = 0; m < models; ++m)
     {
       const ModelRow& like = real[static_cast<std::size_t>(m) % real.size()];
@@ -59,10 +149,26 @@ int main(int argc, char** argv)
       char name[64];
       std::snprintf(name, sizeof name, "synthetic/model%07ld.ply", m);
       model.name = name;
-      std::vector<double> d = nlohmann::json::parse(like.shape).get<std::vector<double>>();
-      for (auto& x : d)
-        x *= 0.5 + ks.NextDouble();
-      model.shape = nlohmann::json(d).dump();
+      std::string recordPath, recordSha;
+      if (records)
+      {
+        const Real& x = reals[static_cast<std::size_t>(m) % real.size()];
+        const TriMesh decoy = Stretched(x.mesh, ks);
+        model.shape = SummarizeShape(PolyDataFromTriangles(decoy)).DescriptorJson();
+        nlohmann::json body = x.record;
+        body["registration"] = RegistrationReferenceJson(MakeRegistrationReference(decoy.view()));
+        const std::string text = ResignSurfaceRecord(body.dump(1) + "\n", key);
+        recordPath = model.name + ".record.json";
+        recordSha = Sha256Hex(text);
+        WriteFile(root + "/" + recordPath, text);
+      }
+      else
+      {
+        std::vector<double> d = nlohmann::json::parse(like.shape).get<std::vector<double>>();
+        for (auto& x : d)
+          x *= 0.5 + ks.NextDouble();
+        model.shape = nlohmann::json(d).dump();
+      }
       model.sha256 = Sha256Hex(model.name);
       std::vector<CopyRow> rows;
       for (const auto& n : names)
@@ -74,7 +180,12 @@ int main(int argc, char** argv)
           BitsToHex(LicenseeCodeword(key, static_cast<std::size_t>(index.at(n)), payload));
         c.output = model.name + "/" + n + ".ply";
         c.output_sha256 = Sha256Hex(c.output);
-        if (!c.record.empty())
+        if (records)
+        {
+          c.record = recordPath;
+          c.record_sha256 = recordSha;
+        }
+        else if (!c.record.empty())
         {
           c.record = model.name + "/" + n + ".record.json";
           c.record_sha256 = Sha256Hex(c.record);

@@ -6,6 +6,7 @@
 #include "crypto/licensee_codes.h"
 #include "crypto/payload_codec.h"
 #include "description/method_description.h"
+#include "geometry/triangle_bvh.h"
 #include "pipeline.h"
 #include "polydata_access.h"
 #include "test_support.h"
@@ -164,4 +165,53 @@ TEST(Trace, ReferenceReadingsTraceAnAveragedChoCopyTheBlindThresholdMisses)
   for (std::size_t i = 0; i < cw.size(); ++i)
     if (i != 6 && i != 10)
       EXPECT_GT(h * informed[i].p_value, 1e-2) << cw[i].first;
+}
+
+// The registry's shape text: the moments, box and pose samples of a real
+// mesh come back from it (the samples to the six digits kept, on the
+// mesh's surface, within its box).
+TEST(ShapeSummary, PoseRoundTripsThroughTheRegistryText)
+{
+  auto pd = meshmark_test::LoadMesh(meshmark_test::DataPath("cow.off"));
+  const ShapeSummary s = SummarizeShape(pd);
+  ASSERT_EQ(s.box.size(), 6u);
+  ASSERT_EQ(s.samples.size(), 3 * kPoseSamples);
+  const ShapeSummary t = ShapeSummary::FromJson(s.DescriptorJson());
+  EXPECT_EQ(t.descriptor, s.descriptor);
+  ASSERT_EQ(t.box.size(), 6u);
+  ASSERT_EQ(t.samples.size(), s.samples.size());
+  for (std::size_t i = 0; i < 6; ++i)
+    EXPECT_NEAR(t.box[i], s.box[i], 1e-5 * s.diagonal);
+  const TriMesh mesh = meshmark_test::TriMeshOf(pd);
+  const TriangleBvh bvh(mesh.view());
+  for (std::size_t i = 0; i < s.samples.size(); ++i)
+  {
+    EXPECT_NEAR(t.samples[i], s.samples[i], 1e-5 * s.diagonal);
+    EXPECT_GE(t.samples[i], s.box[i % 3] - 1e-5 * s.diagonal);
+    EXPECT_LE(t.samples[i], s.box[i % 3 + 3] + 1e-5 * s.diagonal);
+  }
+  for (std::size_t i = 0; i < kPoseSamples; ++i)
+    EXPECT_LT(bvh.Closest(&t.samples[3 * i]).distance, 1e-5 * s.diagonal) << "sample " << i;
+}
+
+// Registries written before the pose hold the descriptor array alone; a
+// damaged or hostile text leaves the parts it spoils empty.
+TEST(ShapeSummary, OldAndDamagedShapeTexts)
+{
+  const ShapeSummary old = ShapeSummary::FromJson("[0.1,0.2,0.7,0.5]");
+  EXPECT_EQ(old.descriptor, (std::vector<double>{ 0.1, 0.2, 0.7, 0.5 }));
+  EXPECT_TRUE(old.box.empty());
+  EXPECT_TRUE(old.samples.empty());
+  const ShapeSummary bad =
+    ShapeSummary::FromJson(R"({"moments":[0.1,"x"],"box":[1,2,3],"samples":[1,2,3,4]})");
+  ASSERT_EQ(bad.descriptor.size(), 2u);
+  EXPECT_TRUE(std::isnan(bad.descriptor[1]));
+  EXPECT_TRUE(bad.box.empty());
+  EXPECT_TRUE(bad.samples.empty());
+  const ShapeSummary hostile =
+    ShapeSummary::FromJson(R"({"box":[0,0,0,1,1,"x"],"samples":[0,0,1e999]})");
+  EXPECT_TRUE(hostile.box.empty());
+  EXPECT_TRUE(hostile.samples.empty());
+  EXPECT_TRUE(ShapeSummary::FromJson("not json").descriptor.empty());
+  EXPECT_TRUE(ShapeSummary::FromJson("").box.empty());
 }

@@ -554,6 +554,39 @@ case_trace_candidates_checked() {
   ! [ -e "$WORK/job/t" ] || fail "a refused job wrote its folder"
 }
 
+case_trace_ranked_catalogue() {
+  # More models than a trace reads: 3 real ones and 30 decoys (real models
+  # stretched, with records: perf/synthetic_registry.cpp --records). The
+  # candidates are ranked by registration; a cropped copy (its own pose)
+  # and a noised, moved one are traced to their licensee, the report
+  # naming the real model and the models ranked.
+  local syn
+  syn="$(dirname "$MM")/synthetic_registry"
+  if ! [ -x "$syn" ]; then
+    echo "synthetic_registry not built (MESHMARK_BUILD_BENCHMARKS=OFF): case not run"
+    return 0
+  fi
+  mkdir -p "$WORK/job/cat"
+  cp "$DATA/armadillo.off" "$DATA/camel.off" "$DATA/cow.off" "$WORK/job/cat/"
+  printf 'ranked trace test key' >"$WORK/job/key.bin"
+  cat >"$WORK/job/embed.json" <<'JSON'
+{ "kind": "embed", "inputs": ["cat/*"], "out": "out", "key_file": "key.bin",
+  "licensees": ["ann", "ben"], "method": "surface-private", "target_mrms": 0.02 }
+JSON
+  expect_exit 0 $MM batch "$WORK/job/embed.json" -q
+  expect_exit 0 "$syn" "$WORK/job/out/registry.sqlite" "$WORK/job/key.bin" 30 2 --records "$WORK/job"
+  expect_exit 0 $MM attack crop:30 --seed 3 -i "$WORK/job/out/cat/armadillo.off/ben.off" -o "$WORK/crop.ply" -q
+  expect_exit 0 $MM attack noise:0.1 similarity --seed 5 -i "$WORK/job/out/cat/camel.off/ann.off" -o "$WORK/noise.ply" -q
+  expect_exit 0 $MM trace -i "$WORK/crop.ply" --registry "$WORK/job/out/registry.sqlite" \
+    --key-file "$WORK/job/key.bin" --json -q
+  jq -e '.licensee == "ben" and .model == "cat/armadillo.off" and .ranked_by_registration > 8' "$WORK/out" >/dev/null ||
+    fail "cropped copy: $(jq -c '{licensee, model, hypotheses, ranked_by_registration, skipped}' "$WORK/out")"
+  expect_exit 0 $MM trace -i "$WORK/noise.ply" --registry "$WORK/job/out/registry.sqlite" \
+    --key-file "$WORK/job/key.bin" --json -q
+  jq -e '.licensee == "ann" and .model == "cat/camel.off" and .ranked_by_registration > 8' "$WORK/out" >/dev/null ||
+    fail "noised, moved copy: $(jq -c '{licensee, model, hypotheses, ranked_by_registration, skipped}' "$WORK/out")"
+}
+
 case_trace_cropped_private() {
   # A cropped copy's shape summary moves away from its model's: the trace
   # reads the nearest models' records in turn (up to --candidates), names
@@ -572,8 +605,11 @@ JSON
     --key-file "$WORK/job/key.bin" --json -q
   jq -e '.licensee == "ben" and .model == "cat/armadillo.off" and .hypotheses == 6' "$WORK/out" >/dev/null ||
     fail "cropped copy: $(jq -c '{licensee, model, hypotheses, model_distance, skipped}' "$WORK/out")"
-  # One candidate: the nearest shape's record alone, 2 hypotheses.
+  # One candidate of three: the models ranked by how well the copy
+  # registers onto their records, the best one's record read alone (2
+  # hypotheses), and it is the armadillo's.
   expect_exit 0 $MM trace -i "$WORK/s.ply" --registry "$WORK/job/out/registry.sqlite" \
     --key-file "$WORK/job/key.bin" --json -q --candidates 1
-  [ "$(json_field .hypotheses)" = 2 ] || fail "--candidates 1: $(jq -c '{licensee, model, hypotheses}' "$WORK/out")"
+  jq -e '.licensee == "ben" and .model == "cat/armadillo.off" and .hypotheses == 2 and .ranked_by_registration == 3' "$WORK/out" >/dev/null ||
+    fail "--candidates 1: $(jq -c '{licensee, model, hypotheses, ranked_by_registration}' "$WORK/out")"
 }

@@ -397,6 +397,22 @@ RegistrationResult ResultOf(const IcpState& fine,
 }
 } // namespace
 
+RegistrationTarget::RegistrationTarget(const TriMeshView& m)
+  : Mesh(m)
+{
+  if (m.num_faces == 0)
+    throw std::invalid_argument("the suspect mesh has no faces");
+  const MomentFrame f = ComputeMomentFrame(m);
+  if (!(std::fabs(f.mass) > 0))
+    throw std::invalid_argument("the suspect mesh encloses no volume: no moment frame");
+  Centre = f.centre;
+  Axes = f.axes;
+  Volume = f.mass;
+  Bvh = std::make_unique<TriangleBvh>(m);
+}
+
+RegistrationTarget::~RegistrationTarget() = default;
+
 RegistrationResult RegisterToReference(const TriMeshView& m,
   const RegistrationReference& ref,
   const RegistrationOptions& o)
@@ -405,15 +421,23 @@ RegistrationResult RegisterToReference(const TriMeshView& m,
     throw std::invalid_argument("the suspect mesh has no faces");
   if (ref.points.size() < 12)
     throw std::invalid_argument("the registration reference has too few points");
-  const MomentFrame f = ComputeMomentFrame(m);
-  if (!(std::fabs(f.mass) > 0))
-    throw std::invalid_argument("the suspect mesh encloses no volume: no moment frame");
-  const TriangleBvh bvh(m);
-  const Frames fr{ Rows(f.axes),
+  const RegistrationTarget target(m);
+  return RegisterToReference(target, ref, o);
+}
+
+RegistrationResult RegisterToReference(const RegistrationTarget& target,
+  const RegistrationReference& ref,
+  const RegistrationOptions& o)
+{
+  if (ref.points.size() < 12)
+    throw std::invalid_argument("the registration reference has too few points");
+  const TriMeshView& m = target.Mesh;
+  const TriangleBvh& bvh = *target.Bvh;
+  const Frames fr{ Rows(target.Axes),
     Rows(ref.axes),
-    Vec(f.centre[0], f.centre[1], f.centre[2]),
+    Vec(target.Centre[0], target.Centre[1], target.Centre[2]),
     Vec(ref.centre[0], ref.centre[1], ref.centre[2]),
-    ref.scale / std::cbrt(std::fabs(f.mass)) };
+    ref.scale / std::cbrt(std::fabs(target.Volume)) };
   const auto hyps = AxisHypotheses(MomentsClose(ref));
   // The moment frames' poses, and the copy's own pose: a copy handed out
   // and then cropped keeps the original's pose, while its moments (and the

@@ -11,11 +11,13 @@
 #include "mesh/mesh_types.h"
 
 #include <array>
+#include <memory>
 #include <vector>
 
 namespace meshmark
 {
 struct MomentTopology;
+class TriangleBvh;
 
 /// What the owner keeps of the original for registration.
 struct RegistrationReference
@@ -63,6 +65,36 @@ struct RegistrationOptions
 /// Preconditions: a suspect with faces enclosing a volume, a reference with
 /// at least 4 points (throws std::invalid_argument otherwise).
 RegistrationResult RegisterToReference(const TriMeshView& suspect,
+  const RegistrationReference& reference,
+  const RegistrationOptions& options = {});
+
+/// A suspect made ready for registration once (its closest-point search
+/// and its moment frame), for registering it onto many references: a trace
+/// ranking its candidate models. Throws as RegisterToReference does for
+/// the suspect (no faces, no volume). The mesh must outlive the target.
+class RegistrationTarget
+{
+public:
+  explicit RegistrationTarget(const TriMeshView& suspect);
+  ~RegistrationTarget();
+  RegistrationTarget(const RegistrationTarget&) = delete;
+  RegistrationTarget& operator=(const RegistrationTarget&) = delete;
+  /// The suspect's closest-point search.
+  const TriangleBvh& Search() const { return *Bvh; }
+
+private:
+  friend RegistrationResult RegisterToReference(const RegistrationTarget&,
+    const RegistrationReference&,
+    const RegistrationOptions&);
+  TriMeshView Mesh;
+  std::unique_ptr<TriangleBvh> Bvh;
+  std::array<double, 3> Centre{};
+  std::array<std::array<double, 3>, 3> Axes{};
+  double Volume = 0;
+};
+
+/// RegisterToReference of the prepared suspect (the same result).
+RegistrationResult RegisterToReference(const RegistrationTarget& suspect,
   const RegistrationReference& reference,
   const RegistrationOptions& options = {});
 } // namespace meshmark
