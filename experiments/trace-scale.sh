@@ -3,7 +3,7 @@
 # Trace seconds per suspect against the registry's size (perf/trace_bench.cpp):
 # a surface-private copy of bunny00 traced against 10^3, 10^5 and 10^6
 # copies (10, 1,000 and 10,000 models x 100 licensees; every model but the
-# real one synthetic), the index built once per registry, and the
+# real one a decoy with its record), the index built once per registry, and the
 # extraction alone. Writes experiments/results/trace-scale/ (the Google
 # Benchmark JSON and report.md).
 #   bash experiments/trace-scale.sh
@@ -23,7 +23,7 @@ read3=$(ms ReadMark)
   echo
   echo "\`bash experiments/trace-scale.sh\` (perf/trace_bench.cpp), $(nproc) cores, one thread."
   echo "A surface-private copy of bunny00 (64 bits) in another pose, traced as \`meshmark trace\` does;"
-  echo "models x 100 licensees in memory, every model but the real one synthetic (records absent)."
+  echo "models x 100 licensees in memory, every model but the real one a decoy (perf/decoys.h: bunny00 stretched, with its record; 64 distinct decoys), ranked by registration."
   echo
   echo "| copies (rows) | models | index build (ms, once per registry) | trace per suspect (ms) | of which beyond reading the mark (ms) |"
   echo "|---|---|---|---|---|"

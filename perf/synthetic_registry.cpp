@@ -11,18 +11,12 @@
 #include "crypto/keyed_prf.h"
 #include "crypto/licensee_codes.h"
 #include "crypto/payload_codec.h"
+#include "decoys.h"
 #include "formats/mesh_formats.h"
-#include "geometry/registration.h"
 #include "polydata_access.h"
-#include "records/owner_record.h"
 #include "registry.h"
-#include "surface_private.h"
-#include "trace.h"
 #include "trial_support.h"
 #include "vtkPolyData.h"
-
-#include <Eigen/Dense>
-#include <Eigen/Geometry>
 
 #include <nlohmann/json.hpp>
 
@@ -42,38 +36,6 @@ struct Real
   TriMesh mesh;
   nlohmann::json record; // without its mac
 };
-
-// The original stretched by s in frame Q about its centroid.
-TriMesh Stretched(const TriMesh& m, KeyedStream& ks)
-{
-  Eigen::Vector3d s;
-  do
-  {
-    for (int k = 0; k < 3; ++k)
-      s[k] = 0.5 + ks.NextDouble();
-  } while (s.maxCoeff() < 1.05 * s.minCoeff());
-  Eigen::Quaterniond q(
-    ks.NextDouble() - 0.5, ks.NextDouble() - 0.5, ks.NextDouble() - 0.5, ks.NextDouble() - 0.5);
-  if (q.norm() < 1e-6)
-    q = Eigen::Quaterniond::Identity();
-  q.normalize();
-  const Eigen::Matrix3d Q = q.toRotationMatrix();
-  const Eigen::Matrix3d A = Q.transpose() * s.asDiagonal() * Q;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  const std::size_t n = m.num_vertices();
-  for (std::size_t i = 0; i < n; ++i)
-    c += Eigen::Vector3d(m.xyz[3 * i], m.xyz[3 * i + 1], m.xyz[3 * i + 2]);
-  c /= static_cast<double>(std::max<std::size_t>(n, 1));
-  TriMesh out = m;
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    const Eigen::Vector3d y =
-      c + A * (Eigen::Vector3d(m.xyz[3 * i], m.xyz[3 * i + 1], m.xyz[3 * i + 2]) - c);
-    for (int k = 0; k < 3; ++k)
-      out.xyz[3 * i + static_cast<std::size_t>(k)] = y[k];
-  }
-  return out;
-}
 
 void WriteFile(const std::string& path, const std::string& text)
 {
@@ -153,14 +115,11 @@ int main(int argc, char** argv)
       if (records)
       {
         const Real& x = reals[static_cast<std::size_t>(m) % real.size()];
-        const TriMesh decoy = Stretched(x.mesh, ks);
-        model.shape = SummarizeShape(PolyDataFromTriangles(decoy)).DescriptorJson();
-        nlohmann::json body = x.record;
-        body["registration"] = RegistrationReferenceJson(MakeRegistrationReference(decoy.view()));
-        const std::string text = ResignSurfaceRecord(body.dump(1) + "\n", key);
+        const DecoyRow decoy = MakeDecoyRow(StretchedDecoy(x.mesh, ks), x.record, key);
+        model.shape = decoy.shape;
         recordPath = model.name + ".record.json";
-        recordSha = Sha256Hex(text);
-        WriteFile(root + "/" + recordPath, text);
+        recordSha = Sha256Hex(decoy.record);
+        WriteFile(root + "/" + recordPath, decoy.record);
       }
       else
       {

@@ -5,10 +5,13 @@
 //
 // The catalogue holds models x 100 licensees: one real model (bunny00,
 // marked with surface-private for licensee 7 of 100, its record written)
-// and synthetic models with shape descriptors drawn around real ones, each
-// with 100 copies whose records do not exist (a trace that read them would
-// skip them). Rows are kept in memory, as a trace job keeps them after
-// opening the registry (opening is registry_bench's RegistryOpen).
+// and decoys (perf/decoys.h: bunny00 stretched in a random frame, with its
+// shape summary and a record holding its registration reference, signed),
+// 64 distinct ones shared round the synthetic models, so that a trace ranks
+// the candidates by registration as against a real catalogue (with the
+// decoys' references cached after the first suspect, as in a trace job).
+// Rows are kept in memory, as a trace job keeps them after opening the
+// registry (opening is registry_bench's RegistryOpen).
 //
 //   TraceIndexBuild/N   TraceIndex::Build: the copies grouped, the shapes
 //                       indexed (once per trace job)
@@ -19,9 +22,11 @@
 #include "crypto/keyed_prf.h"
 #include "crypto/licensee_codes.h"
 #include "crypto/payload_codec.h"
+#include "decoys.h"
 #include "description/method_description.h"
 #include "formats/mesh_formats.h"
 #include "pipeline.h"
+#include "polydata_access.h"
 #include "trace.h"
 #include "trace_index.h"
 #include "trial_support.h"
@@ -34,6 +39,8 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <tuple>
+#include <vector>
 
 namespace
 {
@@ -48,6 +55,7 @@ struct RealCopy
 {
   std::string dir, suspect, record, record_sha256;
   ModelRow model;
+  TriMesh original; // sanitized
 };
 
 // bunny00 marked for licensee kGuilty, written with its record, and the
@@ -83,6 +91,7 @@ const RealCopy& Real()
   r->record_sha256 = Sha256Hex(ReadFileBytes(r->record));
   auto* clean = vtkPolyData::SafeDownCast(p.Stage("sanitize")->GetOutputDataObject(0));
   const ShapeSummary s = SummarizeShape(clean);
+  TrianglesFromPolyData(clean, r->original);
   r->model = ModelRow{ "real/bunny00.off",
     std::string(64, 'a'),
     1,
@@ -107,21 +116,34 @@ const TraceCatalogue& Catalogue(long rows)
   const auto codewords = LicenseeCodewords(kKey, kLicensees, 64);
   for (int l = 0; l < kLicensees; ++l)
     c->licensees.push_back({ "licensee" + std::to_string(l), l });
-  KeyedStream ks("seed:trace-bench", "descriptors");
-  const std::vector<double> base =
-    nlohmann::json::parse(real.model.shape).get<std::vector<double>>();
+  KeyedStream ks("seed:trace-bench", "decoys");
+  // The decoys: shape text, record file and its sha256.
+  constexpr int kDecoys = 64;
+  static std::vector<std::tuple<std::string, std::string, std::string>> decoys;
+  if (decoys.empty())
+  {
+    const nlohmann::json record = nlohmann::json::parse(ReadFileBytes(real.record));
+    for (int d = 0; d < kDecoys; ++d)
+    {
+      const DecoyRow row = MakeDecoyRow(StretchedDecoy(real.original, ks), record, kKey);
+      const std::string file = "decoy" + std::to_string(d) + ".record.json";
+      std::FILE* f = std::fopen((real.dir + "/" + file).c_str(), "wb");
+      if (!f || std::fwrite(row.record.data(), 1, row.record.size(), f) != row.record.size())
+        throw std::runtime_error("cannot write a decoy record in " + real.dir);
+      std::fclose(f);
+      decoys.emplace_back(row.shape, file, Sha256Hex(row.record));
+    }
+  }
   for (long m = 0; m * kLicensees < rows; ++m)
   {
     ModelRow model = real.model;
+    const auto& decoy = decoys[static_cast<std::size_t>(m) % decoys.size()];
     if (m > 0)
     {
       char name[64];
       std::snprintf(name, sizeof name, "synthetic/model%07ld.ply", m);
       model.name = name;
-      std::vector<double> d = base;
-      for (auto& x : d)
-        x *= 0.5 + ks.NextDouble(); // shapes around the real one's
-      model.shape = nlohmann::json(d).dump();
+      model.shape = std::get<0>(decoy);
     }
     c->models.push_back(model);
     for (int l = 0; l < kLicensees; ++l)
@@ -134,8 +156,8 @@ const TraceCatalogue& Catalogue(long rows)
       copy.codeword = BitsToHex(codewords[static_cast<std::size_t>(l)]);
       copy.output = model.name + "/" + copy.licensee + ".ply";
       copy.output_sha256 = std::string(64, 'b');
-      copy.record = m == 0 ? real.record : model.name + "/" + copy.licensee + ".record.json";
-      copy.record_sha256 = m == 0 ? real.record_sha256 : std::string(64, 'c');
+      copy.record = m == 0 ? real.record : std::get<1>(decoy);
+      copy.record_sha256 = m == 0 ? real.record_sha256 : std::get<2>(decoy);
       c->copies.push_back(std::move(copy));
     }
   }
