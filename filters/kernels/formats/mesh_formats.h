@@ -41,6 +41,8 @@ PolygonMesh ParseOff(const std::string& text,
 /// The mesh as OFF text: coordinates at full precision ("%.17g"), faces of
 /// any size. Precondition: every index of mesh.conn is below num_vertices().
 std::string FormatOff(const PolygonMesh& mesh);
+/// Appends v as printf's "%.17g" writes it (which reads back exactly).
+void AppendRoundTrip(std::string& out, double v);
 
 /// Per-point attributes a PLY or OBJ copy carries (each empty, or one
 /// tuple per point): normals (3), texture coordinates (2), colours

@@ -6,6 +6,7 @@
 #include "formats/text.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -421,11 +422,16 @@ std::string EncodePlyValue(double v, parse::Scalar t, PlyFormat f)
   char buf[40];
   if (f == PlyFormat::Ascii)
   {
-    const int n =
-      t == parse::Scalar::F32
-        ? std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(v)))
-        : std::snprintf(buf, sizeof buf, "%.17g", v);
-    return std::string(buf, static_cast<std::size_t>(n));
+    // As printf's %.9g / %.17g (std::to_chars with a precision writes the
+    // same bytes, faster).
+    const auto r = t == parse::Scalar::F32
+                     ? std::to_chars(buf,
+                         buf + sizeof buf,
+                         static_cast<double>(static_cast<float>(v)),
+                         std::chars_format::general,
+                         9)
+                     : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+    return std::string(buf, r.ptr);
   }
   std::size_t n = 0;
   if (t == parse::Scalar::F32)

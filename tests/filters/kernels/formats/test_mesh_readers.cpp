@@ -7,6 +7,12 @@
 
 #include <zlib.h>
 
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+
 using namespace meshmark;
 
 TEST(Formats, OffRoundTripIsExact)
@@ -256,4 +262,46 @@ TEST(Readers, PatchPlyReplacesOnlyThePositionsAndNormals)
   const std::string ints = "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\n"
                            "property int y\nproperty int z\nend_header\n1 2 3\n";
   EXPECT_THROW(PatchPly(ints, "c.ply", { 1, 2, 3 }, {}), std::invalid_argument);
+}
+
+// The OFF writer's numbers are printf's "%.17g" bytes (the pinned outputs
+// were written with it): std::to_chars with a precision, checked against
+// snprintf on doubles of every magnitude, sign and kind.
+TEST(MeshWriters, RoundTripNumbersArePrintfs)
+{
+  std::mt19937_64 rng(20261222);
+  std::vector<double> values = { 0.0,
+    -0.0,
+    1.0,
+    -1.0,
+    0.1,
+    1e-300,
+    4.9e-324,
+    1.7976931348623157e308,
+    123456789012345678.0,
+    0.30000000000000004,
+    1e21,
+    1e-5,
+    12345.678 };
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> exponent(-320, 308);
+  for (int i = 0; i < 200000; ++i)
+    values.push_back(unit(rng) * std::pow(10.0, exponent(rng)));
+  for (int i = 0; i < 20000; ++i) // bit patterns: subnormals and all
+  {
+    const std::uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    if (std::isfinite(v))
+      values.push_back(v);
+  }
+  for (double v : values)
+  {
+    std::string got;
+    meshmark::AppendRoundTrip(got, v);
+    char want[64];
+    std::snprintf(want, sizeof want, "%.17g", v);
+    ASSERT_EQ(got, std::string(want)) << "bits of " << want;
+    ASSERT_EQ(std::strtod(got.c_str(), nullptr), v);
+  }
 }
