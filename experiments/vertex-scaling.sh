@@ -23,7 +23,7 @@ if [ -n "${BIG:-}" ]; then
   meshes+=("$WORK/dragon-loop2.vtp")
 fi
 csv="$OUT/runs.csv"
-echo "method,mesh,vertices,embed_s,whole_s,max_rss_kb" >"$csv"
+echo "method,mesh,vertices,embed_s,whole_s,max_rss_kb,unreached_bits" >"$csv"
 for m in $METHODS; do
   for mesh in "${meshes[@]}"; do
     rec=()
@@ -31,7 +31,7 @@ for m in $METHODS; do
     /usr/bin/time -f "%M" -o "$WORK/rss" $MM embed -i "$mesh" -o "$WORK/out.vtp" --method "$m" \
       --payload 0123456789abcdef --key-file "$WORK/key.bin" "${rec[@]}" --json -q >"$WORK/e.json"
     jq -r --arg m "$m" --arg mesh "$(basename "$mesh")" --arg rss "$(tail -1 "$WORK/rss")" \
-      '[$m, $mesh, .vertices, .stage_seconds.embed, .seconds, $rss] | @csv' "$WORK/e.json" | tr -d '"' >>"$csv"
+      '[$m, $mesh, .vertices, .stage_seconds.embed, .seconds, $rss, .unreached_bits] | @csv' "$WORK/e.json" | tr -d '"' >>"$csv"
     tail -1 "$csv"
   done
 done
@@ -44,13 +44,13 @@ for r in rows:
 lines = ["# Seconds per vertex against mesh size", "",
          "`bash experiments/vertex-scaling.sh`: `meshmark embed --json` once per method and mesh (default strength, 64 bits, 2 threads); "
          "per vertex = the embed stage's seconds / vertices; ratio = the largest mesh's per-vertex time over the dragon's (target 1.3x).", "",
-         "| method | mesh | vertices | embed stage, s | whole, s | embed per vertex, µs | ratio | peak memory, bytes per vertex |",
-         "|---|---|---|---|---|---|---|---|"]
+         "| method | mesh | vertices | embed stage, s | whole, s | embed per vertex, µs | ratio | peak memory, bytes per vertex | bits short of their target |",
+         "|---|---|---|---|---|---|---|---|---|"]
 for m, rs in by.items():
     base = float(rs[0]["embed_s"]) / int(rs[0]["vertices"])
     for r in rs:
         v = int(r["vertices"]); e = float(r["embed_s"])
-        lines.append("| %s | %s | %d | %.2f | %.2f | %.2f | %.2fx | %.0f |" % (m, r["mesh"], v, e, float(r["whole_s"]), 1e6 * e / v, (e / v) / base, 1024 * int(r["max_rss_kb"]) / v))
+        lines.append("| %s | %s | %d | %.2f | %.2f | %.2f | %.2fx | %.0f | %s of 64 |" % (m, r["mesh"], v, e, float(r["whole_s"]), 1e6 * e / v, (e / v) / base, 1024 * int(r["max_rss_kb"]) / v, r["unreached_bits"]))
 open(sys.argv[2], "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 PY
