@@ -89,7 +89,7 @@ ShapeSummary ShapeSummary::FromJson(const std::string& text)
   return s;
 }
 
-ShapeSummary SummarizeShape(vtkPolyData* mesh)
+ShapeSummary SummarizeShape(vtkPolyData* mesh, bool samples)
 {
   ShapeSummary s;
   if (!mesh)
@@ -134,7 +134,7 @@ ShapeSummary SummarizeShape(vtkPolyData* mesh)
   if (s.vertices > 0)
     s.box = { b[0], b[2], b[4], b[1], b[3], b[5] };
   TriMesh tri;
-  if (area > 0 && TrianglesFromPolyData(mesh, tri).empty())
+  if (samples && area > 0 && TrianglesFromPolyData(mesh, tri).empty())
     s.samples = SampleSurface(tri.view(), kPoseSamples, 0x9057);
   if (area > 0 && s.diagonal > 0)
   {
@@ -490,7 +490,10 @@ enum class RecordState
   Missing,
   Altered
 };
-RecordState CheckRecord(const std::string& path, const std::string& sha256)
+// text (if given) receives the bytes of a Good record.
+RecordState CheckRecord(const std::string& path,
+  const std::string& sha256,
+  std::string* text = nullptr)
 {
   // A regular file of a record's size at most (a link to a device would
   // be read to the cap).
@@ -500,8 +503,12 @@ RecordState CheckRecord(const std::string& path, const std::string& sha256)
     return RecordState::Missing;
   try
   {
-    return Sha256Hex(ReadFileBytes(path, kMaxRecordFileBytes)) == sha256 ? RecordState::Good
-                                                                         : RecordState::Altered;
+    std::string bytes = ReadFileBytes(path, kMaxRecordFileBytes);
+    if (Sha256Hex(bytes) != sha256)
+      return RecordState::Altered;
+    if (text)
+      *text = std::move(bytes);
+    return RecordState::Good;
   }
   catch (const InputError&)
   {
@@ -584,10 +591,10 @@ private:
   {
     try
     {
-      const std::string text = ReadFileBytes(file, kMaxRecordFileBytes);
-      if (Sha256Hex(text) != sha256)
+      std::string text;
+      if (CheckRecord(file, sha256, &text) != RecordState::Good)
         return nullptr;
-      const nlohmann::json j = nlohmann::json::parse(text);
+      const nlohmann::json j = ParseJsonBounded(text, kMaxRecordDepth);
       RegistrationReference full = ParseRegistrationReference(j.at("registration"));
       CheckRegistrationReference(full);
       const auto reduced = [&](std::size_t stride)
@@ -673,7 +680,7 @@ public:
     {
       throw RunError(RunError::Input, e.what());
     }
-    SuspectShape = SummarizeShape(Suspect);
+    SuspectShape = SummarizeShape(Suspect, false); // its box; no samples
     Descriptor = SuspectShape.descriptor;
     const auto nearest = Index->shapes.Nearest(Descriptor, 1);
     if (!nearest.empty() && std::isfinite(nearest.front().first))
@@ -971,13 +978,10 @@ private:
         // query test most faces: then no pose candidates.
         if (tried > 2000 * ++queries + 100000)
           return {};
-        const double dx = h.point[0] - p.samples[3 * i], dy = h.point[1] - p.samples[3 * i + 1],
-                     dz = h.point[2] - p.samples[3 * i + 2];
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 <= tol * tol)
+        if (h.distance <= tol)
         {
           ++on;
-          ss += d2;
+          ss += h.distance * h.distance;
         }
       }
       const double fraction = n ? static_cast<double>(on) / static_cast<double>(n) : 0;
@@ -1025,10 +1029,7 @@ private:
         {
           if (h.second.record.empty())
             continue;
-          const std::string file = h.second.record[0] == '/' || Catalogue.root.empty()
-                                     ? h.second.record
-                                     : Catalogue.root + "/" + h.second.record;
-          refs[i] = SharedRankingReferences().Get(file, h.second.record_sha256);
+          refs[i] = SharedRankingReferences().Get(RecordFile(h.second), h.second.record_sha256);
           if (refs[i])
             coarse[i] = fitOf(refs[i]->coarse, CoarseRankingOptions());
           break; // one record per model
@@ -1108,6 +1109,13 @@ private:
     return best && FalseAccusation(*best) <= R.threshold;
   }
 
+  // A copy's record file (registry paths are relative to its folder).
+  std::string RecordFile(const trace_detail::Issued& copy) const
+  {
+    return copy.record[0] == '/' || Catalogue.root.empty() ? copy.record
+                                                           : Catalogue.root + "/" + copy.record;
+  }
+
   // The model's records checked against the registry's sha256 in
   // licensee order until one is the registered one, which reads the
   // suspect ("" if none is); those found bad on the way are reported.
@@ -1125,9 +1133,7 @@ private:
         bad.push_back(h.first + "'s copy has no record registered");
         continue;
       }
-      const std::string file = h.second.record[0] == '/' || Catalogue.root.empty()
-                                 ? h.second.record
-                                 : Catalogue.root + "/" + h.second.record;
+      const std::string file = RecordFile(h.second);
       const RecordState st = CheckRecord(file, h.second.record_sha256);
       if (st == RecordState::Good)
       {

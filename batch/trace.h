@@ -70,7 +70,8 @@ struct ShapeSummary
   static ShapeSummary FromJson(const std::string& text);
 };
 inline constexpr std::size_t kPoseSamples = 64;
-ShapeSummary SummarizeShape(vtkPolyData* mesh);
+/// samples: false leaves them out (a suspect's are never compared).
+ShapeSummary SummarizeShape(vtkPolyData* mesh, bool samples = true);
 /// A descriptor's moment shares (its first three values; empty for one of
 /// another length): what noise and quantization leave of it, where they
 /// move the area ratio (a noised surface has more area).

@@ -554,6 +554,19 @@ case_trace_candidates_checked() {
   ! [ -e "$WORK/job/t" ] || fail "a refused job wrote its folder"
 }
 
+# A catalogue of armadillo, camel and cow marked with surface-private for
+# ann and ben under key text $1, in $WORK/job (registry in out/).
+embed_three_private() {
+  mkdir -p "$WORK/job/cat"
+  cp "$DATA/armadillo.off" "$DATA/camel.off" "$DATA/cow.off" "$WORK/job/cat/"
+  printf '%s' "$1" >"$WORK/job/key.bin"
+  cat >"$WORK/job/embed.json" <<'JSON'
+{ "kind": "embed", "inputs": ["cat/*"], "out": "out", "key_file": "key.bin",
+  "licensees": ["ann", "ben"], "method": "surface-private", "target_mrms": 0.02 }
+JSON
+  expect_exit 0 $MM batch "$WORK/job/embed.json" -q
+}
+
 case_trace_ranked_catalogue() {
   # More models than a trace reads: 3 real ones and 30 decoys (real models
   # stretched, with records: perf/synthetic_registry.cpp --records). The
@@ -566,14 +579,7 @@ case_trace_ranked_catalogue() {
     echo "synthetic_registry not built (MESHMARK_BUILD_BENCHMARKS=OFF): case not run"
     return 0
   fi
-  mkdir -p "$WORK/job/cat"
-  cp "$DATA/armadillo.off" "$DATA/camel.off" "$DATA/cow.off" "$WORK/job/cat/"
-  printf 'ranked trace test key' >"$WORK/job/key.bin"
-  cat >"$WORK/job/embed.json" <<'JSON'
-{ "kind": "embed", "inputs": ["cat/*"], "out": "out", "key_file": "key.bin",
-  "licensees": ["ann", "ben"], "method": "surface-private", "target_mrms": 0.02 }
-JSON
-  expect_exit 0 $MM batch "$WORK/job/embed.json" -q
+  embed_three_private 'ranked trace test key'
   expect_exit 0 "$syn" "$WORK/job/out/registry.sqlite" "$WORK/job/key.bin" 30 2 --records "$WORK/job"
   expect_exit 0 $MM attack crop:30 --seed 3 -i "$WORK/job/out/cat/armadillo.off/ben.off" -o "$WORK/crop.ply" -q
   expect_exit 0 $MM attack noise:0.1 similarity --seed 5 -i "$WORK/job/out/cat/camel.off/ann.off" -o "$WORK/noise.ply" -q
@@ -592,14 +598,7 @@ case_trace_cropped_private() {
   # reads the nearest models' records in turn (up to --candidates), names
   # the model whose record accused, and counts every planned candidate's
   # licensees as hypotheses.
-  mkdir -p "$WORK/job/cat"
-  cp "$DATA/armadillo.off" "$DATA/camel.off" "$DATA/cow.off" "$WORK/job/cat/"
-  printf 'crop trace test key' >"$WORK/job/key.bin"
-  cat >"$WORK/job/embed.json" <<'JSON'
-{ "kind": "embed", "inputs": ["cat/*"], "out": "out", "key_file": "key.bin",
-  "licensees": ["ann", "ben"], "method": "surface-private", "target_mrms": 0.02 }
-JSON
-  expect_exit 0 $MM batch "$WORK/job/embed.json" -q
+  embed_three_private 'crop trace test key'
   expect_exit 0 $MM attack crop:30 --seed 3 -i "$WORK/job/out/cat/armadillo.off/ben.off" -o "$WORK/s.ply" -q
   expect_exit 0 $MM trace -i "$WORK/s.ply" --registry "$WORK/job/out/registry.sqlite" \
     --key-file "$WORK/job/key.bin" --json -q
