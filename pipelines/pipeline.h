@@ -77,6 +77,9 @@ struct PortDescription
   std::string name; // "Input", "Reference", "Diagnostics", ...
   std::string help;
   bool optional = false;
+  /// An input that also takes a multiblock of surfaces (ParaView's glTF
+  /// and multi-piece readers), appended and marked as one.
+  bool blocks = true;
 };
 
 /// An attack of the benchmark's protocol, by its command-line name, made by

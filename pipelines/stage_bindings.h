@@ -214,14 +214,5 @@ StageDescription Stage(const char* type,
   std::vector<ParamDescription> params = {});
 /// The parameter, marked as a file the stage writes.
 ParamDescription WrittenFile(ParamDescription p);
-/// Seeds are non-negative 64-bit integers below 2^63 (as pipelines write them).
-constexpr double kMaxSeed = static_cast<double>(std::numeric_limits<long long>::max());
-/// An attack's seed parameter.
-ParamDescription SeedParam();
-/// A level series (time steps) on an attack with a numeric level.
-std::vector<ParamDescription> SeriesParams(const char* example);
-/// a's parameters, then b's.
-std::vector<ParamDescription> Plus(std::vector<ParamDescription> a,
-  const std::vector<ParamDescription>& b);
 } // namespace detail
 } // namespace meshmark

@@ -96,32 +96,6 @@ ParamDescription WrittenFile(ParamDescription p)
   return p;
 }
 
-ParamDescription SeedParam()
-{
-  return IntegerParam("seed", "Seed", 0, 0, kMaxSeed, "seed of the attack's randomness");
-}
-
-std::vector<ParamDescription> SeriesParams(const char* example)
-{
-  return {
-    StringParam("level_series",
-      "LevelSeries",
-      "",
-      (std::string("levels as a time series, e.g. \"") + example +
-        "\": time step k applies the k-th (ParaView scrubs through them)")
-        .c_str()),
-    StringParam(
-      "seed_series", "SeedSeries", "", "the seeds of those time steps, one per level (empty: seed)")
-  };
-}
-
-std::vector<ParamDescription> Plus(std::vector<ParamDescription> a,
-  const std::vector<ParamDescription>& b)
-{
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
 namespace
 {
 class Registry

@@ -39,12 +39,12 @@ void AddReadLimits(CLI::App* c, ReadLimitOptions& l)
      l.maxVertices,
      "refuse a mesh file declaring more vertices than this, before reading it (default " +
        std::to_string(l.maxVertices) + ")")
-    ->check(CLI::Range(1LL, 1000000000000LL));
+    ->check(CLI::Range(1LL, static_cast<long long>(ReadLimits::kLargestMaxVertices)));
   c->add_option("--max-gz-size",
      l.maxGzMiB,
      "refuse a gzip file expanding to more than this many MiB (default " +
        std::to_string(l.maxGzMiB) + ")")
-    ->check(CLI::Range(1LL, 1LL << 30));
+    ->check(CLI::Range(1LL, static_cast<long long>(ReadLimits::kLargestMaxExpandedMiB)));
 }
 
 // Runs the chosen command: its outputs renamed together once it succeeded

@@ -168,8 +168,11 @@ std::string ParaViewServerManagerXml()
           << "\" command=\"SetInputConnection\"" << (in.optional ? " null_on_empty=\"1\"" : "")
           << ">\n        <ProxyGroupDomain name=\"groups\"><Group name=\"sources\"/><Group "
              "name=\"filters\"/></ProxyGroupDomain>\n"
-          << "        <DataTypeDomain name=\"input_type\"><DataType "
-             "value=\"vtkPolyData\"/></DataTypeDomain>\n"
+          << "        <DataTypeDomain name=\"input_type\"><DataType value=\"vtkPolyData\"/>"
+          << (in.blocks ? "<DataType value=\"vtkCompositeDataSet\" child_match=\"all\"><DataType "
+                          "value=\"vtkPolyData\"/></DataType>"
+                        : "")
+          << "</DataTypeDomain>\n"
           << "        <Documentation>" << Escape(in.help) << "</Documentation>\n"
           << "      </InputProperty>\n";
       }

@@ -6,6 +6,8 @@
 // in this order). A new attack: its class files and one block here.
 #include "stage_bindings.h"
 
+#include "attacks_params.h"
+
 #include "vtkAverageAttack.h"
 #include "vtkClusterAttack.h"
 #include "vtkCropAttack.h"
@@ -54,23 +56,7 @@ void NoiseAndSmoothing(StageFolder& folder)
                   "vtkNoiseAttack",
                   "Noise Attack",
                   "benchmark noise: coordinates += A % of the mean vertex-centroid distance",
-                  { NumberParam("amplitude", "Amplitude", 0.1, 0, 100, "A in percent"),
-                    ChoiceParam("distribution",
-                      "Distribution",
-                      { "uniform", "gaussian" },
-                      "uniform",
-                      "the noise's law"),
-                    SeedParam(),
-                    StringParam("level_series",
-                      "LevelSeries",
-                      "",
-                      "amplitudes as a time series, e.g. \"0.05 0.10 0.30 0.50\": time step k "
-                      "applies the k-th "
-                      "(ParaView scrubs through them)"),
-                    StringParam("seed_series",
-                      "SeedSeries",
-                      "",
-                      "the seeds of those time steps, one per level (empty: seed)") }),
+                  attack_params::Noise()),
       { Attack("noise",
           "amplitude",
           "% of the mean vertex-centroid distance (uniform)",
@@ -88,13 +74,11 @@ void NoiseAndSmoothing(StageFolder& folder)
       MM_BIND(vtkNoiseAttack, LevelSeries),
       MM_BIND(vtkNoiseAttack, SeedSeries) });
   folder.Add(
-    WithAttacks(
-      Stage("smooth",
-        "vtkSmoothAttack",
-        "Smooth Attack",
-        "benchmark Laplacian smoothing (uniform weights)",
-        { IntegerParam("iterations", "Iterations", 10, 0, 100000, "number of iterations N"),
-          NumberParam("lambda", "Lambda", 0.1, 0, 1, "step") }),
+    WithAttacks(Stage("smooth",
+                  "vtkSmoothAttack",
+                  "Smooth Attack",
+                  "benchmark Laplacian smoothing (uniform weights)",
+                  attack_params::Smooth()),
       { Attack(
         "smooth", "iterations", "iterations of Laplacian smoothing, lambda 0.1", "5 10 30 50") }),
     Factory<vtkSmoothAttack>(),
@@ -104,8 +88,7 @@ void NoiseAndSmoothing(StageFolder& folder)
                   "vtkSincSmoothAttack",
                   "Sinc Smooth Attack",
                   "VTK windowed-sinc smoothing",
-                  { IntegerParam("iterations", "Iterations", 20, 1, 1000, "iterations"),
-                    NumberParam("pass_band", "PassBand", 0.1, 0.001, 2, "pass band") }),
+                  attack_params::SincSmooth()),
       { Attack(
         "sinc", "iterations", "iterations of windowed-sinc smoothing (extra)", "10 20 50") }),
     Factory<vtkSincSmoothAttack>(),
@@ -114,7 +97,7 @@ void NoiseAndSmoothing(StageFolder& folder)
                            "vtkQuantizeAttack",
                            "Quantize Attack",
                            "round coordinates to a 2^R grid over the bounding box",
-                           { IntegerParam("bits", "Bits", 9, 1, 30, "bits R per axis") }),
+                           attack_params::Quantize()),
                { Attack("quantize", "bits", "bits per axis", "11 10 9 8 7") }),
     Factory<vtkQuantizeAttack>(),
     { MM_BIND(vtkQuantizeAttack, Bits) });
@@ -123,46 +106,35 @@ void NoiseAndSmoothing(StageFolder& folder)
 // Resampling: the connectivity changes.
 void Resampling(StageFolder& folder)
 {
-  folder.Add(
-    WithAttacks(
-      Stage("simplify",
-        "vtkSimplifyAttack",
-        "Simplify Attack",
-        "edge-collapse simplification removing a percentage of the faces",
-        Plus({ NumberParam("percent", "Percent", 50, 0, 99.9, "percentage of faces removed"),
-               ChoiceParam("method",
-                 "Method",
-                 { "qem", "lindstrom-turk" },
-                 "qem",
-                 "Garland-Heckbert QEM (VTK) or Lindstrom-Turk (CGAL)") },
-          SeriesParams("10 30 50 70 90"))),
-      { Attack("simplify",
-          "percent",
-          "% of the faces removed (QEM, VTK)",
-          "10 30 50 70 90",
-          "method=qem"),
-        Attack("simplify-lt",
-          "percent",
-          "% of the faces removed (Lindstrom-Turk, CGAL)",
-          "10 30 50 70 90",
-          "method=lindstrom-turk") }),
+  folder.Add(WithAttacks(Stage("simplify",
+                           "vtkSimplifyAttack",
+                           "Simplify Attack",
+                           "edge-collapse simplification removing a percentage of the faces",
+                           attack_params::Simplify()),
+               { Attack("simplify",
+                   "percent",
+                   "% of the faces removed (QEM, VTK)",
+                   "10 30 50 70 90",
+                   "method=qem"),
+                 Attack("simplify-lt",
+                   "percent",
+                   "% of the faces removed (Lindstrom-Turk, CGAL)",
+                   "10 30 50 70 90",
+                   "method=lindstrom-turk") }),
     Factory<vtkSimplifyAttack>(),
     { MM_BIND(vtkSimplifyAttack, Percent),
       MM_BIND(vtkSimplifyAttack, Method),
       MM_BIND(vtkSimplifyAttack, LevelSeries),
       MM_BIND(vtkSimplifyAttack, SeedSeries) });
-  folder.Add(
-    WithAttacks(
-      Stage("cluster",
-        "vtkClusterAttack",
-        "Cluster Attack",
-        "grid vertex clustering removing about a percentage of the faces",
-        Plus({ NumberParam("percent", "Percent", 30, 1, 99, "target percentage of faces removed") },
-          SeriesParams("15 30 50"))),
-      { Attack("cluster",
-        "percent",
-        "target % of the faces removed (grid vertex clustering)",
-        "15 30 50") }),
+  folder.Add(WithAttacks(Stage("cluster",
+                           "vtkClusterAttack",
+                           "Cluster Attack",
+                           "grid vertex clustering removing about a percentage of the faces",
+                           attack_params::Cluster()),
+               { Attack("cluster",
+                 "percent",
+                 "target % of the faces removed (grid vertex clustering)",
+                 "15 30 50") }),
     Factory<vtkClusterAttack>(),
     { MM_BIND(vtkClusterAttack, Percent),
       MM_BIND(vtkClusterAttack, LevelSeries),
@@ -172,31 +144,19 @@ void Resampling(StageFolder& folder)
                   "vtkSubdivideAttack",
                   "Subdivide Attack",
                   "one subdivision iteration: midpoint, loop or sqrt3",
-                  { ChoiceParam("scheme",
-                    "Scheme",
-                    { "midpoint", "loop", "sqrt3" },
-                    "midpoint",
-                    "the subdivision scheme") }),
+                  attack_params::Subdivide()),
       { Attack("subdivide", "scheme", "scheme: midpoint, loop or sqrt3", "midpoint sqrt3 loop") }),
     Factory<vtkSubdivideAttack>(),
     { MM_BIND(vtkSubdivideAttack, Scheme) });
-  folder.Add(
-    WithAttacks(
-      Stage("remesh",
-        "vtkRemeshAttack",
-        "Remesh Attack",
-        "CGAL isotropic remeshing to a multiple of the mean edge length",
-        Plus({ NumberParam("edge_factor",
-               "EdgeFactor",
-               1,
-               0.5,
-               100,
-               "target edge length / mean edge length (from 0.5: at most about 4x the faces)") },
-          SeriesParams("1 2"))),
-      { Attack("remesh",
-        "edge_factor",
-        "target edge length in mean edge lengths (CGAL isotropic)",
-        "1 2") }),
+  folder.Add(WithAttacks(Stage("remesh",
+                           "vtkRemeshAttack",
+                           "Remesh Attack",
+                           "CGAL isotropic remeshing to a multiple of the mean edge length",
+                           attack_params::Remesh()),
+               { Attack("remesh",
+                 "edge_factor",
+                 "target edge length in mean edge lengths (CGAL isotropic)",
+                 "1 2") }),
     Factory<vtkRemeshAttack>(),
     { MM_BIND(vtkRemeshAttack, EdgeFactor),
       MM_BIND(vtkRemeshAttack, LevelSeries),
@@ -207,14 +167,11 @@ void Resampling(StageFolder& folder)
 void CutsAndMotions(StageFolder& folder)
 {
   folder.Add(
-    WithAttacks(
-      Stage("crop",
-        "vtkCropAttack",
-        "Crop Attack",
-        "cut by a random plane removing a percentage of the vertices",
-        Plus({ NumberParam("percent", "Percent", 10, 0, 99, "percentage of vertices removed"),
-               SeedParam() },
-          SeriesParams("10 30 50"))),
+    WithAttacks(Stage("crop",
+                  "vtkCropAttack",
+                  "Crop Attack",
+                  "cut by a random plane removing a percentage of the vertices",
+                  attack_params::Crop()),
       { Attack("crop", "percent", "% of the vertices removed by a random plane", "10 30 50") }),
     Factory<vtkCropAttack>(),
     { MM_BIND(vtkCropAttack, Percent),
@@ -226,7 +183,7 @@ void CutsAndMotions(StageFolder& folder)
                            "vtkSimilarityAttack",
                            "Similarity Attack",
                            "random rotation, translation and uniform scale",
-                           { SeedParam() }),
+                           attack_params::Similarity()),
                { Attack("similarity", nullptr, "none (one random draw per seed)", "-") }),
     Factory<vtkSimilarityAttack>(),
     { MM_BIND(vtkSimilarityAttack, Seed) });
@@ -234,7 +191,7 @@ void CutsAndMotions(StageFolder& folder)
                            "vtkReorderAttack",
                            "Reorder Attack",
                            "random permutation of vertex and face order",
-                           { SeedParam() }),
+                           attack_params::Reorder()),
                { Attack("reorder", nullptr, "none (one random draw per seed)", "-") }),
     Factory<vtkReorderAttack>(),
     { MM_BIND(vtkReorderAttack, Seed) });
@@ -244,32 +201,28 @@ void CutsAndMotions(StageFolder& folder)
 void Deployment(StageFolder& folder)
 {
   folder.Add(
-    WithAttacks(
-      Stage("draco",
-        "vtkDracoAttack",
-        "Draco Attack",
-        "Draco compression and decompression, positions quantized to a number of "
-        "bits (draco_encoder -qp BITS, then draco_decoder)",
-        { IntegerParam(
-          "bits", "Bits", 11, 8, 14, "position quantization bits (Draco's default: 11)") }),
+    WithAttacks(Stage("draco",
+                  "vtkDracoAttack",
+                  "Draco Attack",
+                  "Draco compression and decompression, positions quantized to a number of "
+                  "bits (draco_encoder -qp BITS, then draco_decoder)",
+                  attack_params::Draco()),
       { AsDeployment(Attack("draco",
         "bits",
         "position quantization bits of Draco (encode and decode)",
         "14 12 11 10 8")) }),
     Factory<vtkDracoAttack>(),
     { MM_BIND(vtkDracoAttack, Bits) });
-  folder.Add(
-    WithAttacks(
-      Stage("meshopt-simplify",
-        "vtkMeshoptSimplifyAttack",
-        "Meshopt Simplify Attack",
-        "meshoptimizer's simplifier (the library behind gltfpack) keeping a "
-        "percentage of the triangles",
-        { NumberParam("percent", "Percent", 50, 0.1, 100, "percentage of triangles kept") }),
-      { AsDeployment(Attack("meshopt-simplify",
-        "percent",
-        "% of the triangles kept (meshoptimizer)",
-        "90 70 50 30 10")) }),
+  folder.Add(WithAttacks(Stage("meshopt-simplify",
+                           "vtkMeshoptSimplifyAttack",
+                           "Meshopt Simplify Attack",
+                           "meshoptimizer's simplifier (the library behind gltfpack) keeping a "
+                           "percentage of the triangles",
+                           attack_params::MeshoptSimplify()),
+               { AsDeployment(Attack("meshopt-simplify",
+                 "percent",
+                 "% of the triangles kept (meshoptimizer)",
+                 "90 70 50 30 10")) }),
     Factory<vtkMeshoptSimplifyAttack>(),
     { MM_BIND(vtkMeshoptSimplifyAttack, Percent) });
 }
@@ -282,7 +235,7 @@ void Collusion(StageFolder& folder)
       "vtkAverageAttack",
       "Average Attack",
       "collusion: two licensees' copies of the same model averaged vertex by vertex",
-      { NumberParam("weight", "Weight", 0.5, 0, 1, "weight of the second copy (0.5: the mean)") });
+      attack_params::Average());
     d.inputs = { Port("Input", "a marked copy"),
       Port("Other", "another marked copy of the same model (the same vertices)") };
     d.failure = RunError::Input; // two different models are unusable input

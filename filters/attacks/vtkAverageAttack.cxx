@@ -1,11 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkAverageAttack.h"
 
+#include "polydata_access.h"
+
+#include "attacks_params.h"
+#include "domain_check.h"
+
+#include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 #include <cmath>
 
@@ -22,13 +29,30 @@ void vtkAverageAttack::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Weight: " << this->Weight << "\n";
 }
 
+int vtkAverageAttack::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkAverageAttack::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* a = vtkPolyData::GetData(inVec[0]);
-  vtkPolyData* b = vtkPolyData::GetData(inVec[1]);
+  vtkSmartPointer<vtkPolyData> aSurface;
+  vtkPolyData* a = meshmark::InputSurface(this, inVec[0], aSurface);
+  if (!a)
+    return 0;
+  vtkSmartPointer<vtkPolyData> bSurface;
+  vtkPolyData* b = meshmark::InputSurface(this, inVec[1], bSurface);
+  if (!b)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
+  if (!meshmark::CheckDomains(
+        this, meshmark::attack_params::Average(), { { "Weight", this->Weight } }))
+    return 0;
   if (!a || !b || !a->GetPoints() || !b->GetPoints())
   {
     vtkErrorMacro(<< "averaging needs two meshes");

@@ -19,12 +19,13 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Weight of the second copy, in [0, 1]. Default: 0.5 (the average).
-  vtkSetClampMacro(Weight, double, 0.0, 1.0);
+  vtkSetMacro(Weight, double);
   vtkGetMacro(Weight, double);
 
 protected:
   vtkAverageAttack();
   ~vtkAverageAttack() override = default;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkClusterAttack.h"
 
+#include "attacks_params.h"
+#include "domain_check.h"
+
 #include "polydata_access.h"
 #include "vtkNew.h"
 #include "vtkQuadricClustering.h"
@@ -13,6 +16,14 @@
 #include <string>
 
 vtkStandardNewMacro(vtkClusterAttack);
+
+bool vtkClusterAttack::CheckProperties(const std::string& context)
+{
+  return meshmark::CheckDomains(this,
+    meshmark::attack_params::Cluster(),
+    { { "Percent", static_cast<double>(this->Percent) } },
+    context);
+}
 
 void vtkClusterAttack::PrintSelf(ostream& os, vtkIndent indent)
 {

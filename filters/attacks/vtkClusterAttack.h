@@ -9,6 +9,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkMeshMarkAttack.h"
 
+#include <string>
+
 class MESHMARKATTACKS_EXPORT vtkClusterAttack : public vtkMeshMarkAttack
 {
 public:
@@ -17,19 +19,15 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Target percentage of faces removed. Default: 30.
-  vtkSetClampMacro(Percent, double, 1.0, 99.0);
+  vtkSetMacro(Percent, double);
   vtkGetMacro(Percent, double);
 
 protected:
   vtkClusterAttack() = default;
   ~vtkClusterAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
-  double* LevelMember(double& min, double& max) override
-  {
-    min = 1.0;
-    max = 99.0;
-    return &this->Percent;
-  }
+  double* LevelMember() override { return &this->Percent; }
+  bool CheckProperties(const std::string& context) override;
 
 private:
   vtkClusterAttack(const vtkClusterAttack&) = delete;

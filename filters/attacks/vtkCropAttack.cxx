@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkCropAttack.h"
 
+#include "attacks_params.h"
+#include "domain_check.h"
+
 #include "attacks/attack_geometry.h"
 #include "polydata_access.h"
 
@@ -8,6 +11,14 @@
 #include "vtkPolyData.h"
 
 vtkStandardNewMacro(vtkCropAttack);
+
+bool vtkCropAttack::CheckProperties(const std::string& context)
+{
+  return meshmark::CheckDomains(this,
+    meshmark::attack_params::Crop(),
+    { { "Percent", static_cast<double>(this->Percent) } },
+    context);
+}
 
 void vtkCropAttack::PrintSelf(ostream& os, vtkIndent indent)
 {

@@ -9,6 +9,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkMeshMarkAttack.h"
 
+#include <string>
+
 class MESHMARKATTACKS_EXPORT vtkCropAttack : public vtkMeshMarkAttack
 {
 public:
@@ -17,19 +19,15 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Percentage of the vertices removed. Default: 10.
-  vtkSetClampMacro(Percent, double, 0.0, 99.0);
+  vtkSetMacro(Percent, double);
   vtkGetMacro(Percent, double);
 
 protected:
   vtkCropAttack() = default;
   ~vtkCropAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
-  double* LevelMember(double& min, double& max) override
-  {
-    min = 0.0;
-    max = 99.0;
-    return &this->Percent;
-  }
+  double* LevelMember() override { return &this->Percent; }
+  bool CheckProperties(const std::string& context) override;
 
 private:
   vtkCropAttack(const vtkCropAttack&) = delete;

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkDracoAttack.h"
 
+#include "attacks_params.h"
+#include "domain_check.h"
+
 #include "attacks/attack_deployment.h"
 #include "polydata_access.h"
 
@@ -8,6 +11,14 @@
 #include "vtkPolyData.h"
 
 vtkStandardNewMacro(vtkDracoAttack);
+
+bool vtkDracoAttack::CheckProperties(const std::string& context)
+{
+  return meshmark::CheckDomains(this,
+    meshmark::attack_params::Draco(),
+    { { "Bits", static_cast<double>(this->Bits) } },
+    context);
+}
 
 void vtkDracoAttack::PrintSelf(ostream& os, vtkIndent indent)
 {

@@ -10,6 +10,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkMeshMarkAttack.h"
 
+#include <string>
+
 class MESHMARKATTACKS_EXPORT vtkDracoAttack : public vtkMeshMarkAttack
 {
 public:
@@ -18,13 +20,14 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Position quantization bits, 8 to 14. Default: 11 (Draco's).
-  vtkSetClampMacro(Bits, int, 8, 14);
+  vtkSetMacro(Bits, int);
   vtkGetMacro(Bits, int);
 
 protected:
   vtkDracoAttack() = default;
   ~vtkDracoAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
+  bool CheckProperties(const std::string& context) override;
 
 private:
   vtkDracoAttack(const vtkDracoAttack&) = delete;

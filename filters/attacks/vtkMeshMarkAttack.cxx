@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkAttack.h"
 
+#include "attacks_params.h"
+#include "domain_check.h"
 #include "level_series.h"
 #include "polydata_access.h"
 
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 #include <exception>
 #include <stdexcept>
@@ -18,10 +21,9 @@ int vtkMeshMarkAttack::RequestInformation(vtkInformation*,
   try
   {
     const auto s = meshmark::ParseLevelSeries(this->LevelSeries, this->SeedSeries);
-    double lo, hi;
-    if (!s.levels.empty() && !this->LevelMember(lo, hi))
+    if (!s.levels.empty() && !this->LevelMember())
       throw std::invalid_argument(std::string(this->GetClassName()) + " takes no level series");
-    meshmark::AdvertiseLevelSteps(outVec->GetInformationObject(0), s.levels.size());
+    meshmark::AdvertiseLevelSteps(outVec->GetInformationObject(0), s.levels);
   }
   catch (const std::exception& e)
   {
@@ -31,47 +33,64 @@ int vtkMeshMarkAttack::RequestInformation(vtkInformation*,
   return 1;
 }
 
+int vtkMeshMarkAttack::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkMeshMarkAttack::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
-  vtkPolyData* output = vtkPolyData::GetData(outVec);
-  meshmark::TriMesh mesh;
-  if (!meshmark::InputTriangles(this, input, mesh))
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
     return 0;
+  vtkPolyData* output = vtkPolyData::GetData(outVec);
+  output->Initialize();
   // A level series: this step's level (and seed) for this run only.
-  double lo = 0, hi = 0;
-  double* level = this->LevelMember(lo, hi);
+  double* level = this->LevelMember();
   const double keptLevel = level ? *level : 0;
   const vtkIdType keptSeed = this->Seed;
+  bool ok = false;
   try
   {
+    std::string context;
     const auto s = meshmark::ParseLevelSeries(this->LevelSeries, this->SeedSeries);
-    if (!s.levels.empty() && level)
+    std::size_t k = 0;
+    const bool series = !s.levels.empty() && level;
+    if (series)
     {
-      const std::size_t k =
-        meshmark::RequestedLevel(outVec->GetInformationObject(0), s.levels.size());
-      if (!(s.levels[k] >= lo && s.levels[k] <= hi))
-        throw std::invalid_argument("level " + std::to_string(s.levels[k]) + " is outside [" +
-                                    std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      k = meshmark::RequestedLevel(outVec->GetInformationObject(0), s.levels);
       *level = s.levels[k];
       if (!s.seeds.empty())
         this->Seed = s.seeds[k];
+      context = "time step " + std::to_string(k) + " of the level series";
     }
-    this->Attack(input, mesh, output);
+    meshmark::TriMesh mesh;
+    if (meshmark::CheckDomains(this,
+          meshmark::attack_params::Common(),
+          { { "Seed", static_cast<double>(this->Seed) } },
+          context) &&
+        this->CheckProperties(context) && meshmark::InputTriangles(this, input, mesh))
+    {
+      this->Attack(input, mesh, output);
+      if (series)
+        meshmark::MarkLevel(output, s, k, this->Seed);
+      ok = true;
+    }
   }
   catch (const std::exception& e)
   {
-    if (level)
-      *level = keptLevel;
-    this->Seed = keptSeed;
     vtkErrorMacro(<< this->GetClassName() << ": " << e.what());
-    output->Initialize();
-    return 0;
   }
   if (level)
     *level = keptLevel;
   this->Seed = keptSeed;
-  return 1;
+  if (!ok)
+    output->Initialize();
+  return ok ? 1 : 0;
 }

@@ -22,9 +22,9 @@ class MESHMARKATTACKS_EXPORT vtkMeshMarkAttack : public vtkPolyDataAlgorithm
 public:
   vtkTypeMacro(vtkMeshMarkAttack, vtkPolyDataAlgorithm);
 
-  /// Seed of the attack's randomness (unused by deterministic attacks).
-  /// Default: 0.
-  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  /// Seed of the attack's randomness (unused by deterministic attacks), in
+  /// [0, 2^63). Default: 0.
+  vtkSetMacro(Seed, vtkIdType);
   vtkGetMacro(Seed, vtkIdType);
 
   /// Levels as a time series (attacks with a numeric level: simplify,
@@ -41,15 +41,14 @@ protected:
   vtkMeshMarkAttack() = default;
   ~vtkMeshMarkAttack() override = default;
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  /// The member a level series sets and its domain (nullptr: the attack
-  /// takes none).
-  virtual double* LevelMember(double& min, double& max)
-  {
-    (void)min;
-    (void)max;
-    return nullptr;
-  }
+  /// The member a level series sets (nullptr: the attack takes none).
+  virtual double* LevelMember() { return nullptr; }
+  /// Checks the attack's own properties against their descriptions'
+  /// domains (attacks_params.h, CheckDomains); false after an error. A
+  /// level series' level is checked in its member.
+  virtual bool CheckProperties(const std::string& context) = 0;
 
   /// Fill output from input, whose triangles are `mesh`. Throw
   /// std::exception on failure.

@@ -9,6 +9,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkMeshMarkAttack.h"
 
+#include <string>
+
 class MESHMARKATTACKS_EXPORT vtkMeshoptSimplifyAttack : public vtkMeshMarkAttack
 {
 public:
@@ -17,13 +19,14 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Percentage of the triangles kept, in (0, 100]. Default: 50.
-  vtkSetClampMacro(Percent, double, 0.1, 100.0);
+  vtkSetMacro(Percent, double);
   vtkGetMacro(Percent, double);
 
 protected:
   vtkMeshoptSimplifyAttack() = default;
   ~vtkMeshoptSimplifyAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
+  bool CheckProperties(const std::string& context) override;
 
 private:
   vtkMeshoptSimplifyAttack(const vtkMeshoptSimplifyAttack&) = delete;

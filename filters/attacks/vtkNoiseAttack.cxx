@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNoiseAttack.h"
 
+#include "attacks_params.h"
+#include "domain_check.h"
+
 #include "attacks/attack_noise.h"
 
 #include "level_series.h"
@@ -11,6 +14,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 vtkStandardNewMacro(vtkNoiseAttack);
 
@@ -31,7 +35,7 @@ int vtkNoiseAttack::RequestInformation(vtkInformation*,
   try
   {
     const auto s = meshmark::ParseLevelSeries(this->LevelSeries, this->SeedSeries);
-    meshmark::AdvertiseLevelSteps(outVec->GetInformationObject(0), s.levels.size());
+    meshmark::AdvertiseLevelSteps(outVec->GetInformationObject(0), s.levels);
   }
   catch (const std::exception& e)
   {
@@ -41,35 +45,57 @@ int vtkNoiseAttack::RequestInformation(vtkInformation*,
   return 1;
 }
 
+int vtkNoiseAttack::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkNoiseAttack::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   output->ShallowCopy(input);
   if (!input->GetPoints())
     return 1;
   double amplitude = this->Amplitude;
   vtkIdType seed = this->Seed;
+  std::string context;
+  meshmark::LevelSeries s;
+  std::size_t k = 0;
   try
   {
-    const auto s = meshmark::ParseLevelSeries(this->LevelSeries, this->SeedSeries);
+    s = meshmark::ParseLevelSeries(this->LevelSeries, this->SeedSeries);
     if (!s.levels.empty())
     {
-      const std::size_t k =
-        meshmark::RequestedLevel(outVec->GetInformationObject(0), s.levels.size());
+      k = meshmark::RequestedLevel(outVec->GetInformationObject(0), s.levels);
       amplitude = s.levels[k];
-      if (!(amplitude >= 0 && amplitude <= 100))
-        throw std::invalid_argument("an amplitude lies in [0, 100]");
       if (!s.seeds.empty())
         seed = s.seeds[k];
-      output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), static_cast<double>(k));
+      context = "time step " + std::to_string(k) + " of the level series";
     }
   }
   catch (const std::exception& e)
   {
     vtkErrorMacro(<< "level series: " << e.what());
+    output->Initialize();
+    return 0;
+  }
+  if (!meshmark::CheckDomains(this,
+        meshmark::attack_params::Noise(),
+        { { "Amplitude", amplitude },
+          { "Distribution", static_cast<double>(this->Distribution) },
+          { "Seed", static_cast<double>(seed) } },
+        context))
+  {
+    output->Initialize();
     return 0;
   }
   const vtkIdType n = input->GetNumberOfPoints();
@@ -81,5 +107,7 @@ int vtkNoiseAttack::RequestData(vtkInformation*,
                             : meshmark::NoiseDistribution::Gaussian,
     seed);
   meshmark::CopyWithPoints(input, xyz, output);
+  if (!s.levels.empty())
+    meshmark::MarkLevel(output, s, k, seed);
   return 1;
 }

@@ -20,15 +20,15 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Amplitude A in percent of d. Default: 0.1.
-  vtkSetClampMacro(Amplitude, double, 0.0, 100.0);
+  vtkSetMacro(Amplitude, double);
   vtkGetMacro(Amplitude, double);
 
   /// 0 = uniform (default), 1 = Gaussian.
-  vtkSetClampMacro(Distribution, int, 0, 1);
+  vtkSetMacro(Distribution, int);
   vtkGetMacro(Distribution, int);
 
   /// Seed of the noise. Default: 0.
-  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  vtkSetMacro(Seed, vtkIdType);
   vtkGetMacro(Seed, vtkIdType);
 
   /// Amplitudes as a time series: "0.05 0.10 0.30 0.50" gives one time
@@ -44,6 +44,7 @@ protected:
   vtkNoiseAttack() = default;
   ~vtkNoiseAttack() override = default;
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

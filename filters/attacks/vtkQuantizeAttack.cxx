@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkQuantizeAttack.h"
 
+#include "attacks_params.h"
+#include "domain_check.h"
+
 #include "attacks/attack_geometry.h"
 #include "polydata_access.h"
 
@@ -8,6 +11,14 @@
 #include "vtkPolyData.h"
 
 vtkStandardNewMacro(vtkQuantizeAttack);
+
+bool vtkQuantizeAttack::CheckProperties(const std::string& context)
+{
+  return meshmark::CheckDomains(this,
+    meshmark::attack_params::Quantize(),
+    { { "Bits", static_cast<double>(this->Bits) } },
+    context);
+}
 
 void vtkQuantizeAttack::PrintSelf(ostream& os, vtkIndent indent)
 {

@@ -9,6 +9,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkMeshMarkAttack.h"
 
+#include <string>
+
 class MESHMARKATTACKS_EXPORT vtkQuantizeAttack : public vtkMeshMarkAttack
 {
 public:
@@ -17,13 +19,14 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Bits R per axis. Default: 9.
-  vtkSetClampMacro(Bits, int, 1, 30);
+  vtkSetMacro(Bits, int);
   vtkGetMacro(Bits, int);
 
 protected:
   vtkQuantizeAttack() = default;
   ~vtkQuantizeAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
+  bool CheckProperties(const std::string& context) override;
 
 private:
   vtkQuantizeAttack(const vtkQuantizeAttack&) = delete;

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkRemeshAttack.h"
 
+#include "attacks_params.h"
+#include "domain_check.h"
+
 #include "cgal/cgal_mesh_ops.h"
 #include "polydata_access.h"
 
@@ -8,6 +11,14 @@
 #include "vtkPolyData.h"
 
 vtkStandardNewMacro(vtkRemeshAttack);
+
+bool vtkRemeshAttack::CheckProperties(const std::string& context)
+{
+  return meshmark::CheckDomains(this,
+    meshmark::attack_params::Remesh(),
+    { { "EdgeFactor", static_cast<double>(this->EdgeFactor) } },
+    context);
+}
 
 void vtkRemeshAttack::PrintSelf(ostream& os, vtkIndent indent)
 {

@@ -9,6 +9,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkMeshMarkAttack.h"
 
+#include <string>
+
 class MESHMARKATTACKS_EXPORT vtkRemeshAttack : public vtkMeshMarkAttack
 {
 public:
@@ -17,19 +19,15 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Target edge length / mean edge length. Default: 1.
-  vtkSetClampMacro(EdgeFactor, double, 0.5, 100.0);
+  vtkSetMacro(EdgeFactor, double);
   vtkGetMacro(EdgeFactor, double);
 
 protected:
   vtkRemeshAttack() = default;
   ~vtkRemeshAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
-  double* LevelMember(double& min, double& max) override
-  {
-    min = 0.1;
-    max = 100.0;
-    return &this->EdgeFactor;
-  }
+  double* LevelMember() override { return &this->EdgeFactor; }
+  bool CheckProperties(const std::string& context) override;
 
 private:
   vtkRemeshAttack(const vtkRemeshAttack&) = delete;

@@ -1,16 +1,23 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkReorderAttack.h"
 
+#include "polydata_access.h"
+
+#include "attacks_params.h"
+#include "domain_check.h"
+
 #include "attacks/attack_reorder.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
+#include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 vtkStandardNewMacro(vtkReorderAttack);
 
@@ -20,12 +27,26 @@ void vtkReorderAttack::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Seed: " << this->Seed << "\n";
 }
 
+int vtkReorderAttack::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkReorderAttack::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
+  if (!meshmark::CheckDomains(
+        this, meshmark::attack_params::Reorder(), { { "Seed", static_cast<double>(this->Seed) } }))
+    return 0;
   if (!input->GetPoints() || input->GetNumberOfStrips() || input->GetNumberOfLines() ||
       input->GetNumberOfVerts())
   {

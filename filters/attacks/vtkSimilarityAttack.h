@@ -18,12 +18,13 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Seed of the transform. Default: 0.
-  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  vtkSetMacro(Seed, vtkIdType);
   vtkGetMacro(Seed, vtkIdType);
 
 protected:
   vtkSimilarityAttack() = default;
   ~vtkSimilarityAttack() override = default;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSimplifyAttack.h"
 
+#include "attacks_params.h"
+#include "domain_check.h"
+
 #include "cgal/cgal_mesh_ops.h"
 #include "polydata_access.h"
 #include "vtkNew.h"
@@ -10,6 +13,15 @@
 #include "vtkPolyData.h"
 
 vtkStandardNewMacro(vtkSimplifyAttack);
+
+bool vtkSimplifyAttack::CheckProperties(const std::string& context)
+{
+  return meshmark::CheckDomains(this,
+    meshmark::attack_params::Simplify(),
+    { { "Percent", static_cast<double>(this->Percent) },
+      { "Method", static_cast<double>(this->Method) } },
+    context);
+}
 
 void vtkSimplifyAttack::PrintSelf(ostream& os, vtkIndent indent)
 {

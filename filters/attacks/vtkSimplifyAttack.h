@@ -10,6 +10,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkMeshMarkAttack.h"
 
+#include <string>
+
 class MESHMARKATTACKS_EXPORT vtkSimplifyAttack : public vtkMeshMarkAttack
 {
 public:
@@ -18,23 +20,19 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Percentage of the faces removed. Default: 50.
-  vtkSetClampMacro(Percent, double, 0.0, 99.9);
+  vtkSetMacro(Percent, double);
   vtkGetMacro(Percent, double);
 
   /// 0 = QEM (VTK, default), 1 = Lindstrom-Turk (CGAL).
-  vtkSetClampMacro(Method, int, 0, 1);
+  vtkSetMacro(Method, int);
   vtkGetMacro(Method, int);
 
 protected:
   vtkSimplifyAttack() = default;
   ~vtkSimplifyAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
-  double* LevelMember(double& min, double& max) override
-  {
-    min = 0.0;
-    max = 99.9;
-    return &this->Percent;
-  }
+  double* LevelMember() override { return &this->Percent; }
+  bool CheckProperties(const std::string& context) override;
 
 private:
   vtkSimplifyAttack(const vtkSimplifyAttack&) = delete;

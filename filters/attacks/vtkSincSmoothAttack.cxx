@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSincSmoothAttack.h"
 
+#include "attacks_params.h"
+#include "domain_check.h"
+
 #include "polydata_access.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
@@ -10,6 +13,15 @@
 #include "vtkPolyData.h"
 
 vtkStandardNewMacro(vtkSincSmoothAttack);
+
+bool vtkSincSmoothAttack::CheckProperties(const std::string& context)
+{
+  return meshmark::CheckDomains(this,
+    meshmark::attack_params::SincSmooth(),
+    { { "Iterations", static_cast<double>(this->Iterations) },
+      { "PassBand", static_cast<double>(this->PassBand) } },
+    context);
+}
 
 void vtkSincSmoothAttack::PrintSelf(ostream& os, vtkIndent indent)
 {

@@ -9,6 +9,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkMeshMarkAttack.h"
 
+#include <string>
+
 class MESHMARKATTACKS_EXPORT vtkSincSmoothAttack : public vtkMeshMarkAttack
 {
 public:
@@ -17,17 +19,18 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Iterations. Default: 20.
-  vtkSetClampMacro(Iterations, int, 1, 1000);
+  vtkSetMacro(Iterations, int);
   vtkGetMacro(Iterations, int);
 
   /// Pass band. Default: 0.1.
-  vtkSetClampMacro(PassBand, double, 0.001, 2.0);
+  vtkSetMacro(PassBand, double);
   vtkGetMacro(PassBand, double);
 
 protected:
   vtkSincSmoothAttack() = default;
   ~vtkSincSmoothAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
+  bool CheckProperties(const std::string& context) override;
 
 private:
   vtkSincSmoothAttack(const vtkSincSmoothAttack&) = delete;

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSmoothAttack.h"
 
+#include "attacks_params.h"
+#include "domain_check.h"
+
 #include "attacks/attack_geometry.h"
 #include "polydata_access.h"
 
@@ -8,6 +11,15 @@
 #include "vtkPolyData.h"
 
 vtkStandardNewMacro(vtkSmoothAttack);
+
+bool vtkSmoothAttack::CheckProperties(const std::string& context)
+{
+  return meshmark::CheckDomains(this,
+    meshmark::attack_params::Smooth(),
+    { { "Iterations", static_cast<double>(this->Iterations) },
+      { "Lambda", static_cast<double>(this->Lambda) } },
+    context);
+}
 
 void vtkSmoothAttack::PrintSelf(ostream& os, vtkIndent indent)
 {

@@ -10,6 +10,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkMeshMarkAttack.h"
 
+#include <string>
+
 class MESHMARKATTACKS_EXPORT vtkSmoothAttack : public vtkMeshMarkAttack
 {
 public:
@@ -18,17 +20,18 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Number of iterations N. Default: 10.
-  vtkSetClampMacro(Iterations, int, 0, 100000);
+  vtkSetMacro(Iterations, int);
   vtkGetMacro(Iterations, int);
 
   /// Step lambda. Default: 0.1 (the protocol).
-  vtkSetClampMacro(Lambda, double, 0.0, 1.0);
+  vtkSetMacro(Lambda, double);
   vtkGetMacro(Lambda, double);
 
 protected:
   vtkSmoothAttack() = default;
   ~vtkSmoothAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
+  bool CheckProperties(const std::string& context) override;
 
 private:
   vtkSmoothAttack(const vtkSmoothAttack&) = delete;

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSubdivideAttack.h"
 
+#include "attacks_params.h"
+#include "domain_check.h"
+
 #include "cgal/cgal_mesh_ops.h"
 #include "polydata_access.h"
 #include "vtkLinearSubdivisionFilter.h"
@@ -16,6 +19,14 @@
 #include "vtkPolyData.h"
 
 vtkStandardNewMacro(vtkSubdivideAttack);
+
+bool vtkSubdivideAttack::CheckProperties(const std::string& context)
+{
+  return meshmark::CheckDomains(this,
+    meshmark::attack_params::Subdivide(),
+    { { "Scheme", static_cast<double>(this->Scheme) } },
+    context);
+}
 
 void vtkSubdivideAttack::PrintSelf(ostream& os, vtkIndent indent)
 {

@@ -9,6 +9,8 @@
 #include "MeshMarkAttacksModule.h"
 #include "vtkMeshMarkAttack.h"
 
+#include <string>
+
 class MESHMARKATTACKS_EXPORT vtkSubdivideAttack : public vtkMeshMarkAttack
 {
 public:
@@ -17,13 +19,14 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// 0 = midpoint (default), 1 = Loop, 2 = sqrt(3).
-  vtkSetClampMacro(Scheme, int, 0, 2);
+  vtkSetMacro(Scheme, int);
   vtkGetMacro(Scheme, int);
 
 protected:
   vtkSubdivideAttack() = default;
   ~vtkSubdivideAttack() override = default;
   void Attack(vtkPolyData* input, const meshmark::TriMesh& mesh, vtkPolyData* output) override;
+  bool CheckProperties(const std::string& context) override;
 
 private:
   vtkSubdivideAttack(const vtkSubdivideAttack&) = delete;

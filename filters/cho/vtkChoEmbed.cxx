@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkChoEmbed.h"
 
+#include "method_domains.h"
+
 #include "cho_vertex_norm.h"
 
 #include "vtkObjectFactory.h"
@@ -9,6 +11,14 @@
 #include <string>
 
 vtkStandardNewMacro(vtkChoEmbed);
+
+bool vtkChoEmbed::CheckProperties()
+{
+  return this->Superclass::CheckProperties() &&
+         meshmark::CheckMethodDomains(this,
+           meshmark::ParamUse::Embed,
+           { { "MaxPasses", static_cast<double>(this->MaxPasses) } });
+}
 
 vtkChoEmbed::vtkChoEmbed()
 {

@@ -37,12 +37,13 @@ public:
   vtkBooleanMacro(AreaWeighted, bool);
 
   /// Re-embedding passes while the centre drifts. Default: 4.
-  vtkSetClampMacro(MaxPasses, int, 1, 20);
+  vtkSetMacro(MaxPasses, int);
   vtkGetMacro(MaxPasses, int);
 
   const char* GetMethodName() override;
 
 protected:
+  bool CheckProperties() override;
   vtkChoEmbed();
   ~vtkChoEmbed() override;
   EmbedOutput EmbedBits(const std::vector<double>& xyz,

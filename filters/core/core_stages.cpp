@@ -5,6 +5,8 @@
 // (pipelines/stage_bindings.h; compiled into the pipelines library).
 #include "stage_bindings.h"
 
+#include "core_params.h"
+
 #include "vtkMeshMarkRestore.h"
 #include "vtkMeshSanitize.h"
 
@@ -17,15 +19,7 @@ void core(StageFolder& folder)
       "vtkMeshSanitize",
       "Sanitize",
       "triangulate; drop degenerate and duplicate faces and unreferenced vertices",
-      { BooleanParam("merge_points", "MergePoints", "merge coincident vertices"),
-        NumberParam("merge_tolerance",
-          "MergeTolerance",
-          0,
-          0,
-          0.1,
-          "merge distance as a fraction of the bounding-box diagonal"),
-        BooleanParam("drop_duplicates", "DropDuplicateFaces", "drop duplicate faces") });
-    d.params[2].default_value = "true";
+      core_params::Sanitize());
     d.failure = RunError::Input;
     folder.Add(d,
       Factory<vtkMeshSanitize>(),
@@ -40,13 +34,7 @@ void core(StageFolder& folder)
       "Restore Structure",
       "the mesh as read, its points moved as the marked copy moved them: polygons, unreferenced "
       "points and every array kept, normals recomputed",
-      { BooleanParam("merge_points", "MergePoints", "as the sanitize stage that came before"),
-        NumberParam("merge_tolerance",
-          "MergeTolerance",
-          0,
-          0,
-          0.1,
-          "as the sanitize stage that came before") });
+      core_params::Restore());
     d.inputs = { Port("Original", "the mesh as read (the reader's output)"),
       Port("Marked", "its marked copy (an embedding's output)") };
     folder.Add(d,

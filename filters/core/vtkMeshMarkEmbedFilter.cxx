@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkEmbedFilter.h"
 
+#include "method_domains.h"
+
 #include "crypto/payload_codec.h"
 #include "description/method_description.h"
 #include "mesh/array_names.h"
@@ -14,6 +16,7 @@
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 #include "vtkStringArray.h"
 
 #include <cmath>
@@ -33,14 +36,37 @@ void vtkMeshMarkEmbedFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Diagnostics: " << this->Diagnostics << "\n";
 }
 
+bool vtkMeshMarkEmbedFilter::CheckProperties()
+{
+  // Strength 0 stands for the method's default (vtkMeshMarkMethodFilter).
+  std::vector<meshmark::PropertyValue> v = { { "NumberOfBits",
+    static_cast<double>(this->NumberOfBits) } };
+  if (this->Strength != 0)
+    v.push_back({ "Strength", this->Strength });
+  return meshmark::CheckMethodDomains(this, meshmark::ParamUse::Embed, v);
+}
+
+int vtkMeshMarkEmbedFilter::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkMeshMarkEmbedFilter::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec, 0);
   vtkPolyData* diag = vtkPolyData::GetData(outVec, 1);
   this->FailureKind = 0;
+  if (!this->CheckProperties())
+    return 0;
   meshmark::TriMesh mesh;
   if (!meshmark::InputTriangles(this, input, mesh))
     return 0;

@@ -34,7 +34,7 @@ public:
   vtkGetCharFromStdStringMacro(PayloadHex);
 
   /// Number of raw embedded bits N. Default: 64.
-  vtkSetClampMacro(NumberOfBits, int, 1, 4096);
+  vtkSetMacro(NumberOfBits, int);
   vtkGetMacro(NumberOfBits, int);
 
   /// Fill output port 1 with diagnostic arrays. Default: off.
@@ -49,7 +49,12 @@ public:
 protected:
   vtkMeshMarkEmbedFilter();
   ~vtkMeshMarkEmbedFilter() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// Checks the properties against the method's description before
+  /// anything runs (method_domains.h): false after an error naming the
+  /// domain. A method's class adds its own properties to the base's.
+  virtual bool CheckProperties();
 
   struct EmbedOutput
   {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkExtractFilter.h"
 
+#include "method_domains.h"
+
 #include "crypto/detection.h"
 #include "crypto/payload_codec.h"
 #include "description/method_description.h"
@@ -17,6 +19,7 @@
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 #include "vtkStringArray.h"
 
 vtkMeshMarkExtractFilter::vtkMeshMarkExtractFilter() = default;
@@ -65,11 +68,34 @@ void vtkMeshMarkExtractFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FalseAlarm: " << this->FalseAlarm << "\n";
 }
 
+bool vtkMeshMarkExtractFilter::CheckProperties()
+{
+  // Strength 0 stands for the method's default, or the record's
+  // (vtkMeshMarkMethodFilter).
+  std::vector<meshmark::PropertyValue> v = {
+    { "NumberOfBits", static_cast<double>(this->NumberOfBits) }, { "FalseAlarm", this->FalseAlarm }
+  };
+  if (this->Strength != 0)
+    v.push_back({ "Strength", this->Strength });
+  return meshmark::CheckMethodDomains(this, meshmark::ParamUse::Extract, v);
+}
+
+int vtkMeshMarkExtractFilter::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   this->Bits.clear();
   this->Payload.clear();
@@ -86,6 +112,8 @@ int vtkMeshMarkExtractFilter::RequestData(vtkInformation*,
   this->RegistrationScale = 1;
   this->RegistrationMatrix = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
   this->FailureKind = 0;
+  if (!this->CheckProperties())
+    return 0;
   meshmark::TriMesh mesh;
   if (!meshmark::InputTriangles(this, input, mesh))
     return 0;

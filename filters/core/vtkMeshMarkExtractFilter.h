@@ -41,7 +41,7 @@ public:
 
   /// Number of raw embedded bits N. Default: 64 (a private method: 0, the
   /// owner's record's).
-  vtkSetClampMacro(NumberOfBits, int, 0, 4096);
+  vtkSetMacro(NumberOfBits, int);
   vtkGetMacro(NumberOfBits, int);
 
   /// The payload (hex) that was embedded, if known: the run then also
@@ -52,7 +52,7 @@ public:
 
   /// The detection decision's false-alarm probability: Detected is
   /// PValue <= FalseAlarm. Default 1e-6 (filters/kernels/crypto/detection.h).
-  vtkSetClampMacro(FalseAlarm, double, 1e-300, 0.5);
+  vtkSetMacro(FalseAlarm, double);
   vtkGetMacro(FalseAlarm, double);
 
   /// Results, valid after Update.
@@ -130,7 +130,12 @@ public:
 protected:
   vtkMeshMarkExtractFilter();
   ~vtkMeshMarkExtractFilter() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// Checks the properties against the method's description before
+  /// anything runs (method_domains.h): false after an error naming the
+  /// domain. A method's class adds its own properties to the base's.
+  virtual bool CheckProperties();
 
   struct ExtractOutput
   {

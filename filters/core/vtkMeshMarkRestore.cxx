@@ -1,18 +1,25 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkRestore.h"
 
+#include "polydata_access.h"
+
+#include "core_params.h"
+#include "domain_check.h"
+
 #include "vtkMeshSanitize.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
+#include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 #include <cmath>
 #include <vector>
@@ -68,13 +75,30 @@ vtkSmartPointer<vtkDataArray> VectorArray(vtkDataArray* like, vtkIdType n)
 }
 } // namespace
 
+int vtkMeshMarkRestore::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkMeshMarkRestore::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* original = vtkPolyData::GetData(inVec[0]);
-  vtkPolyData* marked = vtkPolyData::GetData(inVec[1]);
+  vtkSmartPointer<vtkPolyData> originalSurface;
+  vtkPolyData* original = meshmark::InputSurface(this, inVec[0], originalSurface);
+  if (!original)
+    return 0;
+  vtkSmartPointer<vtkPolyData> markedSurface;
+  vtkPolyData* marked = meshmark::InputSurface(this, inVec[1], markedSurface);
+  if (!marked)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
+  if (!meshmark::CheckDomains(
+        this, meshmark::core_params::Restore(), { { "MergeTolerance", this->MergeTolerance } }))
+    return 0;
   if (!original || !marked || !original->GetPoints() || !marked->GetPoints())
   {
     vtkErrorMacro(<< "restoring needs the mesh as read (input 0) and its marked copy (input 1)");

@@ -26,12 +26,13 @@ public:
   /// As the sanitize stage that made input 1. Default: off, 0.
   vtkSetMacro(MergePoints, bool);
   vtkGetMacro(MergePoints, bool);
-  vtkSetClampMacro(MergeTolerance, double, 0.0, 0.1);
+  vtkSetMacro(MergeTolerance, double);
   vtkGetMacro(MergeTolerance, double);
 
 protected:
   vtkMeshMarkRestore();
   ~vtkMeshMarkRestore() override = default;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshSanitize.h"
 
+#include "polydata_access.h"
+
+#include "core_params.h"
+#include "domain_check.h"
+
 #include "geometry/mesh_geometry.h"
 #include "mesh/mesh_cleaning.h"
 
@@ -16,6 +21,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 vtkStandardNewMacro(vtkMeshSanitize);
 
@@ -140,15 +146,29 @@ void GatherPoints(vtkDataArray* in, const std::vector<meshmark::Index>& source, 
 }
 } // namespace
 
+int vtkMeshSanitize::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkMeshSanitize::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   *this->InputReport = meshmark::MeshReport();
   *this->OutputReport = meshmark::MeshReport();
   this->PointTargets.clear();
+  if (!meshmark::CheckDomains(
+        this, meshmark::core_params::Sanitize(), { { "MergeTolerance", this->MergeTolerance } }))
+    return 0;
   if (!input || input->GetNumberOfPoints() == 0)
   {
     vtkErrorMacro(<< "the input mesh has no points");

@@ -39,7 +39,7 @@ public:
 
   /// Merge tolerance as a fraction of the bounding-box diagonal; 0 merges
   /// exactly equal coordinates only. Default: 0.
-  vtkSetClampMacro(MergeTolerance, double, 0.0, 0.1);
+  vtkSetMacro(MergeTolerance, double);
   vtkGetMacro(MergeTolerance, double);
 
   /// Drop faces with the same vertex set as an earlier face. Default: on.
@@ -72,6 +72,7 @@ public:
 protected:
   vtkMeshSanitize();
   ~vtkMeshSanitize() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

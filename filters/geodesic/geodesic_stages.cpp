@@ -4,6 +4,8 @@
 // (pipelines/stage_bindings.h; compiled into the pipelines library).
 #include "stage_bindings.h"
 
+#include "geodesic_params.h"
+
 #include "description/method_description.h"
 #include "vtkFastMarchingGeodesic.h"
 #include "vtkGeodesicEmbed.h"
@@ -59,20 +61,18 @@ void geodesic(StageFolder& folder)
     d.params[0].required = false;
     d.params[2].default_value = "true";
     d.inputs.push_back(Port("Source", "a source point (the geodesic source's port 1)", true));
+    d.inputs.back().blocks = false;
     folder.Add(d,
       Factory<vtkFastMarchingGeodesic>(),
       { MM_BIND_SECRET(vtkFastMarchingGeodesic, KeyBytes),
         MM_BIND(vtkFastMarchingGeodesic, KeyFile),
         MM_BIND(vtkFastMarchingGeodesic, UnfoldObtuse) });
   }
-  folder.Add(
-    Stage("geodesic-strips",
-      "vtkGeodesicStrips",
-      "Geodesic Strips",
-      "iso-geodesic strips of equal width from GeodesicDistance (point array StripId)",
-      { IntegerParam("strips", "NumberOfStrips", 64, 1, 4096, "number of strips"),
-        NumberParam(
-          "trim", "Trim", 0.01, 0, 0.4, "fraction of the surface area ignored at each end") }),
+  folder.Add(Stage("geodesic-strips",
+               "vtkGeodesicStrips",
+               "Geodesic Strips",
+               "iso-geodesic strips of equal width from GeodesicDistance (point array StripId)",
+               geodesic_params::GeodesicStrips()),
     Factory<vtkGeodesicStrips>(),
     { MM_BIND(vtkGeodesicStrips, NumberOfStrips), MM_BIND(vtkGeodesicStrips, Trim) });
 }

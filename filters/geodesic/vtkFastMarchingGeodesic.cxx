@@ -16,6 +16,7 @@
 #include "vtkInformationVector.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 vtkStandardNewMacro(vtkFastMarchingGeodesic);
 
@@ -34,6 +35,8 @@ void vtkFastMarchingGeodesic::PrintSelf(ostream& os, vtkIndent indent)
 int vtkFastMarchingGeodesic::FillInputPortInformation(int port, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  if (port == 0)
+    meshmark::AcceptSurfaces(info);
   if (port == 1)
     info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
   return 1;
@@ -43,7 +46,10 @@ int vtkFastMarchingGeodesic::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh mesh;
   if (!meshmark::InputTriangles(this, input, mesh))

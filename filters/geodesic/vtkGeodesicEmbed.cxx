@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicEmbed.h"
 
+#include "geodesic_params.h"
+#include "method_domains.h"
+
 #include "mesh/array_names.h"
 
 #include "geodesic_source.h"
@@ -13,6 +16,18 @@
 #include <string>
 
 vtkStandardNewMacro(vtkGeodesicEmbed);
+
+bool vtkGeodesicEmbed::CheckProperties()
+{
+  return this->Superclass::CheckProperties() &&
+         meshmark::CheckMethodDomains(this,
+           meshmark::ParamUse::Embed,
+           { { "Trim", static_cast<double>(this->Trim) },
+             { "MaxPasses", static_cast<double>(this->MaxPasses) } }) &&
+         meshmark::CheckDomains(this,
+           meshmark::geodesic_params::MomentDomain(),
+           { { "Domain", static_cast<double>(this->Domain) } });
+}
 
 vtkGeodesicEmbed::vtkGeodesicEmbed()
 {

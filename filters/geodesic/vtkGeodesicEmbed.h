@@ -39,13 +39,13 @@ public:
   vtkGetMacro(Variant, int);
   /// Fraction of the surface area ignored at each end of the distance range (area-weighted
   /// quantiles). Default: 0.01.
-  vtkSetClampMacro(Trim, double, 0.0, 0.4);
+  vtkSetMacro(Trim, double);
   vtkGetMacro(Trim, double);
   /// Embed-and-verify passes. Default: 4.
-  vtkSetClampMacro(MaxPasses, int, 1, 20);
+  vtkSetMacro(MaxPasses, int);
   vtkGetMacro(MaxPasses, int);
   /// Moment domain (as vtkMomentAlignment): 0 volume (default), 1 surface.
-  vtkSetClampMacro(Domain, int, 0, 1);
+  vtkSetMacro(Domain, int);
   vtkGetMacro(Domain, int);
 
   /// Strips of equal area (boundaries at area quantiles of the distance)
@@ -58,6 +58,7 @@ public:
   const char* GetMethodName() override;
 
 protected:
+  bool CheckProperties() override;
   vtkGeodesicEmbed();
   ~vtkGeodesicEmbed() override;
   EmbedOutput EmbedBits(const std::vector<double>& xyz,

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicExtract.h"
 
+#include "geodesic_params.h"
+#include "method_domains.h"
+
 #include "mesh/array_names.h"
 
 #include "geodesic_source.h"
@@ -19,6 +22,19 @@
 #include <utility>
 
 vtkStandardNewMacro(vtkGeodesicExtract);
+
+bool vtkGeodesicExtract::CheckProperties()
+{
+  return this->Superclass::CheckProperties() &&
+         meshmark::CheckMethodDomains(this,
+           meshmark::ParamUse::Extract,
+           { { "Trim", static_cast<double>(this->Trim) },
+             { "SignMargin", static_cast<double>(this->SignMargin) },
+             { "SourceSearch", static_cast<double>(this->SourceSearch) } }) &&
+         meshmark::CheckDomains(this,
+           meshmark::geodesic_params::MomentDomain(),
+           { { "Domain", static_cast<double>(this->Domain) } });
+}
 
 vtkGeodesicExtract::vtkGeodesicExtract()
 {

@@ -42,20 +42,20 @@ public:
   /// they were set.)
   void SetVariant(int variant);
   vtkGetMacro(Variant, int);
-  vtkSetClampMacro(Trim, double, 0.0, 0.4);
+  vtkSetMacro(Trim, double);
   vtkGetMacro(Trim, double);
   /// Moment domain: 0 volume (default), 1 surface; as at embedding.
-  vtkSetClampMacro(Domain, int, 0, 1);
+  vtkSetMacro(Domain, int);
   vtkGetMacro(Domain, int);
   /// |skewness| below which both signs of an axis are tried. Default 0.05;
   /// 0 trusts the sign rule always.
-  vtkSetClampMacro(SignMargin, double, 0.0, 10.0);
+  vtkSetMacro(SignMargin, double);
   vtkGetMacro(SignMargin, double);
   /// Hypotheses tried in the last run.
   vtkGetMacro(SignHypotheses, int);
   /// Readings the source search may add (0: read from the source found).
   /// Default: 0, for ROBUST 16.
-  vtkSetClampMacro(SourceSearch, int, 0, 1000);
+  vtkSetMacro(SourceSearch, int);
   vtkGetMacro(SourceSearch, int);
   /// Readings the search made in the last run, and how often it moved.
   vtkGetMacro(SourceReads, int);
@@ -71,6 +71,7 @@ public:
   const char* GetMethodName() override;
 
 protected:
+  bool CheckProperties() override;
   vtkGeodesicExtract();
   ~vtkGeodesicExtract() override;
   ExtractOutput ExtractBits(const std::vector<double>& xyz,

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicPrivateEmbed.h"
 
+#include "method_domains.h"
+
 #include "mesh/array_names.h"
 #include "smp_parallel.h"
 
@@ -10,6 +12,16 @@
 #include "vtkObjectFactory.h"
 
 vtkStandardNewMacro(vtkGeodesicPrivateEmbed);
+
+bool vtkGeodesicPrivateEmbed::CheckProperties()
+{
+  return this->Superclass::CheckProperties() &&
+         meshmark::CheckMethodDomains(this,
+           meshmark::ParamUse::Embed,
+           { { "Regions", static_cast<double>(this->Regions) },
+             { "Trim", static_cast<double>(this->Trim) },
+             { "MaxPasses", static_cast<double>(this->MaxPasses) } });
+}
 
 vtkGeodesicPrivateEmbed::vtkGeodesicPrivateEmbed()
 {

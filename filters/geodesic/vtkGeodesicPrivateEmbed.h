@@ -27,18 +27,19 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Regions K, each with its own source and the whole payload. Default: 2.
-  vtkSetClampMacro(Regions, int, 1, 16);
+  vtkSetMacro(Regions, int);
   vtkGetMacro(Regions, int);
   /// Fraction of the area ignored at each end of a region's range. Default: 0.01.
-  vtkSetClampMacro(Trim, double, 0.0, 0.4);
+  vtkSetMacro(Trim, double);
   vtkGetMacro(Trim, double);
   /// Embed-and-verify passes per region. Default: 4.
-  vtkSetClampMacro(MaxPasses, int, 1, 20);
+  vtkSetMacro(MaxPasses, int);
   vtkGetMacro(MaxPasses, int);
 
   const char* GetMethodName() override { return "geodesic-private"; }
 
 protected:
+  bool CheckProperties() override;
   vtkGeodesicPrivateEmbed();
   ~vtkGeodesicPrivateEmbed() override;
   EmbedOutput EmbedBits(const std::vector<double>& xyz,

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicPrivateExtract.h"
 
+#include "method_domains.h"
+
 #include "mesh/array_names.h"
 #include "private_record.h"
 
@@ -12,6 +14,15 @@
 #include "vtkObjectFactory.h"
 
 vtkStandardNewMacro(vtkGeodesicPrivateExtract);
+
+bool vtkGeodesicPrivateExtract::CheckProperties()
+{
+  return this->Superclass::CheckProperties() &&
+         meshmark::CheckMethodDomains(this,
+           meshmark::ParamUse::Extract,
+           { { "MaxSourceOffsetPercent", static_cast<double>(this->MaxSourceOffsetPercent) },
+             { "SourceSearch", static_cast<double>(this->SourceSearch) } });
+}
 
 vtkGeodesicPrivateExtract::vtkGeodesicPrivateExtract()
 {

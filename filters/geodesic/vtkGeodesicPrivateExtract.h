@@ -28,13 +28,13 @@ public:
 
   /// A recorded source farther than this from the registered suspect's
   /// surface (in % of the diagonal) was cropped away. Default: 1.
-  vtkSetClampMacro(MaxSourceOffsetPercent, double, 0.0, 100.0);
+  vtkSetMacro(MaxSourceOffsetPercent, double);
   vtkGetMacro(MaxSourceOffsetPercent, double);
   /// Readings the compass search of each source may add (0: read from the
   /// recorded source's closest point). Default: 0 (on bunny00 after noise
   /// 0.5 %, remeshing, crop 50 % and smoothing 30 it changed no BER but one,
   /// for the worse, at three times the time).
-  vtkSetClampMacro(SourceSearch, int, 0, 1000);
+  vtkSetMacro(SourceSearch, int);
   vtkGetMacro(SourceSearch, int);
   /// Results of the last run (the registration: the base class's): the
   /// regions read.
@@ -49,6 +49,7 @@ public:
   }
 
 protected:
+  bool CheckProperties() override;
   vtkGeodesicPrivateExtract();
   ~vtkGeodesicPrivateExtract() override;
   ExtractOutput ExtractBits(const std::vector<double>& xyz,

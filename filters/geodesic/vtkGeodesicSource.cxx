@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicSource.h"
 
+#include "domain_check.h"
+#include "geodesic_params.h"
+
 #include "crypto/stage_key.h"
 
 #include "mesh/array_names.h"
@@ -19,6 +22,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 vtkStandardNewMacro(vtkGeodesicSource);
 
@@ -31,12 +35,27 @@ void vtkGeodesicSource::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Domain: " << this->Domain << "\n";
 }
 
+int vtkGeodesicSource::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkGeodesicSource::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
+  if (!meshmark::CheckDomains(this,
+        meshmark::geodesic_params::MomentDomain(),
+        { { "Domain", static_cast<double>(this->Domain) } }))
+    return 0;
   meshmark::TriMesh mesh;
   if (!meshmark::InputTriangles(this, input, mesh))
     return 0;

@@ -26,12 +26,13 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// As vtkMomentAlignment's Domain: 0 volume (default), 1 surface.
-  vtkSetClampMacro(Domain, int, 0, 1);
+  vtkSetMacro(Domain, int);
   vtkGetMacro(Domain, int);
 
 protected:
   vtkGeodesicSource();
   ~vtkGeodesicSource() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkGeodesicStrips.h"
 
+#include "domain_check.h"
+#include "geodesic_params.h"
+
 #include "mesh/array_names.h"
 
 #include "geodesic_watermark.h"
@@ -17,6 +20,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 vtkStandardNewMacro(vtkGeodesicStrips);
 
@@ -30,12 +34,28 @@ void vtkGeodesicStrips::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Trim: " << this->Trim << "\n";
 }
 
+int vtkGeodesicStrips::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkGeodesicStrips::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
+  if (!meshmark::CheckDomains(this,
+        meshmark::geodesic_params::GeodesicStrips(),
+        { { "NumberOfStrips", static_cast<double>(this->NumberOfStrips) },
+          { "Trim", this->Trim } }))
+    return 0;
   vtkDataArray* dist = input->GetPointData()->GetArray(meshmark::names::GeodesicDistance);
   if (!dist)
   {

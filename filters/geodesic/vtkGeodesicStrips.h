@@ -23,15 +23,16 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Number of strips (one per bit). Default: 64.
-  vtkSetClampMacro(NumberOfStrips, int, 1, 4096);
+  vtkSetMacro(NumberOfStrips, int);
   vtkGetMacro(NumberOfStrips, int);
   /// Fraction of the surface area ignored at each end. Default: 0.01.
-  vtkSetClampMacro(Trim, double, 0.0, 0.4);
+  vtkSetMacro(Trim, double);
   vtkGetMacro(Trim, double);
 
 protected:
   vtkGeodesicStrips();
   ~vtkGeodesicStrips() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

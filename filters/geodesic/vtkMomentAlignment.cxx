@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMomentAlignment.h"
 
+#include "domain_check.h"
+#include "geodesic_params.h"
+
 #include "mesh/array_names.h"
 
 #include "geometry/mesh_geometry.h"
@@ -16,6 +19,7 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 vtkStandardNewMacro(vtkMomentAlignment);
 
@@ -29,12 +33,27 @@ void vtkMomentAlignment::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Inverse: " << this->Inverse << "\n";
 }
 
+int vtkMomentAlignment::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkMomentAlignment::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
+  if (!meshmark::CheckDomains(this,
+        meshmark::geodesic_params::MomentDomain(),
+        { { "Domain", static_cast<double>(this->Domain) } }))
+    return 0;
   std::vector<double> xyz = meshmark::PointsOf(input);
   const std::size_t n = xyz.size() / 3;
   if (this->Inverse)

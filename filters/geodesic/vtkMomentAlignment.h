@@ -41,7 +41,7 @@ public:
   };
   /// Moments of the solid (VOLUME, default; holes closed by cones) or of the
   /// surface with uniform area density (SURFACE).
-  vtkSetClampMacro(Domain, int, VOLUME, SURFACE);
+  vtkSetMacro(Domain, int);
   vtkGetMacro(Domain, int);
 
   /// Undo an alignment instead (reads AlignmentMatrix). Default: off.
@@ -52,6 +52,7 @@ public:
 protected:
   vtkMomentAlignment();
   ~vtkMomentAlignment() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

@@ -1,11 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "polydata_access.h"
 
+#include "vtkAlgorithm.h"
+#include "vtkAppendPolyData.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkIdTypeArray.h"
+#include "vtkInformation.h"
+#include "vtkInformationStringVectorKey.h"
+#include "vtkInformationVector.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
 #include "vtkObject.h"
@@ -17,6 +24,65 @@
 
 namespace meshmark
 {
+void AcceptSurfaces(vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
+}
+
+vtkPolyData* InputSurface(vtkObject* filter,
+  vtkInformationVector* port,
+  vtkSmartPointer<vtkPolyData>& merged)
+{
+  if (!port || port->GetNumberOfInformationObjects() == 0)
+    return nullptr;
+  return SurfaceOf(
+    filter, port->GetInformationObject(0)->Get(vtkDataObject::DATA_OBJECT()), merged);
+}
+
+vtkPolyData* SurfaceOf(vtkObject* filter, vtkDataObject* data, vtkSmartPointer<vtkPolyData>& merged)
+{
+  if (vtkPolyData* pd = vtkPolyData::SafeDownCast(data))
+    return pd;
+  vtkCompositeDataSet* cd = vtkCompositeDataSet::SafeDownCast(data);
+  if (!cd)
+  {
+    vtkErrorWithObjectMacro(
+      filter, << "the input is not a surface (vtkPolyData or a multiblock of them)");
+    return nullptr;
+  }
+  vtkNew<vtkAppendPolyData> append;
+  int leaves = 0;
+  vtkSmartPointer<vtkCompositeDataIterator> it;
+  it.TakeReference(cd->NewIterator());
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    vtkDataObject* leaf = it->GetCurrentDataObject();
+    auto* pd = vtkPolyData::SafeDownCast(leaf);
+    if (!pd)
+    {
+      vtkErrorWithObjectMacro(filter,
+        << "block " << it->GetCurrentFlatIndex() << " of the input is a "
+        << (leaf ? leaf->GetClassName() : "null")
+        << ", not a surface (vtkPolyData): extract its surface first");
+      return nullptr;
+    }
+    if (pd->GetNumberOfPoints() == 0)
+      continue;
+    append->AddInputData(pd);
+    ++leaves;
+  }
+  if (leaves == 0)
+  {
+    vtkErrorWithObjectMacro(filter, << "the input's blocks hold no surface");
+    return nullptr;
+  }
+  append->Update();
+  merged = vtkSmartPointer<vtkPolyData>::New();
+  merged->ShallowCopy(append->GetOutput());
+  return merged;
+}
+
 bool InputTriangles(vtkObject* filter, vtkPolyData* input, TriMesh& mesh)
 {
   const std::string why = TrianglesFromPolyData(input, mesh);

@@ -12,7 +12,10 @@
 #include <utility>
 #include <vector>
 
+class vtkDataObject;
 class vtkFieldData;
+class vtkInformation;
+class vtkInformationVector;
 class vtkObject;
 class vtkPolyData;
 
@@ -26,6 +29,25 @@ MESHMARKIO_EXPORT std::string TrianglesFromPolyData(vtkPolyData* pd, TriMesh& me
 /// of its input; when that fails, reports why as the filter's error (as
 /// vtkErrorMacro in the filter would) and returns false.
 MESHMARKIO_EXPORT bool InputTriangles(vtkObject* filter, vtkPolyData* input, TriMesh& mesh);
+
+/// Declares an input port that takes a surface as a vtkPolyData or as a
+/// composite dataset of them (a multiblock, as ParaView's glTF and
+/// multi-piece readers give): for a filter's FillInputPortInformation,
+/// after its superclass's.
+MESHMARKIO_EXPORT void AcceptSurfaces(vtkInformation* info);
+/// The surface on an input port (connection 0): its vtkPolyData, or a
+/// composite's polydata leaves appended into `merged` (in the order of the
+/// leaves: points, then cells, the arrays all leaves have), marked as one.
+/// Null, after an error on `filter`, when the port holds neither, or a
+/// leaf that is not a vtkPolyData; a port without a connection gives null
+/// without an error.
+MESHMARKIO_EXPORT vtkPolyData* InputSurface(vtkObject* filter,
+  vtkInformationVector* port,
+  vtkSmartPointer<vtkPolyData>& merged);
+/// The same for a data object (null: an error).
+MESHMARKIO_EXPORT vtkPolyData* SurfaceOf(vtkObject* filter,
+  vtkDataObject* data,
+  vtkSmartPointer<vtkPolyData>& merged);
 
 /// out = structure, point/cell/field data of in, with points set to xyz
 /// (kept in the input's point precision).

@@ -292,6 +292,20 @@ int vtkMeshMarkReader::RequestData(vtkInformation*,
     vtkErrorMacro(<< "no input file name given");
     return 0;
   }
+  if (!(this->MaxVertices >= 1 &&
+        static_cast<std::uint64_t>(this->MaxVertices) <= meshmark::ReadLimits::kLargestMaxVertices))
+  {
+    vtkErrorMacro(<< "MaxVertices = " << this->MaxVertices << " is out of range (in [1, "
+                  << meshmark::ReadLimits::kLargestMaxVertices << "])");
+    return 0;
+  }
+  if (!(this->MaxGzipMiB >= 1 && static_cast<std::uint64_t>(this->MaxGzipMiB) <=
+                                   meshmark::ReadLimits::kLargestMaxExpandedMiB))
+  {
+    vtkErrorMacro(<< "MaxGzipMiB = " << this->MaxGzipMiB << " is out of range (in [1, "
+                  << meshmark::ReadLimits::kLargestMaxExpandedMiB << "])");
+    return 0;
+  }
   bool gz = false;
   const std::string fmt = FormatOf(name, &gz);
   if (fmt.empty())

@@ -48,11 +48,12 @@ public:
 
   /// Most vertices a file may declare (checked before allocating).
   /// Default: 20 million; at most 1e12.
-  vtkSetClampMacro(MaxVertices, vtkIdType, 1, 1000000000000LL);
+  vtkSetMacro(MaxVertices, vtkIdType);
   vtkGetMacro(MaxVertices, vtkIdType);
 
-  /// Cap on the expanded size of a gzip file, in MiB. Default: 2048.
-  vtkSetClampMacro(MaxGzipMiB, vtkIdType, 1, 1 << 30);
+  /// Cap on the expanded size of a gzip file, in MiB. Default: 2048; at
+  /// most 2^30. A cap outside its range fails the read.
+  vtkSetMacro(MaxGzipMiB, vtkIdType);
   vtkGetMacro(MaxGzipMiB, vtkIdType);
 
   /// The defaults new readers start from (the command's --max-vertices and

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMeshMarkWriter.h"
 
+#include "polydata_access.h"
+
 #include "formats/file_policy.h"
 #include "formats/gltf.h"
 #include "formats/mesh_formats.h"
@@ -49,7 +51,7 @@ void vtkMeshMarkWriter::PrintSelf(ostream& os, vtkIndent indent)
 
 int vtkMeshMarkWriter::FillInputPortInformation(int, vtkInformation* info)
 {
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  meshmark::AcceptSurfaces(info);
   return 1;
 }
 
@@ -364,7 +366,8 @@ std::string vtkMeshMarkWriter::WritePolyData(vtkPolyData* pd,
 
 void vtkMeshMarkWriter::WriteData()
 {
-  vtkPolyData* input = vtkPolyData::SafeDownCast(this->GetInput());
+  vtkSmartPointer<vtkPolyData> merged;
+  vtkPolyData* input = meshmark::SurfaceOf(this, this->GetInput(), merged);
   if (!input || !this->FileName)
   {
     vtkErrorMacro(<< "no input or no file name");

@@ -4,6 +4,8 @@
 // (pipelines/stage_bindings.h; compiled into the pipelines library).
 #include "stage_bindings.h"
 
+#include "metrics_params.h"
+
 #include "vtkMSDM2.h"
 #include "vtkSurfaceDistance.h"
 
@@ -18,9 +20,7 @@ void metrics(StageFolder& folder)
       "Surface Distance",
       "Metro-style MRMS and Hausdorff distance of the distorted mesh (input 1) to the reference "
       "(input 0), in % of the reference's diagonal (point array SurfaceDistance)",
-      { IntegerParam(
-          "samples", "NumberOfSamples", 200000, 100, 100000000, "area-uniform samples per surface"),
-        IntegerParam("seed", "Seed", 0, 0, kMaxSeed, "seed of the sampling") });
+      metrics_params::SurfaceDistance());
     d.inputs = { Port("Reference", "the reference (original) mesh"),
       Port("Distorted", "the distorted (e.g. watermarked) mesh") };
     folder.Add(d,
@@ -33,12 +33,7 @@ void metrics(StageFolder& folder)
       "MSDM2",
       "perceptual distance MSDM2 (Lavoue 2011) of the distorted mesh (input 1) to the reference "
       "(input 0)",
-      { NumberParam("stabilising_constant",
-        "StabilisingConstant",
-        1,
-        1e-9,
-        1e9,
-        "stabilising constant c on the scaled curvature") });
+      metrics_params::MSDM2());
     d.inputs = { Port("Reference", "the reference (original) mesh"),
       Port("Distorted", "the distorted (e.g. watermarked) mesh") };
     folder.Add(d, Factory<vtkMSDM2>(), { MM_BIND(vtkMSDM2, StabilisingConstant) });

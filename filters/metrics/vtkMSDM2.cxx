@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkMSDM2.h"
 
+#include "domain_check.h"
+#include "metrics_params.h"
+
 #include "mesh/array_names.h"
 
 #include "closest_points.h"
@@ -84,10 +87,14 @@ int vtkMSDM2::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* dis = vtkPolyData::GetData(inVec[1]);
+  vtkSmartPointer<vtkPolyData> dis;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh a, b;
-  if (!this->GetTriangles(inVec, a, b))
+  if (!meshmark::CheckDomains(this,
+        meshmark::metrics_params::MSDM2(),
+        { { "StabilisingConstant", this->StabilisingConstant } }))
+    return 0;
+  if (!this->GetTriangles(inVec, a, b, dis))
     return 0;
   // A mesh in pieces that meet at coincident vertices (split seams) is
   // measured as the surface it shows: the pieces welded there. Otherwise a

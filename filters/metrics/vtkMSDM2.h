@@ -23,7 +23,7 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Stabilising constant c. Default: 1.
-  vtkSetClampMacro(StabilisingConstant, double, 1e-9, 1e9);
+  vtkSetMacro(StabilisingConstant, double);
   vtkGetMacro(StabilisingConstant, double);
 
   /// Results, after Update.

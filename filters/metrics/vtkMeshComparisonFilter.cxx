@@ -24,17 +24,24 @@ void vtkMeshComparisonFilter::SetDistortedData(vtkPolyData* p)
 
 int vtkMeshComparisonFilter::FillInputPortInformation(int, vtkInformation* info)
 {
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  meshmark::AcceptSurfaces(info);
   return 1;
 }
 
 bool vtkMeshComparisonFilter::GetTriangles(vtkInformationVector** inVec,
   meshmark::TriMesh& a,
-  meshmark::TriMesh& b)
+  meshmark::TriMesh& b,
+  vtkSmartPointer<vtkPolyData>& distortedSurface)
 {
-  std::string why = meshmark::TrianglesFromPolyData(vtkPolyData::GetData(inVec[0]), a);
+  vtkSmartPointer<vtkPolyData> mergedReference;
+  vtkPolyData* reference = meshmark::InputSurface(this, inVec[0], mergedReference);
+  vtkPolyData* distorted = meshmark::InputSurface(this, inVec[1], distortedSurface);
+  if (!reference || !distorted)
+    return false;
+  distortedSurface = distorted;
+  std::string why = meshmark::TrianglesFromPolyData(reference, a);
   if (why.empty())
-    why = meshmark::TrianglesFromPolyData(vtkPolyData::GetData(inVec[1]), b);
+    why = meshmark::TrianglesFromPolyData(distorted, b);
   if (!why.empty())
   {
     vtkErrorMacro(<< why);

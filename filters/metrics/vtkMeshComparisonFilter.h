@@ -9,6 +9,7 @@
 
 #include "MeshMarkMetricsModule.h"
 #include "vtkPolyDataAlgorithm.h"
+#include "vtkSmartPointer.h"
 
 namespace meshmark
 {
@@ -29,11 +30,13 @@ protected:
   ~vtkMeshComparisonFilter() override = default;
   int FillInputPortInformation(int port, vtkInformation* info) override;
 
-  /// Reads both inputs' triangles; false (after vtkErrorMacro) when either
-  /// is not a triangle mesh.
+  /// Reads both inputs' triangles (each a vtkPolyData or a multiblock of
+  /// them, appended) and keeps the distorted surface; false (after
+  /// vtkErrorMacro) when either is not a triangle mesh.
   bool GetTriangles(vtkInformationVector** inVec,
     meshmark::TriMesh& reference,
-    meshmark::TriMesh& distorted);
+    meshmark::TriMesh& distorted,
+    vtkSmartPointer<vtkPolyData>& distortedSurface);
 
 private:
   vtkMeshComparisonFilter(const vtkMeshComparisonFilter&) = delete;

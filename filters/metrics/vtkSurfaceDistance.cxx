@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSurfaceDistance.h"
 
+#include "domain_check.h"
+#include "metrics_params.h"
+
 #include "mesh/array_names.h"
 
 #include "closest_points.h"
@@ -49,10 +52,15 @@ int vtkSurfaceDistance::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* dis = vtkPolyData::GetData(inVec[1]);
+  vtkSmartPointer<vtkPolyData> dis;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
   meshmark::TriMesh a, b;
-  if (!this->GetTriangles(inVec, a, b))
+  if (!meshmark::CheckDomains(this,
+        meshmark::metrics_params::SurfaceDistance(),
+        { { "NumberOfSamples", static_cast<double>(this->NumberOfSamples) },
+          { "Seed", static_cast<double>(this->Seed) } }))
+    return 0;
+  if (!this->GetTriangles(inVec, a, b, dis))
     return 0;
   this->Diagonal = meshmark::BoundingBoxDiagonal(a.xyz.data(), a.num_vertices());
   const auto samplesA =

@@ -26,11 +26,11 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Samples per surface. Default: 200000.
-  vtkSetClampMacro(NumberOfSamples, int, 100, 100000000);
+  vtkSetMacro(NumberOfSamples, int);
   vtkGetMacro(NumberOfSamples, int);
 
   /// Seed of the sampling. Default: 0.
-  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  vtkSetMacro(Seed, vtkIdType);
   vtkGetMacro(Seed, vtkIdType);
 
   /// Results in percent of the reference's bounding-box diagonal.

@@ -4,6 +4,8 @@
 // (pipelines/stage_bindings.h; compiled into the pipelines library).
 #include "stage_bindings.h"
 
+#include "normal_bins_params.h"
+
 #include "description/method_description.h"
 #include "vtkNormalBinning.h"
 #include "vtkNormalBinsEmbed.h"
@@ -45,11 +47,7 @@ void normal_bins(StageFolder& folder)
                "vtkNormalConsistency",
                "Normal Consistency",
                "consistent outward face orientation (Benedens E1); cell array Normals",
-               { ChoiceParam("rule",
-                 "Rule",
-                 { "connectivity", "centre" },
-                 "connectivity",
-                 "by propagation over the connectivity, or the paper's centre-of-mass rule") }),
+               normal_bins_params::NormalConsistency()),
     Factory<vtkNormalConsistency>(),
     { MM_BIND(vtkNormalConsistency, Rule) });
   {
@@ -58,25 +56,7 @@ void normal_bins(StageFolder& folder)
       "Normal Binning",
       "bins of face normals (Benedens E2; input oriented by normal-consistency): cell array "
       "BinId; port 1 the orientation histogram (BinArea, BinSelectedOrder, BinEligible)",
-      { ChoiceParam("centres",
-          "Centres",
-          { "icosahedron", "spread", "key" },
-          "spread",
-          "bin centres: a subdivided icosahedron, n evenly spread, or drawn from the key"),
-        IntegerParam("bins", "NumberOfBins", 100, 1, 10000, "candidate bins (spread, key)"),
-        IntegerParam("level", "Level", 2, 0, 5, "icosahedron subdivisions (2: 162 bins)"),
-        NumberParam("radius", "RadiusDegrees", 10, 0.01, 90, "bin radius in degrees"),
-        IntegerParam("selected",
-          "SelectedBins",
-          0,
-          0,
-          10000,
-          "bits whose bins to show in BinSelectedOrder (needs the key)"),
-        BooleanParam("stable_bins", "PreferStableBins", "only bins likely to survive are eligible"),
-        CommonStageParams(ParamUse::Extract)[0],
-        CommonStageParams(ParamUse::Extract)[1] });
-    d.params[d.params.size() - 2].required = false;
-    d.params[d.params.size() - 2].help = "the key that orders the bins (bytes; else key_file)";
+      normal_bins_params::NormalBinning());
     d.outputs.push_back(Port("Histogram", "the orientation histogram: one point per bin"));
     folder.Add(d,
       Factory<vtkNormalBinning>(),

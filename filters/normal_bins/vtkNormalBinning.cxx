@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinning.h"
 
+#include "domain_check.h"
+#include "normal_bins_params.h"
+
 #include "crypto/stage_key.h"
 
 #include "mesh/array_names.h"
@@ -22,6 +25,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 #include <cmath>
 
@@ -44,13 +48,32 @@ void vtkNormalBinning::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PreferStableBins: " << this->PreferStableBins << "\n";
 }
 
+int vtkNormalBinning::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkNormalBinning::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec, 0);
   vtkPolyData* histogram = vtkPolyData::GetData(outVec, 1);
+  if (!meshmark::CheckDomains(this,
+        meshmark::normal_bins_params::NormalBinning(),
+        { { "Centres", static_cast<double>(this->Centres) },
+          { "NumberOfBins", static_cast<double>(this->NumberOfBins) },
+          { "Level", static_cast<double>(this->Level) },
+          { "RadiusDegrees", this->RadiusDegrees },
+          { "SelectedBins", static_cast<double>(this->SelectedBins) } }))
+    return 0;
   meshmark::TriMesh mesh;
   if (!meshmark::InputTriangles(this, input, mesh))
     return 0;

@@ -40,20 +40,20 @@ public:
     KEY = 2
   };
   /// Bin centres. Default: SPREAD.
-  vtkSetClampMacro(Centres, int, ICOSAHEDRON, KEY);
+  vtkSetMacro(Centres, int);
   vtkGetMacro(Centres, int);
   /// Icosahedron subdivisions (ICOSAHEDRON). Default: 2 (162 bins).
   /// The defaults are vtkNormalBinsEmbed's, so the two show the same bins.
-  vtkSetClampMacro(Level, int, 0, 5);
+  vtkSetMacro(Level, int);
   vtkGetMacro(Level, int);
   /// Number of candidate bins (SPREAD, KEY). Default: 100.
-  vtkSetClampMacro(NumberOfBins, int, 1, 10000);
+  vtkSetMacro(NumberOfBins, int);
   vtkGetMacro(NumberOfBins, int);
   /// Requested bin radius in degrees. Default: 10.
-  vtkSetClampMacro(RadiusDegrees, double, 0.01, 90.0);
+  vtkSetMacro(RadiusDegrees, double);
   vtkGetMacro(RadiusDegrees, double);
   /// Bins chosen by the key to carry bits (0: none marked). Default: 0.
-  vtkSetClampMacro(SelectedBins, int, 0, 10000);
+  vtkSetMacro(SelectedBins, int);
   vtkGetMacro(SelectedBins, int);
   /// Only bins likely to survive are eligible (as vtkNormalBinsEmbed's
   /// PreferStableBins). Default: off.
@@ -64,6 +64,7 @@ public:
 protected:
   vtkNormalBinning();
   ~vtkNormalBinning() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinsEmbed.h"
 
+#include "method_domains.h"
+
 #include "mesh/array_names.h"
 
 #include "formats/mesh_formats.h"
@@ -16,6 +18,25 @@
 #include <functional>
 
 vtkStandardNewMacro(vtkNormalBinsEmbed);
+
+bool vtkNormalBinsEmbed::CheckProperties()
+{
+  return this->Superclass::CheckProperties() &&
+         meshmark::CheckMethodDomains(this,
+           meshmark::ParamUse::Embed,
+           { { "Centres", static_cast<double>(this->Centres) },
+             { "NumberOfBins", static_cast<double>(this->NumberOfBins) },
+             { "Level", static_cast<double>(this->Level) },
+             { "RadiusDegrees", static_cast<double>(this->RadiusDegrees) },
+             { "AlphaDegrees", static_cast<double>(this->AlphaDegrees) },
+             { "BetaDegrees", static_cast<double>(this->BetaDegrees) },
+             { "W1", static_cast<double>(this->W1) },
+             { "Iterations", static_cast<double>(this->Iterations) },
+             { "Refinements", static_cast<double>(this->Refinements) },
+             { "SearchRange", static_cast<double>(this->SearchRange) },
+             { "MaxEvaluations", static_cast<double>(this->MaxEvaluations) },
+             { "Optimiser", 0, this->Optimiser.c_str() } });
+}
 
 vtkNormalBinsEmbed::vtkNormalBinsEmbed()
 {

@@ -38,34 +38,34 @@ public:
     KEY = 2
   };
   /// Bin centres. Default: SPREAD.
-  vtkSetClampMacro(Centres, int, ICOSAHEDRON, KEY);
+  vtkSetMacro(Centres, int);
   vtkGetMacro(Centres, int);
   /// Icosahedron subdivisions (ICOSAHEDRON). Default: 2 (162 bins).
-  vtkSetClampMacro(Level, int, 0, 5);
+  vtkSetMacro(Level, int);
   vtkGetMacro(Level, int);
   /// Candidate bins (SPREAD, KEY). Default: 100.
-  vtkSetClampMacro(NumberOfBins, int, 1, 10000);
+  vtkSetMacro(NumberOfBins, int);
   vtkGetMacro(NumberOfBins, int);
   /// Requested bin radius, degrees (capped for non-overlap). Default: 10.
-  vtkSetClampMacro(RadiusDegrees, double, 0.01, 90.0);
+  vtkSetMacro(RadiusDegrees, double);
   vtkGetMacro(RadiusDegrees, double);
 
   /// Largest turn of a normal outside / inside the marked bins (degrees).
   /// Defaults: 5 and 10 (the paper's alpha and beta).
-  vtkSetClampMacro(AlphaDegrees, double, 0.0, 90.0);
+  vtkSetMacro(AlphaDegrees, double);
   vtkGetMacro(AlphaDegrees, double);
-  vtkSetClampMacro(BetaDegrees, double, 0.0, 90.0);
+  vtkSetMacro(BetaDegrees, double);
   vtkGetMacro(BetaDegrees, double);
   /// Weight w1 of the radius term (w2 = 1 - w1). Default: 0.4.
-  vtkSetClampMacro(W1, double, 0.0, 1.0);
+  vtkSetMacro(W1, double);
   vtkGetMacro(W1, double);
   /// Passes over the vertices and searches per vertex. Defaults: 3 and 2.
-  vtkSetClampMacro(Iterations, int, 1, 100);
+  vtkSetMacro(Iterations, int);
   vtkGetMacro(Iterations, int);
-  vtkSetClampMacro(Refinements, int, 1, 100);
+  vtkSetMacro(Refinements, int);
   vtkGetMacro(Refinements, int);
   /// Search range delta in mean edge lengths. Default: 0.1.
-  vtkSetClampMacro(SearchRange, double, 1e-6, 10.0);
+  vtkSetMacro(SearchRange, double);
   vtkGetMacro(SearchRange, double);
   /// Halve delta after each pass (the text's "reduce delta"). Default: off
   /// (its experiments kept delta constant).
@@ -76,7 +76,7 @@ public:
   vtkSetStdStringFromCharMacro(Optimiser);
   vtkGetCharFromStdStringMacro(Optimiser);
   /// Cost evaluations per search. Default: 40.
-  vtkSetClampMacro(MaxEvaluations, int, 4, 10000);
+  vtkSetMacro(MaxEvaluations, int);
   vtkGetMacro(MaxEvaluations, int);
   /// Mean of the face costs instead of the maximum. Default: off.
   vtkSetMacro(MeanCost, bool);
@@ -103,6 +103,7 @@ public:
   const char* GetMethodName() override;
 
 protected:
+  bool CheckProperties() override;
   vtkNormalBinsEmbed();
   ~vtkNormalBinsEmbed() override;
   EmbedOutput EmbedBits(const std::vector<double>& xyz,

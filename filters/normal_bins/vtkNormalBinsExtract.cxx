@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalBinsExtract.h"
 
+#include "method_domains.h"
+
 #include "formats/mesh_formats.h"
 #include "geometry/mesh_geometry.h"
 #include "geometry/normal_orientation.h"
@@ -15,6 +17,15 @@
 #include <stdexcept>
 
 vtkStandardNewMacro(vtkNormalBinsExtract);
+
+bool vtkNormalBinsExtract::CheckProperties()
+{
+  return this->Superclass::CheckProperties() &&
+         meshmark::CheckMethodDomains(this,
+           meshmark::ParamUse::Extract,
+           { { "MaxResidualPercent", static_cast<double>(this->MaxResidualPercent) },
+             { "MinInliers", static_cast<double>(this->MinInliers) } });
+}
 
 vtkNormalBinsExtract::vtkNormalBinsExtract()
 {

@@ -32,11 +32,11 @@ public:
   /// Largest registration residual (RMS distance, in % of the diagonal) of
   /// a matching mesh; 100 reads any copy, whatever share of the reference
   /// points lies on its surface. Default: 1.
-  vtkSetClampMacro(MaxResidualPercent, double, 0.0, 100.0);
+  vtkSetMacro(MaxResidualPercent, double);
   vtkGetMacro(MaxResidualPercent, double);
   /// Smallest fraction of the reference points that must find the
   /// suspect's surface (within the trimming distance). Default: 0.5.
-  vtkSetClampMacro(MinInliers, double, 0.0, 1.0);
+  vtkSetMacro(MinInliers, double);
   vtkGetMacro(MinInliers, double);
   /// Skip registration (the suspect is known to be in the original's pose).
   /// Default: off.
@@ -47,6 +47,7 @@ public:
   const char* GetMethodName() override;
 
 protected:
+  bool CheckProperties() override;
   vtkNormalBinsExtract();
   ~vtkNormalBinsExtract() override;
   ExtractOutput ExtractBits(const std::vector<double>& xyz,

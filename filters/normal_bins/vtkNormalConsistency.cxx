@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkNormalConsistency.h"
 
+#include "domain_check.h"
+#include "normal_bins_params.h"
+
 #include "mesh/array_names.h"
 
 #include "geometry/mesh_geometry.h"
@@ -17,6 +20,7 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 
 vtkStandardNewMacro(vtkNormalConsistency);
 
@@ -29,12 +33,27 @@ void vtkNormalConsistency::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Rule: " << (this->Rule == CONNECTIVITY ? "connectivity" : "centre") << "\n";
 }
 
+int vtkNormalConsistency::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+    return 0;
+  meshmark::AcceptSurfaces(info);
+  return 1;
+}
+
 int vtkNormalConsistency::RequestData(vtkInformation*,
   vtkInformationVector** inVec,
   vtkInformationVector* outVec)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inVec[0]);
+  vtkSmartPointer<vtkPolyData> inputSurface;
+  vtkPolyData* input = meshmark::InputSurface(this, inVec[0], inputSurface);
+  if (!input)
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outVec);
+  if (!meshmark::CheckDomains(this,
+        meshmark::normal_bins_params::NormalConsistency(),
+        { { "Rule", static_cast<double>(this->Rule) } }))
+    return 0;
   meshmark::TriMesh mesh;
   if (!meshmark::InputTriangles(this, input, mesh))
     return 0;

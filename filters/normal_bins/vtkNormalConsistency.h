@@ -30,7 +30,7 @@ public:
     CONNECTIVITY = 0,
     CENTRE = 1
   };
-  vtkSetClampMacro(Rule, int, CONNECTIVITY, CENTRE);
+  vtkSetMacro(Rule, int);
   vtkGetMacro(Rule, int);
 
   /// Counts of the last run.
@@ -40,6 +40,7 @@ public:
 protected:
   vtkNormalConsistency();
   ~vtkNormalConsistency() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSurfacePrivateEmbed.h"
 
+#include "method_domains.h"
+
 #include "mesh/array_names.h"
 #include "smp_parallel.h"
 
@@ -10,6 +12,15 @@
 #include "vtkObjectFactory.h"
 
 vtkStandardNewMacro(vtkSurfacePrivateEmbed);
+
+bool vtkSurfacePrivateEmbed::CheckProperties()
+{
+  return this->Superclass::CheckProperties() &&
+         meshmark::CheckMethodDomains(this,
+           meshmark::ParamUse::Embed,
+           { { "Replicas", static_cast<double>(this->Replicas) },
+             { "Samples", static_cast<double>(this->Samples) } });
+}
 
 vtkSurfacePrivateEmbed::vtkSurfacePrivateEmbed()
 {

@@ -30,16 +30,17 @@ public:
 
   /// Patches per bit (fewer on a small mesh: 32 vertices or more per
   /// patch). Default: 3.
-  vtkSetClampMacro(Replicas, int, 1, 64);
+  vtkSetMacro(Replicas, int);
   vtkGetMacro(Replicas, int);
   /// Samples of the original kept per patch in the record (at most).
   /// Default: 256.
-  vtkSetClampMacro(Samples, int, 4, 100000);
+  vtkSetMacro(Samples, int);
   vtkGetMacro(Samples, int);
 
   const char* GetMethodName() override { return "surface-private"; }
 
 protected:
+  bool CheckProperties() override;
   vtkSurfacePrivateEmbed();
   ~vtkSurfacePrivateEmbed() override;
   EmbedOutput EmbedBits(const std::vector<double>& xyz,

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vtkSurfacePrivateExtract.h"
 
+#include "method_domains.h"
+
 #include "mesh/array_names.h"
 #include "private_record.h"
 #include "smp_parallel.h"
@@ -16,6 +18,14 @@
 #include "vtkObjectFactory.h"
 
 vtkStandardNewMacro(vtkSurfacePrivateExtract);
+
+bool vtkSurfacePrivateExtract::CheckProperties()
+{
+  return this->Superclass::CheckProperties() &&
+         meshmark::CheckMethodDomains(this,
+           meshmark::ParamUse::Extract,
+           { { "MaxOffsetPercent", static_cast<double>(this->MaxOffsetPercent) } });
+}
 
 vtkSurfacePrivateExtract::vtkSurfacePrivateExtract()
 {

@@ -29,7 +29,7 @@ public:
 
   /// The farthest crossing of a sample's line with the suspect that is
   /// taken (% of the diagonal). Default: 1.
-  vtkSetClampMacro(MaxOffsetPercent, double, 0.0, 100.0);
+  vtkSetMacro(MaxOffsetPercent, double);
   vtkGetMacro(MaxOffsetPercent, double);
   /// Results of the last run (the registration: the base class's): the
   /// samples met and the patches read.
@@ -45,6 +45,7 @@ public:
   }
 
 protected:
+  bool CheckProperties() override;
   vtkSurfacePrivateExtract();
   ~vtkSurfacePrivateExtract() override;
 

@@ -198,33 +198,40 @@ noisy = MeshMarkNoiseAttack(Input=marked, LevelSeries=" ".join(levels),
                             SeedSeries=" ".join(str(r["seed"]) for r in rows))
 x = MeshMarkGeodesicVarExtract(Input=noisy, KeyFile=chain_key, Strength=cell["strength"],
                                ExpectedPayloadHex=cell["payload"])
-if list(noisy.TimestepValues) != [0.0, 1.0, 2.0, 3.0]:
-    fail("the noise levels are not 4 time steps: %s" % list(noisy.TimestepValues))
+# The time values are the levels themselves (the time toolbar shows the
+# amplitude), and the output's field data names the level shown.
+times = [float(v) for v in levels]
+if list(noisy.TimestepValues) != times:
+    fail("the noise levels are not the time values: %s" % list(noisy.TimestepValues))
 scene = GetAnimationScene()
 scene.UpdateAnimationUsingDataTimeSteps()
 got = []
 for k, r in enumerate(rows):
-    scene.AnimationTime = float(k)
-    x.UpdatePipeline(float(k))
+    scene.AnimationTime = times[k]
+    x.UpdatePipeline(times[k])
     ber = field(x, "ExtractedBER")
     got.append(ber)
     if ber is None or abs(ber - r["ber"]) > 1e-12:
-        fail("noise %s (time step %d): BER %s in ParaView, %s in the bench" % (r["level"], k, ber, r["ber"]))
+        fail("noise %s (time %s): BER %s in ParaView, %s in the bench" % (r["level"], times[k], ber, r["ber"]))
+    noisy.UpdatePipeline(times[k])
+    shown = sm.Fetch(noisy).GetFieldData().GetArray("AttackLevel")
+    if shown is None or shown.GetValue(0) != times[k]:
+        fail("time %s: the AttackLevel field array is %s" % (times[k], shown and shown.GetValue(0)))
 print("noise levels %s scrubbed: BER %s, bench %s" % (levels, got, [r["ber"] for r in rows]))
 # The steps are different levels, not one level four times.
-if points(noisy, 3.0) == points(noisy, 0.0):
-    fail("time steps 0 and 3 of the noise series give the same points")
+if points(noisy, times[3]) == points(noisy, times[0]):
+    fail("the first and last times of the noise series give the same points")
 
 # Simplification levels too: step k of the series is the attack at the k-th level.
 src = MeshMarkSanitize(Input=MeshMarkReader(FileName=mesh))
 series = MeshMarkSimplifyAttack(Input=src, LevelSeries="10 30 50 70")
 counts = []
 for k, pct in enumerate([10, 30, 50, 70]):
-    got = points(series, float(k))
+    got = points(series, float(pct))
     want = points(MeshMarkSimplifyAttack(Input=src, Percent=pct))
     counts.append(len(got))
     if got != want:
-        fail("simplify series step %d differs from simplify %d %%" % (k, pct))
+        fail("simplify series at time %d differs from simplify %d %%" % (pct, pct))
 print("simplify series: %s vertices at 10/30/50/70 %%" % counts)
 
 # 6. The key in neither a state file nor a trace.
@@ -266,6 +273,53 @@ for ext, maker in (("glb", "make_gltf.py"), ("3mf", "make_3mf.py")):
     if got != want or not got:
         fail("%s: the reader gives %d points, the command %d" % (ext, len(got), len(want)))
 print("glTF and 3MF read as the command reads them")
+
+# ParaView's own glTF reader gives a multiblock (a block per node and
+# primitive): the MeshMark filters take it as one surface (the asset holds
+# a mesh twice, overlapping: the blind methods' global statistics do not
+# read on it, in the command either; the private method does).
+pvgltf = glTFReader(FileName=os.path.join(work, "asset.glb"))
+gltf_record = os.path.join(work, "gltf-record.json")
+marked = MeshMarkSurfacePrivateEmbed(Input=MeshMarkSanitize(Input=pvgltf), KeyFile=key_file,
+                                     PayloadHex="0123456789abcdef", RecordFile=gltf_record)
+x = MeshMarkSurfacePrivateExtract(Input=marked, KeyFile=key_file, RecordFile=gltf_record,
+                                  ExpectedPayloadHex="0123456789abcdef")
+marked.UpdatePipeline()
+out = sm.Fetch(marked)
+ber = field(x, "ExtractedBER")
+if out is None or out.GetClassName() != "vtkPolyData" or out.GetNumberOfPoints() == 0:
+    fail("ParaView's glTF reader's multiblock: the embedding gives %s" % (out and out.GetClassName()))
+elif ber != 0:
+    fail("ParaView's glTF reader's multiblock: BER %s" % ber)
+else:
+    print("ParaView's glTF multiblock marked as one: %d points, BER %s" % (out.GetNumberOfPoints(), ber))
+
+# 8. Values outside a property's domain, set from pvpython (as the GUI's
+# boxes take them): the run fails and the output is empty, never the
+# previous result, whatever the stage.
+def npoints(algo):
+    algo.UpdatePipeline()
+    d = sm.Fetch(algo)
+    return d.GetNumberOfPoints() if d is not None else 0
+
+
+src = MeshMarkSanitize(Input=MeshMarkReader(FileName=mesh))
+cases = ((MeshMarkNoiseAttack(Input=src), "Amplitude", -3),
+         (MeshMarkSimplifyAttack(Input=src), "Percent", 150),
+         (MeshMarkGeodesicVarEmbed(Input=src, KeyFile=key_file, PayloadHex="0123456789abcdef"),
+          "Strength", 9),
+         (MeshMarkChoMeanEmbed(Input=src, KeyFile=key_file, PayloadHex="0123456789abcdef"),
+          "NumberOfBits", 0),
+         (MeshMarkSurfaceDistance(Reference=src, Distorted=src), "NumberOfSamples", 5))
+for proxy, prop, bad in cases:
+    name = proxy.GetXMLName()
+    if npoints(proxy) == 0:
+        fail("%s: the good run gives no points" % name)
+    setattr(proxy, prop, bad)
+    got = npoints(proxy)
+    if got != 0:
+        fail("%s: %s = %s runs and shows %d points" % (name, prop, bad, got))
+print("%d stages refuse a value outside their domain from pvpython" % len(cases))
 
 if failures:
     print("%d failed" % len(failures))

@@ -5,15 +5,23 @@
 // strength they used.
 #include "description/method_description.h"
 #include "pipeline.h"
+#include "stage_registry.h"
 #include "test_support.h"
 
 #include "vtkAlgorithm.h"
+#include "vtkAppendPolyData.h"
+#include "vtkCallbackCommand.h"
+#include "vtkCommand.h"
 #include "vtkDoubleArray.h"
 #include "vtkExecutive.h"
 #include "vtkFieldData.h"
 #include "vtkMeshMarkEmbedFilter.h"
 #include "vtkMeshMarkExtractFilter.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkNoiseAttack.h"
+#include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSimplifyAttack.h"
 
 #include <gtest/gtest.h>
 
@@ -80,6 +88,268 @@ TEST(StageDescriptions, ValuesOutsideTheirDomainAreRefused)
   {
     EXPECT_NE(std::string(e.what()).find("(0, 0.49]"), std::string::npos) << e.what();
   }
+}
+
+namespace
+{
+// The errors an object reports, as messages.
+struct ErrorLog
+{
+  std::vector<std::string> messages;
+  vtkNew<vtkCallbackCommand> callback;
+  /// Keeps the errors of `a` and of its executive.
+  void Watch(vtkAlgorithm* a)
+  {
+    callback->SetCallback(&ErrorLog::Keep);
+    callback->SetClientData(this);
+    a->AddObserver(vtkCommand::ErrorEvent, callback);
+    a->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, callback);
+  }
+  static void Keep(vtkObject*, unsigned long, void* self, void* data)
+  {
+    static_cast<ErrorLog*>(self)->messages.emplace_back(data ? static_cast<const char*>(data) : "");
+  }
+  std::string All() const
+  {
+    std::string s;
+    for (const std::string& m : messages)
+      s += m + "\n";
+    return s;
+  }
+};
+
+// Values just outside a parameter's domain, as its setter takes them (a
+// choice by its index, or its text), each with the text an error shows.
+std::vector<std::string> OutsideValues(const ParamDescription& p)
+{
+  std::vector<std::string> v;
+  if (p.type == ParamType::Choice)
+  {
+    if (p.choice_as_text)
+      return { "no-such-choice" };
+    return { "-1", std::to_string(p.choices.size()) };
+  }
+  const double step =
+    p.type == ParamType::Integer ? 1 : std::max(1e-3, std::abs(p.max - p.min) * 1e-3);
+  if (std::isfinite(p.min))
+    v.push_back(NumberText(p.min_open ? p.min : p.min - step));
+  if (std::isfinite(p.max) && p.max < 1e18)
+    v.push_back(NumberText(p.max_open ? p.max : p.max + step));
+  return v;
+}
+} // namespace
+
+// Every property of every stage that has a domain, given a value outside it
+// through its setter (as ParaView and C++ do, bypassing the checks of
+// pipelines and the command): the run fails before it does anything, with
+// an error naming the property and the domain, and leaves the output empty.
+// Setters keep the value given (nothing clamps it into the domain).
+TEST(StageDescriptions, EveryFilterRefusesValuesOutsideItsDomains)
+{
+  vtkSmartPointer<vtkPolyData> mesh = meshmark_test::MakeBumpySphere(2);
+  const std::string record = testing::TempDir() + "domains.record";
+  int checked = 0;
+  std::set<std::string> stagesChecked;
+  for (const StageDescription& s : StageDescriptions())
+  {
+    const meshmark::detail::StageEntry& entry = meshmark::detail::FindStageEntry(s.type, "test");
+    for (const ParamDescription& p : s.params)
+    {
+      if (p.type != ParamType::Integer && p.type != ParamType::Number &&
+          p.type != ParamType::Choice)
+        continue;
+      for (const std::string& value : OutsideValues(p))
+      {
+        // A strength of 0 stands for the default (vtkMeshMarkMethodFilter).
+        if (p.property == "Strength" && value == "0")
+          continue;
+        // The stage as its description makes it (a method's variant), with
+        // what it needs to start: a record file, the key.
+        std::map<std::string, std::string> start;
+        if (s.FindParam("record"))
+          start["record"] = record;
+        vtkSmartPointer<vtkAlgorithm> a = MakeStage(s.type, start);
+        if (s.FindParam("key"))
+          entry.bindings.at("key").set(a, *s.FindParam("key"), std::string(32, 'k'));
+        ParamDescription raw = p;
+        if (p.type == ParamType::Choice && !p.choice_as_text)
+          raw.type = ParamType::Integer; // the setter takes the index
+        entry.bindings.at(p.name).set(a, raw, value);
+        // The setter kept the value (read back as the getter shows it).
+        if (entry.bindings.at(p.name).get && p.type != ParamType::Choice)
+          EXPECT_EQ(ParseNumber(entry.bindings.at(p.name).get(a, p)), ParseNumber(value))
+            << s.type << " " << p.name << " " << value;
+        for (int i = 0; i < a->GetNumberOfInputPorts(); ++i)
+          a->SetInputDataObject(i, mesh);
+        ErrorLog log;
+        log.Watch(a);
+        a->Update();
+        const std::string why = log.All();
+        EXPECT_NE(why.find(p.property), std::string::npos)
+          << s.type << " " << p.name << " = " << value << ": " << why;
+        EXPECT_NE(why.find(p.DomainText()), std::string::npos)
+          << s.type << " " << p.name << " = " << value << ": " << why;
+        for (int o = 0; o < a->GetNumberOfOutputPorts(); ++o)
+        {
+          auto* out = vtkPolyData::SafeDownCast(a->GetOutputDataObject(o));
+          EXPECT_TRUE(!out || out->GetNumberOfPoints() == 0)
+            << s.type << " " << p.name << " = " << value << ": output " << o << " not empty";
+        }
+        ++checked;
+        stagesChecked.insert(s.type);
+      }
+    }
+  }
+  EXPECT_GT(checked, 120);
+  EXPECT_GT(stagesChecked.size(), 30u);
+}
+
+namespace
+{
+// Runs `a` on `mesh`: the errors it reported ("" if it succeeded) and
+// whether its output has points.
+std::pair<std::string, bool> RunOn(vtkAlgorithm* a, vtkPolyData* mesh, double time = -1)
+{
+  ErrorLog log;
+  log.Watch(a);
+  a->SetInputDataObject(0, mesh);
+  if (time >= 0)
+    a->UpdateTimeStep(time);
+  else
+    a->Update();
+  auto* out = vtkPolyData::SafeDownCast(a->GetOutputDataObject(0));
+  return { log.All(), out && out->GetNumberOfPoints() > 0 };
+}
+} // namespace
+
+// The cases a ParaView user met (issue 36): each value is kept as given and
+// fails the run with the domain named, after a good run of the same object
+// (whose result must not stay shown).
+TEST(StageDescriptions, SettersKeepTheValueAndTheRunNamesTheDomain)
+{
+  vtkSmartPointer<vtkPolyData> mesh = meshmark_test::MakeBumpySphere(2);
+  vtkNew<vtkNoiseAttack> noise;
+  EXPECT_TRUE(RunOn(noise, mesh).second);
+  noise->SetAmplitude(-3);
+  EXPECT_EQ(noise->GetAmplitude(), -3);
+  auto [why, shown] = RunOn(noise, mesh);
+  EXPECT_NE(
+    why.find("Amplitude = -3 is out of range (amplitude is in [0, 100])"), std::string::npos)
+    << why;
+  EXPECT_FALSE(shown);
+  noise->SetAmplitude(std::nan(""));
+  std::tie(why, shown) = RunOn(noise, mesh);
+  EXPECT_NE(why.find("amplitude is in [0, 100]"), std::string::npos) << why;
+  EXPECT_FALSE(shown);
+  // A level of a time series outside the domain: that step fails, named.
+  noise->SetAmplitude(0.1);
+  noise->SetLevelSeries("0.1 150");
+  std::tie(why, shown) = RunOn(noise, mesh, 150); // the time values are the levels
+  EXPECT_NE(why.find("Amplitude = 150 is out of range"), std::string::npos) << why;
+  EXPECT_NE(why.find("time step 1 of the level series"), std::string::npos) << why;
+  EXPECT_FALSE(shown);
+  EXPECT_EQ(noise->GetAmplitude(), 0.1); // the step's level for that run only
+
+  vtkNew<vtkSimplifyAttack> simplify;
+  simplify->SetPercent(150);
+  EXPECT_EQ(simplify->GetPercent(), 150);
+  std::tie(why, shown) = RunOn(simplify, mesh);
+  EXPECT_NE(why.find("Percent = 150 is out of range (percent is in [0, 99.9])"), std::string::npos)
+    << why;
+  EXPECT_FALSE(shown);
+
+  vtkSmartPointer<vtkAlgorithm> embed = MakeStage("cho-mean-embed", {});
+  auto* e = vtkMeshMarkEmbedFilter::SafeDownCast(embed);
+  e->SetNumberOfBits(0);
+  EXPECT_EQ(e->GetNumberOfBits(), 0);
+  std::tie(why, shown) = RunOn(embed, mesh);
+  EXPECT_NE(why.find("NumberOfBits = 0 is out of range (bits is in [1, 4096])"), std::string::npos)
+    << why;
+  EXPECT_FALSE(shown);
+}
+
+namespace
+{
+// Every point of an output (empty when it failed).
+std::vector<double> OutputPoints(vtkAlgorithm* a)
+{
+  std::vector<double> v;
+  auto* out = vtkPolyData::SafeDownCast(a->GetOutputDataObject(0));
+  if (out && out->GetPoints())
+    for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+    {
+      double p[3];
+      out->GetPoint(i, p);
+      v.insert(v.end(), p, p + 3);
+    }
+  return v;
+}
+} // namespace
+
+// A multiblock of surfaces (as ParaView's glTF reader gives: blocks within
+// blocks) is marked as one: every stage given one gives a vtkPolyData, the
+// output it gives for the blocks appended into one mesh.
+TEST(StageDescriptions, EveryStageTakesAMultiblockOfSurfacesAsOne)
+{
+  vtkSmartPointer<vtkPolyData> a = meshmark_test::MakeBumpySphere(2);
+  vtkNew<vtkPolyData> b;
+  b->DeepCopy(a);
+  vtkNew<vtkPoints> moved;
+  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    a->GetPoint(i, p);
+    moved->InsertNextPoint(p[0] * 0.5 + 3, p[1] * 0.7, p[2] * 0.6);
+  }
+  b->SetPoints(moved);
+  vtkNew<vtkMultiBlockDataSet> inner, blocks;
+  inner->SetBlock(0, b);
+  blocks->SetBlock(0, a);
+  blocks->SetBlock(1, inner);
+  vtkNew<vtkAppendPolyData> append;
+  append->AddInputData(a);
+  append->AddInputData(b);
+  append->Update();
+  vtkPolyData* one = append->GetOutput();
+
+  const std::string record = testing::TempDir() + "blocks.record";
+  int same = 0;
+  for (const StageDescription& s : StageDescriptions())
+  {
+    if (s.inputs.empty())
+      continue;
+    const meshmark::detail::StageEntry& entry = meshmark::detail::FindStageEntry(s.type, "test");
+    std::vector<double> got[2];
+    for (int blocked = 0; blocked < 2; ++blocked)
+    {
+      std::map<std::string, std::string> start;
+      if (s.FindParam("record"))
+        start["record"] = record + (blocked ? "-blocks" : "-one");
+      vtkSmartPointer<vtkAlgorithm> f = MakeStage(s.type, start);
+      if (s.FindParam("key"))
+        entry.bindings.at("key").set(f, *s.FindParam("key"), std::string(32, 'k'));
+      if (s.FindParam("payload"))
+        entry.bindings.at("payload").set(f, *s.FindParam("payload"), "0123456789abcdef");
+      for (std::size_t i = 0; i < s.inputs.size(); ++i)
+        if (s.inputs[i].blocks)
+          f->SetInputDataObject(
+            static_cast<int>(i), blocked ? static_cast<vtkDataObject*>(blocks.Get()) : one);
+      ErrorLog log;
+      log.Watch(f);
+      f->Update();
+      if (s.outputs.empty())
+        continue;
+      EXPECT_TRUE(vtkPolyData::SafeDownCast(f->GetOutputDataObject(0)))
+        << s.type << ": " << f->GetOutputDataObject(0)->GetClassName();
+      got[blocked] = OutputPoints(f);
+    }
+    EXPECT_EQ(got[0], got[1]) << s.type;
+    if (!got[0].empty() && got[0] == got[1])
+      ++same;
+  }
+  // Stages that cannot run on a plain sphere (strips without distances,
+  // extractions without a record) fail alike on both.
+  EXPECT_GT(same, 20);
 }
 
 TEST(StageDescriptions, NumbersReachTheFiltersAtFullPrecision)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "description/param_description.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -250,5 +251,57 @@ std::string ParamDescription::Check(const std::string& value) const
     throw std::invalid_argument(
       name + ": " + what + (DomainText().empty() ? "" : " (" + name + " is " + DomainText() + ")"));
   }
+}
+
+ParamDescription SeedParam(const char* help)
+{
+  return IntegerParam("seed", "Seed", 0, 0, kMaxSeed, help);
+}
+
+std::string DomainViolation(const std::vector<ParamDescription>& params,
+  const std::vector<PropertyValue>& values)
+{
+  for (const PropertyValue& v : values)
+  {
+    const ParamDescription* d = nullptr;
+    for (const ParamDescription& p : params)
+      if (p.property == v.property)
+        d = &p;
+    if (!d)
+      throw std::logic_error(std::string("no parameter describes the property ") + v.property);
+    const std::string domain = " (" + d->name + " is " + d->DomainText() + ")";
+    switch (d->type)
+    {
+      case ParamType::Choice:
+        if (d->choice_as_text)
+        {
+          const std::string text = v.text ? v.text : "";
+          if (std::find(d->choices.begin(), d->choices.end(), text) == d->choices.end())
+            return std::string(v.property) + " = '" + text + "' is not a choice" + domain;
+          break;
+        }
+        if (!(v.number >= 0 && v.number < static_cast<double>(d->choices.size()) &&
+              v.number == std::floor(v.number)))
+          return std::string(v.property) + " = " + NumberText(v.number) +
+                 " is not the index of a choice (0 to " + std::to_string(d->choices.size() - 1) +
+                 ": " + d->DomainText() + ")";
+        break;
+      case ParamType::Integer:
+      case ParamType::Number:
+        try
+        {
+          d->CheckNumber(v.number);
+        }
+        catch (const std::invalid_argument&)
+        {
+          return std::string(v.property) + " = " + NumberText(v.number) + " is out of range" +
+                 domain;
+        }
+        break;
+      default:
+        throw std::logic_error(std::string("the property ") + v.property + " has no domain");
+    }
+  }
+  return "";
 }
 } // namespace meshmark

@@ -101,4 +101,26 @@ long long ParseInteger(const std::string& text);
 bool ParseBoolean(const std::string& text);
 /// A double as text that reads back to the same double ("%.17g", shortest).
 std::string NumberText(double v);
+
+/// The largest seed a parameter takes (a vtkIdType, long long).
+constexpr double kMaxSeed = 9223372036854775807.0;
+/// A seed of an attack's or a metric's randomness.
+ParamDescription SeedParam(const char* help = "seed of the attack's randomness");
+
+/// A property's value as a filter holds it: a number (an Integer's, a
+/// Number's, a Choice's index) or, for a choice that takes its text
+/// (choice_as_text), the text.
+struct PropertyValue
+{
+  const char* property;
+  double number = 0;
+  const char* text = nullptr;
+};
+/// Checks a filter's values against the domains of the parameters that
+/// hold them (ParamDescription::property): "" when each value lies in its
+/// domain, else why the first does not, naming the property, the value and
+/// the domain. A value whose property no parameter names is a logic_error
+/// (a filter and its description out of step).
+std::string DomainViolation(const std::vector<ParamDescription>& params,
+  const std::vector<PropertyValue>& values);
 } // namespace meshmark

@@ -28,6 +28,9 @@ struct ReadLimits
   static constexpr std::uint64_t kDefaultMaxVertices = 20000000;
   /// Default cap on a gzip file's expanded size, in MiB.
   static constexpr std::uint64_t kDefaultMaxExpandedMiB = 2048;
+  /// The largest caps a reader takes (the smallest: 1).
+  static constexpr std::uint64_t kLargestMaxVertices = 1000000000000ULL;
+  static constexpr std::uint64_t kLargestMaxExpandedMiB = 1ULL << 30;
 
   std::uint64_t max_vertices = kDefaultMaxVertices;
   /// Faces (and cell index entries / 3) are capped at 4x the vertex cap.

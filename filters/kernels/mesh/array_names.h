@@ -19,6 +19,10 @@ constexpr const char* BitIndex = "BitIndex"; // normal bins (cells): the bit a f
 constexpr const char* Method = "WatermarkMethod";
 constexpr const char* NumberOfBits = "WatermarkNumberOfBits";
 constexpr const char* Strength = "WatermarkStrength";
+// An attack's level series: the level and seed of the time step shown
+// (field data of the attack's output).
+constexpr const char* AttackLevel = "AttackLevel";
+constexpr const char* AttackSeed = "AttackSeed";
 // Extraction results: field data of the extract stage's output.
 constexpr const char* ExtractedBits = "ExtractedBits";
 constexpr const char* ExtractedSoft = "ExtractedSoft";
