@@ -79,11 +79,7 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set(MESHMARK_CMAKE_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/MeshMark)
 
 include(MeshMarkModules)
-vtk_module_scan(
-  MODULE_FILES ${MESHMARK_MODULE_FILES}
-  REQUEST_MODULES ${MESHMARK_VTK_MODULES}
-  PROVIDES_MODULES meshmark_modules
-  ENABLE_TESTS OFF)
+meshmark_scan_modules(meshmark_modules)
 vtk_module_build(
   MODULES ${meshmark_modules}
   INSTALL_EXPORT MeshMark

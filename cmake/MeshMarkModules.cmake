@@ -22,6 +22,16 @@ foreach(method IN LISTS MESHMARK_METHODS)
   list(APPEND MESHMARK_VTK_MODULES ${module_name})
 endforeach()
 
+# meshmark_scan_modules(OUT): scans every MeshMark module for a build of them
+# (vtk_module_build), the modules it provides in OUT.
+macro(meshmark_scan_modules out)
+  vtk_module_scan(
+    MODULE_FILES ${MESHMARK_MODULE_FILES}
+    REQUEST_MODULES ${MESHMARK_VTK_MODULES}
+    PROVIDES_MODULES ${out}
+    ENABLE_TESTS OFF)
+endmacro()
+
 # meshmark_autoinit(TARGET LIBS...): the MeshMark modules among LIBS, with the
 # VTK readers and writers they use, initialised in TARGET (an executable
 # linking them: tests, benchmarks).

@@ -5,29 +5,7 @@
 # from the stage descriptions. Built by scripts/paraview.sh (see docs/paraview.md).
 cmake_minimum_required(VERSION 3.16)
 project(MeshMarkParaView VERSION 0.1.0 LANGUAGES C CXX)
-include(GNUInstallDirs)
-
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-endif()
-# The command's floating-point flags: the plugin computes the same bits.
-add_compile_options(-ffp-contract=off)
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-# A plugin loads shared module libraries.
-set(BUILD_SHARED_LIBS ON)
-set(MESHMARK_BUILD_REFERENCE_GEODESICS OFF)
-
-find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM)
-  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
-endif()
-
-get_filename_component(MESHMARK_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
-list(APPEND CMAKE_MODULE_PATH ${MESHMARK_SOURCE_DIR}/cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../cmake/MeshMarkSharedBuild.cmake)
 
 find_package(MPI COMPONENTS C)
 find_package(ParaView REQUIRED COMPONENTS RemotingServerManager)

@@ -64,6 +64,9 @@ bash data/fetch.sh
 echo "setup: building the ParaView plugin" >&2
 bash scripts/paraview.sh
 
+echo "setup: building the Python package (import meshmark)" >&2
+bash scripts/python.sh
+
 if [ "${1:-}" != "--no-demo" ]; then
   bash scripts/demo.sh
 fi

@@ -122,6 +122,16 @@ set_tests_properties(paraview.plugin PROPERTIES FIXTURES_REQUIRED meshes TIMEOUT
   PASS_REGULAR_EXPRESSION "PASS: paraview plugin" FAIL_REGULAR_EXPRESSION "FAIL:"
   RESOURCE_LOCK xvfb)
 
+# `import meshmark` in Debian's python3 with python3-vtk9 (scripts/python.sh
+# builds the package; the set-up in the README does): a pipeline in Python
+# gives the command's bytes.
+add_test(NAME python.package
+  COMMAND bash -c "PYTHONPATH=$(bash ${CMAKE_SOURCE_DIR}/scripts/python.sh --path) /usr/bin/python3 \
+${CMAKE_CURRENT_SOURCE_DIR}/python/test_python.py $<TARGET_FILE:meshmark> ${MESHMARK_DATA_DIR}/camel.off \
+${CMAKE_CURRENT_BINARY_DIR}/python")
+set_tests_properties(python.package PROPERTIES FIXTURES_REQUIRED meshes TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "PASS: python" FAIL_REGULAR_EXPRESSION "FAIL:")
+
 # The same views built inside ParaView (pvbatch under xvfb-run): pictures written.
 add_test(NAME paraview.views
   COMMAND bash -c "set -e; w=$(mktemp -d); trap 'rm -rf $w' EXIT; printf k >$w/k; \
