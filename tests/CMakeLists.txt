@@ -132,17 +132,24 @@ ${CMAKE_CURRENT_BINARY_DIR}/python")
 set_tests_properties(python.package PROPERTIES FIXTURES_REQUIRED meshes TIMEOUT 300
   PASS_REGULAR_EXPRESSION "PASS: python" FAIL_REGULAR_EXPRESSION "FAIL:")
 
-# The same views built inside ParaView (pvbatch under xvfb-run): pictures written.
-add_test(NAME paraview.views
-  COMMAND bash -c "set -e; w=$(mktemp -d); trap 'rm -rf $w' EXIT; printf k >$w/k; \
+# The same views built inside ParaView, in pvbatch and in the real GUI
+# through its launcher (scripts/paraview-gui.sh --test), each under
+# xvfb-run: the pictures checked by their pixels (the mesh in colour on
+# white, a title, a colour bar's labels: tests/paraview/check_pictures.py).
+set(views_setup "set -e; w=$(mktemp -d); trap 'rm -rf $w' EXIT; printf k >$w/k; \
 $<TARGET_FILE:meshmark> embed -q --method geodesic-var --key-file $w/k --payload 0123456789abcdef \
 -i ${MESHMARK_DATA_DIR}/elephant.off -o $w/m.vtp --inspect $w/i.vtp >/dev/null; \
-for t in 1 2 3; do xvfb-run -a -n $((200 + RANDOM % 5000)) -s '-screen 0 1280x1024x24' \
-bash ${CMAKE_SOURCE_DIR}/scripts/pvbatch.sh ${CMAKE_SOURCE_DIR}/paraview/views/mark_views.py \
-${MESHMARK_DATA_DIR}/elephant.off $w/m.vtp $w/i.vtp $w && break; echo retry: the virtual X server; sleep 1; done; \
-test $(stat -c %s $w/pv-displacement.png) -gt 20000; test $(stat -c %s $w/pv-regions.png) -gt 20000; echo PASS")
-set_tests_properties(paraview.views PROPERTIES FIXTURES_REQUIRED meshes TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "PASS" RESOURCE_LOCK xvfb)
+x() { for t in 1 2 3; do xvfb-run -a -n $((200 + RANDOM % 5000)) -s '-screen 0 1280x1024x24' \"$@\" && return 0; \
+echo retry: the virtual X server; sleep 1; done; return 1; }; \
+views=${CMAKE_SOURCE_DIR}/paraview/views/mark_views.py; \
+args=\"${MESHMARK_DATA_DIR}/elephant.off $w/m.vtp $w/i.vtp $w/out\"; \
+check=\"/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paraview/check_pictures.py $w/out/pv-displacement.png $w/out/pv-regions.png\"")
+add_test(NAME paraview.views
+  COMMAND bash -c "${views_setup}; x bash ${CMAKE_SOURCE_DIR}/scripts/pvbatch.sh $views $args; $check; echo PASS")
+add_test(NAME paraview.gui
+  COMMAND bash -c "${views_setup}; x timeout 240 bash ${CMAKE_SOURCE_DIR}/scripts/paraview-gui.sh --test $views $args; $check; echo PASS")
+set_tests_properties(paraview.views paraview.gui PROPERTIES FIXTURES_REQUIRED meshes TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "PASS" FAIL_REGULAR_EXPRESSION "FAIL:" RESOURCE_LOCK xvfb)
 # Virtual X servers started at once may race for a display: one at a time.
 set_tests_properties(cli.render PROPERTIES RESOURCE_LOCK xvfb)
 
