@@ -21,7 +21,8 @@ Params SeriesParams(const char* example)
       "LevelSeries",
       "",
       (std::string("levels as a time series, e.g. \"") + example +
-        "\": time step k applies the k-th (ParaView scrubs through them)")
+        "\": one time step per level, its time the level itself when the levels increase "
+        "(ParaView's time toolbar shows it; else 0, 1, ...; field array AttackLevel)")
         .c_str()),
     StringParam(
       "seed_series", "SeedSeries", "", "the seeds of those time steps, one per level (empty: seed)")
@@ -36,16 +37,22 @@ Params Common()
 Params Noise()
 {
   return {
-    NumberParam("amplitude", "Amplitude", 0.1, 0, 100, "A in percent"),
+    NumberParam("amplitude",
+      "Amplitude",
+      0.1,
+      0,
+      100,
+      "amplitude A, in % of the mean vertex-centroid distance (the noise's half-width, or its "
+      "sigma)"),
     ChoiceParam(
       "distribution", "Distribution", { "uniform", "gaussian" }, "uniform", "the noise's law"),
     SeedParam(),
     StringParam("level_series",
       "LevelSeries",
       "",
-      "amplitudes as a time series, e.g. \"0.05 0.10 0.30 0.50\": time step k "
-      "applies the k-th "
-      "(ParaView scrubs through them)"),
+      "amplitudes as a time series, e.g. \"0.05 0.10 0.30 0.50\": one time step per "
+      "amplitude, its time the amplitude itself when they increase (ParaView's time "
+      "toolbar shows it; else 0, 1, ...; field array AttackLevel)"),
     StringParam(
       "seed_series", "SeedSeries", "", "the seeds of those time steps, one per level (empty: seed)")
   };
@@ -54,18 +61,30 @@ Params Noise()
 Params Smooth()
 {
   return { IntegerParam("iterations", "Iterations", 10, 0, 100000, "number of iterations N"),
-    NumberParam("lambda", "Lambda", 0.1, 0, 1, "step") };
+    NumberParam("lambda",
+      "Lambda",
+      0.1,
+      0,
+      1,
+      "step lambda: the share of the way to the neighbours' mean a vertex moves per iteration") };
 }
 
 Params SincSmooth()
 {
-  return { IntegerParam("iterations", "Iterations", 20, 1, 1000, "iterations"),
-    NumberParam("pass_band", "PassBand", 0.1, 0.001, 2, "pass band") };
+  return { IntegerParam(
+             "iterations", "Iterations", 20, 1, 1000, "number of iterations of the filter"),
+    NumberParam("pass_band",
+      "PassBand",
+      0.1,
+      0.001,
+      2,
+      "pass band of the windowed-sinc filter (0 to 2, VTK's: lower smooths more)") };
 }
 
 Params Quantize()
 {
-  return { IntegerParam("bits", "Bits", 9, 1, 30, "bits R per axis") };
+  return { IntegerParam(
+    "bits", "Bits", 9, 1, 30, "bits R per axis: 2^R levels across the bounding box") };
 }
 
 Params Simplify()

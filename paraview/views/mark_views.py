@@ -195,7 +195,14 @@ elif name:
     r = Show(producer, view2)
     ColorBy(r, (assoc, "RegionColour"))
     r.MapScalars = 0
-    titled(view2, "the mark's regions (%s: %d, neighbours in different colours)" % (name, len(neighbours)))
+    titled(view2, "the mark's regions (%s: %d)" % (name, len(neighbours)))
+    legend = Text(Text="%d colours: neighbouring regions differ\ngrey: no region"
+                  % (max(colour.values(), default=0) + 1))
+    RenameSource("legend", legend)
+    ld = Show(legend, view2)
+    ld.Color = INK
+    ld.FontSize = 16
+    ld.WindowLocation = "Lower Right Corner"
 else:
     titled(view2, "no region array in %s" % os.path.basename(inspect))
 frame(view2)

@@ -26,6 +26,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <set>
 
 using namespace meshmark;
@@ -200,6 +201,8 @@ TEST(StageDescriptions, EveryFilterRefusesValuesOutsideItsDomains)
       }
     }
   }
+  std::cout << checked << " values outside their domains refused by " << stagesChecked.size()
+            << " stages\n";
   EXPECT_GT(checked, 120);
   EXPECT_GT(stagesChecked.size(), 30u);
 }
@@ -349,6 +352,7 @@ TEST(StageDescriptions, EveryStageTakesAMultiblockOfSurfacesAsOne)
   }
   // Stages that cannot run on a plain sphere (strips without distances,
   // extractions without a record) fail alike on both.
+  std::cout << same << " stages give the same output for the blocks and for them appended\n";
   EXPECT_GT(same, 20);
 }
 
