@@ -22,6 +22,7 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSimplifyAttack.h"
+#include "vtkUnstructuredGrid.h"
 
 #include <gtest/gtest.h>
 
@@ -354,6 +355,35 @@ TEST(StageDescriptions, EveryStageTakesAMultiblockOfSurfacesAsOne)
   // extractions without a record) fail alike on both.
   std::cout << same << " stages give the same output for the blocks and for them appended\n";
   EXPECT_GT(same, 20);
+}
+
+// A multiblock that holds no surface, or a block that is not one, is
+// refused with a message (the block's index and type), the output empty.
+TEST(StageDescriptions, AMultiblockWithoutSurfacesIsRefused)
+{
+  vtkNew<vtkMultiBlockDataSet> none;
+  vtkNew<vtkMultiBlockDataSet> mixed;
+  mixed->SetBlock(0, meshmark_test::MakeBumpySphere(1));
+  vtkNew<vtkUnstructuredGrid> grid;
+  mixed->SetBlock(1, grid);
+  for (const std::string type : { "sanitize", "noise", "cho-mean-embed" })
+  {
+    for (vtkMultiBlockDataSet* input : { none.Get(), mixed.Get() })
+    {
+      vtkSmartPointer<vtkAlgorithm> f = MakeStage(type, {});
+      ErrorLog log;
+      log.Watch(f);
+      f->SetInputDataObject(0, input);
+      f->Update();
+      const std::string why = log.All();
+      EXPECT_NE(why.find(input == none.Get() ? "hold no surface"
+                                             : "block 2 of the input is a vtkUnstructuredGrid"),
+        std::string::npos)
+        << type << ": " << why;
+      auto* out = vtkPolyData::SafeDownCast(f->GetOutputDataObject(0));
+      EXPECT_TRUE(out && out->GetNumberOfPoints() == 0) << type;
+    }
+  }
 }
 
 TEST(StageDescriptions, NumbersReachTheFiltersAtFullPrecision)
