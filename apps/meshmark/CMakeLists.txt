@@ -1,7 +1,12 @@
 # The subcommands, one file each (cmd_<name>.cpp: its options and its run).
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+# The pictures' colour maps, defined once (mark_views.py reads the same file).
+set(colour_maps_json ${CMAKE_SOURCE_DIR}/paraview/views/colour_maps.json)
+file(READ ${colour_maps_json} MESHMARK_COLOUR_MAPS)
+configure_file(colour_maps.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/colour_maps.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${colour_maps_json})
 add_library(meshmark_cli STATIC cli_support.cpp command.cpp ${command_sources} bench.cpp paraview_xml.cpp
-  render.cpp batch_mpi.cpp)
+  render.cpp batch_mpi.cpp ${CMAKE_CURRENT_BINARY_DIR}/colour_maps.cpp)
 target_include_directories(meshmark_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshmark_cli PUBLIC meshmark_batch meshmark_evaluation meshmark_kernels meshmark_pipelines
   ${MESHMARK_VTK_MODULES} VTK::CommonCore VTK::CommonDataModel

@@ -15,6 +15,7 @@
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
+#include "vtkIdList.h"
 #include "vtkImageData.h"
 #include "vtkLookupTable.h"
 #include "vtkMath.h"
@@ -44,9 +45,11 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <set>
 #include <unistd.h>
 
@@ -63,21 +66,113 @@ constexpr std::size_t kMaxRenderedBits = 65536;
 constexpr std::uint64_t kMaxExtractJsonBytes = std::uint64_t(16) << 20;
 } // namespace
 
+// The colour maps' definition, compiled in (colour_maps.cpp.in).
+extern const char* const kColourMapsJson;
+
 namespace
 {
-// A qualitative palette (12 well separated hues) for ids: strips, bins.
-const double kPalette[12][3] = { { 0.12, 0.47, 0.71 },
-  { 1.00, 0.50, 0.05 },
-  { 0.17, 0.63, 0.17 },
-  { 0.84, 0.15, 0.16 },
-  { 0.58, 0.40, 0.74 },
-  { 0.55, 0.34, 0.29 },
-  { 0.89, 0.47, 0.76 },
-  { 0.50, 0.50, 0.50 },
-  { 0.74, 0.74, 0.13 },
-  { 0.09, 0.75, 0.81 },
-  { 0.98, 0.60, 0.60 },
-  { 0.40, 0.20, 0.60 } };
+// The colour maps (paraview/views/colour_maps.json, compiled in).
+const nlohmann::json& ColourMaps()
+{
+  static const nlohmann::json maps = nlohmann::json::parse(kColourMapsJson);
+  return maps;
+}
+std::array<double, 3> ColourOf(const nlohmann::json& rgb)
+{
+  return { rgb.at(0).get<double>(), rgb.at(1).get<double>(), rgb.at(2).get<double>() };
+}
+// The categorical palette's k-th colour (cycling), the colour of no region,
+// of text.
+std::array<double, 3> Categorical(std::size_t k)
+{
+  const auto& c = ColourMaps().at("categorical").at("colours");
+  return ColourOf(c.at(k % c.size()));
+}
+std::array<double, 3> NoRegion()
+{
+  return ColourOf(ColourMaps().at("none"));
+}
+// 256 colours of map `which` ("sequential", "ordered", "diverging") over
+// [lo, hi].
+void FillMap(vtkLookupTable* lut, const char* which, double lo, double hi)
+{
+  const auto& pts = ColourMaps().at(which).at("points");
+  const int n = 256;
+  lut->SetNumberOfTableValues(n);
+  lut->SetRange(lo, hi > lo ? hi : lo + 1e-12);
+  for (int i = 0; i < n; ++i)
+  {
+    const double x = static_cast<double>(i) / (n - 1);
+    std::size_t k = 1;
+    while (k + 1 < pts.size() && pts[k].at(0).get<double>() < x)
+      ++k;
+    const double x0 = pts[k - 1].at(0).get<double>(), x1 = pts[k].at(0).get<double>();
+    const double t = x1 > x0 ? std::clamp((x - x0) / (x1 - x0), 0.0, 1.0) : 0.0;
+    double rgb[3];
+    for (int c = 0; c < 3; ++c)
+      rgb[c] = (1 - t) * pts[k - 1].at(c + 1).get<double>() + t * pts[k].at(c + 1).get<double>();
+    lut->SetTableValue(i, rgb[0], rgb[1], rgb[2], 1);
+  }
+}
+
+// A colour for each region (id >= 0) so that regions sharing a vertex
+// never share a colour: a greedy colouring of the regions' adjacency graph,
+// the most connected first. `cells`: the ids are the cells' (else the
+// points').
+std::map<long long, std::size_t> ColourRegions(vtkPolyData* mesh, vtkDataArray* ids, bool cells)
+{
+  std::map<long long, std::set<long long>> neighbours;
+  std::map<vtkIdType, std::set<long long>> byPoint;
+  vtkNew<vtkIdList> pts;
+  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+  {
+    mesh->GetCellPoints(c, pts);
+    std::set<long long> seen;
+    if (cells)
+    {
+      const long long r = static_cast<long long>(ids->GetTuple1(c));
+      if (r >= 0)
+        for (vtkIdType k = 0; k < pts->GetNumberOfIds(); ++k)
+          byPoint[pts->GetId(k)].insert(r);
+      if (r >= 0)
+        seen.insert(r);
+    }
+    else
+      for (vtkIdType k = 0; k < pts->GetNumberOfIds(); ++k)
+      {
+        const long long r = static_cast<long long>(ids->GetTuple1(pts->GetId(k)));
+        if (r >= 0)
+          seen.insert(r);
+      }
+    for (long long r : seen)
+      neighbours[r].insert(seen.begin(), seen.end());
+  }
+  for (const auto& [p, touching] : byPoint)
+    for (long long r : touching)
+      neighbours[r].insert(touching.begin(), touching.end());
+  std::vector<long long> order;
+  for (auto& [r, n] : neighbours)
+  {
+    n.erase(r);
+    order.push_back(r);
+  }
+  std::stable_sort(order.begin(),
+    order.end(),
+    [&](long long a, long long b) { return neighbours[a].size() > neighbours[b].size(); });
+  std::map<long long, std::size_t> colour;
+  for (long long r : order)
+  {
+    std::set<std::size_t> used;
+    for (long long q : neighbours[r])
+      if (colour.count(q))
+        used.insert(colour[q]);
+    std::size_t k = 0;
+    while (used.count(k))
+      ++k;
+    colour[r] = k;
+  }
+  return colour;
+}
 
 vtkSmartPointer<vtkPolyData> Read(const std::string& file, bool sanitize)
 {
@@ -116,14 +211,17 @@ double Percentile(std::vector<double> v, double q)
   return v[k];
 }
 
+// A title in the upper left corner; its font grows with the picture (a size
+// given for 480 rows).
 void AddTitle(vtkRenderer* ren, const std::string& text, int height, int size = 20)
 {
+  const double scale = std::max(1.0, height / 480.0);
   vtkNew<vtkTextActor> t;
   t->SetInput(text.c_str());
-  t->GetTextProperty()->SetFontSize(size);
+  t->GetTextProperty()->SetFontSize(static_cast<int>(size * scale));
   t->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
   t->GetTextProperty()->SetVerticalJustificationToTop();
-  t->SetDisplayPosition(12, height - 12);
+  t->SetDisplayPosition(static_cast<int>(12 * scale), height - static_cast<int>(12 * scale));
   ren->AddActor2D(t);
 }
 
@@ -397,7 +495,7 @@ int RenderHistogram(const RenderOptions& o, vtkPolyData* h)
     unsigned char rgb[3] = { 150, 150, 150 };
     if (bit >= 0)
     {
-      const double* c = kPalette[3]; // marked bins in red
+      const auto c = Categorical(3); // marked bins in red
       for (int k = 0; k < 3; ++k)
         rgb[k] = static_cast<unsigned char>(255 * c[k]);
       ++marked;
@@ -490,45 +588,78 @@ int RenderMesh(const RenderOptions& o)
     for (vtkIdType i = 0; i < c.values->GetNumberOfTuples(); ++i)
       v[static_cast<std::size_t>(i)] = c.values->GetTuple1(i);
     vtkNew<vtkScalarBarActor> bar;
-    if (IsId(c.values, c.name))
+    // Fonts and bars as large relative to the picture at any --size.
+    const double scale = std::max(1.0, o.height / 480.0);
+    bool showBar = true;
+    const auto none = NoRegion();
+    if (IsId(c.values, c.name) &&
+        (c.name == names::StripId || (c.name == names::BinId && !c.cells)))
     {
-      // Ids on a categorical map: each id its colour, -1 (none) grey.
+      // Ordered ids (iso-geodesic strips, Cho's vertex-norm bins): a
+      // sequential map; -1 (none) grey.
+      const double top = *std::max_element(v.begin(), v.end());
+      FillMap(lut, "ordered", 0.0, std::max(top, 1.0));
+      lut->SetBelowRangeColor(none[0], none[1], none[2], 1);
+      lut->UseBelowRangeColorOn();
+      if (title.empty())
+        title = c.name + ": " + std::to_string(static_cast<long long>(top) + 1) +
+                " ordered regions (" + ColourMaps().at("ordered").at("name").get<std::string>() +
+                "; grey: none)";
+      bar->SetNumberOfLabels(5);
+      bar->SetLabelFormat("%.0f");
+    }
+    else if (IsId(c.values, c.name))
+    {
+      // Unordered regions: a colouring of their adjacency graph, so that
+      // neighbouring regions never share a colour; -1 (none) grey.
+      const auto colour = ColourRegions(mesh, c.values, c.cells);
       std::set<long long> ids;
       for (double x : v)
         ids.insert(static_cast<long long>(x));
       lut->IndexedLookupOn();
       lut->SetNumberOfTableValues(static_cast<vtkIdType>(ids.size()));
-      vtkIdType k = 0, colour = 0;
+      vtkIdType k = 0;
+      std::size_t used = 0;
       for (long long id : ids)
       {
         lut->SetAnnotation(vtkVariant(id), std::to_string(id));
-        if (id < 0)
-          lut->SetTableValue(k++, 0.8, 0.8, 0.8, 1);
-        else
-        {
-          const double* rgb = kPalette[colour++ % 12];
-          lut->SetTableValue(k++, rgb[0], rgb[1], rgb[2], 1);
-        }
+        const auto it = colour.find(id);
+        const auto rgb = id < 0 || it == colour.end() ? none : Categorical(it->second);
+        if (it != colour.end())
+          used = std::max(used, it->second + 1);
+        lut->SetTableValue(k++, rgb[0], rgb[1], rgb[2], 1);
       }
       if (title.empty())
+      {
+        const std::size_t palette = ColourMaps().at("categorical").at("colours").size();
         title = c.name + ": " + std::to_string(ids.size() - (ids.count(-1) ? 1 : 0)) +
-                " regions (categorical colours; grey: none)";
-      bar->SetMaximumNumberOfColors(std::min<int>(static_cast<int>(ids.size()), 32));
-      bar->SetNumberOfLabels(0);
-      bar->DrawAnnotationsOff();
-      bar->SetVisibility(ids.size() <= 16);
+                " regions (grey: none)\n" +
+                (used <= palette ? std::to_string(used) + " colours: neighbouring regions never alike"
+                                 : std::to_string(used) + " colours needed, the palette's " +
+                                     std::to_string(palette) + " repeat");
+      }
+      showBar = false;
     }
     else
     {
       // A continuous quantity: the range of the bulk (2nd to 98th
-      // percentile), not of a few extreme vertices.
-      const double lo = c.unit.empty() ? Percentile(v, 0.02) : 0.0, hi = Percentile(v, 0.98);
-      lut->SetRange(lo, hi > lo ? hi : lo + 1e-12);
-      lut->SetHueRange(0.667, 0.0);
-      lut->Build();
+      // percentile), not of a few extreme vertices; a signed one on a
+      // diverging map centred on 0.
+      double lo = c.unit.empty() ? Percentile(v, 0.02) : 0.0, hi = Percentile(v, 0.98);
+      const bool signedValues = lo < 0 && hi > 0;
+      if (signedValues)
+      {
+        hi = std::max(-lo, hi);
+        lo = -hi;
+      }
+      FillMap(lut, signedValues ? "diverging" : "sequential", lo, hi);
       if (title.empty())
-        title = c.name + (c.unit.empty() ? "" : ", " + c.unit) +
-                "\ncolours up to the 98th percentile (" + Short(hi) + "), above it red";
+        title =
+          c.name + (c.unit.empty() ? "" : ", " + c.unit) + "\n" +
+          (signedValues
+              ? "signed, centred on 0, colours to the 98th percentile of |value| (" + Short(hi) +
+                  ")"
+              : "colours up to the 98th percentile (" + Short(hi) + "), above it the top colour");
       bar->SetNumberOfLabels(5);
     }
     mapper->SetLookupTable(lut);
@@ -536,8 +667,9 @@ int RenderMesh(const RenderOptions& o)
     bar->SetLookupTable(lut);
     bar->SetTitle(c.unit.empty() ? c.name.c_str() : "%");
     bar->UnconstrainedFontSizeOn();
-    bar->GetTitleTextProperty()->SetFontSize(16);
-    bar->GetLabelTextProperty()->SetFontSize(14);
+    bar->GetTitleTextProperty()->SetFontSize(static_cast<int>(16 * scale));
+    bar->GetLabelTextProperty()->SetFontSize(static_cast<int>(14 * scale));
+    bar->SetVisibility(showBar);
     bar->GetTitleTextProperty()->SetColor(0.1, 0.1, 0.1);
     bar->GetLabelTextProperty()->SetColor(0.1, 0.1, 0.1);
     bar->SetWidth(0.09);

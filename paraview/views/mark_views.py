@@ -28,12 +28,22 @@ if "MeshMarkReader" not in globals():
     LoadPlugin(os.environ["MESHMARK_PARAVIEW_PLUGIN"], remote=False, ns=globals())
 
 SIZE = [1000, 750]
-INK = [0.1, 0.1, 0.1]
-# A qualitative palette without greys (Paired, Brewer): grey is "no region".
-PALETTE = [[0.12, 0.47, 0.71], [1.0, 0.5, 0.05], [0.17, 0.63, 0.17], [0.84, 0.15, 0.16],
-           [0.58, 0.4, 0.74], [0.55, 0.34, 0.29], [0.89, 0.47, 0.76], [0.74, 0.74, 0.13],
-           [0.09, 0.75, 0.81], [0.68, 0.78, 0.91], [1.0, 0.73, 0.47], [0.6, 0.87, 0.54]]
-NO_REGION = [0.82, 0.82, 0.82]
+# The colour maps, in one place with `meshmark render`'s.
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "colour_maps.json")) as f:
+    MAPS = json.load(f)
+INK = MAPS["ink"]
+PALETTE = MAPS["categorical"]["colours"]
+NO_REGION = MAPS["none"]
+
+
+def use_map(lut, which, lo, hi):
+    """lut takes map `which` ("sequential", "ordered", "diverging") over [lo, hi]."""
+    points = []
+    for x, r, g, b in MAPS[which]["points"]:
+        points += [lo + x * (hi - lo), r, g, b]
+    lut.RGBPoints = points
+    lut.ColorSpace = "RGB"
+    lut.AutomaticRescaleRangeMode = "Never"
 
 
 def reader(path):
@@ -104,9 +114,7 @@ view = new_view()
 d = Show(dist, view)
 ColorBy(d, ("POINTS", "DisplacementMagnitude"))
 lut = GetColorTransferFunction("DisplacementMagnitude")
-lut.ApplyPreset("Viridis (matplotlib)", True)
-lut.RescaleTransferFunction(0.0, top)
-lut.AutomaticRescaleRangeMode = "Never"
+use_map(lut, "sequential", 0.0, top)
 bar(view, lut, "vertex displacement", "(mesh units)")
 titled(view, "vertex displacement of the mark")
 frame(view)
@@ -136,11 +144,9 @@ if name == "StripId" or (name == "BinId" and assoc == "POINTS"):
     # vertex norm: a sequential map.
     ColorBy(r, (assoc, name))
     rl = GetColorTransferFunction(name)
-    rl.ApplyPreset("Inferno (matplotlib)", True)
     arr = data.GetPointData().GetArray(name)
     ids = [int(arr.GetValue(i)) for i in range(arr.GetNumberOfTuples())]
-    rl.RescaleTransferFunction(0.0, float(max(max(ids), 1)))
-    rl.AutomaticRescaleRangeMode = "Never"
+    use_map(rl, "ordered", 0.0, float(max(max(ids), 1)))
     rl.UseBelowRangeColor = 1
     rl.BelowRangeColor = NO_REGION
     bar(view2, rl, "strip" if name == "StripId" else "bin", "(ordered; grey: none)")
@@ -172,8 +178,6 @@ elif name:
     for a in sorted(neighbours, key=lambda k: (-len(neighbours[k]), k)):
         used = {colour[b] for b in neighbours[a] if b in colour}
         colour[a] = next(k for k in range(len(neighbours) + 1) if k not in used)
-    if max(colour.values(), default=0) >= len(PALETTE):
-        print("mark_views: %d colours needed, the palette has %d" % (max(colour.values()) + 1, len(PALETTE)))
     rgb = [NO_REGION if g < 0 else PALETTE[colour.get(g, 0) % len(PALETTE)] for g in region]
     # The colours themselves on a copy of the regions, shown directly
     # (no colour map: no categories, no annotations to compute).
@@ -196,8 +200,10 @@ elif name:
     ColorBy(r, (assoc, "RegionColour"))
     r.MapScalars = 0
     titled(view2, "the mark's regions (%s: %d)" % (name, len(neighbours)))
-    legend = Text(Text="%d colours: neighbouring regions differ\ngrey: no region"
-                  % (max(colour.values(), default=0) + 1))
+    needed = max(colour.values(), default=0) + 1
+    legend = Text(Text=("%d colours: neighbouring regions differ" % needed if needed <= len(PALETTE) else
+                        "%d colours needed, the palette's %d repeat" % (needed, len(PALETTE)))
+                  + "\ngrey: no region")
     RenameSource("legend", legend)
     ld = Show(legend, view2)
     ld.Color = INK
