@@ -10,9 +10,11 @@
 
 #include "vtkActor.h"
 #include "vtkActor2D.h"
+#include "vtkAxisActor2D.h"
 #include "vtkCamera.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
+#include "vtkCoordinate.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdList.h"
@@ -30,6 +32,7 @@
 #include "vtkPolyDataMapper.h"
 #include "vtkPolyDataNormals.h"
 #include "vtkProperty.h"
+#include "vtkProperty2D.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkScalarBarActor.h"
@@ -46,6 +49,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -265,6 +269,18 @@ vtkSmartPointer<vtkRenderWindow> Window(const RenderOptions& o, vtkRenderer* ren
 
 // The soft value of every bit, one bar each: positive reads 1, negative 0,
 // +-1 the embedded strength.
+// How many labels the bit axis has: integer steps that divide N - 1, at
+// most 10 labels (2 when no such step: 0 and N - 1).
+int BitTicks(std::size_t n)
+{
+  if (n < 2)
+    return 2;
+  for (std::size_t labels = std::min<std::size_t>(10, n); labels > 2; --labels)
+    if ((n - 1) % (labels - 1) == 0)
+      return static_cast<int>(labels);
+  return 2;
+}
+
 int RenderSoftValues(const RenderOptions& o)
 {
   std::string text;
@@ -294,10 +310,37 @@ int RenderSoftValues(const RenderOptions& o)
       throw CliError(kExitInput, o.extract_json + ": a soft value is not a finite number");
     soft.push_back(v.get<double>());
   }
-  std::string expected;
-  if (j.contains("expected_payload") && j.contains("bits") && j["bits"].is_string() &&
-      !j.value("ecc", false))
-    expected = j["bits"].get<std::string>();
+  // The bits that read wrong, when the payload embedded is known and the
+  // bits are the payload's (no error correction): each hex digit four bits,
+  // the most significant first, as extract --json writes "bits".
+  std::vector<std::size_t> wrong;
+  if (j.contains("expected_payload") && j["expected_payload"].is_string() && j.contains("bits") &&
+      j["bits"].is_string() && !j.value("ecc", false))
+  {
+    const std::string hex = j["expected_payload"].get<std::string>();
+    const std::string read = j["bits"].get<std::string>();
+    std::string want;
+    for (char h : hex)
+    {
+      const int v = std::isdigit(static_cast<unsigned char>(h))
+                      ? h - '0'
+                      : (std::tolower(static_cast<unsigned char>(h)) >= 'a' &&
+                              std::tolower(static_cast<unsigned char>(h)) <= 'f'
+                            ? std::tolower(static_cast<unsigned char>(h)) - 'a' + 10
+                            : -1);
+      if (v < 0)
+      {
+        want.clear();
+        break;
+      }
+      for (int b = 3; b >= 0; --b)
+        want += ((v >> b) & 1) ? '1' : '0';
+    }
+    if (want.size() >= read.size() && read.size() == soft.size())
+      for (std::size_t i = 0; i < read.size(); ++i)
+        if (read[i] != want[i])
+          wrong.push_back(i);
+  }
   const double top = std::max(1.5,
     std::min(4.0,
       Percentile(
@@ -310,6 +353,10 @@ int RenderSoftValues(const RenderOptions& o)
         }(),
         0.98) *
         1.1));
+  // The range on round ticks: steps of 0.5 up to 2, else of 1.
+  const double step = top <= 2 ? 0.5 : 1.0;
+  const double range = std::ceil(top / step - 1e-9) * step;
+  const int ticks = static_cast<int>(std::lround(2 * range / step)) + 1;
   const double n = static_cast<double>(soft.size());
   vtkNew<vtkPoints> pts;
   vtkNew<vtkCellArray> quads;
@@ -330,16 +377,23 @@ int RenderSoftValues(const RenderOptions& o)
                       grey[3] = { 90, 90, 90 }, light[3] = { 200, 200, 200 };
   for (std::size_t i = 0; i < soft.size(); ++i)
   {
-    const double s = std::clamp(soft[i], -top, top);
+    const double s = std::clamp(soft[i], -range, range);
     quad(static_cast<double>(i) + 0.1,
       static_cast<double>(i) + 0.9,
       std::min(0.0, s),
       std::max(0.0, s),
       s > 0 ? one : zero);
   }
-  quad(0, n, -0.004 * top, 0.004 * top, grey); // the axis
+  const unsigned char red[3] = { 214, 39, 40 };
+  for (std::size_t i : wrong) // a red mark under each bit that reads wrong
+    quad(static_cast<double>(i) + 0.05,
+      static_cast<double>(i) + 0.95,
+      -range * 1.1,
+      -range * 1.03,
+      red);
+  quad(0, n, -0.004 * range, 0.004 * range, grey); // the axis
   for (double y : { -1.0, 1.0 })
-    quad(0, n, y - 0.004 * top, y + 0.004 * top, light); // the embedded strength
+    quad(0, n, y - 0.01 * range, y + 0.01 * range, light); // the embedded strength
   vtkNew<vtkPolyData> bars;
   bars->SetPoints(pts);
   bars->SetPolys(quads);
@@ -351,15 +405,77 @@ int RenderSoftValues(const RenderOptions& o)
   vtkNew<vtkActor> actor;
   actor->SetMapper(mapper);
   actor->GetProperty()->LightingOff();
-  // The bars fill the width whatever N: scale x to the picture's aspect.
+  // The view: the bars' [-range, range] over the middle of the picture
+  // (a title above, the red marks and the bit axis below), their N bars
+  // over 80 % of its width whatever N.
   const double aspect = static_cast<double>(o.width) / o.height;
-  actor->SetScale(2 * top * aspect * 0.85 / n, 1, 1);
+  const double viewScale = range * 1.667;
+  actor->SetScale(0.8 * 2 * viewScale * aspect / n, 1, 1);
   vtkNew<vtkRenderer> ren;
   ren->AddActor(actor);
   auto win = Window(o, ren);
   ren->ResetCamera();
   ren->GetActiveCamera()->ParallelProjectionOn();
-  ren->GetActiveCamera()->SetParallelScale(top * 1.15);
+  ren->GetActiveCamera()->SetParallelScale(viewScale);
+  {
+    // Centred on the value 0 (the red marks below would shift the bounds').
+    double f[3], p[3];
+    ren->GetActiveCamera()->GetFocalPoint(f);
+    ren->GetActiveCamera()->GetPosition(p);
+    ren->GetActiveCamera()->SetFocalPoint(f[0], 0, f[2]);
+    ren->GetActiveCamera()->SetPosition(p[0], 0, p[2]);
+  }
+  // Axes with tick values: the soft value on the left (the bars span
+  // [-top, top] of the view's +-1.15 top), the bit index below.
+  const double scale = std::max(1.0, o.height / 480.0);
+  const double half = range / (2 * viewScale), left = 0.1, right = 0.9;
+  auto axis = [&](double x0,
+                double y0,
+                double x1,
+                double y1,
+                double lo,
+                double hi,
+                int labels,
+                const char* name,
+                bool vertical)
+  {
+    vtkNew<vtkAxisActor2D> a;
+    a->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    a->GetPosition2Coordinate()->SetCoordinateSystemToNormalizedViewport();
+    a->GetPositionCoordinate()->SetValue(x0, y0);
+    a->GetPosition2Coordinate()->SetValue(x1, y1);
+    a->SetRange(lo, hi);
+    a->SetNumberOfLabels(labels);
+    a->SetLabelFormat("%.3g");
+    a->SetTitle(name);
+    a->AdjustLabelsOff();
+    a->SetFontFactor(1.0);
+    a->SetLabelFactor(1.0);
+    a->SizeFontRelativeToAxisOff();
+    a->GetProperty()->SetColor(0.1, 0.1, 0.1);
+    for (vtkTextProperty* t : { a->GetLabelTextProperty(), a->GetTitleTextProperty() })
+    {
+      t->SetColor(0.1, 0.1, 0.1);
+      t->SetFontSize(static_cast<int>(13 * scale));
+      t->ItalicOff();
+      t->BoldOff();
+      t->ShadowOff();
+    }
+    (void)vertical;
+    ren->AddActor2D(a);
+  };
+  // VTK draws a vertical axis's ticks to the right of its direction: from
+  // the top down, they point left, away from the bars.
+  axis(left - 0.01, 0.5 + half, left - 0.01, 0.5 - half, range, -range, ticks, "", true);
+  axis(left,
+    0.5 - half * 1.16,
+    right,
+    0.5 - half * 1.16,
+    0,
+    n - 1,
+    BitTicks(soft.size()),
+    "bit index",
+    false);
   std::string title = o.title;
   if (title.empty())
   {
@@ -368,6 +484,8 @@ int RenderSoftValues(const RenderOptions& o)
             ")\nblue reads 1, orange 0; grey lines at +-1, the embedded strength";
     if (j.contains("ber"))
       title += "; BER " + Short(j["ber"].get<double>());
+    if (!wrong.empty())
+      title += "\nred marks: the " + std::to_string(wrong.size()) + " bits that read wrong";
   }
   AddTitle(ren, title, o.height, 18);
   Save(win, o.output);
@@ -632,11 +750,12 @@ int RenderMesh(const RenderOptions& o)
       if (title.empty())
       {
         const std::size_t palette = ColourMaps().at("categorical").at("colours").size();
-        title = c.name + ": " + std::to_string(ids.size() - (ids.count(-1) ? 1 : 0)) +
-                " regions (grey: none)\n" +
-                (used <= palette ? std::to_string(used) + " colours: neighbouring regions never alike"
-                                 : std::to_string(used) + " colours needed, the palette's " +
-                                     std::to_string(palette) + " repeat");
+        title =
+          c.name + ": " + std::to_string(ids.size() - (ids.count(-1) ? 1 : 0)) +
+          " regions (grey: none)\n" +
+          (used <= palette ? std::to_string(used) + " colours: neighbouring regions never alike"
+                           : std::to_string(used) + " colours needed, the palette's " +
+                               std::to_string(palette) + " repeat");
       }
       showBar = false;
     }
