@@ -6,7 +6,9 @@
 #include "formats/file_policy.h"
 #include "formats/mesh_formats.h"
 #include "formats/text.h"
+#include "geometry/registration.h"
 #include "mesh/array_names.h"
+#include "polydata_access.h"
 
 #include "vtkActor.h"
 #include "vtkActor2D.h"
@@ -497,16 +499,87 @@ struct Colouring
   vtkSmartPointer<vtkDataArray> values;
   bool cells = false;
   std::string name, unit;
+  std::string note; // a line of the title after the name and unit ("" none)
 };
+
+// A copy not in its reference's pose (an attacked copy: turned, moved,
+// scaled) shows the rigid offset, not the mark: it is registered onto the
+// reference first (its points moved into the reference's pose), or refused
+// when it does not register. In pose: centres within 0.5 % of the
+// reference's diagonal and diagonals within 0.5 % of each other. Returns a
+// note for the title ("" when the copy was in pose).
+std::string IntoReferencePose(vtkPolyData* mesh, const std::string& reference)
+{
+  vtkSmartPointer<vtkPolyData> ref = Read(reference, true);
+  auto frame = [](vtkPolyData* pd, double centre[3])
+  {
+    double b[6];
+    pd->GetBounds(b);
+    for (int k = 0; k < 3; ++k)
+      centre[k] = (b[2 * k] + b[2 * k + 1]) / 2;
+    return std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+                     (b[5] - b[4]) * (b[5] - b[4]));
+  };
+  double cm[3], cr[3];
+  const double dm = frame(mesh, cm), dr = frame(ref, cr);
+  if (!(dr > 0))
+    throw CliError(kExitInput, reference + ": a reference without extent");
+  const double offset = std::sqrt(vtkMath::Distance2BetweenPoints(cm, cr)) / dr;
+  if (offset < 0.005 && std::fabs(dm / dr - 1) < 0.005)
+    return "";
+  TriMesh copy, original;
+  vtkNew<vtkMeshSanitize> clean;
+  clean->SetInputData(mesh);
+  clean->Update();
+  if (!TrianglesFromPolyData(vtkPolyData::SafeDownCast(clean->GetOutputDataObject(0)), copy)
+         .empty() ||
+      !TrianglesFromPolyData(ref, original).empty())
+    throw CliError(kExitInput, "--reference: the copy or the reference is no triangle mesh");
+  RegistrationResult r;
+  try
+  {
+    r = RegisterToReference(copy.view(), MakeRegistrationReference(original.view(), 2048));
+  }
+  catch (const std::exception& e)
+  {
+    throw CliError(kExitInput,
+      "--reference: the copy is not in the reference's pose (its centre " + Short(100 * offset) +
+        " % of the diagonal away) and cannot be registered onto it (" + e.what() +
+        "): render it without --reference");
+  }
+  if (!(r.residual < 0.01) || !(r.inlier_fraction > 0.5))
+    throw CliError(kExitInput,
+      "--reference: the copy is not in the reference's pose (its centre " + Short(100 * offset) +
+        " % of the diagonal away) and does not register onto it (residual " +
+        Short(100 * r.residual) + " % of the diagonal, " + Short(100 * r.inlier_fraction) +
+        " % inliers): is it a copy of " + reference + "? Render it without --reference");
+  vtkNew<vtkPoints> moved;
+  moved->SetDataTypeToDouble();
+  moved->SetNumberOfPoints(mesh->GetNumberOfPoints());
+  const auto& m = r.matrix;
+  for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    mesh->GetPoint(i, p);
+    moved->SetPoint(i,
+      m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3],
+      m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + m[7],
+      m[8] * p[0] + m[9] * p[1] + m[10] * p[2] + m[11]);
+  }
+  mesh->SetPoints(moved);
+  return "\nregistered onto it first (residual " + Short(100 * r.residual) + " % of the diagonal)";
+}
 
 // The array to colour by: one the file has, or the displacement from the
 // reference computed here (per vertex when the vertices correspond, else
-// the distance to the reference's surface).
+// the distance to the reference's surface), after registering a copy that
+// is not in the reference's pose.
 Colouring ChooseColouring(const RenderOptions& o, vtkPolyData* mesh)
 {
   Colouring c;
   if (!o.reference.empty())
   {
+    const std::string registered = IntoReferencePose(mesh, o.reference);
     vtkSmartPointer<vtkPolyData> ref = Read(o.reference, false);
     double b[6];
     ref->GetBounds(b);
@@ -528,7 +601,8 @@ Colouring ChooseColouring(const RenderOptions& o, vtkPolyData* mesh)
                       (p[2] - q[2]) * (p[2] - q[2])) /
             diag);
       }
-      c.name = "vertex displacement from " + o.reference.substr(o.reference.find_last_of('/') + 1);
+      c.name = "vertex displacement from " + o.reference.substr(o.reference.find_last_of('/') + 1) +
+               registered;
     }
     else
     {
@@ -541,13 +615,16 @@ Colouring ChooseColouring(const RenderOptions& o, vtkPolyData* mesh)
       vtkDataArray* a = out ? out->GetPointData()->GetArray(names::SurfaceDistance) : nullptr;
       if (!a || a->GetNumberOfTuples() != mesh->GetNumberOfPoints())
         throw CliError(kExitFailure, "the distance to the reference could not be computed");
-      d->DeepCopy(a);
-      d->SetName("Displacement");
+      // SurfaceDistance is in model units: in % of the reference's diagonal.
+      d->SetNumberOfValues(a->GetNumberOfTuples());
+      for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+        d->SetValue(i, diag > 0 ? 100 * a->GetTuple1(i) / diag : 0.0);
       c.name =
         "distance to the surface of " + o.reference.substr(o.reference.find_last_of('/') + 1);
     }
     c.values = d;
     c.unit = "% of the bounding-box diagonal";
+    c.note = registered;
     return c;
   }
   std::vector<std::string> tries;
@@ -774,7 +851,7 @@ int RenderMesh(const RenderOptions& o)
       FillMap(lut, signedValues ? "diverging" : "sequential", lo, hi);
       if (title.empty())
         title =
-          c.name + (c.unit.empty() ? "" : ", " + c.unit) + "\n" +
+          c.name + (c.unit.empty() ? "" : ", " + c.unit) + c.note + "\n" +
           (signedValues
               ? "signed, centred on 0, colours to the 98th percentile of |value| (" + Short(hi) +
                   ")"
@@ -791,9 +868,12 @@ int RenderMesh(const RenderOptions& o)
     bar->SetVisibility(showBar);
     bar->GetTitleTextProperty()->SetColor(0.1, 0.1, 0.1);
     bar->GetLabelTextProperty()->SetColor(0.1, 0.1, 0.1);
-    bar->SetWidth(0.09);
+    bar->SetWidth(0.15);
     bar->SetHeight(0.7);
-    bar->SetPosition(0.89, 0.12);
+    bar->SetPosition(0.84, 0.1);
+    bar->SetBarRatio(0.25);
+    if (!IsId(c.values, c.name))
+      bar->SetLabelFormat("%-#.3g");
     ren->AddActor2D(bar);
   }
   else

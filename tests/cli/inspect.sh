@@ -49,8 +49,19 @@ case_render() {
     --json >"$WORK/x.json" 2>/dev/null || fail "extract for the bar chart"
   expect_exit 0 $MM render --extract-json "$WORK/x.json" -o "$WORK/b.png" --size 800x400
   [ "$(png_size "$WORK/b.png")" = 800x400 ] || fail "bar chart size"
-  # A picture is no blank page: a rendered mesh compresses worse than white.
-  [ "$(stat -c %s "$WORK/d.png")" -gt 20000 ] || fail "the displacement picture is nearly empty"
+  # A picture is no blank page: the mesh in colour on white, a title and a
+  # colour bar's labels, by its pixels.
+  /usr/bin/python3 "$SRC/../tests/paraview/check_pictures.py" "$WORK/d.png" "$WORK/s.png" ||
+    fail "the displacement or strip picture fails its pixel check"
+  # An attacked copy (simplified, noised, turned, moved, scaled) is
+  # registered onto its reference before its distance is drawn; a copy of
+  # another model does not register, and is refused.
+  expect_exit 0 $MM attack simplify:50 noise:0.1 similarity --seed 4 -i "$WORK/m.vtp" -o "$WORK/sim.vtp"
+  expect_exit 0 $MM render -i "$WORK/sim.vtp" --reference "$DATA/elephant.off" -o "$WORK/r.png" --size 640x480
+  /usr/bin/python3 "$SRC/../tests/paraview/check_pictures.py" "$WORK/r.png" ||
+    fail "the registered copy's picture fails its pixel check"
+  expect_exit 3 $MM render -i "$WORK/sim.vtp" --reference "$DATA/cow.off" -o "$WORK/n.png"
+  grep -q "does not register onto it" "$WORK/err" || fail "a copy of another model was not refused clearly"
   expect_exit 0 $MM run "$SRC/../pipelines/normal-histogram.json" --key-file "$WORK/key" \
     --set input="$DATA/elephant.off" --set output="$WORK/h.vtp" --set selected=16
   expect_exit 0 $MM render -i "$WORK/h.vtp" -o "$WORK/h.png" --size 400x300
