@@ -269,8 +269,6 @@ vtkSmartPointer<vtkRenderWindow> Window(const RenderOptions& o, vtkRenderer* ren
   return win;
 }
 
-// The soft value of every bit, one bar each: positive reads 1, negative 0,
-// +-1 the embedded strength.
 // How many labels the bit axis has: integer steps that divide N - 1, at
 // most 10 labels (2 when no such step: 0 and N - 1).
 int BitTicks(std::size_t n)
@@ -283,6 +281,8 @@ int BitTicks(std::size_t n)
   return 2;
 }
 
+// The soft value of every bit, one bar each: positive reads 1, negative 0,
+// +-1 the embedded strength.
 int RenderSoftValues(const RenderOptions& o)
 {
   std::string text;
