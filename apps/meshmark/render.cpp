@@ -23,6 +23,7 @@
 #include "vtkImageData.h"
 #include "vtkLookupTable.h"
 #include "vtkMath.h"
+#include "vtkMatrix4x4.h"
 #include "vtkMeshMarkErrorObserver.h"
 #include "vtkMeshMarkReader.h"
 #include "vtkMeshSanitize.h"
@@ -267,6 +268,77 @@ vtkSmartPointer<vtkRenderWindow> Window(const RenderOptions& o, vtkRenderer* ren
   ren->SetBackground(1, 1, 1);
   win->AddRenderer(ren);
   return win;
+}
+
+// Frames a mesh in the part of the picture the text leaves free (x0..x1,
+// y0..y1 in fractions of the width and height): the projection of its
+// points (its silhouette's extent, under the perspective) fills that box as
+// far as it can and is centred in it.
+void Frame(vtkRenderer* ren,
+  vtkPolyData* mesh,
+  double aspect,
+  double x0,
+  double x1,
+  double y0,
+  double y1)
+{
+  vtkCamera* cam = ren->GetActiveCamera();
+  vtkPoints* pts = mesh->GetPoints();
+  if (!pts || pts->GetNumberOfPoints() == 0)
+    return;
+  const vtkIdType n = pts->GetNumberOfPoints();
+  const vtkIdType stride = std::max<vtkIdType>(1, n / 20000);
+  for (int pass = 0; pass < 4; ++pass)
+  {
+    ren->ResetCameraClippingRange();
+    vtkMatrix4x4* m = cam->GetCompositeProjectionTransformMatrix(aspect, -1, 1);
+    double e[4] = { HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL };
+    for (vtkIdType i = 0; i < n; i += stride)
+    {
+      double p[4] = { 0, 0, 0, 1 }, q[4];
+      pts->GetPoint(i, p);
+      m->MultiplyPoint(p, q);
+      if (!(q[3] > 0))
+        continue;
+      const double x = (q[0] / q[3] + 1) / 2, y = (q[1] / q[3] + 1) / 2;
+      e[0] = std::min(e[0], x);
+      e[1] = std::max(e[1], x);
+      e[2] = std::min(e[2], y);
+      e[3] = std::max(e[3], y);
+    }
+    const double w = e[1] - e[0], h = e[3] - e[2];
+    if (!(w > 0 && h > 0))
+      return;
+    // Centre: turn the view's direction so that the projection's centre
+    // moves to the box's (a pan in view angles, small steps).
+    const double angle = cam->GetViewAngle();
+    const double dx = ((e[0] + e[1]) / 2 - (x0 + x1) / 2) * angle * aspect;
+    const double dy = ((e[2] + e[3]) / 2 - (y0 + y1) / 2) * angle;
+    // Move the focal point in the view plane so the camera looks at the
+    // projection's centre: a pan of the camera and its focal point together.
+    double f[3], p[3], up[3], dir[3], right[3];
+    cam->GetFocalPoint(f);
+    cam->GetPosition(p);
+    cam->GetViewUp(up);
+    for (int k = 0; k < 3; ++k)
+      dir[k] = f[k] - p[k];
+    const double dist = vtkMath::Norm(dir);
+    vtkMath::Normalize(dir);
+    vtkMath::Cross(dir, up, right);
+    vtkMath::Normalize(right);
+    vtkMath::Cross(right, dir, up);
+    const double perDegree = dist * std::tan(vtkMath::RadiansFromDegrees(1.0));
+    for (int k = 0; k < 3; ++k)
+    {
+      const double shift = (dx * right[k] + dy * up[k]) * perDegree;
+      f[k] += shift;
+      p[k] += shift;
+    }
+    cam->SetFocalPoint(f);
+    cam->SetPosition(p);
+    cam->Zoom(std::min((x1 - x0) / w, (y1 - y0) / h));
+  }
+  ren->ResetCameraClippingRange();
 }
 
 // How many labels the bit axis has: integer steps that divide N - 1, at
@@ -894,7 +966,24 @@ int RenderMesh(const RenderOptions& o)
   ren->GetActiveCamera()->Azimuth(30);
   ren->GetActiveCamera()->Elevation(20);
   ren->ResetCamera();
-  ren->GetActiveCamera()->Zoom(1.25);
+  // The mesh framed below the title's lines and left of the colour bar.
+  {
+    const double scale = std::max(1.0, o.height / 480.0);
+    const double lines = 1 + static_cast<double>(std::count(title.begin(), title.end(), '\n'));
+    const double top = 1 - (16 + lines * 24) * scale / o.height;
+    const double right = c.values && c.values->GetNumberOfComponents() == 1 &&
+                             !(IsId(c.values, c.name) &&
+                               !(c.name == names::StripId || (c.name == names::BinId && !c.cells)))
+                           ? 0.82
+                           : 0.96;
+    Frame(ren,
+      mesh,
+      static_cast<double>(o.width) / o.height,
+      0.04,
+      right,
+      0.04,
+      std::max(0.3, top - 0.02));
+  }
   AddTitle(ren, title, o.height, 18);
   Save(win, o.output);
   return kExitOk;
