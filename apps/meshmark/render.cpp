@@ -309,13 +309,13 @@ void Frame(vtkRenderer* ren,
     const double w = e[1] - e[0], h = e[3] - e[2];
     if (!(w > 0 && h > 0))
       return;
-    // Centre: turn the view's direction so that the projection's centre
-    // moves to the box's (a pan in view angles, small steps).
+    // Centre: the offset of the projection's centre from the box's, in
+    // degrees of the view angle.
     const double angle = cam->GetViewAngle();
     const double dx = ((e[0] + e[1]) / 2 - (x0 + x1) / 2) * angle * aspect;
     const double dy = ((e[2] + e[3]) / 2 - (y0 + y1) / 2) * angle;
-    // Move the focal point in the view plane so the camera looks at the
-    // projection's centre: a pan of the camera and its focal point together.
+    // A pan (the camera and its focal point moved together in the view
+    // plane) by that many degrees at the focal distance; then the zoom.
     double f[3], p[3], up[3], dir[3], right[3];
     cam->GetFocalPoint(f);
     cam->GetPosition(p);
@@ -574,15 +574,22 @@ struct Colouring
   std::string note; // a line of the title after the name and unit ("" none)
 };
 
+// Ids whose order means something (iso-geodesic strips along the distance,
+// Cho's vertex-norm bins along the norm): drawn on a sequential map with a
+// colour bar; other ids are unordered regions (no colour bar).
+bool OrderedIds(const Colouring& c)
+{
+  return c.name == names::StripId || (c.name == names::BinId && !c.cells);
+}
+
 // A copy not in its reference's pose (an attacked copy: turned, moved,
 // scaled) shows the rigid offset, not the mark: it is registered onto the
 // reference first (its points moved into the reference's pose), or refused
 // when it does not register. In pose: centres within 0.5 % of the
 // reference's diagonal and diagonals within 0.5 % of each other. Returns a
 // note for the title ("" when the copy was in pose).
-std::string IntoReferencePose(vtkPolyData* mesh, const std::string& reference)
+std::string IntoReferencePose(vtkPolyData* mesh, vtkPolyData* ref, const std::string& reference)
 {
-  vtkSmartPointer<vtkPolyData> ref = Read(reference, true);
   auto frame = [](vtkPolyData* pd, double centre[3])
   {
     double b[6];
@@ -651,7 +658,11 @@ Colouring ChooseColouring(const RenderOptions& o, vtkPolyData* mesh)
   Colouring c;
   if (!o.reference.empty())
   {
-    const std::string registered = IntoReferencePose(mesh, o.reference);
+    // The reference read once as a clean triangle mesh (registration, the
+    // distance to its surface) and once as the file is (its vertices, for
+    // a copy whose vertices correspond).
+    vtkSmartPointer<vtkPolyData> clean = Read(o.reference, true);
+    const std::string registered = IntoReferencePose(mesh, clean, o.reference);
     vtkSmartPointer<vtkPolyData> ref = Read(o.reference, false);
     double b[6];
     ref->GetBounds(b);
@@ -679,7 +690,7 @@ Colouring ChooseColouring(const RenderOptions& o, vtkPolyData* mesh)
     else
     {
       vtkNew<vtkSurfaceDistance> sd;
-      sd->SetReferenceData(Read(o.reference, true));
+      sd->SetReferenceData(clean);
       sd->SetDistortedData(mesh);
       sd->SetNumberOfSamples(100000);
       sd->Update();
@@ -836,6 +847,7 @@ int RenderMesh(const RenderOptions& o)
   vtkNew<vtkRenderer> ren;
   vtkNew<vtkLookupTable> lut;
   std::string title = o.title;
+  bool showBar = false; // a colour bar at the right (the mesh framed left of it)
   if (c.values && c.values->GetNumberOfComponents() == 1)
   {
     if (c.cells)
@@ -857,10 +869,9 @@ int RenderMesh(const RenderOptions& o)
     vtkNew<vtkScalarBarActor> bar;
     // Fonts and bars as large relative to the picture at any --size.
     const double scale = std::max(1.0, o.height / 480.0);
-    bool showBar = true;
+    showBar = true;
     const auto none = NoRegion();
-    if (IsId(c.values, c.name) &&
-        (c.name == names::StripId || (c.name == names::BinId && !c.cells)))
+    if (IsId(c.values, c.name) && OrderedIds(c))
     {
       // Ordered ids (iso-geodesic strips, Cho's vertex-norm bins): a
       // sequential map; -1 (none) grey.
@@ -971,11 +982,7 @@ int RenderMesh(const RenderOptions& o)
     const double scale = std::max(1.0, o.height / 480.0);
     const double lines = 1 + static_cast<double>(std::count(title.begin(), title.end(), '\n'));
     const double top = 1 - (16 + lines * 24) * scale / o.height;
-    const double right = c.values && c.values->GetNumberOfComponents() == 1 &&
-                             !(IsId(c.values, c.name) &&
-                               !(c.name == names::StripId || (c.name == names::BinId && !c.cells)))
-                           ? 0.82
-                           : 0.96;
+    const double right = showBar ? 0.82 : 0.96;
     Frame(ren,
       mesh,
       static_cast<double>(o.width) / o.height,

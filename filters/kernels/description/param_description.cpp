@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "description/param_description.h"
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -276,8 +275,14 @@ std::string DomainViolation(const std::vector<ParamDescription>& params,
         if (d->choice_as_text)
         {
           const std::string text = v.text ? v.text : "";
-          if (std::find(d->choices.begin(), d->choices.end(), text) == d->choices.end())
+          try
+          {
+            d->ChoiceIndex(text);
+          }
+          catch (const std::invalid_argument&)
+          {
             return std::string(v.property) + " = '" + text + "' is not a choice" + domain;
+          }
           break;
         }
         if (!(v.number >= 0 && v.number < static_cast<double>(d->choices.size()) &&
